@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Runs every test suite (gtest, rostest, pytest), takes the verdict from the junit results
+# and ends with one line "N passed, N failed".
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export PATH=/usr/bin:$PATH
+source devel/setup.bash
+results=build/test_results
+rm -rf "$results"
+mkdir -p "$results/pytest"
+status=0
+echo "== gtest + rostest (catkin_make run_tests)"
+catkin_make run_tests -j1 -DPYTHON_EXECUTABLE=/usr/bin/python3 > build/run_tests.log 2>&1 || status=1
+grep -E '^\[ +(FAILED|PASSED) +\]|FAILURE|ERROR:' build/run_tests.log | head -40 || true
+echo "== pytest"
+# Per-package lists (src/*/test/pytest.list) and the system tests under tests/.
+mapfile -t lists < <(ls src/*/test/pytest.list 2>/dev/null)
+for l in "${lists[@]}"; do
+  pkgdir=$(dirname "$(dirname "$l")")
+  while read -r f; do
+    [[ -z "$f" || "$f" == \#* ]] && continue
+    name=$(basename "$pkgdir")_$(basename "$f" .py)
+    /usr/bin/python3 -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/$name.xml" "$pkgdir/test/$f" || status=1
+  done < "$l"
+done
+if ls tests/test_*.py tests/*/test_*.py >/dev/null 2>&1; then
+  for f in tests/test_*.py tests/*/test_*.py; do
+    [ -f "$f" ] || continue
+    name=system_$(basename "$f" .py)
+    /usr/bin/python3 -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/$name.xml" "$f" || status=1
+  done
+fi
+echo "== verdict"
+catkin_test_results "$results" || status=1
+/usr/bin/python3 scripts/test_summary.py "$results" || status=1
+exit $status

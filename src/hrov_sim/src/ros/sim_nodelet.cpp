@@ -1,0 +1,335 @@
+// ROS layer of the simulator: owns /clock, steps the ROS-free hrov_sim::Simulator and
+// publishes ground truth and the vehicle's sensors. Lockstep mode: after each control tick
+// the simulator waits until the vehicle side has answered with a thruster command stamped
+// with that tick, so a run repeats and goes as fast as the machine allows.
+#include <hrov_msgs/Ahrs.h>
+#include <hrov_msgs/Depth.h>
+#include <hrov_msgs/Dvl.h>
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/ThrusterRpm.h>
+#include <hrov_msgs/UsblFix.h>
+#include <hrov_msgs/Wrench6.h>
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Range.h>
+#include <std_msgs/Float64.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "hrov_common/angles.h"
+#include "hrov_common/frames.h"
+#include "hrov_sim/simulator.h"
+
+namespace hrov_sim {
+
+class SimNodelet : public nodelet::Nodelet {
+ public:
+  ~SimNodelet() override {
+    running_ = false;
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    SimConfig cfg;
+    pnh.param("physics_dt_s", cfg.physics_dt_s, 0.01);
+    pnh.param("cmd_timeout_s", cfg.cmd_timeout_s, 0.5);
+    int seed;
+    pnh.param("seed", seed, 1);
+    cfg.seed = static_cast<unsigned>(seed);
+    pnh.param("control_period_s", control_period_, 0.05);
+    pnh.param("rtf", rtf_, 1.0);
+    pnh.param("lockstep", lockstep_, true);
+    pnh.param("lockstep_timeout_s", lockstep_timeout_, 2.0);
+    pnh.param("startup_timeout_s", startup_timeout_, 30.0);
+    pnh.param("max_sim_time_s", max_sim_time_, 0.0);
+    // Vehicle (Table 2.2); every key may be overridden from hrov_bringup/config/vehicle.yaml.
+    VehicleParams& v = cfg.vehicle;
+    pnh.param("vehicle/mass_kg", v.m, v.m);
+    pnh.param("vehicle/iz_kg_m2", v.iz, v.iz);
+    pnh.param("vehicle/x_udot_kg", v.x_udot, v.x_udot);
+    pnh.param("vehicle/y_vdot_kg", v.y_vdot, v.y_vdot);
+    pnh.param("vehicle/z_wdot_kg", v.z_wdot, v.z_wdot);
+    pnh.param("vehicle/n_rdot_kg_m2", v.n_rdot, v.n_rdot);
+    pnh.param("vehicle/x_u_kg_s", v.x_u, v.x_u);
+    pnh.param("vehicle/y_v_kg_s", v.y_v, v.y_v);
+    pnh.param("vehicle/z_w_kg_s", v.z_w, v.z_w);
+    pnh.param("vehicle/n_r_kg_m_s", v.n_r, v.n_r);
+    pnh.param("vehicle/x_uu_kg_m", v.x_uu, v.x_uu);
+    pnh.param("vehicle/y_vv_kg_m", v.y_vv, v.y_vv);
+    pnh.param("vehicle/z_ww_kg_m", v.z_ww, v.z_ww);
+    pnh.param("vehicle/n_rr_kg_m", v.n_rr, v.n_rr);
+    pnh.param("vehicle/net_weight_n", v.net_weight_n, v.net_weight_n);
+    pnh.param("vehicle/linear_model", v.linear, v.linear);
+    hrov::ThrusterCurve& tc = cfg.thrusters.curve;
+    pnh.param("thrusters/k_forward_n_rpm2", tc.k_forward, tc.k_forward);
+    pnh.param("thrusters/k_reverse_n_rpm2", tc.k_reverse, tc.k_reverse);
+    pnh.param("thrusters/max_rpm", tc.max_rpm, tc.max_rpm);
+    pnh.param("thrusters/time_constant_s", tc.time_constant_s, tc.time_constant_s);
+    std::vector<double> cur{0, 0, 0};
+    pnh.param("current/mean_ned_m_s", cur, cur);
+    if (cur.size() != 3) fail("current/mean_ned_m_s must be a list of 3 numbers");
+    cfg.current.mean_ned = {cur[0], cur[1], cur[2]};
+    pnh.param("current/gm_sigma_m_s", cfg.current.gm_sigma, 0.0);
+    pnh.param("current/gm_time_constant_s", cfg.current.gm_time_constant_s, 60.0);
+    SensorNoise& n = cfg.noise;
+    pnh.param("noise/dvl_sigma_m_s", n.dvl_sigma_m_s, n.dvl_sigma_m_s);
+    pnh.param("noise/ahrs_yaw_sigma_rad", n.ahrs_yaw_sigma_rad, n.ahrs_yaw_sigma_rad);
+    pnh.param("noise/ahrs_rate_sigma_rad_s", n.ahrs_rate_sigma_rad_s, n.ahrs_rate_sigma_rad_s);
+    pnh.param("noise/depth_sigma_m", n.depth_sigma_m, n.depth_sigma_m);
+    pnh.param("noise/altimeter_sigma_m", n.altimeter_sigma_m, n.altimeter_sigma_m);
+    pnh.param("noise/usbl_period_s", n.usbl_period_s, n.usbl_period_s);
+    pnh.param("noise/usbl_range_sigma_m", n.usbl_range_sigma_m, n.usbl_range_sigma_m);
+    pnh.param("noise/usbl_bearing_sigma_rad", n.usbl_bearing_sigma_rad, n.usbl_bearing_sigma_rad);
+    pnh.param("noise/usbl_elevation_sigma_rad", n.usbl_elevation_sigma_rad, n.usbl_elevation_sigma_rad);
+    pnh.param("noise/usbl_processing_latency_s", n.usbl_processing_latency_s, n.usbl_processing_latency_s);
+    double yaw_deg = 0;
+    pnh.param("initial/north_m", cfg.initial.x, 0.0);
+    pnh.param("initial/east_m", cfg.initial.y, 0.0);
+    pnh.param("initial/depth_m", cfg.initial.z, 0.0);
+    pnh.param("initial/yaw_deg", yaw_deg, 0.0);
+    cfg.initial.psi = hrov::wrapPi(yaw_deg * hrov::kDegToRad);
+    std::string world_file;
+    pnh.param<std::string>("world_file", world_file, "");
+    if (!(control_period_ >= cfg.physics_dt_s)) fail("control_period_s must be >= physics_dt_s");
+    steps_per_tick_ = static_cast<int>(std::lround(control_period_ / cfg.physics_dt_s));
+    if (std::abs(steps_per_tick_ * cfg.physics_dt_s - control_period_) > 1e-9)
+      fail("control_period_s must be a whole multiple of physics_dt_s");
+    if (!(rtf_ >= 0)) fail("rtf must be >= 0 (0 = as fast as possible)");
+    World world;
+    try {
+      if (!world_file.empty()) world = World::loadFile(world_file);
+      sim_ = std::make_unique<Simulator>(cfg, world);
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    truth_pub_ = nh.advertise<hrov_msgs::NavState>("/sim/ground_truth", 10);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("/sim/odom", 10);
+    applied_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("/sim/thrusters/applied", 10);
+    current_pub_ = nh.advertise<geometry_msgs::Vector3Stamped>("/sim/current", 10);
+    ship_pub_ = nh.advertise<geometry_msgs::PointStamped>("/sim/ship", 1, true);
+    dvl_pub_ = nh.advertise<hrov_msgs::Dvl>("/hrov/sensors/dvl", 10);
+    depth_pub_ = nh.advertise<hrov_msgs::Depth>("/hrov/sensors/depth", 10);
+    alt_pub_ = nh.advertise<sensor_msgs::Range>("/hrov/sensors/altimeter", 10);
+    usbl_pub_ = nh.advertise<hrov_msgs::UsblFix>("/hrov/sensors/usbl", 10);
+    ahrs_pub_ = nh.advertise<hrov_msgs::Ahrs>("/hrov/sensors/ahrs", 10);
+    rtf_pub_ = nh.advertise<std_msgs::Float64>("/sim/real_time_factor", 1);
+    cmd_sub_ = nh.subscribe("/hrov/thrusters/command", 10, &SimNodelet::onCommand, this,
+                            ros::TransportHints().tcpNoDelay());
+    ext_sub_ = nh.subscribe("/sim/external_wrench", 10, &SimNodelet::onExternal, this,
+                            ros::TransportHints().tcpNoDelay());
+    NODELET_INFO("hrov_sim: world '%s', dt %.3f s, control tick %.3f s, rtf %s, lockstep %s, seed %d",
+                 world.name.c_str(), cfg.physics_dt_s, control_period_, rtf_ > 0 ? std::to_string(rtf_).c_str() : "max",
+                 lockstep_ ? "on" : "off", seed);
+    running_ = true;
+    thread_ = std::thread(&SimNodelet::loop, this);
+  }
+
+  [[noreturn]] void fail(const std::string& what) {
+    NODELET_FATAL("hrov_sim: %s", what.c_str());
+    throw std::runtime_error("hrov_sim: " + what);
+  }
+
+  void onCommand(const hrov_msgs::ThrusterRpm::ConstPtr& m) {
+    std::lock_guard<std::mutex> lk(mu_);
+    try {
+      sim_->commandRpm(m->rpm, m->header.stamp.toSec());
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "hrov_sim: thruster command refused: %s", e.what());
+      return;
+    }
+    last_cmd_stamp_ = m->header.stamp.toSec();
+    got_cmd_ = true;
+    cv_.notify_all();
+  }
+
+  void onExternal(const hrov_msgs::Wrench6::ConstPtr& m) {
+    Eigen::Matrix<double, 6, 1> tau;
+    for (int i = 0; i < 6; ++i) tau[i] = m->tau[i];
+    if (!tau.allFinite()) {
+      NODELET_ERROR_THROTTLE(5.0, "hrov_sim: non-finite external wrench ignored");
+      return;
+    }
+    std::lock_guard<std::mutex> lk(mu_);
+    sim_->setExternalWrench(tau);
+  }
+
+  void publishClock(double t) {
+    rosgraph_msgs::Clock c;
+    c.clock.fromSec(t);
+    clock_pub_.publish(c);
+  }
+
+  void publishTick() {
+    const double t = sim_->time();
+    const ros::Time stamp(t);
+    const VehicleState& s = sim_->state();
+    const World& w = sim_->world();
+    hrov_msgs::NavState gt;
+    gt.header.stamp = stamp;
+    gt.header.frame_id = "map_ned";
+    gt.north = s.x; gt.east = s.y; gt.depth = s.z; gt.altitude = w.seabed_depth - s.z;
+    gt.yaw = s.psi; gt.u = s.u; gt.v = s.v; gt.w = s.w; gt.r = s.r;
+    truth_pub_.publish(gt);
+    nav_msgs::Odometry od;
+    od.header.stamp = stamp;
+    od.header.frame_id = "map";
+    od.child_frame_id = "base_link";
+    const Eigen::Vector3d pe = hrov::nedToEnu({s.x, s.y, s.z});
+    od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
+    const Eigen::Quaterniond q = hrov::orientationEnuFlu(0, 0, s.psi);
+    od.pose.pose.orientation.w = q.w(); od.pose.pose.orientation.x = q.x();
+    od.pose.pose.orientation.y = q.y(); od.pose.pose.orientation.z = q.z();
+    const Eigen::Vector3d vb = hrov::frdToFlu({s.u, s.v, s.w});
+    od.twist.twist.linear.x = vb.x(); od.twist.twist.linear.y = vb.y(); od.twist.twist.linear.z = vb.z();
+    od.twist.twist.angular.z = -s.r;
+    odom_pub_.publish(od);
+    hrov_msgs::ThrusterRpm ap;
+    ap.header.stamp = stamp;
+    ap.rpm = sim_->thrusters().rpm();
+    applied_pub_.publish(ap);
+    geometry_msgs::Vector3Stamped cur;
+    cur.header.stamp = stamp;
+    cur.header.frame_id = "map_ned";
+    const Eigen::Vector3d c = sim_->current();
+    cur.vector.x = c.x(); cur.vector.y = c.y(); cur.vector.z = c.z();
+    current_pub_.publish(cur);
+    // Sensors. The AHRS goes last: the navigation filter publishes its estimate on it, so
+    // within a nodelet manager every sensor of the tick has been seen by then.
+    SensorSuite& sens = sim_->sensors();
+    const DvlMeasurement dm = sens.dvl(s, w.seabed_depth);
+    hrov_msgs::Dvl dvl;
+    dvl.header.stamp = stamp;
+    dvl.header.frame_id = "base_link_frd";
+    dvl.u = dm.u; dvl.v = dm.v; dvl.w = dm.w; dvl.altitude = dm.altitude; dvl.valid = dm.valid;
+    dvl_pub_.publish(dvl);
+    hrov_msgs::Depth dp;
+    dp.header.stamp = stamp;
+    dp.header.frame_id = "base_link_frd";
+    dp.depth = sens.depth(s);
+    depth_pub_.publish(dp);
+    sensor_msgs::Range alt;
+    alt.header.stamp = stamp;
+    alt.header.frame_id = "base_link";
+    alt.radiation_type = sensor_msgs::Range::ULTRASOUND;
+    alt.field_of_view = 0.17;
+    alt.min_range = 0.3;
+    alt.max_range = 100.0;
+    alt.range = static_cast<float>(sens.altimeter(s, w.seabed_depth));
+    alt_pub_.publish(alt);
+    for (const UsblMeasurement& u : sens.usbl(t, s, w.ship_ned)) {
+      hrov_msgs::UsblFix f;
+      f.header.stamp.fromSec(u.stamp);
+      f.header.frame_id = "map_ned";
+      f.range = u.range; f.bearing = u.bearing; f.elevation = u.elevation;
+      f.north = u.position_ned.x(); f.east = u.position_ned.y(); f.depth = u.position_ned.z();
+      usbl_pub_.publish(f);
+    }
+    const AhrsMeasurement am = sens.ahrs(s);
+    hrov_msgs::Ahrs ah;
+    ah.header.stamp = stamp;
+    ah.header.frame_id = "base_link_frd";
+    ah.roll = am.roll; ah.pitch = am.pitch; ah.yaw = am.yaw; ah.p = am.p; ah.q = am.q; ah.r = am.r;
+    ahrs_pub_.publish(ah);
+  }
+
+  void loop() {
+    geometry_msgs::PointStamped ship;
+    ship.header.frame_id = "map_ned";
+    ship.point.x = sim_->world().ship_ned.x();
+    ship.point.y = sim_->world().ship_ned.y();
+    ship_pub_.publish(ship);
+    publishClock(0.0);
+    // Wait for the vehicle side (the thruster command publisher) before time starts.
+    if (lockstep_) {
+      const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(startup_timeout_);
+      while (running_ && ros::ok() && cmd_sub_.getNumPublishers() == 0 && ros::WallTime::now() < until) {
+        publishClock(0.0);
+        ros::WallDuration(0.02).sleep();
+      }
+      if (cmd_sub_.getNumPublishers() == 0)
+        NODELET_WARN("hrov_sim: no thruster command publisher after %.0f s; running without one", startup_timeout_);
+      // Give late subscribers (nav, control) time to connect to the sensor topics.
+      const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(1.0);
+      while (running_ && ros::ok() && ros::WallTime::now() < settle) {
+        publishClock(0.0);
+        ros::WallDuration(0.02).sleep();
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      publishTick();
+    }
+    const ros::WallTime wall0 = ros::WallTime::now();
+    double last_rtf_t = 0.0;
+    ros::WallTime last_rtf_wall = wall0;
+    unsigned long misses = 0;
+    while (running_ && ros::ok()) {
+      if (lockstep_) {
+        std::unique_lock<std::mutex> lk(mu_);
+        const double t = sim_->time();
+        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(lockstep_timeout_),
+                                     [&] { return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6); });
+        if (!ok && ++misses % 10 == 1)
+          NODELET_WARN("hrov_sim: no thruster command for t=%.2f within %.1f s wall (%lu misses)", t,
+                       lockstep_timeout_, misses);
+      }
+      double t;
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        for (int i = 0; i < steps_per_tick_; ++i) sim_->step();
+        t = sim_->time();
+        publishClock(t);
+        publishTick();
+      }
+      if (rtf_ > 0) {
+        const ros::WallTime due = wall0 + ros::WallDuration(t / rtf_);
+        const ros::WallTime now = ros::WallTime::now();
+        if (due > now) (due - now).sleep();
+      }
+      const ros::WallTime now = ros::WallTime::now();
+      if ((now - last_rtf_wall).toSec() >= 1.0) {
+        std_msgs::Float64 r;
+        r.data = (t - last_rtf_t) / (now - last_rtf_wall).toSec();
+        rtf_pub_.publish(r);
+        last_rtf_t = t;
+        last_rtf_wall = now;
+      }
+      if (max_sim_time_ > 0 && t >= max_sim_time_) {
+        NODELET_INFO("hrov_sim: reached max_sim_time_s = %.1f", max_sim_time_);
+        break;
+      }
+    }
+  }
+
+  std::unique_ptr<Simulator> sim_;
+  double control_period_ = 0.05, rtf_ = 1.0, lockstep_timeout_ = 2.0, startup_timeout_ = 30.0, max_sim_time_ = 0.0;
+  bool lockstep_ = true;
+  int steps_per_tick_ = 5;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+  double last_cmd_stamp_ = -1.0;
+  bool got_cmd_ = false;
+  ros::Publisher clock_pub_, truth_pub_, odom_pub_, applied_pub_, current_pub_, ship_pub_, dvl_pub_, depth_pub_,
+      alt_pub_, usbl_pub_, ahrs_pub_, rtf_pub_;
+  ros::Subscriber cmd_sub_, ext_sub_;
+};
+
+}  // namespace hrov_sim
+
+PLUGINLIB_EXPORT_CLASS(hrov_sim::SimNodelet, nodelet::Nodelet)
