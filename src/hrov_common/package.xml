@@ -7,4 +7,6 @@
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>eigen</depend>
+  <depend>nodelet</depend>
+  <depend>roscpp</depend>
 </package>

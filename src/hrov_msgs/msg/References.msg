@@ -7,6 +7,8 @@ uint8 SOURCE_JOYSTICK=2      # operator
 uint8 SOURCE_AVOIDANCE=3     # obstacle avoidance
 uint8 SOURCE_STOP=4          # stop/hold (emergencies, no source)
 uint8 source
+time source_stamp          # when the source produced these references (selected refs only;
+                           # header.stamp is then the control tick)
 float64 surge                # m/s
 bool surge_valid
 float64 sway                 # m/s

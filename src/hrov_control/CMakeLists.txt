@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_control)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs hrov_common nav_msgs std_msgs geometry_msgs)
+find_package(Eigen3 REQUIRED)
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES hrov_control_core
+  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs hrov_common nav_msgs std_msgs geometry_msgs
+  DEPENDS EIGEN3)
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+add_library(hrov_control_core src/core/pid.cpp src/core/inner_loops.cpp src/core/allocation.cpp
+  src/core/mission.cpp src/core/outer_loop.cpp)
+target_link_libraries(hrov_control_core ${catkin_LIBRARIES})
+
+add_library(hrov_control_nodelets src/ros/control_nodelet.cpp)
+target_link_libraries(hrov_control_nodelets hrov_control_core ${catkin_LIBRARIES})
+add_dependencies(hrov_control_nodelets ${catkin_EXPORTED_TARGETS})
+add_executable(control_node src/ros/control_node.cpp)
+target_link_libraries(control_node ${catkin_LIBRARIES})
+add_executable(check_mission src/tools/check_mission.cpp)
+target_link_libraries(check_mission hrov_control_core)
+
+install(TARGETS hrov_control_core hrov_control_nodelets control_node check_mission
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY missions DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(${PROJECT_NAME}_test test/pid_test.cpp test/allocation_test.cpp test/mission_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_test hrov_control_core gtest_main)
+endif()

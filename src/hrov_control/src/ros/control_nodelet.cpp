@@ -1,0 +1,263 @@
+// ROS layer of hrov_control: the outer loops (waypoint, mission path following), the inner
+// loops and the thrust allocation of Fig. 7.1.
+//  - On each navigation state: run the outer loop and publish the mission references (every
+//    tick, invalid when there is no running task: the references selection ticks on them).
+//  - On each selected reference set: run the inner loops with the latest navigation state,
+//    allocate and publish the thruster RPMs stamped with that tick.
+#include <hrov_msgs/Mission.h>
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/OperationalMode.h>
+#include <hrov_msgs/References.h>
+#include <hrov_msgs/TaskStatus.h>
+#include <hrov_msgs/ThrusterRpm.h>
+#include <hrov_msgs/Waypoint.h>
+#include <hrov_msgs/Wrench6.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <memory>
+
+#include "hrov_common/angles.h"
+#include "hrov_common/frames.h"
+#include "hrov_control/allocation.h"
+#include "hrov_control/inner_loops.h"
+#include "hrov_control/mission.h"
+#include "hrov_control/outer_loop.h"
+
+namespace hrov_control {
+
+namespace {
+void loadGains(ros::NodeHandle& nh, const std::string& name, PidGains& g) {
+  nh.param("inner/" + name + "/kp", g.kp, g.kp);
+  nh.param("inner/" + name + "/ki", g.ki, g.ki);
+  nh.param("inner/" + name + "/kd", g.kd, g.kd);
+  double lim = g.out_max;
+  nh.param("inner/" + name + "/limit", lim, lim);
+  g.out_min = -lim;
+  g.out_max = lim;
+}
+bool autonomous(uint8_t mode) {
+  return mode == hrov_msgs::OperationalMode::AUV_UNT || mode == hrov_msgs::OperationalMode::AUV_T;
+}
+}  // namespace
+
+class ControlNodelet : public nodelet::Nodelet {
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    InnerLoopParams ip;
+    loadGains(pnh, "surge", ip.surge);
+    loadGains(pnh, "sway", ip.sway);
+    loadGains(pnh, "heave", ip.heave);
+    loadGains(pnh, "depth", ip.depth);
+    loadGains(pnh, "yaw", ip.yaw);
+    loadGains(pnh, "yaw_rate", ip.yaw_rate);
+    pnh.param("inner/reference_timeout_s", ip.timeout_s, ip.timeout_s);
+    OuterLoopParams op;
+    pnh.param("outer/lookahead_m", op.lookahead_m, op.lookahead_m);
+    pnh.param("outer/k_along", op.k_along, op.k_along);
+    pnh.param("outer/sideslip_filter_s", op.sideslip_filter_s, op.sideslip_filter_s);
+    pnh.param("outer/slow_down_distance_m", op.slow_down_distance_m, op.slow_down_distance_m);
+    pnh.param("mission/max_speed_m_s", limits_.max_speed, limits_.max_speed);
+    pnh.param("mission/max_depth_m", limits_.max_depth, limits_.max_depth);
+    hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
+    pnh.param("thrusters/k_forward_n_rpm2", layout.curve.k_forward, layout.curve.k_forward);
+    pnh.param("thrusters/k_reverse_n_rpm2", layout.curve.k_reverse, layout.curve.k_reverse);
+    pnh.param("thrusters/max_rpm", layout.curve.max_rpm, layout.curve.max_rpm);
+    try {
+      inner_ = std::make_unique<InnerLoops>(ip);
+      outer_ = std::make_unique<OuterLoop>(op);
+      alloc_ = std::make_unique<ThrustAllocator>(layout);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hrov_control: %s", e.what());
+      throw;
+    }
+    mission_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/mission", 10);
+    status_pub_ = nh.advertise<hrov_msgs::TaskStatus>("/hrov/control/task_status", 10);
+    wrench_pub_ = nh.advertise<hrov_msgs::Wrench6>("/hrov/control/wrench", 10);
+    cmd_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("/hrov/thrusters/command", 10);
+    path_pub_ = nh.advertise<nav_msgs::Path>("/hrov/control/path", 1, true);
+    error_pub_ = nh.advertise<std_msgs::String>("/hrov/control/errors", 10, true);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    nav_sub_ = nh.subscribe("/hrov/nav/state", 10, &ControlNodelet::onNav, this, hints);
+    sel_sub_ = nh.subscribe("/hrov/refs/selected", 10, &ControlNodelet::onSelected, this, hints);
+    mode_sub_ = nh.subscribe("/hrov/mode", 10, &ControlNodelet::onMode, this, hints);
+    wp_sub_ = nh.subscribe("/hrov/control/waypoint", 10, &ControlNodelet::onWaypoint, this, hints);
+    mis_sub_ = nh.subscribe("/hrov/control/mission", 10, &ControlNodelet::onMission, this, hints);
+    cmd_sub_ = nh.subscribe("/hrov/control/task_command", 10, &ControlNodelet::onTaskCommand, this, hints);
+  }
+
+  void reportError(const std::string& e) {
+    NODELET_ERROR("hrov_control: %s", e.c_str());
+    std_msgs::String m;
+    m.data = e;
+    error_pub_.publish(m);
+  }
+
+  void startTask(const Mission& m) {
+    outer_->start(m, have_nav_ ? nav_.depth : 0.0);
+    publishPath(m);
+    if (!autonomous(mode_) || stopped_) outer_->pause();
+    NODELET_INFO("hrov_control: task '%s' started (%zu sections)%s", m.name.c_str(), m.sections.size(),
+                 outer_->state() == OuterLoop::State::kPaused ? ", paused until an autonomous mode" : "");
+  }
+
+  void onWaypoint(const hrov_msgs::Waypoint::ConstPtr& w) {
+    if (!std::isfinite(w->north) || !std::isfinite(w->east) || !(w->speed > 0) || w->speed > limits_.max_speed ||
+        !(w->radius > 0) || (!std::isnan(w->depth) && (w->depth < 0 || w->depth > limits_.max_depth))) {
+      reportError("waypoint '" + w->name + "' rejected: north/east must be finite, speed in (0, max], radius > 0, depth NaN or in [0, max]");
+      return;
+    }
+    Mission m;
+    m.name = w->name.empty() ? "waypoint" : w->name;
+    Section s;
+    s.kind = Section::Kind::kWaypoint;
+    s.start = s.end = {w->north, w->east};
+    s.speed = w->speed;
+    s.depth = w->depth;
+    s.radius = w->radius;
+    m.sections.push_back(s);
+    startTask(m);
+  }
+
+  void onMission(const hrov_msgs::Mission::ConstPtr& msg) {
+    try {
+      Mission m = parseMission(msg->text, msg->name.empty() ? "mission" : msg->name, limits_);
+      startTask(m);
+    } catch (const MissionError& e) {
+      reportError(std::string("mission '") + msg->name + "': " + e.what());
+    }
+  }
+
+  void onTaskCommand(const std_msgs::String::ConstPtr& c) {
+    if (c->data == "abort") outer_->abort();
+    else reportError("unknown task command '" + c->data + "' (abort)");
+  }
+
+  void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
+    mode_ = m->mode;
+    stopped_ = m->stopped;
+    // The task pauses while the operator drives or the vehicle is held, and resumes when
+    // autonomy returns (thesis section 3.2).
+    if (autonomous(mode_) && !stopped_) outer_->resume();
+    else outer_->pause();
+  }
+
+  void onNav(const hrov_msgs::NavState::ConstPtr& n) {
+    const double dt = have_nav_ ? (n->header.stamp - nav_.header.stamp).toSec() : 0.0;
+    nav_ = *n;
+    have_nav_ = true;
+    Kinematics k;
+    k.pos = {n->north, n->east};
+    k.depth = n->depth;
+    k.yaw = n->yaw;
+    k.u = n->u;
+    k.v = n->v;
+    const OuterLoop::State before = outer_->state();
+    OuterOutput o;
+    if (dt > 0) o = outer_->update(k, dt);
+    hrov_msgs::References r;
+    r.header.stamp = n->header.stamp;
+    r.header.frame_id = "map_ned";
+    r.source = hrov_msgs::References::SOURCE_MISSION;
+    if (o.valid) {
+      r.surge = o.surge; r.surge_valid = true;
+      r.sway = 0.0; r.sway_valid = true;
+      r.yaw = o.yaw; r.yaw_valid = true;
+      r.depth = o.depth; r.depth_valid = o.depth_valid;
+    }
+    mission_pub_.publish(r);
+    hrov_msgs::TaskStatus ts;
+    ts.header.stamp = n->header.stamp;
+    ts.header.frame_id = "map_ned";
+    const OuterLoop::State st = outer_->state();
+    ts.type = outer_->mission().sections.empty() ? hrov_msgs::TaskStatus::TYPE_NONE
+              : outer_->mission().sections.size() == 1 && outer_->mission().sections[0].kind == Section::Kind::kWaypoint
+                  ? hrov_msgs::TaskStatus::TYPE_WAYPOINT
+                  : hrov_msgs::TaskStatus::TYPE_PATH;
+    ts.state = static_cast<uint8_t>(st);
+    ts.name = outer_->mission().name;
+    ts.section = static_cast<uint32_t>(std::min(outer_->section(), outer_->mission().sections.size()));
+    ts.sections = static_cast<uint32_t>(outer_->mission().sections.size());
+    if (o.valid || before != st) {
+      last_out_ = o;
+    }
+    ts.target_north = last_out_.target.x();
+    ts.target_east = last_out_.target.y();
+    ts.target_depth = last_out_.depth;
+    ts.distance_to_target = last_out_.distance;
+    ts.cross_track_error = last_out_.cross_track;
+    ts.along_track_error = last_out_.along_track;
+    status_pub_.publish(ts);
+  }
+
+  void onSelected(const hrov_msgs::References::ConstPtr& s) {
+    if (!have_nav_) return;
+    const double now = s->header.stamp.toSec();
+    const double src = s->source_stamp.toSec();
+    InnerRefs refs;
+    refs.surge = {s->surge, s->surge_valid != 0, src};
+    refs.sway = {s->sway, s->sway_valid != 0, src};
+    refs.heave = {s->heave, s->heave_valid != 0, src};
+    refs.depth = {s->depth, s->depth_valid != 0, src};
+    refs.yaw = {s->yaw, s->yaw_valid != 0, src};
+    refs.yaw_rate = {s->yaw_rate, s->yaw_rate_valid != 0, src};
+    Measured m;
+    m.depth = nav_.depth; m.yaw = nav_.yaw; m.u = nav_.u; m.v = nav_.v; m.w = nav_.w; m.r = nav_.r;
+    const double dt = last_inner_ > 0 ? now - last_inner_ : 0.0;
+    last_inner_ = now;
+    Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
+    if (dt > 0 && dt < 1.0) tau = inner_->update(refs, m, now, dt);
+    const Allocation a = alloc_->allocate(tau);
+    hrov_msgs::Wrench6 w;
+    w.header.stamp = s->header.stamp;
+    w.header.frame_id = "base_link_frd";
+    for (int i = 0; i < 6; ++i) w.tau[i] = tau[i];
+    wrench_pub_.publish(w);
+    hrov_msgs::ThrusterRpm c;
+    c.header.stamp = s->header.stamp;
+    c.rpm = a.rpm;
+    cmd_pub_.publish(c);
+  }
+
+  void publishPath(const Mission& m) {
+    nav_msgs::Path p;
+    p.header.frame_id = "map";
+    p.header.stamp = ros::Time::now();
+    for (const Section& s : m.sections) {
+      const double l = s.length();
+      const int n = s.kind == Section::Kind::kArc ? std::max(2, static_cast<int>(l / 0.5)) : 2;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector2d q = s.point(n > 1 ? l * i / (n - 1) : 0.0);
+        const double depth = std::isnan(s.depth) ? nav_.depth : s.depth;
+        const Eigen::Vector3d e = hrov::nedToEnu({q.x(), q.y(), depth});
+        geometry_msgs::PoseStamped ps;
+        ps.header = p.header;
+        ps.pose.position.x = e.x(); ps.pose.position.y = e.y(); ps.pose.position.z = e.z();
+        ps.pose.orientation.w = 1.0;
+        p.poses.push_back(ps);
+      }
+    }
+    path_pub_.publish(p);
+  }
+
+  std::unique_ptr<InnerLoops> inner_;
+  std::unique_ptr<OuterLoop> outer_;
+  std::unique_ptr<ThrustAllocator> alloc_;
+  MissionLimits limits_;
+  hrov_msgs::NavState nav_;
+  bool have_nav_ = false;
+  OuterOutput last_out_;
+  uint8_t mode_ = 0;
+  bool stopped_ = false;
+  double last_inner_ = -1.0;
+  ros::Publisher mission_pub_, status_pub_, wrench_pub_, cmd_pub_, path_pub_, error_pub_;
+  ros::Subscriber nav_sub_, sel_sub_, mode_sub_, wp_sub_, mis_sub_, cmd_sub_;
+};
+
+}  // namespace hrov_control
+
+PLUGINLIB_EXPORT_CLASS(hrov_control::ControlNodelet, nodelet::Nodelet)

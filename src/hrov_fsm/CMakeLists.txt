@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_fsm)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs hrov_common std_msgs)
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES hrov_fsm_core
+  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs hrov_common std_msgs)
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+add_library(hrov_fsm_core src/core/mode_machine.cpp src/core/reference_selection.cpp src/core/logbook.cpp)
+add_library(hrov_fsm_nodelets src/ros/fsm_nodelet.cpp src/ros/refsel_nodelet.cpp)
+target_link_libraries(hrov_fsm_nodelets hrov_fsm_core ${catkin_LIBRARIES})
+add_dependencies(hrov_fsm_nodelets ${catkin_EXPORTED_TARGETS})
+add_executable(fsm_node src/ros/fsm_node.cpp)
+target_link_libraries(fsm_node ${catkin_LIBRARIES})
+add_executable(refsel_node src/ros/refsel_node.cpp)
+target_link_libraries(refsel_node ${catkin_LIBRARIES})
+install(TARGETS hrov_fsm_core hrov_fsm_nodelets fsm_node refsel_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(${PROJECT_NAME}_test test/mode_machine_test.cpp test/reference_selection_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_test hrov_fsm_core gtest_main)
+endif()

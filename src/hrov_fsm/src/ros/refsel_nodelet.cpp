@@ -1,0 +1,105 @@
+// ROS layer of the references selection (thesis Fig. 7.1). It ticks on the mission
+// references, which hrov_control publishes once per navigation state (invalid when no task
+// runs), so exactly one selected set goes to the inner loops per control tick.
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/OperationalMode.h>
+#include <hrov_msgs/References.h>
+#include <hrov_msgs/SelectionStatus.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "hrov_fsm/reference_selection.h"
+#include "hrov_fsm/ros_conversions.h"
+
+namespace hrov_fsm {
+
+class RefSelNodelet : public nodelet::Nodelet {
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    RefLimits lim;
+    pnh.param("max_surge_m_s", lim.max_surge, lim.max_surge);
+    pnh.param("max_sway_m_s", lim.max_sway, lim.max_sway);
+    pnh.param("max_heave_m_s", lim.max_heave, lim.max_heave);
+    pnh.param("max_depth_m", lim.max_depth, lim.max_depth);
+    pnh.param("max_yaw_rate_rad_s", lim.max_yaw_rate, lim.max_yaw_rate);
+    pnh.param("source_timeout_s", lim.timeout_s, lim.timeout_s);
+    if (!(lim.max_surge > 0 && lim.max_sway > 0 && lim.max_heave > 0 && lim.max_depth > 0 && lim.max_yaw_rate > 0 &&
+          lim.timeout_s > 0)) {
+      NODELET_FATAL("hrov_fsm/refsel: every limit and source_timeout_s must be > 0");
+      throw std::runtime_error("refsel: bad limits");
+    }
+    sel_ = ReferenceSelector(lim);
+    sel_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/selected", 10);
+    status_pub_ = nh.advertise<hrov_msgs::SelectionStatus>("/hrov/refs/status", 10, true);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    mode_sub_ = nh.subscribe("/hrov/mode", 10, &RefSelNodelet::onMode, this, hints);
+    nav_sub_ = nh.subscribe("/hrov/nav/state", 10, &RefSelNodelet::onNav, this, hints);
+    joy_sub_ = nh.subscribe("/hrov/refs/joystick", 10, &RefSelNodelet::onJoystick, this, hints);
+    avoid_sub_ = nh.subscribe("/hrov/refs/avoidance", 10, &RefSelNodelet::onAvoidance, this, hints);
+    mission_sub_ = nh.subscribe("/hrov/refs/mission", 10, &RefSelNodelet::onMission, this, hints);
+  }
+
+  void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
+    const auto mode = modeFromValue(m->mode);
+    if (!mode) {
+      NODELET_ERROR("refsel: unknown mode %d: holding the vehicle", m->mode);
+      sel_.setMode(Mode::kAuvT, true);
+      return;
+    }
+    sel_.setMode(*mode, m->stopped);
+  }
+
+  void onNav(const hrov_msgs::NavState::ConstPtr& n) { nav_ = *n; }
+
+  void onJoystick(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kJoystick); }
+  void onAvoidance(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kAvoidance); }
+  void onSource(const hrov_msgs::References& r, Source s) {
+    std::string why;
+    if (!sel_.submit(s, fromMsg(r), &why)) reject(why);
+  }
+
+  void reject(const std::string& why) {
+    NODELET_WARN_THROTTLE(2.0, "refsel: rejected %s", why.c_str());
+    publishStatus(last_source_, true);
+  }
+
+  void onMission(const hrov_msgs::References::ConstPtr& r) {
+    const RefSet m = fromMsg(*r);
+    if (m.any()) {
+      std::string why;
+      if (!sel_.submit(Source::kMission, m, &why)) reject(why);
+    }
+    const double now = r->header.stamp.toSec();
+    const Selected s = sel_.select(now, nav_.depth, nav_.yaw);
+    hrov_msgs::References out;
+    out.header.stamp = r->header.stamp;
+    out.header.frame_id = "map_ned";
+    out.source = static_cast<uint8_t>(s.source);
+    toMsg(s.refs, out);
+    sel_pub_.publish(out);
+    if (s.source != last_source_) publishStatus(s.source, false);
+  }
+
+  void publishStatus(Source s, bool /*rejection*/) {
+    last_source_ = s;
+    hrov_msgs::SelectionStatus st;
+    st.header.stamp = ros::Time::now();
+    st.source = static_cast<uint8_t>(s);
+    st.source_name = sourceName(s);
+    st.rejected = sel_.rejected();
+    st.last_rejection = sel_.lastRejection();
+    status_pub_.publish(st);
+  }
+
+  ReferenceSelector sel_;
+  hrov_msgs::NavState nav_;
+  Source last_source_ = Source::kNone;
+  ros::Publisher sel_pub_, status_pub_;
+  ros::Subscriber mode_sub_, nav_sub_, joy_sub_, avoid_sub_, mission_sub_;
+};
+
+}  // namespace hrov_fsm
+
+PLUGINLIB_EXPORT_CLASS(hrov_fsm::RefSelNodelet, nodelet::Nodelet)

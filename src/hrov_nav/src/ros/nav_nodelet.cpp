@@ -1,0 +1,137 @@
+// ROS layer of hrov_nav: feeds the sensors to the NavFilter and publishes the estimate as
+// hrov_msgs/NavState (NED/FRD), nav_msgs/Odometry (ENU/FLU) and tf
+// (map -> map_ned -> base_link_frd -> base_link). With use_ground_truth the simulator's truth
+// is passed through instead (debugging).
+#include <geometry_msgs/TransformStamped.h>
+#include <hrov_msgs/Ahrs.h>
+#include <hrov_msgs/Depth.h>
+#include <hrov_msgs/Dvl.h>
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/UsblFix.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <memory>
+
+#include "hrov_common/frames.h"
+#include "hrov_nav/nav_filter.h"
+
+namespace hrov_nav {
+
+class NavNodelet : public nodelet::Nodelet {
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    NavParams p;
+    pnh.param("dvl_sigma_m_s", p.dvl_sigma_m_s, p.dvl_sigma_m_s);
+    pnh.param("no_dvl_sigma_m_s", p.no_dvl_sigma_m_s, p.no_dvl_sigma_m_s);
+    pnh.param("usbl_sigma_m", p.usbl_sigma_m, p.usbl_sigma_m);
+    pnh.param("usbl_gate_sigma", p.usbl_gate_sigma, p.usbl_gate_sigma);
+    pnh.param("dvl_timeout_s", p.dvl_timeout_s, p.dvl_timeout_s);
+    pnh.param("initial_sigma_m", p.initial_sigma_m, p.initial_sigma_m);
+    pnh.param("use_ground_truth", use_truth_, false);
+    pnh.param("publish_tf", publish_tf_, true);
+    double n0 = 0, e0 = 0;
+    const bool have_init = pnh.getParam("initial/north_m", n0) && pnh.getParam("initial/east_m", e0);
+    try {
+      filter_ = std::make_unique<NavFilter>(p);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hrov_nav: %s", e.what());
+      throw;
+    }
+    // The surface GPS fix before the dive (or the first USBL fix) initialises the filter.
+    if (have_init) filter_->initialise(0.0, n0, e0);
+    state_pub_ = nh.advertise<hrov_msgs::NavState>("/hrov/nav/state", 10);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("/hrov/nav/odom", 10);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    if (use_truth_) {
+      truth_sub_ = nh.subscribe("/sim/ground_truth", 10, &NavNodelet::onTruth, this, hints);
+      NODELET_WARN("hrov_nav: passing the simulator's ground truth through (use_ground_truth)");
+    } else {
+      dvl_sub_ = nh.subscribe("/hrov/sensors/dvl", 10, &NavNodelet::onDvl, this, hints);
+      depth_sub_ = nh.subscribe("/hrov/sensors/depth", 10, &NavNodelet::onDepth, this, hints);
+      usbl_sub_ = nh.subscribe("/hrov/sensors/usbl", 10, &NavNodelet::onUsbl, this, hints);
+      ahrs_sub_ = nh.subscribe("/hrov/sensors/ahrs", 10, &NavNodelet::onAhrs, this, hints);
+    }
+    // Static frames: map (ENU) -> map_ned, base_link_frd -> base_link (FLU).
+    geometry_msgs::TransformStamped a, b;
+    a.header.frame_id = "map";
+    a.child_frame_id = "map_ned";
+    const Eigen::Quaterniond qa = hrov::quatEnuNed();
+    a.transform.rotation.w = qa.w(); a.transform.rotation.x = qa.x(); a.transform.rotation.y = qa.y(); a.transform.rotation.z = qa.z();
+    b.header.frame_id = "base_link_frd";
+    b.child_frame_id = "base_link";
+    const Eigen::Quaterniond qb = hrov::quatFrdFlu();
+    b.transform.rotation.w = qb.w(); b.transform.rotation.x = qb.x(); b.transform.rotation.y = qb.y(); b.transform.rotation.z = qb.z();
+    static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{a, b});
+  }
+
+  void onDvl(const hrov_msgs::Dvl::ConstPtr& m) {
+    filter_->dvl(m->header.stamp.toSec(), m->u, m->v, m->w, m->altitude, m->valid);
+  }
+  void onDepth(const hrov_msgs::Depth::ConstPtr& m) { filter_->depth(m->header.stamp.toSec(), m->depth); }
+  void onUsbl(const hrov_msgs::UsblFix::ConstPtr& m) {
+    if (!filter_->usbl(m->header.stamp.toSec(), m->north, m->east))
+      NODELET_WARN_THROTTLE(10.0, "hrov_nav: USBL fix rejected (%u so far)", filter_->rejectedFixes());
+  }
+  void onAhrs(const hrov_msgs::Ahrs::ConstPtr& m) {
+    const NavEstimate& e = filter_->ahrs(m->header.stamp.toSec(), m->roll, m->pitch, m->yaw, m->p, m->q, m->r);
+    if (!filter_->initialised()) {
+      NODELET_WARN_THROTTLE(5.0, "hrov_nav: waiting for an initial position (parameter initial/* or a USBL fix)");
+      return;
+    }
+    hrov_msgs::NavState s;
+    s.header.stamp = m->header.stamp;
+    s.header.frame_id = "map_ned";
+    s.north = e.north; s.east = e.east; s.depth = e.depth; s.altitude = e.altitude;
+    s.roll = e.roll; s.pitch = e.pitch; s.yaw = e.yaw;
+    s.u = e.u; s.v = e.v; s.w = e.w; s.p = e.p; s.q = e.q; s.r = e.r;
+    publish(s);
+  }
+  void onTruth(const hrov_msgs::NavState::ConstPtr& m) { publish(*m); }
+
+  void publish(const hrov_msgs::NavState& s) {
+    state_pub_.publish(s);
+    nav_msgs::Odometry od;
+    od.header.stamp = s.header.stamp;
+    od.header.frame_id = "map";
+    od.child_frame_id = "base_link";
+    const Eigen::Vector3d pe = hrov::nedToEnu({s.north, s.east, s.depth});
+    od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
+    const Eigen::Quaterniond q = hrov::orientationEnuFlu(s.roll, s.pitch, s.yaw);
+    od.pose.pose.orientation.w = q.w(); od.pose.pose.orientation.x = q.x();
+    od.pose.pose.orientation.y = q.y(); od.pose.pose.orientation.z = q.z();
+    const Eigen::Vector3d vb = hrov::frdToFlu({s.u, s.v, s.w});
+    od.twist.twist.linear.x = vb.x(); od.twist.twist.linear.y = vb.y(); od.twist.twist.linear.z = vb.z();
+    const Eigen::Vector3d wb = hrov::frdToFlu({s.p, s.q, s.r});
+    od.twist.twist.angular.x = wb.x(); od.twist.twist.angular.y = wb.y(); od.twist.twist.angular.z = wb.z();
+    odom_pub_.publish(od);
+    if (publish_tf_ && s.header.stamp != last_tf_) {
+      last_tf_ = s.header.stamp;
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = s.header.stamp;
+      t.header.frame_id = "map_ned";
+      t.child_frame_id = "base_link_frd";
+      t.transform.translation.x = s.north; t.transform.translation.y = s.east; t.transform.translation.z = s.depth;
+      const Eigen::Quaterniond qn(hrov::rotationNedFrd(s.roll, s.pitch, s.yaw));
+      t.transform.rotation.w = qn.w(); t.transform.rotation.x = qn.x(); t.transform.rotation.y = qn.y(); t.transform.rotation.z = qn.z();
+      tf_.sendTransform(t);
+    }
+  }
+
+  std::unique_ptr<NavFilter> filter_;
+  bool use_truth_ = false, publish_tf_ = true;
+  ros::Time last_tf_;
+  ros::Publisher state_pub_, odom_pub_;
+  ros::Subscriber dvl_sub_, depth_sub_, usbl_sub_, ahrs_sub_, truth_sub_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+};
+
+}  // namespace hrov_nav
+
+PLUGINLIB_EXPORT_CLASS(hrov_nav::NavNodelet, nodelet::Nodelet)
