@@ -53,8 +53,9 @@ TEST(NavFilter, OutlierFixRejectedAndDropoutGrowsUncertainty) {
   EXPECT_EQ(f.rejectedFixes(), 2u);
   const double s0 = f.estimate().sigma_north;
   for (int i = 21; i <= 400; ++i) f.ahrs(i * 0.05, 0, 0, 0, 0, 0, 0);  // DVL silent
-  // Variance grows at no_dvl_sigma^2 per second while the DVL is silent (19 s here).
+  // Variance grows at dvl_sigma^2 per second for the 1 s DVL timeout, then at no_dvl_sigma^2
+  // for the remaining 18 s of silence.
   const double s1 = f.estimate().sigma_north;
-  EXPECT_NEAR(s1 * s1 - s0 * s0, 0.3 * 0.3 * 19.0, 0.05);
+  EXPECT_NEAR(s1 * s1 - s0 * s0, 0.02 * 0.02 * 1.0 + 0.3 * 0.3 * 18.0, 1e-6);
   EXPECT_DOUBLE_EQ(f.estimate().u, 0.0);  // no stale velocity kept beyond the timeout
 }
