@@ -21,19 +21,19 @@ build: setup
 	@echo "build: ok (log: build.log)"
 
 demo: build
-	@source devel/setup.bash && rosrun hrov_bringup run_scenario $(DEMO_SCENARIO) --out $(DEMO_OUT)
+	@set +u; source devel/setup.bash && rosrun hrov_bringup run_scenario $(DEMO_SCENARIO) --out $(DEMO_OUT)
 
 test: build
 	@scripts/run_tests.sh
 
 bench: build
-	@source devel/setup.bash && scripts/bench.sh
+	@set +u; source devel/setup.bash && scripts/bench.sh
 
 lint: setup
 	@catkin_lint -W2 --strict src
 
 goldens: build
-	@source devel/setup.bash && $(PY) tests/scenarios/refresh_goldens.py
+	@set +u; source devel/setup.bash && $(PY) tests/scenarios/refresh_goldens.py
 
 clean:
 	rm -rf build devel install build.log

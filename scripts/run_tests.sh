@@ -4,7 +4,9 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 export PATH=/usr/bin:$PATH
+set +u
 source devel/setup.bash
+set -u
 results=build/test_results
 rm -rf "$results"
 mkdir -p "$results/pytest"

@@ -27,6 +27,9 @@ add_dependencies(hrov_sim_nodelets ${catkin_EXPORTED_TARGETS})
 add_executable(sim_node src/ros/sim_node.cpp)
 target_link_libraries(sim_node ${catkin_LIBRARIES})
 
+# Perception (worlds, sonar and camera simulators): targets in their own file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/perception.cmake OPTIONAL)
+
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench hrov_sim_core)
 

@@ -18,6 +18,7 @@
   <depend>rosgraph_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>libopencv-dev</depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

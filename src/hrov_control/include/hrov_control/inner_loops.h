@@ -31,6 +31,12 @@ struct InnerLoopParams {
   PidGains yaw{2.0, 0.05, 2.5, -8.0, 8.0};
   PidGains yaw_rate{4.0, 1.0, 0.0, -8.0, 8.0};
   double timeout_s = 1.0;
+  // The depth loop follows a reference ramped at this rate towards the requested depth
+  // (trajectory shaping: a 20 m step is flown at constant heave speed, without the integral
+  // winding up and the overshoot that follow a raw step), and integrates only within
+  // depth_integral_band_m of the ramped reference.
+  double depth_ref_rate_m_s = 0.3;
+  double depth_integral_band_m = 1.0;
   // Hydrodynamic feedforward d(x) x of the reference (eq. 2.15), from Table 2.2.
   double x_u = -1.17, x_uu = -46.27, y_v = -1.17, y_vv = -46.27, z_w = -1.11, z_ww = -50.28, n_r = -0.5, n_rr = -1.0;
   void validate() const;
@@ -54,6 +60,8 @@ class InnerLoops {
   InnerLoopParams p_;
   Pid surge_, sway_, heave_, depth_, yaw_, yaw_rate_;
   LoopActivity active_;
+  double depth_cmd_ = 0.0;  // ramped depth reference
+  bool depth_was_active_ = false;
 };
 
 }  // namespace hrov_control

@@ -27,6 +27,7 @@ struct OuterLoopParams {
   double min_speed_for_sideslip = 0.15;
   double slow_down_distance_m = 4.0;  // waypoints: speed ramps down inside this distance
   double min_approach_speed = 0.1;
+  double depth_tolerance_m = 0.5;     // waypoints with a depth: reached within this
   void validate() const;
 };
 
@@ -74,6 +75,8 @@ class OuterLoop {
   bool s_init_ = false;
   double beta_ = 0.0;
   double start_depth_ = 0.0;
+  double hold_yaw_ = 0.0;
+  bool hold_yaw_set_ = false;
 };
 
 const char* toString(OuterLoop::State s);

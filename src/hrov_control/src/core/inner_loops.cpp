@@ -11,6 +11,8 @@ void InnerLoopParams::validate() const {
   surge.validate("surge"); sway.validate("sway"); heave.validate("heave");
   depth.validate("depth"); yaw.validate("yaw"); yaw_rate.validate("yaw_rate");
   if (!(timeout_s > 0)) throw std::invalid_argument("inner loops: timeout_s must be > 0");
+  if (!(depth_ref_rate_m_s > 0)) throw std::invalid_argument("inner loops: depth_ref_rate_m_s must be > 0");
+  if (!(depth_integral_band_m > 0)) throw std::invalid_argument("inner loops: depth_integral_band_m must be > 0");
 }
 
 InnerLoops::InnerLoops(const InnerLoopParams& p)
@@ -42,7 +44,18 @@ Eigen::Matrix<double, 6, 1> InnerLoops::update(const InnerRefs& refs, const Meas
   run(fresh(refs.surge, now), surge_, refs.surge.value - m.u, 0.0, ff(refs.surge.value, p_.x_u, p_.x_uu), tau[0], a.surge);
   run(fresh(refs.sway, now), sway_, refs.sway.value - m.v, 0.0, ff(refs.sway.value, p_.y_v, p_.y_vv), tau[1], a.sway);
   const bool depth_on = fresh(refs.depth, now);
-  run(depth_on, depth_, refs.depth.value - m.depth, -m.w, 0.0, tau[2], a.depth);
+  if (depth_on) {
+    if (!depth_was_active_) depth_cmd_ = m.depth;
+    const double step = p_.depth_ref_rate_m_s * dt;
+    const double w_cmd = hrov::clamp(refs.depth.value - depth_cmd_, -step, step) / dt;
+    depth_cmd_ += w_cmd * dt;
+    const double e = depth_cmd_ - m.depth;
+    if (std::abs(e) > p_.depth_integral_band_m) depth_.reset();
+    run(true, depth_, e, w_cmd - m.w, ff(w_cmd, p_.z_w, p_.z_ww), tau[2], a.depth);
+  } else {
+    depth_.reset();
+  }
+  depth_was_active_ = depth_on;
   if (!depth_on)
     run(fresh(refs.heave, now), heave_, refs.heave.value - m.w, 0.0, ff(refs.heave.value, p_.z_w, p_.z_ww), tau[2], a.heave);
   else

@@ -11,6 +11,7 @@ void OuterLoopParams::validate() const {
   if (!(lookahead_m > 0)) throw std::invalid_argument("outer loop: lookahead_m must be > 0");
   if (!(k_along >= 0)) throw std::invalid_argument("outer loop: k_along must be >= 0");
   if (!(sideslip_filter_s > 0)) throw std::invalid_argument("outer loop: sideslip_filter_s must be > 0");
+  if (!(depth_tolerance_m > 0)) throw std::invalid_argument("outer loop: depth_tolerance_m must be > 0");
   if (!(slow_down_distance_m >= 0)) throw std::invalid_argument("outer loop: slow_down_distance_m must be >= 0");
 }
 
@@ -46,6 +47,7 @@ void OuterLoop::advance() {
   ++idx_;
   s_ = 0.0;
   s_init_ = false;
+  hold_yaw_set_ = false;
   if (idx_ >= mission_.sections.size()) state_ = State::kDone;
 }
 
@@ -71,12 +73,25 @@ OuterOutput OuterLoop::goTo(const Kinematics& k) {
   o.distance = d.norm();
   o.depth = depthOf(sec);
   o.depth_valid = true;
-  if (o.distance < sec.radius) {
+  // A waypoint with a depth is reached in 3D: inside the radius and at the depth; inside the
+  // radius the vehicle stops and only changes depth.
+  const bool depth_ok = std::isnan(sec.depth) || std::abs(k.depth - sec.depth) < p_.depth_tolerance_m;
+  if (o.distance < sec.radius && depth_ok) {
     advance();
     o.valid = false;
     return o;
   }
   o.valid = true;
+  if (o.distance < sec.radius) {
+    if (!hold_yaw_set_) {
+      hold_yaw_ = k.yaw;
+      hold_yaw_set_ = true;
+    }
+    o.yaw = hold_yaw_;
+    o.surge = 0.0;
+    return o;
+  }
+  hold_yaw_set_ = false;
   o.yaw = hrov::wrapPi(std::atan2(d.y(), d.x()) - beta_);
   const double ramp = p_.slow_down_distance_m > 0 ? o.distance / p_.slow_down_distance_m : 1.0;
   o.surge = sec.speed * hrov::clamp(ramp, p_.min_approach_speed / sec.speed, 1.0);

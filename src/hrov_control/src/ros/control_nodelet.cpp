@@ -56,11 +56,14 @@ class ControlNodelet : public nodelet::Nodelet {
     loadGains(pnh, "yaw", ip.yaw);
     loadGains(pnh, "yaw_rate", ip.yaw_rate);
     pnh.param("inner/reference_timeout_s", ip.timeout_s, ip.timeout_s);
+    pnh.param("inner/depth_ref_rate_m_s", ip.depth_ref_rate_m_s, ip.depth_ref_rate_m_s);
+    pnh.param("inner/depth_integral_band_m", ip.depth_integral_band_m, ip.depth_integral_band_m);
     OuterLoopParams op;
     pnh.param("outer/lookahead_m", op.lookahead_m, op.lookahead_m);
     pnh.param("outer/k_along", op.k_along, op.k_along);
     pnh.param("outer/sideslip_filter_s", op.sideslip_filter_s, op.sideslip_filter_s);
     pnh.param("outer/slow_down_distance_m", op.slow_down_distance_m, op.slow_down_distance_m);
+    pnh.param("outer/depth_tolerance_m", op.depth_tolerance_m, op.depth_tolerance_m);
     pnh.param("mission/max_speed_m_s", limits_.max_speed, limits_.max_speed);
     pnh.param("mission/max_depth_m", limits_.max_depth, limits_.max_depth);
     hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
@@ -191,7 +194,12 @@ class ControlNodelet : public nodelet::Nodelet {
     ts.distance_to_target = last_out_.distance;
     ts.cross_track_error = last_out_.cross_track;
     ts.along_track_error = last_out_.along_track;
-    status_pub_.publish(ts);
+    // On every change of task, state or section, else at 2 Hz of simulation time.
+    const bool changed = ts.state != last_status_.state || ts.name != last_status_.name || ts.section != last_status_.section;
+    if (changed || (n->header.stamp - last_status_.header.stamp).toSec() >= 0.5) {
+      status_pub_.publish(ts);
+      last_status_ = ts;
+    }
   }
 
   void onSelected(const hrov_msgs::References::ConstPtr& s) {
@@ -251,6 +259,7 @@ class ControlNodelet : public nodelet::Nodelet {
   hrov_msgs::NavState nav_;
   bool have_nav_ = false;
   OuterOutput last_out_;
+  hrov_msgs::TaskStatus last_status_;
   uint8_t mode_ = 0;
   bool stopped_ = false;
   double last_inner_ = -1.0;

@@ -47,7 +47,7 @@ void Simulator::step() {
     s_.z = 0.0;
     s_.w = std::max(s_.w, 0.0);
   }
-  const double floor = world_.seabed_depth - 0.2;
+  const double floor = world_.seabedDepthAt(s_.x, s_.y) - 0.2;
   if (s_.z > floor) {
     s_.z = floor;
     s_.w = std::min(s_.w, 0.0);

@@ -6,6 +6,8 @@
 #include <hrov_msgs/Depth.h>
 #include <hrov_msgs/Dvl.h>
 #include <hrov_msgs/NavState.h>
+#include <hrov_msgs/ScenarioEvent.h>
+#include <hrov_msgs/StepAck.h>
 #include <hrov_msgs/ThrusterRpm.h>
 #include <hrov_msgs/UsblFix.h>
 #include <hrov_msgs/Wrench6.h>
@@ -20,6 +22,7 @@
 #include <std_msgs/Float64.h>
 
 #include <atomic>
+#include <map>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -55,6 +58,9 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("lockstep_timeout_s", lockstep_timeout_, 2.0);
     pnh.param("startup_timeout_s", startup_timeout_, 30.0);
     pnh.param("max_sim_time_s", max_sim_time_, 0.0);
+    // Other processes (the scripted operator) that must acknowledge each tick.
+    pnh.param("lockstep_participants", participants_, participants_);
+    for (const std::string& p : participants_) acks_[p] = -1.0;
     // Vehicle (Table 2.2); every key may be overridden from hrov_bringup/config/vehicle.yaml.
     VehicleParams& v = cfg.vehicle;
     pnh.param("vehicle/mass_kg", v.m, v.m);
@@ -131,6 +137,11 @@ class SimNodelet : public nodelet::Nodelet {
                             ros::TransportHints().tcpNoDelay());
     ext_sub_ = nh.subscribe("/sim/external_wrench", 10, &SimNodelet::onExternal, this,
                             ros::TransportHints().tcpNoDelay());
+    ack_sub_ = nh.subscribe("/sim/step_ack", 100, &SimNodelet::onAck, this, ros::TransportHints().tcpNoDelay());
+    // The simulation freezes when the scenario ends, so a run's bag ends with it.
+    std::string stop_topic;
+    pnh.param<std::string>("stop_topic", stop_topic, "/topside/scenario");
+    if (!stop_topic.empty()) stop_sub_ = nh.subscribe(stop_topic, 1, &SimNodelet::onStop, this);
     NODELET_INFO("hrov_sim: world '%s', dt %.3f s, control tick %.3f s, rtf %s, lockstep %s, seed %d",
                  world.name.c_str(), cfg.physics_dt_s, control_period_, rtf_ > 0 ? std::to_string(rtf_).c_str() : "max",
                  lockstep_ ? "on" : "off", seed);
@@ -156,6 +167,20 @@ class SimNodelet : public nodelet::Nodelet {
     cv_.notify_all();
   }
 
+  void onAck(const hrov_msgs::StepAck::ConstPtr& a) {
+    std::lock_guard<std::mutex> lk(mu_);
+    auto it = acks_.find(a->participant);
+    if (it == acks_.end()) return;
+    it->second = std::max(it->second, a->header.stamp.toSec());
+    cv_.notify_all();
+  }
+
+  bool participantsDone(double t) const {
+    for (const auto& kv : acks_)
+      if (kv.second < t - 1e-6) return false;
+    return true;
+  }
+
   void onExternal(const hrov_msgs::Wrench6::ConstPtr& m) {
     Eigen::Matrix<double, 6, 1> tau;
     for (int i = 0; i < 6; ++i) tau[i] = m->tau[i];
@@ -165,6 +190,12 @@ class SimNodelet : public nodelet::Nodelet {
     }
     std::lock_guard<std::mutex> lk(mu_);
     sim_->setExternalWrench(tau);
+  }
+
+  void onStop(const hrov_msgs::ScenarioEvent::ConstPtr& e) {
+    NODELET_INFO("hrov_sim: scenario ended (%s): simulation frozen at t = %.2f s", e->event.c_str(), sim_->time());
+    running_ = false;
+    cv_.notify_all();
   }
 
   void publishClock(double t) {
@@ -181,7 +212,7 @@ class SimNodelet : public nodelet::Nodelet {
     hrov_msgs::NavState gt;
     gt.header.stamp = stamp;
     gt.header.frame_id = "map_ned";
-    gt.north = s.x; gt.east = s.y; gt.depth = s.z; gt.altitude = w.seabed_depth - s.z;
+    gt.north = s.x; gt.east = s.y; gt.depth = s.z; gt.altitude = w.seabedDepthAt(s.x, s.y) - s.z;
     gt.yaw = s.psi; gt.u = s.u; gt.v = s.v; gt.w = s.w; gt.r = s.r;
     truth_pub_.publish(gt);
     nav_msgs::Odometry od;
@@ -210,7 +241,7 @@ class SimNodelet : public nodelet::Nodelet {
     // Sensors. The AHRS goes last: the navigation filter publishes its estimate on it, so
     // within a nodelet manager every sensor of the tick has been seen by then.
     SensorSuite& sens = sim_->sensors();
-    const DvlMeasurement dm = sens.dvl(s, w.seabed_depth);
+    const DvlMeasurement dm = sens.dvl(s, w.seabedDepthAt(s.x, s.y));
     hrov_msgs::Dvl dvl;
     dvl.header.stamp = stamp;
     dvl.header.frame_id = "base_link_frd";
@@ -228,7 +259,7 @@ class SimNodelet : public nodelet::Nodelet {
     alt.field_of_view = 0.17;
     alt.min_range = 0.3;
     alt.max_range = 100.0;
-    alt.range = static_cast<float>(sens.altimeter(s, w.seabed_depth));
+    alt.range = static_cast<float>(sens.altimeter(s, w.seabedDepthAt(s.x, s.y)));
     alt_pub_.publish(alt);
     for (const UsblMeasurement& u : sens.usbl(t, s, w.ship_ned)) {
       hrov_msgs::UsblFix f;
@@ -256,7 +287,8 @@ class SimNodelet : public nodelet::Nodelet {
     // Wait for the vehicle side (the thruster command publisher) before time starts.
     if (lockstep_) {
       const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(startup_timeout_);
-      while (running_ && ros::ok() && cmd_sub_.getNumPublishers() == 0 && ros::WallTime::now() < until) {
+      while (running_ && ros::ok() && (cmd_sub_.getNumPublishers() == 0 || ack_sub_.getNumPublishers() < participants_.size()) &&
+             ros::WallTime::now() < until) {
         publishClock(0.0);
         ros::WallDuration(0.02).sleep();
       }
@@ -282,7 +314,7 @@ class SimNodelet : public nodelet::Nodelet {
         std::unique_lock<std::mutex> lk(mu_);
         const double t = sim_->time();
         const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(lockstep_timeout_),
-                                     [&] { return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6); });
+                                     [&] { return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)); });
         if (!ok && ++misses % 10 == 1)
           NODELET_WARN("hrov_sim: no thruster command for t=%.2f within %.1f s wall (%lu misses)", t,
                        lockstep_timeout_, misses);
@@ -327,7 +359,9 @@ class SimNodelet : public nodelet::Nodelet {
   bool got_cmd_ = false;
   ros::Publisher clock_pub_, truth_pub_, odom_pub_, applied_pub_, current_pub_, ship_pub_, dvl_pub_, depth_pub_,
       alt_pub_, usbl_pub_, ahrs_pub_, rtf_pub_;
-  ros::Subscriber cmd_sub_, ext_sub_;
+  ros::Subscriber cmd_sub_, ext_sub_, stop_sub_, ack_sub_;
+  std::vector<std::string> participants_;
+  std::map<std::string, double> acks_;
 };
 
 }  // namespace hrov_sim

@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_avoidance)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  DEPENDS EIGEN3 YAML_CPP
+)
+
+include_directories(include ${EIGEN3_INCLUDE_DIRS})
+
+# ROS-free core (thesis section 6.3)
+add_library(${PROJECT_NAME}_core
+  src/core/avoider.cpp
+  src/core/bk_fuzzy.cpp
+  src/core/bk_fuzzy_cli.cpp
+  src/core/params.cpp
+  src/core/rearm_latch.cpp
+  src/core/sections.cpp
+  src/core/yaw_rate_laws.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+
+# rosrun hrov_avoidance bk_fuzzy
+add_executable(bk_fuzzy src/tools/bk_fuzzy_main.cpp)
+target_link_libraries(bk_fuzzy ${PROJECT_NAME}_core)
+
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS bk_fuzzy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # catkin's GTEST_LIBRARIES carries no main(); use gtest_main when available.
+  if(TARGET GTest::gtest_main)
+    set(_gtest_main_lib GTest::gtest_main)
+    set(_gtest_main_src "")
+  else()
+    set(_gtest_main_lib "")
+    set(_gtest_main_src test/test_main.cpp)
+  endif()
+  foreach(t sections bk_fuzzy yaw_rate_laws rearm_latch params avoider bk_fuzzy_cli
+      veto_scenario)
+    catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp ${_gtest_main_src})
+    target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core ${_gtest_main_lib})
+    target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE
+      HROV_AVOIDANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      HROV_AVOIDANCE_BK_FUZZY_EXE="$<TARGET_FILE:bk_fuzzy>")
+  endforeach()
+  add_dependencies(${PROJECT_NAME}_bk_fuzzy_cli_test bk_fuzzy)
+endif()

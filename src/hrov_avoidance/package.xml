@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hrov_avoidance</name>
+  <version>0.1.0</version>
+  <description>
+    Obstacle avoidance for the HROV (thesis section 6.3): BK-product fuzzy relation method,
+    reactive potential field, gradual manoeuvre and the obstacle emergency/proximity alert
+    latches. ROS-free core library plus the bk_fuzzy command-line tool.
+  </description>
+  <maintainer email="hrov@example.com">HROV team</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+
+  <test_depend>rosunit</test_depend>
+</package>

@@ -1,0 +1,7 @@
+// Fallback main() for the gtests when GTest::gtest_main is not available.
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

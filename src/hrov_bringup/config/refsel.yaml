@@ -1,0 +1,7 @@
+# hrov_fsm/RefSelNodelet — references selection (Fig. 7.1).
+max_surge_m_s: 1.5          # references beyond these limits are rejected (not clamped)
+max_sway_m_s: 1.5
+max_heave_m_s: 1.0
+max_depth_m: 100.0
+max_yaw_rate_rad_s: 1.0
+source_timeout_s: 1.0       # a source silent for longer is no longer selected, s

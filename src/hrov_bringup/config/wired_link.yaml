@@ -1,0 +1,20 @@
+# hrov_comms wired_link — topics carried by the tether cable while it is connected.
+downlink:   # operator -> vehicle: [from, to, message type]
+  - [/topside/cmd/mode_request, /hrov/mode_request, hrov_msgs/ModeRequest]
+  - [/topside/cmd/waypoint, /hrov/control/waypoint, hrov_msgs/Waypoint]
+  - [/topside/cmd/mission, /hrov/control/mission, hrov_msgs/Mission]
+  - [/topside/cmd/task_command, /hrov/control/task_command, std_msgs/String]
+  - [/topside/cmd/joystick, /hrov/refs/joystick, hrov_msgs/References]
+  - [/topside/cmd/alert_response, /hrov/alert_response, hrov_msgs/AlertResponse]
+  - [/topside/cmd/note, /hrov/logbook_note, std_msgs/String]
+uplink:     # vehicle -> operator
+  - [/hrov/nav/state, /topside/nav/state, hrov_msgs/NavState]
+  - [/hrov/mode, /topside/mode, hrov_msgs/OperationalMode]
+  - [/hrov/mode_confirmation, /topside/mode_confirmation, hrov_msgs/ModeConfirmation]
+  - [/hrov/alerts, /topside/alerts, hrov_msgs/Alert]
+  - [/hrov/logbook, /topside/logbook, hrov_msgs/LogEntry]
+  - [/hrov/control/task_status, /topside/task_status, hrov_msgs/TaskStatus]
+  - [/hrov/control/errors, /topside/control/errors, std_msgs/String]
+  - [/hrov/refs/status, /topside/refs/status, hrov_msgs/SelectionStatus]
+latched: [/topside/mode, /topside/alerts, /topside/refs/status, /topside/mode_confirmation]
+throttle_s: {/topside/nav/state: 0.5}   # minimum period per destination topic (sim time), s

@@ -1,0 +1,123 @@
+<?xml version="1.0"?>
+<!-- The whole HROV simulation, headless by default:
+     simulator + vehicle side (nav, control, references selection, mode machine) in one nodelet
+     manager, the wired tether link, the topside (scripted operator) and, with gui:=true, RViz. -->
+<launch>
+  <arg name="world" default="$(find hrov_sim)/worlds/wreck_site.yaml" doc="world file (hrov_sim/worlds)"/>
+  <arg name="seed" default="1" doc="seed of every random process"/>
+  <arg name="rtf" default="1.0" doc="real-time factor; 0 = as fast as possible"/>
+  <arg name="initial_north" default="0.0"/>
+  <arg name="initial_east" default="0.0"/>
+  <arg name="initial_depth" default="3.0"/>
+  <arg name="initial_yaw_deg" default="0.0"/>
+  <arg name="initial_mode" default="AUV-T" doc="AUV-UNT, ROV-UNT, AUV-T or ROV-T"/>
+  <arg name="script" default="" doc="operator script (YAML); empty: no scripted operator"/>
+  <arg name="result" default="" doc="where the scripted operator writes its result (JSON)"/>
+  <arg name="logbook" default="" doc="logbook file written by the mode machine"/>
+  <arg name="bag" default="" doc="record the run to this bag; empty: no recording"/>
+  <arg name="record_topics" default="/sim/ground_truth /hrov/nav/state /hrov/refs/mission /hrov/refs/selected /hrov/refs/joystick /hrov/thrusters/command /sim/thrusters/applied /hrov/control/wrench /hrov/control/task_status /hrov/control/path /hrov/mode /hrov/logbook /hrov/alerts /hrov/refs/status /sim/current /sim/ship /topside/scenario"/>
+  <arg name="extra_record_topics" default="" doc="more topics to record (space separated)"/>
+  <arg name="current_ned" default="[0.0, 0.0, 0.0]" doc="constant current, NED m/s"/>
+  <arg name="current_sigma" default="0.0" doc="Gauss-Markov current std dev, m/s"/>
+  <arg name="use_ground_truth" default="false" doc="navigation = simulator truth (debugging)"/>
+  <arg name="gui" default="false" doc="start RViz (needs a display)"/>
+  <arg name="use_nodelets" default="true" doc="one nodelet manager (true) or one process per node"/>
+  <arg name="tether" default="false" doc="simulate the ANCF tether cable (hrov_tether/launch/tether.launch)"/>
+  <arg name="acoustic" default="false" doc="acoustic modem link / virtual tether (hrov_comms/launch/acoustic.launch)"/>
+  <arg name="perception" default="false" doc="sonar/camera simulation and obstacle detection (hrov_sonar/launch/perception.launch)"/>
+  <arg name="avoidance" default="false" doc="obstacle avoidance (hrov_avoidance/launch/avoidance.launch)"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <group if="$(arg use_nodelets)">
+    <node pkg="nodelet" type="nodelet" name="vehicle_manager" args="manager" output="screen">
+      <param name="num_worker_threads" value="4"/>
+    </node>
+  </group>
+  <arg name="manager_args" value="load" if="$(arg use_nodelets)"/>
+  <arg name="manager_args" value="standalone" unless="$(arg use_nodelets)"/>
+  <arg name="manager" value="vehicle_manager" if="$(arg use_nodelets)"/>
+  <arg name="manager" value="" unless="$(arg use_nodelets)"/>
+
+  <node pkg="nodelet" type="nodelet" name="sim" args="$(arg manager_args) hrov_sim/SimNodelet $(arg manager)" output="screen" required="true">
+    <rosparam command="load" file="$(find hrov_bringup)/config/sim.yaml"/>
+    <param name="world_file" value="$(arg world)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="rtf" value="$(arg rtf)"/>
+    <param name="initial/north_m" value="$(arg initial_north)"/>
+    <param name="initial/east_m" value="$(arg initial_east)"/>
+    <param name="initial/depth_m" value="$(arg initial_depth)"/>
+    <param name="initial/yaw_deg" value="$(arg initial_yaw_deg)"/>
+    <rosparam param="current/mean_ned_m_s" subst_value="true">$(arg current_ned)</rosparam>
+    <param name="current/gm_sigma_m_s" value="$(arg current_sigma)"/>
+    <!-- Every process that must see each tick before the simulation goes on (hrov_msgs/StepAck
+         on /sim/step_ack with its name): this is what makes a run repeat exactly. -->
+    <rosparam param="lockstep_participants" subst_value="true">$(eval str([n for n, on in (('scripted_operator', script != ''), ('tether', tether), ('acoustic', acoustic), ('perception', perception), ('avoidance', avoidance)) if on]))</rosparam>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="nav" args="$(arg manager_args) hrov_nav/NavNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find hrov_bringup)/config/nav.yaml"/>
+    <param name="use_ground_truth" value="$(arg use_ground_truth)"/>
+    <param name="initial/north_m" value="$(arg initial_north)"/>
+    <param name="initial/east_m" value="$(arg initial_east)"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="control" args="$(arg manager_args) hrov_control/ControlNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find hrov_bringup)/config/control.yaml"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="refsel" args="$(arg manager_args) hrov_fsm/RefSelNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find hrov_bringup)/config/refsel.yaml"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="fsm" args="$(arg manager_args) hrov_fsm/FsmNodelet $(arg manager)" output="screen">
+    <param name="initial_mode" value="$(arg initial_mode)"/>
+    <param name="logbook_path" value="$(arg logbook)"/>
+    <rosparam command="load" file="$(find hrov_bringup)/config/fsm.yaml"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) hrov_comms/WiredLinkNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find hrov_bringup)/config/wired_link.yaml"/>
+  </node>
+
+  <!-- Optional capabilities, each owned by its package. They load into the same manager. -->
+  <include if="$(arg tether)" file="$(find hrov_tether)/launch/tether.launch">
+    <arg name="manager_args" value="$(arg manager_args)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="world" value="$(arg world)"/>
+  </include>
+  <include if="$(arg acoustic)" file="$(find hrov_comms)/launch/acoustic.launch">
+    <arg name="manager_args" value="$(arg manager_args)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+  <include if="$(arg perception)" file="$(find hrov_sonar)/launch/perception.launch">
+    <arg name="manager_args" value="$(arg manager_args)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+  <include if="$(arg avoidance)" file="$(find hrov_avoidance)/launch/avoidance.launch">
+    <arg name="manager_args" value="$(arg manager_args)"/>
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+
+  <group if="$(eval script != '')">
+    <node pkg="hrov_operator" type="scripted_operator" name="scripted_operator" output="screen" required="true">
+      <param name="script" value="$(arg script)"/>
+      <param name="result" value="$(arg result)"/>
+      <param name="lockstep" value="true"/>
+    </node>
+  </group>
+
+  <group if="$(eval bag != '')">
+    <node pkg="nodelet" type="nodelet" name="recorder" args="$(arg manager_args) hrov_bringup/RecorderNodelet $(arg manager)" output="screen">
+      <param name="bag" value="$(arg bag)"/>
+      <rosparam param="topics" subst_value="true">$(eval str((record_topics + ' ' + extra_record_topics).split()))</rosparam>
+    </node>
+  </group>
+
+  <group if="$(arg gui)">
+    <node pkg="rviz" type="rviz" name="rviz" args="-d $(find hrov_bringup)/rviz/hrov.rviz"/>
+  </group>
+</launch>

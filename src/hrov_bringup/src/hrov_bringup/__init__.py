@@ -1,0 +1,1 @@
+"""HROV bringup: scenarios, the scenario runner, metrics and figures from bags."""

@@ -1,0 +1,117 @@
+"""Figures of a run, made from its bag (matplotlib, Agg backend: no display needed)."""
+import math
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from mpl_toolkits.mplot3d import Axes3D  # noqa: F401,E402
+
+MODE_COLOURS = {'AUV-UNT': '#1f77b4', 'ROV-UNT': '#ff7f0e', 'AUV-T': '#2ca02c', 'ROV-T': '#d62728'}
+
+
+def _mode_spans(run, t_end):
+    spans = []
+    for i, (t, name, _) in enumerate(run.modes):
+        t1 = run.modes[i + 1][0] if i + 1 < len(run.modes) else t_end
+        if spans and spans[-1][2] == name:
+            spans[-1] = (spans[-1][0], t1, name)
+        else:
+            spans.append((t, t1, name))
+    return spans
+
+
+def _shade_modes(ax, run, t_end):
+    for t0, t1, name in _mode_spans(run, t_end):
+        ax.axvspan(t0, t1, color=MODE_COLOURS.get(name, '#999999'), alpha=0.08, lw=0)
+
+
+def trajectory_3d(run, world, path):
+    """Fig. 7.6: 3D trajectory coloured by mode, with the mission path and the obstacles."""
+    fig = plt.figure(figsize=(9, 7))
+    ax = fig.add_subplot(111, projection='3d')
+    tr = run.truth
+    modes = run.mode_at(tr.t)
+    for name, col in MODE_COLOURS.items():
+        m = modes == name
+        if m.any():
+            ax.plot(np.where(m, tr.east, np.nan), np.where(m, tr.north, np.nan), np.where(m, -tr.depth, np.nan),
+                    color=col, lw=1.6, label=name)
+    for p in run.path[-1:]:
+        p = np.array(p)
+        ax.plot(p[:, 1], p[:, 0], -p[:, 2], 'k--', lw=0.8, label='mission path')
+    for (t, name, typ, st, tn, te, td, *_r) in run.tasks:
+        if typ == 1:
+            ax.scatter([te], [tn], [-td], marker='x', color='k', s=30)
+    for ob in (world or {}).get('obstacles', []) or []:
+        c = ob.get('center', [0, 0, 0])
+        ax.scatter([c[1]], [c[0]], [-c[2]], marker='s', color='#7f7f7f', s=80, alpha=0.6)
+        ax.text(c[1], c[0], -c[2], ' ' + ob.get('name', ''), fontsize=7)
+    ax.scatter([run.ship[1]], [run.ship[0]], [0], marker='^', color='navy', s=60, label='support ship')
+    ax.set_xlabel('east (m)')
+    ax.set_ylabel('north (m)')
+    ax.set_zlabel('-depth (m)')
+    ax.set_title('3D trajectory (ground truth) by operational mode')
+    ax.legend(loc='upper left', fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def motion(run, path):
+    """Fig. 7.7: motion parameters against their references, modes shaded."""
+    tr, s = run.truth, run.selected
+    t_end = tr.t[-1] if len(tr.t) else 1.0
+    fig, axs = plt.subplots(5, 1, figsize=(10, 11), sharex=True)
+    rows = [('u', 'surge', 'surge u (m/s)', 1.0), ('v', 'sway', 'sway v (m/s)', 1.0),
+            ('yaw', 'yaw', 'yaw (deg)', 180 / math.pi), ('r', 'yaw_rate', 'yaw rate (deg/s)', 180 / math.pi),
+            ('depth', 'depth', 'depth (m)', 1.0)]
+    for ax, (fld, ref, label, k) in zip(axs, rows):
+        _shade_modes(ax, run, t_end)
+        ax.plot(tr.t, tr[fld] * k, 'b', lw=1.0, label='vehicle (truth)')
+        if len(s.t):
+            ok = s[ref + '_valid'] > 0.5
+            ax.plot(s.t, np.where(ok, s[ref] * k, np.nan), 'r--', lw=1.0, label='reference')
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axs[4].invert_yaxis()
+    axs[0].legend(loc='upper right', fontsize=8)
+    axs[-1].set_xlabel('simulation time (s)')
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.3) for c in MODE_COLOURS.values()]
+    axs[0].legend(handles + axs[0].get_legend_handles_labels()[0], list(MODE_COLOURS) + ['vehicle (truth)', 'reference'],
+                  loc='upper right', fontsize=7, ncol=3)
+    fig.suptitle('Motion parameters and references')
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def thrusters(run, path):
+    """Thruster RPM commands (Fig. 7.19b / 7.31)."""
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    c = run.cmd
+    if len(c):
+        for i in range(1, min(c.shape[1], 9)):
+            (axs[0] if i <= 4 else axs[1]).plot(c[:, 0], c[:, i], lw=0.8, label='T%d' % i)
+    axs[0].set_ylabel('horizontal (RPM)')
+    axs[1].set_ylabel('vertical (RPM)')
+    for ax in axs:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=4)
+    axs[1].set_xlabel('simulation time (s)')
+    fig.suptitle('Thruster RPM commands')
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def all_figures(run, world, out_dir):
+    import os
+    made = []
+    for name, fn in (('trajectory_3d.png', lambda p: trajectory_3d(run, world, p)),
+                     ('motion.png', lambda p: motion(run, p)),
+                     ('thrusters.png', lambda p: thrusters(run, p))):
+        p = os.path.join(out_dir, name)
+        fn(p)
+        made.append(p)
+    return made

@@ -1,0 +1,91 @@
+// Lossless in-process bag recorder for scenario runs. `rosbag record` in its own process
+// drops messages once the simulation runs tens of times faster than real time (its
+// subscriber queues overflow); inside the vehicle's nodelet manager the messages arrive by
+// pointer, the queues are large, and every message of the configured topics is written.
+// The bag time of a message is its arrival time in simulation time.
+//
+// Parameters (private): bag (path, required), topics (list of names), queue_size (default
+// 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends).
+#include <hrov_msgs/ScenarioEvent.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <topic_tools/shape_shifter.h>
+
+#include <memory>
+#include <mutex>
+
+namespace hrov_bringup {
+
+class RecorderNodelet : public nodelet::Nodelet {
+ public:
+  ~RecorderNodelet() override { close(); }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string path, stop_topic;
+    std::vector<std::string> topics;
+    int queue = 100000;
+    pnh.param<std::string>("bag", path, "");
+    pnh.param("topics", topics, topics);
+    pnh.param("queue_size", queue, queue);
+    pnh.param<std::string>("stop_topic", stop_topic, "/topside/scenario");
+    if (path.empty() || topics.empty()) {
+      NODELET_FATAL("recorder: parameters 'bag' and 'topics' are required");
+      throw std::runtime_error("recorder: missing bag or topics");
+    }
+    try {
+      bag_.open(path + ".active", rosbag::bagmode::Write);
+    } catch (const rosbag::BagException& e) {
+      NODELET_FATAL("recorder: cannot open %s: %s", path.c_str(), e.what());
+      throw;
+    }
+    path_ = path;
+    for (const std::string& t : topics) {
+      subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
+          t, queue, [this, t](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) { write(t, ev); }));
+    }
+    if (!stop_topic.empty()) stop_sub_ = nh.subscribe(stop_topic, 10, &RecorderNodelet::onStop, this);
+    NODELET_INFO("recorder: %zu topics -> %s", topics.size(), path.c_str());
+  }
+
+  void write(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!open_) return;
+    ros::Time t = ros::Time::now();
+    if (t.isZero()) t = ros::Time(0, 1);  // rosbag refuses time 0
+    bag_.write(topic, t, ev.getConstMessage(), ev.getConnectionHeaderPtr());
+  }
+
+  void onStop(const hrov_msgs::ScenarioEvent::ConstPtr& e) {
+    // Keep the event itself, then close.
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (open_) bag_.write("/topside/scenario", ros::Time::now().isZero() ? ros::Time(0, 1) : ros::Time::now(), *e);
+    }
+    close();
+  }
+
+  void close() {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!open_) return;
+    open_ = false;
+    bag_.close();
+    std::rename((path_ + ".active").c_str(), path_.c_str());
+    NODELET_INFO("recorder: closed %s", path_.c_str());
+  }
+
+  rosbag::Bag bag_;
+  std::string path_;
+  bool open_ = true;
+  std::mutex mu_;
+  std::vector<ros::Subscriber> subs_;
+  ros::Subscriber stop_sub_;
+};
+
+}  // namespace hrov_bringup
+
+PLUGINLIB_EXPORT_CLASS(hrov_bringup::RecorderNodelet, nodelet::Nodelet)

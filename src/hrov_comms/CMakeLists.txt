@@ -1,0 +1,116 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_comms)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs std_msgs)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs std_msgs
+  DEPENDS OPENSSL OpenCV YAML_CPP
+)
+
+# Debian's yaml-cpp config exports the target name but not always YAML_CPP_LIBRARIES.
+if(NOT YAML_CPP_LIBRARIES)
+  set(YAML_CPP_LIBRARIES yaml-cpp)
+endif()
+
+include_directories(include ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR})
+
+add_library(${PROJECT_NAME}_core
+  src/core/bit_io.cpp
+  src/core/crypto.cpp
+  src/core/field_codec.cpp
+  src/core/fragment.cpp
+  src/core/frame.cpp
+  src/core/message_json.cpp
+  src/core/schema.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} OpenSSL::Crypto)
+target_compile_definitions(${PROJECT_NAME}_core PRIVATE
+  HROV_COMMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HROV_COMMS_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}")
+
+add_executable(hrov_codec src/tools/hrov_codec.cpp)
+target_link_libraries(hrov_codec ${PROJECT_NAME}_core)
+
+add_executable(codec_bench src/tools/codec_bench.cpp)
+target_link_libraries(codec_bench ${PROJECT_NAME}_core)
+
+# Image codecs of the virtual tether (thesis 4.2): VQ sonar and DEBT-style camera codec.
+include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+target_sources(${PROJECT_NAME}_core PRIVATE
+  src/core/vq_fan.cpp
+  src/core/vq_codebook.cpp
+  src/core/vq_codec.cpp
+  src/core/debt_codec.cpp
+  src/core/debt_synthetic.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS})
+
+foreach(tool vq_codec build_vq_codebook debt_codec image_codec_bench)
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} ${PROJECT_NAME}_core ${OpenCV_LIBS})
+endforeach()
+install(TARGETS build_vq_codebook debt_codec image_codec_bench vq_codec
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/compare_debt_openjpeg.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS codec_bench hrov_codec
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(${PROJECT_NAME}_codec_test
+    test/bit_io_test.cpp
+    test/schema_test.cpp
+    test/field_codec_test.cpp
+    test/frame_test.cpp
+    test/fragment_test.cpp
+    test/fuzz_test.cpp
+    test/message_json_test.cpp
+    test/tool_test.cpp
+    test/test_main.cpp)
+  if(TARGET ${PROJECT_NAME}_codec_test)
+    target_link_libraries(${PROJECT_NAME}_codec_test ${PROJECT_NAME}_core)
+    target_compile_definitions(${PROJECT_NAME}_codec_test PRIVATE
+      HROV_COMMS_SCHEMA_FILE="${PROJECT_SOURCE_DIR}/config/schema.yaml"
+      HROV_CODEC_EXE="$<TARGET_FILE:hrov_codec>")
+    add_dependencies(${PROJECT_NAME}_codec_test hrov_codec)
+  endif()
+
+  catkin_add_gtest(${PROJECT_NAME}_image_test
+    test/vq_codec_test.cpp
+    test/debt_codec_test.cpp
+    test/image_tool_test.cpp
+    test/test_main.cpp)
+  if(TARGET ${PROJECT_NAME}_image_test)
+    target_link_libraries(${PROJECT_NAME}_image_test ${PROJECT_NAME}_core ${OpenCV_LIBS})
+    target_compile_definitions(${PROJECT_NAME}_image_test PRIVATE
+      HROV_COMMS_VQ_CODEBOOK_FILE="${PROJECT_SOURCE_DIR}/config/vq_codebook.bin"
+      HROV_VQ_CODEC_EXE="$<TARGET_FILE:vq_codec>"
+      HROV_DEBT_CODEC_EXE="$<TARGET_FILE:debt_codec>")
+    add_dependencies(${PROJECT_NAME}_image_test vq_codec debt_codec)
+  endif()
+endif()
+
+# ROS layer (nodelets) kept in its own file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake_ros.cmake)

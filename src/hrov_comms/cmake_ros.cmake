@@ -1,0 +1,9 @@
+# ROS layer of hrov_comms (nodelets), included from CMakeLists.txt.
+add_library(hrov_comms_nodelets src/ros/wired_link_nodelet.cpp)
+target_include_directories(hrov_comms_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(hrov_comms_nodelets ${catkin_LIBRARIES})
+add_dependencies(hrov_comms_nodelets ${catkin_EXPORTED_TARGETS})
+install(TARGETS hrov_comms_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,5 @@
+<library path="lib/libhrov_comms_nodelets">
+  <class name="hrov_comms/WiredLinkNodelet" type="hrov_comms::WiredLinkNodelet" base_class_type="nodelet::Nodelet">
+    <description>Wired tether link relaying /topside and /hrov topics while the cable is connected.</description>
+  </class>
+</library>

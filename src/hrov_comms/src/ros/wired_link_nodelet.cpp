@@ -1,0 +1,152 @@
+// The wired tether link between /topside and /hrov (section 7.1.5): high bandwidth, negligible
+// latency. While the cable is connected (mode AUV-T or ROV-T) every configured topic pair is
+// relayed unchanged; untethered nothing crosses here (the acoustic link carries the virtual
+// tether). Runs in the vehicle's nodelet manager, so relaying costs a pointer copy.
+//
+// Parameters (private):
+//   downlink: [[topside_topic, vehicle_topic, type], ...]   operator -> vehicle
+//   uplink:   [[vehicle_topic, topside_topic, type], ...]   vehicle -> operator
+//   latched:  [destination topics published latched]
+//   throttle_s: {destination_topic: minimum period in simulation seconds}
+//   always_connected: relay whatever the mode (bench tests), default false
+#include <hrov_msgs/Alert.h>
+#include <hrov_msgs/AlertResponse.h>
+#include <hrov_msgs/LogEntry.h>
+#include <hrov_msgs/Mission.h>
+#include <hrov_msgs/ModeConfirmation.h>
+#include <hrov_msgs/ModeRequest.h>
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/OperationalMode.h>
+#include <hrov_msgs/References.h>
+#include <hrov_msgs/SelectionStatus.h>
+#include <hrov_msgs/TaskStatus.h>
+#include <hrov_msgs/Waypoint.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <atomic>
+#include <mutex>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+
+namespace hrov_comms {
+
+class WiredLinkNodelet : public nodelet::Nodelet {
+  struct Relay {
+    ros::Subscriber sub;
+    ros::Publisher pub;
+    double period = 0.0;
+    ros::Time last;
+    unsigned long relayed = 0;
+    std::function<void()> flush;  // latched topics: deliver the last value held back while disconnected
+  };
+
+  template <class M>
+  void add(const std::string& src, const std::string& dst, bool latched, double period) {
+    auto r = std::make_shared<Relay>();
+    r->period = period;
+    ros::NodeHandle& nh = getNodeHandle();
+    r->pub = nh.advertise<M>(dst, 100, latched);
+    auto held = std::make_shared<typename M::ConstPtr>();
+    if (latched)
+      r->flush = [r, held]() {
+        if (*held) r->pub.publish(*held);
+        held->reset();
+      };
+    r->sub = nh.subscribe<M>(src, 100, [this, r, held, latched](const typename M::ConstPtr& m) {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (!connected()) {
+        ++dropped_;
+        if (latched) *held = m;
+        return;
+      }
+      if (r->period > 0) {
+        const ros::Time now = ros::Time::now();
+        if (!r->last.isZero() && (now - r->last).toSec() < r->period) return;
+        r->last = now;
+      }
+      r->pub.publish(m);
+      ++r->relayed;
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    relays_.push_back(r);
+  }
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    using Adder = std::function<void(const std::string&, const std::string&, bool, double)>;
+    const std::map<std::string, Adder> types{
+        {"hrov_msgs/Alert", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Alert>(a, b, l, p); }},
+        {"hrov_msgs/AlertResponse", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::AlertResponse>(a, b, l, p); }},
+        {"hrov_msgs/LogEntry", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::LogEntry>(a, b, l, p); }},
+        {"hrov_msgs/Mission", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Mission>(a, b, l, p); }},
+        {"hrov_msgs/ModeConfirmation", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ModeConfirmation>(a, b, l, p); }},
+        {"hrov_msgs/ModeRequest", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ModeRequest>(a, b, l, p); }},
+        {"hrov_msgs/NavState", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::NavState>(a, b, l, p); }},
+        {"hrov_msgs/OperationalMode", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::OperationalMode>(a, b, l, p); }},
+        {"hrov_msgs/References", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::References>(a, b, l, p); }},
+        {"hrov_msgs/SelectionStatus", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::SelectionStatus>(a, b, l, p); }},
+        {"hrov_msgs/TaskStatus", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::TaskStatus>(a, b, l, p); }},
+        {"hrov_msgs/Waypoint", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Waypoint>(a, b, l, p); }},
+        {"std_msgs/String", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::String>(a, b, l, p); }},
+    };
+    pnh.param("always_connected", always_, false);
+    std::vector<std::string> latched_v;
+    pnh.param("latched", latched_v, latched_v);
+    const std::set<std::string> latched(latched_v.begin(), latched_v.end());
+    std::map<std::string, double> throttle;
+    pnh.param("throttle_s", throttle, throttle);
+    for (const char* key : {"downlink", "uplink"}) {
+      XmlRpc::XmlRpcValue list;
+      if (!pnh.getParam(key, list)) continue;
+      if (list.getType() != XmlRpc::XmlRpcValue::TypeArray) fail(std::string(key) + " must be a list");
+      for (int i = 0; i < list.size(); ++i) {
+        XmlRpc::XmlRpcValue& e = list[i];
+        if (e.getType() != XmlRpc::XmlRpcValue::TypeArray || e.size() != 3 ||
+            e[0].getType() != XmlRpc::XmlRpcValue::TypeString || e[1].getType() != XmlRpc::XmlRpcValue::TypeString ||
+            e[2].getType() != XmlRpc::XmlRpcValue::TypeString)
+          fail(std::string(key) + "[" + std::to_string(i) + "] must be [from, to, type] (strings)");
+        const std::string src = e[0], dst = e[1], type = e[2];
+        const auto it = types.find(type);
+        if (it == types.end()) fail(std::string(key) + "[" + std::to_string(i) + "]: type '" + type + "' is not relayable");
+        const auto th = throttle.find(dst);
+        it->second(src, dst, latched.count(dst) > 0, th == throttle.end() ? 0.0 : th->second);
+      }
+    }
+    mode_sub_ = nh.subscribe("/hrov/mode", 10, &WiredLinkNodelet::onMode, this);
+    NODELET_INFO("wired_link: %zu topic pairs%s", relays_.size(), always_ ? " (always connected)" : "");
+  }
+
+  [[noreturn]] void fail(const std::string& what) {
+    NODELET_FATAL("wired_link: %s", what.c_str());
+    throw std::runtime_error("wired_link: " + what);
+  }
+
+  void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
+    std::lock_guard<std::mutex> lk(mu_);
+    const bool was = connected();
+    tethered_ = m->mode == hrov_msgs::OperationalMode::AUV_T || m->mode == hrov_msgs::OperationalMode::ROV_T;
+    if (was == connected()) return;
+    NODELET_INFO("wired_link: cable %s", connected() ? "connected" : "disconnected");
+    if (connected())
+      for (auto& r : relays_)
+        if (r->flush) r->flush();
+  }
+
+  bool connected() const { return always_ || tethered_; }
+
+  std::vector<std::shared_ptr<Relay>> relays_;
+  ros::Subscriber mode_sub_;
+  std::mutex mu_;  // the relays run on the manager's threads
+  bool tethered_ = false;
+  bool always_ = false;
+  unsigned long dropped_ = 0;
+};
+
+}  // namespace hrov_comms
+
+PLUGINLIB_EXPORT_CLASS(hrov_comms::WiredLinkNodelet, nodelet::Nodelet)

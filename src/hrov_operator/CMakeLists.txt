@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_operator)
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+catkin_install_python(PROGRAMS scripts/scripted_operator
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,0 +1,1 @@
+"""HROV operator station: scripted operator, console, teleop."""

@@ -1,0 +1,31 @@
+# Perception part of hrov_sim: worlds (meshes, moving obstacles, seabed grid), ray casting,
+# forward-looking sonar simulator, camera simulator, their tools and tests.
+# Included from CMakeLists.txt after hrov_sim_core and the nodelets are defined.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+target_sources(${PROJECT_NAME}_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/../src/core/mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/core/raycast.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/core/sonar_sim.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim.cpp)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Targets defined from here on (tools, tests) see the OpenCV headers too.
+include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS})
+
+foreach(tool render_sonar render_camera sonar_bench)
+  add_executable(${tool} ${CMAKE_CURRENT_LIST_DIR}/../src/tools/${tool}.cpp)
+  target_link_libraries(${tool} ${PROJECT_NAME}_core ${OpenCV_LIBS})
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(${PROJECT_NAME}_perception_test
+    ${CMAKE_CURRENT_LIST_DIR}/../test/sonar_world_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/../test/sonar_sim_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/../test/sonar_camera_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_perception_test ${PROJECT_NAME}_core ${OpenCV_LIBS} gtest_main)
+  target_compile_definitions(${PROJECT_NAME}_perception_test PRIVATE
+    HROV_SIM_WORLDS_DIR="${CMAKE_CURRENT_LIST_DIR}/../worlds")
+endif()
+target_compile_definitions(sonar_bench PRIVATE HROV_SIM_WORLDS_DIR="${CMAKE_CURRENT_LIST_DIR}/../worlds")

@@ -1,0 +1,59 @@
+// Ray casting of a World at one instant: analytic ray-primitive intersection (box, vertical
+// cylinder, sphere, vertical prism), BVH for meshes, flat or gridded seabed. The sea surface
+// (depth 0) is not a reflector. ROS-free. The Scene keeps a reference to the World: keep
+// the World alive while the Scene is used.
+#pragma once
+#include <Eigen/Dense>
+#include <vector>
+
+#include "hrov_sim/world.h"
+
+namespace hrov_sim {
+
+struct RayHit {
+  double t = 0.0;                                     // range along the unit direction, m
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   // unit, facing the ray origin
+  int object = -1;                                    // index in Scene::obstacles(), or kSeabed
+  static constexpr int kSeabed = -1;
+};
+
+class Scene {
+ public:
+  // Snapshot of the world at time t: static obstacles plus moving obstacles placed at t.
+  Scene(const World& world, double t);
+
+  // Closest hit of o + s d (d unit) for s in (0, tmax]. candidates: indices of primitives
+  // to test (nullptr: all); the seabed is always tested. hit->object is the obstacle index.
+  bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, RayHit* hit,
+                 const std::vector<int>* candidates = nullptr) const;
+  bool intersectPrimitive(int index, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
+                          Eigen::Vector3d* normal) const;
+  bool intersectSeabed(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
+                       Eigen::Vector3d* normal) const;
+
+  // Primitives: one per obstacle, except prisms with many edges, split into one wall per
+  // edge plus the two caps so that bounding-sphere culling stays tight on long curved walls.
+  int primitiveCount() const { return static_cast<int>(prims_.size()); }
+  int owner(int primitive) const { return prims_[primitive].owner; }
+  const Eigen::Vector3d& boundCenter(int primitive) const { return prims_[primitive].bc; }
+  double boundRadius(int primitive) const { return prims_[primitive].br; }
+  const World& world() const { return world_; }
+  const std::vector<Obstacle>& obstacles() const { return obs_; }
+  double reflectivity(int object) const;
+  Eigen::Vector3d color(int object) const;  // seabed: sand
+
+ private:
+  struct Primitive {
+    enum class Kind { kWhole, kWall, kCap } kind = Kind::kWhole;
+    int owner = 0;
+    int edge = 0;        // kWall: edge from vertex edge-1 (cyclic) to vertex edge
+    double depth = 0.0;  // kCap
+    Eigen::Vector3d bc = Eigen::Vector3d::Zero();
+    double br = 0.0;
+  };
+  const World& world_;
+  std::vector<Obstacle> obs_;
+  std::vector<Primitive> prims_;
+};
+
+}  // namespace hrov_sim

@@ -1,0 +1,57 @@
+// Camera simulator: geometry of a box in front, determinism, configuration errors.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "hrov_common/angles.h"
+#include "hrov_sim/camera_sim.h"
+
+using namespace hrov_sim;
+
+TEST(CameraSim, BoxInFrontChangesTheCentre) {
+  const CameraSimulator cam;
+  World open = World::loadString("name: c\nseabed: {depth_m: 30}\n");
+  World box = open;
+  Obstacle b;
+  b.name = "box";
+  b.type = Obstacle::Type::kBox;
+  b.center_ned = {6, 0, 20};
+  b.size = {1, 3, 3};
+  b.color = {0.9, 0.3, 0.2};
+  box.obstacles.push_back(b);
+  VehiclePose pose;
+  pose.position_ned = {0, 0, 20};
+  const cv::Mat a = cam.render(open, pose, 0, 1), c = cam.render(box, pose, 0, 1);
+  ASSERT_EQ(a.cols, 768);
+  ASSERT_EQ(a.rows, 492);
+  ASSERT_EQ(a.type(), CV_8UC3);
+  // The box (3 m wide at 5.5 m: about 30 deg of the 80 deg field) covers the image centre,
+  // but with the camera tilted 10 deg down the centre row is still on the box.
+  const cv::Rect centre(384 - 40, 246 - 40, 80, 80);
+  cv::Mat diff;
+  cv::absdiff(a(centre), c(centre), diff);
+  EXPECT_GT(cv::mean(diff)[0] + cv::mean(diff)[1] + cv::mean(diff)[2], 30.0);
+  // Far corners (outside the box) stay the same scene: background, up to exposure.
+  const cv::Rect corner(0, 0, 60, 40);
+  cv::absdiff(a(corner), c(corner), diff);
+  EXPECT_LT(cv::mean(diff)[1], 40.0);
+}
+
+TEST(CameraSim, DeterministicAndRealisticContent) {
+  const CameraSimulator cam;
+  const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/wreck_site.yaml");
+  VehiclePose pose;
+  pose.position_ned = {48, 28, 26};
+  pose.yaw = 35 * hrov::kDegToRad;
+  const cv::Mat a = cam.render(w, pose, 0, 5), b = cam.render(w, pose, 0, 5), c = cam.render(w, pose, 0, 6);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);
+  // Not flat: texture and objects give grey-level variance; the water's colour cast is blue-green.
+  cv::Scalar mean, sd;
+  cv::meanStdDev(a, mean, sd);
+  EXPECT_GT(sd[1], 8.0);
+  EXPECT_GT(mean[1], mean[2]);  // green > red (red attenuates fastest)
+  CameraConfig bad;
+  bad.hfov_deg = 0;
+  EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
+}

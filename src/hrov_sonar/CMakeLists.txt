@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_sonar)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  DEPENDS EIGEN3 OCTOMAP OpenCV YAML_CPP
+)
+
+include_directories(include SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
+                    ${OCTOMAP_INCLUDE_DIRS})
+
+# ROS-free core.
+add_library(${PROJECT_NAME}_core
+  src/core/config.cpp
+  src/core/detection.cpp
+  src/core/geometry.cpp
+  src/core/obstacle_map.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES} yaml-cpp)
+
+# Synthetic frames (test helper, also used by the benchmark and the Python agreement test).
+add_library(${PROJECT_NAME}_synthetic STATIC test/synthetic_frames.cpp)
+set_target_properties(${PROJECT_NAME}_synthetic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(${PROJECT_NAME}_synthetic ${OpenCV_LIBS})
+
+# Tools (rosrun hrov_sonar detect_obstacles ...).
+add_executable(detect_obstacles src/tools/detect_obstacles.cpp)
+target_link_libraries(detect_obstacles ${PROJECT_NAME}_core ${OpenCV_LIBS})
+add_executable(make_synthetic_frame src/tools/make_synthetic_frame.cpp)
+target_include_directories(make_synthetic_frame PRIVATE test)
+target_link_libraries(make_synthetic_frame ${PROJECT_NAME}_synthetic ${OpenCV_LIBS})
+
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS detect_obstacles make_synthetic_frame
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+catkin_install_python(PROGRAMS scripts/detect_skimage.py scripts/bench_detection.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(FILES scripts/sonar_paths.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(hrov_sonar_detection_test test/detection_test.cpp)
+  target_include_directories(hrov_sonar_detection_test PRIVATE test)
+  target_link_libraries(hrov_sonar_detection_test ${PROJECT_NAME}_core ${PROJECT_NAME}_synthetic
+                        ${OpenCV_LIBS})
+
+  catkin_add_gtest(hrov_sonar_config_test test/config_test.cpp)
+  target_compile_definitions(hrov_sonar_config_test PRIVATE
+    HROV_SONAR_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_link_libraries(hrov_sonar_config_test ${PROJECT_NAME}_core)
+
+  catkin_add_gtest(hrov_sonar_obstacle_map_test test/obstacle_map_test.cpp)
+  target_include_directories(hrov_sonar_obstacle_map_test PRIVATE test)
+  target_link_libraries(hrov_sonar_obstacle_map_test ${PROJECT_NAME}_core ${PROJECT_NAME}_synthetic
+                        ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES})
+
+  # The scikit-image agreement test runs under pytest from test/pytest.list (make test).
+endif()

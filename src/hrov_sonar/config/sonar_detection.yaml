@@ -1,0 +1,24 @@
+# hrov_sonar parameters (thesis section 6.2 / 7.1.3, thesis_tables.yaml section_6_2_detection).
+# Every key: meaning, unit, default. Loaded by the hrov_sonar nodelet (to be written).
+detection:
+  power_law_exponent: 1.3    # r of eq. (6.3) y = c x^r, skimage adjust_gamma "gamma" [-]. See README: the
+                             # thesis text "c = 1.3, r = 0.1" saturates the image; we use r = 1.3, c = 0.1.
+  power_law_gain: 0.1        # c of eq. (6.3), skimage adjust_gamma "gain" [-]
+  n20_area_px: 20            # regions with fewer pixels count in N20 (section 6.2.1) [px]
+  n20_max_count: 30          # improved Otsu walks on while N20 > this (Fig. 6.4) [-]
+  min_obstacle_area_px: 10   # obstacles are regions with more pixels than this (section 6.2.3) [px]
+  max_threshold_steps: 255   # bound on the improved-Otsu walk; beyond it the frame is reported as failed [-]
+sonar:
+  max_range_m: 60.0          # R of eq. (6.5) (section 6.1) [m]
+  fov_deg: 60.0              # horizontal field of view, column 0 = -fov/2 (section 6.1) [deg]
+  mount_offset_frd_m: [0.0, 0.0, 0.0]  # sonar origin in the body frame {B} (FRD) [m]; set per vehicle
+  mount_rpy_deg: [0.0, 0.0, 0.0]       # mount rotation {B} <- {S}, Z-Y-X [deg]
+octomap:
+  resolution_m: 0.5          # voxel edge [m]
+  prob_hit: 0.7              # P(occupied | hit) [-]
+  prob_miss: 0.4             # P(occupied | miss) [-]
+  clamping_min: 0.12         # lower clamping probability [-]
+  clamping_max: 0.97         # upper clamping probability [-]
+  occupancy_threshold: 0.5   # occupied if P > this [-]
+  clear_empty_beams: true    # clear beams without a hit up to max range
+  clear_beam_stride: 1       # clear every n-th empty beam (1 = all) [-]

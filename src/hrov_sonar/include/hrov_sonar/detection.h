@@ -1,0 +1,198 @@
+// Sonar obstacle detection: thesis section 6.2 (Fig. 6.4) as implemented with scikit-image
+// in section 7.1.3, re-implemented in C++ with a one-pass threshold search.
+//
+// Pipeline on a raw mono8 sonar image (one column per beam, see geometry.h):
+//  1. power-law transform, eq. (6.3) y = c x^r on [0, 1]-scaled grey levels, computed as
+//     skimage.exposure.adjust_gamma(image, gamma=r, gain=c) does for uint8 images
+//     (256-entry table, truncated to uint8). Defaults r = 1.3, c = 0.1 (see below).
+//  2. Otsu threshold of the transformed image with skimage.filters.threshold_otsu semantics
+//     for integer images (one bin per grey level between the image minimum and maximum;
+//     the returned level t means foreground = image > t).
+//  3. improved Otsu (Fig. 6.4): while N20 (number of 8-connected regions of image > t with
+//     fewer than 20 px) exceeds 30, move t to the next populated grey level; the search is
+//     bounded (max_threshold_steps, and it fails when the foreground becomes empty).
+//  4. connected components of image > t with full (8-neighbour) connectivity, which is
+//     skimage.measure.label's default for 2-D images (connectivity = ndim = 2).
+//  5. obstacles = regions with area > 10 px (section 6.2.3): centroid (row, col), area,
+//     distance eq. (6.5), bearing of the centroid column, left/right eq. (6.6).
+//
+// Power-law constants: section 7.1.3 says adjust_gamma() was called "with c = 1.3 and
+// r = 0.1", i.e. y = 1.3 x^0.1. Read literally that saturates every pixel above
+// (1/1.3)^10 = 7.3 % of full scale, so obstacles, seabed specks and much of the noise end at
+// grey level 255 and the N20 walk has nowhere to go. The positional call
+// adjust_gamma(image, 1.3, 0.1) means gamma = 1.3, gain = 0.1, which darkens the background
+// and separates obstacles from specks; we take that reading (measured on synthetic frames,
+// see README.md). Both constants stay configurable.
+//
+// The N20 walk does not relabel the image for every candidate threshold: pixels above the
+// Otsu level are added in descending grey-level order into a union-find forest, keeping the
+// number of components smaller than 20 px up to date, so one pass yields N20(t) for every
+// t >= Otsu (N20Counter below).
+#ifndef HROV_SONAR_DETECTION_H
+#define HROV_SONAR_DETECTION_H
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "hrov_sonar/geometry.h"
+
+namespace hrov_sonar {
+
+/// Detector parameters (thesis_tables.yaml section_6_2_detection).
+struct DetectorConfig {
+  double power_law_exponent = 1.3;  ///< r in eq. (6.3) (skimage "gamma")
+  double power_law_gain = 0.1;      ///< c in eq. (6.3) (skimage "gain")
+  int n20_area_px = 20;             ///< regions with area < this count in N20
+  int n20_max_count = 30;           ///< walk on while N20 > this
+  int min_obstacle_area_px = 10;    ///< obstacles have area > this (strictly)
+  int max_threshold_steps = 255;    ///< bound on the number of N20 walk steps
+  bool keep_obstacle_pixels = true; ///< fill Obstacle::pixels (needed by the OctoMap)
+
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+enum class DetectionStatus {
+  kOk = 0,                ///< threshold found (there may still be zero obstacles)
+  kEmptyImage,            ///< image has no pixels
+  kInvalidType,           ///< not a single-channel 8-bit image
+  kUniformImage,          ///< every pixel has the same transformed grey level
+  kThresholdSearchFailed  ///< N20 stayed > max before the foreground vanished / step bound
+};
+
+/// Short name of a status ("ok", "empty_image", ...).
+const char* toString(DetectionStatus status);
+
+enum class Side { kLeft, kRight };
+const char* toString(Side side);
+
+/// Pixel of the raw image (row = range sample, col = beam).
+struct PixelRC {
+  int row;
+  int col;
+};
+
+struct Obstacle {
+  double centroid_row = 0.0;  ///< mean row of the region's pixels
+  double centroid_col = 0.0;  ///< mean column
+  int area_px = 0;            ///< number of pixels
+  int min_row = 0, max_row = 0, min_col = 0, max_col = 0;  ///< bounding box (inclusive)
+  double distance_m = 0.0;    ///< eq. (6.5) of the centroid row
+  double bearing_rad = 0.0;   ///< azimuth of the centroid column
+  Side side = Side::kLeft;    ///< eq. (6.6)
+  bool has_world_position = false;
+  Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< eq. (6.4), set by localize()
+  std::vector<PixelRC> pixels;  ///< region pixels (if DetectorConfig::keep_obstacle_pixels)
+};
+
+struct DetectionResult {
+  DetectionStatus status = DetectionStatus::kEmptyImage;
+  std::string message;     ///< human-readable explanation when status != kOk
+  int rows = 0, cols = 0;  ///< image size
+  int otsu_threshold = -1; ///< Otsu level of the transformed image (-1 if not computed)
+  int threshold = -1;      ///< final level t (foreground = transformed > t)
+  int n20 = 0;             ///< N20 at the final threshold (see n20_is_lower_bound)
+  /// True only if the search failed at a threshold whose N20 was not built because its
+  /// isolated-pixel count already exceeded the limit: n20 is then that lower bound.
+  bool n20_is_lower_bound = false;
+  int threshold_steps = 0; ///< how many times the walk moved the threshold
+  int num_regions = 0;     ///< regions of transformed > threshold (any size)
+  std::vector<Obstacle> obstacles;  ///< sorted by increasing distance_m
+
+  bool ok() const { return status == DetectionStatus::kOk; }
+  /// Minimum obstacle distance (section 6.2.3: shown to the operator); +inf if none.
+  double closestDistance() const;
+};
+
+/// skimage.exposure.adjust_gamma lookup table for uint8: floor(min(255 gain (i/255)^gamma,
+/// 255)), eq. (6.3). Throws std::invalid_argument for negative / non-finite parameters.
+std::array<std::uint8_t, 256> powerLawLut(double exponent, double gain);
+
+/// Applies eq. (6.3) to a CV_8UC1 image (throws std::invalid_argument otherwise).
+cv::Mat applyPowerLaw(const cv::Mat& raw, double exponent, double gain);
+
+/// skimage.filters.threshold_otsu for an integer image given by its 256-bin histogram:
+/// bins span [min level, max level], returns the level t maximising the between-class
+/// variance of {<= t} and {> t}; returns the level itself when only one level is populated;
+/// -1 for an empty histogram.
+int otsuThreshold(const std::array<std::int64_t, 256>& histogram);
+
+/// One-pass N20 counts. After compute(image, t_min), count(t) is the number of 8-connected
+/// components of {image > t} with fewer than small_area_px pixels, for every t in
+/// [exactFrom(), 255] (count(255) = 0). Reuses its buffers between calls; not thread-safe.
+///
+/// With prune_above >= 0 the thresholds whose number of isolated foreground pixels (a lower
+/// bound of N20, isolatedCount()) already exceeds prune_above are not built: exactFrom() is
+/// then the lowest t >= t_min with isolatedCount(t) <= prune_above. The improved-Otsu walk
+/// only needs to know that N20 > 30 there, and those low levels hold most of the pixels.
+class N20Counter {
+ public:
+  explicit N20Counter(int small_area_px = 20) : small_area_(small_area_px) {}
+  /// image: CV_8UC1 (throws std::invalid_argument otherwise). t_min in [-1, 255].
+  void compute(const cv::Mat& image, int t_min, int prune_above = -1);
+  /// Exact N20(t), t in [exactFrom(), 255]; throws std::out_of_range otherwise.
+  int count(int t) const;
+  /// Isolated (one-pixel) components of {image > t}, t in [tMin(), 255]; <= count(t).
+  int isolatedCount(int t) const;
+  /// N20(t) > limit, for any t >= tMin() (true below exactFrom() when pruning with
+  /// prune_above <= limit).
+  bool exceeds(int t, int limit) const;
+  int tMin() const { return t_min_; }
+  int exactFrom() const { return exact_from_; }
+
+ private:
+  friend class ObstacleDetector;
+  // hist: histogram of image if already known (saves one pass), else nullptr.
+  void computeImpl(const cv::Mat& image, int t_min, const std::array<std::int64_t, 256>* hist,
+                   int prune_above);
+  std::int32_t find(std::int32_t i);
+  int small_area_;
+  int t_min_ = 255;
+  int exact_from_ = 255;
+  int rows_ = 0, cols_ = 0, stride_ = 0;  // the forest lives on a grid padded by 1 px
+  std::array<int, 257> counts_{};   // counts_[t + 1] for t in [-1, 255]
+  std::array<int, 257> lower_{};    // isolated-pixel counts, same indexing
+  cv::Mat padded_;                  // image with a 1-px zero border
+  std::vector<std::uint8_t> nbr_max_, flags_;  // per-row scratch of the isolated-pixel pass
+  // Per padded pixel: 0 = not in the foreground, < 0 = root of a tree of -value pixels,
+  // > 0 = parent index. Index 0 is a border pixel and never in the foreground.
+  std::vector<std::int32_t> parent_;
+  std::vector<std::int32_t> order_;   // foreground padded indices, descending grey level
+  std::array<std::int32_t, 257> level_start_{};  // order_ offset of each level's bucket
+};
+
+/// The detector. Holds work buffers reused between frames: use one instance per thread.
+class ObstacleDetector {
+ public:
+  /// Throws std::invalid_argument if the configuration is invalid.
+  explicit ObstacleDetector(const DetectorConfig& config = DetectorConfig());
+
+  const DetectorConfig& config() const { return config_; }
+
+  /// Runs steps 1-5 on a raw image. max_range_m is R of eq. (6.5), fov_rad the horizontal
+  /// field of view. Never throws on bad images: the status says what was wrong.
+  DetectionResult detect(const cv::Mat& raw, double max_range_m = 60.0,
+                         double fov_rad = 60.0 * 3.14159265358979323846 / 180.0);
+
+  /// Fills Obstacle::position_ned of every obstacle, eq. (6.4), from the vehicle pose at the
+  /// ping time and the sonar mount.
+  static void localize(DetectionResult& result, const VehiclePose& vehicle,
+                       const SonarMount& mount);
+
+ private:
+  DetectorConfig config_;
+  std::array<std::uint8_t, 256> lut_;
+  cv::Mat transformed_;
+  N20Counter counter_;
+  std::vector<std::int32_t> label_;  // per foreground pixel root -> region index
+};
+
+}  // namespace hrov_sonar
+
+#endif  // HROV_SONAR_DETECTION_H

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hrov_sonar</name>
+  <version>0.1.0</version>
+  <description>
+    Forward-looking sonar obstacle detection (thesis section 6.2 / 7.1.3: power-law
+    transform, improved Otsu method, connected components, localisation) and an OctoMap
+    of the detected obstacles. ROS-free core library plus command-line tools.
+  </description>
+  <maintainer email="hrov@example.org">HROV team</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>octomap</depend>
+  <depend>yaml-cpp</depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-skimage</test_depend>
+  <test_depend>python3-numpy</test_depend>
+</package>

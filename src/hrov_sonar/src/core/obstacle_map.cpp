@@ -1,0 +1,239 @@
+#include "hrov_sonar/obstacle_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <octomap/OcTree.h>
+
+namespace hrov_sonar {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+octomap::point3d toOcto(const Eigen::Vector3d& p) {
+  return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                          static_cast<float>(p.z()));
+}
+
+double wrapPi(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+// Calls f(centre) for every resolution-sized cell of a (possibly pruned) leaf.
+template <typename F>
+void forEachCell(const octomap::point3d& centre, double leaf_size, double res, F&& f) {
+  const int n = std::max(1, static_cast<int>(std::lround(leaf_size / res)));
+  if (n == 1) {
+    f(Eigen::Vector3d(centre.x(), centre.y(), centre.z()));
+    return;
+  }
+  const double start = -0.5 * leaf_size + 0.5 * res;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        f(Eigen::Vector3d(centre.x() + start + i * res, centre.y() + start + j * res,
+                          centre.z() + start + k * res));
+}
+
+}  // namespace
+
+void ObstacleMapConfig::validate() const {
+  auto prob = [](double v, const char* name) {
+    if (!(v > 0.0 && v < 1.0))
+      throw std::invalid_argument(std::string("ObstacleMapConfig.") + name +
+                                  " must be in (0, 1), got " + std::to_string(v));
+  };
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
+    throw std::invalid_argument("ObstacleMapConfig.resolution_m must be finite and > 0, got " +
+                                std::to_string(resolution_m));
+  prob(prob_hit, "prob_hit");
+  prob(prob_miss, "prob_miss");
+  prob(clamping_min, "clamping_min");
+  prob(clamping_max, "clamping_max");
+  prob(occupancy_threshold, "occupancy_threshold");
+  if (prob_hit <= 0.5)
+    throw std::invalid_argument("ObstacleMapConfig.prob_hit must be > 0.5 (a hit must raise "
+                                "the occupancy), got " + std::to_string(prob_hit));
+  if (prob_miss >= 0.5)
+    throw std::invalid_argument("ObstacleMapConfig.prob_miss must be < 0.5 (a miss must lower "
+                                "the occupancy), got " + std::to_string(prob_miss));
+  if (clamping_min >= clamping_max)
+    throw std::invalid_argument("ObstacleMapConfig.clamping_min must be < clamping_max");
+  if (occupancy_threshold <= clamping_min || occupancy_threshold >= clamping_max)
+    throw std::invalid_argument(
+        "ObstacleMapConfig.occupancy_threshold must lie between clamping_min and clamping_max");
+  if (clear_beam_stride < 1)
+    throw std::invalid_argument("ObstacleMapConfig.clear_beam_stride must be >= 1, got " +
+                                std::to_string(clear_beam_stride));
+}
+
+SonarScan scanFromDetection(const DetectionResult& result, const SonarImageGeometry& g) {
+  g.validate();
+  if (result.rows != 0 && (result.rows != g.height || result.cols != g.width))
+    throw std::invalid_argument("scanFromDetection: geometry " + std::to_string(g.height) + "x" +
+                                std::to_string(g.width) + " does not match the detection's " +
+                                std::to_string(result.rows) + "x" +
+                                std::to_string(result.cols) + " image");
+  SonarScan scan;
+  scan.max_range_m = g.max_range_m;
+  scan.beams.resize(static_cast<std::size_t>(g.width));
+  for (int c = 0; c < g.width; ++c) scan.beams[static_cast<std::size_t>(c)].bearing_rad = g.colToBearing(c);
+  for (const auto& o : result.obstacles) {
+    if (o.area_px > 0 && o.pixels.empty())
+      throw std::invalid_argument("scanFromDetection: obstacles carry no pixels; enable "
+                                  "DetectorConfig::keep_obstacle_pixels");
+    for (const auto& px : o.pixels) {
+      if (px.col < 0 || px.col >= g.width || px.row < 0 || px.row >= g.height)
+        throw std::invalid_argument("scanFromDetection: obstacle pixel outside the image");
+      scan.beams[static_cast<std::size_t>(px.col)].hit_ranges_m.push_back(g.rowToRange(px.row));
+    }
+  }
+  return scan;
+}
+
+ObstacleMap::ObstacleMap(const ObstacleMapConfig& config) : config_(config) {
+  config_.validate();
+  tree_ = std::make_unique<octomap::OcTree>(config_.resolution_m);
+  tree_->setProbHit(config_.prob_hit);
+  tree_->setProbMiss(config_.prob_miss);
+  tree_->setClampingThresMin(config_.clamping_min);
+  tree_->setClampingThresMax(config_.clamping_max);
+  tree_->setOccupancyThres(config_.occupancy_threshold);
+}
+
+ObstacleMap::~ObstacleMap() = default;
+
+ScanInsertStats ObstacleMap::insertScan(const SonarScan& scan,
+                                        const Eigen::Isometry3d& world_T_sonar) {
+  if (!(scan.max_range_m > 0.0) || !std::isfinite(scan.max_range_m))
+    throw std::invalid_argument("ObstacleMap::insertScan: max_range_m must be finite and > 0");
+  if (!world_T_sonar.matrix().allFinite())
+    throw std::invalid_argument("ObstacleMap::insertScan: sonar pose is not finite");
+  const octomap::point3d origin = toOcto(world_T_sonar.translation());
+  octomap::KeySet free_cells, occupied_cells;
+  octomap::KeyRay ray;
+  ScanInsertStats stats;
+  for (std::size_t b = 0; b < scan.beams.size(); ++b) {
+    const SonarBeam& beam = scan.beams[b];
+    if (!std::isfinite(beam.bearing_rad))
+      throw std::invalid_argument("ObstacleMap::insertScan: beam bearing is not finite");
+    double first = std::numeric_limits<double>::infinity();
+    bool any = false;
+    for (double r : beam.hit_ranges_m) {
+      if (!std::isfinite(r) || r < 0.0 || r > scan.max_range_m) continue;
+      any = true;
+      first = std::min(first, r);
+      // Eq. (6.2): the pixel lies on the sonar plane phi = 0.
+      octomap::OcTreeKey key;
+      if (tree_->coordToKeyChecked(toOcto(world_T_sonar * sonarPlanePoint(r, beam.bearing_rad)),
+                                   key))
+        occupied_cells.insert(key);
+    }
+    if (any) ++stats.beams_with_hits;
+    const bool clear = any || (config_.clear_empty_beams &&
+                               b % static_cast<std::size_t>(config_.clear_beam_stride) == 0);
+    if (!clear) continue;
+    const double clear_to = any ? first : scan.max_range_m;
+    const octomap::point3d end = toOcto(world_T_sonar * sonarPlanePoint(clear_to, beam.bearing_rad));
+    if (tree_->computeRayKeys(origin, end, ray))  // end voxel excluded
+      free_cells.insert(ray.begin(), ray.end());
+  }
+  for (const auto& k : occupied_cells) free_cells.erase(k);  // occupied wins
+  for (const auto& k : free_cells) tree_->updateNode(k, false, true);
+  for (const auto& k : occupied_cells) tree_->updateNode(k, true, true);
+  tree_->updateInnerOccupancy();
+  stats.hit_voxels = occupied_cells.size();
+  stats.miss_voxels = free_cells.size();
+  return stats;
+}
+
+ScanInsertStats ObstacleMap::insertDetection(const DetectionResult& result,
+                                             const SonarImageGeometry& geometry,
+                                             const VehiclePose& vehicle,
+                                             const SonarMount& mount) {
+  return insertScan(scanFromDetection(result, geometry), sonarPoseInWorld(vehicle, mount));
+}
+
+std::vector<Eigen::Vector3d> ObstacleMap::occupiedVoxelCentres() const {
+  std::vector<Eigen::Vector3d> out;
+  const double res = tree_->getResolution();
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    forEachCell(it.getCoordinate(), it.getSize(), res,
+                [&](const Eigen::Vector3d& c) { out.push_back(c); });
+  }
+  return out;
+}
+
+std::optional<double> ObstacleMap::occupancy(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) throw std::invalid_argument("ObstacleMap::occupancy: point is not finite");
+  const octomap::OcTreeNode* n = tree_->search(toOcto(p));
+  if (n == nullptr) return std::nullopt;
+  return n->getOccupancy();
+}
+
+bool ObstacleMap::isOccupied(const Eigen::Vector3d& p) const {
+  const auto o = occupancy(p);
+  return o.has_value() && *o > tree_->getOccupancyThres();
+}
+
+SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading,
+                                      const SectorQuery& q) const {
+  if (!pos.allFinite() || !std::isfinite(heading))
+    throw std::invalid_argument("ObstacleMap::querySector: pose is not finite");
+  if (!(q.range_max_m > q.range_min_m) || q.range_min_m < 0.0 || !std::isfinite(q.range_max_m))
+    throw std::invalid_argument("ObstacleMap::querySector: need 0 <= range_min_m < range_max_m");
+  if (!(q.bearing_max_rad >= q.bearing_min_rad) || !std::isfinite(q.bearing_min_rad) ||
+      !std::isfinite(q.bearing_max_rad))
+    throw std::invalid_argument("ObstacleMap::querySector: need bearing_min_rad <= bearing_max_rad");
+  if (!(q.half_height_m >= 0.0))
+    throw std::invalid_argument("ObstacleMap::querySector: half_height_m must be >= 0");
+  SectorResult out;
+  const double res = tree_->getResolution();
+  const double hz = q.half_height_m + 0.5 * res;
+  const double rmax = q.range_max_m + res;
+  const octomap::point3d bmin(static_cast<float>(pos.x() - rmax), static_cast<float>(pos.y() - rmax),
+                              static_cast<float>(pos.z() - hz));
+  const octomap::point3d bmax(static_cast<float>(pos.x() + rmax), static_cast<float>(pos.y() + rmax),
+                              static_cast<float>(pos.z() + hz));
+  const bool full_circle = q.bearing_max_rad - q.bearing_min_rad >= 2.0 * kPi;
+  const double mid = 0.5 * (q.bearing_min_rad + q.bearing_max_rad);
+  const double half = 0.5 * (q.bearing_max_rad - q.bearing_min_rad);
+  for (auto it = tree_->begin_leafs_bbx(bmin, bmax), end = tree_->end_leafs_bbx(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    forEachCell(it.getCoordinate(), it.getSize(), res, [&](const Eigen::Vector3d& c) {
+      if (std::abs(c.z() - pos.z()) > hz) return;
+      const double dx = c.x() - pos.x(), dy = c.y() - pos.y();
+      const double range = std::hypot(dx, dy);
+      if (range < q.range_min_m || range > q.range_max_m) return;
+      const double bearing = wrapPi(std::atan2(dy, dx) - heading);  // NED: + to starboard
+      if (!full_circle && std::abs(wrapPi(bearing - mid)) > half) return;
+      ++out.occupied_voxels;
+      if (!out.has_closest || range < out.closest_range_m) {
+        out.has_closest = true;
+        out.closest_range_m = range;
+        out.closest_bearing_rad = bearing;
+        out.closest_ned = c;
+      }
+    });
+  }
+  return out;
+}
+
+void ObstacleMap::saveBinary(const std::string& path) const {
+  if (path.empty()) throw std::runtime_error("ObstacleMap::saveBinary: empty file name");
+  // writeBinary is non-const in OctoMap (it prunes a copy of the tree first).
+  octomap::OcTree copy(*tree_);
+  if (!copy.writeBinary(path))
+    throw std::runtime_error("ObstacleMap::saveBinary: cannot write '" + path + "'");
+}
+
+void ObstacleMap::clear() { tree_->clear(); }
+
+std::size_t ObstacleMap::numLeaves() const { return tree_->getNumLeafNodes(); }
+
+}  // namespace hrov_sonar

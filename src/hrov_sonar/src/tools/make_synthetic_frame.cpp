@@ -1,0 +1,81 @@
+// make_synthetic_frame OUT.png [--seed N] [--rows H] [--cols W] [--blobs N] [--specks N]
+//                      [--truth TRUTH.json]
+// Writes a deterministic synthetic raw sonar frame (test/synthetic_frames.h) for the Python
+// agreement test and the benchmark. Exit 2 on bad arguments or when OUT cannot be written.
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "synthetic_frames.h"
+
+int main(int argc, char** argv) {
+  std::string out, truth;
+  hrov_sonar::test::SyntheticFrameSpec spec;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto intArg = [&](int& dst) {
+      if (i + 1 >= argc) {
+        std::cerr << "make_synthetic_frame: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || v < 0 || v > 100000) {
+        std::cerr << "make_synthetic_frame: bad value for " << a << "\n";
+        std::exit(2);
+      }
+      dst = static_cast<int>(v);
+    };
+    int tmp = 0;
+    if (a == "--seed") {
+      intArg(tmp);
+      spec.seed = static_cast<std::uint32_t>(tmp);
+    } else if (a == "--rows") {
+      intArg(spec.rows);
+    } else if (a == "--cols") {
+      intArg(spec.cols);
+    } else if (a == "--blobs") {
+      intArg(spec.num_blobs);
+    } else if (a == "--specks") {
+      intArg(spec.num_specks);
+    } else if (a == "--truth") {
+      if (i + 1 >= argc) {
+        std::cerr << "make_synthetic_frame: --truth needs a file name\n";
+        return 2;
+      }
+      truth = argv[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "make_synthetic_frame: unknown option " << a << "\n";
+      return 2;
+    } else {
+      out = a;
+    }
+  }
+  if (out.empty()) {
+    std::cerr << "usage: make_synthetic_frame OUT.png [--seed N] [--rows H] [--cols W] "
+                 "[--blobs N] [--specks N] [--truth TRUTH.json]\n";
+    return 2;
+  }
+  try {
+    const auto frame = hrov_sonar::test::makeSyntheticFrame(spec);
+    if (!cv::imwrite(out, frame.image)) {
+      std::cerr << "make_synthetic_frame: cannot write " << out << "\n";
+      return 2;
+    }
+    if (!truth.empty()) {
+      std::ofstream f(truth);
+      f << hrov_sonar::test::blobsToJson(frame) << "\n";
+      if (!f) {
+        std::cerr << "make_synthetic_frame: cannot write " << truth << "\n";
+        return 2;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "make_synthetic_frame: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,46 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hrov_sonar/config.h"
+
+using namespace hrov_sonar;
+
+TEST(Config, ShippedFileLoadsWithThesisValues) {
+  const auto c = loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection.yaml");
+  EXPECT_DOUBLE_EQ(c.detection.power_law_exponent, 1.3);  // thesis_tables.yaml
+  EXPECT_DOUBLE_EQ(c.detection.power_law_gain, 0.1);
+  EXPECT_EQ(c.detection.n20_area_px, 20);
+  EXPECT_EQ(c.detection.n20_max_count, 30);
+  EXPECT_EQ(c.detection.min_obstacle_area_px, 10);
+  EXPECT_DOUBLE_EQ(c.max_range_m, 60.0);
+  EXPECT_NEAR(c.fov_rad, 60.0 * M_PI / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.octomap.resolution_m, 0.5);
+  EXPECT_NO_THROW(ObstacleDetector{c.detection});
+  EXPECT_NO_THROW(ObstacleMap{c.octomap});
+}
+
+TEST(Config, RefusesTyposBadTypesAndBadValues) {
+  EXPECT_THROW(parseSonarConfig("detection: {power_law_gian: 0.1}"), std::invalid_argument);
+  EXPECT_THROW(parseSonarConfig("detections: {}"), std::invalid_argument);
+  EXPECT_THROW(parseSonarConfig("detection: {n20_area_px: twenty}"), std::invalid_argument);
+  EXPECT_THROW(parseSonarConfig("octomap: {prob_hit: 0.3}"), std::invalid_argument);
+  EXPECT_THROW(parseSonarConfig("sonar: {mount_offset_frd_m: [1, 2]}"), std::invalid_argument);
+  EXPECT_THROW(parseSonarConfig("sonar: {max_range_m: -5}"), std::invalid_argument);
+  EXPECT_THROW(parseSonarConfig("detection: [1, 2"), std::invalid_argument);
+  EXPECT_THROW(loadSonarConfig("/nonexistent/sonar.yaml"), std::runtime_error);
+  try {
+    parseSonarConfig("octomap: {resolution: 0.5}");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("octomap.resolution"), std::string::npos);
+  }
+  const auto c = parseSonarConfig("sonar: {mount_rpy_deg: [0, -10, 0]}\n");
+  EXPECT_NEAR(c.mount.pitch, -10.0 * M_PI / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.detection.power_law_exponent, 1.3);  // default kept
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,405 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+#include "hrov_sonar/detection.h"
+#include "hrov_sonar/geometry.h"
+#include "synthetic_frames.h"
+
+using namespace hrov_sonar;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// Brute force: label {image > t} with OpenCV (8-connectivity) and count small components.
+int bruteForceN20(const cv::Mat& img, int t, int small_area) {
+  cv::Mat bin = img > t;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(bin, labels, stats, centroids, 8, CV_32S);
+  int small = 0;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < small_area) ++small;
+  return small;
+}
+
+// Otsu by direct evaluation of the between-class variance (different arithmetic from the
+// cumulative-sum implementation under test).
+int directOtsu(const std::array<std::int64_t, 256>& h) {
+  int lo = 0, hi = 255;
+  while (h[lo] == 0) ++lo;
+  while (h[hi] == 0) --hi;
+  if (lo == hi) return lo;
+  double best = -1;
+  int arg = lo;
+  for (int t = lo; t < hi; ++t) {
+    double w0 = 0, w1 = 0, s0 = 0, s1 = 0;
+    for (int i = lo; i <= hi; ++i) {
+      if (i <= t) {
+        w0 += h[i];
+        s0 += h[i] * static_cast<double>(i);
+      } else {
+        w1 += h[i];
+        s1 += h[i] * static_cast<double>(i);
+      }
+    }
+    const double v = w0 * w1 * std::pow(s0 / w0 - s1 / w1, 2);
+    if (v > best * (1 + 1e-12)) {
+      best = v;
+      arg = t;
+    }
+  }
+  return arg;
+}
+
+test::SyntheticFrame frame(std::uint32_t seed, int rows = 600, int cols = 512) {
+  test::SyntheticFrameSpec spec;
+  spec.seed = seed;
+  spec.rows = rows;
+  spec.cols = cols;
+  return test::makeSyntheticFrame(spec);
+}
+
+}  // namespace
+
+TEST(PowerLaw, DefaultLutMatchesFormulaAndIsMonotone) {
+  const auto lut = powerLawLut(1.3, 0.1);
+  EXPECT_EQ(lut[0], 0);
+  EXPECT_EQ(lut[255], 25);  // floor(255 * 0.1 * 1^1.3) = floor(25.5)
+  for (int i = 1; i < 256; ++i) {
+    EXPECT_LE(lut[i - 1], lut[i]);
+    EXPECT_EQ(lut[i], static_cast<int>(25.5 * std::pow(i / 255.0, 1.3) + 1e-9)) << i;
+  }
+}
+
+TEST(PowerLaw, LiteralThesisReadingSaturatesAboveSevenPercent) {
+  // y = 1.3 x^0.1 saturates for x >= (1/1.3)^10 = 0.0725, i.e. raw level >= 19.
+  const auto lut = powerLawLut(0.1, 1.3);
+  for (int i = 19; i < 256; ++i) EXPECT_EQ(lut[i], 255) << i;
+  EXPECT_LT(lut[18], 255);
+}
+
+TEST(PowerLaw, RejectsBadParameters) {
+  EXPECT_THROW(powerLawLut(-1.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(powerLawLut(1.3, NAN), std::invalid_argument);
+  EXPECT_THROW(applyPowerLaw(cv::Mat(4, 4, CV_16UC1, cv::Scalar(0)), 1.3, 0.1),
+               std::invalid_argument);
+  DetectorConfig c;
+  c.power_law_gain = 0.0;
+  EXPECT_THROW(ObstacleDetector{c}, std::invalid_argument);
+  c = DetectorConfig();
+  c.n20_area_px = 0;
+  EXPECT_THROW(ObstacleDetector{c}, std::invalid_argument);
+}
+
+TEST(Otsu, MatchesDirectEvaluationOnRandomHistograms) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<std::int64_t, 256> h{};
+    const int lo = static_cast<int>(rng() % 100), hi = lo + 1 + static_cast<int>(rng() % 150);
+    for (int i = lo; i <= hi; ++i) h[i] = (rng() % 3 == 0) ? 0 : static_cast<std::int64_t>(rng() % 5000);
+    h[lo] = 1 + rng() % 100;
+    h[hi] = 1 + rng() % 100;
+    EXPECT_EQ(otsuThreshold(h), directOtsu(h)) << "trial " << trial;
+  }
+}
+
+TEST(Otsu, EdgeCases) {
+  std::array<std::int64_t, 256> h{};
+  EXPECT_EQ(otsuThreshold(h), -1);
+  h[42] = 10;
+  EXPECT_EQ(otsuThreshold(h), 42);  // uniform image: its own value
+  h[200] = 10;
+  EXPECT_EQ(otsuThreshold(h), 42);  // two levels: the lower one
+}
+
+TEST(N20Counter, OnePassEqualsBruteForceRelabelling) {
+  struct Case { int rows, cols, levels; std::uint32_t seed; int t_min; };
+  const Case cases[] = {{40, 50, 8, 1, -1}, {64, 64, 16, 2, 3},   {31, 77, 4, 3, 0},
+                        {90, 33, 30, 4, 10}, {1, 200, 6, 5, -1},  {200, 1, 6, 6, -1},
+                        {50, 50, 2, 7, -1},  {120, 90, 64, 8, 20}};
+  N20Counter counter(20);
+  for (const auto& k : cases) {
+    const cv::Mat img = test::makeRandomLevelImage(k.rows, k.cols, k.levels, k.seed);
+    counter.compute(img, k.t_min);
+    for (int t = k.t_min; t <= 255; ++t)
+      ASSERT_EQ(counter.count(t), bruteForceN20(img, t, 20))
+          << "seed " << k.seed << " t " << t;
+  }
+  // Other small-area bounds, and a reused counter on a different size.
+  for (int s : {1, 2, 5, 50}) {
+    N20Counter c2(s);
+    const cv::Mat img = test::makeRandomLevelImage(70, 45, 12, 100 + s);
+    c2.compute(img, -1);
+    for (int t = -1; t <= 12; ++t) ASSERT_EQ(c2.count(t), bruteForceN20(img, t, s)) << s;
+  }
+  EXPECT_THROW(counter.count(-1), std::out_of_range);  // last t_min was 20
+  EXPECT_THROW(counter.compute(cv::Mat(3, 3, CV_8UC3), 0), std::invalid_argument);
+}
+
+TEST(N20Counter, PrunedCountsAreExactAboveTheBoundAndBoundedBelow) {
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    const cv::Mat img = test::makeRandomLevelImage(80, 70, 10, 200 + seed);
+    for (int prune : {0, 5, 30}) {
+      N20Counter counter(20);
+      counter.compute(img, 0, prune);
+      ASSERT_GE(counter.exactFrom(), 0);
+      for (int t = 0; t <= 255; ++t) {
+        const int truth = bruteForceN20(img, t, 20);
+        EXPECT_LE(counter.isolatedCount(t), truth) << "t " << t;
+        if (t < counter.exactFrom()) {
+          EXPECT_GT(counter.isolatedCount(t), prune);
+          EXPECT_TRUE(counter.exceeds(t, prune));
+          EXPECT_THROW(counter.count(t), std::out_of_range);
+        } else {
+          ASSERT_EQ(counter.count(t), truth) << "seed " << seed << " t " << t;
+        }
+      }
+      if (counter.exactFrom() > 0) {
+        EXPECT_THROW(counter.exceeds(0, counter.isolatedCount(0) + 1), std::logic_error);
+      }
+    }
+  }
+}
+
+TEST(N20Counter, SyntheticFrameEqualsBruteForce) {
+  const auto f = frame(11);
+  const cv::Mat tr = applyPowerLaw(f.image, 1.3, 0.1);
+  N20Counter counter(20);
+  counter.compute(tr, 0);
+  for (int t = 0; t <= 26; ++t) ASSERT_EQ(counter.count(t), bruteForceN20(tr, t, 20)) << t;
+}
+
+TEST(Detector, SpecksRejectedBlobsKeptOnSyntheticFrames) {
+  ObstacleDetector det;
+  for (std::uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    const auto f = frame(seed);
+    const auto res = det.detect(f.image, 60.0);
+    ASSERT_EQ(res.status, DetectionStatus::kOk) << res.message;
+    EXPECT_LE(res.n20, 30);
+    EXPECT_GT(res.threshold_steps, 0) << "the N20 walk should have been needed";
+    ASSERT_EQ(res.obstacles.size(), f.blobs.size()) << "seed " << seed;
+    for (const auto& b : f.blobs) {
+      int matches = 0;
+      for (const auto& o : res.obstacles) {
+        if (std::abs(o.centroid_row - b.row) < 1.5 && std::abs(o.centroid_col - b.col) < 1.5) {
+          ++matches;
+          const double area = kPi * b.half_rows * b.half_cols;
+          EXPECT_GT(o.area_px, 0.7 * area);
+          EXPECT_LT(o.area_px, 1.6 * area);
+        }
+      }
+      EXPECT_EQ(matches, 1) << "blob at " << b.row << "," << b.col << " seed " << seed;
+    }
+  }
+}
+
+TEST(Detector, PlainOtsuKeepsSpecks) {
+  // Without the N20 walk (conventional Otsu) the seabed specks become obstacles or at least
+  // many small regions: the improved method is what removes them.
+  DetectorConfig c;
+  c.max_threshold_steps = 0;
+  ObstacleDetector det(c);
+  const auto f = frame(3);
+  const auto res = det.detect(f.image, 60.0);
+  EXPECT_EQ(res.status, DetectionStatus::kThresholdSearchFailed);
+  EXPECT_GT(res.n20, 30);
+}
+
+TEST(Detector, LabellingMatchesOpenCvAtFinalThreshold) {
+  ObstacleDetector det;
+  const auto f = frame(21);
+  const auto res = det.detect(f.image, 60.0);
+  ASSERT_TRUE(res.ok());
+  const cv::Mat bin = applyPowerLaw(f.image, 1.3, 0.1) > res.threshold;
+  cv::Mat labels, stats, cent;
+  const int n = cv::connectedComponentsWithStats(bin, labels, stats, cent, 8, CV_32S);
+  EXPECT_EQ(res.num_regions, n - 1);
+  std::size_t big = 0;
+  for (int i = 1; i < n; ++i) {
+    if (stats.at<int>(i, cv::CC_STAT_AREA) <= 10) continue;
+    ++big;
+    bool found = false;
+    for (const auto& o : res.obstacles) {
+      if (o.area_px == stats.at<int>(i, cv::CC_STAT_AREA) &&
+          std::abs(o.centroid_col - cent.at<double>(i, 0)) < 1e-9 &&
+          std::abs(o.centroid_row - cent.at<double>(i, 1)) < 1e-9) {
+        found = true;
+        EXPECT_EQ(static_cast<int>(o.pixels.size()), o.area_px);
+        EXPECT_EQ(o.min_col, stats.at<int>(i, cv::CC_STAT_LEFT));
+        EXPECT_EQ(o.min_row, stats.at<int>(i, cv::CC_STAT_TOP));
+      }
+    }
+    EXPECT_TRUE(found) << "component " << i;
+  }
+  EXPECT_EQ(big, res.obstacles.size());
+}
+
+TEST(Detector, DistanceBearingAndSide) {
+  // One bright blob at a known pixel position in an otherwise dark image with a few specks.
+  const int rows = 480, cols = 512;
+  cv::Mat img(rows, cols, CV_8UC1, cv::Scalar(2));
+  cv::circle(img, cv::Point(100, 240), 6, cv::Scalar(250), cv::FILLED);  // col 100, row 240
+  cv::circle(img, cv::Point(400, 120), 5, cv::Scalar(250), cv::FILLED);  // col 400, row 120
+  ObstacleDetector det;
+  const auto res = det.detect(img, 60.0);
+  ASSERT_TRUE(res.ok()) << res.message;
+  ASSERT_EQ(res.obstacles.size(), 2u);
+  const Obstacle& near = res.obstacles[0];  // sorted by distance
+  const Obstacle& far = res.obstacles[1];
+  EXPECT_NEAR(near.centroid_row, 120.0, 1e-9);
+  EXPECT_NEAR(near.centroid_col, 400.0, 1e-9);
+  EXPECT_NEAR(near.distance_m, 120.0 * 60.0 / rows, 1e-9);  // eq. (6.5)
+  EXPECT_NEAR(near.bearing_rad, (400.0 - 256.0) * 60.0 / 512.0 * kDeg, 1e-9);
+  EXPECT_EQ(near.side, Side::kRight);
+  EXPECT_NEAR(far.distance_m, 30.0, 1e-9);
+  EXPECT_NEAR(far.bearing_rad, (100.0 - 256.0) * 60.0 / 512.0 * kDeg, 1e-9);
+  EXPECT_EQ(far.side, Side::kLeft);
+  EXPECT_DOUBLE_EQ(res.closestDistance(), near.distance_m);
+  // Range scales with --range.
+  const auto res30 = det.detect(img, 30.0);
+  ASSERT_EQ(res30.obstacles.size(), 2u);
+  EXPECT_NEAR(res30.obstacles[0].distance_m, 7.5, 1e-9);
+}
+
+TEST(Geometry, ColumnsAndRowsFollowSection61) {
+  SonarImageGeometry g;
+  g.width = 512;
+  g.height = 2392;
+  EXPECT_NEAR(g.colToBearing(0), -30.0 * kDeg, 1e-12);
+  EXPECT_NEAR(g.colToBearing(256), 0.0, 1e-12);
+  EXPECT_NEAR(g.colToBearing(511), (30.0 - 60.0 / 512.0) * kDeg, 1e-12);
+  EXPECT_NEAR(g.bearingToCol(g.colToBearing(123.4)), 123.4, 1e-9);
+  EXPECT_NEAR(g.rowToRange(2392), 60.0, 1e-12);
+  EXPECT_NEAR(g.rowToRange(0), 0.0, 1e-12);
+  EXPECT_TRUE(g.isLeft(255.9));
+  EXPECT_FALSE(g.isLeft(256.0));  // eq. (6.6): y >= width/2 is right
+  g.height = 0;
+  EXPECT_THROW(g.validate(), std::invalid_argument);
+}
+
+TEST(Geometry, LocalizeFollowsEq64) {
+  DetectionResult res;
+  Obstacle o;
+  o.distance_m = 10.0;
+  o.bearing_rad = 0.0;
+  res.obstacles.push_back(o);
+  o.bearing_rad = 30.0 * kDeg;
+  res.obstacles.push_back(o);
+  VehiclePose v;
+  v.x = 100.0;
+  v.y = -50.0;
+  v.z = 12.0;
+  v.yaw = 90.0 * kDeg;  // heading east
+  SonarMount m;
+  m.offset_frd = Eigen::Vector3d(0.3, 0.0, 0.1);
+  ObstacleDetector::localize(res, v, m);
+  ASSERT_TRUE(res.obstacles[0].has_world_position);
+  EXPECT_NEAR(res.obstacles[0].position_ned.x(), 100.0, 1e-9);
+  EXPECT_NEAR(res.obstacles[0].position_ned.y(), -50.0 + 10.3, 1e-9);
+  EXPECT_NEAR(res.obstacles[0].position_ned.z(), 12.1, 1e-9);
+  // 30 deg to starboard of east = south-east: x decreases.
+  EXPECT_NEAR(res.obstacles[1].position_ned.x(), 100.0 - 10.0 * std::sin(30 * kDeg), 1e-9);
+  EXPECT_NEAR(res.obstacles[1].position_ned.y(), -50.0 + 0.3 + 10.0 * std::cos(30 * kDeg), 1e-9);
+  // Eq. (2.2) against the explicit matrix for a general attitude.
+  const double ph = 0.1, th = -0.2, ps = 0.7;
+  Eigen::Matrix3d r;
+  r << std::cos(ps) * std::cos(th),
+      -std::sin(ps) * std::cos(ph) + std::cos(ps) * std::sin(th) * std::sin(ph),
+      std::sin(ps) * std::sin(ph) + std::cos(ps) * std::cos(ph) * std::sin(th),
+      std::sin(ps) * std::cos(th),
+      std::cos(ps) * std::cos(ph) + std::sin(ph) * std::sin(th) * std::sin(ps),
+      -std::cos(ps) * std::sin(ph) + std::sin(th) * std::sin(ps) * std::cos(ph),
+      -std::sin(th), std::cos(th) * std::sin(ph), std::cos(th) * std::cos(ph);
+  EXPECT_TRUE(rotationZYX(ph, th, ps).isApprox(r, 1e-12));
+}
+
+TEST(Detector, MalformedImagesGiveCleanResults) {
+  ObstacleDetector det;
+  auto r = det.detect(cv::Mat());
+  EXPECT_EQ(r.status, DetectionStatus::kEmptyImage);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_TRUE(r.obstacles.empty());
+
+  r = det.detect(cv::Mat(10, 10, CV_8UC3, cv::Scalar(9, 9, 9)));
+  EXPECT_EQ(r.status, DetectionStatus::kInvalidType);
+  EXPECT_NE(r.message.find("mono8"), std::string::npos);
+  r = det.detect(cv::Mat(10, 10, CV_16UC1, cv::Scalar(9)));
+  EXPECT_EQ(r.status, DetectionStatus::kInvalidType);
+  r = det.detect(cv::Mat(10, 10, CV_32FC1, cv::Scalar(0.5)));
+  EXPECT_EQ(r.status, DetectionStatus::kInvalidType);
+
+  r = det.detect(cv::Mat(600, 512, CV_8UC1, cv::Scalar(0)));
+  EXPECT_EQ(r.status, DetectionStatus::kUniformImage);
+  EXPECT_TRUE(r.obstacles.empty());
+  r = det.detect(cv::Mat(600, 512, CV_8UC1, cv::Scalar(255)));
+  EXPECT_EQ(r.status, DetectionStatus::kUniformImage);
+  EXPECT_TRUE(r.obstacles.empty());
+  // Levels that all map to the same transformed level are uniform too.
+  cv::Mat low(50, 50, CV_8UC1);
+  cv::randu(low, 0, 20);
+  EXPECT_EQ(det.detect(low).status, DetectionStatus::kUniformImage);
+
+  r = det.detect(cv::Mat(1, 1, CV_8UC1, cv::Scalar(200)));
+  EXPECT_EQ(r.status, DetectionStatus::kUniformImage);
+  // Two levels, no small regions: a clean single obstacle.
+  cv::Mat half(40, 40, CV_8UC1, cv::Scalar(0));
+  half(cv::Rect(0, 0, 40, 20)).setTo(255);
+  r = det.detect(half);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.obstacles.size(), 1u);
+  EXPECT_EQ(r.obstacles[0].area_px, 800);
+
+  // Salt noise everywhere: N20 cannot be brought to <= 30 before the foreground vanishes.
+  cv::Mat salt(200, 200, CV_8UC1, cv::Scalar(0));
+  std::mt19937 rng(3);
+  for (int k = 0; k < 2000; ++k) salt.at<std::uint8_t>(rng() % 200, rng() % 200) = 255;
+  r = det.detect(salt);
+  EXPECT_EQ(r.status, DetectionStatus::kThresholdSearchFailed);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_TRUE(r.obstacles.empty());
+
+  // Bad range is a programming error: exception naming the field.
+  EXPECT_THROW(det.detect(half, -1.0), std::invalid_argument);
+}
+
+TEST(Detector, NonContinuousRoiEqualsCopy) {
+  const auto f = frame(8);
+  cv::Mat big(f.image.rows + 10, f.image.cols + 20, CV_8UC1, cv::Scalar(0));
+  f.image.copyTo(big(cv::Rect(7, 3, f.image.cols, f.image.rows)));
+  const cv::Mat roi = big(cv::Rect(7, 3, f.image.cols, f.image.rows));
+  ASSERT_FALSE(roi.isContinuous());
+  ObstacleDetector det;
+  const auto a = det.detect(roi);
+  const auto b = det.detect(f.image.clone());
+  ASSERT_EQ(a.status, b.status);
+  EXPECT_EQ(a.threshold, b.threshold);
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+    EXPECT_EQ(a.obstacles[i].area_px, b.obstacles[i].area_px);
+    EXPECT_DOUBLE_EQ(a.obstacles[i].centroid_row, b.obstacles[i].centroid_row);
+  }
+}
+
+TEST(Detector, ReusedDetectorIsStatelessAcrossFrames) {
+  ObstacleDetector det;
+  const auto f1 = frame(31), f2 = frame(32, 300, 256);
+  const auto a1 = det.detect(f1.image);
+  det.detect(f2.image);
+  det.detect(cv::Mat(5, 5, CV_8UC1, cv::Scalar(1)));
+  const auto a2 = det.detect(f1.image);
+  ASSERT_EQ(a1.obstacles.size(), a2.obstacles.size());
+  EXPECT_EQ(a1.threshold, a2.threshold);
+  EXPECT_EQ(a1.n20, a2.n20);
+  for (std::size_t i = 0; i < a1.obstacles.size(); ++i)
+    EXPECT_EQ(a1.obstacles[i].area_px, a2.obstacles[i].area_px);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

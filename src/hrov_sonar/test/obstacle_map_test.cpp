@@ -1,0 +1,236 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <octomap/OcTree.h>
+
+#include "hrov_sonar/detection.h"
+#include "hrov_sonar/obstacle_map.h"
+
+using namespace hrov_sonar;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// A ship hull as an axis-aligned vertical box in NED (x north, y east), all depths.
+struct Hull {
+  double x0, x1, y0, y1;
+  // Horizontal distance from p to the box (0 inside).
+  double distance(const Eigen::Vector3d& p) const {
+    const double dx = std::max({x0 - p.x(), 0.0, p.x() - x1});
+    const double dy = std::max({y0 - p.y(), 0.0, p.y() - y1});
+    return std::hypot(dx, dy);
+  }
+  // First intersection range of a horizontal ray (slab method), or +inf.
+  double raycast(double ox, double oy, double dx, double dy) const {
+    double tmin = 0.0, tmax = std::numeric_limits<double>::infinity();
+    const double o[2] = {ox, oy}, d[2] = {dx, dy}, lo[2] = {x0, y0}, hi[2] = {x1, y1};
+    for (int i = 0; i < 2; ++i) {
+      if (std::abs(d[i]) < 1e-12) {
+        if (o[i] < lo[i] || o[i] > hi[i]) return std::numeric_limits<double>::infinity();
+      } else {
+        double a = (lo[i] - o[i]) / d[i], b = (hi[i] - o[i]) / d[i];
+        if (a > b) std::swap(a, b);
+        tmin = std::max(tmin, a);
+        tmax = std::min(tmax, b);
+      }
+    }
+    return tmin <= tmax ? tmin : std::numeric_limits<double>::infinity();
+  }
+};
+
+// Minimal raw-image renderer for this test: a dark noisy water column, a seabed band with
+// bright specks, and a 6-row echo at the first hull intersection of every beam.
+cv::Mat renderFrame(const Hull& hull, const VehiclePose& v, const SonarMount& m,
+                    const SonarImageGeometry& g, std::mt19937& rng) {
+  cv::Mat img(g.height, g.width, CV_8UC1);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  for (int r = 0; r < g.height; ++r)
+    for (int c = 0; c < g.width; ++c)
+      img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(std::min(255.0, std::abs(noise(rng))));
+  std::uniform_int_distribution<int> sr(g.height / 2, g.height - 2), sc(1, g.width - 2);
+  std::uniform_int_distribution<int> sv(150, 230);
+  for (int k = 0; k < 120; ++k) {  // seabed specks: 1-3 px
+    const int r = sr(rng), c = sc(rng);
+    const auto val = static_cast<std::uint8_t>(sv(rng));
+    img.at<std::uint8_t>(r, c) = val;
+    if (k % 2) img.at<std::uint8_t>(r, c + 1) = val;
+    if (k % 3 == 0) img.at<std::uint8_t>(r + 1, c) = val;
+  }
+  const Eigen::Isometry3d w_T_s = sonarPoseInWorld(v, m);
+  const Eigen::Vector3d o = w_T_s.translation();
+  for (int c = 0; c < g.width; ++c) {
+    const Eigen::Vector3d dir = w_T_s.linear() * sonarPlanePoint(1.0, g.colToBearing(c));
+    const double r_hit = hull.raycast(o.x(), o.y(), dir.x(), dir.y());
+    if (!(r_hit < g.max_range_m)) continue;
+    const int row0 = static_cast<int>(std::lround(g.rangeToRow(r_hit)));
+    for (int r = row0; r < std::min(g.height, row0 + 6); ++r) img.at<std::uint8_t>(r, c) = 240;
+    for (int r = row0 + 6; r < g.height; ++r) img.at<std::uint8_t>(r, c) = 0;  // shadow
+  }
+  return img;
+}
+
+}  // namespace
+
+TEST(ObstacleMapConfig, RejectsBadValues) {
+  ObstacleMapConfig c;
+  c.resolution_m = 0.0;
+  EXPECT_THROW(ObstacleMap{c}, std::invalid_argument);
+  c = ObstacleMapConfig();
+  c.prob_hit = 0.4;
+  EXPECT_THROW(ObstacleMap{c}, std::invalid_argument);
+  c = ObstacleMapConfig();
+  c.prob_miss = 0.6;
+  EXPECT_THROW(ObstacleMap{c}, std::invalid_argument);
+  c = ObstacleMapConfig();
+  c.clamping_min = 0.99;
+  EXPECT_THROW(ObstacleMap{c}, std::invalid_argument);
+}
+
+TEST(ObstacleMap, ScanWithoutHitsClearsToMaxRangeOnly) {
+  ObstacleMap map;
+  SonarImageGeometry g;
+  g.width = 64;
+  g.height = 100;
+  g.max_range_m = 20.0;
+  DetectionResult empty;
+  empty.rows = 100;
+  empty.cols = 64;
+  VehiclePose v;
+  v.z = 3.2;
+  const auto stats = map.insertDetection(empty, g, v, SonarMount());
+  EXPECT_EQ(stats.hit_voxels, 0u);
+  EXPECT_GT(stats.miss_voxels, 0u);
+  ASSERT_TRUE(map.occupancy({10.0, 0.0, 3.2}).has_value());
+  EXPECT_LT(*map.occupancy({10.0, 0.0, 3.2}), 0.5);
+  EXPECT_FALSE(map.occupancy({25.0, 0.0, 3.2}).has_value());   // beyond max range
+  EXPECT_FALSE(map.occupancy({10.0, 10.0, 3.2}).has_value());  // outside the 60 deg fan
+  EXPECT_TRUE(map.occupiedVoxelCentres().empty());
+}
+
+TEST(ObstacleMap, HitClearsBeforeAndNotBehind) {
+  ObstacleMapConfig c;
+  c.clear_empty_beams = false;
+  ObstacleMap map(c);
+  SonarScan scan;
+  scan.max_range_m = 60.0;
+  SonarBeam beam;
+  beam.bearing_rad = 0.0;
+  beam.hit_ranges_m = {20.2, 20.4};
+  scan.beams.push_back(beam);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.1, 0.1, 0.1);
+  for (int k = 0; k < 3; ++k) map.insertScan(scan, pose);
+  EXPECT_TRUE(map.isOccupied({20.3, 0.1, 0.1}));
+  ASSERT_TRUE(map.occupancy({10.0, 0.1, 0.1}).has_value());
+  EXPECT_FALSE(map.isOccupied({10.0, 0.1, 0.1}));
+  EXPECT_FALSE(map.occupancy({25.0, 0.1, 0.1}).has_value());  // acoustic shadow: unknown
+  // scanFromDetection needs pixels.
+  DetectionResult res;
+  res.rows = 10;
+  res.cols = 10;
+  Obstacle o;
+  o.area_px = 12;
+  res.obstacles.push_back(o);
+  SonarImageGeometry g;
+  g.width = 10;
+  g.height = 10;
+  EXPECT_THROW(scanFromDetection(res, g), std::invalid_argument);
+  g.width = 11;
+  EXPECT_THROW(scanFromDetection(res, g), std::invalid_argument);
+}
+
+TEST(ObstacleMap, PassByShipMarksHullNotOpenWater) {
+  const Hull hull{35.0, 41.0, -10.0, 10.0};  // broadside ahead of the track
+  SonarImageGeometry g;
+  g.width = 512;
+  g.height = 600;
+  g.max_range_m = 60.0;
+  SonarMount mount;
+  mount.offset_frd = Eigen::Vector3d(0.3, 0.0, 0.2);
+  ObstacleDetector det;
+  ObstacleMap map;
+  std::mt19937 rng(5);
+  int frames_with_hull = 0;
+  for (int k = 0; k <= 20; ++k) {
+    VehiclePose v;
+    v.x = k * 1.0;
+    v.y = 0.0;
+    v.z = 5.0;
+    v.yaw = 0.0;
+    const cv::Mat img = renderFrame(hull, v, mount, g, rng);
+    const auto res = det.detect(img, g.max_range_m, g.fov_rad);
+    ASSERT_TRUE(res.ok()) << "frame " << k << ": " << res.message;
+    if (!res.obstacles.empty()) ++frames_with_hull;
+    map.insertDetection(res, g, v, mount);
+  }
+  EXPECT_GE(frames_with_hull, 20);
+  const double z = 5.2;  // the sonar plane (vehicle depth + mount offset)
+  // Every occupied voxel lies on / just behind the hull surface.
+  const auto occupied = map.occupiedVoxelCentres();
+  ASSERT_FALSE(occupied.empty());
+  for (const auto& p : occupied) {
+    EXPECT_LT(hull.distance(p), 1.0) << p.transpose();
+    EXPECT_NEAR(p.z(), z, 0.3);
+  }
+  // The visible face x = 35, |y| <= 8 (inside the 60 deg fan from the track) is marked.
+  int face = 0, face_occ = 0;
+  for (double y = -7.75; y <= 7.75; y += 0.5) {
+    ++face;
+    if (map.isOccupied({35.25, y, z})) ++face_occ;
+  }
+  EXPECT_GE(face_occ, face * 9 / 10) << face_occ << " of " << face;
+  // Open water between the track and the hull: observed, and free.
+  int water = 0, water_free = 0;
+  for (double x = 24.25; x <= 33.0; x += 0.5) {
+    for (double y = -3.75; y <= 3.75; y += 0.5) {
+      ++water;
+      const auto occ = map.occupancy({x, y, z});
+      if (occ && *occ < 0.5) ++water_free;
+    }
+  }
+  EXPECT_EQ(water_free, water);
+  // Sector query from the last pose: the hull is ~15 m ahead, nothing astern.
+  SectorQuery q;
+  q.bearing_min_rad = -30 * kDeg;
+  q.bearing_max_rad = 30 * kDeg;
+  q.range_max_m = 40.0;
+  const auto ahead = map.querySector({20.0, 0.0, z}, 0.0, q);
+  ASSERT_TRUE(ahead.has_closest);
+  EXPECT_NEAR(ahead.closest_range_m, 15.0, 0.6);
+  EXPECT_NEAR(ahead.closest_bearing_rad, 0.0, 3 * kDeg);
+  EXPECT_GT(ahead.occupied_voxels, 20u);
+  q.bearing_min_rad = 150 * kDeg;
+  q.bearing_max_rad = 210 * kDeg;
+  EXPECT_EQ(map.querySector({20.0, 0.0, z}, 0.0, q).occupied_voxels, 0u);
+  // Heading east, the hull is on the port side (negative bearing).
+  q.bearing_min_rad = -100 * kDeg;
+  q.bearing_max_rad = -80 * kDeg;
+  const auto port = map.querySector({20.0, 0.0, z}, 90 * kDeg, q);
+  ASSERT_TRUE(port.has_closest);
+  EXPECT_NEAR(port.closest_bearing_rad, -90 * kDeg, 5 * kDeg);
+
+  // .bt round trip.
+  const std::string path = ::testing::TempDir() + "hrov_sonar_map_test.bt";
+  map.saveBinary(path);
+  octomap::OcTree loaded(0.1);
+  ASSERT_TRUE(loaded.readBinary(path));
+  EXPECT_DOUBLE_EQ(loaded.getResolution(), 0.5);
+  std::size_t loaded_occ = 0;
+  for (auto it = loaded.begin_leafs(); it != loaded.end_leafs(); ++it)
+    if (loaded.isNodeOccupied(*it)) loaded_occ += 1;
+  EXPECT_GT(loaded_occ, 0u);
+  std::remove(path.c_str());
+  EXPECT_THROW(map.saveBinary("/nonexistent_dir_hrov/x.bt"), std::runtime_error);
+  EXPECT_THROW(map.querySector({0, 0, 0}, 0.0, SectorQuery{0.0, 1.0, 5.0, 1.0, 1.0}),
+               std::invalid_argument);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

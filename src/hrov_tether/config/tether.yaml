@@ -1,0 +1,28 @@
+# hrov_tether: ANCF tether cable parameters (thesis Table 5.1, section 7.1.5). SI units, NED.
+cable:
+  length_m: 100.0                 # L, Table 5.1
+  diameter_m: 0.004               # d_c, Table 5.1
+  density_kg_m3: 1273.0           # rho_c, Table 5.1
+  youngs_modulus_Pa: 0.16e9       # E, Table 5.1
+  area_m2: 1.2566e-5              # A, Table 5.1
+  area_moment_m4: 6.0e-9          # I, Table 5.1
+  elements: 6                     # gradient-deficient ANCF beams, section 5.1
+environment:
+  water_density_kg_m3: 1023.0     # rho_w, section 5.2.2
+  gravity_m_s2: 9.81
+  inflow_m_s: [0.0, 0.2, 0.0]     # U in NED, section 7.1.5
+  kinematic_viscosity_m2_s: 9.1e-7  # nu; the thesis's "0.0091" is cm^2/s
+  added_mass_coefficient: 1.0     # C_a, section 7.1.5
+integration:
+  dt_s: 0.001                     # RK2 step, section 7.1.2 (vehicle step / 20)
+  axial_damping_s: 2.0e-4         # Kelvin-Voigt damping (ours): stabilises RK2 on axial modes
+  mass_refresh_steps: 10          # added-mass matrix re-factorised every N sub-steps (ours)
+  reynolds_floor: 30.0            # lower bound of Re_n in C_d (ours), bounds tangential drag
+vehicle:
+  attachment_body_m: [-0.228, 0.0, 0.0]  # r_c, FRD, section 7.1.5
+ship:
+  slope: [0.0, 1.0, 0.0]          # r_x at the ship end, (5.22)
+emergency:
+  threshold_N: 50.0               # |Fx_body| above which the alert fires, section 5.5.1
+  rearm_fraction: 0.8             # after dismiss/ROV: re-arm once |Fx| < 0.8 * threshold...
+  rearm_hold_s: 5.0               # ...for this long (ours, hysteresis)

@@ -1,0 +1,173 @@
+// ANCF tether cable between a fixed ship end and the vehicle (thesis chapter 5, section 7.1.2).
+//
+// Frames: NED ({I}, z down, gravity +z) for the cable; the vehicle body frame is FRD ({B}).
+// Node j has coordinates e_j = [r_j, r_j,x] (6); node 0 is the ship end, node n_e the vehicle end.
+//
+// Typical use (one call per vehicle step, e.g. 20 ms = 20 cable sub-steps of 1 ms):
+//   TetherCable cable(params);
+//   cable.initialize(ship_ned, vehicle);          // static equilibrium, no start transient
+//   loop: cable.step(vehicle_now, 0.02);          // vehicle = state at the END of the step
+//         Vector6d tau_c = cable.vehicleWrenchBody();   // (5.23)-(5.24), feed into (5.25)
+#pragma once
+
+#include "hrov_tether/ancf.h"
+#include "hrov_tether/tether_params.h"
+
+#include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <Eigen/StdVector>
+
+#include <vector>
+
+namespace hrov_tether {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+/// Vehicle state needed for the boundary condition (5.22): centre of gravity in NED, its NED
+/// velocity, yaw psi and yaw rate (the thesis's vehicle stays level, so roll = pitch = 0).
+struct VehicleState {
+  Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_ned = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+  double yaw_rate_rad_s = 0.0;
+};
+
+struct StaticSolveOptions {
+  double tolerance_N = 1e-6;     // max |generalized residual| at the free coordinates
+  int max_newton_iterations = 200;  // per continuation stage and method
+  int current_ramp_stages = 4;   // the inflow U is ramped 1/k, 2/k, ..., 1 (continuation)
+  double max_relaxation_time_s = 600.0;  // fallback: damped dynamic relaxation, simulated time
+};
+
+struct StaticSolveReport {
+  bool converged = false;
+  int newton_iterations = 0;
+  double residual_N = 0.0;
+  bool used_relaxation = false;
+};
+
+struct CableEnergy {
+  double kinetic_J = 0.0;    // 1/2 edot^T (M + M_a) edot
+  double elastic_J = 0.0;    // int EA/2 eps^2 + EI/2 k^2 dx
+  double potential_J = 0.0;  // submerged weight, -Q^hs . e
+  double total() const { return kinetic_J + elastic_J + potential_J; }
+};
+
+class TetherCable {
+ public:
+  /// Validates the parameters (throws ParameterError) and precomputes the mass matrix (5.18),
+  /// (5.21) and the weight vector (5.4).
+  explicit TetherCable(const TetherParams& params);
+
+  const TetherParams& params() const { return p_; }
+  int numElements() const { return ne_; }
+  int numNodes() const { return ne_ + 1; }
+  int numCoordinates() const { return 6 * (ne_ + 1); }
+
+  /// Attachment point of the cable on the vehicle, NED: p + R_z(psi) r_c.
+  Eigen::Vector3d attachmentPoint(const VehicleState& v) const;
+
+  /// Sets the ship end and the vehicle, connects the cable, solves the static equilibrium for this
+  /// geometry (with the inflow U) and puts the cable at rest there, time = 0.
+  /// Throws std::runtime_error if no equilibrium is found.
+  StaticSolveReport initialize(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle,
+                               const StaticSolveOptions& opt = StaticSolveOptions());
+
+  /// Advances the cable by duration_s (>0) in ceil(duration_s / dt) equal RK2 sub-steps. `vehicle`
+  /// is the vehicle state at the end of the interval; the vehicle end is interpolated between the
+  /// previous state and this one (cubic Hermite in position and yaw, so positions, velocities and
+  /// accelerations of the prescribed coordinates are consistent). Ignored while disconnected.
+  void step(const VehicleState& vehicle, double duration_s);
+
+  /// Disconnect: the vehicle end node becomes free (the cable keeps being simulated hanging from
+  /// the ship, so its shape can still be shown) and the force on the vehicle is exactly zero.
+  void disconnect();
+  /// Reconnect to the vehicle: re-solves the static equilibrium for the new geometry (a cable
+  /// end cannot jump to the vehicle), like initialize() but keeping the clock.
+  StaticSolveReport connect(const VehicleState& vehicle,
+                            const StaticSolveOptions& opt = StaticSolveOptions());
+  bool connected() const { return connected_; }
+
+  /// Force of the cable on the vehicle, NED (the tension T_c of (5.23)), from the last element:
+  /// reaction at the prescribed position coordinates of node n_e, F = Q_p - (M ë)_p. Exactly zero
+  /// when disconnected. Updated at the end of every step() and by initialize()/connect().
+  const Eigen::Vector3d& vehicleForceNed() const { return f_vehicle_; }
+  /// Force of the cable on the ship (first element), NED.
+  const Eigen::Vector3d& shipForceNed() const { return f_ship_; }
+  /// (5.23)-(5.25): [F_c; r_c x F_c] in the body frame for the vehicle's last yaw (level vehicle).
+  Vector6d vehicleWrenchBody() const;
+  /// Same with a full attitude R_ib (body to NED), for a non-level vehicle.
+  Vector6d vehicleWrenchBody(const Eigen::Matrix3d& R_ib) const;
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& coordinates() const { return e_; }
+  const Eigen::VectorXd& velocities() const { return v_; }
+  /// Replaces the state (sizes must be numCoordinates()); prescribed coordinates are then reset
+  /// to the boundary conditions. Recomputes the end forces.
+  void setState(const Eigen::VectorXd& e, const Eigen::VectorXd& edot);
+
+  /// Point on the centre line at unstretched arc length s in [0, L] (5.1).
+  Eigen::Vector3d positionAt(double s) const;
+  /// points_per_element samples per element plus the last node (for markers / plots).
+  std::vector<Eigen::Vector3d> shape(int points_per_element = 10) const;
+  /// Deepest point of the cable (largest NED z), sampled 50 times per element.
+  double lowestZ() const;
+  CableEnergy energy() const;
+  bool isFinite() const;
+
+  /// Total generalized force Q = Q^hs + Q^d - Q^e (without the added-mass term) at (e, edot),
+  /// with the inflow scaled by inflow_scale. Exposed for tests and the static solver.
+  void generalizedForces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+                         Eigen::VectorXd* Q) const;
+  /// Scalar structural element mass matrix (5.18) (the 12x12 one is this (x) I3).
+  const Matrix4d& scalarElementMass() const { return m0_; }
+
+ private:
+  struct EndKinematics {
+    Vector6d e = Vector6d::Zero(), v = Vector6d::Zero(), a = Vector6d::Zero();
+  };
+  EndKinematics shipEnd() const;
+  EndKinematics vehicleEnd(const VehicleState& v) const;
+  EndKinematics interpolateEnd(const VehicleState& a, const VehicleState& b, double T, double tau) const;
+  void applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v, const EndKinematics& end) const;
+  void assembleMass(const Eigen::VectorXd& e);
+  void computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
+                           const EndKinematics& end, double extra_damping, Eigen::VectorXd* a);
+  void updateEndForces(const EndKinematics& end);
+  void rk2Step(double h, const EndKinematics& mid, const EndKinematics& end, double extra_damping);
+  StaticSolveReport solveStatic(const StaticSolveOptions& opt);
+  bool newton(double inflow_scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc);
+  void staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r);
+  void initialGuess();
+  int firstFree() const { return 1; }
+  int lastFree() const { return connected_ ? ne_ - 1 : ne_; }
+
+  TetherParams p_;
+  int ne_;
+  double l_;
+  ElementQuadrature q5_, q3_;
+  Matrix4d m0_;   // structural scalar mass (5.18)
+  Matrix4d ma0_;  // rho_w A C_a int s s^T dx: isotropic part of the added mass (5.16)
+  bool mass_constant_;  // C_a == 0: mass factorised once and reused
+  bool mass_factored_ = false;
+  int evals_since_mass_ = 0;
+  Eigen::VectorXd qhs_;  // (5.4), precomputed
+
+  Eigen::VectorXd e_, v_, a_;
+  Eigen::VectorXd eh_, vh_, a1_, q_;  // work buffers, allocated once
+  std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> diag_, off_;  // off_[k] = M(k,k+1)
+  std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> lsub_;  // L(k+1,k) of the factor
+  std::vector<Eigen::LLT<Matrix6d>, Eigen::aligned_allocator<Eigen::LLT<Matrix6d>>> ldiag_;
+
+  Eigen::Vector3d ship_ = Eigen::Vector3d::Zero();
+  VehicleState vehicle_;
+  EndKinematics end_now_;
+  bool connected_ = true;
+  bool initialized_ = false;
+  double t_ = 0.0;
+  Eigen::Vector3d f_vehicle_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d f_ship_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace hrov_tether

@@ -1,0 +1,82 @@
+// Parameters of the ANCF tether cable model (thesis chapter 5, section 7.1.2, section 7.1.5).
+// Every default comes from Table 5.1 or section 7.1.5 unless marked as an addition of ours.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <stdexcept>
+#include <string>
+
+namespace hrov_tether {
+
+/// Thrown when a parameter set is inconsistent; the message names the offending field.
+class ParameterError : public std::invalid_argument {
+ public:
+  explicit ParameterError(const std::string& what) : std::invalid_argument(what) {}
+};
+
+struct TetherParams {
+  // --- Cable (Table 5.1) ---
+  double length_m = 100.0;                  // L
+  double diameter_m = 0.004;                // d_c
+  double density_kg_m3 = 1273.0;            // rho_c
+  double youngs_modulus_Pa = 0.16e9;        // E
+  double area_m2 = 1.2566e-5;               // A
+  double area_moment_m4 = 6.0e-9;           // I
+
+  // --- Environment and discretisation (section 7.1.5, section 7.1.2) ---
+  int elements = 6;                         // n_e gradient-deficient ANCF beams
+  double water_density_kg_m3 = 1023.0;      // rho_w (section 5.2.2)
+  double gravity_m_s2 = 9.81;               // g (NED: +z is down)
+  Eigen::Vector3d inflow_m_s{0.0, 0.2, 0.0};  // U, NED
+  // Kinematic viscosity nu. The thesis prints "0.0091" without a unit (section 7.1.5); that is
+  // the value of sea water in cm^2/s, i.e. 9.1e-7 m^2/s. Read in m^2/s it would put Re_n below 1
+  // and the Stokes branch of (5.11) would give hundreds of newtons of drag. SI is used here.
+  double kinematic_viscosity_m2_s = 9.1e-7;
+  double added_mass_coefficient = 1.0;      // C_a (5.14)
+  double dt_s = 0.001;                      // ANCF step (section 7.1.2)
+  Eigen::Vector3d attachment_body_m{-0.228, 0.0, 0.0};  // r_c (5.24), body frame FRD
+  Eigen::Vector3d ship_slope{0.0, 1.0, 0.0};           // r_x at the ship end (5.22)
+
+  // --- Switches (for tests and studies; the thesis model has all of them on) ---
+  bool enable_drag = true;
+  bool enable_weight = true;
+
+  // --- Additions of ours (not in the thesis) ---
+  // Floor on the normal Reynolds number used in C_d (5.11). As the flow aligns with the cable
+  // (eta -> 0) Re_n -> 0 and the Stokes branch makes C_d grow like 1/Re_n, so the tangential
+  // part D_f f_t of (5.7) would diverge although the flow is purely tangential. Below
+  // Re_n = 30 (|V_R,n| < 6.8 mm/s for this cable) the normal drag is negligible (< 2e-4 N/m), so
+  // the floor only bounds the tangential term (C_d <= 1.83, skin-friction magnitude).
+  // Set it to a tiny positive value for the literal formula.
+  double reynolds_floor = 30.0;
+  // Kelvin-Voigt axial damping: Q_damp = int beta*EA*eps_dot*S_x^T r_x dx (seconds). Any explicit
+  // 2nd-order Runge-Kutta amplifies undamped oscillations (|G|^2 = 1 + (w dt)^4 / 4), and the
+  // highest axial mode of the 6-element cable has w ~ 130 rad/s, so without some internal damping
+  // it grows ~e^4 per minute. beta = 2e-4 s gives a damping ratio of 1.3 % on that mode
+  // (5.5 % on 24 elements) and < 1e-3 % on the cable's swinging modes (w < 3 rad/s).
+  // Real cables have such internal damping (MoorDyn's "BA" coefficient plays the same role).
+  double axial_damping_s = 2.0e-4;
+  // The added mass (5.16) depends on the cable tangent (D_n), so the total mass M + M_a must be
+  // re-assembled and re-factorised as the cable moves (the structural mass (5.18) alone, C_a = 0,
+  // is factorised once). Doing it every mass_refresh_steps RK2 sub-steps instead of at every force
+  // evaluation halves the cost of a step; in 10 ms a tangent turns by ~1e-3 rad, so the lag
+  // changes the added mass by ~1e-3 of itself. 1 = refresh at every sub-step.
+  int mass_refresh_steps = 10;
+  // Extra mass-proportional damping (1/s) used only by the static relaxation fallback.
+  double relaxation_damping_1_s = 0.5;
+
+  double axialStiffness() const { return youngs_modulus_Pa * area_m2; }
+  double bendingStiffness() const { return youngs_modulus_Pa * area_moment_m4; }
+  double massPerLength() const { return density_kg_m3 * area_m2; }
+  /// Submerged weight per unit length (N/m), +z (down) when positive (5.4).
+  double submergedWeightPerLength() const {
+    return (density_kg_m3 - water_density_kg_m3) * gravity_m_s2 * area_m2;
+  }
+  double elementLength() const { return length_m / elements; }
+
+  /// Throws ParameterError naming the first invalid field.
+  void validate() const;
+};
+
+}  // namespace hrov_tether

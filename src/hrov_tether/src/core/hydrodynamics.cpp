@@ -1,0 +1,77 @@
+#include "hrov_tether/hydrodynamics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hrov_tether {
+
+double relativeAngle(double vn, double vt) {
+  // eta = atan2(vn, vt) for vn, vt >= 0, with the polynomial of Abramowitz & Stegun 4.4.49 for
+  // atan on [0, 1] (|error| <= 2e-8 rad); ~5x cheaper than std::atan2 and this runs 30 times per
+  // force evaluation.
+  auto atan01 = [](double x) {
+    const double x2 = x * x;
+    return x * (1.0 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 +
+           x2 * (0.1065626393 + x2 * (-0.0752896400 + x2 * (0.0429096138 +
+           x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
+  };
+  if (vn <= 0.0 && vt <= 0.0) return 0.0;
+  return vn <= vt ? atan01(vn / vt) : 0.5 * M_PI - atan01(vt / vn);
+}
+
+double dragCoefficient(double re) {
+  if (!(re > 0.0)) throw std::invalid_argument("dragCoefficient: Reynolds number must be > 0");
+  if (re <= 1.0) {
+    // Eq. (5.11) first branch with S of (5.12) (Stokes/Lamb regime).
+    const double S = -0.077215665 + std::log(8.0 / re);
+    return 8.0 * M_PI / (re * S) * (1.0 - 0.87 / (S * S));
+  }
+  if (re <= 30.0) return 1.45 + 8.55 / std::pow(re, 0.90);  // (5.11) second branch
+  return 1.1 + 4.0 / std::sqrt(re);                          // (5.11) third branch (and beyond 1e5)
+}
+
+double loadingTangential(double eta) {
+  // Eq. (5.8), f_t (Driscoll and Nahon), Horner form.
+  return 0.01 *
+         (2.008 + eta * (-0.385 + eta * (1.9159 + eta * (-4.1615 + eta * (3.5064 - 1.1873 * eta)))));
+}
+
+double loadingNormal(double eta) {
+  // Eq. (5.8), f_n.
+  return 0.5 + 0.1 * (std::sin(eta) - std::cos(eta)) - 0.4 * std::cos(2.0 * eta) -
+         0.11 * std::sin(2.0 * eta);
+}
+
+Eigen::Vector3d dragForcePerLength(const Eigen::Vector3d& rx, const Eigen::Vector3d& vr,
+                                   const DragConstants& c) {
+  const double vr2 = vr.squaredNorm();
+  if (vr2 < 1e-24) return Eigen::Vector3d::Zero();
+  // Eq. (5.6): V_R,t = r_x r_x^T / |r_x|^2 V_R, V_R,n = V_R - V_R,t.
+  const Eigen::Vector3d vt = (rx.dot(vr) / rx.squaredNorm()) * rx;
+  const Eigen::Vector3d vn = vr - vt;
+  const double vr_n = std::sqrt(vr2);
+  const double vt_n = vt.norm();
+  const double vn_n = vn.norm();
+  // Eq. (5.9): cos(eta) = V_R,t . V_R / (|V_R,t||V_R|) = |V_R,t| / |V_R| since V_R,t.V_R = |V_R,t|^2.
+  // atan2(|V_R,n|, |V_R,t|) gives the same angle in [0, pi/2] without the loss of accuracy of
+  // acos near 0.
+  const double eta = relativeAngle(vn_n, vt_n);
+  const double cos_e = vt_n / vr_n, sin_e = vn_n / vr_n;
+  const double ft = loadingTangential(eta);
+  // f_n of (5.8) written with cos(eta), sin(eta) already known (no trig calls):
+  // cos 2eta = c^2 - s^2, sin 2eta = 2 s c.
+  const double fn = 0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) -
+                    0.22 * sin_e * cos_e;
+  // Eq. (5.12) with the floor documented in TetherParams::reynolds_floor.
+  const double re = std::max(c.diameter * vn_n / c.kinematic_viscosity, c.reynolds_floor);
+  // Eq. (5.10): D_f = -1/2 rho_w C_d d_c |V_R|^2 (negative: the force opposes V_R).
+  const double Df = -0.5 * c.water_density * dragCoefficient(re) * c.diameter * vr2;
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  // Eq. (5.7): f_D = D_f f_t t_hat + D_f f_n n_hat.
+  if (vt_n > 1e-12 * vr_n) f += (Df * ft / vt_n) * vt;
+  if (vn_n > 1e-12 * vr_n) f += (Df * fn / vn_n) * vn;
+  return f;
+}
+
+}  // namespace hrov_tether

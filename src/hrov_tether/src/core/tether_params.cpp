@@ -1,0 +1,55 @@
+#include "hrov_tether/tether_params.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace hrov_tether {
+
+namespace {
+void positive(double v, const char* name) {
+  if (!std::isfinite(v) || !(v > 0.0)) {
+    std::ostringstream os;
+    os << "TetherParams: " << name << " must be a finite number > 0, got " << v;
+    throw ParameterError(os.str());
+  }
+}
+void nonNegative(double v, const char* name) {
+  if (!std::isfinite(v) || v < 0.0) {
+    std::ostringstream os;
+    os << "TetherParams: " << name << " must be a finite number >= 0, got " << v;
+    throw ParameterError(os.str());
+  }
+}
+}  // namespace
+
+void TetherParams::validate() const {
+  positive(length_m, "length_m");
+  positive(diameter_m, "diameter_m");
+  positive(density_kg_m3, "density_kg_m3");
+  positive(youngs_modulus_Pa, "youngs_modulus_Pa");
+  positive(area_m2, "area_m2");
+  positive(area_moment_m4, "area_moment_m4");
+  if (elements < 1 || elements > 1000)
+    throw ParameterError("TetherParams: elements must be in [1, 1000], got " + std::to_string(elements));
+  positive(water_density_kg_m3, "water_density_kg_m3");
+  nonNegative(gravity_m_s2, "gravity_m_s2");
+  if (!inflow_m_s.allFinite()) throw ParameterError("TetherParams: inflow_m_s must be finite");
+  positive(kinematic_viscosity_m2_s, "kinematic_viscosity_m2_s");
+  if (kinematic_viscosity_m2_s > 1e-4)
+    throw ParameterError(
+        "TetherParams: kinematic_viscosity_m2_s = " + std::to_string(kinematic_viscosity_m2_s) +
+        " is not a water viscosity in m^2/s (sea water: 9.1e-7; the thesis's 0.0091 is in cm^2/s)");
+  nonNegative(added_mass_coefficient, "added_mass_coefficient");
+  positive(dt_s, "dt_s");
+  if (dt_s > 0.1) throw ParameterError("TetherParams: dt_s = " + std::to_string(dt_s) + " s is far above the explicit stability limit (use ~1e-3)");
+  if (!attachment_body_m.allFinite()) throw ParameterError("TetherParams: attachment_body_m must be finite");
+  if (!ship_slope.allFinite() || std::abs(ship_slope.norm() - 1.0) > 1e-6)
+    throw ParameterError("TetherParams: ship_slope must be a unit vector (5.22)");
+  positive(reynolds_floor, "reynolds_floor");
+  if (mass_refresh_steps < 1)
+    throw ParameterError("TetherParams: mass_refresh_steps must be >= 1, got " + std::to_string(mass_refresh_steps));
+  nonNegative(axial_damping_s, "axial_damping_s");
+  nonNegative(relaxation_damping_1_s, "relaxation_damping_1_s");
+}
+
+}  // namespace hrov_tether

@@ -1,0 +1,142 @@
+// tether_static: static equilibrium of the tether between a fixed anchor (ship) and the vehicle.
+// Usage: see kUsage. NED metres. Exit 0 on success, 2 on bad arguments, 1 if no equilibrium.
+#include "hrov_tether/tether_cable.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* kUsage =
+    "usage: tether_static --anchor X,Y,Z --vehicle X,Y,Z [--yaw DEG] [--current UX,UY,UZ]\n"
+    "                     [--length M] [--elements N] [--settle S] [--json]\n"
+    "  --anchor    ship end of the cable, NED metres (z down)\n"
+    "  --vehicle   vehicle centre of gravity, NED metres; the cable is attached at\n"
+    "              r_c = [-0.228, 0, 0] m in the body frame (thesis section 7.1.5)\n"
+    "  --yaw       vehicle yaw in degrees (default: bearing from the anchor to the vehicle)\n"
+    "  --current   water inflow U, m/s NED (default 0,0.2,0, section 7.1.5)\n"
+    "  --length    cable length (default 100 m, Table 5.1)\n"
+    "  --elements  number of ANCF elements (default 6)\n"
+    "  --settle    after the static solve, integrate S seconds with the ends fixed and\n"
+    "              report the tension at the end of that (default 0)\n"
+    "  --json      one JSON object on stdout with keys vehicle_force_N (list of 3),\n"
+    "              vehicle_tension_N, anchor_tension_N, lowest_z_m (and a few more)\n";
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "tether_static: " << why << "\n" << kUsage;
+  std::exit(2);
+}
+
+double parseNumber(const std::string& s, const std::string& opt) {
+  try {
+    size_t pos = 0;
+    const double v = std::stod(s, &pos);
+    if (pos != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    usage("bad number '" + s + "' for " + opt);
+  }
+}
+
+Eigen::Vector3d parseVec(const std::string& s, const std::string& opt) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(parseNumber(item, opt));
+  if (v.size() != 3) usage(opt + " needs three comma-separated numbers, got '" + s + "'");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+std::string jsonVec(const Eigen::Vector3d& v) {
+  char b[128];
+  std::snprintf(b, sizeof b, "[%.6f, %.6f, %.6f]", v.x(), v.y(), v.z());
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hrov_tether::TetherParams p;
+  bool have_anchor = false, have_vehicle = false, have_yaw = false, json = false;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero(), vehicle_pos = Eigen::Vector3d::Zero();
+  double yaw_deg = 0.0, settle_s = 0.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--anchor") { anchor = parseVec(value(), a); have_anchor = true; }
+    else if (a == "--vehicle") { vehicle_pos = parseVec(value(), a); have_vehicle = true; }
+    else if (a == "--yaw") { yaw_deg = parseNumber(value(), a); have_yaw = true; }
+    else if (a == "--current") { p.inflow_m_s = parseVec(value(), a); }
+    else if (a == "--length") { p.length_m = parseNumber(value(), a); }
+    else if (a == "--elements") {
+      const double n = parseNumber(value(), a);
+      if (n != std::floor(n)) usage("--elements must be an integer");
+      p.elements = static_cast<int>(n);
+    }
+    else if (a == "--settle") { settle_s = parseNumber(value(), a); if (settle_s < 0) usage("--settle must be >= 0"); }
+    else if (a == "--json") { json = true; }
+    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+    else usage("unknown argument '" + a + "'");
+  }
+  if (!have_anchor || !have_vehicle) usage("--anchor and --vehicle are required");
+  try {
+    p.validate();
+  } catch (const std::exception& e) {
+    usage(e.what());
+  }
+  hrov_tether::VehicleState v;
+  v.position_ned = vehicle_pos;
+  const Eigen::Vector3d d = vehicle_pos - anchor;
+  v.yaw_rad = have_yaw ? yaw_deg * M_PI / 180.0
+                       : (std::hypot(d.x(), d.y()) > 1e-9 ? std::atan2(d.y(), d.x()) : 0.0);
+  try {
+    hrov_tether::TetherCable cable(p);
+    const auto rep = cable.initialize(anchor, v);
+    if (settle_s > 0.0) {
+      const int n = static_cast<int>(std::ceil(settle_s / 0.02));
+      for (int i = 0; i < n; ++i) cable.step(v, settle_s / n);
+    }
+    const Eigen::Vector3d fv = cable.vehicleForceNed(), fa = cable.shipForceNed();
+    const Eigen::Vector3d fb = cable.vehicleWrenchBody().head<3>();
+    const Eigen::Vector3d att = cable.attachmentPoint(v);
+    const double vmax = cable.velocities().lpNorm<Eigen::Infinity>();
+    if (json) {
+      std::printf(
+          "{\"vehicle_force_N\": %s, \"vehicle_tension_N\": %.6f, \"anchor_force_N\": %s, "
+          "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
+          "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": %d, "
+          "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e}\n",
+          jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
+          jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
+          rep.newton_iterations, rep.residual_N, settle_s, vmax);
+    } else {
+      std::printf("cable: L = %.2f m, %d ANCF elements, current U = [%.3f %.3f %.3f] m/s\n", p.length_m,
+                  p.elements, p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
+      std::printf("anchor      [%.3f %.3f %.3f] m NED\n", anchor.x(), anchor.y(), anchor.z());
+      std::printf("attachment  [%.3f %.3f %.3f] m NED (vehicle yaw %.2f deg)\n", att.x(), att.y(), att.z(),
+                  v.yaw_rad * 180.0 / M_PI);
+      std::printf("static solve: %d Newton iterations, residual %.2e N%s\n", rep.newton_iterations,
+                  rep.residual_N, rep.used_relaxation ? " (after dynamic relaxation)" : "");
+      if (settle_s > 0.0) std::printf("after %.2f s of dynamics: max |e_dot| = %.2e\n", settle_s, vmax);
+      std::printf("force on vehicle (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fv.x(), fv.y(), fv.z(), fv.norm());
+      std::printf("force on vehicle (body)  [%9.4f %9.4f %9.4f] N\n", fb.x(), fb.y(), fb.z());
+      std::printf("force on anchor  (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fa.x(), fa.y(), fa.z(), fa.norm());
+      std::printf("lowest point of the cable: z = %.3f m\n", cable.lowestZ());
+    }
+  } catch (const hrov_tether::ParameterError& e) {
+    usage(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "tether_static: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

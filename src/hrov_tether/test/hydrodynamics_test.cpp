@@ -1,0 +1,58 @@
+#include "hrov_tether/hydrodynamics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace hrov_tether;
+
+TEST(DragCoefficient, BranchesOf511) {
+  EXPECT_NEAR(dragCoefficient(100.0), 1.1 + 4.0 / 10.0, 1e-12);
+  EXPECT_NEAR(dragCoefficient(10.0), 1.45 + 8.55 / std::pow(10.0, 0.9), 1e-12);
+  const double S = -0.077215665 + std::log(8.0 / 0.5);
+  EXPECT_NEAR(dragCoefficient(0.5), 8 * M_PI / (0.5 * S) * (1 - 0.87 / (S * S)), 1e-12);
+  // Nearly continuous at the branch limits (the fit is; within 3 %).
+  EXPECT_NEAR(dragCoefficient(1.0) / dragCoefficient(1.0 + 1e-9), 1.0, 0.03);
+  EXPECT_NEAR(dragCoefficient(30.0) / dragCoefficient(30.0 + 1e-9), 1.0, 0.03);
+  // The thesis's operating point: 0.2 m/s across a 4 mm cable, nu = 9.1e-7 m^2/s -> Re = 879.
+  EXPECT_NEAR(dragCoefficient(0.004 * 0.2 / 9.1e-7), 1.235, 0.001);
+  EXPECT_THROW(dragCoefficient(0.0), std::invalid_argument);
+}
+
+TEST(LoadingFunctions, LimitsOf58) {
+  EXPECT_NEAR(loadingNormal(0.0), 0.0, 1e-12);
+  EXPECT_NEAR(loadingNormal(M_PI / 2), 1.0, 1e-12);  // 0.5 + 0.1 + 0.4
+  EXPECT_NEAR(loadingTangential(0.0), 0.02008, 1e-12);
+  EXPECT_NEAR(loadingTangential(M_PI / 2), 0.0, 1e-4);
+}
+
+TEST(RelativeAngle, MatchesAtan2) {
+  double worst = 0;
+  for (double a = 0.0; a <= M_PI / 2; a += 1e-3)
+    worst = std::max(worst, std::abs(relativeAngle(std::sin(a) * 0.3, std::cos(a) * 0.3) - a));
+  EXPECT_LT(worst, 5e-8);
+  EXPECT_EQ(relativeAngle(0.0, 0.0), 0.0);
+}
+
+TEST(DragForce, CrossFlowMagnitudeAndDirection) {
+  DragConstants c;
+  const Eigen::Vector3d rx(1, 0, 0), vr(0, 0.2, 0);  // flow normal to the cable
+  const Eigen::Vector3d f = dragForcePerLength(rx, vr, c);
+  const double re = c.diameter * 0.2 / c.kinematic_viscosity;
+  const double expect = 0.5 * c.water_density * dragCoefficient(re) * c.diameter * 0.04 * loadingNormal(M_PI / 2);
+  EXPECT_NEAR(f.y(), -expect, 1e-12);
+  EXPECT_NEAR(f.x(), 0.0, 1e-12);
+  EXPECT_NEAR(expect, 0.101, 0.001);  // ~0.1 N/m: 10 N on 100 m across a 0.2 m/s current
+}
+
+TEST(DragForce, OpposesRelativeVelocityAndIsBoundedWhenAligned) {
+  DragConstants c;
+  for (double ang = 0.0; ang <= M_PI; ang += 0.1) {
+    const Eigen::Vector3d rx(std::cos(ang), std::sin(ang), 0.3), vr(0.1, 0.25, -0.05);
+    EXPECT_LT(dragForcePerLength(rx, vr, c).dot(vr), 0.0);
+  }
+  // Flow exactly along the cable: only the tangential part, bounded by the Reynolds floor.
+  const Eigen::Vector3d f = dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0.2, 0), c);
+  EXPECT_NEAR(f.y(), -0.5 * c.water_density * dragCoefficient(c.reynolds_floor) * c.diameter * 0.04 * 0.02008, 1e-12);
+  EXPECT_TRUE(dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero(), c).isZero());
+}

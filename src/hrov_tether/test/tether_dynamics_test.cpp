@@ -1,0 +1,160 @@
+#include "hrov_tether/tether_cable.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+using namespace hrov_tether;
+
+namespace {
+VehicleState at(double y, double z) {
+  VehicleState v;
+  v.position_ned << 0.0, y, z;
+  v.yaw_rad = M_PI / 2;
+  return v;
+}
+
+// Static shape without current, then an out-of-plane velocity (0.2 m/s at mid-span, zero at the
+// ends, shape sin(pi s / L)) so the cable swings.
+TetherCable swinging(TetherParams p, const VehicleState& veh) {
+  TetherParams ps = p;
+  ps.inflow_m_s.setZero();
+  TetherCable s(ps);
+  s.initialize(Eigen::Vector3d::Zero(), veh);
+  TetherCable c(p);
+  c.initialize(Eigen::Vector3d::Zero(), veh);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(c.numCoordinates());
+  const int ne = p.elements;
+  for (int j = 0; j <= ne; ++j) {
+    v(6 * j) = 0.2 * std::sin(M_PI * j / ne);
+    v(6 * j + 3) = 0.2 * M_PI / p.length_m * std::cos(M_PI * j / ne);
+  }
+  c.setState(s.coordinates(), v);
+  return c;
+}
+}  // namespace
+
+TEST(Dynamics, EnergyConservedWithoutDragAndDamping) {
+  TetherParams p;
+  p.enable_drag = false;
+  p.axial_damping_s = 0.0;
+  p.added_mass_coefficient = 0.0;  // (5.16) is configuration dependent: not a conservative term
+  p.inflow_m_s.setZero();
+  const VehicleState veh = at(80.0, 20.0);
+  TetherCable c = swinging(p, veh);
+  const CableEnergy e0 = c.energy();
+  double worst = 0.0, kmin = 1e9;
+  for (int k = 0; k < 3000; ++k) {  // 60 s in 20 ms vehicle steps
+    c.step(veh, 0.02);
+    const CableEnergy e = c.energy();
+    worst = std::max(worst, std::abs(e.total() - e0.total()));
+    kmin = std::min(kmin, e.kinetic_J);
+  }
+  std::printf("initial kinetic %.5f J (min over 60 s %.5f J), max |E(t) - E(0)|: %.3e J (%.2e of the kinetic)\n",
+              e0.kinetic_J, kmin, worst, worst / e0.kinetic_J);
+  ASSERT_TRUE(c.isFinite());
+  EXPECT_GT(e0.kinetic_J, 1e-3);
+  EXPECT_LT(kmin, 0.5 * e0.kinetic_J);  // it really swings: kinetic <-> potential + elastic
+  EXPECT_LT(worst, 1e-4 * e0.kinetic_J);
+}
+
+TEST(Dynamics, DragDissipatesEnergy) {
+  TetherParams p;
+  p.inflow_m_s.setZero();  // still water: drag only damps
+  const VehicleState veh = at(80.0, 20.0);
+  TetherCable c = swinging(p, veh);
+  const double e0 = c.energy().total();
+  double prev = e0;
+  int rises = 0;
+  for (int k = 0; k < 3000; ++k) {
+    c.step(veh, 0.02);
+    const double e = c.energy().total();
+    if (e > prev + 1e-9) ++rises;
+    prev = e;
+  }
+  const double kin0 = 0.5 * 0.2 * 0.2;  // scale only
+  std::printf("energy E(60 s) - E(0) with drag: %.4e J\n", prev - e0);
+  EXPECT_LT(prev, e0 - 0.1 * kin0 * 0.01);
+  EXPECT_EQ(rises, 0);
+}
+
+TEST(Dynamics, TenMinutesOfCircleAtOneMillisecond) {
+  TetherParams p;  // full thesis model: drag in the 0.2 m/s current, added mass
+  TetherCable c(p);
+  const Eigen::Vector3d centre(0.0, 60.0, 15.0);
+  const double R = 8.0, speed = 0.5, w = speed / R;
+  auto veh = [&](double t) {
+    VehicleState v;
+    v.position_ned = centre + R * Eigen::Vector3d(std::cos(w * t), std::sin(w * t), 0.0);
+    v.velocity_ned = speed * Eigen::Vector3d(-std::sin(w * t), std::cos(w * t), 0.0);
+    v.yaw_rad = w * t + M_PI / 2;
+    v.yaw_rate_rad_s = w;
+    return v;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  c.initialize(Eigen::Vector3d::Zero(), veh(0.0));
+  const auto t1 = std::chrono::steady_clock::now();
+  const Eigen::Vector3d f0 = c.vehicleForceNed();
+  double fmax = 0.0;
+  for (int k = 1; k <= 30000; ++k) {  // 600 s, 20 ms vehicle steps of 20 cable steps
+    c.step(veh(0.02 * k), 0.02);
+    ASSERT_TRUE(c.isFinite()) << "at t = " << c.time();
+    fmax = std::max(fmax, c.vehicleForceNed().norm());
+  }
+  const auto t2 = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(t2 - t1).count();
+  std::printf("static init %.2f s; 600 s simulated in %.2f s wall (RTF %.0f); static |F| %.3f N, max |F| %.3f N\n",
+              std::chrono::duration<double>(t1 - t0).count(), wall, 600.0 / wall, f0.norm(), fmax);
+  EXPECT_NEAR(c.time(), 600.0, 1e-6);
+  EXPECT_LT(fmax, 30.0);  // slack cable, 0.5 m/s: a few newtons, never a blow-up
+  // The prescribed end is exactly at the attachment point.
+  EXPECT_LT((c.coordinates().segment<3>(6 * p.elements) - c.attachmentPoint(veh(600.0))).norm(), 1e-9);
+}
+
+TEST(Dynamics, WrenchIsRcCrossForceInBodyFrame) {
+  TetherParams p;
+  p.inflow_m_s.setZero();
+  TetherCable c(p);
+  VehicleState v = at(80.0, 20.0);
+  v.yaw_rad = 1.2;  // not aligned with the cable: a yaw moment appears
+  c.initialize(Eigen::Vector3d::Zero(), v);
+  const Vector6d w = c.vehicleWrenchBody();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_LT((w.head<3>() - R.transpose() * c.vehicleForceNed()).norm(), 1e-12);           // (5.23)
+  EXPECT_LT((w.tail<3>() - p.attachment_body_m.cross(w.head<3>())).norm(), 1e-12);        // (5.24)
+  EXPECT_NEAR(w(5), -0.228 * w(1), 1e-12);  // M_z = r_cx F_y = -0.228 F_y
+  EXPECT_GT(std::abs(w(5)), 1e-3);
+}
+
+TEST(Dynamics, BadStepArguments) {
+  TetherCable c{TetherParams()};
+  EXPECT_THROW(c.step(at(80, 20), 0.02), std::logic_error);  // not initialised
+  TetherParams p;
+  p.inflow_m_s.setZero();
+  TetherCable d(p);
+  d.initialize(Eigen::Vector3d::Zero(), at(80, 20));
+  EXPECT_THROW(d.step(at(80, 20), 0.0), std::invalid_argument);
+  EXPECT_THROW(d.step(at(80, 20), -1.0), std::invalid_argument);
+  VehicleState bad = at(80, 20);
+  bad.position_ned.x() = std::nan("");
+  EXPECT_THROW(d.step(bad, 0.02), std::invalid_argument);
+}
+
+TEST(Dynamics, StaticStartHasNoTransient) {
+  TetherParams p;  // with the 0.2 m/s current
+  TetherCable c(p);
+  const VehicleState v = at(68.0, 15.0);
+  c.initialize(Eigen::Vector3d::Zero(), v);
+  const Eigen::Vector3d f0 = c.vehicleForceNed();
+  double worst = 0.0;
+  for (int k = 0; k < 250; ++k) {  // 5 s at rest
+    c.step(v, 0.02);
+    worst = std::max(worst, (c.vehicleForceNed() - f0).norm());
+  }
+  std::printf("static |F| %.4f N, max deviation over 5 s at rest %.2e N\n", f0.norm(), worst);
+  EXPECT_LT(worst, 1e-3 * f0.norm());
+}

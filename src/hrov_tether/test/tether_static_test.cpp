@@ -1,0 +1,143 @@
+// Static tension of the ANCF cable against an independent elastic-catenary solver.
+#include "elastic_catenary.h"
+#include "hrov_tether/tether_cable.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace hrov_tether;
+using hrov_tether_test::ElasticCatenary;
+using hrov_tether_test::StrainLaw;
+
+namespace {
+
+struct Outcome {
+  Eigen::Vector3d f_vehicle, f_ship;
+  hrov_tether_test::CatenaryResult ref;
+  double lowest_z;
+};
+
+// Ship at the origin, attachment point at (0, h, v) (east h, depth v), cable in the y-z plane,
+// vehicle yaw 90 deg (slope [0 1 0], (5.22)), no current.
+Outcome solve(double h, double v, int elements, const Eigen::Vector3d& ship_slope = Eigen::Vector3d(0, 1, 0)) {
+  TetherParams p;
+  p.inflow_m_s.setZero();
+  p.elements = elements;
+  p.ship_slope = ship_slope.normalized();
+  TetherCable cable(p);
+  VehicleState veh;
+  veh.yaw_rad = M_PI / 2;
+  veh.position_ned << 0.0, h - p.attachment_body_m.x() * -1.0 * -1.0, v;  // CG ahead of the attachment
+  veh.position_ned.y() = h + 0.228;
+  EXPECT_NEAR((cable.attachmentPoint(veh) - Eigen::Vector3d(0, h, v)).norm(), 0.0, 1e-12);
+  const StaticSolveReport rep = cable.initialize(Eigen::Vector3d::Zero(), veh);
+  EXPECT_TRUE(rep.converged);
+  ElasticCatenary cat(p.length_m, p.submergedWeightPerLength(), p.axialStiffness(), StrainLaw::kGreen);
+  return Outcome{cable.vehicleForceNed(), cable.shipForceNed(), cat.solve(h, v), cable.lowestZ()};
+}
+
+// Catenary whose lowest point is at the vehicle: horizontal tangent there (the vehicle slope of
+// (5.22)), and the ship slope set to the catenary's tangent, so the clamped ends of the ANCF
+// model agree with the perfectly flexible cable. a = catenary parameter H / w.
+void vertexCase(double a, double* h, double* v, Eigen::Vector3d* slope) {
+  const double L = 100.0;
+  const double q = std::asinh(L / a);
+  *h = a * q;
+  *v = a * (std::cosh(q) - 1.0);
+  *slope << 0.0, 1.0 / std::cosh(q), std::tanh(q);
+}
+
+double relErr(double a, double b) { return std::abs(a / b - 1.0); }
+
+}  // namespace
+
+TEST(StaticTension, SlackCatenaryWithinThreePercent) {
+  double h, v;
+  Eigen::Vector3d slope;
+  vertexCase(30.0, &h, &v, &slope);  // chord 94 m of 100 m, deep sag
+  const Outcome o = solve(h, v, 6, slope);
+  const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
+  std::printf("[slack a=30] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
+              -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
+  EXPECT_LT(eH, 0.03);
+  EXPECT_LT(eV, 0.03);
+  // Force at the vehicle end, relative to the tension there.
+  const double T = std::hypot(o.ref.H, o.ref.V_end);
+  EXPECT_LT(std::abs(o.f_vehicle.z() + o.ref.V_end) / T, 0.03);
+  EXPECT_NEAR(o.lowest_z, o.ref.lowest_z, 0.5);
+}
+
+TEST(StaticTension, NearTautCatenaryWithinThreePercent) {
+  double h, v;
+  Eigen::Vector3d slope;
+  vertexCase(200.0, &h, &v, &slope);  // chord 99.1 m of 100 m, H ~ 6 N, stretch 0.3 %
+  const Outcome o = solve(h, v, 6, slope);
+  const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
+  std::printf("[near-taut a=200] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
+              -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
+  EXPECT_LT(eH, 0.03);
+  EXPECT_LT(eV, 0.03);
+  // The elasticity matters here: the inextensible catenary's H is far off.
+  ElasticCatenary stiff(100.0, TetherParams().submergedWeightPerLength(), 1e12, StrainLaw::kLinear);
+  EXPECT_GT(relErr(stiff.solve(h, v).H, o.ref.H), 0.05);
+}
+
+TEST(StaticTension, ForceBalanceAndSymmetry) {
+  const Outcome o = solve(90.0, 10.0, 6);
+  const double W = TetherParams().submergedWeightPerLength() * 100.0;
+  EXPECT_NEAR(o.f_vehicle.z() + o.f_ship.z(), W, 1e-6);       // the ends carry the weight
+  EXPECT_NEAR(o.f_vehicle.y() + o.f_ship.y(), 0.0, 1e-6);     // no current: no net horizontal load
+  EXPECT_NEAR(o.f_vehicle.x(), 0.0, 1e-9);                    // stays in its plane
+}
+
+TEST(StaticTension, ConvergenceWithThesisBoundaryConditions) {
+  // (5.22) clamps both ends horizontally (ship [0 1 0], vehicle heading), which the catenary
+  // does not have; the bending boundary layer (sqrt(EI/T) ~ 0.6 m) is not resolved by 16.7 m
+  // elements, so 6 elements give more sag than the flexible cable and the error decreases like 1/N.
+  const double cases[2][2] = {{90.0, 10.0}, {99.0, 5.0}};
+  for (const auto& c : cases) {
+    double err[3];
+    const int ns[3] = {6, 12, 24};
+    for (int k = 0; k < 3; ++k) {
+      const Outcome o = solve(c[0], c[1], ns[k]);
+      err[k] = relErr(o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end));
+      std::printf("[thesis BC h=%.0f v=%.0f] %2d elements: |F| %.4f N, catenary %.4f N, error %.2f %%\n", c[0], c[1],
+                  ns[k], o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end), 100 * err[k]);
+    }
+    EXPECT_LT(err[1], err[0]);
+    EXPECT_LT(err[2], err[1]);
+    EXPECT_LT(err[0], 0.20);
+    EXPECT_LT(err[2], 0.05);
+  }
+}
+
+TEST(StaticTension, DisconnectGivesExactlyZeroForce) {
+  TetherParams p;
+  p.inflow_m_s.setZero();
+  TetherCable cable(p);
+  VehicleState veh;
+  veh.position_ned << 0, 80, 20;
+  veh.yaw_rad = M_PI / 2;
+  cable.initialize(Eigen::Vector3d::Zero(), veh);
+  EXPECT_GT(cable.vehicleForceNed().norm(), 0.5);
+  cable.disconnect();
+  EXPECT_FALSE(cable.connected());
+  EXPECT_EQ(cable.vehicleForceNed(), Eigen::Vector3d::Zero());
+  for (int i = 0; i < 50; ++i) {
+    veh.position_ned.y() += 0.01;
+    cable.step(veh, 0.02);
+    EXPECT_EQ(cable.vehicleForceNed(), Eigen::Vector3d::Zero());
+    EXPECT_EQ(cable.vehicleWrenchBody(), Vector6d::Zero());
+  }
+  // The free end sinks (the cable is still simulated) and the ship still carries it.
+  EXPECT_GT(cable.coordinates()(6 * 6 + 2), 20.0);
+  EXPECT_GT(cable.shipForceNed().norm(), 0.1);
+  EXPECT_TRUE(cable.isFinite());
+  // Reconnecting re-solves the static shape at the vehicle.
+  const auto rep = cable.connect(veh);
+  EXPECT_TRUE(rep.converged);
+  EXPECT_NEAR((cable.coordinates().segment<3>(36) - cable.attachmentPoint(veh)).norm(), 0.0, 1e-12);
+  EXPECT_GT(cable.vehicleForceNed().norm(), 0.5);
+}

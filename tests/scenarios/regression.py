@@ -1,0 +1,52 @@
+"""Scenario regression: run a scenario, compare its metrics.json with a golden file.
+
+A golden file (golden/NAME.json) maps metric paths to {"value": V, "tol": T}; a path is a
+dot-separated key into metrics.json (e.g. criteria.depth_hold_error_m.value). Numbers must be
+within tol of the golden value, anything else equal. `make goldens` rewrites the values
+deliberately (the tolerances stay)."""
+import json
+import os
+import subprocess
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def golden_path(name):
+    return os.path.join(HERE, 'golden', name + '.json')
+
+
+def run(name, out, seed=1, rtf=0):
+    cmd = ['rosrun', 'hrov_bringup', 'run_scenario', name, '--out', out, '--seed', str(seed), '--rtf', str(rtf)]
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+    metrics_file = os.path.join(out, 'metrics.json')
+    if not os.path.exists(metrics_file):
+        raise AssertionError('run_scenario %s wrote no metrics (exit %d):\n%s' % (name, p.returncode, p.stdout[-3000:]))
+    with open(metrics_file) as f:
+        return p.returncode, json.load(f), p.stdout
+
+
+def lookup(metrics, path):
+    v = metrics
+    for k in path.split('.'):
+        if not isinstance(v, dict) or k not in v:
+            raise KeyError(path)
+        v = v[k]
+    return v
+
+
+def compare(metrics, golden, label='golden'):
+    """Returns a list of messages, one per metric out of tolerance."""
+    bad = []
+    for path, spec in golden.items():
+        try:
+            v = lookup(metrics, path)
+        except KeyError:
+            bad.append('%s: missing in metrics (%s %r)' % (path, label, spec['value']))
+            continue
+        g, tol = spec['value'], spec.get('tol', 0)
+        if isinstance(g, (int, float)) and not isinstance(g, bool) and isinstance(v, (int, float)):
+            if abs(v - g) > tol:
+                bad.append('%s = %r, %s %r (tolerance %r)' % (path, v, label, g, tol))
+        elif v != g:
+            bad.append('%s = %r, %s %r' % (path, v, label, g))
+    return bad
