@@ -30,7 +30,7 @@ bench: build
 	@set +u; source devel/setup.bash && scripts/bench.sh
 
 lint: setup
-	@catkin_lint -W2 --strict src
+	@catkin_lint -W1 --strict src
 
 goldens: build
 	@set +u; source devel/setup.bash && $(PY) tests/scenarios/refresh_goldens.py

@@ -20,6 +20,10 @@
   <exec_depend>hrov_fsm</exec_depend>
   <exec_depend>hrov_comms</exec_depend>
   <exec_depend>hrov_operator</exec_depend>
+  <exec_depend>hrov_tether</exec_depend>
+  <exec_depend>hrov_sonar</exec_depend>
+  <exec_depend>hrov_avoidance</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

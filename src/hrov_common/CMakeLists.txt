@@ -7,7 +7,7 @@ find_package(catkin REQUIRED COMPONENTS nodelet roscpp)
 find_package(Eigen3 REQUIRED)
 catkin_package(INCLUDE_DIRS include LIBRARIES hrov_common_core CATKIN_DEPENDS nodelet roscpp DEPENDS EIGEN3)
 include_directories(include)
-include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 add_library(hrov_common_core src/core/thruster_layout.cpp)
 install(TARGETS hrov_common_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

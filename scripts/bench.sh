@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# make bench: speed figures of this machine, each measured side by side with its baseline in
+# one run (medians). BENCH_RTF1=0 skips the real-time (rtf 1) closed-loop run (7-8 minutes).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export PATH=/usr/bin:$PATH
+bin=devel/lib
+echo "# make bench — $(date -u +%Y-%m-%d) on $(nproc) cores, $(uname -m)"
+section() { echo; echo "## $*"; }
+run() { if [ -x "$1" ]; then "$@"; else echo "(missing: $1 — build first)"; fi; }
+
+section "Simulator core (dynamics + thrusters + current + sensors)"
+run $bin/hrov_sim/sim_bench
+
+section "Closed loop: manual_mode_switch (simulator + vehicle side + scripted operator, lockstep)"
+/usr/bin/python3 scripts/bench_closed_loop.py manual_mode_switch --repeat 3 ${BENCH_RTF1:+--rtf1 $BENCH_RTF1}
+
+section "Tether cable alone (ANCF, 6 elements, dt 1 ms)"
+run $bin/hrov_tether/tether_bench --repetitions 5
+
+section "Sonar simulator (under_ice, 512 beams, 60 m)"
+run $bin/hrov_sim/sonar_bench
+
+section "Obstacle detection vs the scikit-image reference"
+[ -f src/hrov_sonar/scripts/bench_detection.py ] && /usr/bin/python3 src/hrov_sonar/scripts/bench_detection.py --repeat 15
+
+section "Field codec and burst frames (10^6-frame seeded mutation fuzz)"
+run $bin/hrov_comms/codec_bench --frames 1000000
+
+section "Image codecs (VQ sonar, DEBT camera) against the thesis's figures"
+run $bin/hrov_comms/image_codec_bench
+
+section "DEBT vs OpenJPEG at equal bytes"
+[ -f src/hrov_comms/scripts/compare_debt_openjpeg.py ] && /usr/bin/python3 src/hrov_comms/scripts/compare_debt_openjpeg.py
