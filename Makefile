@@ -20,7 +20,10 @@ build: setup
 	@grep -E 'warning:' build.log | sort -u | head -20 || true
 	@echo "build: ok (log: build.log)"
 
+LINK_KEY ?= $(HOME)/.hrov/link.key
+
 demo: build
+	@set +u; source devel/setup.bash && { test -f $(LINK_KEY) || { mkdir -p $(dir $(LINK_KEY)) && rosrun hrov_comms hrov_codec keygen $(LINK_KEY); }; }
 	@set +u; source devel/setup.bash && rosrun hrov_bringup run_scenario $(DEMO_SCENARIO) --out $(DEMO_OUT)
 
 test: build

@@ -12,6 +12,8 @@ rm -rf "$results"
 mkdir -p "$results/pytest"
 status=0
 echo "== gtest + rostest (catkin_make run_tests)"
+# Build the test binaries in parallel first; the suites then run one at a time.
+catkin_make tests -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 > build/build_tests.log 2>&1 || { status=1; tail -40 build/build_tests.log; }
 catkin_make run_tests -j1 -DPYTHON_EXECUTABLE=/usr/bin/python3 > build/run_tests.log 2>&1 || status=1
 grep -E '^\[ +(FAILED|PASSED) +\]|FAILURE|ERROR:' build/run_tests.log | head -40 || true
 echo "== pytest"

@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs std_msgs sensor_msgs geometry_msgs nav_msgs)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -17,7 +17,7 @@ find_package(Eigen3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs std_msgs
+  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs std_msgs sensor_msgs geometry_msgs nav_msgs
   DEPENDS OPENSSL OpenCV YAML_CPP
 )
 
@@ -36,6 +36,9 @@ add_library(${PROJECT_NAME}_core
   src/core/frame.cpp
   src/core/message_json.cpp
   src/core/schema.cpp
+  src/core/shipped_file.cpp
+  src/core/modem_emulator.cpp
+  src/core/at_modem.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} OpenSSL::Crypto)
 target_compile_definitions(${PROJECT_NAME}_core PRIVATE
@@ -109,6 +112,14 @@ if(CATKIN_ENABLE_TESTING)
       HROV_VQ_CODEC_EXE="$<TARGET_FILE:vq_codec>"
       HROV_DEBT_CODEC_EXE="$<TARGET_FILE:debt_codec>")
     add_dependencies(${PROJECT_NAME}_image_test vq_codec debt_codec)
+  endif()
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  # Acoustic modem emulator and AT command link (thesis 4.1).
+  catkin_add_gtest(${PROJECT_NAME}_modem_test test/modem_test.cpp test/test_main.cpp)
+  if(TARGET ${PROJECT_NAME}_modem_test)
+    target_link_libraries(${PROJECT_NAME}_modem_test ${PROJECT_NAME}_core)
   endif()
 endif()
 

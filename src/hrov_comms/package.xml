@@ -17,10 +17,15 @@
   <depend>pluginlib</depend>
   <depend>hrov_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>yaml-cpp</depend>
   <depend>libssl-dev</depend>
   <depend>libopencv-dev</depend>
   <build_depend>eigen</build_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-numpy</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

@@ -7,6 +7,8 @@ downlink:   # operator -> vehicle: [from, to, message type]
   - [/topside/cmd/joystick, /hrov/refs/joystick, hrov_msgs/References]
   - [/topside/cmd/alert_response, /hrov/alert_response, hrov_msgs/AlertResponse]
   - [/topside/cmd/note, /hrov/logbook_note, std_msgs/String]
+  - [/topside/cmd/avoidance_enable, /hrov/avoidance/enable, std_msgs/Bool]
+  - [/topside/cmd/image_request, /hrov/comms/image_request, hrov_msgs/ImageRequest]
 uplink:     # vehicle -> operator
   - [/hrov/nav/state, /topside/nav/state, hrov_msgs/NavState]
   - [/hrov/mode, /topside/mode, hrov_msgs/OperationalMode]
@@ -16,5 +18,6 @@ uplink:     # vehicle -> operator
   - [/hrov/control/task_status, /topside/task_status, hrov_msgs/TaskStatus]
   - [/hrov/control/errors, /topside/control/errors, std_msgs/String]
   - [/hrov/refs/status, /topside/refs/status, hrov_msgs/SelectionStatus]
-latched: [/topside/mode, /topside/alerts, /topside/refs/status, /topside/mode_confirmation]
+  - [/hrov/control/path, /topside/control/path, nav_msgs/Path]
+latched: [/topside/mode, /topside/alerts, /topside/refs/status, /topside/mode_confirmation, /topside/control/path]
 throttle_s: {/topside/nav/state: 0.5}   # minimum period per destination topic (sim time), s

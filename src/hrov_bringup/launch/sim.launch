@@ -15,7 +15,7 @@
   <arg name="result" default="" doc="where the scripted operator writes its result (JSON)"/>
   <arg name="logbook" default="" doc="logbook file written by the mode machine"/>
   <arg name="bag" default="" doc="record the run to this bag; empty: no recording"/>
-  <arg name="record_topics" default="/sim/ground_truth /hrov/nav/state /hrov/refs/mission /hrov/refs/selected /hrov/refs/joystick /hrov/thrusters/command /sim/thrusters/applied /hrov/control/wrench /hrov/control/task_status /hrov/control/path /hrov/mode /hrov/logbook /hrov/alerts /hrov/refs/status /sim/current /sim/ship /topside/scenario"/>
+  <arg name="record_topics" default="/sim/ground_truth /hrov/nav/state /hrov/refs/mission /hrov/refs/selected /hrov/refs/joystick /hrov/thrusters/command /sim/thrusters/applied /hrov/control/wrench /hrov/control/task_status /hrov/control/path /hrov/mode /hrov/logbook /hrov/alerts /hrov/refs/status /sim/current /sim/ship /topside/scenario /sim/world_markers /sim/tether/marker /hrov/sonar/markers /hrov/sonar/octomap_markers /topside/link/stats /hrov/comms/link_stats"/>
   <arg name="extra_record_topics" default="" doc="more topics to record (space separated)"/>
   <arg name="current_ned" default="[0.0, 0.0, 0.0]" doc="constant current, NED m/s"/>
   <arg name="current_sigma" default="0.0" doc="Gauss-Markov current std dev, m/s"/>
@@ -24,6 +24,7 @@
   <arg name="use_nodelets" default="true" doc="one nodelet manager (true) or one process per node"/>
   <arg name="tether" default="false" doc="simulate the ANCF tether cable (hrov_tether/launch/tether.launch)"/>
   <arg name="acoustic" default="false" doc="acoustic modem link / virtual tether (hrov_comms/launch/acoustic.launch)"/>
+  <arg name="acoustic_config" default="$(find hrov_comms)/config/acoustic.yaml" doc="modem emulator and gateway parameters"/>
   <arg name="perception" default="false" doc="sonar/camera simulation and obstacle detection (hrov_sonar/launch/perception.launch)"/>
   <arg name="avoidance" default="false" doc="obstacle avoidance (hrov_avoidance/launch/avoidance.launch)"/>
 
@@ -90,6 +91,7 @@
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="config" value="$(arg acoustic_config)"/>
   </include>
   <include if="$(arg perception)" file="$(find hrov_sonar)/launch/perception.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
@@ -119,5 +121,6 @@
 
   <group if="$(arg gui)">
     <node pkg="rviz" type="rviz" name="rviz" args="-d $(find hrov_bringup)/rviz/hrov.rviz"/>
+    <node pkg="hrov_operator" type="viz_relay" name="viz_relay"/>
   </group>
 </launch>

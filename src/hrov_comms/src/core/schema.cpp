@@ -1,4 +1,5 @@
 #include "hrov_comms/schema.h"
+#include "hrov_comms/shipped_file.h"
 
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -254,29 +255,7 @@ Schema Schema::loadFile(const std::string& path) {
 }
 
 std::string defaultSchemaPath(const std::string& /*argv0*/) {
-  std::vector<std::string> tried;
-  auto exists = [](const std::string& p) { return !p.empty() && ::access(p.c_str(), R_OK) == 0; };
-  if (const char* env = std::getenv("HROV_COMMS_SCHEMA"); env && *env) {
-    if (exists(env)) return env;
-    throw std::runtime_error(std::string("HROV_COMMS_SCHEMA=") + env + " is not readable");
-  }
-  char exe[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) {
-    exe[n] = 0;
-    std::string dir(exe);
-    dir = dir.substr(0, dir.rfind('/'));
-    // installed: <prefix>/lib/hrov_comms/TOOL -> <prefix>/share/hrov_comms/config
-    tried.push_back(dir + "/../../share/hrov_comms/config/schema.yaml");
-    tried.push_back(dir + "/../config/schema.yaml");
-  }
-  tried.push_back(std::string(HROV_COMMS_INSTALL_SHARE_DIR) + "/config/schema.yaml");
-  tried.push_back(std::string(HROV_COMMS_SOURCE_DIR) + "/config/schema.yaml");
-  for (const auto& p : tried)
-    if (exists(p)) return p;
-  std::string msg = "shipped schema.yaml not found; set HROV_COMMS_SCHEMA or pass --schema. Tried:";
-  for (const auto& p : tried) msg += " " + p;
-  throw std::runtime_error(msg);
+  return findShippedConfig("schema.yaml", "HROV_COMMS_SCHEMA", "--schema");
 }
 
 }  // namespace hrov_comms

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "hrov_comms/bit_io.h"
+#include "hrov_comms/shipped_file.h"
 #include "hrov_comms/vq_codec.h"
 
 namespace hrov_comms {
@@ -127,28 +128,11 @@ cv::Mat syntheticSonarImage(uint64_t seed, const FanGeometry& g) {
 }
 
 std::string defaultCodebookPath() {
-  auto exists = [](const std::string& p) { return !p.empty() && ::access(p.c_str(), R_OK) == 0; };
-  if (const char* env = std::getenv("HROV_COMMS_VQ_CODEBOOK"); env && *env) {
-    if (exists(env)) return env;
-    throw VqError(std::string("HROV_COMMS_VQ_CODEBOOK=") + env + " is not readable");
+  try {
+    return findShippedConfig("vq_codebook.bin", "HROV_COMMS_VQ_CODEBOOK", "--codebook");
+  } catch (const std::runtime_error& e) {
+    throw VqError(e.what());
   }
-  std::vector<std::string> tried;
-  char exe[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) {
-    exe[n] = 0;
-    std::string dir(exe);
-    dir = dir.substr(0, dir.rfind('/'));
-    tried.push_back(dir + "/../../share/hrov_comms/config/vq_codebook.bin");
-    tried.push_back(dir + "/../config/vq_codebook.bin");
-  }
-  tried.push_back(std::string(HROV_COMMS_INSTALL_SHARE_DIR) + "/config/vq_codebook.bin");
-  tried.push_back(std::string(HROV_COMMS_SOURCE_DIR) + "/config/vq_codebook.bin");
-  for (const auto& p : tried)
-    if (exists(p)) return p;
-  std::string msg = "shipped vq_codebook.bin not found; set HROV_COMMS_VQ_CODEBOOK or pass --codebook. Tried:";
-  for (const auto& p : tried) msg += " " + p;
-  throw VqError(msg);
 }
 
 }  // namespace vq

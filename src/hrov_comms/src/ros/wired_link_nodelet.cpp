@@ -11,6 +11,7 @@
 //   always_connected: relay whatever the mode (bench tests), default false
 #include <hrov_msgs/Alert.h>
 #include <hrov_msgs/AlertResponse.h>
+#include <hrov_msgs/ImageRequest.h>
 #include <hrov_msgs/LogEntry.h>
 #include <hrov_msgs/Mission.h>
 #include <hrov_msgs/ModeConfirmation.h>
@@ -24,6 +25,8 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <nav_msgs/Path.h>
+#include <std_msgs/Bool.h>
 #include <std_msgs/String.h>
 
 #include <atomic>
@@ -92,6 +95,9 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         {"hrov_msgs/SelectionStatus", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::SelectionStatus>(a, b, l, p); }},
         {"hrov_msgs/TaskStatus", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::TaskStatus>(a, b, l, p); }},
         {"hrov_msgs/Waypoint", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Waypoint>(a, b, l, p); }},
+        {"hrov_msgs/ImageRequest", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ImageRequest>(a, b, l, p); }},
+        {"nav_msgs/Path", [this](auto& a, auto& b, bool l, double p) { add<nav_msgs::Path>(a, b, l, p); }},
+        {"std_msgs/Bool", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::Bool>(a, b, l, p); }},
         {"std_msgs/String", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::String>(a, b, l, p); }},
     };
     pnh.param("always_connected", always_, false);
