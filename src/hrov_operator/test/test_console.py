@@ -1,0 +1,295 @@
+"""Console widgets through the model with a fake publisher (pytest-qt, offscreen, no master)."""
+import math
+
+import numpy as np
+import pytest
+from PyQt5 import QtCore, QtGui
+
+from hrov_msgs.msg import Alert, AlertResponse, ImageRequest, ModeRequest, NavState, OperationalMode
+from sensor_msgs.msg import Image
+from std_msgs.msg import Bool, String
+
+from hrov_operator import console_model as cm
+from hrov_operator.console_widget import ConsoleWindow, WINDOW_SIZE
+
+import bagfix
+
+
+class FakePublisher:
+    def __init__(self):
+        self.sent = []
+
+    def __call__(self, topic, msg):
+        self.sent.append((topic, msg))
+
+    def on(self, topic):
+        return [m for t, m in self.sent if t == topic]
+
+
+@pytest.fixture
+def console(qtbot):
+    pub = FakePublisher()
+    model = cm.ConsoleModel(publish=pub, now=lambda: 10.0)
+    mode = OperationalMode()
+    mode.mode, mode.name = OperationalMode.AUV_T, 'AUV-T'
+    model.ingest('/topside/mode', mode)
+    w = ConsoleWindow(model)
+    qtbot.addWidget(w)
+    w.show()
+    return w, model, pub
+
+
+def set_mode(model, value, pending=0):
+    m = OperationalMode()
+    m.mode, m.name, m.pending_alert, m.stopped = value, cm.MODE_NAMES[value], pending, bool(pending)
+    model.ingest('/topside/mode', m)
+
+
+@pytest.mark.parametrize('name,value', [('AUV-T', 3), ('ROV-T', 4), ('AUV-UNT', 1), ('ROV-UNT', 2)])
+def test_mode_buttons_send_mode_requests(console, qtbot, name, value):
+    w, model, pub = console
+    qtbot.mouseClick(w.mode_buttons[name], QtCore.Qt.LeftButton)
+    reqs = pub.on('/topside/cmd/mode_request')
+    assert len(reqs) == 1 and isinstance(reqs[0], ModeRequest)
+    assert reqs[0].mode == value and reqs[0].request_id == 1
+
+
+def test_every_mode_button_in_turn_numbers_requests(console, qtbot):
+    w, model, pub = console
+    for name in ('ROV-T', 'AUV-T', 'AUV-UNT', 'ROV-UNT'):
+        qtbot.mouseClick(w.mode_buttons[name], QtCore.Qt.LeftButton)
+    reqs = pub.on('/topside/cmd/mode_request')
+    assert [r.mode for r in reqs] == [4, 3, 1, 2]
+    assert [r.request_id for r in reqs] == [1, 2, 3, 4]
+
+
+@pytest.mark.parametrize('mode,expected', [(3, 1), (4, 2), (1, 3), (2, 4)])
+def test_cable_button_requests_the_counterpart(console, qtbot, mode, expected):
+    w, model, pub = console
+    set_mode(model, mode)
+    w.refresh()
+    assert w.btn_cable.text() == ('Disconnect cable' if mode in (3, 4) else 'Connect cable')
+    qtbot.mouseClick(w.btn_cable, QtCore.Qt.LeftButton)
+    assert pub.on('/topside/cmd/mode_request')[-1].mode == expected
+
+
+ALERTS = [  # appendix B: Fig. B.1 obstacle emergency, B.2 tether force, B.3 proximity in ROV
+    (Alert.TYPE_OBSTACLE_EMERGENCY, ['switch_to_rov', 'continue'], True),
+    (Alert.TYPE_TETHER_FORCE, ['disconnect', 'switch_to_rov', 'dismiss'], True),
+    (Alert.TYPE_PROXIMITY, ['acknowledge'], False),
+]
+
+
+@pytest.mark.parametrize('typ,options,stops', ALERTS)
+def test_alert_dialogs_answer_with_each_option(console, qtbot, typ, options, stops):
+    w, model, pub = console
+    for k, opt in enumerate(options):
+        aid = 10 * typ + k + 1
+        a = Alert()
+        a.id, a.type, a.text, a.options, a.stops_vehicle, a.value = aid, typ, 'test alert', options, stops, 42.0
+        if stops:
+            set_mode(model, 3, pending=aid)
+        model.ingest('/topside/alerts', a)
+        assert aid in w.dialogs, 'no dialog for alert %d' % aid
+        d = w.dialogs[aid]
+        assert sorted(d.buttons) == sorted(options)
+        w.refresh()
+        assert w.alert_banner.isVisible()
+        qtbot.mouseClick(d.buttons[opt], QtCore.Qt.LeftButton)
+        ans = pub.on('/topside/cmd/alert_response')[-1]
+        assert isinstance(ans, AlertResponse) and ans.alert_id == aid and ans.option == opt
+        assert aid not in w.dialogs
+        if stops:
+            set_mode(model, 3, pending=0)
+    assert len(pub.on('/topside/cmd/alert_response')) == len(options)
+
+
+def test_alert_answered_elsewhere_closes_its_dialog(console):
+    w, model, pub = console
+    a = Alert()
+    a.id, a.type, a.options, a.stops_vehicle = 5, Alert.TYPE_TETHER_FORCE, ['disconnect', 'dismiss'], True
+    set_mode(model, 3, pending=5)
+    model.ingest('/topside/alerts', a)
+    assert 5 in w.dialogs
+    set_mode(model, 1, pending=0)          # e.g. a mode request answered it
+    model._notify('alert')
+    assert 5 not in w.dialogs and not pub.on('/topside/cmd/alert_response')
+
+
+def test_answer_with_an_option_the_alert_lacks_is_refused(console):
+    _w, model, _pub = console
+    a = Alert()
+    a.id, a.options = 3, ['acknowledge']
+    model.ingest('/topside/alerts', a)
+    with pytest.raises(cm.ConsoleError, match='no option'):
+        model.answer_alert(3, 'disconnect')
+
+
+def camera_image(w=768, h=492):
+    img = Image()
+    img.width, img.height, img.encoding, img.step = w, h, 'mono8', w
+    yy, xx = np.mgrid[0:h, 0:w]
+    img.data = ((xx + yy) % 256).astype(np.uint8).tobytes()
+    return img
+
+
+def test_drawing_an_roi_sends_an_image_request(console, qtbot):
+    w, model, pub = console
+    model.ingest('/topside/camera/image', camera_image())
+    qtbot.mouseClick(w.btn_camera, QtCore.Qt.LeftButton)
+    assert pub.on('/topside/cmd/image_request')[-1].source == ImageRequest.CAMERA
+    w.refresh()
+    qtbot.wait(20)                      # let the layout settle before mapping pixels
+    view = w.image_view
+    a = view.to_widget(100, 50).toPoint()
+    b = view.to_widget(400, 300).toPoint()
+    qtbot.mousePress(view, QtCore.Qt.LeftButton, pos=a)
+    qtbot.mouseMove(view, b)
+    qtbot.mouseRelease(view, QtCore.Qt.LeftButton, pos=b)
+    r = pub.on('/topside/cmd/image_request')[-1]
+    s = 768 / view.image_rect().width()          # image pixels per widget pixel
+    tol = math.ceil(s) + 1
+    assert r.roi_enabled and r.source == ImageRequest.CAMERA
+    assert abs(r.x0 - 100) <= tol and abs(r.y0 - 50) <= tol and abs(r.x1 - 400) <= tol and abs(r.y1 - 300) <= tol
+    # drawn backwards and beyond the image: sorted and clipped
+    qtbot.mousePress(view, QtCore.Qt.LeftButton, pos=view.to_widget(700, 480).toPoint())
+    qtbot.mouseRelease(view, QtCore.Qt.LeftButton, pos=view.to_widget(900, 20).toPoint() + QtCore.QPoint(50, 0))
+    r = pub.on('/topside/cmd/image_request')[-1]
+    assert r.x1 == 768 and r.x0 < r.x1 and r.y0 < r.y1
+    w.spin_shift.setValue(40)
+    w.spin_shift.editingFinished.emit()
+    w.spin_ratio.setValue(50)
+    w.spin_ratio.editingFinished.emit()
+    r = pub.on('/topside/cmd/image_request')[-1]
+    assert r.roi_shift == 40 and r.compression_ratio == 50.0 and r.roi_enabled
+    qtbot.mouseClick(w.btn_clear_roi, QtCore.Qt.LeftButton)
+    assert not pub.on('/topside/cmd/image_request')[-1].roi_enabled
+
+
+def test_image_request_limits_are_enforced(console):
+    _w, model, _pub = console
+    with pytest.raises(cm.ConsoleError):
+        model.set_compression(0.5)
+    with pytest.raises(cm.ConsoleError):
+        model.set_roi_shift(101)
+    with pytest.raises(cm.ConsoleError, match='empty ROI'):
+        model.set_roi(10, 10, 10, 50)
+
+
+def test_other_commands(console, qtbot, tmp_path):
+    w, model, pub = console
+    qtbot.mouseClick(w.chk_avoid, QtCore.Qt.LeftButton, pos=QtCore.QPoint(8, w.chk_avoid.height() // 2))
+    b = pub.on('/topside/cmd/avoidance_enable')
+    assert isinstance(b[-1], Bool) and b[-1].data is True
+    w.wp['north'].setValue(12.0)
+    w.wp['east'].setValue(-4.0)
+    qtbot.mouseClick(w.btn_wp, QtCore.Qt.LeftButton)
+    wp = pub.on('/topside/cmd/waypoint')[-1]
+    assert (wp.north, wp.east, wp.depth, wp.speed) == (12.0, -4.0, 5.0, 0.5)
+    qtbot.mouseClick(w.btn_stop, QtCore.Qt.LeftButton)
+    assert pub.on('/topside/cmd/task_command')[-1] == String(data='abort')
+    qtbot.mouseClick(w.btn_start, QtCore.Qt.LeftButton)          # nothing loaded: refused, shown
+    assert not pub.on('/topside/cmd/mission') and 'no mission' in w.status_line.text()
+    mf = tmp_path / 'm.txt'
+    mf.write_text('SPEED 0.5\nWAYPOINT 10 0\n')
+    model.load_mission(str(mf))
+    ms = pub.on('/topside/cmd/mission')[-1]
+    assert ms.name == 'm.txt' and 'WAYPOINT 10 0' in ms.text
+    qtbot.keyClicks(w.note_edit, 'wreck in sight')
+    qtbot.mouseClick(w.btn_note, QtCore.Qt.LeftButton)
+    assert pub.on('/topside/cmd/note')[-1].data == 'wreck in sight'
+    assert w.note_edit.text() == ''
+
+
+def test_logbook_is_shown_and_saved(qtbot, tmp_path):
+    model = cm.ConsoleModel(now=lambda: 3.0, run_dir=str(tmp_path))
+    w = ConsoleWindow(model)
+    qtbot.addWidget(w)
+    from hrov_msgs.msg import LogEntry
+    e = LogEntry()
+    e.category, e.text = LogEntry.MODE, 'AUV-T -> ROV-T (operator)'
+    model.ingest('/topside/logbook', e)
+    w.refresh()
+    assert 'AUV-T -> ROV-T' in w.log_view.toPlainText()
+    text = (tmp_path / 'console_logbook.txt').read_text()
+    assert 'MODE' in text and 'AUV-T -> ROV-T' in text
+
+
+def test_status_and_missing_data(console):
+    w, model, _pub = console
+    s = NavState()
+    s.north, s.east, s.depth, s.altitude, s.yaw, s.u, s.v = 5.0, 6.0, 12.5, 3.2, math.radians(90), 0.3, 0.4
+    model.ingest('/topside/nav/state', s)
+    w.refresh()
+    assert w.values['depth'].text() == '12.50 m'
+    assert w.values['heading'].text() == '90.0 deg'
+    assert w.values['speed'].text().startswith('0.50 m/s')
+    assert w.values['tension'].text() == 'no data' and w.values['obstacle'].text() == 'no data'
+    assert w.values['link'].text() == 'last frame 0.0 s ago'
+    from std_msgs.msg import Float64
+    model.ingest('/topside/tether/tension', Float64(data=85.0))
+    model.ingest('/topside/obstacle_distance', Float64(data=14.2))
+    w.refresh()
+    assert w.values['tension'].text() == '85.0 N' and w.values['obstacle'].text() == '14.2 m'
+
+
+def test_screenshot_png(console, tmp_path):
+    w, model, _pub = console
+    s = NavState()
+    s.north, s.east, s.depth = 10.0, 5.0, 8.0
+    model.ingest('/topside/nav/state', s)
+    out = str(tmp_path / 'console.png')
+    w.grab_png(out)
+    img = QtGui.QImage(out)
+    assert not img.isNull()
+    assert (img.width(), img.height()) == (w.width(), w.height())
+    assert abs(img.width() - WINDOW_SIZE[0]) <= 80 and img.height() == WINDOW_SIZE[1]
+    # not blank: many colours and both light and dark regions
+    small = img.scaled(160, 100)
+    colours = {small.pixel(x, y) for x in range(160) for y in range(100)}
+    assert len(colours) > 30
+    grey = [QtGui.qGray(small.pixel(x, y)) for x in range(160) for y in range(100)]
+    assert min(grey) < 60 and max(grey) > 200
+
+
+def test_console_from_bag(tmp_path, qapp):
+    from hrov_operator import console_snapshot
+    bag = bagfix.write_run_bag(str(tmp_path / 'run.bag'))
+    m = console_snapshot.model_at(bag, 7.0)
+    assert m.mode_name == 'AUV-T' and m.mode.pending_alert == 1
+    assert [a.id for a in m.pending_alerts()] == [1]
+    assert m.nav.north == pytest.approx(14.0) and m.task.name == 'wp'
+    out = console_snapshot.render(bag, 7.0, str(tmp_path / 'console_0007.0.png'))
+    img = QtGui.QImage(out)
+    assert img.width() >= 1200 and img.height() == WINDOW_SIZE[1]
+    m0 = console_snapshot.model_at(bag, 3.0)
+    assert m0.alerts == {} and m0.nav.north == pytest.approx(6.0)
+
+
+def test_link_stats_and_tether_state(console, tmp_path):
+    w, model, _pub = console
+    from hrov_msgs.msg import LinkStats, TetherState
+    import rospy
+    for k, (ev, nbytes) in enumerate([(0, 40), (1, 120), (2, 30), (1, 200)]):
+        f = LinkStats()
+        f.header.stamp = rospy.Time.from_sec(2.0 + k)
+        f.event, f.frame_bytes = ev, nbytes
+        if nbytes == 200:
+            f.groups, f.group_bits = ['hrov_state', 'image'], [174, 1200]
+        model.ingest('/topside/link/stats', f)
+    assert [(t, s, r) for t, s, r in model.payload if s == s] == [(2.0, 320.0, pytest.approx(float('nan'), nan_ok=True))]
+    assert [r for _t, _s, r in model.payload if r == r] == [960.0, 1600.0]
+    assert model.link['lost'] == 1
+    ts = TetherState()
+    ts.connected, ts.tension = False, 12.5
+    model.ingest('/topside/tether/tension', ts)
+    model.ingest('/topside/camera/image', camera_image(100, 50))
+    model.image_source = ImageRequest.CAMERA
+    w.refresh()
+    assert w.values['tension'].text() == '12.5 N' and w.values['tether'].text() == 'disconnected'
+    assert w.btn_cable.text() == 'Connect cable'
+    assert w.values['link'].text() == 'last frame 0.0 s ago, 1 frames lost'
+    assert model.image_info() == (100, 50, pytest.approx(100 * 50 * 8 / 1200.0))
+    assert 'compression 33.3:1' in w.image_info.text()
+    out = str(tmp_path / 'c.png')
+    w.grab_png(out)
