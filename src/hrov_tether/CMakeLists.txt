@@ -8,24 +8,31 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs hrov_msgs nav_msgs nodelet pluginlib roscpp std_msgs
+  std_srvs visualization_msgs)
 find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  CATKIN_DEPENDS geometry_msgs hrov_msgs nav_msgs nodelet pluginlib roscpp std_msgs std_srvs visualization_msgs
   DEPENDS EIGEN3
 )
 
-include_directories(include ${EIGEN3_INCLUDE_DIRS})
+include_directories(include)
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 
+# ROS-free core: Eigen + yaml-cpp only.
 add_library(${PROJECT_NAME}_core
   src/core/ancf.cpp
   src/core/emergency_detector.cpp
   src/core/hydrodynamics.cpp
   src/core/tether_cable.cpp
+  src/core/tether_config.cpp
   src/core/tether_params.cpp
 )
+target_link_libraries(${PROJECT_NAME}_core yaml-cpp)
 
 # Link-time optimisation inlines the element kernels into the step loop (about 2x faster).
 include(CheckIPOSupported)
@@ -36,12 +43,17 @@ endif()
 # Allow inlining of the library's own exported kernels inside the library (no PLT calls).
 target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition)
 
+# ROS layer: the tether nodelet (exported in nodelet_plugins.xml).
+add_library(${PROJECT_NAME}_nodelets src/ros/tether_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
+
 add_executable(tether_static src/tools/tether_static.cpp)
 target_link_libraries(tether_static ${PROJECT_NAME}_core)
 add_executable(tether_bench src/tools/tether_bench.cpp)
 target_link_libraries(tether_bench ${PROJECT_NAME}_core)
 
-install(TARGETS ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -49,11 +61,18 @@ install(TARGETS tether_bench tether_static
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/tether_effect_compare
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t ancf hydrodynamics emergency_detector tether_static tether_dynamics params)
+  foreach(t ancf hydrodynamics emergency_detector tether_static tether_dynamics params config)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core gtest_main)
   endforeach()
+  target_compile_definitions(${PROJECT_NAME}_config_test PRIVATE
+    HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  find_package(rostest REQUIRED)
+  add_rostest(test/tether_coupling.test)
 endif()

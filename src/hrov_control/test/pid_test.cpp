@@ -74,3 +74,18 @@ TEST(InnerLoops, DepthOverridesHeaveAndRateOverridesYaw) {
   EXPECT_FALSE(loops.active().yaw);
   EXPECT_NEAR(tau[5], 0.0, 1e-12);
 }
+
+TEST(InnerLoops, SourceChangeClearsSpeedButNotDepthIntegrators) {
+  InnerLoops loops{InnerLoopParams()};
+  InnerRefs refs;
+  refs.surge = {0.5, true, 0.0};
+  refs.depth = {10.0, true, 0.0};
+  Measured m;
+  m.depth = 9.9;  // inside the integral band
+  for (int i = 1; i <= 200; ++i) loops.update(refs, m, i * 0.005, 0.005);
+  const auto before = loops.update(refs, m, 1.0, 0.005);
+  loops.resetSpeedIntegrators();
+  const auto after = loops.update(refs, m, 1.0, 0.005);
+  EXPECT_LT(after[0], before[0] - 0.5);            // the surge integral is gone
+  EXPECT_NEAR(after[2], before[2], 0.05);          // the depth integral is kept
+}

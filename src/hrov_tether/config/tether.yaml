@@ -26,3 +26,16 @@ emergency:
   threshold_N: 50.0               # |Fx_body| above which the alert fires, section 5.5.1
   rearm_fraction: 0.8             # after dismiss/ROV: re-arm once |Fx| < 0.8 * threshold...
   rearm_hold_s: 5.0               # ...for this long (ours, hysteresis)
+startup:                          # how the cable gets to rest at t = 0 (no start transient)
+  method: relax                   # relax: pseudo-dynamic relaxation under the static forces, then
+                                  # Newton (~0.4 s); static: Newton continuation in U (3-20 s here)
+  max_relax_time_s: 300.0         # pseudo-time limit of the relaxation, s
+  relax_damping_1_s: 0.4          # mass-proportional damping of the relaxation, 1/s
+  rest_velocity_m_s: 1.0e-3       # at rest below this max |e_dot|; then Newton polishes
+node:                             # TetherNodelet (hrov_tether/launch/tether.launch)
+  shape_period_s: 0.5             # cable shape on /hrov/tether/{shape,marker} every 0.5 s (2 Hz)
+  shape_points_per_element: 10    # samples per ANCF element in the published shape
+  inflow_source: config           # config: environment.inflow_m_s (thesis); sim: the simulator's
+                                  # mean current (/sim/current/mean_ned_m_s)
+  ship_depth_m: 0.0               # NED z of the ship end (support_ship of the world file)
+  alert_timeout_s: 5.0            # no /hrov/alerts echo within this: the alert was refused, re-arm

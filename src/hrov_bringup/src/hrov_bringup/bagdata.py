@@ -33,6 +33,7 @@ def _stack(rows, fields):
 
 class RunData:
     def __init__(self, bag_path):
+        self.bag_path = bag_path  # the capability modules (metrics_*, plots_*) read their own topics
         truth, nav, sel, mis, joy = [], [], [], [], []
         cmd, applied, wrench, current = [], [], [], []
         self.modes, self.logbook, self.tasks, self.alerts, self.events = [], [], [], [], []

@@ -114,4 +114,7 @@ def all_figures(run, world, out_dir):
         p = os.path.join(out_dir, name)
         fn(p)
         made.append(p)
+    # Figures of the optional capabilities, each drawing only when its topics are in the bag.
+    from . import plots_tether
+    made += plots_tether.figures(run, world, out_dir)
     return made

@@ -54,6 +54,11 @@ class InnerLoops {
   Eigen::Matrix<double, 6, 1> update(const InnerRefs& refs, const Measured& m, double now, double dt);
   const LoopActivity& active() const { return active_; }
   void reset();
+  // Clears the integrators of the speed loops (surge, sway, heave, yaw rate) but keeps those
+  // of depth and heading, which hold the vehicle's trim (net buoyancy, thruster asymmetry).
+  // Called when the references change source: an integral wound up against, e.g., a taut
+  // cable while the mission drove must not push the vehicle once another source takes over.
+  void resetSpeedIntegrators();
 
  private:
   bool fresh(const Reference& r, double now) const;

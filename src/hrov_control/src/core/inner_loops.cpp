@@ -25,6 +25,10 @@ void InnerLoops::reset() {
   active_ = LoopActivity();
 }
 
+void InnerLoops::resetSpeedIntegrators() {
+  surge_.reset(); sway_.reset(); heave_.reset(); yaw_rate_.reset();
+}
+
 bool InnerLoops::fresh(const Reference& r, double now) const {
   return r.valid && std::isfinite(r.value) && now - r.stamp <= p_.timeout_s && now - r.stamp >= -p_.timeout_s;
 }

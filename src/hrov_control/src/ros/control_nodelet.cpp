@@ -215,6 +215,8 @@ class ControlNodelet : public nodelet::Nodelet {
     refs.yaw_rate = {s->yaw_rate, s->yaw_rate_valid != 0, src};
     Measured m;
     m.depth = nav_.depth; m.yaw = nav_.yaw; m.u = nav_.u; m.v = nav_.v; m.w = nav_.w; m.r = nav_.r;
+    if (s->source != last_source_) inner_->resetSpeedIntegrators();
+    last_source_ = s->source;
     const double dt = last_inner_ > 0 ? now - last_inner_ : 0.0;
     last_inner_ = now;
     Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
@@ -263,6 +265,7 @@ class ControlNodelet : public nodelet::Nodelet {
   uint8_t mode_ = 0;
   bool stopped_ = false;
   double last_inner_ = -1.0;
+  uint8_t last_source_ = 0;
   ros::Publisher mission_pub_, status_pub_, wrench_pub_, cmd_pub_, path_pub_, error_pub_;
   ros::Subscriber nav_sub_, sel_sub_, mode_sub_, wp_sub_, mis_sub_, cmd_sub_;
 };

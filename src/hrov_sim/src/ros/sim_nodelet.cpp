@@ -287,8 +287,7 @@ class SimNodelet : public nodelet::Nodelet {
     // Wait for the vehicle side (the thruster command publisher) before time starts.
     if (lockstep_) {
       const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(startup_timeout_);
-      while (running_ && ros::ok() && (cmd_sub_.getNumPublishers() == 0 || ack_sub_.getNumPublishers() < participants_.size()) &&
-             ros::WallTime::now() < until) {
+      while (running_ && ros::ok() && cmd_sub_.getNumPublishers() == 0 && ros::WallTime::now() < until) {
         publishClock(0.0);
         ros::WallDuration(0.02).sleep();
       }
@@ -309,11 +308,17 @@ class SimNodelet : public nodelet::Nodelet {
     double last_rtf_t = 0.0;
     ros::WallTime last_rtf_wall = wall0;
     unsigned long misses = 0;
+    // The first tick waits up to startup_timeout_s: participants may still be initialising
+    // (the tether solves its static shape, the operator's process is starting); each of them
+    // acknowledges t = 0 once ready.
+    bool first = true;
     while (running_ && ros::ok()) {
       if (lockstep_) {
         std::unique_lock<std::mutex> lk(mu_);
         const double t = sim_->time();
-        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(lockstep_timeout_),
+        const double timeout = first ? startup_timeout_ : lockstep_timeout_;
+        first = false;
+        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout),
                                      [&] { return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)); });
         if (!ok && ++misses % 10 == 1)
           NODELET_WARN("hrov_sim: no thruster command for t=%.2f within %.1f s wall (%lu misses)", t,

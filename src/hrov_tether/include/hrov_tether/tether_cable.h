@@ -38,6 +38,16 @@ struct StaticSolveOptions {
   int max_newton_iterations = 200;  // per continuation stage and method
   int current_ramp_stages = 4;   // the inflow U is ramped 1/k, 2/k, ..., 1 (continuation)
   double max_relaxation_time_s = 600.0;  // fallback: damped dynamic relaxation, simulated time
+  // Start-up "relax" (ours): instead of Newton continuation from the catenary guess (which
+  // stalls on a slack cable clamped by (5.22), then falls back to a long physical relaxation),
+  // move the cable under the static forces (weight, elasticity, drag of U on the cable at rest)
+  // with mass-proportional damping until every coordinate velocity is below rest_velocity_m_s
+  // (at most max_relaxation_time_s of pseudo-time), then polish with Newton.
+  bool relax_current = true;
+  double relax_damping_1_s = 0.4;   // 1/s, used by the relaxation only (~2x the lowest mode)
+  double rest_velocity_m_s = 1e-3;  // at rest below this max |e_dot|, then Newton polishes
+  double accept_residual_N = 1e-3;  // if the polish fails, the relaxed state is kept if its
+                                    // residual is below this (the start transient is then tiny)
 };
 
 struct StaticSolveReport {
@@ -45,6 +55,7 @@ struct StaticSolveReport {
   int newton_iterations = 0;
   double residual_N = 0.0;
   bool used_relaxation = false;
+  double relaxation_time_s = 0.0;  // simulated time spent in damped relaxation
 };
 
 struct CableEnergy {
@@ -100,6 +111,9 @@ class TetherCable {
   /// Same with a full attitude R_ib (body to NED), for a non-level vehicle.
   Vector6d vehicleWrenchBody(const Eigen::Matrix3d& R_ib) const;
 
+  /// Changes the water inflow U (NED, m/s) from now on (e.g. to follow the simulator's current).
+  void setInflow(const Eigen::Vector3d& u);
+
   double time() const { return t_; }
   const Eigen::VectorXd& coordinates() const { return e_; }
   const Eigen::VectorXd& velocities() const { return v_; }
@@ -137,6 +151,8 @@ class TetherCable {
   void updateEndForces(const EndKinematics& end);
   void rk2Step(double h, const EndKinematics& mid, const EndKinematics& end, double extra_damping);
   StaticSolveReport solveStatic(const StaticSolveOptions& opt);
+  bool solveRelaxed(const StaticSolveOptions& opt, StaticSolveReport* rep);
+  double relax(double damping, double rest_velocity, double max_time_s);
   bool newton(double inflow_scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc);
   void staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r);
   void initialGuess();
@@ -155,7 +171,8 @@ class TetherCable {
   Eigen::VectorXd qhs_;  // (5.4), precomputed
 
   Eigen::VectorXd e_, v_, a_;
-  Eigen::VectorXd eh_, vh_, a1_, q_;  // work buffers, allocated once
+  Eigen::VectorXd eh_, vh_, a1_, q_, zero_;  // work buffers, allocated once
+  bool relax_static_ = false;  // relaxation: forces of the statics (see solveRelaxed)
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> diag_, off_;  // off_[k] = M(k,k+1)
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> lsub_;  // L(k+1,k) of the factor
   std::vector<Eigen::LLT<Matrix6d>, Eigen::aligned_allocator<Eigen::LLT<Matrix6d>>> ldiag_;

@@ -209,7 +209,10 @@ void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::Vec
     evals_since_mass_ = 0;
   }
   ++evals_since_mass_;
-  generalizedForces(e, v, 1.0, &q_);
+  // During the static relaxation the forces are those of the statics (drag of the inflow on a
+  // cable at rest, no internal damping): only the artificial damping moves the cable.
+  if (relax_static_) generalizedForces(e, zero_, 1.0, &q_);
+  else generalizedForces(e, v, 1.0, &q_);
   const int f0 = firstFree(), f1 = lastFree();
   if (extra_damping > 0.0) {  // mass-proportional damping, static relaxation only
     for (int k = f0; k <= f1; ++k) {
@@ -540,34 +543,111 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
   return rep->residual_N < opt.tolerance_N;
 }
 
+void TetherCable::setInflow(const Eigen::Vector3d& u) {
+  if (!u.allFinite()) throw std::invalid_argument("TetherCable::setInflow: inflow not finite");
+  p_.inflow_m_s = u;
+}
+
+double TetherCable::relax(double damping, double rest_velocity, double max_time_s) {
+  // Damped dynamic relaxation with the ends held (velocities and accelerations of the prescribed
+  // coordinates zero); returns the simulated time it took.
+  EndKinematics end = end_now_;
+  end.v.setZero();
+  end.a.setZero();
+  const int chunk = std::max(1, static_cast<int>(std::round(0.1 / p_.dt_s)));
+  double t = 0.0;
+  while (t < max_time_s) {
+    for (int i = 0; i < chunk; ++i) rk2Step(p_.dt_s, end, end, damping);
+    t += chunk * p_.dt_s;
+    if (!isFinite()) break;
+    if (v_.lpNorm<Eigen::Infinity>() < rest_velocity) break;
+  }
+  return t;
+}
+
+bool TetherCable::solveRelaxed(const StaticSolveOptions& opt, StaticSolveReport* rep) {
+  // Pseudo-dynamic relaxation (ours): the cable moves under the static forces (weight, elastic
+  // force, drag of the inflow U on the cable at rest) with mass-proportional damping only, from
+  // the catenary guess, until it is at rest; then Newton polishes. The physical dynamics would
+  // take hundreds of seconds to drift the slack cable sideways (the drag on the moving cable
+  // opposes the drift); the static forces with near-critical damping of the lowest swinging
+  // mode (~0.2 rad/s) get there in tens of simulated seconds.
+  v_.setZero();
+  zero_ = Eigen::VectorXd::Zero(e_.size());
+  mass_factored_ = false;
+  relax_static_ = true;
+  rep->used_relaxation = true;
+  rep->relaxation_time_s = relax(opt.relax_damping_1_s, opt.rest_velocity_m_s, opt.max_relaxation_time_s);
+  relax_static_ = false;
+  mass_factored_ = false;
+  if (!isFinite()) return false;
+  const Eigen::VectorXd relaxed = e_;
+  if (newton(1.0, opt, rep, false)) return true;
+  e_ = relaxed;
+  if (newton(1.0, opt, rep, true)) return true;
+  e_ = relaxed;
+  Eigen::VectorXd r;
+  staticResidual(e_, 1.0, &r);
+  rep->residual_N = r.lpNorm<Eigen::Infinity>();
+  return rep->residual_N < opt.accept_residual_N;
+}
+
 StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
   StaticSolveReport rep;
   initialGuess();
   const bool has_current = p_.enable_drag && p_.inflow_m_s.norm() > 0.0;
-  const int stages = has_current ? std::max(1, opt.current_ramp_stages) : 0;
-  bool ok = true;
-  for (int k = has_current ? 0 : stages; k <= stages && ok; ++k) {
-    const double scale = stages == 0 ? 1.0 : double(k) / stages;
+  if (opt.relax_current && solveRelaxed(opt, &rep)) {
+    rep.converged = true;
+    mass_factored_ = false;
+    v_.setZero();
+    end_now_.v.setZero();
+    end_now_.a.setZero();
+    applyBoundary(&e_, &v_, end_now_);
+    updateEndForces(end_now_);
+    return rep;
+  }
+  if (opt.relax_current) {  // fall back to the continuation below
+    rep = StaticSolveReport();
+    initialGuess();
+  }
+  // Continuation in the current: U scaled by 0, ds, 2 ds, ..., 1 (ds = 1/current_ramp_stages at
+  // first). Adaptive (ours): a stage whose Newton (then pseudo-transient) iteration fails is
+  // retried with half the increment; after a success the increment doubles again. A slack,
+  // drag-loaded cable moves tens of metres sideways between U = 0 and U = 0.2 m/s, too far for
+  // fixed stages.
+  auto solveAt = [&](double scale) {
     const Eigen::VectorXd start = e_;
-    ok = newton(scale, opt, &rep, false);
-    if (!ok) {
-      e_ = start;
-      ok = newton(scale, opt, &rep, true);
+    if (newton(scale, opt, &rep, false)) return true;
+    e_ = start;
+    if (newton(scale, opt, &rep, true)) return true;
+    e_ = start;
+    return false;
+  };
+  bool ok = solveAt(has_current ? 0.0 : 1.0);
+  if (ok && has_current) {
+    double scale = 0.0, ds = 1.0 / std::max(1, opt.current_ramp_stages);
+    const double min_ds = 1.0 / 4096.0;
+    while (scale < 1.0) {
+      const double next = std::min(1.0, scale + ds);
+      if (solveAt(next)) {
+        scale = next;
+        ds = std::min(2.0 * ds, 1.0);
+      } else {
+        ds *= 0.5;
+        if (ds < min_ds) {
+          ok = false;
+          break;
+        }
+      }
     }
   }
   if (!ok) {
     // Fallback: damped dynamic relaxation from the guess, then Newton again.
     rep.used_relaxation = true;
     initialGuess();
-    EndKinematics end = end_now_;
-    end.v.setZero();
-    end.a.setZero();
-    const int chunk = static_cast<int>(std::round(1.0 / p_.dt_s));
-    for (double t = 0.0; t < opt.max_relaxation_time_s; t += 1.0) {
-      for (int i = 0; i < chunk; ++i) rk2Step(p_.dt_s, end, end, p_.relaxation_damping_1_s);
-      if (!isFinite()) break;
-      if (v_.lpNorm<Eigen::Infinity>() < 1e-4) break;
-    }
+    v_.setZero();
+    mass_factored_ = false;
+    rep.relaxation_time_s = relax(p_.relaxation_damping_1_s, 1e-4, opt.max_relaxation_time_s);
     ok = isFinite() && (newton(1.0, opt, &rep, false) || newton(1.0, opt, &rep, true));
   }
   if (!ok) throw std::runtime_error("TetherCable: no static equilibrium found (residual " +

@@ -2,6 +2,7 @@
 // Usage: see kUsage. NED metres. Exit 0 on success, 2 on bad arguments, 1 if no equilibrium.
 #include "hrov_tether/tether_cable.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +16,7 @@ namespace {
 
 const char* kUsage =
     "usage: tether_static --anchor X,Y,Z --vehicle X,Y,Z [--yaw DEG] [--current UX,UY,UZ]\n"
-    "                     [--length M] [--elements N] [--settle S] [--json]\n"
+    "                     [--length M] [--elements N] [--settle S] [--startup relax|static] [--json]\n"
     "  --anchor    ship end of the cable, NED metres (z down)\n"
     "  --vehicle   vehicle centre of gravity, NED metres; the cable is attached at\n"
     "              r_c = [-0.228, 0, 0] m in the body frame (thesis section 7.1.5)\n"
@@ -25,6 +26,9 @@ const char* kUsage =
     "  --elements  number of ANCF elements (default 6)\n"
     "  --settle    after the static solve, integrate S seconds with the ends fixed and\n"
     "              report the tension at the end of that (default 0)\n"
+    "  --startup   how the equilibrium with current is found: relax (default: solve without\n"
+    "              current, damped relaxation with it, Newton polish) or static (Newton with\n"
+    "              the current ramped by continuation)\n"
     "  --json      one JSON object on stdout with keys vehicle_force_N (list of 3),\n"
     "              vehicle_tension_N, anchor_tension_N, lowest_z_m (and a few more)\n";
 
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
   bool have_anchor = false, have_vehicle = false, have_yaw = false, json = false;
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero(), vehicle_pos = Eigen::Vector3d::Zero();
   double yaw_deg = 0.0, settle_s = 0.0;
+  bool relax = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -84,6 +89,11 @@ int main(int argc, char** argv) {
     }
     else if (a == "--settle") { settle_s = parseNumber(value(), a); if (settle_s < 0) usage("--settle must be >= 0"); }
     else if (a == "--json") { json = true; }
+    else if (a == "--startup") {
+      const std::string m = value();
+      if (m != "relax" && m != "static") usage("--startup must be relax or static, got '" + m + "'");
+      relax = m == "relax";
+    }
     else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
     else usage("unknown argument '" + a + "'");
   }
@@ -100,7 +110,11 @@ int main(int argc, char** argv) {
                        : (std::hypot(d.x(), d.y()) > 1e-9 ? std::atan2(d.y(), d.x()) : 0.0);
   try {
     hrov_tether::TetherCable cable(p);
-    const auto rep = cable.initialize(anchor, v);
+    hrov_tether::StaticSolveOptions opt;
+    opt.relax_current = relax;
+    const auto w0 = std::chrono::steady_clock::now();
+    const auto rep = cable.initialize(anchor, v, opt);
+    const double solve_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     if (settle_s > 0.0) {
       const int n = static_cast<int>(std::ceil(settle_s / 0.02));
       for (int i = 0; i < n; ++i) cable.step(v, settle_s / n);
@@ -114,18 +128,21 @@ int main(int argc, char** argv) {
           "{\"vehicle_force_N\": %s, \"vehicle_tension_N\": %.6f, \"anchor_force_N\": %s, "
           "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
           "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": %d, "
-          "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e}\n",
+          "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
+          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
-          rep.newton_iterations, rep.residual_N, settle_s, vmax);
+          rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
+          rep.relaxation_time_s, solve_wall);
     } else {
       std::printf("cable: L = %.2f m, %d ANCF elements, current U = [%.3f %.3f %.3f] m/s\n", p.length_m,
                   p.elements, p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
       std::printf("anchor      [%.3f %.3f %.3f] m NED\n", anchor.x(), anchor.y(), anchor.z());
       std::printf("attachment  [%.3f %.3f %.3f] m NED (vehicle yaw %.2f deg)\n", att.x(), att.y(), att.z(),
                   v.yaw_rad * 180.0 / M_PI);
-      std::printf("static solve: %d Newton iterations, residual %.2e N%s\n", rep.newton_iterations,
-                  rep.residual_N, rep.used_relaxation ? " (after dynamic relaxation)" : "");
+      std::printf("static solve (%s): %d Newton iterations, residual %.2e N, %.3f s wall%s\n",
+                  relax ? "relax" : "static", rep.newton_iterations, rep.residual_N, solve_wall,
+                  rep.used_relaxation ? " (with dynamic relaxation)" : "");
       if (settle_s > 0.0) std::printf("after %.2f s of dynamics: max |e_dot| = %.2e\n", settle_s, vmax);
       std::printf("force on vehicle (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fv.x(), fv.y(), fv.z(), fv.norm());
       std::printf("force on vehicle (body)  [%9.4f %9.4f %9.4f] N\n", fb.x(), fb.y(), fb.z());

@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<!-- The ANCF tether cable coupled to the simulation (included by hrov_bringup/sim.launch when
+     tether:=true). Loads hrov_tether/TetherNodelet into the vehicle manager; it is the lockstep
+     participant "tether" (sim.launch lists it in lockstep_participants). -->
+<launch>
+  <arg name="manager_args" default="load" doc="load (into a manager) or standalone"/>
+  <arg name="manager" default="vehicle_manager"/>
+  <arg name="world" default="$(find hrov_sim)/worlds/wreck_site.yaml" doc="world file: support_ship = ship end of the cable"/>
+  <arg name="config" default="$(find hrov_tether)/config/tether.yaml" doc="cable, emergency, start-up and node parameters"/>
+  <node pkg="nodelet" type="nodelet" name="tether" args="$(arg manager_args) hrov_tether/TetherNodelet $(arg manager)" output="screen">
+    <param name="config_file" value="$(arg config)"/>
+    <param name="world_file" value="$(arg world)"/>
+    <param name="sim_namespace" value="/sim"/>
+    <param name="participant" value="tether"/>
+  </node>
+</launch>

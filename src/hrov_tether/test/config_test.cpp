@@ -1,0 +1,120 @@
+// Tests of the tether configuration loader (tether_config.h).
+#include "hrov_tether/tether_config.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace hrov_tether;
+
+namespace {
+std::string errorOf(const std::string& yaml) {
+  try {
+    parseTetherConfig(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, ShippedFileLoadsWithTheThesisValues) {
+  const TetherConfig c = loadTetherConfigFile(std::string(HROV_TETHER_CONFIG_DIR) + "/tether.yaml");
+  EXPECT_EQ(c.cable.length_m, 100.0);                 // Table 5.1
+  EXPECT_EQ(c.cable.elements, 6);
+  EXPECT_EQ(c.cable.youngs_modulus_Pa, 0.16e9);
+  EXPECT_EQ(c.cable.inflow_m_s, Eigen::Vector3d(0.0, 0.2, 0.0));  // section 7.1.5
+  EXPECT_EQ(c.cable.attachment_body_m, Eigen::Vector3d(-0.228, 0.0, 0.0));
+  EXPECT_EQ(c.cable.kinematic_viscosity_m2_s, 9.1e-7);
+  EXPECT_EQ(c.cable.added_mass_coefficient, 1.0);
+  EXPECT_EQ(c.cable.dt_s, 0.001);
+  EXPECT_EQ(c.emergency.threshold_N, 50.0);           // section 5.5.1
+  EXPECT_EQ(c.emergency.rearm_fraction, 0.8);
+  EXPECT_EQ(c.emergency.rearm_hold_s, 5.0);
+  EXPECT_EQ(c.startup.method, "relax");
+  EXPECT_EQ(c.node.shape_period_s, 0.5);
+  EXPECT_EQ(c.node.inflow_source, "config");
+}
+
+TEST(Config, EmptyTextGivesTheDefaults) {
+  const TetherConfig c = parseTetherConfig("", "empty");
+  EXPECT_EQ(c.cable.length_m, TetherParams().length_m);
+  EXPECT_EQ(c.emergency.threshold_N, 50.0);
+}
+
+TEST(Config, ValuesAreRead) {
+  const TetherConfig c = parseTetherConfig(
+      "cable: {length_m: 80, elements: 12}\n"
+      "environment: {inflow_m_s: [0.1, 0, 0], enable_drag: false}\n"
+      "integration: {mass_refresh_steps: 1}\n"
+      "emergency: {threshold_N: 40}\n"
+      "startup: {method: static}\n"
+      "node: {shape_period_s: 1.0, inflow_source: sim, ship_depth_m: 1.5}\n");
+  EXPECT_EQ(c.cable.length_m, 80.0);
+  EXPECT_EQ(c.cable.elements, 12);
+  EXPECT_EQ(c.cable.inflow_m_s, Eigen::Vector3d(0.1, 0.0, 0.0));
+  EXPECT_FALSE(c.cable.enable_drag);
+  EXPECT_EQ(c.cable.mass_refresh_steps, 1);
+  EXPECT_EQ(c.emergency.threshold_N, 40.0);
+  EXPECT_EQ(c.startup.method, "static");
+  EXPECT_EQ(c.node.shape_period_s, 1.0);
+  EXPECT_EQ(c.node.inflow_source, "sim");
+  EXPECT_EQ(c.node.ship_depth_m, 1.5);
+}
+
+TEST(Config, ErrorsNameTheKey) {
+  EXPECT_NE(errorOf("cable: {lenght_m: 100}").find("cable.lenght_m: unknown key"), std::string::npos)
+      << errorOf("cable: {lenght_m: 100}");
+  EXPECT_NE(errorOf("cabel: {}").find("cabel: unknown key"), std::string::npos);
+  EXPECT_NE(errorOf("cable: {length_m: long}").find("cable.length_m: must be a number"), std::string::npos);
+  EXPECT_NE(errorOf("cable: {elements: 6.5}").find("cable.elements: must be an integer"), std::string::npos);
+  EXPECT_NE(errorOf("environment: {inflow_m_s: [0, 1]}").find("environment.inflow_m_s: must be a list of 3"),
+            std::string::npos);
+  EXPECT_NE(errorOf("environment: {inflow_m_s: [0, x, 0]}").find("environment.inflow_m_s[1]"), std::string::npos);
+  EXPECT_NE(errorOf("environment: {enable_drag: maybe}").find("environment.enable_drag: must be true or false"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cable: [1, 2]").find("cable: must be a mapping"), std::string::npos);
+  EXPECT_NE(errorOf("cable: {length_m: 100\n").find("YAML syntax error"), std::string::npos);
+  EXPECT_NE(errorOf("startup: {method: magic}").find("startup.method"), std::string::npos);
+  EXPECT_NE(errorOf("node: {inflow_source: ocean}").find("node.inflow_source"), std::string::npos);
+  EXPECT_NE(errorOf("node: {shape_period_s: 0}").find("node.shape_period_s"), std::string::npos);
+  // Validation of the physics names the field too (TetherParams::validate).
+  EXPECT_NE(errorOf("cable: {length_m: -1}").find("length_m"), std::string::npos);
+  EXPECT_NE(errorOf("environment: {kinematic_viscosity_m2_s: 0.0091}").find("kinematic_viscosity_m2_s"),
+            std::string::npos);
+  EXPECT_NE(errorOf("emergency: {rearm_fraction: 1.5}").find("rearm_fraction"), std::string::npos);
+  // Every message names the source.
+  EXPECT_EQ(errorOf("cabel: {}").rfind("test.yaml", 0), 0u);
+}
+
+TEST(Config, MissingFileIsAClearError) {
+  try {
+    loadTetherConfigFile("/nonexistent/tether.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/tether.yaml"), std::string::npos);
+  }
+}
+
+TEST(Config, RelaxStartupMatchesTheContinuationSolve) {
+  // The fast start-up (pseudo-dynamic relaxation + Newton) finds the same equilibrium as the
+  // Newton continuation in the current, for the thesis's geometry (about 40 m apart).
+  TetherParams p;
+  VehicleState v;
+  v.position_ned = Eigen::Vector3d(60.0, 0.0, 10.0);
+  StaticSolveOptions fast, slow;
+  fast.relax_current = true;
+  slow.relax_current = false;
+  TetherCable a(p), b(p);
+  const StaticSolveReport ra = a.initialize(Eigen::Vector3d::Zero(), v, fast);
+  b.initialize(Eigen::Vector3d::Zero(), v, slow);
+  EXPECT_TRUE(ra.converged);
+  EXPECT_TRUE(ra.used_relaxation);
+  EXPECT_LT(ra.residual_N, 1e-6);
+  EXPECT_LT((a.vehicleForceNed() - b.vehicleForceNed()).norm(), 1e-4 * b.vehicleForceNed().norm());
+  EXPECT_LT((a.coordinates() - b.coordinates()).lpNorm<Eigen::Infinity>(), 1e-4);
+  // At rest: 2 s of dynamics with the vehicle held keep the force (no start transient).
+  const Eigen::Vector3d f0 = a.vehicleForceNed();
+  for (int k = 0; k < 40; ++k) a.step(v, 0.05);
+  EXPECT_LT((a.vehicleForceNed() - f0).norm(), 1e-6 * f0.norm() + 1e-9);
+}
