@@ -2,4 +2,7 @@
   <class name="hrov_comms/WiredLinkNodelet" type="hrov_comms::WiredLinkNodelet" base_class_type="nodelet::Nodelet">
     <description>Wired tether link relaying /topside and /hrov topics while the cable is connected.</description>
   </class>
+  <class name="hrov_comms/AcousticLinkNodelet" type="hrov_comms::AcousticLinkNodelet" base_class_type="nodelet::Nodelet">
+    <description>Acoustic virtual tether: S2C modem emulator with the vehicle and topside gateways (lockstep participant acoustic).</description>
+  </class>
 </library>

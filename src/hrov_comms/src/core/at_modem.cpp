@@ -1,0 +1,394 @@
+// AT command subset of the EvoLogics S2C modems over TCP: parser, server (in front of the
+// emulator) and client (a ModemLink). Protocol in at_modem.h.
+#include "hrov_comms/at_modem.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace hrov_comms {
+
+namespace {
+constexpr size_t kMaxBuffer = 1 << 20;
+
+bool parseInt(const std::string& s, long& v) {
+  if (s.empty() || s.size() > 9) return false;
+  v = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + (c - '0');
+  }
+  return true;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  size_t a = 0;
+  for (;;) {
+    const size_t b = s.find(sep, a);
+    out.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+void setNonBlocking(int fd) {
+  const int fl = fcntl(fd, F_GETFL, 0);
+  fcntl(fd, F_SETFL, fl | O_NONBLOCK);
+}
+
+void setNoDelay(int fd) {
+  int one = 1;
+  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+}
+
+// Writes everything (blocking with poll on a non-blocking socket). Returns false on error.
+bool writeAll(int fd, const std::string& s) {
+  size_t off = 0;
+  while (off < s.size()) {
+    const ssize_t n = ::send(fd, s.data() + off, s.size() - off, MSG_NOSIGNAL);
+    if (n > 0) {
+      off += static_cast<size_t>(n);
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+      pollfd p{fd, POLLOUT, 0};
+      if (::poll(&p, 1, 2000) <= 0) return false;
+      continue;
+    }
+    return false;
+  }
+  return true;
+}
+
+// Reads what is available. Returns false when the peer closed or on error.
+bool readAvailable(int fd, AtParser& parser) {
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::recv(fd, buf, sizeof(buf), 0);
+    if (n > 0) {
+      parser.push(buf, static_cast<size_t>(n));
+      continue;
+    }
+    if (n == 0) return false;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return true;
+    if (errno == EINTR) continue;
+    return false;
+  }
+}
+}  // namespace
+
+std::optional<AtMessage> AtParser::next() {
+  size_t s = 0;
+  while (s < buf_.size() && (buf_[s] == '\r' || buf_[s] == '\n')) ++s;
+  buf_.erase(0, s);
+  if (buf_.empty()) return std::nullopt;
+  const size_t k = buf_.find_first_of(",\r\n");
+  if (k == std::string::npos) {
+    if (buf_.size() > kMaxBuffer) buf_.clear();
+    return std::nullopt;
+  }
+  const std::string kw = buf_.substr(0, k);
+  const int commas = kw == "AT*SEND" ? 3 : kw == "AT*SENDIM" ? 4 : (kw == "RECV" || kw == "RECVIM") ? 9 : -1;
+  auto malformed = [&](size_t from) -> std::optional<AtMessage> {
+    const size_t e = buf_.find('\n', from);
+    if (e == std::string::npos) {
+      if (buf_.size() > kMaxBuffer) buf_.clear();
+      return std::nullopt;  // wait for the line end to resynchronise
+    }
+    AtMessage m;
+    m.text = buf_.substr(0, e);
+    if (!m.text.empty() && m.text.back() == '\r') m.text.pop_back();
+    buf_.erase(0, e + 1);
+    return m;
+  };
+  if (commas > 0 && buf_[k] == ',') {
+    AtMessage m;
+    m.keyword = kw;
+    size_t pos = k + 1;
+    for (int i = 1; i < commas; ++i) {
+      const size_t c = buf_.find_first_of(",\n", pos);
+      if (c == std::string::npos) {
+        if (buf_.size() > kMaxBuffer) buf_.clear();
+        return std::nullopt;
+      }
+      if (buf_[c] == '\n') return malformed(pos);
+      m.fields.push_back(buf_.substr(pos, c - pos));
+      pos = c + 1;
+    }
+    long len = 0;
+    if (!parseInt(m.fields[0], len)) return malformed(pos);
+    const size_t end = pos + static_cast<size_t>(len);
+    if (buf_.size() < end + 1) {
+      if (buf_.size() > kMaxBuffer) buf_.clear();
+      return std::nullopt;
+    }
+    size_t consumed;
+    if (buf_[end] == '\n') {
+      consumed = end + 1;
+    } else if (buf_[end] == '\r') {
+      if (buf_.size() < end + 2) return std::nullopt;
+      if (buf_[end + 1] != '\n') return malformed(end);
+      consumed = end + 2;
+    } else {
+      return malformed(end);
+    }
+    m.data.assign(buf_.begin() + static_cast<long>(pos), buf_.begin() + static_cast<long>(end));
+    buf_.erase(0, consumed);
+    return m;
+  }
+  const size_t e = buf_.find('\n');
+  if (e == std::string::npos) {
+    if (buf_.size() > kMaxBuffer) buf_.clear();
+    return std::nullopt;
+  }
+  AtMessage m;
+  m.text = buf_.substr(0, e);
+  if (!m.text.empty() && m.text.back() == '\r') m.text.pop_back();
+  buf_.erase(0, e + 1);
+  const size_t ke = m.text.find_first_of(", ");
+  m.keyword = m.text.substr(0, ke);
+  if (ke != std::string::npos && m.text[ke] == ',') m.fields = split(m.text.substr(ke + 1), ',');
+  if (commas > 0) m.keyword.clear();  // a data command without its fields
+  return m;
+}
+
+std::string formatSend(PacketKind kind, int addr, const std::vector<uint8_t>& data) {
+  std::string s = kind == PacketKind::kBurst ? "AT*SEND," : "AT*SENDIM,";
+  s += std::to_string(data.size()) + "," + std::to_string(addr) + ",";
+  if (kind == PacketKind::kInstant) s += "ack,";
+  s.append(data.begin(), data.end());
+  s += "\r\n";
+  return s;
+}
+
+std::string formatRecv(PacketKind kind, int remote, int local, const std::vector<uint8_t>& data,
+                       double propagation_s, double bit_rate) {
+  const long us = std::lround(propagation_s * 1e6);
+  std::string s;
+  if (kind == PacketKind::kBurst)
+    s = "RECV," + std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local) + "," +
+        std::to_string(std::lround(bit_rate)) + ",-50,200," + std::to_string(us) + ",0,";
+  else
+    s = "RECVIM," + std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local) +
+        ",ack," + std::to_string(std::lround(8e6 * data.size() / bit_rate)) + ",-50,200,0,";
+  s.append(data.begin(), data.end());
+  s += "\r\n";
+  return s;
+}
+
+// ---------------------------------------------------------------- server
+
+AtModemServer::AtModemServer(ModemLink& modem, int port, int local_addr, int remote_addr)
+    : modem_(modem), local_(local_addr), remote_(remote_addr) {
+  if (port < 0 || port > 65535) throw std::invalid_argument("AtModemServer: port must be 0..65535");
+  listen_ = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (listen_ < 0) throw std::runtime_error(std::string("AtModemServer: socket: ") + std::strerror(errno));
+  int one = 1;
+  setsockopt(listen_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);  // loopback only
+  if (::bind(listen_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) < 0 || ::listen(listen_, 2) < 0) {
+    const std::string err = std::strerror(errno);
+    ::close(listen_);
+    throw std::runtime_error("AtModemServer: cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + err);
+  }
+  socklen_t len = sizeof(a);
+  getsockname(listen_, reinterpret_cast<sockaddr*>(&a), &len);
+  port_ = ntohs(a.sin_port);
+  setNonBlocking(listen_);
+}
+
+AtModemServer::~AtModemServer() {
+  closeClient();
+  if (listen_ >= 0) ::close(listen_);
+}
+
+void AtModemServer::closeClient() {
+  if (client_ >= 0) ::close(client_);
+  client_ = -1;
+  parser_ = AtParser();
+}
+
+void AtModemServer::write(const std::string& s) {
+  if (client_ >= 0 && !writeAll(client_, s)) closeClient();
+}
+
+void AtModemServer::service(double now_s) {
+  const int c = ::accept(listen_, nullptr, nullptr);
+  if (c >= 0) {
+    closeClient();
+    client_ = c;
+    setNonBlocking(client_);
+    setNoDelay(client_);
+  }
+  if (client_ >= 0 && !readAvailable(client_, parser_)) {
+    // peer closed: execute what it sent before closing, then drop it
+    while (auto m = parser_.next()) (void)m;
+    closeClient();
+  }
+  while (client_ >= 0) {
+    std::optional<AtMessage> m = parser_.next();
+    if (!m) break;
+    ++commands_;
+    if (m->keyword == "AT*SEND" || m->keyword == "AT*SENDIM") {
+      try {
+        modem_.send(m->keyword == "AT*SEND" ? PacketKind::kBurst : PacketKind::kInstant, m->data);
+        write("OK\r\n");
+      } catch (const std::exception& e) {
+        ++errors_;
+        write(std::string("ERROR ") + e.what() + "\r\n");
+      }
+    } else if (m->keyword == "ATI0") {
+      write("hrov_comms S2C R 18/34 emulator\r\n");
+    } else {
+      ++errors_;
+      write("ERROR WRONG FORMAT\r\n");
+    }
+  }
+  for (const ModemEvent& ev : modem_.poll(now_s)) {
+    if (client_ < 0) {
+      ++dropped_;
+      continue;
+    }
+    const bool burst = ev.kind == PacketKind::kBurst;
+    switch (ev.type) {
+      case ModemEvent::kReceived:
+        write(formatRecv(ev.kind, remote_, local_, ev.data, ev.propagation_s, burst ? 8000.0 : 1000.0));
+        break;
+      case ModemEvent::kDelivered:
+        write(std::string(burst ? "DELIVERED," : "DELIVEREDIM,") + std::to_string(remote_) + "\r\n");
+        break;
+      case ModemEvent::kFailed:
+        write(std::string(burst ? "FAILED," : "FAILEDIM,") + std::to_string(remote_) + "\r\n");
+        break;
+    }
+  }
+}
+
+// ---------------------------------------------------------------- client
+
+AtModemClient::AtModemClient(const std::string& host, int port, double timeout_s, int remote_addr,
+                             size_t max_burst_bytes, size_t max_instant_bytes)
+    : remote_(remote_addr), max_burst_(max_burst_bytes), max_instant_(max_instant_bytes) {
+  const std::string where = host + ":" + std::to_string(port);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  if (port <= 0 || port > 65535 || ::inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1)
+    throw std::runtime_error("AtModemClient: bad address " + where + " (IPv4 address and port 1..65535)");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::string err = "timeout";
+  while (std::chrono::steady_clock::now() < deadline) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd_ < 0) throw std::runtime_error(std::string("AtModemClient: socket: ") + std::strerror(errno));
+    if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0) break;
+    err = std::strerror(errno);
+    ::close(fd_);
+    fd_ = -1;
+    ::usleep(50000);  // the modem (server) may not be up yet: retry until the timeout
+  }
+  if (fd_ < 0) throw std::runtime_error("AtModemClient: cannot connect to " + where + ": " + err);
+  setNonBlocking(fd_);
+  setNoDelay(fd_);
+}
+
+AtModemClient::~AtModemClient() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+uint32_t AtModemClient::send(PacketKind kind, const std::vector<uint8_t>& data) {
+  if (data.empty()) throw std::invalid_argument("AtModemClient::send: empty packet");
+  if (data.size() > maxPacketBytes(kind))
+    throw std::invalid_argument(std::string("AtModemClient::send: ") + packetKindName(kind) + " packet of " +
+                                std::to_string(data.size()) + " bytes exceeds " + std::to_string(maxPacketBytes(kind)));
+  if (fd_ < 0) throw std::runtime_error("AtModemClient::send: not connected");
+  if (!writeAll(fd_, formatSend(kind, remote_, data))) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("AtModemClient::send: connection lost");
+  }
+  const uint32_t id = next_id_++;
+  if (next_id_ == 0) next_id_ = 1;
+  awaiting_ok_.push_back({id, kind});
+  return id;
+}
+
+std::vector<ModemEvent> AtModemClient::poll(double now_s) {
+  std::vector<ModemEvent> out;
+  if (fd_ >= 0 && !readAvailable(fd_, parser_)) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  auto notify = [&](std::deque<uint32_t>& q, PacketKind kind, bool ok, const std::string& why) {
+    if (q.empty()) {
+      ++unknown_;
+      return;
+    }
+    ModemEvent ev;
+    ev.type = ok ? ModemEvent::kDelivered : ModemEvent::kFailed;
+    ev.kind = kind;
+    ev.id = q.front();
+    ev.time_s = now_s;
+    ev.reason = why;
+    q.pop_front();
+    out.push_back(std::move(ev));
+  };
+  while (std::optional<AtMessage> m = parser_.next()) {
+    const std::string& k = m->keyword;
+    if (k == "OK" || k == "ERROR") {
+      if (awaiting_ok_.empty()) {
+        ++unknown_;
+        continue;
+      }
+      const Sent s = awaiting_ok_.front();
+      awaiting_ok_.pop_front();
+      if (k == "OK") {
+        (s.kind == PacketKind::kBurst ? burst_ : instant_).push_back(s.id);
+      } else {
+        ModemEvent ev;
+        ev.type = ModemEvent::kFailed;
+        ev.kind = s.kind;
+        ev.id = s.id;
+        ev.time_s = now_s;
+        ev.reason = m->text;
+        out.push_back(std::move(ev));
+      }
+    } else if (k == "DELIVERED") {
+      notify(burst_, PacketKind::kBurst, true, "");
+    } else if (k == "FAILED") {
+      notify(burst_, PacketKind::kBurst, false, "failed");
+    } else if (k == "DELIVEREDIM") {
+      notify(instant_, PacketKind::kInstant, true, "");
+    } else if (k == "FAILEDIM") {
+      notify(instant_, PacketKind::kInstant, false, "failed");
+    } else if (k == "RECV" || k == "RECVIM") {
+      ModemEvent ev;
+      ev.type = ModemEvent::kReceived;
+      ev.kind = k == "RECV" ? PacketKind::kBurst : PacketKind::kInstant;
+      ev.data = std::move(m->data);
+      ev.time_s = now_s;
+      long us = 0;
+      if (k == "RECV" && m->fields.size() >= 7 && parseInt(m->fields[6], us)) ev.propagation_s = us * 1e-6;
+      out.push_back(std::move(ev));
+    } else {
+      ++unknown_;  // identification, extended notifications, malformed lines
+    }
+  }
+  return out;
+}
+
+}  // namespace hrov_comms

@@ -1,0 +1,98 @@
+// The acoustic virtual tether in the simulation (thesis ch. 4, 7.2, 7.3.2): one nodelet in the
+// vehicle manager owns the modem emulator (both S2C ends), the vehicle gateway and (by default)
+// the topside gateway. It steps on every simulator tick (/sim/ground_truth), in that one thread:
+// gateways read their buffered inputs, emit frames, the emulator advances to the tick time,
+// received frames are decoded and published, then the tick is acknowledged as lockstep
+// participant `acoustic` -- so a run repeats exactly.
+//
+// With at_server_port >= 0 the topside end is served over TCP (AT command subset, 127.0.0.1)
+// instead, for a topside gateway on another ROS master (TopsideGatewayNodelet).
+//
+// Parameters (private, see config/acoustic.yaml): modem/*, key_file, create_key_if_missing,
+// schema_file, codebook_file, vehicle/*, topside/*, at_server_port, participant.
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/StepAck.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "acoustic_gateways.h"
+#include "hrov_comms/at_modem.h"
+
+namespace hrov_comms {
+
+class AcousticLinkNodelet : public nodelet::Nodelet {
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      ModemConfig mc = loadModemConfig(ros::NodeHandle(pnh, "modem"));
+      channel_ = std::make_shared<AcousticChannel>(mc);
+      top_modem_ = std::make_unique<EmulatedModem>(channel_, 0);
+      veh_modem_ = std::make_unique<EmulatedModem>(channel_, 1);
+      shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
+      vehicle_ = std::make_unique<VehicleGateway>(nh, ros::NodeHandle(pnh, "vehicle"), shared_, *veh_modem_);
+      int port = -1;
+      pnh.param("at_server_port", port, -1);
+      if (port >= 0) {
+        server_ = std::make_unique<AtModemServer>(*top_modem_, port);
+        NODELET_INFO("acoustic: topside modem served on 127.0.0.1:%d (AT commands)", server_->port());
+        pnh.setParam("at_server_port_bound", server_->port());
+      } else {
+        topside_ = std::make_unique<TopsideGateway>(nh, ros::NodeHandle(pnh, "topside"), shared_, *top_modem_);
+      }
+      pnh.param<std::string>("participant", participant_, "acoustic");
+      NODELET_INFO("acoustic: S2C emulator (burst %.0f bit/s, instant %.0f bit/s, loss %.3f, BER %.1e, range %.0f m, %zu blackouts)",
+                   mc.burst_bit_rate, mc.instant_bit_rate, mc.packet_loss, mc.bit_error_rate, mc.max_range_m,
+                   mc.blackouts.size());
+    } catch (const std::exception& e) {
+      NODELET_FATAL("acoustic: %s", e.what());
+      throw;
+    }
+    ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
+    ship_sub_ = nh.subscribe("/sim/ship", 1, &AcousticLinkNodelet::onShip, this);
+    tick_sub_ = nh.subscribe("/sim/ground_truth", 10, &AcousticLinkNodelet::onTick, this,
+                             ros::TransportHints().tcpNoDelay());
+  }
+
+  void onShip(const geometry_msgs::PointStamped::ConstPtr& s) {
+    std::lock_guard<std::mutex> lk(mu_);
+    ship_ = {s->point.x, s->point.y, s->point.z};
+    if (topside_) topside_->setShip(ship_);
+  }
+
+  void onTick(const hrov_msgs::NavState::ConstPtr& gt) {
+    std::lock_guard<std::mutex> lk(mu_);
+    const double now = gt->header.stamp.toSec();
+    try {
+      channel_->setPositions(ship_, {gt->north, gt->east, gt->depth});
+      // each tick polls its modem (which advances the shared emulator to `now`), publishes
+      // what arrived, then queues the frames that are due
+      if (topside_) topside_->tick(now);
+      vehicle_->tick(now);
+      if (server_) server_->service(now);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "acoustic: %s", e.what());
+    }
+    hrov_msgs::StepAck a;
+    a.header.stamp = gt->header.stamp;
+    a.participant = participant_;
+    ack_pub_.publish(a);
+  }
+
+  std::mutex mu_;
+  std::shared_ptr<AcousticChannel> channel_;
+  std::unique_ptr<EmulatedModem> top_modem_, veh_modem_;
+  std::shared_ptr<GatewayShared> shared_;
+  std::unique_ptr<VehicleGateway> vehicle_;
+  std::unique_ptr<TopsideGateway> topside_;
+  std::unique_ptr<AtModemServer> server_;
+  Vec3 ship_;
+  std::string participant_;
+  ros::Publisher ack_pub_;
+  ros::Subscriber ship_sub_, tick_sub_;
+};
+
+}  // namespace hrov_comms
+
+PLUGINLIB_EXPORT_CLASS(hrov_comms::AcousticLinkNodelet, nodelet::Nodelet)
