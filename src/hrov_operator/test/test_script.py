@@ -42,6 +42,9 @@ def test_good_script_normalised():
     ({'steps': [{'do': 'end'}], 'answers': [{'type': 'fire', 'option': 'x'}]}, 'answer 1'),
     ({'steps': [{'do': 'end'}], 'bogus': 1}, "unknown top-level key 'bogus'"),
     ({'steps': [{'do': 'mission', 'file': 'does_not_exist.txt'}]}, 'not found'),
+    ({'steps': [{'do': 'image_request', 'source': 'lidar'}]}, 'source must be sonar or camera'),
+    ({'steps': [{'do': 'image_request', 'source': 'camera', 'roi': [5, 5, 2, 9]}]}, 'roi must be'),
+    ({'steps': [{'do': 'image_request', 'source': 'camera', 'compression_ratio': 0.5}]}, 'compression_ratio'),
 ])
 def test_bad_scripts_rejected_with_step(doc, expect):
     with pytest.raises(script.ScriptError) as e:

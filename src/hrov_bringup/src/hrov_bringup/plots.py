@@ -105,7 +105,7 @@ def thrusters(run, path):
     plt.close(fig)
 
 
-def all_figures(run, world, out_dir):
+def all_figures(run, world, out_dir, world_path=None):
     import os
     made = []
     for name, fn in (('trajectory_3d.png', lambda p: trajectory_3d(run, world, p)),
@@ -115,6 +115,13 @@ def all_figures(run, world, out_dir):
         fn(p)
         made.append(p)
     # Figures of the optional capabilities, each drawing only when its topics are in the bag.
-    from . import plots_tether
+    from . import plots_comms, plots_tether
     made += plots_tether.figures(run, world, out_dir)
+    made += plots_comms.all_figures(run, world, out_dir, run.bag_path)
+    try:
+        from . import plots_avoidance
+    except ImportError:
+        plots_avoidance = None
+    if plots_avoidance is not None:
+        made += plots_avoidance.all_figures(run, world, out_dir, bag=run.bag_path, world_path=world_path)
     return made

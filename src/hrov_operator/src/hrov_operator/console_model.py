@@ -46,8 +46,9 @@ COMMANDS = {
 }
 COMMAND_TYPES = {'mode': ModeRequest, 'waypoint': Waypoint, 'mission': Mission, 'task': String,
                  'answer': AlertResponse, 'note': String, 'avoidance': Bool, 'image': ImageRequest}
-# Limits of the virtual-tether fields (hrov_comms/config/schema.yaml, Table A.2).
-RATIO_RANGE = (1, 100)
+# Limits of the virtual-tether fields (hrov_comms/config/schema.yaml, Table A.2). The DEBT
+# ratio field carries R / 10 (hrov_comms acoustic.yaml ratio_field_scale), so 1:10 to 1:1000.
+RATIO_RANGE = (10, 1000)
 ROI_SHIFT_RANGE = (0, 100)
 HISTORY_S = 600.0
 

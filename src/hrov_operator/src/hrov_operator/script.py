@@ -30,6 +30,7 @@ ACTIONS = {
     'joystick': ({'profile'}, {'rate_hz': 5.0}),
     'answer': ({'option'}, {'type': None}),
     'note': ({'text'}, {}),
+    'image_request': ({'source'}, {'compression_ratio': 500.0, 'roi': None, 'roi_shift': 0}),
     'abort_task': (set(), {}),
     'end': (set(), {'status': 'done'}),
 }
@@ -143,6 +144,19 @@ def validate(doc, base_dir='.'):
                                 errs.append('%s: profile segment %d: duration must be > 0' % (where, j + 1))
                     if 'rate_hz' in st and (not _num(st['rate_hz']) or st['rate_hz'] <= 0):
                         errs.append('%s: rate_hz must be > 0' % where)
+                if act == 'image_request':
+                    if st.get('source') not in ('sonar', 'camera'):
+                        errs.append('%s: image_request source must be sonar or camera' % where)
+                    if 'compression_ratio' in st and (not _num(st['compression_ratio']) or st['compression_ratio'] <= 1):
+                        errs.append('%s: compression_ratio must be a number > 1' % where)
+                    roi = st.get('roi')
+                    if roi is not None and not (isinstance(roi, list) and len(roi) == 4 and
+                                                all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 65535
+                                                    for v in roi) and roi[0] < roi[2] and roi[1] < roi[3]):
+                        errs.append('%s: roi must be [x0, y0, x1, y1] pixels with x0 < x1 and y0 < y1' % where)
+                    sh = st.get('roi_shift', 0)
+                    if not (isinstance(sh, int) and not isinstance(sh, bool) and 0 <= sh <= 100):
+                        errs.append('%s: roi_shift must be an integer in [0, 100]' % where)
                 if act == 'answer' and st.get('type') is not None and st['type'] not in ALERT_TYPES:
                     errs.append('%s: alert type must be one of %s' % (where, ', '.join(ALERT_TYPES)))
         elif 'wait_for' not in st and 'at' not in st and 'after' not in st:
