@@ -8,17 +8,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
 
-include_directories(include ${EIGEN3_INCLUDE_DIRS})
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core (thesis section 6.3)
 add_library(${PROJECT_NAME}_core
@@ -36,14 +38,20 @@ target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 add_executable(bk_fuzzy src/tools/bk_fuzzy_main.cpp)
 target_link_libraries(bk_fuzzy ${PROJECT_NAME}_core)
 
-install(TARGETS ${PROJECT_NAME}_core
+# ROS layer: the avoidance nodelet (nodelet_plugins.xml, launch/avoidance.launch).
+add_library(${PROJECT_NAME}_nodelets src/ros/avoidance_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 install(TARGETS bk_fuzzy RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # catkin's GTEST_LIBRARIES carries no main(); use gtest_main when available.
@@ -63,4 +71,12 @@ if(CATKIN_ENABLE_TESTING)
       HROV_AVOIDANCE_BK_FUZZY_EXE="$<TARGET_FILE:bk_fuzzy>")
   endforeach()
   add_dependencies(${PROJECT_NAME}_bk_fuzzy_cli_test bk_fuzzy)
+
+  # ROS layer: conversions (gtest) and the nodelet reacting to a synthetic obstacle (rostest).
+  catkin_add_gtest(${PROJECT_NAME}_ros_conversions_test test/ros_conversions_test.cpp ${_gtest_main_src})
+  target_include_directories(${PROJECT_NAME}_ros_conversions_test PRIVATE src/ros)
+  target_link_libraries(${PROJECT_NAME}_ros_conversions_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${_gtest_main_lib})
+  add_dependencies(${PROJECT_NAME}_ros_conversions_test ${catkin_EXPORTED_TARGETS})
+  find_package(rostest REQUIRED)
+  add_rostest(test/avoidance_nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
 endif()

@@ -10,7 +10,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(hrov_bringup_nodelets src/ros/recorder_nodelet.cpp)
 target_link_libraries(hrov_bringup_nodelets ${catkin_LIBRARIES})
 add_dependencies(hrov_bringup_nodelets ${catkin_EXPORTED_TARGETS})
-catkin_install_python(PROGRAMS scripts/run_scenario DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/run_scenario scripts/campaign DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS hrov_bringup_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

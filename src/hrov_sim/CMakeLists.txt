@@ -4,13 +4,13 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs hrov_common
-  geometry_msgs nav_msgs sensor_msgs std_msgs rosgraph_msgs)
+  geometry_msgs nav_msgs sensor_msgs std_msgs rosgraph_msgs visualization_msgs tf2_msgs tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES hrov_sim_core
-  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs hrov_common geometry_msgs nav_msgs sensor_msgs std_msgs rosgraph_msgs
+  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs hrov_common geometry_msgs nav_msgs sensor_msgs std_msgs rosgraph_msgs visualization_msgs tf2_msgs tf2_ros
   DEPENDS EIGEN3)
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
@@ -38,7 +38,7 @@ install(TARGETS hrov_sim_core hrov_sim_nodelets sim_node sim_bench
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml perception_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

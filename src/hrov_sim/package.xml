@@ -17,10 +17,13 @@
   <depend>std_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>tf2_msgs</depend>
+  <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libopencv-dev</depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <nodelet plugin="${prefix}/perception_plugins.xml"/>
   </export>
 </package>

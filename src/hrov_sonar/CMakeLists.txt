@@ -8,7 +8,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs
+  visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)
@@ -17,10 +18,12 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs visualization_msgs
   DEPENDS EIGEN3 OCTOMAP OpenCV YAML_CPP
 )
 
-include_directories(include SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
                     ${OCTOMAP_INCLUDE_DIRS})
 
 # ROS-free core.
@@ -44,7 +47,12 @@ add_executable(make_synthetic_frame src/tools/make_synthetic_frame.cpp)
 target_include_directories(make_synthetic_frame PRIVATE test)
 target_link_libraries(make_synthetic_frame ${PROJECT_NAME}_synthetic ${OpenCV_LIBS})
 
-install(TARGETS ${PROJECT_NAME}_core
+# ROS layer: the detection / OctoMap nodelet (nodelet_plugins.xml, launch/perception.launch).
+add_library(${PROJECT_NAME}_nodelets src/ros/detection_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${OpenCV_LIBS})
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -59,7 +67,8 @@ catkin_install_python(PROGRAMS scripts/detect_skimage.py scripts/bench_detection
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(FILES scripts/sonar_paths.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(hrov_sonar_detection_test test/detection_test.cpp)
@@ -76,6 +85,15 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(hrov_sonar_obstacle_map_test PRIVATE test)
   target_link_libraries(hrov_sonar_obstacle_map_test ${PROJECT_NAME}_core ${PROJECT_NAME}_synthetic
                         ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES})
+
+  catkin_add_gtest(hrov_sonar_ros_conversions_test test/ros_conversions_test.cpp)
+  target_include_directories(hrov_sonar_ros_conversions_test PRIVATE src/ros)
+  target_link_libraries(hrov_sonar_ros_conversions_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${OpenCV_LIBS} gtest_main)
+  add_dependencies(hrov_sonar_ros_conversions_test ${catkin_EXPORTED_TARGETS})
+
+  # Closed loop with perception in ship_field (uses hrov_bringup/launch/sim.launch at run time).
+  find_package(rostest REQUIRED)
+  add_rostest(test/ship_field_perception.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
 
   # The scikit-image agreement test runs under pytest from test/pytest.list (make test).
 endif()

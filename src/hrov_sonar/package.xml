@@ -12,13 +12,26 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <depend>roscpp</depend>
+  <depend>roslib</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>hrov_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>octomap</depend>
   <depend>yaml-cpp</depend>
 
+  <exec_depend>hrov_sim</exec_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-skimage</test_depend>
   <test_depend>python3-numpy</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

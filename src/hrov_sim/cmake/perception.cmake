@@ -13,7 +13,7 @@ target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${OpenCV_INCLUDE_
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS})
 
-foreach(tool render_sonar render_camera sonar_bench)
+foreach(tool render_sonar render_camera sonar_bench world_distance)
   add_executable(${tool} ${CMAKE_CURRENT_LIST_DIR}/../src/tools/${tool}.cpp)
   target_link_libraries(${tool} ${PROJECT_NAME}_core ${OpenCV_LIBS})
   install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -29,3 +29,18 @@ if(CATKIN_ENABLE_TESTING)
     HROV_SIM_WORLDS_DIR="${CMAKE_CURRENT_LIST_DIR}/../worlds")
 endif()
 target_compile_definitions(sonar_bench PRIVATE HROV_SIM_WORLDS_DIR="${CMAKE_CURRENT_LIST_DIR}/../worlds")
+
+# ROS layer of the perception simulators (hrov_sim/PerceptionNodelet, perception_plugins.xml).
+# visualization_msgs and tf2_msgs are message-only packages found here directly so that the
+# main CMakeLists.txt's catkin component list stays as it is.
+find_package(visualization_msgs REQUIRED)
+find_package(tf2_msgs REQUIRED)
+add_library(${PROJECT_NAME}_perception_nodelets ${CMAKE_CURRENT_LIST_DIR}/../src/ros/perception_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_perception_nodelets SYSTEM PRIVATE
+  ${visualization_msgs_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_perception_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${OpenCV_LIBS})
+add_dependencies(${PROJECT_NAME}_perception_nodelets ${catkin_EXPORTED_TARGETS})
+install(TARGETS ${PROJECT_NAME}_perception_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(FILES ${CMAKE_CURRENT_LIST_DIR}/../perception_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

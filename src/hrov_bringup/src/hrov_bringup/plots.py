@@ -118,10 +118,6 @@ def all_figures(run, world, out_dir, world_path=None):
     from . import plots_comms, plots_tether
     made += plots_tether.figures(run, world, out_dir)
     made += plots_comms.all_figures(run, world, out_dir, run.bag_path)
-    try:
-        from . import plots_avoidance
-    except ImportError:
-        plots_avoidance = None
-    if plots_avoidance is not None:
-        made += plots_avoidance.all_figures(run, world, out_dir, bag=run.bag_path, world_path=world_path)
+    from . import plots_avoidance
+    made += plots_avoidance.all_figures(run, world, out_dir, bag=run.bag_path, world_path=world_path)
     return made

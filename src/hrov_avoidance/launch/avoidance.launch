@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<!-- Obstacle avoidance (hrov_avoidance/AvoidanceNodelet). Included by hrov_bringup/sim.launch
+     with avoidance:=true; lockstep participant "avoidance". -->
+<launch>
+  <arg name="manager_args" default="load"/>
+  <arg name="manager" default="vehicle_manager"/>
+  <arg name="enabled" default="true" doc="initial value of the operator's avoidance flag (/hrov/avoidance/enable)"/>
+  <arg name="lockstep_participant" default="avoidance"/>
+  <arg name="config" default="$(find hrov_avoidance)/config/avoidance.yaml"/>
+  <!-- The node's ROS parameters; the environment variable lets an experiment swap them without
+       a new sim.launch argument (e.g. use_occupancy_veto: false). -->
+  <arg name="node_config" default="$(optenv HROV_AVOIDANCE_NODE_CONFIG)" doc="empty: config/avoidance_node.yaml"/>
+  <node pkg="nodelet" type="nodelet" name="avoidance" args="$(arg manager_args) hrov_avoidance/AvoidanceNodelet $(arg manager)" output="screen">
+    <rosparam if="$(eval node_config == '')" command="load" file="$(find hrov_avoidance)/config/avoidance_node.yaml"/>
+    <rosparam unless="$(eval node_config == '')" command="load" file="$(arg node_config)"/>
+    <param name="config_file" value="$(arg config)"/>
+    <param name="enabled" value="$(arg enabled)"/>
+    <param name="lockstep_participant" value="$(arg lockstep_participant)"/>
+  </node>
+</launch>

@@ -1,0 +1,352 @@
+// ROS layer of the obstacle avoidance (thesis section 6.3): wraps hrov_avoidance::Avoider.
+//
+// Inputs: /hrov/sonar/obstacles (hrov_msgs/SonarObstacles, NED positions of each ping),
+// /hrov/sonar/octomap_points (PointCloud2 of the OctoMap's occupied voxels, map ENU: the
+// occupancy veto of the gradual manoeuvre), /hrov/nav/state, /hrov/control/task_status (the
+// waypoint or the path-following virtual target), /hrov/mode, /hrov/avoidance/enable
+// (std_msgs/Bool, the operator flag of Table A.2), /hrov/alerts + /hrov/alert_response (the
+// emergency's id and the operator's answer).
+// Outputs: /hrov/refs/avoidance (References, SOURCE_AVOIDANCE, surge + yaw rate, or surge +
+// yaw during the gradual hold) on every tick while avoidance is active and nothing otherwise;
+// /hrov/avoidance/status (AvoidanceStatus) every tick; /hrov/fsm/alert_request: the obstacle
+// emergency (autonomous modes, stops the vehicle, the FSM adds the options switch_to_rov /
+// continue) and the proximity alert (ROV modes, informative).
+//
+// Tick and determinism: one decision per control tick, triggered by the thruster command of
+// the tick (/hrov/thrusters/command, stamped with the tick). By then the references selection
+// has already selected for this tick, so the references published now are used from the next
+// tick on whatever the thread timing (like the operator's joystick), and sonar data are used
+// only when stamped before the tick (they may arrive during it). As lockstep participant
+// "avoidance" the nodelet acknowledges the tick after publishing; when it raised an alert it
+// acknowledges once the FSM has answered with /hrov/mode (the stop is then in place), or after
+// alert_ack_timeout_s of wall time.
+//
+// Design of the shared occupancy: the detection nodelet owns the OctoMap; this nodelet keeps
+// the latest occupied-voxel list from /hrov/sonar/octomap_points (works across processes too).
+#include <hrov_msgs/Alert.h>
+#include <hrov_msgs/AlertResponse.h>
+#include <hrov_msgs/AvoidanceStatus.h>
+#include <hrov_msgs/NavState.h>
+#include <hrov_msgs/OperationalMode.h>
+#include <hrov_msgs/References.h>
+#include <hrov_msgs/SonarObstacles.h>
+#include <hrov_msgs/StepAck.h>
+#include <hrov_msgs/TaskStatus.h>
+#include <hrov_msgs/ThrusterRpm.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Bool.h>
+
+#include <algorithm>
+#include <cstring>
+#include <deque>
+#include <memory>
+
+#include "conversions.h"
+#include "hrov_avoidance/avoider.h"
+#include "hrov_avoidance/params.h"
+
+namespace hrov_avoidance {
+
+namespace {
+// Cloud decoding (float32 x, y, z; ENU map -> NED), as hrov_sonar's conversions.
+std::vector<Eigen::Vector3d> cloudToNed(const sensor_msgs::PointCloud2& c) {
+  int off[3] = {-1, -1, -1};
+  for (const auto& f : c.fields)
+    for (int i = 0; i < 3; ++i)
+      if (f.name == std::string(1, "xyz"[i]) && f.datatype == sensor_msgs::PointField::FLOAT32)
+        off[i] = static_cast<int>(f.offset);
+  const size_t n = static_cast<size_t>(c.width) * c.height;
+  if (off[0] < 0 || off[1] < 0 || off[2] < 0 || c.is_bigendian || c.data.size() < n * c.point_step)
+    throw std::invalid_argument("occupied-voxel cloud needs float32 x, y, z fields and width x height points");
+  std::vector<Eigen::Vector3d> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    float v[3];
+    for (int k = 0; k < 3; ++k) std::memcpy(&v[k], &c.data[i * c.point_step + off[k]], 4);
+    out[i] = Eigen::Vector3d(v[1], v[0], -v[2]);
+  }
+  return out;
+}
+bool autonomousMode(uint8_t m) {
+  return m == hrov_msgs::OperationalMode::AUV_UNT || m == hrov_msgs::OperationalMode::AUV_T;
+}
+}  // namespace
+
+class AvoidanceNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string cfg_file;
+    pnh.param<std::string>("config_file", cfg_file, ros::package::getPath("hrov_avoidance") + "/config/avoidance.yaml");
+    pnh.param("enabled", enabled_, true);
+    pnh.param<std::string>("lockstep_participant", participant_, "");
+    pnh.param("control_period_s", control_period_, 0.05);
+    pnh.param("obstacle_timeout_s", obstacle_timeout_, 1.5);
+    pnh.param("veto_half_height_m", veto_half_height_, 3.0);
+    pnh.param("veto_min_range_m", veto_min_range_, 1.0);
+    pnh.param("alert_ack_timeout_s", alert_ack_timeout_, 0.5);
+    pnh.param("emergency_confirm_timeout_s", emergency_confirm_timeout_, 2.0);
+    pnh.param("require_task", require_task_, true);
+    pnh.param("use_occupancy_veto", use_veto_, true);
+    pnh.param("max_obstacle_range_m", max_obstacle_range_, 45.0);
+    pnh.param("near_turn_latch", near_turn_latch_, true);
+    try {
+      params_ = paramsFromYamlFile(cfg_file);
+      avoider_ = std::make_unique<Avoider>(params_);
+      if (!(control_period_ > 0) || !(obstacle_timeout_ > 0) || !(veto_half_height_ > 0))
+        throw std::invalid_argument("control_period_s, obstacle_timeout_s and veto_half_height_m must be > 0");
+    } catch (const std::exception& e) {
+      NODELET_FATAL("avoidance: %s (config %s)", e.what(), cfg_file.c_str());
+      throw std::runtime_error(std::string("hrov_avoidance/AvoidanceNodelet: ") + e.what());
+    }
+    if (use_veto_)
+      avoider_->setOccupancyQuery([this](double range, double bmin, double bmax) {
+        return ros_conv::sectorOccupied(voxels_, pose_, range, bmin, bmax, veto_half_height_, veto_min_range_);
+      });
+    refs_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/avoidance", 10);
+    status_pub_ = nh.advertise<hrov_msgs::AvoidanceStatus>("/hrov/avoidance/status", 10);
+    alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/fsm/alert_request", 10);
+    ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    subs_.push_back(nh.subscribe("/hrov/sonar/obstacles", 10, &AvoidanceNodelet::onObstacles, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/sonar/octomap_points", 2, &AvoidanceNodelet::onCloud, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/nav/state", 10, &AvoidanceNodelet::onNav, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/control/task_status", 10, &AvoidanceNodelet::onTask, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/mode", 10, &AvoidanceNodelet::onMode, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/avoidance/enable", 10, &AvoidanceNodelet::onEnable, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/alerts", 10, &AvoidanceNodelet::onAlert, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/alert_response", 10, &AvoidanceNodelet::onResponse, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/thrusters/command", 10, &AvoidanceNodelet::onTick, this, hints));
+    timer_ = nh.createWallTimer(ros::WallDuration(0.05), &AvoidanceNodelet::onTimer, this);
+    NODELET_INFO("avoidance: %s by default, veto %s, lockstep '%s'", enabled_ ? "enabled" : "disabled",
+                 use_veto_ ? "on" : "off", participant_.c_str());
+  }
+
+  // --- inputs ---
+  void onObstacles(const hrov_msgs::SonarObstacles::ConstPtr& m) { obstacle_queue_.push_back(m); }
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& c) { cloud_queue_.push_back(c); }
+  void onNav(const hrov_msgs::NavState::ConstPtr& n) {
+    if (!std::isfinite(n->north) || !std::isfinite(n->east) || !std::isfinite(n->yaw)) return;
+    pose_.north = n->north; pose_.east = n->east; pose_.depth = n->depth; pose_.yaw = n->yaw;
+    have_nav_ = true;
+  }
+  void onTask(const hrov_msgs::TaskStatus::ConstPtr& t) { task_ = *t; have_task_ = true; }
+  void onEnable(const std_msgs::Bool::ConstPtr& b) {
+    if (b->data != enabled_) NODELET_INFO("avoidance: %s by the operator", b->data ? "enabled" : "disabled");
+    enabled_ = b->data;
+  }
+  void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
+    mode_ = m->mode;
+    have_mode_ = true;
+    // The emergency was answered some other way (e.g. by a mode request) and is no longer pending.
+    if (emergency_alert_id_ != 0 && m->pending_alert != emergency_alert_id_ && avoider_->emergencyPending() &&
+        autonomousMode(m->mode)) {
+      NODELET_INFO("avoidance: emergency alert %u no longer pending: the task resumes", emergency_alert_id_);
+      avoider_->declineEmergency(last_tick_);
+      emergency_alert_id_ = 0;
+    }
+    if (ack_pending_) sendAck();  // the FSM has processed our alert request (it publishes the mode after it)
+  }
+  void onAlert(const hrov_msgs::Alert::ConstPtr& a) {
+    if (a->type == hrov_msgs::Alert::TYPE_OBSTACLE_EMERGENCY && avoider_->emergencyPending()) emergency_alert_id_ = a->id;
+  }
+  void onResponse(const hrov_msgs::AlertResponse::ConstPtr& r) {
+    if (emergency_alert_id_ == 0 || r->alert_id != emergency_alert_id_) return;
+    if (r->option == "switch_to_rov") {
+      avoider_->acceptEmergency(last_tick_);
+      NODELET_INFO("avoidance: emergency %u accepted (switch to ROV mode)", emergency_alert_id_);
+    } else {
+      avoider_->declineEmergency(last_tick_);
+      NODELET_INFO("avoidance: emergency %u declined ('%s'): the task resumes", emergency_alert_id_, r->option.c_str());
+    }
+    emergency_alert_id_ = 0;
+  }
+
+  // --- the decision of one tick ---
+  void onTick(const hrov_msgs::ThrusterRpm::ConstPtr& c) {
+    const double t = c->header.stamp.toSec();
+    if (t <= last_tick_ + 1e-9 && ticks_ > 0) return;  // one decision per tick
+    if (ack_pending_) sendAck();  // never hold two ticks
+    last_tick_ = t;
+    ++ticks_;
+    const double cutoff = t - 0.5 * control_period_;  // data stamped before this tick
+    while (!obstacle_queue_.empty() && obstacle_queue_.front()->header.stamp.toSec() <= cutoff) {
+      last_obstacles_ = obstacle_queue_.front();
+      obstacle_queue_.pop_front();
+    }
+    while (!cloud_queue_.empty() && cloud_queue_.front()->header.stamp.toSec() <= cutoff) {
+      try {
+        voxels_ = cloudToNed(*cloud_queue_.front());
+      } catch (const std::exception& e) {
+        NODELET_ERROR_THROTTLE(10.0, "avoidance: %s", e.what());
+      }
+      cloud_queue_.pop_front();
+    }
+    if (!have_nav_) {
+      sendAckNow(c->header.stamp);
+      return;
+    }
+    std::vector<Obstacle> obs;
+    if (last_obstacles_ && t - last_obstacles_->header.stamp.toSec() <= obstacle_timeout_)
+      obs = ros_conv::obstaclesRelative(*last_obstacles_, pose_);
+    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Obstacle& o) { return o.distance_m > max_obstacle_range_; }),
+              obs.end());
+    const bool task_active = have_task_ && (task_.state == hrov_msgs::TaskStatus::STATE_RUNNING ||
+                                            task_.state == hrov_msgs::TaskStatus::STATE_PAUSED);
+    Target target;
+    double tb = 0.0, td = 0.0;
+    if (task_active) ros_conv::relative(pose_, task_.target_north, task_.target_east, &tb, &td);
+    target.bearing_rad = tb;
+    avoider_->setAvoidanceEnabled(enabled_ && (task_active || !require_task_));
+    avoider_->setAutonomous(!have_mode_ || autonomousMode(mode_));
+    if (avoider_->emergencyPending() && emergency_alert_id_ == 0 && t - emergency_time_ > emergency_confirm_timeout_) {
+      NODELET_ERROR("avoidance: the FSM did not raise the emergency within %.1f s: treated as declined",
+                    emergency_confirm_timeout_);
+      avoider_->declineEmergency(t);
+    }
+    AvoidanceOutput out;
+    try {
+      out = avoider_->update(obs, target, pose_.yaw, t);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "avoidance: update refused: %s (clock jump? state reset)", e.what());
+      avoider_->reset();
+      sendAckNow(c->header.stamp);
+      return;
+    }
+    if (near_turn_latch_ && out.active && !out.has_yaw_ref)
+      out.yaw_rate_ref_rad_s = turn_latch_.apply(out.method, out.yaw_rate_ref_rad_s);
+    else
+      turn_latch_.reset();
+    bool alerted = false;
+    if (out.emergency_request) {
+      emergency_time_ = t;
+      emergency_alert_id_ = 0;
+      ++emergencies_;
+      alerted = raise(hrov_msgs::Alert::TYPE_OBSTACLE_EMERGENCY, true, out.closest_distance_m,
+                      "obstacle emergency: obstacle %.1f m ahead during autonomous avoidance");
+    }
+    if (out.proximity_alert)
+      alerted = raise(hrov_msgs::Alert::TYPE_PROXIMITY, false, out.closest_distance_m, "proximity alert: obstacle at %.1f m") || alerted;
+    if (out.active) {
+      hrov_msgs::References r;
+      r.header.stamp = c->header.stamp;
+      r.header.frame_id = "map_ned";
+      r.source = hrov_msgs::References::SOURCE_AVOIDANCE;
+      r.surge = out.surge_ref_m_s;
+      r.surge_valid = true;
+      if (out.has_yaw_ref) {
+        r.yaw = out.yaw_ref_rad;
+        r.yaw_valid = true;
+      } else {
+        r.yaw_rate = out.yaw_rate_ref_rad_s;
+        r.yaw_rate_valid = true;
+      }
+      refs_pub_.publish(r);
+    }
+    hrov_msgs::AvoidanceStatus s;
+    s.header.stamp = c->header.stamp;
+    s.method = methodName(out.method);
+    s.enabled = enabled_;
+    s.autonomous = avoider_->autonomous();
+    s.active = out.active;
+    s.section = out.section;
+    s.yaw_rate_ref = out.active && !out.has_yaw_ref ? out.yaw_rate_ref_rad_s : 0.0;
+    s.yaw_ref_valid = out.has_yaw_ref;
+    s.yaw_ref = out.yaw_ref_rad;
+    s.surge_ref = out.surge_ref_m_s;
+    s.closest_distance_m = out.closest_distance_m;
+    s.target_bearing_rad = tb;
+    s.unbounded = out.unbounded;
+    s.gradual_holding = out.gradual_holding;
+    s.vetoed = out.vetoed;
+    s.alpha = out.alpha;
+    s.safety.assign(out.safety.begin(), out.safety.end());
+    s.remoteness.assign(out.remoteness.begin(), out.remoteness.end());
+    s.emergency_request = out.emergency_request;
+    s.emergency_pending = out.emergency_pending;
+    s.emergency_armed = avoider_->emergencyArmed();
+    s.proximity_alert = out.proximity_alert;
+    s.num_obstacles = static_cast<int>(obs.size());
+    status_pub_.publish(s);
+    if (out.method != last_method_) {
+      NODELET_INFO("avoidance: t=%.2f method %s (closest %.1f m)", t, methodName(out.method), out.closest_distance_m);
+      last_method_ = out.method;
+    }
+    if (alerted && !participant_.empty()) {
+      ack_pending_ = true;
+      ack_stamp_ = c->header.stamp;
+      ack_since_ = ros::WallTime::now();
+    } else {
+      sendAckNow(c->header.stamp);
+    }
+  }
+
+  bool raise(uint8_t type, bool stops, double value, const char* fmt) {
+    hrov_msgs::Alert a;
+    a.header.stamp.fromSec(last_tick_);
+    a.type = type;
+    a.stops_vehicle = stops;
+    a.value = value;
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), fmt, value);
+    a.text = buf;
+    alert_pub_.publish(a);  // options empty: the FSM fills them in (switch_to_rov / continue, acknowledge)
+    NODELET_WARN("avoidance: %s", buf);
+    return true;
+  }
+
+  void onTimer(const ros::WallTimerEvent&) {
+    if (ack_pending_ && (ros::WallTime::now() - ack_since_).toSec() >= alert_ack_timeout_) {
+      NODELET_WARN("avoidance: no mode update after the alert request within %.2f s wall; acknowledging", alert_ack_timeout_);
+      sendAck();
+    }
+  }
+
+  void sendAck() {
+    ack_pending_ = false;
+    sendAckNow(ack_stamp_);
+  }
+  void sendAckNow(const ros::Time& stamp) {
+    if (participant_.empty()) return;
+    hrov_msgs::StepAck a;
+    a.header.stamp = stamp;
+    a.participant = participant_;
+    ack_pub_.publish(a);
+  }
+
+  AvoidanceParams params_;
+  std::unique_ptr<Avoider> avoider_;
+  bool enabled_ = true, require_task_ = true, use_veto_ = true;
+  std::string participant_;
+  double control_period_ = 0.05, obstacle_timeout_ = 1.5, veto_half_height_ = 3.0, veto_min_range_ = 1.0;
+  double max_obstacle_range_ = 45.0;
+  bool near_turn_latch_ = true;
+  ros_conv::TurnLatch turn_latch_;
+  double alert_ack_timeout_ = 0.5, emergency_confirm_timeout_ = 2.0;
+  std::deque<hrov_msgs::SonarObstacles::ConstPtr> obstacle_queue_;
+  std::deque<sensor_msgs::PointCloud2::ConstPtr> cloud_queue_;
+  hrov_msgs::SonarObstacles::ConstPtr last_obstacles_;
+  std::vector<Eigen::Vector3d> voxels_;
+  ros_conv::Pose2 pose_;
+  bool have_nav_ = false, have_task_ = false, have_mode_ = false;
+  hrov_msgs::TaskStatus task_;
+  uint8_t mode_ = 0;
+  uint32_t emergency_alert_id_ = 0;
+  double emergency_time_ = -1e9, last_tick_ = -1.0;
+  unsigned long ticks_ = 0, emergencies_ = 0;
+  Method last_method_ = Method::kNone;
+  bool ack_pending_ = false;
+  ros::Time ack_stamp_;
+  ros::WallTime ack_since_;
+  ros::Publisher refs_pub_, status_pub_, alert_pub_, ack_pub_;
+  std::vector<ros::Subscriber> subs_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace hrov_avoidance
+
+PLUGINLIB_EXPORT_CLASS(hrov_avoidance::AvoidanceNodelet, nodelet::Nodelet)

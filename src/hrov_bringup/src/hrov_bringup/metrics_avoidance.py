@@ -1,0 +1,221 @@
+"""Success criteria of the obstacle-avoidance scenarios (issue 5). Importing this module
+registers the kinds into metrics.CRITERIA (metrics.load_extensions() does that).
+
+  goal_reached           min horizontal distance (truth) to `target` -- a target name of the
+                         world (e.g. goal) or [north, east] -- m <= radius_m (default 2.5)
+  min_obstacle_distance  min true distance from the vehicle to any obstacle surface (static
+                         and moving obstacles at the time of each sample; the simulator's own
+                         geometry through `rosrun hrov_sim world_distance`), m >= bound
+  method_time            seconds spent in each avoidance method (/hrov/avoidance/status, one
+                         per tick); passes when the methods listed in `methods` total at least
+                         min_total_s (default 0) and every method of `require` (optional) was used
+  emergencies            obstacle emergencies raised (/hrov/alerts of TYPE_OBSTACLE_EMERGENCY):
+                         count <= bound, or == expected when given
+
+Where the data come from: the bag (ctx['bag'], else run.bag_path) for the avoidance topics, and
+the world file (ctx['world_path'], else the criterion's `world`: a name of hrov_sim/worlds or a
+path) for the true obstacles.
+"""
+import math
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+
+from . import metrics
+
+TYPE_OBSTACLE_EMERGENCY = 2
+METHODS = ('none', 'bk_fuzzy', 'reactive', 'unbounded', 'gradual', 'emergency')
+_CACHE = {}
+
+
+class AvoidanceData:
+    """The avoidance topics of a run's bag: status per tick, detections per ping."""
+
+    def __init__(self, bag_path):
+        import rosbag
+        self.status_t, self.method, self.closest, self.yaw_rate_ref, self.section = [], [], [], [], []
+        self.active = []
+        self.detections = []  # (t, north, east, depth, area_px, distance_m)
+        self.det_closest = []  # (t, closest_distance_m)
+        self.alert_requests = []  # (t, type, value)
+        with rosbag.Bag(bag_path) as bag:
+            for topic, m, _ in bag.read_messages(topics=['/hrov/avoidance/status', '/hrov/sonar/obstacles',
+                                                         '/hrov/fsm/alert_request']):
+                t = m.header.stamp.to_sec()
+                if topic == '/hrov/avoidance/status':
+                    self.status_t.append(t)
+                    self.method.append(m.method)
+                    self.closest.append(m.closest_distance_m)
+                    self.yaw_rate_ref.append(m.yaw_rate_ref if m.active and not m.yaw_ref_valid else float('nan'))
+                    self.section.append(m.section)
+                    self.active.append(bool(m.active))
+                elif topic == '/hrov/sonar/obstacles':
+                    self.det_closest.append((t, m.closest_distance_m))
+                    for o in m.obstacles:
+                        if math.isfinite(o.north):
+                            self.detections.append((t, o.north, o.east, o.depth, o.area_px, o.distance_m))
+                else:
+                    self.alert_requests.append((t, m.type, m.value))
+        self.status_t = np.array(self.status_t)
+        self.method = np.array(self.method)
+        self.closest = np.array(self.closest, dtype=float)
+        self.yaw_rate_ref = np.array(self.yaw_rate_ref, dtype=float)
+
+    def method_times(self, dt=None):
+        """Seconds per method: each status sample lasts until the next one."""
+        out = {k: 0.0 for k in METHODS}
+        if len(self.status_t) < 2:
+            return out
+        d = np.diff(self.status_t)
+        d = np.append(d, np.median(d))
+        for name in METHODS:
+            out[name] = round(float(d[self.method == name].sum()), 2)
+        return out
+
+
+def _bag_path(run, ctx):
+    return ctx.get('bag') or getattr(run, 'bag_path', None)
+
+
+def avoidance_data(run, ctx):
+    bag = _bag_path(run, ctx)
+    if not bag:
+        raise RuntimeError('metrics_avoidance needs the bag path (ctx["bag"]) to read the avoidance topics')
+    key = (os.path.abspath(bag), os.path.getmtime(bag))
+    if key not in _CACHE:
+        _CACHE.clear()
+        _CACHE[key] = AvoidanceData(bag)
+    return _CACHE[key]
+
+
+def world_path(ctx, c):
+    p = ctx.get('world_path') or c.get('world')
+    if not p:
+        raise RuntimeError('metrics_avoidance needs the world file (ctx["world_path"] or the criterion key world)')
+    from . import scenario
+    return scenario.resolve_world(p)
+
+
+def world_distances(path, t, north, east, depth):
+    """True distance to the closest obstacle surface at each sample (hrov_sim world_distance)."""
+    with tempfile.NamedTemporaryFile('w', suffix='.csv', delete=False) as f:
+        for row in zip(t, north, east, depth):
+            f.write('%.3f,%.4f,%.4f,%.4f\n' % row)
+        name = f.name
+    try:
+        out = subprocess.run(['rosrun', 'hrov_sim', 'world_distance', '--world', path, '--input', name],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, check=False)
+    finally:
+        os.remove(name)
+    if out.returncode != 0:
+        raise RuntimeError('world_distance failed: %s' % out.stderr.strip())
+    dist, names = [], []
+    for line in out.stdout.splitlines():
+        parts = line.split(',', 2)
+        dist.append(float(parts[1]))
+        names.append(parts[2] if len(parts) > 2 else '')
+    return np.array(dist), names
+
+
+def _target(c, ctx):
+    tg = c.get('target')
+    if isinstance(tg, (list, tuple)) and len(tg) >= 2:
+        return float(tg[0]), float(tg[1])
+    import yaml
+    with open(world_path(ctx, c)) as f:
+        w = yaml.safe_load(f)
+    for t in w.get('targets', []) or []:
+        if t.get('name') == tg:
+            return float(t['north']), float(t['east'])
+    raise RuntimeError('target %r is neither [north, east] nor a target of the world' % (tg,))
+
+
+def goal_reached(run, c, ctx):
+    radius = c.get('radius_m', 2.5)
+    try:
+        n, e = _target(c, ctx)
+    except (RuntimeError, OSError) as exc:
+        return {'value': None, 'bound': radius, 'pass': False, 'detail': str(exc)}
+    if len(run.truth.t) == 0:
+        return {'value': None, 'bound': radius, 'pass': False, 'detail': 'no ground truth'}
+    d = np.hypot(run.truth.north - n, run.truth.east - e)
+    i = int(np.argmin(d))
+    ok = bool(d[i] <= radius)
+    first = float(run.truth.t[np.argmax(d <= radius)]) if ok else None
+    return {'value': round(float(d[i]), 3), 'bound': radius, 'pass': ok,
+            'detail': {'closest_at_s': round(float(run.truth.t[i]), 2), 'time_to_goal_s': first,
+                       'target': [n, e]}}
+
+
+def min_obstacle_distance(run, c, ctx):
+    bound = c['bound']
+    try:
+        path = world_path(ctx, c)
+        tr = run.truth
+        d, names = world_distances(path, tr.t, tr.north, tr.east, tr.depth)
+    except (RuntimeError, OSError) as exc:
+        return {'value': None, 'bound': bound, 'pass': False, 'detail': str(exc)}
+    if len(d) == 0:
+        return {'value': None, 'bound': bound, 'pass': False, 'detail': 'no ground truth'}
+    i = int(np.argmin(d))
+    v = float(d[i])
+    return {'value': round(v, 3), 'bound': bound, 'pass': bool(v >= bound),
+            'detail': {'obstacle': names[i], 't_s': round(float(tr.t[i]), 2),
+                       'north': round(float(tr.north[i]), 2), 'east': round(float(tr.east[i]), 2),
+                       'samples_below_1m': int((d < 1.0).sum())}}
+
+
+def method_time(run, c, ctx):
+    try:
+        a = avoidance_data(run, ctx)
+    except (RuntimeError, OSError) as exc:
+        return {'value': None, 'bound': c.get('min_total_s', 0.0), 'pass': False, 'detail': str(exc)}
+    times = a.method_times()
+    methods = c.get('methods', [m for m in METHODS if m != 'none'])
+    total = round(sum(times.get(m, 0.0) for m in methods), 2)
+    missing = [m for m in c.get('require', []) if times.get(m, 0.0) <= 0.0]
+    ok = len(a.status_t) > 0 and total >= c.get('min_total_s', 0.0) and not missing
+    detail = dict(times)
+    if missing:
+        detail['missing'] = missing
+    if len(a.status_t) == 0:
+        detail = 'no /hrov/avoidance/status recorded'
+    return {'value': total, 'bound': c.get('min_total_s', 0.0), 'pass': bool(ok), 'detail': detail}
+
+
+def emergencies(run, c, ctx):
+    seen, ev = set(), []
+    for (t, aid, typ, _text, v) in run.alerts:  # an alert may be republished: count its id once
+        if typ == TYPE_OBSTACLE_EMERGENCY and aid not in seen:
+            seen.add(aid)
+            ev.append({'t_s': round(t, 2), 'distance_m': round(v, 2), 'id': aid})
+    n = len(ev)
+    if 'expected' in c:
+        return {'value': n, 'expected': c['expected'], 'pass': n == c['expected'], 'detail': ev}
+    return {'value': n, 'bound': c.get('bound', 0), 'pass': n <= c.get('bound', 0), 'detail': ev}
+
+
+def _remember_bag_path():
+    # Fallback until run_scenario passes ctx['bag']: RunData objects remember their bag.
+    from . import bagdata
+    init = bagdata.RunData.__init__
+    if getattr(init, '_keeps_bag_path', False):
+        return
+
+    def __init__(self, bag_path, *args, **kwargs):
+        init(self, bag_path, *args, **kwargs)
+        self.bag_path = bag_path
+    __init__._keeps_bag_path = True
+    bagdata.RunData.__init__ = __init__
+
+
+_remember_bag_path()
+
+metrics.CRITERIA.update({
+    'goal_reached': goal_reached,
+    'min_obstacle_distance': min_obstacle_distance,
+    'method_time': method_time,
+    'emergencies': emergencies,
+})

@@ -1,0 +1,10 @@
+# hrov_sonar/DetectionNodelet ROS parameters (loaded by launch/perception.launch).
+lockstep_participant: perception  # acknowledges the ping ticks (with the simulator's defer_ping_ack); "" = none
+nav_wait_s: 0.5             # wall time to wait for the navigation state of a ping before using the latest [s]
+nav_buffer_s: 2.0           # navigation states kept for the closest-stamp lookup [s sim]
+max_nav_age_s: 0.25         # a ping farther than this from every buffered state is not localised [s]
+cloud_every_n_pings: 1      # publish /hrov/sonar/octomap_points every n pings (the avoidance veto uses it)
+octomap_markers_period_s: 2.0  # /hrov/sonar/octomap_markers period [s sim]; 0 = never
+octomap_save_path: octomap.bt  # default file of the save_octomap service (relative: the node's cwd)
+octomap:
+  enabled: true

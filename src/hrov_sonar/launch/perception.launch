@@ -1,0 +1,31 @@
+<?xml version="1.0"?>
+<!-- Perception: sonar / camera simulation (hrov_sim/PerceptionNodelet) and sonar obstacle
+     detection + OctoMap (hrov_sonar/DetectionNodelet). Included by hrov_bringup/sim.launch
+     with perception:=true; both load into the vehicle manager. Lockstep participant
+     "perception": the simulator nodelet acknowledges the ticks without a ping, the detector
+     the ticks with one (after publishing its obstacles). -->
+<launch>
+  <arg name="manager_args" default="load"/>
+  <arg name="manager" default="vehicle_manager"/>
+  <arg name="world" default="$(find hrov_sim)/worlds/ship_field.yaml"/>
+  <arg name="seed" default="1"/>
+  <arg name="ping_rate_hz" default="2.0" doc="sonar pings per second of simulation time (&lt;= 12.5 Hz)"/>
+  <arg name="camera" default="$(optenv HROV_PERCEPTION_CAMERA false)" doc="render the bow camera (~0.3 s per 768 x 492 frame here)"/>
+  <arg name="camera_rate_hz" default="1.0"/>
+  <arg name="sim_config" default="$(find hrov_sonar)/config/perception_sim.yaml"/>
+  <arg name="detection_config" default="$(find hrov_sonar)/config/sonar_detection_sim.yaml"/>
+
+  <node pkg="nodelet" type="nodelet" name="perception_sim" args="$(arg manager_args) hrov_sim/PerceptionNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(arg sim_config)"/>
+    <param name="world_file" value="$(arg world)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="sonar/ping_rate_hz" value="$(arg ping_rate_hz)"/>
+    <param name="camera/enabled" value="$(arg camera)"/>
+    <param name="camera/rate_hz" value="$(arg camera_rate_hz)"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="sonar_detection" args="$(arg manager_args) hrov_sonar/DetectionNodelet $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find hrov_sonar)/config/detection_node.yaml"/>
+    <param name="config_file" value="$(arg detection_config)"/>
+  </node>
+</launch>
