@@ -32,3 +32,6 @@ run $bin/hrov_comms/image_codec_bench
 
 section "DEBT vs OpenJPEG at equal bytes"
 [ -f src/hrov_comms/scripts/compare_debt_openjpeg.py ] && /usr/bin/python3 src/hrov_comms/scripts/compare_debt_openjpeg.py
+
+section "Tether vs MoorDyn (PyPI moordyn, installed on demand): static tension and speed at 1 ms"
+[ -f src/hrov_tether/scripts/moordyn_compare.py ] && /usr/bin/python3 src/hrov_tether/scripts/moordyn_compare.py --reps 5 --bench-seconds 20 --bench-elements 6

@@ -25,11 +25,13 @@ TEST(ShippedWorlds, EveryWorldLoads) {
     World w;
     ASSERT_NO_THROW(w = World::loadFile(e.path().string()));
     EXPECT_EQ(w.name, e.path().stem().string());
-    EXPECT_FALSE(w.obstacles.empty() && w.moving_obstacles.empty());
+    // open_water is the obstacle-free area of the tether scenarios; every other world has
+    // something to see.
+    if (w.name != "open_water") EXPECT_FALSE(w.obstacles.empty() && w.moving_obstacles.empty());
     ++n;
   }
-  EXPECT_EQ(n, 5);
-  for (const char* name : {"wreck_site", "ship_field", "lawnmower_ships", "dynamic_ship", "under_ice"})
+  EXPECT_EQ(n, 6);
+  for (const char* name : {"wreck_site", "ship_field", "lawnmower_ships", "dynamic_ship", "under_ice", "open_water"})
     EXPECT_TRUE(std::filesystem::exists(worldPath(name))) << name;
 }
 

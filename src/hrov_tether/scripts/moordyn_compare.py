@@ -1,0 +1,441 @@
+#!/usr/bin/python3
+"""Peer comparison of the ANCF tether (hrov_tether) with MoorDyn v2 (issue 3, "Peer comparison").
+
+Benchmark, not a test: it prints, in one run,
+  1. the steady tension at the vehicle end from MoorDyn (24 segments, dt 1 ms, both ends fixed,
+     integrated until the force is stationary) and from `tether_static --json`, for several
+     geometries, with the default current U = [0, 0.2, 0] m/s NED and without current, and the
+     difference in %;
+  2. the wall time per simulated second at dt = 1 ms of MoorDyn and of our cable
+     (`tether_bench`), both pinned to one core, interleaved repetitions, medians.
+
+Parameter mapping (thesis Table 5.1 / section 7.1.5 -> MoorDyn line type):
+  Diam   = d_c = 0.004 m (volume-equivalent diameter: MoorDyn's buoyancy uses pi d^2/4 = A)
+  Mass/m = rho_c A = 1273 * 1.2566e-5 kg/m
+  EA     = E A = 0.16e9 * 1.2566e-5 N;  EI = E I = 0.16e9 * 6e-9 N m^2
+  BA     = beta EA with our Kelvin-Voigt beta = 2e-4 s (TetherParams::axial_damping_s): the same
+           internal damping law (force = BA * strain rate)
+  Cd     = C_d(Re_n) f_n(pi/2) of (5.11), (5.8), Re_n = d |U| / nu: our drag on a cable
+           perpendicular to the current (the steady state's dominant loading)
+  CdAx   = C_d(Re_floor) f_t(0) / pi: our tangential drag for flow along the cable (Re_n at its
+           floor of 30, TetherParams::reynolds_floor); MoorDyn's axial drag uses the area pi d
+  Ca = C_a = 1 (normal), CaAx = 0 (ours has no tangential added mass, (5.14)-(5.16))
+  rho_w = 1023, g = 9.81, current [0, 0.2, 0] NED.
+Frames: MoorDyn is z-up with the free surface at z = 0; NED (x north, y east, z down) maps to
+MoorDyn as (x, -y, -z - DEPTH_OFFSET): a rotation by pi about x, and the whole cable moved
+DEPTH_OFFSET m deeper so that no node reaches MoorDyn's free surface (the anchor of the examples
+is at NED z = 0; ours has no free surface). The current enters through MoorDyn's "Currents 1"
+option (steady profile read from current_profile.txt next to the input file), uniform in depth.
+The vehicle end of the cable is our attachment point r_c (5.24) as reported by tether_static.
+
+Known modelling differences (see the printed notes): our drag uses the loading functions
+f_n(eta), f_t(eta) of (5.8) and a Reynolds-dependent C_d (5.11) along the cable, MoorDyn a
+constant Cd on |v_n|^2 and CdAx on |v_t|^2; our ends are clamped (5.22), MoorDyn's lines are
+pinned at points; ours is 6 (or N) ANCF elements, MoorDyn 24 lumped-mass segments.
+
+Exit status: 0 ok, 1 a run failed, 2 MoorDyn cannot be installed/imported or bad arguments.
+"""
+
+import argparse
+import json
+import math
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+# ---------------------------------------------------------------------------------------------
+# Cable and environment (thesis Table 5.1, section 7.1.5; /work/shared/spec/thesis_tables.yaml)
+LENGTH_M = 100.0
+DIAMETER_M = 0.004
+DENSITY_KG_M3 = 1273.0
+YOUNGS_PA = 0.16e9
+AREA_M2 = 1.2566e-5
+AREA_MOMENT_M4 = 6.0e-9
+WATER_DENSITY = 1023.0
+GRAVITY = 9.81
+NU_M2_S = 9.1e-7            # 0.0091 cm^2/s (see TetherParams::kinematic_viscosity_m2_s)
+CURRENT_NED = (0.0, 0.2, 0.0)
+AXIAL_DAMPING_S = 2.0e-4    # TetherParams::axial_damping_s
+REYNOLDS_FLOOR = 30.0       # TetherParams::reynolds_floor
+ADDED_MASS_CA = 1.0
+DEPTH_OFFSET = 50.0         # m, MoorDyn z = -z_ned - DEPTH_OFFSET
+WATER_DEPTH = 2000.0        # MoorDyn seabed far below everything
+
+DEVEL_LIB = os.environ.get("HROV_TETHER_BIN", "/work/main/devel/lib/hrov_tether")
+
+
+def ensure_moordyn():
+    """Imports moordyn, installing it from PyPI into /usr/bin/python3 if missing."""
+    try:
+        import moordyn  # noqa: F401
+        return moordyn
+    except ImportError:
+        pass
+    cmd = ["/usr/bin/python3", "-m", "pip", "install", "--break-system-packages", "moordyn"]
+    print("moordyn not importable; running: " + " ".join(cmd), file=sys.stderr)
+    try:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        print("moordyn_compare: cannot install moordyn from PyPI: %s" % e, file=sys.stderr)
+        sys.exit(2)
+    if res.returncode != 0:
+        tail = "\n".join((res.stdout + res.stderr).strip().splitlines()[-15:])
+        print("moordyn_compare: 'pip install moordyn' failed (exit %d):\n%s" % (res.returncode, tail),
+              file=sys.stderr)
+        sys.exit(2)
+    try:
+        import importlib
+        importlib.invalidate_caches()
+        import moordyn
+        return moordyn
+    except ImportError as e:
+        print("moordyn_compare: moordyn installed but not importable with %s: %s" % (sys.executable, e),
+              file=sys.stderr)
+        sys.exit(2)
+
+
+# ---------------------------------------------------------------------------------------------
+# Our drag law, re-evaluated here (same formulas as src/core/hydrodynamics.cpp) to derive
+# MoorDyn's constant coefficients.
+def drag_coefficient(re):
+    """Eq. (5.11)-(5.12)."""
+    if re <= 1.0:
+        s = -0.077215665 + math.log(8.0 / re)
+        return 8.0 * math.pi / (re * s) * (1.0 - 0.87 / (s * s))
+    if re <= 30.0:
+        return 1.45 + 8.55 / re ** 0.90
+    return 1.1 + 4.0 / math.sqrt(re)
+
+
+def loading_tangential(eta):
+    """Eq. (5.8), f_t."""
+    return 0.01 * (2.008 - 0.385 * eta + 1.9159 * eta ** 2 - 4.1615 * eta ** 3 + 3.5064 * eta ** 4
+                   - 1.1873 * eta ** 5)
+
+
+def loading_normal(eta):
+    """Eq. (5.8), f_n."""
+    return (0.5 + 0.1 * (math.sin(eta) - math.cos(eta)) - 0.4 * math.cos(2 * eta)
+            - 0.11 * math.sin(2 * eta))
+
+
+def moordyn_coefficients(current_speed):
+    re_n = max(DIAMETER_M * current_speed / NU_M2_S, REYNOLDS_FLOOR) if current_speed > 0 else REYNOLDS_FLOOR
+    cdn = drag_coefficient(re_n) * loading_normal(math.pi / 2)
+    cdt = drag_coefficient(REYNOLDS_FLOOR) * loading_tangential(0.0) / math.pi
+    return {
+        "diam": DIAMETER_M,
+        "mass_per_m": DENSITY_KG_M3 * AREA_M2,
+        "EA": YOUNGS_PA * AREA_M2,
+        "BA": AXIAL_DAMPING_S * YOUNGS_PA * AREA_M2,
+        "EI": YOUNGS_PA * AREA_MOMENT_M4,
+        "Cd": cdn,
+        "Ca": ADDED_MASS_CA,
+        "CdAx": cdt,
+        "CaAx": 0.0,
+        "Re_n": re_n,
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+class quiet_stdout:
+    """MoorDyn-C prints its set-up log on the C stdout; keep our table readable (fd-level)."""
+    def __enter__(self):
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        self.null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(self.null, 1)
+
+    def __exit__(self, *exc):
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
+        os.close(self.null)
+        return False
+
+
+def ned_to_md(p):
+    return (p[0], -p[1], -p[2] - DEPTH_OFFSET)
+
+
+def md_force_to_ned(f):
+    return (f[0], -f[1], -f[2])
+
+
+def norm(v):
+    return math.sqrt(sum(c * c for c in v))
+
+
+def write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, coupled):
+    """Writes a MoorDyn v2 input file (and current_profile.txt) into folder; returns its path."""
+    c = moordyn_coefficients(norm(current_ned))
+    a = ned_to_md(anchor_ned)
+    b = ned_to_md(vehicle_ned)
+    u = (current_ned[0], -current_ned[1], -current_ned[2])
+    use_current = norm(current_ned) > 0.0
+    lines = [
+        "--------------------- MoorDyn Input File ------------------------------------",
+        "hrov_tether peer comparison: 100 m tether, Table 5.1 properties",
+        "---------------------- LINE TYPES ----------------------------------",
+        "TypeName Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx",
+        "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-)",
+        "tether %.6g %.8g %.8g %.8g %.8g %.8g %.6g %.8g %.6g" % (
+            c["diam"], c["mass_per_m"], c["EA"], c["BA"], c["EI"], c["Cd"], c["Ca"], c["CdAx"], c["CaAx"]),
+        "---------------------- POINTS --------------------------------",
+        "ID Attachment X Y Z Mass Volume CdA Ca",
+        "(#) (-) (m) (m) (m) (kg) (m^3) (m^2) (-)",
+        "1 Fixed %.6f %.6f %.6f 0 0 0 0" % tuple(a),
+        "2 %s %.6f %.6f %.6f 0 0 0 0" % (("Coupled" if coupled else "Fixed",) + tuple(b)),
+        "---------------------- LINES --------------------------------------",
+        "ID LineType AttachA AttachB UnstrLen NumSegs Outputs",
+        "(#) (name) (#) (#) (m) (-) (-)",
+        "1 tether 1 2 %.6f %d -" % (LENGTH_M, segments),
+        "---------------------- OPTIONS -----------------------------------",
+        "0 writeLog",
+        "%.6g dtM" % dt,
+        "RK2 tScheme",
+        "%.6g g" % GRAVITY,
+        "%.6g rho" % WATER_DENSITY,
+        "%.6g WtrDpth" % WATER_DEPTH,
+        "%d Currents" % (1 if use_current else 0),
+        "1 disableOutput",
+        "1 disableOutTime",
+        "--------------------- need this line ------------------",
+    ]
+    path = os.path.join(folder, "tether.txt")
+    with open(path, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    if use_current:
+        with open(os.path.join(folder, "current_profile.txt"), "w") as fh:
+            fh.write("--------------------- MoorDyn steady currents File ---------------\n")
+            fh.write("uniform current, MoorDyn frame (z up)\n")
+            fh.write("z (m), ux (m/s), uy (m/s), uz (m/s)\n")
+            for z in (-WATER_DEPTH, 0.0):
+                fh.write("%.3f %.6f %.6f %.6f\n" % ((z,) + u))
+    return path
+
+
+def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol):
+    """Both ends fixed; integrates until |F| at the vehicle end changes by < tol (relative) over
+    20 s. Returns (force on the vehicle in NED, settled time, converged flag, seconds wall)."""
+    folder = tempfile.mkdtemp(prefix="md_static_")
+    try:
+        # The vehicle end is a "Coupled" point held still (zero velocity): MoorDyn then returns the
+        # force on it from Step() (the end node's net force: segment tension + its lumped weight
+        # and drag, the same quantity as our support reaction). A "Fixed" point reports 0.
+        path = write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, True)
+        x = list(ned_to_md(vehicle_ned))
+        v = [0.0, 0.0, 0.0]
+        with quiet_stdout():
+            system = md.Create(path)
+            md.Init(system, x, v)
+        t, chunk = 0.0, 1.0
+        history = []
+        converged = False
+        t0 = time.perf_counter()
+        while t < settle_max:
+            f = md_force_to_ned(md.Step(system, x, v, t, chunk))
+            t += chunk
+            if not all(math.isfinite(c) for c in f):
+                raise RuntimeError("MoorDyn force became non-finite at t = %.1f s" % t)
+            history.append((t, f))
+            if t >= 40.0:
+                window = [norm(h[1]) for h in history if h[0] >= t - 20.0]
+                if (max(window) - min(window)) < tol * max(window[-1], 1e-9):
+                    converged = True
+                    break
+        wall = time.perf_counter() - t0
+        md.Close(system)
+        return history[-1][1], t, converged, wall
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def moordyn_bench(md, segments, dt, seconds):
+    """Same motion as tether_bench: vehicle on a circle (R 5 m, 0.5 m/s) around a point 40 m from
+    the ship, coupling step 20 ms, MoorDyn sub-steps at dtM internally. Returns wall s per sim s."""
+    T, R, speed = 0.02, 5.0, 0.5
+    w = speed / R
+    centre = (0.0, 34.64, 20.0)
+
+    def veh(t):
+        p = (centre[0] + R * math.cos(w * t), centre[1] + R * math.sin(w * t), centre[2])
+        v = (-speed * math.sin(w * t), speed * math.cos(w * t), 0.0)
+        return list(ned_to_md(p)), [v[0], -v[1], -v[2]]
+
+    folder = tempfile.mkdtemp(prefix="md_bench_")
+    try:
+        x0, _ = veh(0.0)
+        x0_ned = (x0[0], -x0[1], -(x0[2] + DEPTH_OFFSET))
+        path = write_moordyn_case(folder, (0.0, 0.0, 0.0), x0_ned, CURRENT_NED, segments, dt, True)
+        x, v = veh(0.0)
+        with quiet_stdout():
+            system = md.Create(path)
+            md.Init(system, x, v)
+        n = int(round(seconds / T))
+        t0 = time.perf_counter()
+        for k in range(n):
+            x, v = veh((k + 1) * T)
+            f = md.Step(system, x, v, k * T, T)
+        wall = time.perf_counter() - t0
+        if not all(math.isfinite(c) for c in f):
+            raise RuntimeError("MoorDyn bench force became non-finite")
+        md.Close(system)
+        return wall / (n * T)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def run_json(cmd):
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        raise RuntimeError("%s failed (exit %d): %s" % (" ".join(cmd), res.returncode, res.stderr.strip()))
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def ours_static(anchor, vehicle, current, elements):
+    cmd = [os.path.join(DEVEL_LIB, "tether_static"), "--anchor", "%g,%g,%g" % anchor,
+           "--vehicle", "%g,%g,%g" % vehicle, "--current", "%g,%g,%g" % current,
+           "--elements", str(elements), "--json"]
+    # The relaxation start-up diverges with 24 elements at 1 ms (NaN -> "Reynolds number must be
+    # > 0", measured); use the Newton continuation there.
+    if elements > 12:
+        cmd += ["--startup", "static"]
+    t0 = time.perf_counter()
+    out = run_json(cmd)
+    out["_wall_s"] = time.perf_counter() - t0
+    return out
+
+
+def md_version():
+    try:
+        import importlib.metadata
+        return importlib.metadata.version("moordyn")
+    except Exception:  # metadata missing: still MoorDyn-C v2 (the API used here is v2 only)
+        return "2.x"
+
+
+def parse_vec(s):
+    v = [float(x) for x in s.split(",")]
+    if len(v) != 3 or not all(math.isfinite(x) for x in v):
+        raise argparse.ArgumentTypeError("need three finite comma-separated numbers, got '%s'" % s)
+    return tuple(v)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--anchor", type=parse_vec, default=(0.0, 0.0, 0.0), help="ship end, NED m")
+    ap.add_argument("--vehicles", default="40,0,20;70,0,30;90,0,10",
+                    help="vehicle positions NED m, ';'-separated (default: slack, middle, near-taut)")
+    ap.add_argument("--segments", type=int, default=24, help="MoorDyn segments (24)")
+    ap.add_argument("--elements", default="6,24", help="our ANCF element counts to compare (6,24)")
+    ap.add_argument("--bench-elements", default=None,
+                    help="element counts for tether_bench (default: --elements)")
+    ap.add_argument("--dt", type=float, default=0.001)
+    ap.add_argument("--settle-max", type=float, default=800.0, help="max MoorDyn settling time, s")
+    ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over 20 s to stop")
+    ap.add_argument("--bench-seconds", type=float, default=20.0)
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
+    ap.add_argument("--no-current-case", action="store_true", help="skip the U = 0 comparison")
+    ap.add_argument("--skip-bench", action="store_true")
+    args = ap.parse_args()
+    try:
+        vehicles = [parse_vec(s) for s in args.vehicles.split(";") if s.strip()]
+        elements = [int(e) for e in args.elements.split(",")]
+        bench_elements = [int(e) for e in (args.bench_elements or args.elements).split(",")]
+    except (ValueError, argparse.ArgumentTypeError) as e:
+        ap.error(str(e))
+    if args.segments < 2 or args.dt <= 0 or args.reps < 1 or args.bench_seconds <= 0:
+        ap.error("--segments >= 2, --dt > 0, --reps >= 1, --bench-seconds > 0 required")
+    for tool in ("tether_static", "tether_bench"):
+        if not os.access(os.path.join(DEVEL_LIB, tool), os.X_OK):
+            print("moordyn_compare: %s not found in %s (build hrov_tether or set HROV_TETHER_BIN)"
+                  % (tool, DEVEL_LIB), file=sys.stderr)
+            return 2
+
+    md = ensure_moordyn()
+    allowed = sorted(os.sched_getaffinity(0))
+    cpu = allowed[0] if args.cpu is None else args.cpu
+    os.sched_setaffinity(0, {cpu})   # children (tether_static, tether_bench) inherit it
+
+    c = moordyn_coefficients(norm(CURRENT_NED))
+    print("MoorDyn %s, %d segments, dt %g s, pinned to CPU %d" % (
+        md_version(), args.segments, args.dt, cpu))
+    print("line type: d %.4g m, m %.6g kg/m, EA %.2f N, BA %.4f N s, EI %.3f N m^2, "
+          "Cd %.4f (Re_n %.0f), CdAx %.5f, Ca %.1f, CaAx 0" % (
+              c["diam"], c["mass_per_m"], c["EA"], c["BA"], c["EI"], c["Cd"], c["Re_n"], c["CdAx"], c["Ca"]))
+
+    currents = [CURRENT_NED] + ([] if args.no_current_case else [(0.0, 0.0, 0.0)])
+    rows = []
+    failed = False
+    print("\n== steady tension at the vehicle end (N) ==")
+    hdr = "%-12s %-12s %-30s %9s %7s" % ("vehicle NED", "current", "MoorDyn F_ned", "|F| MD", "t_set")
+    for e in elements:
+        hdr += " %9s %8s" % ("ours/%d" % e, "diff%")
+    print(hdr)
+    for U in currents:
+        for veh in vehicles:
+            try:
+                ours = {e: ours_static(args.anchor, veh, U, e) for e in elements}
+                att = tuple(ours[elements[0]]["attachment_ned_m"])
+                f_md, t_set, conv, wall = moordyn_static(md, args.anchor, att, U, args.segments, args.dt,
+                                                         args.settle_max, args.tol)
+            except Exception as ex:  # report and go on with the other cases
+                print("%-12s %-12s FAILED: %s" % ("%g,%g,%g" % veh, "%g,%g,%g" % U, ex))
+                failed = True
+                continue
+            t_md = norm(f_md)
+            line = "%-12s %-12s [%8.4f %8.4f %8.4f] %9.4f %6.0f%s" % (
+                "%g,%g,%g" % veh, "%g,%g,%g" % U, f_md[0], f_md[1], f_md[2], t_md, t_set,
+                "" if conv else "!")
+            row = {"vehicle_ned": veh, "attachment_ned": att, "current_ned": U,
+                   "moordyn_force_ned": f_md, "moordyn_tension": t_md, "moordyn_settle_s": t_set,
+                   "moordyn_converged": conv, "moordyn_wall_s": wall, "ours": {}}
+            for e in elements:
+                t_o = ours[e]["vehicle_tension_N"]
+                d = 100.0 * (t_o - t_md) / t_md
+                line += " %9.4f %+7.2f%%" % (t_o, d)
+                row["ours"][e] = {"force_ned": ours[e]["vehicle_force_N"], "tension": t_o, "diff_pct": d,
+                                  "lowest_z": ours[e]["lowest_z_m"]}
+            print(line, flush=True)
+            rows.append(row)
+    print("(MoorDyn force: on the vehicle, NED; '!' = not stationary within --settle-max)")
+    print("force vectors of ours (NED):")
+    for r in rows:
+        print("  %-12s U %-10s " % ("%g,%g,%g" % r["vehicle_ned"], "%g,%g,%g" % r["current_ned"]) +
+              "  ".join("%d el [%.4f %.4f %.4f]" % ((e,) + tuple(r["ours"][e]["force_ned"])) for e in elements))
+
+    if not args.skip_bench:
+        print("\n== wall time per simulated second at dt %g s, one core (CPU %d), %d x %.0f s, medians =="
+              % (args.dt, cpu, args.reps, args.bench_seconds))
+        md_w, ours_w = [], {e: [] for e in bench_elements}
+        for rep in range(args.reps):   # interleaved so both see the same machine load
+            md_w.append(moordyn_bench(md, args.segments, args.dt, args.bench_seconds))
+            for e in bench_elements:
+                try:
+                    b = run_json([os.path.join(DEVEL_LIB, "tether_bench"), "--elements", str(e),
+                                  "--seconds", "%g" % args.bench_seconds, "--repetitions", "1", "--json"])
+                    ours_w[e].append(b["wall_s_per_sim_s"])
+                except RuntimeError as ex:
+                    if rep == 0:
+                        print("  ours %d elements: FAILED: %s" % (e, ex))
+                    failed = True
+        m = statistics.median(md_w)
+        print("  MoorDyn %2d segments : %8.3f ms wall / sim s  -> real-time factor %7.1f  (min %.3f, max %.3f ms)"
+              % (args.segments, 1e3 * m, 1.0 / m, 1e3 * min(md_w), 1e3 * max(md_w)))
+        for e in bench_elements:
+            if not ours_w[e]:
+                continue
+            o = statistics.median(ours_w[e])
+            print("  ours    %2d elements : %8.3f ms wall / sim s  -> real-time factor %7.1f  (min %.3f, max %.3f ms)"
+                  "  = %.2f x MoorDyn's RTF" % (e, 1e3 * o, 1.0 / o, 1e3 * min(ours_w[e]), 1e3 * max(ours_w[e]), m / o))
+    print("\nTargets (issue 3): |diff| <= 5 % on static tension; our RTF >= 2 x MoorDyn's.")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
