@@ -27,13 +27,12 @@ for l in "${lists[@]}"; do
     /usr/bin/python3 -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/$name.xml" "$pkgdir/test/$f" || status=1
   done < "$l"
 done
-if ls tests/test_*.py tests/*/test_*.py >/dev/null 2>&1; then
-  for f in tests/test_*.py tests/*/test_*.py; do
-    [ -f "$f" ] || continue
-    name=system_$(basename "$f" .py)
-    /usr/bin/python3 -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/$name.xml" "$f" || status=1
-  done
-fi
+shopt -s nullglob
+for f in tests/test_*.py tests/*/test_*.py; do
+  name=system_$(basename "$f" .py)
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider --junitxml="$results/pytest/$name.xml" "$f" || status=1
+done
+shopt -u nullglob
 echo "== verdict"
 catkin_test_results "$results" || status=1
 /usr/bin/python3 scripts/test_summary.py "$results" || status=1

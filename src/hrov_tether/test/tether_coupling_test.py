@@ -17,7 +17,7 @@ from std_srvs.srv import SetBool
 
 class TetherCoupling(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
+        self.lock = threading.RLock()
         self.wrenches, self.states, self.ticks = [], [], []
         self.connected = None
         self.mode = None
@@ -42,6 +42,13 @@ class TetherCoupling(unittest.TestCase):
                     return
             time.sleep(0.02)
         self.fail('timed out (%.0f s wall) waiting for %s' % (timeout, what))
+
+    def first_state(self, connected, after_t):
+        """Stamp of the first tether state at or after after_t with that connection, or None."""
+        with self.lock:
+            ts = [st.header.stamp.to_sec() for st in self.states
+                  if st.connected == connected and st.header.stamp.to_sec() >= after_t]
+        return min(ts) if ts else None
 
     def count_after(self, store, t):
         return sum(1 for m in store if m.header.stamp.to_sec() > t)
@@ -80,17 +87,19 @@ class TetherCoupling(unittest.TestCase):
         sc = rospy.ServiceProxy('/hrov/tether/set_connected', SetBool)
         self.assertTrue(sc(False).success)
         self.wait(lambda: self.connected is False, 30, 'connected == false after the service call')
-        with self.lock:
-            t_off = max(m.header.stamp.to_sec() for m in self.wrenches)
+        # The first tick whose state says disconnected (state and wrench of a tick are published
+        # together, but on different connections: the latched flag can overtake the wrench).
+        self.wait(lambda: self.first_state(False, 0.0) is not None, 30, 'a disconnected tether state')
+        t_off = self.first_state(False, 0.0)
         self.wait(lambda: self.count_after(self.wrenches, t_off) >= 20, 30, '20 ticks after the disconnect')
         with self.lock:
-            after = [m for m in self.wrenches if m.header.stamp.to_sec() > t_off]
+            after = [m for m in self.wrenches if m.header.stamp.to_sec() >= t_off]
         for m in after:
             self.assertEqual(list(m.tau), [0.0] * 6)
         self.assertTrue(sc(True).success)
         self.wait(lambda: self.connected is True, 30, 'connected == true after the service call')
-        with self.lock:
-            t_on = max(m.header.stamp.to_sec() for m in self.wrenches)
+        self.wait(lambda: self.first_state(True, t_off) is not None, 30, 'a connected tether state')
+        t_on = self.first_state(True, t_off)
         self.wait(lambda: self.count_after(self.wrenches, t_on) >= 5, 30, 'ticks after the reconnection')
         with self.lock:
             last = self.wrenches[-1]
@@ -101,12 +110,12 @@ class TetherCoupling(unittest.TestCase):
         self.req.publish(ModeRequest(request_id=7, mode=OperationalMode.AUV_UNT))
         self.wait(lambda: self.mode == 'AUV-UNT', 30, 'mode AUV-UNT')
         self.wait(lambda: self.connected is False, 30, 'connected == false after AUV-UNT')
-        with self.lock:
-            t_rel = max(m.header.stamp.to_sec() for m in self.wrenches)
+        self.wait(lambda: self.first_state(False, t_on) is not None, 30, 'a released tether state')
+        t_rel = self.first_state(False, t_on)
         self.wait(lambda: self.count_after(self.wrenches, t_rel) >= 40, 30, '40 ticks after the release')
         with self.lock:
-            after = [m for m in self.wrenches if m.header.stamp.to_sec() > t_rel]
-            states = [s for s in self.states if s.header.stamp.to_sec() > t_rel]
+            after = [m for m in self.wrenches if m.header.stamp.to_sec() >= t_rel]
+            states = [s for s in self.states if s.header.stamp.to_sec() >= t_rel]
         for m in after:
             self.assertEqual(list(m.tau), [0.0] * 6)
         for s in states:
