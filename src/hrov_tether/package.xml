@@ -29,6 +29,7 @@
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
 
+  <exec_depend>hrov_sim</exec_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

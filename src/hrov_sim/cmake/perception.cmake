@@ -31,13 +31,8 @@ endif()
 target_compile_definitions(sonar_bench PRIVATE HROV_SIM_WORLDS_DIR="${CMAKE_CURRENT_LIST_DIR}/../worlds")
 
 # ROS layer of the perception simulators (hrov_sim/PerceptionNodelet, perception_plugins.xml).
-# visualization_msgs and tf2_msgs are message-only packages found here directly so that the
-# main CMakeLists.txt's catkin component list stays as it is.
-find_package(visualization_msgs REQUIRED)
-find_package(tf2_msgs REQUIRED)
+# visualization_msgs and tf2_msgs come with the catkin components of CMakeLists.txt.
 add_library(${PROJECT_NAME}_perception_nodelets ${CMAKE_CURRENT_LIST_DIR}/../src/ros/perception_nodelet.cpp)
-target_include_directories(${PROJECT_NAME}_perception_nodelets SYSTEM PRIVATE
-  ${visualization_msgs_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_perception_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${OpenCV_LIBS})
 add_dependencies(${PROJECT_NAME}_perception_nodelets ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_perception_nodelets
