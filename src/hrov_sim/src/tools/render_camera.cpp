@@ -10,6 +10,7 @@
 
 #include "hrov_common/angles.h"
 #include "hrov_sim/camera_sim.h"
+#include "pose_arg.h"
 
 int main(int argc, char** argv) {
   std::string world_file, out, pose_s;
@@ -41,14 +42,9 @@ int main(int argc, char** argv) {
       usage();
       return 2;
     }
-    std::stringstream ss(pose_s);
-    double v[4];
-    char c1, c2, c3;
-    if (!(ss >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' || c2 != ',' || c3 != ',')
-      throw std::invalid_argument("--pose: expected N,E,D,YAW_DEG, got '" + pose_s + "'");
     hrov_sim::VehiclePose pose;
-    pose.position_ned = {v[0], v[1], v[2]};
-    pose.yaw = v[3] * hrov::kDegToRad;
+    if (!hrov_sim::parsePoseArg(pose_s, &pose))
+      throw std::invalid_argument("--pose: expected N,E,D,YAW_DEG, got '" + pose_s + "'");
     const hrov_sim::World world = hrov_sim::World::loadFile(world_file);
     const hrov_sim::CameraSimulator cam(cfg);
     const auto t0 = std::chrono::steady_clock::now();

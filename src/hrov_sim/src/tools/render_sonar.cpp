@@ -12,20 +12,12 @@
 
 #include "hrov_common/angles.h"
 #include "hrov_sim/sonar_sim.h"
+#include "pose_arg.h"
 
 namespace {
 void usage() {
   std::cerr << "usage: render_sonar --world FILE --pose N,E,D,YAW_DEG --raw raw.png [--display fan.png]\n"
                "                    [--time T] [--seed S] [--rows H] [--rays N] [--tilt DEG] [--truth truth.csv]\n";
-}
-bool parsePose(const std::string& s, hrov_sim::VehiclePose* p) {
-  std::stringstream ss(s);
-  double v[4];
-  char c1 = 0, c2 = 0, c3 = 0;
-  if (!(ss >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' || c2 != ',' || c3 != ',') return false;
-  p->position_ned = {v[0], v[1], v[2]};
-  p->yaw = v[3] * hrov::kDegToRad;
-  return p->position_ned.allFinite() && std::isfinite(p->yaw);
 }
 }  // namespace
 
@@ -59,7 +51,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     hrov_sim::VehiclePose pose;
-    if (!parsePose(pose_s, &pose)) throw std::invalid_argument("--pose: expected N,E,D,YAW_DEG, got '" + pose_s + "'");
+    if (!hrov_sim::parsePoseArg(pose_s, &pose)) throw std::invalid_argument("--pose: expected N,E,D,YAW_DEG, got '" + pose_s + "'");
     const hrov_sim::World world = hrov_sim::World::loadFile(world_file);
     const hrov_sim::SonarSimulator sim(cfg);
     const auto t0 = std::chrono::steady_clock::now();
