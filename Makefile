@@ -5,7 +5,7 @@ JOBS ?= 2
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON
 # A pyenv python may come first on PATH; ROS tools need Debian's python3.
 export PATH := /usr/bin:$(PATH)
-DEMO_SCENARIO ?= manual_mode_switch
+DEMO_SCENARIO ?= under_ice
 DEMO_OUT ?= $(CURDIR)/runs/demo
 
 .PHONY: all setup build demo test bench lint goldens clean
@@ -25,6 +25,7 @@ LINK_KEY ?= $(HOME)/.hrov/link.key
 demo: build
 	@set +u; source devel/setup.bash && { test -f $(LINK_KEY) || { mkdir -p $(dir $(LINK_KEY)) && rosrun hrov_comms hrov_codec keygen $(LINK_KEY); }; }
 	@set +u; source devel/setup.bash && rosrun hrov_bringup run_scenario $(DEMO_SCENARIO) --out $(DEMO_OUT)
+	@echo "demo: report page $(DEMO_OUT)/index.html (bag, metrics, logbook and figures in $(DEMO_OUT))"
 
 test: build
 	@scripts/run_tests.sh

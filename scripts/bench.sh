@@ -15,6 +15,9 @@ run $bin/hrov_sim/sim_bench
 section "Closed loop: manual_mode_switch (simulator + vehicle side + scripted operator, lockstep)"
 /usr/bin/python3 scripts/bench_closed_loop.py manual_mode_switch --repeat 3 ${BENCH_RTF1:+--rtf1 $BENCH_RTF1}
 
+section "Every scenario at rtf 0 (real-time factor, start-up included); BENCH_SCENARIOS=0 skips"
+[ "${BENCH_SCENARIOS:-1}" != 0 ] && /usr/bin/python3 scripts/bench_scenarios.py
+
 section "Tether cable alone (ANCF, 6 elements, dt 1 ms)"
 run $bin/hrov_tether/tether_bench --repetitions 5
 

@@ -29,18 +29,21 @@ endif()
 include_directories(include ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR})
 
 add_library(${PROJECT_NAME}_core
+  src/core/at_modem.cpp
   src/core/bit_io.cpp
   src/core/crypto.cpp
   src/core/field_codec.cpp
   src/core/fragment.cpp
   src/core/frame.cpp
   src/core/message_json.cpp
+  src/core/modem_emulator.cpp
   src/core/schema.cpp
   src/core/shipped_file.cpp
-  src/core/modem_emulator.cpp
-  src/core/at_modem.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} OpenSSL::Crypto)
+# The exact VQ search compares float distances computed at several sites: no fused multiply-add
+# (gcc contracts by default on e.g. aarch64) so that every site rounds the same way.
+target_compile_options(${PROJECT_NAME}_core PRIVATE -ffp-contract=off)
 target_compile_definitions(${PROJECT_NAME}_core PRIVATE
   HROV_COMMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HROV_COMMS_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}")
@@ -50,6 +53,10 @@ target_link_libraries(hrov_codec ${PROJECT_NAME}_core)
 
 add_executable(codec_bench src/tools/codec_bench.cpp)
 target_link_libraries(codec_bench ${PROJECT_NAME}_core)
+
+# Modem emulator as its own process (two ROS masters joined only by the modems, thesis 7.2).
+add_executable(modem_emulator src/tools/modem_emulator.cpp)
+target_link_libraries(modem_emulator ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
 # Image codecs of the virtual tether (thesis 4.2): VQ sonar and DEBT-style camera codec.
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
@@ -75,7 +82,7 @@ install(TARGETS ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS codec_bench hrov_codec
+install(TARGETS codec_bench hrov_codec modem_emulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -41,7 +41,11 @@ if(HROV_TETHER_IPO)
   set_property(TARGET ${PROJECT_NAME}_core PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
 endif()
 # Allow inlining of the library's own exported kernels inside the library (no PLT calls).
-target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition)
+# -fno-math-errno (std::sqrt is the plain instruction, no errno path) and -fno-trapping-math
+# (operations may be evaluated speculatively; we never use floating-point traps) let the compiler
+# if-convert and vectorise the batched drag law (dragForceBatch). Neither changes any result:
+# values stay the IEEE ones (no -ffast-math reassociation).
+target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition -fno-math-errno -fno-trapping-math)
 
 # ROS layer: the tether nodelet (exported in nodelet_plugins.xml).
 add_library(${PROJECT_NAME}_nodelets src/ros/tether_nodelet.cpp)

@@ -15,8 +15,10 @@ def golden_path(name):
     return os.path.join(HERE, 'golden', name + '.json')
 
 
-def run(name, out, seed=1, rtf=0):
+def run(name, out, seed=1, rtf=0, figures=True):
     cmd = ['rosrun', 'hrov_bringup', 'run_scenario', name, '--out', out, '--seed', str(seed), '--rtf', str(rtf)]
+    if not figures:
+        cmd.append('--no-figures')
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
     metrics_file = os.path.join(out, 'metrics.json')
     if not os.path.exists(metrics_file):

@@ -29,7 +29,16 @@ avoidance:
   veto_range_m: 20               # occupancy veto of the gradual turn: query range [m]
   veto_sector_margin_deg: 10     # sector from the bow to target bearing + this [deg]
   veto_sector_max_deg: 120       # sector capped at this angle from the bow [deg]
-  emergency_rearm:               # emergency fires once; re-arms when the closest obstacle
+  near_turn_latch: true          # keep the first reactive / unbounded turn direction for the encounter
+                                 #   (the signs of (6.19) and (6.17)/(6.20) flip with a wide hull ahead)
+  emergency_corridor: true       # emergency (6.3.4): while the reactive method is steering clear, only
+                                 #   obstacles within 10 m AND in the corridor ahead count; otherwise (an
+                                 #   obstacle emerging within 10 m) any (false: always any, the literal reading)
+  emergency_corridor_half_width_m: 2.5  # vehicle half-width 0.29 + 10 deg heading error at 10 m
+                                 #   1.74 + sonar/navigation error 0.5 [m]
+  emergency_reactive_memory_s: 30  # "steering clear" = the reactive method acted within this [s]
+                                 #   (gradual hold <= 20 s + first 10 deg of the 1 deg/s turn back)
+  emergency_rearm:               # emergency fires once; re-arms when the closest obstacle in the corridor
     margin_m: 2.0                #   stayed beyond 10 m + margin_m [m]
     hold_s: 5.0                  #   for hold_s seconds [s]
     rearm_when_fov_empty: false  #   (true: an empty detection list re-arms at once)

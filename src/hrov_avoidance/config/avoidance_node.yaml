@@ -8,8 +8,6 @@ require_task: true          # avoid only while a task (waypoint / path) is runni
 use_occupancy_veto: true    # veto the gradual turn with the OctoMap's occupied voxels
 max_obstacle_range_m: 45.0  # detections farther than this are ignored [m]: beyond the 40 m decision range,
                             # the simulated far field holds seabed speckle (hrov_sonar/README.md)
-near_turn_latch: true       # keep the first reactive / unbounded turn direction for the encounter (our addition:
-                            # the signs of (6.19) and (6.17)/(6.20) flip with a wide hull ahead; src/ros/conversions.h)
 veto_half_height_m: 3.0     # voxels within this of the vehicle depth count for the veto [m]
 veto_min_range_m: 1.0       # voxels closer than this are ignored by the veto [m]
 alert_ack_timeout_s: 0.5    # after an alert request, ack the tick at the FSM's mode update or after this [s wall]

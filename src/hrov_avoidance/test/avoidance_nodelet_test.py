@@ -4,8 +4,9 @@
 Feeds navigation state, mode, task status and hrov_msgs/SonarObstacles, drives the ticks with
 thruster commands, and checks: no references without an obstacle; BK-fuzzy references
 (SOURCE_AVOIDANCE, surge 0.3 m/s, yaw rate away from the obstacle) with an obstacle at 30 m;
-the obstacle emergency (TYPE_OBSTACLE_EMERGENCY, stops the vehicle, empty options) within
-10 m in AUV-T; the proximity alert (TYPE_PROXIMITY, not stopping) in ROV-T; every tick is
+reactive references and no emergency for an obstacle at 8 m but off the path (outside the
+emergency corridor) once the reactive method acts; the obstacle emergency (TYPE_OBSTACLE_EMERGENCY, stops the vehicle, empty options) within
+10 m in the path in AUV-T; the proximity alert (TYPE_PROXIMITY, not stopping) in ROV-T; every tick is
 acknowledged on /sim/step_ack; the operator flag switches avoidance off.
 """
 import math
@@ -145,7 +146,20 @@ class AvoidanceNodeletTest(unittest.TestCase):
         self.assertLess(st.section, 5)
         self.assertAlmostEqual(st.closest_distance_m, 30.0, places=3)
 
-        # Within 10 m in AUV-T: the emergency (stops the vehicle; the FSM fills the options).
+        # Reactive at 15 m, then 8 m away but 25 deg to port (3.4 m off the path, outside the
+        # 2.5 m emergency corridor): no emergency, the reactive method turns away (to starboard).
+        self.obstacles(15.0, -25.0)
+        self.tick_until(lambda: self.status[-1].method == 'reactive', 'reactive method at 15 m')
+        self.obstacles(8.0, -25.0)
+        self.tick_until(lambda: abs(self.status[-1].closest_distance_m - 8.0) < 0.01, 'obstacle at 8 m')
+        self.tick(2)
+        self.assertEqual(self.last_status().method, 'reactive')
+        self.assertEqual([a for a in self.alerts if a.type == Alert.TYPE_OBSTACLE_EMERGENCY], [])
+        self.assertTrue(self.last_status().emergency_armed)
+        self.assertGreater(self.refs[-1].yaw_rate, 0.0)
+
+        # Within 10 m in AUV-T and in the path: the emergency (stops the vehicle; the FSM fills the
+        # options).
         self.obstacles(8.0, -3.0)
         self.tick_until(lambda: any(a.type == Alert.TYPE_OBSTACLE_EMERGENCY for a in self.alerts), 'emergency')
         self.wait(lambda: abs(self.refs[-1].header.stamp.to_sec() - self.t) < 1e-6, 5.0, 'references of the tick')

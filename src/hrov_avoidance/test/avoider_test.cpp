@@ -30,6 +30,13 @@ Target tgt(double bearing_deg, int in_fov = -1) {
   return t;
 }
 double degS(const AvoidanceOutput& o) { return o.yaw_rate_ref_rad_s / kDeg; }
+// The thesis's laws alone, without our turn latch (tests of the equations, which flip sides
+// between updates of one Avoider).
+AvoidanceParams lawsOnly() {
+  AvoidanceParams p;
+  p.near_turn_latch = false;
+  return p;
+}
 const std::vector<Obstacle> kNone;
 }  // namespace
 
@@ -114,7 +121,7 @@ TEST(Avoider, TargetOutsideFovEq616) {
 }
 
 TEST(Avoider, UnboundedBkEq617) {
-  Avoider a;
+  Avoider a(lawsOnly());
   AvoidanceOutput r = a.update({obs(0, 30, 70)}, tgt(-10), 0.0, 0.0);
   EXPECT_EQ(r.method, Method::kUnbounded);
   EXPECT_TRUE(r.unbounded);
@@ -131,7 +138,7 @@ TEST(Avoider, UnboundedBkEq617) {
 }
 
 TEST(Avoider, ReactiveEq618Eq619) {
-  Avoider a;
+  Avoider a(lawsOnly());
   AvoidanceOutput r = a.update({obs(-5, 15)}, tgt(0), 0.0, 0.0);
   EXPECT_EQ(r.method, Method::kReactive);
   EXPECT_TRUE(r.reactive_zone);
@@ -150,7 +157,7 @@ TEST(Avoider, ReactiveEq618Eq619) {
 }
 
 TEST(Avoider, ReactiveUnboundedEq620) {
-  Avoider a;
+  Avoider a(lawsOnly());
   AvoidanceOutput r = a.update({obs(0, 15, 80)}, tgt(20), 0.0, 0.0);
   EXPECT_EQ(r.method, Method::kUnbounded);
   EXPECT_TRUE(r.reactive_zone);
@@ -160,7 +167,7 @@ TEST(Avoider, ReactiveUnboundedEq620) {
 }
 
 TEST(Avoider, ReactiveSaturationAfterDeclinedEmergency) {
-  Avoider a;
+  Avoider a(lawsOnly());
   AvoidanceOutput r = a.update({obs(-5, 8)}, tgt(0), 0.0, 0.0);
   ASSERT_TRUE(r.emergency_request);
   a.declineEmergency(0.5);
@@ -456,4 +463,197 @@ TEST(Avoider, BadInputThrowsWithMessage) {
   AvoidanceParams p;
   p.reactive_range_m = 50;
   EXPECT_THROW(Avoider{p}, std::invalid_argument);
+}
+
+// ---------------- turn latch (our addition, near_turn_latch) ----------------
+
+TEST(Avoider, TurnLatchKeepsTheFirstNearTurnForTheEncounter) {
+  Avoider a;  // near_turn_latch: true by default
+  AvoidanceOutput r = a.update({obs(0, 30)}, tgt(-20), 0.0, 0.0);
+  ASSERT_EQ(r.method, Method::kBkFuzzy);
+  EXPECT_EQ(a.latchedTurnDirection(), 0);  // BK does not latch
+  const double bk = degS(r);
+  r = a.update({obs(-5, 15)}, tgt(0), 0.0, 0.1);  // (6.19): obstacle to port -> starboard
+  EXPECT_NEAR(degS(r), 8.0, 1e-12);
+  EXPECT_EQ(r.turn_direction, 1);
+  EXPECT_FALSE(r.turn_corrected);
+  r = a.update({obs(5, 15)}, tgt(0), 0.0, 0.2);  // the centroid flipped sides: law says port
+  EXPECT_NEAR(degS(r), 8.0, 1e-12);                // magnitude of (6.18), latched sign
+  EXPECT_TRUE(r.turn_corrected);
+  r = a.update({obs(0, 15, 80)}, tgt(-20), 0.0, 0.3);  // (6.20) unbounded, target to port
+  EXPECT_EQ(r.method, Method::kUnbounded);
+  EXPECT_NEAR(degS(r), 6.0, 1e-12);
+  r = a.update({obs(0, 30)}, tgt(-20), 0.0, 0.4);  // back to BK: its section choice unchanged
+  EXPECT_EQ(r.method, Method::kBkFuzzy);
+  EXPECT_NEAR(degS(r), bk, 1e-12);
+  EXPECT_EQ(a.latchedTurnDirection(), 1);  // still the same encounter
+  r = a.update(kNone, tgt(-20), 0.0, 0.5);  // the obstacle left: gradual releases the latch
+  EXPECT_EQ(r.method, Method::kGradual);
+  EXPECT_EQ(a.latchedTurnDirection(), 0);
+  r = a.update({obs(5, 15)}, tgt(0), 0.0, 20.0);  // a new encounter chooses again
+  EXPECT_NEAR(degS(r), -8.0, 1e-12);
+  EXPECT_EQ(r.turn_direction, -1);
+}
+
+TEST(Avoider, TurnLatchOffGivesTheThesisLaws) {
+  Avoider a(lawsOnly());
+  a.update({obs(-5, 15)}, tgt(0), 0.0, 0.0);
+  const AvoidanceOutput r = a.update({obs(5, 15)}, tgt(0), 0.0, 0.1);
+  EXPECT_NEAR(degS(r), -8.0, 1e-12);
+  EXPECT_EQ(r.turn_direction, 0);
+  EXPECT_FALSE(r.turn_corrected);
+  EXPECT_EQ(a.latchedTurnDirection(), 0);
+}
+
+TEST(Avoider, TurnLatchReleasedByEmergencyModeAndParamFromYaml) {
+  Avoider a;
+  a.update({obs(-5, 15)}, tgt(0), 0.0, 0.0);
+  EXPECT_EQ(a.latchedTurnDirection(), 1);
+  ASSERT_TRUE(a.update({obs(0, 9)}, tgt(0), 0.0, 0.1).emergency_request);
+  EXPECT_EQ(a.latchedTurnDirection(), 0);
+  a.declineEmergency(0.2);
+  a.update({obs(5, 15)}, tgt(0), 0.0, 0.3);
+  EXPECT_EQ(a.latchedTurnDirection(), -1);
+  a.setAutonomous(false);  // leaving the autonomous modes ends the encounter
+  EXPECT_EQ(a.latchedTurnDirection(), 0);
+  EXPECT_FALSE(paramsFromYamlString("near_turn_latch: false").near_turn_latch);
+  EXPECT_TRUE(paramsFromYamlString("{}").near_turn_latch);
+  EXPECT_THROW(paramsFromYamlString("near_turn_latch: 3"), std::invalid_argument);
+}
+
+// ---------------- emergency corridor (our reading of 6.3.4) ----------------
+
+TEST(Avoider, CorridorTestLateralExtent) {
+  const double w = 2.5;
+  EXPECT_TRUE(inEmergencyCorridor(obs(0, 9), w));
+  EXPECT_TRUE(inEmergencyCorridor(obs(15, 9), w));    // 9 sin 15 = 2.33 m
+  EXPECT_FALSE(inEmergencyCorridor(obs(17, 9), w));   // 2.63 m
+  EXPECT_FALSE(inEmergencyCorridor(obs(-17, 9), w));
+  // Measured in campaign world 0 (seed 1): a hull corner at the starboard edge of the field of
+  // view, 9.4 m, bearings 26-29.2 deg: 4.1-4.6 m abeam of the path.
+  EXPECT_FALSE(inEmergencyCorridor(obs(27.6, 9.4, 3.2), w));
+  EXPECT_TRUE(inEmergencyCorridor(obs(27.6, 9.4, 3.2), 5.0));
+  // A wide hull whose centroid is off the path but whose extent covers the bow.
+  EXPECT_TRUE(inEmergencyCorridor(obs(25, 9, 60), w));
+  // Explicit bounds override the centred extent.
+  Obstacle o = obs(25, 9, 60);
+  o.bearing_min_rad = 20 * kDeg;
+  o.bearing_max_rad = 30 * kDeg;
+  EXPECT_FALSE(inEmergencyCorridor(o, w));
+  o.bearing_min_rad = -1 * kDeg;
+  EXPECT_TRUE(inEmergencyCorridor(o, w));
+  // Behind the beam: never; partly behind: the part ahead counts.
+  EXPECT_FALSE(inEmergencyCorridor(obs(150, 3, 20), w));
+  EXPECT_TRUE(inEmergencyCorridor(obs(85, 2.4, 20), w));  // 2.4 m at the beam, reaches 75 deg
+  EXPECT_FALSE(inEmergencyCorridor(obs(85, 3, 2), w));
+  EXPECT_TRUE(inEmergencyCorridor(obs(0, 0), 0.0));
+  EXPECT_THROW(inEmergencyCorridor(obs(0, 9), -1.0), std::invalid_argument);
+  EXPECT_THROW(inEmergencyCorridor(obs(0, 9), NAN), std::invalid_argument);
+}
+
+TEST(Avoider, GapBetweenTwoHullsNoEmergencyShipAheadStops) {
+  // 15 m gap, vehicle centred: both hulls 7.5 m abeam, seen at 9 m and 28-40 deg, after the
+  // reactive method has acted on them at 15 m.
+  Avoider a;
+  const std::vector<Obstacle> gap{obs(-34, 9, 12), obs(34, 9, 12)};
+  AvoidanceOutput r = a.update({obs(-20, 15, 8), obs(20, 15, 8)}, tgt(0), 0.0, 0.0);
+  ASSERT_EQ(r.method, Method::kReactive);
+  r = a.update(gap, tgt(0), 0.0, 0.05);
+  EXPECT_FALSE(r.emergency_request);
+  EXPECT_EQ(r.method, Method::kReactive);  // the avoidance handles it
+  EXPECT_DOUBLE_EQ(r.closest_distance_m, 9.0);
+  EXPECT_TRUE(std::isinf(r.emergency_distance_m));
+  EXPECT_TRUE(a.emergencyArmed());
+  // A ship stops across the path 8 m ahead (dynamic_obstacle_emergency).
+  r = a.update({obs(-34, 9, 12), obs(5, 8, 50)}, tgt(0), 0.0, 0.1);
+  EXPECT_TRUE(r.emergency_request);
+  EXPECT_DOUBLE_EQ(r.emergency_distance_m, 8.0);
+  // The literal reading: the gap itself stops the vehicle.
+  AvoidanceParams p;
+  p.emergency_corridor = false;
+  Avoider lit(p);
+  lit.update({obs(-20, 15, 8), obs(20, 15, 8)}, tgt(0), 0.0, 0.0);
+  r = lit.update(gap, tgt(0), 0.0, 0.05);
+  EXPECT_TRUE(r.emergency_request);
+  EXPECT_DOUBLE_EQ(r.emergency_distance_m, 9.0);
+  // A wider corridor (half width 6 m) also counts these hulls.
+  p.emergency_corridor = true;
+  p.emergency_corridor_half_width_m = 6.0;
+  Avoider wide(p);
+  wide.update({obs(-20, 15, 8), obs(20, 15, 8)}, tgt(0), 0.0, 0.0);
+  EXPECT_TRUE(wide.update(gap, tgt(0), 0.0, 0.05).emergency_request);
+}
+
+TEST(Avoider, ObstacleEmergingInsideTheDangerZoneStops) {
+  // dynamic_obstacle_emergency: the crossing ship appears at 9.4 m at the port edge of the field
+  // of view (bearings -30 .. -25 deg, 4-4.7 m off the path) with nothing avoided before: it has
+  // not been steered clear of, so it counts although it is outside the corridor.
+  const Obstacle ship = obs(-27.5, 9.4, 5);
+  ASSERT_FALSE(inEmergencyCorridor(ship, 2.5));
+  Avoider a;
+  EXPECT_EQ(a.update(kNone, tgt(0), 0.0, 0.0).method, Method::kNone);
+  AvoidanceOutput r = a.update({ship}, tgt(0), 0.0, 0.05);
+  EXPECT_TRUE(r.emergency_request);
+  EXPECT_DOUBLE_EQ(r.emergency_distance_m, 9.4);
+  // The same in a BK-only encounter (seen at 30 m, not yet reactive).
+  Avoider b;
+  b.update({obs(20, 30)}, tgt(0), 0.0, 0.0);
+  EXPECT_TRUE(b.update({obs(20, 30), ship}, tgt(0), 0.0, 0.05).emergency_request);
+  // After the reactive method acted in the encounter, the same detection is left to it.
+  Avoider c;
+  ASSERT_EQ(c.update({obs(-27.5, 15, 5)}, tgt(0), 0.0, 0.0).method, Method::kReactive);
+  r = c.update({ship}, tgt(0), 0.0, 0.05);
+  EXPECT_FALSE(r.emergency_request);
+  EXPECT_EQ(r.method, Method::kReactive);
+  // ... also after a short break of the encounter (campaign world 0: one ping without an
+  // obstacle within 40 m, the gradual manoeuvre turns back, the hull corner shows at 9.6 m).
+  EXPECT_EQ(c.update(kNone, tgt(25), 0.0, 0.5).method, Method::kGradual);
+  EXPECT_FALSE(c.update({ship}, tgt(25), 0.0, 1.0).emergency_request);
+  // ... until the memory of 30 s without the reactive method ran out: an obstacle emerging
+  // then counts again.
+  c.update(kNone, tgt(0), 0.0, 10.0);
+  c.update({obs(20, 30)}, tgt(0), 0.0, 30.9);  // BK only
+  EXPECT_FALSE(c.update({obs(20, 30), ship}, tgt(0), 0.0, 31.0).emergency_request);  // 30 s after
+  Avoider d;
+  d.update({obs(-27.5, 15, 5)}, tgt(0), 0.0, 0.0);
+  d.update(kNone, tgt(0), 0.0, 10.0);
+  d.update({obs(20, 30)}, tgt(0), 0.0, 30.0);
+  EXPECT_TRUE(d.update({obs(20, 30), ship}, tgt(0), 0.0, 30.1).emergency_request);
+  // A mode change clears the memory.
+  Avoider e;
+  e.update({obs(-27.5, 15, 5)}, tgt(0), 0.0, 0.0);
+  e.setAutonomous(false);
+  e.setAutonomous(true);
+  EXPECT_TRUE(e.update({ship}, tgt(0), 0.0, 0.1).emergency_request);
+}
+
+TEST(Avoider, CorridorRearmUsesObstaclesInTheCorridor) {
+  Avoider a;  // re-arm: nothing in the corridor within 12 m for 5 s
+  ASSERT_TRUE(a.update({obs(0, 9)}, tgt(0), 0.0, 0.0).emergency_request);
+  a.declineEmergency(0.5);
+  double t = 0.5;
+  // The obstacle is now abeam at 6 m (out of the corridor): the corridor is clear, re-armed
+  // after 5 s, and abeam it does not fire.
+  for (; t < 6.0; t += 0.1) EXPECT_FALSE(a.update({obs(60, 6)}, tgt(0), 0.0, t).emergency_request);
+  EXPECT_TRUE(a.emergencyArmed());
+  EXPECT_TRUE(a.update({obs(2, 9)}, tgt(0), 0.0, t).emergency_request);  // back in the path
+}
+
+TEST(Avoider, CorridorParamsFromYamlAndBadBounds) {
+  const AvoidanceParams p =
+      paramsFromYamlString("emergency_corridor: false\nemergency_corridor_half_width_m: 4");
+  EXPECT_FALSE(p.emergency_corridor);
+  EXPECT_DOUBLE_EQ(p.emergency_corridor_half_width_m, 4.0);
+  EXPECT_THROW(paramsFromYamlString("emergency_corridor_half_width_m: -1"), std::invalid_argument);
+  EXPECT_THROW(paramsFromYamlString("emergency_corridor: maybe"), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(paramsFromYamlString("emergency_reactive_memory_s: 12").emergency_reactive_memory_s, 12.0);
+  EXPECT_THROW(paramsFromYamlString("emergency_reactive_memory_s: -1"), std::invalid_argument);
+  Avoider a;
+  Obstacle o = obs(0, 9);
+  o.bearing_min_rad = 0.1;  // only one bound
+  EXPECT_THROW(a.update({o}, tgt(0), 0.0, 0.0), std::invalid_argument);
+  o.bearing_max_rad = 0.0;  // min > max
+  EXPECT_THROW(a.update({o}, tgt(0), 0.0, 0.0), std::invalid_argument);
+  o.bearing_max_rad = INFINITY;
+  EXPECT_THROW(a.update({o}, tgt(0), 0.0, 0.0), std::invalid_argument);
 }

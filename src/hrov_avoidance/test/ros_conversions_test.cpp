@@ -82,18 +82,23 @@ TEST(AvoidanceRosConversions, SectorOccupiedVeto) {
   EXPECT_FALSE(ros_conv::sectorOccupied({}, p, 20, -1.0, 1.0, 3.0));
 }
 
-TEST(AvoidanceRosConversions, TurnLatchKeepsTheFirstNearTurn) {
-  ros_conv::TurnLatch l;
-  EXPECT_DOUBLE_EQ(l.apply(Method::kBkFuzzy, 0.05), 0.05);  // BK choices are never changed
-  EXPECT_EQ(l.direction(), 0);
-  EXPECT_DOUBLE_EQ(l.apply(Method::kReactive, -0.2), -0.2);  // first near turn: port
-  EXPECT_DOUBLE_EQ(l.apply(Method::kUnbounded, 0.1), -0.1);  // (6.20) says starboard: kept port
-  EXPECT_DOUBLE_EQ(l.apply(Method::kBkFuzzy, 0.03), 0.03);   // still the same encounter
-  EXPECT_DOUBLE_EQ(l.apply(Method::kReactive, 0.3), -0.3);
-  EXPECT_EQ(l.direction(), -1);
-  EXPECT_DOUBLE_EQ(l.apply(Method::kGradual, 0.0), 0.0);     // the encounter ended
-  EXPECT_EQ(l.direction(), 0);
-  EXPECT_DOUBLE_EQ(l.apply(Method::kReactive, 0.3), 0.3);    // a new encounter chooses again
-  l.reset();
-  EXPECT_DOUBLE_EQ(l.apply(Method::kUnbounded, -0.1), -0.1);
+TEST(AvoidanceRosConversions, BoundingBoxFollowsTheCentroid) {
+  // Asymmetric box: centroid at 0, box [-0.02, 0.06] rad at 30 m.
+  hrov_msgs::SonarObstacles m;
+  auto o = obstacle(30, 0, 30, -0.02, 0.06);
+  o.bearing_rad = 0.0;
+  m.obstacles.push_back(o);
+  Pose2 p;
+  p.north = 15;
+  p.yaw = -M_PI / 6;  // halfway, turned 30 deg to port: scale 2, centroid at +30 deg
+  const auto obs = ros_conv::obstaclesRelative(m, p);
+  ASSERT_EQ(obs.size(), 1u);
+  EXPECT_NEAR(obs[0].bearing_min_rad, M_PI / 6 - 0.04, 1e-12);
+  EXPECT_NEAR(obs[0].bearing_max_rad, M_PI / 6 + 0.12, 1e-12);
+  EXPECT_NEAR(obs[0].extent_rad, 0.16, 1e-12);
+  // Unlocalised: the ping's box as is.
+  m.obstacles[0] = obstacle(NAN, NAN, 12, 0.1, 0.3);
+  const auto un = ros_conv::obstaclesRelative(m, p);
+  EXPECT_DOUBLE_EQ(un[0].bearing_min_rad, 0.1);
+  EXPECT_DOUBLE_EQ(un[0].bearing_max_rad, 0.3);
 }

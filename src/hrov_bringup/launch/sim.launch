@@ -24,8 +24,15 @@
   <arg name="use_nodelets" default="true" doc="one nodelet manager (true) or one process per node"/>
   <arg name="tether" default="false" doc="simulate the ANCF tether cable (hrov_tether/launch/tether.launch)"/>
   <arg name="acoustic" default="false" doc="acoustic modem link / virtual tether (hrov_comms/launch/acoustic.launch)"/>
+  <arg name="acoustic_link" default="single" doc="single: both gateways and the modem emulator here (hrov_comms/acoustic.launch); vehicle: the vehicle gateway only, over TCP to hrov_comms/modem_emulator (start hrov_comms/topside_master.launch on the ship's master)"/>
+  <arg name="acoustic_vehicle_port" default="4002" doc="with acoustic_link:=vehicle: the emulator's vehicle-end AT port"/>
+  <arg name="acoustic_topside_port" default="4001" doc="with acoustic_link:=vehicle: the emulator's topside-end AT port"/>
   <arg name="acoustic_config" default="$(find hrov_comms)/config/acoustic.yaml" doc="modem emulator and gateway parameters"/>
   <arg name="perception" default="false" doc="sonar/camera simulation and obstacle detection (hrov_sonar/launch/perception.launch)"/>
+  <arg name="camera" default="$(optenv HROV_PERCEPTION_CAMERA false)" doc="with perception: render the bow camera (hrov_sonar/launch/perception.launch)"/>
+  <arg name="camera_rate_hz" default="1.0" doc="camera frames per second of simulation time"/>
+  <arg name="camera_phase_s" default="0.0" doc="simulation time of the first camera frame"/>
+  <arg name="camera_modes" default="[]" doc="render the camera only in these modes, e.g. [ROV-T, ROV-UNT]; [] = always"/>
   <arg name="avoidance" default="false" doc="obstacle avoidance (hrov_avoidance/launch/avoidance.launch)"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -87,17 +94,34 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="world" value="$(arg world)"/>
   </include>
-  <include if="$(arg acoustic)" file="$(find hrov_comms)/launch/acoustic.launch">
+  <include if="$(eval acoustic and acoustic_link == 'single')" file="$(find hrov_comms)/launch/acoustic.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="config" value="$(arg acoustic_config)"/>
+  </include>
+  <!-- Two masters (a real deployment): only the vehicle gateway runs here, over TCP to the
+       modem emulator (AT commands); the topside runs hrov_comms/topside_master.launch on the
+       ship's own master. The link then runs on wall time: use rtf:=1. -->
+  <include if="$(eval acoustic and acoustic_link == 'vehicle')" file="$(find hrov_comms)/launch/vehicle_master.launch">
+    <arg name="manager_args" value="$(arg manager_args)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="config" value="$(arg acoustic_config)"/>
+    <arg name="lockstep" value="true"/>
+    <arg name="emulator" value="true"/>
+    <arg name="modem_port" value="$(arg acoustic_vehicle_port)"/>
+    <arg name="topside_port" value="$(arg acoustic_topside_port)"/>
   </include>
   <include if="$(arg perception)" file="$(find hrov_sonar)/launch/perception.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="camera" value="$(arg camera)"/>
+    <arg name="camera_rate_hz" value="$(arg camera_rate_hz)"/>
+    <arg name="camera_phase_s" value="$(arg camera_phase_s)"/>
+    <arg name="camera_modes" value="$(arg camera_modes)"/>
   </include>
   <include if="$(arg avoidance)" file="$(find hrov_avoidance)/launch/avoidance.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>

@@ -9,8 +9,8 @@ operator_script: avoid_path_following_operator.yaml
 initial: {north: 15.0, east: -40.0, depth: 29.0, yaw_deg: 0.0, mode: AUV-T}
 launch_args: {perception: true, avoidance: true}
 record_topics: [/hrov/avoidance/status, /hrov/sonar/obstacles, /hrov/refs/avoidance, /hrov/fsm/alert_request]
-max_sim_time_s: 2400
-max_wall_time_s: 900
+max_sim_time_s: 3300
+max_wall_time_s: 1200
 criteria:
   # The path task ends when its virtual target reaches the end (the operator script waits for it);
   # after the last gradual manoeuvre the vehicle was 14.0 m off (seed 1).

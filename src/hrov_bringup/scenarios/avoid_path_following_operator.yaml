@@ -11,5 +11,6 @@ steps:
       SPEED 0.5
       DEPTH 29
       LAWNMOWER 20 -40 0 150 30 3 RIGHT
-  - {wait_for: {event: task_done, name: survey}, timeout_s: 2300}
+  # Measured (seed 1): 2120-2305 s; the return leg north of ship_5 can take a long gradual loop.
+  - {wait_for: {event: task_done, name: survey}, timeout_s: 3100}
   - {after: 2.0, do: end}

@@ -304,3 +304,102 @@ TEST(Geo, OriginMapsLocalFrameIntoTableRanges) {
   EXPECT_NEAR(g.eastFromLongitude(g.longitude(-80.0)), -80.0, 1e-9);
   EXPECT_NEAR(g.metresPerDegLat(), 111000, 300);
 }
+
+// Emulator extension AT@HRPOS: the client posts its end's position, the server's handler sets
+// the channel geometry (so the two-master emulator has the range for the propagation delay).
+TEST(AtModem, PositionExtensionSetsTheRange) {
+  auto ch = std::make_shared<AcousticChannel>(ModemConfig{});
+  EmulatedModem top(ch, 0), veh(ch, 1);
+  Vec3 ship{0, 0, 0}, vehicle{0, 0, 0};
+  AtModemServer server(top, 0);
+  server.setPositionHandler([&](const Vec3& p) { ship = p; });
+  AtModemClient client("127.0.0.1", server.port(), 2.0);
+  client.postPosition(Vec3{-300, 0, 0});  // ship 300 m from the vehicle at the origin
+  EXPECT_THROW(client.postPosition(Vec3{std::nan(""), 0, 0}), std::invalid_argument);
+  std::vector<ModemEvent> at_client;
+  for (double t = 0; t < 3.0; t += 0.05) {
+    ch->setPositions(ship, vehicle);
+    if (std::abs(t - 0.5) < 1e-6) veh.send(PacketKind::kBurst, bytes(100, 3));
+    server.service(t);
+    (void)veh.poll(t);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    for (auto& e : client.poll(t)) at_client.push_back(e);
+  }
+  EXPECT_DOUBLE_EQ(ship.x, -300.0);
+  ASSERT_EQ(at_client.size(), 1u);  // the RECV only: the position's OK makes no event
+  EXPECT_EQ(at_client[0].type, ModemEvent::kReceived);
+  EXPECT_NEAR(at_client[0].propagation_s, 0.2, 1e-6);  // 300 m / 1500 m/s
+  EXPECT_EQ(client.positionErrors(), 0u);
+  EXPECT_EQ(client.unknownLines(), 0u);
+
+  // A modem without the extension answers ERROR: counted, still no event.
+  AtModemServer plain(veh, 0);
+  AtModemClient c2("127.0.0.1", plain.port(), 2.0);
+  c2.postPosition(Vec3{1, 2, 3});
+  std::vector<ModemEvent> ev;
+  for (int i = 0; i < 50 && c2.positionErrors() == 0; ++i) {
+    plain.service(3.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    for (auto& e : c2.poll(3.0)) ev.push_back(e);
+  }
+  EXPECT_EQ(c2.positionErrors(), 1u);
+  EXPECT_TRUE(ev.empty());
+}
+
+// ReconnectingAtModem: starts before its modem, connects when it comes up, reports packets in
+// flight as FAILED when the connection drops, and reconnects to a restarted modem.
+TEST(AtModem, ReconnectingClientSurvivesModemRestart) {
+  int port;
+  {
+    auto ch = std::make_shared<AcousticChannel>(ModemConfig{});
+    EmulatedModem top(ch, 0);
+    AtModemServer s(top, 0);
+    port = s.port();
+  }
+  EXPECT_THROW(ReconnectingAtModem("256.0.0.1", port), std::invalid_argument);
+  EXPECT_THROW(ReconnectingAtModem("127.0.0.1", 0), std::invalid_argument);
+  ReconnectingAtModem link("127.0.0.1", port);
+  EXPECT_TRUE(link.poll(0).empty());  // nobody listening
+  EXPECT_FALSE(link.connected());
+  EXPECT_THROW(link.send(PacketKind::kBurst, bytes(10)), std::runtime_error);
+  EXPECT_FALSE(link.postPosition(Vec3{}));
+  for (int round = 0; round < 2; ++round) {
+    auto ch = std::make_shared<AcousticChannel>(ModemConfig{});
+    ch->setPositions({0, 0, 0}, {150, 0, 0});
+    EmulatedModem top(ch, 0), veh(ch, 1);
+    auto server = std::make_unique<AtModemServer>(top, port);
+    for (int i = 0; i < 50 && !link.connected(); ++i) {
+      (void)link.poll(0);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_TRUE(link.connected()) << link.lastError();
+    EXPECT_EQ(link.connects(), static_cast<uint64_t>(round + 1));
+    // one packet delivered
+    const uint32_t a = link.send(PacketKind::kBurst, bytes(200));
+    std::vector<ModemEvent> ev;
+    for (double t = 0; t < 1.5; t += 0.05) {
+      server->service(t);
+      (void)veh.poll(t);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      for (auto& e : link.poll(t)) ev.push_back(e);
+    }
+    ASSERT_EQ(ev.size(), 1u);
+    EXPECT_EQ(ev[0].type, ModemEvent::kDelivered);
+    EXPECT_EQ(ev[0].id, a);
+    // one in flight when the modem goes away: FAILED
+    const uint32_t b = link.send(PacketKind::kBurst, bytes(200));
+    EXPECT_NE(b, a);
+    server->service(1.5);
+    server.reset();
+    ev.clear();
+    for (int i = 0; i < 50 && ev.empty(); ++i) {
+      for (auto& e : link.poll(2.0)) ev.push_back(e);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_EQ(ev.size(), 1u);
+    EXPECT_EQ(ev[0].type, ModemEvent::kFailed);
+    EXPECT_EQ(ev[0].id, b);
+    EXPECT_EQ(ev[0].reason, "modem connection lost");
+    EXPECT_FALSE(link.connected());
+  }
+}

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -94,7 +96,7 @@ TEST(VqCodebook, SaveLoadRoundTripAndCorruption) {
   std::remove(path.c_str());
 }
 
-TEST(VqCodebook, DeterministicHashAndKdTreeIsExact) {
+TEST(VqCodebook, DeterministicHashAndSearchIsExact) {
   std::mt19937 rng(5);
   std::vector<uint8_t> cw(300 * kTileDim);
   for (auto& v : cw) v = static_cast<uint8_t>(20 + rng() % 200);
@@ -112,6 +114,70 @@ TEST(VqCodebook, DeterministicHashAndKdTreeIsExact) {
       std::copy(p, p + 5, t);
     }
     ASSERT_EQ(cb.nearestProjected(t), cb.nearestProjectedBrute(t)) << q;
+  }
+}
+
+// The fast search (PC1 slabs, PC2 blocks, partial-distance bounds, hint) must return exactly
+// the exhaustive L2 search's index in the projected space, ties to the lower index included.
+TEST(VqCodebook, FastSearchEqualsExhaustiveSearch) {
+  std::mt19937 rng(17);
+  // Sizes around the block (8) and slab (128) sizes, several k, duplicated codewords (exact
+  // ties between different indices).
+  for (int k : {1, 2, 3, 5, 8}) {
+    for (int n : {2, 7, 9, 128, 130, 300}) {
+      std::vector<uint8_t> cw(static_cast<size_t>(n) * kTileDim);
+      for (auto& v : cw) v = static_cast<uint8_t>(20 + rng() % 200);
+      for (int i = 1; i < n; i += 5)  // every 5th codeword repeats an earlier one
+        std::copy(&cw[(i / 2) * kTileDim], &cw[(i / 2) * kTileDim] + kTileDim, &cw[i * kTileDim]);
+      const Codebook cb = Codebook::fromCodewords(cw, k);
+      for (int i = 0; i < n; ++i) {  // the fast projection of a tile == the stored one, bit for bit
+        float t[kTileDim];
+        cb.project(cb.codeword(i), t);
+        ASSERT_EQ(0, std::memcmp(t, cb.projected(i), sizeof(float) * k)) << "k " << k << " codeword " << i;
+      }
+      std::uniform_int_distribution<int> byte(0, 255);
+      int prev = -1;
+      for (int q = 0; q < 400; ++q) {
+        uint8_t tile[kTileDim];
+        if (q % 4 == 0) {
+          std::copy(cb.codeword(q % n), cb.codeword(q % n) + kTileDim, tile);  // on a codeword
+        } else {
+          for (auto& v : tile) v = static_cast<uint8_t>(byte(rng));
+        }
+        float t[kTileDim];
+        cb.project(tile, t);
+        const int want = cb.nearestProjectedBrute(t);
+        ASSERT_EQ(cb.nearest(tile), want) << "k " << k << " n " << n << " q " << q;
+        ASSERT_EQ(cb.nearest(tile, prev), want) << "hint " << prev;
+        ASSERT_EQ(cb.nearest(tile, static_cast<int>(rng() % n)), want);
+        prev = want;
+      }
+    }
+  }
+  const Codebook& cb = shipped();
+  float bad[5] = {0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0};
+  EXPECT_THROW(cb.nearestProjected(bad), VqError);
+  EXPECT_THROW(cb.projectedDistance2(bad, cb.size()), VqError);
+}
+
+// Worst-case images (every fan tile non-black): the encoder's indices are the exhaustive ones.
+TEST(VqCodec, WorstCaseIndicesEqualExhaustiveSearch) {
+  const VqCodec codec(shipped(), mask());
+  cv::Mat bright = syntheticSonarImage(7);
+  bright += cv::Scalar(40, 40, 40);
+  cv::Mat noise(504, 600, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::UNIFORM, 8, 256);
+  for (const cv::Mat* img : {&bright, &noise}) {
+    const VqEncoded e = codec.encode(*img);
+    ASSERT_EQ(e.fan_tiles.size(), 8088u);
+    uint8_t tile[kTileDim];
+    float t[kTileDim];
+    for (size_t j = 0; j < e.fan_tiles.size(); ++j) {
+      extractTile(*img, mask(), e.fan_tiles[j], tile);
+      shipped().project(tile, t);
+      ASSERT_EQ(e.indices[j], shipped().nearestProjectedBrute(t)) << j;
+    }
   }
 }
 

@@ -4,7 +4,7 @@ float64 centroid_col      # px, beam of the centroid (column 0 = -fov/2)
 int32 area_px             # region area, px (> min_obstacle_area_px)
 int32 min_col             # bounding box columns (inclusive), px
 int32 max_col
-float64 distance_m        # eq. (6.5): range of the centroid from the sonar, m
+float64 distance_m        # eq. (6.5) at the region's near edge on the centroid bearing (hrov_sonar README "Obstacle position"), m
 float64 bearing_rad       # azimuth of the centroid in the sonar frame, + to starboard
 float64 bearing_min_rad   # azimuth of the bounding box's port edge (min_col)
 float64 bearing_max_rad   # azimuth of the bounding box's starboard edge (max_col + 1)

@@ -1,7 +1,9 @@
 # under_ice -- hrov_sim world (format: worlds/README.md). NED metres.
 name: under_ice
 seabed: {depth_m: 80.0, reflectivity: 0.3, scatterer_density: 0.005}
-support_ship: {north: -20, east: 0}
+# The support ship 60 m south of the origin: the 100 m cable reaches the inner face of the
+# iceberg but not under it (under_ice scenario: the tension emergency fires on the way under).
+support_ship: {north: -60, east: 0}
 targets:
   - {name: berg_face, north: 45, east: 0, depth: 10}
 obstacles:

@@ -16,6 +16,8 @@ sonar:
 camera:
   enabled: false            # render the bow camera (768 x 492); off unless a scenario needs it
   rate_hz: 1.0              # frames per second of simulation time
+  phase_s: 0.0              # simulation time of the first frame [s]
+  modes: []                 # render only in these modes, e.g. [ROV-T, ROV-UNT]; [] = every mode
   width: 768
   height: 492
 markers:

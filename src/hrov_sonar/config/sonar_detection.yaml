@@ -8,6 +8,8 @@ detection:
   n20_max_count: 30          # improved Otsu walks on while N20 > this (Fig. 6.4) [-]
   min_obstacle_area_px: 10   # obstacles are regions with more pixels than this (section 6.2.3) [px]
   max_threshold_steps: 255   # bound on the improved-Otsu walk; beyond it the frame is reported as failed [-]
+  n20_search_budget: 1.0     # work cap of the early-exit N20 search, pixel visits per image pixel (speed only,
+                             # the result is the same; 0 = exact one-pass counts only; README "Worst case") [-]
 sonar:
   max_range_m: 60.0          # R of eq. (6.5) (section 6.1) [m]
   fov_deg: 60.0              # horizontal field of view, column 0 = -fov/2 (section 6.1) [deg]

@@ -9,6 +9,8 @@ detection:
   min_obstacle_area_px: 19   # obstacles >= 20 px (thesis: > 10). Regions < 20 px are what N20 counts as specks;
                              # simulated seabed speckle reaches 11-19 px (measured, README), ships are larger
   max_threshold_steps: 255
+  n20_search_budget: 1.0     # work cap of the early-exit N20 search, pixel visits per image pixel (speed only,
+                             # the result is the same; 0 = exact one-pass counts only; README "Worst case") [-]
 sonar:
   max_range_m: 60.0
   fov_deg: 60.0

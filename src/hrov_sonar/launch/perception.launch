@@ -11,7 +11,9 @@
   <arg name="seed" default="1"/>
   <arg name="ping_rate_hz" default="2.0" doc="sonar pings per second of simulation time (&lt;= 12.5 Hz)"/>
   <arg name="camera" default="$(optenv HROV_PERCEPTION_CAMERA false)" doc="render the bow camera (~0.3 s per 768 x 492 frame here)"/>
-  <arg name="camera_rate_hz" default="1.0"/>
+  <arg name="camera_rate_hz" default="1.0" doc="camera frames per second of simulation time"/>
+  <arg name="camera_phase_s" default="0.0" doc="simulation time of the first camera frame"/>
+  <arg name="camera_modes" default="[]" doc="render the camera only in these modes, e.g. [ROV-T, ROV-UNT]; [] = always"/>
   <arg name="sim_config" default="$(find hrov_sonar)/config/perception_sim.yaml"/>
   <arg name="detection_config" default="$(find hrov_sonar)/config/sonar_detection_sim.yaml"/>
 
@@ -22,6 +24,8 @@
     <param name="sonar/ping_rate_hz" value="$(arg ping_rate_hz)"/>
     <param name="camera/enabled" value="$(arg camera)"/>
     <param name="camera/rate_hz" value="$(arg camera_rate_hz)"/>
+    <param name="camera/phase_s" value="$(arg camera_phase_s)"/>
+    <rosparam param="camera/modes" subst_value="true">$(arg camera_modes)</rosparam>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="sonar_detection" args="$(arg manager_args) hrov_sonar/DetectionNodelet $(arg manager)" output="screen">

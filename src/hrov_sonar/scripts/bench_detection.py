@@ -6,7 +6,13 @@ decoded image and in one run, the C++ detector in-process (detect_obstacles --be
 decoding excluded) and the scikit-image pipeline of detect_skimage.py (imread excluded).
 Prints the median times side by side and the speed ratio; also checks both agree.
 
-usage: bench_detection.py [--rows 600 2392] [--seeds 1 2 3] [--repeat 15] [--json]
+Two kinds of frames: "typical" (make_synthetic_frame --seed N: water column, seabed band
+with specks, three obstacles) and "worst" (adversarial, 2392 x 512, the thesis's raw size:
+the whole frame coarse seabed speckle in G x G grains, which has no isolated pixels, and the
+random blocky image of the N20 tests). The summary gives the typical and the worst-case C++
+time side by side with the scikit-image reference.
+
+usage: bench_detection.py [--rows 600 2392] [--seeds 1 2 3] [--repeat 15] [--no-worst] [--json]
 """
 import argparse
 import json
@@ -40,8 +46,22 @@ def bench_cpp(exe, path, repeat):
     return res["timing_ms"]["median"], res
 
 
+# Adversarial frames (make_synthetic_frame arguments), all 2392 x 512.
+WORST_FRAMES = [
+    ("speckle grain 2, 0..72", ["--speckle-grain", "2", "--speckle-max", "72",
+                                "--seabed-start", "1", "--seed", "1"]),
+    ("speckle grain 3, 0..120", ["--speckle-grain", "3", "--speckle-max", "120",
+                                 "--seabed-start", "1", "--seed", "2"]),
+    ("speckle grain 4, 0..200", ["--speckle-grain", "4", "--speckle-max", "200",
+                                 "--seabed-start", "1", "--seed", "3"]),
+    ("random blocky, 256 levels", ["--blocky", "256", "--seed", "3"]),
+]
+
+
 def same(a, b):
     if a["status"] != b["status"] or a["threshold"] != b["threshold"]:
+        return False
+    if a["status"] == "ok" and a["n20"] != b["n20"]:
         return False
     if len(a["obstacles"]) != len(b["obstacles"]):
         return False
@@ -54,12 +74,27 @@ def same(a, b):
     return True
 
 
+def run_frame(gen, det, tmp, name, kind, gen_args, repeat, py_repeat):
+    path = os.path.join(tmp, "".join(ch if ch.isalnum() else "_" for ch in name) + ".png")
+    subprocess.run([gen, path] + gen_args, check=True)
+    raw = io.imread(path)
+    cpp_ms, cpp_res = bench_cpp(det, path, repeat)
+    py_ms, py_res = bench_python(raw, py_repeat)
+    return {"kind": kind, "frame": name, "rows": int(raw.shape[0]), "cols": int(raw.shape[1]),
+            "cpp_median_ms": cpp_ms, "cpp_min_ms": cpp_res["timing_ms"]["min"],
+            "cpp_max_ms": cpp_res["timing_ms"]["max"], "skimage_median_ms": py_ms,
+            "ratio": py_ms / cpp_ms, "steps": cpp_res["threshold_steps"],
+            "status": cpp_res["status"], "proven_levels": cpp_res["n20_proven_levels"],
+            "agree": same(cpp_res, py_res)}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rows", type=int, nargs="+", default=[600, 2392])
     ap.add_argument("--cols", type=int, default=512)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--repeat", type=int, default=15)
+    ap.add_argument("--no-worst", action="store_true", help="skip the adversarial frames")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     gen = find_executable("make_synthetic_frame")
@@ -68,29 +103,35 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         for rows in args.rows:
             for seed in args.seeds:
-                path = os.path.join(tmp, "frame_%d_%d.png" % (rows, seed))
-                subprocess.run([gen, path, "--seed", str(seed), "--rows", str(rows),
-                                "--cols", str(args.cols)], check=True)
-                raw = io.imread(path)
-                cpp_ms, cpp_res = bench_cpp(det, path, args.repeat)
-                py_ms, py_res = bench_python(raw, max(3, args.repeat // 3))
-                rows_out.append({"rows": rows, "cols": args.cols, "seed": seed,
-                                 "cpp_median_ms": cpp_ms, "skimage_median_ms": py_ms,
-                                 "ratio": py_ms / cpp_ms, "steps": cpp_res["threshold_steps"],
-                                 "agree": same(cpp_res, py_res)})
+                rows_out.append(run_frame(
+                    gen, det, tmp, "synthetic %dx%d seed %d" % (rows, args.cols, seed),
+                    "typical", ["--seed", str(seed), "--rows", str(rows), "--cols",
+                                str(args.cols)], args.repeat, max(3, args.repeat // 3)))
+        if not args.no_worst:
+            for name, gen_args in WORST_FRAMES:
+                rows_out.append(run_frame(gen, det, tmp, name, "worst",
+                                          gen_args + ["--rows", "2392", "--cols", "512"],
+                                          args.repeat, 3))
     if args.json:
         print(json.dumps(rows_out))
     else:
-        print("%6s %5s %5s %6s %12s %14s %8s %6s" % ("rows", "beams", "seed", "steps",
-                                                     "C++ med ms", "skimage med ms", "ratio",
-                                                     "agree"))
+        print("%-7s %-30s %6s %-24s %5s %10s %10s %10s %14s %8s %6s" % (
+            "kind", "frame", "rows", "status", "steps", "C++ med ms", "C++ min ms",
+            "C++ max ms", "skimage med ms", "ratio", "agree"))
         for r in rows_out:
-            print("%6d %5d %5d %6d %12.3f %14.3f %7.1fx %6s" % (
-                r["rows"], r["cols"], r["seed"], r["steps"], r["cpp_median_ms"],
-                r["skimage_median_ms"], r["ratio"], "yes" if r["agree"] else "NO"))
-        worst = max(r["cpp_median_ms"] for r in rows_out)
-        print("C++ worst median %.3f ms; smallest ratio %.1fx" % (
-            worst, min(r["ratio"] for r in rows_out)))
+            print("%-7s %-30s %6d %-24s %5d %10.3f %10.3f %10.3f %14.3f %7.1fx %6s" % (
+                r["kind"], r["frame"], r["rows"], r["status"], r["steps"], r["cpp_median_ms"],
+                r["cpp_min_ms"], r["cpp_max_ms"], r["skimage_median_ms"], r["ratio"],
+                "yes" if r["agree"] else "NO"))
+        for kind in ("typical", "worst"):
+            sel = [r for r in rows_out if r["kind"] == kind]
+            if not sel:
+                continue
+            w = max(sel, key=lambda r: r["cpp_median_ms"])
+            print("%-7s: C++ slowest median %.3f ms (%s; skimage %.1f ms, %.1fx); "
+                  "smallest ratio %.1fx" % (kind, w["cpp_median_ms"], w["frame"],
+                                            w["skimage_median_ms"], w["ratio"],
+                                            min(r["ratio"] for r in sel)))
     return 0 if all(r["agree"] for r in rows_out) else 1
 
 

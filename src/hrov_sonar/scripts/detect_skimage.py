@@ -77,10 +77,17 @@ def detect(raw, max_range_m=60.0, fov_deg=60.0, exponent=1.3, gain=0.1, n20_area
         if p.area <= min_obstacle_area_px:
             continue
         r, c = p.centroid
+        # Range: eq. (6.5) at the region's near edge on the centroid bearing (smallest row
+        # of the region in the rounded centroid column; README "Obstacle position").
+        coords = p.coords
+        near_col = int(min(max(np.floor(c + 0.5), coords[:, 1].min()), coords[:, 1].max()))
+        near_row = int(coords[coords[:, 1] == near_col, 0].min())
         obstacles.append({
             "centroid_px": [float(r), float(c)],
             "area_px": int(p.area),
-            "distance_m": float(r) * max_range_m / rows,                # eq. (6.5)
+            "distance_m": near_row * max_range_m / rows,                # eq. (6.5), near edge
+            "centroid_distance_m": float(r) * max_range_m / rows,       # eq. (6.5), centroid
+            "near_px": [near_row, near_col],
             "bearing_deg": (float(c) - 0.5 * cols) * fov_deg / cols,  # column 0 = -fov/2
             "side": "left" if c < 0.5 * cols else "right",            # eq. (6.6)
         })

@@ -151,8 +151,9 @@ TEST(N20Counter, PrunedCountsAreExactAboveTheBoundAndBoundedBelow) {
       for (int t = 0; t <= 255; ++t) {
         const int truth = bruteForceN20(img, t, 20);
         EXPECT_LE(counter.isolatedCount(t), truth) << "t " << t;
+        EXPECT_LE(counter.lowerBound(t), truth) << "t " << t;
         if (t < counter.exactFrom()) {
-          EXPECT_GT(counter.isolatedCount(t), prune);
+          EXPECT_GT(counter.lowerBound(t), prune);
           EXPECT_TRUE(counter.exceeds(t, prune));
           EXPECT_THROW(counter.count(t), std::out_of_range);
         } else {
@@ -160,10 +161,83 @@ TEST(N20Counter, PrunedCountsAreExactAboveTheBoundAndBoundedBelow) {
         }
       }
       if (counter.exactFrom() > 0) {
-        EXPECT_THROW(counter.exceeds(0, counter.isolatedCount(0) + 1), std::logic_error);
+        EXPECT_THROW(counter.exceeds(0, counter.lowerBound(0) + 1), std::logic_error);
       }
     }
   }
+}
+
+TEST(N20Counter, EarlyExitSearchBoundsCoarseSpeckle) {
+  // Coarse speckle has no isolated pixels: the isolated-pixel bound proves nothing and the
+  // early-exit search must settle the low levels. Its bound never exceeds the true N20, the
+  // levels above exactFrom() stay exact, and a zero budget falls back to the exact pass.
+  struct Case { int grain, speckle_max, specks; std::uint32_t seed; };
+  for (const Case& k : {Case{2, 72, 12, 42}, Case{2, 72, 30, 43}, Case{3, 120, 20, 43}}) {
+    const int grain = k.grain;
+    test::SyntheticFrameSpec spec;  // small frame: no blobs, few specks (else Otsu is high)
+    spec.rows = 240;
+    spec.cols = 256;
+    spec.seed = k.seed;
+    spec.num_blobs = 0;
+    spec.num_specks = k.specks;
+    spec.speckle_grain = grain;
+    spec.seabed_start = 0.001;
+    spec.seabed_speckle_max = k.speckle_max;
+    const cv::Mat tr = applyPowerLaw(test::makeSyntheticFrame(spec).image, 1.3, 0.1);
+    std::array<std::int64_t, 256> hist{};
+    for (int r = 0; r < tr.rows; ++r)
+      for (int c = 0; c < tr.cols; ++c) ++hist[tr.at<std::uint8_t>(r, c)];
+    const int otsu = otsuThreshold(hist);
+    N20Counter counter(20);
+    counter.compute(tr, otsu, 30);
+    EXPECT_GT(counter.provenLevels(), 0) << "grain " << grain;
+    EXPECT_GT(counter.proofWork(), 0);
+    EXPECT_LE(counter.proofWork(), static_cast<std::int64_t>(tr.total()) + 20 + 2 * tr.cols);
+    EXPECT_GT(counter.exactFrom(), otsu);
+    for (int t = otsu; t <= 30; ++t) {
+      const int truth = bruteForceN20(tr, t, 20);
+      if (t < counter.exactFrom()) {
+        EXPECT_GT(counter.lowerBound(t), 30) << t;
+        EXPECT_LE(counter.lowerBound(t), truth) << t;
+      } else {
+        ASSERT_EQ(counter.count(t), truth) << "grain " << grain << " t " << t;
+      }
+    }
+    N20Counter exact(20);
+    exact.setProofBudget(0.0);
+    exact.compute(tr, otsu, 30);
+    EXPECT_EQ(exact.provenLevels(), 0);
+    EXPECT_LE(exact.exactFrom(), counter.exactFrom());
+    for (int t = counter.exactFrom(); t <= 255; ++t) ASSERT_EQ(exact.count(t), counter.count(t));
+    // A tiny budget stops the search early, never wrongly.
+    N20Counter tight(20);
+    tight.setProofBudget(1e-4);
+    tight.compute(tr, otsu, 30);
+    for (int t = tight.exactFrom(); t <= 30; ++t) ASSERT_EQ(tight.count(t), bruteForceN20(tr, t, 20));
+  }
+  N20Counter c;
+  EXPECT_THROW(c.setProofBudget(-1.0), std::invalid_argument);
+}
+
+TEST(Detector, CoarseSpeckleWalkMatchesBruteForce) {
+  test::SyntheticFrameSpec spec;
+  spec.rows = 600;
+  spec.seed = 5;
+  spec.speckle_grain = 2;
+  spec.seabed_start = 0.001;
+  spec.seabed_speckle_max = 72;
+  const cv::Mat raw = test::makeSyntheticFrame(spec).image;
+  ObstacleDetector det;
+  const auto a = det.detect(raw, 60.0);
+  EXPECT_GT(a.threshold_steps, 0);
+  // The walk's final threshold is where the brute-force N20 first drops to <= 30.
+  const cv::Mat tr = applyPowerLaw(raw, 1.3, 0.1);
+  if (a.ok()) {
+    EXPECT_LE(bruteForceN20(tr, a.threshold, 20), 30);
+    EXPECT_EQ(a.n20, bruteForceN20(tr, a.threshold, 20));
+    EXPECT_FALSE(a.n20_is_lower_bound);
+  }
+  for (int t = a.otsu_threshold; t < a.threshold; ++t) EXPECT_GT(bruteForceN20(tr, t, 20), 30) << t;
 }
 
 TEST(N20Counter, SyntheticFrameEqualsBruteForce) {
@@ -253,17 +327,46 @@ TEST(Detector, DistanceBearingAndSide) {
   const Obstacle& far = res.obstacles[1];
   EXPECT_NEAR(near.centroid_row, 120.0, 1e-9);
   EXPECT_NEAR(near.centroid_col, 400.0, 1e-9);
-  EXPECT_NEAR(near.distance_m, 120.0 * 60.0 / rows, 1e-9);  // eq. (6.5)
+  EXPECT_NEAR(near.centroid_distance_m, 120.0 * 60.0 / rows, 1e-9);  // eq. (6.5), centroid
+  // The range is read at the near edge on the centroid bearing: row 120 - 5 of column 400.
+  EXPECT_EQ(near.near_col, 400);
+  EXPECT_EQ(near.near_row, 115);
+  EXPECT_NEAR(near.distance_m, 115.0 * 60.0 / rows, 1e-9);
   EXPECT_NEAR(near.bearing_rad, (400.0 - 256.0) * 60.0 / 512.0 * kDeg, 1e-9);
   EXPECT_EQ(near.side, Side::kRight);
-  EXPECT_NEAR(far.distance_m, 30.0, 1e-9);
+  EXPECT_NEAR(far.centroid_distance_m, 30.0, 1e-9);
+  EXPECT_NEAR(far.distance_m, 234.0 * 60.0 / rows, 1e-9);
   EXPECT_NEAR(far.bearing_rad, (100.0 - 256.0) * 60.0 / 512.0 * kDeg, 1e-9);
   EXPECT_EQ(far.side, Side::kLeft);
   EXPECT_DOUBLE_EQ(res.closestDistance(), near.distance_m);
   // Range scales with --range.
   const auto res30 = det.detect(img, 30.0);
   ASSERT_EQ(res30.obstacles.size(), 2u);
-  EXPECT_NEAR(res30.obstacles[0].distance_m, 7.5, 1e-9);
+  EXPECT_NEAR(res30.obstacles[0].distance_m, 115.0 * 30.0 / rows, 1e-9);
+  EXPECT_NEAR(res30.obstacles[0].centroid_distance_m, 7.5, 1e-9);
+}
+
+TEST(Detector, RangeOfABowIsItsApexNotTheCentroid) {
+  // A bow seen head-on: two faces meeting at the apex (row 200, col 256) and receding to
+  // row 260 at columns 226 / 286, 3 px thick (an inverted V in the raw image). The centroid
+  // row lies ~30 rows behind the apex, inside the hull; the near edge on the centroid
+  // bearing is the apex itself.
+  const int rows = 512, cols = 512;
+  cv::Mat img(rows, cols, CV_8UC1, cv::Scalar(2));
+  cv::line(img, cv::Point(256, 200), cv::Point(226, 260), cv::Scalar(250), 3);
+  cv::line(img, cv::Point(256, 200), cv::Point(286, 260), cv::Scalar(250), 3);
+  ObstacleDetector det;
+  const auto res = det.detect(img, 60.0);
+  ASSERT_TRUE(res.ok()) << res.message;
+  ASSERT_EQ(res.obstacles.size(), 1u);
+  const Obstacle& o = res.obstacles[0];
+  EXPECT_NEAR(o.centroid_col, 256.0, 0.5);
+  EXPECT_GT(o.centroid_row, 220.0);
+  EXPECT_EQ(o.near_col, 256);
+  EXPECT_EQ(o.near_row, o.min_row);
+  EXPECT_NEAR(o.near_row, 199, 1);  // the line is 3 px thick
+  EXPECT_NEAR(o.distance_m, o.near_row * 60.0 / rows, 1e-12);
+  EXPECT_GT(o.centroid_distance_m - o.distance_m, 2.0);  // > 2 m behind the apex
 }
 
 TEST(Geometry, ColumnsAndRowsFollowSection61) {

@@ -1,8 +1,13 @@
 #!/usr/bin/python3
 """rostest (issue 4): in ship_field the sonar publishes at its configured ping rate (in
-simulation time) and the detected obstacles lie within 1.5 m of a ship's true surface (outside
-it; a centroid inside a hull counts when less than 4 m deep); the true-obstacle markers, the
-OctoMap cloud and the save_octomap service (.bt file; a bad path is refused with a message).
+simulation time) and the detected obstacles lie within 1.5 m of a ship's true surface (either
+side of it: the signed distance to the nearest hull is in [-1.5, 1.5] m); the true-obstacle
+markers, the OctoMap cloud and the save_octomap service (.bt file; a bad path is refused with
+a message).
+
+The obstacle positions are formed at the region's near edge on the centroid bearing
+(hrov_sonar README "Obstacle position"): the centroid itself lies up to ~1.6 m inside a hull
+(measured), because the region extends behind the facing surface.
 
 The vehicle runs a waypoint north at 23 m towards the east end of ship_a and the bow of
 ship_b. Obstacles up to 40 m (the avoidance decision range) are checked against the world with
@@ -25,7 +30,6 @@ from visualization_msgs.msg import MarkerArray
 SIM_SECONDS = 80.0
 MAX_RANGE_CHECKED_M = 40.0
 BOUND_M = 1.5
-INSIDE_LIMIT_M = 4.0
 
 
 class ShipFieldPerception(unittest.TestCase):
@@ -101,18 +105,17 @@ class ShipFieldPerception(unittest.TestCase):
             f.flush()
             out = subprocess.run(['rosrun', 'hrov_sim', 'world_distance', '--world', rospy.get_param('~world'),
                                   '--input', f.name], stdout=subprocess.PIPE, universal_newlines=True, check=True)
-        # Signed distance, negative inside a hull. A region that covers two faces of a hull (seen
-        # obliquely, at the bow or stern) has its centroid inside the hull: inside counts as on the
-        # ship, but not deeper than INSIDE_LIMIT_M (hull half-widths are 2-4 m).
+        # Signed distance to the nearest hull surface, negative inside a hull.
         dist = [float(line.split(',')[1]) for line in out.stdout.splitlines()]
-        deepest = min(range(len(dist)), key=lambda i: dist[i])
-        self.assertGreaterEqual(dist[deepest], -INSIDE_LIMIT_M, 'obstacle at t=%.2f (%.1f, %.1f) lies %.2f m inside a '
-                                'hull' % (pts[deepest][0], pts[deepest][1], pts[deepest][2], -dist[deepest]))
         self.assertEqual(len(dist), len(pts))
+        deepest = min(range(len(dist)), key=lambda i: dist[i])
         worst = max(range(len(dist)), key=lambda i: dist[i])
-        rospy.loginfo('ship_field perception: %d pings at %.3f Hz, %d obstacles <= %.0f m, at most %.2f m outside '
-                      'and %.2f m inside a hull; %d within 1.5 m of the surface', len(stamps), measured, len(pts),
-                      MAX_RANGE_CHECKED_M, dist[worst], -dist[deepest], sum(1 for d in dist if abs(d) <= BOUND_M))
+        absd = sorted(abs(d) for d in dist)
+        rospy.loginfo('ship_field perception: %d pings at %.3f Hz, %d obstacles <= %.0f m; distance to the '
+                      'nearest hull surface: max |d| %.2f m, median |d| %.2f m (%.2f m outside, %.2f m inside '
+                      'at most); %d within %.1f m', len(stamps), measured, len(pts), MAX_RANGE_CHECKED_M,
+                      absd[-1], absd[len(absd) // 2], dist[worst], -dist[deepest],
+                      sum(1 for d in dist if abs(d) <= BOUND_M), BOUND_M)
         # --- true obstacles for RViz, OctoMap cloud and its .bt file ---
         self.wait_for(lambda: self.markers is not None and self.cloud is not None, 30, 'world markers and cloud')
         names = {m.text for m in self.markers.markers if m.ns == 'obstacles'}
@@ -130,8 +133,11 @@ class ShipFieldPerception(unittest.TestCase):
             self.assertFalse(bad.success)
             self.assertTrue(bad.message)
         self.assertLessEqual(dist[worst], BOUND_M, 'obstacle at t=%.2f (%.1f, %.1f), %.1f m away, lies %.2f m '
-                             'from the nearest hull' % (pts[worst][0], pts[worst][1], pts[worst][2], pts[worst][4],
-                                                        dist[worst]))
+                             'outside the nearest hull' % (pts[worst][0], pts[worst][1], pts[worst][2],
+                                                          pts[worst][4], dist[worst]))
+        self.assertGreaterEqual(dist[deepest], -BOUND_M, 'obstacle at t=%.2f (%.1f, %.1f), %.1f m away, lies %.2f m '
+                                'inside a hull' % (pts[deepest][0], pts[deepest][1], pts[deepest][2],
+                                                   pts[deepest][4], -dist[deepest]))
 
 
 if __name__ == '__main__':

@@ -24,6 +24,8 @@ SyntheticFrame makeSyntheticFrame(const SyntheticFrameSpec& s) {
     throw std::invalid_argument("makeSyntheticFrame: seabed_start must be in (0, 1)");
   if (s.num_blobs < 0 || s.num_specks < 0)
     throw std::invalid_argument("makeSyntheticFrame: negative counts");
+  if (s.speckle_grain < 0 || s.speckle_grain > 64)
+    throw std::invalid_argument("makeSyntheticFrame: speckle_grain must be in [0, 64]");
   std::mt19937 rng(s.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -32,12 +34,29 @@ SyntheticFrame makeSyntheticFrame(const SyntheticFrameSpec& s) {
   cv::Mat img(s.rows, s.cols, CV_64FC1);
   const int seabed_row = static_cast<int>(s.seabed_start * s.rows);
   // Water column: near zero (absolute Gaussian noise). Seabed band: low uniform speckle.
-  for (int r = 0; r < s.rows; ++r) {
-    double* row = img.ptr<double>(r);
-    for (int c = 0; c < s.cols; ++c) {
-      double v = std::abs(gauss(rng)) * s.water_noise_sigma;
-      if (r >= seabed_row) v += u01(rng) * s.seabed_speckle_max;
-      row[c] = v;
+  if (s.speckle_grain > 0) {
+    // Coarse speckle: one uniform level per G x G grain (own generator, so that the default
+    // frames keep their random sequence), plain water noise above the seabed.
+    const int g = s.speckle_grain;
+    std::mt19937 grain_rng(s.seed ^ 0x9E3779B9u);
+    const int gc = (s.cols + g - 1) / g;
+    std::vector<double> grains(static_cast<std::size_t>(gc));
+    for (int r = 0; r < s.rows; ++r) {
+      if (r >= seabed_row && (r - seabed_row) % g == 0)
+        for (double& v : grains) v = u01(grain_rng) * s.seabed_speckle_max;
+      double* row = img.ptr<double>(r);
+      for (int c = 0; c < s.cols; ++c)
+        row[c] = r >= seabed_row ? grains[static_cast<std::size_t>(c / g)]
+                                 : std::abs(gauss(rng)) * s.water_noise_sigma;
+    }
+  } else {
+    for (int r = 0; r < s.rows; ++r) {
+      double* row = img.ptr<double>(r);
+      for (int c = 0; c < s.cols; ++c) {
+        double v = std::abs(gauss(rng)) * s.water_noise_sigma;
+        if (r >= seabed_row) v += u01(rng) * s.seabed_speckle_max;
+        row[c] = v;
+      }
     }
   }
   // Obstacles: filled ellipses with a bright plateau and a one-pixel soft rim, placed in the

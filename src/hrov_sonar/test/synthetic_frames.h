@@ -29,6 +29,9 @@ struct SyntheticFrameSpec {
   double water_noise_sigma = 3.0;  ///< raw grey levels, |N(0, s)| in the water column
   double seabed_start = 0.55;      ///< fraction of the rows where the seabed band starts
   int seabed_speckle_max = 45;     ///< raw grey level of the seabed speckle (uniform 0..max)
+  /// 0: per-pixel speckle (default). G > 0: the speckle is drawn per G x G grain (coarse
+  /// speckle, no isolated pixels: the detector's worst case, see README "Worst case").
+  int speckle_grain = 0;
   int speck_peak_min = 110, speck_peak_max = 215;  ///< raw peak of the seabed specks
   double speck_sigma_min = 0.5, speck_sigma_max = 0.9;  ///< Gaussian spot radius [px]
   int blob_peak_min = 235;         ///< raw plateau of the obstacles (to 255)

@@ -45,6 +45,8 @@ def assert_same(cpp, ref):
         assert abs(a["centroid_px"][0] - b["centroid_px"][0]) < 0.01
         assert abs(a["centroid_px"][1] - b["centroid_px"][1]) < 0.01
         assert abs(a["distance_m"] - b["distance_m"]) < 1e-4
+        assert abs(a["centroid_distance_m"] - b["centroid_distance_m"]) < 1e-4
+        assert a["near_px"] == b["near_px"]
         assert abs(a["bearing_deg"] - b["bearing_deg"]) < 1e-4
         assert a["side"] == b["side"]
 
@@ -65,6 +67,22 @@ def test_synthetic_frames_agree(tmp_path, exes, seed, rows, cols):
     blobs = json.load(open(truth))["blobs"]
     assert cpp["status"] == "ok"
     assert len(cpp["obstacles"]) == len(blobs)
+
+
+@pytest.mark.parametrize("grain,speckle_max,seed", [(2, 72, 1), (3, 120, 2), (2, 200, 3)])
+def test_worst_case_speckle_frames_agree(tmp_path, exes, grain, speckle_max, seed):
+    # The whole frame coarse speckle (no isolated pixels): the early-exit N20 search settles
+    # the low levels; the result must be the relabel-every-threshold reference's.
+    det, gen = exes
+    path = str(tmp_path / "w.png")
+    subprocess.run([gen, path, "--speckle-grain", str(grain), "--speckle-max",
+                    str(speckle_max), "--seabed-start", "1", "--seed", str(seed)], check=True)
+    cpp = run_cpp(det, path)
+    assert cpp["n20_proven_levels"] > 0  # the search was exercised
+    assert_same(cpp, detect_skimage.detect(io.imread(path)))
+    exact = run_cpp(det, path, "--search-budget", "0")
+    assert exact["n20_proven_levels"] == 0
+    assert_same(exact, detect_skimage.detect(io.imread(path)))
 
 
 @pytest.mark.parametrize("exponent,gain,max_steps", [(1.3, 0.1, 0), (0.1, 1.3, 255),
@@ -137,8 +155,13 @@ def test_cli_errors_and_table(tmp_path, exes):
     assert "closest obstacle" in r.stdout and "bearing_deg" in r.stdout
     js = run_cpp(det, path, "--range", "30")
     for o in js["obstacles"]:
-        assert set(o) == {"centroid_px", "area_px", "distance_m", "bearing_deg", "side"}
-        assert abs(o["distance_m"] - o["centroid_px"][0] * 30.0 / js["rows"]) < 1e-5
+        assert set(o) == {"centroid_px", "area_px", "distance_m", "centroid_distance_m",
+                          "near_px", "bearing_deg", "side"}
+        assert abs(o["centroid_distance_m"] - o["centroid_px"][0] * 30.0 / js["rows"]) < 1e-5
+        # The range is read at the near edge: the region's first row in the centroid column.
+        assert abs(o["distance_m"] - o["near_px"][0] * 30.0 / js["rows"]) < 1e-9
+        assert o["near_px"][1] == int(np.floor(o["centroid_px"][1] + 0.5))
+        assert o["distance_m"] <= o["centroid_distance_m"]
     colour = make_png(tmp_path, "colour.png", np.zeros((10, 10, 3), np.uint8) + 7)
     js = run_cpp(det, colour)
     assert js["status"] == "invalid_type" and js["obstacles"] == []

@@ -7,6 +7,8 @@ cable:
   area_m2: 1.2566e-5              # A, Table 5.1
   area_moment_m4: 6.0e-9          # I, Table 5.1
   elements: 6                     # gradient-deficient ANCF beams, section 5.1
+  element_grading: 6.0            # longest / shortest element (ours; 1 = the thesis's equal
+                                  # elements): 5.3 m end elements resolve the clamps of (5.22)
 environment:
   water_density_kg_m3: 1023.0     # rho_w, section 5.2.2
   gravity_m_s2: 9.81

@@ -6,8 +6,16 @@ Benchmark, not a test: it prints, in one run,
      integrated until the force is stationary) and from `tether_static --json`, for several
      geometries, with the default current U = [0, 0.2, 0] m/s NED and without current, and the
      difference in %;
-  2. the wall time per simulated second at dt = 1 ms of MoorDyn and of our cable
-     (`tether_bench`), both pinned to one core, interleaved repetitions, medians.
+  2. the wall time per simulated second at the same dt (1 ms) of MoorDyn and of our cable
+     (`tether_bench --dt`), same motion, same coupling step (20 ms), same simulated duration,
+     both pinned to the same single core, repetitions interleaved (MoorDyn, ours, MoorDyn, ...)
+     so both see the same machine load, medians. Both time only the stepping loop (not the
+     start-up); MoorDyn's includes one Python-binding call per 20 ms coupling step.
+
+Our discretisations are given as N[:G] (N elements, element grading G = longest / shortest
+element; without G the default TetherParams::element_grading, 6) and labelled N or N:gG: the
+default "6,6:1,24:4" compares the default model (6 elements graded 6:1), the thesis's 6 equal
+elements (6:g1) and a converged reference (24 elements graded 4:1, 24:g4).
 
 Parameter mapping (thesis Table 5.1 / section 7.1.5 -> MoorDyn line type):
   Diam   = d_c = 0.004 m (volume-equivalent diameter: MoorDyn's buoyancy uses pi d^2/4 = A)
@@ -31,7 +39,9 @@ The vehicle end of the cable is our attachment point r_c (5.24) as reported by t
 Known modelling differences (see the printed notes): our drag uses the loading functions
 f_n(eta), f_t(eta) of (5.8) and a Reynolds-dependent C_d (5.11) along the cable, MoorDyn a
 constant Cd on |v_n|^2 and CdAx on |v_t|^2; our ends are clamped (5.22), MoorDyn's lines are
-pinned at points; ours is 6 (or N) ANCF elements, MoorDyn 24 lumped-mass segments.
+pinned at points; ours is 6 (or N) ANCF elements, MoorDyn 24 lumped-mass segments. Without
+current the converged ANCF agrees with MoorDyn to ~1 %; with the current it is 4-8 % lower (drag
+law), which bounds what any discretisation of ours can honestly reach there.
 
 Exit status: 0 ok, 1 a run failed, 2 MoorDyn cannot be installed/imported or bad arguments.
 """
@@ -256,7 +266,8 @@ def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settl
 
 def moordyn_bench(md, segments, dt, seconds):
     """Same motion as tether_bench: vehicle on a circle (R 5 m, 0.5 m/s) around a point 40 m from
-    the ship, coupling step 20 ms, MoorDyn sub-steps at dtM internally. Returns wall s per sim s."""
+    the ship, coupling step 20 ms, MoorDyn sub-steps at dtM internally. Returns (wall s, thread CPU
+    s) per simulated s."""
     T, R, speed = 0.02, 5.0, 0.5
     w = speed / R
     centre = (0.0, 34.64, 20.0)
@@ -277,14 +288,16 @@ def moordyn_bench(md, segments, dt, seconds):
             md.Init(system, x, v)
         n = int(round(seconds / T))
         t0 = time.perf_counter()
+        c0 = time.thread_time()
         for k in range(n):
             x, v = veh((k + 1) * T)
             f = md.Step(system, x, v, k * T, T)
+        cpu = time.thread_time() - c0
         wall = time.perf_counter() - t0
         if not all(math.isfinite(c) for c in f):
             raise RuntimeError("MoorDyn bench force became non-finite")
         md.Close(system)
-        return wall / (n * T)
+        return wall / (n * T), cpu / (n * T)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -296,14 +309,34 @@ def run_json(cmd):
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 
-def ours_static(anchor, vehicle, current, elements):
+def disc_args(disc):
+    """'N' or 'N:G' -> tether_static/tether_bench arguments."""
+    n, g = disc
+    return ["--elements", str(n)] + ([] if g is None else ["--grading", "%g" % g])
+
+
+def disc_label(disc):
+    n, g = disc
+    return "%d" % n if g is None else "%d:g%g" % (n, g)
+
+
+def parse_discs(text):
+    out = []
+    for item in text.split(","):
+        item = item.strip()
+        if not item:
+            continue
+        n, _, g = item.partition(":")
+        out.append((int(n), float(g) if g else None))
+    if not out:
+        raise ValueError("no element counts given")
+    return out
+
+
+def ours_static(anchor, vehicle, current, disc):
     cmd = [os.path.join(DEVEL_LIB, "tether_static"), "--anchor", "%g,%g,%g" % anchor,
            "--vehicle", "%g,%g,%g" % vehicle, "--current", "%g,%g,%g" % current,
-           "--elements", str(elements), "--json"]
-    # The relaxation start-up diverges with 24 elements at 1 ms (NaN -> "Reynolds number must be
-    # > 0", measured); use the Newton continuation there.
-    if elements > 12:
-        cmd += ["--startup", "static"]
+           "--json"] + disc_args(disc)
     t0 = time.perf_counter()
     out = run_json(cmd)
     out["_wall_s"] = time.perf_counter() - t0
@@ -331,9 +364,10 @@ def main():
     ap.add_argument("--vehicles", default="40,0,20;70,0,30;90,0,10",
                     help="vehicle positions NED m, ';'-separated (default: slack, middle, near-taut)")
     ap.add_argument("--segments", type=int, default=24, help="MoorDyn segments (24)")
-    ap.add_argument("--elements", default="6,24", help="our ANCF element counts to compare (6,24)")
-    ap.add_argument("--bench-elements", default=None,
-                    help="element counts for tether_bench (default: --elements)")
+    ap.add_argument("--elements", default="6,6:1,24:4",
+                    help="our discretisations N[:grading] to compare (default 6,6:1,24:4)")
+    ap.add_argument("--bench-elements", default="6,6:1",
+                    help="discretisations for tether_bench (default 6,6:1)")
     ap.add_argument("--dt", type=float, default=0.001)
     ap.add_argument("--settle-max", type=float, default=800.0, help="max MoorDyn settling time, s")
     ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over 20 s to stop")
@@ -342,11 +376,12 @@ def main():
     ap.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
     ap.add_argument("--no-current-case", action="store_true", help="skip the U = 0 comparison")
     ap.add_argument("--skip-bench", action="store_true")
+    ap.add_argument("--skip-static", action="store_true", help="only the speed comparison")
     args = ap.parse_args()
     try:
         vehicles = [parse_vec(s) for s in args.vehicles.split(";") if s.strip()]
-        elements = [int(e) for e in args.elements.split(",")]
-        bench_elements = [int(e) for e in (args.bench_elements or args.elements).split(",")]
+        elements = parse_discs(args.elements)
+        bench_elements = parse_discs(args.bench_elements)
     except (ValueError, argparse.ArgumentTypeError) as e:
         ap.error(str(e))
     if args.segments < 2 or args.dt <= 0 or args.reps < 1 or args.bench_seconds <= 0:
@@ -369,14 +404,16 @@ def main():
           "Cd %.4f (Re_n %.0f), CdAx %.5f, Ca %.1f, CaAx 0" % (
               c["diam"], c["mass_per_m"], c["EA"], c["BA"], c["EI"], c["Cd"], c["Re_n"], c["CdAx"], c["Ca"]))
 
-    currents = [CURRENT_NED] + ([] if args.no_current_case else [(0.0, 0.0, 0.0)])
+    currents = [] if args.skip_static else [CURRENT_NED] + ([] if args.no_current_case else [(0.0, 0.0, 0.0)])
     rows = []
     failed = False
-    print("\n== steady tension at the vehicle end (N) ==")
-    hdr = "%-12s %-12s %-30s %9s %7s" % ("vehicle NED", "current", "MoorDyn F_ned", "|F| MD", "t_set")
-    for e in elements:
-        hdr += " %9s %8s" % ("ours/%d" % e, "diff%")
-    print(hdr)
+    if currents:
+        print("\n== steady tension at the vehicle end (N); ours/N = default model with N elements, "
+              "ours/N:gG = N elements graded G:1 (g1 = equal) ==")
+        hdr = "%-12s %-12s %-30s %9s %7s" % ("vehicle NED", "current", "MoorDyn F_ned", "|F| MD", "t_set")
+        for e in elements:
+            hdr += " %9s %8s" % ("ours/" + disc_label(e), "diff%")
+        print(hdr)
     for U in currents:
         for veh in vehicles:
             try:
@@ -399,40 +436,59 @@ def main():
                 t_o = ours[e]["vehicle_tension_N"]
                 d = 100.0 * (t_o - t_md) / t_md
                 line += " %9.4f %+7.2f%%" % (t_o, d)
-                row["ours"][e] = {"force_ned": ours[e]["vehicle_force_N"], "tension": t_o, "diff_pct": d,
-                                  "lowest_z": ours[e]["lowest_z_m"]}
+                row["ours"][disc_label(e)] = {"force_ned": ours[e]["vehicle_force_N"], "tension": t_o,
+                                              "diff_pct": d, "lowest_z": ours[e]["lowest_z_m"]}
             print(line, flush=True)
             rows.append(row)
-    print("(MoorDyn force: on the vehicle, NED; '!' = not stationary within --settle-max)")
-    print("force vectors of ours (NED):")
+    if currents:
+        print("(MoorDyn force: on the vehicle, NED; '!' = not stationary within --settle-max)")
+        print("force vectors of ours (NED):")
     for r in rows:
         print("  %-12s U %-10s " % ("%g,%g,%g" % r["vehicle_ned"], "%g,%g,%g" % r["current_ned"]) +
-              "  ".join("%d el [%.4f %.4f %.4f]" % ((e,) + tuple(r["ours"][e]["force_ned"])) for e in elements))
+              "  ".join("%s [%.4f %.4f %.4f]" % ((disc_label(e),) + tuple(r["ours"][disc_label(e)]["force_ned"]))
+                        for e in elements))
+    if rows:
+        for e in elements:
+            within = sum(1 for r in rows if abs(r["ours"][disc_label(e)]["diff_pct"]) <= 5.0)
+            print("  ours/%s: %d of %d cases within 5 %% of MoorDyn" % (disc_label(e), within, len(rows)))
 
     if not args.skip_bench:
-        print("\n== wall time per simulated second at dt %g s, one core (CPU %d), %d x %.0f s, medians =="
-              % (args.dt, cpu, args.reps, args.bench_seconds))
-        md_w, ours_w = [], {e: [] for e in bench_elements}
+        print("\n== wall time per simulated second: dt %g s both, 20 ms coupling steps, %.0f s simulated per "
+              "run, one core (CPU %d) both, %d interleaved repetitions, medians ==" % (
+                  args.dt, args.bench_seconds, cpu, args.reps))
+        md_w, md_c = [], []
+        ours_w, ours_c = {disc_label(e): [] for e in bench_elements}, {disc_label(e): [] for e in bench_elements}
         for rep in range(args.reps):   # interleaved so both see the same machine load
-            md_w.append(moordyn_bench(md, args.segments, args.dt, args.bench_seconds))
+            w_md, c_md = moordyn_bench(md, args.segments, args.dt, args.bench_seconds)
+            md_w.append(w_md)
+            md_c.append(c_md)
             for e in bench_elements:
                 try:
-                    b = run_json([os.path.join(DEVEL_LIB, "tether_bench"), "--elements", str(e),
-                                  "--seconds", "%g" % args.bench_seconds, "--repetitions", "1", "--json"])
-                    ours_w[e].append(b["wall_s_per_sim_s"])
+                    b = run_json([os.path.join(DEVEL_LIB, "tether_bench"), "--dt", "%g" % args.dt,
+                                  "--seconds", "%g" % args.bench_seconds, "--repetitions", "1", "--json"]
+                                 + disc_args(e))
+                    if abs(b["dt_s"] - args.dt) > 1e-12:
+                        raise RuntimeError("tether_bench ran at dt %g, not %g" % (b["dt_s"], args.dt))
+                    ours_w[disc_label(e)].append(b["wall_s_per_sim_s"])
+                    ours_c[disc_label(e)].append(b["cpu_s_per_sim_s"])
                 except RuntimeError as ex:
                     if rep == 0:
-                        print("  ours %d elements: FAILED: %s" % (e, ex))
+                        print("  ours %s elements: FAILED: %s" % (disc_label(e), ex))
                     failed = True
-        m = statistics.median(md_w)
-        print("  MoorDyn %2d segments : %8.3f ms wall / sim s  -> real-time factor %7.1f  (min %.3f, max %.3f ms)"
-              % (args.segments, 1e3 * m, 1.0 / m, 1e3 * min(md_w), 1e3 * max(md_w)))
+        # Thread CPU time is the primary measure (the machine may be shared: wall time also counts
+        # the time either side was descheduled); wall time is printed next to it.
+        m, mw = statistics.median(md_c), statistics.median(md_w)
+        print("  %-22s %12s %12s %8s %22s" % ("", "CPU ms/sim s", "wall ms/sim s", "RTF(CPU)", "ratio to MoorDyn (CPU, wall)"))
+        print("  %-22s %12.3f %12.3f %8.1f   (CPU min %.3f max %.3f)" % (
+            "MoorDyn %d segments" % args.segments, 1e3 * m, 1e3 * mw, 1.0 / m, 1e3 * min(md_c), 1e3 * max(md_c)))
         for e in bench_elements:
-            if not ours_w[e]:
+            c, w = ours_c[disc_label(e)], ours_w[disc_label(e)]
+            if not c:
                 continue
-            o = statistics.median(ours_w[e])
-            print("  ours    %2d elements : %8.3f ms wall / sim s  -> real-time factor %7.1f  (min %.3f, max %.3f ms)"
-                  "  = %.2f x MoorDyn's RTF" % (e, 1e3 * o, 1.0 / o, 1e3 * min(ours_w[e]), 1e3 * max(ours_w[e]), m / o))
+            o, ow = statistics.median(c), statistics.median(w)
+            print("  %-22s %12.3f %12.3f %8.1f   %.2f x, %.2f x   (CPU min %.3f max %.3f)" % (
+                "ours %s elements" % disc_label(e), 1e3 * o, 1e3 * ow, 1.0 / o, m / o, mw / ow,
+                1e3 * min(c), 1e3 * max(c)))
     print("\nTargets (issue 3): |diff| <= 5 % on static tension; our RTF >= 2 x MoorDyn's.")
     return 1 if failed else 0
 

@@ -22,6 +22,7 @@ TEST(Config, ShippedFileLoadsWithTheThesisValues) {
   const TetherConfig c = loadTetherConfigFile(std::string(HROV_TETHER_CONFIG_DIR) + "/tether.yaml");
   EXPECT_EQ(c.cable.length_m, 100.0);                 // Table 5.1
   EXPECT_EQ(c.cable.elements, 6);
+  EXPECT_EQ(c.cable.element_grading, TetherParams().element_grading);  // file and code agree
   EXPECT_EQ(c.cable.youngs_modulus_Pa, 0.16e9);
   EXPECT_EQ(c.cable.inflow_m_s, Eigen::Vector3d(0.0, 0.2, 0.0));  // section 7.1.5
   EXPECT_EQ(c.cable.attachment_body_m, Eigen::Vector3d(-0.228, 0.0, 0.0));
@@ -78,6 +79,7 @@ TEST(Config, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("startup: {method: magic}").find("startup.method"), std::string::npos);
   EXPECT_NE(errorOf("node: {inflow_source: ocean}").find("node.inflow_source"), std::string::npos);
   EXPECT_NE(errorOf("node: {shape_period_s: 0}").find("node.shape_period_s"), std::string::npos);
+  EXPECT_NE(errorOf("cable: {element_grading: 0.5}").find("element_grading"), std::string::npos);
   // Validation of the physics names the field too (TetherParams::validate).
   EXPECT_NE(errorOf("cable: {length_m: -1}").find("length_m"), std::string::npos);
   EXPECT_NE(errorOf("environment: {kinematic_viscosity_m2_s: 0.0091}").find("kinematic_viscosity_m2_s"),

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <vector>
 
 using namespace hrov_tether;
 
@@ -55,4 +57,37 @@ TEST(DragForce, OpposesRelativeVelocityAndIsBoundedWhenAligned) {
   const Eigen::Vector3d f = dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0.2, 0), c);
   EXPECT_NEAR(f.y(), -0.5 * c.water_density * dragCoefficient(c.reynolds_floor) * c.diameter * 0.04 * 0.02008, 1e-12);
   EXPECT_TRUE(dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero(), c).isZero());
+}
+
+TEST(DragForce, BatchMatchesThePointwiseLaw) {
+  // dragForceBatch (the vectorised form used by the cable) against dragForcePerLength, on random
+  // slopes/velocities plus the special cases: at rest, flow along and across the cable, and
+  // normal speeds on both sides of Re_n = 30 with the floor below 30 (exact second pass).
+  std::srand(7);
+  auto rnd = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  std::vector<Eigen::Vector3d> rx, vr;
+  for (int i = 0; i < 200; ++i) {
+    rx.emplace_back(rnd(), rnd(), rnd());
+    const double scale = std::pow(10.0, -4.0 + 4.0 * (i % 9) / 8.0);  // 1e-4 .. 1 m/s
+    vr.emplace_back(scale * rnd(), scale * rnd(), scale * rnd());
+  }
+  rx.emplace_back(0, 1, 0); vr.emplace_back(0, 0, 0);        // at rest
+  rx.emplace_back(0, 1, 0); vr.emplace_back(0, 0.3, 0);      // along
+  rx.emplace_back(0, 1.01, 0); vr.emplace_back(0.2, 0, 0);   // across, stretched
+  rx.emplace_back(1, 0, 0); vr.emplace_back(0.1, 6.0e-3, 0); // Re_n = 26
+  rx.emplace_back(1, 0, 0); vr.emplace_back(0.1, 7.5e-3, 0); // Re_n = 33
+  for (double floor : {30.0, 1.0, 1e-6}) {
+    DragConstants c;
+    c.reynolds_floor = floor;
+    const int n = static_cast<int>(rx.size());
+    std::vector<double> in(6 * n), out(3 * n);
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) in[d * n + i] = rx[i](d), in[(3 + d) * n + i] = vr[i](d);
+    dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0], &out[n], &out[2 * n]);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d ref = dragForcePerLength(rx[i], vr[i], c);
+      const Eigen::Vector3d got(out[i], out[n + i], out[2 * n + i]);
+      EXPECT_LE((got - ref).norm(), 1e-12 * ref.norm() + 1e-300) << "point " << i << " floor " << floor;
+    }
+  }
 }

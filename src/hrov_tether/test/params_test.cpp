@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 using namespace hrov_tether;
 
@@ -13,6 +14,17 @@ TEST(Params, DefaultsFromTable51AndSection715) {
   EXPECT_NO_THROW(p.validate());
   EXPECT_EQ(p.length_m, 100.0);
   EXPECT_EQ(p.elements, 6);
+  // Graded lengths (ours): symmetric, summing to L, end elements the shortest, ratio as set.
+  const std::vector<double> l = p.elementLengths();
+  ASSERT_EQ(l.size(), 6u);
+  double sum = 0.0;
+  for (double x : l) sum += x;
+  EXPECT_NEAR(sum, p.length_m, 1e-9);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(l[i], l[5 - i], 1e-12);
+  EXPECT_NEAR(l[2] / l[0], p.element_grading, 1e-9);
+  TetherParams u;
+  u.element_grading = 1.0;
+  for (double x : u.elementLengths()) EXPECT_NEAR(x, 100.0 / 6, 1e-12);
   EXPECT_EQ(p.dt_s, 0.001);
   EXPECT_EQ(p.kinematic_viscosity_m2_s, 9.1e-7);
   EXPECT_NEAR(p.axialStiffness(), 2010.56, 0.01);
@@ -61,4 +73,9 @@ TEST(Params, RejectsNonsense) {
   p = TetherParams();
   p.added_mass_coefficient = -1;
   expectRejected(p, "added_mass_coefficient");
+  p = TetherParams();
+  p.element_grading = nan;
+  expectRejected(p, "element_grading");
+  p.element_grading = 0.9;
+  expectRejected(p, "element_grading");
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 using namespace hrov_tether;
 
@@ -157,4 +158,87 @@ TEST(Dynamics, StaticStartHasNoTransient) {
   }
   std::printf("static |F| %.4f N, max deviation over 5 s at rest %.2e N\n", f0.norm(), worst);
   EXPECT_LT(worst, 1e-3 * f0.norm());
+}
+
+TEST(Robustness, RelaxStartupWith24ElementsAndCurrent) {
+  // Used to give NaN: the relaxation dropped the Kelvin-Voigt damping together with the drag on
+  // the cable's own motion, and the highest axial mode of 24 equal elements (~550 rad/s) grows
+  // by e^11 per second under an undamped explicit RK2 at 1 ms. Now the internal damping stays
+  // (it vanishes at rest: same equilibrium) and the start-up matches the continuation solve.
+  TetherParams p;  // 0.2 m/s current
+  p.elements = 24;
+  p.element_grading = 1.0;
+  VehicleState v = at(68.0, 15.0);
+  StaticSolveOptions relax, cont;
+  relax.relax_current = true;
+  cont.relax_current = false;
+  TetherCable a(p), b(p);
+  const StaticSolveReport ra = a.initialize(Eigen::Vector3d::Zero(), v, relax);
+  b.initialize(Eigen::Vector3d::Zero(), v, cont);
+  std::printf("24 elements: relax %.1f s pseudo-time, |F| %.4f N (continuation %.4f N)%s%s\n", ra.relaxation_time_s,
+              a.vehicleForceNed().norm(), b.vehicleForceNed().norm(), ra.notes.empty() ? "" : ", notes: ",
+              ra.notes.c_str());
+  EXPECT_TRUE(ra.converged);
+  EXPECT_TRUE(ra.notes.empty()) << ra.notes;  // no fallback was needed
+  ASSERT_TRUE(a.isFinite());
+  EXPECT_LT((a.vehicleForceNed() - b.vehicleForceNed()).norm(), 1e-3 * b.vehicleForceNed().norm());
+  for (int k = 0; k < 50; ++k) a.step(v, 0.02);  // and it stays at rest
+  EXPECT_TRUE(a.isFinite());
+}
+
+TEST(Robustness, UnstableStepIsRefusedUpFront) {
+  // 24 elements without internal damping, or graded down to 1.5 m end elements: the explicit
+  // step would blow up; the constructor says so instead of producing NaN later.
+  TetherParams p;
+  p.elements = 24;
+  p.element_grading = 1.0;
+  p.axial_damping_s = 0.0;
+  try {
+    TetherCable c(p);
+    FAIL() << "accepted an unstable step";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("stability limit"), std::string::npos) << e.what();
+  }
+  p.axial_damping_s = 2e-4;
+  p.element_grading = 6.0;
+  EXPECT_THROW(TetherCable c(p), ParameterError);
+  p.dt_s = 2.5e-4;  // a smaller step makes it valid
+  TetherCable ok(p);
+  EXPECT_LT(ok.stepGrowthRate(), 1.0);
+  // The defaults (thesis 6 elements, graded) are far inside the limit.
+  TetherCable d{TetherParams()};
+  EXPECT_LT(d.stepGrowthRate(), 1e-6);
+  EXPECT_GT(d.highestFrequency(), 100.0);
+}
+
+TEST(Robustness, NonFiniteStateIsReportedAndTheLastGoodStateKept) {
+  TetherParams p;
+  p.inflow_m_s.setZero();
+  TetherCable c(p);
+  const VehicleState v = at(80.0, 20.0);
+  c.initialize(Eigen::Vector3d::Zero(), v);
+  c.step(v, 0.02);
+  const Eigen::VectorXd e_good = c.coordinates();
+  const Eigen::Vector3d f_good = c.vehicleForceNed();
+  const double t_good = c.time();
+  // A velocity state whose kinetic terms overflow: the next sub-step is NaN.
+  Eigen::VectorXd vel = Eigen::VectorXd::Zero(c.numCoordinates());
+  vel(6 * 3 + 1) = 1e200;
+  c.setState(e_good, vel);
+  const Eigen::VectorXd v_bad = c.velocities();
+  try {
+    c.step(v, 0.02);
+    FAIL() << "no error on a non-finite state";
+  } catch (const NonFiniteStateError& e) {
+    std::printf("message: %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos);
+  }
+  EXPECT_EQ(c.time(), t_good);
+  EXPECT_EQ(c.coordinates(), e_good);  // the state before the failed step
+  EXPECT_EQ(c.velocities(), v_bad);
+  // Back to a sane velocity: it goes on.
+  c.setState(e_good, Eigen::VectorXd::Zero(c.numCoordinates()));
+  c.step(v, 0.02);
+  EXPECT_TRUE(c.isFinite());
+  EXPECT_LT((c.vehicleForceNed() - f_good).norm(), 0.05 * f_good.norm());
 }

@@ -21,10 +21,12 @@ struct Outcome {
 
 // Ship at the origin, attachment point at (0, h, v) (east h, depth v), cable in the y-z plane,
 // vehicle yaw 90 deg (slope [0 1 0], (5.22)), no current.
-Outcome solve(double h, double v, int elements, const Eigen::Vector3d& ship_slope = Eigen::Vector3d(0, 1, 0)) {
+Outcome solve(double h, double v, int elements, const Eigen::Vector3d& ship_slope = Eigen::Vector3d(0, 1, 0),
+              double grading = TetherParams().element_grading) {
   TetherParams p;
   p.inflow_m_s.setZero();
   p.elements = elements;
+  p.element_grading = grading;
   p.ship_slope = ship_slope.normalized();
   TetherCable cable(p);
   VehicleState veh;
@@ -53,7 +55,7 @@ double relErr(double a, double b) { return std::abs(a / b - 1.0); }
 
 }  // namespace
 
-TEST(StaticTension, SlackCatenaryWithinThreePercent) {
+TEST(StaticTension, SlackCatenaryWithinOneAndAHalfPercent) {
   double h, v;
   Eigen::Vector3d slope;
   vertexCase(30.0, &h, &v, &slope);  // chord 94 m of 100 m, deep sag
@@ -61,15 +63,15 @@ TEST(StaticTension, SlackCatenaryWithinThreePercent) {
   const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
   std::printf("[slack a=30] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
               -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
-  EXPECT_LT(eH, 0.03);
-  EXPECT_LT(eV, 0.03);
+  EXPECT_LT(eH, 0.015);  // measured 0.33 % (slack) / 0.43 % (near-taut) with the default grading
+  EXPECT_LT(eV, 0.015);
   // Force at the vehicle end, relative to the tension there.
   const double T = std::hypot(o.ref.H, o.ref.V_end);
-  EXPECT_LT(std::abs(o.f_vehicle.z() + o.ref.V_end) / T, 0.03);
+  EXPECT_LT(std::abs(o.f_vehicle.z() + o.ref.V_end) / T, 0.015);
   EXPECT_NEAR(o.lowest_z, o.ref.lowest_z, 0.5);
 }
 
-TEST(StaticTension, NearTautCatenaryWithinThreePercent) {
+TEST(StaticTension, NearTautCatenaryWithinOneAndAHalfPercent) {
   double h, v;
   Eigen::Vector3d slope;
   vertexCase(200.0, &h, &v, &slope);  // chord 99.1 m of 100 m, H ~ 6 N, stretch 0.3 %
@@ -77,8 +79,8 @@ TEST(StaticTension, NearTautCatenaryWithinThreePercent) {
   const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
   std::printf("[near-taut a=200] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
               -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
-  EXPECT_LT(eH, 0.03);
-  EXPECT_LT(eV, 0.03);
+  EXPECT_LT(eH, 0.015);  // measured 0.33 % (slack) / 0.43 % (near-taut) with the default grading
+  EXPECT_LT(eV, 0.015);
   // The elasticity matters here: the inextensible catenary's H is far off.
   ElasticCatenary stiff(100.0, TetherParams().submergedWeightPerLength(), 1e12, StrainLaw::kLinear);
   EXPECT_GT(relErr(stiff.solve(h, v).H, o.ref.H), 0.05);
@@ -94,22 +96,41 @@ TEST(StaticTension, ForceBalanceAndSymmetry) {
 
 TEST(StaticTension, ConvergenceWithThesisBoundaryConditions) {
   // (5.22) clamps both ends horizontally (ship [0 1 0], vehicle heading), which the catenary
-  // does not have; the bending boundary layer (sqrt(EI/T) ~ 0.6 m) is not resolved by 16.7 m
-  // elements, so 6 elements give more sag than the flexible cable and the error decreases like 1/N.
+  // does not have; with equal elements the bending boundary layer (sqrt(EI/T) ~ 0.6 m) is not
+  // resolved by 16.7 m elements, so 6 elements give more sag than the flexible cable and the
+  // error decreases like 1/N.
   const double cases[2][2] = {{90.0, 10.0}, {99.0, 5.0}};
   for (const auto& c : cases) {
     double err[3];
     const int ns[3] = {6, 12, 24};
     for (int k = 0; k < 3; ++k) {
-      const Outcome o = solve(c[0], c[1], ns[k]);
+      const Outcome o = solve(c[0], c[1], ns[k], Eigen::Vector3d(0, 1, 0), 1.0);
       err[k] = relErr(o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end));
-      std::printf("[thesis BC h=%.0f v=%.0f] %2d elements: |F| %.4f N, catenary %.4f N, error %.2f %%\n", c[0], c[1],
-                  ns[k], o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end), 100 * err[k]);
+      std::printf("[thesis BC h=%.0f v=%.0f] %2d equal elements: |F| %.4f N, catenary %.4f N, error %.2f %%\n",
+                  c[0], c[1], ns[k], o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end), 100 * err[k]);
     }
     EXPECT_LT(err[1], err[0]);
     EXPECT_LT(err[2], err[1]);
     EXPECT_LT(err[0], 0.20);
     EXPECT_LT(err[2], 0.05);
+  }
+}
+
+TEST(StaticTension, GradedElementsResolveTheClamps) {
+  // The default discretisation (6 elements graded 6:1, 5.3 m at the ends; TetherParams::
+  // element_grading) against the same cases: the clamp error of the equal elements is cut by
+  // more than half, and refining the graded mesh (12 elements, same grading) converges further.
+  const double cases[2][2] = {{90.0, 10.0}, {99.0, 5.0}};
+  for (const auto& c : cases) {
+    const double ref = std::hypot(solve(c[0], c[1], 6).ref.H, solve(c[0], c[1], 6).ref.V_end);
+    const double e_uniform = relErr(solve(c[0], c[1], 6, Eigen::Vector3d(0, 1, 0), 1.0).f_vehicle.norm(), ref);
+    const double e6 = relErr(solve(c[0], c[1], 6).f_vehicle.norm(), ref);
+    const double e12 = relErr(solve(c[0], c[1], 12).f_vehicle.norm(), ref);
+    std::printf("[thesis BC h=%.0f v=%.0f] error: 6 equal %.2f %%, 6 graded %.2f %%, 12 graded %.2f %%\n", c[0],
+                c[1], 100 * e_uniform, 100 * e6, 100 * e12);
+    EXPECT_LT(e6, 0.5 * e_uniform);
+    EXPECT_LT(e6, 0.06);
+    EXPECT_LT(e12, e6);
   }
 }
 
@@ -125,8 +146,8 @@ TEST(StaticTension, DisconnectGivesExactlyZeroForce) {
   cable.disconnect();
   EXPECT_FALSE(cable.connected());
   EXPECT_EQ(cable.vehicleForceNed(), Eigen::Vector3d::Zero());
-  for (int i = 0; i < 50; ++i) {
-    veh.position_ned.y() += 0.01;
+  for (int i = 0; i < 250; ++i) {  // 5 s
+    veh.position_ned.y() += 0.002;
     cable.step(veh, 0.02);
     EXPECT_EQ(cable.vehicleForceNed(), Eigen::Vector3d::Zero());
     EXPECT_EQ(cable.vehicleWrenchBody(), Vector6d::Zero());

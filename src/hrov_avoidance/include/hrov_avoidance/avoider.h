@@ -32,6 +32,42 @@
 //         bow (or crosses it); then method none.
 //      f. otherwise: method none.
 // Surge reference: avoidance_surge_m_s while active, 0 in an emergency.
+//
+// Emergency corridor (our reading of 6.3.4, params emergency_corridor /
+// emergency_corridor_half_width_m). The thesis invokes the emergency "when an obstacle is
+// detected within a 10-meter range, as this distance is considered a critical danger zone",
+// arising "when dynamic obstacles emerge in the vehicle's forward path or when the vehicle tries
+// to navigate through narrow passages". Read literally (any obstacle within 10 m at any bearing)
+// a 15 m gap between two hulls, which puts the vehicle 7.5 m from each, always stops it, although
+// the avoidance is steering clear of both. We read the danger zone as a threat to the vehicle:
+// an obstacle within emergency_range_m counts for the emergency (step 2b)
+//   - always unless the reactive method (or the emergency) acted within the last
+//     emergency_reactive_memory_s (30 s): the obstacle emerged inside the danger zone and
+//     nothing has been steering clear of it (the thesis's dynamic ship, Fig. 7.24, which appears
+//     at 9.4 m at the edge of the field of view in dynamic_obstacle_emergency);
+//   - while the reactive method (< 20 m) is steering clear (it acted within that memory), only
+//     when it reaches into the corridor ahead: its lateral extent d * sin(bearing) over its
+//     bearing interval (clamped to +-90 deg) overlaps [-w, w], w =
+//     emergency_corridor_half_width_m. An obstacle abeam within 10 m is then left to the
+//     reactive method. The memory spans the gradual manoeuvre after a near obstacle (hold <=
+//     20 s, then the first 10 deg of the turn back, when the hull just passed shows again at the
+//     edge of the field of view: measured in campaign world 0, seed 1, 0.5 s after the reactive
+//     method acted); a mode or avoidance-flag change clears it.
+// As with the literal reading only what the sonar sees counts; the corridor
+// lies inside the 60 deg field of view from w / tan(30 deg) = 4.3 m ahead on (w = 2.5 m). A
+// passage narrower than about 2 w (an obstacle reaching into the corridor within 10 m) still
+// fires, as does any obstacle moving into the path within 10 m. The re-arm rule uses the same
+// distance. The ROV-mode proximity alert and the method selection (steps 2c-2d) keep the
+// closest obstacle at any bearing.
+//
+// Turn latch (our addition, param near_turn_latch, applied after the decision): (6.19) takes the
+// sign of the reactive turn from the side of the closest obstacle's centroid, (6.17)/(6.20) from
+// the side of the target; with a wide hull or the target dead ahead both flip from ping to ping
+// and disagree, and the vehicle weaves without turning away (measured in avoid_waypoint:
+// straight into the 10 m emergency). The latch keeps the first non-zero turn direction of the
+// reactive / unbounded methods while the encounter lasts (while BK / reactive / unbounded run;
+// any other method, an inactive output or a heading hold releases it); the magnitude stays the
+// thesis's law. BK's own section choice (6.15) is never changed.
 #ifndef HROV_AVOIDANCE_AVOIDER_H
 #define HROV_AVOIDANCE_AVOIDER_H
 
@@ -55,7 +91,19 @@ struct Obstacle {
   // Optional explicit set of covered sections (1-based); when non-empty it overrides
   // extent_rad for Table 6.1.
   std::vector<int> sections;
+  // Optional bearing interval of the detection (e.g. its bounding box), FRD, min <= max; NaN:
+  // bearing_rad -+ extent_rad / 2. Used by the emergency corridor test only.
+  double bearing_min_rad = std::numeric_limits<double>::quiet_NaN();
+  double bearing_max_rad = std::numeric_limits<double>::quiet_NaN();
 };
+
+// Emergency corridor test (our reading of 6.3.4, see above; used while the reactive method is
+// steering clear): does the obstacle's lateral
+// extent ahead, distance * sin(bearing) over its bearing interval clamped to [-90, 90] deg,
+// overlap [-half_width_m, half_width_m]? An obstacle
+// entirely behind the beam does not. Throws std::invalid_argument for a negative or
+// non-finite half width.
+bool inEmergencyCorridor(const Obstacle& o, double half_width_m);
 
 struct Target {
   double bearing_rad = 0.0;  // bearing of the target (waypoint / virtual target) from the bow
@@ -87,6 +135,12 @@ struct AvoidanceOutput {
   bool emergency_request = false;  // the emergency fired on this update: stop and ask
   bool emergency_pending = false;  // waiting for the operator's answer
   bool proximity_alert = false;    // the proximity alert fired on this update
+  // Distance of the closest obstacle that counts for the emergency (those in the corridor while
+  // the reactive method is steering clear, any otherwise or with emergency_corridor false);
+  // +inf if none.
+  double emergency_distance_m = std::numeric_limits<double>::infinity();
+  int turn_direction = 0;          // turn latch: latched direction (+1 starboard, -1 port, 0 none)
+  bool turn_corrected = false;     // turn latch: the law's sign was overridden on this update
 };
 
 // "Is there an occupied cell within range_m in the bearing sector [bearing_min, bearing_max]
@@ -126,6 +180,8 @@ class Avoider {
   bool proximityArmed() const { return proximity_latch_.armed(); }
 
   void setOccupancyQuery(OccupancyQuery query) { occupancy_ = std::move(query); }
+  // Turn latch state (+1 starboard, -1 port, 0 released).
+  int latchedTurnDirection() const { return turn_dir_; }
 
   // Forget all state (encounter, gradual manoeuvre, latches, clock).
   void reset();
@@ -148,6 +204,9 @@ class Avoider {
     int last_dir = 0;
   };
 
+  AvoidanceOutput decide(const std::vector<Obstacle>& obstacles, const Target& target,
+                         double nav_yaw_rad, double time_s);
+  void applyTurnLatch(AvoidanceOutput& out);
   void clearManoeuvre();
   std::vector<bool> blockedSections(const std::vector<Obstacle>& obstacles) const;
   void runBk(const std::vector<bool>& blocked, double target_bearing, bool target_in_fov,
@@ -166,6 +225,9 @@ class Avoider {
   double last_time_s_ = 0.0;
   Encounter encounter_;
   Gradual gradual_;
+  int turn_dir_ = 0;  // turn latch
+  bool have_reactive_ = false;   // emergency corridor: the reactive method (or the emergency)
+  double last_reactive_s_ = 0.0; //   acted, last at this time
 };
 
 }  // namespace hrov_avoidance

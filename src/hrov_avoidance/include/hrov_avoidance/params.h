@@ -54,6 +54,23 @@ struct AvoidanceParams {
   double veto_range_m = 20.0;
   double veto_sector_margin_deg = 10.0;
   double veto_sector_max_deg = 120.0;
+  // Near-zone turn latch (our addition; avoider.h, "Turn latch"): keep the first turn direction
+  // of the reactive / unbounded methods for the rest of the encounter, so that the signs of
+  // (6.19) and (6.17)/(6.20), which flip from ping to ping with a wide hull ahead, do not make
+  // the vehicle weave. The magnitudes stay the thesis's laws.
+  bool near_turn_latch = true;
+  // Obstacle emergency (6.3.4) restricted to obstacles that threaten the vehicle (our reading;
+  // avoider.h, "Emergency corridor"): within emergency_range_m, and, while the reactive method
+  // is steering clear (it acted within the last emergency_reactive_memory_s), overlapping the
+  // corridor ahead of half-width emergency_corridor_half_width_m (vehicle half-width 0.29 m +
+  // 10 deg of heading error at 10 m (1.74 m) + 0.5 m of sonar/navigation error = 2.5 m). The
+  // memory covers the gradual manoeuvre's hold after a near obstacle (at most 20 s: 1 s/m at the
+  // 20 m reactive range) and the first 10 deg of its 1 deg/s turn back (10 s), when a hull just
+  // passed shows again at the edge of the field of view. false: any obstacle within
+  // emergency_range_m, at any bearing (the thesis's sentence read literally).
+  bool emergency_corridor = true;
+  double emergency_corridor_half_width_m = 2.5;
+  double emergency_reactive_memory_s = 30.0;
   // Re-arm rules (see rearm_latch.h).
   RearmRule emergency_rearm{2.0, 5.0, false, 0.0};
   RearmRule proximity_rearm{2.0, 5.0, false, 10.0};

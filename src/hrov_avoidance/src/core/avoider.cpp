@@ -29,6 +29,23 @@ const char* methodName(Method m) {
   return "unknown";
 }
 
+bool inEmergencyCorridor(const Obstacle& o, double w) {
+  if (!std::isfinite(w) || w < 0.0) {
+    std::ostringstream os;
+    os << "inEmergencyCorridor: half width must be finite and >= 0, got " << w;
+    throw std::invalid_argument(os.str());
+  }
+  const bool bounds = std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad);
+  double lo = bounds ? o.bearing_min_rad : o.bearing_rad - 0.5 * o.extent_rad;
+  double hi = bounds ? o.bearing_max_rad : o.bearing_rad + 0.5 * o.extent_rad;
+  if (hi < -0.5 * M_PI || lo > 0.5 * M_PI) return false;  // entirely behind the beam
+  lo = std::max(lo, -0.5 * M_PI);
+  hi = std::min(hi, 0.5 * M_PI);
+  // Lateral offsets of the interval at the obstacle's range (sin is monotonic on +-90 deg).
+  const double y_lo = o.distance_m * std::sin(lo), y_hi = o.distance_m * std::sin(hi);
+  return y_hi >= -w && y_lo <= w;
+}
+
 Avoider::Avoider(const AvoidanceParams& params)
     : params_(validated(params)),
       geometry_(params_.fov_deg * kDeg, params_.sections),
@@ -38,6 +55,8 @@ Avoider::Avoider(const AvoidanceParams& params)
 void Avoider::clearManoeuvre() {
   encounter_ = Encounter();
   gradual_ = Gradual();
+  turn_dir_ = 0;
+  have_reactive_ = false;  // the emergency counts every obstacle within range again
 }
 
 void Avoider::reset() {
@@ -152,6 +171,34 @@ void Avoider::runGradual(double tb, double t, AvoidanceOutput& out) {
 
 AvoidanceOutput Avoider::update(const std::vector<Obstacle>& obstacles, const Target& target,
                                 double nav_yaw_rad, double t) {
+  AvoidanceOutput out = decide(obstacles, target, nav_yaw_rad, t);
+  applyTurnLatch(out);
+  return out;
+}
+
+void Avoider::applyTurnLatch(AvoidanceOutput& out) {
+  // Turn latch (header comment): post-processes the decision of this update.
+  if (!params_.near_turn_latch || !out.active || out.has_yaw_ref) {
+    turn_dir_ = 0;
+    return;
+  }
+  const bool near = out.method == Method::kReactive || out.method == Method::kUnbounded;
+  const bool encounter = near || out.method == Method::kBkFuzzy;
+  if (!encounter) {
+    turn_dir_ = 0;
+    return;
+  }
+  if (near && out.yaw_rate_ref_rad_s != 0.0) {
+    const int d = out.yaw_rate_ref_rad_s > 0.0 ? 1 : -1;
+    if (turn_dir_ == 0) turn_dir_ = d;
+    out.turn_corrected = d != turn_dir_;
+    out.yaw_rate_ref_rad_s = turn_dir_ * std::fabs(out.yaw_rate_ref_rad_s);
+  }
+  out.turn_direction = turn_dir_;
+}
+
+AvoidanceOutput Avoider::decide(const std::vector<Obstacle>& obstacles, const Target& target,
+                                double nav_yaw_rad, double t) {
   // ---- input validation ----
   if (!std::isfinite(t)) throw std::invalid_argument("Avoider::update: time is not finite");
   if (have_time_ && t < last_time_s_) {
@@ -178,6 +225,11 @@ AvoidanceOutput Avoider::update(const std::vector<Obstacle>& obstacles, const Ta
       throw std::invalid_argument(where.str() + "distance must be finite and >= 0");
     if (!std::isfinite(o.extent_rad) || o.extent_rad < 0.0 || o.extent_rad > 2.0 * M_PI)
       throw std::invalid_argument(where.str() + "extent must be within [0, 2*pi]");
+    const bool has_min = !std::isnan(o.bearing_min_rad), has_max = !std::isnan(o.bearing_max_rad);
+    if (has_min != has_max || (has_min && !(std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) &&
+                                            o.bearing_min_rad <= o.bearing_max_rad)))
+      throw std::invalid_argument(where.str() +
+                                  "bearing_min_rad/bearing_max_rad must both be NaN or finite with min <= max");
     for (int s : o.sections)
       if (s < 1 || s > geometry_.count()) {
         std::ostringstream os;
@@ -189,17 +241,28 @@ AvoidanceOutput Avoider::update(const std::vector<Obstacle>& obstacles, const Ta
       ci = i;
     }
   }
+  // Obstacles that count for the emergency (6.3.4, our corridor reading; header comment): only
+  // those in the corridor ahead while the reactive method is steering clear (it acted within
+  // the memory), all of them otherwise (an obstacle emerging inside the danger zone).
+  const bool corridor_only = params_.emergency_corridor && have_reactive_ &&
+                             t - last_reactive_s_ <= params_.emergency_reactive_memory_s;
+  double threat = std::numeric_limits<double>::infinity();
+  for (const Obstacle& o : obstacles)
+    if (o.distance_m < threat &&
+        (!corridor_only || inEmergencyCorridor(o, params_.emergency_corridor_half_width_m)))
+      threat = o.distance_m;
   have_time_ = true;
   last_time_s_ = t;
 
   AvoidanceOutput out;
   out.closest_distance_m = closest;
+  out.emergency_distance_m = threat;
   const bool any = !obstacles.empty();
   const bool auto_active = enabled_ && autonomous_;
 
   // Latches (bookkeeping on every update; firing only where the mode allows it).
   const bool emergency_fired =
-      emergency_latch_.update(closest, any, t, auto_active && !emergency_pending_);
+      emergency_latch_.update(threat, any, t, auto_active && !emergency_pending_);
   out.proximity_alert = proximity_latch_.update(closest, any, t, !auto_active);  // section 3.2
 
   if (!auto_active) return out;  // Fig. 6.7: avoidance only when on and autonomous
@@ -207,7 +270,7 @@ AvoidanceOutput Avoider::update(const std::vector<Obstacle>& obstacles, const Ta
   const double tb = wrapPi(target.bearing_rad);
   const bool target_in_fov = target.in_fov < 0 ? geometry_.inFov(tb) : target.in_fov == 1;
 
-  if (emergency_fired) {  // Section 6.3.4: obstacle within 10 m -> stop and ask
+  if (emergency_fired) {  // Section 6.3.4: obstacle within 10 m (in the corridor) -> stop and ask
     emergency_pending_ = true;
     out.emergency_request = true;
   }
@@ -220,6 +283,8 @@ AvoidanceOutput Avoider::update(const std::vector<Obstacle>& obstacles, const Ta
     encounter_.active = true;
     encounter_.near = true;
     if (any) encounter_.last_distance_m = closest;
+    have_reactive_ = true;  // the emergency acted: the operator knows this obstacle
+    last_reactive_s_ = t;
     gradual_ = Gradual();
     return out;
   }
@@ -237,6 +302,8 @@ AvoidanceOutput Avoider::update(const std::vector<Obstacle>& obstacles, const Ta
     out.unbounded = all_blocked;
     if (closest <= params_.reactive_range_m) {  // Section 6.3.2
       encounter_.near = true;
+      have_reactive_ = true;
+      last_reactive_s_ = t;
       out.reactive_zone = true;
       if (all_blocked) {
         out.method = Method::kUnbounded;

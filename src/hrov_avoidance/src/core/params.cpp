@@ -65,6 +65,8 @@ void AvoidanceParams::validate() const {
   positive("veto_sector_max_deg", veto_sector_max_deg);
   if (veto_sector_max_deg > 180.0)
     fail("veto_sector_max_deg", veto_sector_max_deg, "must be <= 180");
+  nonNegative("emergency_corridor_half_width_m", emergency_corridor_half_width_m);
+  nonNegative("emergency_reactive_memory_s", emergency_reactive_memory_s);
   emergency_rearm.validate("avoidance parameter emergency_rearm");
   proximity_rearm.validate("avoidance parameter proximity_rearm");
 }
@@ -135,6 +137,8 @@ AvoidanceParams fromNode(YAML::Node root) {
       {"veto_range_m", &p.veto_range_m},
       {"veto_sector_margin_deg", &p.veto_sector_margin_deg},
       {"veto_sector_max_deg", &p.veto_sector_max_deg},
+      {"emergency_corridor_half_width_m", &p.emergency_corridor_half_width_m},
+      {"emergency_reactive_memory_s", &p.emergency_reactive_memory_s},
   };
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
@@ -158,6 +162,10 @@ AvoidanceParams fromNode(YAML::Node root) {
       for (const auto& e : kv.second) p.bk_yaw_rate_deg_s.push_back(asDouble(e, k + "[]"));
     } else if (k == "outside_fov_direct") {
       p.outside_fov_direct = asBool(kv.second, k);
+    } else if (k == "near_turn_latch") {
+      p.near_turn_latch = asBool(kv.second, k);
+    } else if (k == "emergency_corridor") {
+      p.emergency_corridor = asBool(kv.second, k);
     } else if (k == "emergency_rearm") {
       readRule(kv.second, k, p.emergency_rearm);
     } else if (k == "proximity_rearm") {

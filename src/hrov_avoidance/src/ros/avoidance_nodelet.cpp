@@ -93,7 +93,9 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     pnh.param("require_task", require_task_, true);
     pnh.param("use_occupancy_veto", use_veto_, true);
     pnh.param("max_obstacle_range_m", max_obstacle_range_, 45.0);
-    pnh.param("near_turn_latch", near_turn_latch_, true);
+    if (pnh.hasParam("near_turn_latch"))
+      NODELET_WARN("avoidance: ROS parameter near_turn_latch is ignored; it is the method parameter near_turn_latch "
+                   "of %s now", cfg_file.c_str());
     try {
       params_ = paramsFromYamlFile(cfg_file);
       avoider_ = std::make_unique<Avoider>(params_);
@@ -217,16 +219,12 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       sendAckNow(c->header.stamp);
       return;
     }
-    if (near_turn_latch_ && out.active && !out.has_yaw_ref)
-      out.yaw_rate_ref_rad_s = turn_latch_.apply(out.method, out.yaw_rate_ref_rad_s);
-    else
-      turn_latch_.reset();
     bool alerted = false;
     if (out.emergency_request) {
       emergency_time_ = t;
       emergency_alert_id_ = 0;
       ++emergencies_;
-      alerted = raise(hrov_msgs::Alert::TYPE_OBSTACLE_EMERGENCY, true, out.closest_distance_m,
+      alerted = raise(hrov_msgs::Alert::TYPE_OBSTACLE_EMERGENCY, true, out.emergency_distance_m,
                       "obstacle emergency: obstacle %.1f m ahead during autonomous avoidance");
     }
     if (out.proximity_alert)
@@ -324,8 +322,6 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   std::string participant_;
   double control_period_ = 0.05, obstacle_timeout_ = 1.5, veto_half_height_ = 3.0, veto_min_range_ = 1.0;
   double max_obstacle_range_ = 45.0;
-  bool near_turn_latch_ = true;
-  ros_conv::TurnLatch turn_latch_;
   double alert_ack_timeout_ = 0.5, emergency_confirm_timeout_ = 2.0;
   std::deque<hrov_msgs::SonarObstacles::ConstPtr> obstacle_queue_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> cloud_queue_;

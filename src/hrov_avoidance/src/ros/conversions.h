@@ -1,7 +1,7 @@
 // ROS-side helpers of the avoidance nodelet (header-only, tested by test/ros_conversions_test.cpp):
 // sonar obstacles (hrov_msgs/SonarObstacles, NED positions of the ping) re-expressed relative
 // to the vehicle's current pose, the bearing of the target, and the occupancy-veto query over
-// the OctoMap's occupied voxels.
+// the OctoMap's occupied voxels. (The near-zone turn latch is in the core: Avoider.)
 #ifndef HROV_AVOIDANCE_ROS_CONVERSIONS_H
 #define HROV_AVOIDANCE_ROS_CONVERSIONS_H
 
@@ -32,7 +32,9 @@ inline void relative(const Pose2& p, double north, double east, double* bearing,
 /// The obstacles of the last ping relative to the current pose. An obstacle with a world
 /// position (eq. 6.4) gets its bearing and distance recomputed from the pose (the vehicle
 /// moved and turned since the ping); its angular width is the ping's bounding-box width scaled
-/// by d_ping / d_now (small angles). Without a world position the ping's values are used.
+/// by d_ping / d_now (small angles), and so are the bounding box's edges about the centroid
+/// (bearing_min/max_rad, for the emergency corridor). Without a world position the ping's values
+/// are used.
 inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& msg, const Pose2& pose) {
   std::vector<Obstacle> out;
   out.reserve(msg.obstacles.size());
@@ -43,10 +45,20 @@ inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& 
       relative(pose, o.north, o.east, &a.bearing_rad, &a.distance_m);
       const double scale = a.distance_m > 1e-3 ? o.distance_m / a.distance_m : 1.0;
       a.extent_rad = std::min(width * scale, 2.0 * M_PI);
+      // The bounding box about the re-expressed centroid, scaled alike (emergency corridor).
+      if (std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) && o.bearing_min_rad <= o.bearing_max_rad &&
+          std::isfinite(o.bearing_rad) && a.extent_rad < 2.0 * M_PI) {
+        a.bearing_min_rad = a.bearing_rad + (o.bearing_min_rad - o.bearing_rad) * scale;
+        a.bearing_max_rad = a.bearing_rad + (o.bearing_max_rad - o.bearing_rad) * scale;
+      }
     } else {
       a.bearing_rad = o.bearing_rad;
       a.distance_m = o.distance_m;
       a.extent_rad = width;
+      if (std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) && o.bearing_min_rad <= o.bearing_max_rad) {
+        a.bearing_min_rad = o.bearing_min_rad;
+        a.bearing_max_rad = o.bearing_max_rad;
+      }
     }
     if (!std::isfinite(a.bearing_rad) || !std::isfinite(a.distance_m) || !std::isfinite(a.extent_rad)) continue;
     out.push_back(a);
@@ -69,36 +81,6 @@ inline bool sectorOccupied(const std::vector<Eigen::Vector3d>& voxels_ned, const
   }
   return false;
 }
-
-/// Near-zone turn latch (optional, AvoidanceNodelet param near_turn_latch). (6.19) takes the
-/// sign of the reactive turn from the side of the closest obstacle's centroid, (6.17)/(6.20)
-/// from the side of the target; with a wide hull or the target dead ahead both flip from ping
-/// to ping and disagree with each other, and the vehicle weaves without turning away
-/// (measured in avoid_waypoint: straight into the 10 m emergency). The latch keeps the first
-/// turn direction of the reactive / unbounded methods for the rest of the encounter (while
-/// any avoidance method other than gradual / emergency / none runs); the magnitude stays the
-/// thesis's law. It post-processes the Avoider's output and leaves its state untouched.
-class TurnLatch {
- public:
-  /// Returns the (possibly sign-corrected) yaw-rate reference for this tick.
-  double apply(Method m, double yaw_rate) {
-    const bool near = m == Method::kReactive || m == Method::kUnbounded;
-    const bool encounter = near || m == Method::kBkFuzzy;
-    if (!encounter) {
-      dir_ = 0;
-      return yaw_rate;
-    }
-    if (!near || yaw_rate == 0.0) return yaw_rate;
-    const int d = yaw_rate > 0 ? 1 : -1;
-    if (dir_ == 0) dir_ = d;
-    return dir_ * std::fabs(yaw_rate);
-  }
-  int direction() const { return dir_; }
-  void reset() { dir_ = 0; }
-
- private:
-  int dir_ = 0;
-};
 
 }  // namespace ros_conv
 }  // namespace hrov_avoidance

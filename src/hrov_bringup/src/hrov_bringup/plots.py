@@ -26,6 +26,67 @@ def _shade_modes(ax, run, t_end):
         ax.axvspan(t0, t1, color=MODE_COLOURS.get(name, '#999999'), alpha=0.08, lw=0)
 
 
+def _obstacle_edges(ob):
+    """Wireframe polylines [(N, 3) arrays of north, east, depth] of one world obstacle
+    (hrov_sim/worlds/README.md): enough to see the ice and the hulls in a 3D figure."""
+    typ = ob.get('type')
+    lines = []
+    if typ == 'prism':
+        pts = np.array(ob.get('points', []), float)
+        if len(pts) < 3:
+            return lines
+        loop = np.vstack([pts, pts[:1]])
+        for d in (ob.get('top_depth', 0.0), ob.get('bottom_depth', 0.0)):
+            lines.append(np.column_stack([loop, np.full(len(loop), d)]))
+        step = max(1, len(pts) // 12)
+        for p in pts[::step]:
+            lines.append(np.array([[p[0], p[1], ob.get('top_depth', 0.0)], [p[0], p[1], ob.get('bottom_depth', 0.0)]]))
+    elif typ == 'box':
+        c = np.array(ob.get('center', [0, 0, 0]), float)
+        sx, sy, sz = (np.array(ob.get('size', [1, 1, 1]), float) / 2.0)
+        yaw = math.radians(ob.get('yaw_deg', 0.0))
+        R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
+        corners = np.array([[sx, sy], [-sx, sy], [-sx, -sy], [sx, -sy], [sx, sy]]) @ R.T + c[:2]
+        for dz in (-sz, sz):
+            lines.append(np.column_stack([corners, np.full(5, c[2] + dz)]))
+        for q in corners[:4]:
+            lines.append(np.array([[q[0], q[1], c[2] - sz], [q[0], q[1], c[2] + sz]]))
+    elif typ in ('sphere', 'cylinder'):
+        c = np.array(ob.get('center', [0, 0, 0]), float)
+        r = float(ob.get('radius', 1.0))
+        a = np.linspace(0, 2 * math.pi, 25)
+        if typ == 'sphere':
+            for k in (-0.6, 0.0, 0.6):
+                rr = r * math.sqrt(1 - k * k)
+                lines.append(np.column_stack([c[0] + rr * np.cos(a), c[1] + rr * np.sin(a), np.full(25, c[2] + k * r)]))
+            for phi in (0.0, math.pi / 2):
+                lines.append(np.column_stack([c[0] + r * np.cos(a) * math.cos(phi), c[1] + r * np.cos(a) * math.sin(phi),
+                                              c[2] + r * np.sin(a)]))
+        else:
+            h = float(ob.get('height', 1.0)) / 2.0
+            for dz in (-h, h):
+                lines.append(np.column_stack([c[0] + r * np.cos(a), c[1] + r * np.sin(a), np.full(25, c[2] + dz)]))
+    elif typ == 'mesh':
+        c = np.array(ob.get('position', [0, 0, 0]), float)
+        lines.append(c[None, :])
+    return lines
+
+
+def draw_obstacles_3d(ax, world, colour='#7f9fbf', label=True):
+    """Draws every obstacle of the world as a wireframe (east, north, -depth axes)."""
+    for ob in (world or {}).get('obstacles', []) or []:
+        col = ob.get('color')
+        col = tuple(min(1.0, max(0.0, float(v) * 0.75)) for v in col[:3]) if isinstance(col, list) and len(col) >= 3 else colour
+        for ln in _obstacle_edges(ob):
+            if len(ln) == 1:
+                ax.scatter([ln[0, 1]], [ln[0, 0]], [-ln[0, 2]], marker='o', color=col, s=60, alpha=0.7)
+            else:
+                ax.plot(ln[:, 1], ln[:, 0], -ln[:, 2], color=col, lw=0.6, alpha=0.8)
+        if label and ob.get('type') == 'prism':
+            pts = np.array(ob.get('points', [[0, 0]]), float)
+            ax.text(pts[:, 1].mean(), pts[:, 0].mean(), -ob.get('top_depth', 0.0), ' ' + ob.get('name', ''), fontsize=7)
+
+
 def trajectory_3d(run, world, path):
     """Fig. 7.6: 3D trajectory coloured by mode, with the mission path and the obstacles."""
     fig = plt.figure(figsize=(9, 7))
@@ -43,10 +104,7 @@ def trajectory_3d(run, world, path):
     for (t, name, typ, st, tn, te, td, *_r) in run.tasks:
         if typ == 1:
             ax.scatter([te], [tn], [-td], marker='x', color='k', s=30)
-    for ob in (world or {}).get('obstacles', []) or []:
-        c = ob.get('center', [0, 0, 0])
-        ax.scatter([c[1]], [c[0]], [-c[2]], marker='s', color='#7f7f7f', s=80, alpha=0.6)
-        ax.text(c[1], c[0], -c[2], ' ' + ob.get('name', ''), fontsize=7)
+    draw_obstacles_3d(ax, world)
     ax.scatter([run.ship[1]], [run.ship[0]], [0], marker='^', color='navy', s=60, label='support ship')
     ax.set_xlabel('east (m)')
     ax.set_ylabel('north (m)')

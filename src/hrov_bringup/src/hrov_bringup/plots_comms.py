@@ -151,13 +151,27 @@ def decode_image(kind, bits, data, workdir):
     return plt.imread(dst)
 
 
+def _pick_images(ims, count):
+    """Indices of up to count images spread over the run; with both kinds received, half of
+    each kind (sonar VQ and camera DEBT), so the figure shows both codecs."""
+    kinds = sorted({im[1] for im in ims})
+    if len(kinds) < 2:
+        return sorted(set(np.linspace(0, len(ims) - 1, min(count, len(ims))).round().astype(int)))
+    pick = []
+    for j, k in enumerate(kinds):
+        idx = [i for i, im in enumerate(ims) if im[1] == k]
+        n = count // len(kinds) + (1 if j < count % len(kinds) else 0)
+        pick += [idx[i] for i in sorted(set(np.linspace(0, len(idx) - 1, min(n, len(idx))).round().astype(int)))]
+    return sorted(pick)
+
+
 def link_images(run, d, path, count=4):
     ims = d.images
     fig = plt.figure(figsize=(4 * max(1, min(count, len(ims))), 4))
     if not ims:
         fig.text(0.5, 0.5, 'no image received over the acoustic link', ha='center')
     else:
-        pick = sorted(set(np.linspace(0, len(ims) - 1, min(count, len(ims))).round().astype(int)))
+        pick = _pick_images(ims, count)
         with tempfile.TemporaryDirectory() as wd:
             for j, i in enumerate(pick):
                 t, kind, bits, seq, ratio, roi, data = ims[i]

@@ -36,7 +36,7 @@ def _mark(ax, events):
         ax.axvline(t, color=col, ls=':', lw=1.0)
 
 
-def shapes_3d(run, td, path, n_shapes=10):
+def shapes_3d(run, td, path, n_shapes=10, world=None):
     fig = plt.figure(figsize=(10, 7.5))
     ax = fig.add_subplot(111, projection='3d')
     tr = run.truth
@@ -64,6 +64,8 @@ def shapes_3d(run, td, path, n_shapes=10):
     ax.set_xlabel('east (m)')
     ax.set_ylabel('north (m)')
     ax.set_zlabel('-depth (m)')
+    if world:
+        plots.draw_obstacles_3d(ax, world, label=False)
     ax.set_title('Vehicle path and tether cable shapes (ground truth)')
     ax.legend(loc='upper left', fontsize=6, ncol=2)
     fig.tight_layout()
@@ -147,7 +149,7 @@ def figures(run, world, out_dir):
         return []
     run._tether_figures_done = True
     made = []
-    for name, fn in (('tether_shapes_3d.png', lambda p: shapes_3d(run, td, p)),
+    for name, fn in (('tether_shapes_3d.png', lambda p: shapes_3d(run, td, p, world=world)),
                      ('tether_forces.png', lambda p: forces(run, td, p)),
                      ('tether_emergency.png', lambda p: emergency(run, td, p))):
         p = os.path.join(out_dir, name)

@@ -11,6 +11,8 @@ Keys:
   rtf              default real-time factor (0 = as fast as possible; default 0)
   launch_args      optional {name: value} passed to sim.launch as name:=value (e.g. tether: true)
   record_topics    optional list of extra topics recorded in the bag
+  snapshot_times   optional list of simulation times (s) for extra snapshots and console
+                   screenshots in the report (mode changes and alerts always get one)
   criteria         list of {name, kind, bound | expected, ...} (see metrics.py)
 """
 import math
@@ -19,12 +21,16 @@ import os
 import yaml
 
 KEYS = {'description', 'world', 'operator_script', 'initial', 'current', 'max_sim_time_s', 'max_wall_time_s',
-        'rtf', 'criteria', 'launch_args', 'record_topics'}
+        'rtf', 'criteria', 'launch_args', 'record_topics', 'snapshot_times'}
 # sim.launch arguments that run_scenario sets itself.
 RESERVED_ARGS = {'world', 'seed', 'rtf', 'initial_north', 'initial_east', 'initial_depth', 'initial_yaw_deg',
                  'initial_mode', 'script', 'result', 'logbook', 'bag', 'current_ned', 'current_sigma', 'record_topics',
                  'extra_record_topics'}
 MODES = ('AUV-UNT', 'ROV-UNT', 'AUV-T', 'ROV-T')
+
+
+def _finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 class ScenarioError(Exception):
@@ -94,6 +100,11 @@ def load(name_or_path):
         errs.append('record_topics must be a list of absolute topic names')
         rt = []
     doc['record_topics'] = rt
+    st = doc.get('snapshot_times', []) or []
+    if not isinstance(st, list) or any(not _finite(v) or v < 0 for v in st):
+        errs.append('snapshot_times must be a list of simulation times >= 0 (s)')
+        st = []
+    doc['snapshot_times'] = [float(v) for v in st]
     crit = doc.get('criteria', [])
     if not isinstance(crit, list):
         errs.append('criteria must be a list')

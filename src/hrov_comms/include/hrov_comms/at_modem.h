@@ -6,6 +6,10 @@
 //   client -> modem  AT*SEND,<len>,<addr>,<data>            burst data
 //                    AT*SENDIM,<len>,<addr>,ack,<data>      instant message (<= 64 bytes)
 //                    ATI0                                    identification (answers a text line)
+//                    AT@HRPOS,<north>,<east>,<depth>         emulator extension (not S2C): the
+//                                                            position of this end (local NED, m)
+//                                                            for the propagation delay; OK, or
+//                                                            ERROR on a real modem
 //   modem -> client  OK | ERROR <text>                       answer to each command, in order
 //                    DELIVERED,<addr> | FAILED,<addr>        burst notification, in send order
 //                    DELIVEREDIM,<addr> | FAILEDIM,<addr>    instant message notification
@@ -17,6 +21,8 @@
 #pragma once
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +69,8 @@ class AtModemServer {
   int port() const { return port_; }
   bool connected() const { return client_ >= 0; }
   void service(double now_s);
+  // Called for AT@HRPOS (emulator extension); without a handler the command answers ERROR.
+  void setPositionHandler(std::function<void(const Vec3&)> h) { position_handler_ = std::move(h); }
   uint64_t commands() const { return commands_; }
   uint64_t errors() const { return errors_; }
   uint64_t droppedEvents() const { return dropped_; }  // events while no client was connected
@@ -71,6 +79,7 @@ class AtModemServer {
   void write(const std::string& s);
   void closeClient();
   ModemLink& modem_;
+  std::function<void(const Vec3&)> position_handler_;
   int listen_ = -1, client_ = -1, port_ = 0, local_, remote_;
   AtParser parser_;
   uint64_t commands_ = 0, errors_ = 0, dropped_ = 0;
@@ -93,11 +102,17 @@ class AtModemClient : public ModemLink {
   size_t pending() const override { return burst_.size() + instant_.size(); }
   bool connected() const { return fd_ >= 0; }
   uint64_t unknownLines() const { return unknown_; }
+  // Emulator extension AT@HRPOS: tells the emulator where this end is (its answer is consumed
+  // without an event; an ERROR from a real modem is counted in positionErrors()). Throws
+  // std::runtime_error when not connected, std::invalid_argument for non-finite values.
+  void postPosition(const Vec3& ned);
+  uint64_t positionErrors() const { return position_errors_; }
 
  private:
   struct Sent {
     uint32_t id;
     PacketKind kind;
+    bool control = false;  // AT@HRPOS: no send id, no notification
   };
   int fd_ = -1;
   int remote_;
@@ -106,7 +121,46 @@ class AtModemClient : public ModemLink {
   std::deque<Sent> awaiting_ok_;
   std::deque<uint32_t> burst_, instant_;
   AtParser parser_;
-  uint64_t unknown_ = 0;
+  uint64_t unknown_ = 0, position_errors_ = 0;
+};
+
+// A ModemLink that (re)connects an AtModemClient on demand: poll() tries to connect when there
+// is no connection (one quick attempt, so a gateway can start before its modem and survives a
+// modem restart); send() throws std::runtime_error while not connected (the gateway counts the
+// frame as refused). Packets in flight when a connection drops are reported FAILED.
+class ReconnectingAtModem : public ModemLink {
+ public:
+  ReconnectingAtModem(std::string host, int port, int remote_addr = 2, size_t max_burst_bytes = 1024,
+                      size_t max_instant_bytes = 64);
+  uint32_t send(PacketKind kind, const std::vector<uint8_t>& data) override;
+  std::vector<ModemEvent> poll(double now_s) override;
+  size_t maxPacketBytes(PacketKind kind) const override {
+    return kind == PacketKind::kBurst ? max_burst_ : max_instant_;
+  }
+  size_t pending() const override { return client_ ? client_->pending() : 0; }
+  bool connected() const { return client_ && client_->connected(); }
+  // Tries to connect now if not connected; returns connected(). lastError() says why not.
+  bool ensureConnected();
+  const std::string& lastError() const { return error_; }
+  uint64_t connects() const { return connects_; }
+  // Posts the position if connected (AT@HRPOS); returns false if not.
+  bool postPosition(const Vec3& ned);
+  std::string where() const { return host_ + ":" + std::to_string(port_); }
+
+ private:
+  std::string host_;
+  int port_, remote_;
+  size_t max_burst_, max_instant_;
+  std::unique_ptr<AtModemClient> client_;
+  std::string error_;
+  uint64_t connects_ = 0;
+  uint32_t next_id_ = 1;                   // ids stay unique across reconnections
+  struct Pending {
+    uint32_t client, ours;
+    PacketKind kind;
+  };
+  std::deque<Pending> ids_;                // in send order
+  std::vector<ModemEvent> lost_;           // failed by a lost connection, reported on poll
 };
 
 }  // namespace hrov_comms

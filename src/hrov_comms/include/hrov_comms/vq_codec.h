@@ -84,7 +84,8 @@ class FanMask {
   std::vector<int> tiles_;
 };
 
-// Codebook of non-black tiles with its PCA basis and a k-d tree over the projected codewords.
+// Codebook of non-black tiles with its PCA basis and an exact nearest-codeword search over the
+// projected codewords.
 //
 // File format (binary, little endian), version 1:
 //   "HRVQCB\0\1" (8 bytes: magic + version 1)
@@ -119,34 +120,57 @@ class Codebook {
   const float* projected(int i) const { return &proj_[static_cast<size_t>(i) * k_]; }
 
   // Nearest codeword to a tile by L2 distance in the projected space (eq. 4.3), exact in
-  // that space (k-d tree); ties go to the lower index.
-  int nearest(const uint8_t* tile48) const;
-  int nearestProjected(const float* t) const;
-  // Brute force over all codewords (reference for tests).
+  // that space (same result as nearestProjectedBrute); ties go to the lower index. `hint` (a codeword index, e.g. the
+  // answer for the previous, neighbouring tile; -1 = none) only seeds the search bound: the
+  // result is the same for any hint.
+  int nearest(const uint8_t* tile48, int hint = -1) const;
+  int nearestProjected(const float* t, int hint = -1) const;
+  // Brute force over all codewords (reference for tests): the exhaustive L2 search.
   int nearestProjectedBrute(const float* t) const;
+  // The squared distance both searches compare (same float operations, same order).
+  float projectedDistance2(const float* t, int i) const;
+  // Searches made / blocks scanned / distances computed (diagnostics, not thread safe).
+  struct SearchStats {
+    uint64_t queries = 0, blocks = 0, distances = 0;
+  };
+  void enableSearchStats(SearchStats* s) const { stats_ = s; }
 
   const std::array<uint8_t, 32>& hash() const { return hash_; }
   uint32_t id() const;
   std::string hashHex() const;
 
  private:
-  void finish();  // projections, k-d tree, hash
-  struct Node {
-    int begin, end;     // range in order_
-    int dim = -1;       // split dimension, -1 for a leaf
-    float split = 0.f;
-    int left = -1, right = -1;
+  void finish();  // projections, search structure, hash
+  // Exact search structure over the projected codewords (eq. 4.3): the codewords sorted by
+  // the first principal component and cut into slabs of kSlab; inside a slab sorted by the
+  // second component and cut into blocks of kBlock, stored dimension-major (k rows of kBlock
+  // floats) so that a block's distances vectorise. A query scans slabs outwards from its own
+  // along PC1 and, inside a slab, blocks outwards along PC2, and stops on each side as soon as
+  // the lower bound (distance to the slab's PC1 range, plus to the block's PC2 range) exceeds
+  // the best distance found (partial-distance bound).
+  static constexpr int kBlock = 8;
+  static constexpr int kSlab = 128;
+  struct Slab {
+    float lo0, hi0;               // PC1 range of its codewords
+    int block_begin, block_end;   // its blocks
   };
-  int buildTree(int begin, int end, int depth);
-  void searchTree(int node, const float* t, int* best, float* best_d) const;
+  void buildSearch();
+  void scanSlab(const Slab& s, float b0sq, const float* t, int* best, float* best_d) const;
+  void scanBlock(int b, const float* t, int* best, float* best_d) const;
 
   int count_ = 0;
   int k_ = kDefaultPcaComponents;
   int black_threshold_ = 8;
   std::vector<uint8_t> codewords_;
   std::vector<float> mean_, basis_, proj_;
-  std::vector<int> order_;
-  std::vector<Node> nodes_;
+  static constexpr int kProjLanes = 8;
+  std::vector<float> basis_t_;           // 48 x kProjLanes transposed basis (k <= 8), zero padded
+  std::vector<Slab> slabs_;
+  std::vector<float> slab_hi0_;          // hi0 of every slab (binary search)
+  std::vector<float> block_lo1_, block_hi1_;  // PC2 range of every block
+  std::vector<float> block_soa_;         // per block: k x kBlock coordinates (padding far away)
+  std::vector<int> block_idx_;           // per block: kBlock codeword indices (padding INT_MAX)
+  mutable SearchStats* stats_ = nullptr;
   std::array<uint8_t, 32> hash_{};
 };
 

@@ -10,9 +10,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -254,6 +257,21 @@ void AtModemServer::service(double now_s) {
       }
     } else if (m->keyword == "ATI0") {
       write("hrov_comms S2C R 18/34 emulator\r\n");
+    } else if (m->keyword == "AT@HRPOS") {
+      double v[3];
+      bool ok = position_handler_ && m->fields.size() == 3;
+      for (size_t i = 0; ok && i < 3; ++i) {
+        char* end = nullptr;
+        v[i] = std::strtod(m->fields[i].c_str(), &end);
+        ok = end != m->fields[i].c_str() && *end == '\0' && std::isfinite(v[i]);
+      }
+      if (ok) {
+        position_handler_(Vec3{v[0], v[1], v[2]});
+        write("OK\r\n");
+      } else {
+        ++errors_;
+        write(position_handler_ ? "ERROR WRONG FORMAT\r\n" : "ERROR NOT SUPPORTED\r\n");
+      }
     } else {
       ++errors_;
       write("ERROR WRONG FORMAT\r\n");
@@ -356,7 +374,9 @@ std::vector<ModemEvent> AtModemClient::poll(double now_s) {
       }
       const Sent s = awaiting_ok_.front();
       awaiting_ok_.pop_front();
-      if (k == "OK") {
+      if (s.control) {
+        if (k != "OK") ++position_errors_;
+      } else if (k == "OK") {
         (s.kind == PacketKind::kBurst ? burst_ : instant_).push_back(s.id);
       } else {
         ModemEvent ev;
@@ -389,6 +409,91 @@ std::vector<ModemEvent> AtModemClient::poll(double now_s) {
     }
   }
   return out;
+}
+
+void AtModemClient::postPosition(const Vec3& p) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    throw std::invalid_argument("AtModemClient::postPosition: non-finite position");
+  if (fd_ < 0) throw std::runtime_error("AtModemClient::postPosition: not connected");
+  char line[128];
+  std::snprintf(line, sizeof line, "AT@HRPOS,%.3f,%.3f,%.3f\r\n", p.x, p.y, p.z);
+  if (!writeAll(fd_, line)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error("AtModemClient::postPosition: connection lost");
+  }
+  awaiting_ok_.push_back({0, PacketKind::kBurst, true});
+}
+
+// ---------------------------------------------------------------- reconnecting client
+
+ReconnectingAtModem::ReconnectingAtModem(std::string host, int port, int remote_addr, size_t max_burst_bytes,
+                                         size_t max_instant_bytes)
+    : host_(std::move(host)), port_(port), remote_(remote_addr), max_burst_(max_burst_bytes),
+      max_instant_(max_instant_bytes) {
+  sockaddr_in a{};
+  if (port <= 0 || port > 65535 || ::inet_pton(AF_INET, host_.c_str(), &a.sin_addr) != 1)
+    throw std::invalid_argument("ReconnectingAtModem: bad address " + where() + " (IPv4 address and port 1..65535)");
+}
+
+bool ReconnectingAtModem::ensureConnected() {
+  if (connected()) return true;
+  client_.reset();
+  for (const auto& p : ids_) {  // notifications of the old connection will not come: failed
+    ModemEvent ev;
+    ev.type = ModemEvent::kFailed;
+    ev.kind = p.kind;
+    ev.id = p.ours;
+    ev.reason = "modem connection lost";
+    lost_.push_back(std::move(ev));
+  }
+  ids_.clear();
+  try {
+    client_ = std::make_unique<AtModemClient>(host_, port_, 0.02, remote_, max_burst_, max_instant_);
+    ++connects_;
+    error_.clear();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+  return connected();
+}
+
+uint32_t ReconnectingAtModem::send(PacketKind kind, const std::vector<uint8_t>& data) {
+  if (!connected()) throw std::runtime_error("modem " + where() + " not connected" + (error_.empty() ? "" : ": " + error_));
+  const uint32_t cid = client_->send(kind, data);
+  const uint32_t id = next_id_++;
+  if (next_id_ == 0) next_id_ = 1;
+  ids_.push_back({cid, id, kind});
+  return id;
+}
+
+std::vector<ModemEvent> ReconnectingAtModem::poll(double now_s) {
+  std::vector<ModemEvent> evs;
+  if (ensureConnected()) evs = client_->poll(now_s);
+  for (ModemEvent& ev : evs) {
+    if (ev.type == ModemEvent::kReceived) continue;
+    const auto it = std::find_if(ids_.begin(), ids_.end(), [&](const Pending& p) { return p.client == ev.id; });
+    if (it == ids_.end()) continue;
+    ev.id = it->ours;
+    ids_.erase(it);
+  }
+  if (client_ && !client_->connected()) ensureConnected();  // dropped while reading: fail its packets
+  for (ModemEvent& ev : lost_) {
+    ev.time_s = now_s;
+    evs.push_back(std::move(ev));
+  }
+  lost_.clear();
+  return evs;
+}
+
+bool ReconnectingAtModem::postPosition(const Vec3& ned) {
+  if (!connected()) return false;
+  try {
+    client_->postPosition(ned);
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+  return true;
 }
 
 }  // namespace hrov_comms

@@ -21,7 +21,6 @@ namespace vq {
 
 namespace {
 constexpr char kMagic[8] = {'H', 'R', 'V', 'Q', 'C', 'B', 0, 1};
-constexpr int kLeafSize = 8;
 
 void putU16(std::vector<uint8_t>* b, uint32_t v) {
   b->push_back(v & 0xFF);
@@ -127,6 +126,20 @@ Codebook Codebook::fromCodewords(std::vector<uint8_t> codewords, int pca_k, int 
 int Codebook::indexBits() const { return bitsForValues(static_cast<uint64_t>(count_)); }
 
 void Codebook::project(const uint8_t* x, float* out) const {
+  if (!basis_t_.empty()) {
+    // The same sums as the loop below in the same order (s = 0; s += p_j * xc_j, j = 0..47),
+    // for all components at once from the transposed basis (one lane per component): this
+    // vectorises without reassociating anything, so the results are bit for bit the loop's
+    // (tested: every codeword projects onto its stored projection).
+    float acc[kProjLanes] = {};
+    for (int j = 0; j < kTileDim; ++j) {
+      const float xc = static_cast<float>(x[j]) - mean_[j];
+      const float* pj = &basis_t_[static_cast<size_t>(j) * kProjLanes];
+      for (int c = 0; c < kProjLanes; ++c) acc[c] += pj[c] * xc;
+    }
+    for (int c = 0; c < k_; ++c) out[c] = acc[c];
+    return;
+  }
   float xc[kTileDim];
   for (int j = 0; j < kTileDim; ++j) xc[j] = static_cast<float>(x[j]) - mean_[j];
   for (int c = 0; c < k_; ++c) {
@@ -138,69 +151,175 @@ void Codebook::project(const uint8_t* x, float* out) const {
 }
 
 void Codebook::finish() {
+  basis_t_.clear();  // the codewords are projected by the plain loop
   proj_.assign(static_cast<size_t>(count_) * k_, 0.f);
   for (int i = 0; i < count_; ++i) project(codeword(i), &proj_[static_cast<size_t>(i) * k_]);
-  order_.resize(count_);
-  std::iota(order_.begin(), order_.end(), 0);
-  nodes_.clear();
-  nodes_.reserve(2 * count_ / kLeafSize + 4);
-  buildTree(0, count_, 0);
+  buildSearch();
+  if (k_ <= kProjLanes) {
+    basis_t_.assign(static_cast<size_t>(kTileDim) * kProjLanes, 0.f);
+    for (int c = 0; c < k_; ++c)
+      for (int j = 0; j < kTileDim; ++j) basis_t_[static_cast<size_t>(j) * kProjLanes + c] = basis(c)[j];
+  }
   const std::vector<uint8_t> b = toBytes();
   std::copy(b.end() - 32, b.end(), hash_.begin());
 }
 
-int Codebook::buildTree(int begin, int end, int depth) {
-  const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back(Node{begin, end});
-  if (end - begin <= kLeafSize || depth > 40) return id;
-  int best_dim = 0;
-  float best_spread = -1.f;
-  for (int d = 0; d < k_; ++d) {
-    float lo = std::numeric_limits<float>::max(), hi = -lo;
-    for (int i = begin; i < end; ++i) {
-      const float v = proj_[static_cast<size_t>(order_[i]) * k_ + d];
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+void Codebook::buildSearch() {
+  slabs_.clear();
+  slab_hi0_.clear();
+  block_lo1_.clear();
+  block_hi1_.clear();
+  block_soa_.clear();
+  block_idx_.clear();
+  const int d1 = k_ > 1 ? 1 : 0;
+  auto c = [&](int i, int d) { return proj_[static_cast<size_t>(i) * k_ + d]; };
+  std::vector<int> order(count_);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::make_pair(c(a, 0), a) < std::make_pair(c(b, 0), b); });
+  for (int s0 = 0; s0 < count_; s0 += kSlab) {
+    const int s1 = std::min(count_, s0 + kSlab);
+    Slab slab{c(order[s0], 0), c(order[s1 - 1], 0), static_cast<int>(block_idx_.size() / kBlock), 0};
+    std::sort(order.begin() + s0, order.begin() + s1,
+              [&](int a, int b) { return std::make_pair(c(a, d1), a) < std::make_pair(c(b, d1), b); });
+    for (int b0 = s0; b0 < s1; b0 += kBlock) {
+      const int b1 = std::min(s1, b0 + kBlock);
+      const size_t blk = block_idx_.size() / kBlock;
+      block_lo1_.push_back(c(order[b0], d1));
+      block_hi1_.push_back(c(order[b1 - 1], d1));
+      block_idx_.resize(block_idx_.size() + kBlock, std::numeric_limits<int>::max());
+      // padding: e^2 ~ 1e38 per dimension, the sum is +inf and never wins
+      block_soa_.resize(block_soa_.size() + static_cast<size_t>(k_) * kBlock, 1e19f);
+      for (int i = b0; i < b1; ++i) {
+        block_idx_[blk * kBlock + (i - b0)] = order[i];
+        for (int d = 0; d < k_; ++d) block_soa_[(blk * k_ + d) * kBlock + (i - b0)] = c(order[i], d);
+      }
     }
-    if (hi - lo > best_spread) { best_spread = hi - lo; best_dim = d; }
+    slab.block_end = static_cast<int>(block_idx_.size() / kBlock);
+    slabs_.push_back(slab);
+    slab_hi0_.push_back(slab.hi0);
   }
-  if (best_spread <= 0.f) return id;  // all equal: leaf
-  const int mid = (begin + end) / 2;
-  auto key = [&](int idx) { return std::make_pair(proj_[static_cast<size_t>(idx) * k_ + best_dim], idx); };
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](int a, int b) { return key(a) < key(b); });
-  const float split = proj_[static_cast<size_t>(order_[mid]) * k_ + best_dim];
-  nodes_[id].dim = best_dim;
-  nodes_[id].split = split;
-  const int l = buildTree(begin, mid, depth + 1);
-  const int r = buildTree(mid, end, depth + 1);
-  nodes_[id].left = l;
-  nodes_[id].right = r;
-  return id;
 }
 
-void Codebook::searchTree(int ni, const float* t, int* best, float* best_d) const {
-  const Node& n = nodes_[ni];
-  if (n.dim < 0) {
-    for (int i = n.begin; i < n.end; ++i) {
-      const int idx = order_[i];
-      const float d = dist2(t, projected(idx), k_);
-      if (d < *best_d || (d == *best_d && idx < *best)) { *best_d = d; *best = idx; }
+// Exactness of the pruning (the result is bit for bit the exhaustive search's): a candidate's
+// distance is d = fl(fl(0 + e_0^2) + e_1^2 + ...) summed in dimension order with
+// e_j = fl(t_j - c_j) (dist2). The bound of a slab is b_0^2 and of a block b_0^2 + b_1^2, with
+// b_j = fl(lo_j - t_j) if t_j < lo_j, fl(t_j - hi_j) if t_j > hi_j, else 0, for the range
+// [lo_j, hi_j] of its codewords along j. Rounding is monotone, so b_j <= |e_j| for each of them;
+// fl(x^2) and each partial sum are monotone, hence bound <= d exactly in float. Ranges are
+// sorted (slabs along PC1, blocks of a slab along PC2), so the bounds grow outwards and a side
+// stops at the first bound > best (strict: a codeword at the same distance with a lower index
+// is still scanned and wins the tie, as in the brute force). scanBlock computes every d with
+// the same operations in the same order as dist2. The core is compiled with -ffp-contract=off,
+// so no site fuses a multiply-add differently.
+namespace {
+inline float rangeGap(float t, float lo, float hi) { return t < lo ? lo - t : (t > hi ? t - hi : 0.f); }
+}  // namespace
+
+namespace {
+// Distances of one block (k rows of B floats) to t, then the running minimum; K > 0 fixes the
+// dimension at compile time (the shipped k = 5), K = 0 takes k at run time.
+template <int K, int B>
+inline void scanBlockImpl(const float* x, const int* idx, int k, const float* t, int* best, float* best_d) {
+  const int kk = K > 0 ? K : k;
+  float d[B] = {};
+  for (int j = 0; j < kk; ++j, x += B) {  // vectorises: B lanes per dimension
+    const float tj = t[j];
+    for (int i = 0; i < B; ++i) {
+      const float e = tj - x[i];
+      d[i] += e * e;
     }
+  }
+  float m = d[0];
+  for (int i = 1; i < B; ++i) m = d[i] < m ? d[i] : m;
+  if (!(m <= *best_d)) return;
+  for (int i = 0; i < B; ++i)
+    if (d[i] <= *best_d && (d[i] < *best_d || idx[i] < *best)) { *best_d = d[i]; *best = idx[i]; }
+}
+}  // namespace
+
+void Codebook::scanBlock(int b, const float* t, int* best, float* best_d) const {
+  const float* x = &block_soa_[static_cast<size_t>(b) * k_ * kBlock];
+  const int* idx = &block_idx_[static_cast<size_t>(b) * kBlock];
+  if (k_ == 5)
+    scanBlockImpl<5, kBlock>(x, idx, k_, t, best, best_d);
+  else
+    scanBlockImpl<0, kBlock>(x, idx, k_, t, best, best_d);
+  if (stats_) {
+    ++stats_->blocks;
+    stats_->distances += kBlock;
+  }
+}
+
+void Codebook::scanSlab(const Slab& s, float b0sq, const float* t, int* best, float* best_d) const {
+  if (k_ == 1) {  // one dimension: no second-level bound
+    for (int b = s.block_begin; b < s.block_end; ++b) scanBlock(b, t, best, best_d);
     return;
   }
-  // Left holds keys <= split (by (value, index) order), right keys >= split.
-  const float diff = t[n.dim] - n.split;
-  const int first = diff <= 0 ? n.left : n.right, second = diff <= 0 ? n.right : n.left;
-  searchTree(first, t, best, best_d);
-  if (diff * diff <= *best_d) searchTree(second, t, best, best_d);
+  const float t1 = t[1];
+  int up = s.block_begin;
+  while (up < s.block_end - 1 && block_hi1_[static_cast<size_t>(up)] < t1) ++up;  // first block reaching t1
+  int dn = up - 1;
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  auto bound = [&](int b) {
+    const float g = rangeGap(t1, block_lo1_[static_cast<size_t>(b)], block_hi1_[static_cast<size_t>(b)]);
+    return b0sq + g * g;
+  };
+  float bu = bound(up), bd = dn >= s.block_begin ? bound(dn) : kNone;
+  for (;;) {
+    if (bu <= bd) {
+      if (!(bu <= *best_d)) return;  // the nearer side is beyond the bound: so is the other
+      scanBlock(up++, t, best, best_d);
+      bu = up < s.block_end ? bound(up) : kNone;
+    } else {
+      if (!(bd <= *best_d)) return;
+      scanBlock(dn--, t, best, best_d);
+      bd = dn >= s.block_begin ? bound(dn) : kNone;
+    }
+    if (up >= s.block_end && dn < s.block_begin) return;
+  }
 }
 
-int Codebook::nearestProjected(const float* t) const {
+float Codebook::projectedDistance2(const float* t, int i) const {
+  if (i < 0 || i >= count_) throw VqError("Codebook: codeword index " + std::to_string(i) + " outside 0.." +
+                                          std::to_string(count_ - 1));
+  return dist2(t, projected(i), k_);
+}
+
+int Codebook::nearestProjected(const float* t, int hint) const {
   if (count_ == 0) throw VqError("Codebook: empty");
+  for (int j = 0; j < k_; ++j)
+    if (!std::isfinite(t[j])) throw VqError("Codebook: non-finite projected coordinate " + std::to_string(j));
   int best = -1;
   float best_d = std::numeric_limits<float>::infinity();
-  searchTree(0, t, &best, &best_d);
+  if (hint >= 0 && hint < count_) {  // seed the bound (neighbouring tiles are alike)
+    best = hint;
+    best_d = dist2(t, projected(hint), k_);
+  }
+  if (stats_) ++stats_->queries;
+  const int ns = static_cast<int>(slabs_.size());
+  int up = static_cast<int>(std::lower_bound(slab_hi0_.begin(), slab_hi0_.end(), t[0]) - slab_hi0_.begin());
+  up = std::min(up, ns - 1);  // first slab reaching t0 (or the last)
+  int dn = up - 1;
+  const float t0 = t[0];
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  auto bound = [&](int i) {
+    const float g = rangeGap(t0, slabs_[static_cast<size_t>(i)].lo0, slabs_[static_cast<size_t>(i)].hi0);
+    return g * g;  // == fl(0 + g^2), the first partial sum
+  };
+  float bu = bound(up), bd = dn >= 0 ? bound(dn) : kNone;
+  for (;;) {
+    if (bu <= bd) {
+      if (!(bu <= best_d)) break;
+      scanSlab(slabs_[static_cast<size_t>(up++)], bu, t, &best, &best_d);
+      bu = up < ns ? bound(up) : kNone;
+    } else {
+      if (!(bd <= best_d)) break;
+      scanSlab(slabs_[static_cast<size_t>(dn--)], bd, t, &best, &best_d);
+      bd = dn >= 0 ? bound(dn) : kNone;
+    }
+    if (up >= ns && dn < 0) break;
+  }
   return best;
 }
 
@@ -214,10 +333,10 @@ int Codebook::nearestProjectedBrute(const float* t) const {
   return best;
 }
 
-int Codebook::nearest(const uint8_t* tile48) const {
+int Codebook::nearest(const uint8_t* tile48, int hint) const {
   float t[kTileDim];
   project(tile48, t);
-  return nearestProjected(t);
+  return nearestProjected(t, hint);
 }
 
 uint32_t Codebook::id() const {

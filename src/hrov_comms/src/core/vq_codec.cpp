@@ -52,11 +52,17 @@ VqEncoded VqCodec::encode(const cv::Mat& img) const {
   VqEncoded out;
   const int thr = cb_.blackThreshold();
   uint8_t t[kTileDim];
+  int hint = -1;  // the previous sent tile's codeword seeds the exact search's bound
+  out.fan_tiles.reserve(static_cast<size_t>(mask_.fanTiles()));
+  out.indices.reserve(static_cast<size_t>(mask_.fanTiles()));
   for (int i = 0; i < mask_.fanTiles(); ++i) {
     extractTile(img, mask_, i, t);
-    if (*std::max_element(t, t + kTileDim) < thr) continue;  // black tile: not sent
+    uint8_t mx = 0;
+    for (int j = 0; j < kTileDim; ++j) mx = std::max(mx, t[j]);  // (vectorises, unlike max_element)
+    if (mx < thr) continue;  // black tile: not sent
     out.fan_tiles.push_back(i);
-    out.indices.push_back(cb_.nearest(t));
+    hint = cb_.nearest(t, hint);
+    out.indices.push_back(hint);
   }
   const int pb = mask_.positionBits();
   BitWriter w;

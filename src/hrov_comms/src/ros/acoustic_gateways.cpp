@@ -412,6 +412,15 @@ void VehicleGateway::tick(double now) {
       pending_request_ = 0;
     }
   confirmations_.clear();
+  // A task the vehicle runs from the wired link (tethered) is the operator's task as well:
+  // adopt its name and confirm it with the task flag, so that after a disconnect its state
+  // keeps reaching the operator over this link (thesis 7.3.5: the mission goes on over the
+  // virtual tether).
+  if (!untethered() && task_ && task_->state == hrov_msgs::TaskStatus::STATE_RUNNING && !task_->name.empty() &&
+      task_->name != task_name_) {
+    task_name_ = task_->name;
+    task_flag_.reset();
+  }
   if (!task_name_.empty()) {
     if (task_ && task_->name == task_name_ && task_->state == hrov_msgs::TaskStatus::STATE_RUNNING && !task_flag_) {
       task_flag_ = true;
@@ -523,7 +532,12 @@ void VehicleGateway::apply(const Message& m, double now) {
     pending_request_ = q.request_id;
     mode_req_pub_.publish(q);
   }
-  if (has("obstacle_emergency_response") && alert_) {
+  // The 1-bit obstacle_emergency_response (Table A.2) answers the obstacle emergency and the
+  // proximity alert only. A tether-force alert (raised tethered, answered over the cable) is
+  // never answered from this field: its "0" would read as "dismiss" instead of "disconnect".
+  // Nor is an alert that is no longer pending (a frame composed before the cable's answer).
+  if (has("obstacle_emergency_response") && alert_ && alert_->type != hrov_msgs::Alert::TYPE_TETHER_FORCE &&
+      mode_ && mode_->pending_alert == alert_->id) {
     hrov_msgs::AlertResponse a;
     a.header.stamp = ros::Time(now);
     a.alert_id = alert_->id;
@@ -954,6 +968,9 @@ void TopsideGateway::apply(const Message& m, uint32_t sequence, double now) {
   // Dedupe with the wired link: while the vehicle reports a tethered mode the cable carries the
   // /topside topics, so this gateway only counts the frame (unless publish_when_tethered).
   const bool tethered = vehicle_mode_ == OM::AUV_T || vehicle_mode_ == OM::ROV_T;
+  // The task association is bookkeeping, not a /topside topic: kept in every mode, so that a
+  // task sent over the cable reports over this link after a disconnect.
+  if (tethered && has("task_flag") && m.get("task_flag", "value") > 0.5) task_associated_ = true;
   if (tethered && !publish_when_tethered_) return;
   const GeoOrigin& g = shared_->geo;
   if (has("hrov_state")) {

@@ -188,7 +188,12 @@ class TopsideGateway : public GatewayBase {
   bool task_associated_ = false;
   uint32_t last_request_id_ = 0;
   uint8_t last_request_mode_ = 0;
-  uint32_t alert_id_ = 0, next_alert_id_ = 1;
+  // Alerts this gateway raises from the frames' flags (Table A.3 carries no alert id) are
+  // numbered from 2^20 up: the vehicle's own ids (hrov_fsm, relayed by the cable while
+  // tethered) count from 1, and an operator that already saw the cable's alert 1 must not take
+  // the link's first alert for it (the answer goes back without the id anyway).
+  static constexpr uint32_t kFirstLinkAlertId = 1u << 20;
+  uint32_t alert_id_ = 0, next_alert_id_ = kFirstLinkAlertId;
   int alert_type_ = -1;
   uint8_t vehicle_mode_ = 0;
   std::optional<int> last_image_seq_;

@@ -46,10 +46,19 @@ def uplink_map(wired_link_yaml=None):
 
 def model_at(bag_path, t, run_dir=''):
     """A ConsoleModel fed with everything the console would have received up to time t (s)."""
+    out = []
+    models_at(bag_path, [t], lambda model, _t: out.append(model), run_dir)
+    return out[0]
+
+
+def models_at(bag_path, times, visit, run_dir=''):
+    """One pass over the bag: calls visit(model, t) for each of times in increasing order, the
+    model fed with everything the console would have received up to t. The model is live (it
+    goes on with the run after visit returns): render it inside visit."""
     import rosbag
-    import rospy
     if not os.path.isfile(bag_path):
         raise cm.ConsoleError('no bag %s' % bag_path)
+    times = sorted(float(t) for t in times)
     clock = {'t': 0.0}
     model = cm.ConsoleModel(now=lambda: clock['t'], run_dir=run_dir)
     mapping = uplink_map()
@@ -62,13 +71,92 @@ def model_at(bag_path, t, run_dir=''):
             if src != dst and dst in recorded:
                 continue       # the topside copy itself was recorded: prefer it
             use[src] = dst
-        if not use:
-            return model
-        for topic, msg, stamp in bag.read_messages(topics=sorted(use), end_time=rospy.Time.from_sec(max(t, 1e-9))):
-            clock['t'] = stamp.to_sec()
-            model.ingest(use[topic], msg)
-    clock['t'] = float(t)
-    return model
+        # A run records the compressed images (/topside/link/image, a few kB each), not the
+        # decoded ones (900 kB each): decode the latest of each kind as the topside did.
+        decode = LINK_IMAGE in recorded and not recorded & {'/topside/sonar/image', '/topside/camera/image'}
+        latest, shown = {}, {}
+        # What the operator did at the console, recorded as its commands: the alerts it answered
+        # and the image it asked for (which one the image pane shows).
+        own = [t for t in (ANSWERS, IMAGE_REQUESTS) if t in recorded]
+        topics = sorted(use) + ([LINK_IMAGE] if decode else []) + own
+
+        def at(t):
+            for kind, (when, msg) in sorted(latest.items(), key=lambda kv: kv[1][0]):
+                if shown.get(kind) is msg:
+                    continue
+                img = decoded_image(msg)
+                shown[kind] = msg
+                if img is not None:
+                    clock['t'] = when
+                    model.ingest('/topside/sonar/image' if kind == 0 else '/topside/camera/image', img)
+            clock['t'] = t
+            visit(model, t)
+
+        k = 0
+        if topics:
+            for topic, msg, stamp in bag.read_messages(topics=topics):
+                ts = stamp.to_sec()
+                while k < len(times) and ts > max(times[k], 1e-9):
+                    at(times[k])
+                    k += 1
+                if k == len(times):
+                    break
+                clock['t'] = ts
+                if topic == LINK_IMAGE and decode:
+                    latest[msg.kind] = (ts, msg)
+                elif topic == ANSWERS:
+                    model.answered[msg.alert_id] = msg.option
+                elif topic == IMAGE_REQUESTS:
+                    apply_image_request(model, msg)
+                else:
+                    model.ingest(use[topic], msg)
+        while k < len(times):
+            at(times[k])
+            k += 1
+
+
+LINK_IMAGE = '/topside/link/image'
+ANSWERS = '/topside/cmd/alert_response'
+IMAGE_REQUESTS = '/topside/cmd/image_request'
+
+
+def apply_image_request(model, req):
+    """The console's image settings as an hrov_msgs/ImageRequest it sent left them."""
+    model.image_source = req.source
+    model.compression_ratio = float(req.compression_ratio)
+    model.roi = (req.x0, req.y0, req.x1, req.y1) if req.roi_enabled else None
+    model.roi_shift = int(req.roi_shift)
+
+
+def decoded_image(link_image):
+    """sensor_msgs/Image of one hrov_msgs/LinkImage (kind 0: VQ sonar, bgr8; 1: DEBT camera,
+    mono8), decoded with the hrov_comms tools as the topside gateway does; None if it does not
+    decode (the console then keeps its previous image)."""
+    import subprocess
+    import tempfile
+    import numpy as np
+    from PIL import Image as PilImage
+    from sensor_msgs.msg import Image
+    with tempfile.TemporaryDirectory() as wd:
+        src, dst = os.path.join(wd, 'img.bin'), os.path.join(wd, 'img.png')
+        with open(src, 'wb') as f:
+            f.write(bytes(link_image.data))
+        cmd = (['rosrun', 'hrov_comms', 'vq_codec', 'decode', src, dst, '--bits', str(link_image.bits)]
+               if link_image.kind == 0 else ['rosrun', 'hrov_comms', 'debt_codec', 'decode', src, dst])
+        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        if p.returncode != 0 or not os.path.isfile(dst):
+            return None
+        a = np.asarray(PilImage.open(dst))
+    out = Image()
+    out.header = link_image.header
+    out.height, out.width = int(a.shape[0]), int(a.shape[1])
+    if a.ndim == 2:
+        out.encoding, out.step = 'mono8', out.width
+    else:
+        a = np.ascontiguousarray(a[:, :, 2::-1])  # PNG RGB -> bgr8 as the gateway publishes
+        out.encoding, out.step = 'bgr8', out.width * 3
+    out.data = a.astype(np.uint8).tobytes()
+    return out
 
 
 _APP = None
@@ -86,16 +174,30 @@ def app():
 
 def render(bag_path, t, out_png):
     """Renders the console at time t (s) of the run in bag_path to out_png; returns out_png."""
+    return render_many(bag_path, [(t, out_png)])[0]
+
+
+def render_many(bag_path, shots):
+    """Console screenshots [(t, out_png), ...] of one run from one pass over its bag; returns
+    the files written, in the order given."""
     app()
     from .console_widget import ConsoleWindow
-    model = model_at(bag_path, t)
-    w = ConsoleWindow(model, title='HROV console at t = %.1f s' % t)
-    try:
-        w.show()
-        model._notify('alert')
-        return w.grab_png(out_png)
-    finally:
-        for d in w.dialogs.values():
-            d.close()
-        w.close()
-        w.deleteLater()
+    files = {}
+    by_time = {}
+    for t, png in shots:
+        by_time.setdefault(float(t), []).append(png)
+
+    def visit(model, t):
+        for png in by_time[t]:
+            w = ConsoleWindow(model, title='HROV console at t = %.1f s' % t)
+            try:
+                w.show()
+                model._notify('alert')
+                files[png] = w.grab_png(png)
+            finally:
+                for d in w.dialogs.values():
+                    d.close()
+                w.close()
+                w.deleteLater()
+    models_at(bag_path, sorted(by_time), visit)
+    return [files[png] for _t, png in shots]

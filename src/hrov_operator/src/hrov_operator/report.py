@@ -186,15 +186,17 @@ def snapshot_run(run_dir, world=None, bag=None, views=('top', '3d'), console=Tru
     bag = bag or os.path.join(run_dir, 'run.bag')
     times = sorted({round(t, 1) for t, _k, _x in snapshots.event_times(bag)} | {round(t, 1) for t in extra_times})
     made = []
-    for t in times:
+    # One pass over the bag for every snapshot (a long run's bag is 100 MB and more).
+    scenes = snapshots.load_scenes(bag, [max(t + 0.2, 0.1) for t in times]) if views else [None] * len(times)
+    obstacles = snapshots.world_obstacles(world)
+    for t, scene in zip(times, scenes):
         tt = max(t + 0.2, 0.1)   # just after the event, so its effect shows
         for v in views:
             p = os.path.join(run_dir, 'snapshot_%06.1f_%s.png' % (t, v))
-            snapshots.render(bag, tt, p, view=v, world=world)
+            snapshots.render_scene(scene, p, view=v, obstacles=obstacles)
             made.append(p)
-        if console:
-            from . import console_snapshot
-            p = os.path.join(run_dir, 'console_%06.1f.png' % t)
-            console_snapshot.render(bag, tt, p)
-            made.append(p)
+    if console and times:
+        from . import console_snapshot
+        made += console_snapshot.render_many(
+            bag, [(max(t + 0.2, 0.1), os.path.join(run_dir, 'console_%06.1f.png' % t)) for t in times])
     return made

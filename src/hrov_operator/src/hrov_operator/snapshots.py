@@ -62,21 +62,50 @@ def _ned_to_enu(n, e, d):
 
 
 def load_scene(bag_path, t):
+    return load_scenes(bag_path, [t])[0]
+
+
+def load_scenes(bag_path, times):
+    """The scenes at each of times (s), in the order given, from one pass over the bag."""
+    import copy
     import rosbag
-    import rospy
     if not os.path.isfile(bag_path):
         raise SnapshotError('no bag %s' % bag_path)
+    order = sorted(range(len(times)), key=lambda i: times[i])
+    out = [None] * len(times)
     sc = Scene()
-    sc.t = float(t)
-    truth, nav = [], None
+    truth, state = [], {'nav': None}
     topics = ['/sim/ground_truth', '/hrov/nav/state', '/hrov/control/path', '/hrov/control/task_status', '/sim/ship',
               '/hrov/mode', '/hrov/alerts'] + list(MARKER_TOPICS)
+
+    def take(t):
+        s = copy.copy(sc)
+        s.t = float(t)
+        s.markers = dict(sc.markers)
+        if truth:
+            s.trajectory = np.array([r[:3] for r in truth])
+        nav = state['nav']
+        if nav is not None:
+            x, y, z = _ned_to_enu(nav.north, nav.east, nav.depth)
+            s.vehicle = (x, y, z, math.pi / 2 - nav.yaw)     # NED heading -> ENU yaw
+        elif truth:
+            x, y, z, yaw = truth[-1]
+            s.vehicle = (x, y, z, math.pi / 2 - yaw)
+        return s
+
+    k = 0
     with rosbag.Bag(bag_path) as bag:
-        for topic, m, _ in bag.read_messages(topics=topics, end_time=rospy.Time.from_sec(max(t, 1e-9))):
+        for topic, m, stamp in bag.read_messages(topics=topics):
+            ts = stamp.to_sec()
+            while k < len(order) and ts > max(times[order[k]], 1e-9):
+                out[order[k]] = take(times[order[k]])
+                k += 1
+            if k == len(order):
+                break
             if topic == '/sim/ground_truth':
                 truth.append((m.east, m.north, -m.depth, m.yaw))
             elif topic == '/hrov/nav/state':
-                nav = m
+                state['nav'] = m
             elif topic == '/hrov/control/path':
                 sc.path = np.array([(p.pose.position.x, p.pose.position.y, p.pose.position.z) for p in m.poses]) \
                     if m.poses else np.zeros((0, 3))
@@ -92,15 +121,10 @@ def load_scene(bag_path, t):
                 sc.alert, sc.alert_t = m.text, m.header.stamp.to_sec()
             else:
                 _apply_markers(sc.markers, topic, m)
-    if truth:
-        sc.trajectory = np.array([r[:3] for r in truth])
-    if nav is not None:
-        x, y, z = _ned_to_enu(nav.north, nav.east, nav.depth)
-        sc.vehicle = (x, y, z, math.pi / 2 - nav.yaw)     # NED heading -> ENU yaw
-    elif truth:
-        x, y, z, yaw = truth[-1]
-        sc.vehicle = (x, y, z, math.pi / 2 - yaw)
-    return sc
+    while k < len(order):
+        out[order[k]] = take(times[order[k]])
+        k += 1
+    return out
 
 
 def _apply_markers(store, topic, msg):

@@ -17,6 +17,7 @@
 //   /tf_static           base_link -> sonar_link, base_link -> camera_link (FLU frames)
 #include <geometry_msgs/TransformStamped.h>
 #include <hrov_msgs/NavState.h>
+#include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/StepAck.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -25,11 +26,13 @@
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
@@ -106,6 +109,15 @@ class PerceptionNodelet : public nodelet::Nodelet {
     pnh.param("sonar/display", display_on_, true);
     pnh.param("camera/enabled", camera_on_, false);
     pnh.param("camera/rate_hz", camera_rate_, 1.0);
+    // Render the camera only in these operational modes (names as hrov_msgs/OperationalMode,
+    // e.g. [ROV-T, ROV-UNT]); empty = in every mode. A 768 x 492 frame costs 0.1-0.3 s here,
+    // and the operator uses the camera in the remote modes (thesis 7.3.5): rendering it only
+    // there keeps a full scenario well above 10x real time.
+    pnh.param("camera/modes", camera_modes_, camera_modes_);
+    // First frame at this simulation time, then every 1 / rate_hz: e.g. half a gateway period
+    // before the vehicle's acoustic frames, so that the image a frame carries never depends on
+    // which of two callbacks of the same tick ran first.
+    pnh.param("camera/phase_s", next_camera_, 0.0);
     pnh.param("markers/period_s", markers_period_, 1.0);
     SonarConfig sc;
     pnh.param("sonar/ping_rate_hz", sc.ping_rate_hz, 2.0);
@@ -124,6 +136,9 @@ class PerceptionNodelet : public nodelet::Nodelet {
       if (mount.size() != 3) throw std::invalid_argument("sonar/mount_frd_m must be a list of 3 numbers");
       sc.mount_frd = {mount[0], mount[1], mount[2]};
       if (!(camera_rate_ > 0) || !std::isfinite(camera_rate_)) throw std::invalid_argument("camera/rate_hz must be > 0");
+      for (const auto& name : camera_modes_)
+        if (modeValue(name) < 0) throw std::invalid_argument("camera/modes: unknown mode '" + name + "' (AUV-UNT, ROV-UNT, AUV-T, ROV-T)");
+      if (!(next_camera_ >= 0) || !std::isfinite(next_camera_)) throw std::invalid_argument("camera/phase_s must be >= 0");
       if (!(markers_period_ >= 0)) throw std::invalid_argument("markers/period_s must be >= 0");
       world_ = World::loadFile(world_file);
       sonar_ = std::make_unique<SonarSimulator>(sc);  // validates (ping rate <= c / 2R, ...)
@@ -146,6 +161,10 @@ class PerceptionNodelet : public nodelet::Nodelet {
     for (auto& t : tfs.transforms) t.header.stamp = ros::Time(0);
     tf_pub_.publish(tfs);
     publishMarkers(0.0);
+    if (!camera_modes_.empty())
+      mode_sub_ = nh.subscribe<hrov_msgs::OperationalMode>("/hrov/mode", 5, [this](const hrov_msgs::OperationalMode::ConstPtr& m) {
+        mode_ = m->mode;
+      });
     truth_sub_ = nh.subscribe("/sim/ground_truth", 10, &PerceptionNodelet::onTruth, this, ros::TransportHints().tcpNoDelay());
     NODELET_INFO("perception: world '%s', sonar %s (%d beams x %d rows, %.0f m, %.2f Hz), camera %s (%.2f Hz), "
                  "lockstep '%s'%s",
@@ -192,7 +211,7 @@ class PerceptionNodelet : public nodelet::Nodelet {
           NODELET_DEBUG("perception: %lu pings, mean render %.2f ms", static_cast<unsigned long>(ping_count_),
                         render_ms_ / ping_count_);
       }
-      if (camera_on_ && due(t, camera_period_, &next_camera_)) {
+      if (camera_on_ && cameraModeOk() && due(t, camera_period_, &next_camera_)) {
         const cv::Mat img = camera_->render(world_, pose, t, splitmix64(seed_ ^ (0xCA3ull + camera_count_++)));
         cam_pub_.publish(toImage(img, "bgr8", "camera_link", m->header.stamp));
       }
@@ -203,6 +222,22 @@ class PerceptionNodelet : public nodelet::Nodelet {
       pinged = false;
     }
     if (!(pinged && defer_ping_ack_)) ack(m->header.stamp);
+  }
+
+  static int modeValue(const std::string& name) {
+    using OM = hrov_msgs::OperationalMode;
+    if (name == "AUV-UNT") return OM::AUV_UNT;
+    if (name == "ROV-UNT") return OM::ROV_UNT;
+    if (name == "AUV-T") return OM::AUV_T;
+    if (name == "ROV-T") return OM::ROV_T;
+    return -1;
+  }
+
+  bool cameraModeOk() const {
+    if (camera_modes_.empty()) return true;
+    for (const auto& name : camera_modes_)
+      if (modeValue(name) == static_cast<int>(mode_)) return true;
+    return false;
   }
 
   void ack(const ros::Time& stamp) {
@@ -324,6 +359,9 @@ class PerceptionNodelet : public nodelet::Nodelet {
   World world_;
   std::unique_ptr<SonarSimulator> sonar_;
   std::unique_ptr<CameraSimulator> camera_;
+  std::vector<std::string> camera_modes_;
+  std::atomic<int> mode_{-1};  // latest /hrov/mode (only followed when camera/modes is set)
+  ros::Subscriber mode_sub_;
   std::uint64_t seed_ = 1;
   std::string participant_;
   bool defer_ping_ack_ = false, sonar_on_ = true, display_on_ = true, camera_on_ = false;

@@ -58,6 +58,10 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("lockstep_timeout_s", lockstep_timeout_, 2.0);
     pnh.param("startup_timeout_s", startup_timeout_, 30.0);
     pnh.param("max_sim_time_s", max_sim_time_, 0.0);
+    // Consecutive lockstep timeouts after which the simulation gives up: a participant that
+    // died (a nodelet that failed to load, a crashed operator) would otherwise make the run
+    // crawl at one tick per lockstep_timeout_s. 0 = never give up.
+    pnh.param("lockstep_give_up_misses", give_up_misses_, 15);
     // Other processes (the scripted operator) that must acknowledge each tick.
     pnh.param("lockstep_participants", participants_, participants_);
     for (const std::string& p : participants_) acks_[p] = -1.0;
@@ -173,6 +177,15 @@ class SimNodelet : public nodelet::Nodelet {
     if (it == acks_.end()) return;
     it->second = std::max(it->second, a->header.stamp.toSec());
     cv_.notify_all();
+  }
+
+  // Who has not answered tick t yet (the thruster command and the participants), for the log.
+  std::string missing(double t) const {
+    std::string out;
+    if (!got_cmd_ || last_cmd_stamp_ < t - 1e-6) out = "thruster command";
+    for (const auto& kv : acks_)
+      if (kv.second < t - 1e-6) out += (out.empty() ? "" : ", ") + kv.first;
+    return out;
   }
 
   bool participantsDone(double t) const {
@@ -307,7 +320,7 @@ class SimNodelet : public nodelet::Nodelet {
     const ros::WallTime wall0 = ros::WallTime::now();
     double last_rtf_t = 0.0;
     ros::WallTime last_rtf_wall = wall0;
-    unsigned long misses = 0;
+    unsigned long misses = 0, consecutive = 0;
     // The first tick waits up to startup_timeout_s: participants may still be initialising
     // (the tether solves its static shape, the operator's process is starting); each of them
     // acknowledges t = 0 once ready.
@@ -320,9 +333,22 @@ class SimNodelet : public nodelet::Nodelet {
         first = false;
         const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout),
                                      [&] { return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)); });
-        if (!ok && ++misses % 10 == 1)
-          NODELET_WARN("hrov_sim: no thruster command for t=%.2f within %.1f s wall (%lu misses)", t,
-                       lockstep_timeout_, misses);
+        if (ok) {
+          consecutive = 0;
+        } else {
+          ++consecutive;
+          if (++misses % 10 == 1)
+            NODELET_WARN("hrov_sim: tick t=%.2f not answered within %.1f s wall by: %s (%lu misses)", t, timeout,
+                         missing(t).c_str(), misses);
+          if (give_up_misses_ > 0 && consecutive >= static_cast<unsigned long>(give_up_misses_)) {
+            NODELET_FATAL("hrov_sim: %lu ticks in a row not answered by: %s -- giving up at t=%.2f (is it running? "
+                          "see its log)", consecutive, missing(t).c_str(), t);
+            running_ = false;
+            lk.unlock();
+            ros::requestShutdown();
+            break;
+          }
+        }
       }
       double t;
       {
@@ -353,6 +379,7 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<Simulator> sim_;
+  int give_up_misses_ = 15;
   double control_period_ = 0.05, rtf_ = 1.0, lockstep_timeout_ = 2.0, startup_timeout_ = 30.0, max_sim_time_ = 0.0;
   bool lockstep_ = true;
   int steps_per_tick_ = 5;

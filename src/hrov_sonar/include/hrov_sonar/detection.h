@@ -14,7 +14,10 @@
 //  4. connected components of image > t with full (8-neighbour) connectivity, which is
 //     skimage.measure.label's default for 2-D images (connectivity = ndim = 2).
 //  5. obstacles = regions with area > 10 px (section 6.2.3): centroid (row, col), area,
-//     distance eq. (6.5), bearing of the centroid column, left/right eq. (6.6).
+//     bearing of the centroid column, left/right eq. (6.6), and the distance eq. (6.5) read
+//     at the region's near edge on the centroid bearing (the first echo of the facing
+//     surface; the centroid row itself lies behind it, inside a hull: README "Obstacle
+//     position"); the centroid-row distance is kept as centroid_distance_m.
 //
 // Power-law constants: section 7.1.3 says adjust_gamma() was called "with c = 1.3 and
 // r = 0.1", i.e. y = 1.3 x^0.1. Read literally that saturates every pixel above
@@ -27,7 +30,10 @@
 // The N20 walk does not relabel the image for every candidate threshold: pixels above the
 // Otsu level are added in descending grey-level order into a union-find forest, keeping the
 // number of components smaller than 20 px up to date, so one pass yields N20(t) for every
-// t >= Otsu (N20Counter below).
+// t >= Otsu (N20Counter below). The low levels, where the walk only needs N20 > 30, are
+// settled first by lower bounds (isolated pixels; an early-exit bounded flood-fill search
+// for frames without isolated pixels such as coarse speckle), so the worst case costs about
+// what a typical frame does.
 #ifndef HROV_SONAR_DETECTION_H
 #define HROV_SONAR_DETECTION_H
 
@@ -52,6 +58,9 @@ struct DetectorConfig {
   int n20_max_count = 30;           ///< walk on while N20 > this
   int min_obstacle_area_px = 10;    ///< obstacles have area > this (strictly)
   int max_threshold_steps = 255;    ///< bound on the number of N20 walk steps
+  /// Work cap of the early-exit N20 search (N20Counter::setProofBudget), pixel visits per
+  /// image pixel; 0 = exact one-pass counts only. Speed only: the result is the same.
+  double n20_search_budget = 1.0;
   bool keep_obstacle_pixels = true; ///< fill Obstacle::pixels (needed by the OctoMap)
 
   /// Throws std::invalid_argument naming the offending field.
@@ -83,7 +92,14 @@ struct Obstacle {
   double centroid_col = 0.0;  ///< mean column
   int area_px = 0;            ///< number of pixels
   int min_row = 0, max_row = 0, min_col = 0, max_col = 0;  ///< bounding box (inclusive)
-  double distance_m = 0.0;    ///< eq. (6.5) of the centroid row
+  /// Range of the obstacle, eq. (6.5) applied to near_row: the near edge of the region at
+  /// the centroid bearing (see README "Obstacle position"). The echo's first sample in a
+  /// beam is the facing surface; the region extends behind it (slant ranges of the
+  /// elevation fan, both faces of a bow), which puts the centroid inside the hull.
+  double distance_m = 0.0;
+  double centroid_distance_m = 0.0;  ///< eq. (6.5) of the centroid row (literal thesis value)
+  int near_col = 0;           ///< centroid column rounded (always inside the region's columns)
+  int near_row = 0;           ///< smallest row of the region in column near_col
   double bearing_rad = 0.0;   ///< azimuth of the centroid column
   Side side = Side::kLeft;    ///< eq. (6.6)
   bool has_world_position = false;
@@ -98,10 +114,12 @@ struct DetectionResult {
   int otsu_threshold = -1; ///< Otsu level of the transformed image (-1 if not computed)
   int threshold = -1;      ///< final level t (foreground = transformed > t)
   int n20 = 0;             ///< N20 at the final threshold (see n20_is_lower_bound)
-  /// True only if the search failed at a threshold whose N20 was not built because its
-  /// isolated-pixel count already exceeded the limit: n20 is then that lower bound.
+  /// True only if the search failed at a threshold whose N20 was not built because a lower
+  /// bound already exceeded the limit (N20Counter::lowerBound): n20 is then that bound.
   bool n20_is_lower_bound = false;
   int threshold_steps = 0; ///< how many times the walk moved the threshold
+  int n20_exact_from = -1; ///< lowest level whose N20 was counted exactly (N20Counter)
+  int n20_proven_levels = 0;  ///< levels settled by the early-exit search
   int num_regions = 0;     ///< regions of transformed > threshold (any size)
   std::vector<Obstacle> obstacles;  ///< sorted by increasing distance_m
 
@@ -127,10 +145,17 @@ int otsuThreshold(const std::array<std::int64_t, 256>& histogram);
 /// components of {image > t} with fewer than small_area_px pixels, for every t in
 /// [exactFrom(), 255] (count(255) = 0). Reuses its buffers between calls; not thread-safe.
 ///
-/// With prune_above >= 0 the thresholds whose number of isolated foreground pixels (a lower
-/// bound of N20, isolatedCount()) already exceeds prune_above are not built: exactFrom() is
-/// then the lowest t >= t_min with isolatedCount(t) <= prune_above. The improved-Otsu walk
-/// only needs to know that N20 > 30 there, and those low levels hold most of the pixels.
+/// With prune_above >= 0 the low thresholds where N20 is already known to exceed
+/// prune_above are not built: exactFrom() is then the lowest t >= t_min for which neither
+/// lower bound below exceeds prune_above. The improved-Otsu walk only needs to know that
+/// N20 > 30 there, and those low levels hold most of the pixels. Two lower bounds:
+///  - isolatedCount(t): one-pixel components (a vectorised local pass, all t at once);
+///  - an early-exit search (worst case, e.g. coarse speckle without isolated pixels): from
+///    the lowest level up, scan {image > t} in raster order, grow each component by a flood
+///    fill that stops at small_area_px pixels, and stop the level as soon as more than
+///    prune_above small components are found. Its total work is capped (proofBudget()
+///    pixel visits, default one per image pixel): beyond the cap the exact pass takes over.
+/// lowerBound(t) = max of both, <= N20(t).
 class N20Counter {
  public:
   explicit N20Counter(int small_area_px = 20) : small_area_(small_area_px) {}
@@ -140,11 +165,21 @@ class N20Counter {
   int count(int t) const;
   /// Isolated (one-pixel) components of {image > t}, t in [tMin(), 255]; <= count(t).
   int isolatedCount(int t) const;
+  /// Proven lower bound of N20(t), t in [tMin(), 255]: count(t) at t >= exactFrom(), else
+  /// the larger of isolatedCount(t) and the early-exit search's count.
+  int lowerBound(int t) const;
   /// N20(t) > limit, for any t >= tMin() (true below exactFrom() when pruning with
   /// prune_above <= limit).
   bool exceeds(int t, int limit) const;
   int tMin() const { return t_min_; }
   int exactFrom() const { return exact_from_; }
+  /// Levels settled by the early-exit search in the last compute(), and its pixel visits.
+  int provenLevels() const { return proven_levels_; }
+  std::int64_t proofWork() const { return proof_work_; }
+  /// Cap on the early-exit search's pixel visits per compute(): factor x image pixels
+  /// (default 1; 0 disables the search). Throws std::invalid_argument if negative.
+  void setProofBudget(double factor);
+  double proofBudget() const { return proof_budget_; }
 
  private:
   friend class ObstacleDetector;
@@ -152,12 +187,23 @@ class N20Counter {
   void computeImpl(const cv::Mat& image, int t_min, const std::array<std::int64_t, 256>* hist,
                    int prune_above);
   std::int32_t find(std::int32_t i);
+  // Early-exit search at level t (see the class comment): true if more than `limit` small
+  // components of {padded_ > t} were found; *found = the number found, *work += visits.
+  bool proveExceeds(int t, int limit, std::int64_t budget, int* found, std::int64_t* work);
   int small_area_;
+  double proof_budget_ = 1.0;
+  int proven_levels_ = 0;
+  std::int64_t proof_work_ = 0;
+  std::vector<std::uint8_t> chunk_max_;  // max of each 32-px run of a row (proof search)
+  std::vector<std::uint32_t> mark_;      // proof search marks (epoch-stamped)
+  std::uint32_t epoch_ = 0;
+  std::vector<std::int32_t> fill_;       // proof search flood-fill scratch
   int t_min_ = 255;
   int exact_from_ = 255;
   int rows_ = 0, cols_ = 0, stride_ = 0;  // the forest lives on a grid padded by 1 px
   std::array<int, 257> counts_{};   // counts_[t + 1] for t in [-1, 255]
   std::array<int, 257> lower_{};    // isolated-pixel counts, same indexing
+  std::array<int, 257> proven_{};   // early-exit search counts (0 where not run)
   cv::Mat padded_;                  // image with a 1-px zero border
   std::vector<std::uint8_t> nbr_max_, flags_;  // per-row scratch of the isolated-pixel pass
   // Per padded pixel: 0 = not in the foreground, < 0 = root of a tree of -value pixels,

@@ -61,13 +61,15 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
   checkKeys(root, "<root>", {"detection", "sonar", "octomap"});
   if (const YAML::Node d = root["detection"]) {
     checkKeys(d, "detection", {"power_law_exponent", "power_law_gain", "n20_area_px",
-                               "n20_max_count", "min_obstacle_area_px", "max_threshold_steps"});
+                               "n20_max_count", "min_obstacle_area_px", "max_threshold_steps",
+                               "n20_search_budget"});
     read(d, "detection", "power_law_exponent", c.detection.power_law_exponent);
     read(d, "detection", "power_law_gain", c.detection.power_law_gain);
     read(d, "detection", "n20_area_px", c.detection.n20_area_px);
     read(d, "detection", "n20_max_count", c.detection.n20_max_count);
     read(d, "detection", "min_obstacle_area_px", c.detection.min_obstacle_area_px);
     read(d, "detection", "max_threshold_steps", c.detection.max_threshold_steps);
+    read(d, "detection", "n20_search_budget", c.detection.n20_search_budget);
   }
   if (const YAML::Node s = root["sonar"]) {
     checkKeys(s, "sonar", {"max_range_m", "fov_deg", "mount_offset_frd_m", "mount_rpy_deg"});

@@ -69,7 +69,7 @@ std::string describeType(const cv::Mat& m) {
 namespace {
 std::string n20Text(const N20Counter& c, int t) {
   if (t >= c.exactFrom()) return std::to_string(c.count(t));
-  return "at least " + std::to_string(c.isolatedCount(t));
+  return "at least " + std::to_string(c.lowerBound(t));
 }
 }  // namespace
 
@@ -89,6 +89,9 @@ void DetectorConfig::validate() const {
   if (min_obstacle_area_px < 0)
     throw std::invalid_argument("DetectorConfig.min_obstacle_area_px must be >= 0, got " +
                                 std::to_string(min_obstacle_area_px));
+  if (!std::isfinite(n20_search_budget) || n20_search_budget < 0.0)
+    throw std::invalid_argument("DetectorConfig.n20_search_budget must be finite and >= 0, got " +
+                                std::to_string(n20_search_budget));
   if (max_threshold_steps < 0)
     throw std::invalid_argument("DetectorConfig.max_threshold_steps must be >= 0, got " +
                                 std::to_string(max_threshold_steps));
@@ -221,6 +224,17 @@ void histogram8u(const cv::Mat& image, std::array<std::int64_t, 256>& hist) {
     hist[i] = static_cast<std::int64_t>(part[0][i]) + part[1][i] + part[2][i] + part[3][i];
 }
 
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "the isolated-pixel pass reads 8 flag bytes as a little-endian word"
+#endif
+
+// Largest value of a row (vectorises to pmaxub).
+inline int rowMax(const std::uint8_t* row, int n) {
+  std::uint8_t m = 0;
+  for (int c = 0; c < n; ++c) m = std::max(m, row[c]);
+  return m;
+}
+
 }  // namespace
 
 std::int32_t N20Counter::find(std::int32_t i) { return findRoot(parent_.data(), i); }
@@ -278,9 +292,7 @@ void N20Counter::computeImpl(const cv::Mat& image, int t_min,
     const int tm = t_min;
     for (int r = 0; r < rows; ++r) {
       const std::uint8_t* row = padded_.ptr<std::uint8_t>(r + 1) + 1;
-      bool any = false;
-      for (int c = 0; c < cols; ++c) any |= row[c] > tm;
-      if (!any) continue;
+      if (rowMax(row, cols) <= tm) continue;
       const std::uint8_t* up = row - stride;
       const std::uint8_t* dn = row + stride;
       for (int c = 0; c < cols; ++c) {
@@ -300,8 +312,13 @@ void N20Counter::computeImpl(const cv::Mat& image, int t_min,
         std::uint64_t word;
         std::memcpy(&word, flag + c, sizeof(word));
         if (word == 0) continue;
-        for (int j = c; j < c + 8 && j < cols; ++j) {
-          if (!flag[j]) continue;  // isolated for t in [max(m, t_min), v - 1]
+        // Gather the 0/1 bytes into 8 bits (byte i -> bit 7 - i; all partial products
+        // land on distinct bits, so no carries), then visit the set bits only.
+        unsigned bits = static_cast<unsigned>((word * 0x8040201008040201ULL) >> 56);
+        while (bits != 0) {
+          const int j = c + 7 - __builtin_ctz(bits);
+          bits &= bits - 1;
+          // isolated for t in [max(m, t_min), v - 1]
           ++iso_start[std::max<int>(m[j], tm) + 1];
           ++iso_end[row[j] + 1];
         }
@@ -315,10 +332,48 @@ void N20Counter::computeImpl(const cv::Mat& image, int t_min,
       lower_[t + 1] = iso;
     }
   }
+  proven_.fill(0);
+  proven_levels_ = 0;
+  proof_work_ = 0;
   if (prune_above >= 0) {
     // N20(t) >= isolated(t) > prune_above for t < exact_from_: these levels, which hold most
     // of the foreground pixels, need not be built.
     while (exact_from_ < 255 && lower_[exact_from_ + 1] > prune_above) ++exact_from_;
+  }
+  if (prune_above >= 0 && proof_budget_ > 0.0 && small_area_ > 1 && exact_from_ >= 0) {
+    // Worst case: a frame without isolated pixels (e.g. coarse speckle) leaves most pixels
+    // above exact_from_. The early-exit search proves N20 > prune_above level by level from
+    // the bottom, cheaply while small components are plentiful; it stops at the first level
+    // it cannot prove (or when its work cap is spent) and the exact pass starts there.
+    std::int64_t above = 0;
+    for (int level = exact_from_ + 1; level < 256; ++level) above += hist[level];
+    const std::int64_t npx = static_cast<std::int64_t>(rows) * cols;
+    if (above > std::max<std::int64_t>(4096, npx / 64)) {
+      const int nch = (cols + 31) / 32;
+      chunk_max_.resize(static_cast<std::size_t>(rows) * nch);
+      for (int r = 0; r < rows; ++r) {
+        const std::uint8_t* row = image.ptr<std::uint8_t>(r);
+        std::uint8_t* cm = chunk_max_.data() + static_cast<std::size_t>(r) * nch;
+        for (int ch = 0; ch < nch; ++ch) {
+          const int c0 = ch * 32;
+          cm[ch] = static_cast<std::uint8_t>(rowMax(row + c0, std::min(cols, c0 + 32) - c0));
+        }
+      }
+      const auto budget = static_cast<std::int64_t>(proof_budget_ * static_cast<double>(npx));
+      int t = exact_from_;
+      while (t < 255) {
+        int next = t + 1;  // {image > u} is the same set for u in [t, next - 1]
+        while (next < 255 && hist[next] == 0) ++next;
+        if (lower_[t + 1] <= prune_above) {
+          int found = 0;
+          if (!proveExceeds(t, prune_above, budget, &found, &proof_work_)) break;
+          for (int u = t; u < next; ++u) proven_[u + 1] = found;
+          ++proven_levels_;
+        }
+        t = next;
+      }
+      exact_from_ = t;
+    }
   }
 
   // Bucket the pixels above exact_from_ by descending grey level.
@@ -336,9 +391,7 @@ void N20Counter::computeImpl(const cv::Mat& image, int t_min,
     std::int32_t* out = order_.data();
     for (int r = 0; r < rows; ++r) {
       const std::uint8_t* row = padded_.ptr<std::uint8_t>(r + 1) + 1;
-      bool any = false;
-      for (int c = 0; c < cols; ++c) any |= row[c] > t0;
-      if (!any) continue;
+      if (rowMax(row, cols) <= t0) continue;
       const std::int32_t base = (r + 1) * stride + 1;
       for (int c = 0; c < cols; ++c) {
         const int v = row[c];
@@ -387,6 +440,73 @@ void N20Counter::computeImpl(const cv::Mat& image, int t_min,
   }
 }
 
+bool N20Counter::proveExceeds(int t, int limit, std::int64_t budget, int* found,
+                              std::int64_t* work) {
+  const int rows = rows_, cols = cols_, stride = stride_;
+  const std::size_t padded = static_cast<std::size_t>(rows + 2) * static_cast<std::size_t>(stride);
+  if (mark_.size() != padded || epoch_ >= 0xFFFFFFF0u) {
+    mark_.assign(padded, 0);
+    epoch_ = 0;
+  }
+  epoch_ += 2;
+  const std::uint32_t kVisited = epoch_, kLarge = epoch_ + 1;  // older stamps = unvisited
+  const std::int32_t s = small_area_;
+  fill_.resize(static_cast<std::size_t>(s));
+  std::int32_t* fill = fill_.data();
+  std::uint32_t* mark = mark_.data();
+  const std::uint8_t* img = padded_.ptr<std::uint8_t>(0);  // continuous (copyMakeBorder)
+  const std::int32_t ring[8] = {-stride - 1, -stride, -stride + 1, 1,
+                                stride + 1,  stride,  stride - 1,  -1};
+  const int nch = (cols + 31) / 32;
+  const auto tv = static_cast<std::uint8_t>(t);
+  *found = 0;
+  for (int r = 0; r < rows; ++r) {
+    const std::uint8_t* cm = chunk_max_.data() + static_cast<std::size_t>(r) * nch;
+    const std::int32_t base = (r + 1) * stride + 1;
+    *work += nch;
+    if (*work > budget) return false;
+    for (int ch = 0; ch < nch; ++ch) {
+      if (cm[ch] <= tv) continue;
+      const int c1 = std::min(cols, ch * 32 + 32);
+      for (int c = ch * 32; c < c1; ++c) {
+        const std::int32_t p = base + c;
+        if (img[p] <= tv) continue;
+        ++*work;
+        if (mark[p] == kVisited || mark[p] == kLarge) continue;
+        // Flood fill of p's component, stopped once it reaches s pixels (not small) or
+        // touches a component already known to be large.
+        std::int32_t n = 0;
+        fill[n++] = p;
+        mark[p] = kVisited;
+        bool large = false;
+        for (std::int32_t q = 0; q < n && !large; ++q) {
+          const std::int32_t x = fill[q];
+          for (int j = 0; j < 8; ++j) {
+            const std::int32_t u = x + ring[j];
+            if (img[u] <= tv) continue;
+            const std::uint32_t mu = mark[u];
+            if (mu == kVisited) continue;  // already in this fill
+            if (mu == kLarge || n + 1 >= s) {
+              large = true;
+              break;
+            }
+            mark[u] = kVisited;
+            fill[n++] = u;
+          }
+        }
+        *work += n;
+        if (large) {
+          for (std::int32_t q = 0; q < n; ++q) mark[fill[q]] = kLarge;
+        } else if (++*found > limit) {
+          return true;
+        }
+        if (*work > budget) return false;
+      }
+    }
+  }
+  return false;  // the whole level was scanned: *found is then N20(t) exactly (<= limit)
+}
+
 int N20Counter::count(int t) const {
   if (t < exact_from_ || t > 255)
     throw std::out_of_range("N20Counter::count: threshold " + std::to_string(t) +
@@ -402,9 +522,21 @@ int N20Counter::isolatedCount(int t) const {
   return lower_[t + 1];
 }
 
+int N20Counter::lowerBound(int t) const {
+  if (t >= exact_from_) return count(t);
+  return std::max(isolatedCount(t), proven_[t + 1]);
+}
+
+void N20Counter::setProofBudget(double factor) {
+  if (!std::isfinite(factor) || factor < 0.0)
+    throw std::invalid_argument("N20Counter::setProofBudget: factor must be finite and >= 0, got " +
+                                std::to_string(factor));
+  proof_budget_ = factor;
+}
+
 bool N20Counter::exceeds(int t, int limit) const {
   if (t < exact_from_) {
-    if (isolatedCount(t) > limit) return true;  // N20 >= isolated
+    if (lowerBound(t) > limit) return true;  // N20 >= lower bound
     throw std::logic_error("N20Counter::exceeds: N20(" + std::to_string(t) +
                            ") was pruned with a bound below the limit " +
                            std::to_string(limit));
@@ -418,6 +550,7 @@ bool N20Counter::exceeds(int t, int limit) const {
 ObstacleDetector::ObstacleDetector(const DetectorConfig& config)
     : config_(config), counter_(config.n20_area_px) {
   config_.validate();
+  counter_.setProofBudget(config_.n20_search_budget);
   lut_ = powerLawLut(config_.power_law_exponent, config_.power_law_gain);
 }
 
@@ -485,8 +618,10 @@ DetectionResult ObstacleDetector::detect(const cv::Mat& raw, double max_range_m,
   }
   res.threshold = t;
   res.n20_is_lower_bound = t < counter_.exactFrom();
-  res.n20 = res.n20_is_lower_bound ? counter_.isolatedCount(t) : counter_.count(t);
+  res.n20 = counter_.lowerBound(t);
   res.threshold_steps = steps;
+  res.n20_exact_from = counter_.exactFrom();
+  res.n20_proven_levels = counter_.provenLevels();
   if (!failed && t >= top) {
     failed = true;
     res.message = "N20 stayed above " + std::to_string(config_.n20_max_count) +
@@ -557,20 +692,31 @@ DetectionResult ObstacleDetector::detect(const cv::Mat& raw, double max_range_m,
     o.max_row = a.max_r;
     o.min_col = a.min_c;
     o.max_col = a.max_c;
-    o.distance_m = geom.rowToRange(o.centroid_row);    // eq. (6.5)
+    o.centroid_distance_m = geom.rowToRange(o.centroid_row);  // eq. (6.5), centroid row
+    // The region's columns form an interval (8-connected), so the rounded centroid column
+    // holds pixels of the region; its smallest row is found in the pass below.
+    o.near_col = std::min(a.max_c, std::max(a.min_c, static_cast<int>(std::floor(o.centroid_col + 0.5))));
+    o.near_row = a.max_r;
     o.bearing_rad = geom.colToBearing(o.centroid_col);
     o.side = geom.isLeft(o.centroid_col) ? Side::kLeft : Side::kRight;  // eq. (6.6)
     if (config_.keep_obstacle_pixels) o.pixels.reserve(static_cast<std::size_t>(a.area));
     a.obstacle = static_cast<int>(res.obstacles.size());
     res.obstacles.push_back(std::move(o));
   }
-  if (config_.keep_obstacle_pixels && !res.obstacles.empty()) {
+  if (!res.obstacles.empty()) {
     for (std::size_t k = 0; k < fg; ++k) {
       const std::int32_t p = counter_.order_[k];
       const int idx = regions[static_cast<std::size_t>(label_[findRoot(parent, p)])].obstacle;
       if (idx < 0) continue;
-      res.obstacles[static_cast<std::size_t>(idx)].pixels.push_back(
-          {p / stride - 1, p % stride - 1});
+      Obstacle& o = res.obstacles[static_cast<std::size_t>(idx)];
+      const int r = p / stride - 1, c = p % stride - 1;
+      if (c == o.near_col && r < o.near_row) o.near_row = r;
+      if (config_.keep_obstacle_pixels) o.pixels.push_back({r, c});
+    }
+    for (auto& o : res.obstacles) {
+      // Eq. (6.5) at the near edge (row d = range d R / h) on the centroid bearing: the
+      // obstacle's range, used by localize() for eq. (6.4).
+      o.distance_m = geom.rowToRange(o.near_row);
     }
   }
   for (std::size_t k = 0; k < fg; ++k) label_[findRoot(parent, counter_.order_[k])] = -1;
@@ -584,7 +730,8 @@ void ObstacleDetector::localize(DetectionResult& result, const VehiclePose& vehi
                                 const SonarMount& mount) {
   const Eigen::Isometry3d world_T_sonar = sonarPoseInWorld(vehicle, mount);
   for (auto& o : result.obstacles) {
-    // Eq. (6.2) then eq. (6.4).
+    // Eq. (6.2) then eq. (6.4), at the obstacle's range distance_m (near edge on the
+    // centroid bearing, see detect()) and the centroid bearing.
     o.position_ned = world_T_sonar * sonarPlanePoint(o.distance_m, o.bearing_rad);
     o.has_world_position = true;
   }

@@ -1,5 +1,5 @@
 // detect_obstacles RAW.png [--range 60] [--fov 60] [--json] [--exponent 1.3] [--gain 0.1]
-//                  [--max-steps N] [--bench N]
+//                  [--max-steps N] [--search-budget F] [--bench N]
 // Runs the section 6.2 detector on one raw sonar image and prints the result.
 // Exit codes: 0 result printed (its "status" says whether a threshold was found),
 //             2 bad arguments or unreadable image file.
@@ -24,7 +24,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 void usage(std::ostream& os) {
   os << "usage: detect_obstacles RAW.png [--range METRES] [--fov DEGREES] [--json]\n"
-        "                        [--exponent R] [--gain C] [--max-steps N] [--bench N]\n"
+        "                        [--exponent R] [--gain C] [--max-steps N] [--search-budget F]\n"
+        "                        [--bench N]\n"
         "  RAW.png      raw sonar image, mono8, one column per beam (column 0 = -fov/2)\n"
         "  --range      maximum range R of eq. (6.5) [m], default 60\n"
         "  --fov        horizontal field of view [deg], default 60\n"
@@ -32,6 +33,8 @@ void usage(std::ostream& os) {
         "  --exponent   power-law exponent r of eq. (6.3), default 1.3\n"
         "  --gain       power-law gain c of eq. (6.3), default 0.1\n"
         "  --max-steps  bound on the improved-Otsu threshold steps, default 255\n"
+        "  --search-budget F  work cap of the early-exit N20 search, pixel visits per image\n"
+        "               pixel, default 1 (0: exact one-pass counts only; same result)\n"
         "  --bench N    run the detector N times and report the median time\n";
 }
 
@@ -126,6 +129,12 @@ int main(int argc, char** argv) {
         std::cerr << "detect_obstacles: --max-steps must be a non-negative integer\n";
         return 2;
       }
+    } else if (a == "--search-budget") {
+      if (!parseDouble(need("a number"), config.n20_search_budget) ||
+          !(config.n20_search_budget >= 0.0)) {
+        std::cerr << "detect_obstacles: --search-budget must be a number >= 0\n";
+        return 2;
+      }
     } else if (a == "--bench") {
       if (!parseInt(need("an integer"), bench) || bench < 1) {
         std::cerr << "detect_obstacles: --bench must be a positive integer\n";
@@ -199,13 +208,17 @@ int main(int argc, char** argv) {
        << ", \"n20\": " << res.n20
        << ", \"n20_lower_bound\": " << (res.n20_is_lower_bound ? "true" : "false")
        << ", \"threshold_steps\": " << res.threshold_steps
+       << ", \"n20_exact_from\": " << res.n20_exact_from
+       << ", \"n20_proven_levels\": " << res.n20_proven_levels
        << ", \"num_regions\": " << res.num_regions
        << ", \"closest_distance_m\": " << num(res.closestDistance()) << ", \"obstacles\": [";
     for (std::size_t i = 0; i < res.obstacles.size(); ++i) {
       const auto& o = res.obstacles[i];
       os << (i ? ", " : "") << "{\"centroid_px\": [" << num(o.centroid_row, 9) << ", "
          << num(o.centroid_col, 9) << "], \"area_px\": " << o.area_px
-         << ", \"distance_m\": " << num(o.distance_m) << ", \"bearing_deg\": "
+         << ", \"distance_m\": " << num(o.distance_m)
+         << ", \"centroid_distance_m\": " << num(o.centroid_distance_m)
+         << ", \"near_px\": [" << o.near_row << ", " << o.near_col << "], \"bearing_deg\": "
          << num(o.bearing_rad * 180.0 / kPi) << ", \"side\": \"" << hrov_sonar::toString(o.side)
          << "\"}";
     }

@@ -17,9 +17,19 @@
 #include <Eigen/Cholesky>
 #include <Eigen/StdVector>
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace hrov_tether {
+
+/// Thrown by TetherCable::step() (and the start-up solve) when the cable state stops being finite
+/// (a numerical blow-up, e.g. an explicit step too large for the elements). The cable keeps the
+/// last finite state it had before the failed call.
+class NonFiniteStateError : public std::runtime_error {
+ public:
+  explicit NonFiniteStateError(const std::string& what) : std::runtime_error(what) {}
+};
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -56,6 +66,7 @@ struct StaticSolveReport {
   double residual_N = 0.0;
   bool used_relaxation = false;
   double relaxation_time_s = 0.0;  // simulated time spent in damped relaxation
+  std::string notes;  // what went wrong on the way (e.g. a diverged relaxation and the fallback used)
 };
 
 struct CableEnergy {
@@ -134,8 +145,15 @@ class TetherCable {
   /// with the inflow scaled by inflow_scale. Exposed for tests and the static solver.
   void generalizedForces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
                          Eigen::VectorXd* Q) const;
-  /// Scalar structural element mass matrix (5.18) (the 12x12 one is this (x) I3).
-  const Matrix4d& scalarElementMass() const { return m0_; }
+  /// Scalar structural mass matrix (5.18) of element i (the 12x12 one is this (x) I3).
+  const Matrix4d& scalarElementMass(int i = 0) const { return el_.at(i).m0; }
+  /// Upper bound of the cable's natural frequencies (shortest element, rad/s) and the largest
+  /// per-second growth rate the explicit RK2 step gives any mode up to it (1/s; the constructor
+  /// refuses parameters where it exceeds 1/s).
+  double highestFrequency() const { return max_frequency_rad_s_; }
+  double stepGrowthRate() const { return max_growth_1_s_; }
+  /// Element lengths from the ship end (TetherParams::elementLengths()).
+  const std::vector<double>& elementLengths() const { return len_; }
 
  private:
   struct EndKinematics {
@@ -143,9 +161,14 @@ class TetherCable {
   };
   EndKinematics shipEnd() const;
   EndKinematics vehicleEnd(const VehicleState& v) const;
-  EndKinematics interpolateEnd(const VehicleState& a, const VehicleState& b, double T, double tau) const;
+  EndKinematics interpolateEnd(const EndKinematics& ka, const EndKinematics& kb, const VehicleState& a,
+                               const VehicleState& b, double T, double tau) const;
   void applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v, const EndKinematics& end) const;
   void assembleMass(const Eigen::VectorXd& e);
+  // Q of (5.20) without the added-mass term. drag_at_rest: the drag is that of the inflow on the
+  // cable at rest (static forces); the internal (Kelvin-Voigt) damping still uses edot.
+  void forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale, bool drag_at_rest,
+              Eigen::VectorXd* Q) const;
   void computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
                            const EndKinematics& end, double extra_damping, Eigen::VectorXd* a);
   void updateEndForces(const EndKinematics& end);
@@ -158,13 +181,33 @@ class TetherCable {
   void initialGuess();
   int firstFree() const { return 1; }
   int lastFree() const { return connected_ ? ne_ - 1 : ne_; }
+  int elementAt(double s) const;
+  void checkStepStability();
+
+  // Per-element tables, precomputed once (section 7.1.2: 5 Gauss points for (5.4), (5.13),
+  // (5.16) and the axial part of (5.3), 3 for its bending part): shape functions (5.2) and
+  // their derivatives at the Gauss points as columns, and the weighted transposes used to
+  // integrate point loads back onto the 12 coordinates, so that one element's generalized
+  // force is a few fixed-size products.
+  struct ElementKernel {
+    double l = 0.0;
+    ElementQuadrature q5, q3;
+    Eigen::Matrix<double, 4, 5> S5, SX5;      // s(x_p), s_x(x_p) at the 5 points
+    Eigen::Matrix<double, 4, 3> SX3, SXX3;    // s_x, s_xx at the 3 points
+    Eigen::Matrix<double, 5, 4> WS5t, WSX5t;  // w_p s(x_p)^T, w_p s_x(x_p)^T
+    Eigen::Matrix<double, 3, 4> WSX3t, WSXX3t;
+    Matrix4d m0;   // structural scalar mass (5.18)
+    Matrix4d ma0;  // rho_w A C_a int s s^T dx: isotropic part of the added mass (5.16)
+    EIGEN_MAKE_ALIGNED_OPERATOR_NEW
+  };
 
   TetherParams p_;
   int ne_;
-  double l_;
-  ElementQuadrature q5_, q3_;
-  Matrix4d m0_;   // structural scalar mass (5.18)
-  Matrix4d ma0_;  // rho_w A C_a int s s^T dx: isotropic part of the added mass (5.16)
+  std::vector<double> len_;     // element lengths
+  std::vector<double> s_node_;  // unstretched arc length of node j, s_node_[ne_] = L
+  std::vector<ElementKernel, Eigen::aligned_allocator<ElementKernel>> el_;
+  double max_frequency_rad_s_ = 0.0, max_growth_1_s_ = 0.0;
+  double cd_floor_ = 0.0;  // C_d(reynolds_floor) of (5.11)
   bool mass_constant_;  // C_a == 0: mass factorised once and reused
   bool mass_factored_ = false;
   int evals_since_mass_ = 0;
@@ -172,10 +215,15 @@ class TetherCable {
 
   Eigen::VectorXd e_, v_, a_;
   Eigen::VectorXd eh_, vh_, a1_, q_, zero_;  // work buffers, allocated once
+  Eigen::VectorXd e_save_, v_save_;
+  // Drag law inputs [r_x (x,y,z); V_R (x,y,z)] and outputs f_D (x,y,z) at the 5 n_e Gauss points,
+  // structure of arrays (see dragForceBatch).
+  mutable std::vector<double> drag_in_, drag_out_;          // state before a step() (restored on a blow-up)
   bool relax_static_ = false;  // relaxation: forces of the statics (see solveRelaxed)
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> diag_, off_;  // off_[k] = M(k,k+1)
-  std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> lsub_;  // L(k+1,k) of the factor
-  std::vector<Eigen::LLT<Matrix6d>, Eigen::aligned_allocator<Eigen::LLT<Matrix6d>>> ldiag_;
+  // Block-tridiagonal Cholesky M_ff = L L^T of the free coordinates: lsub_[k] = L(k+1,k) and
+  // linv_[k] = L(k,k)^-1 (lower triangular), so that a solve is only 6x6 matrix-vector products.
+  std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> lsub_, linv_;
 
   Eigen::Vector3d ship_ = Eigen::Vector3d::Zero();
   VehicleState vehicle_;

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hrov_tether {
 
@@ -26,6 +27,19 @@ struct TetherParams {
 
   // --- Environment and discretisation (section 7.1.5, section 7.1.2) ---
   int elements = 6;                         // n_e gradient-deficient ANCF beams
+  // Element length grading (ours; the thesis uses 6 equal elements, section 7.1.2): ratio of the
+  // longest (central) to the shortest (end) element, lengths in a symmetric geometric progression
+  // from both ends (elementLengths()); 1 = uniform L / n_e. Why: (5.22) clamps both end slopes
+  // (ship [0 1 0], vehicle heading) and the cable bends within sqrt(EI/T) ~ 0.5-1 m of each
+  // clamp; a 16.7 m cubic element cannot bend there, so the whole end element is forced along the
+  // clamp direction, which shortens the free cable and raises the tension (6 equal elements:
+  // +16..+33 % at the vehicle against the converged model (24 graded elements) with the 0.2 m/s
+  // current, 0..+21 % without it, measured on three geometries). 6 elements graded 6:1 (5.3,
+  // 13.0, 31.7, 31.7, 13.0, 5.3 m) cut that to +5..+20 % / -3..+3 % (README, "Accuracy");
+  // beyond ~6:1 the gain flattens while the central
+  // elements keep growing, and the shortest element sets the explicit step's stability limit
+  // (checked by TetherCable's constructor).
+  double element_grading = 6.0;
   double water_density_kg_m3 = 1023.0;      // rho_w (section 5.2.2)
   double gravity_m_s2 = 9.81;               // g (NED: +z is down)
   Eigen::Vector3d inflow_m_s{0.0, 0.2, 0.0};  // U, NED
@@ -73,7 +87,10 @@ struct TetherParams {
   double submergedWeightPerLength() const {
     return (density_kg_m3 - water_density_kg_m3) * gravity_m_s2 * area_m2;
   }
+  /// Mean element length L / n_e.
   double elementLength() const { return length_m / elements; }
+  /// Lengths of the n_e elements from the ship end (sum L), graded by element_grading.
+  std::vector<double> elementLengths() const;
 
   /// Throws ParameterError naming the first invalid field.
   void validate() const;

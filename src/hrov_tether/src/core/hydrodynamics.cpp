@@ -1,41 +1,19 @@
+// Out-of-line parts of the hydrodynamic loads (the per-point kernels are inline in
+// hydrodynamics.h).
 #include "hrov_tether/hydrodynamics.h"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace hrov_tether {
 
-double relativeAngle(double vn, double vt) {
-  // eta = atan2(vn, vt) for vn, vt >= 0, with the polynomial of Abramowitz & Stegun 4.4.49 for
-  // atan on [0, 1] (|error| <= 2e-8 rad); ~5x cheaper than std::atan2 and this runs 30 times per
-  // force evaluation.
-  auto atan01 = [](double x) {
-    const double x2 = x * x;
-    return x * (1.0 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 +
-           x2 * (0.1065626393 + x2 * (-0.0752896400 + x2 * (0.0429096138 +
-           x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
-  };
-  if (vn <= 0.0 && vt <= 0.0) return 0.0;
-  return vn <= vt ? atan01(vn / vt) : 0.5 * M_PI - atan01(vt / vn);
+namespace detail {
+void throwBadReynolds(double re) {
+  throw std::invalid_argument("dragCoefficient: Reynolds number must be > 0, got " + std::to_string(re) +
+                              " (a non-finite cable state?)");
 }
-
-double dragCoefficient(double re) {
-  if (!(re > 0.0)) throw std::invalid_argument("dragCoefficient: Reynolds number must be > 0");
-  if (re <= 1.0) {
-    // Eq. (5.11) first branch with S of (5.12) (Stokes/Lamb regime).
-    const double S = -0.077215665 + std::log(8.0 / re);
-    return 8.0 * M_PI / (re * S) * (1.0 - 0.87 / (S * S));
-  }
-  if (re <= 30.0) return 1.45 + 8.55 / std::pow(re, 0.90);  // (5.11) second branch
-  return 1.1 + 4.0 / std::sqrt(re);                          // (5.11) third branch (and beyond 1e5)
-}
-
-double loadingTangential(double eta) {
-  // Eq. (5.8), f_t (Driscoll and Nahon), Horner form.
-  return 0.01 *
-         (2.008 + eta * (-0.385 + eta * (1.9159 + eta * (-4.1615 + eta * (3.5064 - 1.1873 * eta)))));
-}
+}  // namespace detail
 
 double loadingNormal(double eta) {
   // Eq. (5.8), f_n.
@@ -43,35 +21,74 @@ double loadingNormal(double eta) {
          0.11 * std::sin(2.0 * eta);
 }
 
-Eigen::Vector3d dragForcePerLength(const Eigen::Vector3d& rx, const Eigen::Vector3d& vr,
-                                   const DragConstants& c) {
-  const double vr2 = vr.squaredNorm();
-  if (vr2 < 1e-24) return Eigen::Vector3d::Zero();
-  // Eq. (5.6): V_R,t = r_x r_x^T / |r_x|^2 V_R, V_R,n = V_R - V_R,t.
-  const Eigen::Vector3d vt = (rx.dot(vr) / rx.squaredNorm()) * rx;
-  const Eigen::Vector3d vn = vr - vt;
-  const double vr_n = std::sqrt(vr2);
-  const double vt_n = vt.norm();
-  const double vn_n = vn.norm();
-  // Eq. (5.9): cos(eta) = V_R,t . V_R / (|V_R,t||V_R|) = |V_R,t| / |V_R| since V_R,t.V_R = |V_R,t|^2.
-  // atan2(|V_R,n|, |V_R,t|) gives the same angle in [0, pi/2] without the loss of accuracy of
-  // acos near 0.
-  const double eta = relativeAngle(vn_n, vt_n);
-  const double cos_e = vt_n / vr_n, sin_e = vn_n / vr_n;
-  const double ft = loadingTangential(eta);
-  // f_n of (5.8) written with cos(eta), sin(eta) already known (no trig calls):
-  // cos 2eta = c^2 - s^2, sin 2eta = 2 s c.
-  const double fn = 0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) -
-                    0.22 * sin_e * cos_e;
-  // Eq. (5.12) with the floor documented in TetherParams::reynolds_floor.
-  const double re = std::max(c.diameter * vn_n / c.kinematic_viscosity, c.reynolds_floor);
-  // Eq. (5.10): D_f = -1/2 rho_w C_d d_c |V_R|^2 (negative: the force opposes V_R).
-  const double Df = -0.5 * c.water_density * dragCoefficient(re) * c.diameter * vr2;
-  Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  // Eq. (5.7): f_D = D_f f_t t_hat + D_f f_n n_hat.
-  if (vt_n > 1e-12 * vr_n) f += (Df * ft / vt_n) * vt;
-  if (vn_n > 1e-12 * vr_n) f += (Df * fn / vn_n) * vn;
-  return f;
+void dragForceBatch(int n, const double* __restrict rx_x, const double* __restrict rx_y,
+                    const double* __restrict rx_z, const double* __restrict vr_x, const double* __restrict vr_y,
+                    const double* __restrict vr_z, const DragConstants& c, double* __restrict f_x,
+                    double* __restrict f_y, double* __restrict f_z) {
+  const double floor = c.reynolds_floor;
+  const double cd_floor = c.cd_at_floor > 0.0 ? c.cd_at_floor : dragCoefficient(floor);  // C_d at the floor
+  const double re_per_v = c.diameter / c.kinematic_viscosity;
+  const double half_rho_d = 0.5 * c.water_density * c.diameter;
+  // Pass 1 (vectorisable): points with Re_n <= floor take C_d(floor); above it the third branch
+  // of (5.11) (Re_n > 30). Points with floor < Re_n <= 30 (only possible when the floor is set
+  // below 30) are redone exactly in pass 2.
+  // Every division has a denominator that is > 0 (selected before dividing), so the loop has no
+  // control flow and no trapping operation under a condition: it is if-converted and vectorised.
+  for (int i = 0; i < n; ++i) {
+    const double rx = rx_x[i], ry = rx_y[i], rz = rx_z[i];
+    const double vx = vr_x[i], vy = vr_y[i], vz = vr_z[i];
+    const double vr2 = vx * vx + vy * vy + vz * vz;
+    const bool moving = vr2 >= 1e-24;
+    // (5.6)
+    const double k = (rx * vx + ry * vy + rz * vz) / (rx * rx + ry * ry + rz * rz);
+    const double tx = k * rx, ty = k * ry, tz = k * rz;
+    const double nx = vx - tx, ny = vy - ty, nz = vz - tz;
+    const double vr_n = std::sqrt(vr2);
+    const double vt_n = std::sqrt(tx * tx + ty * ty + tz * tz);
+    const double vn_n = std::sqrt(nx * nx + ny * ny + nz * nz);
+    // (5.9), relativeAngle without branches: atan of min/max on [0, 1].
+    const double lo = vn_n < vt_n ? vn_n : vt_n, hi = vn_n < vt_n ? vt_n : vn_n;
+    const double x = lo / (hi > 0.0 ? hi : 1.0);
+    const double x2 = x * x;
+    const double at = x * (1.0 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 +
+                      x2 * (0.1065626393 + x2 * (-0.0752896400 + x2 * (0.0429096138 +
+                      x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
+    const double eta = vn_n <= vt_n ? at : 0.5 * M_PI - at;
+    const double inv_vr = 1.0 / (vr_n > 0.0 ? vr_n : 1.0);
+    const double cos_e = vt_n * inv_vr, sin_e = vn_n * inv_vr;
+    const double ft = loadingTangential(eta);
+    const double fn = 0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) - 0.22 * sin_e * cos_e;
+    // (5.12) with the floor, (5.11) third branch, (5.10)
+    const double re_raw = re_per_v * vn_n;
+    const double re = re_raw < floor ? floor : re_raw;
+    const double cd_fast = 1.1 + 4.0 / std::sqrt(re);
+    const double cd = re > floor ? cd_fast : cd_floor;
+    const double Df = moving ? -half_rho_d * cd * vr2 : 0.0;
+    // (5.7)
+    const double ct_raw = Df * ft / (vt_n > 0.0 ? vt_n : 1.0);
+    const double cn_raw = Df * fn / (vn_n > 0.0 ? vn_n : 1.0);
+    const double ct = vt_n > 1e-12 * vr_n ? ct_raw : 0.0;
+    const double cn = vn_n > 1e-12 * vr_n ? cn_raw : 0.0;
+    f_x[i] = ct * tx + cn * nx;
+    f_y[i] = ct * ty + cn * ny;
+    f_z[i] = ct * tz + cn * nz;
+  }
+  if (floor >= 30.0) return;  // then Re_n > floor implies the third branch: pass 1 was exact
+  for (int i = 0; i < n; ++i) {  // pass 2: the points with floor < Re_n <= 30, exactly
+    // Same arithmetic as pass 1 for the decision, so that the same points are selected.
+    const double rx = rx_x[i], ry = rx_y[i], rz = rx_z[i];
+    const double vx = vr_x[i], vy = vr_y[i], vz = vr_z[i];
+    const double k = (rx * vx + ry * vy + rz * vz) / (rx * rx + ry * ry + rz * rz);
+    const double nx = vx - k * rx, ny = vy - k * ry, nz = vz - k * rz;
+    const double re_raw = re_per_v * std::sqrt(nx * nx + ny * ny + nz * nz);
+    const double re = re_raw < floor ? floor : re_raw;
+    if (re > floor && re <= 30.0) {
+      const Eigen::Vector3d f = dragForcePerLength(Eigen::Vector3d(rx, ry, rz), Eigen::Vector3d(vx, vy, vz), c);
+      f_x[i] = f.x();
+      f_y[i] = f.y();
+      f_z[i] = f.z();
+    }
+  }
 }
 
 }  // namespace hrov_tether

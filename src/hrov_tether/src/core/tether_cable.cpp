@@ -2,11 +2,14 @@
 
 #include "hrov_tether/hydrodynamics.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <complex>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <cmath>
 #include <stdexcept>
@@ -40,22 +43,48 @@ void checkFinite(const VehicleState& v, const char* who) {
 TetherCable::TetherCable(const TetherParams& params) : p_(params) {
   p_.validate();
   ne_ = p_.elements;
-  l_ = p_.elementLength();
+  len_ = p_.elementLengths();
+  s_node_.assign(ne_ + 1, 0.0);
+  for (int i = 0; i < ne_; ++i) s_node_[i + 1] = s_node_[i] + len_[i];
+  s_node_[ne_] = p_.length_m;
   // Section 7.1.2: 5 Gauss points for (5.4), (5.13), (5.16) and the axial part of (5.3),
-  // 3 for the bending part of (5.3).
-  q5_ = ElementQuadrature::make(5, l_);
-  q3_ = ElementQuadrature::make(3, l_);
-  m0_ = scalarMassMatrix(p_.massPerLength(), q5_);  // (5.18)
-  ma0_ = scalarMassMatrix(p_.water_density_kg_m3 * p_.area_m2 * p_.added_mass_coefficient, q5_);
+  // 3 for the bending part of (5.3). Shape functions (5.2) at those points, precomputed.
+  el_.resize(ne_);
+  for (int i = 0; i < ne_; ++i) {
+    ElementKernel& K = el_[i];
+    K.l = len_[i];
+    K.q5 = ElementQuadrature::make(5, K.l);
+    K.q3 = ElementQuadrature::make(3, K.l);
+    for (int k = 0; k < 5; ++k) {
+      const QuadPoint& qp = K.q5.pts[k];
+      K.S5.col(k) = qp.sv.s;
+      K.SX5.col(k) = qp.sv.sx;
+      K.WS5t.row(k) = qp.w * qp.sv.s.transpose();
+      K.WSX5t.row(k) = qp.w * qp.sv.sx.transpose();
+    }
+    for (int k = 0; k < 3; ++k) {
+      const QuadPoint& qp = K.q3.pts[k];
+      K.SX3.col(k) = qp.sv.sx;
+      K.SXX3.col(k) = qp.sv.sxx;
+      K.WSX3t.row(k) = qp.w * qp.sv.sx.transpose();
+      K.WSXX3t.row(k) = qp.w * qp.sv.sxx.transpose();
+    }
+    K.m0 = scalarMassMatrix(p_.massPerLength(), K.q5);  // (5.18)
+    K.ma0 = scalarMassMatrix(p_.water_density_kg_m3 * p_.area_m2 * p_.added_mass_coefficient, K.q5);
+  }
   mass_constant_ = p_.added_mass_coefficient == 0.0;
+  cd_floor_ = dragCoefficient(p_.reynolds_floor);  // (5.11) at the floor, constant
+  checkStepStability();
 
   const int n = numCoordinates();
   e_ = Eigen::VectorXd::Zero(n);
-  v_ = a_ = eh_ = vh_ = a1_ = q_ = e_;
+  v_ = a_ = eh_ = vh_ = a1_ = q_ = zero_ = e_save_ = v_save_ = e_;
+  drag_in_.assign(6 * 5 * ne_, 0.0);
+  drag_out_.assign(3 * 5 * ne_, 0.0);
   diag_.assign(ne_ + 1, Matrix6d::Zero());
   off_.assign(ne_, Matrix6d::Zero());
-  lsub_.assign(ne_, Matrix6d::Zero());
-  ldiag_.resize(ne_ + 1);
+  lsub_.assign(ne_ + 1, Matrix6d::Zero());
+  linv_.assign(ne_ + 1, Matrix6d::Zero());
 
   // Eq. (5.4), precomputed once: Q^hs_i = int S^T f_g dx, f_g = [0 0 (rho_c - rho_w) g A].
   qhs_ = Eigen::VectorXd::Zero(n);
@@ -63,8 +92,78 @@ TetherCable::TetherCable(const TetherParams& params) : p_(params) {
     const Eigen::Vector3d fg(0.0, 0.0, p_.submergedWeightPerLength());
     for (int i = 0; i < ne_; ++i) {
       Eigen::Map<Matrix34d> Q(qhs_.data() + 6 * i);
-      for (int k = 0; k < q5_.n; ++k) Q += q5_.pts[k].w * fg * q5_.pts[k].sv.s.transpose();
+      for (int k = 0; k < el_[i].q5.n; ++k) Q += el_[i].q5.pts[k].w * fg * el_[i].q5.pts[k].sv.s.transpose();
     }
+  }
+}
+
+namespace {
+// |R(z)| of the explicit midpoint RK2, R(z) = 1 + z + z^2/2, for the mode s of
+// s^2 + c s + w^2 = 0 (c = damping rate), z = h s; returns the growth rate ln|R| / h (1/s).
+double rk2GrowthRate(double w2, double c, double h) {
+  const std::complex<double> disc = std::sqrt(std::complex<double>(0.25 * c * c - w2, 0.0));
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const std::complex<double> s : {-0.5 * c + disc, -0.5 * c - disc}) {
+    const std::complex<double> z = h * s;
+    worst = std::max(worst, std::log(std::abs(1.0 + z + 0.5 * z * z)) / h);
+  }
+  return worst;
+}
+}  // namespace
+
+void TetherCable::checkStepStability() {
+  // Explicit-step stability (ours; section 7.1.2 fixes dt = 1 ms for 6 equal elements, and
+  // shorter elements raise the highest frequencies). The linearised cable about a straight,
+  // unstretched line separates into an axial problem, K_a = EA int s_x s_x^T dx with the
+  // structural mass (5.18) and the Kelvin-Voigt damping beta K_a, and a transverse one,
+  // K_b = EI int s_xx s_xx^T dx with the structural plus added mass (5.16) and no internal
+  // damping; both on the scalar coordinates [r, r_x] of the nodes, assembled as (5.21), both ends
+  // held (5.22). RK2 multiplies a mode by |1 + z + z^2/2| per step (z = dt s); every mode's
+  // growth rate ln|R|/dt must stay below kMaxGrowth_1_s: the slow growth of the lowest modes is
+  // what an explicit RK2 always has and the drag absorbs, e^1 per second is a blow-up within a
+  // simulation (this is what made the 24-element relaxation diverge before the internal damping
+  // was kept in it).
+  constexpr double kMaxGrowth_1_s = 1.0;
+  const double EA = p_.axialStiffness(), EI = p_.bendingStiffness(), h = p_.dt_s;
+  const int nd = 2 * (ne_ + 1);
+  Eigen::MatrixXd Ka = Eigen::MatrixXd::Zero(nd, nd), Kb = Ka, Ma = Ka, Mb = Ka;
+  for (int i = 0; i < ne_; ++i) {
+    const ElementKernel& K = el_[i];
+    Matrix4d ka = Matrix4d::Zero(), kb = Matrix4d::Zero();
+    for (int k = 0; k < 5; ++k) {
+      const QuadPoint& qp = K.q5.pts[k];  // exact for these polynomial integrands
+      ka += qp.w * EA * qp.sv.sx * qp.sv.sx.transpose();
+      kb += qp.w * EI * qp.sv.sxx * qp.sv.sxx.transpose();
+    }
+    Ka.block<4, 4>(2 * i, 2 * i) += ka;
+    Kb.block<4, 4>(2 * i, 2 * i) += kb;
+    Ma.block<4, 4>(2 * i, 2 * i) += K.m0;
+    Mb.block<4, 4>(2 * i, 2 * i) += mass_constant_ ? K.m0 : Matrix4d(K.m0 + K.ma0);
+  }
+  max_growth_1_s_ = -std::numeric_limits<double>::infinity();
+  max_frequency_rad_s_ = 0.0;
+  const int nf = nd - 4;  // nodes 1 .. n_e - 1
+  if (nf > 0) {
+    auto check = [&](const Eigen::MatrixXd& Kg, const Eigen::MatrixXd& Mg, double beta) {
+      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(
+          Kg.block(2, 2, nf, nf), Mg.block(2, 2, nf, nf), Eigen::EigenvaluesOnly);
+      for (int j = 0; j < nf; ++j) {
+        const double w2 = std::max(es.eigenvalues()(j), 0.0);
+        max_frequency_rad_s_ = std::max(max_frequency_rad_s_, std::sqrt(w2));
+        max_growth_1_s_ = std::max(max_growth_1_s_, rk2GrowthRate(w2, beta * w2, h));
+      }
+    };
+    check(Ka, Ma, p_.axial_damping_s);
+    check(Kb, Mb, 0.0);
+  }
+  if (max_growth_1_s_ > kMaxGrowth_1_s) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "TetherParams: dt_s = %.3g s is above the explicit RK2 stability limit of these elements "
+                  "(shortest %.3g m, highest frequency %.0f rad/s, modes would grow by e^%.1f per second): "
+                  "use a smaller dt_s, fewer elements or a smaller element_grading",
+                  h, *std::min_element(len_.begin(), len_.end()), max_frequency_rad_s_, max_growth_1_s_);
+    throw ParameterError(buf);
   }
 }
 
@@ -88,9 +187,9 @@ TetherCable::EndKinematics TetherCable::vehicleEnd(const VehicleState& v) const 
   return k;
 }
 
-TetherCable::EndKinematics TetherCable::interpolateEnd(const VehicleState& A, const VehicleState& B,
+TetherCable::EndKinematics TetherCable::interpolateEnd(const EndKinematics& ka, const EndKinematics& kb,
+                                                       const VehicleState& A, const VehicleState& B,
                                                        double T, double tau) const {
-  const EndKinematics ka = vehicleEnd(A), kb = vehicleEnd(B);
   const double s = tau / T, s2 = s * s, s3 = s2 * s;
   // Cubic Hermite basis and its derivatives in s.
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
@@ -126,77 +225,137 @@ void TetherCable::applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v, const En
 
 void TetherCable::generalizedForces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
                                     double inflow_scale, Eigen::VectorXd* Q) const {
-  Q->setZero();
-  const double EA = p_.axialStiffness(), EI = p_.bendingStiffness();
+  forces(e, edot, inflow_scale, false, Q);
+}
+
+void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+                         bool drag_at_rest, Eigen::VectorXd* Q) const {
+  // Q = Q^hs (5.4, constant, precomputed) + Q^d (5.13) - Q^e (5.3), element by element (5.21).
+  // Per element: slopes and velocities at the Gauss points by one product with the precomputed
+  // shape tables, the nonlinear point loads, then one product with the weighted tables.
+  if (p_.enable_weight) *Q = qhs_;
+  else Q->setZero();
+  const double EA = p_.axialStiffness(), EI = p_.bendingStiffness(), beta = p_.axial_damping_s;
+  const bool damp = beta > 0.0;
+  const bool drag = p_.enable_drag;
   const Eigen::Vector3d U = inflow_scale * p_.inflow_m_s;
   DragConstants dc;
   dc.water_density = p_.water_density_kg_m3;
   dc.diameter = p_.diameter_m;
   dc.kinematic_viscosity = p_.kinematic_viscosity_m2_s;
   dc.reynolds_floor = p_.reynolds_floor;
+  dc.cd_at_floor = cd_floor_;
+  using M35 = Eigen::Matrix<double, 3, 5>;
+  using M33 = Eigen::Matrix3d;
   for (int i = 0; i < ne_; ++i) {
+    const ElementKernel& K = el_[i];
     const Eigen::Map<const Matrix34d> E(e.data() + 6 * i);
     const Eigen::Map<const Matrix34d> Ed(edot.data() + 6 * i);
-    const Matrix34d Edm = Ed;
-    Matrix34d Qe = Matrix34d::Zero();
-    addElasticForce(E, &Edm, EA, EI, p_.axial_damping_s, q5_, q3_, &Qe);  // (5.3)
-    Matrix34d Qi = -Qe;
-    if (p_.enable_drag) {
-      for (int k = 0; k < q5_.n; ++k) {  // (5.13), 5 Gauss points
-        const QuadPoint& qp = q5_.pts[k];
-        const Eigen::Vector3d rx = E * qp.sv.sx;
-        const Eigen::Vector3d vr = Edm * qp.sv.s - U;  // (5.6) V_R = S e_dot - U
-        Qi.noalias() += (qp.w * dragForcePerLength(rx, vr, dc)) * qp.sv.s.transpose();
+    const M35 RX = E.lazyProduct(K.SX5);  // r_x at the 5 points
+    M35 FX;                               // point loads on s_x^T (axial)
+    // Axial term of (5.3): int EA eps11 (d eps11/de)^T dx with eps11 = (r_x.r_x - 1)/2,
+    // d eps11/de = r_x^T S_x, so the contribution to the 3x4 layout is EA eps r_x s_x^T;
+    // Kelvin-Voigt damping (ours) adds beta EA eps_dot, eps_dot = r_x . r_x_dot.
+    if (damp) {
+      const M35 RXD = Ed.lazyProduct(K.SX5);
+      for (int k = 0; k < 5; ++k) {
+        const double n = 0.5 * (RX.col(k).squaredNorm() - 1.0) + beta * RX.col(k).dot(RXD.col(k));
+        FX.col(k) = (-EA * n) * RX.col(k);
+      }
+    } else {
+      for (int k = 0; k < 5; ++k) FX.col(k) = (-EA * 0.5 * (RX.col(k).squaredNorm() - 1.0)) * RX.col(k);
+    }
+    Matrix34d Qi = FX.lazyProduct(K.WSX5t);
+    if (drag) {  // (5.6): V_R = S e_dot - U at the 5 points, gathered for the batched drag law
+      double* w = drag_in_.data() + 5 * i;
+      const int N = 5 * ne_;
+      if (drag_at_rest) {
+        for (int k = 0; k < 5; ++k)
+          for (int d = 0; d < 3; ++d) w[d * N + k] = RX(d, k), w[(3 + d) * N + k] = -U(d);
+      } else {
+        const M35 RD = Ed.lazyProduct(K.S5);
+        for (int k = 0; k < 5; ++k)
+          for (int d = 0; d < 3; ++d) w[d * N + k] = RX(d, k), w[(3 + d) * N + k] = RD(d, k) - U(d);
       }
     }
+    // Bending term of (5.3): int EI k (dk/de)^T dx = int EI/2 d(k^2)/de dx. Working with k^2 avoids
+    // the 0/0 of dk/de at k = 0. With a = r_x, b = r_xx, g = a x b, G = |g|^2, A2 = |a|^2,
+    // k^2 = G / A2^3,  dG/da = 2 b x g,  dG/db = 2 g x a, so
+    // d(k^2)/da = 2/A2^3 (b x g - 3 G a / A2),  d(k^2)/db = 2/A2^3 (g x a).
+    const M33 A = E.lazyProduct(K.SX3), B = E.lazyProduct(K.SXX3);
+    M33 FA, FB;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = A.col(k), b = B.col(k);
+      const Eigen::Vector3d g = a.cross(b);
+      const double A2 = a.squaredNorm();
+      const double c = -EI / (A2 * A2 * A2);  // -EI/2 * 2/A2^3 (enters Q with a minus sign)
+      FA.col(k) = c * (b.cross(g) - (3.0 * g.squaredNorm() / A2) * a);
+      FB.col(k) = c * g.cross(a);
+    }
+    Qi.noalias() += FA.lazyProduct(K.WSX3t);
+    Qi.noalias() += FB.lazyProduct(K.WSXX3t);
     Eigen::Map<Matrix34d>(Q->data() + 6 * i) += Qi;
   }
-  if (p_.enable_weight) *Q += qhs_;  // (5.4)
+  if (drag) {
+    // (5.7)-(5.12) at all 5 n_e points at once, then (5.13): Q^d_i = sum_p w_p S(x_p)^T f_D(x_p).
+    const int N = 5 * ne_;
+    const double* in = drag_in_.data();
+    double* out = drag_out_.data();
+    dragForceBatch(N, in, in + N, in + 2 * N, in + 3 * N, in + 4 * N, in + 5 * N, dc, out, out + N, out + 2 * N);
+    for (int i = 0; i < ne_; ++i) {
+      M35 FS;
+      for (int k = 0; k < 5; ++k)
+        for (int d = 0; d < 3; ++d) FS(d, k) = out[d * N + 5 * i + k];
+      Eigen::Map<Matrix34d>(Q->data() + 6 * i).noalias() += FS.lazyProduct(el_[i].WS5t);
+    }
+  }
 }
 
 void TetherCable::assembleMass(const Eigen::VectorXd& e) {
   // Element matrix M_i + M_a,i of (5.18) and (5.16): with D_n = I - t t^T (t = r_x/|r_x|),
   // rho_w A C_a int S^T D_n S dx = ma0 (x) I3 - sum_q w_q rho_w A C_a (s (x) t)(s (x) t)^T.
   // The added-mass term is moved to the left of (5.17) (it multiplies the unknown accelerations),
-  // so the configuration-dependent total mass must be re-factorised at every force evaluation;
-  // with C_a = 0 the mass is constant and factorised once.
+  // so the configuration-dependent total mass is re-factorised every mass_refresh_steps; with
+  // C_a = 0 the mass is constant and factorised once.
   for (auto& d : diag_) d.setZero();
-  const Matrix4d mc = mass_constant_ ? m0_ : Matrix4d(m0_ + ma0_);
   const double ca = p_.water_density_kg_m3 * p_.area_m2 * p_.added_mass_coefficient;
   Matrix12d Me;
   for (int i = 0; i < ne_; ++i) {
+    const ElementKernel& K = el_[i];
+    const Matrix4d mc = mass_constant_ ? K.m0 : Matrix4d(K.m0 + K.ma0);
     Me.setZero();
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b) Me.block<3, 3>(3 * a, 3 * b).diagonal().setConstant(mc(a, b));
     if (!mass_constant_) {
       const Eigen::Map<const Matrix34d> E(e.data() + 6 * i);
-      for (int k = 0; k < q5_.n; ++k) {
-        const QuadPoint& qp = q5_.pts[k];
-        const Eigen::Vector3d rx = E * qp.sv.sx;
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::Vector3d rx = E * K.SX5.col(k);
         const Eigen::Vector3d t = rx / rx.norm();  // (5.5)
         Vector12d u;
-        for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = qp.sv.s(a) * t;
-        Me.noalias() -= (qp.w * ca) * u * u.transpose();
+        for (int a = 0; a < 4; ++a) u.segment<3>(3 * a) = K.S5(a, k) * t;
+        Me.noalias() -= (K.q5.pts[k].w * ca) * u * u.transpose();
       }
     }
     diag_[i] += Me.topLeftCorner<6, 6>();  // assembly (5.21)
     diag_[i + 1] += Me.bottomRightCorner<6, 6>();
     off_[i] = Me.topRightCorner<6, 6>();
   }
-  // Block-tridiagonal Cholesky of the free-coordinate submatrix (nodes firstFree..lastFree).
+  // Block-tridiagonal (banded) Cholesky of the free-coordinate submatrix (nodes
+  // firstFree..lastFree): S_k = M(k,k) - L(k,k-1) L(k,k-1)^T = L(k,k) L(k,k)^T,
+  // L(k+1,k) = M(k+1,k) L(k,k)^-T. The inverses of the 6x6 triangular diagonal factors are kept,
+  // so each solve of (5.20) is only 6x6 matrix-vector products (no divisions).
   const int f0 = firstFree(), f1 = lastFree();
   Matrix6d S;
   for (int k = f0; k <= f1; ++k) {
     S = diag_[k];
-    if (k > f0) S.noalias() -= lsub_[k - 1] * lsub_[k - 1].transpose();
-    ldiag_[k].compute(S);
-    if (ldiag_[k].info() != Eigen::Success)
-      throw std::runtime_error("TetherCable: mass matrix not positive definite (degenerate cable)");
-    if (k < f1) {
-      Matrix6d X = off_[k];
-      ldiag_[k].matrixL().solveInPlace(X);  // X = L_k^{-1} M(k,k+1)
-      lsub_[k] = X.transpose();             // L(k+1,k)
-    }
+    if (k > f0) S.noalias() -= lsub_[k - 1].lazyProduct(lsub_[k - 1].transpose());
+    Eigen::LLT<Matrix6d> llt(S);
+    if (llt.info() != Eigen::Success || !S.allFinite())
+      throw NonFiniteStateError(
+          "TetherCable: mass matrix not positive definite at node " + std::to_string(k) +
+          " (degenerate or non-finite cable shape)");
+    linv_[k] = llt.matrixL().solve(Matrix6d::Identity());
+    if (k < f1) lsub_[k] = (linv_[k].lazyProduct(off_[k])).transpose();  // L(k+1,k) = M(k,k+1)^T L^-T
   }
   mass_factored_ = true;
 }
@@ -209,10 +368,11 @@ void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::Vec
     evals_since_mass_ = 0;
   }
   ++evals_since_mass_;
-  // During the static relaxation the forces are those of the statics (drag of the inflow on a
-  // cable at rest, no internal damping): only the artificial damping moves the cable.
-  if (relax_static_) generalizedForces(e, zero_, 1.0, &q_);
-  else generalizedForces(e, v, 1.0, &q_);
+  // During the static relaxation the loads are those of the statics (drag of the inflow on a
+  // cable at rest): the drag on the cable's own motion is left out; the internal Kelvin-Voigt
+  // damping stays (it vanishes at rest, so the equilibrium is the same, and it is what keeps the
+  // explicit RK2 stable on the high axial modes of short elements).
+  forces(e, v, 1.0, relax_static_, &q_);
   const int f0 = firstFree(), f1 = lastFree();
   if (extra_damping > 0.0) {  // mass-proportional damping, static relaxation only
     for (int k = f0; k <= f1; ++k) {
@@ -224,20 +384,20 @@ void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::Vec
   }
   // (5.20) on the free coordinates: M_ff a_f = Q_f - M_fp a_p (ship end at rest).
   a->segment<6>(0).setZero();
-  for (int k = f0; k <= f1; ++k) a->segment<6>(6 * k) = q_.segment<6>(6 * k);
   if (connected_) {
     a->segment<6>(6 * ne_) = end.a;
-    if (f1 >= f0) a->segment<6>(6 * f1).noalias() -= off_[ne_ - 1] * end.a;
+    if (f1 >= f0) q_.segment<6>(6 * f1).noalias() -= off_[ne_ - 1] * end.a;
   }
-  for (int k = f0; k <= f1; ++k) {  // forward substitution
-    auto b = a->segment<6>(6 * k);
-    if (k > f0) b.noalias() -= lsub_[k - 1] * a->segment<6>(6 * (k - 1));
-    ldiag_[k].matrixL().solveInPlace(b);
+  Vector6d y;
+  for (int k = f0; k <= f1; ++k) {  // forward substitution: y_k = L_kk^-1 (b_k - L(k,k-1) y_{k-1})
+    y = q_.segment<6>(6 * k);
+    if (k > f0) y.noalias() -= lsub_[k - 1] * a->segment<6>(6 * (k - 1));
+    a->segment<6>(6 * k).noalias() = linv_[k] * y;
   }
-  for (int k = f1; k >= f0; --k) {  // back substitution
-    auto b = a->segment<6>(6 * k);
-    if (k < f1) b.noalias() -= lsub_[k].transpose() * a->segment<6>(6 * (k + 1));
-    ldiag_[k].matrixU().solveInPlace(b);
+  for (int k = f1; k >= f0; --k) {  // back substitution: x_k = L_kk^-T (y_k - L(k+1,k)^T x_{k+1})
+    y = a->segment<6>(6 * k);
+    if (k < f1) y.noalias() -= lsub_[k].transpose() * a->segment<6>(6 * (k + 1));
+    a->segment<6>(6 * k).noalias() = linv_[k].transpose() * y;
   }
 }
 
@@ -280,17 +440,45 @@ void TetherCable::step(const VehicleState& vehicle, double duration_s) {
   checkFinite(vehicle, "TetherCable::step");
   const int n = std::max(1, static_cast<int>(std::ceil(duration_s / p_.dt_s - 1e-9)));
   const double h = duration_s / n;
+  e_save_ = e_;
+  v_save_ = v_;
+  const EndKinematics end_save = end_now_;
+  const double t_save = t_;
   EndKinematics mid, end;
-  for (int i = 0; i < n; ++i) {
-    if (connected_) {
-      mid = interpolateEnd(vehicle_, vehicle, duration_s, (i + 0.5) * h);
-      end = interpolateEnd(vehicle_, vehicle, duration_s, (i + 1.0) * h);
+  const EndKinematics ka = vehicleEnd(vehicle_), kb = vehicleEnd(vehicle);
+  try {
+    for (int i = 0; i < n; ++i) {
+      if (connected_) {
+        mid = interpolateEnd(ka, kb, vehicle_, vehicle, duration_s, (i + 0.5) * h);
+        end = interpolateEnd(ka, kb, vehicle_, vehicle, duration_s, (i + 1.0) * h);
+      }
+      rk2Step(h, mid, end, 0.0);
+      t_ += h;
     }
-    rk2Step(h, mid, end, 0.0);
-    t_ += h;
+    // A blow-up of the explicit integration shows as non-finite coordinates within a few steps;
+    // never let it propagate (the drag law would refuse the NaN Reynolds number with a less
+    // clear message, or the force on the vehicle would silently become NaN).
+    if (!isFinite()) throw NonFiniteStateError("");
+    vehicle_ = vehicle;
+    updateEndForces(end_now_);
+    if (!f_vehicle_.allFinite() || !f_ship_.allFinite()) throw NonFiniteStateError("");
+  } catch (const std::exception& ex) {
+    const double t_fail = t_;
+    e_ = e_save_;
+    v_ = v_save_;
+    end_now_ = end_save;
+    t_ = t_save;
+    mass_factored_ = false;
+    updateEndForces(end_now_);
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "TetherCable::step: the cable state became non-finite between t = %.4f s and %.4f s "
+                  "(numerical blow-up of the explicit RK2, dt %.3g s, shortest element %.3g m%s%s); "
+                  "the state before this step was kept",
+                  t_save, t_fail, p_.dt_s, *std::min_element(len_.begin(), len_.end()),
+                  ex.what()[0] ? ": " : "", ex.what());
+    throw NonFiniteStateError(buf);
   }
-  vehicle_ = vehicle;
-  updateEndForces(end_now_);
 }
 
 void TetherCable::disconnect() {
@@ -339,20 +527,28 @@ void TetherCable::setState(const Eigen::VectorXd& e, const Eigen::VectorXd& edot
   updateEndForces(end_now_);
 }
 
+int TetherCable::elementAt(double s) const {
+  const auto it = std::upper_bound(s_node_.begin(), s_node_.end(), s);
+  return std::clamp(static_cast<int>(it - s_node_.begin()) - 1, 0, ne_ - 1);
+}
+
 Eigen::Vector3d TetherCable::positionAt(double s) const {
   s = std::clamp(s, 0.0, p_.length_m);
-  const int i = std::min(ne_ - 1, static_cast<int>(s / l_));
-  const double xi = std::clamp((s - i * l_) / l_, 0.0, 1.0);
+  const int i = elementAt(s);
+  const double xi = std::clamp((s - s_node_[i]) / len_[i], 0.0, 1.0);
   const Eigen::Map<const Matrix34d> E(e_.data() + 6 * i);
-  return E * shapeFunctions(xi, l_).s;  // (5.1)
+  return E * shapeFunctions(xi, len_[i]).s;  // (5.1)
 }
 
 std::vector<Eigen::Vector3d> TetherCable::shape(int per_element) const {
   per_element = std::max(1, per_element);
   std::vector<Eigen::Vector3d> pts;
   pts.reserve(ne_ * per_element + 1);
-  for (int i = 0; i < ne_ * per_element; ++i) pts.push_back(positionAt(p_.length_m * i / (ne_ * per_element)));
-  pts.push_back(positionAt(p_.length_m));
+  for (int i = 0; i < ne_; ++i) {
+    const Eigen::Map<const Matrix34d> E(e_.data() + 6 * i);
+    for (int k = 0; k < per_element; ++k) pts.push_back(E * shapeFunctions(double(k) / per_element, len_[i]).s);
+  }
+  pts.push_back(e_.segment<3>(6 * ne_));
   return pts;
 }
 
@@ -369,10 +565,10 @@ CableEnergy TetherCable::energy() const {
   for (int i = 0; i < ne_; ++i) {
     const Eigen::Map<const Matrix34d> E(e_.data() + 6 * i);
     const Eigen::Map<const Matrix34d> Ed(v_.data() + 6 * i);
-    en.elastic_J += elasticEnergy(E, EA, EI, q5_, q3_);
+    en.elastic_J += elasticEnergy(E, EA, EI, el_[i].q5, el_[i].q3);
     // 1/2 int (rho_c A |r_dot|^2 + rho_w A C_a |D_n r_dot|^2) dx
-    for (int k = 0; k < q5_.n; ++k) {
-      const QuadPoint& qp = q5_.pts[k];
+    for (int k = 0; k < el_[i].q5.n; ++k) {
+      const QuadPoint& qp = el_[i].q5.pts[k];
       const Eigen::Vector3d rd = Ed * qp.sv.s;
       const Eigen::Vector3d rx = E * qp.sv.sx;
       const Eigen::Vector3d rdn = rd - (rx.dot(rd) / rx.squaredNorm()) * rx;
@@ -404,7 +600,7 @@ void TetherCable::initialGuess() {
     if (d.norm() >= 0.999 * L || p_.submergedWeightPerLength() <= 0.0) {
       // Taut (or weightless): straight line, uniformly stretched.
       for (int j = 0; j <= ne_; ++j) {
-        e_.segment<3>(6 * j) = P0 + d * (double(j) / ne_);
+        e_.segment<3>(6 * j) = P0 + d * (s_node_[j] / L);
         e_.segment<3>(6 * j + 3) = d / L;
       }
     } else {
@@ -413,7 +609,7 @@ void TetherCable::initialGuess() {
       const Eigen::Vector3d B = 0.5 * (P0 + P1) + Eigen::Vector3d(0, 0, bottom - 0.5 * (P0.z() + P1.z())) + 0.05 * L * uh;
       const double l1 = (B - P0).norm(), l2 = (P1 - B).norm();
       for (int j = 0; j <= ne_; ++j) {
-        const double s = L * j / ne_ * (l1 + l2) / L;
+        const double s = s_node_[j] * (l1 + l2) / L;
         const Eigen::Vector3d p = s <= l1 ? Eigen::Vector3d(P0 + (B - P0) * (s / l1))
                                           : Eigen::Vector3d(B + (P1 - B) * ((s - l1) / l2));
         e_.segment<3>(6 * j) = p;
@@ -434,7 +630,7 @@ void TetherCable::initialGuess() {
     const double Xm = 0.5 * h + a * std::asinh(vz / (2.0 * a * std::sinh(h / (2.0 * a))));
     const double s0 = std::sinh(-Xm / a);
     for (int j = 0; j <= ne_; ++j) {
-      const double s = L * j / ne_;
+      const double s = s_node_[j];
       const double q = std::asinh(s / a + s0);  // (X - Xm)/a at arc length s
       const double X = Xm + a * q;
       const double z = a * std::cosh(-Xm / a) - a * std::cosh(q);
@@ -469,7 +665,7 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
       for (int b = 0; b < 4; ++b) {
         const int ra = 6 * i + 3 * a - 6 * f0, cb = 6 * i + 3 * b - 6 * f0;
         if (ra < 0 || cb < 0 || ra >= nf || cb >= nf) continue;
-        for (int d = 0; d < 3; ++d) M(ra + d, cb + d) += m0_(a, b);
+        for (int d = 0; d < 3; ++d) M(ra + d, cb + d) += el_[i].m0(a, b);
       }
   Eigen::VectorXd r, rp, rm, trial_r;
   Eigen::MatrixXd J(nf, nf);
@@ -550,16 +746,25 @@ void TetherCable::setInflow(const Eigen::Vector3d& u) {
 
 double TetherCable::relax(double damping, double rest_velocity, double max_time_s) {
   // Damped dynamic relaxation with the ends held (velocities and accelerations of the prescribed
-  // coordinates zero); returns the simulated time it took.
+  // coordinates zero); returns the simulated time it took. Throws NonFiniteStateError if the
+  // integration blows up (checked every 0.1 s of pseudo-time; the state is then not usable).
   EndKinematics end = end_now_;
   end.v.setZero();
   end.a.setZero();
   const int chunk = std::max(1, static_cast<int>(std::round(0.1 / p_.dt_s)));
   double t = 0.0;
   while (t < max_time_s) {
-    for (int i = 0; i < chunk; ++i) rk2Step(p_.dt_s, end, end, damping);
+    try {
+      for (int i = 0; i < chunk; ++i) rk2Step(p_.dt_s, end, end, damping);
+    } catch (const std::exception& ex) {
+      throw NonFiniteStateError(std::string("relaxation diverged near t = ") + std::to_string(t) + " s: " +
+                                ex.what());
+    }
     t += chunk * p_.dt_s;
-    if (!isFinite()) break;
+    // 1e3 m/s of a coordinate rate is far beyond anything physical here: a blow-up in progress.
+    if (!isFinite() || v_.lpNorm<Eigen::Infinity>() > 1e3)
+      throw NonFiniteStateError("relaxation diverged at t = " + std::to_string(t) + " s (max |e_dot| " +
+                                std::to_string(v_.lpNorm<Eigen::Infinity>()) + ")");
     if (v_.lpNorm<Eigen::Infinity>() < rest_velocity) break;
   }
   return t;
@@ -577,10 +782,16 @@ bool TetherCable::solveRelaxed(const StaticSolveOptions& opt, StaticSolveReport*
   mass_factored_ = false;
   relax_static_ = true;
   rep->used_relaxation = true;
-  rep->relaxation_time_s = relax(opt.relax_damping_1_s, opt.rest_velocity_m_s, opt.max_relaxation_time_s);
+  try {
+    rep->relaxation_time_s = relax(opt.relax_damping_1_s, opt.rest_velocity_m_s, opt.max_relaxation_time_s);
+  } catch (const NonFiniteStateError& ex) {
+    relax_static_ = false;
+    mass_factored_ = false;
+    rep->notes += std::string(rep->notes.empty() ? "" : "; ") + "relax start-up: " + ex.what();
+    return false;  // the caller falls back to the continuation solve
+  }
   relax_static_ = false;
   mass_factored_ = false;
-  if (!isFinite()) return false;
   const Eigen::VectorXd relaxed = e_;
   if (newton(1.0, opt, rep, false)) return true;
   e_ = relaxed;
@@ -607,7 +818,9 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
     return rep;
   }
   if (opt.relax_current) {  // fall back to the continuation below
+    const std::string notes = rep.notes;
     rep = StaticSolveReport();
+    rep.notes = notes;
     initialGuess();
   }
   // Continuation in the current: U scaled by 0, ds, 2 ds, ..., 1 (ds = 1/current_ramp_stages at
@@ -647,11 +860,17 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
     initialGuess();
     v_.setZero();
     mass_factored_ = false;
-    rep.relaxation_time_s = relax(p_.relaxation_damping_1_s, 1e-4, opt.max_relaxation_time_s);
-    ok = isFinite() && (newton(1.0, opt, &rep, false) || newton(1.0, opt, &rep, true));
+    try {
+      rep.relaxation_time_s = relax(p_.relaxation_damping_1_s, 1e-4, opt.max_relaxation_time_s);
+      ok = newton(1.0, opt, &rep, false) || newton(1.0, opt, &rep, true);
+    } catch (const NonFiniteStateError& ex) {
+      rep.notes += std::string(rep.notes.empty() ? "" : "; ") + "fallback relaxation: " + ex.what();
+      ok = false;
+    }
   }
   if (!ok) throw std::runtime_error("TetherCable: no static equilibrium found (residual " +
-                                    std::to_string(rep.residual_N) + " N)");
+                                    std::to_string(rep.residual_N) + " N)" +
+                                    (rep.notes.empty() ? std::string() : "; " + rep.notes));
   rep.converged = true;
   mass_factored_ = false;
   v_.setZero();

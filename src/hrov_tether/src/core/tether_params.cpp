@@ -1,5 +1,6 @@
 #include "hrov_tether/tether_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,6 +32,9 @@ void TetherParams::validate() const {
   positive(area_moment_m4, "area_moment_m4");
   if (elements < 1 || elements > 1000)
     throw ParameterError("TetherParams: elements must be in [1, 1000], got " + std::to_string(elements));
+  if (!std::isfinite(element_grading) || element_grading < 1.0 || element_grading > 100.0)
+    throw ParameterError("TetherParams: element_grading must be in [1, 100] (longest / shortest element), got " +
+                         std::to_string(element_grading));
   positive(water_density_kg_m3, "water_density_kg_m3");
   nonNegative(gravity_m_s2, "gravity_m_s2");
   if (!inflow_m_s.allFinite()) throw ParameterError("TetherParams: inflow_m_s must be finite");
@@ -50,6 +54,22 @@ void TetherParams::validate() const {
     throw ParameterError("TetherParams: mass_refresh_steps must be >= 1, got " + std::to_string(mass_refresh_steps));
   nonNegative(axial_damping_s, "axial_damping_s");
   nonNegative(relaxation_damping_1_s, "relaxation_damping_1_s");
+}
+
+std::vector<double> TetherParams::elementLengths() const {
+  // Symmetric geometric progression: element k (from the ship end) is at level
+  // min(k, n-1-k) of m = ceil(n/2) levels, l_level = l_0 q^level, q = grading^(1/(m-1)).
+  const int n = elements;
+  const int m = (n + 1) / 2;
+  const double q = m > 1 ? std::pow(element_grading, 1.0 / (m - 1)) : 1.0;
+  std::vector<double> rel(n);
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    rel[k] = std::pow(q, std::min(k, n - 1 - k));
+    sum += rel[k];
+  }
+  for (double& r : rel) r *= length_m / sum;
+  return rel;
 }
 
 }  // namespace hrov_tether

@@ -185,6 +185,7 @@ class TetherNodelet : public nodelet::Nodelet {
         init_vehicle_.position_ned.z(), (cable_->attachmentPoint(init_vehicle_) - ship_).norm(),
         cfg_.startup.method.c_str(), wall, rep.newton_iterations, rep.relaxation_time_s, rep.residual_N, f.norm(),
         cable_->lowestZ());
+    if (!rep.notes.empty()) NODELET_WARN("hrov_tether: start-up: %s", rep.notes.c_str());
     if (stopping_) return;
     ros::NodeHandle& nh = getNodeHandle();
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -260,6 +261,15 @@ class TetherNodelet : public nodelet::Nodelet {
     }
     try {
       tick(t, v);
+    } catch (const NonFiniteStateError& e) {
+      // Fail safe: the core kept its last finite state; the vehicle gets exactly zero force from
+      // now on and the cable is not stepped any more (it would only blow up again) until a
+      // reconnection or a ship change re-solves the statics successfully. Lockstep continues.
+      NODELET_ERROR("hrov_tether: t = %.2f: %s. The cable model is stopped and disconnected: zero force on "
+                    "the vehicle from now on", t, e.what());
+      failed_ = true;
+      if (cable_->connected()) cable_->disconnect();
+      publishConnected();
     } catch (const std::exception& e) {
       NODELET_ERROR("hrov_tether: t = %.2f: %s: cable disconnected", t, e.what());
       if (cable_->connected()) cable_->disconnect();
@@ -274,18 +284,19 @@ class TetherNodelet : public nodelet::Nodelet {
     bool stepped = false;
     if (reinit_ || (first && (v.position_ned - init_vehicle_.position_ned).norm() > 1e-3)) {
       NODELET_WARN("hrov_tether: re-solving the static equilibrium at t = %.2f", t);
-      cable_->initialize(ship_, v, solveOptions());
       reinit_ = false;
+      cable_->initialize(ship_, v, solveOptions());
+      failed_ = false;
       stepped = true;
     }
-    if (!stepped && !first && t > last_t_) {
+    if (!stepped && !first && t > last_t_ && !failed_) {
       const double dt = t - last_t_;
       if (dt > 1.0) NODELET_WARN("hrov_tether: %.2f s between ticks", dt);
       const auto w0 = std::chrono::steady_clock::now();
       cable_->step(v, dt);  // ceil(dt / 1 ms) RK2 sub-steps, vehicle end interpolated
       step_wall_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
       stepped_sim_ += dt;
-      if (!cable_->isFinite()) throw std::runtime_error("cable state is not finite");
+      if (!cable_->isFinite()) throw NonFiniteStateError("cable state is not finite");
       if (stepped_sim_ - last_report_ >= 60.0) {
         last_report_ = stepped_sim_;
         NODELET_INFO("hrov_tether: t = %.0f s, cable real-time factor %.0f (%.3f ms wall per 50 ms tick)", t,
@@ -307,6 +318,8 @@ class TetherNodelet : public nodelet::Nodelet {
     if (on == cable_->connected()) return;
     if (on) {
       const StaticSolveReport rep = cable_->connect(v, solveOptions());
+      if (failed_) NODELET_WARN("hrov_tether: the cable model runs again after a new static solve");
+      failed_ = false;
       detector_->reset();
       NODELET_INFO("hrov_tether: cable connected (%s), |F| = %.3f N (%d Newton iterations)", why,
                    cable_->vehicleForceNed().norm(), rep.newton_iterations);
@@ -472,6 +485,7 @@ class TetherNodelet : public nodelet::Nodelet {
   std::thread init_thread_;
   std::atomic<bool> stopping_{false};
   bool ready_ = false, reinit_ = false, have_mode_ = false;
+  bool failed_ = false;  // numerical failure of the cable (NonFiniteStateError): not stepped, zero force
   ModeSample mode_{0.0, 0, false, 0, 0};
   std::deque<ModeSample> modes_;
   std::optional<bool> bench_request_;

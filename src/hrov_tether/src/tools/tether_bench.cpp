@@ -8,14 +8,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
 
 namespace {
 const char* kUsage =
-    "usage: tether_bench [--elements N] [--seconds S] [--repetitions R] [--no-added-mass] [--json]\n"
-    "  simulates S seconds (default 20) of cable R times (default 5) at dt = 1 ms and prints\n"
+    "usage: tether_bench [--elements N] [--grading R] [--dt S] [--seconds S] [--repetitions R]\n"
+    "                    [--no-added-mass] [--json]\n"
+    "  simulates S seconds (default 20) of cable R times (default 5) at dt (default 1 ms) and prints\n"
     "  the median steps per second and real-time factor\n";
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "tether_bench: " << why << "\n" << kUsage;
@@ -26,6 +28,13 @@ double num(const char* s, const std::string& opt) {
   const double v = std::strtod(s, &end);
   if (end == s || *end != '\0' || !std::isfinite(v)) usage("bad number for " + opt);
   return v;
+}
+// CPU time of this thread (s): unlike the wall clock it does not count the time the process is
+// descheduled, which dominates on a loaded shared machine.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 }  // namespace
 
@@ -38,6 +47,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto val = [&]() -> const char* { if (i + 1 >= argc) usage(a + " needs a value"); return argv[++i]; };
     if (a == "--elements") p.elements = static_cast<int>(num(val(), a));
+    else if (a == "--grading") p.element_grading = num(val(), a);
+    else if (a == "--dt") p.dt_s = num(val(), a);
     else if (a == "--seconds") seconds = num(val(), a);
     else if (a == "--repetitions") reps = static_cast<int>(num(val(), a));
     else if (a == "--no-added-mass") p.added_mass_coefficient = 0.0;
@@ -61,7 +72,7 @@ int main(int argc, char** argv) {
     v.yaw_rate_rad_s = w;
     return v;
   };
-  std::vector<double> rates;
+  std::vector<double> rates, cpu_per_sim;
   double fmax = 0.0;
   try {
     for (int r = 0; r < reps; ++r) {
@@ -69,11 +80,13 @@ int main(int argc, char** argv) {
       cable.initialize(ship, vehicleAt(0.0));
       const int n = static_cast<int>(std::round(seconds / T));
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = threadCpuSeconds();
       for (int k = 1; k <= n; ++k) {
         cable.step(vehicleAt(k * T), T);
         fmax = std::max(fmax, cable.vehicleForceNed().norm());
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      cpu_per_sim.push_back((threadCpuSeconds() - c0) / (n * T));
       if (!cable.isFinite()) { std::cerr << "tether_bench: cable state became non-finite\n"; return 1; }
       rates.push_back(n * T / p.dt_s / wall);
     }
@@ -82,17 +95,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::sort(rates.begin(), rates.end());
+  std::sort(cpu_per_sim.begin(), cpu_per_sim.end());
+  const double cpu_med = cpu_per_sim[cpu_per_sim.size() / 2];
   const double med = rates[rates.size() / 2];
   const double rtf = med * p.dt_s;
   if (json) {
-    std::printf("{\"elements\": %d, \"dt_s\": %g, \"steps_per_s\": %.1f, \"real_time_factor\": %.2f, "
+    std::printf("{\"elements\": %d, \"element_grading\": %.4g, \"dt_s\": %g, \"steps_per_s\": %.1f, \"real_time_factor\": %.2f, "
                 "\"wall_s_per_sim_s\": %.6f, \"min_steps_per_s\": %.1f, \"max_steps_per_s\": %.1f, "
-                "\"max_force_N\": %.4f}\n", p.elements, p.dt_s, med, rtf, 1.0 / rtf, rates.front(), rates.back(), fmax);
+                "\"max_force_N\": %.4f, \"cpu_s_per_sim_s\": %.6f}\n", p.elements, p.element_grading, p.dt_s, med, rtf, 1.0 / rtf, rates.front(), rates.back(), fmax, cpu_med);
   } else {
-    std::printf("elements %d, dt %.4g s, added mass Ca %.2f, %d x %.1f s simulated\n", p.elements, p.dt_s,
+    std::printf("elements %d (grading %.3g), dt %.4g s, added mass Ca %.2f, %d x %.1f s simulated\n", p.elements,
+                p.element_grading, p.dt_s,
                 p.added_mass_coefficient, reps, seconds);
     std::printf("median %.0f steps/s (min %.0f, max %.0f) -> real-time factor %.1f (%.3f ms wall per simulated s)\n",
                 med, rates.front(), rates.back(), rtf, 1000.0 / rtf);
+    std::printf("CPU time: %.3f ms per simulated s (median)\n", 1e3 * cpu_med);
     std::printf("max |F| at the vehicle during the run: %.3f N\n", fmax);
   }
   return 0;

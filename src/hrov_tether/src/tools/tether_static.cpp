@@ -2,6 +2,7 @@
 // Usage: see kUsage. NED metres. Exit 0 on success, 2 on bad arguments, 1 if no equilibrium.
 #include "hrov_tether/tether_cable.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,7 +17,8 @@ namespace {
 
 const char* kUsage =
     "usage: tether_static --anchor X,Y,Z --vehicle X,Y,Z [--yaw DEG] [--current UX,UY,UZ]\n"
-    "                     [--length M] [--elements N] [--settle S] [--startup relax|static] [--json]\n"
+    "                     [--length M] [--elements N] [--grading R] [--settle S]\n"
+    "                     [--startup relax|static] [--json]\n"
     "  --anchor    ship end of the cable, NED metres (z down)\n"
     "  --vehicle   vehicle centre of gravity, NED metres; the cable is attached at\n"
     "              r_c = [-0.228, 0, 0] m in the body frame (thesis section 7.1.5)\n"
@@ -24,6 +26,8 @@ const char* kUsage =
     "  --current   water inflow U, m/s NED (default 0,0.2,0, section 7.1.5)\n"
     "  --length    cable length (default 100 m, Table 5.1)\n"
     "  --elements  number of ANCF elements (default 6)\n"
+    "  --grading   longest / shortest element length (default: TetherParams, shorter end\n"
+    "              elements; 1 = uniform)\n"
     "  --settle    after the static solve, integrate S seconds with the ends fixed and\n"
     "              report the tension at the end of that (default 0)\n"
     "  --startup   how the equilibrium with current is found: relax (default: solve without\n"
@@ -87,6 +91,7 @@ int main(int argc, char** argv) {
       if (n != std::floor(n)) usage("--elements must be an integer");
       p.elements = static_cast<int>(n);
     }
+    else if (a == "--grading") { p.element_grading = parseNumber(value(), a); }
     else if (a == "--settle") { settle_s = parseNumber(value(), a); if (settle_s < 0) usage("--settle must be >= 0"); }
     else if (a == "--json") { json = true; }
     else if (a == "--startup") {
@@ -114,6 +119,7 @@ int main(int argc, char** argv) {
     opt.relax_current = relax;
     const auto w0 = std::chrono::steady_clock::now();
     const auto rep = cable.initialize(anchor, v, opt);
+    if (json && !rep.notes.empty()) std::fprintf(stderr, "tether_static: note: %s\n", rep.notes.c_str());
     const double solve_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     if (settle_s > 0.0) {
       const int n = static_cast<int>(std::ceil(settle_s / 0.02));
@@ -129,20 +135,23 @@ int main(int argc, char** argv) {
           "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
           "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": %d, "
           "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
-          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f}\n",
+          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
           rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
-          rep.relaxation_time_s, solve_wall);
+          rep.relaxation_time_s, solve_wall, p.element_grading);
     } else {
-      std::printf("cable: L = %.2f m, %d ANCF elements, current U = [%.3f %.3f %.3f] m/s\n", p.length_m,
-                  p.elements, p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
+      std::printf("cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f %.3f %.3f] m/s\n",
+                  p.length_m, p.elements, p.element_grading, cable.elementLengths().front(),
+                  *std::max_element(cable.elementLengths().begin(), cable.elementLengths().end()),
+                  p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
       std::printf("anchor      [%.3f %.3f %.3f] m NED\n", anchor.x(), anchor.y(), anchor.z());
       std::printf("attachment  [%.3f %.3f %.3f] m NED (vehicle yaw %.2f deg)\n", att.x(), att.y(), att.z(),
                   v.yaw_rad * 180.0 / M_PI);
       std::printf("static solve (%s): %d Newton iterations, residual %.2e N, %.3f s wall%s\n",
                   relax ? "relax" : "static", rep.newton_iterations, rep.residual_N, solve_wall,
                   rep.used_relaxation ? " (with dynamic relaxation)" : "");
+      if (!rep.notes.empty()) std::printf("note: %s\n", rep.notes.c_str());
       if (settle_s > 0.0) std::printf("after %.2f s of dynamics: max |e_dot| = %.2e\n", settle_s, vmax);
       std::printf("force on vehicle (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fv.x(), fv.y(), fv.z(), fv.norm());
       std::printf("force on vehicle (body)  [%9.4f %9.4f %9.4f] N\n", fb.x(), fb.y(), fb.z());
