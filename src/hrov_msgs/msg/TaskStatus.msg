@@ -1,4 +1,5 @@
-# Status of the autonomous task run by the outer loops.
+# Status of the autonomous task run by the outer loops. Over the acoustic link
+# (/topside/task_status while untethered) only state and section travel: the float fields are NaN.
 Header header
 uint8 TYPE_NONE=0
 uint8 TYPE_WAYPOINT=1

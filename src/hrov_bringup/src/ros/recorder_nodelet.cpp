@@ -2,7 +2,10 @@
 // drops messages once the simulation runs tens of times faster than real time (its
 // subscriber queues overflow); inside the vehicle's nodelet manager the messages arrive by
 // pointer, the queues are large, and every message of the configured topics is written.
-// The bag time of a message is its arrival time in simulation time.
+// The bag time of a message with a top-level std_msgs/Header is its header stamp (the
+// simulation time of its data: at rtf 0 the manager's queues may hold a message for seconds
+// of simulation time before the recorder sees it); of a message without one (std_msgs
+// scalars), of one stamped 0 (latched at start-up), its arrival time in simulation time.
 //
 // Parameters (private): bag (path, required), topics (list of names), queue_size (default
 // 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends).
@@ -13,8 +16,12 @@
 #include <rosbag/bag.h>
 #include <topic_tools/shape_shifter.h>
 
+#include <cstring>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <sstream>
+#include <vector>
 
 namespace hrov_bringup {
 
@@ -52,10 +59,44 @@ class RecorderNodelet : public nodelet::Nodelet {
     NODELET_INFO("recorder: %zu topics -> %s", topics.size(), path.c_str());
   }
 
+  // Whether a message definition's first serialised field is "Header header" (constants,
+  // comments and blank lines are not serialised).
+  static bool startsWithHeader(const std::string& definition) {
+    std::istringstream in(definition);
+    std::string line;
+    while (std::getline(in, line)) {
+      const size_t p = line.find_first_not_of(" \t");
+      if (p == std::string::npos || line[p] == '#') continue;
+      if (line.find('=') != std::string::npos) continue;  // a constant
+      std::istringstream f(line.substr(p));
+      std::string type, name;
+      f >> type >> name;
+      return (type == "Header" || type == "std_msgs/Header") && name == "header";
+    }
+    return false;
+  }
+
+  // The header stamp of a serialised message (seq uint32, stamp secs uint32, nsecs uint32,
+  // little endian); zero when the type has no header.
+  ros::Time stampOf(const std::string& topic, const topic_tools::ShapeShifter& msg) {
+    auto it = has_header_.find(topic);
+    if (it == has_header_.end()) it = has_header_.emplace(topic, startsWithHeader(msg.getMessageDefinition())).first;
+    if (!it->second || msg.size() < 12) return ros::Time();
+    buffer_.resize(msg.size());
+    ros::serialization::OStream out(buffer_.data(), static_cast<uint32_t>(buffer_.size()));
+    msg.write(out);
+    uint32_t sec = 0, nsec = 0;
+    std::memcpy(&sec, buffer_.data() + 4, 4);
+    std::memcpy(&nsec, buffer_.data() + 8, 4);
+    if (nsec >= 1000000000u) return ros::Time();
+    return ros::Time(sec, nsec);
+  }
+
   void write(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
     std::lock_guard<std::mutex> lk(mu_);
     if (!open_) return;
-    ros::Time t = ros::Time::now();
+    ros::Time t = stampOf(topic, *ev.getConstMessage());
+    if (t.isZero()) t = ros::Time::now();
     if (t.isZero()) t = ros::Time(0, 1);  // rosbag refuses time 0
     bag_.write(topic, t, ev.getConstMessage(), ev.getConnectionHeaderPtr());
   }
@@ -82,6 +123,8 @@ class RecorderNodelet : public nodelet::Nodelet {
   std::string path_;
   bool open_ = true;
   std::mutex mu_;
+  std::map<std::string, bool> has_header_;  // per topic: the type starts with a Header
+  std::vector<uint8_t> buffer_;
   std::vector<ros::Subscriber> subs_;
   ros::Subscriber stop_sub_;
 };

@@ -564,6 +564,7 @@ void VehicleGateway::apply(const Message& m, double now) {
   if (has("waypoint_target")) {
     hrov_msgs::Waypoint w;
     w.header.stamp = ros::Time(now);
+    w.header.frame_id = "map_ned";
     w.name = "acoustic_wp_" + std::to_string(++wp_count_);
     w.north = shared_->geo.north(m.get("waypoint_target", "northing"));
     w.east = shared_->geo.east(m.get("waypoint_target", "easting"));
@@ -1046,6 +1047,7 @@ void TopsideGateway::apply(const Message& m, uint32_t sequence, double now) {
   if (has("task_state") && task_associated_) {
     hrov_msgs::TaskStatus t;
     t.header.stamp = stamp;
+    t.header.frame_id = "map_ned";
     t.type = task_type_;
     t.state = static_cast<uint8_t>(m.get("task_state", "state"));
     t.name = task_name_;

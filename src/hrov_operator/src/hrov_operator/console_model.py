@@ -347,6 +347,7 @@ class ConsoleModel:
         if math.isfinite(depth) and depth < 0:
             raise ConsoleError('waypoint depth must be >= 0 (or NaN to keep the current depth)')
         w = self._header(Waypoint())
+        w.header.frame_id = 'map_ned'
         w.name, w.north, w.east, w.depth, w.speed, w.radius = name, float(north), float(east), float(depth), \
             float(speed), float(radius)
         self._send('waypoint', w, 'waypoint %s N %.1f E %.1f depth %s' % (name, north, east,
