@@ -72,6 +72,18 @@ struct PositionPoster {
   ros::WallTime last;
 };
 
+// The parameters both gateway nodelets share: position posting (~post_position,
+// ~position_rate_hz) and their tick rate (~tick_rate_hz, returned).
+double loadCommon(const ros::NodeHandle& pnh, PositionPoster& poster) {
+  pnh.param("post_position", poster.enabled, true);
+  pnh.param("position_rate_hz", poster.rate_hz, 2.0);
+  double rate = 20.0;
+  pnh.param("tick_rate_hz", rate, rate);
+  if (!(rate > 0 && rate <= 1000)) throw std::invalid_argument("~tick_rate_hz must be in (0, 1000]");
+  if (!(poster.rate_hz > 0)) throw std::invalid_argument("~position_rate_hz must be > 0");
+  return rate;
+}
+
 template <class Gateway>
 void stepGateway(const char* who, Gateway& gateway, ReconnectingAtModem& modem, bool& connected,
                  PositionPoster& poster, const std::optional<Vec3>& position, double now) {
@@ -97,14 +109,9 @@ class VehicleGatewayNodelet : public nodelet::Nodelet {
       modem_ = makeModem(pnh);
       shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
       gateway_ = std::make_unique<VehicleGateway>(nh, ros::NodeHandle(pnh, "vehicle"), shared_, *modem_);
-      pnh.param("post_position", poster_.enabled, true);
-      pnh.param("position_rate_hz", poster_.rate_hz, 2.0);
+      const double rate = loadCommon(pnh, poster_);
       pnh.param("lockstep", lockstep_, false);
       pnh.param<std::string>("participant", participant_, "acoustic");
-      double rate = 20.0;
-      pnh.param("tick_rate_hz", rate, rate);
-      if (!(rate > 0 && rate <= 1000)) throw std::invalid_argument("~tick_rate_hz must be in (0, 1000]");
-      if (!(poster_.rate_hz > 0)) throw std::invalid_argument("~position_rate_hz must be > 0");
       if (lockstep_) {
         ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
         tick_sub_ = nh.subscribe("/sim/ground_truth", 10, &VehicleGatewayNodelet::onGroundTruth, this,
@@ -162,12 +169,7 @@ class TopsideGatewayNodelet : public nodelet::Nodelet {
       modem_ = makeModem(pnh);
       shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
       gateway_ = std::make_unique<TopsideGateway>(nh, ros::NodeHandle(pnh, "topside"), shared_, *modem_);
-      pnh.param("post_position", poster_.enabled, true);
-      pnh.param("position_rate_hz", poster_.rate_hz, 2.0);
-      double rate = 20.0;
-      pnh.param("tick_rate_hz", rate, rate);
-      if (!(rate > 0 && rate <= 1000)) throw std::invalid_argument("~tick_rate_hz must be in (0, 1000]");
-      if (!(poster_.rate_hz > 0)) throw std::invalid_argument("~position_rate_hz must be > 0");
+      const double rate = loadCommon(pnh, poster_);
       std::vector<double> ned;
       if (pnh.getParam("ship_ned", ned)) {
         if (ned.size() != 3 || !std::isfinite(ned[0]) || !std::isfinite(ned[1]) || !std::isfinite(ned[2]))
