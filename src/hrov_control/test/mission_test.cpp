@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <dirent.h>
+#include <string>
+#include <vector>
 
 #include "hrov_common/angles.h"
 #include "hrov_control/mission.h"
@@ -127,3 +130,22 @@ TEST(OuterLoop, WaypointArrivesAndPauses) {
   EXPECT_EQ(ol.state(), OuterLoop::State::kDone);
   EXPECT_LT((k.pos - Eigen::Vector2d(20, 10)).norm(), 1.0);
 }
+
+#ifdef HROV_CONTROL_MISSIONS_DIR
+// Every example mission shipped in missions/ parses and has sections.
+TEST(Mission, ShippedExamplesParse) {
+  std::vector<std::string> files;
+  if (DIR* d = opendir(HROV_CONTROL_MISSIONS_DIR)) {
+    while (dirent* e = readdir(d)) {
+      const std::string n = e->d_name;
+      if (n.size() > 8 && n.substr(n.size() - 8) == ".mission") files.push_back(n);
+    }
+    closedir(d);
+  }
+  ASSERT_FALSE(files.empty()) << "no *.mission in " << HROV_CONTROL_MISSIONS_DIR;
+  for (const auto& f : files) {
+    const Mission m = loadMissionFile(std::string(HROV_CONTROL_MISSIONS_DIR) + "/" + f);
+    EXPECT_FALSE(m.sections.empty()) << f;
+  }
+}
+#endif
