@@ -13,8 +13,9 @@ record time, its header stamp when it has one, the check and what is wrong):
                  rosbag's reader sorts by time, so this is read from the bag's index in
                  storage order (chunk position, offset).
   zero_stamp     a message with a top-level std_msgs/Header has a non-zero stamp.
-                 Exceptions: a message recorded at simulation time < ZERO_STAMP_GRACE_S, i.e.
-                 the first tick of a simulation that starts at t = 0 (hrov_sim does), where
+                 Exceptions: a message recorded at simulation time < ZERO_STAMP_GRACE_S (0.25 s:
+                 the first tick, reaching the recorder up to five ticks late) of a simulation
+                 that starts at t = 0 (hrov_sim does), where
                  stamp 0 is the true time; and the first message of a latched connection
                  (published at t = 0, e.g. the initial /hrov/mode, delivered later).
   stamp_order    the header stamps of one publisher on one topic do not decrease (equal
@@ -96,7 +97,9 @@ for _f in ('target_north', 'target_east', 'target_depth', 'distance_to_target', 
 PAYLOAD_TYPES = frozenset(('sensor_msgs/Image', 'sensor_msgs/CompressedImage', 'sensor_msgs/PointCloud2',
                            'hrov_msgs/LinkImage'))
 
-ZERO_STAMP_GRACE_S = 0.05   # one control period (hrov_bringup/config/control.yaml)
+# Messages of the first tick (stamp 0, the true time) may reach the recorder a few ticks
+# later (the manager's queues at rtf 0): five control periods (hrov_bringup/config/control.yaml).
+ZERO_STAMP_GRACE_S = 0.25
 FLOAT_TYPES = frozenset(('float32', 'float64'))
 CHECKS = ('record_order', 'zero_stamp', 'stamp_order', 'stamp_lag', 'frame_id', 'non_finite')
 
