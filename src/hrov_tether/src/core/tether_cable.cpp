@@ -807,7 +807,8 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
   StaticSolveReport rep;
   initialGuess();
   const bool has_current = p_.enable_drag && p_.inflow_m_s.norm() > 0.0;
-  if (opt.relax_current && solveRelaxed(opt, &rep)) {
+  // The cable at rest in the solved shape: zero velocities, boundary imposed, end forces updated.
+  auto atRest = [&]() {
     rep.converged = true;
     mass_factored_ = false;
     v_.setZero();
@@ -816,7 +817,8 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
     applyBoundary(&e_, &v_, end_now_);
     updateEndForces(end_now_);
     return rep;
-  }
+  };
+  if (opt.relax_current && solveRelaxed(opt, &rep)) return atRest();
   if (opt.relax_current) {  // fall back to the continuation below
     const std::string notes = rep.notes;
     rep = StaticSolveReport();
@@ -871,14 +873,7 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
   if (!ok) throw std::runtime_error("TetherCable: no static equilibrium found (residual " +
                                     std::to_string(rep.residual_N) + " N)" +
                                     (rep.notes.empty() ? std::string() : "; " + rep.notes));
-  rep.converged = true;
-  mass_factored_ = false;
-  v_.setZero();
-  end_now_.v.setZero();
-  end_now_.a.setZero();
-  applyBoundary(&e_, &v_, end_now_);
-  updateEndForces(end_now_);
-  return rep;
+  return atRest();
 }
 
 }  // namespace hrov_tether
