@@ -27,6 +27,19 @@ def run(name, out, seed=1, rtf=0, figures=True):
         return p.returncode, json.load(f), p.stdout
 
 
+def run_against_golden(name, out, figures=True):
+    """Runs the scenario into out; fails unless it passed its criteria and every metric of
+    golden/NAME.json is within tolerance (naming the metric, its value and the golden one).
+    Returns the metrics."""
+    with open(golden_path(name)) as f:
+        golden = json.load(f)
+    rc, m, log = run(name, out, figures=figures)
+    assert rc == 0, '%s failed its criteria:\n%s' % (name, log[-2000:])
+    bad = compare(m, golden)
+    assert not bad, 'out of tolerance against %s:\n  ' % golden_path(name) + '\n  '.join(bad)
+    return m
+
+
 def lookup(metrics, path):
     v = metrics
     for k in path.split('.'):

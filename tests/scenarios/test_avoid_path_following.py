@@ -1,7 +1,6 @@
 """avoid_path_following (thesis section 7.3.4, Fig. 7.22-7.23): a lawnmower through ship
 hulls with obstacle avoidance; the path end is reached, no emergency, never closer than 1 m to
 a hull (true geometry); metrics against the golden file."""
-import json
 import os
 import sys
 
@@ -12,11 +11,6 @@ NAME = 'avoid_path_following'
 
 
 def test_golden(tmp_path):
-    with open(regression.golden_path(NAME)) as f:
-        golden = json.load(f)
-    rc, m, out = regression.run(NAME, str(tmp_path / 'run'), figures=False)
-    assert rc == 0, 'scenario failed its criteria:\n' + out[-2000:]
-    bad = regression.compare(m, golden)
-    assert not bad, 'out of tolerance against %s:\n  ' % regression.golden_path(NAME) + '\n  '.join(bad)
+    m = regression.run_against_golden(NAME, str(tmp_path / 'run'), figures=False)
     t = m['criteria']['avoidance_used']['detail']
     assert t['bk_fuzzy'] > 0, t

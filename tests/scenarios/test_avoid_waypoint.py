@@ -1,7 +1,6 @@
 """avoid_waypoint (thesis section 7.3.4, Fig. 7.20-7.21): the waypoint beyond six ship hulls
 is reached with obstacle avoidance, no emergency, never closer than 1 m to a hull (true
 geometry); metrics against the golden file."""
-import json
 import os
 import sys
 
@@ -12,12 +11,7 @@ NAME = 'avoid_waypoint'
 
 
 def test_golden(tmp_path):
-    with open(regression.golden_path(NAME)) as f:
-        golden = json.load(f)
-    rc, m, out = regression.run(NAME, str(tmp_path / 'run'))
-    assert rc == 0, 'scenario failed its criteria:\n' + out[-2000:]
-    bad = regression.compare(m, golden)
-    assert not bad, 'out of tolerance against %s:\n  ' % regression.golden_path(NAME) + '\n  '.join(bad)
+    m = regression.run_against_golden(NAME, str(tmp_path / 'run'))
     # Independent of the golden values: the avoidance methods acted.
     t = m['criteria']['avoidance_used']['detail']
     assert t['bk_fuzzy'] > 0 and t['gradual'] > 0, t

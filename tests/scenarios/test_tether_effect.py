@@ -1,7 +1,6 @@
 """tether_effect and tether_effect_free (thesis section 7.3.3, Fig. 7.14-7.17): the same
 lawnmower with and without the cable's forces; metrics of both against their golden files,
 and the cable's effect on the cross-track error shows (with > without)."""
-import json
 import os
 import sys
 
@@ -10,13 +9,7 @@ import regression  # noqa: E402
 
 
 def _run(name, tmp_path):
-    with open(regression.golden_path(name)) as f:
-        golden = json.load(f)
-    rc, m, out = regression.run(name, str(tmp_path / name))
-    assert rc == 0, '%s failed its criteria:\n%s' % (name, out[-2000:])
-    bad = regression.compare(m, golden)
-    assert not bad, 'out of tolerance against %s:\n  ' % regression.golden_path(name) + '\n  '.join(bad)
-    return m
+    return regression.run_against_golden(name, str(tmp_path / name))
 
 
 def test_golden_with_and_without_cable(tmp_path):

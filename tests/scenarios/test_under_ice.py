@@ -3,7 +3,6 @@ once. The mode sequence AUV-T -> ROV-T -> AUV-T -> (tension emergency, disconnec
 ROV-UNT -> AUV-UNT, no collision, the emergency at the first tick above 50 N, every acoustic
 frame within its budget, camera and sonar images received; metrics against the golden file,
 and the figures and report page of the demo are made."""
-import json
 import os
 import sys
 
@@ -16,13 +15,8 @@ FIGURES = ('trajectory_3d.png', 'motion.png', 'thrusters.png', 'tether_shapes_3d
 
 
 def test_golden(tmp_path):
-    with open(regression.golden_path(NAME)) as f:
-        golden = json.load(f)
     out_dir = str(tmp_path / 'run')
-    rc, m, out = regression.run(NAME, out_dir)
-    assert rc == 0, 'scenario failed its criteria:\n' + out[-2000:]
-    bad = regression.compare(m, golden)
-    assert not bad, 'out of tolerance against %s:\n  ' % regression.golden_path(NAME) + '\n  '.join(bad)
+    m = regression.run_against_golden(NAME, out_dir)
     # Independent of the golden values.
     fired = m['criteria']['emergency_fired']
     assert abs(fired['fx_N']) > 50.0 and fired['value'] == fired['t_first_above_s'], fired
