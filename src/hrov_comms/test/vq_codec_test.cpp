@@ -117,14 +117,14 @@ TEST(VqCodebook, DeterministicHashAndSearchIsExact) {
   }
 }
 
-// The fast search (PC1 slabs, PC2 blocks, partial-distance bounds, hint) must return exactly
+// The fast search (two-level k-d boxes, partial-distance bounds, hint) must return exactly
 // the exhaustive L2 search's index in the projected space, ties to the lower index included.
 TEST(VqCodebook, FastSearchEqualsExhaustiveSearch) {
   std::mt19937 rng(17);
-  // Sizes around the block (8) and slab (128) sizes, several k, duplicated codewords (exact
+  // Sizes around the leaf (8) and group (64) sizes, several k, duplicated codewords (exact
   // ties between different indices).
   for (int k : {1, 2, 3, 5, 8}) {
-    for (int n : {2, 7, 9, 128, 130, 300}) {
+    for (int n : {2, 7, 9, 63, 64, 65, 128, 130, 300}) {
       std::vector<uint8_t> cw(static_cast<size_t>(n) * kTileDim);
       for (auto& v : cw) v = static_cast<uint8_t>(20 + rng() % 200);
       for (int i = 1; i < n; i += 5)  // every 5th codeword repeats an earlier one
@@ -150,6 +150,10 @@ TEST(VqCodebook, FastSearchEqualsExhaustiveSearch) {
         ASSERT_EQ(cb.nearest(tile), want) << "k " << k << " n " << n << " q " << q;
         ASSERT_EQ(cb.nearest(tile, prev), want) << "hint " << prev;
         ASSERT_EQ(cb.nearest(tile, static_cast<int>(rng() % n)), want);
+        ASSERT_EQ(cb.nearestProjected(t, prev, SearchKernel::kPortable), want) << "portable kernels";
+        if (Codebook::searchKernelAvailable(SearchKernel::kAvx2)) {
+          ASSERT_EQ(cb.nearestProjected(t, prev, SearchKernel::kAvx2), want) << "AVX2 kernels";
+        }
         prev = want;
       }
     }
@@ -158,6 +162,58 @@ TEST(VqCodebook, FastSearchEqualsExhaustiveSearch) {
   float bad[5] = {0, 0, std::numeric_limits<float>::quiet_NaN(), 0, 0};
   EXPECT_THROW(cb.nearestProjected(bad), VqError);
   EXPECT_THROW(cb.projectedDistance2(bad, cb.size()), VqError);
+}
+
+// Every kernel set of the fast search (portable SSE2/scalar, AVX2 where the CPU has it) gives the
+// exhaustive search's index on many queries: uniform-noise tiles (the worst case, far from every
+// codeword), random points of the projected space, points exactly on codewords of a codebook with
+// duplicated codewords (exact distance ties between different indices: the lower index must
+// win), and with no hint, the previous answer or a random codeword as hint.
+TEST(VqCodebook, EveryKernelEqualsExhaustiveSearchOnNoiseAndTies) {
+  std::vector<SearchKernel> kernels = {SearchKernel::kAuto, SearchKernel::kPortable};
+  if (Codebook::searchKernelAvailable(SearchKernel::kAvx2)) {
+    kernels.push_back(SearchKernel::kAvx2);
+  } else {
+    EXPECT_THROW(shipped().nearestProjected(shipped().projected(0), -1, SearchKernel::kAvx2), VqError);
+  }
+  std::mt19937 rng(23);
+  // The shipped codebook plus a copy whose codewords 1000.. repeat codewords 0.. (ties).
+  std::vector<uint8_t> dup(shipped().codeword(0), shipped().codeword(0) + 2000 * kTileDim);
+  for (int i = 1000; i < 2000; ++i)
+    std::copy(shipped().codeword(i - 1000), shipped().codeword(i - 1000) + kTileDim, &dup[i * kTileDim]);
+  const Codebook dupcb = Codebook::fromCodewords(dup);
+  int ties = 0;
+  for (const Codebook* cb : {&shipped(), &dupcb}) {
+    std::uniform_int_distribution<int> byte(8, 255), any(0, cb->size() - 1);
+    std::normal_distribution<float> nd(0.f, 300.f);
+    int prev = -1;
+    for (int q = 0; q < 6000; ++q) {
+      float t[kTileDim];
+      if (q % 3 == 0) {  // a noise tile
+        uint8_t tile[kTileDim];
+        for (auto& v : tile) v = static_cast<uint8_t>(byte(rng));
+        cb->project(tile, t);
+      } else if (q % 3 == 1) {  // a random point
+        for (int j = 0; j < 5; ++j) t[j] = nd(rng);
+      } else {  // exactly on a codeword (in dupcb, two indices at distance 0)
+        const float* p = cb->projected(any(rng));
+        std::copy(p, p + 5, t);
+      }
+      const int want = cb->nearestProjectedBrute(t);
+      ASSERT_GE(want, 0);
+      if (cb == &dupcb && q % 3 == 2) {
+        ASSERT_LT(want, 1000) << "a duplicated codeword's lower index wins";
+        ++ties;
+      }
+      for (SearchKernel k : kernels) {
+        ASSERT_EQ(cb->nearestProjected(t, -1, k), want) << "q " << q << " kernel " << static_cast<int>(k);
+        ASSERT_EQ(cb->nearestProjected(t, prev, k), want) << "q " << q << " hint " << prev;
+        ASSERT_EQ(cb->nearestProjected(t, want + 1000 < cb->size() ? want + 1000 : any(rng), k), want) << q;
+      }
+      prev = want;
+    }
+  }
+  EXPECT_GT(ties, 1500);
 }
 
 // Worst-case images (every fan tile non-black): the encoder's indices are the exhaustive ones.

@@ -95,6 +95,9 @@ class FanMask {
 //   48 f32 mean tile, pca_k * 48 f32 basis vectors (each of 48, unit length),
 //   32 bytes SHA-256 of everything before it.
 // id() = the first 4 bytes of that SHA-256 (big endian): the frame's codebook-id field.
+// Kernel set of the exact search (all give the same bits; kAuto: the fastest the CPU has).
+enum class SearchKernel { kAuto, kPortable, kAvx2 };
+
 class Codebook {
  public:
   Codebook() = default;
@@ -124,14 +127,18 @@ class Codebook {
   // answer for the previous, neighbouring tile; -1 = none) only seeds the search bound: the
   // result is the same for any hint.
   int nearest(const uint8_t* tile48, int hint = -1) const;
-  int nearestProjected(const float* t, int hint = -1) const;
+  // `kernel` selects the vector code (for tests and benchmarks; throws VqError for kAvx2 on a
+  // CPU without AVX2).
+  int nearestProjected(const float* t, int hint = -1, SearchKernel kernel = SearchKernel::kAuto) const;
+  static bool searchKernelAvailable(SearchKernel kernel);
   // Brute force over all codewords (reference for tests): the exhaustive L2 search.
   int nearestProjectedBrute(const float* t) const;
   // The squared distance both searches compare (same float operations, same order).
   float projectedDistance2(const float* t, int i) const;
-  // Searches made / blocks scanned / distances computed (diagnostics, not thread safe).
+  // Searches made / leaves (blocks of 8 codewords) scanned / distances computed / groups
+  // scanned (diagnostics, not thread safe).
   struct SearchStats {
-    uint64_t queries = 0, blocks = 0, distances = 0;
+    uint64_t queries = 0, blocks = 0, distances = 0, groups = 0;
   };
   void enableSearchStats(SearchStats* s) const { stats_ = s; }
 
@@ -141,22 +148,22 @@ class Codebook {
 
  private:
   void finish();  // projections, search structure, hash
-  // Exact search structure over the projected codewords (eq. 4.3): the codewords sorted by
-  // the first principal component and cut into slabs of kSlab; inside a slab sorted by the
-  // second component and cut into blocks of kBlock, stored dimension-major (k rows of kBlock
-  // floats) so that a block's distances vectorise. A query scans slabs outwards from its own
-  // along PC1 and, inside a slab, blocks outwards along PC2, and stops on each side as soon as
-  // the lower bound (distance to the slab's PC1 range, plus to the block's PC2 range) exceeds
-  // the best distance found (partial-distance bound).
-  static constexpr int kBlock = 8;
-  static constexpr int kSlab = 128;
-  struct Slab {
-    float lo0, hi0;               // PC1 range of its codewords
-    int block_begin, block_end;   // its blocks
-  };
+  // Exact search structure over the projected codewords (eq. 4.3), a two-level k-d partition:
+  // the codewords are split (recursively, at the median of the component of largest extent)
+  // into groups of at most kGroupLeaves * kLeaf and each group likewise into leaves of at most
+  // kLeaf. Every group and leaf keeps its bounding box in the k-D space; boxes and leaf
+  // coordinates are stored dimension-major (k rows of 8 floats) so that the 8 box bounds or the
+  // 8 distances of a leaf vectorise. A query computes the lower bound (squared distance to the
+  // box) of every group, visits groups in increasing bound and, inside a group, its leaves in
+  // increasing bound, and stops as soon as the smallest remaining bound exceeds the best
+  // distance found (see vq_codebook.cpp for why the result is bit for bit the brute force's).
+  static constexpr int kLeaf = 8;         // codewords per leaf
+  static constexpr int kGroupLeaves = 8;  // leaves per group
   void buildSearch();
-  void scanSlab(const Slab& s, float b0sq, const float* t, int* best, float* best_d) const;
-  void scanBlock(int b, const float* t, int* best, float* best_d) const;
+  // The search from a seed (best, best_d); K = k at compile time (5) or 0 (k_ at run time).
+  template <class Kern, int K>
+  int searchKd(const float* t, int best, float best_d) const;
+  friend struct KdSearch;
 
   int count_ = 0;
   int k_ = kDefaultPcaComponents;
@@ -165,11 +172,12 @@ class Codebook {
   std::vector<float> mean_, basis_, proj_;
   static constexpr int kProjLanes = 8;
   std::vector<float> basis_t_;           // 48 x kProjLanes transposed basis (k <= 8), zero padded
-  std::vector<Slab> slabs_;
-  std::vector<float> slab_hi0_;          // hi0 of every slab (binary search)
-  std::vector<float> block_lo1_, block_hi1_;  // PC2 range of every block
-  std::vector<float> block_soa_;         // per block: k x kBlock coordinates (padding far away)
-  std::vector<int> block_idx_;           // per block: kBlock codeword indices (padding INT_MAX)
+  int groups_ = 0, group_rows_ = 0;         // groups, groups rounded up to a multiple of 8
+  std::vector<float> group_lo_, group_hi_;  // k rows of group_rows_ box corners (padding far away)
+  std::vector<int> group_leaves_;           // leaves of each group (1..kGroupLeaves)
+  std::vector<float> leaf_lo_, leaf_hi_;    // per group: k rows of kGroupLeaves leaf box corners
+  std::vector<float> leaf_soa_;             // per leaf slot (group * kGroupLeaves + l): k x kLeaf
+  std::vector<int> leaf_idx_;               // per leaf slot: kLeaf codeword indices (padding INT_MAX)
   mutable SearchStats* stats_ = nullptr;
   std::array<uint8_t, 32> hash_{};
 };

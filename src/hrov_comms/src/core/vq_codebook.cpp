@@ -1,4 +1,4 @@
-// VQ codebook: NIPALS PCA basis (thesis eq. 4.1-4.2), k-d tree search in the projected space
+// VQ codebook: NIPALS PCA basis (thesis eq. 4.1-4.2), two-level k-d search in the projected space
 // (eq. 4.3), k-means training and the versioned, hashed file format.
 #include <Eigen/Dense>
 
@@ -11,6 +11,20 @@
 #include <random>
 #include <sstream>
 #include <unordered_set>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define HROV_VQ_SSE 1
+#else
+#define HROV_VQ_SSE 0
+#endif
+// x86-64 with GCC or clang: an AVX2 variant of the search kernels, chosen at run time.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define HROV_VQ_AVX2 1
+#else
+#define HROV_VQ_AVX2 0
+#endif
 
 #include "hrov_comms/bit_io.h"
 #include "hrov_comms/crypto.h"
@@ -125,8 +139,39 @@ Codebook Codebook::fromCodewords(std::vector<uint8_t> codewords, int pca_k, int 
 
 int Codebook::indexBits() const { return bitsForValues(static_cast<uint64_t>(count_)); }
 
+#if HROV_VQ_AVX2
+namespace {
+// Codebook::project's transposed-basis sums with one 8-lane register for the components: the
+// same single-precision operations in the same order per lane (x_j - mean_j is exact-converted
+// then rounded once, as in the scalar code; separate multiply and add).
+__attribute__((target("avx2"))) void projectAvx2(const uint8_t* x, const float* mean, const float* bt,
+                                                 float* acc8) {
+  alignas(32) float xc[kTileDim];
+  for (int j = 0; j < kTileDim; j += 8) {
+    const __m128i b8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(x + j));
+    const __m256 xf = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b8));  // exact: 0..255
+    _mm256_store_ps(xc + j, _mm256_sub_ps(xf, _mm256_loadu_ps(mean + j)));
+  }
+  __m256 acc = _mm256_setzero_ps();
+  for (int j = 0; j < kTileDim; ++j)
+    acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(bt + 8 * j), _mm256_broadcast_ss(xc + j)));
+  _mm256_storeu_ps(acc8, acc);
+}
+}  // namespace
+#endif
+
 void Codebook::project(const uint8_t* x, float* out) const {
   if (!basis_t_.empty()) {
+#if HROV_VQ_AVX2
+    static_assert(kProjLanes == 8, "one AVX register of components");
+    static const bool have_avx2 = searchKernelAvailable(SearchKernel::kAvx2);
+    if (have_avx2) {
+      float acc[kProjLanes];
+      projectAvx2(x, mean_.data(), basis_t_.data(), acc);
+      for (int c = 0; c < k_; ++c) out[c] = acc[c];
+      return;
+    }
+#endif
     // The same sums as the loop below in the same order (s = 0; s += p_j * xc_j, j = 0..47),
     // for all components at once from the transposed basis (one lane per component): this
     // vectorises without reassociating anything, so the results are bit for bit the loop's
@@ -164,120 +209,312 @@ void Codebook::finish() {
   std::copy(b.end() - 32, b.end(), hash_.begin());
 }
 
-void Codebook::buildSearch() {
-  slabs_.clear();
-  slab_hi0_.clear();
-  block_lo1_.clear();
-  block_hi1_.clear();
-  block_soa_.clear();
-  block_idx_.clear();
-  const int d1 = k_ > 1 ? 1 : 0;
-  auto c = [&](int i, int d) { return proj_[static_cast<size_t>(i) * k_ + d]; };
-  std::vector<int> order(count_);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return std::make_pair(c(a, 0), a) < std::make_pair(c(b, 0), b); });
-  for (int s0 = 0; s0 < count_; s0 += kSlab) {
-    const int s1 = std::min(count_, s0 + kSlab);
-    Slab slab{c(order[s0], 0), c(order[s1 - 1], 0), static_cast<int>(block_idx_.size() / kBlock), 0};
-    std::sort(order.begin() + s0, order.begin() + s1,
-              [&](int a, int b) { return std::make_pair(c(a, d1), a) < std::make_pair(c(b, d1), b); });
-    for (int b0 = s0; b0 < s1; b0 += kBlock) {
-      const int b1 = std::min(s1, b0 + kBlock);
-      const size_t blk = block_idx_.size() / kBlock;
-      block_lo1_.push_back(c(order[b0], d1));
-      block_hi1_.push_back(c(order[b1 - 1], d1));
-      block_idx_.resize(block_idx_.size() + kBlock, std::numeric_limits<int>::max());
-      // padding: e^2 ~ 1e38 per dimension, the sum is +inf and never wins
-      block_soa_.resize(block_soa_.size() + static_cast<size_t>(k_) * kBlock, 1e19f);
-      for (int i = b0; i < b1; ++i) {
-        block_idx_[blk * kBlock + (i - b0)] = order[i];
-        for (int d = 0; d < k_; ++d) block_soa_[(blk * k_ + d) * kBlock + (i - b0)] = c(order[i], d);
+namespace {
+constexpr int kLanes = 8;  // box bounds / distances computed 8 at a time (dimension-major rows)
+constexpr float kFar = std::numeric_limits<float>::infinity();  // padding: bound and distance inf
+
+// Splits order[b, e) into ceil((e - b) / unit) ranges of at most `unit` codewords (all full but
+// possibly the last) by recursive cuts at a multiple of `unit` along the component of largest
+// extent (ties of a coordinate by codeword index: deterministic); appends each range's end.
+void kdSplit(std::vector<int>* order, int b, int e, int unit, const std::vector<float>& proj, int k,
+             std::vector<int>* ends) {
+  const int n = e - b;
+  if (n <= unit) {
+    ends->push_back(e);
+    return;
+  }
+  int dim = 0;
+  float extent = -1.f;
+  for (int d = 0; d < k; ++d) {
+    float lo = kFar, hi = -kFar;
+    for (int i = b; i < e; ++i) {
+      const float v = proj[static_cast<size_t>((*order)[i]) * k + d];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (hi - lo > extent) { extent = hi - lo; dim = d; }
+  }
+  auto c = [&](int i) { return std::make_pair(proj[static_cast<size_t>(i) * k + dim], i); };
+  std::sort(order->begin() + b, order->begin() + e, [&](int x, int y) { return c(x) < c(y); });
+  const int chunks = (n + unit - 1) / unit;
+  const int mid = b + (chunks + 1) / 2 * unit;
+  kdSplit(order, b, mid, unit, proj, k, ends);
+  kdSplit(order, mid, e, unit, proj, k, ends);
+}
+
+// Lanes above the best distance on entry cannot win (best_d only decreases): the loop over the
+// others (bits of mask), in lane order, is the full running minimum's (ties to the lower index).
+inline void takeBest(const float* d, unsigned mask, const int* idx, int* best, float* best_d) {
+  for (int i = 0; i < kLanes; ++i)
+    if ((mask >> i & 1u) && d[i] <= *best_d && (d[i] < *best_d || idx[i] < *best)) {
+      *best_d = d[i];
+      *best = idx[i];
+    }
+}
+
+// The two kernels of the search, 8 lanes at a time. K > 0 fixes the dimension at compile time
+// (the shipped k = 5), K = 0 takes k at run time.
+//   bounds: lower bounds on the distance to t of 8 boxes whose lo and hi corners are stored in
+//     k rows `stride` floats apart (exactness: see the note before Codebook::searchKd);
+//   leaf: distances of one leaf (k rows of 8 floats) to t with the same operations in the same
+//     order as dist2, then the running minimum.
+// Every variant does the same IEEE single-precision operations lane by lane (separate multiply
+// and add, no FMA; max(x, 0) == (x > 0 ? x : 0) for every non-NaN x, and no x here is NaN as t
+// is finite), so they all give the same bits; the fastest the CPU has is used.
+struct PortableKernels {  // SSE2 (every x86-64) or plain loops
+  template <int K>
+  static void bounds(const float* lo, const float* hi, size_t stride, int k, const float* t, float* out) {
+    const int kk = K > 0 ? K : k;
+#if HROV_VQ_SSE
+    const __m128 zero = _mm_setzero_ps();
+    __m128 a0 = zero, a1 = zero;
+    for (int d = 0; d < kk; ++d, lo += stride, hi += stride) {
+      const __m128 td = _mm_set1_ps(t[d]);
+      const __m128 g0 = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_loadu_ps(lo), td), zero),
+                                   _mm_max_ps(_mm_sub_ps(td, _mm_loadu_ps(hi)), zero));
+      const __m128 g1 = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_loadu_ps(lo + 4), td), zero),
+                                   _mm_max_ps(_mm_sub_ps(td, _mm_loadu_ps(hi + 4)), zero));
+      a0 = _mm_add_ps(a0, _mm_mul_ps(g0, g0));
+      a1 = _mm_add_ps(a1, _mm_mul_ps(g1, g1));
+    }
+    _mm_storeu_ps(out, a0);
+    _mm_storeu_ps(out + 4, a1);
+#else
+    float acc[kLanes] = {};
+    for (int d = 0; d < kk; ++d, lo += stride, hi += stride) {
+      const float td = t[d];
+      for (int i = 0; i < kLanes; ++i) {
+        const float a = lo[i] - td, b = td - hi[i];
+        const float g = (a > 0.f ? a : 0.f) + (b > 0.f ? b : 0.f);  // gap from td to [lo, hi]
+        acc[i] += g * g;
       }
     }
-    slab.block_end = static_cast<int>(block_idx_.size() / kBlock);
-    slabs_.push_back(slab);
-    slab_hi0_.push_back(slab.hi0);
+    for (int i = 0; i < kLanes; ++i) out[i] = acc[i];
+#endif
+  }
+
+  template <int K>
+  static void leaf(const float* x, const int* idx, int k, const float* t, int* best, float* best_d) {
+    const int kk = K > 0 ? K : k;
+    float d[kLanes];
+    unsigned mask;  // lanes with d <= best_d
+#if HROV_VQ_SSE
+    __m128 d0 = _mm_setzero_ps(), d1 = d0;
+    for (int j = 0; j < kk; ++j, x += kLanes) {
+      const __m128 tj = _mm_set1_ps(t[j]);
+      const __m128 e0 = _mm_sub_ps(tj, _mm_loadu_ps(x)), e1 = _mm_sub_ps(tj, _mm_loadu_ps(x + 4));
+      d0 = _mm_add_ps(d0, _mm_mul_ps(e0, e0));
+      d1 = _mm_add_ps(d1, _mm_mul_ps(e1, e1));
+    }
+    const __m128 bd = _mm_set1_ps(*best_d);
+    mask = static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(d0, bd)) |
+                                 (_mm_movemask_ps(_mm_cmple_ps(d1, bd)) << 4));
+    if (!mask) return;
+    _mm_storeu_ps(d, d0);
+    _mm_storeu_ps(d + 4, d1);
+#else
+    for (int i = 0; i < kLanes; ++i) d[i] = 0.f;
+    for (int j = 0; j < kk; ++j, x += kLanes) {
+      const float tj = t[j];
+      for (int i = 0; i < kLanes; ++i) {
+        const float e = tj - x[i];
+        d[i] += e * e;
+      }
+    }
+    mask = 0;
+    for (int i = 0; i < kLanes; ++i) mask |= (d[i] <= *best_d ? 1u : 0u) << i;
+    if (!mask) return;
+#endif
+    takeBest(d, mask, idx, best, best_d);
+  }
+};
+
+#if HROV_VQ_AVX2
+struct Avx2Kernels {  // one 8-lane register per row
+  template <int K>
+  __attribute__((target("avx2"))) static void bounds(const float* lo, const float* hi, size_t stride, int k,
+                                                     const float* t, float* out) {
+    const int kk = K > 0 ? K : k;
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 acc = zero;
+    for (int d = 0; d < kk; ++d, lo += stride, hi += stride) {
+      const __m256 td = _mm256_set1_ps(t[d]);
+      const __m256 g = _mm256_add_ps(_mm256_max_ps(_mm256_sub_ps(_mm256_loadu_ps(lo), td), zero),
+                                     _mm256_max_ps(_mm256_sub_ps(td, _mm256_loadu_ps(hi)), zero));
+      acc = _mm256_add_ps(acc, _mm256_mul_ps(g, g));
+    }
+    _mm256_storeu_ps(out, acc);
+  }
+
+  template <int K>
+  __attribute__((target("avx2"))) static void leaf(const float* x, const int* idx, int k, const float* t,
+                                                   int* best, float* best_d) {
+    const int kk = K > 0 ? K : k;
+    __m256 acc = _mm256_setzero_ps();
+    for (int j = 0; j < kk; ++j, x += kLanes) {
+      const __m256 e = _mm256_sub_ps(_mm256_set1_ps(t[j]), _mm256_loadu_ps(x));
+      acc = _mm256_add_ps(acc, _mm256_mul_ps(e, e));
+    }
+    const unsigned mask =
+        static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(acc, _mm256_set1_ps(*best_d), _CMP_LE_OQ)));
+    if (!mask) return;
+    float d[kLanes];
+    _mm256_storeu_ps(d, acc);
+    takeBest(d, mask, idx, best, best_d);
+  }
+};
+#endif
+
+// Lanes of v[i, i + 4) that are <= lim and < +inf, as bits.
+inline unsigned lanesAtMost(const float* v, float lim) {
+#if HROV_VQ_SSE
+  const __m128 x = _mm_loadu_ps(v);
+  return static_cast<unsigned>(
+      _mm_movemask_ps(_mm_and_ps(_mm_cmple_ps(x, _mm_set1_ps(lim)), _mm_cmplt_ps(x, _mm_set1_ps(kFar)))));
+#else
+  unsigned m = 0;
+  for (int i = 0; i < 4; ++i) m |= (v[i] <= lim && v[i] < kFar ? 1u : 0u) << i;
+  return m;
+#endif
+}
+
+// Index of the smallest finite one of v[0, n) (n a multiple of 4; the first of equal ones), -1
+// if none is finite.
+inline int argminFinite(const float* v, int n) {
+#if HROV_VQ_SSE
+  __m128 m = _mm_loadu_ps(v);
+  for (int i = 4; i < n; i += 4) m = _mm_min_ps(m, _mm_loadu_ps(v + i));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));  // the minimum in all lanes
+  if (!(_mm_cvtss_f32(m) < kFar)) return -1;
+  for (int i = 0; i < n; i += 4) {
+    const int bits = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + i), m));
+    if (bits) return i + __builtin_ctz(static_cast<unsigned>(bits));
+  }
+  return -1;
+#else
+  int a = -1;
+  float m = kFar;
+  for (int i = 0; i < n; ++i)
+    if (v[i] < m) { m = v[i]; a = i; }
+  return a;
+#endif
+}
+
+// Calls visit(i) for the entries of bound[0, n) (n a multiple of 4; visited ones and padding
+// +inf) that can hold a codeword at most *best_d away: the smallest first (it usually gives a
+// near-final best), then the others that are still <= *best_d in index order, each checked
+// again against the best so far (visit may lower *best_d). Sorting them all by bound was
+// measured slower: they are few and the sort's branches cost more than the extra visits.
+template <class Visit>
+inline void visitByBound(float* bound, int n, const float* best_d, Visit visit) {
+  const int first = argminFinite(bound, n);
+  if (first < 0 || !(bound[first] <= *best_d)) return;
+  bound[first] = kFar;
+  visit(first);
+  for (int i = 0; i < n; i += 4)
+    for (unsigned bits = lanesAtMost(bound + i, *best_d); bits; bits &= bits - 1) {
+      const int c = i + __builtin_ctz(bits);
+      if (bound[c] <= *best_d) visit(c);
+    }
+}
+}  // namespace
+
+void Codebook::buildSearch() {
+  std::vector<int> order(count_);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> group_ends;
+  kdSplit(&order, 0, count_, kGroupLeaves * kLeaf, proj_, k_, &group_ends);
+  groups_ = static_cast<int>(group_ends.size());
+  group_rows_ = (groups_ + kLanes - 1) / kLanes * kLanes;
+  const size_t k = static_cast<size_t>(k_);
+  group_lo_.assign(k * group_rows_, kFar);
+  group_hi_.assign(k * group_rows_, kFar);
+  group_leaves_.assign(groups_, 0);
+  leaf_lo_.assign(groups_ * k * kGroupLeaves, kFar);
+  leaf_hi_.assign(groups_ * k * kGroupLeaves, kFar);
+  leaf_soa_.assign(static_cast<size_t>(groups_) * kGroupLeaves * k * kLeaf, kFar);
+  leaf_idx_.assign(static_cast<size_t>(groups_) * kGroupLeaves * kLeaf, std::numeric_limits<int>::max());
+  auto c = [&](int i, size_t d) { return proj_[static_cast<size_t>(i) * k + d]; };
+  int gb = 0;
+  for (int g = 0; g < groups_; ++g) {
+    const int ge = group_ends[static_cast<size_t>(g)];
+    std::vector<int> leaf_ends;
+    kdSplit(&order, gb, ge, kLeaf, proj_, k_, &leaf_ends);
+    group_leaves_[g] = static_cast<int>(leaf_ends.size());  // <= kGroupLeaves: ge - gb <= 64
+    int lb = gb;
+    for (int l = 0; l < group_leaves_[g]; ++l) {
+      const int le = leaf_ends[static_cast<size_t>(l)];
+      const size_t slot = static_cast<size_t>(g) * kGroupLeaves + l;
+      for (size_t d = 0; d < k; ++d) {
+        float lo = kFar, hi = -kFar;
+        for (int i = lb; i < le; ++i) {
+          const float v = c(order[i], d);
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+          leaf_soa_[(slot * k + d) * kLeaf + (i - lb)] = v;
+        }
+        leaf_lo_[(g * k + d) * kGroupLeaves + l] = lo;
+        leaf_hi_[(g * k + d) * kGroupLeaves + l] = hi;
+        float& glo = group_lo_[d * group_rows_ + g];
+        float& ghi = group_hi_[d * group_rows_ + g];
+        glo = l == 0 ? lo : std::min(glo, lo);
+        ghi = l == 0 ? hi : std::max(ghi, hi);
+      }
+      for (int i = lb; i < le; ++i) leaf_idx_[slot * kLeaf + (i - lb)] = order[i];
+      lb = le;
+    }
+    gb = ge;
   }
 }
 
 // Exactness of the pruning (the result is bit for bit the exhaustive search's): a candidate's
 // distance is d = fl(fl(0 + e_0^2) + e_1^2 + ...) summed in dimension order with
-// e_j = fl(t_j - c_j) (dist2). The bound of a slab is b_0^2 and of a block b_0^2 + b_1^2, with
+// e_j = fl(t_j - c_j) (dist2). The bound of a box (a group's or a leaf's) is the same sum over
 // b_j = fl(lo_j - t_j) if t_j < lo_j, fl(t_j - hi_j) if t_j > hi_j, else 0, for the range
 // [lo_j, hi_j] of its codewords along j. Rounding is monotone, so b_j <= |e_j| for each of them;
-// fl(x^2) and each partial sum are monotone, hence bound <= d exactly in float. Ranges are
-// sorted (slabs along PC1, blocks of a slab along PC2), so the bounds grow outwards and a side
-// stops at the first bound > best (strict: a codeword at the same distance with a lower index
-// is still scanned and wins the tie, as in the brute force). scanBlock computes every d with
-// the same operations in the same order as dist2. The core is compiled with -ffp-contract=off,
-// so no site fuses a multiply-add differently.
-namespace {
-inline float rangeGap(float t, float lo, float hi) { return t < lo ? lo - t : (t > hi ? t - hi : 0.f); }
-}  // namespace
-
-namespace {
-// Distances of one block (k rows of B floats) to t, then the running minimum; K > 0 fixes the
-// dimension at compile time (the shipped k = 5), K = 0 takes k at run time.
-template <int K, int B>
-inline void scanBlockImpl(const float* x, const int* idx, int k, const float* t, int* best, float* best_d) {
-  const int kk = K > 0 ? K : k;
-  float d[B] = {};
-  for (int j = 0; j < kk; ++j, x += B) {  // vectorises: B lanes per dimension
-    const float tj = t[j];
-    for (int i = 0; i < B; ++i) {
-      const float e = tj - x[i];
-      d[i] += e * e;
-    }
-  }
-  float m = d[0];
-  for (int i = 1; i < B; ++i) m = d[i] < m ? d[i] : m;
-  if (!(m <= *best_d)) return;
-  for (int i = 0; i < B; ++i)
-    if (d[i] <= *best_d && (d[i] < *best_d || idx[i] < *best)) { *best_d = d[i]; *best = idx[i]; }
-}
-}  // namespace
-
-void Codebook::scanBlock(int b, const float* t, int* best, float* best_d) const {
-  const float* x = &block_soa_[static_cast<size_t>(b) * k_ * kBlock];
-  const int* idx = &block_idx_[static_cast<size_t>(b) * kBlock];
-  if (k_ == 5)
-    scanBlockImpl<5, kBlock>(x, idx, k_, t, best, best_d);
-  else
-    scanBlockImpl<0, kBlock>(x, idx, k_, t, best, best_d);
-  if (stats_) {
-    ++stats_->blocks;
-    stats_->distances += kBlock;
-  }
-}
-
-void Codebook::scanSlab(const Slab& s, float b0sq, const float* t, int* best, float* best_d) const {
-  if (k_ == 1) {  // one dimension: no second-level bound
-    for (int b = s.block_begin; b < s.block_end; ++b) scanBlock(b, t, best, best_d);
-    return;
-  }
-  const float t1 = t[1];
-  int up = s.block_begin;
-  while (up < s.block_end - 1 && block_hi1_[static_cast<size_t>(up)] < t1) ++up;  // first block reaching t1
-  int dn = up - 1;
-  constexpr float kNone = std::numeric_limits<float>::infinity();
-  auto bound = [&](int b) {
-    const float g = rangeGap(t1, block_lo1_[static_cast<size_t>(b)], block_hi1_[static_cast<size_t>(b)]);
-    return b0sq + g * g;
+// fl(x^2) and each partial sum are monotone, hence bound <= d exactly in float for every
+// codeword in the box. A box is skipped only when its bound > best (strict: a codeword at the
+// same distance with a lower index is still scanned and wins the tie, as in the brute force),
+// and best only decreases, so a skipped codeword is farther than the final best: the visiting
+// order (increasing bound) changes the work, never the result. The leaf scan computes every d
+// with the same operations in the same order as dist2. The core is compiled with
+// -ffp-contract=off, so no site fuses a multiply-add differently.
+template <class Kern, int K>
+int Codebook::searchKd(const float* t, int best, float best_d) const {
+  const int k = K > 0 ? K : k_;
+  const size_t rows = static_cast<size_t>(group_rows_);
+  const float* const group_lo = group_lo_.data();
+  const float* const group_hi = group_hi_.data();
+  const float* const leaf_lo = leaf_lo_.data();
+  const float* const leaf_hi = leaf_hi_.data();
+  const float* const leaf_soa = leaf_soa_.data();
+  const int* const leaf_idx = leaf_idx_.data();
+  SearchStats* const stats = stats_;
+  constexpr int kMaxGroupRows = (1 << 16) / (kGroupLeaves * kLeaf);  // count_ <= 65536
+  static_assert(kMaxGroupRows % kLanes == 0, "group rows come in whole vectors");
+  static_assert(kGroupLeaves == kLanes, "one box-bound pass covers the leaves of a group");
+  float gb[kMaxGroupRows];
+  for (size_t r = 0; r < rows; r += kLanes) Kern::template bounds<K>(group_lo + r, group_hi + r, rows, k, t, gb + r);
+  auto scanGroup = [&](int g) {
+    float lb[kGroupLeaves];
+    const size_t off = static_cast<size_t>(g) * k * kGroupLeaves;
+    Kern::template bounds<K>(leaf_lo + off, leaf_hi + off, kGroupLeaves, k, t, lb);
+    if (stats) ++stats->groups;
+    // Absent leaves of a group have +inf bounds: never visited.
+    visitByBound(lb, kGroupLeaves, &best_d, [&](int l) {
+      const size_t slot = static_cast<size_t>(g) * kGroupLeaves + l;
+      Kern::template leaf<K>(leaf_soa + slot * k * kLeaf, leaf_idx + slot * kLeaf, k, t, &best, &best_d);
+      if (stats) {
+        ++stats->blocks;
+        stats->distances += kLeaf;
+      }
+    });
   };
-  float bu = bound(up), bd = dn >= s.block_begin ? bound(dn) : kNone;
-  for (;;) {
-    if (bu <= bd) {
-      if (!(bu <= *best_d)) return;  // the nearer side is beyond the bound: so is the other
-      scanBlock(up++, t, best, best_d);
-      bu = up < s.block_end ? bound(up) : kNone;
-    } else {
-      if (!(bd <= *best_d)) return;
-      scanBlock(dn--, t, best, best_d);
-      bd = dn >= s.block_begin ? bound(dn) : kNone;
-    }
-    if (up >= s.block_end && dn < s.block_begin) return;
-  }
+  visitByBound(gb, group_rows_, &best_d, scanGroup);
+  // Every codeword at a finite distance had a finite bound and was compared; if none was, the
+  // exhaustive search has no answer either.
+  return best_d < kFar ? best : -1;
 }
 
 float Codebook::projectedDistance2(const float* t, int i) const {
@@ -286,41 +523,57 @@ float Codebook::projectedDistance2(const float* t, int i) const {
   return dist2(t, projected(i), k_);
 }
 
-int Codebook::nearestProjected(const float* t, int hint) const {
+// The search instantiated per kernel set; the AVX2 one is compiled for AVX2 as a whole
+// (flatten: the driver and its kernels are inlined into it).
+struct KdSearch {
+  template <class Kern>
+  static int run(const Codebook& cb, const float* t, int best, float best_d) {
+    return cb.k_ == 5 ? cb.searchKd<Kern, 5>(t, best, best_d) : cb.searchKd<Kern, 0>(t, best, best_d);
+  }
+  static int portable(const Codebook& cb, const float* t, int best, float best_d) {
+    return run<PortableKernels>(cb, t, best, best_d);
+  }
+#if HROV_VQ_AVX2
+  __attribute__((target("avx2"), flatten)) static int avx2(const Codebook& cb, const float* t, int best,
+                                                           float best_d) {
+    return run<Avx2Kernels>(cb, t, best, best_d);
+  }
+#endif
+};
+
+bool Codebook::searchKernelAvailable(SearchKernel kernel) {
+  switch (kernel) {
+    case SearchKernel::kAuto:
+    case SearchKernel::kPortable:
+      return true;
+    case SearchKernel::kAvx2:
+#if HROV_VQ_AVX2
+      return __builtin_cpu_supports("avx2");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+int Codebook::nearestProjected(const float* t, int hint, SearchKernel kernel) const {
   if (count_ == 0) throw VqError("Codebook: empty");
   for (int j = 0; j < k_; ++j)
     if (!std::isfinite(t[j])) throw VqError("Codebook: non-finite projected coordinate " + std::to_string(j));
   int best = -1;
-  float best_d = std::numeric_limits<float>::infinity();
+  float best_d = kFar;
   if (hint >= 0 && hint < count_) {  // seed the bound (neighbouring tiles are alike)
     best = hint;
     best_d = dist2(t, projected(hint), k_);
   }
   if (stats_) ++stats_->queries;
-  const int ns = static_cast<int>(slabs_.size());
-  int up = static_cast<int>(std::lower_bound(slab_hi0_.begin(), slab_hi0_.end(), t[0]) - slab_hi0_.begin());
-  up = std::min(up, ns - 1);  // first slab reaching t0 (or the last)
-  int dn = up - 1;
-  const float t0 = t[0];
-  constexpr float kNone = std::numeric_limits<float>::infinity();
-  auto bound = [&](int i) {
-    const float g = rangeGap(t0, slabs_[static_cast<size_t>(i)].lo0, slabs_[static_cast<size_t>(i)].hi0);
-    return g * g;  // == fl(0 + g^2), the first partial sum
-  };
-  float bu = bound(up), bd = dn >= 0 ? bound(dn) : kNone;
-  for (;;) {
-    if (bu <= bd) {
-      if (!(bu <= best_d)) break;
-      scanSlab(slabs_[static_cast<size_t>(up++)], bu, t, &best, &best_d);
-      bu = up < ns ? bound(up) : kNone;
-    } else {
-      if (!(bd <= best_d)) break;
-      scanSlab(slabs_[static_cast<size_t>(dn--)], bd, t, &best, &best_d);
-      bd = dn >= 0 ? bound(dn) : kNone;
-    }
-    if (up >= ns && dn < 0) break;
-  }
-  return best;
+  static const bool have_avx2 = searchKernelAvailable(SearchKernel::kAvx2);
+  if (kernel == SearchKernel::kAvx2 && !have_avx2) throw VqError("Codebook: this CPU has no AVX2");
+#if HROV_VQ_AVX2
+  if (kernel == SearchKernel::kAvx2 || (kernel == SearchKernel::kAuto && have_avx2))
+    return KdSearch::avx2(*this, t, best, best_d);
+#endif
+  return KdSearch::portable(*this, t, best, best_d);
 }
 
 int Codebook::nearestProjectedBrute(const float* t) const {
