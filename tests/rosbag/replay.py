@@ -4,13 +4,20 @@
   /usr/bin/python3 tests/rosbag/replay.py BAG OUT.json [--rate R]
 
 Starts its own roscore on a free port (never 11311), launches hrov_bringup/replay.launch with
-the player waiting for its subscribers and pausing after every /hrov/sonar/raw image and every
-/hrov/thrusters/command tick, and steps it: after an image it resumes once the detection has
-published that image's obstacles and OctoMap cloud (same stamp), after a tick once the
-avoidance has published that tick's status. So each image is fully processed before the next
-message, and each decision sees exactly the inputs stamped before it, whatever the machine's
-load. Between pauses the player runs at --rate (default 2); within a tick the bag's record
-times put the navigation state 25 ms of bag time before the tick (record_regression_bag).
+the player waiting for its subscribers and pausing at every /regression/live/sonar_obstacles
+message, and steps it. rosbag 1.15's player pauses *before* publishing a message of a pause
+topic (tools/rosbag/src/player.cpp, doPublish), so the pause topic is the live run's
+detection output, which the bag records 35 ms after its image and before the next tick's
+navigation state and command (record_regression_bag); the stepper resumes once the replay's
+detection has published that image's obstacles and OctoMap cloud (same stamp). So each image
+is fully processed, and its obstacles are in the avoidance's input queue, before any later
+tick is played, whatever the machine's load.
+Between images the player runs at --rate (default 2). The avoidance decides each tick (thruster
+command) on the navigation state and task status stamped at or before it and the sonar data
+stamped before it, whatever the order in which they arrive over their separate connections
+(it waits for the tick's navigation state: hrov_avoidance/README.md), and its input queues are
+deep enough for the ticks of one image interval, so the ticks need no pause. The replay ends
+when every image and every tick has given its output.
 
 OUT.json: {"pings": [per detection output], "ticks": [per avoidance status], "refs": [...],
 "alerts": [...], "stats": {...}} with values rounded as in golden.py. Exit 0 on success, 1
@@ -35,9 +42,8 @@ PLAYED = ('/hrov/nav/state', '/hrov/sonar/raw', '/hrov/control/task_status', '/h
 # Played too, subscribed only by the stepper, and last: the player (--wait-for-subscribers)
 # starts when the stepper subscribes to them, i.e. once everything else is connected.
 GATE = ('/regression/live/sonar_obstacles', '/regression/live/avoidance_status')
-OUTPUT_TIMEOUT_S = 20.0
-IDLE_RESUME_S = 1.0         # wall time without input after which an idle player is resumed
-DEBUG = bool(os.environ.get('HROV_REPLAY_DEBUG'))     # wall time an output may take before the replay is declared failed
+OUTPUT_TIMEOUT_S = 20.0     # wall time without any progress before the replay is declared failed
+PAUSE_TIMEOUT_S = 10.0      # wall time the player may take to reach the pause after an image
 
 
 def free_port():
@@ -62,15 +68,16 @@ class Stepper(object):
         self.last_event = time.time()
         self.error = None
         self.resumes = 0
+        self.played_ticks = 0
         self.bag_topics = bag_topics
         self.subs = [
             rospy.Subscriber('/hrov/sonar/obstacles', SonarObstacles, self.on_obstacles, queue_size=100, tcp_nodelay=True),
             rospy.Subscriber('/hrov/sonar/octomap_points', PointCloud2, self.on_cloud, queue_size=100, tcp_nodelay=True),
-            rospy.Subscriber('/hrov/avoidance/status', AvoidanceStatus, self.on_status, queue_size=1000, tcp_nodelay=True),
-            rospy.Subscriber('/hrov/refs/avoidance', References, self.on_refs, queue_size=1000, tcp_nodelay=True),
+            rospy.Subscriber('/hrov/avoidance/status', AvoidanceStatus, self.on_status, queue_size=5000, tcp_nodelay=True),
+            rospy.Subscriber('/hrov/refs/avoidance', References, self.on_refs, queue_size=5000, tcp_nodelay=True),
             rospy.Subscriber('/hrov/fsm/alert_request', Alert, self.on_alert, queue_size=100, tcp_nodelay=True),
             rospy.Subscriber('/hrov/sonar/raw', Image, self.on_raw, queue_size=10, tcp_nodelay=True, buff_size=2 ** 22),
-            rospy.Subscriber('/hrov/thrusters/command', ThrusterRpm, self.on_tick, queue_size=100, tcp_nodelay=True),
+            rospy.Subscriber('/hrov/thrusters/command', ThrusterRpm, self.on_tick, queue_size=5000, tcp_nodelay=True),
         ]
         self.SetBool = SetBool
         self.live_pings, self.live_ticks = [], []
@@ -91,7 +98,8 @@ class Stepper(object):
 
     def on_tick(self, m):
         with self.lock:
-            self.expect(('tick', m.header.stamp.to_nsec()))
+            self.played_ticks += 1
+            self.last_event = time.time()
 
     def expect(self, what):
         if self.waiting is not None and self.error is None:
@@ -104,17 +112,19 @@ class Stepper(object):
     def on_obstacles(self, m):
         with self.lock:
             self.pings.append(golden.ping_record(m))
+            self.last_event = time.time()
             self.check_done()
 
     def on_cloud(self, m):
         with self.lock:
             self.clouds.add(m.header.stamp.to_nsec())
+            self.last_event = time.time()
             self.check_done()
 
     def on_status(self, m):
         with self.lock:
             self.ticks.append(golden.tick_record(m))
-            self.check_done()
+            self.last_event = time.time()
 
     def on_refs(self, m):
         with self.lock:
@@ -128,11 +138,7 @@ class Stepper(object):
         w = self.waiting
         if w is None:
             return
-        if w[0] == 'ping':
-            done = any(p['_nsec'] == w[1] for p in self.pings[-3:]) and w[1] in self.clouds
-        else:
-            done = bool(self.ticks) and self.ticks[-1]['_nsec'] == w[1]
-        if done:
+        if any(p['_nsec'] == w[1] for p in self.pings[-3:]) and w[1] in self.clouds:
             self.waiting = None
             self.lock.notify_all()
             self.resume_async()
@@ -181,6 +187,20 @@ def run(bag, rate=2.0, timeout_s=600.0):
             raise RuntimeError('%s has no %s (record it with record_regression_bag)' % (bag, ', '.join(missing)))
         n_images = b.get_message_count(topic_filters=['/hrov/sonar/raw'])
         n_ticks = b.get_message_count(topic_filters=['/hrov/thrusters/command'])
+        # One pause per image: every image needs its live detection output, after it in the bag.
+        order = [(t, m.header.stamp.to_nsec()) for t, m, _ in b.read_messages(topics=['/hrov/sonar/raw', GATE[0]])]
+    pending = []
+    for topic, stamp in order:
+        if topic == '/hrov/sonar/raw':
+            pending.append(stamp)
+        elif stamp in pending:
+            pending.remove(stamp)
+    if pending:
+        raise RuntimeError('%s: %d images have no %s after them (e.g. the image at t=%.3f); re-record it with '
+                           'record_regression_bag' % (bag, len(pending), GATE[0], pending[0] * 1e-9))
+    if sum(1 for t, _ in order if t == GATE[0]) != n_images:
+        raise RuntimeError('%s: %d images but %d %s messages (one each expected)' % (
+            bag, n_images, sum(1 for t, _ in order if t == GATE[0]), GATE[0]))
     port = free_port()
     env = dict(os.environ)
     env['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % port
@@ -204,7 +224,7 @@ def run(bag, rate=2.0, timeout_s=600.0):
         launch_log = open(os.path.join(logdir, 'launch.log'), 'w')
         launch = subprocess.Popen(['roslaunch', '-p', str(port), 'hrov_bringup', 'replay.launch', 'bag:=%s' % os.path.abspath(bag),
                                    'rate:=%g' % rate, 'wait_for_subscribers:=true', 'use_sim_time:=false',
-                                   'pause_topics:=/hrov/sonar/raw /hrov/thrusters/command'],
+                                   'pause_topics:=%s' % GATE[0], 'required:=false'],
                                   env=env, stdin=subprocess.DEVNULL, stdout=launch_log, stderr=subprocess.STDOUT,
                                   start_new_session=True)
         import rospy
@@ -221,47 +241,55 @@ def run(bag, rate=2.0, timeout_s=600.0):
         t_play = time.time()
         st.open_gate()   # the player starts when these connect
         end = time.time() + timeout_s
+
+        def complete():
+            return len(st.pings) >= n_images and len(st.ticks) >= n_ticks and st.waiting is None
+
+        def counts():
+            return '%d of %d images and %d of %d ticks gave their output (%d ticks played)' % (
+                len(st.pings), n_images, len(st.ticks), n_ticks, st.played_ticks)
+
+        def resume():
+            """Resumes the player from the pause at the live output of the image just processed."""
+            st.lock.release()
+            try:
+                # The player may not have reached that pause yet: SetBool(false) answers success
+                # only when it changed a pause (the player serves it every 0.1 s while paused,
+                # once per message while playing); retry until it did.
+                until = time.time() + PAUSE_TIMEOUT_S
+                while not pause(False).success:
+                    if time.time() > until:
+                        raise RuntimeError('the player did not pause at the live detection output within %.0f s' %
+                                           PAUSE_TIMEOUT_S)
+                    time.sleep(0.002)
+            except rospy.ServiceException:
+                raise RuntimeError('the player ended before the live detection output of the last image')
+            finally:
+                st.lock.acquire()
+
         with st.lock:
-            while launch.poll() is None:
+            while not complete():
                 if st.error:
                     raise RuntimeError(st.error)
+                if launch.poll() is not None:
+                    raise RuntimeError('replay.launch ended early: %s (see %s/launch.log)' % (counts(), logdir))
+                idle = time.time() - st.last_event
                 if st.pending_resume:
                     st.pending_resume = False
                     st.resumes += 1
-                    # The player may not have set its pause yet when the output is already here:
-                    # SetBool(false) answers success only when it changed a pause; retry until it did.
-                    until = time.time() + 2.0
-                    try:
-                        while not pause(False).success and time.time() < until:
-                            st.lock.wait(0.002)
-                    except rospy.ServiceException:
-                        # the player has ended (the last message was played): the launch ends with it
-                        st.lock.release()
-                        try:
-                            launch.wait(timeout=30)
-                        except subprocess.TimeoutExpired:
-                            raise RuntimeError('the player stopped answering but the launch did not end')
-                        finally:
-                            st.lock.acquire()
-                        break
+                    resume()
                     st.last_event = time.time()
                     continue
-                if st.waiting is None and time.time() - st.last_event > IDLE_RESUME_S:
-                    # The player also pauses by itself once it starts (rosbag 1.15, measured: after
-                    # --wait-for-subscribers it sits paused at the first message). Nothing is being
-                    # processed, so resuming cannot change any output; on a playing player it is a no-op.
-                    st.last_event = time.time()
-                    pause(False)
-                    continue
-                if st.waiting is not None and time.time() - st.last_event > OUTPUT_TIMEOUT_S:
-                    raise RuntimeError('no output for the %s at t=%.3f within %.0f s (see %s)' % (
-                        'image' if st.waiting[0] == 'ping' else 'tick', st.waiting[1] * 1e-9, OUTPUT_TIMEOUT_S, logdir))
+                if idle > OUTPUT_TIMEOUT_S:
+                    if st.waiting is not None:
+                        raise RuntimeError('no output for the image at t=%.3f within %.0f s: %s (see %s)' % (
+                            st.waiting[1] * 1e-9, OUTPUT_TIMEOUT_S, counts(), logdir))
+                    raise RuntimeError('no output for %.0f s: %s (see %s)' % (OUTPUT_TIMEOUT_S, counts(), logdir))
                 if time.time() > end:
-                    raise RuntimeError('replay longer than %.0f s' % timeout_s)
+                    raise RuntimeError('replay longer than %.0f s: %s' % (timeout_s, counts()))
                 st.lock.wait(0.05)
-        if st.waiting is not None:
-            raise RuntimeError('the player ended while waiting for the output of the %s at t=%.3f' % (
-                st.waiting[0], st.waiting[1] * 1e-9))
+        if len(st.ticks) > n_ticks or len(st.pings) > n_images:
+            raise RuntimeError('more outputs than inputs: %s' % counts())
         wall = time.time() - t_play
         out = golden.assemble(st.pings, st.ticks, st.refs, st.alerts)
         out['live'] = golden.live_agreement(st.live_pings, st.live_ticks, st.pings, st.ticks)

@@ -43,13 +43,6 @@ def test_regression_bag_is_valid(bag):
     assert rep.ok, '\n'.join(str(p) for p in rep.problems)
 
 
-# Opt-in until two open issues are fixed (README.md, "Status"): one replay takes ~170 s (the
-# player serves its pause service only every 0.1 s while paused, 1320 pauses), and the order of
-# /hrov/nav/state and /hrov/thrusters/command of one tick over two TCP connections is not
-# guaranteed (measured: the avoidance's closest distance differed by one tick of motion, 0.025 m,
-# at some ticks between two replays).
-@pytest.mark.skipif(not os.environ.get('HROV_ROSBAG_REPLAY'),
-                    reason='stepped replay is opt-in (HROV_ROSBAG_REPLAY=1): ~3 min and a known one-tick ordering issue')
 @pytest.mark.parametrize('bag', BAGS, ids=[os.path.basename(b)[:-4] for b in BAGS])
 def test_replay_reproduces_golden(bag, tmp_path):
     name = os.path.basename(bag)[:-4]
@@ -59,7 +52,7 @@ def test_replay_reproduces_golden(bag, tmp_path):
         g = json.load(f)
     got = replay(bag, str(tmp_path / 'replay.json'))
     s = got['stats']
-    # every image and every tick gave its output (the stepper waits for each)
+    # every image and every tick gave its output (replay.py waits for all of them)
     assert s['pings_out'] == s['images'] and s['ticks_out'] == s['ticks'], s
     assert any(p['count'] > 0 for p in got['pings']), 'no obstacle detected in the whole replay'
     diffs = golden.compare(g, got)

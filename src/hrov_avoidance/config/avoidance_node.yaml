@@ -12,3 +12,5 @@ veto_half_height_m: 3.0     # voxels within this of the vehicle depth count for 
 veto_min_range_m: 1.0       # voxels closer than this are ignored by the veto [m]
 alert_ack_timeout_s: 0.5    # after an alert request, ack the tick at the FSM's mode update or after this [s wall]
 emergency_confirm_timeout_s: 2.0  # emergency not raised by the FSM within this: treated as declined [s sim]
+nav_wait_s: 0.5             # a tick waits at most this for its navigation state (stamped >= the tick) [s wall]
+nav_stale_s: 1.0            # newest navigation state older than this behind the tick: a dropout, no wait [s sim]

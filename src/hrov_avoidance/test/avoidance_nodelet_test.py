@@ -184,6 +184,57 @@ class AvoidanceNodeletTest(unittest.TestCase):
         self.assertEqual(len(self.refs), n)
         self.assertFalse(self.last_status().enabled)
 
+    def test_tick_uses_its_own_navigation_state(self):
+        """A thruster command that arrives before the navigation state of its tick (separate
+        connections, e.g. a replayed bag) is decided with that state, once it arrives; without
+        it, after nav_wait_s with the latest one."""
+        self.t = 1000.0   # after test_reactions' ticks (one decision per tick, increasing stamps)
+        self.enable.publish(Bool(data=True))
+        self.set_mode(OperationalMode.AUV_T, 'AUV-T')
+        self.set_task()
+        self.tick(2, need_status=False)
+        self.tick_until(lambda: self.status[-1].enabled and self.status[-1].autonomous, 'enabled, AUV mode')
+
+        def ahead(north):     # obstacle 30 m north of the origin, stamped now
+            msg = SonarObstacles()
+            msg.header.stamp = rospy.Time.from_sec(self.t)
+            msg.status = 'ok'
+            msg.obstacles.append(SonarObstacle(distance_m=30.0 - north, bearing_rad=0.0, bearing_min_rad=-0.03,
+                                               bearing_max_rad=0.03, north=30.0, east=0.0, depth=20.0))
+            msg.closest_distance_m = 30.0 - north
+            self.obst.publish(msg)
+
+        ahead(0.0)
+        self.tick_until(lambda: abs(self.status[-1].closest_distance_m - 30.0) < 0.01, 'obstacle at 30 m')
+        # Tick t: the command first; the navigation state (10 m further north) 0.2 s later.
+        self.t += 0.05
+        t = self.t
+        stamp = rospy.Time.from_sec(t)
+        c = ThrusterRpm(rpm=[0.0] * 8)
+        c.header.stamp = stamp
+        self.cmd.publish(c)
+        rospy.sleep(0.2)   # room for a wrong, early decision (on the previous pose) to show
+        nav = NavState(north=10.0, east=0.0, depth=20.0, yaw=0.0)
+        nav.header.stamp = stamp
+        self.nav.publish(nav)
+        self.wait(lambda: any(abs(m.header.stamp.to_sec() - t) < 1e-6 for m in self.status), 5.0, 'status of tick %.2f' % t)
+        with self.lock:
+            st = [m for m in self.status if abs(m.header.stamp.to_sec() - t) < 1e-6]
+        self.assertEqual(len(st), 1)
+        self.assertAlmostEqual(st[0].closest_distance_m, 20.0, places=2, msg='decided on the pose of its own tick')
+        # A tick whose navigation state never comes: decided after nav_wait_s on the latest pose.
+        self.t += 0.05
+        t2 = self.t
+        c2 = ThrusterRpm(rpm=[0.0] * 8)
+        c2.header.stamp = rospy.Time.from_sec(t2)
+        self.cmd.publish(c2)
+        self.wait(lambda: any(abs(m.header.stamp.to_sec() - t2) < 1e-6 for m in self.status), 5.0,
+                  'status of tick %.2f without its navigation state' % t2)
+        self.wait(lambda: any(abs(a.header.stamp.to_sec() - t2) < 1e-6 for a in self.acks), 5.0, 'ack of tick %.2f' % t2)
+        with self.lock:
+            st2 = [m for m in self.status if abs(m.header.stamp.to_sec() - t2) < 1e-6][0]
+        self.assertAlmostEqual(st2.closest_distance_m, 20.0, places=2)
+
 
 if __name__ == '__main__':
     rospy.init_node('avoidance_nodelet_test')

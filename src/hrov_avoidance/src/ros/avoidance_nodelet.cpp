@@ -16,7 +16,13 @@
 // the tick (/hrov/thrusters/command, stamped with the tick). By then the references selection
 // has already selected for this tick, so the references published now are used from the next
 // tick on whatever the thread timing (like the operator's joystick), and sonar data are used
-// only when stamped before the tick (they may arrive during it). As lockstep participant
+// only when stamped before the tick (they may arrive during it). The decision of tick t uses
+// the navigation state stamped t (the latest one stamped at or before t) and the task status
+// stamped at or before t, whatever their arrival order: a tick whose navigation state has not
+// arrived yet waits for it (at most nav_wait_s of wall time, and not at all when the navigation
+// is more than nav_stale_s behind, a dropout). Live, the state of the tick always arrives first
+// (the control computed the command from it), so nothing waits; a bag replayed over separate
+// TCP connections per topic (tests/rosbag) can deliver them the other way round. As lockstep participant
 // "avoidance" the nodelet acknowledges the tick after publishing; when it raised an alert it
 // acknowledges once the FSM has answered with /hrov/mode (the stop is then in place), or after
 // alert_ack_timeout_s of wall time.
@@ -93,6 +99,8 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     pnh.param("require_task", require_task_, true);
     pnh.param("use_occupancy_veto", use_veto_, true);
     pnh.param("max_obstacle_range_m", max_obstacle_range_, 45.0);
+    pnh.param("nav_wait_s", nav_wait_s_, 0.5);
+    pnh.param("nav_stale_s", nav_stale_s_, 1.0);
     if (pnh.hasParam("near_turn_latch"))
       NODELET_WARN("avoidance: ROS parameter near_turn_latch is ignored; it is the method parameter near_turn_latch "
                    "of %s now", cfg_file.c_str());
@@ -101,6 +109,8 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       avoider_ = std::make_unique<Avoider>(params_);
       if (!(control_period_ > 0) || !(obstacle_timeout_ > 0) || !(veto_half_height_ > 0))
         throw std::invalid_argument("control_period_s, obstacle_timeout_s and veto_half_height_m must be > 0");
+      if (!(nav_wait_s_ >= 0) || !(nav_stale_s_ > 0))
+        throw std::invalid_argument("nav_wait_s must be >= 0 and nav_stale_s > 0");
     } catch (const std::exception& e) {
       NODELET_FATAL("avoidance: %s (config %s)", e.what(), cfg_file.c_str());
       throw std::runtime_error(std::string("hrov_avoidance/AvoidanceNodelet: ") + e.what());
@@ -116,13 +126,13 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     const auto hints = ros::TransportHints().tcpNoDelay();
     subs_.push_back(nh.subscribe("/hrov/sonar/obstacles", 10, &AvoidanceNodelet::onObstacles, this, hints));
     subs_.push_back(nh.subscribe("/hrov/sonar/octomap_points", 2, &AvoidanceNodelet::onCloud, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/nav/state", 10, &AvoidanceNodelet::onNav, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/control/task_status", 10, &AvoidanceNodelet::onTask, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/nav/state", 50, &AvoidanceNodelet::onNav, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/control/task_status", 50, &AvoidanceNodelet::onTask, this, hints));
     subs_.push_back(nh.subscribe("/hrov/mode", 10, &AvoidanceNodelet::onMode, this, hints));
     subs_.push_back(nh.subscribe("/hrov/avoidance/enable", 10, &AvoidanceNodelet::onEnable, this, hints));
     subs_.push_back(nh.subscribe("/hrov/alerts", 10, &AvoidanceNodelet::onAlert, this, hints));
     subs_.push_back(nh.subscribe("/hrov/alert_response", 10, &AvoidanceNodelet::onResponse, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/thrusters/command", 10, &AvoidanceNodelet::onTick, this, hints));
+    subs_.push_back(nh.subscribe("/hrov/thrusters/command", 50, &AvoidanceNodelet::onTick, this, hints));
     timer_ = nh.createWallTimer(ros::WallDuration(0.05), &AvoidanceNodelet::onTimer, this);
     NODELET_INFO("avoidance: %s by default, veto %s, lockstep '%s'", enabled_ ? "enabled" : "disabled",
                  use_veto_ ? "on" : "off", participant_.c_str());
@@ -132,11 +142,24 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   void onObstacles(const hrov_msgs::SonarObstacles::ConstPtr& m) { obstacle_queue_.push_back(m); }
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& c) { cloud_queue_.push_back(c); }
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
-    if (!std::isfinite(n->north) || !std::isfinite(n->east) || !std::isfinite(n->yaw)) return;
-    pose_.north = n->north; pose_.east = n->east; pose_.depth = n->depth; pose_.yaw = n->yaw;
-    have_nav_ = true;
+    if (!std::isfinite(n->north) || !std::isfinite(n->east) || !std::isfinite(n->yaw)) {
+      NODELET_WARN_THROTTLE(10.0, "avoidance: navigation state at t=%.2f with NaN/Inf position or yaw ignored",
+                            n->header.stamp.toSec());
+      return;
+    }
+    nav_.push_back(n);
+    const double newest = nav_.back()->header.stamp.toSec();
+    while (nav_.size() > 1 && nav_.front()->header.stamp.toSec() < newest - kNavBufferS) nav_.pop_front();
+    processTicks(false);
   }
-  void onTask(const hrov_msgs::TaskStatus::ConstPtr& t) { task_ = *t; have_task_ = true; }
+  void onTask(const hrov_msgs::TaskStatus::ConstPtr& t) {
+    task_queue_.push_back(t);  // applied at the first tick stamped at or after it (decide)
+    while (task_queue_.size() > 100) {  // no tick for a long time: keep only the latest statuses
+      task_ = *task_queue_.front();
+      have_task_ = true;
+      task_queue_.pop_front();
+    }
+  }
   void onEnable(const std_msgs::Bool::ConstPtr& b) {
     if (b->data != enabled_) NODELET_INFO("avoidance: %s by the operator", b->data ? "enabled" : "disabled");
     enabled_ = b->data;
@@ -168,13 +191,58 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     emergency_alert_id_ = 0;
   }
 
-  // --- the decision of one tick ---
+  // --- the ticks: queued until their navigation state is here ---
   void onTick(const hrov_msgs::ThrusterRpm::ConstPtr& c) {
     const double t = c->header.stamp.toSec();
-    if (t <= last_tick_ + 1e-9 && ticks_ > 0) return;  // one decision per tick
+    const double last = pending_.empty() ? last_tick_ : pending_.back().first->header.stamp.toSec();
+    if (t <= last + 1e-9 && (ticks_ > 0 || !pending_.empty())) return;  // one decision per tick
+    pending_.emplace_back(c, ros::WallTime::now());
+    processTicks(false);
+  }
+
+  // Decides the queued ticks in order, each once the navigation state stamped at or after it
+  // has arrived; `timeout` (the wall timer): also the first one after nav_wait_s without it.
+  void processTicks(bool timeout) {
+    while (!pending_.empty()) {
+      const double t = pending_.front().first->header.stamp.toSec();
+      if (!nav_.empty()) {
+        const double newest = nav_.back()->header.stamp.toSec();
+        const bool have = newest >= t - 1e-6;
+        const bool dropout = newest < t - nav_stale_s_;
+        if (!have && !dropout) {
+          if (!(timeout && (ros::WallTime::now() - pending_.front().second).toSec() >= nav_wait_s_)) return;
+          NODELET_WARN_THROTTLE(10.0, "avoidance: no navigation state for the tick t=%.2f after %.2f s wall; "
+                                "deciding on the latest (t=%.2f)", t, nav_wait_s_, newest);
+        }
+      }
+      const auto c = pending_.front().first;
+      pending_.pop_front();
+      decide(c);
+    }
+  }
+
+  // Pose of tick t: the latest navigation state stamped at or before t (the earliest buffered
+  // one when all are newer).
+  bool poseAt(double t) {
+    if (nav_.empty()) return false;
+    const hrov_msgs::NavState* best = nav_.front().get();
+    for (const auto& n : nav_)
+      if (n->header.stamp.toSec() <= t + 1e-6) best = n.get();
+    pose_.north = best->north; pose_.east = best->east; pose_.depth = best->depth; pose_.yaw = best->yaw;
+    return true;
+  }
+
+  // --- the decision of one tick ---
+  void decide(const hrov_msgs::ThrusterRpm::ConstPtr& c) {
+    const double t = c->header.stamp.toSec();
     if (ack_pending_) sendAck();  // never hold two ticks
     last_tick_ = t;
     ++ticks_;
+    while (!task_queue_.empty() && task_queue_.front()->header.stamp.toSec() <= t + 1e-6) {
+      task_ = *task_queue_.front();
+      have_task_ = true;
+      task_queue_.pop_front();
+    }
     const double cutoff = t - 0.5 * control_period_;  // data stamped before this tick
     while (!obstacle_queue_.empty() && obstacle_queue_.front()->header.stamp.toSec() <= cutoff) {
       last_obstacles_ = obstacle_queue_.front();
@@ -188,7 +256,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       }
       cloud_queue_.pop_front();
     }
-    if (!have_nav_) {
+    if (!poseAt(t)) {
       sendAckNow(c->header.stamp);
       return;
     }
@@ -298,6 +366,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   }
 
   void onTimer(const ros::WallTimerEvent&) {
+    processTicks(true);
     if (ack_pending_ && (ros::WallTime::now() - ack_since_).toSec() >= alert_ack_timeout_) {
       NODELET_WARN("avoidance: no mode update after the alert request within %.2f s wall; acknowledging", alert_ack_timeout_);
       sendAck();
@@ -325,10 +394,15 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   double alert_ack_timeout_ = 0.5, emergency_confirm_timeout_ = 2.0;
   std::deque<hrov_msgs::SonarObstacles::ConstPtr> obstacle_queue_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> cloud_queue_;
+  static constexpr double kNavBufferS = 2.0;  // navigation states kept behind the newest [s sim]
+  std::deque<hrov_msgs::NavState::ConstPtr> nav_;
+  std::deque<hrov_msgs::TaskStatus::ConstPtr> task_queue_;
+  std::deque<std::pair<hrov_msgs::ThrusterRpm::ConstPtr, ros::WallTime>> pending_;
+  double nav_wait_s_ = 0.5, nav_stale_s_ = 1.0;
   hrov_msgs::SonarObstacles::ConstPtr last_obstacles_;
   std::vector<Eigen::Vector3d> voxels_;
   ros_conv::Pose2 pose_;
-  bool have_nav_ = false, have_task_ = false, have_mode_ = false;
+  bool have_task_ = false, have_mode_ = false;
   hrov_msgs::TaskStatus task_;
   uint8_t mode_ = 0;
   uint32_t emergency_alert_id_ = 0;
