@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """make goldens: re-run every scenario that has a golden file and rewrite the golden values
-(tolerances are kept). Never run implicitly; review the diff before committing."""
+(tolerances are kept). Never run implicitly; review the diff before committing.
+
+  /usr/bin/python3 tests/scenarios/refresh_goldens.py [NAME ...]   (default: every golden)"""
 import json
 import os
 import sys
@@ -12,6 +14,11 @@ import regression  # noqa: E402
 
 def main():
     names = sorted(f[:-5] for f in os.listdir(os.path.join(regression.HERE, 'golden')) if f.endswith('.json'))
+    unknown = [n for n in sys.argv[1:] if n not in names]
+    if unknown:
+        print('refresh_goldens: no golden for %s (have: %s)' % (', '.join(unknown), ', '.join(names)))
+        return 2
+    names = sys.argv[1:] or names
     for name in names:
         path = regression.golden_path(name)
         with open(path) as f:

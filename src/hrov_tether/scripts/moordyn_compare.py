@@ -12,10 +12,12 @@ Benchmark, not a test: it prints, in one run,
      so both see the same machine load, medians. Both time only the stepping loop (not the
      start-up); MoorDyn's includes one Python-binding call per 20 ms coupling step.
 
-Our discretisations are given as N[:G] (N elements, element grading G = longest / shortest
-element; without G the default TetherParams::element_grading, 6) and labelled N or N:gG: the
-default "6,6:1,24:4" compares the default model (6 elements graded 6:1), the thesis's 6 equal
-elements (6:g1) and a converged reference (24 elements graded 4:1, 24:g4).
+Our discretisations are given as N[:G[:R]] (N elements, TetherParams::element_grading G and
+sag_refinement R; omitted = the TetherParams default) and labelled N, N:gG:sR: the default
+"6,6:6:1,6:1:1,24:4:1" compares the default model (6 elements 2.63/31.6/15.8/15.8/31.6/2.63 m),
+the previous default (6 elements graded 6:1 from the ends, 6:g6:s1), the thesis's 6 equal
+elements (6:g1:s1) and a converged reference (24 elements graded 4:1 from the ends, 24:g4:s1;
+36 elements graded 2:1 agree with it to 0.1 %).
 
 Parameter mapping (thesis Table 5.1 / section 7.1.5 -> MoorDyn line type):
   Diam   = d_c = 0.004 m (volume-equivalent diameter: MoorDyn's buoyancy uses pi d^2/4 = A)
@@ -23,10 +25,27 @@ Parameter mapping (thesis Table 5.1 / section 7.1.5 -> MoorDyn line type):
   EA     = E A = 0.16e9 * 1.2566e-5 N;  EI = E I = 0.16e9 * 6e-9 N m^2
   BA     = beta EA with our Kelvin-Voigt beta = 2e-4 s (TetherParams::axial_damping_s): the same
            internal damping law (force = BA * strain rate)
-  Cd     = C_d(Re_n) f_n(pi/2) of (5.11), (5.8), Re_n = d |U| / nu: our drag on a cable
-           perpendicular to the current (the steady state's dominant loading)
-  CdAx   = C_d(Re_floor) f_t(0) / pi: our tangential drag for flow along the cable (Re_n at its
-           floor of 30, TetherParams::reynolds_floor); MoorDyn's axial drag uses the area pi d
+  Cd, CdAx (with current): fitted to our drag law (5.6)-(5.12) on MoorDyn's own steady cable
+           (fitted_coefficients, moordyn_static_fitted): MoorDyn's law is Cd a + CdAx b per unit
+           length (a = 1/2 rho d |W_n| W_n, b = 1/2 rho pi d |W_t| W_t, W = U - r_dot), ours
+           1/2 rho C_d(Re_n) d |W|^2 (f_n(eta) n + f_t(eta) t) with Re_n = d |W_n| / nu and the
+           loading functions (5.8) of the angle eta between the flow and the cable. No constant
+           pair reproduces ours at every eta: ours is 0.70-0.93 of Cd(pi/2) sin^2(eta) in the normal
+           direction at eta = 30-75 deg (f_n(eta) < sin^2(eta), partly offset by the larger
+           C_d at the lower Re_n) and has more tangential drag at oblique flow. So Cd and CdAx are
+           the least-squares fit of MoorDyn's force to ours along the cable, integrated over its
+           arc length, on the shape MoorDyn itself settles to, iterated to a fixed point (start:
+           the perpendicular mapping below; 2-3 rounds; printed per case). It is the same cable:
+           same d, mass, EA, EI, BA, Ca and the same drag forces on that shape up to what two
+           constants can represent. Without current the drag vanishes at rest, the coefficients
+           play no role.
+  Cd     = C_d(Re_n) f_n(pi/2), CdAx = C_d(Re_floor) f_t(0) / pi ("perpendicular mapping", printed
+           as 'MD perp' and used for the speed runs): exact for flow perpendicular to the cable
+           (Re_n = d |U| / nu) and for flow along it (Re_n at its floor of 30,
+           TetherParams::reynolds_floor; MoorDyn's axial drag uses the area pi d), but it gives
+           MoorDyn 8-40 % more normal drag than ours on the oblique legs of the steady cables
+           (eta ~ 30-45 deg): with it the converged ANCF was 3.5-7.5 % below MoorDyn with current,
+           with the fit -0.4..+3.7 %.
   Ca = C_a = 1 (normal), CaAx = 0 (ours has no tangential added mass, (5.14)-(5.16))
   rho_w = 1023, g = 9.81, current [0, 0.2, 0] NED.
 Frames: MoorDyn is z-up with the free surface at z = 0; NED (x north, y east, z down) maps to
@@ -36,12 +55,11 @@ is at NED z = 0; ours has no free surface). The current enters through MoorDyn's
 option (steady profile read from current_profile.txt next to the input file), uniform in depth.
 The vehicle end of the cable is our attachment point r_c (5.24) as reported by tether_static.
 
-Known modelling differences (see the printed notes): our drag uses the loading functions
-f_n(eta), f_t(eta) of (5.8) and a Reynolds-dependent C_d (5.11) along the cable, MoorDyn a
-constant Cd on |v_n|^2 and CdAx on |v_t|^2; our ends are clamped (5.22), MoorDyn's lines are
-pinned at points; ours is 6 (or N) ANCF elements, MoorDyn 24 lumped-mass segments. Without
-current the converged ANCF agrees with MoorDyn to ~1 %; with the current it is 4-8 % lower (drag
-law), which bounds what any discretisation of ours can honestly reach there.
+Known modelling differences: our drag uses the loading functions f_n(eta), f_t(eta) of (5.8)
+and a Reynolds-dependent C_d (5.11) along the cable, MoorDyn a constant Cd on |v_n|^2 and CdAx
+on |v_t|^2 (hence the fit above); our ends are clamped (5.22), MoorDyn's lines are pinned at
+points; ours is 6 (or N) ANCF elements, MoorDyn 24 lumped-mass segments. The converged ANCF
+agrees with MoorDyn to ~1 % without current and to 0.4-3.7 % with it (fitted drag).
 
 Exit status: 0 ok, 1 a run failed, 2 MoorDyn cannot be installed/imported or bad arguments.
 """
@@ -151,6 +169,66 @@ def moordyn_coefficients(current_speed):
     }
 
 
+def fitted_coefficients(nodes_ned, current_ned):
+    """MoorDyn's constant Cd, CdAx that reproduce our drag law (5.6)-(5.12) best on a cable at rest
+    with the given node positions (NED) in the current U: per segment (length l, tangent t, water
+    velocity relative to the cable W = U), ours is
+        f_n = 1/2 rho C_d(Re_n) d |W|^2 f_n(eta) along W_n,  f_t = 1/2 rho C_d(Re_n) d |W|^2 f_t(eta) along W_t
+    (Re_n = d |W_n| / nu floored at REYNOLDS_FLOOR, eta = angle between W and t), MoorDyn's
+        Cd * a, a = 1/2 rho d |W_n| W_n;    CdAx * b, b = 1/2 rho pi d |W_t| W_t.
+    Both laws are linear in MoorDyn's two coefficients and a is parallel to f_n, b to f_t, so the
+    least-squares fit of the force along the cable, min sum_seg l |Cd a + CdAx b - f|^2, is
+        Cd = sum l |f_n| |a| / sum l |a|^2,    CdAx = sum l |f_t| |b| / sum l |b|^2."""
+    u = current_ned
+    saa = sfa = sbb = sfb = 0.0
+    for p, q in zip(nodes_ned[:-1], nodes_ned[1:]):
+        seg = [q[k] - p[k] for k in range(3)]
+        l = norm(seg)
+        if l <= 0.0:
+            continue
+        t = [c / l for c in seg]
+        wt = sum(u[k] * t[k] for k in range(3))
+        wn_vec = [u[k] - wt * t[k] for k in range(3)]
+        wn, wt = norm(wn_vec), abs(wt)
+        w2 = wn * wn + wt * wt
+        eta = math.atan2(wn, wt)                                     # (5.9)
+        re = max(DIAMETER_M * wn / NU_M2_S, REYNOLDS_FLOOR)          # (5.12) with the floor
+        half_rho_cd_d_w2 = 0.5 * WATER_DENSITY * drag_coefficient(re) * DIAMETER_M * w2  # (5.10)
+        fn = half_rho_cd_d_w2 * loading_normal(eta)                  # (5.7), (5.8)
+        ft = half_rho_cd_d_w2 * loading_tangential(eta)
+        a = 0.5 * WATER_DENSITY * DIAMETER_M * wn * wn
+        b = 0.5 * WATER_DENSITY * math.pi * DIAMETER_M * wt * wt
+        saa += l * a * a
+        sfa += l * fn * a
+        sbb += l * b * b
+        sfb += l * ft * b
+    if saa <= 0.0 or sbb <= 0.0:
+        raise RuntimeError("cannot fit the drag coefficients: no segment across / along the current")
+    return sfa / saa, sfb / sbb
+
+
+def moordyn_static_fitted(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol,
+                          max_iter=6, rel_tol=1e-3):
+    """moordyn_static with the drag coefficients fitted (fitted_coefficients) to MoorDyn's own
+    steady shape, iterated to a fixed point: start from the perpendicular mapping
+    (moordyn_coefficients), settle, fit Cd and CdAx on the settled nodes, settle again with them,
+    ... until both change by < rel_tol (2-3 rounds). Returns (result of the perpendicular mapping,
+    result of the fitted one, fitted coefficients)."""
+    c = dict(moordyn_coefficients(norm(current_ned)))
+    first = res = moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol, c)
+    if norm(current_ned) == 0.0:
+        return first, first, c   # no drag at rest in still water: the coefficients do not matter
+    for _ in range(max_iter):
+        cd, cdax = fitted_coefficients(res[4], current_ned)
+        done = abs(cd - c["Cd"]) < rel_tol * c["Cd"] and abs(cdax - c["CdAx"]) < rel_tol * c["CdAx"]
+        if done:
+            return first, res, c
+        c["Cd"], c["CdAx"] = cd, cdax
+        res = moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol, c)
+    raise RuntimeError("drag-coefficient fit did not settle in %d rounds (Cd %.4f, CdAx %.5f)"
+                       % (max_iter, c["Cd"], c["CdAx"]))
+
+
 # ---------------------------------------------------------------------------------------------
 class quiet_stdout:
     """MoorDyn-C prints its set-up log on the C stdout; keep our table readable (fd-level)."""
@@ -175,13 +253,19 @@ def md_force_to_ned(f):
     return (f[0], -f[1], -f[2])
 
 
+def md_to_ned(p):
+    """MoorDyn position -> NED (ned_to_md is its own inverse)."""
+    return ned_to_md(p)
+
+
 def norm(v):
     return math.sqrt(sum(c * c for c in v))
 
 
-def write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, coupled):
-    """Writes a MoorDyn v2 input file (and current_profile.txt) into folder; returns its path."""
-    c = moordyn_coefficients(norm(current_ned))
+def write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, coupled, coefs=None):
+    """Writes a MoorDyn v2 input file (and current_profile.txt) into folder; returns its path.
+    coefs: line-type coefficients (default moordyn_coefficients(|U|), the perpendicular mapping)."""
+    c = coefs if coefs is not None else moordyn_coefficients(norm(current_ned))
     a = ned_to_md(anchor_ned)
     b = ned_to_md(vehicle_ned)
     u = (current_ned[0], -current_ned[1], -current_ned[2])
@@ -228,15 +312,16 @@ def write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, d
     return path
 
 
-def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol):
+def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol, coefs=None):
     """Both ends fixed; integrates until |F| at the vehicle end changes by < tol (relative) over
-    20 s. Returns (force on the vehicle in NED, settled time, converged flag, seconds wall)."""
+    20 s. Returns (force on the vehicle in NED, settled time, converged flag, seconds wall, node
+    positions NED)."""
     folder = tempfile.mkdtemp(prefix="md_static_")
     try:
         # The vehicle end is a "Coupled" point held still (zero velocity): MoorDyn then returns the
         # force on it from Step() (the end node's net force: segment tension + its lumped weight
         # and drag, the same quantity as our support reaction). A "Fixed" point reports 0.
-        path = write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, True)
+        path = write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, True, coefs)
         x = list(ned_to_md(vehicle_ned))
         v = [0.0, 0.0, 0.0]
         with quiet_stdout():
@@ -258,8 +343,11 @@ def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settl
                     converged = True
                     break
         wall = time.perf_counter() - t0
+        line = md.GetLine(system, 1)
+        nodes = [md_to_ned(md.GetLineNodePos(line, i))
+                 for i in range(md.GetLineN(line) + 1)]
         md.Close(system)
-        return history[-1][1], t, converged, wall
+        return history[-1][1], t, converged, wall, nodes
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -310,24 +398,36 @@ def run_json(cmd):
 
 
 def disc_args(disc):
-    """'N' or 'N:G' -> tether_static/tether_bench arguments."""
-    n, g = disc
-    return ["--elements", str(n)] + ([] if g is None else ["--grading", "%g" % g])
+    """(N, G, R) -> tether_static/tether_bench arguments (None: the TetherParams default)."""
+    n, g, r = disc
+    return (["--elements", str(n)] + ([] if g is None else ["--grading", "%g" % g])
+            + ([] if r is None else ["--sag", "%g" % r]))
 
 
 def disc_label(disc):
-    n, g = disc
-    return "%d" % n if g is None else "%d:g%g" % (n, g)
+    n, g, r = disc
+    out = "%d" % n
+    if g is not None:
+        out += ":g%g" % g
+    if r is not None:
+        out += ":s%g" % r
+    return out
 
 
 def parse_discs(text):
+    """'N[:G[:R]],...' -> [(N, G or None, R or None)]."""
     out = []
     for item in text.split(","):
         item = item.strip()
         if not item:
             continue
-        n, _, g = item.partition(":")
-        out.append((int(n), float(g) if g else None))
+        parts = item.split(":")
+        if len(parts) > 3:
+            raise ValueError("discretisation '%s': expected N[:G[:R]]" % item)
+        n = int(parts[0])
+        g = float(parts[1]) if len(parts) > 1 and parts[1] else None
+        r = float(parts[2]) if len(parts) > 2 and parts[2] else None
+        out.append((n, g, r))
     if not out:
         raise ValueError("no element counts given")
     return out
@@ -364,10 +464,10 @@ def main():
     ap.add_argument("--vehicles", default="40,0,20;70,0,30;90,0,10",
                     help="vehicle positions NED m, ';'-separated (default: slack, middle, near-taut)")
     ap.add_argument("--segments", type=int, default=24, help="MoorDyn segments (24)")
-    ap.add_argument("--elements", default="6,6:1,24:4",
-                    help="our discretisations N[:grading] to compare (default 6,6:1,24:4)")
-    ap.add_argument("--bench-elements", default="6,6:1",
-                    help="discretisations for tether_bench (default 6,6:1)")
+    ap.add_argument("--elements", default="6,6:6:1,6:1:1,24:4:1",
+                    help="our discretisations N[:grading[:sag]] to compare (default 6,6:6:1,6:1:1,24:4:1)")
+    ap.add_argument("--bench-elements", default="6,6:6:1",
+                    help="discretisations for tether_bench (default 6,6:6:1)")
     ap.add_argument("--dt", type=float, default=0.001)
     ap.add_argument("--settle-max", type=float, default=800.0, help="max MoorDyn settling time, s")
     ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over 20 s to stop")
@@ -400,17 +500,21 @@ def main():
     c = moordyn_coefficients(norm(CURRENT_NED))
     print("MoorDyn %s, %d segments, dt %g s, pinned to CPU %d" % (
         md_version(), args.segments, args.dt, cpu))
-    print("line type: d %.4g m, m %.6g kg/m, EA %.2f N, BA %.4f N s, EI %.3f N m^2, "
-          "Cd %.4f (Re_n %.0f), CdAx %.5f, Ca %.1f, CaAx 0" % (
-              c["diam"], c["mass_per_m"], c["EA"], c["BA"], c["EI"], c["Cd"], c["Re_n"], c["CdAx"], c["Ca"]))
+    print("line type: d %.4g m, m %.6g kg/m, EA %.2f N, BA %.4f N s, EI %.3f N m^2, Ca %.1f, CaAx 0;" % (
+        c["diam"], c["mass_per_m"], c["EA"], c["BA"], c["EI"], c["Ca"]))
+    print("  drag, perpendicular mapping ('MD perp'): Cd %.4f (= C_d(Re_n %.0f) f_n(pi/2)), CdAx %.5f "
+          "(= C_d(Re floor) f_t(0) / pi)" % (c["Cd"], c["Re_n"], c["CdAx"]))
+    print("  drag, fitted mapping ('MD fit', compared): Cd, CdAx least-squares fit of our law (5.6)-(5.12) "
+          "on MoorDyn's own steady shape, iterated to a fixed point (per case, printed below)")
 
     currents = [] if args.skip_static else [CURRENT_NED] + ([] if args.no_current_case else [(0.0, 0.0, 0.0)])
     rows = []
     failed = False
     if currents:
         print("\n== steady tension at the vehicle end (N); ours/N = default model with N elements, "
-              "ours/N:gG = N elements graded G:1 (g1 = equal) ==")
-        hdr = "%-12s %-12s %-30s %9s %7s" % ("vehicle NED", "current", "MoorDyn F_ned", "|F| MD", "t_set")
+              "ours/N:gG:sR = element_grading G, sag_refinement R (g1:s1 = equal) ==")
+        hdr = "%-12s %-12s %9s %-30s %9s %7s" % ("vehicle NED", "current", "MD perp", "MoorDyn (fit) F_ned",
+                                                "|F| MD", "t_set")
         for e in elements:
             hdr += " %9s %8s" % ("ours/" + disc_label(e), "diff%")
         print(hdr)
@@ -419,17 +523,20 @@ def main():
             try:
                 ours = {e: ours_static(args.anchor, veh, U, e) for e in elements}
                 att = tuple(ours[elements[0]]["attachment_ned_m"])
-                f_md, t_set, conv, wall = moordyn_static(md, args.anchor, att, U, args.segments, args.dt,
-                                                         args.settle_max, args.tol)
+                perp, fitres, coefs = moordyn_static_fitted(md, args.anchor, att, U, args.segments, args.dt,
+                                                            args.settle_max, args.tol)
+                f_md, t_set, conv, wall = fitres[:4]
+                conv = conv and perp[2]
             except Exception as ex:  # report and go on with the other cases
                 print("%-12s %-12s FAILED: %s" % ("%g,%g,%g" % veh, "%g,%g,%g" % U, ex))
                 failed = True
                 continue
             t_md = norm(f_md)
-            line = "%-12s %-12s [%8.4f %8.4f %8.4f] %9.4f %6.0f%s" % (
-                "%g,%g,%g" % veh, "%g,%g,%g" % U, f_md[0], f_md[1], f_md[2], t_md, t_set,
+            line = "%-12s %-12s %9.4f [%8.4f %8.4f %8.4f] %9.4f %6.0f%s" % (
+                "%g,%g,%g" % veh, "%g,%g,%g" % U, norm(perp[0]), f_md[0], f_md[1], f_md[2], t_md, t_set,
                 "" if conv else "!")
-            row = {"vehicle_ned": veh, "attachment_ned": att, "current_ned": U,
+            row = {"vehicle_ned": veh, "attachment_ned": att, "current_ned": U, "md_coefs": coefs,
+                   "moordyn_perp_tension": norm(perp[0]),
                    "moordyn_force_ned": f_md, "moordyn_tension": t_md, "moordyn_settle_s": t_set,
                    "moordyn_converged": conv, "moordyn_wall_s": wall, "ours": {}}
             for e in elements:
@@ -441,7 +548,13 @@ def main():
             print(line, flush=True)
             rows.append(row)
     if currents:
-        print("(MoorDyn force: on the vehicle, NED; '!' = not stationary within --settle-max)")
+        print("(MoorDyn force: on the vehicle, NED; '!' = not stationary within --settle-max; diff% against"
+              " 'MD fit'; 'MD perp' = |F| of MoorDyn with the perpendicular mapping, for reference)")
+        print("fitted MoorDyn drag coefficients:")
+        for r in rows:
+            if norm(r["current_ned"]) > 0.0:
+                print("  %-12s U %-10s Cd %.4f  CdAx %.5f" % ("%g,%g,%g" % r["vehicle_ned"],
+                      "%g,%g,%g" % r["current_ned"], r["md_coefs"]["Cd"], r["md_coefs"]["CdAx"]))
         print("force vectors of ours (NED):")
     for r in rows:
         print("  %-12s U %-10s " % ("%g,%g,%g" % r["vehicle_ned"], "%g,%g,%g" % r["current_ned"]) +

@@ -21,9 +21,20 @@ TEST(Params, DefaultsFromTable51AndSection715) {
   for (double x : l) sum += x;
   EXPECT_NEAR(sum, p.length_m, 1e-9);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(l[i], l[5 - i], 1e-12);
-  EXPECT_NEAR(l[2] / l[0], p.element_grading, 1e-9);
+  // Default rule: end elements the shortest, the legs element_grading times longer, the central
+  // ones 1/sag_refinement of the legs.
+  EXPECT_NEAR(l[1] / l[0], p.element_grading, 1e-9);
+  EXPECT_NEAR(l[1] / l[2], p.sag_refinement, 1e-9);
+  EXPECT_NEAR(l[0], 100.0 / (2.0 + 2.0 * p.element_grading * (1.0 + 1.0 / p.sag_refinement)), 1e-9);
+  TetherParams g;  // sag_refinement 1: geometric progression from both ends, longest/shortest = G
+  g.sag_refinement = 1.0;
+  g.element_grading = 6.0;
+  const std::vector<double> lg = g.elementLengths();
+  EXPECT_NEAR(lg[2] / lg[0], 6.0, 1e-9);
+  EXPECT_NEAR(lg[1] / lg[0], std::sqrt(6.0), 1e-9);
   TetherParams u;
   u.element_grading = 1.0;
+  u.sag_refinement = 1.0;
   for (double x : u.elementLengths()) EXPECT_NEAR(x, 100.0 / 6, 1e-12);
   EXPECT_EQ(p.dt_s, 0.001);
   EXPECT_EQ(p.kinematic_viscosity_m2_s, 9.1e-7);
@@ -78,4 +89,7 @@ TEST(Params, RejectsNonsense) {
   expectRejected(p, "element_grading");
   p.element_grading = 0.9;
   expectRejected(p, "element_grading");
+  p.element_grading = 12.0;
+  p.sag_refinement = 0.5;
+  expectRejected(p, "sag_refinement");
 }

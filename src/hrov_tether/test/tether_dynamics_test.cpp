@@ -201,14 +201,24 @@ TEST(Robustness, UnstableStepIsRefusedUpFront) {
   }
   p.axial_damping_s = 2e-4;
   p.element_grading = 6.0;
+  p.sag_refinement = 1.0;  // geometric 6:1 from the ends
   EXPECT_THROW(TetherCable c(p), ParameterError);
   p.dt_s = 2.5e-4;  // a smaller step makes it valid
   TetherCable ok(p);
   EXPECT_LT(ok.stepGrowthRate(), 1.0);
-  // The defaults (thesis 6 elements, graded) are far inside the limit.
+  // The defaults (thesis 6 elements, graded) are inside the limit, connected and disconnected
+  // (free end element, much higher modes).
   TetherCable d{TetherParams()};
   EXPECT_LT(d.stepGrowthRate(), 1e-6);
   EXPECT_GT(d.highestFrequency(), 100.0);
+  EXPECT_LT(d.disconnectedStepGrowthRate(), 1e-2);
+  // 2.27 m end elements (grading 14) pass the connected check but not the disconnected one: why
+  // the default stops at 12 (tether_params.h).
+  TetherParams shorter;
+  shorter.element_grading = 14.0;
+  TetherCable s14(shorter);
+  EXPECT_LT(s14.stepGrowthRate(), 1.0);
+  EXPECT_GT(s14.disconnectedStepGrowthRate(), 1.0);
 }
 
 TEST(Robustness, NonFiniteStateIsReportedAndTheLastGoodStateKept) {

@@ -27,19 +27,33 @@ struct TetherParams {
 
   // --- Environment and discretisation (section 7.1.5, section 7.1.2) ---
   int elements = 6;                         // n_e gradient-deficient ANCF beams
-  // Element length grading (ours; the thesis uses 6 equal elements, section 7.1.2): ratio of the
-  // longest (central) to the shortest (end) element, lengths in a symmetric geometric progression
-  // from both ends (elementLengths()); 1 = uniform L / n_e. Why: (5.22) clamps both end slopes
-  // (ship [0 1 0], vehicle heading) and the cable bends within sqrt(EI/T) ~ 0.5-1 m of each
-  // clamp; a 16.7 m cubic element cannot bend there, so the whole end element is forced along the
-  // clamp direction, which shortens the free cable and raises the tension (6 equal elements:
-  // +16..+33 % at the vehicle against the converged model (24 graded elements) with the 0.2 m/s
-  // current, 0..+21 % without it, measured on three geometries). 6 elements graded 6:1 (5.3,
-  // 13.0, 31.7, 31.7, 13.0, 5.3 m) cut that to +5..+20 % / -3..+3 % (README, "Accuracy");
-  // beyond ~6:1 the gain flattens while the central
-  // elements keep growing, and the shortest element sets the explicit step's stability limit
-  // (checked by TetherCable's constructor).
-  double element_grading = 6.0;
+  // Element lengths (ours; the thesis uses 6 equal elements, section 7.1.2). Two effects set
+  // where a 100 m cable needs short cubic elements:
+  //  1. the clamps of (5.22) (ship slope [0 1 0], vehicle heading): the cable bends within
+  //     sqrt(EI/T) ~ 0.4-1 m of each clamp, so a long end element is held along the clamp
+  //     direction over much of its length, which shortens the free cable and raises the tension;
+  //  2. the sag / drag-bent turn of the slack cable between its two nearly straight legs: with
+  //     the 0.2 m/s current the slack cable (e.g. vehicle 40 m north, 20 m deep) is a "V", two
+  //     straight legs joined by a ~90 deg turn of ~20 m at mid-span, which two 32 m cubic
+  //     elements cannot follow (the old 6:1 geometric grading, 5.3/13/31.7 m, gave +20 % there
+  //     against the converged model).
+  // Rule (elementLengths()): the two end elements are the shortest (1 in relative length), the
+  // elements next to them (the legs) the longest (element_grading times the end ones), and from
+  // there the lengths fall geometrically towards the middle to 1/sag_refinement of the legs. For
+  // 6 elements with the defaults (12, 2): 2.63, 31.58, 15.79, 15.79, 31.58, 2.63 m.
+  // Why these numbers: the end elements are made as short as the explicit RK2 at dt = 1 ms
+  // allows in both configurations (TetherCable::checkStepStability: connected, and disconnected
+  // with a free end element, whose modes are much higher: 2.27 m ends (grading 14) already grow
+  // by e^48 per second there, 2.63 m ends are stable); a shorter end element is always more
+  // accurate at the clamps (measured: 1, 1.5, 2, 3, 4 m ends monotonic). The central elements
+  // half the legs: the slack cable's sag / drag-bent turn at mid-span is twice as finely resolved
+  // as its nearly straight legs (sag 1.5-3 measured: all within 5 % of the converged model and
+  // of MoorDyn, README "Accuracy"; the result does not hinge on the exact ratio).
+  // sag_refinement = 1 gives the previous rule, a symmetric geometric progression from both ends
+  // to the middle with longest / shortest = element_grading (1 = uniform L / n_e); it is also
+  // used for fewer than 5 elements (no interior to refine).
+  double element_grading = 12.0;
+  double sag_refinement = 2.0;
   double water_density_kg_m3 = 1023.0;      // rho_w (section 5.2.2)
   double gravity_m_s2 = 9.81;               // g (NED: +z is down)
   Eigen::Vector3d inflow_m_s{0.0, 0.2, 0.0};  // U, NED
@@ -89,7 +103,8 @@ struct TetherParams {
   }
   /// Mean element length L / n_e.
   double elementLength() const { return length_m / elements; }
-  /// Lengths of the n_e elements from the ship end (sum L), graded by element_grading.
+  /// Lengths of the n_e elements from the ship end (sum L), graded by element_grading and
+  /// sag_refinement (see there).
   std::vector<double> elementLengths() const;
 
   /// Throws ParameterError naming the first invalid field.

@@ -142,15 +142,23 @@ void TetherCable::checkStepStability() {
   }
   max_growth_1_s_ = -std::numeric_limits<double>::infinity();
   max_frequency_rad_s_ = 0.0;
-  const int nf = nd - 4;  // nodes 1 .. n_e - 1
-  if (nf > 0) {
+  // Two configurations: connected (nodes 1 .. n_e - 1 free; refused above kMaxGrowth_1_s) and
+  // disconnected (the vehicle end node free too, the cable hanging from the ship; reported by
+  // disconnectedStepGrowthRate()). A short free end element has much higher modes than a held one:
+  // a 2 m end element passes the connected check at 1 ms but whirled at ~100 m/s after a
+  // disconnect; the default mesh is chosen so that both are stable (tether_params.h).
+  max_growth_free_1_s_ = -std::numeric_limits<double>::infinity();
+  for (const bool free_end : {false, true}) {
+    const int nf = free_end ? nd - 2 : nd - 4;
+    if (nf <= 0) continue;
+    double& growth = free_end ? max_growth_free_1_s_ : max_growth_1_s_;
     auto check = [&](const Eigen::MatrixXd& Kg, const Eigen::MatrixXd& Mg, double beta) {
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(
           Kg.block(2, 2, nf, nf), Mg.block(2, 2, nf, nf), Eigen::EigenvaluesOnly);
       for (int j = 0; j < nf; ++j) {
         const double w2 = std::max(es.eigenvalues()(j), 0.0);
-        max_frequency_rad_s_ = std::max(max_frequency_rad_s_, std::sqrt(w2));
-        max_growth_1_s_ = std::max(max_growth_1_s_, rk2GrowthRate(w2, beta * w2, h));
+        if (!free_end) max_frequency_rad_s_ = std::max(max_frequency_rad_s_, std::sqrt(w2));
+        growth = std::max(growth, rk2GrowthRate(w2, beta * w2, h));
       }
     };
     check(Ka, Ma, p_.axial_damping_s);

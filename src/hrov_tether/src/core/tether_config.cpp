@@ -134,7 +134,7 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
   TetherParams& p = c.cable;
   if (const YAML::Node s = root["cable"]) {
     r.onlyKeys(s, "cable", {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
-                            "area_moment_m4", "elements", "element_grading"});
+                            "area_moment_m4", "elements", "element_grading", "sag_refinement"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);
@@ -143,6 +143,7 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     r.number(s, "cable", "area_moment_m4", &p.area_moment_m4);
     r.integer(s, "cable", "elements", &p.elements);
     r.number(s, "cable", "element_grading", &p.element_grading);
+    r.number(s, "cable", "sag_refinement", &p.sag_refinement);
   }
   if (const YAML::Node s = root["environment"]) {
     r.onlyKeys(s, "environment", {"water_density_kg_m3", "gravity_m_s2", "inflow_m_s", "kinematic_viscosity_m2_s",

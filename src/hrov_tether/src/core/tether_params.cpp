@@ -35,6 +35,9 @@ void TetherParams::validate() const {
   if (!std::isfinite(element_grading) || element_grading < 1.0 || element_grading > 100.0)
     throw ParameterError("TetherParams: element_grading must be in [1, 100] (longest / shortest element), got " +
                          std::to_string(element_grading));
+  if (!std::isfinite(sag_refinement) || sag_refinement < 1.0 || sag_refinement > 100.0)
+    throw ParameterError("TetherParams: sag_refinement must be in [1, 100] (leg / central element length), got " +
+                         std::to_string(sag_refinement));
   positive(water_density_kg_m3, "water_density_kg_m3");
   nonNegative(gravity_m_s2, "gravity_m_s2");
   if (!inflow_m_s.allFinite()) throw ParameterError("TetherParams: inflow_m_s must be finite");
@@ -57,15 +60,19 @@ void TetherParams::validate() const {
 }
 
 std::vector<double> TetherParams::elementLengths() const {
-  // Symmetric geometric progression: element k (from the ship end) is at level
-  // min(k, n-1-k) of m = ceil(n/2) levels, l_level = l_0 q^level, q = grading^(1/(m-1)).
+  // Element k (from the ship end) is at level min(k, n-1-k) of m = ceil(n/2) levels (0 = end).
   const int n = elements;
   const int m = (n + 1) / 2;
-  const double q = m > 1 ? std::pow(element_grading, 1.0 / (m - 1)) : 1.0;
   std::vector<double> rel(n);
+  const bool sag = sag_refinement > 1.0 && m >= 3;
+  // sag: level 0 = 1, levels 1..m-1 from element_grading down to element_grading/sag_refinement
+  // geometrically (tether_params.h). Otherwise: l_level = q^level, q = grading^(1/(m-1)).
+  const double q = sag ? std::pow(sag_refinement, -1.0 / (m - 2))
+                       : (m > 1 ? std::pow(element_grading, 1.0 / (m - 1)) : 1.0);
   double sum = 0.0;
   for (int k = 0; k < n; ++k) {
-    rel[k] = std::pow(q, std::min(k, n - 1 - k));
+    const int level = std::min(k, n - 1 - k);
+    rel[k] = sag ? (level == 0 ? 1.0 : element_grading * std::pow(q, level - 1)) : std::pow(q, level);
     sum += rel[k];
   }
   for (double& r : rel) r *= length_m / sum;

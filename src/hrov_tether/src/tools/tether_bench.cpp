@@ -15,7 +15,7 @@
 
 namespace {
 const char* kUsage =
-    "usage: tether_bench [--elements N] [--grading R] [--dt S] [--seconds S] [--repetitions R]\n"
+    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--dt S] [--seconds S] [--repetitions R]\n"
     "                    [--no-added-mass] [--json]\n"
     "  simulates S seconds (default 20) of cable R times (default 5) at dt (default 1 ms) and prints\n"
     "  the median steps per second and real-time factor\n";
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     auto val = [&]() -> const char* { if (i + 1 >= argc) usage(a + " needs a value"); return argv[++i]; };
     if (a == "--elements") p.elements = static_cast<int>(num(val(), a));
     else if (a == "--grading") p.element_grading = num(val(), a);
+    else if (a == "--sag") p.sag_refinement = num(val(), a);
     else if (a == "--dt") p.dt_s = num(val(), a);
     else if (a == "--seconds") seconds = num(val(), a);
     else if (a == "--repetitions") reps = static_cast<int>(num(val(), a));

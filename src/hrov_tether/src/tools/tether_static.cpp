@@ -17,7 +17,7 @@ namespace {
 
 const char* kUsage =
     "usage: tether_static --anchor X,Y,Z --vehicle X,Y,Z [--yaw DEG] [--current UX,UY,UZ]\n"
-    "                     [--length M] [--elements N] [--grading R] [--settle S]\n"
+    "                     [--length M] [--elements N] [--grading R] [--sag R] [--settle S]\n"
     "                     [--startup relax|static] [--json]\n"
     "  --anchor    ship end of the cable, NED metres (z down)\n"
     "  --vehicle   vehicle centre of gravity, NED metres; the cable is attached at\n"
@@ -27,7 +27,9 @@ const char* kUsage =
     "  --length    cable length (default 100 m, Table 5.1)\n"
     "  --elements  number of ANCF elements (default 6)\n"
     "  --grading   longest / shortest element length (default: TetherParams, shorter end\n"
-    "              elements; 1 = uniform)\n"
+    "              elements; 1 with --sag 1 = uniform)\n"
+    "  --sag       leg / central element length (TetherParams::sag_refinement, default 2;\n"
+    "              1 = geometric grading from the ends only)\n"
     "  --settle    after the static solve, integrate S seconds with the ends fixed and\n"
     "              report the tension at the end of that (default 0)\n"
     "  --startup   how the equilibrium with current is found: relax (default: solve without\n"
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
       p.elements = static_cast<int>(n);
     }
     else if (a == "--grading") { p.element_grading = parseNumber(value(), a); }
+    else if (a == "--sag") { p.sag_refinement = parseNumber(value(), a); }
     else if (a == "--settle") { settle_s = parseNumber(value(), a); if (settle_s < 0) usage("--settle must be >= 0"); }
     else if (a == "--json") { json = true; }
     else if (a == "--startup") {
@@ -135,11 +138,11 @@ int main(int argc, char** argv) {
           "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
           "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": %d, "
           "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
-          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g}\n",
+          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, \"sag_refinement\": %.4g}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
           rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
-          rep.relaxation_time_s, solve_wall, p.element_grading);
+          rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement);
     } else {
       std::printf("cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f %.3f %.3f] m/s\n",
                   p.length_m, p.elements, p.element_grading, cable.elementLengths().front(),
