@@ -174,6 +174,31 @@ GatewayBase::GatewayBase(std::shared_ptr<GatewayShared> shared, ModemLink& modem
   stats_pub_ = nh.advertise<hrov_msgs::LinkStats>(stats_topic, 100);
 }
 
+size_t GatewayBase::byteParam(const ros::NodeHandle& pnh, const char* name, size_t default_bytes) {
+  int b = static_cast<int>(default_bytes);
+  pnh.param(name, b, b);
+  return static_cast<size_t>(std::max(64, b));
+}
+
+void GatewayBase::loadSchedule(const ros::NodeHandle& pnh, const char* side) {
+  pnh.param("period_s", period_s_, period_s_);
+  pnh.param("phase_s", phase_s_, phase_s_);
+  budget_bytes_ = byteParam(pnh, "budget_bytes", budget_bytes_);
+  if (!(period_s_ > 0)) throw std::invalid_argument(std::string(side) + "/period_s must be > 0");
+  if (!std::isfinite(phase_s_)) throw std::invalid_argument(std::string(side) + "/phase_s must be finite");
+}
+
+bool GatewayBase::frameDue(double now) {
+  if (!started_) {
+    next_frame_ = std::ceil((now - phase_s_) / period_s_) * period_s_ + phase_s_;
+    if (next_frame_ <= now) next_frame_ += period_s_;
+    started_ = true;
+  }
+  if (now + 1e-9 < next_frame_) return false;
+  next_frame_ += period_s_;
+  return true;
+}
+
 void GatewayBase::publishStats(hrov_msgs::LinkStats& s, double now) {
   s.header.stamp = ros::Time(std::max(0.0, now));
   stats_pub_.publish(s);
@@ -291,17 +316,14 @@ std::vector<GatewayBase::Received> GatewayBase::pollModem(double now) {
 VehicleGateway::VehicleGateway(ros::NodeHandle& nh, const ros::NodeHandle& pnh, std::shared_ptr<GatewayShared> shared,
                                ModemLink& modem)
     : GatewayBase(std::move(shared), modem, Direction::kVehicleToOperator, "/hrov/comms/link_stats", nh) {
-  pnh.param("period_s", period_s_, period_s_);
-  pnh.param("phase_s", phase_s_, phase_s_);
-  int b = static_cast<int>(budget_bytes_);
-  pnh.param("budget_bytes", b, b);
-  budget_bytes_ = static_cast<size_t>(std::max(64, b));
+  budget_bytes_ = 2000;
+  loadSchedule(pnh, "vehicle");
   pnh.param("joystick_rate_hz", joy_rate_hz_, joy_rate_hz_);
   pnh.param("joystick_timeout_s", joy_timeout_s_, joy_timeout_s_);
   pnh.param("instant_alerts", instant_alerts_, instant_alerts_);
   pnh.param("images", images_, images_);
-  if (!(period_s_ > 0) || !(joy_rate_hz_ > 0) || !(joy_timeout_s_ > 0))
-    throw std::invalid_argument("vehicle/period_s, joystick_rate_hz and joystick_timeout_s must be > 0");
+  if (!(joy_rate_hz_ > 0) || !(joy_timeout_s_ > 0))
+    throw std::invalid_argument("vehicle/joystick_rate_hz and joystick_timeout_s must be > 0");
   pnh.param("ratio_field_scale", ratio_scale_, ratio_scale_);
   if (!(ratio_scale_ > 0)) throw std::invalid_argument("vehicle/ratio_field_scale must be > 0");
   std::string obstacle_topic, obstacle_type, sonar_topic, camera_topic, request_topic;
@@ -453,15 +475,7 @@ void VehicleGateway::tick(double now) {
   // instant message for a new stopping alert (lower latency than the next burst frame)
   if (instant_alerts_ && alert_ && alert_->id != alert_sent_instant_ && untethered() && mode_->pending_alert == alert_->id)
     sendInstantAlert(now);
-  if (!started_) {
-    next_frame_ = std::ceil((now - phase_s_) / period_s_) * period_s_ + phase_s_;
-    if (next_frame_ <= now) next_frame_ += period_s_;
-    started_ = true;
-  }
-  if (now + 1e-9 >= next_frame_) {
-    next_frame_ += period_s_;
-    if (nav_) sendState(now);
-  }
+  if (frameDue(now) && nav_) sendState(now);
 }
 
 void VehicleGateway::apply(const Message& m, double now) {
@@ -727,14 +741,10 @@ void VehicleGateway::sendInstantAlert(double now) {
 TopsideGateway::TopsideGateway(ros::NodeHandle& nh, const ros::NodeHandle& pnh, std::shared_ptr<GatewayShared> shared,
                                ModemLink& modem)
     : GatewayBase(std::move(shared), modem, Direction::kOperatorToVehicle, "/topside/link/stats", nh) {
-  pnh.param("period_s", period_s_, period_s_);
-  pnh.param("phase_s", phase_s_, phase_s_);
-  int b = static_cast<int>(budget_bytes_);
-  pnh.param("budget_bytes", b, b);
-  budget_bytes_ = static_cast<size_t>(std::max(64, b));
-  b = static_cast<int>(mission_budget_bytes_);
-  pnh.param("mission_budget_bytes", b, b);
-  mission_budget_bytes_ = static_cast<size_t>(std::max(64, b));
+  phase_s_ = 1.5;
+  budget_bytes_ = 1000;
+  loadSchedule(pnh, "topside");
+  mission_budget_bytes_ = byteParam(pnh, "mission_budget_bytes", mission_budget_bytes_);
   pnh.param("joystick_active_s", joy_active_s_, joy_active_s_);
   pnh.param("publish_when_tethered", publish_when_tethered_, publish_when_tethered_);
   std::string image;
@@ -752,7 +762,6 @@ TopsideGateway::TopsideGateway(ros::NodeHandle& nh, const ros::NodeHandle& pnh, 
     roi_on_ = true;
     for (int i = 0; i < 4; ++i) roi_[i] = roi[i];
   }
-  if (!(period_s_ > 0)) throw std::invalid_argument("topside/period_s must be > 0");
   nav_pub_ = nh.advertise<hrov_msgs::NavState>("/topside/nav/state", 10);
   mode_pub_ = nh.advertise<OM>("/topside/mode", 10, true);
   confirm_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("/topside/mode_confirmation", 10, true);
@@ -833,15 +842,7 @@ void TopsideGateway::setShip(const Vec3& s) {
 void TopsideGateway::tick(double now) {
   std::lock_guard<std::mutex> lk(mu_);
   for (const Received& r : pollModem(now)) apply(r.message, r.sequence, now);
-  if (!started_) {
-    next_frame_ = std::ceil((now - phase_s_) / period_s_) * period_s_ + phase_s_;
-    if (next_frame_ <= now) next_frame_ += period_s_;
-    started_ = true;
-  }
-  if (now + 1e-9 >= next_frame_) {
-    next_frame_ += period_s_;
-    sendCommands(now);
-  }
+  if (frameDue(now)) sendCommands(now);
 }
 
 void TopsideGateway::sendCommands(double now) {

@@ -82,6 +82,21 @@ class GatewayBase {
   const DirectionSchema& rxSchema() const { return shared_->schema->direction(rxDir()); }
   void publishStats(hrov_msgs::LinkStats& s, double now);
 
+  // Frame schedule (section 4.3: one burst frame every period_s, at phase_s within the period,
+  // within budget_bytes): reads period_s, phase_s and budget_bytes from pnh (`side` names the
+  // parameter namespace in errors); the defaults are the members' values.
+  void loadSchedule(const ros::NodeHandle& pnh, const char* side);
+  // True once per period, at the first call at or after each frame time (the first frame time
+  // is the first phase_s + k period_s after the first call).
+  bool frameDue(double now);
+  // An integer byte-size parameter, at least 64 bytes.
+  static size_t byteParam(const ros::NodeHandle& pnh, const char* name, size_t default_bytes);
+
+  double period_s_ = 3.0, phase_s_ = 0.0;
+  size_t budget_bytes_ = 1000;
+  double next_frame_ = 0;
+  bool started_ = false;
+
   std::shared_ptr<GatewayShared> shared_;
   ModemLink& modem_;
   Direction tx_;
@@ -107,9 +122,8 @@ class VehicleGateway : public GatewayBase {
   void sendInstantAlert(double now);
   bool addImage(Message& m, size_t budget, double now);
 
-  // parameters
-  double period_s_ = 3.0, phase_s_ = 0.0, joy_rate_hz_ = 10.0, joy_timeout_s_ = 5.0;
-  size_t budget_bytes_ = 2000;
+  // parameters (period_s_, phase_s_, budget_bytes_ in GatewayBase: 3 s, 0 s, 2000 B)
+  double joy_rate_hz_ = 10.0, joy_timeout_s_ = 5.0;
   bool instant_alerts_ = true, images_ = true;
   // inputs (under mu_)
   std::mutex mu_;
@@ -123,8 +137,6 @@ class VehicleGateway : public GatewayBase {
   std::vector<hrov_msgs::ModeConfirmation::ConstPtr> confirmations_;
   std::vector<std::string> errors_;
   // state
-  double next_frame_ = 0;
-  bool started_ = false;
   std::optional<hrov_msgs::References> joy_;
   double joy_rx_ = -1e9, joy_pub_ = -1e9;
   bool joy_stopped_logged_ = true;
@@ -160,8 +172,9 @@ class TopsideGateway : public GatewayBase {
   void publishImage(const Message& m, uint32_t sequence, const ros::Time& stamp);
   void sendCommands(double now);
 
-  double period_s_ = 3.0, phase_s_ = 1.5, joy_active_s_ = 1.0;
-  size_t budget_bytes_ = 1000, mission_budget_bytes_ = 8000;
+  // period_s_, phase_s_, budget_bytes_ in GatewayBase (3 s, 1.5 s, 1000 B)
+  double joy_active_s_ = 1.0;
+  size_t mission_budget_bytes_ = 8000;
   bool publish_when_tethered_ = false;
   std::mutex mu_;
   // pending one-shot commands (sent until the modem reports them delivered)
@@ -181,8 +194,6 @@ class TopsideGateway : public GatewayBase {
   double ratio_scale_ = 10.0;
   bool in_flight_ = false;  // a command frame is on the air: wait for its notification
   // state for the /topside side
-  double next_frame_ = 0;
-  bool started_ = false;
   std::string task_name_;
   uint8_t task_type_ = 0;
   bool task_associated_ = false;
