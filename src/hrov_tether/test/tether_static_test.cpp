@@ -63,7 +63,7 @@ TEST(StaticTension, SlackCatenaryWithinOneAndAHalfPercent) {
   const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
   std::printf("[slack a=30] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
               -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
-  EXPECT_LT(eH, 0.015);  // measured 0.33 % (slack) / 0.43 % (near-taut) with the default grading
+  EXPECT_LT(eH, 0.015);  // measured 0.51 % (slack) / 0.30 % (near-taut) with the default mesh
   EXPECT_LT(eV, 0.015);
   // Force at the vehicle end, relative to the tension there.
   const double T = std::hypot(o.ref.H, o.ref.V_end);
@@ -79,7 +79,7 @@ TEST(StaticTension, NearTautCatenaryWithinOneAndAHalfPercent) {
   const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
   std::printf("[near-taut a=200] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
               -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
-  EXPECT_LT(eH, 0.015);  // measured 0.33 % (slack) / 0.43 % (near-taut) with the default grading
+  EXPECT_LT(eH, 0.015);  // measured 0.51 % (slack) / 0.30 % (near-taut) with the default mesh
   EXPECT_LT(eV, 0.015);
   // The elasticity matters here: the inextensible catenary's H is far off.
   ElasticCatenary stiff(100.0, TetherParams().submergedWeightPerLength(), 1e12, StrainLaw::kLinear);
@@ -117,9 +117,10 @@ TEST(StaticTension, ConvergenceWithThesisBoundaryConditions) {
 }
 
 TEST(StaticTension, GradedElementsResolveTheClamps) {
-  // The default discretisation (6 elements graded 6:1, 5.3 m at the ends; TetherParams::
-  // element_grading) against the same cases: the clamp error of the equal elements is cut by
-  // more than half, and refining the graded mesh (12 elements, same grading) converges further.
+  // The default discretisation (6 elements, 2.63 m at the ends, 31.58 m legs, 15.79 m at
+  // mid-span; TetherParams::element_grading, sag_refinement) against the same cases: the clamp
+  // error of the equal elements is cut by more than half (measured 11.5 -> 2.5 % and
+  // 18.1 -> 2.6 %), and refining the graded mesh (12 elements, same rule) converges further.
   const double cases[2][2] = {{90.0, 10.0}, {99.0, 5.0}};
   for (const auto& c : cases) {
     const double ref = std::hypot(solve(c[0], c[1], 6).ref.H, solve(c[0], c[1], 6).ref.V_end);
