@@ -45,6 +45,8 @@ TEST(Fragment, SplitsToPacketSizeAndReassemblesOutOfOrder) {
   ASSERT_TRUE(r->ok()) << r->detail;
   EXPECT_EQ(r->message->group(v2o().groupIndex("image")).data, imageMessage(3000).group(6).data);
   EXPECT_EQ(rx.reassembler().pending(), 0u);
+  EXPECT_EQ(r->frame_bytes, info.bytes.size());  // the whole frame, not the last fragment
+  EXPECT_EQ(r->group_bits, info.group_bits);
 }
 
 TEST(Fragment, SmallFrameIsSentWhole) {

@@ -104,6 +104,29 @@ TEST(Frame, Fig45Layout) {
   EXPECT_EQ(d.message->group(6).data, fig45Message().group(6).data);
   EXPECT_EQ(d.message->group(6).data_bits, 3476u);
   EXPECT_FALSE(d.message->has("emergency_request"));
+  // The receiver sees the same sizes as the sender (link statistics of both ends).
+  EXPECT_EQ(d.frame_bytes, f.bytes.size());
+  EXPECT_EQ(d.body_bits, f.body_bits);
+  EXPECT_EQ(d.group_bits, f.group_bits);
+}
+
+TEST(Frame, DecodedSizesEqualTheEncodedOnes) {
+  FrameEncoder enc(shippedSchema(), Direction::kOperatorToVehicle, testKey());
+  FrameDecoder dec(shippedSchema(), Direction::kOperatorToVehicle, testKey());
+  const EncodedFrame f = enc.encode(fullOperatorMessage());
+  const DecodeResult r = dec.decode(f.bytes);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_EQ(r.frame_bytes, f.bytes.size());
+  EXPECT_EQ(r.body_bits, f.body_bits);
+  EXPECT_EQ(r.group_bits, f.group_bits);
+  // A rejected frame still reports its size; no body or group sizes.
+  std::vector<uint8_t> bad = f.bytes;
+  bad[bad.size() / 2] ^= 0x10;
+  const DecodeResult b = dec.decode(bad);
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.frame_bytes, bad.size());
+  EXPECT_EQ(b.body_bits, 0u);
+  EXPECT_TRUE(b.group_bits.empty());
 }
 
 TEST(Frame, EmptyMessageIsAHeartbeat) {

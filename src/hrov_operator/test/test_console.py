@@ -231,6 +231,15 @@ def test_status_and_missing_data(console):
     model.ingest('/topside/obstacle_distance', Float64(data=14.2))
     w.refresh()
     assert w.values['tension'].text() == '85.0 N' and w.values['obstacle'].text() == '14.2 m'
+    from hrov_msgs.msg import TaskStatus
+    ts = TaskStatus(type=TaskStatus.TYPE_WAYPOINT, state=TaskStatus.STATE_RUNNING, name='wp', distance_to_target=12.34)
+    model.ingest('/topside/task_status', ts)
+    w.refresh()
+    assert w.values['task'].text() == 'wp running, 12.3 m to target'
+    ts.state, ts.distance_to_target = TaskStatus.STATE_DONE, float('nan')   # a finished task has no target
+    model.ingest('/topside/task_status', ts)
+    w.refresh()
+    assert w.values['task'].text() == 'wp done'
 
 
 def test_screenshot_png(console, tmp_path):

@@ -134,6 +134,9 @@ struct DecodeResult {
   std::string detail;           // human-readable explanation
   uint32_t sequence = 0;        // valid once the frame is authenticated
   std::optional<Message> message;  // set iff accepted
+  size_t frame_bytes = 0;       // size of the decoded frame (reassembled, overhead included)
+  size_t body_bits = 0;         // accepted: header bitmask + groups, before padding
+  std::vector<uint64_t> group_bits;  // accepted: bits each group used in the body (0 if absent)
   bool ok() const { return reason == RejectReason::kAccepted; }
 };
 
@@ -152,6 +155,7 @@ class FrameDecoder {
 
  private:
   DecodeResult reject(RejectReason r, std::string detail);
+  DecodeResult decodeFrame(const uint8_t* p, size_t n);
   const Schema* schema_;
   Direction direction_;
   Key key_;

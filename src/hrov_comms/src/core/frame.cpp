@@ -245,6 +245,12 @@ DecodeResult FrameDecoder::reject(RejectReason r, std::string detail) {
 }
 
 DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
+  DecodeResult d = decodeFrame(p, n);
+  d.frame_bytes = n;
+  return d;
+}
+
+DecodeResult FrameDecoder::decodeFrame(const uint8_t* p, size_t n) {
   try {
     if (n < 2 || p == nullptr) return reject(RejectReason::kTruncated, "frame of " + std::to_string(n) + " bytes");
     // Length first: a short frame is "truncated", not merely "corrupted".
@@ -324,11 +330,13 @@ DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
     BitReader r(p + off, mac_pos - off);
     Message msg(ds);
     std::vector<bool> present(ds.groups.size());
+    std::vector<uint64_t> group_bits(ds.groups.size(), 0);
     for (size_t g = 0; g < ds.groups.size(); ++g) present[g] = r.read(1) != 0;
     for (size_t g = 0; g < ds.groups.size(); ++g) {
       if (!present[g]) continue;
       const GroupSpec& gs = ds.groups[g];
       GroupValue& gv = msg.mutableGroup(g);
+      const size_t start = r.position();
       for (size_t f = 0; f < gs.fields.size(); ++f) {
         const uint64_t code = r.read(gs.fields[f].bits);
         if (code > gs.fields[f].steps) {
@@ -339,10 +347,12 @@ DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
         gv.fields[f] = dequantize(gs.fields[f], code);
         gv.set[f] = true;
       }
+      group_bits[g] = r.position() - start;
     }
     for (size_t g = 0; g < ds.groups.size(); ++g) {
       if (!present[g] || !ds.groups[g].has_payload) continue;
       const GroupSpec& gs = ds.groups[g];
+      const size_t start = r.position();
       const uint64_t len = r.read(gs.payload.length_bits);
       const uint64_t bits = gs.payload.unit == PayloadUnit::kBytes ? len * 8 : len;
       if (bits > r.remaining()) {
@@ -353,6 +363,7 @@ DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
       GroupValue& gv = msg.mutableGroup(g);
       r.readBits(bits, &gv.data);
       gv.data_bits = bits;
+      group_bits[g] += r.position() - start;
       if (gs.payload.ascii) {
         for (size_t i = 0; i < gv.data.size(); ++i) {
           if (gv.data[i] > 127) {
@@ -361,6 +372,7 @@ DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
         }
       }
     }
+    const size_t body_bits = r.position();
     if (r.remaining() >= 8) {
       return reject(RejectReason::kMalformedBody, std::to_string(r.remaining()) + " unused bits after the body");
     }
@@ -373,6 +385,8 @@ DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
     d.reason = RejectReason::kAccepted;
     d.sequence = seq;
     d.message.emplace(std::move(msg));
+    d.body_bits = body_bits;
+    d.group_bits = std::move(group_bits);
     return d;
   } catch (const BitOverrun& e) {
     return reject(RejectReason::kMalformedBody, std::string("body ends early: ") + e.what());

@@ -275,12 +275,17 @@ std::vector<GatewayBase::Received> GatewayBase::pollModem(double now) {
       s.direction = static_cast<uint8_t>(rxDir());
       s.instant = ev.kind == PacketKind::kInstant;
       s.sequence = r->sequence;
+      s.frame_bytes = static_cast<uint32_t>(r->frame_bytes);
       if (r->ok()) {
         ++frames_received_;
         s.event = hrov_msgs::LinkStats::RECEIVED;
+        s.body_bits = static_cast<uint32_t>(r->body_bits);
         const auto& ds = rxSchema();
         for (size_t g = 0; g < ds.groups.size(); ++g)
-          if (r->message->has(g)) s.groups.push_back(ds.groups[g].name);
+          if (r->message->has(g)) {
+            s.groups.push_back(ds.groups[g].name);
+            s.group_bits.push_back(static_cast<uint32_t>(g < r->group_bits.size() ? r->group_bits[g] : 0));
+          }
         out.push_back(Received{r->sequence, std::move(*r->message)});
       } else {
         ++frames_rejected_;

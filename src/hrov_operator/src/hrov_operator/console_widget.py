@@ -484,8 +484,12 @@ class ConsoleWindow(QtWidgets.QMainWindow):
         t = m.task
         if t is not None:
             states = {0: 'idle', 1: 'running', 2: 'paused', 3: 'done', 4: 'aborted'}
-            v['task'].setText('%s %s, %.1f m to target' % (t.name or '-', states.get(t.state, '?'), t.distance_to_target)
-                              if t.type != 0 else 'none')
+            if t.type == 0:
+                v['task'].setText('none')
+            elif math.isfinite(t.distance_to_target):
+                v['task'].setText('%s %s, %.1f m to target' % (t.name or '-', states.get(t.state, '?'), t.distance_to_target))
+            else:   # no target (e.g. the task is done): NaN in the status
+                v['task'].setText('%s %s' % (t.name or '-', states.get(t.state, '?')))
         if m.refs_status is not None:
             v['references'].setText('%s (rejected %d)' % (m.refs_status.source_name, m.refs_status.rejected))
         v['tether'].setText('no data' if conn is None else ('connected' if conn else 'disconnected'))
