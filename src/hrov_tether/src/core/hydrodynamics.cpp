@@ -1,6 +1,7 @@
 // Out-of-line parts of the hydrodynamic loads (the per-point kernels are inline in
 // hydrodynamics.h).
 #include "hrov_tether/hydrodynamics.h"
+#include "cpu_dispatch.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -21,7 +22,7 @@ double loadingNormal(double eta) {
          0.11 * std::sin(2.0 * eta);
 }
 
-void dragForceBatch(int n, const double* __restrict rx_x, const double* __restrict rx_y,
+HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x, const double* __restrict rx_y,
                     const double* __restrict rx_z, const double* __restrict vr_x, const double* __restrict vr_y,
                     const double* __restrict vr_z, const DragConstants& c, double* __restrict f_x,
                     double* __restrict f_y, double* __restrict f_z) {

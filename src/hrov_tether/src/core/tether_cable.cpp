@@ -1,6 +1,7 @@
 #include "hrov_tether/tether_cable.h"
 
 #include "hrov_tether/hydrodynamics.h"
+#include "cpu_dispatch.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -236,7 +237,7 @@ void TetherCable::generalizedForces(const Eigen::VectorXd& e, const Eigen::Vecto
   forces(e, edot, inflow_scale, false, Q);
 }
 
-void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
                          bool drag_at_rest, Eigen::VectorXd* Q) const {
   // Q = Q^hs (5.4, constant, precomputed) + Q^d (5.13) - Q^e (5.3), element by element (5.21).
   // Per element: slopes and velocities at the Gauss points by one product with the precomputed
@@ -368,7 +369,7 @@ void TetherCable::assembleMass(const Eigen::VectorXd& e) {
   mass_factored_ = true;
 }
 
-void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
+HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
                                       const EndKinematics& end, double extra_damping,
                                       Eigen::VectorXd* a) {
   if (!mass_factored_ || (!mass_constant_ && evals_since_mass_ >= 2 * p_.mass_refresh_steps)) {
