@@ -206,19 +206,51 @@ TEST(Robustness, UnstableStepIsRefusedUpFront) {
   p.dt_s = 2.5e-4;  // a smaller step makes it valid
   TetherCable ok(p);
   EXPECT_LT(ok.stepGrowthRate(), 1.0);
-  // The defaults (thesis 6 elements, graded) are inside the limit, connected and disconnected
-  // (free end element, much higher modes).
+  // The defaults (thesis 6 elements, graded) are inside the limit connected at dt, and
+  // disconnected (free end element, much higher modes) at the sub-step it is integrated with.
   TetherCable d{TetherParams()};
   EXPECT_LT(d.stepGrowthRate(), 1e-6);
   EXPECT_GT(d.highestFrequency(), 100.0);
-  EXPECT_LT(d.disconnectedStepGrowthRate(), 1e-2);
-  // 2.27 m end elements (grading 14) pass the connected check but not the disconnected one: why
-  // the default stops at 12 (tether_params.h).
+  EXPECT_LT(d.disconnectedStepGrowthRate(), 1.0);
+  // 12:1 (2.63 m end elements) is stable disconnected at dt; 14:1 (2.27 m) passes the connected
+  // check but grows by e^48 per second disconnected at dt, so it takes two sub-steps.
+  TetherParams g12;
+  g12.element_grading = 12.0;
+  TetherCable c12(g12);
+  EXPECT_EQ(c12.disconnectedSubsteps(), 1);
   TetherParams shorter;
   shorter.element_grading = 14.0;
   TetherCable s14(shorter);
   EXPECT_LT(s14.stepGrowthRate(), 1.0);
-  EXPECT_GT(s14.disconnectedStepGrowthRate(), 1.0);
+  EXPECT_GT(s14.disconnectedStepGrowthRateAtDt(), 1.0);
+  EXPECT_GE(s14.disconnectedSubsteps(), 2);
+  EXPECT_LT(s14.disconnectedStepGrowthRate(), 1.0);
+}
+
+TEST(Robustness, DisconnectedCableStaysCalm) {
+  // After a disconnect the free end swings down and comes to rest; integrated at dt, a 2.27 m
+  // free end element (grading 14) whirled at ~100 m/s. 60 s with the current, 14:1 (two
+  // sub-steps per dt once disconnected) and the default mesh.
+  for (const double grading : {14.0, TetherParams().element_grading}) {
+  TetherParams p;
+  p.element_grading = grading;
+  TetherCable c(p);
+  VehicleState v = at(80.0, 20.0);
+  c.initialize(Eigen::Vector3d::Zero(), v);
+  c.disconnect();
+  double vmax = 0.0, fmin = 1e9, fmax = 0.0;
+  for (int i = 0; i < 1200; ++i) {  // 60 s of 50 ms ticks
+    c.step(v, 0.05);
+    ASSERT_TRUE(c.isFinite());
+    if (i >= 600) {  // the last 30 s
+      vmax = std::max(vmax, c.velocities().cwiseAbs().maxCoeff());
+      fmin = std::min(fmin, c.shipForceNed().norm());
+      fmax = std::max(fmax, c.shipForceNed().norm());
+    }
+  }
+  EXPECT_LT(vmax, 2.0) << "nodal velocities (incl. slopes) of the hanging cable, grading " << grading;
+  EXPECT_LT(fmax - fmin, 0.5) << "ship-end tension " << fmin << " .. " << fmax << " N, grading " << grading;
+  }
 }
 
 TEST(Robustness, NonFiniteStateIsReportedAndTheLastGoodStateKept) {

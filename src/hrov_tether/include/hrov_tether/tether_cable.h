@@ -152,10 +152,13 @@ class TetherCable {
   /// refuses parameters where it exceeds 1/s).
   double highestFrequency() const { return max_frequency_rad_s_; }
   double stepGrowthRate() const { return max_growth_1_s_; }
-  /// The same growth rate for the disconnected cable (vehicle end node free, hanging from the
-  /// ship). Not refused by the constructor (a disconnected cable only shows its shape), but the
-  /// default mesh keeps it below 1/s too: a too short free end element whirls after disconnect().
+  /// The disconnected cable (vehicle end node free, hanging from the ship) has higher modes (the
+  /// free end element): it is integrated with dt_s / disconnectedSubsteps(), the smallest power
+  /// of two (<= 16) for which its growth rate is below 1/s too (the constructor refuses a mesh
+  /// that needs more). disconnectedStepGrowthRate(): at that step; ...AtDt(): at dt_s itself.
+  int disconnectedSubsteps() const { return free_substeps_; }
   double disconnectedStepGrowthRate() const { return max_growth_free_1_s_; }
+  double disconnectedStepGrowthRateAtDt() const { return max_growth_free_dt_1_s_; }
   /// Element lengths from the ship end (TetherParams::elementLengths()).
   const std::vector<double>& elementLengths() const { return len_; }
 
@@ -210,7 +213,9 @@ class TetherCable {
   std::vector<double> len_;     // element lengths
   std::vector<double> s_node_;  // unstretched arc length of node j, s_node_[ne_] = L
   std::vector<ElementKernel, Eigen::aligned_allocator<ElementKernel>> el_;
-  double max_frequency_rad_s_ = 0.0, max_growth_1_s_ = 0.0, max_growth_free_1_s_ = 0.0;
+  double max_frequency_rad_s_ = 0.0, max_growth_1_s_ = 0.0, max_growth_free_1_s_ = 0.0, max_growth_free_dt_1_s_ = 0.0;
+  static constexpr int kMaxFreeSubsteps = 16;
+  int free_substeps_ = 1;
   double cd_floor_ = 0.0;  // C_d(reynolds_floor) of (5.11)
   bool mass_constant_;  // C_a == 0: mass factorised once and reused
   bool mass_factored_ = false;

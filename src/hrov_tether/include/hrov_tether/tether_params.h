@@ -41,11 +41,13 @@ struct TetherParams {
   // elements next to them (the legs) the longest (element_grading times the end ones), and from
   // there the lengths fall geometrically towards the middle to 1/sag_refinement of the legs. For
   // 6 elements with the defaults (12, 2): 2.63, 31.58, 15.79, 15.79, 31.58, 2.63 m.
-  // Why these numbers: the end elements are made as short as the explicit RK2 at dt = 1 ms
-  // allows in both configurations (TetherCable::checkStepStability: connected, and disconnected
-  // with a free end element, whose modes are much higher: 2.27 m ends (grading 14) already grow
-  // by e^48 per second there, 2.63 m ends are stable); a shorter end element is always more
-  // accurate at the clamps (measured: 1, 1.5, 2, 3, 4 m ends monotonic). The central elements
+  // Why these numbers: the end elements are as short as the explicit RK2 at dt = 1 ms
+  // integrates well in both configurations (TetherCable::checkStepStability: connected, and
+  // disconnected with a free end element, whose modes are much higher: 2.27 m ends (grading 14)
+  // grow by e^48 per second there at dt and need two sub-steps, 2.63 m ends are stable at dt;
+  // with 2 m ends (grading 16) the undamped energy drift over 60 s rises from 2.4e-5 to 2.9e-2
+  // of the kinetic energy); a shorter end element is more accurate at the clamps (measured:
+  // 1, 1.5, 2, 3, 4 m ends monotonic with current, README "Accuracy"). The central elements
   // half the legs: the slack cable's sag / drag-bent turn at mid-span is twice as finely resolved
   // as its nearly straight legs (sag 1.5-3 measured: all within 5 % of the converged model and
   // of MoorDyn, README "Accuracy"; the result does not hinge on the exact ratio).

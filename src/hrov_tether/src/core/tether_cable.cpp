@@ -143,27 +143,53 @@ void TetherCable::checkStepStability() {
   }
   max_growth_1_s_ = -std::numeric_limits<double>::infinity();
   max_frequency_rad_s_ = 0.0;
-  // Two configurations: connected (nodes 1 .. n_e - 1 free; refused above kMaxGrowth_1_s) and
-  // disconnected (the vehicle end node free too, the cable hanging from the ship; reported by
-  // disconnectedStepGrowthRate()). A short free end element has much higher modes than a held one:
-  // a 2 m end element passes the connected check at 1 ms but whirled at ~100 m/s after a
-  // disconnect; the default mesh is chosen so that both are stable (tether_params.h).
-  max_growth_free_1_s_ = -std::numeric_limits<double>::infinity();
+  // Two configurations: connected (nodes 1 .. n_e - 1 free; refused above kMaxGrowth_1_s at dt)
+  // and disconnected (the vehicle end node free too, the cable hanging from the ship). A short
+  // free end element has much higher modes than a held one: a 2 m end element passes the
+  // connected check at 1 ms, but its free end whirled at ~100 m/s after a disconnect. So the
+  // disconnected cable is integrated with dt / k, k the smallest power of two (<= 16) at which
+  // it is stable too (disconnectedSubsteps(); a disconnected cable costs nothing on the vehicle,
+  // and the connected step, the one of section 7.1.2, stays dt).
+  std::vector<std::pair<double, double>> free_modes;  // (w^2, damping rate) of the disconnected cable
   for (const bool free_end : {false, true}) {
     const int nf = free_end ? nd - 2 : nd - 4;
     if (nf <= 0) continue;
-    double& growth = free_end ? max_growth_free_1_s_ : max_growth_1_s_;
     auto check = [&](const Eigen::MatrixXd& Kg, const Eigen::MatrixXd& Mg, double beta) {
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(
           Kg.block(2, 2, nf, nf), Mg.block(2, 2, nf, nf), Eigen::EigenvaluesOnly);
       for (int j = 0; j < nf; ++j) {
         const double w2 = std::max(es.eigenvalues()(j), 0.0);
-        if (!free_end) max_frequency_rad_s_ = std::max(max_frequency_rad_s_, std::sqrt(w2));
-        growth = std::max(growth, rk2GrowthRate(w2, beta * w2, h));
+        if (free_end) {
+          free_modes.emplace_back(w2, beta * w2);
+        } else {
+          max_frequency_rad_s_ = std::max(max_frequency_rad_s_, std::sqrt(w2));
+          max_growth_1_s_ = std::max(max_growth_1_s_, rk2GrowthRate(w2, beta * w2, h));
+        }
       }
     };
     check(Ka, Ma, p_.axial_damping_s);
     check(Kb, Mb, 0.0);
+  }
+  auto free_growth = [&](double hk) {
+    double g = -std::numeric_limits<double>::infinity();
+    for (const auto& m : free_modes) g = std::max(g, rk2GrowthRate(m.first, m.second, hk));
+    return g;
+  };
+  free_substeps_ = 1;
+  max_growth_free_1_s_ = free_growth(h);
+  max_growth_free_dt_1_s_ = max_growth_free_1_s_;
+  while (max_growth_free_1_s_ > kMaxGrowth_1_s && free_substeps_ < kMaxFreeSubsteps) {
+    free_substeps_ *= 2;
+    max_growth_free_1_s_ = free_growth(h / free_substeps_);
+  }
+  if (max_growth_free_1_s_ > kMaxGrowth_1_s) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "TetherParams: the disconnected cable (free end element %.3g m) is unstable under RK2 even at "
+                  "dt_s / %d (modes grow by e^%.1f per second): use longer end elements (a smaller "
+                  "element_grading) or a smaller dt_s",
+                  len_.back(), kMaxFreeSubsteps, max_growth_free_1_s_);
+    throw ParameterError(buf);
   }
   if (max_growth_1_s_ > kMaxGrowth_1_s) {
     char buf[512];
@@ -447,7 +473,9 @@ void TetherCable::step(const VehicleState& vehicle, double duration_s) {
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
     throw std::invalid_argument("TetherCable::step: duration_s must be > 0, got " + std::to_string(duration_s));
   checkFinite(vehicle, "TetherCable::step");
-  const int n = std::max(1, static_cast<int>(std::ceil(duration_s / p_.dt_s - 1e-9)));
+  // Disconnected: dt / disconnectedSubsteps() (the free end element's higher modes).
+  const double dt = connected_ ? p_.dt_s : p_.dt_s / free_substeps_;
+  const int n = std::max(1, static_cast<int>(std::ceil(duration_s / dt - 1e-9)));
   const double h = duration_s / n;
   e_save_ = e_;
   v_save_ = v_;
