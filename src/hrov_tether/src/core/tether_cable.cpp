@@ -182,24 +182,21 @@ void TetherCable::checkStepStability() {
     free_substeps_ *= 2;
     max_growth_free_1_s_ = free_growth(h / free_substeps_);
   }
-  if (max_growth_free_1_s_ > kMaxGrowth_1_s) {
-    char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "TetherParams: the disconnected cable (free end element %.3g m) is unstable under RK2 even at "
-                  "dt_s / %d (modes grow by e^%.1f per second): use longer end elements (a smaller "
-                  "element_grading) or a smaller dt_s",
-                  len_.back(), kMaxFreeSubsteps, max_growth_free_1_s_);
-    throw ParameterError(buf);
-  }
-  if (max_growth_1_s_ > kMaxGrowth_1_s) {
+  auto refuse = [](const char* fmt, auto... args) {
     char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "TetherParams: dt_s = %.3g s is above the explicit RK2 stability limit of these elements "
-                  "(shortest %.3g m, highest frequency %.0f rad/s, modes would grow by e^%.1f per second): "
-                  "use a smaller dt_s, fewer elements or a smaller element_grading",
-                  h, *std::min_element(len_.begin(), len_.end()), max_frequency_rad_s_, max_growth_1_s_);
+    std::snprintf(buf, sizeof buf, fmt, args...);
     throw ParameterError(buf);
-  }
+  };
+  if (max_growth_1_s_ > kMaxGrowth_1_s)
+    refuse("TetherParams: dt_s = %.3g s is above the explicit RK2 stability limit of these elements "
+           "(shortest %.3g m, highest frequency %.0f rad/s, modes would grow by e^%.1f per second): "
+           "use a smaller dt_s, fewer elements or a smaller element_grading",
+           h, *std::min_element(len_.begin(), len_.end()), max_frequency_rad_s_, max_growth_1_s_);
+  if (max_growth_free_1_s_ > kMaxGrowth_1_s)
+    refuse("TetherParams: the disconnected cable (free end element %.3g m) is unstable under RK2 even at "
+           "dt_s / %d (modes grow by e^%.1f per second): use longer end elements (a smaller "
+           "element_grading) or a smaller dt_s",
+           len_.back(), kMaxFreeSubsteps, max_growth_free_1_s_);
 }
 
 Eigen::Vector3d TetherCable::attachmentPoint(const VehicleState& v) const {
