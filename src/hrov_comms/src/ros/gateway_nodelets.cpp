@@ -101,15 +101,52 @@ void stepGateway(const char* who, Gateway& gateway, ReconnectingAtModem& modem, 
 }
 }  // namespace
 
-class VehicleGatewayNodelet : public nodelet::Nodelet {
+// What both gateway nodelets share: the modem link, the gateway, the position posted to the
+// emulator (the vehicle's or the ship's), the common parameters and the locked step.
+template <class Gateway>
+class GatewayNodelet : public nodelet::Nodelet {
+ protected:
+  explicit GatewayNodelet(const char* who) : who_(who) {}
+
+  // Modem, shared configuration and the gateway (parameters under ~`side`/); returns
+  // ~tick_rate_hz.
+  double setUp(ros::NodeHandle& nh, const ros::NodeHandle& pnh, const char* side) {
+    modem_ = makeModem(pnh);
+    shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
+    gateway_ = std::make_unique<Gateway>(nh, ros::NodeHandle(pnh, side), shared_, *modem_);
+    return loadCommon(pnh, poster_);
+  }
+  // Steps the gateway on a wall timer, at the current ROS time.
+  void startTimer(ros::NodeHandle& nh, double rate_hz) {
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate_hz), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lk(mu_);
+      step(ros::Time::now().toSec());
+    });
+  }
+  // Under mu_.
+  void step(double now) { stepGateway(who_, *gateway_, *modem_, connected_, poster_, position_, now); }
+
+  const char* who_;
+  std::mutex mu_;
+  std::unique_ptr<ReconnectingAtModem> modem_;
+  std::shared_ptr<GatewayShared> shared_;
+  std::unique_ptr<Gateway> gateway_;
+  std::optional<Vec3> position_;  // posted to the emulator (AT@HRPOS)
+  bool connected_ = false;
+  PositionPoster poster_;
+  ros::WallTimer timer_;
+};
+
+class VehicleGatewayNodelet : public GatewayNodelet<VehicleGateway> {
+ public:
+  VehicleGatewayNodelet() : GatewayNodelet("vehicle gateway") {}
+
+ private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      modem_ = makeModem(pnh);
-      shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
-      gateway_ = std::make_unique<VehicleGateway>(nh, ros::NodeHandle(pnh, "vehicle"), shared_, *modem_);
-      const double rate = loadCommon(pnh, poster_);
+      const double rate = setUp(nh, pnh, "vehicle");
       pnh.param("lockstep", lockstep_, false);
       pnh.param<std::string>("participant", participant_, "acoustic");
       if (lockstep_) {
@@ -123,10 +160,7 @@ class VehicleGatewayNodelet : public nodelet::Nodelet {
           std::lock_guard<std::mutex> lk(mu_);
           position_ = Vec3{m->north, m->east, m->depth};
         });
-        timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate), [this](const ros::WallTimerEvent&) {
-          std::lock_guard<std::mutex> lk(mu_);
-          step(ros::Time::now().toSec());
-        });
+        startTimer(nh, rate);
       }
       NODELET_INFO("vehicle gateway: modem %s over TCP (AT commands), %s", modem_->where().c_str(),
                    lockstep_ ? "lockstep on /sim/ground_truth" : "wall timer");
@@ -146,30 +180,22 @@ class VehicleGatewayNodelet : public nodelet::Nodelet {
     ack_pub_.publish(a);
   }
 
-  void step(double now) { stepGateway("vehicle gateway", *gateway_, *modem_, connected_, poster_, position_, now); }
-
-  std::mutex mu_;
-  std::unique_ptr<ReconnectingAtModem> modem_;
-  std::shared_ptr<GatewayShared> shared_;
-  std::unique_ptr<VehicleGateway> gateway_;
-  std::optional<Vec3> position_;
-  bool lockstep_ = false, connected_ = false;
-  PositionPoster poster_;
+  bool lockstep_ = false;
   std::string participant_;
   ros::Publisher ack_pub_;
   ros::Subscriber tick_sub_, pos_sub_;
-  ros::WallTimer timer_;
 };
 
-class TopsideGatewayNodelet : public nodelet::Nodelet {
+class TopsideGatewayNodelet : public GatewayNodelet<TopsideGateway> {
+ public:
+  TopsideGatewayNodelet() : GatewayNodelet("topside gateway") {}
+
+ private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      modem_ = makeModem(pnh);
-      shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
-      gateway_ = std::make_unique<TopsideGateway>(nh, ros::NodeHandle(pnh, "topside"), shared_, *modem_);
-      const double rate = loadCommon(pnh, poster_);
+      const double rate = setUp(nh, pnh, "topside");
       std::vector<double> ned;
       if (pnh.getParam("ship_ned", ned)) {
         if (ned.size() != 3 || !std::isfinite(ned[0]) || !std::isfinite(ned[1]) || !std::isfinite(ned[2]))
@@ -182,10 +208,7 @@ class TopsideGatewayNodelet : public nodelet::Nodelet {
         std::lock_guard<std::mutex> lk(mu_);
         setShip(Vec3{m->point.x, m->point.y, m->point.z});
       });
-      timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate), [this](const ros::WallTimerEvent&) {
-        std::lock_guard<std::mutex> lk(mu_);
-        step(ros::Time::now().toSec());
-      });
+      startTimer(nh, rate);
       NODELET_INFO("topside gateway: modem %s over TCP (AT commands)", modem_->where().c_str());
     } catch (const std::exception& e) {
       NODELET_FATAL("topside gateway: %s", e.what());
@@ -193,22 +216,13 @@ class TopsideGatewayNodelet : public nodelet::Nodelet {
     }
   }
 
+  // The ship is the topside's posted position.
   void setShip(const Vec3& s) {
-    ship_ = s;
+    position_ = s;
     gateway_->setShip(s);
   }
 
-  void step(double now) { stepGateway("topside gateway", *gateway_, *modem_, connected_, poster_, ship_, now); }
-
-  std::mutex mu_;
-  std::unique_ptr<ReconnectingAtModem> modem_;
-  std::shared_ptr<GatewayShared> shared_;
-  std::unique_ptr<TopsideGateway> gateway_;
-  std::optional<Vec3> ship_;
-  bool connected_ = false;
-  PositionPoster poster_;
   ros::Subscriber ship_sub_;
-  ros::WallTimer timer_;
 };
 
 }  // namespace hrov_comms
