@@ -14,7 +14,7 @@ record_topics: [/sim/external_wrench, /hrov/tether/state, /hrov/tether/shape, /h
 max_sim_time_s: 900
 max_wall_time_s: 600
 criteria:
-  # Measured (seed 1, default 6-element mesh, 2.63 m end elements): 0.43 m with the cable against
+  # Measured (seed 1, default 6-element mesh, 2 m end elements): 0.43 m with the cable against
   # 0.11 m without (tether_effect_free), peak force 3.6 N. With equal 16.7 m elements the vehicle end (slope
   # clamped to the heading, (5.22)) was swung round at the far turns: 0.86 m and 60-70 N peaks.
   - {name: path_cross_track_rms_m, kind: cross_track_rms, bound: 1.5, skip_s: 20}

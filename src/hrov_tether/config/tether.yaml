@@ -7,12 +7,12 @@ cable:
   area_m2: 1.2566e-5              # A, Table 5.1
   area_moment_m4: 6.0e-9          # I, Table 5.1
   elements: 6                     # gradient-deficient ANCF beams, section 5.1
-  element_grading: 12.0           # leg / end element length (ours): 2.6 m end elements resolve the
+  element_grading: 16.0           # leg / end element length (ours): 2 m end elements resolve the
                                   # clamps of (5.22) (TetherParams, README "Accuracy")
   sag_refinement: 2.0             # leg / central element length (ours): the slack cable's sag /
                                   # drag-bent turn at mid-span; 1 = plain geometric grading with
                                   # longest/shortest = element_grading (1, 1 = the thesis's equal
-                                  # elements). Defaults: 2.6, 31.6, 15.8, 15.8, 31.6, 2.6 m
+                                  # elements). Defaults: 2, 32, 16, 16, 32, 2 m
 environment:
   water_density_kg_m3: 1023.0     # rho_w, section 5.2.2
   gravity_m_s2: 9.81

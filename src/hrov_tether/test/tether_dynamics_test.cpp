@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 using namespace hrov_tether;
 
@@ -29,10 +30,15 @@ TetherCable swinging(TetherParams p, const VehicleState& veh) {
   TetherCable c(p);
   c.initialize(Eigen::Vector3d::Zero(), veh);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(c.numCoordinates());
-  const int ne = p.elements;
-  for (int j = 0; j <= ne; ++j) {
-    v(6 * j) = 0.2 * std::sin(M_PI * j / ne);
-    v(6 * j + 3) = 0.2 * M_PI / p.length_m * std::cos(M_PI * j / ne);
+  // Nodal values and slopes of the same smooth field at each node's arc length s_j (on a graded
+  // mesh s_j != j L / n_e; sampling the sine by node index gave slopes that disagree with the
+  // nodal values, i.e. wiggles in the cubic interpolation that excite the highest modes).
+  const std::vector<double> lengths = p.elementLengths();
+  double s_j = 0.0;
+  for (int j = 0; j <= p.elements; ++j) {
+    if (j > 0) s_j += lengths[j - 1];
+    v(6 * j) = 0.2 * std::sin(M_PI * s_j / p.length_m);
+    v(6 * j + 3) = 0.2 * M_PI / p.length_m * std::cos(M_PI * s_j / p.length_m);
   }
   c.setState(s.coordinates(), v);
   return c;
@@ -60,7 +66,7 @@ TEST(Dynamics, EnergyConservedWithoutDragAndDamping) {
   ASSERT_TRUE(c.isFinite());
   EXPECT_GT(e0.kinetic_J, 1e-3);
   EXPECT_LT(kmin, 0.5 * e0.kinetic_J);  // it really swings: kinetic <-> potential + elastic
-  EXPECT_LT(worst, 1e-4 * e0.kinetic_J);
+  EXPECT_LT(worst, 1e-5 * e0.kinetic_J);  // measured 4e-7 (2 m ends), 4e-9 (2.63 m ends)
 }
 
 TEST(Dynamics, DragDissipatesEnergy) {
@@ -206,11 +212,14 @@ TEST(Robustness, UnstableStepIsRefusedUpFront) {
   p.dt_s = 2.5e-4;  // a smaller step makes it valid
   TetherCable ok(p);
   EXPECT_LT(ok.stepGrowthRate(), 1.0);
-  // The defaults (thesis 6 elements, graded) are inside the limit connected at dt, and
-  // disconnected (free end element, much higher modes) at the sub-step it is integrated with.
+  // The defaults (thesis 6 elements, graded, 2 m ends) are inside the limit connected at dt,
+  // and disconnected (free end element, much higher modes) at the sub-step it is integrated with
+  // (dt / 2; at dt itself it would grow).
   TetherCable d{TetherParams()};
   EXPECT_LT(d.stepGrowthRate(), 1e-6);
   EXPECT_GT(d.highestFrequency(), 100.0);
+  EXPECT_EQ(d.disconnectedSubsteps(), 2);
+  EXPECT_GT(d.disconnectedStepGrowthRateAtDt(), 1.0);
   EXPECT_LT(d.disconnectedStepGrowthRate(), 1.0);
   // 12:1 (2.63 m end elements) is stable disconnected at dt; 14:1 (2.27 m) passes the connected
   // check but grows by e^48 per second disconnected at dt, so it takes two sub-steps.
@@ -229,9 +238,10 @@ TEST(Robustness, UnstableStepIsRefusedUpFront) {
 
 TEST(Robustness, DisconnectedCableStaysCalm) {
   // After a disconnect the free end swings down and comes to rest; integrated at dt, a 2.27 m
-  // free end element (grading 14) whirled at ~100 m/s. 60 s with the current, 14:1 (two
-  // sub-steps per dt once disconnected) and the default mesh.
-  for (const double grading : {14.0, TetherParams().element_grading}) {
+  // free end element (grading 14) whirled at ~100 m/s. 60 s with the current, 14:1 and the
+  // default mesh (16:1, 2 m ends; both two sub-steps per dt once disconnected) and 12:1 (2.63 m
+  // ends, stable at dt).
+  for (const double grading : {14.0, TetherParams().element_grading, 12.0}) {
   TetherParams p;
   p.element_grading = grading;
   TetherCable c(p);

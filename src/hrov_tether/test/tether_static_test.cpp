@@ -117,10 +117,10 @@ TEST(StaticTension, ConvergenceWithThesisBoundaryConditions) {
 }
 
 TEST(StaticTension, GradedElementsResolveTheClamps) {
-  // The default discretisation (6 elements, 2.63 m at the ends, 31.58 m legs, 15.79 m at
-  // mid-span; TetherParams::element_grading, sag_refinement) against the same cases: the clamp
-  // error of the equal elements is cut by more than half (measured 11.5 -> 2.5 % and
-  // 18.1 -> 2.6 %), and refining the graded mesh (12 elements, same rule) converges further.
+  // The default discretisation (6 elements, 2 m at the ends, 32 m legs, 16 m at mid-span;
+  // TetherParams::element_grading, sag_refinement) against the same cases: the clamp
+  // error of the equal elements is cut by more than half (measured 11.5 -> 2.3 % and
+  // 18.1 -> 2.1 %), and refining the graded mesh (12 elements, same rule) converges further.
   const double cases[2][2] = {{90.0, 10.0}, {99.0, 5.0}};
   for (const auto& c : cases) {
     const double ref = std::hypot(solve(c[0], c[1], 6).ref.H, solve(c[0], c[1], 6).ref.V_end);

@@ -40,21 +40,24 @@ struct TetherParams {
   // Rule (elementLengths()): the two end elements are the shortest (1 in relative length), the
   // elements next to them (the legs) the longest (element_grading times the end ones), and from
   // there the lengths fall geometrically towards the middle to 1/sag_refinement of the legs. For
-  // 6 elements with the defaults (12, 2): 2.63, 31.58, 15.79, 15.79, 31.58, 2.63 m.
-  // Why these numbers: the end elements are as short as the explicit RK2 at dt = 1 ms
-  // integrates well in both configurations (TetherCable::checkStepStability: connected, and
-  // disconnected with a free end element, whose modes are much higher: 2.27 m ends (grading 14)
-  // grow by e^48 per second there at dt and need two sub-steps, 2.63 m ends are stable at dt;
-  // with 2 m ends (grading 16) the undamped energy drift over 60 s rises from 2.4e-5 to 2.9e-2
-  // of the kinetic energy); a shorter end element is more accurate at the clamps (measured:
-  // 1, 1.5, 2, 3, 4 m ends monotonic with current, README "Accuracy"). The central elements
-  // half the legs: the slack cable's sag / drag-bent turn at mid-span is twice as finely resolved
-  // as its nearly straight legs (sag 1.5-3 measured: all within 5 % of the converged model and
-  // of MoorDyn, README "Accuracy"; the result does not hinge on the exact ratio).
+  // 6 elements with the defaults (16, 2): 2, 32, 16, 16, 32, 2 m.
+  // Why these numbers: a shorter end element is more accurate at the clamps (measured: 1, 1.5,
+  // 2, 3, 4 m ends monotonic with current; 2.63 m ends, grading 12, left the nearly taut
+  // 90,0,10 case with current at +5.0 % of MoorDyn, 2 m ends at +4.1 %, README "Accuracy"), and
+  // 2 m ends are well inside what the explicit RK2 at dt = 1 ms integrates
+  // (TetherCable::checkStepStability): connected, the highest mode is 188 rad/s (w dt = 0.19)
+  // and damped; disconnected, the free end element has much higher modes and is integrated
+  // with dt / 2 (disconnectedSubsteps(); from 2.44 m ends on, grading 13, it grows at dt: 2.27 m
+  // by e^48 per second). Undamped, the energy drift over 60 s is 4e-7 of the kinetic energy
+  // (Dynamics.EnergyConservedWithoutDragAndDamping; an earlier figure of 2.9e-2 came from a
+  // test initial velocity that was not smooth on graded meshes and excited the top modes).
+  // The central elements half the legs: the slack cable's sag / drag-bent turn at mid-span is
+  // twice as finely resolved as its nearly straight legs (sag 1.5-3 measured: all within 5 % of
+  // the converged model, README "Accuracy"; the result does not hinge on the exact ratio).
   // sag_refinement = 1 gives the previous rule, a symmetric geometric progression from both ends
   // to the middle with longest / shortest = element_grading (1 = uniform L / n_e); it is also
   // used for fewer than 5 elements (no interior to refine).
-  double element_grading = 12.0;
+  double element_grading = 16.0;
   double sag_refinement = 2.0;
   double water_density_kg_m3 = 1023.0;      // rho_w (section 5.2.2)
   double gravity_m_s2 = 9.81;               // g (NED: +z is down)
