@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -133,6 +134,44 @@ TEST(StaticTension, GradedElementsResolveTheClamps) {
     EXPECT_LT(e6, 0.06);
     EXPECT_LT(e12, e6);
   }
+}
+
+TEST(StaticTension, DefaultMeshCloseToTheConvergedModelOnThePeerCases) {
+  // The six geometries of the MoorDyn comparison (moordyn_compare.py: ship at the origin,
+  // vehicle north of it, yaw 0, with the 0.2 m/s current east and without): the default 6
+  // elements against the converged 24 graded 4:1 (README "Accuracy": MoorDyn is within
+  // -0.2..+3.7 % of the latter). Measured -2.55..+2.46 % (the previous default, 2.63 m ends:
+  // -2.3..+3.6 %); the thesis's 6 equal elements are up to +33 % off, which this must catch.
+  const double cases[3][2] = {{40.0, 20.0}, {70.0, 30.0}, {90.0, 10.0}};
+  auto tension = [](double north, double down, const Eigen::Vector3d& u, int n, double grading, double sag) {
+    TetherParams p;
+    p.inflow_m_s = u;
+    p.elements = n;
+    p.element_grading = grading;
+    p.sag_refinement = sag;
+    TetherCable cable(p);
+    VehicleState veh;
+    veh.position_ned << north, 0.0, down;
+    veh.yaw_rad = 0.0;
+    EXPECT_TRUE(cable.initialize(Eigen::Vector3d::Zero(), veh).converged);
+    return cable.vehicleForceNed().norm();
+  };
+  const TetherParams d;
+  double worst_default = 0.0, worst_equal = 0.0;
+  for (const double east : {0.2, 0.0}) {
+    const Eigen::Vector3d u(0.0, east, 0.0);
+    for (const auto& c : cases) {
+      const double ref = tension(c[0], c[1], u, 24, 4.0, 1.0);
+      const double e6 = tension(c[0], c[1], u, 6, d.element_grading, d.sag_refinement) / ref - 1.0;
+      const double eq = tension(c[0], c[1], u, 6, 1.0, 1.0) / ref - 1.0;
+      std::printf("[%g,0,%g U=%g] converged %.4f N: default %+.2f %%, 6 equal %+.2f %%\n", c[0], c[1], u.y(), ref,
+                  100 * e6, 100 * eq);
+      worst_default = std::max(worst_default, std::abs(e6));
+      worst_equal = std::max(worst_equal, std::abs(eq));
+    }
+  }
+  EXPECT_LT(worst_default, 0.03);
+  EXPECT_GT(worst_equal, 0.15);
 }
 
 TEST(StaticTension, DisconnectGivesExactlyZeroForce) {
