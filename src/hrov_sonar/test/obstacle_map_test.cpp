@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include <octomap/OcTree.h>
 
@@ -228,6 +230,55 @@ TEST(ObstacleMap, PassByShipMarksHullNotOpenWater) {
   EXPECT_THROW(map.saveBinary("/nonexistent_dir_hrov/x.bt"), std::runtime_error);
   EXPECT_THROW(map.querySector({0, 0, 0}, 0.0, SectorQuery{0.0, 1.0, 5.0, 1.0, 1.0}),
                std::invalid_argument);
+}
+
+TEST(ObstacleMap, OccupiedListMatchesTheTreeAfterEveryScan) {
+  // occupiedVoxelCentres() is kept up to date from the keys each scan updates; it must equal,
+  // in content and order, a walk over every leaf of the tree (what it was computed from before),
+  // also when hits are later cleared (an obstacle that moves away) and around the map origin
+  // (negative coordinates). tree() must also have up-to-date inner nodes: the root holds the
+  // largest log-odds of all leaves (inner occupancy = max of the children).
+  ObstacleMap map;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::size_t max_occupied = 0, erased = 0, prev = 0;
+  for (int k = 0; k < 60; ++k) {
+    SonarScan scan;
+    scan.max_range_m = 30.0;
+    // An obstacle that is there for the first 30 scans and gone after (its voxels get cleared),
+    // plus random hits, from a pose moving around the origin.
+    for (int b = 0; b < 128; ++b) {
+      SonarBeam beam;
+      beam.bearing_rad = (-60.0 + 120.0 * b / 127.0) * kDeg;
+      if (k < 30 && b > 40 && b < 90) beam.hit_ranges_m.push_back(12.0 + 0.05 * b);
+      if (u01(rng) < 0.1) beam.hit_ranges_m.push_back(30.0 * u01(rng));
+      scan.beams.push_back(beam);
+    }
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(-5.0 + 0.2 * k, 3.0 - 0.1 * k, 2.0);
+    pose.linear() = Eigen::AngleAxisd(0.02 * k - 0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    map.insertScan(scan, pose);
+    const std::vector<Eigen::Vector3d> got = map.occupiedVoxelCentres();
+    const octomap::OcTree& tree = map.tree();
+    std::vector<Eigen::Vector3d> walk;
+    float max_log_odds = -1e9f;
+    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+      ASSERT_EQ(it.getDepth(), tree.getTreeDepth()) << "pruned leaf";
+      max_log_odds = std::max(max_log_odds, it->getLogOdds());
+      if (tree.isNodeOccupied(*it))
+        walk.emplace_back(it.getCoordinate().x(), it.getCoordinate().y(), it.getCoordinate().z());
+    }
+    ASSERT_EQ(got.size(), walk.size()) << "scan " << k;
+    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], walk[i]) << "scan " << k << ", voxel " << i;
+    EXPECT_EQ(tree.getRoot()->getLogOdds(), max_log_odds) << "scan " << k;
+    max_occupied = std::max(max_occupied, got.size());
+    if (got.size() < prev) erased += prev - got.size();
+    prev = got.size();
+  }
+  EXPECT_GT(max_occupied, 50u);
+  EXPECT_GT(erased, 20u);  // the vanished obstacle's voxels were cleared again
+  map.clear();
+  EXPECT_TRUE(map.occupiedVoxelCentres().empty());
 }
 
 int main(int argc, char** argv) {

@@ -9,8 +9,10 @@
 #ifndef HROV_SONAR_OBSTACLE_MAP_H
 #define HROV_SONAR_OBSTACLE_MAP_H
 
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -97,7 +99,8 @@ class ObstacleMap {
                                   const SonarImageGeometry& geometry,
                                   const VehiclePose& vehicle, const SonarMount& mount);
 
-  /// Centres of the occupied leaves (expanded to map resolution).
+  /// Centres of the occupied leaves (expanded to map resolution), in the order of OctoMap's
+  /// leaf iterator. Kept up to date by insertScan (cost: the occupied voxels, not the tree).
   std::vector<Eigen::Vector3d> occupiedVoxelCentres() const;
   /// Occupancy probability of the voxel holding p; empty if never observed.
   std::optional<double> occupancy(const Eigen::Vector3d& p_ned) const;
@@ -111,11 +114,19 @@ class ObstacleMap {
   void saveBinary(const std::string& path) const;
   void clear();
   std::size_t numLeaves() const;
-  const octomap::OcTree& tree() const { return *tree_; }
+  /// The OctoMap itself, inner nodes up to date (their occupancy, the maximum of the
+  /// children's, is refreshed here on demand: nothing in this class reads it).
+  const octomap::OcTree& tree() const;
 
  private:
   ObstacleMapConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
+  // Occupied leaves as 48-bit Morton codes of their keys (per level from the root: z, y, x bit),
+  // so that ascending order is the depth-first order of octomap's leaf iterator (child 0 first).
+  // The tree is never pruned (lazy updates, no prune()), so every leaf is at full depth and
+  // only the keys a scan updates can change state.
+  std::set<std::uint64_t> occupied_;
+  mutable bool inner_stale_ = false;
 };
 
 }  // namespace hrov_sonar

@@ -12,6 +12,29 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Morton code of a key: one 3-bit digit (z, y, x) per tree level, the root's first. Ascending
+// codes are the order in which octomap's leaf iterator visits full-depth leaves (it pushes the
+// children 7..0 on a stack, so child 0 = lower x, y, z comes first; child index bit 0 = x,
+// bit 1 = y, bit 2 = z, octomap::computeChildIdx).
+std::uint64_t mortonCode(const octomap::OcTreeKey& k) {
+  std::uint64_t code = 0;
+  for (int b = 15; b >= 0; --b)
+    code = (code << 3) | (static_cast<std::uint64_t>((k.k[2] >> b) & 1u) << 2) |
+           (static_cast<std::uint64_t>((k.k[1] >> b) & 1u) << 1) | ((k.k[0] >> b) & 1u);
+  return code;
+}
+
+octomap::OcTreeKey keyOfMorton(std::uint64_t code) {
+  octomap::OcTreeKey k(0, 0, 0);
+  for (int b = 0; b < 16; ++b) {
+    const unsigned digit = static_cast<unsigned>((code >> (3 * b)) & 7u);
+    k.k[0] = static_cast<octomap::key_type>(k.k[0] | ((digit & 1u) << b));
+    k.k[1] = static_cast<octomap::key_type>(k.k[1] | (((digit >> 1) & 1u) << b));
+    k.k[2] = static_cast<octomap::key_type>(k.k[2] | (((digit >> 2) & 1u) << b));
+  }
+  return k;
+}
+
 octomap::point3d toOcto(const Eigen::Vector3d& p) {
   return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
                           static_cast<float>(p.z()));
@@ -143,9 +166,17 @@ ScanInsertStats ObstacleMap::insertScan(const SonarScan& scan,
       free_cells.insert(ray.begin(), ray.end());
   }
   for (const auto& k : occupied_cells) free_cells.erase(k);  // occupied wins
-  for (const auto& k : free_cells) tree_->updateNode(k, false, true);
-  for (const auto& k : occupied_cells) tree_->updateNode(k, true, true);
-  tree_->updateInnerOccupancy();
+  // Lazy updates (no pruning, inner nodes refreshed only when tree() is asked for). A miss can
+  // only turn an occupied leaf free, a hit only a free or new leaf occupied.
+  for (const auto& k : free_cells) {
+    const octomap::OcTreeNode* n = tree_->updateNode(k, false, true);
+    if (!occupied_.empty() && !tree_->isNodeOccupied(n)) occupied_.erase(mortonCode(k));
+  }
+  for (const auto& k : occupied_cells) {
+    const octomap::OcTreeNode* n = tree_->updateNode(k, true, true);
+    if (tree_->isNodeOccupied(n)) occupied_.insert(mortonCode(k));
+  }
+  inner_stale_ = true;
   stats.hit_voxels = occupied_cells.size();
   stats.miss_voxels = free_cells.size();
   return stats;
@@ -160,13 +191,22 @@ ScanInsertStats ObstacleMap::insertDetection(const DetectionResult& result,
 
 std::vector<Eigen::Vector3d> ObstacleMap::occupiedVoxelCentres() const {
   std::vector<Eigen::Vector3d> out;
-  const double res = tree_->getResolution();
-  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
-    if (!tree_->isNodeOccupied(*it)) continue;
-    forEachCell(it.getCoordinate(), it.getSize(), res,
-                [&](const Eigen::Vector3d& c) { out.push_back(c); });
+  out.reserve(occupied_.size());
+  const unsigned depth = tree_->getTreeDepth();
+  for (const std::uint64_t code : occupied_) {
+    // The same float centre as the leaf iterator's getCoordinate() (keyToCoord at full depth).
+    const octomap::point3d c = tree_->keyToCoord(keyOfMorton(code), depth);
+    out.emplace_back(c.x(), c.y(), c.z());
   }
   return out;
+}
+
+const octomap::OcTree& ObstacleMap::tree() const {
+  if (inner_stale_) {
+    tree_->updateInnerOccupancy();
+    inner_stale_ = false;
+  }
+  return *tree_;
 }
 
 std::optional<double> ObstacleMap::occupancy(const Eigen::Vector3d& p) const {
@@ -227,12 +267,16 @@ SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading
 void ObstacleMap::saveBinary(const std::string& path) const {
   if (path.empty()) throw std::runtime_error("ObstacleMap::saveBinary: empty file name");
   // writeBinary is non-const in OctoMap (it prunes a copy of the tree first).
-  octomap::OcTree copy(*tree_);
+  octomap::OcTree copy(tree());
   if (!copy.writeBinary(path))
     throw std::runtime_error("ObstacleMap::saveBinary: cannot write '" + path + "'");
 }
 
-void ObstacleMap::clear() { tree_->clear(); }
+void ObstacleMap::clear() {
+  tree_->clear();
+  occupied_.clear();
+  inner_stale_ = false;
+}
 
 std::size_t ObstacleMap::numLeaves() const { return tree_->getNumLeafNodes(); }
 
