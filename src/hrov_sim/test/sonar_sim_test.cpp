@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 #include "hrov_common/angles.h"
@@ -174,6 +175,53 @@ TEST(SonarSim, DisplayFanBlackOutside) {
   EXPECT_EQ(mask.at<uchar>(503 - int(r * std::cos(0.5)), 300 + int(r * std::sin(0.5))), 255);
   EXPECT_EQ(mask.at<uchar>(503 - int(r * std::cos(0.56)), 300 + int(r * std::sin(0.56))), 0);
   EXPECT_THROW(sim.displayImage(cv::Mat(10, 10, CV_8UC1)), std::invalid_argument);
+}
+
+TEST(SonarSim, DisplayFanEqualsTheDirectRemap) {
+  // displayImage uses precomputed fixed-point maps (and in-range sources outside the fan); it
+  // must give exactly the image of the direct definition: cv::remap with the float polar maps
+  // of the fan (outside at (-1, -1), i.e. the constant border), the palette, black outside.
+  const SonarSimulator sim;
+  const SonarConfig& cfg = sim.config();
+  const int W = cfg.display_width, H = cfg.display_height;
+  const double half = 0.5 * cfg.fov_azimuth_deg * M_PI / 180.0;
+  const double radius = std::min(H - 1.0, 0.5 * W / std::sin(std::min(half, M_PI / 2)));
+  cv::Mat mx(H, W, CV_32FC1, cv::Scalar(-1)), my(H, W, CV_32FC1, cv::Scalar(-1));
+  cv::Mat mask = cv::Mat::zeros(H, W, CV_8UC1);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const double dx = x + 0.5 - 0.5 * W, dy = H - 0.5 - (y + 0.5);
+      const double rho = std::hypot(dx, dy), th = std::atan2(dx, dy);
+      if (rho <= radius && std::abs(th) <= half && dy >= 0) {
+        mx.at<float>(y, x) = std::min(static_cast<float>((th / (2 * half) + 0.5) * cfg.beams), cfg.beams - 1.0f);
+        my.at<float>(y, x) = static_cast<float>(std::min(rho / radius * cfg.rows, cfg.rows - 1.0));
+        mask.at<uchar>(y, x) = 255;
+      }
+    }
+  ASSERT_EQ(cv::countNonZero(mask != sim.displayMask()), 0);
+  // The palette, read back from uniform images (a uniform source interpolates to itself).
+  std::vector<cv::Vec3b> palette(256);
+  for (int level = 0; level < 256; ++level)
+    palette[level] = sim.displayImage(cv::Mat(cfg.rows, cfg.beams, CV_8UC1, cv::Scalar(level))).at<cv::Vec3b>(2, W / 2);
+  EXPECT_NE(palette[255], cv::Vec3b(0, 0, 0));
+  cv::RNG rng(3);
+  for (int k = 0; k < 4; ++k) {
+    cv::Mat raw(cfg.rows, cfg.beams, CV_8UC1);
+    rng.fill(raw, cv::RNG::UNIFORM, 0, 256);
+    if (k == 1) raw.setTo(0);
+    if (k == 2) raw(cv::Rect(0, 0, cfg.beams / 2, cfg.rows)).setTo(255);  // a sharp edge
+    if (k == 3) raw.row(cfg.rows - 1).setTo(255);                          // the fan's rim
+    cv::Mat fan;
+    cv::remap(raw, fan, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    const cv::Mat got = sim.displayImage(raw);
+    int diff = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const cv::Vec3b expected = mask.at<uchar>(y, x) ? palette[fan.at<uchar>(y, x)] : cv::Vec3b(0, 0, 0);
+        diff += got.at<cv::Vec3b>(y, x) != expected;
+      }
+    EXPECT_EQ(diff, 0) << "image " << k;
+  }
 }
 
 TEST(SonarSim, DeterministicForASeed) {

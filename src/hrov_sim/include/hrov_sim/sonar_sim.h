@@ -90,7 +90,11 @@ class SonarSimulator {
 
  private:
   SonarConfig cfg_;
-  cv::Mat map_x_, map_y_, mask_;
+  // Fan lookup for cv::remap, in OpenCV's fixed-point form (CV_16SC2 integer source pixel +
+  // CV_16UC1 bilinear table index, as cv::convertMaps makes it: what remap itself would derive
+  // from float maps on every call). Pixels outside the fan point at (0, 0) and are blanked by
+  // mask_ (pointing outside the source would send each through remap's per-pixel border path).
+  cv::Mat map_xy_, map_frac_, mask_;
   std::vector<float> kernel_;
 };
 

@@ -90,23 +90,23 @@ SonarSimulator::SonarSimulator(const SonarConfig& cfg) : cfg_(cfg) {
   const double half = 0.5 * cfg_.fov_azimuth_deg * hrov::kDegToRad;
   const double radius = std::min(H - 1.0, 0.5 * W / std::sin(std::min(half, hrov::kPi / 2)));
   const double ax = 0.5 * W, ay = H - 0.5;
-  map_x_.create(H, W, CV_32FC1);
-  map_y_.create(H, W, CV_32FC1);
+  cv::Mat map_x(H, W, CV_32FC1), map_y(H, W, CV_32FC1);
   mask_ = cv::Mat::zeros(H, W, CV_8UC1);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const double dx = x + 0.5 - ax, dy = ay - (y + 0.5);
       const double rho = std::hypot(dx, dy), th = std::atan2(dx, dy);
-      float mx = -1, my = -1;
+      float mx = 0, my = 0;  // outside the fan: any in-range source, blanked by mask_
       if (rho <= radius && std::abs(th) <= half && dy >= 0) {
         mx = static_cast<float>((th / (2 * half) + 0.5) * cfg_.beams);  // column (eq. 6.6 layout)
         mx = std::min(mx, cfg_.beams - 1.0f);
         my = static_cast<float>(std::min(rho / radius * cfg_.rows, cfg_.rows - 1.0));  // row (eq. 6.5)
         mask_.at<uchar>(y, x) = 255;
       }
-      map_x_.at<float>(y, x) = mx;
-      map_y_.at<float>(y, x) = my;
+      map_x.at<float>(y, x) = mx;
+      map_y.at<float>(y, x) = my;
     }
+  cv::convertMaps(map_x, map_y, map_xy_, map_frac_, CV_16SC2, false);
 }
 
 double SonarSimulator::beamAzimuth(int beam) const {
@@ -364,12 +364,17 @@ cv::Mat SonarSimulator::displayImage(const cv::Mat& raw) const {
     throw std::invalid_argument("SonarSimulator::displayImage: expected a CV_8UC1 image of " +
                                 std::to_string(cfg_.rows) + " x " + std::to_string(cfg_.beams));
   static const cv::Mat lut = fanPalette();
-  cv::Mat fan, grey3, colour;
-  cv::remap(raw, fan, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::cvtColor(fan, grey3, cv::COLOR_GRAY2BGR);
-  cv::LUT(grey3, lut, colour);
-  cv::Mat out = cv::Mat::zeros(colour.size(), CV_8UC3);
-  colour.copyTo(out, mask_);
+  cv::Mat fan;
+  cv::remap(raw, fan, map_xy_, map_frac_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+  // Palette inside the fan, black outside, in one pass (was cvtColor + LUT + masked copy).
+  const cv::Vec3b* palette = lut.ptr<cv::Vec3b>(0);
+  cv::Mat out(fan.size(), CV_8UC3);
+  for (int y = 0; y < fan.rows; ++y) {
+    const uchar* g = fan.ptr<uchar>(y);
+    const uchar* m = mask_.ptr<uchar>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < fan.cols; ++x) o[x] = m[x] ? palette[g[x]] : cv::Vec3b(0, 0, 0);
+  }
   return out;
 }
 
