@@ -180,24 +180,15 @@ TEST(SonarSim, DisplayFanBlackOutside) {
 TEST(SonarSim, DisplayFanEqualsTheDirectRemap) {
   // displayImage uses precomputed fixed-point maps (and in-range sources outside the fan); it
   // must give exactly the image of the direct definition: cv::remap with the float polar maps
-  // of the fan (outside at (-1, -1), i.e. the constant border), the palette, black outside.
+  // of the fan (displayMaps: outside at (-1, -1), i.e. the constant border), the palette,
+  // black outside. (The fan geometry itself: DisplayFanBlackOutside.)
   const SonarSimulator sim;
   const SonarConfig& cfg = sim.config();
-  const int W = cfg.display_width, H = cfg.display_height;
-  const double half = 0.5 * cfg.fov_azimuth_deg * M_PI / 180.0;
-  const double radius = std::min(H - 1.0, 0.5 * W / std::sin(std::min(half, M_PI / 2)));
-  cv::Mat mx(H, W, CV_32FC1, cv::Scalar(-1)), my(H, W, CV_32FC1, cv::Scalar(-1));
-  cv::Mat mask = cv::Mat::zeros(H, W, CV_8UC1);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const double dx = x + 0.5 - 0.5 * W, dy = H - 0.5 - (y + 0.5);
-      const double rho = std::hypot(dx, dy), th = std::atan2(dx, dy);
-      if (rho <= radius && std::abs(th) <= half && dy >= 0) {
-        mx.at<float>(y, x) = std::min(static_cast<float>((th / (2 * half) + 0.5) * cfg.beams), cfg.beams - 1.0f);
-        my.at<float>(y, x) = static_cast<float>(std::min(rho / radius * cfg.rows, cfg.rows - 1.0));
-        mask.at<uchar>(y, x) = 255;
-      }
-    }
+  const int W = cfg.display_width;
+  cv::Mat mx, my;
+  sim.displayMaps(&mx, &my);
+  const cv::Mat mask = mx >= 0.0f;
+  EXPECT_EQ(cv::countNonZero(mask), cv::countNonZero(my >= 0.0f));
   ASSERT_EQ(cv::countNonZero(mask != sim.displayMask()), 0);
   // The palette, read back from uniform images (a uniform source interpolates to itself).
   std::vector<cv::Vec3b> palette(256);
@@ -215,8 +206,8 @@ TEST(SonarSim, DisplayFanEqualsTheDirectRemap) {
     cv::remap(raw, fan, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     const cv::Mat got = sim.displayImage(raw);
     int diff = 0;
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) {
+    for (int y = 0; y < got.rows; ++y)
+      for (int x = 0; x < got.cols; ++x) {
         const cv::Vec3b expected = mask.at<uchar>(y, x) ? palette[fan.at<uchar>(y, x)] : cv::Vec3b(0, 0, 0);
         diff += got.at<cv::Vec3b>(y, x) != expected;
       }

@@ -81,6 +81,10 @@ class SonarSimulator {
   // 600 x 504 BGR fan (apex bottom centre, black outside the fan), Fig. 6.2.
   cv::Mat displayImage(const cv::Mat& raw) const;
   cv::Mat displayMask() const;  // CV_8UC1, 255 inside the fan
+  /// The fan's polar lookup as float maps (source column and row of each display pixel,
+  /// (-1, -1) outside the fan): the definition that displayImage() implements (with remap on
+  /// precomputed fixed-point maps, the palette inside, black outside).
+  void displayMaps(cv::Mat* map_x, cv::Mat* map_y) const;
 
   double beamAzimuth(int beam) const;   // rad, (beam - beams/2) * fov / beams
   double rowRange(double row) const;    // m, eq. (6.5): d R / h

@@ -85,28 +85,36 @@ SonarSimulator::SonarSimulator(const SonarConfig& cfg) : cfg_(cfg) {
     }
     for (float& k : kernel_) k = static_cast<float>(k / sum);
   }
+  cv::Mat map_x, map_y;
+  displayMaps(&map_x, &map_y);
+  mask_ = map_x >= 0.0f;
+  // Outside the fan: any in-range source (blanked by mask_) rather than remap's border path.
+  map_x.setTo(0.0f, ~mask_);
+  map_y.setTo(0.0f, ~mask_);
+  cv::convertMaps(map_x, map_y, map_xy_, map_frac_, CV_16SC2, false);
+}
+
+void SonarSimulator::displayMaps(cv::Mat* map_x, cv::Mat* map_y) const {
   // Fan geometry: apex at the bottom centre, radius = the largest that fits (Fig. 6.2).
   const int W = cfg_.display_width, H = cfg_.display_height;
   const double half = 0.5 * cfg_.fov_azimuth_deg * hrov::kDegToRad;
   const double radius = std::min(H - 1.0, 0.5 * W / std::sin(std::min(half, hrov::kPi / 2)));
   const double ax = 0.5 * W, ay = H - 0.5;
-  cv::Mat map_x(H, W, CV_32FC1), map_y(H, W, CV_32FC1);
-  mask_ = cv::Mat::zeros(H, W, CV_8UC1);
+  map_x->create(H, W, CV_32FC1);
+  map_y->create(H, W, CV_32FC1);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const double dx = x + 0.5 - ax, dy = ay - (y + 0.5);
       const double rho = std::hypot(dx, dy), th = std::atan2(dx, dy);
-      float mx = 0, my = 0;  // outside the fan: any in-range source, blanked by mask_
+      float mx = -1, my = -1;
       if (rho <= radius && std::abs(th) <= half && dy >= 0) {
         mx = static_cast<float>((th / (2 * half) + 0.5) * cfg_.beams);  // column (eq. 6.6 layout)
         mx = std::min(mx, cfg_.beams - 1.0f);
         my = static_cast<float>(std::min(rho / radius * cfg_.rows, cfg_.rows - 1.0));  // row (eq. 6.5)
-        mask_.at<uchar>(y, x) = 255;
       }
-      map_x.at<float>(y, x) = mx;
-      map_y.at<float>(y, x) = my;
+      map_x->at<float>(y, x) = mx;
+      map_y->at<float>(y, x) = my;
     }
-  cv::convertMaps(map_x, map_y, map_xy_, map_frac_, CV_16SC2, false);
 }
 
 double SonarSimulator::beamAzimuth(int beam) const {

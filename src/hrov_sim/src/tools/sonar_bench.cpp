@@ -1,16 +1,22 @@
-// Median frame time of the sonar (and camera) simulators on the under_ice world, one core.
+// Median frame time of the sonar (and camera) simulators on the under_ice world, one core, and
+// of the sonar display fan against its previous implementation (float-map remap with the
+// outside at (-1, -1), cvtColor + LUT + masked copy), interleaved in the same run.
 //   sonar_bench [WORLD_FILE] [--frames N]
 // Default world: the package's worlds/under_ice.yaml (path given at build time).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "hrov_common/angles.h"
 #include "hrov_sim/camera_sim.h"
 #include "hrov_sim/sonar_sim.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #ifndef HROV_SIM_WORLDS_DIR
 #define HROV_SIM_WORLDS_DIR "worlds"
@@ -32,7 +38,21 @@ int main(int argc, char** argv) {
       std::sort(v.begin(), v.end());
       return v[v.size() / 2];
     };
-    std::vector<double> ts, tc;
+    cv::Mat map_x, map_y;
+    sonar.displayMaps(&map_x, &map_y);
+    const cv::Mat mask = sonar.displayMask();
+    cv::Mat palette(1, 256, CV_8UC3);  // any 3-channel table: the baseline's cost, not its colours
+    for (int i = 0; i < 256; ++i) palette.at<cv::Vec3b>(0, i) = cv::Vec3b(i, i / 2, 255 - i);
+    auto previous_display = [&](const cv::Mat& raw) {
+      cv::Mat fan, grey3, colour;
+      cv::remap(raw, fan, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::cvtColor(fan, grey3, cv::COLOR_GRAY2BGR);
+      cv::LUT(grey3, palette, colour);
+      cv::Mat out = cv::Mat::zeros(colour.size(), CV_8UC3);
+      colour.copyTo(out, mask);
+      return out;
+    };
+    std::vector<double> ts, tc, td, tb;
     for (int i = 0; i < frames; ++i) {
       hrov_sim::VehiclePose p;
       // A pass along the arc of the iceberg, looking at it.
@@ -41,6 +61,15 @@ int main(int argc, char** argv) {
       auto t0 = std::chrono::steady_clock::now();
       const hrov_sim::SonarFrame f = sonar.render(w, p, 0.5 * i, i);
       ts.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      for (int k = 0; k < 3; ++k) {
+        t0 = std::chrono::steady_clock::now();
+        const cv::Mat base = previous_display(f.raw);
+        tb.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        t0 = std::chrono::steady_clock::now();
+        const cv::Mat disp = sonar.displayImage(f.raw);
+        td.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        if (disp.size() != base.size()) throw std::runtime_error("display sizes differ");
+      }
       if (i < 5) {
         t0 = std::chrono::steady_clock::now();
         const cv::Mat img = cam.render(w, p, 0.5 * i, i);
@@ -52,6 +81,9 @@ int main(int argc, char** argv) {
                 w.name.c_str(), c.beams, c.rows, c.rays_per_beam, c.max_range_m, median(ts), frames);
     std::printf("sonar_bench: camera %dx%d: median %.1f ms/frame (%zu frames)\n", cam.config().width,
                 cam.config().height, median(tc), tc.size());
+    std::printf("sonar_bench: display fan %dx%d: median %.3f ms, previous implementation %.3f ms (%.2fx, %zu each, "
+                "interleaved)\n", c.display_width, c.display_height, median(td), median(tb), median(tb) / median(td),
+                td.size());
   } catch (const std::exception& e) {
     std::cerr << "sonar_bench: " << e.what() << "\n";
     return 1;
