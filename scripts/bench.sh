@@ -24,6 +24,9 @@ run $bin/hrov_tether/tether_bench --repetitions 5
 section "Sonar simulator (under_ice, 512 beams, 60 m)"
 run $bin/hrov_sim/sonar_bench
 
+section "OctoMap per ping (insert + occupied voxels) vs the previous full-tree update and walk"
+run $bin/hrov_sonar/map_bench
+
 section "Obstacle detection vs the scikit-image reference"
 [ -f src/hrov_sonar/scripts/bench_detection.py ] && /usr/bin/python3 src/hrov_sonar/scripts/bench_detection.py --repeat 15
 

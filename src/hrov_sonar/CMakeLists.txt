@@ -43,6 +43,9 @@ target_link_libraries(${PROJECT_NAME}_synthetic ${OpenCV_LIBS})
 # Tools (rosrun hrov_sonar detect_obstacles ...).
 add_executable(detect_obstacles src/tools/detect_obstacles.cpp)
 target_link_libraries(detect_obstacles ${PROJECT_NAME}_core ${OpenCV_LIBS})
+add_executable(map_bench src/tools/map_bench.cpp)
+target_link_libraries(map_bench ${PROJECT_NAME}_core ${OCTOMAP_LIBRARIES})
+target_compile_definitions(map_bench PRIVATE HROV_SONAR_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 add_executable(make_synthetic_frame src/tools/make_synthetic_frame.cpp)
 target_include_directories(make_synthetic_frame PRIVATE test)
 target_link_libraries(make_synthetic_frame ${PROJECT_NAME}_synthetic ${OpenCV_LIBS})
@@ -57,7 +60,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS detect_obstacles make_synthetic_frame
+install(TARGETS detect_obstacles make_synthetic_frame map_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
