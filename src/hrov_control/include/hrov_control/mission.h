@@ -14,7 +14,12 @@
 //                                        legs of leg_m joined by half circles; the first leg
 //                                        starts at (n0, e0) along heading; turns to the side given
 //
-// A malformed file is rejected whole with every error and its line number; nothing is run.
+// A malformed file is rejected whole with its errors and their line numbers (the first 20;
+// the rest are counted); nothing is run. Every number has a physical bound
+// (hrov_common/limits.h): positions within the operating area, depth and speed within
+// MissionLimits (themselves within the vehicle's depth rating and top speed), radius, the
+// derived geometry of arcs and lawnmowers, and the total path length. An error names the
+// command, the field, its value and the bound. Files above 1 MiB are refused unread.
 #pragma once
 #include <Eigen/Dense>
 #include <limits>
@@ -48,14 +53,23 @@ struct Mission {
 };
 
 struct MissionError : std::runtime_error {
-  explicit MissionError(const std::vector<std::string>& errs);
+  // errs: the reported errors; total: how many there were (>= errs.size()).
+  explicit MissionError(const std::vector<std::string>& errs, size_t total = 0);
   std::vector<std::string> errors;
+  size_t total_errors = 0;
 };
 
 struct MissionLimits {
-  double max_speed = 1.0;   // m/s
-  double max_depth = 100.0; // m
+  double max_speed = 1.0;   // m/s, in (0, hrov::limits::kVehicleMaxSpeedMS]
+  double max_depth = 100.0; // m, in (0, hrov::limits::kDepthRatingM]
 };
+
+// Empty when the limits are within the vehicle's (hrov_common/limits.h), else the error.
+std::string checkLimits(const MissionLimits& limits);
+// A single go-to task (the live /hrov/control/waypoint): empty when valid, else the first
+// bad field with its value and bound. depth NaN keeps the current depth.
+std::string checkWaypoint(double north, double east, double depth, double speed, double radius,
+                          const MissionLimits& limits);
 
 Mission parseMission(const std::string& text, const std::string& name = "mission",
                      const MissionLimits& limits = MissionLimits());  // throws MissionError

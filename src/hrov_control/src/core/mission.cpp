@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "hrov_common/angles.h"
+#include "hrov_common/limits.h"
 
 namespace hrov_control {
 namespace {
@@ -77,18 +78,52 @@ double Section::project(const Eigen::Vector2d& p) const {
   return d * r;
 }
 
-MissionError::MissionError(const std::vector<std::string>& errs)
+MissionError::MissionError(const std::vector<std::string>& errs, size_t total)
     : std::runtime_error([&] {
-        std::string m = "mission rejected (" + std::to_string(errs.size()) + " error" + (errs.size() == 1 ? "" : "s") + "):";
+        const size_t n = std::max(total, errs.size());
+        std::string m = "mission rejected (" + std::to_string(n) + " error" + (n == 1 ? "" : "s") + "):";
         for (const auto& e : errs) m += "\n  " + e;
+        if (n > errs.size()) m += "\n  ... and " + std::to_string(n - errs.size()) + " more";
         return m;
       }()),
-      errors(errs) {}
+      errors(errs),
+      total_errors(std::max(total, errs.size())) {}
+
+std::string checkLimits(const MissionLimits& lim) {
+  namespace L = hrov::limits;
+  std::string e = L::rangeError("mission/max_speed_m_s", lim.max_speed, 0.0, L::kVehicleMaxSpeedMS, "m/s (vehicle top speed)", true);
+  if (e.empty()) e = L::rangeError("mission/max_depth_m", lim.max_depth, 0.0, L::kDepthRatingM, "m (depth rating)", true);
+  return e;
+}
+
+std::string checkWaypoint(double north, double east, double depth, double speed, double radius, const MissionLimits& lim) {
+  namespace L = hrov::limits;
+  std::string e = L::rangeError("north", north, -L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)");
+  if (e.empty()) e = L::rangeError("east", east, -L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)");
+  if (e.empty() && !std::isnan(depth)) e = L::rangeError("depth", depth, 0.0, lim.max_depth, "m (NaN keeps the depth)");
+  if (e.empty()) e = L::rangeError("speed", speed, 0.0, lim.max_speed, "m/s", true);
+  if (e.empty()) e = L::rangeError("radius", radius, L::kMinArrivalRadiusM, L::kMaxArrivalRadiusM, "m");
+  return e;
+}
 
 Mission parseMission(const std::string& text, const std::string& name, const MissionLimits& lim) {
   Mission m;
   m.name = name;
-  std::vector<std::string> errs;
+  namespace L = hrov::limits;
+  // Collects the first kMaxReportedErrors errors and counts the rest.
+  struct Errors {
+    std::vector<std::string> list;
+    size_t total = 0;
+    void push_back(const std::string& e) {
+      if (list.size() < static_cast<size_t>(L::kMaxReportedErrors)) list.push_back(e);
+      ++total;
+    }
+    bool empty() const { return total == 0; }
+  } errs;
+  if (const std::string e = checkLimits(lim); !e.empty()) throw MissionError({"limits: " + e});
+  if (text.size() > static_cast<size_t>(L::kMaxInputFileBytes))
+    throw MissionError({"'" + name + "' is larger than " + std::to_string(static_cast<size_t>(L::kMaxInputFileBytes)) +
+                        " bytes (hrov_common/limits.h kMaxInputFileBytes)"});
   std::istringstream in(text);
   std::string raw;
   int ln = 0;
@@ -104,26 +139,41 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
     for (std::string t; ls >> t;) tok.push_back(t);
     if (tok.empty()) continue;
     const std::string kw = upper(tok[0]);
-    // Numeric arguments; the trailing word arguments are handled per keyword.
-    auto nums = [&](size_t count, std::vector<double>& out) -> bool {
+    // Numeric arguments, each named and bounded; the trailing word arguments are handled
+    // per keyword. Stops at the first bad one (the error names it, its value and bound).
+    struct Arg {
+      const char* name;
+      double lo, hi;
+      const char* unit;
+      bool lo_open;
+    };
+    auto nums = [&](const std::vector<Arg>& args, std::vector<double>& out) -> bool {
       out.clear();
-      for (size_t i = 1; i <= count; ++i) {
+      for (size_t i = 1; i <= args.size(); ++i) {
+        const Arg& a = args[i - 1];
+        double v;
         try {
           size_t pos = 0;
-          const double v = std::stod(tok[i], &pos);
+          v = std::stod(tok[i], &pos);
           if (pos != tok[i].size()) throw std::invalid_argument("trailing");
-          if (!std::isfinite(v)) {
-            errs.push_back(lns + kw + " argument " + std::to_string(i) + " is not finite");
-            return false;
-          }
-          out.push_back(v);
+        } catch (const std::out_of_range&) {
+          errs.push_back(lns + kw + " " + a.name + " '" + tok[i] + "' is out of the range of a number");
+          return false;
         } catch (const std::exception&) {
-          errs.push_back(lns + kw + " argument " + std::to_string(i) + " '" + tok[i] + "' is not a number");
+          errs.push_back(lns + kw + " argument " + std::to_string(i) + " (" + a.name + ") '" + tok[i] + "' is not a number");
           return false;
         }
+        const std::string e = L::rangeError(a.name, v, a.lo, a.hi, a.unit, a.lo_open);
+        if (!e.empty()) {
+          errs.push_back(lns + kw + " " + e);
+          return false;
+        }
+        out.push_back(v);
       }
       return true;
     };
+    const double A = L::kAreaHalfWidthM;
+    auto pos = [A](const char* name) { return Arg{name, -A, A, "m (operating area)", false}; };
     auto arity = [&](size_t n) {
       if (tok.size() != n + 1) {
         errs.push_back(lns + kw + " takes " + std::to_string(n) + " arguments, got " + std::to_string(tok.size() - 1));
@@ -132,6 +182,7 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
       return true;
     };
     std::vector<double> v;
+    bool area_reported = false;
     auto addPath = [&](Section s) {
       s.speed = speed;
       s.depth = depth;
@@ -144,31 +195,28 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
         errs.push_back(os.str());
       }
       if (s.length() < 0.1) errs.push_back(lns + kw + " has (near) zero length");
+      // Derived geometry (an ARC's far side, a LAWNMOWER's legs) stays in the operating area.
+      const Eigen::Vector2d far = s.kind == Section::Kind::kArc
+                                      ? Eigen::Vector2d(s.center.cwiseAbs() + Eigen::Vector2d::Constant((s.start - s.center).norm()))
+                                      : Eigen::Vector2d(s.end.cwiseAbs());
+      if (!(far.maxCoeff() <= A) && !area_reported) {
+        area_reported = true;  // once per command (a LAWNMOWER has many sections)
+        std::ostringstream os;
+        os << lns << kw << " reaches " << far.maxCoeff() << " m from the origin, outside the operating area of +-" << A << " m";
+        errs.push_back(os.str());
+      }
       m.sections.push_back(s);
       prev_end = s.end;
       have_prev_path = true;
     };
     if (kw == "SPEED") {
-      if (arity(1) && nums(1, v)) {
-        if (v[0] <= 0 || v[0] > lim.max_speed)
-          errs.push_back(lns + "SPEED must be in (0, " + std::to_string(lim.max_speed) + "] m/s");
-        else
-          speed = v[0];
-      }
+      if (arity(1) && nums({{"speed_m_s", 0.0, lim.max_speed, "m/s", true}}, v)) speed = v[0];
     } else if (kw == "DEPTH") {
-      if (arity(1) && nums(1, v)) {
-        if (v[0] < 0 || v[0] > lim.max_depth)
-          errs.push_back(lns + "DEPTH must be in [0, " + std::to_string(lim.max_depth) + "] m");
-        else
-          depth = v[0];
-      }
+      if (arity(1) && nums({{"depth_m", 0.0, lim.max_depth, "m", false}}, v)) depth = v[0];
     } else if (kw == "RADIUS") {
-      if (arity(1) && nums(1, v)) {
-        if (v[0] <= 0) errs.push_back(lns + "RADIUS must be > 0");
-        else radius = v[0];
-      }
+      if (arity(1) && nums({{"radius_m", L::kMinArrivalRadiusM, L::kMaxArrivalRadiusM, "m", false}}, v)) radius = v[0];
     } else if (kw == "WAYPOINT") {
-      if (arity(2) && nums(2, v)) {
+      if (arity(2) && nums({pos("north"), pos("east")}, v)) {
         Section s;
         s.kind = Section::Kind::kWaypoint;
         s.start = s.end = {v[0], v[1]};
@@ -180,7 +228,7 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
         have_prev_path = false;
       }
     } else if (kw == "LINE") {
-      if (arity(4) && nums(4, v)) {
+      if (arity(4) && nums({pos("n1"), pos("e1"), pos("n2"), pos("e2")}, v)) {
         Section s;
         s.kind = Section::Kind::kLine;
         s.start = {v[0], v[1]};
@@ -188,7 +236,7 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
         addPath(s);
       }
     } else if (kw == "ARC") {
-      if (arity(5) && nums(4, v)) {
+      if (arity(5) && nums({pos("nc"), pos("ec"), pos("n2"), pos("e2")}, v)) {
         const std::string dir = upper(tok[5]);
         if (dir != "CW" && dir != "CCW") {
           errs.push_back(lns + "ARC direction must be CW or CCW, got '" + tok[5] + "'");
@@ -212,12 +260,14 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
         }
       }
     } else if (kw == "LAWNMOWER") {
-      if (arity(7) && nums(6, v)) {
+      if (arity(7) && nums({pos("n0"), pos("e0"), {"heading_deg", -360.0, 360.0, "deg", false},
+                            {"leg_m", 0.0, 2 * A, "m (operating area)", true},
+                            {"spacing_m", 0.0, 2 * A, "m (operating area)", true}, {"legs", 1.0, 100.0, "", false}},
+                           v)) {
         const std::string side = upper(tok[7]);
         const double legs_d = v[5];
-        if (side != "LEFT" && side != "RIGHT") errs.push_back(lns + "LAWNMOWER side must be LEFT or RIGHT");
-        else if (v[3] <= 0 || v[4] <= 0) errs.push_back(lns + "LAWNMOWER leg and spacing must be > 0");
-        else if (legs_d < 1 || legs_d > 100 || legs_d != std::floor(legs_d)) errs.push_back(lns + "LAWNMOWER legs must be an integer in [1, 100]");
+        if (side != "LEFT" && side != "RIGHT") errs.push_back(lns + "LAWNMOWER side must be LEFT or RIGHT, got '" + tok[7] + "'");
+        else if (legs_d != std::floor(legs_d)) errs.push_back(lns + "LAWNMOWER legs = " + tok[6] + " is not an integer");
         else {
           const double h = v[2] * hrov::kDegToRad;
           Eigen::Vector2d d(std::cos(h), std::sin(h));
@@ -253,17 +303,28 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
     }
   }
   if (errs.empty() && m.sections.empty()) errs.push_back("the mission has no WAYPOINT, LINE, ARC or LAWNMOWER");
-  if (!errs.empty()) throw MissionError(errs);
+  if (errs.empty()) {
+    double len = 0;
+    for (const Section& s : m.sections) len += s.length();
+    if (const std::string e = L::rangeError("path length", len, 0.0, L::kMaxPathLengthM, "m"); !e.empty())
+      errs.push_back(e);
+  }
+  if (!errs.empty()) throw MissionError(errs.list, errs.total);
   return m;
 }
 
 Mission loadMissionFile(const std::string& path, const MissionLimits& limits) {
-  std::ifstream f(path);
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw MissionError({"cannot read mission file '" + path + "'"});
-  std::stringstream ss;
-  ss << f.rdbuf();
+  // Read at most one byte more than the cap: a device or a huge file is refused (parseMission)
+  // without reading it all.
+  const size_t cap = static_cast<size_t>(hrov::limits::kMaxInputFileBytes);
+  std::string text(cap + 1, '\0');
+  f.read(&text[0], static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(f.gcount()));
+  if (f.bad()) throw MissionError({"cannot read mission file '" + path + "'"});
   std::string name = path.substr(path.find_last_of('/') + 1);
-  return parseMission(ss.str(), name, limits);
+  return parseMission(text, name, limits);
 }
 
 }  // namespace hrov_control

@@ -66,6 +66,10 @@ class ControlNodelet : public nodelet::Nodelet {
     pnh.param("outer/depth_tolerance_m", op.depth_tolerance_m, op.depth_tolerance_m);
     pnh.param("mission/max_speed_m_s", limits_.max_speed, limits_.max_speed);
     pnh.param("mission/max_depth_m", limits_.max_depth, limits_.max_depth);
+    if (const std::string e = checkLimits(limits_); !e.empty()) {
+      NODELET_FATAL("hrov_control: config %s", e.c_str());
+      throw std::invalid_argument("hrov_control: " + e);
+    }
     hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
     pnh.param("thrusters/k_forward_n_rpm2", layout.curve.k_forward, layout.curve.k_forward);
     pnh.param("thrusters/k_reverse_n_rpm2", layout.curve.k_reverse, layout.curve.k_reverse);
@@ -109,9 +113,9 @@ class ControlNodelet : public nodelet::Nodelet {
   }
 
   void onWaypoint(const hrov_msgs::Waypoint::ConstPtr& w) {
-    if (!std::isfinite(w->north) || !std::isfinite(w->east) || !(w->speed > 0) || w->speed > limits_.max_speed ||
-        !(w->radius > 0) || (!std::isnan(w->depth) && (w->depth < 0 || w->depth > limits_.max_depth))) {
-      reportError("waypoint '" + w->name + "' rejected: north/east must be finite, speed in (0, max], radius > 0, depth NaN or in [0, max]");
+    // Rejected whole before any task starts; the running task (if any) goes on.
+    if (const std::string e = checkWaypoint(w->north, w->east, w->depth, w->speed, w->radius, limits_); !e.empty()) {
+      reportError("waypoint '" + w->name + "' rejected: " + e);
       return;
     }
     Mission m;
