@@ -32,8 +32,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/perception.cmake OPTIONAL)
 
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench hrov_sim_core)
+add_executable(check_world src/tools/check_world.cpp)
+target_link_libraries(check_world hrov_sim_core)
 
-install(TARGETS hrov_sim_core hrov_sim_nodelets sim_node sim_bench
+install(TARGETS hrov_sim_core hrov_sim_nodelets sim_node sim_bench check_world
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

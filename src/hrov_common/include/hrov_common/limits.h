@@ -13,6 +13,7 @@
 //    deeper than 1000 m, and nothing higher than 100 m above the surface (ice, a ship).
 #pragma once
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -32,6 +33,7 @@ constexpr double kMaxPathLengthM = 50000.0;      // one mission's path, m (about
 constexpr double kMaxDurationS = 86400.0;        // any time in a scenario or world (one day), s
 constexpr double kMaxRealTimeFactor = 1000.0;    // simulation pace, x real time
 constexpr double kMaxInputFileBytes = 1048576.0;  // mission, world, scenario files, bytes (1 MiB)
+constexpr double kMaxMeshFileBytes = 67108864.0;  // OBJ/STL meshes of a world, bytes (64 MiB)
 constexpr double kMaxReportedErrors = 20.0;      // errors listed for one file; the rest are counted
 
 // Empty when v is finite and in [lo, hi] ((lo, hi] with lo_open); else
@@ -49,6 +51,24 @@ inline std::string rangeError(const std::string& field, double v, double lo, dou
     if (!unit.empty()) os << " " << unit;
   }
   return os.str();
+}
+
+// Reads the whole file into *out unless it is larger than max_bytes (reads at most one byte
+// more, so a device such as /dev/zero or a huge file is refused without reading it all).
+// Returns "" on success, else why not ("cannot be read", "is larger than N bytes").
+inline std::string readFileBounded(const std::string& path, double max_bytes, std::string* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return "cannot be read";
+  const size_t cap = static_cast<size_t>(max_bytes);
+  out->assign(cap + 1, '\0');
+  f.read(&(*out)[0], static_cast<std::streamsize>(out->size()));
+  out->resize(static_cast<size_t>(f.gcount()));
+  if (f.bad()) return "cannot be read";
+  if (out->size() > cap) {
+    out->clear();
+    return "is larger than " + std::to_string(cap) + " bytes";
+  }
+  return "";
 }
 
 }  // namespace limits

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "hrov_common/angles.h"
@@ -314,15 +313,9 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
 }
 
 Mission loadMissionFile(const std::string& path, const MissionLimits& limits) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw MissionError({"cannot read mission file '" + path + "'"});
-  // Read at most one byte more than the cap: a device or a huge file is refused (parseMission)
-  // without reading it all.
-  const size_t cap = static_cast<size_t>(hrov::limits::kMaxInputFileBytes);
-  std::string text(cap + 1, '\0');
-  f.read(&text[0], static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<size_t>(f.gcount()));
-  if (f.bad()) throw MissionError({"cannot read mission file '" + path + "'"});
+  std::string text;
+  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxInputFileBytes, &text);
+  if (!e.empty()) throw MissionError({"mission file '" + path + "' " + e});
   std::string name = path.substr(path.find_last_of('/') + 1);
   return parseMission(text, name, limits);
 }

@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "hrov_common/limits.h"
+
 namespace hrov_sim {
 namespace {
 
@@ -273,13 +275,12 @@ TriangleMesh TriangleMesh::parseStl(const std::string& bytes, const Eigen::Vecto
 }
 
 TriangleMesh TriangleMesh::load(const std::string& path, const Eigen::Vector3d& scale) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError("mesh file '" + path + "' cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string bytes;
+  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxMeshFileBytes, &bytes);
+  if (!e.empty()) throw MeshError("mesh file '" + path + "' " + e);
   const std::string ext = lower(path.size() >= 4 ? path.substr(path.size() - 4) : "");
-  if (ext == ".obj") return parseObj(ss.str(), scale, path);
-  if (ext == ".stl") return parseStl(ss.str(), scale, path);
+  if (ext == ".obj") return parseObj(bytes, scale, path);
+  if (ext == ".stl") return parseStl(bytes, scale, path);
   throw MeshError("mesh file '" + path + "': unknown extension (.obj or .stl)");
 }
 

@@ -11,10 +11,12 @@
 #include <sstream>
 
 #include "hrov_common/angles.h"
+#include "hrov_common/limits.h"
 #include "hrov_sim/mesh.h"
 
 namespace hrov_sim {
 namespace {
+namespace L = hrov::limits;
 
 std::string where(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -41,6 +43,52 @@ double toNum(const YAML::Node& n, const std::string& what) {
   return v;
 }
 
+// Physical bounds of world numbers (hrov_common/limits.h). A world may hold things deeper
+// than the vehicle's depth rating (the seabed, a wreck), within kWorldMaxDepthM.
+struct Bound {
+  double lo, hi;
+  const char* unit;
+  bool lo_open;
+};
+const Bound kHorizontal{-L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)", false};
+const Bound kWorldDepth{L::kWorldMinDepthM, L::kWorldMaxDepthM, "m (world depths)", false};
+const Bound kSize{0.0, L::kMaxObjectSizeM, "m", true};
+const Bound kYawDeg{-360.0, 360.0, "deg", false};
+
+// Throws "WHAT = V is outside [LO, HI] UNIT (line N)" unless lo <= v <= hi.
+double bounded(double v, const Bound& b, const std::string& what, const YAML::Node& n) {
+  const std::string e = L::rangeError(what, v, b.lo, b.hi, b.unit, b.lo_open);
+  if (!e.empty()) throw WorldError(e + where(n));
+  return v;
+}
+
+// yaml-cpp keeps both entries of a repeated key (and lookups see the first); refuse them.
+void noDuplicateKeys(const YAML::Node& n, const std::string& ctx) {
+  if (n.IsMap()) {
+    std::map<std::string, int> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      const auto it = seen.find(k);
+      if (it != seen.end())
+        throw WorldError(ctx + ": duplicate key '" + k + "'" + where(kv.first) + ", first at line " +
+                         std::to_string(it->second));
+      seen[k] = kv.first.Mark().line + 1;
+      noDuplicateKeys(kv.second, ctx == "world" ? k : ctx + "." + k);
+    }
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) noDuplicateKeys(n[i], ctx + "[" + std::to_string(i) + "]");
+  }
+}
+
+// A position [N, E, D] (or its horizontal part): north and east in the operating area, the
+// depth within the world's depths.
+Eigen::Vector3d boundedPosition(const Eigen::Vector3d& p, const std::string& what, const YAML::Node& n) {
+  bounded(p.x(), kHorizontal, what + "[0] (north)", n);
+  bounded(p.y(), kHorizontal, what + "[1] (east)", n);
+  bounded(p.z(), kWorldDepth, what + "[2] (depth)", n);
+  return p;
+}
+
 double num(const YAML::Node& parent, const std::string& key, const std::string& ctx, bool required = true,
            double def = 0.0) {
   const YAML::Node n = parent[key];
@@ -49,6 +97,11 @@ double num(const YAML::Node& parent, const std::string& key, const std::string& 
     return def;
   }
   return toNum(n, ctx + "." + key);
+}
+
+double num(const YAML::Node& parent, const std::string& key, const std::string& ctx, const Bound& b,
+           bool required = true, double def = 0.0) {
+  return bounded(num(parent, key, ctx, required, def), b, ctx + "." + key, parent[key] ? parent[key] : parent);
 }
 
 template <int N>
@@ -132,36 +185,38 @@ Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::stri
     if ((ob.color.array() < 0).any() || (ob.color.array() > 1).any())
       throw WorldError(ctx + ".color: components must be in [0, 1]" + where(n["color"]));
   }
-  ob.yaw = num(n, "yaw_deg", ctx, false, 0.0) * hrov::kDegToRad;
+  ob.yaw = num(n, "yaw_deg", ctx, kYawDeg, false, 0.0) * hrov::kDegToRad;
   auto center = [&]() {
     if (relative && !n["center"]) return Eigen::Vector3d::Zero().eval();
-    return vec3(n, "center", ctx);
+    return boundedPosition(vec3(n, "center", ctx), ctx + ".center", n["center"]);
   };
   if (type == "box") {
     ob.type = Obstacle::Type::kBox;
     ob.center_ned = center();
     ob.size = vec3(n, "size", ctx);
-    if ((ob.size.array() <= 0).any()) throw WorldError(ctx + ".size: every dimension must be > 0" + where(n["size"]));
+    for (int i = 0; i < 3; ++i) bounded(ob.size[i], kSize, ctx + ".size[" + std::to_string(i) + "]", n["size"]);
   } else if (type == "cylinder") {
     ob.type = Obstacle::Type::kCylinder;
     ob.center_ned = center();
-    ob.radius = num(n, "radius", ctx);
-    ob.height = num(n, "height", ctx);
-    if (ob.radius <= 0) throw WorldError(ctx + ".radius: must be > 0" + where(n["radius"]));
-    if (ob.height <= 0) throw WorldError(ctx + ".height: must be > 0" + where(n["height"]));
+    ob.radius = num(n, "radius", ctx, kSize);
+    ob.height = num(n, "height", ctx, kSize);
   } else if (type == "sphere") {
     ob.type = Obstacle::Type::kSphere;
     ob.center_ned = center();
-    ob.radius = num(n, "radius", ctx);
-    if (ob.radius <= 0) throw WorldError(ctx + ".radius: must be > 0" + where(n["radius"]));
+    ob.radius = num(n, "radius", ctx, kSize);
   } else if (type == "prism") {
     ob.type = Obstacle::Type::kPrism;
     const YAML::Node pts = n["points"];
     if (!pts) throw WorldError(ctx + ": missing key 'points'" + where(n));
     if (!pts.IsSequence() || pts.size() < 3)
       throw WorldError(ctx + ".points: expected a list of >= 3 [north, east] pairs" + where(pts));
-    for (size_t i = 0; i < pts.size(); ++i)
-      ob.polygon_ne.push_back(vecN<2>(pts[i], ctx + ".points[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const std::string pc = ctx + ".points[" + std::to_string(i) + "]";
+      const Eigen::Vector2d p = vecN<2>(pts[i], pc);
+      bounded(p.x(), kHorizontal, pc + "[0] (north)", pts[i]);
+      bounded(p.y(), kHorizontal, pc + "[1] (east)", pts[i]);
+      ob.polygon_ne.push_back(p);
+    }
     double area2 = 0;
     const size_t m = ob.polygon_ne.size();
     for (size_t i = 0; i < m; ++i) area2 += cross2(ob.polygon_ne[i], ob.polygon_ne[(i + 1) % m]);
@@ -173,22 +228,24 @@ Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::stri
           throw WorldError(ctx + ".points: the polygon intersects itself (edges " + std::to_string(i) + " and " +
                            std::to_string(j) + ")" + where(pts));
       }
-    ob.top_depth = num(n, "top_depth", ctx);
-    ob.bottom_depth = num(n, "bottom_depth", ctx);
+    ob.top_depth = num(n, "top_depth", ctx, kWorldDepth);
+    ob.bottom_depth = num(n, "bottom_depth", ctx, kWorldDepth);
     if (ob.bottom_depth <= ob.top_depth)
       throw WorldError(ctx + ".bottom_depth: must be greater than top_depth" + where(n["bottom_depth"]));
     finishPrism(&ob);
   } else {  // mesh
     ob.type = Obstacle::Type::kMesh;
     const std::string file = str(n, "file", ctx);
-    ob.center_ned = relative && !n["position"] ? Eigen::Vector3d::Zero().eval() : vec3(n, "position", ctx);
+    ob.center_ned = relative && !n["position"]
+                        ? Eigen::Vector3d::Zero().eval()
+                        : boundedPosition(vec3(n, "position", ctx), ctx + ".position", n["position"]);
     Eigen::Vector3d scale = Eigen::Vector3d::Ones();
     if (const YAML::Node s = n["scale"]) {
       if (s.IsSequence())
         scale = vecN<3>(s, ctx + ".scale");
       else
         scale.setConstant(toNum(s, ctx + ".scale"));
-      if ((scale.array() <= 0).any()) throw WorldError(ctx + ".scale: must be > 0" + where(s));
+      for (int i = 0; i < 3; ++i) bounded(scale[i], kSize, ctx + ".scale[" + std::to_string(i) + "]", s);
     }
     const std::string path = !file.empty() && file[0] == '/' ? file : base_dir + "/" + file;
     try {
@@ -196,6 +253,8 @@ Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::stri
     } catch (const MeshError& e) {
       throw WorldError(ctx + ".file: " + e.what() + where(n["file"]));
     }
+    const Eigen::Vector3d ext = ob.mesh->boundsMax() - ob.mesh->boundsMin();
+    bounded(ext.maxCoeff(), {0.0, L::kMaxObjectSizeM, "m", false}, ctx + " extent (scaled mesh)", n["file"]);
   }
   return ob;
 }
@@ -211,12 +270,12 @@ MovingObstacle parseMoving(const YAML::Node& n, const std::string& ctx, const st
   if (!wp) throw WorldError(ctx + ": missing key 'waypoints'" + where(n));
   if (!wp.IsSequence() || wp.size() < 1)
     throw WorldError(ctx + ".waypoints: expected a list of >= 1 [north, east, depth]" + where(wp));
-  for (size_t i = 0; i < wp.size(); ++i)
-    m.waypoints_ned.push_back(vecN<3>(wp[i], ctx + ".waypoints[" + std::to_string(i) + "]"));
-  m.speed_m_s = num(n, "speed_m_s", ctx);
-  if (m.speed_m_s <= 0) throw WorldError(ctx + ".speed_m_s: must be > 0" + where(n["speed_m_s"]));
-  m.start_time_s = num(n, "start_time_s", ctx, false, 0.0);
-  if (m.start_time_s < 0) throw WorldError(ctx + ".start_time_s: must be >= 0" + where(n["start_time_s"]));
+  for (size_t i = 0; i < wp.size(); ++i) {
+    const std::string wc = ctx + ".waypoints[" + std::to_string(i) + "]";
+    m.waypoints_ned.push_back(boundedPosition(vecN<3>(wp[i], wc), wc, wp[i]));
+  }
+  m.speed_m_s = num(n, "speed_m_s", ctx, {0.0, L::kMovingObstacleMaxSpeedMS, "m/s", true});
+  m.start_time_s = num(n, "start_time_s", ctx, {0.0, L::kMaxDurationS, "s", false}, false, 0.0);
   if (n["at_end"]) {
     const std::string e = str(n, "at_end", ctx);
     if (e == "stop")
@@ -237,7 +296,7 @@ MovingObstacle parseMoving(const YAML::Node& n, const std::string& ctx, const st
     else
       throw WorldError(ctx + ".yaw_mode: unknown value '" + y + "' (heading, fixed)" + where(n["yaw_mode"]));
   }
-  m.yaw_offset = num(n, "yaw_deg", ctx, false, 0.0) * hrov::kDegToRad;
+  m.yaw_offset = num(n, "yaw_deg", ctx, kYawDeg, false, 0.0) * hrov::kDegToRad;
   return m;
 }
 
@@ -247,10 +306,9 @@ SeabedGrid parseGrid(const YAML::Node& g) {
   SeabedGrid grid;
   if (!g["origin"]) throw WorldError(ctx + ": missing key 'origin'" + where(g));
   const Eigen::Vector2d o = vecN<2>(g["origin"], ctx + ".origin");
-  grid.origin_n = o.x();
-  grid.origin_e = o.y();
-  grid.cell_m = num(g, "cell_m", ctx);
-  if (grid.cell_m <= 0) throw WorldError(ctx + ".cell_m: must be > 0" + where(g["cell_m"]));
+  grid.origin_n = bounded(o.x(), kHorizontal, ctx + ".origin[0] (north)", g["origin"]);
+  grid.origin_e = bounded(o.y(), kHorizontal, ctx + ".origin[1] (east)", g["origin"]);
+  grid.cell_m = num(g, "cell_m", ctx, kSize);
   const YAML::Node d = g["depths"];
   if (!d) throw WorldError(ctx + ": missing key 'depths'" + where(g));
   if (!d.IsSequence() || d.size() < 2)
@@ -264,11 +322,15 @@ SeabedGrid parseGrid(const YAML::Node& g) {
       throw WorldError(rc + ": has " + std::to_string(d[r].size()) + " depths, row 0 has " +
                        std::to_string(grid.cols) + where(d[r]));
     for (size_t c = 0; c < d[r].size(); ++c) {
-      const double v = toNum(d[r][c], rc + "[" + std::to_string(c) + "]");
-      if (v <= 0) throw WorldError(rc + "[" + std::to_string(c) + "]: depth must be > 0" + where(d[r][c]));
+      const double v = bounded(toNum(d[r][c], rc + "[" + std::to_string(c) + "]"),
+                               {0.0, L::kWorldMaxDepthM, "m (world depths)", true}, rc + "[" + std::to_string(c) + "]",
+                               d[r][c]);
       grid.depths.push_back(v);
     }
   }
+  // The far corner stays in the operating area.
+  bounded(grid.origin_n + (grid.rows - 1) * grid.cell_m, kHorizontal, ctx + " north end (origin + rows x cell_m)", g);
+  bounded(grid.origin_e + (grid.cols - 1) * grid.cell_m, kHorizontal, ctx + " east end (origin + columns x cell_m)", g);
   grid.min_depth = *std::min_element(grid.depths.begin(), grid.depths.end());
   grid.max_depth = *std::max_element(grid.depths.begin(), grid.depths.end());
   return grid;
@@ -282,8 +344,8 @@ World parse(const YAML::Node& root, const std::string& base_dir) {
   if (const YAML::Node sb = root["seabed"]) {
     onlyKeys(sb, {"depth_m", "reflectivity", "scatterer_density", "scatterer_reflectivity", "grid"}, "seabed");
     if (sb["grid"]) w.seabed_grid = parseGrid(sb["grid"]);
-    w.seabed_depth = num(sb, "depth_m", "seabed", w.seabed_grid.empty(), w.seabed_grid.max_depth);
-    if (w.seabed_depth <= 0) throw WorldError("seabed.depth_m: must be > 0" + where(sb));
+    w.seabed_depth = num(sb, "depth_m", "seabed", {0.0, L::kWorldMaxDepthM, "m (world depths)", true},
+                         w.seabed_grid.empty(), w.seabed_grid.max_depth);
     w.seabed_reflectivity = unitInterval(sb, "reflectivity", "seabed", w.seabed_reflectivity);
     w.seabed_scatterer_density = unitInterval(sb, "scatterer_density", "seabed", w.seabed_scatterer_density);
     w.seabed_scatterer_reflectivity =
@@ -291,7 +353,8 @@ World parse(const YAML::Node& root, const std::string& base_dir) {
   }
   if (root["support_ship"]) {
     onlyKeys(root["support_ship"], {"north", "east"}, "support_ship");
-    w.ship_ned = {num(root["support_ship"], "north", "support_ship"), num(root["support_ship"], "east", "support_ship"), 0.0};
+    w.ship_ned = {num(root["support_ship"], "north", "support_ship", kHorizontal),
+                  num(root["support_ship"], "east", "support_ship", kHorizontal), 0.0};
   }
   std::set<std::string> names;
   if (const YAML::Node t = root["targets"]) {
@@ -300,7 +363,8 @@ World parse(const YAML::Node& root, const std::string& base_dir) {
     for (size_t i = 0; i < t.size(); ++i) {
       const std::string ctx = "targets[" + std::to_string(i) + "]";
       onlyKeys(t[i], {"name", "north", "east", "depth"}, ctx);
-      Target tg{str(t[i], "name", ctx), {num(t[i], "north", ctx), num(t[i], "east", ctx), num(t[i], "depth", ctx)}};
+      Target tg{str(t[i], "name", ctx),
+                {num(t[i], "north", ctx, kHorizontal), num(t[i], "east", ctx, kHorizontal), num(t[i], "depth", ctx, kWorldDepth)}};
       if (!tnames.insert(tg.name).second) throw WorldError(ctx + ": duplicate name '" + tg.name + "'" + where(t[i]));
       w.targets.push_back(tg);
     }
@@ -551,6 +615,7 @@ World World::loadString(const std::string& yaml, const std::string& base_dir) {
     throw WorldError(std::string("world: YAML syntax error: ") + e.what());
   }
   try {
+    noDuplicateKeys(root, "world");
     return parse(root, base_dir);
   } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
     throw WorldError(std::string("world: malformed content: ") + e.what());
@@ -558,14 +623,13 @@ World World::loadString(const std::string& yaml, const std::string& base_dir) {
 }
 
 World World::loadFile(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw WorldError("world file '" + path + "' cannot be read");
-  std::stringstream ss;
-  ss << f.rdbuf();
+  std::string text;
+  const std::string e = L::readFileBounded(path, L::kMaxInputFileBytes, &text);
+  if (!e.empty()) throw WorldError("world file '" + path + "' " + e);
   const size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   try {
-    return loadString(ss.str(), dir);
+    return loadString(text, dir);
   } catch (const WorldError& e) {
     throw WorldError(path + ": " + e.what());
   }
