@@ -14,11 +14,20 @@ Keys:
   snapshot_times   optional list of simulation times (s) for extra snapshots and console
                    screenshots in the report (mode changes and alerts always get one)
   criteria         list of {name, kind, bound | expected, ...} (see metrics.py)
+
+Every number is bounded (hrov_common/limits.h, mirrored by limits.py): initial north/east in
+the operating area, depth within the vehicle's depth rating, times in (0, one day], rtf in
+[0, 1000], current within 3 m/s, criteria numbers finite. Duplicate keys, unknown keys and
+launch_args that sim.launch does not declare are refused; each error names the key, its
+value and the bound.
 """
 import math
 import os
+import xml.etree.ElementTree as ET
 
 import yaml
+
+from . import limits as lim
 
 KEYS = {'description', 'world', 'operator_script', 'initial', 'current', 'max_sim_time_s', 'max_wall_time_s',
         'rtf', 'criteria', 'launch_args', 'record_topics', 'snapshot_times'}
@@ -27,10 +36,6 @@ RESERVED_ARGS = {'world', 'seed', 'rtf', 'initial_north', 'initial_east', 'initi
                  'initial_mode', 'script', 'result', 'logbook', 'bag', 'current_ned', 'current_sigma', 'record_topics',
                  'extra_record_topics'}
 MODES = ('AUV-UNT', 'ROV-UNT', 'AUV-T', 'ROV-T')
-
-
-def _finite(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
 class ScenarioError(Exception):
@@ -56,16 +61,35 @@ def resolve_world(world):
     return path
 
 
+def launch_arg_names():
+    """The arguments sim.launch declares that a caller may set (those without a fixed value)."""
+    path = os.path.join(os.path.dirname(scenarios_dir()), 'launch', 'sim.launch')
+    root = ET.parse(path).getroot()
+    return {a.get('name') for a in root.iter('arg') if a.get('value') is None}
+
+
+def _numbers(v, key):
+    """(key, number) for every number in a criterion value (lists included)."""
+    if isinstance(v, (list, tuple)):
+        for i, x in enumerate(v):
+            yield from _numbers(x, '%s[%d]' % (key, i))
+    elif lim.is_number(v):
+        yield key, v
+
+
 def load(name_or_path):
     path = name_or_path if name_or_path.endswith('.yaml') else os.path.join(scenarios_dir(), name_or_path + '.yaml')
     if not os.path.isfile(path):
         avail = sorted(f[:-5] for f in os.listdir(scenarios_dir()) if f.endswith('.yaml') and not f.endswith('_operator.yaml'))
         raise ScenarioError('scenario %r not found; available: %s' % (name_or_path, ', '.join(avail)))
     try:
-        with open(path) as f:
-            doc = yaml.safe_load(f)
+        doc = lim.load_yaml(path)
+    except lim.DuplicateKeyError as exc:
+        raise ScenarioError('%s: %s' % (path, exc))
     except yaml.YAMLError as exc:
         raise ScenarioError('%s: YAML syntax error: %s' % (path, exc))
+    except (OSError, ValueError) as exc:
+        raise ScenarioError('%s: %s' % (path, exc))
     errs = []
     if not isinstance(doc, dict):
         raise ScenarioError('%s: must be a mapping' % path)
@@ -76,22 +100,57 @@ def load(name_or_path):
         if k not in doc:
             errs.append('missing key %r' % k)
     init = doc.get('initial', {}) or {}
-    for k in ('north', 'east', 'depth', 'yaw_deg'):
-        v = init.get(k, 0.0)
-        if not isinstance(v, (int, float)) or not math.isfinite(v):
-            errs.append('initial.%s must be a finite number' % k)
+    if not isinstance(init, dict):
+        errs.append('initial must be a mapping {north, east, depth, yaw_deg, mode}')
+        init = {}
+    area = lim.AREA_HALF_WIDTH_M
+    bounds = {'north': (-area, area, 'm (operating area)'), 'east': (-area, area, 'm (operating area)'),
+              'depth': (0.0, lim.DEPTH_RATING_M, 'm (depth rating)'), 'yaw_deg': (-360.0, 360.0, 'deg')}
+    for k in init:
+        if k not in bounds and k != 'mode':
+            errs.append('initial: unknown key %r (north, east, depth, yaw_deg, mode)' % k)
+    for k, (lo, hi, unit) in bounds.items():
+        e = lim.range_error('initial.' + k, init.get(k, 0.0), lo, hi, unit)
+        if e:
+            errs.append(e)
     if init.get('mode', 'AUV-T') not in MODES:
-        errs.append('initial.mode must be one of %s' % ', '.join(MODES))
-    for k in ('max_sim_time_s', 'max_wall_time_s', 'rtf'):
-        if k in doc and (not isinstance(doc[k], (int, float)) or doc[k] < 0):
-            errs.append('%s must be a number >= 0' % k)
+        errs.append('initial.mode = %r is not one of %s' % (init.get('mode'), ', '.join(MODES)))
+    for k, lo, hi, lo_open, unit in (('max_sim_time_s', 0.0, lim.MAX_DURATION_S, True, 's'),
+                                     ('max_wall_time_s', 0.0, lim.MAX_DURATION_S, True, 's'),
+                                     ('rtf', 0.0, lim.MAX_REAL_TIME_FACTOR, False, '(0 = as fast as possible)')):
+        if k in doc:
+            e = lim.range_error(k, doc[k], lo, hi, unit, lo_open)
+            if e:
+                errs.append(e)
+    cur = doc.get('current', {}) or {}
+    if not isinstance(cur, dict):
+        errs.append('current must be a mapping {mean_ned_m_s, gm_sigma_m_s}')
+        cur = {}
+    for k in cur:
+        if k not in ('mean_ned_m_s', 'gm_sigma_m_s'):
+            errs.append('current: unknown key %r (mean_ned_m_s, gm_sigma_m_s)' % k)
+    mean = cur.get('mean_ned_m_s', [0.0, 0.0, 0.0])
+    if not isinstance(mean, list) or len(mean) != 3:
+        errs.append('current.mean_ned_m_s must be a list [north, east, down] (m/s)')
+    else:
+        for i, v in enumerate(mean):
+            e = lim.range_error('current.mean_ned_m_s[%d]' % i, v, -lim.MAX_CURRENT_M_S, lim.MAX_CURRENT_M_S, 'm/s')
+            if e:
+                errs.append(e)
+    e = lim.range_error('current.gm_sigma_m_s', cur.get('gm_sigma_m_s', 0.0), 0.0, lim.MAX_CURRENT_M_S, 'm/s')
+    if e:
+        errs.append(e)
     la = doc.get('launch_args', {}) or {}
     if not isinstance(la, dict):
         errs.append('launch_args must be a mapping of sim.launch argument names to values')
         la = {}
+    declared = launch_arg_names()
     for k, v in la.items():
         if k in RESERVED_ARGS:
             errs.append('launch_args.%s is set by run_scenario itself' % k)
+        elif k not in declared:
+            errs.append('launch_args.%s: sim.launch has no such argument (it has: %s)'
+                        % (k, ', '.join(sorted(declared - RESERVED_ARGS))))
         if not isinstance(v, (bool, int, float, str)):
             errs.append('launch_args.%s must be a scalar' % k)
     doc['launch_args'] = la
@@ -101,9 +160,15 @@ def load(name_or_path):
         rt = []
     doc['record_topics'] = rt
     st = doc.get('snapshot_times', []) or []
-    if not isinstance(st, list) or any(not _finite(v) or v < 0 for v in st):
-        errs.append('snapshot_times must be a list of simulation times >= 0 (s)')
+    if not isinstance(st, list):
+        errs.append('snapshot_times must be a list of simulation times (s)')
         st = []
+    for i, v in enumerate(st):
+        e = lim.range_error('snapshot_times[%d]' % i, v, 0.0, lim.MAX_DURATION_S, 's')
+        if e:
+            errs.append(e)
+            st = []
+            break
     doc['snapshot_times'] = [float(v) for v in st]
     crit = doc.get('criteria', [])
     if not isinstance(crit, list):
@@ -114,6 +179,11 @@ def load(name_or_path):
     for i, c in enumerate(crit):
         if not isinstance(c, dict) or 'name' not in c or c.get('kind') not in metrics.CRITERIA:
             errs.append('criteria[%d]: needs name and kind (one of %s)' % (i, ', '.join(sorted(metrics.CRITERIA))))
+            continue
+        for k, v in c.items():
+            for key, x in _numbers(v, 'criteria[%d].%s' % (i, k)):
+                if not math.isfinite(x):
+                    errs.append('%s = %g is not finite' % (key, x))
     if errs:
         raise ScenarioError('%s:\n  %s' % (path, '\n  '.join(errs)))
     doc['path'] = path

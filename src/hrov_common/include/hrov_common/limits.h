@@ -27,6 +27,7 @@ constexpr double kWorldMinDepthM = -100.0;       // highest world object (above 
 constexpr double kMaxObjectSizeM = 1000.0;       // any dimension of a world object, m
 constexpr double kVehicleMaxSpeedMS = 1.5;       // BlueROV2 Heavy top speed, m/s
 constexpr double kMovingObstacleMaxSpeedMS = 20.0;  // ships in a world, m/s
+constexpr double kMaxCurrentMS = 3.0;            // ocean current component or sigma, m/s
 constexpr double kMinArrivalRadiusM = 0.1;       // waypoint arrival radius, m
 constexpr double kMaxArrivalRadiusM = 100.0;     // m
 constexpr double kMaxPathLengthM = 50000.0;      // one mission's path, m (about 9 h at 1.5 m/s)
