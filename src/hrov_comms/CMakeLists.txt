@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs std_msgs sensor_msgs geometry_msgs nav_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib hrov_msgs hrov_common std_msgs sensor_msgs geometry_msgs nav_msgs)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -17,7 +17,7 @@ find_package(Eigen3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs std_msgs sensor_msgs geometry_msgs nav_msgs
+  CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs hrov_common std_msgs sensor_msgs geometry_msgs nav_msgs
   DEPENDS OPENSSL OpenCV YAML_CPP
 )
 
@@ -27,6 +27,8 @@ if(NOT YAML_CPP_LIBRARIES)
 endif()
 
 include_directories(include ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR})
+# hrov_common/limits.h (header only): the bounds of the file readers.
+include_directories(SYSTEM ${hrov_common_INCLUDE_DIRS})
 
 add_library(${PROJECT_NAME}_core
   src/core/at_modem.cpp

@@ -16,6 +16,7 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>hrov_msgs</depend>
+  <depend>hrov_common</depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>

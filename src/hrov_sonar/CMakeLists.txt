@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs
+find_package(catkin REQUIRED COMPONENTS hrov_common hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs
   visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -18,7 +18,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs visualization_msgs
+  CATKIN_DEPENDS hrov_common hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs visualization_msgs
   DEPENDS EIGEN3 OCTOMAP OpenCV YAML_CPP
 )
 

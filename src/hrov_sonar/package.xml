@@ -12,6 +12,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <depend>hrov_common</depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>nodelet</depend>

@@ -50,7 +50,18 @@ import argparse
 import collections
 import json
 import math
+import struct
 import sys
+
+BAG_MAGIC = b'#ROSBAG V2.0\n'
+
+
+def _read_head(path):
+    try:
+        with open(path, 'rb') as f:
+            return f.read(len(BAG_MAGIC))
+    except OSError as exc:
+        raise BagValidationError('%s: cannot open: %s' % (path, exc.strerror or exc))
 
 # The project's frames: README "Frames" (map -> map_ned -> base_link_frd -> base_link,
 # hrov_common/frames.h) and the sensor frames of hrov_sim/PerceptionNodelet's /tf_static
@@ -240,103 +251,117 @@ def validate(bag_path, max_lag_s=1.0, max_lead_s=0.1, known_frames=KNOWN_FRAMES,
     """Reads every message of the bag and returns a Report. Raises BagValidationError when the
     bag cannot be opened. max_problems_per_check limits the problems *listed* per (topic,
     check) (all are counted in Report.counts); None lists all."""
+    import genpy
     import rosbag
     if not (max_lag_s > 0 and max_lead_s >= 0):
         raise ValueError('max_lag_s must be > 0 and max_lead_s >= 0 (got %r, %r)' % (max_lag_s, max_lead_s))
     known = frozenset(known_frames)
     rep = Report(bag_path)
     rep.max_per_check = max_problems_per_check
+    head = _read_head(bag_path)
+    if not head.startswith(BAG_MAGIC):
+        raise BagValidationError('%s is not a ROS bag (a bag starts with %r, this file with %r)'
+                                 % (bag_path, BAG_MAGIC.decode(), head[:13]))
     try:
         bag = rosbag.Bag(bag_path, 'r')
     except (IOError, OSError) as exc:
         raise BagValidationError('%s: cannot open: %s' % (bag_path, exc))
-    except rosbag.ROSBagException as exc:
-        raise BagValidationError('%s: not a readable bag: %s' % (bag_path, exc))
-    with bag:
-        # 1. Record times in storage order.
-        last_t, last_topic = None, None
-        for t, topic, k in _storage_order(bag):
-            if last_t is not None and t < last_t - 1e-9 and not record_order:
-                # hrov_bringup's in-process recorder writes a message at its header stamp, in
-                # arrival order: stored out of time order is expected (rosbag reads by time).
-                rep.notes['record_order: stored before a later time (%s)' % topic] += 1
-            elif last_t is not None and t < last_t - 1e-9:
-                rep.add(Problem(topic, k, t, None, 'record_order',
-                                'record time %.6f is before the previous stored message\'s %.6f (%s)'
-                                % (t, last_t, last_topic)))
-            else:
-                last_t, last_topic = t, topic
-        # 2. Message contents, in time order per topic.
-        latched = {}
-        for cid, c in bag._connections.items():
-            latched[cid] = c.header.get('latching', b'0') in (b'1', '1')
-        seen_conn = set()
-        index = collections.Counter()
-        last_stamp = {}
-        for topic, msg, t, conn in _read(bag):
-            k = index[topic]
-            index[topic] += 1
-            rep.messages += 1
-            tr = t.to_sec()
-            mtype = getattr(msg, '_type', '')
-            callerid = conn.header.get('callerid', b'')
-            first_of_conn = conn.id not in seen_conn
-            seen_conn.add(conn.id)
-            top = {}
-
-            def on_header(path, h, is_top, topic=topic, k=k, tr=tr, mtype=mtype):
-                if isinstance(h, str):  # child_frame_id
-                    if h and (h.startswith('/') or h not in known):
-                        rep.add(Problem(topic, k, tr, top.get('stamp'), 'frame_id',
-                                        '%s %r is not a known frame (%s)' % (path, h, ', '.join(sorted(known)))))
-                    return
-                if is_top and path == 'header.':
-                    top['stamp'] = h.stamp.to_sec()
-                    top['frame'] = h.frame_id
-                    return
-                if h.frame_id and (h.frame_id.startswith('/') or h.frame_id not in known):
-                    rep.add(Problem(topic, k, tr, None, 'frame_id',
-                                    '%sframe_id %r is not a known frame' % (path, h.frame_id)))
-
-            def on_float(path, v, topic=topic, k=k, tr=tr, mtype=mtype):
-                allowed = DOCUMENTED_SENTINELS.get((mtype, path)) or \
-                    DOCUMENTED_SENTINELS.get(('%s@%s' % (mtype, topic), path), ())
-                if _fmt(v) in allowed:
-                    rep.notes['%s %s %s' % (topic, path, _fmt(v))] += 1
+    except rosbag.ROSBagUnindexedException:
+        raise BagValidationError('%s is unindexed: truncated, or its recording did not close it; '
+                                 'rebuild the index with `rosbag reindex %s`' % (bag_path, bag_path))
+    except (rosbag.ROSBagException, ValueError, struct.error, EOFError) as exc:
+        raise BagValidationError('%s: truncated or corrupt (%s: %s); try `rosbag reindex %s`'
+                                 % (bag_path, type(exc).__name__, exc, bag_path))
+    try:
+        with bag:
+            # 1. Record times in storage order.
+            last_t, last_topic = None, None
+            for t, topic, k in _storage_order(bag):
+                if last_t is not None and t < last_t - 1e-9 and not record_order:
+                    # hrov_bringup's in-process recorder writes a message at its header stamp, in
+                    # arrival order: stored out of time order is expected (rosbag reads by time).
+                    rep.notes['record_order: stored before a later time (%s)' % topic] += 1
+                elif last_t is not None and t < last_t - 1e-9:
+                    rep.add(Problem(topic, k, t, None, 'record_order',
+                                    'record time %.6f is before the previous stored message\'s %.6f (%s)'
+                                    % (t, last_t, last_topic)))
                 else:
-                    rep.add(Problem(topic, k, tr, top.get('stamp'), 'non_finite', '%s = %s' % (path, _fmt(v))))
+                    last_t, last_topic = t, topic
+            # 2. Message contents, in time order per topic.
+            latched = {}
+            for cid, c in bag._connections.items():
+                latched[cid] = c.header.get('latching', b'0') in (b'1', '1')
+            seen_conn = set()
+            index = collections.Counter()
+            last_stamp = {}
+            for topic, msg, t, conn in _read(bag):
+                k = index[topic]
+                index[topic] += 1
+                rep.messages += 1
+                tr = t.to_sec()
+                mtype = getattr(msg, '_type', '')
+                callerid = conn.header.get('callerid', b'')
+                first_of_conn = conn.id not in seen_conn
+                seen_conn.add(conn.id)
+                top = {}
 
-            # the header is the first slot of every stamped message: walk it first
-            _walk(msg, '', on_float, on_header)
-            if 'stamp' not in top:
-                continue
-            st, frame = top['stamp'], top['frame']
-            latched_first = bool(latched.get(conn.id)) and first_of_conn
-            if st == 0.0 and tr >= ZERO_STAMP_GRACE_S and not latched_first:
-                rep.add(Problem(topic, k, tr, st, 'zero_stamp', 'header.stamp is 0 (never stamped)'))
-            elif st != 0.0:
-                stream = (topic, callerid)
-                if topic not in MULTI_PUBLISHER_TOPICS or callerid:
-                    prev = last_stamp.get(stream)
-                    if prev is not None and st < prev[0] - 1e-9:
-                        rep.add(Problem(topic, k, tr, st, 'stamp_order',
-                                        'stamp %.6f is before the previous message\'s %.6f (#%d)' % (st, prev[0], prev[1])))
-                    last_stamp[stream] = (st, k)
-                exempt = topic in DELAYED_TOPICS or latched_first
-                if not exempt:
-                    if tr - st > max_lag_s:
-                        rep.add(Problem(topic, k, tr, st, 'stamp_lag',
-                                        'stamp %.3f s before the record time (max %.3f s)' % (tr - st, max_lag_s)))
-                    elif st - tr > max_lead_s:
-                        rep.add(Problem(topic, k, tr, st, 'stamp_lag',
-                                        'stamp %.3f s after the record time (max %.3f s)' % (st - tr, max_lead_s)))
-            if not frame:
-                if mtype not in TIME_ONLY_TYPES:
-                    rep.add(Problem(topic, k, tr, st, 'frame_id', 'header.frame_id is empty (%s is spatial)' % mtype))
-            elif frame.startswith('/') or frame not in known:
-                rep.add(Problem(topic, k, tr, st, 'frame_id',
-                                'header.frame_id %r is not a known frame (%s)' % (frame, ', '.join(sorted(known)))))
-        rep.topics = dict(sorted(index.items()))
+                def on_header(path, h, is_top, topic=topic, k=k, tr=tr, mtype=mtype):
+                    if isinstance(h, str):  # child_frame_id
+                        if h and (h.startswith('/') or h not in known):
+                            rep.add(Problem(topic, k, tr, top.get('stamp'), 'frame_id',
+                                            '%s %r is not a known frame (%s)' % (path, h, ', '.join(sorted(known)))))
+                        return
+                    if is_top and path == 'header.':
+                        top['stamp'] = h.stamp.to_sec()
+                        top['frame'] = h.frame_id
+                        return
+                    if h.frame_id and (h.frame_id.startswith('/') or h.frame_id not in known):
+                        rep.add(Problem(topic, k, tr, None, 'frame_id',
+                                        '%sframe_id %r is not a known frame' % (path, h.frame_id)))
+
+                def on_float(path, v, topic=topic, k=k, tr=tr, mtype=mtype):
+                    allowed = DOCUMENTED_SENTINELS.get((mtype, path)) or \
+                        DOCUMENTED_SENTINELS.get(('%s@%s' % (mtype, topic), path), ())
+                    if _fmt(v) in allowed:
+                        rep.notes['%s %s %s' % (topic, path, _fmt(v))] += 1
+                    else:
+                        rep.add(Problem(topic, k, tr, top.get('stamp'), 'non_finite', '%s = %s' % (path, _fmt(v))))
+
+                # the header is the first slot of every stamped message: walk it first
+                _walk(msg, '', on_float, on_header)
+                if 'stamp' not in top:
+                    continue
+                st, frame = top['stamp'], top['frame']
+                latched_first = bool(latched.get(conn.id)) and first_of_conn
+                if st == 0.0 and tr >= ZERO_STAMP_GRACE_S and not latched_first:
+                    rep.add(Problem(topic, k, tr, st, 'zero_stamp', 'header.stamp is 0 (never stamped)'))
+                elif st != 0.0:
+                    stream = (topic, callerid)
+                    if topic not in MULTI_PUBLISHER_TOPICS or callerid:
+                        prev = last_stamp.get(stream)
+                        if prev is not None and st < prev[0] - 1e-9:
+                            rep.add(Problem(topic, k, tr, st, 'stamp_order',
+                                            'stamp %.6f is before the previous message\'s %.6f (#%d)' % (st, prev[0], prev[1])))
+                        last_stamp[stream] = (st, k)
+                    exempt = topic in DELAYED_TOPICS or latched_first
+                    if not exempt:
+                        if tr - st > max_lag_s:
+                            rep.add(Problem(topic, k, tr, st, 'stamp_lag',
+                                            'stamp %.3f s before the record time (max %.3f s)' % (tr - st, max_lag_s)))
+                        elif st - tr > max_lead_s:
+                            rep.add(Problem(topic, k, tr, st, 'stamp_lag',
+                                            'stamp %.3f s after the record time (max %.3f s)' % (st - tr, max_lead_s)))
+                if not frame:
+                    if mtype not in TIME_ONLY_TYPES:
+                        rep.add(Problem(topic, k, tr, st, 'frame_id', 'header.frame_id is empty (%s is spatial)' % mtype))
+                elif frame.startswith('/') or frame not in known:
+                    rep.add(Problem(topic, k, tr, st, 'frame_id',
+                                    'header.frame_id %r is not a known frame (%s)' % (frame, ', '.join(sorted(known)))))
+            rep.topics = dict(sorted(index.items()))
+    except (rosbag.ROSBagException, ValueError, struct.error, EOFError, genpy.DeserializationError) as exc:
+        # A message or chunk cut short: the file ends before its index says it does.
+        raise BagValidationError('%s: truncated or corrupt after %d message(s) (%s: %s); try `rosbag reindex %s`'
+                                 % (bag_path, rep.messages, type(exc).__name__, exc, bag_path))
     rep.problems.sort(key=lambda p: (p.time, p.topic, p.index, CHECKS.index(p.check)))
     return rep
 

@@ -34,7 +34,7 @@ constexpr double kMaxPathLengthM = 50000.0;      // one mission's path, m (about
 constexpr double kMaxDurationS = 86400.0;        // any time in a scenario or world (one day), s
 constexpr double kMaxRealTimeFactor = 1000.0;    // simulation pace, x real time
 constexpr double kMaxInputFileBytes = 1048576.0;  // mission, world, scenario files, bytes (1 MiB)
-constexpr double kMaxMeshFileBytes = 67108864.0;  // OBJ/STL meshes of a world, bytes (64 MiB)
+constexpr double kMaxBulkFileBytes = 67108864.0;  // meshes, images, codebooks, bytes (64 MiB)
 constexpr double kMaxReportedErrors = 20.0;      // errors listed for one file; the rest are counted
 
 // Empty when v is finite and in [lo, hi] ((lo, hi] with lo_open); else

@@ -1,5 +1,7 @@
 #include "hrov_comms/crypto.h"
 
+#include "hrov_common/limits.h"
+
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
 #include <openssl/hmac.h>
@@ -91,12 +93,23 @@ Key parseKeyHex(const std::string& text, const std::string& origin) {
   return k;
 }
 
+constexpr double kMaxKeyFileBytes = 65536.0;  // a key file is a comment line and hex digits
+
 Key loadKeyFile(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("key file " + path + ": cannot open: " + std::strerror(errno));
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseKeyHex(ss.str(), path);
+  // A key readable by group or others is refused, as OpenSSH refuses such private keys:
+  // keygen writes 0600, and a copy that lost its mode must be fixed, not used.
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error("key file " + path + ": cannot open: " + std::strerror(errno));
+  if (st.st_mode & 077) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    throw std::runtime_error("key file " + path + " is readable by group/others (mode " + mode +
+                             "); the link key is secret: chmod 600 " + path);
+  }
+  std::string text;
+  const std::string e = hrov::limits::readFileBounded(path, kMaxKeyFileBytes, &text);
+  if (!e.empty()) throw std::runtime_error("key file " + path + " " + e);
+  return parseKeyHex(text, path);
 }
 
 std::string toHex(const uint8_t* data, size_t n) {

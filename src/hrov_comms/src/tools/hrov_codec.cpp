@@ -21,6 +21,7 @@
 #include "hrov_comms/frame.h"
 #include "hrov_comms/message_json.h"
 #include "hrov_comms/schema.h"
+#include "hrov_common/limits.h"
 
 using namespace hrov_comms;
 
@@ -75,10 +76,13 @@ Args parseArgs(int argc, char** argv, int first, bool json_is_flag) {
   return a;
 }
 
+// Frames and JSON values: a burst frame is a few kB (8 kbit/s, section 4.1); anything above
+// the input cap (1 MiB) is refused without reading it all (e.g. /dev/zero).
 std::string readFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot open " + path);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  std::string bytes;
+  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxInputFileBytes, &bytes);
+  if (!e.empty()) throw std::runtime_error(path + " " + e);
+  return bytes;
 }
 
 uint64_t parseUnsigned(const std::string& s, const std::string& what, int base = 10) {

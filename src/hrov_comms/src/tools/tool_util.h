@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hrov_common/limits.h"
+
 namespace hrov_comms {
 namespace tools {
 
@@ -15,10 +17,12 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Image and codebook files: refused above 64 MiB without reading them all.
 inline std::vector<uint8_t> readFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::string bytes;
+  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
+  if (!e.empty()) throw std::runtime_error(path + " " + e);
+  return std::vector<uint8_t>(bytes.begin(), bytes.end());
 }
 
 inline void writeFile(const std::string& path, const std::vector<uint8_t>& b) {

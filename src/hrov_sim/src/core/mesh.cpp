@@ -276,7 +276,7 @@ TriangleMesh TriangleMesh::parseStl(const std::string& bytes, const Eigen::Vecto
 
 TriangleMesh TriangleMesh::load(const std::string& path, const Eigen::Vector3d& scale) {
   std::string bytes;
-  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxMeshFileBytes, &bytes);
+  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
   if (!e.empty()) throw MeshError("mesh file '" + path + "' " + e);
   const std::string ext = lower(path.size() >= 4 ? path.substr(path.size() - 4) : "");
   if (ext == ".obj") return parseObj(bytes, scale, path);

@@ -2,7 +2,7 @@
 //                  [--max-steps N] [--search-budget F] [--bench N]
 // Runs the section 6.2 detector on one raw sonar image and prints the result.
 // Exit codes: 0 result printed (its "status" says whether a threshold was found),
-//             2 bad arguments or unreadable image file.
+//             2 bad arguments, an unreadable image file or one that is not mono8.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +16,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "hrov_common/limits.h"
 #include "hrov_sonar/detection.h"
 
 namespace {
@@ -167,8 +168,18 @@ int main(int argc, char** argv) {
   }
 
   cv::Mat raw;
+  std::string bytes;  // bounded read: a device or a huge file is refused, not decoded
+  const std::string read_error = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
+  if (read_error.empty() && bytes.empty()) {
+    std::cerr << "detect_obstacles: image '" << path << "' is empty\n";
+    return 2;
+  }
+  if (!read_error.empty()) {
+    std::cerr << "detect_obstacles: image '" << path << "' " << read_error << "\n";
+    return 2;
+  }
   try {
-    raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, &bytes[0]), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     std::cerr << "detect_obstacles: cannot read image '" << path << "': " << e.what() << "\n";
     return 2;
@@ -176,6 +187,14 @@ int main(int argc, char** argv) {
   if (raw.data == nullptr) {
     std::cerr << "detect_obstacles: cannot read image '" << path
               << "' (missing, unreadable or not an image)\n";
+    return 2;
+  }
+  // The detector takes mono8 only (its status would say invalid_type and list no obstacle,
+  // which reads as "nothing there"): any other pixel format is an input error.
+  if (raw.type() != CV_8UC1) {
+    std::cerr << "detect_obstacles: image '" << path << "' has " << raw.channels() << " channel(s) of "
+              << (raw.depth() == CV_8U ? 8 : raw.depth() == CV_16U || raw.depth() == CV_16S ? 16 : 32)
+              << " bit; a raw sonar image is mono8 (1 channel, 8 bit)\n";
     return 2;
   }
 
