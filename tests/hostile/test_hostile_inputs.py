@@ -11,8 +11,10 @@ give them. Each case names what it guards; each failed before the fix it covers.
 import os
 import shutil
 import signal
+import struct
 import subprocess
 import time
+import zlib
 
 import pytest
 import yaml
@@ -192,6 +194,63 @@ def test_run_scenario_unwritable_out(tmp_path):
     assert r.returncode == 2
     assert 'cannot write the output folder /proc/x' in r.stderr
     assert 'Traceback' not in r.stderr
+
+
+# ---------------------------------------------------------------- tools
+
+def _png(path, w, h, bit_depth=8, color_type=0):
+    """A black PNG (color_type 0 grey, 2 RGB) written without OpenCV."""
+    ch = {0: 1, 2: 3}[color_type]
+    row = b'\0' + bytes(w * ch * bit_depth // 8)
+
+    def chunk(t, d):
+        return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+    with open(path, 'wb') as f:
+        f.write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, bit_depth, color_type, 0, 0, 0))
+                + chunk(b'IDAT', zlib.compress(row * h)) + chunk(b'IEND', b''))
+
+
+def test_codec_decode_is_bounded_and_keys_must_be_private(tmp_path):
+    key = str(tmp_path / 'k.key')
+    assert _run(['rosrun', 'hrov_comms', 'hrov_codec', 'keygen', key]).returncode == 0
+    assert os.stat(key).st_mode & 0o777 == 0o600
+    t0 = time.monotonic()
+    r = _run(['rosrun', 'hrov_comms', 'hrov_codec', 'decode', '--key', key, '/dev/zero'], timeout=20)
+    assert r.returncode != 0 and '/dev/zero is larger than 1048576 bytes' in r.stderr
+    assert time.monotonic() - t0 < 20
+    frame = tmp_path / 'f.bin'
+    frame.write_bytes(bytes(range(256)) * 4)
+    os.chmod(key, 0o644)
+    r = _run(['rosrun', 'hrov_comms', 'hrov_codec', 'decode', '--key', key, str(frame)])
+    assert r.returncode != 0
+    assert 'is readable by group/others (mode 0644)' in r.stderr and 'chmod 600' in r.stderr
+
+
+@pytest.mark.parametrize('bits, color, what', [(16, 0, '1 channel(s) of 16 bit'), (8, 2, '3 channel(s) of 8 bit')])
+def test_detect_obstacles_refuses_non_mono8(tmp_path, bits, color, what):
+    f = str(tmp_path / 'x.png')
+    _png(f, 64, 100, bits, color)
+    r = _run(['rosrun', 'hrov_sonar', 'detect_obstacles', f, '--json'])
+    assert r.returncode == 2, r.stdout
+    assert what in r.stderr and 'mono8' in r.stderr and f in r.stderr
+    assert 'obstacles' not in r.stdout
+    _png(f, 64, 100, 8, 0)  # mono8 is still read
+    assert _run(['rosrun', 'hrov_sonar', 'detect_obstacles', f, '--json']).returncode == 0
+
+
+def test_validate_bag_names_the_file(tmp_path):
+    rnd = tmp_path / 'random.bag'
+    rnd.write_bytes(bytes((i * 7919 + 13) % 256 for i in range(4096)))
+    r = _run(['rosrun', 'hrov_bringup', 'validate_bag', str(rnd)])
+    assert r.returncode == 2
+    assert '%s is not a ROS bag' % rnd in r.stderr and 'Traceback' not in r.stderr
+    src = os.path.join(os.path.dirname(__file__), '..', 'rosbag', 'data', 'avoid_waypoint.bag')
+    cut = tmp_path / 'cut.bag'
+    with open(src, 'rb') as f:
+        cut.write_bytes(f.read(os.path.getsize(src) // 2))
+    r = _run(['rosrun', 'hrov_bringup', 'validate_bag', str(cut)])
+    assert r.returncode == 2
+    assert str(cut) in r.stderr and 'rosbag reindex %s' % cut in r.stderr
 
 
 # ---------------------------------------------------------------- signals: no orphans
