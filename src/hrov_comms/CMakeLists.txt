@@ -27,8 +27,8 @@ if(NOT YAML_CPP_LIBRARIES)
 endif()
 
 include_directories(include ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR})
-# hrov_common/limits.h (header only): the bounds of the file readers.
-include_directories(SYSTEM ${hrov_common_INCLUDE_DIRS})
+# hrov_common/limits.h (header only, the bounds of the file readers) and the message headers.
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
 add_library(${PROJECT_NAME}_core
   src/core/at_modem.cpp
