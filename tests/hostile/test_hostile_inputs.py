@@ -9,7 +9,6 @@ give them. Each case names what it guards; each failed before the fix it covers.
 - SIGINT, SIGTERM (`timeout`) and a cancelled campaign leave no process of the run behind.
 """
 import os
-import shutil
 import signal
 import struct
 import subprocess
@@ -51,6 +50,20 @@ def test_pyyaml_duplicate_keys_refused():
     with pytest.raises(lim.DuplicateKeyError, match="duplicate key 'depth'"):
         lim.load_yaml_text('initial: {depth: 1, depth: 2}\n')
     assert lim.load_yaml_text('a: 1\nb: {a: 2}\n') == {'a': 1, 'b': {'a': 2}}
+
+
+def test_shipped_yaml_has_no_duplicate_keys():
+    # Every configuration, scenario, operator script and world the stack ships.
+    files = []
+    for pkg, sub in (('hrov_bringup', 'config'), ('hrov_bringup', 'scenarios'), ('hrov_sim', 'worlds'),
+                     ('hrov_comms', 'config'), ('hrov_sonar', 'config'), ('hrov_tether', 'config'),
+                     ('hrov_avoidance', 'config'), ('hrov_operator', 'config')):
+        d = os.path.join(_pkg(pkg), sub)
+        if os.path.isdir(d):
+            files += [os.path.join(d, f) for f in sorted(os.listdir(d)) if f.endswith('.yaml')]
+    assert len(files) > 30
+    for f in files:
+        lim.load_yaml(f)  # raises DuplicateKeyError naming the key and lines
 
 
 # ---------------------------------------------------------------- missions
@@ -132,13 +145,15 @@ def _scenario(tmp_path, **changes):
     with open(os.path.join(d, 'manual_mode_switch.yaml')) as f:
         doc = yaml.safe_load(f)
     raw = changes.pop('raw', '')
+    operator_raw = changes.pop('operator_raw', '')
     for k, v in changes.items():
         if '.' in k:
             a, b = k.split('.')
             doc[a][b] = v
         else:
             doc[k] = v
-    shutil.copy(os.path.join(d, 'manual_mode_switch_operator.yaml'), str(tmp_path))
+    with open(os.path.join(d, 'manual_mode_switch_operator.yaml')) as f:
+        (tmp_path / 'manual_mode_switch_operator.yaml').write_text(f.read() + operator_raw)
     p = tmp_path / 'hostile.yaml'
     p.write_text(yaml.safe_dump(doc, sort_keys=False) + raw)
     return str(p)
@@ -161,6 +176,7 @@ def _run_scenario(args, tmp_path, timeout=60):
     ({'criteria': [{'name': 'w', 'kind': 'waypoint_error', 'bound': float('nan')}]},
      'criteria[0].bound = nan is not finite'),
     ({'raw': 'max_sim_time_s: 10\n'}, "duplicate key 'max_sim_time_s'"),
+    ({'operator_raw': 'name: again\n'}, "duplicate key 'name'"),
 ])
 def test_run_scenario_refuses_bad_scenarios(tmp_path, changes, expect):
     r, out = _run_scenario([_scenario(tmp_path, **changes)], tmp_path)

@@ -163,6 +163,7 @@ def test_cli_errors_and_table(tmp_path, exes):
         assert o["near_px"][1] == int(np.floor(o["centroid_px"][1] + 0.5))
         assert o["distance_m"] <= o["centroid_distance_m"]
     colour = make_png(tmp_path, "colour.png", np.zeros((10, 10, 3), np.uint8) + 7)
-    js = run_cpp(det, colour)
-    assert js["status"] == "invalid_type" and js["obstacles"] == []
+    # Not mono8: an input error (exit 2), not "no obstacles" (issue 14).
+    r = subprocess.run([det, colour, "--json"], capture_output=True, text=True)
+    assert r.returncode == 2 and "mono8" in r.stderr and r.stdout == ""
     assert detect_skimage.detect(io.imread(colour))["status"] == "invalid_type"

@@ -191,6 +191,14 @@ def load(name_or_path):
     doc['operator_script'] = os.path.join(os.path.dirname(path), doc['operator_script'])
     if not os.path.isfile(doc['operator_script']):
         raise ScenarioError('%s: operator script %s not found' % (path, doc['operator_script']))
+    # The scripted operator reads it with PyYAML (hrov_operator/script.py), which keeps the
+    # last of repeated keys silently: refuse them here, before anything starts.
+    try:
+        lim.load_yaml(doc['operator_script'])
+    except (lim.DuplicateKeyError, ValueError) as exc:
+        raise ScenarioError('%s: %s' % (doc['operator_script'], exc))
+    except yaml.YAMLError:
+        pass  # the scripted operator reports syntax errors itself
     doc.setdefault('max_wall_time_s', 1800)
     doc.setdefault('rtf', 0.0)
     init.setdefault('mode', 'AUV-T')

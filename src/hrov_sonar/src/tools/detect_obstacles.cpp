@@ -170,12 +170,9 @@ int main(int argc, char** argv) {
   cv::Mat raw;
   std::string bytes;  // bounded read: a device or a huge file is refused, not decoded
   const std::string read_error = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
-  if (read_error.empty() && bytes.empty()) {
-    std::cerr << "detect_obstacles: image '" << path << "' is empty\n";
-    return 2;
-  }
-  if (!read_error.empty()) {
-    std::cerr << "detect_obstacles: image '" << path << "' " << read_error << "\n";
+  if (!read_error.empty() || bytes.empty()) {
+    std::cerr << "detect_obstacles: cannot read image '" << path << "': the file "
+              << (read_error.empty() ? "is empty" : read_error) << "\n";
     return 2;
   }
   try {
