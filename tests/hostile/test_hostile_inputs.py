@@ -300,7 +300,7 @@ def test_signal_tears_the_run_down(tmp_path, run_tag, how):
     cmd = ['rosrun', 'hrov_bringup', 'run_scenario', 'manual_mode_switch', '--rtf', '1', '--no-figures',
            '--out', str(tmp_path / 'out')]
     if how == 'timeout':
-        cmd = ['timeout', '8'] + cmd
+        cmd = ['timeout', '25'] + cmd  # well after the stack is up, even on a loaded machine
     p = subprocess.Popen(cmd, env=_marked_env(run_tag), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         # The master, roslaunch and the nodes are up.
