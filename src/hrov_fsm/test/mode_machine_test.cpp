@@ -23,7 +23,9 @@ TEST(ModeMachine, EveryModeRequestPair) {
       const bool expect = (aut != teth);  // exactly one changes
       EXPECT_EQ(o.accepted, expect) << modeName(from) << " -> " << modeName(to) << ": " << o.reason;
       EXPECT_EQ(m.mode(), expect ? to : from);
-      if (!expect) EXPECT_FALSE(o.reason.empty());
+      if (!expect) {
+        EXPECT_FALSE(o.reason.empty());
+      }
     }
 }
 

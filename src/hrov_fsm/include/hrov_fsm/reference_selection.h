@@ -6,7 +6,10 @@
 //   - ROV modes: JOYSTICK while fresh, else STOP (the joystick drives only in ROV modes);
 //   - a source is fresh while its last accepted references are younger than timeout_s;
 //   - NaN, inf or out-of-range references are rejected whole and reported, never passed on;
-//     the source's previous accepted references then age out normally.
+//     the source's previous accepted references then age out normally;
+//   - so are references that could never be selected because of their stamp (submitAt): more
+//     than timeout_s in the future (e.g. a wall-clock stamp under simulated time) or older
+//     than timeout_s when they arrive.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -46,6 +49,9 @@ class ReferenceSelector {
   explicit ReferenceSelector(const RefLimits& lim = RefLimits()) : lim_(lim) {}
   // Returns false (and fills why) when the set is rejected.
   bool submit(Source s, const RefSet& r, std::string* why = nullptr);
+  // submit() for a set arriving at time now: also rejects (and counts) a stamp more than
+  // timeout_s ahead of now or behind it, which fresh() would never select.
+  bool submitAt(double now, Source s, const RefSet& r, std::string* why = nullptr);
   void setMode(Mode m, bool stopped);
   // now: current time; depth/yaw: the navigation state, held when the STOP source starts.
   Selected select(double now, double depth, double yaw);
@@ -53,6 +59,7 @@ class ReferenceSelector {
   const std::string& lastRejection() const { return last_rejection_; }
 
  private:
+  bool reject(Source s, const std::string& err, std::string* why);
   bool fresh(const RefSet& r, double now) const { return r.any() && now - r.stamp <= lim_.timeout_s && r.stamp <= now + lim_.timeout_s; }
   RefLimits lim_;
   RefSet mission_, joystick_, avoidance_;

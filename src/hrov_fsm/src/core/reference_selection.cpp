@@ -1,6 +1,7 @@
 #include "hrov_fsm/reference_selection.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "hrov_common/angles.h"
 
@@ -32,12 +33,7 @@ bool ReferenceSelector::submit(Source s, const RefSet& r, std::string* why) {
   check(r.yaw, "yaw", -2 * hrov::kPi, 2 * hrov::kPi);
   check(r.yaw_rate, "yaw_rate", -lim_.max_yaw_rate, lim_.max_yaw_rate);
   if (err.empty() && !std::isfinite(r.stamp)) err = "stamp is not finite";
-  if (!err.empty()) {
-    ++rejected_;
-    last_rejection_ = std::string(sourceName(s)) + ": " + err;
-    if (why) *why = last_rejection_;
-    return false;
-  }
+  if (!err.empty()) return reject(s, err, why);
   RefSet c = r;
   if (c.yaw.valid) c.yaw.value = hrov::wrapPi(c.yaw.value);
   switch (s) {
@@ -51,6 +47,31 @@ bool ReferenceSelector::submit(Source s, const RefSet& r, std::string* why) {
       return false;
   }
   return true;
+}
+
+bool ReferenceSelector::reject(Source s, const std::string& err, std::string* why) {
+  ++rejected_;
+  last_rejection_ = std::string(sourceName(s)) + ": " + err;
+  if (why) *why = last_rejection_;
+  return false;
+}
+
+bool ReferenceSelector::submitAt(double now, Source s, const RefSet& r, std::string* why) {
+  // The same window as fresh(): a set outside it would be stored and never selected.
+  if (r.any() && std::isfinite(now) && std::isfinite(r.stamp)) {
+    char buf[160];
+    if (r.stamp > now + lim_.timeout_s) {
+      std::snprintf(buf, sizeof buf, "stamp %.3f s is %.3f s in the future (now %.3f s, tolerance %.3f s)", r.stamp,
+                    r.stamp - now, now, lim_.timeout_s);
+      return reject(s, buf, why);
+    }
+    if (now - r.stamp > lim_.timeout_s) {
+      std::snprintf(buf, sizeof buf, "stamp %.3f s is %.3f s old on arrival (now %.3f s, timeout %.3f s)", r.stamp,
+                    now - r.stamp, now, lim_.timeout_s);
+      return reject(s, buf, why);
+    }
+  }
+  return submit(s, r, why);
 }
 
 void ReferenceSelector::setMode(Mode m, bool stopped) {

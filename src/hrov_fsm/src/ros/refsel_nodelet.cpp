@@ -56,8 +56,10 @@ class RefSelNodelet : public nodelet::Nodelet {
   void onJoystick(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kJoystick); }
   void onAvoidance(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kAvoidance); }
   void onSource(const hrov_msgs::References& r, Source s) {
+    // Checked against the time of arrival: a set stamped in the future (a wall-clock stamp
+    // under simulated time) or already stale is counted and reported, not dropped silently.
     std::string why;
-    if (!sel_.submit(s, fromMsg(r), &why)) reject(why);
+    if (!sel_.submitAt(ros::Time::now().toSec(), s, fromMsg(r), &why)) reject(why);
   }
 
   void reject(const std::string& why) {
