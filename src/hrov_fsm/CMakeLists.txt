@@ -10,7 +10,8 @@ catkin_package(
   CATKIN_DEPENDS roscpp nodelet pluginlib hrov_msgs hrov_common std_msgs)
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
-add_library(hrov_fsm_core src/core/mode_machine.cpp src/core/reference_selection.cpp src/core/logbook.cpp)
+add_library(hrov_fsm_core src/core/mode_machine.cpp src/core/reference_selection.cpp src/core/logbook.cpp
+  src/core/mode_watch.cpp)
 add_library(hrov_fsm_nodelets src/ros/fsm_nodelet.cpp src/ros/refsel_nodelet.cpp)
 target_link_libraries(hrov_fsm_nodelets hrov_fsm_core ${catkin_LIBRARIES})
 add_dependencies(hrov_fsm_nodelets ${catkin_EXPORTED_TARGETS})
@@ -25,6 +26,10 @@ install(TARGETS hrov_fsm_core hrov_fsm_nodelets fsm_node refsel_node
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(${PROJECT_NAME}_test test/mode_machine_test.cpp test/reference_selection_test.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_test test/mode_machine_test.cpp test/reference_selection_test.cpp
+    test/mode_watch_test.cpp)
   target_link_libraries(${PROJECT_NAME}_test hrov_fsm_core gtest_main)
+  # The mode machine killed (SIGKILL) with one process per node (use_nodelets:=false).
+  find_package(rostest REQUIRED)
+  add_rostest(test/mode_watch.test DEPENDENCIES hrov_fsm_nodelets)
 endif()

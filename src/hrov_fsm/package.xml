@@ -12,6 +12,8 @@
   <depend>hrov_msgs</depend>
   <depend>hrov_common</depend>
   <depend>std_msgs</depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>

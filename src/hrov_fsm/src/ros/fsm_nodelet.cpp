@@ -11,6 +11,7 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 
 #include <map>
@@ -36,6 +37,12 @@ class FsmNodelet : public nodelet::Nodelet {
       NODELET_FATAL("hrov_fsm: initial_mode '%s' is not one of AUV-UNT, ROV-UNT, AUV-T, ROV-T", initial.c_str());
       throw std::runtime_error("hrov_fsm: bad initial_mode '" + initial + "'");
     }
+    double heartbeat_s = 0.25;
+    pnh.param("heartbeat_period_s", heartbeat_s, heartbeat_s);
+    if (!(heartbeat_s >= 0.01 && heartbeat_s <= 10.0)) {
+      NODELET_FATAL("hrov_fsm: heartbeat_period_s = %g outside [0.01, 10] s", heartbeat_s);
+      throw std::runtime_error("hrov_fsm: bad heartbeat_period_s");
+    }
     if (!logbook_path.empty()) logfile_ = std::make_unique<LogbookFile>(logbook_path);
     mode_pub_ = nh.advertise<hrov_msgs::OperationalMode>("/hrov/mode", 10, true);
     conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("/hrov/mode_confirmation", 10, true);
@@ -52,6 +59,16 @@ class FsmNodelet : public nodelet::Nodelet {
     err_sub_ = nh.subscribe("/hrov/control/errors", 10, &FsmNodelet::onControlError, this, hints);
     note_sub_ = nh.subscribe("/hrov/logbook_note", 10, &FsmNodelet::onNote, this, hints);
     srv_ = nh.advertiseService("/hrov/fsm/set_mode", &FsmNodelet::onSetMode, this);
+    // Heartbeat on the wall clock: the references selection holds the vehicle when it stops
+    // (hrov_fsm/mode_watch.h). It runs in this nodelet's callback queue, so a hung mode
+    // machine stops beating too.
+    heartbeat_pub_ = nh.advertise<std_msgs::Header>("/hrov/fsm/heartbeat", 1);
+    heartbeat_timer_ = nh.createWallTimer(ros::WallDuration(heartbeat_s), [this](const ros::WallTimerEvent&) {
+      std_msgs::Header h;
+      h.stamp = ros::Time::now();
+      h.frame_id = modeName(fsm_->mode());
+      heartbeat_pub_.publish(h);
+    });
     logEntry(now(), "MODE", std::string("initial mode ") + modeName(*m0));
     publishMode();
   }
@@ -168,6 +185,8 @@ class FsmNodelet : public nodelet::Nodelet {
   ros::Publisher mode_pub_, conf_pub_, alert_pub_, log_pub_;
   ros::Subscriber req_sub_, alert_sub_, resp_sub_, task_sub_, err_sub_, note_sub_;
   ros::ServiceServer srv_;
+  ros::Publisher heartbeat_pub_;
+  ros::WallTimer heartbeat_timer_;
 };
 
 }  // namespace hrov_fsm

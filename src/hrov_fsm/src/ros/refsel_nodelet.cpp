@@ -1,6 +1,11 @@
 // ROS layer of the references selection (thesis Fig. 7.1). It ticks on the mission
 // references, which hrov_control publishes once per navigation state (invalid when no task
 // runs), so exactly one selected set goes to the inner loops per control tick.
+// It also watches the mode machine (mode_watch.h): without hrov_fsm's heartbeat for
+// mode_heartbeat_timeout_s (wall clock) it holds the vehicle (STOP) and raises an alert and a
+// logbook entry, which the links carry topside.
+#include <hrov_msgs/Alert.h>
+#include <hrov_msgs/LogEntry.h>
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/References.h>
@@ -8,7 +13,12 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <std_msgs/Header.h>
 
+#include <cstdio>
+#include <memory>
+
+#include "hrov_fsm/mode_watch.h"
 #include "hrov_fsm/reference_selection.h"
 #include "hrov_fsm/ros_conversions.h"
 
@@ -30,6 +40,14 @@ class RefSelNodelet : public nodelet::Nodelet {
       NODELET_FATAL("hrov_fsm/refsel: every limit and source_timeout_s must be > 0");
       throw std::runtime_error("refsel: bad limits");
     }
+    double watch_s = 2.0;
+    pnh.param("mode_heartbeat_timeout_s", watch_s, watch_s);
+    try {
+      watch_ = std::make_unique<ModeWatch>(watch_s);
+    } catch (const std::invalid_argument& e) {
+      NODELET_FATAL("hrov_fsm/refsel: %s", e.what());
+      throw;
+    }
     sel_ = ReferenceSelector(lim);
     sel_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/selected", 10);
     status_pub_ = nh.advertise<hrov_msgs::SelectionStatus>("/hrov/refs/status", 10, true);
@@ -39,6 +57,56 @@ class RefSelNodelet : public nodelet::Nodelet {
     joy_sub_ = nh.subscribe("/hrov/refs/joystick", 10, &RefSelNodelet::onJoystick, this, hints);
     avoid_sub_ = nh.subscribe("/hrov/refs/avoidance", 10, &RefSelNodelet::onAvoidance, this, hints);
     mission_sub_ = nh.subscribe("/hrov/refs/mission", 10, &RefSelNodelet::onMission, this, hints);
+    alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/alerts", 10, true);
+    log_pub_ = nh.advertise<hrov_msgs::LogEntry>("/hrov/logbook", 10, true);
+    beat_sub_ = nh.subscribe("/hrov/fsm/heartbeat", 10, &RefSelNodelet::onHeartbeat, this, hints);
+    watch_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &RefSelNodelet::onWatch, this);
+  }
+
+  static double wallNow() { return ros::WallTime::now().toSec(); }
+
+  void onHeartbeat(const std_msgs::Header::ConstPtr&) { watch_->beat(wallNow()); }
+
+  void onWatch(const ros::WallTimerEvent&) {
+    const double t = wallNow();
+    const double age = watch_->age(t);
+    switch (watch_->check(t)) {
+      case ModeWatch::Change::kLost: {
+        lost_at_ = t;
+        sel_.setMode(mode_, true);  // STOP from the next tick on
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "mode machine lost: no heartbeat from hrov_fsm for %.2f s (timeout %.2f s); vehicle held "
+                      "(STOP), mode requests cannot be answered",
+                      age, watch_->timeout());
+        NODELET_ERROR("refsel: %s", text);
+        hrov_msgs::Alert a;
+        a.header.stamp = ros::Time::now();
+        a.type = hrov_msgs::Alert::TYPE_OTHER;
+        a.text = text;
+        a.stops_vehicle = true;
+        a.value = age;
+        alert_pub_.publish(a);
+        log(hrov_msgs::LogEntry::ALARM, text);
+        break;
+      }
+      case ModeWatch::Change::kRecovered:
+        log(hrov_msgs::LogEntry::SYSTEM, "mode machine back (hrov_fsm heartbeat); waiting for its mode");
+        NODELET_WARN("refsel: mode machine heartbeat back");
+        // Held until the (new) mode machine has published a mode after the loss.
+        if (mode_received_ > lost_at_) sel_.setMode(mode_, stopped_);
+        break;
+      case ModeWatch::Change::kNone:
+        break;
+    }
+  }
+
+  void log(uint8_t category, const std::string& text) {
+    hrov_msgs::LogEntry e;
+    e.header.stamp = ros::Time::now();
+    e.category = category;
+    e.text = text;
+    log_pub_.publish(e);
   }
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
@@ -48,7 +116,10 @@ class RefSelNodelet : public nodelet::Nodelet {
       sel_.setMode(Mode::kAuvT, true);
       return;
     }
-    sel_.setMode(*mode, m->stopped);
+    mode_ = *mode;
+    stopped_ = m->stopped;
+    mode_received_ = wallNow();
+    sel_.setMode(mode_, stopped_ || watch_->lost());
   }
 
   void onNav(const hrov_msgs::NavState::ConstPtr& n) { nav_ = *n; }
@@ -99,7 +170,13 @@ class RefSelNodelet : public nodelet::Nodelet {
   hrov_msgs::NavState nav_;
   Source last_source_ = Source::kNone;
   ros::Publisher sel_pub_, status_pub_;
-  ros::Subscriber mode_sub_, nav_sub_, joy_sub_, avoid_sub_, mission_sub_;
+  ros::Subscriber mode_sub_, nav_sub_, joy_sub_, avoid_sub_, mission_sub_, beat_sub_;
+  ros::Publisher alert_pub_, log_pub_;
+  ros::WallTimer watch_timer_;
+  std::unique_ptr<ModeWatch> watch_;
+  Mode mode_ = Mode::kAuvT;  // the last mode from hrov_fsm (ReferenceSelector's initial one before)
+  bool stopped_ = false;
+  double mode_received_ = -1, lost_at_ = 0;  // wall clock
 };
 
 }  // namespace hrov_fsm
