@@ -124,7 +124,7 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   # Acoustic modem emulator and AT command link (thesis 4.1).
-  catkin_add_gtest(${PROJECT_NAME}_modem_test test/modem_test.cpp test/test_main.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_modem_test test/modem_test.cpp test/at_conformance_test.cpp test/test_main.cpp)
   if(TARGET ${PROJECT_NAME}_modem_test)
     target_link_libraries(${PROJECT_NAME}_modem_test ${PROJECT_NAME}_core)
   endif()

@@ -403,3 +403,83 @@ TEST(AtModem, ReconnectingClientSurvivesModemRestart) {
     EXPECT_FALSE(link.connected());
   }
 }
+
+// Issue 14: the parser's buffer is bounded whatever comes in. A 10 MB line without a line end
+// and a data command announcing 999999999 bytes are each rejected once with the reason, the
+// rest of their line is dropped, and the next command parses.
+TEST(AtParser, HostileInputIsRejectedWithABoundedBuffer) {
+  AtParser p(1024);
+  std::vector<AtMessage> got;
+  auto feed = [&](const std::string& s) {
+    for (size_t i = 0; i < s.size(); i += 4096) {
+      const std::string chunk = s.substr(i, 4096);
+      p.push(chunk.data(), chunk.size());
+      while (auto m = p.next()) got.push_back(*m);
+    }
+  };
+  feed(std::string(10u << 20, 'y'));
+  feed("\nAT*SEND,999999999,2,");
+  feed(std::string(3u << 20, 'x') + "\r\n");
+  feed("AT*SEND,p0,5,2,hello\r\n");
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].keyword, "");
+  EXPECT_NE(got[0].error.find("line longer than 1024 bytes"), std::string::npos) << got[0].error;
+  EXPECT_EQ(got[1].keyword, "");
+  EXPECT_NE(got[1].error.find("length 999999999 exceeds the maximum of 1024 bytes"), std::string::npos)
+      << got[1].error;
+  EXPECT_EQ(got[2].keyword, "AT*SEND");
+  EXPECT_EQ(got[2].pid, 0);
+  EXPECT_EQ(got[2].data, (std::vector<uint8_t>{'h', 'e', 'l', 'l', 'o'}));
+  EXPECT_EQ(p.buffered(), 0u);
+  EXPECT_LE(p.highWater(), 1024u + AtParser::kDefaultMaxLine + 4096u);
+  // A data line that is complete but malformed (p<pid> not a number, no length) resynchronises.
+  got.clear();
+  feed("AT*SEND,px,5,2,hello\r\nAT*SENDIM,4,2\r\nOK\r\n");
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].error, "WRONG FORMAT");
+  EXPECT_EQ(got[1].error, "WRONG FORMAT");
+  EXPECT_EQ(got[2].keyword, "OK");
+}
+
+// Issue 14: a second client on a served port is refused with an ERROR line (it used to
+// replace the first silently); the first keeps working, and once it has gone the port serves
+// the next (test_modem_emulator_hostile.py checks the ERROR answers on the process).
+TEST(AtModem, OneClientPerPortAndErrorsForHostileLines) {
+  auto ch = std::make_shared<AcousticChannel>(ModemConfig{});
+  ch->setPositions({0, 0, 0}, {150, 0, 0});
+  EmulatedModem top(ch, 0), veh(ch, 1);
+  AtModemServer server(top, 0);
+  auto first = std::make_unique<AtModemClient>("127.0.0.1", server.port(), 2.0);
+  server.service(0.0);
+  AtModemClient second("127.0.0.1", server.port(), 2.0);
+  for (int i = 0; i < 200 && second.connected(); ++i) {
+    server.service(0.0);
+    (void)second.poll(0.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_FALSE(second.connected());
+  EXPECT_EQ(second.unknownLines(), 1u);  // the ERROR BUSY line, answering nothing it sent
+  EXPECT_EQ(server.refusedClients(), 1u);
+  const uint32_t id = first->send(PacketKind::kBurst, bytes(100));
+  std::vector<ModemEvent> ev;
+  for (double t = 0; t < 1.5 && ev.empty(); t += 0.05) {
+    server.service(t);
+    (void)veh.poll(t);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    for (auto& e : first->poll(t)) ev.push_back(e);
+  }
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].type, ModemEvent::kDelivered);
+  EXPECT_EQ(ev[0].id, id);
+  first.reset();
+  AtModemClient third("127.0.0.1", server.port(), 2.0);
+  for (int i = 0; i < 20; ++i) {
+    server.service(2.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(server.connected());
+  EXPECT_EQ(server.refusedClients(), 1u);
+  (void)third.poll(2.0);
+  EXPECT_TRUE(third.connected());
+  EXPECT_LE(server.bufferHighWater(), 1024u + AtParser::kDefaultMaxLine + 4096u);
+}

@@ -22,7 +22,8 @@
 //     is back (arrival end + ack airtime + propagation), else retransmitted up to
 //     burst_retries times, then FAILED. Burst packets stream back to back; an instant message
 //     is stop-and-wait and sent once (DELIVERED or FAILED). Notifications are reported in send
-//     order. The acknowledgement itself is not lost and takes no channel time at the sender
+//     order. An instant message sent without acknowledgement (noack) is sent once; it is
+//     received or not, and its sender is never notified. The acknowledgement itself is not lost and takes no channel time at the sender
 //     (it only delays the receiver's own next transmission by ack_s).
 #pragma once
 #include <cstdint>
@@ -48,6 +49,7 @@ struct ModemEvent {
   double time_s = 0;           // when it happened (emulator: simulation time)
   double propagation_s = 0;    // kReceived: one-way propagation delay of that packet
   std::string reason;          // kFailed: why (lost, out_of_range, blackout, half_duplex, ...)
+  bool ack = true;             // instant message: sent with flag ack (false: noack, never notified)
 };
 
 class ModemLink {
@@ -56,6 +58,9 @@ class ModemLink {
   // Queues a packet; returns its send id (> 0). Throws std::invalid_argument when it is empty
   // or longer than maxPacketBytes(kind), std::runtime_error when the link is unusable.
   virtual uint32_t send(PacketKind kind, const std::vector<uint8_t>& data) = 0;
+  // An instant message without acknowledgement (AT*SENDIM flag noack): no DELIVERED or FAILED
+  // ever comes for it. This default throws std::runtime_error (a link that cannot send one).
+  virtual uint32_t sendUnacknowledged(const std::vector<uint8_t>& data);
   // Everything that happened up to now_s (received packets, notifications), in time order.
   virtual std::vector<ModemEvent> poll(double now_s) = 0;
   virtual size_t maxPacketBytes(PacketKind kind) const = 0;
@@ -111,7 +116,9 @@ class AcousticChannel {
   void addBlackout(double start_s, double end_s);
 
   // Queues a packet at end `from` at the channel's current time; returns its send id.
-  uint32_t send(int from, PacketKind kind, const std::vector<uint8_t>& data);
+  // ack = false (instant messages only): sent once without acknowledgement; the receiver sends
+  // no acknowledgement and the sender gets no notification (it is not stop-and-wait either).
+  uint32_t send(int from, PacketKind kind, const std::vector<uint8_t>& data, bool ack = true);
   // Runs the channel up to now_s (never backwards: an earlier time is ignored).
   void advance(double now_s);
   // Events of end e up to the current time, removed from the channel.
@@ -127,6 +134,7 @@ class AcousticChannel {
     std::vector<uint8_t> data;
     double ready_s = 0;
     int attempts = 0;
+    bool ack = true;
   };
   struct InFlight {
     int from = 0;
@@ -173,6 +181,9 @@ class EmulatedModem : public ModemLink {
   EmulatedModem(std::shared_ptr<AcousticChannel> channel, int end) : channel_(std::move(channel)), end_(end) {}
   uint32_t send(PacketKind kind, const std::vector<uint8_t>& data) override {
     return channel_->send(end_, kind, data);
+  }
+  uint32_t sendUnacknowledged(const std::vector<uint8_t>& data) override {
+    return channel_->send(end_, PacketKind::kInstant, data, false);
   }
   std::vector<ModemEvent> poll(double now_s) override {
     channel_->advance(now_s);

@@ -22,8 +22,6 @@
 namespace hrov_comms {
 
 namespace {
-constexpr size_t kMaxBuffer = 1 << 20;
-
 bool parseInt(const std::string& s, long& v) {
   if (s.empty() || s.size() > 9) return false;
   v = 0;
@@ -75,13 +73,18 @@ bool writeAll(int fd, const std::string& s) {
   return true;
 }
 
-// Reads what is available. Returns false when the peer closed or on error.
-bool readAvailable(int fd, AtParser& parser) {
+// Reads what is available, at most budget bytes, one chunk at a time, and takes the complete
+// messages out of the parser after each chunk (so that its buffer stays bounded whatever the
+// peer sends; what is not read stays in the socket, TCP flow control slows the peer down).
+// Returns false when the peer closed or on error (out then holds what came before).
+bool readMessages(int fd, AtParser& parser, std::vector<AtMessage>& out, size_t budget) {
   char buf[4096];
-  for (;;) {
-    const ssize_t n = ::recv(fd, buf, sizeof(buf), 0);
+  for (size_t got = 0; got < budget;) {
+    const ssize_t n = ::recv(fd, buf, std::min(sizeof(buf), budget - got), 0);
     if (n > 0) {
+      got += static_cast<size_t>(n);
       parser.push(buf, static_cast<size_t>(n));
+      while (std::optional<AtMessage> m = parser.next()) out.push_back(std::move(*m));
       continue;
     }
     if (n == 0) return false;
@@ -89,63 +92,109 @@ bool readAvailable(int fd, AtParser& parser) {
     if (errno == EINTR) continue;
     return false;
   }
+  return true;
+}
+
+// Data fields before <data> after the keyword and the optional p<pid> (role_at_impl.erl
+// at_send_extract for the host's commands, role_at.erl recv_extract_helper for the modem's).
+int dataFields(const std::string& kw) {
+  if (kw == "AT*SEND") return 2;                     // len, dst
+  if (kw == "AT*SENDIM") return 3;                   // len, dst, flag
+  if (kw == "RECV" || kw == "RECVIM") return 8;      // len, src, dst, 5 more
+  return -1;
+}
+
+std::string fixed2(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
 }
 }  // namespace
+
+AtParser::AtParser(size_t max_data, size_t max_line) : max_data_(max_data), max_line_(max_line) {
+  if (max_data == 0 || max_line < 32) throw std::invalid_argument("AtParser: max_data must be > 0, max_line >= 32");
+}
+
+void AtParser::push(const char* data, size_t n) {
+  if (skipping_) {
+    const char* nl = static_cast<const char*>(std::memchr(data, '\n', n));
+    if (!nl) return;  // still inside the rejected line
+    skipping_ = false;
+    n -= static_cast<size_t>(nl + 1 - data);
+    data = nl + 1;
+  }
+  buf_.append(data, n);
+  high_ = std::max(high_, buf_.size());
+}
+
+// Rejects what starts the buffer: up to the line end at or after `from` if it is there, else
+// everything buffered and the rest of the line as it comes (skipping_).
+std::optional<AtMessage> AtParser::reject(std::string why, size_t from) {
+  AtMessage m;
+  m.error = std::move(why);
+  const size_t e = buf_.find('\n', std::min(from, buf_.size()));
+  m.text = buf_.substr(0, std::min<size_t>(e == std::string::npos ? buf_.size() : e, 80));
+  if (!m.text.empty() && m.text.back() == '\r') m.text.pop_back();
+  if (e == std::string::npos) {
+    buf_.clear();
+    skipping_ = true;
+  } else {
+    buf_.erase(0, e + 1);
+  }
+  if (buf_.capacity() > 4 * (max_data_ + max_line_)) buf_.shrink_to_fit();
+  return m;
+}
 
 std::optional<AtMessage> AtParser::next() {
   size_t s = 0;
   while (s < buf_.size() && (buf_[s] == '\r' || buf_[s] == '\n')) ++s;
   buf_.erase(0, s);
   if (buf_.empty()) return std::nullopt;
+  const std::string too_long = "line longer than " + std::to_string(max_line_) + " bytes without a line end";
   const size_t k = buf_.find_first_of(",\r\n");
   if (k == std::string::npos) {
-    if (buf_.size() > kMaxBuffer) buf_.clear();
+    if (buf_.size() > max_line_) return reject(too_long, 0);
     return std::nullopt;
   }
   const std::string kw = buf_.substr(0, k);
-  const int commas = kw == "AT*SEND" ? 3 : kw == "AT*SENDIM" ? 4 : (kw == "RECV" || kw == "RECVIM") ? 9 : -1;
-  auto malformed = [&](size_t from) -> std::optional<AtMessage> {
-    const size_t e = buf_.find('\n', from);
-    if (e == std::string::npos) {
-      if (buf_.size() > kMaxBuffer) buf_.clear();
-      return std::nullopt;  // wait for the line end to resynchronise
-    }
-    AtMessage m;
-    m.text = buf_.substr(0, e);
-    if (!m.text.empty() && m.text.back() == '\r') m.text.pop_back();
-    buf_.erase(0, e + 1);
-    return m;
-  };
-  if (commas > 0 && buf_[k] == ',') {
+  const int nfields = dataFields(kw);
+  if (nfields > 0 && buf_[k] == ',') {
     AtMessage m;
     m.keyword = kw;
     size_t pos = k + 1;
-    for (int i = 1; i < commas; ++i) {
+    for (int i = 0; i < nfields; ++i) {
       const size_t c = buf_.find_first_of(",\n", pos);
       if (c == std::string::npos) {
-        if (buf_.size() > kMaxBuffer) buf_.clear();
+        if (buf_.size() > max_line_) return reject(too_long, 0);
         return std::nullopt;
       }
-      if (buf_[c] == '\n') return malformed(pos);
-      m.fields.push_back(buf_.substr(pos, c - pos));
+      if (buf_[c] == '\n') return reject("WRONG FORMAT", 0);
+      std::string f = buf_.substr(pos, c - pos);
       pos = c + 1;
+      if (i == 0 && m.pid < 0 && !f.empty() && f[0] == 'p') {  // [p<pid>,] (evins)
+        if (!parseInt(f.substr(1), m.pid)) return reject("WRONG FORMAT", 0);
+        --i;
+        continue;
+      }
+      m.fields.push_back(std::move(f));
     }
     long len = 0;
-    if (!parseInt(m.fields[0], len)) return malformed(pos);
+    if (!parseInt(m.fields[0], len) || len == 0) return reject("WRONG FORMAT", 0);
+    if (static_cast<size_t>(len) > max_data_)
+      return reject("WRONG FORMAT (" + kw + " length " + m.fields[0] + " exceeds the maximum of " +
+                        std::to_string(max_data_) + " bytes)",
+                    pos);
     const size_t end = pos + static_cast<size_t>(len);
-    if (buf_.size() < end + 1) {
-      if (buf_.size() > kMaxBuffer) buf_.clear();
-      return std::nullopt;
-    }
+    if (buf_.size() < end + 1) return std::nullopt;  // bounded: len <= max_data_, header <= max_line_
     size_t consumed;
     if (buf_[end] == '\n') {
       consumed = end + 1;
     } else if (buf_[end] == '\r') {
       if (buf_.size() < end + 2) return std::nullopt;
-      if (buf_[end + 1] != '\n') return malformed(end);
+      if (buf_[end + 1] != '\n') return reject("WRONG FORMAT", end);
       consumed = end + 2;
     } else {
-      return malformed(end);
+      return reject("WRONG FORMAT", end);
     }
     m.data.assign(buf_.begin() + static_cast<long>(pos), buf_.begin() + static_cast<long>(end));
     buf_.erase(0, consumed);
@@ -153,9 +202,10 @@ std::optional<AtMessage> AtParser::next() {
   }
   const size_t e = buf_.find('\n');
   if (e == std::string::npos) {
-    if (buf_.size() > kMaxBuffer) buf_.clear();
+    if (buf_.size() > max_line_) return reject(too_long, 0);
     return std::nullopt;
   }
+  if (e > max_line_) return reject(too_long, 0);
   AtMessage m;
   m.text = buf_.substr(0, e);
   if (!m.text.empty() && m.text.back() == '\r') m.text.pop_back();
@@ -163,7 +213,10 @@ std::optional<AtMessage> AtParser::next() {
   const size_t ke = m.text.find_first_of(", ");
   m.keyword = m.text.substr(0, ke);
   if (ke != std::string::npos && m.text[ke] == ',') m.fields = split(m.text.substr(ke + 1), ',');
-  if (commas > 0) m.keyword.clear();  // a data command without its fields
+  if (nfields > 0) {  // a data command without its fields
+    m.keyword.clear();
+    m.error = "WRONG FORMAT";
+  }
   return m;
 }
 
@@ -176,16 +229,19 @@ std::string formatSend(PacketKind kind, int addr, const std::vector<uint8_t>& da
   return s;
 }
 
+// The modem's RECV/RECVIM (role_at_impl.erl from_term: "~b" integers, velocity "~.2.0f").
+// The emulator reports rssi -50 dB, integrity 200 and velocity 0.00 m/s.
 std::string formatRecv(PacketKind kind, int remote, int local, const std::vector<uint8_t>& data,
-                       double propagation_s, double bit_rate) {
+                       double propagation_s, double bit_rate, bool ack) {
   const long us = std::lround(propagation_s * 1e6);
+  const std::string head = std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local);
   std::string s;
   if (kind == PacketKind::kBurst)
-    s = "RECV," + std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local) + "," +
-        std::to_string(std::lround(bit_rate)) + ",-50,200," + std::to_string(us) + ",0,";
+    s = "RECV," + head + "," + std::to_string(std::lround(bit_rate)) + ",-50,200," + std::to_string(us) + "," +
+        fixed2(0.0) + ",";
   else
-    s = "RECVIM," + std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local) +
-        ",ack," + std::to_string(std::lround(8e6 * data.size() / bit_rate)) + ",-50,200,0,";
+    s = "RECVIM," + head + (ack ? ",ack," : ",noack,") + std::to_string(std::lround(8e6 * data.size() / bit_rate)) +
+        ",-50,200," + fixed2(0.0) + ",";
   s.append(data.begin(), data.end());
   s += "\r\n";
   return s;
@@ -194,7 +250,7 @@ std::string formatRecv(PacketKind kind, int remote, int local, const std::vector
 // ---------------------------------------------------------------- server
 
 AtModemServer::AtModemServer(ModemLink& modem, int port, int local_addr, int remote_addr)
-    : modem_(modem), local_(local_addr), remote_(remote_addr) {
+    : modem_(modem), local_(local_addr), remote_(remote_addr), parser_(makeParser()) {
   if (port < 0 || port > 65535) throw std::invalid_argument("AtModemServer: port must be 0..65535");
   listen_ = ::socket(AF_INET, SOCK_STREAM, 0);
   if (listen_ < 0) throw std::runtime_error(std::string("AtModemServer: socket: ") + std::strerror(errno));
@@ -220,78 +276,120 @@ AtModemServer::~AtModemServer() {
   if (listen_ >= 0) ::close(listen_);
 }
 
+// Data commands are bounded by the modem's largest packet (AT*SEND's maximum burst).
+AtParser AtModemServer::makeParser() const {
+  return AtParser(std::max(modem_.maxPacketBytes(PacketKind::kBurst), modem_.maxPacketBytes(PacketKind::kInstant)));
+}
+
 void AtModemServer::closeClient() {
   if (client_ >= 0) ::close(client_);
   client_ = -1;
-  parser_ = AtParser();
+  parser_ = makeParser();
 }
 
 void AtModemServer::write(const std::string& s) {
   if (client_ >= 0 && !writeAll(client_, s)) closeClient();
 }
 
-void AtModemServer::service(double now_s) {
-  const int c = ::accept(listen_, nullptr, nullptr);
-  if (c >= 0) {
-    closeClient();
-    client_ = c;
-    setNonBlocking(client_);
-    setNoDelay(client_);
-  }
-  if (client_ >= 0 && !readAvailable(client_, parser_)) {
-    // peer closed: execute what it sent before closing, then drop it
-    while (auto m = parser_.next()) (void)m;
-    closeClient();
-  }
-  while (client_ >= 0) {
-    std::optional<AtMessage> m = parser_.next();
-    if (!m) break;
-    ++commands_;
-    if (m->keyword == "AT*SEND" || m->keyword == "AT*SENDIM") {
-      try {
-        modem_.send(m->keyword == "AT*SEND" ? PacketKind::kBurst : PacketKind::kInstant, m->data);
-        write("OK\r\n");
-      } catch (const std::exception& e) {
-        ++errors_;
-        write(std::string("ERROR ") + e.what() + "\r\n");
-      }
-    } else if (m->keyword == "ATI0") {
-      write("hrov_comms S2C R 18/34 emulator\r\n");
-    } else if (m->keyword == "AT@HRPOS") {
-      double v[3];
-      bool ok = position_handler_ && m->fields.size() == 3;
-      for (size_t i = 0; ok && i < 3; ++i) {
-        char* end = nullptr;
-        v[i] = std::strtod(m->fields[i].c_str(), &end);
-        ok = end != m->fields[i].c_str() && *end == '\0' && std::isfinite(v[i]);
-      }
-      if (ok) {
-        position_handler_(Vec3{v[0], v[1], v[2]});
-        write("OK\r\n");
-      } else {
-        ++errors_;
-        write(position_handler_ ? "ERROR WRONG FORMAT\r\n" : "ERROR NOT SUPPORTED\r\n");
-      }
-    } else {
-      ++errors_;
-      write("ERROR WRONG FORMAT\r\n");
+void AtModemServer::execute(const AtMessage& m) {
+  ++commands_;
+  auto error = [&](const std::string& why) {
+    ++errors_;
+    write("ERROR " + why + "\r\n");
+  };
+  if (!m.error.empty()) return error(m.error);
+  if (m.keyword == "AT*SEND" || m.keyword == "AT*SENDIM") {
+    const bool instant = m.keyword == "AT*SENDIM";
+    long dst = 0;
+    if (!parseInt(m.fields[1], dst)) return error("WRONG FORMAT (destination address '" + m.fields[1] + "')");
+    bool ack = true;
+    if (instant) {
+      if (m.fields[2] == "noack")
+        ack = false;
+      else if (m.fields[2] != "ack")
+        return error("WRONG FORMAT (instant message flag '" + m.fields[2] + "': ack or noack)");
     }
+    try {
+      const uint32_t id = !instant ? modem_.send(PacketKind::kBurst, m.data)
+                          : ack    ? modem_.send(PacketKind::kInstant, m.data)
+                                   : modem_.sendUnacknowledged(m.data);
+      if (!instant) burst_pc_[id] = ++packet_counter_;
+      write("OK\r\n");
+    } catch (const std::exception& e) {
+      error(e.what());
+    }
+  } else if (m.keyword == "ATI0") {
+    write("hrov_comms S2C R 18/34 emulator\r\n");
+  } else if (m.keyword == "AT?PC") {
+    write(std::to_string(packet_counter_) + "\r\n");
+  } else if (m.keyword == "AT@HRPOS") {
+    double v[3];
+    bool ok = position_handler_ && m.fields.size() == 3;
+    for (size_t i = 0; ok && i < 3; ++i) {
+      char* end = nullptr;
+      v[i] = std::strtod(m.fields[i].c_str(), &end);
+      ok = end != m.fields[i].c_str() && *end == '\0' && std::isfinite(v[i]);
+    }
+    if (!position_handler_) return error("NOT SUPPORTED");
+    if (!ok) return error("WRONG FORMAT");
+    position_handler_(Vec3{v[0], v[1], v[2]});
+    write("OK\r\n");
+  } else {
+    error("WRONG FORMAT");
+  }
+}
+
+void AtModemServer::service(double now_s) {
+  if (client_ >= 0) {
+    std::vector<AtMessage> msgs;
+    const bool open = readMessages(client_, parser_, msgs, kReadBudget);
+    // A peer that closed after its commands: they are still executed (the answers are lost).
+    for (const AtMessage& m : msgs) {
+      if (client_ < 0) break;
+      execute(m);
+    }
+    if (!open) closeClient();
+  }
+  // Accepted after reading, so a client that has just gone leaves the port to the next one.
+  for (;;) {
+    const int c = ::accept(listen_, nullptr, nullptr);
+    if (c < 0) break;
+    if (client_ < 0) {
+      client_ = c;
+      setNonBlocking(client_);
+      setNoDelay(client_);
+      continue;
+    }
+    ++refused_;
+    const std::string why = "ERROR BUSY modem port 127.0.0.1:" + std::to_string(port_) +
+                            " already has a client (one host per modem)\r\n";
+    (void)::send(c, why.data(), why.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    ::close(c);
   }
   for (const ModemEvent& ev : modem_.poll(now_s)) {
+    uint32_t pc = 0;
+    if (ev.type != ModemEvent::kReceived && ev.kind == PacketKind::kBurst) {
+      const auto it = burst_pc_.find(ev.id);
+      if (it != burst_pc_.end()) {
+        pc = it->second;
+        burst_pc_.erase(it);
+      }
+    }
     if (client_ < 0) {
       ++dropped_;
       continue;
     }
     const bool burst = ev.kind == PacketKind::kBurst;
+    const std::string dst = std::to_string(remote_);
     switch (ev.type) {
       case ModemEvent::kReceived:
-        write(formatRecv(ev.kind, remote_, local_, ev.data, ev.propagation_s, burst ? 8000.0 : 1000.0));
+        write(formatRecv(ev.kind, remote_, local_, ev.data, ev.propagation_s, burst ? 8000.0 : 1000.0, ev.ack));
         break;
-      case ModemEvent::kDelivered:
-        write(std::string(burst ? "DELIVERED," : "DELIVEREDIM,") + std::to_string(remote_) + "\r\n");
+      case ModemEvent::kDelivered:  // role_at.erl delivered_extract: DELIVERED,<cnt>,<dst> | DELIVEREDIM,<dst>
+        write(burst ? "DELIVERED," + std::to_string(pc) + "," + dst + "\r\n" : "DELIVEREDIM," + dst + "\r\n");
         break;
-      case ModemEvent::kFailed:
-        write(std::string(burst ? "FAILED," : "FAILEDIM,") + std::to_string(remote_) + "\r\n");
+      case ModemEvent::kFailed:  // failed_extract: FAILED,<cnt>,<dst> | FAILEDIM,<dst>
+        write(burst ? "FAILED," + std::to_string(pc) + "," + dst + "\r\n" : "FAILEDIM," + dst + "\r\n");
         break;
     }
   }
@@ -301,7 +399,8 @@ void AtModemServer::service(double now_s) {
 
 AtModemClient::AtModemClient(const std::string& host, int port, double timeout_s, int remote_addr,
                              size_t max_burst_bytes, size_t max_instant_bytes)
-    : remote_(remote_addr), max_burst_(max_burst_bytes), max_instant_(max_instant_bytes) {
+    : remote_(remote_addr), max_burst_(max_burst_bytes), max_instant_(max_instant_bytes),
+      parser_(std::max<size_t>(1, std::max(max_burst_bytes, max_instant_bytes))) {
   const std::string where = host + ":" + std::to_string(port);
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -347,7 +446,8 @@ uint32_t AtModemClient::send(PacketKind kind, const std::vector<uint8_t>& data) 
 
 std::vector<ModemEvent> AtModemClient::poll(double now_s) {
   std::vector<ModemEvent> out;
-  if (fd_ >= 0 && !readAvailable(fd_, parser_)) {
+  std::vector<AtMessage> msgs;
+  if (fd_ >= 0 && !readMessages(fd_, parser_, msgs, AtModemServer::kReadBudget)) {
     ::close(fd_);
     fd_ = -1;
   }
@@ -365,9 +465,14 @@ std::vector<ModemEvent> AtModemClient::poll(double now_s) {
     q.pop_front();
     out.push_back(std::move(ev));
   };
-  while (std::optional<AtMessage> m = parser_.next()) {
+  for (AtMessage& msg : msgs) {
+    AtMessage* const m = &msg;
     const std::string& k = m->keyword;
-    if (k == "OK" || k == "ERROR") {
+    if (k == "ERROR" && (m->text == "ERROR EFAULT" || m->text == "ERROR OVERLOAD")) {
+      ++unknown_;  // asynchronous modem errors (role_at.erl answer_split), not an answer
+      continue;
+    }
+    if (k == "OK" || k == "ERROR" || k == "BUSY") {  // BUSY <reason>: not accepted, like ERROR
       if (awaiting_ok_.empty()) {
         ++unknown_;
         continue;

@@ -10,6 +10,10 @@ namespace hrov_comms {
 
 const char* packetKindName(PacketKind k) { return k == PacketKind::kBurst ? "burst" : "instant"; }
 
+uint32_t ModemLink::sendUnacknowledged(const std::vector<uint8_t>&) {
+  throw std::runtime_error("this modem link cannot send instant messages without acknowledgement");
+}
+
 namespace {
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("ModemConfig: " + what);
@@ -70,8 +74,10 @@ void AcousticChannel::addBlackout(double start_s, double end_s) {
   config_.blackouts.emplace_back(start_s, end_s);
 }
 
-uint32_t AcousticChannel::send(int from, PacketKind kind, const std::vector<uint8_t>& data) {
+uint32_t AcousticChannel::send(int from, PacketKind kind, const std::vector<uint8_t>& data, bool ack) {
   End& e = ends_[check(from)];
+  if (!ack && kind != PacketKind::kInstant)
+    throw std::invalid_argument("modem send: only instant messages can go without acknowledgement");
   const size_t limit = kind == PacketKind::kBurst ? config_.max_burst_bytes : config_.max_instant_bytes;
   if (data.empty()) throw std::invalid_argument("modem send: empty packet");
   if (data.size() > limit)
@@ -83,6 +89,7 @@ uint32_t AcousticChannel::send(int from, PacketKind kind, const std::vector<uint
   p.id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;
   p.kind = kind;
+  p.ack = ack;
   p.data = data;
   p.ready_s = now_;
   e.order.push_back(p.id);
@@ -135,7 +142,7 @@ void AcousticChannel::startTransmission(int e, double t) {
   en.tx_free = f.tx_end;
   // Instant messages are stop-and-wait; burst packets stream back to back (the modem buffers
   // burst data and acknowledges each packet while the next one is on the air).
-  en.awaiting = f.packet.kind == PacketKind::kInstant;
+  en.awaiting = f.packet.kind == PacketKind::kInstant && f.packet.ack;
   en.tx_history.emplace_back(f.tx_start, f.tx_end);
   ++en.counters.transmissions;
   en.counters.airtime_s += air;
@@ -191,14 +198,21 @@ void AcousticChannel::completeArrival(size_t idx) {
     if (ev.data != before) ++rx.counters.corrupted;
     ev.time_s = f.arr_end;
     ev.propagation_s = f.delay;
+    ev.ack = f.packet.ack;
     ++rx.counters.received_packets;
     rx.counters.received_bytes += ev.data.size();
     rx.out.push_back(std::move(ev));
-    rx.tx_free = std::max(rx.tx_free, f.arr_end + config_.ack_s);  // the receiver sends the acknowledgement
     ModemEvent n;
     n.type = ModemEvent::kDelivered;
     n.kind = f.packet.kind;
     n.id = f.packet.id;
+    n.ack = f.packet.ack;
+    if (!f.packet.ack) {  // noack: no acknowledgement on the air; resolved (silently) on arrival
+      n.time_s = f.arr_end;
+      notices_.push_back({f.arr_end, f.from, std::move(n)});
+      return;
+    }
+    rx.tx_free = std::max(rx.tx_free, f.arr_end + config_.ack_s);  // the receiver sends the acknowledgement
     n.time_s = t_ack;
     notices_.push_back({t_ack, f.from, std::move(n)});
     return;
@@ -215,9 +229,11 @@ void AcousticChannel::completeArrival(size_t idx) {
   n.type = ModemEvent::kFailed;
   n.kind = f.packet.kind;
   n.id = f.packet.id;
-  n.time_s = t_ack;
   n.reason = why;
-  notices_.push_back({t_ack, f.from, std::move(n)});
+  n.ack = f.packet.ack;
+  const double t_n = f.packet.ack ? t_ack : f.arr_end;  // noack: nobody waits for an acknowledgement
+  n.time_s = t_n;
+  notices_.push_back({t_n, f.from, std::move(n)});
 }
 
 void AcousticChannel::advance(double t) {
@@ -246,18 +262,20 @@ void AcousticChannel::advance(double t) {
       Notice n = std::move(notices_[idx]);
       notices_.erase(notices_.begin() + static_cast<long>(idx));
       End& en = ends_[n.end];
-      if (n.ev.kind == PacketKind::kInstant) en.awaiting = false;
-      if (n.ev.type == ModemEvent::kDelivered)
-        ++en.counters.delivered;
-      else
-        ++en.counters.failed;
+      if (n.ev.kind == PacketKind::kInstant && n.ev.ack) en.awaiting = false;
+      if (n.ev.ack) {  // noack: neither delivered nor failed for the sender, never reported (below)
+        if (n.ev.type == ModemEvent::kDelivered)
+          ++en.counters.delivered;
+        else
+          ++en.counters.failed;
+      }
       // Notifications go out in send order (what the AT interface promises).
       en.resolved.emplace(n.ev.id, std::move(n.ev));
       while (!en.order.empty()) {
         auto it = en.resolved.find(en.order.front());
         if (it == en.resolved.end()) break;
         it->second.time_s = std::max(it->second.time_s, now_);
-        en.out.push_back(std::move(it->second));
+        if (it->second.ack) en.out.push_back(std::move(it->second));
         en.resolved.erase(it);
         en.order.pop_front();
         if (en.unresolved > 0) --en.unresolved;
