@@ -11,7 +11,7 @@ import xmlrpc.client
 import rosgraph
 import rospy
 import rostest
-from hrov_msgs.msg import Alert, LogEntry, OperationalMode, References
+from hrov_msgs.msg import Alert, LogEntry, ModeConfirmation, ModeRequest, OperationalMode, References
 
 TIMEOUT_S = 2.0  # mode_heartbeat_timeout_s in mode_watch.test
 
@@ -24,6 +24,9 @@ class ModeWatch(unittest.TestCase):
         rospy.Subscriber('/hrov/refs/selected', References, self._add(self.selected))
         rospy.Subscriber('/hrov/alerts', Alert, self._add(self.alerts))
         rospy.Subscriber('/hrov/logbook', LogEntry, self._add(self.log))
+        self.confirmations = []
+        rospy.Subscriber('/hrov/mode_confirmation', ModeConfirmation, self._add(self.confirmations))
+        self.request = rospy.Publisher('/hrov/mode_request', ModeRequest, queue_size=1)
         self.mission = rospy.Publisher('/hrov/refs/mission', References, queue_size=10)
         self.stop_ticks = threading.Event()
         self.ticker = threading.Thread(target=self._tick, daemon=True)
@@ -106,6 +109,15 @@ class ModeWatch(unittest.TestCase):
         self.wait(lambda: len(self.selected) >= n1 + 20, 10, 'ticks after the stop')
         with self.cv:
             self.assertTrue(all(m.source == References.SOURCE_STOP for m in self.selected[n1:]))
+        # A mode request is refused with the reason, not left unanswered.
+        refusals = lambda: [c for c in self.confirmations if c.request_id == 77 and not c.accepted]  # noqa: E731
+        end = time.time() + 10
+        while not refusals() and time.time() < end:  # published until the subscription is connected
+            self.request.publish(ModeRequest(request_id=77, mode=OperationalMode.ROV_T))
+            with self.cv:
+                self.cv.wait(0.3)
+        self.wait(refusals, 1, 'the refusal of mode request 77')
+        self.assertIn('mode machine lost', refusals()[0].reason)
         print('mode_watch: STOP %.2f s after SIGKILL (timeout %.1f s)' % (t_stop, TIMEOUT_S))
 
 

@@ -3,9 +3,12 @@
 // runs), so exactly one selected set goes to the inner loops per control tick.
 // It also watches the mode machine (mode_watch.h): without hrov_fsm's heartbeat for
 // mode_heartbeat_timeout_s (wall clock) it holds the vehicle (STOP) and raises an alert and a
-// logbook entry, which the links carry topside.
+// logbook entry, which the links carry topside; mode requests are then refused, not left
+// unanswered.
 #include <hrov_msgs/Alert.h>
 #include <hrov_msgs/LogEntry.h>
+#include <hrov_msgs/ModeConfirmation.h>
+#include <hrov_msgs/ModeRequest.h>
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/References.h>
@@ -60,6 +63,8 @@ class RefSelNodelet : public nodelet::Nodelet {
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/alerts", 10, true);
     log_pub_ = nh.advertise<hrov_msgs::LogEntry>("/hrov/logbook", 10, true);
     beat_sub_ = nh.subscribe("/hrov/fsm/heartbeat", 10, &RefSelNodelet::onHeartbeat, this, hints);
+    conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("/hrov/mode_confirmation", 10, true);
+    req_sub_ = nh.subscribe("/hrov/mode_request", 10, &RefSelNodelet::onModeRequest, this, hints);
     watch_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &RefSelNodelet::onWatch, this);
   }
 
@@ -99,6 +104,19 @@ class RefSelNodelet : public nodelet::Nodelet {
       case ModeWatch::Change::kNone:
         break;
     }
+  }
+
+  // Answered here only while the mode machine is lost (else hrov_fsm answers).
+  void onModeRequest(const hrov_msgs::ModeRequest::ConstPtr& r) {
+    if (!watch_->lost()) return;
+    hrov_msgs::ModeConfirmation c;
+    c.header.stamp = ros::Time::now();
+    c.request_id = r->request_id;
+    c.accepted = false;
+    c.mode = static_cast<uint8_t>(mode_);
+    c.reason = "mode machine lost (no hrov_fsm heartbeat): the vehicle is held, no mode change possible";
+    conf_pub_.publish(c);
+    log(hrov_msgs::LogEntry::OPERATOR, "mode request " + std::to_string(r->request_id) + " refused: " + c.reason);
   }
 
   void log(uint8_t category, const std::string& text) {
@@ -171,7 +189,8 @@ class RefSelNodelet : public nodelet::Nodelet {
   Source last_source_ = Source::kNone;
   ros::Publisher sel_pub_, status_pub_;
   ros::Subscriber mode_sub_, nav_sub_, joy_sub_, avoid_sub_, mission_sub_, beat_sub_;
-  ros::Publisher alert_pub_, log_pub_;
+  ros::Publisher alert_pub_, log_pub_, conf_pub_;
+  ros::Subscriber req_sub_;
   ros::WallTimer watch_timer_;
   std::unique_ptr<ModeWatch> watch_;
   Mode mode_ = Mode::kAuvT;  // the last mode from hrov_fsm (ReferenceSelector's initial one before)
