@@ -82,7 +82,7 @@ class RefSelNodelet : public nodelet::Nodelet {
         char text[200];
         std::snprintf(text, sizeof text,
                       "mode machine lost: no heartbeat from hrov_fsm for %.2f s (timeout %.2f s); vehicle held "
-                      "(STOP), mode requests cannot be answered",
+                      "(STOP), mode requests refused",
                       age, watch_->timeout());
         NODELET_ERROR("refsel: %s", text);
         hrov_msgs::Alert a;
