@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The mode machine killed with SIGKILL (see mode_watch.test): the references selection,
-a process of its own, stops the vehicle and raises the alert and a logbook entry."""
+a process of its own, stops the vehicle and raises the alert and a logbook entry. Also:
+joystick references stamped in the future are counted as rejections on /hrov/refs/status."""
 import os
 import signal
 import threading
@@ -11,7 +12,7 @@ import xmlrpc.client
 import rosgraph
 import rospy
 import rostest
-from hrov_msgs.msg import Alert, LogEntry, ModeConfirmation, ModeRequest, OperationalMode, References
+from hrov_msgs.msg import Alert, LogEntry, ModeConfirmation, ModeRequest, OperationalMode, References, SelectionStatus
 
 TIMEOUT_S = 2.0  # mode_heartbeat_timeout_s in mode_watch.test
 
@@ -27,6 +28,9 @@ class ModeWatch(unittest.TestCase):
         self.confirmations = []
         rospy.Subscriber('/hrov/mode_confirmation', ModeConfirmation, self._add(self.confirmations))
         self.request = rospy.Publisher('/hrov/mode_request', ModeRequest, queue_size=1)
+        self.status = []
+        rospy.Subscriber('/hrov/refs/status', SelectionStatus, self._add(self.status))
+        self.joystick = rospy.Publisher('/hrov/refs/joystick', References, queue_size=10)
         self.mission = rospy.Publisher('/hrov/refs/mission', References, queue_size=10)
         self.stop_ticks = threading.Event()
         self.ticker = threading.Thread(target=self._tick, daemon=True)
@@ -71,6 +75,21 @@ class ModeWatch(unittest.TestCase):
 
     def last_source(self):
         return self.selected[-1].source if self.selected else None
+
+    def test_future_joystick_stamp_is_a_counted_rejection(self):
+        # (runs first: unittest sorts by name, and the other test kills the mode machine)
+        self.wait(lambda: self.last_source() == References.SOURCE_MISSION, 30, 'the mission references selected')
+        r = References()
+        r.surge, r.surge_valid = 0.2, True
+        end = time.time() + 10
+        rejected = lambda: [s for s in self.status if s.rejected >= 1 and 'in the future' in s.last_rejection]  # noqa: E731
+        while not rejected() and time.time() < end:  # published until the subscription is connected
+            r.header.stamp = rospy.Time.now() + rospy.Duration(100.0)
+            self.joystick.publish(r)
+            with self.cv:
+                self.cv.wait(0.3)
+        self.wait(rejected, 1, 'a rejection of the future-stamped joystick set on /hrov/refs/status')
+        self.assertIn('joystick', rejected()[0].last_rejection)
 
     def test_killed_mode_machine_stops_the_vehicle(self):
         self.wait(lambda: self.mode is not None, 30, '/hrov/mode from hrov_fsm')
