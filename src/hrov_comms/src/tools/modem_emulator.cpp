@@ -3,6 +3,10 @@
 // the ship and the vehicle each with its own ROS master, joined only by the modems). ROS-free:
 // it runs on the wall clock (seconds since start), like a real modem.
 //
+// Each port serves one client (a modem has one host): a second connection is answered
+// "ERROR BUSY ..." and closed while the first is connected. Hostile input is bounded
+// (at_modem.h): oversized data commands and overlong lines are answered ERROR and dropped.
+//
 // Positions (propagation delay = range / sound speed): each end may post its own position with
 // the emulator extension AT@HRPOS,<north>,<east>,<depth> (local NED, m; the vehicle gateway posts
 // its navigation state or the simulator's ground truth, the topside gateway the ship position

@@ -1,5 +1,7 @@
 // Watch of the mode machine by the vehicle side (issue 14: a SIGKILLed hrov_fsm left /hrov/mode
-// without a publisher while the simulator and control kept going on the last mode).
+// without a publisher while the simulator and control kept going on the last mode). Not in the
+// thesis, whose mode machine (ch. 3) and references selection (Fig. 7.1) assume both run: an
+// addition in the spirit of its stop-and-ask alerts (the vehicle stops, the operator is told).
 //
 // hrov_fsm publishes a heartbeat at a fixed wall-clock period (/hrov/fsm/heartbeat). The
 // references selection (the gate in front of the inner loops, a process of its own with
