@@ -97,10 +97,11 @@ TEST(ReferenceSelection, RejectsNanInfAndOutOfRange) {
   EXPECT_FALSE(s.submit(Source::kStop, ok));
 }
 
-// Issue 14: a joystick set stamped in the future (rostopic pub with header: auto gives a wall
-// stamp under simulated time) or already stale on arrival was stored and never selected, without
-// a rejection being counted. It is rejected, counted and named; the previous set stays.
-TEST(ReferenceSelection, StampsOutsideTheFreshWindowAreRejectedAndCounted) {
+// Issue 14: a joystick set stamped far in the future (rostopic pub with header: auto gives a
+// wall stamp under simulated time) was stored and never selected, without a rejection being
+// counted. It is rejected, counted and named; the previous set stays. Less far ahead (the
+// skew between processes on simulated time) it is stored as before.
+TEST(ReferenceSelection, FarFutureStampsAreRejectedAndCounted) {
   ReferenceSelector s;
   s.setMode(Mode::kRovT, false);
   ASSERT_TRUE(s.submitAt(100.0, Source::kJoystick, joystick(100.0)));
@@ -109,15 +110,16 @@ TEST(ReferenceSelection, StampsOutsideTheFreshWindowAreRejectedAndCounted) {
   EXPECT_EQ(s.rejected(), 1u);
   EXPECT_NE(why.find("joystick"), std::string::npos) << why;
   EXPECT_NE(why.find("in the future"), std::string::npos) << why;
-  EXPECT_NE(why.find("tolerance 1.000 s"), std::string::npos) << why;
+  EXPECT_NE(why.find("max_future_stamp_s 5.000 s"), std::string::npos) << why;
   EXPECT_EQ(s.lastRejection(), why);
   EXPECT_EQ(s.select(100.2, 5, 0).source, Source::kJoystick);  // the good set is still selected
-  EXPECT_FALSE(s.submitAt(100.3, Source::kJoystick, joystick(98.0), &why));  // 2.3 s old
-  EXPECT_NE(why.find("old on arrival"), std::string::npos) << why;
+  EXPECT_FALSE(s.submitAt(100.3, Source::kJoystick, joystick(105.31), &why));
   EXPECT_EQ(s.rejected(), 2u);
-  // Inside the window (either side) is accepted, as fresh() would select it.
-  EXPECT_TRUE(s.submitAt(100.3, Source::kJoystick, joystick(101.2)));
-  EXPECT_TRUE(s.submitAt(100.3, Source::kJoystick, joystick(99.4)));
+  // Within max_future_s: stored, selected once the clock is within timeout_s of its stamp.
+  EXPECT_TRUE(s.submitAt(100.3, Source::kJoystick, joystick(101.5)));
+  EXPECT_EQ(s.select(100.4, 5, 0).source, Source::kStop);
+  EXPECT_EQ(s.select(100.6, 5, 0).source, Source::kJoystick);
+  EXPECT_TRUE(s.submitAt(100.3, Source::kJoystick, joystick(98.0)));  // stale: stored, ages out
+  EXPECT_EQ(s.select(100.7, 5, 0).source, Source::kStop);
   EXPECT_EQ(s.rejected(), 2u);
-  EXPECT_EQ(s.select(100.35, 5, 0).source, Source::kJoystick);
 }

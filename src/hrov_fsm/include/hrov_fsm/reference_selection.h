@@ -7,9 +7,12 @@
 //   - a source is fresh while its last accepted references are younger than timeout_s;
 //   - NaN, inf or out-of-range references are rejected whole and reported, never passed on;
 //     the source's previous accepted references then age out normally;
-//   - so are references that could never be selected because of their stamp (submitAt): more
-//     than timeout_s in the future (e.g. a wall-clock stamp under simulated time) or older
-//     than timeout_s when they arrive.
+//   - so are references stamped more than max_future_s ahead of their arrival (submitAt; e.g.
+//     a wall-clock stamp under simulated time): they would not be selected for that long, in
+//     practice never. A stamp less far ahead is stored as before and becomes fresh when the
+//     clock is within timeout_s of it (processes on simulated time at rtf 0 differ by about a
+//     second: measured 1.05 s ahead, 1.9 s behind in manual_mode_switch); a stale one
+//     replaces the previous set and ages out (STOP), as before.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -37,6 +40,7 @@ struct RefLimits {
   double max_depth = 100.0;                                 // m
   double max_yaw_rate = 1.0;                                // rad/s
   double timeout_s = 1.0;
+  double max_future_s = 5.0;  // s; >= timeout_s
 };
 
 struct Selected {
@@ -50,7 +54,7 @@ class ReferenceSelector {
   // Returns false (and fills why) when the set is rejected.
   bool submit(Source s, const RefSet& r, std::string* why = nullptr);
   // submit() for a set arriving at time now: also rejects (and counts) a stamp more than
-  // timeout_s ahead of now or behind it, which fresh() would never select.
+  // max_future_s ahead of now.
   bool submitAt(double now, Source s, const RefSet& r, std::string* why = nullptr);
   void setMode(Mode m, bool stopped);
   // now: current time; depth/yaw: the navigation state, held when the STOP source starts.

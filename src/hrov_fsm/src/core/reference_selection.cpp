@@ -57,19 +57,11 @@ bool ReferenceSelector::reject(Source s, const std::string& err, std::string* wh
 }
 
 bool ReferenceSelector::submitAt(double now, Source s, const RefSet& r, std::string* why) {
-  // The same window as fresh(): a set outside it would be stored and never selected.
-  if (r.any() && std::isfinite(now) && std::isfinite(r.stamp)) {
+  if (r.any() && std::isfinite(now) && std::isfinite(r.stamp) && r.stamp > now + lim_.max_future_s) {
     char buf[160];
-    if (r.stamp > now + lim_.timeout_s) {
-      std::snprintf(buf, sizeof buf, "stamp %.3f s is %.3f s in the future (now %.3f s, tolerance %.3f s)", r.stamp,
-                    r.stamp - now, now, lim_.timeout_s);
-      return reject(s, buf, why);
-    }
-    if (now - r.stamp > lim_.timeout_s) {
-      std::snprintf(buf, sizeof buf, "stamp %.3f s is %.3f s old on arrival (now %.3f s, timeout %.3f s)", r.stamp,
-                    now - r.stamp, now, lim_.timeout_s);
-      return reject(s, buf, why);
-    }
+    std::snprintf(buf, sizeof buf, "stamp %.3f s is %.3f s in the future (now %.3f s, max_future_stamp_s %.3f s)",
+                  r.stamp, r.stamp - now, now, lim_.max_future_s);
+    return reject(s, buf, why);
   }
   return submit(s, r, why);
 }

@@ -38,6 +38,12 @@ class RefSelNodelet : public nodelet::Nodelet {
     pnh.param("max_depth_m", lim.max_depth, lim.max_depth);
     pnh.param("max_yaw_rate_rad_s", lim.max_yaw_rate, lim.max_yaw_rate);
     pnh.param("source_timeout_s", lim.timeout_s, lim.timeout_s);
+    pnh.param("max_future_stamp_s", lim.max_future_s, lim.max_future_s);
+    if (!(lim.max_future_s >= lim.timeout_s && lim.max_future_s <= 60)) {
+      NODELET_FATAL("hrov_fsm/refsel: max_future_stamp_s = %g outside [source_timeout_s = %g, 60] s", lim.max_future_s,
+                    lim.timeout_s);
+      throw std::runtime_error("refsel: bad max_future_stamp_s");
+    }
     if (!(lim.max_surge > 0 && lim.max_sway > 0 && lim.max_heave > 0 && lim.max_depth > 0 && lim.max_yaw_rate > 0 &&
           lim.timeout_s > 0)) {
       NODELET_FATAL("hrov_fsm/refsel: every limit and source_timeout_s must be > 0");
@@ -145,8 +151,8 @@ class RefSelNodelet : public nodelet::Nodelet {
   void onJoystick(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kJoystick); }
   void onAvoidance(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kAvoidance); }
   void onSource(const hrov_msgs::References& r, Source s) {
-    // Checked against the time of arrival: a set stamped in the future (a wall-clock stamp
-    // under simulated time) or already stale is counted and reported, not dropped silently.
+    // Checked against the time of arrival: a set stamped far in the future (a wall-clock
+    // stamp under simulated time) is counted and reported, not dropped silently.
     std::string why;
     if (!sel_.submitAt(ros::Time::now().toSec(), s, fromMsg(r), &why)) reject(why);
   }
