@@ -14,6 +14,8 @@
   <depend>hrov_msgs</depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
+  <test_depend>tf2_ros</test_depend>
+  <test_depend>python3-pyqt5</test_depend>
   <exec_depend>hrov_sim</exec_depend>
   <exec_depend>hrov_nav</exec_depend>
   <exec_depend>hrov_control</exec_depend>

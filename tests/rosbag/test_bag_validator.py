@@ -11,7 +11,7 @@ import pytest
 import rosbag
 import rospy
 from geometry_msgs.msg import Point, PointStamped, Polygon, Point32, PoseStamped, Vector3Stamped
-from hrov_msgs.msg import NavState, OperationalMode, Wrench6
+from hrov_msgs.msg import NavState, OperationalMode, ThrusterRpm, Wrench6
 from nav_msgs.msg import Odometry, Path
 from sensor_msgs.msg import Image
 from std_msgs.msg import Float64
@@ -135,23 +135,35 @@ def test_frames(tmp_path):
     mk = MarkerArray()
     mk.markers = [Marker(), Marker()]
     mk.markers[0].header.frame_id = 'map'
-    mk.markers[1].header.frame_id = 'odom'                  # unknown nested frame
+    mk.markers[1].header.frame_id = 'odom_ned'              # unknown nested frame
     for m in mk.markers:
         m.pose.orientation.w = 1.0
     od = Odometry()
     od.header.stamp, od.header.frame_id, od.child_frame_id = T(1.0), 'map', 'base_footprint'
     od.pose.pose.orientation.w = 1.0
+    # REP-105 (README "Frames"): nav's Odometry is odom -> base_link; thruster messages carry
+    # their body frame, an empty one is a fault
+    nav_od = Odometry()
+    nav_od.header.stamp, nav_od.header.frame_id, nav_od.child_frame_id = T(1.0), 'odom', 'base_link'
+    nav_od.pose.pose.orientation.w = 1.0
+    thr_ok = ThrusterRpm(rpm=[0.0] * 8)
+    thr_ok.header.stamp, thr_ok.header.frame_id = T(1.0), 'base_link_frd'
+    thr_bad = ThrusterRpm(rpm=[0.0] * 8)
+    thr_bad.header.stamp = T(1.0)
     items = [('/a', point(1.0, frame=''), 1.0), ('/b', point(1.0, frame='/map_ned'), 1.0),
-             ('/c', point(1.0, frame='world'), 1.0), ('/sim/world_markers', mk, 1.0), ('/sim/odom', od, 1.0)]
+             ('/c', point(1.0, frame='world'), 1.0), ('/sim/world_markers', mk, 1.0), ('/sim/odom', od, 1.0),
+             ('/hrov/nav/odom', nav_od, 1.0), ('/hrov/thrusters/command', thr_ok, 1.0),
+             ('/sim/thrusters/applied', thr_bad, 1.0)]
     rep = bv.validate(write(tmp_path / 'f.bag', items))
     got = {p.topic: p.detail for p in by_check(rep, 'frame_id')}
-    assert set(got) == {'/a', '/b', '/c', '/sim/world_markers', '/sim/odom'}, got
+    assert set(got) == {'/a', '/b', '/c', '/sim/world_markers', '/sim/odom', '/sim/thrusters/applied'}, got
     assert 'empty' in got['/a'] and "'/map_ned'" in got['/b'] and "'world'" in got['/c']
-    assert "markers[].header.frame_id 'odom'" in got['/sim/world_markers']
+    assert "markers[].header.frame_id 'odom_ned'" in got['/sim/world_markers']
     assert "child_frame_id 'base_footprint'" in got['/sim/odom']
+    assert 'empty' in got['/sim/thrusters/applied'] and 'ThrusterRpm' in got['/sim/thrusters/applied']
     # a user-supplied frame list accepts them
-    rep2 = bv.validate(str(tmp_path / 'f.bag'), known_frames=bv.KNOWN_FRAMES + ('world', 'odom', 'base_footprint'))
-    assert {p.topic for p in by_check(rep2, 'frame_id')} == {'/a', '/b'}
+    rep2 = bv.validate(str(tmp_path / 'f.bag'), known_frames=bv.KNOWN_FRAMES + ('world', 'odom_ned', 'base_footprint'))
+    assert {p.topic for p in by_check(rep2, 'frame_id')} == {'/a', '/b', '/sim/thrusters/applied'}
 
 
 def test_non_finite_everywhere(tmp_path):
@@ -221,14 +233,14 @@ def test_cli(tmp_path):
     good = write(tmp_path / 'g.bag', clean_items())
     r = cli(good)
     assert r.returncode == 0 and 'ok (45 messages' in r.stdout, r.stdout + r.stderr
-    bad = write(tmp_path / 'b.bag', [('/sim/ship', point(1.0, frame='odom'), 1.0)])
+    bad = write(tmp_path / 'b.bag', [('/sim/ship', point(1.0, frame='odom_ned'), 1.0)])
     r = cli(bad, '--json')
     assert r.returncode == 1, r.stdout + r.stderr
     doc = json.loads(r.stdout)
     assert doc['ok'] is False
     assert doc['problems'][0]['topic'] == '/sim/ship' and doc['problems'][0]['check'] == 'frame_id'
     assert doc['problems'][0]['index'] == 0 and math.isclose(doc['problems'][0]['time'], 1.0)
-    r = cli(bad, '--frames', 'odom')
+    r = cli(bad, '--frames', 'odom_ned')
     assert r.returncode == 0, r.stdout
     r = cli(str(tmp_path / 'nope.bag'))
     assert r.returncode == 2 and 'cannot open' in r.stderr

@@ -19,5 +19,12 @@ uplink:     # vehicle -> operator
   - [/hrov/control/errors, /topside/control/errors, std_msgs/String]
   - [/hrov/refs/status, /topside/refs/status, hrov_msgs/SelectionStatus]
   - [/hrov/control/path, /topside/control/path, nav_msgs/Path]
+  - [/hrov/tether/tension, /topside/tether/tension, std_msgs/Float64]          # console "tension" row, N
+  - [/hrov/sonar/closest_distance, /topside/obstacle_distance, std_msgs/Float64]  # console "obstacle" row, m (+inf: none)
 latched: [/topside/mode, /topside/alerts, /topside/refs/status, /topside/mode_confirmation, /topside/control/path]
-throttle_s: {/topside/nav/state: 0.5}   # minimum period per destination topic (sim time), s
+# [destination topic, minimum period (sim time, s)]: a list, since a map key starting with '/'
+# would be loaded by rosparam as a global parameter and the throttle not apply.
+throttle_s:
+  - [/topside/nav/state, 0.5]
+  - [/topside/tether/tension, 0.5]
+  - [/topside/obstacle_distance, 0.5]

@@ -15,8 +15,9 @@
   <arg name="result" default="" doc="where the scripted operator writes its result (JSON)"/>
   <arg name="logbook" default="" doc="logbook file written by the mode machine"/>
   <arg name="bag" default="" doc="record the run to this bag; empty: no recording"/>
-  <arg name="record_topics" default="/sim/ground_truth /hrov/nav/state /hrov/refs/mission /hrov/refs/selected /hrov/refs/joystick /hrov/thrusters/command /sim/thrusters/applied /hrov/control/wrench /hrov/control/task_status /hrov/control/path /hrov/mode /hrov/logbook /hrov/alerts /hrov/refs/status /sim/current /sim/ship /topside/scenario /sim/world_markers /sim/tether/marker /hrov/sonar/markers /hrov/sonar/octomap_markers /topside/link/stats /hrov/comms/link_stats"/>
+  <arg name="record_topics" default="/sim/ground_truth /hrov/nav/state /hrov/refs/mission /hrov/refs/selected /hrov/refs/joystick /hrov/thrusters/command /sim/thrusters/applied /hrov/control/wrench /hrov/control/task_status /hrov/control/path /hrov/mode /hrov/logbook /hrov/alerts /hrov/refs/status /sim/current /sim/ship /topside/scenario /sim/world_markers /hrov/tether/marker /hrov/sonar/detection_markers /hrov/sonar/octomap_markers /topside/link/stats /hrov/comms/link_stats /tf /tf_static /hrov/nav/odom /sim/odom" doc="recorded topics; /tf, /tf_static and the odometry make the bag replay into RViz (hrov.rviz) on its own"/>
   <arg name="extra_record_topics" default="" doc="more topics to record (space separated)"/>
+  <arg name="bag_compression" default="lz4" doc="bag chunk compression: none, lz4 or bz2 (rosbag)"/>
   <arg name="current_ned" default="[0.0, 0.0, 0.0]" doc="constant current, NED m/s"/>
   <arg name="current_sigma" default="0.0" doc="Gauss-Markov current std dev, m/s"/>
   <arg name="use_ground_truth" default="false" doc="navigation = simulator truth (debugging)"/>
@@ -139,6 +140,7 @@
   <group if="$(eval bag != '')">
     <node pkg="nodelet" type="nodelet" name="recorder" args="$(arg manager_args) hrov_bringup/RecorderNodelet $(arg manager)" output="screen">
       <param name="bag" value="$(arg bag)"/>
+      <param name="compression" value="$(arg bag_compression)"/>
       <rosparam param="topics" subst_value="true">$(eval str((record_topics + ' ' + extra_record_topics).split()))</rosparam>
     </node>
   </group>

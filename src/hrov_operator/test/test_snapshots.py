@@ -77,9 +77,9 @@ def test_3d_view_and_markers(tmp_path):
         mk.points = [Point(0, 0, 0), Point(5, 2, 3), Point(14, 7, 4)]
         mk.pose.orientation.w = 1.0
         ma.markers.append(mk)
-        b.write('/sim/tether/marker', mk, rospy.Time.from_sec(4.0))
+        b.write('/hrov/tether/marker', mk, rospy.Time.from_sec(4.0))
     sc = snapshots.load_scene(bag, 8.0)
-    pts = snapshots.marker_points(sc.markers[('/sim/tether/marker', 'tether', 0)])
+    pts = snapshots.marker_points(sc.markers[('/hrov/tether/marker', 'tether', 0)])
     assert pts[-1] == pytest.approx([7.0, 14.0, -4.0])     # NED -> ENU
     out = str(tmp_path / '3d.png')
     snapshots.render(bag, 8.0, out, view='3d', world=WORLD, size=(600, 500))

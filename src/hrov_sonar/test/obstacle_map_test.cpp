@@ -285,3 +285,48 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+TEST(ObstacleMap, SavedFileIsInTheEnuMapFrameAndNeedsAnAbsolutePath) {
+  // A hit 20.3 m north, 4.1 m east, at 23.2 m depth (NED). The .bt file is in map (ENU):
+  // the voxel is at x = 4.1 (east), y = 20.3 (north), z = -23.2 (below the surface).
+  ObstacleMapConfig c;
+  c.clear_empty_beams = false;
+  ObstacleMap map(c);
+  SonarScan scan;
+  scan.max_range_m = 60.0;
+  SonarBeam beam;
+  beam.bearing_rad = 0.0;
+  beam.hit_ranges_m = {20.2};
+  scan.beams.push_back(beam);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.1, 4.1, 23.2);
+  for (int k = 0; k < 3; ++k) map.insertScan(scan, pose);
+  const Eigen::Vector3d hit_ned(20.3, 4.1, 23.2), free_ned(10.0, 4.1, 23.2);
+  ASSERT_TRUE(map.isOccupied(hit_ned));
+  const std::string path = ::testing::TempDir() + "hrov_sonar_map_enu_test.bt";
+  map.saveBinary(path);
+  octomap::OcTree loaded(0.1);
+  ASSERT_TRUE(loaded.readBinary(path));
+  std::remove(path.c_str());
+  const auto enu = [](const Eigen::Vector3d& n) { return octomap::point3d(n.y(), n.x(), -n.z()); };
+  const octomap::OcTreeNode* hit = loaded.search(enu(hit_ned));
+  ASSERT_NE(hit, nullptr) << "no voxel at the ENU position of the hit";
+  EXPECT_TRUE(loaded.isNodeOccupied(hit));
+  const octomap::OcTreeNode* fr = loaded.search(enu(free_ned));
+  ASSERT_NE(fr, nullptr);
+  EXPECT_FALSE(loaded.isNodeOccupied(fr));
+  EXPECT_EQ(loaded.search(octomap::point3d(hit_ned.x(), hit_ned.y(), hit_ned.z())), nullptr)
+      << "the NED position (above the surface in ENU) holds a voxel: the file is not ENU";
+  // as many occupied leaves as the map (at full resolution)
+  loaded.expand();
+  std::size_t occ = 0;
+  for (auto it = loaded.begin_leafs(); it != loaded.end_leafs(); ++it) occ += loaded.isNodeOccupied(*it) ? 1 : 0;
+  EXPECT_EQ(occ, map.occupiedVoxelCentres().size());
+  // a relative path is refused, naming it
+  try {
+    map.saveBinary("octomap.bt");
+    FAIL() << "a relative path was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'octomap.bt' is relative"), std::string::npos) << e.what();
+  }
+}

@@ -129,9 +129,13 @@ class ShipFieldPerception(unittest.TestCase):
             self.assertGreater(res.occupied_voxels, 10)
             with open(d + '/map.bt', 'rb') as f:
                 self.assertTrue(f.read(64).startswith(b'# Octomap OcTree binary file'))
+            self.assertEqual(res.frame_id, 'map')
             bad = rospy.ServiceProxy('/hrov/sonar/save_octomap', SaveMap)(path='/nonexistent/dir/map.bt')
             self.assertFalse(bad.success)
             self.assertTrue(bad.message)
+            rel = rospy.ServiceProxy('/hrov/sonar/save_octomap', SaveMap)(path='map.bt')  # would land in ~/.ros
+            self.assertFalse(rel.success)
+            self.assertIn("'map.bt' is relative", rel.message)
         self.assertLessEqual(dist[worst], BOUND_M, 'obstacle at t=%.2f (%.1f, %.1f), %.1f m away, lies %.2f m '
                              'outside the nearest hull' % (pts[worst][0], pts[worst][1], pts[worst][2],
                                                           pts[worst][4], dist[worst]))

@@ -52,16 +52,16 @@ import json
 import math
 import sys
 
-# The project's frames: README "Frames" (map -> map_ned -> base_link_frd -> base_link,
-# hrov_common/frames.h) and the sensor frames of hrov_sim/PerceptionNodelet's /tf_static
-# (base_link -> sonar_link, camera_link).
-KNOWN_FRAMES = ('map', 'map_ned', 'base_link', 'base_link_frd', 'sonar_link', 'camera_link')
+# The project's frames: README "Frames" (REP-105 as mavros: map -> odom -> base_link, with
+# map -> map_ned and base_link -> base_link_frd static; hrov_nav, hrov_common/frames.h) and the
+# sensor frames of hrov_sim/PerceptionNodelet's /tf_static (base_link -> sonar_link, camera_link).
+KNOWN_FRAMES = ('map', 'odom', 'map_ned', 'base_link', 'base_link_frd', 'sonar_link', 'camera_link')
 
 # Types whose header carries a time only (no spatial quantity): empty frame_id allowed.
 TIME_ONLY_TYPES = frozenset('hrov_msgs/' + t for t in (
     'Alert', 'AlertResponse', 'AvoidanceStatus', 'ImageRequest', 'LinkImage', 'LinkStats', 'LogEntry', 'Mission',
-    'ModeConfirmation', 'ModeRequest', 'OperationalMode', 'ScenarioEvent', 'SelectionStatus', 'StepAck',
-    'ThrusterRpm')) | frozenset(('std_msgs/Header',))
+    'ModeConfirmation', 'ModeRequest', 'OperationalMode', 'ScenarioEvent', 'SelectionStatus', 'StepAck')) | \
+    frozenset(('std_msgs/Header',))   # hrov_msgs/ThrusterRpm is spatial: base_link_frd (the thruster layout)
 
 # Topics that several nodes publish by design (stamp order across publishers is arrival order).
 MULTI_PUBLISHER_TOPICS = frozenset(('/sim/step_ack', '/hrov/fsm/alert_request', '/hrov/logbook_note',
@@ -86,6 +86,7 @@ DOCUMENTED_SENTINELS = {
     ('hrov_msgs/AvoidanceStatus', 'closest_distance_m'): ('+inf',),  # +inf when none
     ('hrov_msgs/SonarObstacles', 'closest_distance_m'): ('+inf',),   # +inf when no obstacle
     ('std_msgs/Float64@/hrov/sonar/closest_distance', 'data'): ('+inf',),  # hrov_sonar: +inf when none
+    ('std_msgs/Float64@/topside/obstacle_distance', 'data'): ('+inf',),    # its relay (wired link)
 }
 # The task state over the acoustic link carries no geometry (Table A.3 task flag / state):
 # the topside gateway publishes NaN for what did not travel (TaskStatus.msg says so).

@@ -8,7 +8,9 @@
 // scalars), of one stamped 0 (latched at start-up), its arrival time in simulation time.
 //
 // Parameters (private): bag (path, required), topics (list of names), queue_size (default
-// 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends).
+// 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends),
+// compression (none | lz4 | bz2, default lz4: rosbag chunk compression, read transparently by
+// rosbag and rosbags).
 #include <hrov_msgs/ScenarioEvent.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -40,11 +42,21 @@ class RecorderNodelet : public nodelet::Nodelet {
     pnh.param("topics", topics, topics);
     pnh.param("queue_size", queue, queue);
     pnh.param<std::string>("stop_topic", stop_topic, "/topside/scenario");
+    std::string compression;
+    pnh.param<std::string>("compression", compression, "lz4");
     if (path.empty() || topics.empty()) {
       NODELET_FATAL("recorder: parameters 'bag' and 'topics' are required");
       throw std::runtime_error("recorder: missing bag or topics");
     }
+    const std::map<std::string, rosbag::compression::CompressionType> kinds{
+        {"none", rosbag::compression::Uncompressed}, {"lz4", rosbag::compression::LZ4}, {"bz2", rosbag::compression::BZ2}};
+    const auto kind = kinds.find(compression);
+    if (kind == kinds.end()) {
+      NODELET_FATAL("recorder: compression '%s' is not one of none, lz4, bz2", compression.c_str());
+      throw std::runtime_error("recorder: compression '" + compression + "' is not one of none, lz4, bz2");
+    }
     try {
+      bag_.setCompression(kind->second);
       bag_.open(path + ".active", rosbag::bagmode::Write);
     } catch (const rosbag::BagException& e) {
       NODELET_FATAL("recorder: cannot open %s: %s", path.c_str(), e.what());

@@ -30,12 +30,14 @@ inline Eigen::Quaterniond orientationEnuFlu(double roll, double pitch, double ya
   return Eigen::Quaterniond(r_enu_ned * rotationNedFrd(roll, pitch, yaw) * r_frd_flu).normalized();
 }
 
-// The fixed rotations as quaternions (for the static transforms map->map_ned, base_link_frd->base_link).
+// The fixed rotations as quaternions (for the static transforms map -> map_ned and
+// base_link -> base_link_frd, REP-105 / mavros). Both rotations are their own inverses.
 inline Eigen::Quaterniond quatEnuNed() {
   return Eigen::Quaterniond((Eigen::Matrix3d() << 0, 1, 0, 1, 0, 0, 0, 0, -1).finished());
 }
 inline Eigen::Quaterniond quatFrdFlu() {
   return Eigen::Quaterniond((Eigen::Matrix3d() << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished());
 }
+inline Eigen::Quaterniond quatFluFrd() { return quatFrdFlu(); }
 
 }  // namespace hrov

@@ -483,6 +483,22 @@ void VehicleGateway::tick(double now) {
   if (frameDue(now) && nav_) sendState(now);
 }
 
+void setJoystickValid(int mask, hrov_msgs::References& r) {
+  // 0/1 only: a bool field of a ROS message is a uint8 in C++, and `mask & 2` would store 2,
+  // which a reader comparing with `true` takes as false.
+  r.surge_valid = (mask & 1) != 0;
+  r.sway_valid = (mask & 2) != 0;
+  r.heave_valid = (mask & 4) != 0;
+  r.yaw_rate_valid = (mask & 8) != 0;
+  r.yaw_valid = (mask & 16) != 0;
+  r.depth_valid = (mask & 32) != 0;
+}
+
+int joystickValidMask(const hrov_msgs::References& r) {
+  return (r.surge_valid ? 1 : 0) | (r.sway_valid ? 2 : 0) | (r.heave_valid ? 4 : 0) | (r.yaw_rate_valid ? 8 : 0) |
+         (r.yaw_valid ? 16 : 0) | (r.depth_valid ? 32 : 0);
+}
+
 void VehicleGateway::apply(const Message& m, double now) {
   const auto& ds = rxSchema();
   auto has = [&](const char* g) { return ds.findGroup(g) >= 0 && m.has(g); };
@@ -533,12 +549,7 @@ void VehicleGateway::apply(const Message& m, double now) {
     r.yaw_rate = m.get("joystick_commands", "yaw_rate_ref") / kDeg;
     r.yaw = m.get("joystick_commands", "yaw_ref") / kDeg;
     r.depth = m.get("joystick_commands", "depth_ref");
-    r.surge_valid = mask & 1;
-    r.sway_valid = mask & 2;
-    r.heave_valid = mask & 4;
-    r.yaw_rate_valid = mask & 8;
-    r.yaw_valid = mask & 16;
-    r.depth_valid = mask & 32;
+    setJoystickValid(mask, r);
     joy_ = r;
     joy_rx_ = now;
     joy_pub_ = -1e9;  // publish the new references on this tick
@@ -773,6 +784,7 @@ TopsideGateway::TopsideGateway(ros::NodeHandle& nh, const ros::NodeHandle& pnh, 
   alerts_pub_ = nh.advertise<hrov_msgs::Alert>("/topside/alerts", 10, true);
   task_pub_ = nh.advertise<hrov_msgs::TaskStatus>("/topside/task_status", 10);
   errors_pub_ = nh.advertise<std_msgs::String>("/topside/control/errors", 10);
+  obstacle_pub_ = nh.advertise<std_msgs::Float64>("/topside/obstacle_distance", 10);
   std::string sonar_out, camera_out;
   pnh.param<std::string>("sonar_image_topic", sonar_out, "/topside/sonar/image");
   pnh.param<std::string>("camera_image_topic", camera_out, "/topside/camera/image");
@@ -866,9 +878,7 @@ void TopsideGateway::sendCommands(double now) {
     m.set("joystick_commands", "yaw_rate_ref", val(r.yaw_rate_valid, r.yaw_rate, 0) * kDeg);
     m.set("joystick_commands", "yaw_ref", val(r.yaw_valid, r.yaw, 0) * kDeg);
     m.set("joystick_commands", "depth_ref", clampd(val(r.depth_valid, r.depth, 0), 0, 50));
-    const int mask = (r.surge_valid ? 1 : 0) | (r.sway_valid ? 2 : 0) | (r.heave_valid ? 4 : 0) |
-                     (r.yaw_rate_valid ? 8 : 0) | (r.yaw_valid ? 16 : 0) | (r.depth_valid ? 32 : 0);
-    m.setValue("joystick_valid", mask);
+    m.setValue("joystick_valid", joystickValidMask(r));
   }
   if (image_kind_ >= 0) {
     m.setValue("sonar_or_camera_flag", image_kind_);
@@ -996,6 +1006,13 @@ void TopsideGateway::apply(const Message& m, uint32_t sequence, double now) {
     n.w = m.get("hrov_state", "heave");
     n.r = m.get("hrov_state", "yaw_rate") / kDeg;
     nav_pub_.publish(n);
+    // The console's obstacle row (Table A.3 obstacle_distance, 0..60 m): the vehicle sends the
+    // field while its detector reports a recent, finite distance; a state frame without it
+    // means none, published as +inf as /hrov/sonar/closest_distance does. The tether tension
+    // has no field in Table A.3: this link serves the untethered modes, without a cable.
+    std_msgs::Float64 od;
+    od.data = has("obstacle_distance") ? m.get("obstacle_distance", "value") : std::numeric_limits<double>::infinity();
+    obstacle_pub_.publish(od);
   }
   const bool emergency = has("emergency_request"), proximity = has("obstacle_proximity_alert");
   if (emergency || proximity) {

@@ -20,6 +20,7 @@
 #include <hrov_msgs/Waypoint.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
+#include <std_msgs/Float64.h>
 #include <std_msgs/String.h>
 
 #include <map>
@@ -37,6 +38,11 @@
 namespace hrov_comms {
 
 ModemConfig loadModemConfig(const ros::NodeHandle& nh);
+
+// The joystick_valid extension of Table A.2 (6 bits: 1 surge, 2 sway, 4 heave, 8 yaw rate,
+// 16 yaw, 32 depth) to the References flags, each stored as 0 or 1, and back.
+void setJoystickValid(int mask, hrov_msgs::References& r);
+int joystickValidMask(const hrov_msgs::References& r);
 
 // What both gateways share: schema, key, VQ codebook, frame configuration, geodetic origin.
 struct GatewayShared {
@@ -209,7 +215,7 @@ class TopsideGateway : public GatewayBase {
   uint8_t vehicle_mode_ = 0;
   std::optional<int> last_image_seq_;
   ros::Publisher nav_pub_, mode_pub_, confirm_pub_, alerts_pub_, task_pub_, errors_pub_, sonar_image_pub_, camera_image_pub_,
-      raw_image_pub_;
+      raw_image_pub_, obstacle_pub_;
   std::vector<ros::Subscriber> subs_;
 };
 

@@ -7,7 +7,9 @@
 //   downlink: [[topside_topic, vehicle_topic, type], ...]   operator -> vehicle
 //   uplink:   [[vehicle_topic, topside_topic, type], ...]   vehicle -> operator
 //   latched:  [destination topics published latched]
-//   throttle_s: {destination_topic: minimum period in simulation seconds}
+//   throttle_s: [[destination_topic, minimum period in simulation seconds], ...]
+//               (a list, not a map: a map key starting with '/' would be loaded by rosparam
+//               as a global parameter, and the throttle silently not apply)
 //   always_connected: relay whatever the mode (bench tests), default false
 #include <hrov_msgs/Alert.h>
 #include <hrov_msgs/AlertResponse.h>
@@ -27,6 +29,7 @@
 #include <ros/ros.h>
 #include <nav_msgs/Path.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/Float64.h>
 #include <std_msgs/String.h>
 
 #include <atomic>
@@ -98,14 +101,15 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         {"hrov_msgs/ImageRequest", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ImageRequest>(a, b, l, p); }},
         {"nav_msgs/Path", [this](auto& a, auto& b, bool l, double p) { add<nav_msgs::Path>(a, b, l, p); }},
         {"std_msgs/Bool", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::Bool>(a, b, l, p); }},
+        {"std_msgs/Float64", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::Float64>(a, b, l, p); }},
         {"std_msgs/String", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::String>(a, b, l, p); }},
     };
     pnh.param("always_connected", always_, false);
     std::vector<std::string> latched_v;
     pnh.param("latched", latched_v, latched_v);
     const std::set<std::string> latched(latched_v.begin(), latched_v.end());
-    std::map<std::string, double> throttle;
-    pnh.param("throttle_s", throttle, throttle);
+    const std::map<std::string, double> throttle = readThrottle(pnh);
+    std::set<std::string> destinations;
     for (const char* key : {"downlink", "uplink"}) {
       XmlRpc::XmlRpcValue list;
       if (!pnh.getParam(key, list)) continue;
@@ -121,10 +125,37 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         if (it == types.end()) fail(std::string(key) + "[" + std::to_string(i) + "]: type '" + type + "' is not relayable");
         const auto th = throttle.find(dst);
         it->second(src, dst, latched.count(dst) > 0, th == throttle.end() ? 0.0 : th->second);
+        destinations.insert(dst);
       }
     }
+    for (const auto& th : throttle)
+      if (!destinations.count(th.first)) fail("throttle_s: topic '" + th.first + "' is not a relayed destination topic");
     mode_sub_ = nh.subscribe("/hrov/mode", 10, &WiredLinkNodelet::onMode, this);
     NODELET_INFO("wired_link: %zu topic pairs%s", relays_.size(), always_ ? " (always connected)" : "");
+  }
+
+  // throttle_s: [[topic, period_s], ...]; each period finite and in (0, kMaxThrottleS].
+  std::map<std::string, double> readThrottle(const ros::NodeHandle& pnh) {
+    constexpr double kMaxThrottleS = 3600.0;
+    std::map<std::string, double> out;
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam("throttle_s", v)) return out;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray)
+      fail("throttle_s must be a list of [topic, period_s] (a map with '/topic' keys is loaded as global parameters)");
+    for (int i = 0; i < v.size(); ++i) {
+      XmlRpc::XmlRpcValue& e = v[i];
+      const std::string at = "throttle_s[" + std::to_string(i) + "]";
+      if (e.getType() != XmlRpc::XmlRpcValue::TypeArray || e.size() != 2 || e[0].getType() != XmlRpc::XmlRpcValue::TypeString ||
+          (e[1].getType() != XmlRpc::XmlRpcValue::TypeDouble && e[1].getType() != XmlRpc::XmlRpcValue::TypeInt))
+        fail(at + " must be [topic, period_s]");
+      const std::string topic = e[0];
+      const double period = e[1].getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<int>(e[1]) : static_cast<double>(e[1]);
+      if (!(period > 0.0 && period <= kMaxThrottleS))
+        fail(at + ": period_s = " + std::to_string(period) + " for '" + topic + "' is outside (0, " +
+             std::to_string(kMaxThrottleS) + "] s");
+      if (!out.emplace(topic, period).second) fail(at + ": topic '" + topic + "' is throttled twice");
+    }
+    return out;
   }
 
   [[noreturn]] void fail(const std::string& what) {

@@ -229,6 +229,7 @@ class ControlNodelet : public nodelet::Nodelet {
     wrench_pub_.publish(w);
     hrov_msgs::ThrusterRpm c;
     c.header.stamp = s->header.stamp;
+    c.header.frame_id = "base_link_frd";  // the thrusters' body frame (thruster layout, hrov_common)
     c.rpm = a.rpm;
     cmd_pub_.publish(c);
   }

@@ -1,7 +1,12 @@
 // ROS layer of hrov_nav: feeds the sensors to the NavFilter and publishes the estimate as
-// hrov_msgs/NavState (NED/FRD), nav_msgs/Odometry (ENU/FLU) and tf
-// (map -> map_ned -> base_link_frd -> base_link). With use_ground_truth the simulator's truth
-// is passed through instead (debugging).
+// hrov_msgs/NavState (NED/FRD, map_ned), nav_msgs/Odometry (ENU/FLU, odom -> base_link) and
+// tf, REP-105 as mavros does it:
+//   map (ENU) -> odom -> base_link (FLU)       odom -> base_link: the estimate, every ahrs tick
+//   map -> map_ned (NED, static)              base_link -> base_link_frd (FRD, static)
+// map -> odom is a static identity: the filter fuses absolute USBL fixes into one estimate and
+// keeps no separate drift-free continuous odometry, so its odom frame is the map frame (a dead-
+// reckoning-only filter would move map -> odom with each fix instead). With use_ground_truth
+// the simulator's truth is passed through instead (debugging).
 #include <geometry_msgs/TransformStamped.h>
 #include <hrov_msgs/Ahrs.h>
 #include <hrov_msgs/Depth.h>
@@ -57,17 +62,18 @@ class NavNodelet : public nodelet::Nodelet {
       usbl_sub_ = nh.subscribe("/hrov/sensors/usbl", 10, &NavNodelet::onUsbl, this, hints);
       ahrs_sub_ = nh.subscribe("/hrov/sensors/ahrs", 10, &NavNodelet::onAhrs, this, hints);
     }
-    // Static frames: map (ENU) -> map_ned, base_link_frd -> base_link (FLU).
-    geometry_msgs::TransformStamped a, b;
-    a.header.frame_id = "map";
-    a.child_frame_id = "map_ned";
-    const Eigen::Quaterniond qa = hrov::quatEnuNed();
-    a.transform.rotation.w = qa.w(); a.transform.rotation.x = qa.x(); a.transform.rotation.y = qa.y(); a.transform.rotation.z = qa.z();
-    b.header.frame_id = "base_link_frd";
-    b.child_frame_id = "base_link";
-    const Eigen::Quaterniond qb = hrov::quatFrdFlu();
-    b.transform.rotation.w = qb.w(); b.transform.rotation.x = qb.x(); b.transform.rotation.y = qb.y(); b.transform.rotation.z = qb.z();
-    static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{a, b});
+    // Static frames (see the top): map -> odom (identity), map -> map_ned, base_link -> base_link_frd.
+    static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{
+        staticTf("map", "odom", Eigen::Quaterniond::Identity()), staticTf("map", "map_ned", hrov::quatEnuNed()),
+        staticTf("base_link", "base_link_frd", hrov::quatFluFrd())});
+  }
+
+  static geometry_msgs::TransformStamped staticTf(const char* parent, const char* child, const Eigen::Quaterniond& q) {
+    geometry_msgs::TransformStamped t;
+    t.header.frame_id = parent;
+    t.child_frame_id = child;
+    t.transform.rotation.w = q.w(); t.transform.rotation.x = q.x(); t.transform.rotation.y = q.y(); t.transform.rotation.z = q.z();
+    return t;
   }
 
   void onDvl(const hrov_msgs::Dvl::ConstPtr& m) {
@@ -98,7 +104,7 @@ class NavNodelet : public nodelet::Nodelet {
     state_pub_.publish(s);
     nav_msgs::Odometry od;
     od.header.stamp = s.header.stamp;
-    od.header.frame_id = "map";
+    od.header.frame_id = "odom";
     od.child_frame_id = "base_link";
     const Eigen::Vector3d pe = hrov::nedToEnu({s.north, s.east, s.depth});
     od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
@@ -112,13 +118,12 @@ class NavNodelet : public nodelet::Nodelet {
     odom_pub_.publish(od);
     if (publish_tf_ && s.header.stamp != last_tf_) {
       last_tf_ = s.header.stamp;
+      // odom -> base_link: the Odometry's pose (ENU/FLU), as mavros' local position.
       geometry_msgs::TransformStamped t;
-      t.header.stamp = s.header.stamp;
-      t.header.frame_id = "map_ned";
-      t.child_frame_id = "base_link_frd";
-      t.transform.translation.x = s.north; t.transform.translation.y = s.east; t.transform.translation.z = s.depth;
-      const Eigen::Quaterniond qn(hrov::rotationNedFrd(s.roll, s.pitch, s.yaw));
-      t.transform.rotation.w = qn.w(); t.transform.rotation.x = qn.x(); t.transform.rotation.y = qn.y(); t.transform.rotation.z = qn.z();
+      t.header = od.header;
+      t.child_frame_id = od.child_frame_id;
+      t.transform.translation.x = pe.x(); t.transform.translation.y = pe.y(); t.transform.translation.z = pe.z();
+      t.transform.rotation = od.pose.pose.orientation;
       tf_.sendTransform(t);
     }
   }

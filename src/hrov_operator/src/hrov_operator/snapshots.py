@@ -6,7 +6,7 @@ perspective 3D view, with the colours of palette.py (the RViz config's). Drawn, 
 the vehicle (navigation estimate /hrov/nav/state, else /sim/ground_truth) with its heading, the
 ground-truth trajectory up to t, the mission path (/hrov/control/path), the task target
 (/hrov/control/task_status), the support ship (/sim/ship), and every MarkerArray / Marker recorded
-on /sim/world_markers, /sim/tether/marker, /hrov/sonar/markers, /hrov/sonar/octomap_markers
+on /sim/world_markers, /hrov/tether/marker, /hrov/sonar/detection_markers, /hrov/sonar/octomap_markers
 (latest state of each marker at t). Without /sim/world_markers in the bag, the true obstacles
 come from the world file when one is given.
 
@@ -27,7 +27,7 @@ from matplotlib import patches  # noqa: E402
 
 from . import palette  # noqa: E402
 
-MARKER_TOPICS = ('/sim/world_markers', '/sim/tether/marker', '/hrov/sonar/markers', '/hrov/sonar/octomap_markers')
+MARKER_TOPICS = ('/sim/world_markers', '/hrov/tether/marker', '/hrov/sonar/detection_markers', '/hrov/sonar/octomap_markers')
 MODE_NAMES = {1: 'AUV-UNT', 2: 'ROV-UNT', 3: 'AUV-T', 4: 'ROV-T'}
 # Layout of the top view: the axes occupy this fraction of the figure (left, bottom, w, h), and
 # both axes have the same metres per pixel, so a world point has a known pixel (pixel_of).
@@ -256,7 +256,7 @@ def _draw_markers_top(ax, scene):
         cols = marker_colours(mk, len(pts))
         t = mk.type
         if t in (4, 5):     # LINE_STRIP, LINE_LIST
-            col = palette.mpl(palette.TETHER) if topic == '/sim/tether/marker' and mk.color.a == 0 else cols[0]
+            col = palette.mpl(palette.TETHER) if topic == '/hrov/tether/marker' and mk.color.a == 0 else cols[0]
             if t == 4:
                 ax.plot(pts[:, 0], pts[:, 1], color=col, lw=1.6, zorder=6)
             else:
@@ -353,7 +353,7 @@ def _render_3d(fig, scene, obstacles):
         pts = marker_points(mk)
         cols = marker_colours(mk, len(pts))
         if mk.type in (4, 5):
-            col = palette.mpl(palette.TETHER) if topic == '/sim/tether/marker' and mk.color.a == 0 else cols[0]
+            col = palette.mpl(palette.TETHER) if topic == '/hrov/tether/marker' and mk.color.a == 0 else cols[0]
             ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], color=col, lw=1.6)
         elif mk.type in (6, 7, 8):
             ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], c=cols, s=max(1.0, (mk.scale.x * 2) ** 2), marker='s', depthshade=False)

@@ -243,6 +243,7 @@ class SimNodelet : public nodelet::Nodelet {
     odom_pub_.publish(od);
     hrov_msgs::ThrusterRpm ap;
     ap.header.stamp = stamp;
+    ap.header.frame_id = "base_link_frd";
     ap.rpm = sim_->thrusters().rpm();
     applied_pub_.publish(ap);
     geometry_msgs::Vector3Stamped cur;

@@ -110,7 +110,9 @@ class ObstacleMap {
   SectorResult querySector(const Eigen::Vector3d& position_ned, double heading_rad,
                            const SectorQuery& query) const;
 
-  /// Writes the map as an OctoMap binary .bt file; throws std::runtime_error on failure.
+  /// Writes the map as an OctoMap binary .bt file in the ROS `map` frame (ENU: x east, y north,
+  /// z up; the map itself is NED), the frame of the markers and the cloud. `path` must be
+  /// absolute; throws std::runtime_error on a relative or empty path or a failed write.
   void saveBinary(const std::string& path) const;
   void clear();
   std::size_t numLeaves() const;

@@ -266,9 +266,29 @@ SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading
 
 void ObstacleMap::saveBinary(const std::string& path) const {
   if (path.empty()) throw std::runtime_error("ObstacleMap::saveBinary: empty file name");
-  // writeBinary is non-const in OctoMap (it prunes a copy of the tree first).
-  octomap::OcTree copy(tree());
-  if (!copy.writeBinary(path))
+  if (path.front() != '/')
+    throw std::runtime_error("ObstacleMap::saveBinary: path '" + path +
+                             "' is relative; give an absolute path (a relative one would depend on the process's "
+                             "working directory, ~/.ros for a ROS node)");
+  // The file is in the ROS map frame (ENU), as the markers and the cloud are: octovis,
+  // octomap_server and RViz read it without a frame of their own. NED -> ENU swaps x and y
+  // and mirrors z; on OctoMap's grid (key = floor(c / res) + 2^15) the mirror of key k is
+  // 2^16 - 1 - k, so every voxel maps onto exactly one voxel and keeps its log-odds.
+  octomap::OcTree ned(tree());
+  ned.expand();  // every leaf at full depth (the map is never pruned; this makes it certain)
+  octomap::OcTree enu(ned.getResolution());
+  enu.setOccupancyThres(ned.getOccupancyThres());
+  enu.setProbHit(ned.getProbHit());
+  enu.setProbMiss(ned.getProbMiss());
+  enu.setClampingThresMin(ned.getClampingThresMin());
+  enu.setClampingThresMax(ned.getClampingThresMax());
+  for (auto it = ned.begin_leafs(); it != ned.end_leafs(); ++it) {
+    const octomap::OcTreeKey k = it.getKey();
+    const octomap::OcTreeKey e(k.k[1], k.k[0], static_cast<octomap::key_type>(0xFFFFu - k.k[2]));
+    enu.setNodeValue(e, it->getLogOdds(), true);
+  }
+  enu.updateInnerOccupancy();
+  if (!enu.writeBinary(path))
     throw std::runtime_error("ObstacleMap::saveBinary: cannot write '" + path + "'");
 }
 

@@ -10,9 +10,14 @@
 //   /hrov/sonar/octomap_points    sensor_msgs/PointCloud2 of the occupied voxel centres (map,
 //                                 ENU), every `cloud_every_n_pings` pings (the avoidance
 //                                 nodelet's occupancy veto uses it)
-//   /hrov/sonar/octomap_markers   visualization_msgs/MarkerArray (CUBE_LIST), every
-//                                 `octomap_markers_period_s` of simulation time
-// Service /hrov/sonar/save_octomap (hrov_msgs/SaveMap) writes the map as an OctoMap .bt file.
+//   /hrov/sonar/octomap_markers   visualization_msgs/MarkerArray (CUBE_LIST per horizontal
+//                                 tile of `octomap_marker_tile_m`), every
+//                                 `octomap_markers_period_s` of simulation time: only the
+//                                 tiles that changed (ADD, or DELETE once empty); a new
+//                                 subscriber gets every tile once, on connection
+// Service /hrov/sonar/save_octomap (hrov_msgs/SaveMap) writes the map as an OctoMap .bt file in
+// the map frame (ENU, as the markers; the response says so in frame_id) to an absolute path
+// (the request's, else parameter octomap_save_path); a relative path is refused.
 //
 // Lockstep: with `lockstep_participant` set (perception.launch: "perception", together with
 // hrov_sim/PerceptionNodelet's defer_ping_ack) it acknowledges each ping's tick on
@@ -31,8 +36,11 @@
 #include <std_msgs/Float64.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
+#include <map>
 #include <memory>
 
 #include "conversions.h"
@@ -56,7 +64,8 @@ class DetectionNodelet : public nodelet::Nodelet {
     pnh.param("octomap/enabled", octomap_on_, true);
     pnh.param("cloud_every_n_pings", cloud_every_, 1);
     pnh.param("octomap_markers_period_s", markers_period_, 2.0);
-    pnh.param<std::string>("octomap_save_path", save_path_, "octomap.bt");
+    pnh.param("octomap_marker_tile_m", tile_m_, 10.0);
+    pnh.param<std::string>("octomap_save_path", save_path_, "");
     try {
       cfg_ = loadSonarConfig(cfg_file);
       cfg_.detection.keep_obstacle_pixels = true;  // the OctoMap needs the obstacle pixels
@@ -65,6 +74,10 @@ class DetectionNodelet : public nodelet::Nodelet {
       if (cloud_every_ < 1) throw std::invalid_argument("cloud_every_n_pings must be >= 1");
       if (!(nav_wait_s_ >= 0) || !(nav_buffer_s_ > 0) || !(max_nav_age_s_ > 0))
         throw std::invalid_argument("nav_wait_s must be >= 0, nav_buffer_s and max_nav_age_s > 0");
+      if (!(tile_m_ >= cfg_.octomap.resolution_m && tile_m_ <= 1000.0))
+        throw std::invalid_argument("octomap_marker_tile_m = " + std::to_string(tile_m_) +
+                                    " must be in [OctoMap resolution " + std::to_string(cfg_.octomap.resolution_m) +
+                                    ", 1000] m");
     } catch (const std::exception& e) {
       NODELET_FATAL("sonar detection: %s (config %s)", e.what(), cfg_file.c_str());
       throw std::runtime_error(std::string("hrov_sonar/DetectionNodelet: ") + e.what());
@@ -73,7 +86,11 @@ class DetectionNodelet : public nodelet::Nodelet {
     closest_pub_ = nh.advertise<std_msgs::Float64>("/hrov/sonar/closest_distance", 10);
     det_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/hrov/sonar/detection_markers", 2);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/hrov/sonar/octomap_points", 2, true);
-    map_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/hrov/sonar/octomap_markers", 1, true);
+    // Not latched: the messages are changes. A new subscriber gets the whole map on connection
+    // (the callback runs on this nodelet's single-threaded queue, as process() does).
+    map_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>(
+        "/hrov/sonar/octomap_markers", 10,
+        [this](const ros::SingleSubscriberPublisher& p) { if (!tiles_.empty()) p.publish(allTiles()); });
     ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
     raw_sub_ = nh.subscribe("/hrov/sonar/raw", 5, &DetectionNodelet::onRaw, this, hints);
@@ -213,32 +230,81 @@ class DetectionNodelet : public nodelet::Nodelet {
     det_markers_pub_.publish(arr);
   }
 
-  void publishMapMarkers(const std::vector<Eigen::Vector3d>& vox, const ros::Time& stamp) {
-    visualization_msgs::MarkerArray arr;
+  // The OctoMap's occupied voxels as one CUBE_LIST per tile_m_ x tile_m_ tile of the
+  // horizontal plane (map ENU); only the tiles whose voxels changed since the last publication
+  // are sent (RViz and the headless snapshots replace a marker by ns/id), an emptied tile as
+  // DELETE. A survey changes the tiles under the sonar fan only: the bag no longer holds the
+  // whole map every period (issue 14: 81 % of the demo's bag).
+  struct Tile {
+    int id = 0;
+    std::vector<geometry_msgs::Point> points;
+  };
+
+  visualization_msgs::Marker tileMarker(const Tile& t, const ros::Time& stamp) const {
     visualization_msgs::Marker m;
     m.header.frame_id = "map";
     m.header.stamp = stamp;
     m.ns = "octomap_occupied";
-    m.id = 0;
+    m.id = t.id;
+    m.pose.orientation.w = 1.0;
+    if (t.points.empty()) {
+      m.action = visualization_msgs::Marker::DELETE;
+      return m;
+    }
     m.type = visualization_msgs::Marker::CUBE_LIST;
     m.action = visualization_msgs::Marker::ADD;
-    m.pose.orientation.w = 1.0;
     m.scale.x = m.scale.y = m.scale.z = cfg_.octomap.resolution_m;
     m.color.r = 0.2f; m.color.g = 0.6f; m.color.b = 1.0f; m.color.a = 0.8f;
-    m.points.reserve(vox.size());
+    m.points = t.points;
+    return m;
+  }
+
+  visualization_msgs::MarkerArray allTiles() const {
+    visualization_msgs::MarkerArray arr;
+    for (const auto& kv : tiles_)
+      if (!kv.second.points.empty()) arr.markers.push_back(tileMarker(kv.second, tiles_stamp_));
+    return arr;
+  }
+
+  void publishMapMarkers(const std::vector<Eigen::Vector3d>& vox, const ros::Time& stamp) {
+    std::map<std::pair<long, long>, std::vector<geometry_msgs::Point>> now;
     for (const Eigen::Vector3d& v : vox) {
       const Eigen::Vector3d e = ros_conv::nedToEnu(v);
       geometry_msgs::Point p;
       p.x = e.x(); p.y = e.y(); p.z = e.z();
-      m.points.push_back(p);
+      now[{static_cast<long>(std::floor(e.x() / tile_m_)), static_cast<long>(std::floor(e.y() / tile_m_))}].push_back(p);
     }
-    arr.markers.push_back(m);
-    map_markers_pub_.publish(arr);
+    for (auto& kv : tiles_)
+      if (!now.count(kv.first)) now[kv.first];  // a tile that emptied: DELETE
+    visualization_msgs::MarkerArray arr;
+    for (auto& kv : now) {
+      auto it = tiles_.find(kv.first);
+      if (it == tiles_.end()) {
+        it = tiles_.emplace(kv.first, Tile()).first;
+        it->second.id = next_tile_id_++;
+      } else if (samePoints(it->second.points, kv.second)) {
+        continue;
+      }
+      it->second.points = std::move(kv.second);
+      arr.markers.push_back(tileMarker(it->second, stamp));
+    }
+    tiles_stamp_ = stamp;
+    if (!arr.markers.empty()) map_markers_pub_.publish(arr);
+  }
+
+  static bool samePoints(const std::vector<geometry_msgs::Point>& a, const std::vector<geometry_msgs::Point>& b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const auto& p, const auto& q) {
+             return p.x == q.x && p.y == q.y && p.z == q.z;
+           });
   }
 
   bool onSave(hrov_msgs::SaveMap::Request& req, hrov_msgs::SaveMap::Response& res) {
     res.path = req.path.empty() ? save_path_ : req.path;
+    res.frame_id = "map";
     try {
+      if (res.path.empty())
+        throw std::runtime_error("no path: the request's path is empty and parameter octomap_save_path is not set "
+                                 "(give an absolute path)");
       map_->saveBinary(res.path);
       res.success = true;
       res.occupied_voxels = map_->occupiedVoxelCentres().size();
@@ -247,6 +313,7 @@ class DetectionNodelet : public nodelet::Nodelet {
     } catch (const std::exception& e) {
       res.success = false;
       res.message = e.what();
+      NODELET_ERROR("sonar detection: OctoMap not saved: %s", e.what());
     }
     return true;
   }
@@ -256,6 +323,10 @@ class DetectionNodelet : public nodelet::Nodelet {
   std::unique_ptr<ObstacleMap> map_;
   std::string participant_, save_path_;
   double nav_wait_s_ = 0.5, nav_buffer_s_ = 2.0, max_nav_age_s_ = 0.25, markers_period_ = 2.0, next_markers_ = 0.0;
+  double tile_m_ = 10.0;
+  std::map<std::pair<long, long>, Tile> tiles_;  // what the subscribers hold, per tile
+  int next_tile_id_ = 0;
+  ros::Time tiles_stamp_;
   bool octomap_on_ = true;
   int cloud_every_ = 1;
   std::uint64_t pings_ = 0;
