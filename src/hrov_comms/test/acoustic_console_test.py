@@ -9,7 +9,7 @@ import rospy
 import rostest
 from hrov_msgs.msg import ImageRequest, LinkImage, LinkStats, OperationalMode
 from sensor_msgs.msg import Image
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, Float64
 
 
 class AcousticConsole(unittest.TestCase):
@@ -17,6 +17,7 @@ class AcousticConsole(unittest.TestCase):
         self.cv = threading.Condition()
         self.mode = None
         self.sonar, self.camera, self.link_images, self.avoid, self.stats = [], [], [], [], []
+        self.obstacle = []
         rospy.Subscriber('/topside/mode', OperationalMode, self._set_mode)
         rospy.Subscriber('/topside/sonar/image', Image, self._add(self.sonar))
         rospy.Subscriber('/topside/camera/image', Image, self._add(self.camera))
@@ -24,6 +25,7 @@ class AcousticConsole(unittest.TestCase):
         rospy.Subscriber('/hrov/avoidance/enable', Bool, self._add(self.avoid))
         rospy.Subscriber('/hrov/comms/link_stats', LinkStats, self._add(self.stats))
         rospy.Subscriber('/topside/link/stats', LinkStats, self._add(self.stats))
+        rospy.Subscriber('/topside/obstacle_distance', Float64, self._add(self.obstacle))
         self.req_pub = rospy.Publisher('/topside/cmd/image_request', ImageRequest, queue_size=1, latch=True)
         self.avoid_pub = rospy.Publisher('/topside/cmd/avoidance_enable', Bool, queue_size=1, latch=True)
         self.sonar_pub = rospy.Publisher('/hrov/sonar/display', Image, queue_size=1, latch=True)
@@ -93,6 +95,20 @@ class AcousticConsole(unittest.TestCase):
         sent = [x for x in self.stats if x.event == LinkStats.SENT]
         self.assertTrue(all(x.frame_bytes <= x.budget_bytes for x in sent))
         self.assertEqual([x for x in self.stats if x.event == LinkStats.REJECTED], [])
+
+    def test_obstacle_distance_reaches_the_console(self):
+        """Table A.3 obstacle_distance -> /topside/obstacle_distance (the console's obstacle row):
+        the detector's distance while it reports one, +inf once it does not."""
+        self.wait(lambda: self.mode is not None, 60, '/topside/mode from the acoustic link')
+        pub = rospy.Publisher('/hrov/sonar/closest_distance', Float64, queue_size=10)
+        timer = rospy.Timer(rospy.Duration(0.2), lambda _: pub.publish(Float64(data=7.5)))
+        try:
+            self.wait(lambda: any(abs(o.data - 7.5) < 0.01 for o in self.obstacle), 60,
+                      '/topside/obstacle_distance = 7.5 m')
+        finally:
+            timer.shutdown()
+        self.wait(lambda: self.obstacle and self.obstacle[-1].data == float('inf'), 60,
+                  '/topside/obstacle_distance = +inf once the detector is silent')
 
 
 if __name__ == '__main__':

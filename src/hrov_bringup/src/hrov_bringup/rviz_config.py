@@ -73,3 +73,77 @@ def requirements(path):
         if tf != '<Fixed Frame>':
             frames.append(tf)
     return topics, fixed, sorted(set(frames))
+
+
+# The frame tree a bag must hold for RViz (README "Frames", REP-105 as mavros): (parent, child).
+STATIC_EDGES = (('map', 'odom'), ('map', 'map_ned'), ('base_link', 'base_link_frd'))
+DYNAMIC_EDGES = (('odom', 'base_link'),)
+# What viz_relay makes its topics from.
+VIZ_RELAY_SOURCES = {'/viz/trajectory': '/sim/ground_truth', '/viz/target': '/hrov/control/task_status'}
+
+
+def _frames_of(msg):
+    h = getattr(msg, 'header', None)
+    if h is not None:
+        return [h.frame_id] if h.frame_id else []
+    return [m.header.frame_id for m in getattr(msg, 'markers', []) if m.header.frame_id]
+
+
+def bag_problems(bag_path, rviz_files):
+    """What keeps a run's bag from replaying into the given RViz configs (rosbag play --clock
+    plus viz_relay, hrov_bringup/launch/view_bag.launch): display topics missing or of another
+    type, the tf edges of STATIC_EDGES (/tf_static) and DYNAMIC_EDGES (/tf) missing, frames of
+    the displays' messages not connected to the fixed frame by the bag's tf. [] when it does."""
+    import rosbag
+    problems = []
+    with rosbag.Bag(bag_path) as bag:
+        info = bag.get_type_and_topic_info().topics
+        edges = {'/tf': set(), '/tf_static': set()}
+        for topic, msg, _ in bag.read_messages(topics=['/tf', '/tf_static']):
+            for t in msg.transforms:
+                edges[topic].add((t.header.frame_id, t.child_frame_id))
+        for e in STATIC_EDGES:
+            if e not in edges['/tf_static']:
+                problems.append('/tf_static lacks %s -> %s' % e)
+        for e in DYNAMIC_EDGES:
+            if e not in edges['/tf']:
+                problems.append('/tf lacks %s -> %s' % e)
+        adj = {}
+        for a, b in edges['/tf'] | edges['/tf_static']:
+            adj.setdefault(a, set()).add(b)
+            adj.setdefault(b, set()).add(a)
+
+        def connected(a, b):
+            seen, todo = {a}, [a]
+            while todo:
+                for n in adj.get(todo.pop(), ()):
+                    if n not in seen:
+                        seen.add(n)
+                        todo.append(n)
+            return b in seen
+        for path in rviz_files:
+            topics, fixed, frames = requirements(path)
+            name = os.path.basename(path)
+            for fr in frames:
+                if not connected(fixed, fr):
+                    problems.append('%s: frame %s not connected to %s by the bag\'s tf' % (name, fr, fixed))
+            for display, topic, mtype in topics:
+                src = VIZ_RELAY_SOURCES.get(topic)
+                if src is not None:
+                    if src not in info or info[src].message_count == 0:
+                        problems.append('%s: display %r (%s, viz_relay) needs %s, not in the bag' % (name, display, topic, src))
+                    continue
+                if topic not in info or info[topic].message_count == 0:
+                    problems.append('%s: display %r: %s not in the bag' % (name, display, topic))
+                    continue
+                if info[topic].msg_type != mtype:
+                    problems.append('%s: display %r: %s is %s in the bag, the display reads %s' %
+                                    (name, display, topic, info[topic].msg_type, mtype))
+                    continue
+                for _, msg, _ in bag.read_messages(topics=[topic]):
+                    for fr in _frames_of(msg):
+                        if not connected(fixed, fr):
+                            problems.append('%s: display %r: %s frame %s not connected to %s by the bag\'s tf' %
+                                            (name, display, topic, fr, fixed))
+                    break
+    return problems
