@@ -142,28 +142,31 @@ def test_frames(tmp_path):
     od.header.stamp, od.header.frame_id, od.child_frame_id = T(1.0), 'map', 'base_footprint'
     od.pose.pose.orientation.w = 1.0
     # REP-105 (README "Frames"): nav's Odometry is odom -> base_link; thruster messages carry
-    # their body frame, an empty one is a fault
+    # their body frame (empty in bags recorded before it was set: allowed), an unknown one is a fault
     nav_od = Odometry()
     nav_od.header.stamp, nav_od.header.frame_id, nav_od.child_frame_id = T(1.0), 'odom', 'base_link'
     nav_od.pose.pose.orientation.w = 1.0
     thr_ok = ThrusterRpm(rpm=[0.0] * 8)
     thr_ok.header.stamp, thr_ok.header.frame_id = T(1.0), 'base_link_frd'
     thr_bad = ThrusterRpm(rpm=[0.0] * 8)
-    thr_bad.header.stamp = T(1.0)
+    thr_bad.header.stamp, thr_bad.header.frame_id = T(1.0), 'thrusters'
+    thr_old = ThrusterRpm(rpm=[0.0] * 8)
+    thr_old.header.stamp = T(1.1)
     items = [('/a', point(1.0, frame=''), 1.0), ('/b', point(1.0, frame='/map_ned'), 1.0),
              ('/c', point(1.0, frame='world'), 1.0), ('/sim/world_markers', mk, 1.0), ('/sim/odom', od, 1.0),
              ('/hrov/nav/odom', nav_od, 1.0), ('/hrov/thrusters/command', thr_ok, 1.0),
-             ('/sim/thrusters/applied', thr_bad, 1.0)]
+             ('/sim/thrusters/applied', thr_bad, 1.0), ('/hrov/thrusters/command', thr_old, 1.1)]
     rep = bv.validate(write(tmp_path / 'f.bag', items))
     got = {p.topic: p.detail for p in by_check(rep, 'frame_id')}
     assert set(got) == {'/a', '/b', '/c', '/sim/world_markers', '/sim/odom', '/sim/thrusters/applied'}, got
     assert 'empty' in got['/a'] and "'/map_ned'" in got['/b'] and "'world'" in got['/c']
     assert "markers[].header.frame_id 'odom_ned'" in got['/sim/world_markers']
     assert "child_frame_id 'base_footprint'" in got['/sim/odom']
-    assert 'empty' in got['/sim/thrusters/applied'] and 'ThrusterRpm' in got['/sim/thrusters/applied']
+    assert "'thrusters'" in got['/sim/thrusters/applied']
     # a user-supplied frame list accepts them
-    rep2 = bv.validate(str(tmp_path / 'f.bag'), known_frames=bv.KNOWN_FRAMES + ('world', 'odom_ned', 'base_footprint'))
-    assert {p.topic for p in by_check(rep2, 'frame_id')} == {'/a', '/b', '/sim/thrusters/applied'}
+    rep2 = bv.validate(str(tmp_path / 'f.bag'),
+                       known_frames=bv.KNOWN_FRAMES + ('world', 'odom_ned', 'base_footprint', 'thrusters'))
+    assert {p.topic for p in by_check(rep2, 'frame_id')} == {'/a', '/b'}
 
 
 def test_non_finite_everywhere(tmp_path):

@@ -60,8 +60,10 @@ KNOWN_FRAMES = ('map', 'odom', 'map_ned', 'base_link', 'base_link_frd', 'sonar_l
 # Types whose header carries a time only (no spatial quantity): empty frame_id allowed.
 TIME_ONLY_TYPES = frozenset('hrov_msgs/' + t for t in (
     'Alert', 'AlertResponse', 'AvoidanceStatus', 'ImageRequest', 'LinkImage', 'LinkStats', 'LogEntry', 'Mission',
-    'ModeConfirmation', 'ModeRequest', 'OperationalMode', 'ScenarioEvent', 'SelectionStatus', 'StepAck')) | \
-    frozenset(('std_msgs/Header',))   # hrov_msgs/ThrusterRpm is spatial: base_link_frd (the thruster layout)
+    'ModeConfirmation', 'ModeRequest', 'OperationalMode', 'ScenarioEvent', 'SelectionStatus', 'StepAck',
+    # stamped base_link_frd (the thruster layout's frame) since issue 14; empty in the bags
+    # recorded before (tests/rosbag/data), a non-empty frame must still be a known one
+    'ThrusterRpm')) | frozenset(('std_msgs/Header',))
 
 # Topics that several nodes publish by design (stamp order across publishers is arrival order).
 MULTI_PUBLISHER_TOPICS = frozenset(('/sim/step_ack', '/hrov/fsm/alert_request', '/hrov/logbook_note',
