@@ -32,6 +32,7 @@ add_library(${PROJECT_NAME}_core
   src/core/detection.cpp
   src/core/geometry.cpp
   src/core/obstacle_map.cpp
+  src/core/map_tiles.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES} yaml-cpp)
 
@@ -88,6 +89,9 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(hrov_sonar_obstacle_map_test PRIVATE test)
   target_link_libraries(hrov_sonar_obstacle_map_test ${PROJECT_NAME}_core ${PROJECT_NAME}_synthetic
                         ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES})
+
+  catkin_add_gtest(hrov_sonar_map_tiles_test test/map_tiles_test.cpp)
+  target_link_libraries(hrov_sonar_map_tiles_test ${PROJECT_NAME}_core gtest_main)
 
   catkin_add_gtest(hrov_sonar_ros_conversions_test test/ros_conversions_test.cpp)
   target_include_directories(hrov_sonar_ros_conversions_test PRIVATE src/ros)

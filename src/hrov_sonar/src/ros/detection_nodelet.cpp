@@ -36,16 +36,14 @@
 #include <std_msgs/Float64.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <deque>
-#include <map>
 #include <memory>
 
 #include "conversions.h"
 #include "hrov_sonar/config.h"
 #include "hrov_sonar/detection.h"
+#include "hrov_sonar/map_tiles.h"
 #include "hrov_sonar/obstacle_map.h"
 
 namespace hrov_sonar {
@@ -78,6 +76,7 @@ class DetectionNodelet : public nodelet::Nodelet {
         throw std::invalid_argument("octomap_marker_tile_m = " + std::to_string(tile_m_) +
                                     " must be in [OctoMap resolution " + std::to_string(cfg_.octomap.resolution_m) +
                                     ", 1000] m");
+      tiles_ = std::make_unique<MapTiles>(tile_m_);
     } catch (const std::exception& e) {
       NODELET_FATAL("sonar detection: %s (config %s)", e.what(), cfg_file.c_str());
       throw std::runtime_error(std::string("hrov_sonar/DetectionNodelet: ") + e.what());
@@ -90,7 +89,10 @@ class DetectionNodelet : public nodelet::Nodelet {
     // (the callback runs on this nodelet's single-threaded queue, as process() does).
     map_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>(
         "/hrov/sonar/octomap_markers", 10,
-        [this](const ros::SingleSubscriberPublisher& p) { if (!tiles_.empty()) p.publish(allTiles()); });
+        [this](const ros::SingleSubscriberPublisher& p) {
+          const std::vector<MapTiles::Tile> all = tiles_->all();
+          if (!all.empty()) p.publish(markersOf(all, tiles_stamp_));
+        });
     ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
     raw_sub_ = nh.subscribe("/hrov/sonar/raw", 5, &DetectionNodelet::onRaw, this, hints);
@@ -230,17 +232,10 @@ class DetectionNodelet : public nodelet::Nodelet {
     det_markers_pub_.publish(arr);
   }
 
-  // The OctoMap's occupied voxels as one CUBE_LIST per tile_m_ x tile_m_ tile of the
-  // horizontal plane (map ENU); only the tiles whose voxels changed since the last publication
-  // are sent (RViz and the headless snapshots replace a marker by ns/id), an emptied tile as
-  // DELETE. A survey changes the tiles under the sonar fan only: the bag no longer holds the
-  // whole map every period (issue 14: 81 % of the demo's bag).
-  struct Tile {
-    int id = 0;
-    std::vector<geometry_msgs::Point> points;
-  };
-
-  visualization_msgs::Marker tileMarker(const Tile& t, const ros::Time& stamp) const {
+  // The OctoMap's occupied voxels as one CUBE_LIST per tile of the horizontal plane (map ENU,
+  // hrov_sonar/map_tiles.h); only the tiles that changed since the last publication are sent
+  // (RViz and the headless snapshots replace a marker by ns/id), an emptied tile as DELETE.
+  visualization_msgs::Marker tileMarker(const MapTiles::Tile& t, const ros::Time& stamp) const {
     visualization_msgs::Marker m;
     m.header.frame_id = "map";
     m.header.stamp = stamp;
@@ -255,47 +250,28 @@ class DetectionNodelet : public nodelet::Nodelet {
     m.action = visualization_msgs::Marker::ADD;
     m.scale.x = m.scale.y = m.scale.z = cfg_.octomap.resolution_m;
     m.color.r = 0.2f; m.color.g = 0.6f; m.color.b = 1.0f; m.color.a = 0.8f;
-    m.points = t.points;
+    m.points.reserve(t.points.size());
+    for (const Eigen::Vector3d& e : t.points) {
+      geometry_msgs::Point p;
+      p.x = e.x(); p.y = e.y(); p.z = e.z();
+      m.points.push_back(p);
+    }
     return m;
   }
 
-  visualization_msgs::MarkerArray allTiles() const {
+  visualization_msgs::MarkerArray markersOf(const std::vector<MapTiles::Tile>& tiles, const ros::Time& stamp) const {
     visualization_msgs::MarkerArray arr;
-    for (const auto& kv : tiles_)
-      if (!kv.second.points.empty()) arr.markers.push_back(tileMarker(kv.second, tiles_stamp_));
+    for (const MapTiles::Tile& t : tiles) arr.markers.push_back(tileMarker(t, stamp));
     return arr;
   }
 
   void publishMapMarkers(const std::vector<Eigen::Vector3d>& vox, const ros::Time& stamp) {
-    std::map<std::pair<long, long>, std::vector<geometry_msgs::Point>> now;
-    for (const Eigen::Vector3d& v : vox) {
-      const Eigen::Vector3d e = ros_conv::nedToEnu(v);
-      geometry_msgs::Point p;
-      p.x = e.x(); p.y = e.y(); p.z = e.z();
-      now[{static_cast<long>(std::floor(e.x() / tile_m_)), static_cast<long>(std::floor(e.y() / tile_m_))}].push_back(p);
-    }
-    for (auto& kv : tiles_)
-      if (!now.count(kv.first)) now[kv.first];  // a tile that emptied: DELETE
-    visualization_msgs::MarkerArray arr;
-    for (auto& kv : now) {
-      auto it = tiles_.find(kv.first);
-      if (it == tiles_.end()) {
-        it = tiles_.emplace(kv.first, Tile()).first;
-        it->second.id = next_tile_id_++;
-      } else if (samePoints(it->second.points, kv.second)) {
-        continue;
-      }
-      it->second.points = std::move(kv.second);
-      arr.markers.push_back(tileMarker(it->second, stamp));
-    }
+    std::vector<Eigen::Vector3d> enu;
+    enu.reserve(vox.size());
+    for (const Eigen::Vector3d& v : vox) enu.push_back(ros_conv::nedToEnu(v));
+    const std::vector<MapTiles::Tile> changed = tiles_->update(enu);
     tiles_stamp_ = stamp;
-    if (!arr.markers.empty()) map_markers_pub_.publish(arr);
-  }
-
-  static bool samePoints(const std::vector<geometry_msgs::Point>& a, const std::vector<geometry_msgs::Point>& b) {
-    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const auto& p, const auto& q) {
-             return p.x == q.x && p.y == q.y && p.z == q.z;
-           });
+    if (!changed.empty()) map_markers_pub_.publish(markersOf(changed, stamp));
   }
 
   bool onSave(hrov_msgs::SaveMap::Request& req, hrov_msgs::SaveMap::Response& res) {
@@ -324,8 +300,7 @@ class DetectionNodelet : public nodelet::Nodelet {
   std::string participant_, save_path_;
   double nav_wait_s_ = 0.5, nav_buffer_s_ = 2.0, max_nav_age_s_ = 0.25, markers_period_ = 2.0, next_markers_ = 0.0;
   double tile_m_ = 10.0;
-  std::map<std::pair<long, long>, Tile> tiles_;  // what the subscribers hold, per tile
-  int next_tile_id_ = 0;
+  std::unique_ptr<MapTiles> tiles_;  // what the subscribers hold, per tile
   ros::Time tiles_stamp_;
   bool octomap_on_ = true;
   int cloud_every_ = 1;
