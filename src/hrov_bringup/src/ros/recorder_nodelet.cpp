@@ -63,6 +63,7 @@ class RecorderNodelet : public nodelet::Nodelet {
       throw;
     }
     path_ = path;
+    stop_topic_ = stop_topic;  // before the subscriptions: write() reads it
     for (const std::string& t : topics) {
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
           t, queue, [this, t](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) { write(t, ev); }));
@@ -106,7 +107,7 @@ class RecorderNodelet : public nodelet::Nodelet {
 
   void write(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
     std::lock_guard<std::mutex> lk(mu_);
-    if (!open_) return;
+    if (!open_ || topic == stop_topic_) return;  // the stop event: onStop writes it, once
     ros::Time t = stampOf(topic, *ev.getConstMessage());
     if (t.isZero()) t = ros::Time::now();
     if (t.isZero()) t = ros::Time(0, 1);  // rosbag refuses time 0
@@ -117,7 +118,11 @@ class RecorderNodelet : public nodelet::Nodelet {
     // Keep the event itself, then close.
     {
       std::lock_guard<std::mutex> lk(mu_);
-      if (open_) bag_.write("/topside/scenario", ros::Time::now().isZero() ? ros::Time(0, 1) : ros::Time::now(), *e);
+      // At its header stamp, as write() does (the operator's simulation time): this manager's
+      // clock may still be a few ticks behind when the event arrives.
+      ros::Time t = e->header.stamp.isZero() ? ros::Time::now() : e->header.stamp;
+      if (t.isZero()) t = ros::Time(0, 1);
+      if (open_) bag_.write(stop_topic_, t, *e);
     }
     close();
   }
@@ -132,7 +137,7 @@ class RecorderNodelet : public nodelet::Nodelet {
   }
 
   rosbag::Bag bag_;
-  std::string path_;
+  std::string path_, stop_topic_;
   bool open_ = true;
   std::mutex mu_;
   std::map<std::string, bool> has_header_;  // per topic: the type starts with a Header

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""rostest (recorder.test): the recorder writes a message at its header stamp, the stop event
+too (the manager's clock may lag the operator's: the event of under_ice was stored 0.25 s
+before its stamp, and the bag failed validation), compresses with lz4, and closes the bag
+(renamed from .active) on the stop topic."""
+import os
+import sys
+import time
+import unittest
+
+import rosbag
+import rospy
+import rostest
+from geometry_msgs.msg import PointStamped
+from hrov_msgs.msg import ScenarioEvent
+from rosgraph_msgs.msg import Clock
+
+
+def wait_wall(cond, what, timeout=30.0):
+    t0 = time.time()
+    while not cond():
+        if time.time() - t0 > timeout:
+            raise AssertionError('%s not within %.0f s' % (what, timeout))
+        time.sleep(0.05)  # polling a connection count / a file: the condition is checked each round
+
+
+class RecorderTest(unittest.TestCase):
+    def test_stamps_compression_and_close(self):
+        bag = rospy.get_param('~bag')
+        clock = rospy.Publisher('/clock', Clock, queue_size=1, latch=True)
+        a = rospy.Publisher('/a', PointStamped, queue_size=10)
+        stop = rospy.Publisher('/topside/scenario', ScenarioEvent, queue_size=10)
+        clock.publish(Clock(clock=rospy.Time(10, 0)))
+        wait_wall(lambda: a.get_num_connections() > 0 and stop.get_num_connections() > 0, 'the recorder subscribed')
+        wait_wall(lambda: rospy.Time.now() == rospy.Time(10, 0), 'simulated time 10 s here')
+        p = PointStamped()
+        p.header.stamp, p.header.frame_id = rospy.Time(9, 500000000), 'map'
+        a.publish(p)
+        e = ScenarioEvent(event='done')
+        e.header.stamp = rospy.Time(10, 250000000)   # the operator is a few ticks ahead
+        stop.publish(e)
+        wait_wall(lambda: os.path.exists(bag) and not os.path.exists(bag + '.active'), 'the bag closed')
+        try:
+            with rosbag.Bag(bag) as b:
+                self.assertEqual(b.get_compression_info().compression, 'lz4')
+                got = [(topic, t.to_sec()) for topic, _, t in b.read_messages()]
+        finally:
+            os.remove(bag)
+        self.assertIn(('/a', 9.5), got)
+        events = [t for topic, t in got if topic == '/topside/scenario']
+        self.assertEqual(len(events), 1, 'the stop event stored %d times: %s' % (len(events), events))
+        self.assertAlmostEqual(events[0], 10.25, delta=1e-9, msg='stop event stored at %s, stamped 10.25' % events)
+
+
+if __name__ == '__main__':
+    rospy.init_node('recorder_test')
+    rostest.rosrun('hrov_bringup', 'recorder_test', RecorderTest, sys.argv)
