@@ -8,7 +8,9 @@
 // scalars), of one stamped 0 (latched at start-up), its arrival time in simulation time.
 //
 // Parameters (private): bag (path, required), topics (list of names), queue_size (default
-// 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends).
+// 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends),
+// compression (none | lz4 | bz2, default lz4: rosbag chunk compression, read transparently by
+// rosbag and rosbags).
 #include <hrov_msgs/ScenarioEvent.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -40,17 +42,28 @@ class RecorderNodelet : public nodelet::Nodelet {
     pnh.param("topics", topics, topics);
     pnh.param("queue_size", queue, queue);
     pnh.param<std::string>("stop_topic", stop_topic, "/topside/scenario");
+    std::string compression;
+    pnh.param<std::string>("compression", compression, "lz4");
     if (path.empty() || topics.empty()) {
       NODELET_FATAL("recorder: parameters 'bag' and 'topics' are required");
       throw std::runtime_error("recorder: missing bag or topics");
     }
+    const std::map<std::string, rosbag::compression::CompressionType> kinds{
+        {"none", rosbag::compression::Uncompressed}, {"lz4", rosbag::compression::LZ4}, {"bz2", rosbag::compression::BZ2}};
+    const auto kind = kinds.find(compression);
+    if (kind == kinds.end()) {
+      NODELET_FATAL("recorder: compression '%s' is not one of none, lz4, bz2", compression.c_str());
+      throw std::runtime_error("recorder: compression '" + compression + "' is not one of none, lz4, bz2");
+    }
     try {
+      bag_.setCompression(kind->second);
       bag_.open(path + ".active", rosbag::bagmode::Write);
     } catch (const rosbag::BagException& e) {
       NODELET_FATAL("recorder: cannot open %s: %s", path.c_str(), e.what());
       throw;
     }
     path_ = path;
+    stop_topic_ = stop_topic;  // before the subscriptions: write() reads it
     for (const std::string& t : topics) {
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
           t, queue, [this, t](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) { write(t, ev); }));
@@ -94,7 +107,7 @@ class RecorderNodelet : public nodelet::Nodelet {
 
   void write(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
     std::lock_guard<std::mutex> lk(mu_);
-    if (!open_) return;
+    if (!open_ || topic == stop_topic_) return;  // the stop event: onStop writes it, once
     ros::Time t = stampOf(topic, *ev.getConstMessage());
     if (t.isZero()) t = ros::Time::now();
     if (t.isZero()) t = ros::Time(0, 1);  // rosbag refuses time 0
@@ -105,7 +118,11 @@ class RecorderNodelet : public nodelet::Nodelet {
     // Keep the event itself, then close.
     {
       std::lock_guard<std::mutex> lk(mu_);
-      if (open_) bag_.write("/topside/scenario", ros::Time::now().isZero() ? ros::Time(0, 1) : ros::Time::now(), *e);
+      // At its header stamp, as write() does (the operator's simulation time): this manager's
+      // clock may still be a few ticks behind when the event arrives.
+      ros::Time t = e->header.stamp.isZero() ? ros::Time::now() : e->header.stamp;
+      if (t.isZero()) t = ros::Time(0, 1);
+      if (open_) bag_.write(stop_topic_, t, *e);
     }
     close();
   }
@@ -120,7 +137,7 @@ class RecorderNodelet : public nodelet::Nodelet {
   }
 
   rosbag::Bag bag_;
-  std::string path_;
+  std::string path_, stop_topic_;
   bool open_ = true;
   std::mutex mu_;
   std::map<std::string, bool> has_header_;  // per topic: the type starts with a Header
