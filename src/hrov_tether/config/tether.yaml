@@ -6,6 +6,12 @@ cable:
   youngs_modulus_Pa: 0.16e9       # E, Table 5.1
   area_m2: 1.2566e-5              # A, Table 5.1
   area_moment_m4: 6.0e-9          # I, Table 5.1
+  breaking_strain: 0.10           # ours: the cable's reach is length_m * (1 + this) = 110 m; a
+                                  # vehicle farther from the ship end is refused
+  end_condition: pinned           # ours: end positions held, slopes free (MoorDyn, catenary);
+                                  # clamped = the thesis's (5.22), slopes held too (README "Accuracy")
+  axial_strain: engineering       # ours: tension EA (|r_x| - 1); green = the thesis's (5.3)
+                                  # eps11 = (r_x.r_x - 1)/2, +3 % tension at 2 % stretch
   elements: 6                     # gradient-deficient ANCF beams, section 5.1
   element_grading: 16.0           # leg / end element length (ours): 2 m end elements resolve the
                                   # clamps of (5.22) (TetherParams, README "Accuracy")

@@ -35,6 +35,12 @@ TEST(Config, ShippedFileLoadsWithTheThesisValues) {
   EXPECT_EQ(c.startup.method, "relax");
   EXPECT_EQ(c.node.shape_period_s, 0.5);
   EXPECT_EQ(c.node.inflow_source, "config");
+  EXPECT_EQ(c.cable.end_condition, TetherParams().end_condition);
+  EXPECT_EQ(c.cable.axial_strain, TetherParams().axial_strain);
+  EXPECT_EQ(c.cable.breaking_strain, TetherParams().breaking_strain);
+  const TetherConfig t = parseTetherConfig("cable: {end_condition: clamped, axial_strain: green}", "thesis");
+  EXPECT_EQ(t.cable.end_condition, EndCondition::kClamped);
+  EXPECT_EQ(t.cable.axial_strain, AxialStrain::kGreen);
 }
 
 TEST(Config, EmptyTextGivesTheDefaults) {
@@ -85,6 +91,13 @@ TEST(Config, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("environment: {kinematic_viscosity_m2_s: 0.0091}").find("kinematic_viscosity_m2_s"),
             std::string::npos);
   EXPECT_NE(errorOf("emergency: {rearm_fraction: 1.5}").find("rearm_fraction"), std::string::npos);
+  EXPECT_NE(errorOf("cable: {end_condition: welded}").find("cable.end_condition: must be 'pinned' or 'clamped'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cable: {axial_strain: true}").find("cable.axial_strain"), std::string::npos);
+  EXPECT_NE(errorOf("cable: {breaking_strain: 0}").find("breaking_strain = 0 is outside (0, 1]"), std::string::npos)
+      << errorOf("cable: {breaking_strain: 0}");
+  EXPECT_NE(errorOf("cable: {diameter_m: 1.0e+308}").find("diameter_m = 1e+308 is outside (0, 0.5] m"),
+            std::string::npos);
   // Every message names the source.
   EXPECT_EQ(errorOf("cabel: {}").rfind("test.yaml", 0), 0u);
 }

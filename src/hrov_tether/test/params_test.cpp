@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 using namespace hrov_tether;
@@ -92,4 +93,77 @@ TEST(Params, RejectsNonsense) {
   p.element_grading = 12.0;
   p.sag_refinement = 0.5;
   expectRejected(p, "sag_refinement");
+}
+
+TEST(Params, NonPhysicalCableIsRefusedWithFieldValueAndBound) {
+  // Issue 15 / 14: zero or negative length, EA <= 0, non-positive diameter or density, NaN, and
+  // finite but absurd numbers are refused; the message names the field, the value and the bound.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    const char* field;
+    void (*set)(TetherParams*, double);
+    double value;
+    const char* bound;
+  };
+  const Case cases[] = {
+      {"length_m", [](TetherParams* p, double v) { p->length_m = v; }, 0.0, "(0, 20000] m"},
+      {"length_m", [](TetherParams* p, double v) { p->length_m = v; }, 1e308, "(0, 20000] m"},
+      {"youngs_modulus_Pa", [](TetherParams* p, double v) { p->youngs_modulus_Pa = v; }, -1.0, "(0, 1e+12] Pa"},
+      {"area_m2", [](TetherParams* p, double v) { p->area_m2 = v; }, 0.0, "(0, 0.2] m^2"},
+      {"diameter_m", [](TetherParams* p, double v) { p->diameter_m = v; }, 0.0, "(0, 0.5] m"},
+      {"diameter_m", [](TetherParams* p, double v) { p->diameter_m = v; }, nan, "(0, 0.5] m"},
+      {"density_kg_m3", [](TetherParams* p, double v) { p->density_kg_m3 = v; }, -1273.0, "(0, 25000] kg/m^3"},
+      {"breaking_strain", [](TetherParams* p, double v) { p->breaking_strain = v; }, 0.0, "(0, 1]"},
+      {"water_density_kg_m3", [](TetherParams* p, double v) { p->water_density_kg_m3 = v; }, 1e6, "[900, 1300]"},
+      {"dt_s", [](TetherParams* p, double v) { p->dt_s = v; }, 1.0, "(0, 0.1] s"},
+  };
+  for (const Case& c : cases) {
+    TetherParams p;
+    c.set(&p, c.value);
+    try {
+      p.validate();
+      ADD_FAILURE() << "accepted " << c.field << " = " << c.value;
+    } catch (const ParameterError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(c.field), std::string::npos) << m;
+      EXPECT_NE(m.find(c.bound), std::string::npos) << m;
+      std::ostringstream v;
+      v << c.value;
+      EXPECT_NE(m.find(v.str()), std::string::npos) << m;
+    }
+  }
+  TetherParams p;
+  p.inflow_m_s << 0.0, 1e308, 0.0;
+  expectRejected(p, "inflow_m_s");
+}
+
+TEST(Params, GeometryBeyondTheStretchedCableIsRefused) {
+  // Issue 14: `tether_static --vehicle 500,0,10` printed |F| = 122716 N, at 150 m 1930 N. The
+  // anchor-to-attachment distance must not exceed length_m * (1 + breaking_strain) = 110 m.
+  TetherParams p;
+  p.inflow_m_s.setZero();
+  TetherCable cable(p);
+  VehicleState v;
+  for (const double north : {500.0, 150.0, 110.5}) {
+    v.position_ned << north, 0.0, 10.0;
+    try {
+      cable.initialize(Eigen::Vector3d::Zero(), v);
+      ADD_FAILURE() << "accepted a vehicle " << north << " m from the ship";
+    } catch (const GeometryError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("beyond the reach"), std::string::npos) << m;
+      EXPECT_NE(m.find("110 m"), std::string::npos) << m;
+    }
+  }
+  // Within reach it solves; a reconnection beyond reach is refused and leaves the cable as it was.
+  v.position_ned << 80.0, 0.0, 10.0;
+  ASSERT_TRUE(cable.initialize(Eigen::Vector3d::Zero(), v).converged);
+  const Eigen::Vector3d f = cable.vehicleForceNed();
+  cable.disconnect();
+  VehicleState far = v;
+  far.position_ned.x() = 200.0;
+  EXPECT_THROW(cable.connect(far), GeometryError);
+  EXPECT_FALSE(cable.connected());
+  EXPECT_TRUE(cable.connect(v).converged);
+  EXPECT_NEAR((cable.vehicleForceNed() - f).norm(), 0.0, 1e-6);
 }

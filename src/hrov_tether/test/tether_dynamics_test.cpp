@@ -51,6 +51,13 @@ TEST(Dynamics, EnergyConservedWithoutDragAndDamping) {
   p.axial_damping_s = 0.0;
   p.added_mass_coefficient = 0.0;  // (5.16) is configuration dependent: not a conservative term
   p.inflow_m_s.setZero();
+  // Pinned ends (default) leave the end slopes free: a 2 m end element then has a 705 rad/s
+  // mode that only the Kelvin-Voigt damping keeps stable under RK2 at 1 ms (the constructor
+  // refuses it undamped), and 7.1 m ends (grading 4) grow undamped by e^0.32 per second (drift
+  // 2.8e-2 over 60 s, measured). So the undamped cable here has the equal elements (growth
+  // e^0.045 per second): drift 2.6e-10 (clamped, thesis (5.22), default mesh: 3.2e-7).
+  p.element_grading = 1.0;
+  p.sag_refinement = 1.0;
   const VehicleState veh = at(80.0, 20.0);
   TetherCable c = swinging(p, veh);
   const CableEnergy e0 = c.energy();
@@ -66,7 +73,7 @@ TEST(Dynamics, EnergyConservedWithoutDragAndDamping) {
   ASSERT_TRUE(c.isFinite());
   EXPECT_GT(e0.kinetic_J, 1e-3);
   EXPECT_LT(kmin, 0.5 * e0.kinetic_J);  // it really swings: kinetic <-> potential + elastic
-  EXPECT_LT(worst, 1e-5 * e0.kinetic_J);  // measured 4e-7 (2 m ends), 4e-9 (2.63 m ends)
+  EXPECT_LT(worst, 1e-5 * e0.kinetic_J);  // measured 2.6e-10
 }
 
 TEST(Dynamics, DragDissipatesEnergy) {
@@ -216,7 +223,7 @@ TEST(Robustness, UnstableStepIsRefusedUpFront) {
   // and disconnected (free end element, much higher modes) at the sub-step it is integrated with
   // (dt / 2; at dt itself it would grow).
   TetherCable d{TetherParams()};
-  EXPECT_LT(d.stepGrowthRate(), 1e-6);
+  EXPECT_LT(d.stepGrowthRate(), 1e-3);  // measured 1.4e-4 per second (pinned ends, 705 rad/s)
   EXPECT_GT(d.highestFrequency(), 100.0);
   EXPECT_EQ(d.disconnectedSubsteps(), 2);
   EXPECT_GT(d.disconnectedStepGrowthRateAtDt(), 1.0);

@@ -31,6 +31,14 @@ class NonFiniteStateError : public std::runtime_error {
   explicit NonFiniteStateError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// Thrown by TetherCable::initialize() / connect() for a geometry the cable cannot have: the
+/// attachment point farther from the ship end than the stretched cable reaches
+/// (TetherParams::reach()), or non-finite positions. Nothing is changed.
+class GeometryError : public std::invalid_argument {
+ public:
+  explicit GeometryError(const std::string& what) : std::invalid_argument(what) {}
+};
+
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
@@ -92,7 +100,8 @@ class TetherCable {
 
   /// Sets the ship end and the vehicle, connects the cable, solves the static equilibrium for this
   /// geometry (with the inflow U) and puts the cable at rest there, time = 0.
-  /// Throws std::runtime_error if no equilibrium is found.
+  /// Throws GeometryError (state unchanged) if the ends are farther apart than TetherParams::reach(),
+  /// std::runtime_error if no equilibrium is found.
   StaticSolveReport initialize(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle,
                                const StaticSolveOptions& opt = StaticSolveOptions());
 
@@ -186,10 +195,18 @@ class TetherCable {
   bool newton(double inflow_scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc);
   void staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r);
   void initialGuess();
-  int firstFree() const { return 1; }
-  int lastFree() const { return connected_ ? ne_ - 1 : ne_; }
+  // Nodes whose block enters the solve of (5.20): all but the fully prescribed end nodes. A
+  // pinned end node is in it with its position rows prescribed (see assembleMass).
+  bool pinned() const { return p_.end_condition == EndCondition::kPinned; }
+  int firstFree() const { return pinned() ? 0 : 1; }
+  int lastFree() const { return connected_ && !pinned() ? ne_ - 1 : ne_; }
+  // Node k's block is in the solve but its position coordinates are prescribed.
+  bool positionPrescribed(int k) const { return pinned() && (k == 0 || (k == ne_ && connected_)); }
+  // Global indices of the free coordinates (the unknowns of the statics and of (5.20)).
+  std::vector<int> freeCoordinates() const;
   int elementAt(double s) const;
   void checkStepStability();
+  void checkReach(const Eigen::Vector3d& ship, const VehicleState& vehicle, const char* who) const;
 
   // Per-element tables, precomputed once (section 7.1.2: 5 Gauss points for (5.4), (5.13),
   // (5.16) and the axial part of (5.3), 3 for its bending part): shape functions (5.2) and

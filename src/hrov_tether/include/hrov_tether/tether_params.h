@@ -2,6 +2,8 @@
 // Every default comes from Table 5.1 or section 7.1.5 unless marked as an addition of ours.
 #pragma once
 
+#include "hrov_tether/ancf.h"
+
 #include <Eigen/Core>
 
 #include <stdexcept>
@@ -16,6 +18,24 @@ class ParameterError : public std::invalid_argument {
   explicit ParameterError(const std::string& what) : std::invalid_argument(what) {}
 };
 
+/// How the two cable ends are held (boundary conditions, thesis section 5.3).
+///  kPinned (default, ours): only the end positions are prescribed, the end slopes r_x are free
+///    coordinates: no bending moment and no axial-strain constraint at the ends, as a cable on a
+///    shackle / sheave, MoorDyn's points and the elastic catenary have.
+///  kClamped: (5.22) as printed, e_{0,l} = [ship, ship_slope], e_{n_e,r} = [vehicle,
+///    cos psi, sin psi, 0]: position AND slope prescribed at both ends. The slope is a unit
+///    vector, so besides fixing the end directions horizontally (the ship end eastward whatever
+///    the bearing of the vehicle) it also fixes |r_x| = 1, i.e. zero axial strain at both ends.
+///    Near taut (chord / length 0.9-1.03, strain up to 3 %) that is what over-tensions the cable
+///    (measured +33..+86 % against the catenary for bearings other than east, README "Accuracy").
+enum class EndCondition { kPinned, kClamped };
+
+/// "pinned" / "clamped" -> EndCondition, "engineering" / "green" -> AxialStrain; false if unknown.
+bool parseEndCondition(const std::string& word, EndCondition* out);
+bool parseAxialStrain(const std::string& word, AxialStrain* out);
+const char* toString(EndCondition c);
+const char* toString(AxialStrain a);
+
 struct TetherParams {
   // --- Cable (Table 5.1) ---
   double length_m = 100.0;                  // L
@@ -24,6 +44,13 @@ struct TetherParams {
   double youngs_modulus_Pa = 0.16e9;        // E
   double area_m2 = 1.2566e-5;               // A
   double area_moment_m4 = 6.0e-9;           // I
+  // Relative elongation at which the cable breaks (ours; Table 5.1 gives none). It bounds the
+  // geometry: an anchor-to-vehicle distance above length_m * (1 + breaking_strain), the reach of
+  // the stretched cable, is refused (TetherCable::initialize / connect). At 10 % the tension of
+  // the straight cable is EA / 10 = 201 N, four times the 50 N emergency threshold (section 5.5).
+  double breaking_strain = 0.10;
+  /// length_m * (1 + breaking_strain): the farthest the cable's ends can be apart.
+  double reach() const { return length_m * (1.0 + breaking_strain); }
 
   // --- Environment and discretisation (section 7.1.5, section 7.1.2) ---
   int elements = 6;                         // n_e gradient-deficient ANCF beams
@@ -69,7 +96,9 @@ struct TetherParams {
   double added_mass_coefficient = 1.0;      // C_a (5.14)
   double dt_s = 0.001;                      // ANCF step (section 7.1.2)
   Eigen::Vector3d attachment_body_m{-0.228, 0.0, 0.0};  // r_c (5.24), body frame FRD
-  Eigen::Vector3d ship_slope{0.0, 1.0, 0.0};           // r_x at the ship end (5.22)
+  Eigen::Vector3d ship_slope{0.0, 1.0, 0.0};           // r_x at the ship end (5.22), kClamped only
+  EndCondition end_condition = EndCondition::kPinned;   // see EndCondition (ours; thesis: kClamped)
+  AxialStrain axial_strain = AxialStrain::kEngineering;  // see AxialStrain (ours; thesis: kGreen)
 
   // --- Switches (for tests and studies; the thesis model has all of them on) ---
   bool enable_drag = true;

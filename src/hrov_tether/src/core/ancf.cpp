@@ -76,14 +76,15 @@ double curvature(const Eigen::Vector3d& rx, const Eigen::Vector3d& rxx) {
 
 void addElasticForce(const Matrix34d& E, const Matrix34d* Edot, double EA, double EI, double beta_s,
                      const ElementQuadrature& axial, const ElementQuadrature& bending,
-                     Matrix34d* Q) {
-  // Axial term of (5.3): int EA eps11 (d eps11/de)^T dx with eps11 = (r_x.r_x - 1)/2,
-  // d eps11/de = r_x^T S_x, so the contribution to the 3x4 layout is EA eps r_x s_x^T.
+                     Matrix34d* Q, AxialStrain law) {
+  // Axial term of (5.3): int EA eps (d eps/de)^T dx. Thesis (kGreen): eps11 = (r_x.r_x - 1)/2,
+  // d eps11/de = r_x^T S_x, so the contribution to the 3x4 layout is EA eps r_x s_x^T; with
+  // eps = |r_x| - 1 (kEngineering) d eps/de = r_x^T S_x / |r_x| (axialForceFactor).
   for (int i = 0; i < axial.n; ++i) {
     const QuadPoint& p = axial.pts[i];
     const Eigen::Vector3d rx = E * p.sv.sx;
-    double n = 0.5 * (rx.squaredNorm() - 1.0);
-    if (Edot != nullptr && beta_s > 0.0) n += beta_s * rx.dot(*Edot * p.sv.sx);  // eps_dot
+    const double rxd = (Edot != nullptr && beta_s > 0.0) ? rx.dot(*Edot * p.sv.sx) : 0.0;
+    const double n = axialForceFactor(rx.squaredNorm(), rxd, beta_s, law);
     Q->noalias() += (p.w * EA * n) * rx * p.sv.sx.transpose();
   }
   // Bending term of (5.3): int EI k (dk/de)^T dx = int EI/2 d(k^2)/de dx. Working with k^2 avoids
@@ -107,12 +108,11 @@ void addElasticForce(const Matrix34d& E, const Matrix34d* Edot, double EA, doubl
 }
 
 double elasticEnergy(const Matrix34d& E, double EA, double EI, const ElementQuadrature& axial,
-                     const ElementQuadrature& bending) {
+                     const ElementQuadrature& bending, AxialStrain law) {
   double u = 0.0;
   for (int i = 0; i < axial.n; ++i) {
     const Eigen::Vector3d rx = E * axial.pts[i].sv.sx;
-    const double eps = 0.5 * (rx.squaredNorm() - 1.0);
-    u += axial.pts[i].w * 0.5 * EA * eps * eps;
+    u += axial.pts[i].w * EA * axialEnergyDensity(rx.squaredNorm(), law);
   }
   for (int i = 0; i < bending.n; ++i) {
     const Eigen::Vector3d a = E * bending.pts[i].sv.sx;

@@ -152,11 +152,24 @@ void TetherCable::checkStepStability() {
   // and the connected step, the one of section 7.1.2, stays dt).
   std::vector<std::pair<double, double>> free_modes;  // (w^2, damping rate) of the disconnected cable
   for (const bool free_end : {false, true}) {
-    const int nf = free_end ? nd - 2 : nd - 4;
+    // Free scalar coordinates [r_j, r_x,j]: clamped ends hold both, pinned ends only r_j.
+    std::vector<int> idx;
+    for (int j = 0; j < nd; ++j) {
+      const bool ship = j < 2, veh = j >= nd - 2, slope = j % 2 == 1;
+      if (ship && (!slope || !pinned())) continue;
+      if (veh && !free_end && (!slope || !pinned())) continue;
+      idx.push_back(j);
+    }
+    const int nf = static_cast<int>(idx.size());
     if (nf <= 0) continue;
+    auto sub = [&](const Eigen::MatrixXd& A) {
+      Eigen::MatrixXd B(nf, nf);
+      for (int a = 0; a < nf; ++a)
+        for (int b = 0; b < nf; ++b) B(a, b) = A(idx[a], idx[b]);
+      return B;
+    };
     auto check = [&](const Eigen::MatrixXd& Kg, const Eigen::MatrixXd& Mg, double beta) {
-      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(
-          Kg.block(2, 2, nf, nf), Mg.block(2, 2, nf, nf), Eigen::EigenvaluesOnly);
+      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(sub(Kg), sub(Mg), Eigen::EigenvaluesOnly);
       for (int j = 0; j < nf; ++j) {
         const double w2 = std::max(es.eigenvalues()(j), 0.0);
         if (free_end) {
@@ -246,13 +259,23 @@ TetherCable::EndKinematics TetherCable::interpolateEnd(const EndKinematics& ka, 
 }
 
 void TetherCable::applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v, const EndKinematics& end) const {
+  // Clamped, (5.22): position and slope of both end nodes prescribed. Pinned (default, ours,
+  // EndCondition): only the positions; the end slopes are free coordinates.
+  const int np = pinned() ? 3 : 6;
   const EndKinematics ship = shipEnd();
-  e->segment<6>(0) = ship.e;
-  v->segment<6>(0).setZero();
+  e->segment(0, np) = ship.e.head(np);
+  v->segment(0, np).setZero();
   if (connected_) {
-    e->segment<6>(6 * ne_) = end.e;
-    v->segment<6>(6 * ne_) = end.v;
+    e->segment(6 * ne_, np) = end.e.head(np);
+    v->segment(6 * ne_, np) = end.v.head(np);
   }
+}
+
+std::vector<int> TetherCable::freeCoordinates() const {
+  std::vector<int> idx;
+  for (int k = firstFree(); k <= lastFree(); ++k)
+    for (int c = positionPrescribed(k) ? 3 : 0; c < 6; ++c) idx.push_back(6 * k + c);
+  return idx;
 }
 
 void TetherCable::generalizedForces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
@@ -288,14 +311,17 @@ HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::
     // Axial term of (5.3): int EA eps11 (d eps11/de)^T dx with eps11 = (r_x.r_x - 1)/2,
     // d eps11/de = r_x^T S_x, so the contribution to the 3x4 layout is EA eps r_x s_x^T;
     // Kelvin-Voigt damping (ours) adds beta EA eps_dot, eps_dot = r_x . r_x_dot.
+    // With eps = |r_x| - 1 (AxialStrain::kEngineering, default) the factor is (eps + beta
+    // eps_dot) / |r_x| instead (axialForceFactor).
+    const AxialStrain law = p_.axial_strain;
     if (damp) {
       const M35 RXD = Ed.lazyProduct(K.SX5);
       for (int k = 0; k < 5; ++k) {
-        const double n = 0.5 * (RX.col(k).squaredNorm() - 1.0) + beta * RX.col(k).dot(RXD.col(k));
+        const double n = axialForceFactor(RX.col(k).squaredNorm(), RX.col(k).dot(RXD.col(k)), beta, law);
         FX.col(k) = (-EA * n) * RX.col(k);
       }
     } else {
-      for (int k = 0; k < 5; ++k) FX.col(k) = (-EA * 0.5 * (RX.col(k).squaredNorm() - 1.0)) * RX.col(k);
+      for (int k = 0; k < 5; ++k) FX.col(k) = (-EA * axialForceFactor(RX.col(k).squaredNorm(), 0.0, 0.0, law)) * RX.col(k);
     }
     Matrix34d Qi = FX.lazyProduct(K.WSX5t);
     if (drag) {  // (5.6): V_R = S e_dot - U at the 5 points, gathered for the batched drag law
@@ -376,10 +402,19 @@ void TetherCable::assembleMass(const Eigen::VectorXd& e) {
   // firstFree..lastFree): S_k = M(k,k) - L(k,k-1) L(k,k-1)^T = L(k,k) L(k,k)^T,
   // L(k+1,k) = M(k+1,k) L(k,k)^-T. The inverses of the 6x6 triangular diagonal factors are kept,
   // so each solve of (5.20) is only 6x6 matrix-vector products (no divisions).
+  // A pinned end node (position prescribed, slope free) is kept in the block structure with its
+  // prescribed rows and columns replaced by the identity (and its couplings zeroed): the system
+  // stays symmetric positive definite, those rows give a_p = b_p, the prescribed acceleration,
+  // and its couplings to the free coordinates are moved to the right side (computeAcceleration).
   const int f0 = firstFree(), f1 = lastFree();
-  Matrix6d S;
+  Matrix6d S, O;
   for (int k = f0; k <= f1; ++k) {
     S = diag_[k];
+    if (positionPrescribed(k)) {
+      S.topRows<3>().setZero();
+      S.leftCols<3>().setZero();
+      S.topLeftCorner<3, 3>().setIdentity();
+    }
     if (k > f0) S.noalias() -= lsub_[k - 1].lazyProduct(lsub_[k - 1].transpose());
     Eigen::LLT<Matrix6d> llt(S);
     if (llt.info() != Eigen::Success || !S.allFinite())
@@ -387,7 +422,12 @@ void TetherCable::assembleMass(const Eigen::VectorXd& e) {
           "TetherCable: mass matrix not positive definite at node " + std::to_string(k) +
           " (degenerate or non-finite cable shape)");
     linv_[k] = llt.matrixL().solve(Matrix6d::Identity());
-    if (k < f1) lsub_[k] = (linv_[k].lazyProduct(off_[k])).transpose();  // L(k+1,k) = M(k,k+1)^T L^-T
+    if (k < f1) {  // L(k+1,k) = M(k,k+1)^T L^-T
+      O = off_[k];
+      if (positionPrescribed(k)) O.topRows<3>().setZero();
+      if (positionPrescribed(k + 1)) O.leftCols<3>().setZero();
+      lsub_[k] = (linv_[k].lazyProduct(O)).transpose();
+    }
   }
   mass_factored_ = true;
 }
@@ -414,15 +454,22 @@ HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e, 
       q_.segment<6>(6 * k) -= extra_damping * mv;
     }
   }
-  // (5.20) on the free coordinates: M_ff a_f = Q_f - M_fp a_p (ship end at rest).
+  // (5.20) on the free coordinates: M_ff a_f = Q_f - M_fp a_p (ship end at rest). q_ itself is
+  // kept (updateEndForces reads it at the end nodes); the right side is formed block by block.
   a->segment<6>(0).setZero();
-  if (connected_) {
-    a->segment<6>(6 * ne_) = end.a;
-    if (f1 >= f0) q_.segment<6>(6 * f1).noalias() -= off_[ne_ - 1] * end.a;
-  }
+  const bool clamped_vehicle = connected_ && !pinned();
+  const bool pinned_vehicle = connected_ && pinned();
+  if (clamped_vehicle) a->segment<6>(6 * ne_) = end.a;
   Vector6d y;
   for (int k = f0; k <= f1; ++k) {  // forward substitution: y_k = L_kk^-1 (b_k - L(k,k-1) y_{k-1})
     y = q_.segment<6>(6 * k);
+    if (clamped_vehicle && k == ne_ - 1) y.noalias() -= off_[ne_ - 1] * end.a;
+    if (pinned_vehicle && k == ne_ - 1) y.noalias() -= off_[ne_ - 1].leftCols<3>() * end.a.head<3>();
+    if (pinned_vehicle && k == ne_) {  // prescribed rows: a_p; slope rows: - M_(slope, p) a_p
+      y.tail<3>().noalias() -= diag_[ne_].bottomLeftCorner<3, 3>() * end.a.head<3>();
+      y.head<3>() = end.a.head<3>();
+    }
+    if (k == 0) y.head<3>().setZero();  // pinned ship end: at rest
     if (k > f0) y.noalias() -= lsub_[k - 1] * a->segment<6>(6 * (k - 1));
     a->segment<6>(6 * k).noalias() = linv_[k] * y;
   }
@@ -521,8 +568,21 @@ void TetherCable::disconnect() {
   f_vehicle_.setZero();
 }
 
+void TetherCable::checkReach(const Eigen::Vector3d& ship, const VehicleState& vehicle, const char* who) const {
+  const double d = (attachmentPoint(vehicle) - ship).norm();
+  if (!(d <= p_.reach())) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "%s: the vehicle's attachment point is %.6g m from the ship end, beyond the reach of the "
+                  "cable (length_m %.6g m stretched by breaking_strain %.3g: %.6g m)",
+                  who, d, p_.length_m, p_.breaking_strain, p_.reach());
+    throw GeometryError(buf);
+  }
+}
+
 StaticSolveReport TetherCable::connect(const VehicleState& vehicle, const StaticSolveOptions& opt) {
   checkFinite(vehicle, "TetherCable::connect");
+  checkReach(ship_, vehicle, "TetherCable::connect");
   connected_ = true;
   mass_factored_ = false;
   vehicle_ = vehicle;
@@ -533,7 +593,9 @@ StaticSolveReport TetherCable::connect(const VehicleState& vehicle, const Static
 
 StaticSolveReport TetherCable::initialize(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle,
                                           const StaticSolveOptions& opt) {
-  if (!ship_ned.allFinite()) throw std::invalid_argument("TetherCable::initialize: ship position not finite");
+  if (!ship_ned.allFinite()) throw GeometryError("TetherCable::initialize: ship position not finite");
+  checkFinite(vehicle, "TetherCable::initialize");
+  checkReach(ship_ned, vehicle, "TetherCable::initialize");
   ship_ = ship_ned;
   t_ = 0.0;
   initialized_ = true;
@@ -599,7 +661,7 @@ CableEnergy TetherCable::energy() const {
   for (int i = 0; i < ne_; ++i) {
     const Eigen::Map<const Matrix34d> E(e_.data() + 6 * i);
     const Eigen::Map<const Matrix34d> Ed(v_.data() + 6 * i);
-    en.elastic_J += elasticEnergy(E, EA, EI, el_[i].q5, el_[i].q3);
+    en.elastic_J += elasticEnergy(E, EA, EI, el_[i].q5, el_[i].q3, p_.axial_strain);
     // 1/2 int (rho_c A |r_dot|^2 + rho_w A C_a |D_n r_dot|^2) dx
     for (int k = 0; k < el_[i].q5.n; ++k) {
       const QuadPoint& qp = el_[i].q5.pts[k];
@@ -678,8 +740,9 @@ void TetherCable::initialGuess() {
 void TetherCable::staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(e.size());
   generalizedForces(e, zero, inflow_scale, &q_);
-  const int f0 = firstFree(), nf = 6 * (lastFree() - f0 + 1);
-  *r = q_.segment(6 * f0, nf);
+  const std::vector<int> idx = freeCoordinates();
+  r->resize(static_cast<int>(idx.size()));
+  for (size_t j = 0; j < idx.size(); ++j) (*r)(j) = q_(idx[j]);
 }
 
 bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc) {
@@ -690,17 +753,18 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
   // (tau *= sqrt(|r_old| / |r_new|)). For large tau it is Newton's method; for small tau it
   // follows the physical relaxation, so it does not jump to far-away equilibria the way a plain
   // Newton iteration can on a slack, drag-loaded cable.
-  const int f0 = firstFree(), nf = 6 * (lastFree() - f0 + 1);
+  const std::vector<int> idx = freeCoordinates();
+  const int nf = static_cast<int>(idx.size());
   if (nf == 0) return true;
   // Structural mass of the free coordinates (dense; (5.18) assembled as (5.21)).
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nf, nf);
+  Eigen::MatrixXd Mg = Eigen::MatrixXd::Zero(numCoordinates(), numCoordinates());
   for (int i = 0; i < ne_; ++i)
     for (int a = 0; a < 4; ++a)
-      for (int b = 0; b < 4; ++b) {
-        const int ra = 6 * i + 3 * a - 6 * f0, cb = 6 * i + 3 * b - 6 * f0;
-        if (ra < 0 || cb < 0 || ra >= nf || cb >= nf) continue;
-        for (int d = 0; d < 3; ++d) M(ra + d, cb + d) += el_[i].m0(a, b);
-      }
+      for (int b = 0; b < 4; ++b)
+        for (int d = 0; d < 3; ++d) Mg(6 * i + 3 * a + d, 6 * i + 3 * b + d) += el_[i].m0(a, b);
+  Eigen::MatrixXd M(nf, nf);
+  for (int a = 0; a < nf; ++a)
+    for (int b = 0; b < nf; ++b) M(a, b) = Mg(idx[a], idx[b]);
   Eigen::VectorXd r, rp, rm, trial_r;
   Eigen::MatrixXd J(nf, nf);
   staticResidual(e_, scale, &r);
@@ -716,13 +780,13 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
     Eigen::VectorXd x = e_;
     if (need_jacobian) {
       for (int j = 0; j < nf; ++j) {  // central finite-difference Jacobian
-        const int idx = 6 * f0 + j;
-        const double hj = 1e-6 * (1.0 + std::abs(e_(idx)));
-        x(idx) = e_(idx) + hj;
+        const int g = idx[j];
+        const double hj = 1e-6 * (1.0 + std::abs(e_(g)));
+        x(g) = e_(g) + hj;
         staticResidual(x, scale, &rp);
-        x(idx) = e_(idx) - hj;
+        x(g) = e_(g) - hj;
         staticResidual(x, scale, &rm);
-        x(idx) = e_(idx);
+        x(g) = e_(g);
         J.col(j) = (rp - rm) / (2.0 * hj);
       }
       need_jacobian = false;
@@ -734,7 +798,7 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
       bool accepted = false;
       for (double alpha = 1.0; alpha > 1e-4; alpha *= 0.5) {
         x = e_;
-        x.segment(6 * f0, nf) += alpha * dx;
+        for (int j = 0; j < nf; ++j) x(idx[j]) += alpha * dx(j);
         staticResidual(x, scale, &trial_r);
         if (trial_r.allFinite() && trial_r.norm() < (1.0 - 1e-4 * alpha) * r0) {
           e_ = x;
@@ -755,7 +819,7 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
     const Eigen::VectorXd dx = Eigen::PartialPivLU<Eigen::MatrixXd>(A).solve(r);
     bool ok = dx.allFinite();
     if (ok) {
-      x.segment(6 * f0, nf) += dx;
+      for (int j = 0; j < nf; ++j) x(idx[j]) += dx(j);
       staticResidual(x, scale, &trial_r);
       ok = trial_r.allFinite() && trial_r.norm() < 3.0 * r.norm();
     }

@@ -134,16 +134,29 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
   TetherParams& p = c.cable;
   if (const YAML::Node s = root["cable"]) {
     r.onlyKeys(s, "cable", {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
-                            "area_moment_m4", "elements", "element_grading", "sag_refinement"});
+                            "area_moment_m4", "breaking_strain", "elements", "element_grading", "sag_refinement",
+                            "end_condition", "axial_strain"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);
     r.number(s, "cable", "youngs_modulus_Pa", &p.youngs_modulus_Pa);
     r.number(s, "cable", "area_m2", &p.area_m2);
     r.number(s, "cable", "area_moment_m4", &p.area_moment_m4);
+    r.number(s, "cable", "breaking_strain", &p.breaking_strain);
     r.integer(s, "cable", "elements", &p.elements);
     r.number(s, "cable", "element_grading", &p.element_grading);
     r.number(s, "cable", "sag_refinement", &p.sag_refinement);
+    std::string word;
+    if (s["end_condition"]) {
+      r.string(s, "cable", "end_condition", &word);
+      if (!parseEndCondition(word, &p.end_condition))
+        r.fail("cable.end_condition", "must be 'pinned' or 'clamped' (5.22), got '" + word + "'");
+    }
+    if (s["axial_strain"]) {
+      r.string(s, "cable", "axial_strain", &word);
+      if (!parseAxialStrain(word, &p.axial_strain))
+        r.fail("cable.axial_strain", "must be 'engineering' or 'green' (5.3), got '" + word + "'");
+    }
   }
   if (const YAML::Node s = root["environment"]) {
     r.onlyKeys(s, "environment", {"water_density_kg_m3", "gravity_m_s2", "inflow_m_s", "kinematic_viscosity_m2_s",

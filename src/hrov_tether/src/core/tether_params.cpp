@@ -7,29 +7,40 @@
 namespace hrov_tether {
 
 namespace {
-void positive(double v, const char* name) {
-  if (!std::isfinite(v) || !(v > 0.0)) {
-    std::ostringstream os;
-    os << "TetherParams: " << name << " must be a finite number > 0, got " << v;
-    throw ParameterError(os.str());
-  }
+// Physical bounds (ours, checked at the edge: a file, a CLI, a test): the message names the
+// field, the value and the bound.
+[[noreturn]] void refuse(const char* name, double v, const std::string& bound) {
+  std::ostringstream os;
+  os << "TetherParams: " << name << " = " << v << " is outside " << bound;
+  throw ParameterError(os.str());
 }
-void nonNegative(double v, const char* name) {
-  if (!std::isfinite(v) || v < 0.0) {
+// lo < v <= hi (lo_open) or lo <= v <= hi, finite.
+void inRange(double v, const char* name, double lo, double hi, bool lo_open, const char* unit) {
+  std::ostringstream b;
+  b << (lo_open ? "(" : "[") << lo << ", " << hi << "] " << unit;
+  if (!std::isfinite(v) || v > hi || (lo_open ? !(v > lo) : !(v >= lo))) refuse(name, v, b.str());
+}
+void vectorBound(const Eigen::Vector3d& v, const char* name, double max_norm, const char* unit) {
+  if (!v.allFinite() || v.norm() > max_norm) {
     std::ostringstream os;
-    os << "TetherParams: " << name << " must be a finite number >= 0, got " << v;
+    os << "TetherParams: " << name << " = [" << v.x() << ", " << v.y() << ", " << v.z()
+       << "] must be finite with |" << name << "| <= " << max_norm << " " << unit;
     throw ParameterError(os.str());
   }
 }
 }  // namespace
 
 void TetherParams::validate() const {
-  positive(length_m, "length_m");
-  positive(diameter_m, "diameter_m");
-  positive(density_kg_m3, "density_kg_m3");
-  positive(youngs_modulus_Pa, "youngs_modulus_Pa");
-  positive(area_m2, "area_m2");
-  positive(area_moment_m4, "area_moment_m4");
+  // Cable (Table 5.1 gives one cable; the bounds admit any real tether, not nonsense).
+  inRange(length_m, "length_m", 0.0, 20000.0, true, "m");
+  inRange(diameter_m, "diameter_m", 0.0, 0.5, true, "m");
+  inRange(density_kg_m3, "density_kg_m3", 0.0, 25000.0, true, "kg/m^3");
+  inRange(youngs_modulus_Pa, "youngs_modulus_Pa", 0.0, 1e12, true, "Pa");
+  inRange(area_m2, "area_m2", 0.0, 0.2, true, "m^2");
+  inRange(area_moment_m4, "area_moment_m4", 0.0, 1e-2, true, "m^4");
+  if (!(axialStiffness() > 0.0) || !std::isfinite(axialStiffness()))
+    refuse("EA (youngs_modulus_Pa * area_m2)", axialStiffness(), "(0, inf) N");
+  inRange(breaking_strain, "breaking_strain", 0.0, 1.0, true, "(relative elongation at which the cable breaks)");
   if (elements < 1 || elements > 1000)
     throw ParameterError("TetherParams: elements must be in [1, 1000], got " + std::to_string(elements));
   if (!std::isfinite(element_grading) || element_grading < 1.0 || element_grading > 100.0)
@@ -38,26 +49,39 @@ void TetherParams::validate() const {
   if (!std::isfinite(sag_refinement) || sag_refinement < 1.0 || sag_refinement > 100.0)
     throw ParameterError("TetherParams: sag_refinement must be in [1, 100] (leg / central element length), got " +
                          std::to_string(sag_refinement));
-  positive(water_density_kg_m3, "water_density_kg_m3");
-  nonNegative(gravity_m_s2, "gravity_m_s2");
-  if (!inflow_m_s.allFinite()) throw ParameterError("TetherParams: inflow_m_s must be finite");
-  positive(kinematic_viscosity_m2_s, "kinematic_viscosity_m2_s");
-  if (kinematic_viscosity_m2_s > 1e-4)
-    throw ParameterError(
-        "TetherParams: kinematic_viscosity_m2_s = " + std::to_string(kinematic_viscosity_m2_s) +
-        " is not a water viscosity in m^2/s (sea water: 9.1e-7; the thesis's 0.0091 is in cm^2/s)");
-  nonNegative(added_mass_coefficient, "added_mass_coefficient");
-  positive(dt_s, "dt_s");
-  if (dt_s > 0.1) throw ParameterError("TetherParams: dt_s = " + std::to_string(dt_s) + " s is far above the explicit stability limit (use ~1e-3)");
-  if (!attachment_body_m.allFinite()) throw ParameterError("TetherParams: attachment_body_m must be finite");
+  inRange(water_density_kg_m3, "water_density_kg_m3", 900.0, 1300.0, false, "kg/m^3");
+  inRange(gravity_m_s2, "gravity_m_s2", 0.0, 30.0, false, "m/s^2");
+  vectorBound(inflow_m_s, "inflow_m_s", 10.0, "m/s");
+  inRange(kinematic_viscosity_m2_s, "kinematic_viscosity_m2_s", 0.0, 1e-4, true,
+          "m^2/s (sea water: 9.1e-7; the thesis's 0.0091 is in cm^2/s)");
+  inRange(added_mass_coefficient, "added_mass_coefficient", 0.0, 10.0, false, "");
+  inRange(dt_s, "dt_s", 0.0, 0.1, true, "s (the explicit RK2 needs ~1e-3)");
+  vectorBound(attachment_body_m, "attachment_body_m", 10.0, "m");
   if (!ship_slope.allFinite() || std::abs(ship_slope.norm() - 1.0) > 1e-6)
     throw ParameterError("TetherParams: ship_slope must be a unit vector (5.22)");
-  positive(reynolds_floor, "reynolds_floor");
-  if (mass_refresh_steps < 1)
-    throw ParameterError("TetherParams: mass_refresh_steps must be >= 1, got " + std::to_string(mass_refresh_steps));
-  nonNegative(axial_damping_s, "axial_damping_s");
-  nonNegative(relaxation_damping_1_s, "relaxation_damping_1_s");
+  inRange(reynolds_floor, "reynolds_floor", 0.0, 1e4, true, "");
+  if (mass_refresh_steps < 1 || mass_refresh_steps > 100000)
+    throw ParameterError("TetherParams: mass_refresh_steps must be in [1, 100000], got " + std::to_string(mass_refresh_steps));
+  inRange(axial_damping_s, "axial_damping_s", 0.0, 1.0, false, "s");
+  inRange(relaxation_damping_1_s, "relaxation_damping_1_s", 0.0, 100.0, false, "1/s");
 }
+
+bool parseEndCondition(const std::string& word, EndCondition* out) {
+  if (word == "pinned") *out = EndCondition::kPinned;
+  else if (word == "clamped") *out = EndCondition::kClamped;
+  else return false;
+  return true;
+}
+
+bool parseAxialStrain(const std::string& word, AxialStrain* out) {
+  if (word == "engineering") *out = AxialStrain::kEngineering;
+  else if (word == "green") *out = AxialStrain::kGreen;
+  else return false;
+  return true;
+}
+
+const char* toString(EndCondition c) { return c == EndCondition::kPinned ? "pinned" : "clamped"; }
+const char* toString(AxialStrain a) { return a == AxialStrain::kEngineering ? "engineering" : "green"; }
 
 std::vector<double> TetherParams::elementLengths() const {
   // Element k (from the ship end) is at level min(k, n-1-k) of m = ceil(n/2) levels (0 = end).

@@ -2,6 +2,7 @@
 // circle (radius 5 m, 0.5 m/s) around a point 40 m from the ship and the cable stepped by 20 ms
 // vehicle steps, as in the simulator. Prints the median over several repetitions.
 #include "hrov_tether/tether_cable.h"
+#include "cli_args.h"
 
 #include <algorithm>
 #include <chrono>
@@ -23,12 +24,6 @@ const char* kUsage =
   std::cerr << "tether_bench: " << why << "\n" << kUsage;
   std::exit(2);
 }
-double num(const char* s, const std::string& opt) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v)) usage("bad number for " + opt);
-  return v;
-}
 // CPU time of this thread (s): unlike the wall clock it does not count the time the process is
 // descheduled, which dominates on a loaded shared machine.
 double threadCpuSeconds() {
@@ -46,13 +41,22 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> const char* { if (i + 1 >= argc) usage(a + " needs a value"); return argv[++i]; };
-    if (a == "--elements") p.elements = static_cast<int>(num(val(), a));
-    else if (a == "--grading") p.element_grading = num(val(), a);
-    else if (a == "--sag") p.sag_refinement = num(val(), a);
-    else if (a == "--dt") p.dt_s = num(val(), a);
-    else if (a == "--seconds") seconds = num(val(), a);
-    else if (a == "--repetitions") reps = static_cast<int>(num(val(), a));
+    namespace cli = hrov_tether_cli;
+    if (a == "--elements") p.elements = cli::integer(val(), a, 1, 1000, usage);
+    else if (a == "--grading") p.element_grading = cli::number(val(), a, 1.0, 100.0, "", usage);
+    else if (a == "--sag") p.sag_refinement = cli::number(val(), a, 1.0, 100.0, "", usage);
+    else if (a == "--dt") p.dt_s = cli::number(val(), a, 1e-6, 0.1, "s", usage);
+    else if (a == "--seconds") seconds = cli::number(val(), a, 0.02, 3600.0, "s", usage);
+    else if (a == "--repetitions") reps = cli::integer(val(), a, 1, 1000, usage);
     else if (a == "--no-added-mass") p.added_mass_coefficient = 0.0;
+    else if (a == "--ends") {
+      const std::string m = val();
+      if (!hrov_tether::parseEndCondition(m, &p.end_condition)) usage("--ends must be pinned or clamped, got '" + m + "'");
+    }
+    else if (a == "--strain") {
+      const std::string m = val();
+      if (!hrov_tether::parseAxialStrain(m, &p.axial_strain)) usage("--strain must be engineering or green, got '" + m + "'");
+    }
     else if (a == "--json") json = true;
     else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
     else usage("unknown argument '" + a + "'");

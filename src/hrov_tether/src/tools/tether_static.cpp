@@ -1,6 +1,8 @@
 // tether_static: static equilibrium of the tether between a fixed anchor (ship) and the vehicle.
-// Usage: see kUsage. NED metres. Exit 0 on success, 2 on bad arguments, 1 if no equilibrium.
+// Usage: see kUsage. NED metres. Exit 0 on success, 2 on bad arguments (a number out of its
+// bounds, a geometry beyond the stretched cable's reach), 1 if no equilibrium (nothing printed).
 #include "hrov_tether/tether_cable.h"
+#include "cli_args.h"
 
 #include <algorithm>
 #include <chrono>
@@ -18,7 +20,8 @@ namespace {
 const char* kUsage =
     "usage: tether_static --anchor X,Y,Z --vehicle X,Y,Z [--yaw DEG] [--current UX,UY,UZ]\n"
     "                     [--length M] [--elements N] [--grading R] [--sag R] [--settle S]\n"
-    "                     [--startup relax|static] [--json]\n"
+    "                     [--startup relax|static] [--ends pinned|clamped]\n"
+    "                     [--strain engineering|green] [--json]\n"
     "  --anchor    ship end of the cable, NED metres (z down)\n"
     "  --vehicle   vehicle centre of gravity, NED metres; the cable is attached at\n"
     "              r_c = [-0.228, 0, 0] m in the body frame (thesis section 7.1.5)\n"
@@ -35,6 +38,10 @@ const char* kUsage =
     "  --startup   how the equilibrium with current is found: relax (default: solve without\n"
     "              current, damped relaxation with it, Newton polish) or static (Newton with\n"
     "              the current ramped by continuation)\n"
+    "  --ends      pinned (default: end positions held, slopes free) or clamped (the\n"
+    "              thesis's (5.22): slopes held too, ship eastward, vehicle along its heading)\n"
+    "  --strain    axial strain law: engineering (default, |r_x| - 1) or green (the thesis's\n"
+    "              (5.3), (r_x.r_x - 1) / 2)\n"
     "  --json      one JSON object on stdout with keys vehicle_force_N (list of 3),\n"
     "              vehicle_tension_N, anchor_tension_N, lowest_z_m (and a few more)\n";
 
@@ -43,25 +50,11 @@ const char* kUsage =
   std::exit(2);
 }
 
-double parseNumber(const std::string& s, const std::string& opt) {
-  try {
-    size_t pos = 0;
-    const double v = std::stod(s, &pos);
-    if (pos != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) {
-    usage("bad number '" + s + "' for " + opt);
-  }
-}
-
-Eigen::Vector3d parseVec(const std::string& s, const std::string& opt) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) v.push_back(parseNumber(item, opt));
-  if (v.size() != 3) usage(opt + " needs three comma-separated numbers, got '" + s + "'");
-  return Eigen::Vector3d(v[0], v[1], v[2]);
-}
+// Bounds of the numbers on the command line (ours): positions within 25 km horizontally (the
+// longest cable TetherParams accepts is 20 km) and from 100 m above the surface (a winch on
+// deck) to 11 km deep; currents up to 10 m/s per component (TetherParams::validate bounds |U|).
+const Eigen::Vector3d kPosLo(-25000.0, -25000.0, -100.0), kPosHi(25000.0, 25000.0, 11000.0);
+const Eigen::Vector3d kCurLo = Eigen::Vector3d::Constant(-10.0), kCurHi = Eigen::Vector3d::Constant(10.0);
 
 std::string jsonVec(const Eigen::Vector3d& v) {
   char b[128];
@@ -83,19 +76,24 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) usage(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--anchor") { anchor = parseVec(value(), a); have_anchor = true; }
-    else if (a == "--vehicle") { vehicle_pos = parseVec(value(), a); have_vehicle = true; }
-    else if (a == "--yaw") { yaw_deg = parseNumber(value(), a); have_yaw = true; }
-    else if (a == "--current") { p.inflow_m_s = parseVec(value(), a); }
-    else if (a == "--length") { p.length_m = parseNumber(value(), a); }
-    else if (a == "--elements") {
-      const double n = parseNumber(value(), a);
-      if (n != std::floor(n)) usage("--elements must be an integer");
-      p.elements = static_cast<int>(n);
+    namespace cli = hrov_tether_cli;
+    if (a == "--anchor") { anchor = cli::vec3(value(), a, kPosLo, kPosHi, "m", usage); have_anchor = true; }
+    else if (a == "--vehicle") { vehicle_pos = cli::vec3(value(), a, kPosLo, kPosHi, "m", usage); have_vehicle = true; }
+    else if (a == "--yaw") { yaw_deg = cli::number(value(), a, -360.0, 360.0, "deg", usage); have_yaw = true; }
+    else if (a == "--current") { p.inflow_m_s = cli::vec3(value(), a, kCurLo, kCurHi, "m/s", usage); }
+    else if (a == "--length") { p.length_m = cli::number(value(), a, 0.1, 20000.0, "m", usage); }
+    else if (a == "--elements") { p.elements = cli::integer(value(), a, 1, 1000, usage); }
+    else if (a == "--grading") { p.element_grading = cli::number(value(), a, 1.0, 100.0, "", usage); }
+    else if (a == "--sag") { p.sag_refinement = cli::number(value(), a, 1.0, 100.0, "", usage); }
+    else if (a == "--settle") { settle_s = cli::number(value(), a, 0.0, 3600.0, "s", usage); }
+    else if (a == "--ends") {
+      const std::string m = value();
+      if (!hrov_tether::parseEndCondition(m, &p.end_condition)) usage("--ends must be pinned or clamped, got '" + m + "'");
     }
-    else if (a == "--grading") { p.element_grading = parseNumber(value(), a); }
-    else if (a == "--sag") { p.sag_refinement = parseNumber(value(), a); }
-    else if (a == "--settle") { settle_s = parseNumber(value(), a); if (settle_s < 0) usage("--settle must be >= 0"); }
+    else if (a == "--strain") {
+      const std::string m = value();
+      if (!hrov_tether::parseAxialStrain(m, &p.axial_strain)) usage("--strain must be engineering or green, got '" + m + "'");
+    }
     else if (a == "--json") { json = true; }
     else if (a == "--startup") {
       const std::string m = value();
@@ -129,6 +127,12 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) cable.step(v, settle_s / n);
     }
     const Eigen::Vector3d fv = cable.vehicleForceNed(), fa = cable.shipForceNed();
+    // Never print a result that is not an equilibrium (or blew up while settling).
+    if (!rep.converged || !cable.isFinite() || !fv.allFinite() || !fa.allFinite()) {
+      std::fprintf(stderr, "tether_static: no static equilibrium (residual %.3g N%s%s): no result\n", rep.residual_N,
+                   rep.notes.empty() ? "" : "; ", rep.notes.c_str());
+      return 1;
+    }
     const Eigen::Vector3d fb = cable.vehicleWrenchBody().head<3>();
     const Eigen::Vector3d att = cable.attachmentPoint(v);
     const double vmax = cable.velocities().lpNorm<Eigen::Infinity>();
@@ -138,11 +142,13 @@ int main(int argc, char** argv) {
           "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
           "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": %d, "
           "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
-          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, \"sag_refinement\": %.4g}\n",
+          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, \"sag_refinement\": %.4g, "
+          "\"ends\": \"%s\", \"strain\": \"%s\"}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
           rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
-          rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement);
+          rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement,
+          hrov_tether::toString(p.end_condition), hrov_tether::toString(p.axial_strain));
     } else {
       std::printf("cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f %.3f %.3f] m/s\n",
                   p.length_m, p.elements, p.element_grading, cable.elementLengths().front(),
@@ -163,6 +169,9 @@ int main(int argc, char** argv) {
     }
   } catch (const hrov_tether::ParameterError& e) {
     usage(e.what());
+  } catch (const hrov_tether::GeometryError& e) {
+    std::cerr << "tether_static: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "tether_static: " << e.what() << "\n";
     return 1;
