@@ -312,6 +312,163 @@ def write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, d
     return path
 
 
+def moordyn_settle(md, system, x, settle_max, tol):
+    """Holds the coupled point at x (MoorDyn frame) and steps in 1 s chunks until |F| changes by
+    < tol (relative) over 20 s (at least 40 s). Returns (force NED, settled time, converged)."""
+    t, chunk = 0.0, 1.0
+    history = []
+    while t < settle_max:
+        f = md_force_to_ned(md.Step(system, x, [0.0, 0.0, 0.0], t, chunk))
+        t += chunk
+        if not all(math.isfinite(c) for c in f):
+            raise RuntimeError("MoorDyn force became non-finite at t = %.1f s" % t)
+        history.append((t, f))
+        if t >= 40.0:
+            window = [norm(h[1]) for h in history if h[0] >= t - 20.0]
+            if (max(window) - min(window)) < tol * max(window[-1], 1e-9):
+                return f, t, True
+    return history[-1][1], t, False
+
+
+PULL_RAMP_S = 5.0   # tether_bench.cpp kRamp
+
+
+def pull_distance(t, speed):
+    """Distance travelled at t by the slow pull and its rate: speed after a (1 - cos) ramp of
+    PULL_RAMP_S (the same function as tether_bench.cpp pullKinematics)."""
+    if t < PULL_RAMP_S:
+        return (speed * (0.5 * t - PULL_RAMP_S / (2 * math.pi) * math.sin(math.pi * t / PULL_RAMP_S)),
+                speed * 0.5 * (1 - math.cos(math.pi * t / PULL_RAMP_S)))
+    return speed * (t - 0.5 * PULL_RAMP_S), speed
+
+
+def attachment_ned(cg_ned):
+    """Attachment point r_c = [-0.228, 0, 0] (body) of a level vehicle yawed along the bearing
+    from the ship (origin) to cg (tether_bench --pull's yaw)."""
+    yaw = math.atan2(cg_ned[1], cg_ned[0])
+    return (cg_ned[0] - 0.228 * math.cos(yaw), cg_ned[1] - 0.228 * math.sin(yaw), cg_ned[2])
+
+
+def moordyn_pull(md, cg_from, cg_to, speed, segments, dt, settle_max, tol):
+    """The slow pull of tether_bench --pull with MoorDyn: settle with the vehicle end at the start,
+    then move it along the same straight line with the same speed law, 20 ms coupling steps.
+    Returns [(t, |F|)] every 0.1 s. Still water; Cd, CdAx of the perpendicular mapping at the
+    pull speed (moordyn_coefficients)."""
+    a0, a1 = attachment_ned(cg_from), attachment_ned(cg_to)
+    dist = norm([a1[k] - a0[k] for k in range(3)])
+    u = [(a1[k] - a0[k]) / dist for k in range(3)]
+    folder = tempfile.mkdtemp(prefix="md_pull_")
+    try:
+        path = write_moordyn_case(folder, (0.0, 0.0, 0.0), a0, (0.0, 0.0, 0.0), segments, dt, True,
+                                  moordyn_coefficients(speed))
+        x0 = list(ned_to_md(a0))
+        with quiet_stdout():
+            system = md.Create(path)
+            md.Init(system, x0, [0.0, 0.0, 0.0])
+        moordyn_settle(md, system, x0, settle_max, tol)
+        T = 0.02
+        n = int(math.ceil((dist / speed + 0.5 * PULL_RAMP_S) / T))
+        out = []
+        f = md_force_to_ned(md.Step(system, x0, [0.0, 0.0, 0.0], 0.0, 1e-9 + dt))  # force at rest
+        out.append((0.0, norm(f)))
+        for k in range(n):
+            # MoorDyn moves a coupled point from x at the start of the step with velocity v.
+            s, v = pull_distance(k * T, speed)
+            s, v = (s, v) if s < dist else (dist, 0.0)
+            x = list(ned_to_md([a0[j] + s * u[j] for j in range(3)]))
+            vel = [v * u[0], -v * u[1], -v * u[2]]
+            f = md_force_to_ned(md.Step(system, x, vel, k * T, T))
+            if (k + 1) % 5 == 0:
+                out.append(((k + 1) * T, norm(f)))
+        md.Close(system)
+        return out
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def slow_pull(md, args):
+    """Dynamic comparison (issue 15): |F| at the vehicle during a slow pull from slack to taut,
+    ours (tether_bench --pull) against MoorDyn on the same motion; prints the numbers and writes
+    a figure. Returns True if it ran."""
+    cg_from, cg_to = args.pull_from, args.pull_to
+    res = subprocess.run([os.path.join(DEVEL_LIB, "tether_bench"), "--pull", "%g,%g,%g" % cg_from,
+                          "--to", "%g,%g,%g" % cg_to, "--speed", "%g" % args.pull_speed],
+                         capture_output=True, text=True)
+    if res.returncode != 0:
+        raise RuntimeError("tether_bench --pull failed (exit %d): %s" % (res.returncode, res.stderr.strip()))
+    ours = {}
+    for row in res.stdout.strip().splitlines()[1:]:
+        t, fx, fy, fz = (float(c) for c in row.split(","))
+        ours[round(t, 2)] = math.sqrt(fx * fx + fy * fy + fz * fz)
+    mdv = moordyn_pull(md, cg_from, cg_to, args.pull_speed, args.segments, args.dt, args.settle_max, args.tol)
+    a0, a1 = attachment_ned(cg_from), attachment_ned(cg_to)
+    dist = norm([a1[k] - a0[k] for k in range(3)])
+    rows = []
+    for t, f_md in mdv:
+        key = round(t, 2)
+        if key in ours:
+            s = min(pull_distance(t, args.pull_speed)[0], dist)
+            chord = norm([a0[k] + s * (a1[k] - a0[k]) / dist for k in range(3)])
+            rows.append((t, chord / LENGTH_M, ours[key], f_md))
+    if len(rows) < 10:
+        raise RuntimeError("slow pull: too few common samples (%d)" % len(rows))
+
+    def crossing(col, level):
+        for i in range(1, len(rows)):
+            f0, f1 = rows[i - 1][col], rows[i][col]
+            if f0 < level <= f1:
+                return rows[i - 1][0] + (level - f0) / (f1 - f0) * (rows[i][0] - rows[i - 1][0])
+        return None
+
+    taut = [r for r in rows if r[3] >= 5.0]
+    rel = [100.0 * (r[2] - r[3]) / r[3] for r in taut]
+    rms_n = math.sqrt(sum((r[2] - r[3]) ** 2 for r in rows) / len(rows))
+    t50_o, t50_m = crossing(2, 50.0), crossing(3, 50.0)
+    print("\n== slow pull, slack to taut: vehicle %s -> %s m NED at %g m/s (chord / length %.3f -> %.3f), "
+          "still water, 20 ms coupling steps ==" % ("%g,%g,%g" % cg_from, "%g,%g,%g" % cg_to, args.pull_speed,
+                                                    rows[0][1], rows[-1][1]))
+    for frac in (0.90, 0.95, 0.98, 1.00, 1.01, 1.02, 1.03):
+        near = min(rows, key=lambda r: abs(r[1] - frac))
+        if abs(near[1] - frac) < 0.002:
+            print("  chord/L %.3f  t %6.1f s  ours %8.3f N  MoorDyn %8.3f N  %+6.2f %%" % (
+                near[1], near[0], near[2], near[3], 100.0 * (near[2] - near[3]) / max(near[3], 1e-9)))
+    print("  |F| difference: RMS %.3f N over the pull; where MoorDyn >= 5 N (%d samples): worst %+.2f %%, "
+          "RMS %.2f %%" % (rms_n, len(taut), max(rel, key=abs) if rel else float("nan"),
+                           math.sqrt(sum(e * e for e in rel) / len(rel)) if rel else float("nan")))
+    if t50_o is not None and t50_m is not None:
+        print("  50 N crossing (the emergency threshold): ours t = %.2f s, MoorDyn t = %.2f s, ours %+.2f s "
+              "(%+.3f m of pull)" % (t50_o, t50_m, t50_o - t50_m, (t50_o - t50_m) * args.pull_speed))
+    if args.pull_figure:
+        try:
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+        except ImportError as e:
+            print("  (no figure: matplotlib not importable: %s)" % e)
+            return True
+        os.makedirs(os.path.dirname(os.path.abspath(args.pull_figure)), exist_ok=True)
+        fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+        ax.plot([r[1] for r in rows], [r[3] for r in rows], "k-", lw=2, label="MoorDyn %s, %d segments" % (
+            md_version(), args.segments))
+        ax.plot([r[1] for r in rows], [r[2] for r in rows], "r--", lw=1.5, label="hrov_tether ANCF (default)")
+        ax.axhline(50.0, color="grey", lw=0.8, ls=":")
+        ax.text(rows[0][1], 51.0, "50 N emergency threshold", color="grey", fontsize=8)
+        ax.set_ylabel("|F| at the vehicle (N)")
+        ax.set_title("Slow pull from slack to taut at %g m/s (still water)" % args.pull_speed)
+        ax.legend()
+        ax.grid(alpha=0.3)
+        bx.plot([r[1] for r in taut], rel, "b-")
+        bx.axhline(0.0, color="k", lw=0.5)
+        bx.set_ylabel("ours - MD (%)\n(MD >= 5 N)")
+        bx.set_xlabel("chord / cable length")
+        bx.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(args.pull_figure, dpi=110)
+        plt.close(fig)
+        print("  figure: %s" % args.pull_figure)
+    return True
+
+
 def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol, coefs=None):
     """Both ends fixed; integrates until |F| at the vehicle end changes by < tol (relative) over
     20 s. Returns (force on the vehicle in NED, settled time, converged flag, seconds wall, node
@@ -323,31 +480,17 @@ def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settl
         # and drag, the same quantity as our support reaction). A "Fixed" point reports 0.
         path = write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, dt, True, coefs)
         x = list(ned_to_md(vehicle_ned))
-        v = [0.0, 0.0, 0.0]
         with quiet_stdout():
             system = md.Create(path)
-            md.Init(system, x, v)
-        t, chunk = 0.0, 1.0
-        history = []
-        converged = False
+            md.Init(system, x, [0.0, 0.0, 0.0])
         t0 = time.perf_counter()
-        while t < settle_max:
-            f = md_force_to_ned(md.Step(system, x, v, t, chunk))
-            t += chunk
-            if not all(math.isfinite(c) for c in f):
-                raise RuntimeError("MoorDyn force became non-finite at t = %.1f s" % t)
-            history.append((t, f))
-            if t >= 40.0:
-                window = [norm(h[1]) for h in history if h[0] >= t - 20.0]
-                if (max(window) - min(window)) < tol * max(window[-1], 1e-9):
-                    converged = True
-                    break
+        f, t, converged = moordyn_settle(md, system, x, settle_max, tol)
         wall = time.perf_counter() - t0
         line = md.GetLine(system, 1)
         nodes = [md_to_ned(md.GetLineNodePos(line, i))
                  for i in range(md.GetLineN(line) + 1)]
         md.Close(system)
-        return history[-1][1], t, converged, wall, nodes
+        return f, t, converged, wall, nodes
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
@@ -477,6 +620,14 @@ def main():
     ap.add_argument("--no-current-case", action="store_true", help="skip the U = 0 comparison")
     ap.add_argument("--skip-bench", action="store_true")
     ap.add_argument("--skip-static", action="store_true", help="only the speed comparison")
+    ap.add_argument("--skip-pull", action="store_true", help="skip the slow-pull (dynamic) comparison")
+    ap.add_argument("--pull-from", type=parse_vec, default=(77.942, 45.0, 10.0),
+                    help="slow pull: vehicle start, NED m (default chord/L 0.90 on bearing 30 deg, 10 m deep)")
+    ap.add_argument("--pull-to", type=parse_vec, default=(88.83, 51.286, 10.0),
+                    help="slow pull: vehicle end, NED m (default chord/L 1.03)")
+    ap.add_argument("--pull-speed", type=float, default=0.1, help="slow pull speed, m/s (default 0.1)")
+    ap.add_argument("--pull-figure", default="runs/bench/tether_slow_pull.png",
+                    help="figure of the slow pull (PNG; '' = none)")
     args = ap.parse_args()
     try:
         vehicles = [parse_vec(s) for s in args.vehicles.split(";") if s.strip()]
@@ -484,8 +635,11 @@ def main():
         bench_elements = parse_discs(args.bench_elements)
     except (ValueError, argparse.ArgumentTypeError) as e:
         ap.error(str(e))
-    if args.segments < 2 or args.dt <= 0 or args.reps < 1 or args.bench_seconds <= 0:
-        ap.error("--segments >= 2, --dt > 0, --reps >= 1, --bench-seconds > 0 required")
+    if not (2 <= args.segments <= 1000 and 1e-5 <= args.dt <= 0.01 and 1 <= args.reps <= 100
+            and 0 < args.bench_seconds <= 3600 and 0 < args.settle_max <= 1e4 and 0 < args.tol < 1
+            and 1e-3 <= args.pull_speed <= 2.0):
+        ap.error("bounds: --segments in [2, 1000], --dt in [1e-5, 0.01] s, --reps in [1, 100], --bench-seconds "
+                 "in (0, 3600], --settle-max in (0, 1e4] s, --tol in (0, 1), --pull-speed in [1e-3, 2] m/s")
     for tool in ("tether_static", "tether_bench"):
         if not os.access(os.path.join(DEVEL_LIB, tool), os.X_OK):
             print("moordyn_compare: %s not found in %s (build hrov_tether or set HROV_TETHER_BIN)"
@@ -564,6 +718,13 @@ def main():
         for e in elements:
             within = sum(1 for r in rows if abs(r["ours"][disc_label(e)]["diff_pct"]) <= 5.0)
             print("  ours/%s: %d of %d cases within 5 %% of MoorDyn" % (disc_label(e), within, len(rows)))
+
+    if not args.skip_pull:
+        try:
+            slow_pull(md, args)
+        except Exception as ex:  # report and go on with the speed comparison
+            print("slow pull FAILED: %s" % ex)
+            failed = True
 
     if not args.skip_bench:
         print("\n== wall time per simulated second: dt %g s both, 20 ms coupling steps, %.0f s simulated per "

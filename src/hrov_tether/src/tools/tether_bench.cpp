@@ -17,9 +17,15 @@
 namespace {
 const char* kUsage =
     "usage: tether_bench [--elements N] [--grading R] [--sag R] [--dt S] [--seconds S] [--repetitions R]\n"
-    "                    [--no-added-mass] [--json]\n"
+    "                    [--no-added-mass] [--ends pinned|clamped] [--strain engineering|green] [--json]\n"
+    "       tether_bench --pull X0,Y0,Z0 --to X1,Y1,Z1 [--speed V] [--current UX,UY,UZ] [...]\n"
     "  simulates S seconds (default 20) of cable R times (default 5) at dt (default 1 ms) and prints\n"
-    "  the median steps per second and real-time factor\n";
+    "  the median steps per second and real-time factor.\n"
+    "  --pull: slow pull instead (moordyn_compare.py compares it with MoorDyn): static equilibrium\n"
+    "  with the vehicle at X0 (NED m, yaw along the ship-to-vehicle bearing), then the vehicle moves\n"
+    "  in a straight line to X1 at V m/s (default 0.1; the speed ramps up as (1 - cos) over the\n"
+    "  first 5 s); prints CSV 't_s,fx_N,fy_N,fz_N' (force on the vehicle, NED) every 0.1 s.\n"
+    "  --current: inflow U for --pull, m/s NED (default 0,0,0).\n";
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "tether_bench: " << why << "\n" << kUsage;
   std::exit(2);
@@ -31,13 +37,69 @@ double threadCpuSeconds() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
+
+// Distance travelled at t by the pull: speed V after a (1 - cos) ramp of kRamp seconds (smooth
+// start, no jerk of the cable end). moordyn_compare.py::pull_distance is the same function.
+constexpr double kRamp = 5.0;
+void pullKinematics(double t, double V, double* s, double* v) {
+  if (t < kRamp) {
+    *s = V * (0.5 * t - kRamp / (2.0 * M_PI) * std::sin(M_PI * t / kRamp));
+    *v = V * 0.5 * (1.0 - std::cos(M_PI * t / kRamp));
+  } else {
+    *s = V * (t - 0.5 * kRamp);
+    *v = V;
+  }
+}
+
+// The slow pull (see kUsage): returns the exit status.
+int runPull(const hrov_tether::TetherParams& p, const Eigen::Vector3d& from, const Eigen::Vector3d& to, double V) {
+  const double T = 0.02, dist = (to - from).norm();
+  if (dist < 1e-6) usage("--pull and --to are the same point");
+  const Eigen::Vector3d u = (to - from) / dist;
+  const double bearing = std::atan2(from.y(), from.x());
+  auto vehicleAt = [&](double t) {
+    double s, v;
+    pullKinematics(t, V, &s, &v);
+    hrov_tether::VehicleState st;
+    st.position_ned = from + std::min(s, dist) * u;
+    st.velocity_ned = (s < dist ? v : 0.0) * u;
+    st.yaw_rad = bearing;
+    return st;
+  };
+  try {
+    hrov_tether::TetherCable cable(p);
+    const auto rep = cable.initialize(Eigen::Vector3d::Zero(), vehicleAt(0.0));
+    if (!rep.converged) throw std::runtime_error("no static equilibrium at the start of the pull");
+    std::printf("t_s,fx_N,fy_N,fz_N\n");
+    const double duration = dist / V + 0.5 * kRamp;
+    const int n = static_cast<int>(std::ceil(duration / T));
+    for (int k = 0; k <= n; ++k) {
+      if (k > 0) cable.step(vehicleAt(k * T), T);
+      if (k % 5 == 0) {
+        const Eigen::Vector3d f = cable.vehicleForceNed();
+        std::printf("%.2f,%.6f,%.6f,%.6f\n", k * T, f.x(), f.y(), f.z());
+      }
+    }
+  } catch (const hrov_tether::GeometryError& e) {
+    std::cerr << "tether_bench: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "tether_bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   hrov_tether::TetherParams p;
   double seconds = 20.0;
   int reps = 5;
-  bool json = false;
+  bool json = false, pull = false, have_to = false;
+  Eigen::Vector3d pull_from = Eigen::Vector3d::Zero(), pull_to = Eigen::Vector3d::Zero();
+  double pull_speed = 0.1;
+  Eigen::Vector3d current = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d pos_lo(-25000.0, -25000.0, -100.0), pos_hi(25000.0, 25000.0, 11000.0);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> const char* { if (i + 1 >= argc) usage(a + " needs a value"); return argv[++i]; };
@@ -48,6 +110,11 @@ int main(int argc, char** argv) {
     else if (a == "--dt") p.dt_s = cli::number(val(), a, 1e-6, 0.1, "s", usage);
     else if (a == "--seconds") seconds = cli::number(val(), a, 0.02, 3600.0, "s", usage);
     else if (a == "--repetitions") reps = cli::integer(val(), a, 1, 1000, usage);
+    else if (a == "--pull") { pull_from = cli::vec3(val(), a, pos_lo, pos_hi, "m", usage); pull = true; }
+    else if (a == "--to") { pull_to = cli::vec3(val(), a, pos_lo, pos_hi, "m", usage); have_to = true; }
+    else if (a == "--speed") pull_speed = cli::number(val(), a, 1e-3, 2.0, "m/s", usage);
+    else if (a == "--current") current = cli::vec3(val(), a, Eigen::Vector3d::Constant(-10.0),
+                                                   Eigen::Vector3d::Constant(10.0), "m/s", usage);
     else if (a == "--no-added-mass") p.added_mass_coefficient = 0.0;
     else if (a == "--ends") {
       const std::string m = val();
@@ -66,6 +133,16 @@ int main(int argc, char** argv) {
     p.validate();
   } catch (const std::exception& e) {
     usage(e.what());
+  }
+  if (pull != have_to) usage("--pull and --to go together");
+  if (pull) {
+    p.inflow_m_s = current;
+    try {
+      p.validate();
+    } catch (const std::exception& e) {
+      usage(e.what());
+    }
+    return runPull(p, pull_from, pull_to, pull_speed);
   }
   const double T = 0.02, R = 5.0, speed = 0.5, w = speed / R;
   const Eigen::Vector3d ship(0, 0, 0), centre(0.0, 34.64, 20.0);  // 40 m from the ship
