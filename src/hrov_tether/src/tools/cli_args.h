@@ -3,9 +3,12 @@
 // message naming the option, the value and the bound (via the tool's usage()).
 #pragma once
 
+#include "hrov_tether/tether_cable.h"
+
 #include <Eigen/Core>
 
 #include <cmath>
+#include <iostream>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -52,6 +55,13 @@ inline Eigen::Vector3d vec3(const std::string& s, const std::string& opt, const 
   const char* axis[3] = {"[0]", "[1]", "[2]"};
   for (int k = 0; k < 3; ++k) v[k] = number(items[k], opt + axis[k], lo[k], hi[k], unit, usage);
   return v;
+}
+
+/// Prints "tool: what" and returns the exit status: 2 for a geometry the cable cannot have
+/// (bad input), 1 for a failed computation.
+inline int failure(const char* tool, const std::exception& e) {
+  std::cerr << tool << ": " << e.what() << "\n";
+  return dynamic_cast<const hrov_tether::GeometryError*>(&e) != nullptr ? 2 : 1;
 }
 
 }  // namespace hrov_tether_cli

@@ -80,12 +80,8 @@ int runPull(const hrov_tether::TetherParams& p, const Eigen::Vector3d& from, con
         std::printf("%.2f,%.6f,%.6f,%.6f\n", k * T, f.x(), f.y(), f.z());
       }
     }
-  } catch (const hrov_tether::GeometryError& e) {
-    std::cerr << "tether_bench: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "tether_bench: " << e.what() << "\n";
-    return 1;
+    return hrov_tether_cli::failure("tether_bench", e);
   }
   return 0;
 }

@@ -169,12 +169,8 @@ int main(int argc, char** argv) {
     }
   } catch (const hrov_tether::ParameterError& e) {
     usage(e.what());
-  } catch (const hrov_tether::GeometryError& e) {
-    std::cerr << "tether_static: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "tether_static: " << e.what() << "\n";
-    return 1;
+    return hrov_tether_cli::failure("tether_static", e);
   }
   return 0;
 }
