@@ -6,7 +6,9 @@ Benchmark, not a test: it prints, in one run,
      integrated until the force is stationary) and from `tether_static --json`, for several
      geometries, with the default current U = [0, 0.2, 0] m/s NED and without current, and the
      difference in %;
-  2. the wall time per simulated second at the same dt (1 ms) of MoorDyn and of our cable
+  2. the force during a slow pull from slack to taut (tether_bench --pull) against MoorDyn on the
+     same motion: RMS and worst difference, the 50 N crossing times, a figure (--pull-figure);
+  3. the wall time per simulated second at the same dt (1 ms) of MoorDyn and of our cable
      (`tether_bench --dt`), same motion, same coupling step (20 ms), same simulated duration,
      both pinned to the same single core, repetitions interleaved (MoorDyn, ours, MoorDyn, ...)
      so both see the same machine load, medians. Both time only the stepping loop (not the
@@ -57,9 +59,10 @@ The vehicle end of the cable is our attachment point r_c (5.24) as reported by t
 
 Known modelling differences: our drag uses the loading functions f_n(eta), f_t(eta) of (5.8)
 and a Reynolds-dependent C_d (5.11) along the cable, MoorDyn a constant Cd on |v_n|^2 and CdAx
-on |v_t|^2 (hence the fit above); our ends are clamped (5.22), MoorDyn's lines are pinned at
-points; ours is 6 (or N) ANCF elements, MoorDyn 24 lumped-mass segments. The converged ANCF
-agrees with MoorDyn to ~1 % without current and to 0.4-3.7 % with it (fitted drag).
+on |v_t|^2 (hence the fit above); our ends are pinned by default like MoorDyn's points (the
+thesis's clamped (5.22): tether_static --ends clamped); ours is 6 (or N) ANCF elements, MoorDyn
+24 lumped-mass segments. Since issue 15 (pinned ends, engineering strain) the default model agrees
+with MoorDyn to 0.0-0.2 % near taut without current (README "Near taut").
 
 Exit status: 0 ok, 1 a run failed, 2 MoorDyn cannot be installed/imported or bad arguments.
 """

@@ -26,8 +26,10 @@ class ParameterError : public std::invalid_argument {
 ///    cos psi, sin psi, 0]: position AND slope prescribed at both ends. The slope is a unit
 ///    vector, so besides fixing the end directions horizontally (the ship end eastward whatever
 ///    the bearing of the vehicle) it also fixes |r_x| = 1, i.e. zero axial strain at both ends.
-///    Near taut (chord / length 0.9-1.03, strain up to 3 %) that is what over-tensions the cable
-///    (measured +33..+86 % against the catenary for bearings other than east, README "Accuracy").
+///    Near taut (chord / length 0.9-1.03, strain up to 3 %) that is what over-tensioned the cable:
+///    at chord / length 1.02, 6 m deep, the thesis model gave 41.6 N east, 53.4 N north, 76.1 N
+///    west of the ship for MoorDyn's 40.17 N (README "Near taut"). Reading (ours): the ends are held
+///    by a shackle / sheave that transmits no moment; the thesis's model stays available.
 enum class EndCondition { kPinned, kClamped };
 
 /// "pinned" / "clamped" -> EndCondition, "engineering" / "green" -> AxialStrain; false if unknown.
@@ -54,8 +56,11 @@ struct TetherParams {
 
   // --- Environment and discretisation (section 7.1.5, section 7.1.2) ---
   int elements = 6;                         // n_e gradient-deficient ANCF beams
-  // Element lengths (ours; the thesis uses 6 equal elements, section 7.1.2). Two effects set
-  // where a 100 m cable needs short cubic elements:
+  // Element lengths (ours; the thesis uses 6 equal elements, section 7.1.2). The mesh was chosen
+  // with the clamped ends of (5.22) (below); with the default pinned ends it is kept (measured
+  // with current: the 2 m ends still resolve the drag-bent slack cable best, e.g. +0.3 % against
+  // MoorDyn at 28.4,28.4,30 where 6 equal elements give +10.6 %, README "Near taut"). Two effects
+  // set where a 100 m cable needs short cubic elements:
   //  1. the clamps of (5.22) (ship slope [0 1 0], vehicle heading): the cable bends within
   //     sqrt(EI/T) ~ 0.4-1 m of each clamp, so a long end element is held along the clamp
   //     direction over much of its length, which shortens the free cable and raises the tension;
