@@ -27,6 +27,7 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core
   src/core/ancf.cpp
   src/core/emergency_detector.cpp
+  src/core/force_observer.cpp
   src/core/hydrodynamics.cpp
   src/core/tether_cable.cpp
   src/core/tether_config.cpp
@@ -71,7 +72,7 @@ catkin_install_python(PROGRAMS scripts/tether_effect_compare scripts/moordyn_com
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t ancf hydrodynamics emergency_detector tether_static tether_dynamics params config)
+  foreach(t ancf hydrodynamics emergency_detector force_observer tether_static tether_dynamics params config)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core gtest_main)
   endforeach()
