@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.16)
+project(hrov_ardusub)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+find_package(catkin REQUIRED COMPONENTS roscpp hrov_msgs hrov_common std_msgs)
+find_package(Eigen3 REQUIRED)
+
+# MAVLink 2 C headers generated from the pinned pymavlink (scripts/requirements-mavlink.txt,
+# installed into .deps/pymavlink by scripts/setup.sh) into the build tree.
+set(HROV_PYMAVLINK_DIR "${CMAKE_SOURCE_DIR}/../.deps/pymavlink" CACHE PATH
+    "pymavlink installed by scripts/install-pymavlink.sh (its mavgen and message definitions)")
+set(_mavgen "${HROV_PYMAVLINK_DIR}/bin/mavgen.py")
+set(_dialect "${HROV_PYMAVLINK_DIR}/pymavlink/dialects/v20/ardupilotmega.xml")
+if(NOT EXISTS "${_mavgen}" OR NOT EXISTS "${_dialect}")
+  message(FATAL_ERROR "hrov_ardusub: pymavlink not found in ${HROV_PYMAVLINK_DIR}; run scripts/setup.sh "
+                      "(or scripts/install-pymavlink.sh), or set HROV_PYMAVLINK_DIR")
+endif()
+set(HROV_MAVLINK_INCLUDE_DIR "${CMAKE_CURRENT_BINARY_DIR}/mavlink_c")
+file(GLOB _dialect_xml "${HROV_PYMAVLINK_DIR}/pymavlink/dialects/v20/*.xml")
+add_custom_command(
+  OUTPUT "${HROV_MAVLINK_INCLUDE_DIR}/ardupilotmega/mavlink.h"
+  COMMAND ${CMAKE_COMMAND} -E remove_directory "${HROV_MAVLINK_INCLUDE_DIR}"
+  COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${HROV_PYMAVLINK_DIR}"
+          ${PYTHON_EXECUTABLE} "${HROV_PYMAVLINK_DIR}/bin/mavgen.py" --lang=C --wire-protocol=2.0
+          "--output=${HROV_MAVLINK_INCLUDE_DIR}"
+          "${_dialect}" > "${CMAKE_CURRENT_BINARY_DIR}/mavgen.log"
+  DEPENDS ${_dialect_xml}
+  COMMENT "hrov_ardusub: generating MAVLink 2 C headers (ardupilotmega) with mavgen")
+add_custom_target(${PROJECT_NAME}_mavlink_headers DEPENDS "${HROV_MAVLINK_INCLUDE_DIR}/ardupilotmega/mavlink.h")
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS roscpp hrov_msgs hrov_common std_msgs
+  DEPENDS EIGEN3)
+
+include_directories(include)
+# SYSTEM: the generated library's own warnings are not ours.
+include_directories(SYSTEM ${HROV_MAVLINK_INCLUDE_DIR} ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+# ROS-free core.
+add_library(${PROJECT_NAME}_core
+  src/core/mavlink_url.cpp
+  src/core/transport.cpp
+  src/core/mavlink_link.cpp
+  src/core/conversions.cpp
+  src/core/thruster_pwm.cpp
+  src/core/param_switch.cpp
+  src/core/vehicle_interface.cpp)
+add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
+target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
+
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
