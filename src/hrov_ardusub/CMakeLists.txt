@@ -16,7 +16,8 @@ if(NOT EXISTS "${_mavgen}" OR NOT EXISTS "${_dialect}")
   message(FATAL_ERROR "hrov_ardusub: pymavlink not found in ${HROV_PYMAVLINK_DIR}; run scripts/setup.sh "
                       "(or scripts/install-pymavlink.sh), or set HROV_PYMAVLINK_DIR")
 endif()
-set(HROV_MAVLINK_INCLUDE_DIR "${CMAKE_CURRENT_BINARY_DIR}/mavlink_c")
+# Into the devel space's include directory (like message headers), under hrov_ardusub_mavlink/.
+set(HROV_MAVLINK_INCLUDE_DIR "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}/hrov_ardusub_mavlink")
 file(GLOB _dialect_xml "${HROV_PYMAVLINK_DIR}/pymavlink/dialects/v20/*.xml")
 add_custom_command(
   OUTPUT "${HROV_MAVLINK_INCLUDE_DIR}/ardupilotmega/mavlink.h"
@@ -36,8 +37,9 @@ catkin_package(
   DEPENDS EIGEN3)
 
 include_directories(include)
-# SYSTEM: the generated library's own warnings are not ours.
-include_directories(SYSTEM ${HROV_MAVLINK_INCLUDE_DIR} ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+# SYSTEM: the generated library's own warnings are not ours (the devel include directory, where
+# the generated headers are, comes with hrov_msgs' include directories).
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core.
 add_library(${PROJECT_NAME}_core
@@ -57,3 +59,17 @@ install(TARGETS ${PROJECT_NAME}_core
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
+
+if(CATKIN_ENABLE_TESTING)
+  # hrov_control's allocation gives the known wrenches' RPMs in the loopback test.
+  find_package(hrov_control REQUIRED)
+  # The ArduSub peer (test helper) on the same generated library.
+  add_library(${PROJECT_NAME}_fake_ardusub STATIC test/fake_ardusub.cpp)
+  target_link_libraries(${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core)
+  catkin_add_gtest(${PROJECT_NAME}_core_test test/core_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
+  catkin_add_gtest(${PROJECT_NAME}_loopback_test test/loopback_test.cpp)
+  target_include_directories(${PROJECT_NAME}_loopback_test SYSTEM PRIVATE ${hrov_control_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core
+                        ${hrov_control_LIBRARIES} gtest_main)
+endif()

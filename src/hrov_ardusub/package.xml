@@ -12,4 +12,5 @@
   <depend>hrov_common</depend>
   <depend>std_msgs</depend>
   <depend>eigen</depend>
+  <test_depend>hrov_control</test_depend>
 </package>

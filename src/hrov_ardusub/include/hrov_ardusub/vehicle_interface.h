@@ -106,7 +106,7 @@ class VehicleInterface {
   bool heartbeatAlive() const;
   bool armed() const;
   bool held() const;
-  std::array<double, 8> lastPwm() const;  // per servo output 1..8 as last sent
+  std::array<double, 8> lastPwm() const;  // per ArduSub motor 1..8, as last sent
   LinkStats linkStats() const;
   std::array<int, 8> motorDirections() const;
   int localPort() const;  // of the link (tests)
@@ -154,6 +154,7 @@ class VehicleInterface {
   std::array<int, 8> directions_{{1, 1, 1, 1, 1, 1, 1, 1}};
   std::set<int> foreign_gcs_reported_;
   bool intervals_requested_ = false;
+  ParamSwitch::State reported_switch_ = ParamSwitch::State::Idle;
 };
 
 }  // namespace hrov_ardusub

@@ -141,7 +141,11 @@ void VehicleInterface::handle(const mavlink_message_t& m) {
       if (commands_.empty() || ack.command != commands_.front().command) break;
       const PendingCommand c = commands_.front();
       commands_.erase(commands_.begin());
-      if (ack.result == MAV_RESULT_ACCEPTED) log("ardusub: " + c.what + " accepted");
+      if (ack.result == MAV_RESULT_ACCEPTED) {
+        log("ardusub: " + c.what + " accepted");
+        // The heartbeat will say so too; the ACK is the earlier word.
+        if (c.command == MAV_CMD_COMPONENT_ARM_DISARM) armed_ = status_.armed = c.params[0] > 0.5f;
+      }
       else alert(InterfaceAlert::Kind::CommandFailed, c.what + " refused by ArduSub (MAV_RESULT " + std::to_string(ack.result) + ")", false, ack.result);
       break;
     }
@@ -322,11 +326,11 @@ void VehicleInterface::spinOnce(int timeout_ms) {
     interval(MAVLINK_MSG_ID_SCALED_PRESSURE2, cfg_.pressure_hz, "SCALED_PRESSURE2");
     interval(MAVLINK_MSG_ID_SYS_STATUS, cfg_.sys_status_hz, "SYS_STATUS");
   }
-  const ParamSwitch::State before = switch_->state();
   switch_->tick(now);
   sendParamRequests();
   const ParamSwitch::State after = switch_->state();
-  if (after != before) {
+  if (after != reported_switch_) {
+    reported_switch_ = after;
     if (after == ParamSwitch::State::Active) log("ardusub: motors switched to RC passthrough, every change confirmed");
     if (after == ParamSwitch::State::Failed)
       alert(InterfaceAlert::Kind::SwitchFailed, "refusing to drive: " + switch_->failure(), true);
