@@ -3,7 +3,7 @@ project(hrov_ardusub)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
-find_package(catkin REQUIRED COMPONENTS roscpp hrov_msgs hrov_common std_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp hrov_msgs hrov_common std_msgs std_srvs sensor_msgs)
 find_package(Eigen3 REQUIRED)
 
 # MAVLink 2 C headers generated from the pinned pymavlink (scripts/requirements-mavlink.txt,
@@ -33,7 +33,7 @@ add_custom_target(${PROJECT_NAME}_mavlink_headers DEPENDS "${HROV_MAVLINK_INCLUD
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS roscpp hrov_msgs hrov_common std_msgs
+  CATKIN_DEPENDS roscpp hrov_msgs hrov_common std_msgs std_srvs sensor_msgs
   DEPENDS EIGEN3)
 
 include_directories(include)
@@ -53,7 +53,12 @@ add_library(${PROJECT_NAME}_core
 add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
 target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_core
+# ROS layer.
+add_executable(ardusub_node src/ros/ardusub_node.cpp)
+target_link_libraries(ardusub_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(ardusub_node ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ${PROJECT_NAME}_core ardusub_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -66,10 +71,14 @@ if(CATKIN_ENABLE_TESTING)
   # The ArduSub peer (test helper) on the same generated library.
   add_library(${PROJECT_NAME}_fake_ardusub STATIC test/fake_ardusub.cpp)
   target_link_libraries(${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core)
+  add_executable(fake_ardusub test/fake_ardusub_main.cpp)
+  target_link_libraries(fake_ardusub ${PROJECT_NAME}_fake_ardusub)
   catkin_add_gtest(${PROJECT_NAME}_core_test test/core_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_loopback_test test/loopback_test.cpp)
   target_include_directories(${PROJECT_NAME}_loopback_test SYSTEM PRIVATE ${hrov_control_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core
                         ${hrov_control_LIBRARIES} gtest_main)
+  find_package(rostest REQUIRED)
+  add_rostest(test/ardusub_node.test DEPENDENCIES ardusub_node fake_ardusub)
 endif()

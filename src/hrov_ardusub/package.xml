@@ -11,6 +11,10 @@
   <depend>hrov_msgs</depend>
   <depend>hrov_common</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>sensor_msgs</depend>
   <depend>eigen</depend>
   <test_depend>hrov_control</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
 </package>

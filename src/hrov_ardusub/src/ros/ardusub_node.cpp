@@ -1,0 +1,205 @@
+// hrov_ardusub node: the thin ROS layer over VehicleInterface (the simulator's place on the
+// real vehicle). /hrov/thrusters/command in; /hrov/sensors/ahrs, /hrov/sensors/depth,
+// /hrov/vehicle/battery, /hrov/vehicle/autopilot out; alerts to the mode machine
+// (/hrov/fsm/alert_request), its answers (/hrov/alert_response) release the hold; ~arm
+// (std_srvs/SetBool) arms and disarms on the operator's request. SIGINT, SIGTERM and an
+// exception all end in VehicleInterface::shutdown(): neutral, disarm, parameters restored.
+#include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <csignal>
+#include <cstdlib>
+
+#include "hrov_ardusub/vehicle_interface.h"
+#include "hrov_msgs/Ahrs.h"
+#include "hrov_msgs/Alert.h"
+#include "hrov_msgs/AlertResponse.h"
+#include "hrov_msgs/AutopilotStatus.h"
+#include "hrov_msgs/Depth.h"
+#include "hrov_msgs/ThrusterRpm.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+using hrov_ardusub::InterfaceAlert;
+using hrov_ardusub::InterfaceConfig;
+using hrov_ardusub::VehicleInterface;
+
+InterfaceConfig loadConfig(ros::NodeHandle& pnh) {
+  InterfaceConfig c;
+  pnh.param<std::string>("mavlink_url", c.url, c.url);
+  pnh.param("sysid", c.sysid, c.sysid);
+  pnh.param("compid", c.compid, c.compid);
+  pnh.param("autopilot_sysid", c.autopilot_sysid, c.autopilot_sysid);
+  pnh.param("autopilot_compid", c.autopilot_compid, c.autopilot_compid);
+  pnh.param("heartbeat_timeout_s", c.heartbeat_timeout_s, c.heartbeat_timeout_s);
+  pnh.param("command_timeout_s", c.command_timeout_s, c.command_timeout_s);
+  pnh.param("attitude_hz", c.attitude_hz, c.attitude_hz);
+  pnh.param("pressure_hz", c.pressure_hz, c.pressure_hz);
+  pnh.param("pwm/limit_us", c.pwm.limit_us, c.pwm.limit_us);
+  pnh.param("pwm/deadband_us", c.pwm.deadband_us, c.pwm.deadband_us);
+  pnh.param("thrusters/max_rpm", c.pwm.max_rpm, c.pwm.max_rpm);
+  pnh.param("depth/water_density_kg_m3", c.depth.water_density_kg_m3, c.depth.water_density_kg_m3);
+  pnh.param("depth/surface_pressure_hpa", c.depth.surface_pressure_hpa, c.depth.surface_pressure_hpa);
+  pnh.param("depth/calibration_samples", c.depth.calibration_samples, c.depth.calibration_samples);
+  std::vector<int> outputs;
+  if (pnh.getParam("servo_outputs", outputs)) {
+    if (outputs.size() != 8)
+      throw std::invalid_argument("ardusub: servo_outputs has " + std::to_string(outputs.size()) + " entries, expected 8");
+    for (int i = 0; i < 8; ++i) c.servo_outputs[i] = outputs[i];
+  }
+  const char* home = std::getenv("HOME");
+  pnh.param<std::string>("state_file", c.state_file, std::string(home ? home : "/tmp") + "/.hrov/ardusub_params.txt");
+  c.validate();
+  return c;
+}
+
+// Local steady-clock stamps -> ROS time (wall clock on the vehicle).
+ros::Time toRos(double stamp, double now_steady) {
+  return ros::Time::now() - ros::Duration(std::max(0.0, now_steady - stamp));
+}
+
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "ardusub", ros::init_options::NoSigintHandler);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  ros::NodeHandle nh, pnh("~");
+  std::unique_ptr<VehicleInterface> vi;
+  try {
+    const InterfaceConfig cfg = loadConfig(pnh);
+    vi = std::make_unique<VehicleInterface>(cfg);
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s", e.what());
+    return 1;
+  }
+  ros::Publisher ahrs_pub = nh.advertise<hrov_msgs::Ahrs>("/hrov/sensors/ahrs", 10);
+  ros::Publisher depth_pub = nh.advertise<hrov_msgs::Depth>("/hrov/sensors/depth", 10);
+  ros::Publisher batt_pub = nh.advertise<sensor_msgs::BatteryState>("/hrov/vehicle/battery", 2);
+  ros::Publisher ap_pub = nh.advertise<hrov_msgs::AutopilotStatus>("/hrov/vehicle/autopilot", 2);
+  ros::Publisher alert_pub = nh.advertise<hrov_msgs::Alert>("/hrov/fsm/alert_request", 10);
+  ros::Publisher note_pub = nh.advertise<std_msgs::String>("/hrov/logbook_note", 10);
+  std::mutex alert_mu;
+  std::set<std::string> our_alert_texts;
+  std::set<uint32_t> our_alert_ids;
+
+  vi->on_log = [&](const std::string& s) {
+    ROS_INFO("%s", s.c_str());
+    std_msgs::String n;
+    n.data = s;
+    note_pub.publish(n);
+  };
+  vi->on_alert = [&](const InterfaceAlert& a) {
+    ROS_WARN("ardusub alert: %s", a.text.c_str());
+    hrov_msgs::Alert m;
+    m.header.stamp = ros::Time::now();
+    m.type = hrov_msgs::Alert::TYPE_OTHER;
+    m.text = "vehicle: " + a.text;
+    m.options = {"continue"};
+    m.stops_vehicle = a.stops_vehicle;
+    m.value = a.value;
+    {
+      std::lock_guard<std::mutex> lk(alert_mu);
+      our_alert_texts.insert(m.text);
+    }
+    alert_pub.publish(m);
+  };
+  vi->on_ahrs = [&](const hrov_ardusub::AhrsSample& s) {
+    hrov_msgs::Ahrs m;
+    m.header.stamp = toRos(s.stamp, steadyNow());
+    m.header.frame_id = "base_link_frd";
+    m.roll = s.roll; m.pitch = s.pitch; m.yaw = s.yaw; m.p = s.p; m.q = s.q; m.r = s.r;
+    ahrs_pub.publish(m);
+  };
+  vi->on_depth = [&](double stamp, double depth) {
+    hrov_msgs::Depth m;
+    m.header.stamp = toRos(stamp, steadyNow());
+    m.header.frame_id = "base_link_frd";
+    m.depth = depth;
+    depth_pub.publish(m);
+  };
+  hrov_ardusub::AutopilotStatus last_status;
+  vi->on_status = [&](const hrov_ardusub::AutopilotStatus& s) { last_status = s; };
+
+  ros::Subscriber cmd_sub = nh.subscribe<hrov_msgs::ThrusterRpm>(
+      "/hrov/thrusters/command", 10, [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
+        try {
+          vi->setThrusterRpm(m->rpm);
+        } catch (const std::invalid_argument& e) {
+          ROS_ERROR_THROTTLE(5.0, "ardusub: thruster command refused: %s", e.what());
+        }
+      }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  // The mode machine assigns the ids: remember those of our alerts, release on their answer.
+  ros::Subscriber alerts_sub = nh.subscribe<hrov_msgs::Alert>("/hrov/alerts", 10, [&](const hrov_msgs::Alert::ConstPtr& a) {
+    std::lock_guard<std::mutex> lk(alert_mu);
+    if (our_alert_texts.count(a->text)) our_alert_ids.insert(a->id);
+  });
+  ros::Subscriber resp_sub = nh.subscribe<hrov_msgs::AlertResponse>(
+      "/hrov/alert_response", 10, [&](const hrov_msgs::AlertResponse::ConstPtr& r) {
+        std::lock_guard<std::mutex> lk(alert_mu);
+        if (our_alert_ids.erase(r->alert_id)) vi->clearHold();
+      });
+  ros::ServiceServer arm_srv = pnh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+      "arm", [&](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+        std::string why;
+        res.success = vi->requestArm(req.data, &why);
+        res.message = res.success ? (req.data ? "arm requested" : "disarm requested") : why;
+        return true;
+      });
+
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  int rc = 0;
+  try {
+    vi->start();
+    ros::WallTime last_pub;
+    while (!g_stop && ros::ok()) {
+      vi->spinOnce(10);
+      const ros::WallTime now = ros::WallTime::now();
+      if ((now - last_pub).toSec() >= 0.5) {
+        last_pub = now;
+        hrov_msgs::AutopilotStatus m;
+        m.header.stamp = ros::Time::now();
+        m.heartbeat_alive = vi->heartbeatAlive();
+        m.armed = vi->armed();
+        m.custom_mode = last_status.custom_mode;
+        m.system_status = last_status.system_status;
+        m.passthrough = hrov_ardusub::ParamSwitch::stateName(vi->switchState());
+        m.neutral_reason = vi->neutralReason();
+        const auto pwm = vi->lastPwm();
+        m.pwm_us.assign(pwm.begin(), pwm.end());
+        const auto st = vi->linkStats();
+        m.frames_ok = st.frames_ok; m.bad_crc = st.bad_crc; m.frames_foreign = st.frames_foreign;
+        m.garbage_bytes = st.garbage_bytes;
+        ap_pub.publish(m);
+        sensor_msgs::BatteryState b;
+        b.header.stamp = m.header.stamp;
+        b.voltage = float(last_status.battery_voltage);
+        b.current = float(last_status.battery_current);
+        b.percentage = last_status.battery_remaining < 0 ? NAN : last_status.battery_remaining / 100.0f;
+        b.present = true;
+        batt_pub.publish(b);
+      }
+    }
+  } catch (const std::exception& e) {
+    ROS_FATAL("ardusub: %s; shutting the vehicle interface down", e.what());
+    rc = 1;
+  }
+  const bool ok = vi->shutdown(5.0);
+  spinner.stop();
+  ros::shutdown();
+  return ok ? rc : 2;
+}

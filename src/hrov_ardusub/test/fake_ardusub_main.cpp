@@ -1,0 +1,45 @@
+// fake_ardusub URL: the loopback ArduSub peer as a process (rostest, and a dry run of the node
+// without a vehicle). Streams ATTITUDE (20 Hz) and SCALED_PRESSURE2 (10 Hz: the surface for
+// 3 s, then 2 m of sea water) until SIGINT/SIGTERM.
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "fake_ardusub.h"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: fake_ardusub URL (e.g. tcpin:127.0.0.1:5760)\n");
+    return 2;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    hrov_ardusub::FakeArduSub peer(argv[1]);
+    const double t0 = hrov_ardusub::FakeArduSub::now();
+    double next_att = t0, next_press = t0;
+    while (!g_stop) {
+      peer.spinOnce(5);
+      const double t = hrov_ardusub::FakeArduSub::now();
+      const uint32_t boot_ms = uint32_t((t - t0) * 1000.0);
+      if (t >= next_att) {
+        peer.sendAttitude(boot_ms, 0.1f, -0.05f, 1.0f, 0.0f, 0.0f, 0.02f);
+        next_att += 0.05;
+      }
+      if (t >= next_press) {
+        peer.sendPressure2(boot_ms, float(t - t0 < 3.0 ? 1070.0 : 1070.0 + 1025.0 * 9.80665 * 2.0 / 100.0));
+        next_press += 0.1;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fake_ardusub: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
