@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS roscpp hrov_msgs hrov_common std_msgs std_srvs sensor_msgs)
 find_package(Eigen3 REQUIRED)
+find_package(jsoncpp REQUIRED)
 
 # MAVLink 2 C headers generated from the pinned pymavlink (scripts/requirements-mavlink.txt,
 # installed into .deps/pymavlink by scripts/setup.sh) into the build tree.
@@ -49,16 +50,24 @@ add_library(${PROJECT_NAME}_core
   src/core/conversions.cpp
   src/core/thruster_pwm.cpp
   src/core/param_switch.cpp
-  src/core/vehicle_interface.cpp)
+  src/core/vehicle_interface.cpp
+  src/core/dvl_a50.cpp)
 add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
-target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES} JsonCpp::JsonCpp)
 
 # ROS layer.
 add_executable(ardusub_node src/ros/ardusub_node.cpp)
 target_link_libraries(ardusub_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(ardusub_node ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ardusub_node
+# The ArduSub peer on the same generated library: the loopback tests' vehicle, and a bench
+# dry run of the node without a vehicle (rosrun hrov_ardusub fake_ardusub tcpin:127.0.0.1:5760).
+add_library(${PROJECT_NAME}_fake_ardusub STATIC test/fake_ardusub.cpp)
+target_link_libraries(${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core)
+add_executable(fake_ardusub test/fake_ardusub_main.cpp)
+target_link_libraries(fake_ardusub ${PROJECT_NAME}_fake_ardusub)
+
+install(TARGETS ${PROJECT_NAME}_core ardusub_node fake_ardusub
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -68,17 +77,15 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 if(CATKIN_ENABLE_TESTING)
   # hrov_control's allocation gives the known wrenches' RPMs in the loopback test.
   find_package(hrov_control REQUIRED)
-  # The ArduSub peer (test helper) on the same generated library.
-  add_library(${PROJECT_NAME}_fake_ardusub STATIC test/fake_ardusub.cpp)
-  target_link_libraries(${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core)
-  add_executable(fake_ardusub test/fake_ardusub_main.cpp)
-  target_link_libraries(fake_ardusub ${PROJECT_NAME}_fake_ardusub)
   catkin_add_gtest(${PROJECT_NAME}_core_test test/core_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_loopback_test test/loopback_test.cpp)
   target_include_directories(${PROJECT_NAME}_loopback_test SYSTEM PRIVATE ${hrov_control_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core
                         ${hrov_control_LIBRARIES} gtest_main)
+  catkin_add_gtest(${PROJECT_NAME}_dvl_test test/dvl_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_dvl_test ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(${PROJECT_NAME}_dvl_test PRIVATE HROV_ARDUSUB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   find_package(rostest REQUIRED)
   add_rostest(test/ardusub_node.test DEPENDENCIES ardusub_node fake_ardusub)
 endif()

@@ -14,6 +14,7 @@
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>eigen</depend>
+  <depend>libjsoncpp-dev</depend>
   <test_depend>hrov_control</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
