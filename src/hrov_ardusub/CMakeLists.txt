@@ -59,6 +59,9 @@ target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES} JsonCpp::JsonCpp)
 add_executable(ardusub_node src/ros/ardusub_node.cpp)
 target_link_libraries(ardusub_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(ardusub_node ${catkin_EXPORTED_TARGETS})
+add_executable(dvl_node src/ros/dvl_node.cpp)
+target_link_libraries(dvl_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(dvl_node ${catkin_EXPORTED_TARGETS})
 
 # The ArduSub peer on the same generated library: the loopback tests' vehicle, and a bench
 # dry run of the node without a vehicle (rosrun hrov_ardusub fake_ardusub tcpin:127.0.0.1:5760).
@@ -67,7 +70,7 @@ target_link_libraries(${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core)
 add_executable(fake_ardusub test/fake_ardusub_main.cpp)
 target_link_libraries(fake_ardusub ${PROJECT_NAME}_fake_ardusub)
 
-install(TARGETS ${PROJECT_NAME}_core ardusub_node fake_ardusub
+install(TARGETS ${PROJECT_NAME}_core ardusub_node dvl_node fake_ardusub
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -88,4 +91,5 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(${PROJECT_NAME}_dvl_test PRIVATE HROV_ARDUSUB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   find_package(rostest REQUIRED)
   add_rostest(test/ardusub_node.test DEPENDENCIES ardusub_node fake_ardusub)
+  add_rostest(test/dvl_node.test DEPENDENCIES dvl_node)
 endif()

@@ -57,6 +57,7 @@ TEST(DvlParser, LinesInTheProtocolsFormat) {
   EXPECT_DOUBLE_EQ(v[0].altitude, 2.41);
   EXPECT_DOUBLE_EQ(v[0].covariance[1], -1.2e-07);
   EXPECT_EQ(v[0].time_of_validity_us, 1638191471563017LL);
+  EXPECT_EQ(v[0].time_of_transmission_us, 1638191471752336LL);
   EXPECT_FALSE(v[1].valid);               // out of the water / no lock: not a zero velocity
   EXPECT_TRUE(std::isnan(v[1].vx) && std::isnan(v[1].vy) && std::isnan(v[1].vz));
   EXPECT_TRUE(std::isnan(v[1].altitude));

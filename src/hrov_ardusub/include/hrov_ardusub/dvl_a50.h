@@ -31,6 +31,7 @@ struct DvlVelocity {
   bool valid = false;
   int status = 0;
   int64_t time_of_validity_us = 0;      // DVL clock (unix us) when the velocity was valid
+  int64_t time_of_transmission_us = 0;  // DVL clock (unix us) when the report was sent
 };
 
 struct DvlDeadReckoning {

@@ -90,6 +90,7 @@ bool DvlParser::parseLine(const std::string& line) {
       if (!root["velocity_valid"].isBool()) throw std::runtime_error("'velocity_valid' is missing or not a boolean");
       v.status = root["status"].isInt() ? root["status"].asInt() : 0;
       v.time_of_validity_us = root["time_of_validity"].isNumeric() ? root["time_of_validity"].asInt64() : 0;
+      v.time_of_transmission_us = root["time_of_transmission"].isNumeric() ? root["time_of_transmission"].asInt64() : 0;
       const Json::Value& cov = root["covariance"];
       if (!cov.isArray() || cov.size() != 3) throw std::runtime_error("'covariance' is not a 3x3 array");
       std::array<double, 9> c{};
