@@ -15,6 +15,12 @@
   <depend>sensor_msgs</depend>
   <depend>eigen</depend>
   <depend>libjsoncpp-dev</depend>
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>hrov_bringup</exec_depend>
+  <exec_depend>hrov_nav</exec_depend>
+  <exec_depend>hrov_control</exec_depend>
+  <exec_depend>hrov_fsm</exec_depend>
+  <exec_depend>hrov_comms</exec_depend>
   <test_depend>hrov_control</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
