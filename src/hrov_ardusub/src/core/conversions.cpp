@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hrov_ardusub/bounds.h"
 #include "hrov_common/angles.h"
 
 namespace hrov_ardusub {
@@ -35,13 +36,7 @@ AhrsSample attitudeToAhrs(float roll, float pitch, float yaw, float rollspeed, f
 }
 
 void DepthConfig::validate() const {
-  auto check = [](const char* name, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi)) {
-      std::ostringstream os;
-      os << "depth: " << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
-      throw std::invalid_argument(os.str());
-    }
-  };
+  auto check = [](const char* name, double v, double lo, double hi) { checkRange("depth", name, v, lo, hi); };
   check("water_density_kg_m3", water_density_kg_m3, 990.0, 1050.0);
   check("gravity_m_s2", gravity_m_s2, 9.76, 9.84);
   if (surface_pressure_hpa != 0.0) check("surface_pressure_hpa", surface_pressure_hpa, 800.0, 1100.0);

@@ -7,18 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hrov_ardusub/bounds.h"
 #include "hrov_common/angles.h"
 
 namespace hrov_ardusub {
 namespace {
 
-void checkRange(const char* name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream os;
-    os << "dvl: " << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
-    throw std::invalid_argument(os.str());
-  }
-}
+void checkRange(const char* name, double v, double lo, double hi) { hrov_ardusub::checkRange("dvl", name, v, lo, hi); }
 
 std::string writeLine(const Json::Value& v) {
   Json::StreamWriterBuilder b;

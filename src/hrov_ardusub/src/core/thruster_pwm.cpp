@@ -4,16 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hrov_ardusub/bounds.h"
+
 namespace hrov_ardusub {
 
 void PwmConfig::validate() const {
-  auto check = [](const char* name, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi)) {
-      std::ostringstream os;
-      os << "pwm: " << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
-      throw std::invalid_argument(os.str());
-    }
-  };
+  auto check = [](const char* name, double v, double lo, double hi) { checkRange("pwm", name, v, lo, hi); };
   check("neutral_us", neutral_us, 1400.0, 1600.0);
   check("range_us", range_us, 100.0, 500.0);
   check("deadband_us", deadband_us, 0.0, 0.5 * range_us);

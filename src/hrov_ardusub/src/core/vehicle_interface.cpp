@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hrov_ardusub/bounds.h"
+
 namespace hrov_ardusub {
 namespace {
 
@@ -17,13 +19,7 @@ double steadyNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void checkRange(const char* name, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream os;
-    os << "ardusub: " << name << " = " << v << " is outside [" << lo << ", " << hi << "]";
-    throw std::invalid_argument(os.str());
-  }
-}
+void checkRange(const char* name, double v, double lo, double hi) { hrov_ardusub::checkRange("ardusub", name, v, lo, hi); }
 
 std::string servoFunctionName(int k) { return "SERVO" + std::to_string(k) + "_FUNCTION"; }
 std::string motorDirectionName(int n) { return "MOT_" + std::to_string(n) + "_DIRECTION"; }
