@@ -3,7 +3,7 @@ project(hrov_ardusub)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
-find_package(catkin REQUIRED COMPONENTS roscpp hrov_msgs hrov_common std_msgs std_srvs sensor_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp hrov_msgs hrov_common hrov_control std_msgs std_srvs sensor_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(jsoncpp REQUIRED)
 
@@ -34,7 +34,7 @@ add_custom_target(${PROJECT_NAME}_mavlink_headers DEPENDS "${HROV_MAVLINK_INCLUD
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS roscpp hrov_msgs hrov_common std_msgs std_srvs sensor_msgs
+  CATKIN_DEPENDS roscpp hrov_msgs hrov_common hrov_control std_msgs std_srvs sensor_msgs
   DEPENDS EIGEN3)
 
 include_directories(include)
@@ -79,14 +79,11 @@ install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 
 if(CATKIN_ENABLE_TESTING)
-  # hrov_control's allocation gives the known wrenches' RPMs in the loopback test.
-  find_package(hrov_control REQUIRED)
   catkin_add_gtest(${PROJECT_NAME}_core_test test/core_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_loopback_test test/loopback_test.cpp)
-  target_include_directories(${PROJECT_NAME}_loopback_test SYSTEM PRIVATE ${hrov_control_INCLUDE_DIRS})
-  target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core
-                        ${hrov_control_LIBRARIES} gtest_main)
+  # hrov_control's allocation gives the known wrenches' RPMs.
+  target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_dvl_test test/dvl_test.cpp)
   target_link_libraries(${PROJECT_NAME}_dvl_test ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(${PROJECT_NAME}_dvl_test PRIVATE HROV_ARDUSUB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

@@ -10,6 +10,7 @@
   <depend>roscpp</depend>
   <depend>hrov_msgs</depend>
   <depend>hrov_common</depend>
+  <depend>hrov_control</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
@@ -18,10 +19,8 @@
   <exec_depend>nodelet</exec_depend>
   <exec_depend>hrov_bringup</exec_depend>
   <exec_depend>hrov_nav</exec_depend>
-  <exec_depend>hrov_control</exec_depend>
   <exec_depend>hrov_fsm</exec_depend>
   <exec_depend>hrov_comms</exec_depend>
-  <test_depend>hrov_control</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
 </package>

@@ -1,4 +1,5 @@
 # hrov_ardusub ardusub_node on a BlueROV2 Heavy (ArduSub, vectored 6-DOF frame).
+mode: thruster                     # thruster (RC passthrough, the stack allocates) or wrench (MANUAL_CONTROL, ArduSub allocates)
 mavlink_url: udpin:0.0.0.0:14550   # behind BlueOS (add a UDP client endpoint to the companion); SITL: tcp:127.0.0.1:5760
 sysid: 255                         # = ArduSub's SYSID_MYGCS: it takes RC overrides only from that system
 compid: 191                        # MAV_COMP_ID_ONBOARD_COMPUTER
@@ -12,8 +13,10 @@ servo_outputs: [1, 2, 3, 4, 5, 6, 7, 8]   # SERVOk of ArduSub Motor1..8 (each mu
 pwm:
   deadband_us: 25.0                # T200 Basic ESC: +-25 us around 1500
   limit_us: 400.0                  # outputs within 1500 +- limit_us; e.g. 100 for a first bench dry run
-thrusters:
-  max_rpm: 3600.0                  # must match control.yaml/sim.yaml thrusters/max_rpm (1900 us)
+thrusters:                         # must match control.yaml/sim.yaml (wrench mode's full authority comes from them)
+  k_forward_n_rpm2: 3.97e-6
+  k_reverse_n_rpm2: 3.09e-6
+  max_rpm: 3600.0                  # at 1900 us
 depth:
   water_density_kg_m3: 1025.0      # 997 in fresh water
   surface_pressure_hpa: 0.0        # 0: the mean of the first calibration_samples (start at the surface)

@@ -7,6 +7,7 @@
      Arm from the console or: rosservice call /ardusub/arm true -->
 <launch>
   <arg name="mavlink_url" default="udpin:0.0.0.0:14550" doc="ArduSub: udpin:0.0.0.0:14550 behind BlueOS, tcp:127.0.0.1:5760 for SITL"/>
+  <arg name="mode" default="thruster" doc="thruster: the stack's allocation drives the thrusters (RC passthrough); wrench: MANUAL_CONTROL, ArduSub allocates"/>
   <arg name="dvl" default="true" doc="start the DVL-A50 driver"/>
   <arg name="dvl_host" default="192.168.194.95" doc="the DVL-A50's address"/>
   <arg name="dvl_mounting_yaw_deg" default="0.0" doc="DVL x axis w.r.t. the vehicle's forward axis"/>
@@ -31,6 +32,7 @@
   <node pkg="hrov_ardusub" type="ardusub_node" name="ardusub" output="screen" required="true">
     <rosparam command="load" file="$(find hrov_ardusub)/config/ardusub.yaml"/>
     <param name="mavlink_url" value="$(arg mavlink_url)"/>
+    <param name="mode" value="$(arg mode)"/>
     <param name="depth/water_density_kg_m3" value="$(arg water_density)"/>
     <param name="pwm/limit_us" value="$(arg pwm_limit_us)"/>
   </node>

@@ -65,6 +65,13 @@ void FakeArduSub::handle(const mavlink_message_t& m) {
       link_->send(&mavlink_msg_command_ack_encode_status, a);
       break;
     }
+    case MAVLINK_MSG_ID_MANUAL_CONTROL: {
+      mavlink_manual_control_t mc;
+      mavlink_msg_manual_control_decode(&m, &mc);
+      if (m.sysid != uint8_t(params["SYSID_MYGCS"])) break;
+      manual.push_back({m.sysid, mc.x, mc.y, mc.z, mc.r, armed});
+      break;
+    }
     case MAVLINK_MSG_ID_RC_CHANNELS_OVERRIDE: {
       mavlink_rc_channels_override_t o;
       mavlink_msg_rc_channels_override_decode(&m, &o);

@@ -35,6 +35,12 @@ class FakeArduSub {
   bool ack_commands = true;
   uint32_t custom_mode = 19;  // MANUAL
   std::vector<Override> overrides;
+  struct Manual {
+    uint8_t sysid;
+    int x, y, z, r;
+    bool armed;
+  };
+  std::vector<Manual> manual;
   std::map<uint32_t, float> intervals_us;
   int param_sets = 0;
   int param_reads = 0;

@@ -393,3 +393,35 @@ TEST(Loopback, PressureBecomesDepthAfterTheSurfaceCalibration) {
   EXPECT_NEAR(rig.depths[0], 0.0, 1e-9);
   EXPECT_NEAR(rig.depths[1], 3.0, 1e-4);  // float pressure resolution
 }
+
+// Wrench mode: no parameter is touched; MANUAL_CONTROL follows the normalised wrench when
+// armed in MANUAL, stays neutral otherwise (disarmed, another mode, a stale command).
+TEST(Loopback, WrenchModeSendsManualControl) {
+  InterfaceConfig cfg;
+  cfg.mode = InterfaceConfig::Mode::Wrench;
+  Rig rig(Rig::Link::Udp, "", cfg);
+  ASSERT_TRUE(rig.spinUntil([&] { return rig.iface->heartbeatAlive() && !rig.peer->manual.empty(); }, 3.0));
+  EXPECT_EQ(rig.iface->switchState(), ParamSwitch::State::Idle);
+  EXPECT_EQ(rig.peer->param_sets, 0);
+  EXPECT_EQ(rig.peer->manual.back().z, 500);  // neutral while disarmed
+  EXPECT_THROW(rig.iface->setThrusterRpm(std::vector<double>(8, 0.0)), std::logic_error);
+  ASSERT_TRUE(rig.armAndWait());
+  auto live = [&](const std::array<double, 4>& w, int x, int y, int z, int r) {
+    return rig.spinUntil([&] {
+      rig.iface->setWrench(w);
+      const auto& m = rig.peer->manual.back();
+      return m.x == x && m.y == y && m.z == z && m.r == r;
+    }, 2.0);
+  };
+  EXPECT_TRUE(live({{0.5, -0.25, 0.2, 0.1}}, 500, -250, 400, 100));  // heave down: throttle below 500
+  EXPECT_TRUE(live({{2.0, 0.0, -1.0, 0.0}}, 1000, 0, 750, 0));        // scaled by 1/2: direction kept
+  EXPECT_THROW(rig.iface->setWrench({{NAN, 0, 0, 0}}), std::invalid_argument);
+  rig.peer->custom_mode = 7;  // not a pilot mode
+  ASSERT_TRUE(rig.spinUntil([&] {
+    rig.iface->setWrench({{0.5, 0, 0, 0}});
+    return rig.peer->manual.back().x == 0;
+  }, 3.0));
+  EXPECT_NE(rig.iface->neutralReason().find("ArduSub mode 7"), std::string::npos) << rig.iface->neutralReason();
+  EXPECT_TRUE(rig.shutdown());
+  EXPECT_FALSE(rig.peer->armed);
+}

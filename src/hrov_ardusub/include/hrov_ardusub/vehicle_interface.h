@@ -31,6 +31,11 @@
 namespace hrov_ardusub {
 
 struct InterfaceConfig {
+  // Thruster: the stack's allocation drives the 8 thrusters through RC passthrough (default).
+  // Wrench: MANUAL_CONTROL (normalised x, y, z, r) in ArduSub's MANUAL / STABILIZE / ALT_HOLD,
+  // ArduSub allocates; no parameter is changed.
+  enum class Mode { Thruster, Wrench };
+  Mode mode = Mode::Thruster;
   std::string url = "udpin:0.0.0.0:14550";
   int sysid = 255;     // ArduSub takes RC overrides only from SYSID_MYGCS (default 255)
   int compid = MAV_COMP_ID_ONBOARD_COMPUTER;
@@ -89,6 +94,12 @@ class VehicleInterface {
   // The stack's RPMs in its thruster order (hrov_common ThrusterLayout). Throws
   // std::invalid_argument on a wrong count or a non-finite RPM (nothing applied).
   void setThrusterRpm(const std::vector<double>& rpm);
+  // Wrench mode: surge, sway, heave (positive down, as FRD), yaw, each normalised to [-1, 1]
+  // of ArduSub's full authority; a larger command is scaled down by one factor (direction
+  // kept). Throws std::invalid_argument on a non-finite value (nothing applied).
+  void setWrench(const std::array<double, 4>& xyzr);
+  // The last MANUAL_CONTROL sent: x, y, z (0..1000, 500 neutral), r.
+  std::array<int, 4> lastManualControl() const;
   // Sends MAV_CMD_COMPONENT_ARM_DISARM; false with a reason when refused locally.
   bool requestArm(bool arm, std::string* why = nullptr);
   void clearHold();  // the operator answered the stop-and-ask alert
@@ -148,6 +159,8 @@ class VehicleInterface {
   bool armed_ = false;
   AutopilotStatus status_;
   std::vector<double> rpm_;
+  std::array<double, 4> wrench_{};
+  std::array<int, 4> last_manual_{{0, 0, 500, 0}};
   double rpm_stamp_ = -1e9;
   std::array<double, 8> last_pwm_{};
   double last_override_ = -1e9;

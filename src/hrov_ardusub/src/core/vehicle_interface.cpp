@@ -1,5 +1,6 @@
 #include "hrov_ardusub/vehicle_interface.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -108,7 +109,7 @@ void VehicleInterface::handle(const mavlink_message_t& m) {
         hb_seen_ = true;
         log("ardusub: autopilot heartbeat (type " + std::to_string(hb.type) + ", mode " + std::to_string(hb.custom_mode) +
             "); reading the motor parameters");
-        switch_->start(now);
+        if (cfg_.mode == InterfaceConfig::Mode::Thruster) switch_->start(now);
       } else if (hb_lost_) {
         log("ardusub: autopilot heartbeat back; outputs stay neutral until the operator answers");
       }
@@ -249,6 +250,16 @@ void VehicleInterface::runCommands(double now) {
 
 std::string VehicleInterface::neutralReasonLocked(double now) const {
   if (!hb_seen_) return "no autopilot heartbeat yet";
+  if (cfg_.mode == InterfaceConfig::Mode::Wrench) {
+    // ArduSub's custom modes that take MANUAL_CONTROL as the pilot's sticks.
+    const uint32_t m = status_.custom_mode;
+    if (hb_lost_) return "autopilot heartbeat lost";
+    if (held_) return "stopped after a heartbeat loss: waiting for the operator";
+    if (!armed_) return "disarmed";
+    if (m != 19 && m != 0 && m != 2) return "ArduSub mode " + std::to_string(m) + " is not MANUAL, STABILIZE or ALT_HOLD";
+    if (now - rpm_stamp_ > cfg_.command_timeout_s) return "no fresh wrench command";
+    return "";
+  }
   if (switch_->state() == ParamSwitch::State::Failed) return "passthrough refused: " + switch_->failure();
   if (switch_->state() != ParamSwitch::State::Active)
     return std::string("passthrough switch ") + ParamSwitch::stateName(switch_->state());
@@ -279,6 +290,27 @@ void VehicleInterface::sendOverride(const std::array<uint16_t, 8>& pwm_by_motor,
 }
 
 void VehicleInterface::sendOutputs(double now, bool force) {
+  if (cfg_.mode == InterfaceConfig::Mode::Wrench) {
+    if (!hb_seen_) return;
+    std::array<int, 4> mc{{0, 0, 500, 0}};
+    if (neutralReasonLocked(now).empty()) {
+      // MANUAL_CONTROL: x forward, y right, r yaw in -1000..1000; ArduSub's z is the throttle,
+      // 0..1000 with 500 neutral and up positive: FRD heave (down) is subtracted.
+      mc = {{int(std::lround(1000 * wrench_[0])), int(std::lround(1000 * wrench_[1])),
+             int(std::lround(500 - 500 * wrench_[2])), int(std::lround(1000 * wrench_[3]))}};
+    }
+    if (!force && mc == last_manual_ && now - last_override_ < cfg_.override_period_s) return;
+    mavlink_manual_control_t m{};
+    m.target = uint8_t(cfg_.autopilot_sysid);
+    m.x = int16_t(mc[0]);
+    m.y = int16_t(mc[1]);
+    m.z = int16_t(mc[2]);
+    m.r = int16_t(mc[3]);
+    link_->send(&mavlink_msg_manual_control_encode_status, m);
+    last_manual_ = mc;
+    last_override_ = now;
+    return;
+  }
   if (switch_->state() != ParamSwitch::State::Active) return;
   std::array<double, 8> pwm;
   if (neutralReasonLocked(now).empty()) {
@@ -338,14 +370,37 @@ void VehicleInterface::spinOnce(int timeout_ms) {
 void VehicleInterface::setThrusterRpm(const std::vector<double>& rpm) {
   std::vector<double> copy = rpm;
   std::lock_guard<std::mutex> lk(mu_);
+  if (cfg_.mode != InterfaceConfig::Mode::Thruster) throw std::logic_error("ardusub: setThrusterRpm() in wrench mode");
   motorPwm(cfg_.pwm, cfg_.motors, directions_, copy);  // throws on a bad command: nothing applied
   rpm_ = rpm;
   rpm_stamp_ = clock_();
 }
 
+void VehicleInterface::setWrench(const std::array<double, 4>& xyzr) {
+  double peak = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(xyzr[i])) throw std::invalid_argument("wrench command: component " + std::to_string(i) + " is not finite");
+    peak = std::max(peak, std::abs(xyzr[i]));
+  }
+  std::lock_guard<std::mutex> lk(mu_);
+  if (cfg_.mode != InterfaceConfig::Mode::Wrench) throw std::logic_error("ardusub: setWrench() in thruster mode");
+  const double s = peak > 1.0 ? 1.0 / peak : 1.0;
+  for (int i = 0; i < 4; ++i) wrench_[i] = s * xyzr[i];
+  rpm_stamp_ = clock_();
+}
+
+std::array<int, 4> VehicleInterface::lastManualControl() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return last_manual_;
+}
+
 bool VehicleInterface::requestArm(bool arm, std::string* why) {
   std::lock_guard<std::mutex> lk(mu_);
-  if (arm) {
+  if (arm && cfg_.mode == InterfaceConfig::Mode::Wrench && (hb_lost_ || !hb_seen_)) {
+    if (why) *why = "refusing to arm: no autopilot heartbeat";
+    return false;
+  }
+  if (arm && cfg_.mode == InterfaceConfig::Mode::Thruster) {
     const std::string r = switch_->state() != ParamSwitch::State::Active
                               ? std::string("passthrough switch ") + ParamSwitch::stateName(switch_->state()) +
                                     (switch_->failure().empty() ? "" : ": " + switch_->failure())
@@ -393,7 +448,8 @@ bool VehicleInterface::shutdown(double timeout_s) {
     std::array<uint16_t, 8> none{};
     sendOverride(none, true);
   }
-  log(ok ? "ardusub: shut down: disarmed, parameters restored"
+  log(ok ? (switch_->state() == ParamSwitch::State::Idle ? "ardusub: shut down: disarmed (no parameter was changed)"
+                                                         : "ardusub: shut down: disarmed, parameters restored")
          : "ardusub: shut down INCOMPLETE: " + std::string(ParamSwitch::stateName(switch_->state())) +
                (switch_->failure().empty() ? "" : " (" + switch_->failure() + ")") + (armed_ ? ", still armed" : "") +
                (cfg_.state_file.empty() ? "" : "; the originals stay in " + cfg_.state_file + " for the next start"));

@@ -17,12 +17,14 @@
 #include <cstdlib>
 
 #include "hrov_ardusub/vehicle_interface.h"
+#include "hrov_control/allocation.h"
 #include "hrov_msgs/Ahrs.h"
 #include "hrov_msgs/Alert.h"
 #include "hrov_msgs/AlertResponse.h"
 #include "hrov_msgs/AutopilotStatus.h"
 #include "hrov_msgs/Depth.h"
 #include "hrov_msgs/ThrusterRpm.h"
+#include "hrov_msgs/Wrench6.h"
 
 namespace {
 
@@ -35,6 +37,11 @@ using hrov_ardusub::VehicleInterface;
 
 InterfaceConfig loadConfig(ros::NodeHandle& pnh) {
   InterfaceConfig c;
+  std::string mode;
+  pnh.param<std::string>("mode", mode, "thruster");
+  if (mode == "thruster") c.mode = InterfaceConfig::Mode::Thruster;
+  else if (mode == "wrench") c.mode = InterfaceConfig::Mode::Wrench;
+  else throw std::invalid_argument("ardusub: mode '" + mode + "' is not 'thruster' or 'wrench'");
   pnh.param<std::string>("mavlink_url", c.url, c.url);
   pnh.param("sysid", c.sysid, c.sysid);
   pnh.param("compid", c.compid, c.compid);
@@ -62,6 +69,29 @@ InterfaceConfig loadConfig(ros::NodeHandle& pnh) {
   return c;
 }
 
+// Wrench mode: the stack's full authority along X, Y, Z and N (the largest wrench along each
+// axis that hrov_control's allocation gives within the thruster limits, the smaller of the two
+// senses), which MANUAL_CONTROL's +-1 stands for.
+std::array<double, 4> wrenchAuthority(ros::NodeHandle& pnh) {
+  hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
+  pnh.param("thrusters/k_forward_n_rpm2", layout.curve.k_forward, layout.curve.k_forward);
+  pnh.param("thrusters/k_reverse_n_rpm2", layout.curve.k_reverse, layout.curve.k_reverse);
+  pnh.param("thrusters/max_rpm", layout.curve.max_rpm, layout.curve.max_rpm);
+  const hrov_control::ThrustAllocator alloc(layout);  // validates the curve
+  const int rows[4] = {0, 1, 2, 5};
+  std::array<double, 4> out{};
+  for (int i = 0; i < 4; ++i) {
+    double a = 1e9;
+    for (double sign : {1.0, -1.0}) {
+      Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
+      tau[rows[i]] = sign * 1e4;
+      a = std::min(a, 1e4 * alloc.allocate(tau).scale);
+    }
+    out[i] = a;
+  }
+  return out;
+}
+
 // Local steady-clock stamps -> ROS time (wall clock on the vehicle).
 ros::Time toRos(double stamp, double now_steady) {
   return ros::Time::now() - ros::Duration(std::max(0.0, now_steady - stamp));
@@ -79,9 +109,17 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, onSignal);
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<VehicleInterface> vi;
+  bool wrench_mode = false;
+  std::array<double, 4> authority{};
   try {
     const InterfaceConfig cfg = loadConfig(pnh);
     vi = std::make_unique<VehicleInterface>(cfg);
+    wrench_mode = cfg.mode == InterfaceConfig::Mode::Wrench;
+    if (wrench_mode) {
+      authority = wrenchAuthority(pnh);
+      ROS_INFO("ardusub: wrench mode; full authority X %.1f N, Y %.1f N, Z %.1f N, N %.1f N m", authority[0],
+               authority[1], authority[2], authority[3]);
+    }
   } catch (const std::exception& e) {
     ROS_FATAL("%s", e.what());
     return 1;
@@ -134,14 +172,27 @@ int main(int argc, char** argv) {
   hrov_ardusub::AutopilotStatus last_status;
   vi->on_status = [&](const hrov_ardusub::AutopilotStatus& s) { last_status = s; };
 
-  ros::Subscriber cmd_sub = nh.subscribe<hrov_msgs::ThrusterRpm>(
-      "/hrov/thrusters/command", 10, [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
-        try {
-          vi->setThrusterRpm(m->rpm);
-        } catch (const std::invalid_argument& e) {
-          ROS_ERROR_THROTTLE(5.0, "ardusub: thruster command refused: %s", e.what());
-        }
-      }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  ros::Subscriber cmd_sub;
+  if (!wrench_mode) {
+    cmd_sub = nh.subscribe<hrov_msgs::ThrusterRpm>(
+        "/hrov/thrusters/command", 10, [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
+          try {
+            vi->setThrusterRpm(m->rpm);
+          } catch (const std::invalid_argument& e) {
+            ROS_ERROR_THROTTLE(5.0, "ardusub: thruster command refused: %s", e.what());
+          }
+        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  } else {
+    cmd_sub = nh.subscribe<hrov_msgs::Wrench6>(
+        "/hrov/control/wrench", 10, [&](const hrov_msgs::Wrench6::ConstPtr& m) {
+          try {
+            vi->setWrench({{m->tau[0] / authority[0], m->tau[1] / authority[1], m->tau[2] / authority[2],
+                            m->tau[5] / authority[3]}});
+          } catch (const std::invalid_argument& e) {
+            ROS_ERROR_THROTTLE(5.0, "ardusub: wrench command refused: %s", e.what());
+          }
+        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
   // The mode machine assigns the ids: remember those of our alerts, release on their answer.
   ros::Subscriber alerts_sub = nh.subscribe<hrov_msgs::Alert>("/hrov/alerts", 10, [&](const hrov_msgs::Alert::ConstPtr& a) {
     std::lock_guard<std::mutex> lk(alert_mu);
