@@ -200,8 +200,14 @@ int main(int argc, char** argv) {
   });
   ros::Subscriber resp_sub = nh.subscribe<hrov_msgs::AlertResponse>(
       "/hrov/alert_response", 10, [&](const hrov_msgs::AlertResponse::ConstPtr& r) {
-        std::lock_guard<std::mutex> lk(alert_mu);
-        if (our_alert_ids.erase(r->alert_id)) vi->clearHold();
+        bool ours = false;
+        {
+          // Not holding alert_mu while calling into the interface: its callbacks (on_alert)
+          // take alert_mu with the interface's lock held.
+          std::lock_guard<std::mutex> lk(alert_mu);
+          ours = our_alert_ids.erase(r->alert_id) > 0;
+        }
+        if (ours) vi->clearHold();
       });
   ros::ServiceServer arm_srv = pnh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
       "arm", [&](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
