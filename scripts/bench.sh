@@ -41,3 +41,6 @@ section "DEBT vs OpenJPEG at equal bytes"
 
 section "Tether vs MoorDyn (PyPI moordyn, installed on demand): static tension and speed at 1 ms"
 [ -f src/hrov_tether/scripts/moordyn_compare.py ] && /usr/bin/python3 src/hrov_tether/scripts/moordyn_compare.py --reps 5 --bench-seconds 20 --bench-elements 6
+
+section "Campaign throughput (avoid_waypoint worlds, --jobs 1 and --jobs 2); BENCH_CAMPAIGN=0 skips"
+[ "${BENCH_CAMPAIGN:-1}" != 0 ] && /usr/bin/python3 scripts/bench_campaign.py --worlds 4

@@ -60,6 +60,9 @@
     <param name="current/gm_sigma_m_s" value="$(arg current_sigma)"/>
     <!-- Every process that must see each tick before the simulation goes on (hrov_msgs/StepAck
          on /sim/step_ack with its name): this is what makes a run repeat exactly. -->
+    <!-- the scripted operator's commands reach the vehicle through the wired link: the simulator
+         waits for it to have received each of them (hrov_msgs/StepAck, exact repetition) -->
+    <param name="lockstep_command_relay" value="$(eval 'wired_link' if script != '' else '')"/>
     <rosparam param="lockstep_participants" subst_value="true">$(eval str([n for n, on in (('scripted_operator', script != ''), ('tether', tether), ('acoustic', acoustic), ('perception', perception), ('avoidance', avoidance)) if on]))</rosparam>
   </node>
 
@@ -86,6 +89,7 @@
 
   <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) hrov_comms/WiredLinkNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(find hrov_bringup)/config/wired_link.yaml"/>
+    <param name="lockstep" value="$(eval script != '')"/>
   </node>
 
   <!-- Optional capabilities, each owned by its package. They load into the same manager. -->

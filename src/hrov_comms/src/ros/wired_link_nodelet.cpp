@@ -20,6 +20,7 @@
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/References.h>
 #include <hrov_msgs/SelectionStatus.h>
+#include <hrov_msgs/StepAck.h>
 #include <hrov_msgs/TaskStatus.h>
 #include <hrov_msgs/Waypoint.h>
 #include <nodelet/nodelet.h>
@@ -49,7 +50,7 @@ class WiredLinkNodelet : public nodelet::Nodelet {
   };
 
   template <class M>
-  void add(const std::string& src, const std::string& dst, bool latched, double period) {
+  void add(const std::string& src, const std::string& dst, bool latched, double period, bool downlink) {
     auto r = std::make_shared<Relay>();
     r->period = period;
     ros::NodeHandle& nh = getNodeHandle();
@@ -60,8 +61,17 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         if (*held) r->pub.publish(*held);
         held->reset();
       };
-    r->sub = nh.subscribe<M>(src, 100, [this, r, held, latched](const typename M::ConstPtr& m) {
+    r->sub = nh.subscribe<M>(src, 100, [this, r, held, latched, downlink](const typename M::ConstPtr& m) {
       std::lock_guard<std::mutex> lk(mu_);
+      // Lockstep: whatever happens to it below, the command has arrived (relayed first, then
+      // acknowledged, so that it is queued at the vehicle before the next tick).
+      struct AckOnExit {
+        WiredLinkNodelet* self;
+        bool on;
+        ~AckOnExit() {
+          if (on) self->ackCommand();
+        }
+      } ack{this, downlink && lockstep_};
       if (!connected()) {
         ++dropped_;
         if (latched) *held = m;
@@ -81,26 +91,30 @@ class WiredLinkNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    using Adder = std::function<void(const std::string&, const std::string&, bool, double)>;
+    using Adder = std::function<void(const std::string&, const std::string&, bool, double, bool)>;
     const std::map<std::string, Adder> types{
-        {"hrov_msgs/Alert", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Alert>(a, b, l, p); }},
-        {"hrov_msgs/AlertResponse", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::AlertResponse>(a, b, l, p); }},
-        {"hrov_msgs/LogEntry", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::LogEntry>(a, b, l, p); }},
-        {"hrov_msgs/Mission", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Mission>(a, b, l, p); }},
-        {"hrov_msgs/ModeConfirmation", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ModeConfirmation>(a, b, l, p); }},
-        {"hrov_msgs/ModeRequest", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ModeRequest>(a, b, l, p); }},
-        {"hrov_msgs/NavState", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::NavState>(a, b, l, p); }},
-        {"hrov_msgs/OperationalMode", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::OperationalMode>(a, b, l, p); }},
-        {"hrov_msgs/References", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::References>(a, b, l, p); }},
-        {"hrov_msgs/SelectionStatus", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::SelectionStatus>(a, b, l, p); }},
-        {"hrov_msgs/TaskStatus", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::TaskStatus>(a, b, l, p); }},
-        {"hrov_msgs/Waypoint", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::Waypoint>(a, b, l, p); }},
-        {"hrov_msgs/ImageRequest", [this](auto& a, auto& b, bool l, double p) { add<hrov_msgs::ImageRequest>(a, b, l, p); }},
-        {"nav_msgs/Path", [this](auto& a, auto& b, bool l, double p) { add<nav_msgs::Path>(a, b, l, p); }},
-        {"std_msgs/Bool", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::Bool>(a, b, l, p); }},
-        {"std_msgs/String", [this](auto& a, auto& b, bool l, double p) { add<std_msgs::String>(a, b, l, p); }},
+        {"hrov_msgs/Alert", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::Alert>(a, b, l, p, d); }},
+        {"hrov_msgs/AlertResponse", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::AlertResponse>(a, b, l, p, d); }},
+        {"hrov_msgs/LogEntry", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::LogEntry>(a, b, l, p, d); }},
+        {"hrov_msgs/Mission", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::Mission>(a, b, l, p, d); }},
+        {"hrov_msgs/ModeConfirmation", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::ModeConfirmation>(a, b, l, p, d); }},
+        {"hrov_msgs/ModeRequest", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::ModeRequest>(a, b, l, p, d); }},
+        {"hrov_msgs/NavState", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::NavState>(a, b, l, p, d); }},
+        {"hrov_msgs/OperationalMode", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::OperationalMode>(a, b, l, p, d); }},
+        {"hrov_msgs/References", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::References>(a, b, l, p, d); }},
+        {"hrov_msgs/SelectionStatus", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::SelectionStatus>(a, b, l, p, d); }},
+        {"hrov_msgs/TaskStatus", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::TaskStatus>(a, b, l, p, d); }},
+        {"hrov_msgs/Waypoint", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::Waypoint>(a, b, l, p, d); }},
+        {"hrov_msgs/ImageRequest", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::ImageRequest>(a, b, l, p, d); }},
+        {"nav_msgs/Path", [this](auto& a, auto& b, bool l, double p, bool d) { add<nav_msgs::Path>(a, b, l, p, d); }},
+        {"std_msgs/Bool", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::Bool>(a, b, l, p, d); }},
+        {"std_msgs/String", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::String>(a, b, l, p, d); }},
     };
     pnh.param("always_connected", always_, false);
+    // lockstep (false): acknowledge each operator command as it arrives on /sim/step_ack
+    // (commands_received), for the simulator's exact repetition (hrov_msgs/StepAck).
+    pnh.param("lockstep", lockstep_, false);
+    if (lockstep_) ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 100);
     std::vector<std::string> latched_v;
     pnh.param("latched", latched_v, latched_v);
     const std::set<std::string> latched(latched_v.begin(), latched_v.end());
@@ -120,7 +134,8 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         const auto it = types.find(type);
         if (it == types.end()) fail(std::string(key) + "[" + std::to_string(i) + "]: type '" + type + "' is not relayable");
         const auto th = throttle.find(dst);
-        it->second(src, dst, latched.count(dst) > 0, th == throttle.end() ? 0.0 : th->second);
+        it->second(src, dst, latched.count(dst) > 0, th == throttle.end() ? 0.0 : th->second,
+                   std::string(key) == "downlink");
       }
     }
     mode_sub_ = nh.subscribe("/hrov/mode", 10, &WiredLinkNodelet::onMode, this);
@@ -145,11 +160,23 @@ class WiredLinkNodelet : public nodelet::Nodelet {
 
   bool connected() const { return always_ || tethered_; }
 
+  // Called with mu_ held, after the command was relayed (or dropped).
+  void ackCommand() {
+    hrov_msgs::StepAck a;
+    a.header.stamp = ros::Time::now();
+    a.participant = "wired_link";
+    a.commands_received = static_cast<uint32_t>(++commands_received_);
+    ack_pub_.publish(a);
+  }
+
   std::vector<std::shared_ptr<Relay>> relays_;
   ros::Subscriber mode_sub_;
   std::mutex mu_;  // the relays run on the manager's threads
   bool tethered_ = false;
   bool always_ = false;
+  bool lockstep_ = false;
+  ros::Publisher ack_pub_;
+  unsigned long commands_received_ = 0;
   unsigned long dropped_ = 0;
 };
 

@@ -65,6 +65,9 @@ class SimNodelet : public nodelet::Nodelet {
     // Other processes (the scripted operator) that must acknowledge each tick.
     pnh.param("lockstep_participants", participants_, participants_);
     for (const std::string& p : participants_) acks_[p] = -1.0;
+    // The participant that relays the operator's commands to the vehicle (the wired link): a tick
+    // is done only once it has received every command the operator sent by then ("" = none).
+    pnh.param("lockstep_command_relay", command_relay_, command_relay_);
     // Vehicle (Table 2.2); every key may be overridden from hrov_bringup/config/vehicle.yaml.
     VehicleParams& v = cfg.vehicle;
     pnh.param("vehicle/mass_kg", v.m, v.m);
@@ -173,10 +176,20 @@ class SimNodelet : public nodelet::Nodelet {
 
   void onAck(const hrov_msgs::StepAck::ConstPtr& a) {
     std::lock_guard<std::mutex> lk(mu_);
+    if (!command_relay_.empty() && a->participant == command_relay_) {
+      commands_received_ = std::max<unsigned long>(commands_received_, a->commands_received);
+      cv_.notify_all();
+    }
+    commands_sent_ = std::max<unsigned long>(commands_sent_, a->commands_sent);
     auto it = acks_.find(a->participant);
     if (it == acks_.end()) return;
     it->second = std::max(it->second, a->header.stamp.toSec());
     cv_.notify_all();
+  }
+
+  // Every operator command sent so far has reached the relay (or was given up as lost).
+  bool commandsDone() const {
+    return command_relay_.empty() || commands_received_ + commands_lost_ >= commands_sent_;
   }
 
   // Who has not answered tick t yet (the thruster command and the participants), for the log.
@@ -185,6 +198,9 @@ class SimNodelet : public nodelet::Nodelet {
     if (!got_cmd_ || last_cmd_stamp_ < t - 1e-6) out = "thruster command";
     for (const auto& kv : acks_)
       if (kv.second < t - 1e-6) out += (out.empty() ? "" : ", ") + kv.first;
+    if (!commandsDone())
+      out += (out.empty() ? "" : ", ") + command_relay_ + " (" + std::to_string(commands_received_) + " of " +
+             std::to_string(commands_sent_ - commands_lost_) + " operator commands received)";
     return out;
   }
 
@@ -332,9 +348,18 @@ class SimNodelet : public nodelet::Nodelet {
         const double timeout = first ? startup_timeout_ : lockstep_timeout_;
         first = false;
         const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout),
-                                     [&] { return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)); });
+                                     [&] {
+                                       return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 &&
+                                                            participantsDone(t) && commandsDone());
+                                     });
         if (ok) {
           consecutive = 0;
+        } else if (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)) {
+          // Only commands are missing: a command published before the relay subscribed is lost
+          // for good. Count it as lost, say so, and go on (one lockstep timeout, not a give-up).
+          NODELET_WARN("hrov_sim: tick t=%.2f: %s; counting %lu command(s) as lost", t, missing(t).c_str(),
+                       commands_sent_ - commands_lost_ - commands_received_);
+          commands_lost_ = commands_sent_ - commands_received_;
         } else {
           ++consecutive;
           if (++misses % 10 == 1)
@@ -394,6 +419,8 @@ class SimNodelet : public nodelet::Nodelet {
   ros::Subscriber cmd_sub_, ext_sub_, stop_sub_, ack_sub_;
   std::vector<std::string> participants_;
   std::map<std::string, double> acks_;
+  std::string command_relay_;
+  unsigned long commands_sent_ = 0, commands_received_ = 0, commands_lost_ = 0;
 };
 
 }  // namespace hrov_sim
