@@ -18,9 +18,16 @@ from slurm_cluster import SlurmCluster  # noqa: E402
 PY = '/usr/bin/python3'
 SEED = 1
 WORLDS = 4
-# Fields of a row that describe the world and its run's outcome (not where or how fast it ran).
-SAME = ('world', 'seed', 'ships', 'min_hull_gap_m', 'has_gap', 'goal_reached', 'goal_distance_m', 'time_to_goal_s',
-        'min_true_distance_m', 'collision', 'emergencies', 'sim_s', 'method_s', 'track', 'exit')
+# Fields of a row that describe the world and its run's outcome, i.e. the table's columns (not
+# where or how fast it ran). The run ends a tick or two after the operator sees the goal task
+# done (an uplink message, not yet part of the lockstep), so the end time (sim_s), the final
+# goal distance and the time spent after the goal may differ; the table does not show them.
+SAME = ('world', 'seed', 'ships', 'min_hull_gap_m', 'has_gap', 'goal_reached', 'time_to_goal_s',
+        'min_true_distance_m', 'collision', 'emergencies', 'exit')
+
+
+def _track_to_goal(r):
+    return [p for i, p in enumerate(r.get('track') or []) if 2.0 * i <= (r.get('time_to_goal_s') or 0.0)]
 
 
 def _campaign_path():
@@ -106,6 +113,7 @@ def test_slurm_campaign_matches_a_local_run(cluster, tmp_path):
     for a, b in zip(merged['rows'], here['rows']):
         assert 'error' not in a, a
         assert {k: a.get(k) for k in SAME} == {k: b.get(k) for k in SAME}, 'world %d differs' % a['world']
+        assert _track_to_goal(a) == _track_to_goal(b), 'world %d: the tracks differ' % a['world']
     for k in ('success', 'goal_reached', 'collisions', 'emergencies', 'min_true_distance_m', 'mean_time_to_goal_s'):
         assert merged['summary'][k] == here['summary'][k], k
     st = subprocess.run([PY, campaign, 'status', out], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
