@@ -137,6 +137,11 @@ class Children:
             self._procs.append(p)
             return p
 
+    def stopping(self):
+        """Whether stop_all() has begun (a child that ended then was stopped, not finished)."""
+        with self._lock:
+            return self._stopping
+
     def stop_all(self, grace_s):
         with self._lock:
             self._stopping = True
