@@ -88,8 +88,9 @@ def test_slurm_campaign_matches_a_local_run(cluster, tmp_path):
     jobs = _submit(campaign, env, out, WORLDS, 2)
     # The same campaign locally, beside it.
     local_out = str(tmp_path / 'local_run')
+    local_env = dict(env, HOME=str(tmp_path / 'local_home'))  # the local run's ~/.ros is not the tasks'
     local = subprocess.Popen([PY, campaign, 'avoid_waypoint', '--worlds', str(WORLDS), '--seed', str(SEED), '--jobs', '1',
-                              '--out', local_out], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              '--out', local_out], env=local_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                              universal_newlines=True)
     try:
         _wait_for('a task to run', lambda: os.path.exists(os.path.join(out, 'slurm', 'task_0.state')), 300)

@@ -11,8 +11,8 @@ DIR/slurm/jobs.json.
 
 Everything a task writes stays in DIR (a shared filesystem on a cluster): its log
 (slurm/task_I.log), its state file (slurm/task_I.state: `running <epoch> <job>`, then
-`exited <rc> <epoch>` or `terminated <signal> <epoch>`), ROS_HOME and the matplotlib cache under
-slurm/home/I, each world's run folder and result file. Each world's run starts its own ROS master
+`exited <rc> <epoch>` or `terminated <signal> <epoch>`), ROS_HOME, the matplotlib cache and the XDG cache and config folders
+under slurm/home/I, each world's run folder and result file. Each world's run starts its own ROS master
 on a free port (run_scenario). No state is kept in $HOME.
 
 This module runs no ROS code: it writes scripts, calls sbatch / squeue and reads files.
@@ -78,8 +78,8 @@ def write_scripts(out, campaign_cmd, run_args, tasks, setup=None, time_min=None,
         '# written by `campaign submit`: task I of the array runs shard I/N of the campaign',
         'set -u',
         'export ROS_HOME=%s/"$SLURM_ARRAY_TASK_ID"' % _q(home),
-        'export MPLCONFIGDIR="$ROS_HOME/matplotlib"',
-        'mkdir -p "$MPLCONFIGDIR"',
+        'export MPLCONFIGDIR="$ROS_HOME/matplotlib" XDG_CACHE_HOME="$ROS_HOME/cache" XDG_CONFIG_HOME="$ROS_HOME/config"',
+        'mkdir -p "$MPLCONFIGDIR" "$XDG_CACHE_HOME" "$XDG_CONFIG_HOME"',
         'state=%s/task_"$SLURM_ARRAY_TASK_ID".state' % _q(sd),
     ] + src + [
         'echo "running $(date +%s) ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}" > "$state"',
@@ -102,8 +102,8 @@ def write_scripts(out, campaign_cmd, run_args, tasks, setup=None, time_min=None,
         '# written by `campaign submit`: merges the shards once the array has ended (afterany)',
         'set -u',
         'export ROS_HOME=%s/merge' % _q(home),
-        'export MPLCONFIGDIR="$ROS_HOME/matplotlib"',
-        'mkdir -p "$MPLCONFIGDIR"',
+        'export MPLCONFIGDIR="$ROS_HOME/matplotlib" XDG_CACHE_HOME="$ROS_HOME/cache" XDG_CONFIG_HOME="$ROS_HOME/config"',
+        'mkdir -p "$MPLCONFIGDIR" "$XDG_CACHE_HOME" "$XDG_CONFIG_HOME"',
     ] + src + [
         '%s merge %s' % (' '.join(_q(c) for c in campaign_cmd), _q(out)),
     ]
