@@ -18,6 +18,20 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
+// One beam straight ahead (bearing 0, 60 m range) with the given hits, inserted three times
+// with the sonar at `at` (NED, level, heading north).
+void insertAhead(ObstacleMap& map, const std::vector<double>& hits, const Eigen::Vector3d& at) {
+  SonarScan scan;
+  scan.max_range_m = 60.0;
+  SonarBeam beam;
+  beam.bearing_rad = 0.0;
+  beam.hit_ranges_m = hits;
+  scan.beams.push_back(beam);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = at;
+  for (int k = 0; k < 3; ++k) map.insertScan(scan, pose);
+}
+
 // A ship hull as an axis-aligned vertical box in NED (x north, y east), all depths.
 struct Hull {
   double x0, x1, y0, y1;
@@ -118,15 +132,7 @@ TEST(ObstacleMap, HitClearsBeforeAndNotBehind) {
   ObstacleMapConfig c;
   c.clear_empty_beams = false;
   ObstacleMap map(c);
-  SonarScan scan;
-  scan.max_range_m = 60.0;
-  SonarBeam beam;
-  beam.bearing_rad = 0.0;
-  beam.hit_ranges_m = {20.2, 20.4};
-  scan.beams.push_back(beam);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(0.1, 0.1, 0.1);
-  for (int k = 0; k < 3; ++k) map.insertScan(scan, pose);
+  insertAhead(map, {20.2, 20.4}, Eigen::Vector3d(0.1, 0.1, 0.1));
   EXPECT_TRUE(map.isOccupied({20.3, 0.1, 0.1}));
   ASSERT_TRUE(map.occupancy({10.0, 0.1, 0.1}).has_value());
   EXPECT_FALSE(map.isOccupied({10.0, 0.1, 0.1}));
@@ -292,15 +298,7 @@ TEST(ObstacleMap, SavedFileIsInTheEnuMapFrameAndNeedsAnAbsolutePath) {
   ObstacleMapConfig c;
   c.clear_empty_beams = false;
   ObstacleMap map(c);
-  SonarScan scan;
-  scan.max_range_m = 60.0;
-  SonarBeam beam;
-  beam.bearing_rad = 0.0;
-  beam.hit_ranges_m = {20.2};
-  scan.beams.push_back(beam);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(0.1, 4.1, 23.2);
-  for (int k = 0; k < 3; ++k) map.insertScan(scan, pose);
+  insertAhead(map, {20.2}, Eigen::Vector3d(0.1, 4.1, 23.2));
   const Eigen::Vector3d hit_ned(20.3, 4.1, 23.2), free_ned(10.0, 4.1, 23.2);
   ASSERT_TRUE(map.isOccupied(hit_ned));
   const std::string path = ::testing::TempDir() + "hrov_sonar_map_enu_test.bt";
