@@ -16,10 +16,8 @@ Benchmark, not a test: it prints, in one run,
 
 Our discretisations are given as N[:G[:R]] (N elements, TetherParams::element_grading G and
 sag_refinement R; omitted = the TetherParams default) and labelled N, N:gG:sR: the default
-"6,6:12:2,6:1:1,24:4:1" compares the default model (6 elements 2/32/16/16/32/2 m), the
-previous default (2.63/31.6/15.8/15.8/31.6/2.63 m, 6:g12:s2), the thesis's 6 equal
-elements (6:g1:s1) and a converged reference (24 elements graded 4:1 from the ends, 24:g4:s1;
-36 elements graded 2:1 agree with it to 0.1 %).
+"6,6:1:1,24:1:1" compares the default model (6 elements 2/32/16/16/32/2 m), the thesis's 6
+equal elements (6:g1:s1) and a converged reference (24 equal elements, 24:g1:s1).
 
 Parameter mapping (thesis Table 5.1 / section 7.1.5 -> MoorDyn line type):
   Diam   = d_c = 0.004 m (volume-equivalent diameter: MoorDyn's buoyancy uses pi d^2/4 = A)
@@ -610,8 +608,9 @@ def main():
     ap.add_argument("--vehicles", default="40,0,20;70,0,30;90,0,10",
                     help="vehicle positions NED m, ';'-separated (default: slack, middle, near-taut)")
     ap.add_argument("--segments", type=int, default=24, help="MoorDyn segments (24)")
-    ap.add_argument("--elements", default="6,6:12:2,6:1:1,24:4:1",
-                    help="our discretisations N[:grading[:sag]] to compare (default 6,6:12:2,6:1:1,24:4:1)")
+    ap.add_argument("--elements", default="6,6:1:1,24:1:1",
+                    help="our discretisations N[:grading[:sag]] to compare (default 6,6:1:1,24:1:1; with the "
+                         "pinned ends 24 graded 4:1 has 1.9 m end elements that RK2 at 1 ms refuses)")
     ap.add_argument("--bench-elements", default="6,6:12:2",
                     help="discretisations for tether_bench (default 6,6:12:2)")
     ap.add_argument("--dt", type=float, default=0.001)
