@@ -1,6 +1,6 @@
 // fake_ardusub URL: the loopback ArduSub peer as a process (rostest, and a dry run of the node
 // without a vehicle). Streams ATTITUDE (20 Hz) and SCALED_PRESSURE2 (10 Hz: the surface for
-// 3 s, then 2 m of sea water) until SIGINT/SIGTERM.
+// 3 s, then 2 m of sea water) until SIGINT/SIGTERM, then serves until the client has gone.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
         next_press += 0.1;
       }
     }
+    // Like a vehicle, stay for the client's shutdown (neutral, disarm, parameters back): roslaunch
+    // signals every process at once. Until the client has gone, at most 8 s.
+    const double until = hrov_ardusub::FakeArduSub::now() + 8.0;
+    while (peer.link().transport().connected() && hrov_ardusub::FakeArduSub::now() < until) peer.spinOnce(5);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fake_ardusub: %s\n", e.what());
     return 1;

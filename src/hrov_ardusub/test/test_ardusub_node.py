@@ -2,6 +2,7 @@
 """ardusub_node against fake_ardusub: sensors published in the stack's conventions, the
 passthrough switch confirmed, arming on request, RPM commands become the T200 PWMs."""
 import math
+import os
 import sys
 import unittest
 
@@ -33,6 +34,11 @@ class Node(unittest.TestCase):
     def test_drive(self):
         self.wait(lambda: self.status and self.status[-1].passthrough == 'active', 20, 'passthrough active')
         self.assertEqual(self.status[-1].neutral_reason, 'disarmed')
+        # The originals are on disk while the motors are switched (restored after a kill).
+        with open('/tmp/hrov_ardusub_node_test_params.txt') as f:
+            saved = f.read()
+        for n in range(1, 9):
+            self.assertIn('SERVO%d_FUNCTION %d' % (n, 32 + n), saved)
         self.wait(lambda: self.ahrs, 5, 'AHRS')
         a = self.ahrs[-1]
         self.assertEqual(a.header.frame_id, 'base_link_frd')
