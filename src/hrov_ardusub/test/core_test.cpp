@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "hrov_ardusub/conversions.h"
 #include "hrov_ardusub/mavlink_link.h"
 #include "hrov_ardusub/mavlink_url.h"
@@ -256,7 +258,7 @@ void answerAll(ParamSwitch& s, std::map<std::string, float>& vehicle, double t, 
 }  // namespace
 
 TEST(ParamSwitch, ReadsSetsConfirmsAndRestores) {
-  const std::string file = testing::TempDir() + "param_switch_a.txt";
+  const std::string file = testing::TempDir() + std::to_string(getpid()) + "_param_switch_a.txt";
   std::remove(file.c_str());
   std::map<std::string, float> v = {{"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", -1}};
   ParamSwitch s(twoServos(), file, nullptr);
@@ -314,7 +316,7 @@ TEST(ParamSwitch, ValidatorRefusesAnUnexpectedOriginal) {
 }
 
 TEST(ParamSwitch, StateFileOfAKilledRunGivesTheOriginals) {
-  const std::string file = testing::TempDir() + "param_switch_kill.txt";
+  const std::string file = testing::TempDir() + std::to_string(getpid()) + "_param_switch_kill.txt";
   std::remove(file.c_str());
   std::map<std::string, float> v = {{"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
   {

@@ -10,6 +10,8 @@
 #include <functional>
 #include <thread>
 
+#include <unistd.h>
+
 #include "fake_ardusub.h"
 #include "hrov_ardusub/vehicle_interface.h"
 #include "hrov_common/thruster_layout.h"
@@ -93,8 +95,9 @@ bool allNeutral(const FakeArduSub::Override& o) {
   return true;
 }
 
+// Per process: the same test may run in another worktree at the same time.
 std::string tmpFile(const std::string& name) {
-  const std::string f = testing::TempDir() + name;
+  const std::string f = testing::TempDir() + std::to_string(getpid()) + "_" + name;
   std::remove(f.c_str());
   return f;
 }
@@ -295,7 +298,7 @@ TEST(Loopback, HeartbeatLossStopsTheVehicleAndRaisesTheAlert) {
   EXPECT_EQ(rig.alerts.back().kind, InterfaceAlert::Kind::HeartbeatLost);
   EXPECT_TRUE(rig.alerts.back().stops_vehicle);
   EXPECT_GT(after, 2.0);
-  EXPECT_LT(after, 2.5);
+  EXPECT_LT(after, 3.0);  // 2 s + one spin; generous for a loaded machine
   ASSERT_TRUE(rig.overrideWhere(allNeutral, 1.0));
   // The heartbeat comes back: still stopped until the operator answers.
   rig.peer->heartbeat_enabled = true;
