@@ -10,6 +10,7 @@ command_timeout_s: 0.5             # thruster commands older than this: neutral
 attitude_hz: 50.0                  # requested ATTITUDE rate (the navigation filter's prediction step)
 pressure_hz: 10.0                  # requested SCALED_PRESSURE2 (Bar30) rate
 servo_outputs: [1, 2, 3, 4, 5, 6, 7, 8]   # SERVOk of ArduSub Motor1..8 (each must read Motor n = 32+n)
+rc_channels: [1, 2, 3, 4, 5, 6, 7, 8]     # RC channel driving each; = the output: RCPassThru; else RCINc. [9..16] keeps clear of the pilot axes 1..6
 pwm:
   deadband_us: 25.0                # T200 Basic ESC: +-25 us around 1500
   limit_us: 400.0                  # outputs within 1500 +- limit_us; e.g. 100 for a first bench dry run

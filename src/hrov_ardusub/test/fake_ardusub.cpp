@@ -80,7 +80,10 @@ void FakeArduSub::handle(const mavlink_message_t& m) {
                                    o.chan7_raw, o.chan8_raw, o.chan9_raw, o.chan10_raw, o.chan11_raw, o.chan12_raw,
                                    o.chan13_raw, o.chan14_raw, o.chan15_raw, o.chan16_raw, o.chan17_raw, o.chan18_raw}},
                  true, armed};
-      for (int n = 1; n <= 8; ++n) r.passthrough = r.passthrough && params["SERVO" + std::to_string(n) + "_FUNCTION"] == 1.0f;
+      for (int n = 1; n <= 8; ++n) {
+        const float fn = params["SERVO" + std::to_string(n) + "_FUNCTION"];
+        r.passthrough = r.passthrough && (fn == 1.0f || (fn >= 51.0f && fn <= 66.0f));
+      }
       overrides.push_back(r);
       break;
     }

@@ -24,7 +24,7 @@ class FakeArduSub {
     double t;
     uint8_t sysid;
     std::array<uint16_t, 18> ch;
-    bool passthrough;  // every SERVO1..8_FUNCTION was 1 when it came
+    bool passthrough;  // every SERVO1..8_FUNCTION was RCPassThru or RCINc when it came
     bool armed;
   };
 

@@ -428,3 +428,21 @@ TEST(Loopback, WrenchModeSendsManualControl) {
   EXPECT_TRUE(rig.shutdown());
   EXPECT_FALSE(rig.peer->armed);
 }
+
+// Motors on RC channels 9..16 (RCIN9..RCIN16), clear of ArduSub's pilot axes 1..6: the
+// functions are set to 59..66 and the PWMs travel on chan9..chan16, channels 1..8 untouched.
+TEST(Loopback, MotorsOnChannelsNineToSixteen) {
+  InterfaceConfig cfg;
+  cfg.rc_channels = {{9, 10, 11, 12, 13, 14, 15, 16}};
+  Rig rig(Rig::Link::Udp, "", cfg);
+  ASSERT_TRUE(rig.active()) << rig.iface->switchFailure();
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(58 + k)) << "SERVO" << k;
+  ASSERT_TRUE(rig.armAndWait());
+  rig.iface->setThrusterRpm({0, 0, 1000, 0, 0, 0, 0, 0});
+  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return o.ch[10] != 1500; }, 2.0));
+  const FakeArduSub::Override o = rig.peer->overrides.back();
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(o.ch[k], UINT16_MAX) << "channel " << k + 1 << " must be left alone";
+  EXPECT_EQ(o.ch[10], 1500 + std::lround(25.0 + 1000.0 / 3600.0 * 375.0));  // Motor3, sign +1
+  EXPECT_TRUE(rig.shutdown());
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
+}

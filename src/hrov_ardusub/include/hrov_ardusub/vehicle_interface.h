@@ -53,6 +53,11 @@ struct InterfaceConfig {
   PwmConfig pwm;
   MotorMap motors = heavyMotorMap();
   std::array<int, 8> servo_outputs = {{1, 2, 3, 4, 5, 6, 7, 8}};  // SERVOk driving ArduSub motor n
+  // The RC channel (1..16) that drives motor n's output: the channel of the output itself gives
+  // SERVOk_FUNCTION = 1 (RCPassThru), another one RCINc (50 + c). Channels 1..6 are ArduSub's
+  // pilot axes, which MANUAL_CONTROL from any GCS also overrides: 9..16 keep them apart (see
+  // README, to be checked in SITL).
+  std::array<int, 8> rc_channels = {{1, 2, 3, 4, 5, 6, 7, 8}};
   DepthConfig depth;
   std::string state_file;  // originals of a switch in progress (see ParamSwitch)
   // Throws std::invalid_argument naming the field, its value and the bound.

@@ -13,6 +13,7 @@ namespace hrov_ardusub {
 namespace {
 
 constexpr int kRcPassThru = 1;    // SERVOn_FUNCTION: output n follows RC input channel n
+constexpr int kRcIn0 = 50;        // SERVOn_FUNCTION: RCIN1..RCIN16 = 51..66
 constexpr int kMotor1 = 33;       // SERVOn_FUNCTION: Motor1..Motor8 = 33..40
 constexpr uint16_t kIgnore1to8 = UINT16_MAX;  // RC_CHANNELS_OVERRIDE: leave channel 1..8 alone
 
@@ -53,6 +54,14 @@ void InterfaceConfig::validate() const {
     if (seen[k]) throw std::invalid_argument("ardusub: servo_outputs: SERVO" + std::to_string(k) + " is used twice");
     seen[k] = true;
   }
+  bool seen_ch[17] = {};
+  for (size_t n = 0; n < rc_channels.size(); ++n) {
+    const int ch = rc_channels[n];
+    if (ch < 1 || ch > 16)
+      throw std::invalid_argument("ardusub: rc_channels[" + std::to_string(n) + "] = " + std::to_string(ch) + " is outside [1, 16]");
+    if (seen_ch[ch]) throw std::invalid_argument("ardusub: rc_channels: channel " + std::to_string(ch) + " is used twice");
+    seen_ch[ch] = true;
+  }
   depth.validate();
 }
 
@@ -61,7 +70,10 @@ VehicleInterface::VehicleInterface(const InterfaceConfig& cfg, Clock clock)
   cfg_.validate();
   last_pwm_.fill(cfg_.pwm.neutral_us);
   std::vector<ParamSpec> specs;
-  for (int n = 1; n <= 8; ++n) specs.push_back({servoFunctionName(cfg_.servo_outputs[n - 1]), float(kRcPassThru)});
+  for (int n = 1; n <= 8; ++n) {
+    const int k = cfg_.servo_outputs[n - 1], ch = cfg_.rc_channels[n - 1];
+    specs.push_back({servoFunctionName(k), float(ch == k ? kRcPassThru : kRcIn0 + ch)});
+  }
   for (int n = 1; n <= 8; ++n) specs.push_back({motorDirectionName(n), std::nullopt});
   auto outputs = cfg_.servo_outputs;
   auto validator = [outputs](const std::string& name, float v) -> std::string {
@@ -208,7 +220,7 @@ void VehicleInterface::sendParamRequests() {
       s.target_system = uint8_t(cfg_.autopilot_sysid);
       s.target_component = uint8_t(cfg_.autopilot_compid);
       s.param_value = r.value;
-      s.param_type = MAV_PARAM_TYPE_INT8;
+      s.param_type = MAV_PARAM_TYPE_INT16;  // SERVOn_FUNCTION (ArduPilot applies its own type)
       setParamName(s.param_id, r.name);
       link_->send(&mavlink_msg_param_set_encode_status, s);
     }
@@ -275,7 +287,7 @@ void VehicleInterface::sendOverride(const std::array<uint16_t, 8>& pwm_by_motor,
   for (int i = 0; i < 8; ++i) ch[i] = kIgnore1to8;
   for (int i = 8; i < 18; ++i) ch[i] = 0;  // 0 = ignore for channels 9..18
   for (int n = 0; n < 8; ++n) {
-    const int k = cfg_.servo_outputs[n] - 1;
+    const int k = cfg_.rc_channels[n] - 1;
     // Release: 0 gives channels 1..8 back to the RC receiver, UINT16_MAX - 1 channels 9..18.
     ch[k] = release ? (k < 8 ? 0 : UINT16_MAX - 1) : pwm_by_motor[n];
   }

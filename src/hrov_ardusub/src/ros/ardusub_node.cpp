@@ -63,6 +63,12 @@ InterfaceConfig loadConfig(ros::NodeHandle& pnh) {
       throw std::invalid_argument("ardusub: servo_outputs has " + std::to_string(outputs.size()) + " entries, expected 8");
     for (int i = 0; i < 8; ++i) c.servo_outputs[i] = outputs[i];
   }
+  std::vector<int> channels;
+  if (pnh.getParam("rc_channels", channels)) {
+    if (channels.size() != 8)
+      throw std::invalid_argument("ardusub: rc_channels has " + std::to_string(channels.size()) + " entries, expected 8");
+    for (int i = 0; i < 8; ++i) c.rc_channels[i] = channels[i];
+  }
   const char* home = std::getenv("HOME");
   pnh.param<std::string>("state_file", c.state_file, std::string(home ? home : "/tmp") + "/.hrov/ardusub_params.txt");
   c.validate();
