@@ -46,22 +46,19 @@ void InterfaceConfig::validate() const {
   checkRange("sys_status_hz", sys_status_hz, 0.1, 10.0);
   pwm.validate();
   validateMotorMap(motors);
-  bool seen[17] = {};
-  for (size_t n = 0; n < servo_outputs.size(); ++n) {
-    const int k = servo_outputs[n];
-    if (k < 1 || k > 16)
-      throw std::invalid_argument("ardusub: servo_outputs[" + std::to_string(n) + "] = " + std::to_string(k) + " is outside [1, 16]");
-    if (seen[k]) throw std::invalid_argument("ardusub: servo_outputs: SERVO" + std::to_string(k) + " is used twice");
-    seen[k] = true;
-  }
-  bool seen_ch[17] = {};
-  for (size_t n = 0; n < rc_channels.size(); ++n) {
-    const int ch = rc_channels[n];
-    if (ch < 1 || ch > 16)
-      throw std::invalid_argument("ardusub: rc_channels[" + std::to_string(n) + "] = " + std::to_string(ch) + " is outside [1, 16]");
-    if (seen_ch[ch]) throw std::invalid_argument("ardusub: rc_channels: channel " + std::to_string(ch) + " is used twice");
-    seen_ch[ch] = true;
-  }
+  // Eight distinct numbers in 1..16 (SERVO outputs, RC channels).
+  auto distinct = [](const char* name, const std::array<int, 8>& a) {
+    bool seen[17] = {};
+    for (size_t n = 0; n < a.size(); ++n) {
+      const int k = a[n];
+      if (k < 1 || k > 16)
+        throw std::invalid_argument(std::string("ardusub: ") + name + "[" + std::to_string(n) + "] = " + std::to_string(k) + " is outside [1, 16]");
+      if (seen[k]) throw std::invalid_argument(std::string("ardusub: ") + name + ": " + std::to_string(k) + " is used twice");
+      seen[k] = true;
+    }
+  };
+  distinct("servo_outputs", servo_outputs);
+  distinct("rc_channels", rc_channels);
   depth.validate();
 }
 
