@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include "hrov_ardusub/mavlink_url.h"
 #include "hrov_ardusub/param_switch.h"
 #include "hrov_ardusub/thruster_pwm.h"
+#include "hrov_ardusub/vehicle_interface.h"
 #include "hrov_common/thruster_layout.h"
 
 using namespace hrov_ardusub;
@@ -339,4 +341,28 @@ TEST(ParamSwitch, StateFileOfAKilledRunGivesTheOriginals) {
   EXPECT_EQ(second.state(), ParamSwitch::State::Restored);
   EXPECT_EQ(v["SERVO1_FUNCTION"], 33.0f);
   EXPECT_EQ(v["SERVO2_FUNCTION"], 34.0f);
+}
+
+TEST(InterfaceConfig, BadValuesAreNamedWithTheirBounds) {
+  auto err = [](const std::function<void(InterfaceConfig&)>& f) {
+    InterfaceConfig c;
+    f(c);
+    try {
+      c.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(err([](InterfaceConfig&) {}), "");
+  EXPECT_NE(err([](InterfaceConfig& c) { c.rc_channels[2] = 17; }).find("rc_channels[2] = 17 is outside [1, 16]"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.servo_outputs[1] = 1; }).find("servo_outputs: 1 is used twice"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.heartbeat_timeout_s = 60; }).find("heartbeat_timeout_s = 60 is outside [0.5, 10]"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.sysid = 1; }).find("sysid and autopilot_sysid are both 1"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.url = "tcp:1.2.3.4:99999"; }).find("port 99999"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.pwm.limit_us = 0; }).find("limit_us = 0"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.depth.water_density_kg_m3 = 2000; }).find("water_density_kg_m3 = 2000"), std::string::npos);
+  InterfaceConfig bad;
+  bad.attitude_hz = 0;
+  EXPECT_THROW(VehicleInterface v(bad), std::invalid_argument);  // the constructor validates
 }
