@@ -260,7 +260,8 @@ void answerAll(ParamSwitch& s, std::map<std::string, float>& vehicle, double t, 
 }  // namespace
 
 TEST(ParamSwitch, ReadsSetsConfirmsAndRestores) {
-  const std::string file = testing::TempDir() + std::to_string(getpid()) + "_param_switch_a.txt";
+  // In a directory that does not exist yet (~/.hrov on a fresh companion computer).
+  const std::string file = testing::TempDir() + std::to_string(getpid()) + "_new_dir/param_switch_a.txt";
   std::remove(file.c_str());
   std::map<std::string, float> v = {{"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", -1}};
   ParamSwitch s(twoServos(), file, nullptr);

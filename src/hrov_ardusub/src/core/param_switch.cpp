@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -163,6 +164,10 @@ std::optional<float> ParamSwitch::original(const std::string& name) const {
 
 void ParamSwitch::saveStateFile() const {
   if (state_file_.empty()) return;
+  const std::filesystem::path dir = std::filesystem::path(state_file_).parent_path();
+  std::error_code ec;
+  if (!dir.empty()) std::filesystem::create_directories(dir, ec);  // e.g. ~/.hrov on a fresh computer
+  if (ec) throw std::runtime_error("param switch: cannot create " + dir.string() + " for the state file: " + ec.message());
   const std::string tmp = state_file_ + ".tmp";
   {
     std::ofstream f(tmp);
