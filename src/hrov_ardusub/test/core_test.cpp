@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 
@@ -280,6 +281,7 @@ TEST(ParamSwitch, ReadsSetsConfirmsAndRestores) {
   EXPECT_EQ(v["SERVO1_FUNCTION"], 33.0f);
   EXPECT_EQ(v["SERVO2_FUNCTION"], 34.0f);
   EXPECT_FALSE(std::ifstream(file).good());
+  std::filesystem::remove_all(std::filesystem::path(file).parent_path());
 }
 
 TEST(ParamSwitch, UnconfirmedChangeFailsNamingTheParameter) {
