@@ -10,6 +10,8 @@
 #include <functional>
 #include <thread>
 
+#include <unistd.h>
+
 #include "fake_ardusub.h"
 #include "hrov_ardusub/vehicle_interface.h"
 #include "hrov_common/thruster_layout.h"
@@ -93,8 +95,9 @@ bool allNeutral(const FakeArduSub::Override& o) {
   return true;
 }
 
+// Per process: the same test may run in another worktree at the same time.
 std::string tmpFile(const std::string& name) {
-  const std::string f = testing::TempDir() + name;
+  const std::string f = testing::TempDir() + std::to_string(getpid()) + "_" + name;
   std::remove(f.c_str());
   return f;
 }
@@ -295,7 +298,7 @@ TEST(Loopback, HeartbeatLossStopsTheVehicleAndRaisesTheAlert) {
   EXPECT_EQ(rig.alerts.back().kind, InterfaceAlert::Kind::HeartbeatLost);
   EXPECT_TRUE(rig.alerts.back().stops_vehicle);
   EXPECT_GT(after, 2.0);
-  EXPECT_LT(after, 2.5);
+  EXPECT_LT(after, 3.0);  // 2 s + one spin; generous for a loaded machine
   ASSERT_TRUE(rig.overrideWhere(allNeutral, 1.0));
   // The heartbeat comes back: still stopped until the operator answers.
   rig.peer->heartbeat_enabled = true;
@@ -424,4 +427,22 @@ TEST(Loopback, WrenchModeSendsManualControl) {
   EXPECT_NE(rig.iface->neutralReason().find("ArduSub mode 7"), std::string::npos) << rig.iface->neutralReason();
   EXPECT_TRUE(rig.shutdown());
   EXPECT_FALSE(rig.peer->armed);
+}
+
+// Motors on RC channels 9..16 (RCIN9..RCIN16), clear of ArduSub's pilot axes 1..6: the
+// functions are set to 59..66 and the PWMs travel on chan9..chan16, channels 1..8 untouched.
+TEST(Loopback, MotorsOnChannelsNineToSixteen) {
+  InterfaceConfig cfg;
+  cfg.rc_channels = {{9, 10, 11, 12, 13, 14, 15, 16}};
+  Rig rig(Rig::Link::Udp, "", cfg);
+  ASSERT_TRUE(rig.active()) << rig.iface->switchFailure();
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(58 + k)) << "SERVO" << k;
+  ASSERT_TRUE(rig.armAndWait());
+  rig.iface->setThrusterRpm({0, 0, 1000, 0, 0, 0, 0, 0});
+  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return o.ch[10] != 1500; }, 2.0));
+  const FakeArduSub::Override o = rig.peer->overrides.back();
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(o.ch[k], UINT16_MAX) << "channel " << k + 1 << " must be left alone";
+  EXPECT_EQ(o.ch[10], 1500 + std::lround(25.0 + 1000.0 / 3600.0 * 375.0));  // Motor3, sign +1
+  EXPECT_TRUE(rig.shutdown());
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
 }

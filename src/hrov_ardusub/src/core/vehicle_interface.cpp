@@ -13,6 +13,7 @@ namespace hrov_ardusub {
 namespace {
 
 constexpr int kRcPassThru = 1;    // SERVOn_FUNCTION: output n follows RC input channel n
+constexpr int kRcIn0 = 50;        // SERVOn_FUNCTION: RCIN1..RCIN16 = 51..66
 constexpr int kMotor1 = 33;       // SERVOn_FUNCTION: Motor1..Motor8 = 33..40
 constexpr uint16_t kIgnore1to8 = UINT16_MAX;  // RC_CHANNELS_OVERRIDE: leave channel 1..8 alone
 
@@ -45,14 +46,19 @@ void InterfaceConfig::validate() const {
   checkRange("sys_status_hz", sys_status_hz, 0.1, 10.0);
   pwm.validate();
   validateMotorMap(motors);
-  bool seen[17] = {};
-  for (size_t n = 0; n < servo_outputs.size(); ++n) {
-    const int k = servo_outputs[n];
-    if (k < 1 || k > 16)
-      throw std::invalid_argument("ardusub: servo_outputs[" + std::to_string(n) + "] = " + std::to_string(k) + " is outside [1, 16]");
-    if (seen[k]) throw std::invalid_argument("ardusub: servo_outputs: SERVO" + std::to_string(k) + " is used twice");
-    seen[k] = true;
-  }
+  // Eight distinct numbers in 1..16 (SERVO outputs, RC channels).
+  auto distinct = [](const char* name, const std::array<int, 8>& a) {
+    bool seen[17] = {};
+    for (size_t n = 0; n < a.size(); ++n) {
+      const int k = a[n];
+      if (k < 1 || k > 16)
+        throw std::invalid_argument(std::string("ardusub: ") + name + "[" + std::to_string(n) + "] = " + std::to_string(k) + " is outside [1, 16]");
+      if (seen[k]) throw std::invalid_argument(std::string("ardusub: ") + name + ": " + std::to_string(k) + " is used twice");
+      seen[k] = true;
+    }
+  };
+  distinct("servo_outputs", servo_outputs);
+  distinct("rc_channels", rc_channels);
   depth.validate();
 }
 
@@ -61,7 +67,10 @@ VehicleInterface::VehicleInterface(const InterfaceConfig& cfg, Clock clock)
   cfg_.validate();
   last_pwm_.fill(cfg_.pwm.neutral_us);
   std::vector<ParamSpec> specs;
-  for (int n = 1; n <= 8; ++n) specs.push_back({servoFunctionName(cfg_.servo_outputs[n - 1]), float(kRcPassThru)});
+  for (int n = 1; n <= 8; ++n) {
+    const int k = cfg_.servo_outputs[n - 1], ch = cfg_.rc_channels[n - 1];
+    specs.push_back({servoFunctionName(k), float(ch == k ? kRcPassThru : kRcIn0 + ch)});
+  }
   for (int n = 1; n <= 8; ++n) specs.push_back({motorDirectionName(n), std::nullopt});
   auto outputs = cfg_.servo_outputs;
   auto validator = [outputs](const std::string& name, float v) -> std::string {
@@ -208,7 +217,7 @@ void VehicleInterface::sendParamRequests() {
       s.target_system = uint8_t(cfg_.autopilot_sysid);
       s.target_component = uint8_t(cfg_.autopilot_compid);
       s.param_value = r.value;
-      s.param_type = MAV_PARAM_TYPE_INT8;
+      s.param_type = MAV_PARAM_TYPE_INT16;  // SERVOn_FUNCTION (ArduPilot applies its own type)
       setParamName(s.param_id, r.name);
       link_->send(&mavlink_msg_param_set_encode_status, s);
     }
@@ -275,7 +284,7 @@ void VehicleInterface::sendOverride(const std::array<uint16_t, 8>& pwm_by_motor,
   for (int i = 0; i < 8; ++i) ch[i] = kIgnore1to8;
   for (int i = 8; i < 18; ++i) ch[i] = 0;  // 0 = ignore for channels 9..18
   for (int n = 0; n < 8; ++n) {
-    const int k = cfg_.servo_outputs[n] - 1;
+    const int k = cfg_.rc_channels[n] - 1;
     // Release: 0 gives channels 1..8 back to the RC receiver, UINT16_MAX - 1 channels 9..18.
     ch[k] = release ? (k < 8 ? 0 : UINT16_MAX - 1) : pwm_by_motor[n];
   }
