@@ -14,6 +14,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Vector3Stamped.h>
 #include <nav_msgs/Odometry.h>
+#include <nodelet/NodeletList.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -26,6 +27,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "hrov_common/angles.h"
@@ -68,6 +70,11 @@ class SimNodelet : public nodelet::Nodelet {
     // The participant that relays the operator's commands to the vehicle (the wired link): a tick
     // is done only once it has received every command the operator sent by then ("" = none).
     pnh.param("lockstep_command_relay", command_relay_, command_relay_);
+    // Start-up barrier: the nodelets of this manager that must be loaded (their subscriptions in
+    // place) before the first tick, so that none of them misses t = 0 (a reference held one tick
+    // later makes a run differ). Empty (use_nodelets:=false): a 1 s settle instead.
+    pnh.param("startup_manager", startup_manager_, startup_manager_);
+    pnh.param("startup_nodelets", startup_nodelets_, startup_nodelets_);
     // Vehicle (Table 2.2); every key may be overridden from hrov_bringup/config/vehicle.yaml.
     VehicleParams& v = cfg.vehicle;
     pnh.param("vehicle/mass_kg", v.m, v.m);
@@ -185,6 +192,27 @@ class SimNodelet : public nodelet::Nodelet {
     if (it == acks_.end()) return;
     it->second = std::max(it->second, a->header.stamp.toSec());
     cv_.notify_all();
+  }
+
+  // Asks the manager which nodelets are loaded until every startup_nodelets_ entry is (or the
+  // deadline passes); returns the ones still missing.
+  std::string waitForNodelets(const ros::WallTime& until) {
+    std::string missing;
+    while (running_ && ros::ok()) {
+      nodelet::NodeletList srv;
+      missing.clear();
+      if (ros::service::call(startup_manager_ + "/list", srv)) {
+        const std::set<std::string> loaded(srv.response.nodelets.begin(), srv.response.nodelets.end());
+        for (const std::string& n : startup_nodelets_)
+          if (!loaded.count(ros::names::resolve(n))) missing += (missing.empty() ? "" : ", ") + n;
+      } else {
+        missing = startup_manager_ + "/list not answering";
+      }
+      if (missing.empty() || ros::WallTime::now() > until) break;
+      publishClock(0.0);
+      ros::WallDuration(0.02).sleep();
+    }
+    return missing;
   }
 
   // Every operator command sent so far has reached the relay (or was given up as lost).
@@ -322,11 +350,18 @@ class SimNodelet : public nodelet::Nodelet {
       }
       if (cmd_sub_.getNumPublishers() == 0)
         NODELET_WARN("hrov_sim: no thruster command publisher after %.0f s; running without one", startup_timeout_);
-      // Give late subscribers (nav, control) time to connect to the sensor topics.
-      const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(1.0);
-      while (running_ && ros::ok() && ros::WallTime::now() < settle) {
-        publishClock(0.0);
-        ros::WallDuration(0.02).sleep();
+      if (!startup_manager_.empty() && !startup_nodelets_.empty()) {
+        const std::string missing = waitForNodelets(until);
+        if (!missing.empty())
+          NODELET_WARN("hrov_sim: after %.0f s, nodelets not loaded in %s: %s; starting without them",
+                       startup_timeout_, startup_manager_.c_str(), missing.c_str());
+      } else {
+        // Give late subscribers (nav, control) time to connect to the sensor topics.
+        const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(1.0);
+        while (running_ && ros::ok() && ros::WallTime::now() < settle) {
+          publishClock(0.0);
+          ros::WallDuration(0.02).sleep();
+        }
       }
     }
     {
@@ -420,6 +455,8 @@ class SimNodelet : public nodelet::Nodelet {
   std::vector<std::string> participants_;
   std::map<std::string, double> acks_;
   std::string command_relay_;
+  std::string startup_manager_;
+  std::vector<std::string> startup_nodelets_;
   unsigned long commands_sent_ = 0, commands_received_ = 0, commands_lost_ = 0;
 };
 
