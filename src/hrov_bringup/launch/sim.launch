@@ -64,7 +64,7 @@
          waits for it to have received each of them (hrov_msgs/StepAck, exact repetition) -->
     <param name="lockstep_command_relay" value="$(eval 'wired_link' if script != '' else '')"/>
     <!-- start-up barrier: every nodelet of the manager loaded before the first tick, so that none
-         misses t = 0 (standalone processes, use_nodelets:=false: a 1 s settle instead) -->
+         misses t = 0 (processes outside the manager, e.g. use_nodelets:=false: a 1 s settle) -->
     <param name="startup_manager" value="$(arg manager)"/>
     <rosparam param="startup_nodelets" subst_value="true">$(eval str(['nav', 'control', 'refsel', 'fsm', 'wired_link'] + (['recorder'] if bag != '' else []) + (['tether'] if tether else []) + (['acoustic_link'] if acoustic and acoustic_link == 'single' else []) + (['vehicle_gateway'] if acoustic and acoustic_link == 'vehicle' else []) + (['perception_sim', 'sonar_detection'] if perception else []) + (['avoidance'] if avoidance else [])))</rosparam>
     <rosparam param="lockstep_participants" subst_value="true">$(eval str([n for n, on in (('scripted_operator', script != ''), ('tether', tether), ('acoustic', acoustic), ('perception', perception), ('avoidance', avoidance)) if on]))</rosparam>

@@ -72,7 +72,8 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("lockstep_command_relay", command_relay_, command_relay_);
     // Start-up barrier: the nodelets of this manager that must be loaded (their subscriptions in
     // place) before the first tick, so that none of them misses t = 0 (a reference held one tick
-    // later makes a run differ). Empty (use_nodelets:=false): a 1 s settle instead.
+    // later makes a run differ). Processes outside the manager (use_nodelets:=false, a rostest's
+  // test node) still get the 1 s settle that follows.
     pnh.param("startup_manager", startup_manager_, startup_manager_);
     pnh.param("startup_nodelets", startup_nodelets_, startup_nodelets_);
     // Vehicle (Table 2.2); every key may be overridden from hrov_bringup/config/vehicle.yaml.
@@ -355,13 +356,13 @@ class SimNodelet : public nodelet::Nodelet {
         if (!missing.empty())
           NODELET_WARN("hrov_sim: after %.0f s, nodelets not loaded in %s: %s; starting without them",
                        startup_timeout_, startup_manager_.c_str(), missing.c_str());
-      } else {
-        // Give late subscribers (nav, control) time to connect to the sensor topics.
-        const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(1.0);
-        while (running_ && ros::ok() && ros::WallTime::now() < settle) {
-          publishClock(0.0);
-          ros::WallDuration(0.02).sleep();
-        }
+      }
+      // Processes outside the manager (standalone nodes, a rostest's test node) have no barrier:
+      // give their subscriptions 1 s of wall time to connect before t = 0.
+      const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(1.0);
+      while (running_ && ros::ok() && ros::WallTime::now() < settle) {
+        publishClock(0.0);
+        ros::WallDuration(0.02).sleep();
       }
     }
     {
