@@ -18,13 +18,14 @@ from slurm_cluster import SlurmCluster  # noqa: E402
 PY = '/usr/bin/python3'
 SEED = 1
 WORLDS = 4
-# The table's outcome columns, compared exactly world by world, and the world files. The
-# distances and times are not compared: two runs of a world still differ when the machine is
+# The worlds (seed, hulls, gaps, world files) compared exactly world by world. The outcomes are
+# not compared (measured: world 0 once had an obstacle emergency under Slurm and none locally),
+# nor the distances and times: two runs of a world still differ when the machine is
 # loaded (here two Slurm tasks and the local run share two cores), since wall-clock waits on the
 # vehicle side (avoidance's nav_wait_s) and chaotic avoidance amplify a tick's difference.
 # Measured: world 0 of seed 1 reached its goal after 574 s in one run and 875 s in another, with
 # the same outcome; on an idle machine two runs were identical. Exact repetition: issue 16.
-SAME = ('world', 'seed', 'ships', 'min_hull_gap_m', 'has_gap', 'goal_reached', 'collision', 'emergencies')
+SAME = ('world', 'seed', 'ships', 'min_hull_gap_m', 'has_gap')
 
 
 def _campaign_path():
@@ -115,7 +116,7 @@ def test_slurm_campaign_matches_a_local_run(cluster, tmp_path):
             assert (a[k] is None) == (b[k] is None), 'world %d: %s %s vs %s locally' % (a['world'], k, a[k], b[k])
         with open(a['world_file']) as fa, open(b['world_file']) as fb:
             assert fa.read().split('\n', 1)[1] == fb.read().split('\n', 1)[1], 'world %d: other world' % a['world']
-    for k in ('runs', 'errors', 'gap_worlds', 'success', 'goal_reached', 'collisions', 'emergencies', 'target_met'):
+    for k in ('runs', 'errors', 'gap_worlds'):
         assert merged['summary'][k] == here['summary'][k], k
     st = subprocess.run([PY, campaign, 'status', out], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                         universal_newlines=True, timeout=60)
