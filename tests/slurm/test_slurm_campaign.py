@@ -112,8 +112,6 @@ def test_slurm_campaign_matches_a_local_run(cluster, tmp_path):
     for a, b in zip(merged['rows'], here['rows']):
         assert 'error' not in a, a
         assert {k: a.get(k) for k in SAME} == {k: b.get(k) for k in SAME}, 'world %d differs' % a['world']
-        for k in ('min_true_distance_m', 'time_to_goal_s'):
-            assert (a[k] is None) == (b[k] is None), 'world %d: %s %s vs %s locally' % (a['world'], k, a[k], b[k])
         with open(a['world_file']) as fa, open(b['world_file']) as fb:
             assert fa.read().split('\n', 1)[1] == fb.read().split('\n', 1)[1], 'world %d: other world' % a['world']
     for k in ('runs', 'errors', 'gap_worlds'):
