@@ -2,18 +2,38 @@ cmake_minimum_required(VERSION 3.16)
 project(hrov_common)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
 add_compile_options(-Wall -Wextra)
-find_package(catkin REQUIRED COMPONENTS nodelet roscpp rosgraph_msgs)
+find_package(catkin REQUIRED COMPONENTS hrov_msgs nodelet roscpp rosgraph_msgs xmlrpcpp)
 find_package(Eigen3 REQUIRED)
-catkin_package(INCLUDE_DIRS include LIBRARIES hrov_common_core CATKIN_DEPENDS nodelet roscpp rosgraph_msgs DEPENDS EIGEN3)
-include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+find_package(yaml-cpp REQUIRED)
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES hrov_common_core hrov_common_ros
+  CATKIN_DEPENDS hrov_msgs nodelet roscpp rosgraph_msgs xmlrpcpp
+  DEPENDS EIGEN3 YAML_CPP)
+
+# ROS-free core: built without catkin's include paths, so a core file that includes a ROS
+# header does not build (issue 16, "enforce the split").
 add_library(hrov_common_core src/core/thruster_layout.cpp)
-install(TARGETS hrov_common_core
+target_include_directories(hrov_common_core PUBLIC include)
+target_include_directories(hrov_common_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
+
+# Shared ROS layer: the validating parameter loader (hrov_common/ros/param_loader.h); the
+# lockstep participant, frame ids and tick clock are header-only.
+add_library(hrov_common_ros src/ros/param_loader.cpp)
+target_include_directories(hrov_common_ros PUBLIC include)
+target_include_directories(hrov_common_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(hrov_common_ros ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+add_dependencies(hrov_common_ros ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS hrov_common_core hrov_common_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(${PROJECT_NAME}_test test/frames_test.cpp test/thruster_layout_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_test hrov_common_core gtest_main)
+  catkin_add_gtest(${PROJECT_NAME}_test test/frames_test.cpp test/thruster_layout_test.cpp test/param_loader_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_test hrov_common_core hrov_common_ros gtest_main)
 endif()
