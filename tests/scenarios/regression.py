@@ -40,6 +40,23 @@ def run_against_golden(name, out, figures=True):
     return m
 
 
+def run_twice_against_golden(name, tmp_path, check=None):
+    """The golden-and-repeatability test: a first run against golden/NAME.json (check(m), if
+    given, adds the scenario's own golden-independent assertions), then a second run with the
+    same seed against the first, with the golden's tolerances. Returns both metrics."""
+    m1 = run_against_golden(name, str(tmp_path / 'a'))
+    if check:
+        check(m1)
+    with open(golden_path(name)) as f:
+        golden = json.load(f)
+    rc2, m2, out2 = run(name, str(tmp_path / 'b'))
+    assert rc2 == 0, out2[-2000:]
+    first = {k: dict(v, value=lookup(m1, k)) for k, v in golden.items()}
+    bad = compare(m2, first, label='first run')
+    assert not bad, 'two runs with the same seed differ:\n  ' + '\n  '.join(bad)
+    return m1, m2
+
+
 def lookup(metrics, path):
     v = metrics
     for k in path.split('.'):

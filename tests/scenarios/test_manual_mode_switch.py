@@ -1,6 +1,5 @@
 """manual_mode_switch (thesis section 7.3.1): metrics against the golden file, and the same
 seed twice gives the same metrics within the regression tolerances."""
-import json
 import os
 import sys
 
@@ -11,15 +10,4 @@ NAME = 'manual_mode_switch'
 
 
 def test_golden_and_repeatability(tmp_path):
-    with open(regression.golden_path(NAME)) as f:
-        golden = json.load(f)
-    rc1, m1, out1 = regression.run(NAME, str(tmp_path / 'a'))
-    assert rc1 == 0, 'scenario failed its criteria:\n' + out1[-2000:]
-    bad = regression.compare(m1, golden)
-    assert not bad, 'out of tolerance against %s:\n  ' % regression.golden_path(NAME) + '\n  '.join(bad)
-    rc2, m2, out2 = regression.run(NAME, str(tmp_path / 'b'))
-    assert rc2 == 0, out2[-2000:]
-    # Second run against the first, with the same tolerances.
-    first = {k: dict(v, value=regression.lookup(m1, k)) for k, v in golden.items()}
-    bad = regression.compare(m2, first, label='first run')
-    assert not bad, 'two runs with the same seed differ:\n  ' + '\n  '.join(bad)
+    regression.run_twice_against_golden(NAME, tmp_path)
