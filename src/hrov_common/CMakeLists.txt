@@ -19,13 +19,13 @@ catkin_package(
 # header does not build (issue 16, "enforce the split").
 add_library(hrov_common_core src/core/thruster_layout.cpp)
 target_include_directories(hrov_common_core PUBLIC include)
-target_include_directories(hrov_common_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(hrov_common_core SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
 
 # Shared ROS layer: the validating parameter loader (hrov_common/ros/param_loader.h); the
 # lockstep participant, frame ids and tick clock are header-only.
 add_library(hrov_common_ros src/ros/param_loader.cpp)
 target_include_directories(hrov_common_ros PUBLIC include)
-target_include_directories(hrov_common_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(hrov_common_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(hrov_common_ros ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(hrov_common_ros ${catkin_EXPORTED_TARGETS})
 
@@ -35,5 +35,6 @@ install(TARGETS hrov_common_core hrov_common_ros
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_test test/frames_test.cpp test/thruster_layout_test.cpp test/param_loader_test.cpp)
+  target_include_directories(${PROJECT_NAME}_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_test hrov_common_core hrov_common_ros gtest_main)
 endif()
