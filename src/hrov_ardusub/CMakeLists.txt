@@ -37,12 +37,12 @@ catkin_package(
   CATKIN_DEPENDS roscpp hrov_msgs hrov_common hrov_control std_msgs std_srvs sensor_msgs
   DEPENDS EIGEN3)
 
-include_directories(include)
-# SYSTEM: the generated library's own warnings are not ours (the devel include directory, where
-# the generated headers are, comes with hrov_msgs' include directories).
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+# hrov_common's own headers (angles.h, thruster_layout.h: ROS-free), without the include paths
+# of its catkin dependencies.
+find_path(HROV_COMMON_INCLUDE_DIR hrov_common/angles.h PATHS ${hrov_common_INCLUDE_DIRS} NO_DEFAULT_PATH)
 
-# ROS-free core.
+# ROS-free core: built without catkin's include paths and linked with --no-undefined (issue 16,
+# "enforce the split"). SYSTEM: the generated MAVLink library's own warnings are not ours.
 add_library(${PROJECT_NAME}_core
   src/core/mavlink_url.cpp
   src/core/transport.cpp
@@ -53,14 +53,23 @@ add_library(${PROJECT_NAME}_core
   src/core/vehicle_interface.cpp
   src/core/dvl_a50.cpp)
 add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
-target_link_libraries(${PROJECT_NAME}_core ${catkin_LIBRARIES} JsonCpp::JsonCpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${HROV_COMMON_INCLUDE_DIR})
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}")
+target_link_libraries(${PROJECT_NAME}_core JsonCpp::JsonCpp)
+target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
 
-# ROS layer.
+# ROS layer. The parameter reading of both nodes (src/ros/node_options.cpp) is shared with
+# test/config_files_test.cpp.
+add_library(${PROJECT_NAME}_options STATIC src/ros/node_options.cpp)
+target_include_directories(${PROJECT_NAME}_options PUBLIC src/ros)
+target_include_directories(${PROJECT_NAME}_options SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_options ${catkin_EXPORTED_TARGETS})
 add_executable(ardusub_node src/ros/ardusub_node.cpp)
-target_link_libraries(ardusub_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(ardusub_node ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(ardusub_node ${catkin_EXPORTED_TARGETS})
 add_executable(dvl_node src/ros/dvl_node.cpp)
-target_link_libraries(dvl_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(dvl_node ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(dvl_node ${catkin_EXPORTED_TARGETS})
 
 # The ArduSub peer on the same generated library: the loopback tests' vehicle, and a bench
@@ -84,10 +93,20 @@ install(DIRECTORY ${HROV_MAVLINK_INCLUDE_DIR} DESTINATION ${CATKIN_GLOBAL_INCLUD
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test test/core_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core gtest_main)
+  target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest_main)
   catkin_add_gtest(${PROJECT_NAME}_loopback_test test/loopback_test.cpp)
   # hrov_control's allocation gives the known wrenches' RPMs.
-  target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core gtest_main)
+  target_include_directories(${PROJECT_NAME}_loopback_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_loopback_test ${PROJECT_NAME}_fake_ardusub ${PROJECT_NAME}_core
+                        ${catkin_LIBRARIES} gtest_main)
+  # Every shipped YAML (and the nodes' parameters in launch/vehicle.launch) through the readers
+  # the nodes run; typo keys refused.
+  catkin_add_gtest(${PROJECT_NAME}_config_files_test test/config_files_test.cpp)
+  target_compile_definitions(${PROJECT_NAME}_config_files_test PRIVATE
+    HROV_ARDUSUB_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_link_libraries(${PROJECT_NAME}_config_files_test ${PROJECT_NAME}_options ${PROJECT_NAME}_core
+                        ${catkin_LIBRARIES})
   catkin_add_gtest(${PROJECT_NAME}_dvl_test test/dvl_test.cpp)
   target_link_libraries(${PROJECT_NAME}_dvl_test ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(${PROJECT_NAME}_dvl_test PRIVATE HROV_ARDUSUB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

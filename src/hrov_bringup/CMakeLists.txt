@@ -6,9 +6,16 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosbag topic_tools hrov_msgs rosgraph_msgs hrov_common)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS roscpp nodelet pluginlib rosbag topic_tools hrov_msgs rosgraph_msgs hrov_common)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+# The harness nodelets' parameter reading (src/ros/harness_options.cpp), shared with
+# test/config_files_test.cpp.
+add_library(hrov_bringup_options STATIC src/ros/harness_options.cpp)
+set_target_properties(hrov_bringup_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hrov_bringup_options PUBLIC src/ros)
+target_include_directories(hrov_bringup_options SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(hrov_bringup_options ${catkin_LIBRARIES})
+add_dependencies(hrov_bringup_options ${catkin_EXPORTED_TARGETS})
 add_library(hrov_bringup_nodelets src/ros/recorder_nodelet.cpp src/ros/uplink_bundle_nodelet.cpp)
-target_link_libraries(hrov_bringup_nodelets ${catkin_LIBRARIES})
+target_link_libraries(hrov_bringup_nodelets hrov_bringup_options ${catkin_LIBRARIES})
 add_dependencies(hrov_bringup_nodelets ${catkin_EXPORTED_TARGETS})
 catkin_install_python(PROGRAMS scripts/run_scenario scripts/campaign scripts/validate_bag scripts/record_regression_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS hrov_bringup_nodelets
@@ -28,4 +35,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/conventions.test)
   add_rostest(test/fault_inject.test)
   add_rostest(test/recorder.test DEPENDENCIES hrov_bringup_nodelets)
+  # The uplink bundle's YAML through the reader the nodelet runs; its refusals (empty, repeated
+  # topics, bounds, typo keys) and the recorder's.
+  catkin_add_gtest(hrov_bringup_config_files_test test/config_files_test.cpp)
+  target_compile_definitions(hrov_bringup_config_files_test PRIVATE
+    HROV_BRINGUP_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_link_libraries(hrov_bringup_config_files_test hrov_bringup_options ${catkin_LIBRARIES})
 endif()

@@ -9,5 +9,5 @@ topics:
   - /topside/alerts
   - /topside/task_status
   - /topside/control/errors
-bundle_topic: /sim/uplink_bundle
-tick_topic: /sim/uplink_tick
+bundle_topic: sim/uplink_bundle   # relative: /sim/uplink_bundle in the root namespace
+tick_topic: sim/uplink_tick

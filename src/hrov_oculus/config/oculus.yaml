@@ -27,7 +27,7 @@ beams_512: true              # 512 beams (else 256)
 speed_of_sound_m_s: 0.0      # 0 = computed by the device from the salinity; else [1400, 1600] [m/s]
 salinity_ppt: 35.0           # [0, 50] [ppt]; 0 = fresh water
 # Output
-frame_id: sonar_link         # frame of /hrov/sonar/raw and /hrov/sonar/oculus/ping
+sonar_frame: sonar_link      # frame of /hrov/sonar/raw and /hrov/sonar/oculus/ping (hrov::FrameIds)
 # The /hrov/sonar/raw layout: max_range_m and fov come from the detector's config file
 # (detector_config, set by the launch file), the size from here.
 raw_width: 512               # columns (beams) of /hrov/sonar/raw [16, 4096]

@@ -164,9 +164,9 @@ def test_node_feeds_the_detector_and_reports_a_lost_sonar(master, tmp_path):
 
 @pytest.mark.parametrize('arg,text', [
     ('_range_m:=50', 'range_m = 50 outside [0.1, 40] (M1200d in master mode 1)'),
-    ('_gain_percnt:=3', "unknown parameter 'gain_percnt'"),
-    ('_raw_width:=5', 'layout width = 5 outside [16, 4096]'),
-    ('_ping_rate:=9', 'ping_rate = 9 outside [0, 5]'),
+    ('_gain_percnt:=3', "/gain_percnt (known: "),
+    ('_raw_width:=5', 'raw_width = 5 is outside [16, 4096]'),
+    ('_ping_rate:=9', 'ping_rate = 9 is outside [0, 5]'),
 ])
 def test_node_refuses_bad_parameters_naming_them(master, arg, text):
     name = 'oculus_bad_%d' % (abs(hash(arg)) % 100000)  # its own private namespace per case

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "hrov_common/frames.h"
 #include "hrov_sonar/detection.h"
 #include "hrov_sonar/geometry.h"
 #include "synthetic_frames.h"
@@ -418,7 +419,7 @@ TEST(Geometry, LocalizeFollowsEq64) {
       std::cos(ps) * std::cos(ph) + std::sin(ph) * std::sin(th) * std::sin(ps),
       -std::cos(ps) * std::sin(ph) + std::sin(th) * std::sin(ps) * std::cos(ph),
       -std::sin(th), std::cos(th) * std::sin(ph), std::cos(th) * std::cos(ph);
-  EXPECT_TRUE(rotationZYX(ph, th, ps).isApprox(r, 1e-12));
+  EXPECT_TRUE(hrov::rotationNedFrd(ph, th, ps).isApprox(r, 1e-12));  // the one sonarPoseInWorld uses
 }
 
 TEST(Detector, MalformedImagesGiveCleanResults) {

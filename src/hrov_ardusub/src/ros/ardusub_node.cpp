@@ -4,6 +4,8 @@
 // (/hrov/fsm/alert_request), its answers (/hrov/alert_response) release the hold; ~arm
 // (std_srvs/SetBool) arms and disarms on the operator's request. SIGINT, SIGTERM and an
 // exception all end in VehicleInterface::shutdown(): neutral, disarm, parameters restored.
+// Parameters: node_options.h (config/ardusub.yaml); unknown keys are refused. Topic names are
+// relative (resolved in the node's namespace: /hrov/... in the root one).
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
 #include <std_msgs/String.h>
@@ -17,6 +19,7 @@
 #include <cstdlib>
 
 #include "hrov_ardusub/vehicle_interface.h"
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_control/allocation.h"
 #include "hrov_msgs/Ahrs.h"
 #include "hrov_msgs/Alert.h"
@@ -25,6 +28,7 @@
 #include "hrov_msgs/Depth.h"
 #include "hrov_msgs/ThrusterRpm.h"
 #include "hrov_msgs/Wrench6.h"
+#include "node_options.h"
 
 namespace {
 
@@ -35,57 +39,10 @@ using hrov_ardusub::InterfaceAlert;
 using hrov_ardusub::InterfaceConfig;
 using hrov_ardusub::VehicleInterface;
 
-InterfaceConfig loadConfig(ros::NodeHandle& pnh) {
-  InterfaceConfig c;
-  std::string mode;
-  pnh.param<std::string>("mode", mode, "thruster");
-  if (mode == "thruster") c.mode = InterfaceConfig::Mode::Thruster;
-  else if (mode == "wrench") c.mode = InterfaceConfig::Mode::Wrench;
-  else throw std::invalid_argument("ardusub: mode '" + mode + "' is not 'thruster' or 'wrench'");
-  pnh.param<std::string>("mavlink_url", c.url, c.url);
-  std::string flight_mode;
-  pnh.param<std::string>("flight_mode", flight_mode, "MANUAL");
-  c.flight_mode = hrov_ardusub::arduSubModeNumber(flight_mode);
-  pnh.param("sysid", c.sysid, c.sysid);
-  pnh.param("compid", c.compid, c.compid);
-  pnh.param("autopilot_sysid", c.autopilot_sysid, c.autopilot_sysid);
-  pnh.param("autopilot_compid", c.autopilot_compid, c.autopilot_compid);
-  pnh.param("heartbeat_timeout_s", c.heartbeat_timeout_s, c.heartbeat_timeout_s);
-  pnh.param("command_timeout_s", c.command_timeout_s, c.command_timeout_s);
-  pnh.param("attitude_hz", c.attitude_hz, c.attitude_hz);
-  pnh.param("pressure_hz", c.pressure_hz, c.pressure_hz);
-  pnh.param("pwm/limit_us", c.pwm.limit_us, c.pwm.limit_us);
-  pnh.param("pwm/deadband_us", c.pwm.deadband_us, c.pwm.deadband_us);
-  pnh.param("thrusters/max_rpm", c.pwm.max_rpm, c.pwm.max_rpm);
-  pnh.param("depth/water_density_kg_m3", c.depth.water_density_kg_m3, c.depth.water_density_kg_m3);
-  pnh.param("depth/surface_pressure_hpa", c.depth.surface_pressure_hpa, c.depth.surface_pressure_hpa);
-  pnh.param("depth/calibration_samples", c.depth.calibration_samples, c.depth.calibration_samples);
-  std::vector<int> outputs;
-  if (pnh.getParam("servo_outputs", outputs)) {
-    if (outputs.size() != 8)
-      throw std::invalid_argument("ardusub: servo_outputs has " + std::to_string(outputs.size()) + " entries, expected 8");
-    for (int i = 0; i < 8; ++i) c.servo_outputs[i] = outputs[i];
-  }
-  std::vector<int> channels;
-  if (pnh.getParam("rc_channels", channels)) {
-    if (channels.size() != 8)
-      throw std::invalid_argument("ardusub: rc_channels has " + std::to_string(channels.size()) + " entries, expected 8");
-    for (int i = 0; i < 8; ++i) c.rc_channels[i] = channels[i];
-  }
-  const char* home = std::getenv("HOME");
-  pnh.param<std::string>("state_file", c.state_file, std::string(home ? home : "/tmp") + "/.hrov/ardusub_params.txt");
-  c.validate();
-  return c;
-}
-
 // Wrench mode: the stack's full authority along X, Y, Z and N (the largest wrench along each
 // axis that hrov_control's allocation gives within the thruster limits, the smaller of the two
 // senses), which MANUAL_CONTROL's +-1 stands for.
-std::array<double, 4> wrenchAuthority(ros::NodeHandle& pnh) {
-  hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
-  pnh.param("thrusters/k_forward_n_rpm2", layout.curve.k_forward, layout.curve.k_forward);
-  pnh.param("thrusters/k_reverse_n_rpm2", layout.curve.k_reverse, layout.curve.k_reverse);
-  pnh.param("thrusters/max_rpm", layout.curve.max_rpm, layout.curve.max_rpm);
+std::array<double, 4> wrenchAuthority(const hrov::ThrusterLayout& layout) {
   const hrov_control::ThrustAllocator alloc(layout);  // validates the curve
   const int rows[4] = {0, 1, 2, 5};
   std::array<double, 4> out{};
@@ -121,13 +78,19 @@ int main(int argc, char** argv) {
   bool wrench_mode = false;
   std::string flight_mode_wanted;
   std::array<double, 4> authority{};
+  hrov::FrameIds frames;
   try {
-    const InterfaceConfig cfg = loadConfig(pnh);
+    hrov::ParamLoader params(pnh, "hrov_ardusub/ardusub_node");
+    const char* home = std::getenv("HOME");
+    const hrov_ardusub::ArdusubNodeOptions opts = hrov_ardusub::readArdusubOptions(params, home ? home : "/tmp");
+    params.finish();
+    const InterfaceConfig& cfg = opts.interface;
+    frames = opts.frames;
     vi = std::make_unique<VehicleInterface>(cfg);
     wrench_mode = cfg.mode == InterfaceConfig::Mode::Wrench;
     flight_mode_wanted = hrov_ardusub::arduSubModeName(cfg.flight_mode);
     if (wrench_mode) {
-      authority = wrenchAuthority(pnh);
+      authority = wrenchAuthority(opts.layout);
       ROS_INFO("ardusub: wrench mode; full authority X %.1f N, Y %.1f N, Z %.1f N, N %.1f N m", authority[0],
                authority[1], authority[2], authority[3]);
     }
@@ -135,12 +98,12 @@ int main(int argc, char** argv) {
     ROS_FATAL("%s", e.what());
     return 1;
   }
-  ros::Publisher ahrs_pub = nh.advertise<hrov_msgs::Ahrs>("/hrov/sensors/ahrs", 10);
-  ros::Publisher depth_pub = nh.advertise<hrov_msgs::Depth>("/hrov/sensors/depth", 10);
-  ros::Publisher batt_pub = nh.advertise<sensor_msgs::BatteryState>("/hrov/vehicle/battery", 2);
-  ros::Publisher ap_pub = nh.advertise<hrov_msgs::AutopilotStatus>("/hrov/vehicle/autopilot", 2);
-  ros::Publisher alert_pub = nh.advertise<hrov_msgs::Alert>("/hrov/fsm/alert_request", 10);
-  ros::Publisher note_pub = nh.advertise<std_msgs::String>("/hrov/logbook_note", 10);
+  ros::Publisher ahrs_pub = nh.advertise<hrov_msgs::Ahrs>("hrov/sensors/ahrs", 10);
+  ros::Publisher depth_pub = nh.advertise<hrov_msgs::Depth>("hrov/sensors/depth", 10);
+  ros::Publisher batt_pub = nh.advertise<sensor_msgs::BatteryState>("hrov/vehicle/battery", 2);
+  ros::Publisher ap_pub = nh.advertise<hrov_msgs::AutopilotStatus>("hrov/vehicle/autopilot", 2);
+  ros::Publisher alert_pub = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
+  ros::Publisher note_pub = nh.advertise<std_msgs::String>("hrov/logbook_note", 10);
   std::mutex alert_mu;
   std::set<std::string> our_alert_texts;
   std::set<uint32_t> our_alert_ids;
@@ -169,14 +132,14 @@ int main(int argc, char** argv) {
   vi->on_ahrs = [&](const hrov_ardusub::AhrsSample& s) {
     hrov_msgs::Ahrs m;
     m.header.stamp = toRos(s.stamp, steadyNow());
-    m.header.frame_id = "base_link_frd";
+    m.header.frame_id = frames.base_frd;
     m.roll = s.roll; m.pitch = s.pitch; m.yaw = s.yaw; m.p = s.p; m.q = s.q; m.r = s.r;
     ahrs_pub.publish(m);
   };
   vi->on_depth = [&](double stamp, double depth) {
     hrov_msgs::Depth m;
     m.header.stamp = toRos(stamp, steadyNow());
-    m.header.frame_id = "base_link_frd";
+    m.header.frame_id = frames.base_frd;
     m.depth = depth;
     depth_pub.publish(m);
   };
@@ -186,7 +149,7 @@ int main(int argc, char** argv) {
   ros::Subscriber cmd_sub;
   if (!wrench_mode) {
     cmd_sub = nh.subscribe<hrov_msgs::ThrusterRpm>(
-        "/hrov/thrusters/command", 10, [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
+        "hrov/thrusters/command", 10, [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
           try {
             vi->setThrusterRpm(m->rpm);
           } catch (const std::invalid_argument& e) {
@@ -195,7 +158,7 @@ int main(int argc, char** argv) {
         }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   } else {
     cmd_sub = nh.subscribe<hrov_msgs::Wrench6>(
-        "/hrov/control/wrench", 10, [&](const hrov_msgs::Wrench6::ConstPtr& m) {
+        "hrov/control/wrench", 10, [&](const hrov_msgs::Wrench6::ConstPtr& m) {
           try {
             vi->setWrench({{m->tau[0] / authority[0], m->tau[1] / authority[1], m->tau[2] / authority[2],
                             m->tau[5] / authority[3]}});
@@ -205,12 +168,12 @@ int main(int argc, char** argv) {
         }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
   // The mode machine assigns the ids: remember those of our alerts, release on their answer.
-  ros::Subscriber alerts_sub = nh.subscribe<hrov_msgs::Alert>("/hrov/alerts", 10, [&](const hrov_msgs::Alert::ConstPtr& a) {
+  ros::Subscriber alerts_sub = nh.subscribe<hrov_msgs::Alert>("hrov/alerts", 10, [&](const hrov_msgs::Alert::ConstPtr& a) {
     std::lock_guard<std::mutex> lk(alert_mu);
     if (our_alert_texts.count(a->text)) our_alert_ids.insert(a->id);
   });
   ros::Subscriber resp_sub = nh.subscribe<hrov_msgs::AlertResponse>(
-      "/hrov/alert_response", 10, [&](const hrov_msgs::AlertResponse::ConstPtr& r) {
+      "hrov/alert_response", 10, [&](const hrov_msgs::AlertResponse::ConstPtr& r) {
         bool ours = false;
         {
           // Not holding alert_mu while calling into the interface: its callbacks (on_alert)

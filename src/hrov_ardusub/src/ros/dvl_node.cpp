@@ -2,6 +2,7 @@
 // DvlClient). Publishes /hrov/sensors/dvl (hrov_msgs/Dvl, as hrov_sim does), the altimeter
 // /hrov/sensors/altimeter (sensor_msgs/Range, +inf without bottom lock, REP 117) and the full
 // report /hrov/sensors/dvl_report; services ~reset_dead_reckoning, ~calibrate_gyro.
+// Parameters: node_options.h (host, port, mounting_yaw_deg, frames); unknown keys are refused.
 #include <ros/ros.h>
 #include <sensor_msgs/Range.h>
 #include <std_srvs/Trigger.h>
@@ -11,28 +12,31 @@
 #include "hrov_ardusub/dvl_a50.h"
 #include "hrov_msgs/Dvl.h"
 #include "hrov_msgs/DvlReport.h"
+#include "node_options.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "dvl");
   ros::NodeHandle nh, pnh("~");
   std::string host;
-  int port = 16171;
-  hrov_ardusub::DvlConfig cfg;
-  pnh.param<std::string>("host", host, "192.168.194.95");  // the DVL-A50's factory address
-  pnh.param("port", port, port);
-  pnh.param("mounting_yaw_deg", cfg.mounting_yaw_deg, cfg.mounting_yaw_deg);
+  int port = 0;
+  hrov::FrameIds frames;
   std::unique_ptr<hrov_ardusub::DvlClient> dvl;
   try {
-    if (port < 1 || port > 65535) throw std::invalid_argument("dvl: port = " + std::to_string(port) + " is outside [1, 65535]");
-    cfg.validate();
-    dvl = std::make_unique<hrov_ardusub::DvlClient>(host, port, cfg);
+    hrov::ParamLoader params(pnh, "hrov_ardusub/dvl_node");
+    const hrov_ardusub::DvlNodeOptions opts = hrov_ardusub::readDvlOptions(params);
+    params.finish();
+    host = opts.host;
+    port = opts.port;
+    frames = opts.frames;
+    opts.dvl.validate();
+    dvl = std::make_unique<hrov_ardusub::DvlClient>(host, port, opts.dvl);
   } catch (const std::exception& e) {
     ROS_FATAL("%s", e.what());
     return 1;
   }
-  ros::Publisher dvl_pub = nh.advertise<hrov_msgs::Dvl>("/hrov/sensors/dvl", 10);
-  ros::Publisher alt_pub = nh.advertise<sensor_msgs::Range>("/hrov/sensors/altimeter", 10);
-  ros::Publisher rep_pub = nh.advertise<hrov_msgs::DvlReport>("/hrov/sensors/dvl_report", 10);
+  ros::Publisher dvl_pub = nh.advertise<hrov_msgs::Dvl>("hrov/sensors/dvl", 10);
+  ros::Publisher alt_pub = nh.advertise<sensor_msgs::Range>("hrov/sensors/altimeter", 10);
+  ros::Publisher rep_pub = nh.advertise<hrov_msgs::DvlReport>("hrov/sensors/dvl_report", 10);
   auto& parser = dvl->parser();
   parser.on_velocity = [&](const hrov_ardusub::DvlVelocity& v) {
     // Stamp: reception minus the device's own validity-to-transmission latency (its clock need
@@ -42,14 +46,14 @@ int main(int argc, char** argv) {
     if (v.time_of_validity_us > 0 && lat >= 0 && lat < 1.0) stamp -= ros::Duration(lat);
     hrov_msgs::Dvl m;
     m.header.stamp = stamp;
-    m.header.frame_id = "base_link_frd";
+    m.header.frame_id = frames.base_frd;
     m.u = v.vx; m.v = v.vy; m.w = v.vz;
     m.altitude = v.altitude;
     m.valid = v.valid;
     dvl_pub.publish(m);
     sensor_msgs::Range r;
     r.header.stamp = stamp;
-    r.header.frame_id = "base_link";
+    r.header.frame_id = frames.base;
     r.radiation_type = sensor_msgs::Range::ULTRASOUND;
     r.field_of_view = 0.79f;  // the A50's beams are 22.5 deg off its axis
     r.min_range = 0.05f;

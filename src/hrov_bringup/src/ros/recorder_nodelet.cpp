@@ -7,8 +7,9 @@
 // of simulation time before the recorder sees it); of a message without one (std_msgs
 // scalars), of one stamped 0 (latched at start-up), its arrival time in simulation time.
 //
-// Parameters (private): bag (path, required), topics (list of names), queue_size (default
-// 100000), stop_topic (default /topside/scenario: the bag is closed when the scenario ends),
+// Parameters (private; harness_options.h, read by hrov::ParamLoader: unknown keys refused):
+// bag (path, required), topics (list of names), queue_size (default 100000), stop_topic
+// (default topside/scenario, relative: the bag is closed when the scenario ends),
 // compression (none | lz4 | bz2, default lz4: rosbag chunk compression, read transparently by
 // rosbag and rosbags).
 //
@@ -34,6 +35,7 @@
 #include <sstream>
 #include <vector>
 
+#include "harness_options.h"
 #include "hrov_common/tick_clock.h"
 
 namespace hrov_bringup {
@@ -45,34 +47,30 @@ class RecorderNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string path, stop_topic;
-    std::vector<std::string> topics;
-    int queue = 100000;
-    pnh.param<std::string>("bag", path, "");
-    pnh.param("topics", topics, topics);
-    pnh.param("queue_size", queue, queue);
-    pnh.param<std::string>("stop_topic", stop_topic, "/topside/scenario");
-    std::string compression;
-    pnh.param<std::string>("compression", compression, "lz4");
-    if (path.empty() || topics.empty()) {
-      NODELET_FATAL("recorder: parameters 'bag' and 'topics' are required");
-      throw std::runtime_error("recorder: missing bag or topics");
+    RecorderOptions o;
+    try {
+      hrov::ParamLoader p(getPrivateNodeHandle(), "hrov_bringup/RecorderNodelet");
+      o = readRecorderOptions(p);
+      p.finish();
+    } catch (const std::exception& e) {
+      NODELET_FATAL("recorder: %s", e.what());
+      throw std::runtime_error(std::string("hrov_bringup/RecorderNodelet: ") + e.what());
     }
     const std::map<std::string, rosbag::compression::CompressionType> kinds{
         {"none", rosbag::compression::Uncompressed}, {"lz4", rosbag::compression::LZ4}, {"bz2", rosbag::compression::BZ2}};
-    const auto kind = kinds.find(compression);
-    if (kind == kinds.end()) {
-      NODELET_FATAL("recorder: compression '%s' is not one of none, lz4, bz2", compression.c_str());
-      throw std::runtime_error("recorder: compression '" + compression + "' is not one of none, lz4, bz2");
-    }
+    const std::string& path = o.bag;
     try {
-      bag_.setCompression(kind->second);
+      bag_.setCompression(kinds.at(o.compression));
       bag_.open(path + ".active", rosbag::bagmode::Write);
     } catch (const rosbag::BagException& e) {
       NODELET_FATAL("recorder: cannot open %s: %s", path.c_str(), e.what());
       throw;
     }
+    // Bag topics by their resolved names (a relative stop_topic is compared with the listed ones).
+    std::vector<std::string> topics;
+    for (const std::string& t : o.topics) topics.push_back(nh.resolveName(t));
+    const std::string stop_topic = o.stop_topic.empty() ? "" : nh.resolveName(o.stop_topic);
+    const int queue = o.queue_size;
     path_ = path;
     stop_topic_ = stop_topic;  // before the subscriptions: write() reads it
     for (const std::string& t : topics) {

@@ -24,10 +24,10 @@
 // stamp, a fixed reaction time after it (scripted_operator ~reaction_s), not by the bundle it
 // came in.
 //
-// Parameters (private):
+// Parameters (private; harness_options.h, read by hrov::ParamLoader: unknown keys refused):
 //   topics        [names]  the /topside topics to carry (required, non-empty, no duplicates)
-//   bundle_topic  string   default /sim/uplink_bundle
-//   tick_topic    string   the tick marks (rosgraph_msgs/Clock), default /sim/uplink_tick
+//   bundle_topic  string   default sim/uplink_bundle (relative: /sim/uplink_bundle in the root)
+//   tick_topic    string   the tick marks (rosgraph_msgs/Clock), default sim/uplink_tick
 //   max_held      int      messages held while nobody subscribes to the bundles yet (start-up;
 //                          default 10000, 1..1000000); past it the oldest are dropped and counted
 #include <hrov_msgs/UplinkBundle.h>
@@ -39,51 +39,40 @@
 
 #include <deque>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "harness_options.h"
 
 namespace hrov_bringup {
 
 class UplinkBundleNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::vector<std::string> topics;
-    pnh.param("topics", topics, topics);
-    std::string bundle_topic;
-    pnh.param<std::string>("bundle_topic", bundle_topic, "/sim/uplink_bundle");
-    std::string tick_topic;
-    pnh.param<std::string>("tick_topic", tick_topic, "/sim/uplink_tick");
-    int max_held = 10000;
-    pnh.param("max_held", max_held, max_held);
-    if (topics.empty()) fail("parameter 'topics' (the /topside topics to bundle) is required and must not be empty");
-    if (max_held < 1 || max_held > 1000000)
-      fail("max_held = " + std::to_string(max_held) + " is outside [1, 1000000]");
-    std::set<std::string> seen;
-    for (const std::string& t : topics) {
-      if (t.empty()) fail("topics: an empty topic name");
-      if (!seen.insert(t).second) fail("topics: '" + t + "' is listed twice");
+    UplinkBundleOptions o;
+    try {
+      hrov::ParamLoader p(getPrivateNodeHandle(), "hrov_bringup/UplinkBundleNodelet");
+      o = readUplinkBundleOptions(p);
+      p.finish();
+    } catch (const std::exception& e) {
+      NODELET_FATAL("uplink_bundle: %s", e.what());
+      throw std::runtime_error(std::string("hrov_bringup/UplinkBundleNodelet: ") + e.what());
     }
-    max_held_ = static_cast<size_t>(max_held);
+    max_held_ = static_cast<size_t>(o.max_held);
     // A subscriber that connects after the last tick mark (the operator's process starting
     // while the simulator holds t = 0 for its acknowledgement) gets a bundle at once.
     pub_ = nh.advertise<hrov_msgs::UplinkBundle>(
-        bundle_topic, 1000, [this](const ros::SingleSubscriberPublisher& p) { onConnect(p); });
+        o.bundle_topic, 1000, [this](const ros::SingleSubscriberPublisher& p) { onConnect(p); });
     // One callback queue (the nodelet's single-threaded one) for the topics and the tick marks:
-    // the order of the callbacks is the order of publication inside the manager.
-    for (const std::string& t : topics)
+    // the order of the callbacks is the order of publication inside the manager. A bundled
+    // message carries its topic as listed (the operator dispatches on that name).
+    for (const std::string& t : o.topics)
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
           t, 100000, [this, t](const topic_tools::ShapeShifter::ConstPtr& m) { onMessage(t, *m); }));
-    tick_sub_ = nh.subscribe(tick_topic, 1000, &UplinkBundleNodelet::onTick, this);
-    NODELET_INFO("uplink_bundle: %zu topics -> %s at each tick mark of %s", topics.size(), bundle_topic.c_str(),
-                 tick_topic.c_str());
-  }
-
-  [[noreturn]] void fail(const std::string& what) {
-    NODELET_FATAL("uplink_bundle: %s", what.c_str());
-    throw std::invalid_argument("uplink_bundle: " + what);
+    tick_sub_ = nh.subscribe(o.tick_topic, 1000, &UplinkBundleNodelet::onTick, this);
+    NODELET_INFO("uplink_bundle: %zu topics -> %s at each tick mark of %s", o.topics.size(),
+                 nh.resolveName(o.bundle_topic).c_str(), nh.resolveName(o.tick_topic).c_str());
   }
 
   void onMessage(const std::string& topic, const topic_tools::ShapeShifter& m) {

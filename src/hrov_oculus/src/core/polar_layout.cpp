@@ -1,6 +1,8 @@
 // Oculus ping -> detector polar layout (see polar_layout.h).
 #include "hrov_oculus/polar_layout.h"
 
+#include "hrov_common/angles.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -21,7 +23,7 @@ void DetectorLayout::validate() const {
   bound("width", width, 16, 4096, false);
   bound("height", height, 16, 8192, false);
   bound("max_range_m", max_range_m, 0, 200, true);
-  bound("fov_rad", fov_rad, 0, M_PI, true);
+  bound("fov_rad", fov_rad, 0, hrov::kPi, true);
 }
 
 PolarResampler::PolarResampler(const DetectorLayout& layout) : layout_(layout) { layout_.validate(); }

@@ -1,6 +1,8 @@
 // Oculus wire format (see protocol.h for the sources of the layout).
 #include "hrov_oculus/protocol.h"
 
+#include "hrov_common/angles.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -248,7 +250,7 @@ ParseResult parsePing(const uint8_t* d, size_t size, Ping& out) {
       return fail(ParseStatus::kMalformed, "bearing[" + std::to_string(i) + "] = " + num(b / 100.0) +
                   " deg: bearings must increase strictly within [-90, 90] deg");
     prev = b;
-    p.bearings_rad[i] = b / 100.0 * M_PI / 180.0;
+    p.bearings_rad[i] = b / 100.0 * hrov::kPi / 180.0;
   }
   p.image.resize(static_cast<size_t>(p.n_ranges) * p.n_beams);
   if (gains) p.row_gains.resize(p.n_ranges);

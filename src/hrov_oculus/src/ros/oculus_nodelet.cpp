@@ -9,7 +9,8 @@
 //                             the geometry of the /hrov/sonar/raw image
 //   /diagnostics              diagnostic_msgs/DiagnosticArray "oculus: sonar": connection
 //                             state, counters, last error; ERROR when no ping for stale_after_s
-// Frame: frame_id (default sonar_link), stamped at reception. Parameters: config/oculus.yaml.
+// Frame: ~sonar_frame (hrov::FrameIds, default sonar_link), stamped at reception. Parameters:
+// config/oculus.yaml, read by readOculusOptions (oculus_options.h); unknown keys are refused.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <hrov_oculus/OculusPing.h>
 #include <nodelet/nodelet.h>
@@ -19,13 +20,13 @@
 #include <sensor_msgs/Image.h>
 
 #include <memory>
-#include <set>
 #include <vector>
 #include <mutex>
 
 #include "hrov_oculus/client.h"
 #include "hrov_oculus/polar_layout.h"
-#include "hrov_sonar/config.h"
+#include "hrov_common/angles.h"
+#include "oculus_options.h"
 
 namespace hrov_oculus {
 
@@ -38,92 +39,37 @@ class OculusNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    ClientOptions o;
-    FireConfig f;
-    std::string model, detector_cfg;
-    int ping_rate = 0, raw_width = 512, raw_height = 512;
-    pnh.param<std::string>("host", o.host, "");
-    pnh.param("data_port", o.data_port, o.data_port);
-    pnh.param("status_port", o.status_port, o.status_port);
-    pnh.param("discovery_timeout_s", o.discovery_timeout_s, o.discovery_timeout_s);
-    pnh.param("connect_timeout_s", o.connect_timeout_s, o.connect_timeout_s);
-    pnh.param("data_timeout_s", o.data_timeout_s, o.data_timeout_s);
-    pnh.param("fire_period_s", o.fire_period_s, o.fire_period_s);
-    pnh.param("backoff_initial_s", o.backoff_initial_s, o.backoff_initial_s);
-    pnh.param("backoff_max_s", o.backoff_max_s, o.backoff_max_s);
-    pnh.param<std::string>("model", model, "M1200d");
-    pnh.param("master_mode", f.master_mode, f.master_mode);
-    pnh.param("ping_rate", ping_rate, 0);
-    pnh.param("range_m", f.range_m, f.range_m);
-    pnh.param("gain_percent", f.gain_percent, f.gain_percent);
-    pnh.param("gamma", f.gamma, f.gamma);
-    pnh.param("data_16bit", f.data_16bit, f.data_16bit);
-    pnh.param("send_gain", f.send_gain, f.send_gain);
-    pnh.param("gain_assist", f.gain_assist, f.gain_assist);
-    pnh.param("beams_512", f.beams_512, f.beams_512);
-    pnh.param("speed_of_sound_m_s", f.speed_of_sound_m_s, f.speed_of_sound_m_s);
-    pnh.param("salinity_ppt", f.salinity_ppt, f.salinity_ppt);
-    pnh.param<std::string>("frame_id", frame_id_, "sonar_link");
-    pnh.param<std::string>("detector_config", detector_cfg,
-                           ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");  // oculus.launch passes config/sonar_detection_oculus.yaml
-    pnh.param("raw_width", raw_width, raw_width);
-    pnh.param("raw_height", raw_height, raw_height);
-    pnh.param("stale_after_s", stale_after_s_, 2.0);
+    hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_oculus/OculusNodelet");
     try {
-      refuseUnknownParams(pnh);
-      if (frame_id_.empty()) throw std::invalid_argument("frame_id is empty");
-      f.model = modelFromString(model);
-      if (ping_rate < 0 || ping_rate > 5)
-        throw std::invalid_argument("ping_rate = " + std::to_string(ping_rate) + " outside [0, 5]");
-      f.ping_rate = static_cast<PingRate>(ping_rate);
-      if (!(stale_after_s_ > 0 && stale_after_s_ <= 60))
-        throw std::invalid_argument("stale_after_s = " + std::to_string(stale_after_s_) + " outside (0, 60]");
-      const hrov_sonar::SonarPipelineConfig det = hrov_sonar::loadSonarConfig(detector_cfg);
-      DetectorLayout l;
-      l.width = raw_width;
-      l.height = raw_height;
-      l.max_range_m = det.max_range_m;
-      l.fov_rad = det.fov_rad;
-      resampler_ = std::make_unique<PolarResampler>(l);  // validates the layout
-      const ModeLimits lim = modeLimits(f.model, f.master_mode);
-      if (f.range_m > l.max_range_m)
+      // oculus.launch passes config/sonar_detection_oculus.yaml as detector_config.
+      const OculusOptions o =
+          readOculusOptions(params, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
+      params.finish();
+      frame_id_ = o.frames.sonar;
+      stale_after_s_ = o.stale_after_s;
+      resampler_ = std::make_unique<PolarResampler>(o.layout);  // validates the layout
+      const DetectorLayout& l = o.layout;
+      const ModeLimits lim = modeLimits(o.fire.model, o.fire.master_mode);
+      if (o.fire.range_m > l.max_range_m)
         NODELET_WARN("oculus: range_m %.1f m > the detector's max_range_m %.1f m (%s): echoes beyond are cut",
-                     f.range_m, l.max_range_m, detector_cfg.c_str());
-      if (lim.aperture_deg * M_PI / 180.0 > l.fov_rad + 1e-9)
+                     o.fire.range_m, l.max_range_m, o.detector_config.c_str());
+      if (lim.aperture_deg * hrov::kDegToRad > l.fov_rad + 1e-9)
         NODELET_WARN("oculus: the %.0f deg aperture is wider than the detector's %.0f deg fov: the sides are cut",
-                     lim.aperture_deg, l.fov_rad * 180 / M_PI);
+                     lim.aperture_deg, l.fov_rad * hrov::kRadToDeg);
       client_ = std::make_unique<OculusClient>(
-          o, f, [this](const Ping& p) { onPing(p); },
+          o.client, o.fire, [this](const Ping& p) { onPing(p); },
           [this](ClientState s, const std::string& d) { NODELET_INFO("oculus: %s %s", toString(s), d.c_str()); });
     } catch (const std::exception& e) {
       NODELET_FATAL("oculus: %s", e.what());
       throw std::runtime_error(std::string("hrov_oculus/OculusNodelet: ") + e.what());
     }
-    raw_pub_ = nh.advertise<sensor_msgs::Image>("/hrov/sonar/raw", 5);
-    ping_pub_ = nh.advertise<hrov_oculus::OculusPing>("/hrov/sonar/oculus/ping", 5);
-    diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
+    // Relative names (resolved in the nodelet's namespace: /hrov/... in the root one).
+    raw_pub_ = nh.advertise<sensor_msgs::Image>("hrov/sonar/raw", 5);
+    ping_pub_ = nh.advertise<hrov_oculus::OculusPing>("hrov/sonar/oculus/ping", 5);
+    diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 5);
     diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &OculusNodelet::publishDiagnostics, this);
     last_ping_ = ros::WallTime::now();
     client_->start();
-  }
-
-  // A typo in a key would silently fall back to the default: every private parameter must be
-  // one of config/oculus.yaml's.
-  static void refuseUnknownParams(const ros::NodeHandle& pnh) {
-    static const std::set<std::string> known = {
-        "host", "data_port", "status_port", "discovery_timeout_s", "connect_timeout_s", "data_timeout_s",
-        "fire_period_s", "backoff_initial_s", "backoff_max_s", "stale_after_s", "model", "master_mode", "ping_rate",
-        "range_m", "gain_percent", "gamma", "data_16bit", "send_gain", "gain_assist", "beams_512",
-        "speed_of_sound_m_s", "salinity_ppt", "frame_id", "detector_config", "raw_width", "raw_height"};
-    std::vector<std::string> names;
-    ros::param::getParamNames(names);
-    const std::string prefix = pnh.getNamespace() + "/";
-    for (const std::string& n : names) {
-      if (n.compare(0, prefix.size(), prefix) != 0) continue;
-      const std::string key = n.substr(prefix.size());
-      if (!known.count(key)) throw std::invalid_argument("unknown parameter '" + key + "' (config/oculus.yaml lists the keys)");
-    }
   }
 
   void onPing(const Ping& p) {

@@ -54,9 +54,6 @@ struct SonarMount {
   double roll = 0.0, pitch = 0.0, yaw = 0.0;  ///< mount rotation {B} <- {S}, Z-Y-X [rad]
 };
 
-/// {I} <- {B} rotation of eq. (2.2): R = Rz(psi) Ry(theta) Rx(phi).
-Eigen::Matrix3d rotationZYX(double roll, double pitch, double yaw);
-
 /// World-from-sonar transform for a vehicle pose and mount.
 Eigen::Isometry3d sonarPoseInWorld(const VehiclePose& vehicle, const SonarMount& mount);
 

@@ -7,11 +7,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "hrov_common/angles.h"
+
 namespace hrov_sonar {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void checkKeys(const YAML::Node& node, const std::string& section,
                const std::set<std::string>& allowed) {
@@ -91,14 +91,14 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
   if (const YAML::Node s = root["sonar"]) {
     checkKeys(s, "sonar", {"max_range_m", "fov_deg", "mount_offset_frd_m", "mount_rpy_deg"});
     read(s, "sonar", "max_range_m", c.max_range_m);
-    double fov_deg = c.fov_rad / kDeg;
+    double fov_deg = c.fov_rad / hrov::kDegToRad;
     read(s, "sonar", "fov_deg", fov_deg);
-    c.fov_rad = fov_deg * kDeg;
+    c.fov_rad = fov_deg * hrov::kDegToRad;
     c.mount.offset_frd = readVec3(s, "sonar", "mount_offset_frd_m", c.mount.offset_frd);
     const Eigen::Vector3d rpy = readVec3(s, "sonar", "mount_rpy_deg", Eigen::Vector3d::Zero());
-    c.mount.roll = rpy.x() * kDeg;
-    c.mount.pitch = rpy.y() * kDeg;
-    c.mount.yaw = rpy.z() * kDeg;
+    c.mount.roll = rpy.x() * hrov::kDegToRad;
+    c.mount.pitch = rpy.y() * hrov::kDegToRad;
+    c.mount.yaw = rpy.z() * hrov::kDegToRad;
   }
   if (const YAML::Node o = root["octomap"]) {
     checkKeys(o, "octomap", {"resolution_m", "prob_hit", "prob_miss", "clamping_min",

@@ -3,6 +3,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "hrov_common/angles.h"
+#include "hrov_common/frames.h"
+
 namespace hrov_sonar {
 
 void SonarImageGeometry::validate() const {
@@ -13,25 +16,17 @@ void SonarImageGeometry::validate() const {
   if (!(max_range_m > 0.0) || !std::isfinite(max_range_m))
     throw std::invalid_argument("SonarImageGeometry: max_range_m must be finite and > 0, got " +
                                 std::to_string(max_range_m));
-  if (!(fov_rad > 0.0) || !(fov_rad < 2.0 * 3.14159265358979323846))
+  if (!(fov_rad > 0.0) || !(fov_rad < 2.0 * hrov::kPi))
     throw std::invalid_argument("SonarImageGeometry: fov_rad must be in (0, 2 pi), got " +
                                 std::to_string(fov_rad));
 }
 
-Eigen::Matrix3d rotationZYX(double roll, double pitch, double yaw) {
-  // Thesis eq. (2.2): {I}<-{B} rotation R = Rz(psi) Ry(theta) Rx(phi).
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 Eigen::Isometry3d sonarPoseInWorld(const VehiclePose& vehicle, const SonarMount& mount) {
   Eigen::Isometry3d world_T_body = Eigen::Isometry3d::Identity();
-  world_T_body.linear() = rotationZYX(vehicle.roll, vehicle.pitch, vehicle.yaw);
+  world_T_body.linear() = hrov::rotationNedFrd(vehicle.roll, vehicle.pitch, vehicle.yaw);
   world_T_body.translation() = Eigen::Vector3d(vehicle.x, vehicle.y, vehicle.z);
   Eigen::Isometry3d body_T_sonar = Eigen::Isometry3d::Identity();
-  body_T_sonar.linear() = rotationZYX(mount.roll, mount.pitch, mount.yaw);
+  body_T_sonar.linear() = hrov::rotationNedFrd(mount.roll, mount.pitch, mount.yaw);
   body_T_sonar.translation() = mount.offset_frd;
   return world_T_body * body_T_sonar;
 }

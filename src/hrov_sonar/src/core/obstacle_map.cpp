@@ -6,11 +6,11 @@
 
 #include <octomap/OcTree.h>
 
+#include "hrov_common/angles.h"
+
 namespace hrov_sonar {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Morton code of a key: one 3-bit digit (z, y, x) per tree level, the root's first. Ascending
 // codes are the order in which octomap's leaf iterator visits full-depth leaves (it pushes the
@@ -38,12 +38,6 @@ octomap::OcTreeKey keyOfMorton(std::uint64_t code) {
 octomap::point3d toOcto(const Eigen::Vector3d& p) {
   return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
                           static_cast<float>(p.z()));
-}
-
-double wrapPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
 }
 
 // Calls f(centre) for every resolution-sized cell of a (possibly pruned) leaf.
@@ -240,7 +234,7 @@ SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading
                               static_cast<float>(pos.z() - hz));
   const octomap::point3d bmax(static_cast<float>(pos.x() + rmax), static_cast<float>(pos.y() + rmax),
                               static_cast<float>(pos.z() + hz));
-  const bool full_circle = q.bearing_max_rad - q.bearing_min_rad >= 2.0 * kPi;
+  const bool full_circle = q.bearing_max_rad - q.bearing_min_rad >= 2.0 * hrov::kPi;
   const double mid = 0.5 * (q.bearing_min_rad + q.bearing_max_rad);
   const double half = 0.5 * (q.bearing_max_rad - q.bearing_min_rad);
   for (auto it = tree_->begin_leafs_bbx(bmin, bmax), end = tree_->end_leafs_bbx(); it != end; ++it) {
@@ -250,8 +244,8 @@ SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading
       const double dx = c.x() - pos.x(), dy = c.y() - pos.y();
       const double range = std::hypot(dx, dy);
       if (range < q.range_min_m || range > q.range_max_m) return;
-      const double bearing = wrapPi(std::atan2(dy, dx) - heading);  // NED: + to starboard
-      if (!full_circle && std::abs(wrapPi(bearing - mid)) > half) return;
+      const double bearing = hrov::wrapPi(std::atan2(dy, dx) - heading);  // NED: + to starboard
+      if (!full_circle && std::abs(hrov::wrapPi(bearing - mid)) > half) return;
       ++out.occupied_voxels;
       if (!out.has_closest || range < out.closest_range_m) {
         out.has_closest = true;

@@ -18,6 +18,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "hrov_common/frames.h"
 #include "hrov_sonar/detection.h"
 #include "hrov_sonar/geometry.h"
 
@@ -98,14 +99,16 @@ inline void toMsg(const DetectionResult& r, const SonarImageGeometry& g, hrov_ms
   }
 }
 
-/// NED point -> ENU (map) point.
-inline Eigen::Vector3d nedToEnu(const Eigen::Vector3d& p) { return Eigen::Vector3d(p.y(), p.x(), -p.z()); }
-inline Eigen::Vector3d enuToNed(const Eigen::Vector3d& p) { return Eigen::Vector3d(p.y(), p.x(), -p.z()); }
+/// NED point <-> ENU (map) point: the shared ones (hrov_common/frames.h).
+using hrov::enuToNed;
+using hrov::nedToEnu;
 
-/// PointCloud2 (x, y, z float32, dense) of NED points, written in ENU (frame map).
-inline sensor_msgs::PointCloud2 cloudEnu(const std::vector<Eigen::Vector3d>& points_ned) {
+/// PointCloud2 (x, y, z float32, dense) of NED points, written in ENU (frame_id: the map
+/// frame, hrov::FrameIds::map).
+inline sensor_msgs::PointCloud2 cloudEnu(const std::vector<Eigen::Vector3d>& points_ned,
+                                         const std::string& frame_id = "map") {
   sensor_msgs::PointCloud2 c;
-  c.header.frame_id = "map";
+  c.header.frame_id = frame_id;
   c.height = 1;
   c.width = static_cast<uint32_t>(points_ned.size());
   const char* names[3] = {"x", "y", "z"};

@@ -21,12 +21,14 @@
 //
 // Lockstep: with `lockstep_participant` set (perception.launch: "perception", together with
 // hrov_sim/PerceptionNodelet's defer_ping_ack) it acknowledges each ping's tick on
-// /sim/step_ack after publishing, so the detections of a ping are delivered before the
-// simulation steps on.
+// /sim/step_ack after publishing (hrov::LockstepParticipant), so the detections of a ping are
+// delivered before the simulation steps on.
+//
+// Parameters: detection_options.h (config/detection_node.yaml); unknown keys are refused.
+// Frames: the map frame (~map_frame, default map) of the markers, the cloud and the saved map.
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/SaveMap.h>
 #include <hrov_msgs/SonarObstacles.h>
-#include <hrov_msgs/StepAck.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/package.h>
@@ -41,6 +43,8 @@
 #include <memory>
 
 #include "conversions.h"
+#include "detection_options.h"
+#include "hrov_common/ros/lockstep.h"
 #include "hrov_sonar/config.h"
 #include "hrov_sonar/detection.h"
 #include "hrov_sonar/map_tiles.h"
@@ -52,56 +56,40 @@ class DetectionNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string cfg_file;
-    pnh.param<std::string>("config_file", cfg_file, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
-    pnh.param<std::string>("lockstep_participant", participant_, "");
-    pnh.param("nav_wait_s", nav_wait_s_, 0.5);
-    pnh.param("nav_buffer_s", nav_buffer_s_, 2.0);
-    pnh.param("max_nav_age_s", max_nav_age_s_, 0.25);
-    pnh.param("octomap/enabled", octomap_on_, true);
-    pnh.param("cloud_every_n_pings", cloud_every_, 1);
-    pnh.param("octomap_markers_period_s", markers_period_, 2.0);
-    pnh.param("octomap_marker_tile_m", tile_m_, 10.0);
-    pnh.param<std::string>("octomap_save_path", save_path_, "");
+    hrov::ParamLoader p(getPrivateNodeHandle(), "hrov_sonar/DetectionNodelet");
     try {
-      cfg_ = loadSonarConfig(cfg_file);
-      cfg_.detection.keep_obstacle_pixels = true;  // the OctoMap needs the obstacle pixels
+      lockstep_.init(nh, p, "");
+      opts_ = readDetectionOptions(p, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
+      p.finish();
+      cfg_ = opts_.pipeline;
       detector_ = std::make_unique<ObstacleDetector>(cfg_.detection);
       map_ = std::make_unique<ObstacleMap>(cfg_.octomap);
-      if (cloud_every_ < 1) throw std::invalid_argument("cloud_every_n_pings must be >= 1");
-      if (!(nav_wait_s_ >= 0) || !(nav_buffer_s_ > 0) || !(max_nav_age_s_ > 0))
-        throw std::invalid_argument("nav_wait_s must be >= 0, nav_buffer_s and max_nav_age_s > 0");
-      if (!(tile_m_ >= cfg_.octomap.resolution_m && tile_m_ <= 1000.0))
-        throw std::invalid_argument("octomap_marker_tile_m = " + std::to_string(tile_m_) +
-                                    " must be in [OctoMap resolution " + std::to_string(cfg_.octomap.resolution_m) +
-                                    ", 1000] m");
-      tiles_ = std::make_unique<MapTiles>(tile_m_);
+      tiles_ = std::make_unique<MapTiles>(opts_.octomap_marker_tile_m);
     } catch (const std::exception& e) {
-      NODELET_FATAL("sonar detection: %s (config %s)", e.what(), cfg_file.c_str());
+      NODELET_FATAL("sonar detection: %s", e.what());
       throw std::runtime_error(std::string("hrov_sonar/DetectionNodelet: ") + e.what());
     }
-    obstacles_pub_ = nh.advertise<hrov_msgs::SonarObstacles>("/hrov/sonar/obstacles", 10);
-    closest_pub_ = nh.advertise<std_msgs::Float64>("/hrov/sonar/closest_distance", 10);
-    det_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/hrov/sonar/detection_markers", 2);
-    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("/hrov/sonar/octomap_points", 2, true);
+    // Relative names (resolved in the nodelet's namespace: /hrov/... in the root one).
+    obstacles_pub_ = nh.advertise<hrov_msgs::SonarObstacles>("hrov/sonar/obstacles", 10);
+    closest_pub_ = nh.advertise<std_msgs::Float64>("hrov/sonar/closest_distance", 10);
+    det_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("hrov/sonar/detection_markers", 2);
+    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("hrov/sonar/octomap_points", 2, true);
     // Not latched: the messages are changes. A new subscriber gets the whole map on connection
     // (the callback runs on this nodelet's single-threaded queue, as process() does).
     map_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>(
-        "/hrov/sonar/octomap_markers", 10,
+        "hrov/sonar/octomap_markers", 10,
         [this](const ros::SingleSubscriberPublisher& p) {
           const std::vector<MapTiles::Tile> all = tiles_->all();
           if (!all.empty()) p.publish(markersOf(all, tiles_stamp_));
         });
-    ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
-    raw_sub_ = nh.subscribe("/hrov/sonar/raw", 5, &DetectionNodelet::onRaw, this, hints);
-    nav_sub_ = nh.subscribe("/hrov/nav/state", 20, &DetectionNodelet::onNav, this, hints);
-    save_srv_ = nh.advertiseService("/hrov/sonar/save_octomap", &DetectionNodelet::onSave, this);
+    raw_sub_ = nh.subscribe("hrov/sonar/raw", 5, &DetectionNodelet::onRaw, this, hints);
+    nav_sub_ = nh.subscribe("hrov/nav/state", 20, &DetectionNodelet::onNav, this, hints);
+    save_srv_ = nh.advertiseService("hrov/sonar/save_octomap", &DetectionNodelet::onSave, this);
     timer_ = nh.createWallTimer(ros::WallDuration(0.05), &DetectionNodelet::onTimer, this);
     NODELET_INFO("sonar detection: power law r=%.2f c=%.2f, OctoMap %s (%.2f m), lockstep '%s'",
-                 cfg_.detection.power_law_exponent, cfg_.detection.power_law_gain, octomap_on_ ? "on" : "off",
-                 cfg_.octomap.resolution_m, participant_.c_str());
+                 cfg_.detection.power_law_exponent, cfg_.detection.power_law_gain,
+                 opts_.octomap_enabled ? "on" : "off", cfg_.octomap.resolution_m, lockstep_.name().c_str());
   }
 
   struct Pending {
@@ -117,7 +105,7 @@ class DetectionNodelet : public nodelet::Nodelet {
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
     nav_.push_back(*n);
     const double t = n->header.stamp.toSec();
-    while (!nav_.empty() && nav_.front().header.stamp.toSec() < t - nav_buffer_s_) nav_.pop_front();
+    while (!nav_.empty() && nav_.front().header.stamp.toSec() < t - opts_.nav_buffer_s) nav_.pop_front();
     processReady(false);
   }
 
@@ -130,8 +118,8 @@ class DetectionNodelet : public nodelet::Nodelet {
       const Pending& p = pending_.front();
       const double t = p.img->header.stamp.toSec();
       const bool have = !nav_.empty() && nav_.back().header.stamp.toSec() >= t - 1e-6;
-      if (!have && !(timeout && (ros::WallTime::now() - p.arrived).toSec() >= nav_wait_s_)) return;
-      if (!have) NODELET_WARN_THROTTLE(10.0, "sonar detection: no navigation state at t=%.2f after %.2f s; using the latest", t, nav_wait_s_);
+      if (!have && !(timeout && (ros::WallTime::now() - p.arrived).toSec() >= opts_.nav_wait_s)) return;
+      if (!have) NODELET_WARN_THROTTLE(10.0, "sonar detection: no navigation state at t=%.2f after %.2f s; using the latest", t, opts_.nav_wait_s);
       const sensor_msgs::Image::ConstPtr img = p.img;
       pending_.pop_front();
       process(*img);
@@ -158,12 +146,12 @@ class DetectionNodelet : public nodelet::Nodelet {
     }
     if (!r.ok()) NODELET_WARN_THROTTLE(10.0, "sonar detection: frame at t=%.2f: %s (%s)", t, toString(r.status), r.message.c_str());
     const int k = ros_conv::closestStamp(nav_, t);
-    const bool localised = k >= 0 && std::abs(nav_[k].header.stamp.toSec() - t) <= max_nav_age_s_;
+    const bool localised = k >= 0 && std::abs(nav_[k].header.stamp.toSec() - t) <= opts_.max_nav_age_s;
     if (localised) {
       const VehiclePose pose = ros_conv::poseFromNav(nav_[k]);
       ObstacleDetector::localize(r, pose, cfg_.mount);
       out.nav_north = pose.x; out.nav_east = pose.y; out.nav_depth = pose.z; out.nav_yaw = pose.yaw;
-      if (octomap_on_ && r.ok() && g.height > 0) {
+      if (opts_.octomap_enabled && r.ok() && g.height > 0) {
         try {
           map_->insertDetection(r, g, pose, cfg_.mount);
         } catch (const std::exception& e) {
@@ -174,7 +162,7 @@ class DetectionNodelet : public nodelet::Nodelet {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       out.nav_north = out.nav_east = out.nav_depth = out.nav_yaw = nan;
       NODELET_WARN_THROTTLE(10.0, "sonar detection: no navigation state within %.2f s of t=%.2f: obstacles not localised",
-                            max_nav_age_s_, t);
+                            opts_.max_nav_age_s, t);
     }
     if (g.height > 0 && g.width > 0) ros_conv::toMsg(r, g, out);
     else {
@@ -187,13 +175,13 @@ class DetectionNodelet : public nodelet::Nodelet {
     closest_pub_.publish(cd);
     publishDetectionMarkers(out);
     ++pings_;
-    if (octomap_on_ && pings_ % cloud_every_ == 0) {
+    if (opts_.octomap_enabled && pings_ % opts_.cloud_every_n_pings == 0) {
       const std::vector<Eigen::Vector3d> vox = map_->occupiedVoxelCentres();
-      sensor_msgs::PointCloud2 c = ros_conv::cloudEnu(vox);
+      sensor_msgs::PointCloud2 c = ros_conv::cloudEnu(vox, opts_.frames.map);
       c.header.stamp = img.header.stamp;
       cloud_pub_.publish(c);
-      if (markers_period_ > 0 && t + 1e-6 >= next_markers_) {
-        next_markers_ = t + markers_period_;
+      if (opts_.octomap_markers_period_s > 0 && t + 1e-6 >= next_markers_) {
+        next_markers_ = t + opts_.octomap_markers_period_s;
         publishMapMarkers(vox, img.header.stamp);
       }
     }
@@ -201,19 +189,14 @@ class DetectionNodelet : public nodelet::Nodelet {
     if (pings_ % 200 == 0)
       NODELET_INFO("sonar detection: %lu pings, mean %.2f ms per ping (detection + OctoMap)",
                    static_cast<unsigned long>(pings_), total_ms_ / pings_);
-    if (!participant_.empty()) {
-      hrov_msgs::StepAck a;
-      a.header.stamp = img.header.stamp;
-      a.participant = participant_;
-      ack_pub_.publish(a);
-    }
+    lockstep_.ack(img.header.stamp);
   }
 
   void publishDetectionMarkers(const hrov_msgs::SonarObstacles& o) {
     if (det_markers_pub_.getNumSubscribers() == 0) return;
     visualization_msgs::MarkerArray arr;
     visualization_msgs::Marker m;
-    m.header.frame_id = "map";
+    m.header.frame_id = opts_.frames.map;
     m.header.stamp = o.header.stamp;
     m.ns = "sonar_detections";
     m.id = 0;
@@ -237,7 +220,7 @@ class DetectionNodelet : public nodelet::Nodelet {
   // (RViz and the headless snapshots replace a marker by ns/id), an emptied tile as DELETE.
   visualization_msgs::Marker tileMarker(const MapTiles::Tile& t, const ros::Time& stamp) const {
     visualization_msgs::Marker m;
-    m.header.frame_id = "map";
+    m.header.frame_id = opts_.frames.map;
     m.header.stamp = stamp;
     m.ns = "octomap_occupied";
     m.id = t.id;
@@ -275,8 +258,8 @@ class DetectionNodelet : public nodelet::Nodelet {
   }
 
   bool onSave(hrov_msgs::SaveMap::Request& req, hrov_msgs::SaveMap::Response& res) {
-    res.path = req.path.empty() ? save_path_ : req.path;
-    res.frame_id = "map";
+    res.path = req.path.empty() ? opts_.octomap_save_path : req.path;
+    res.frame_id = opts_.frames.map;
     try {
       if (res.path.empty())
         throw std::runtime_error("no path: the request's path is empty and parameter octomap_save_path is not set "
@@ -297,18 +280,16 @@ class DetectionNodelet : public nodelet::Nodelet {
   SonarPipelineConfig cfg_;
   std::unique_ptr<ObstacleDetector> detector_;
   std::unique_ptr<ObstacleMap> map_;
-  std::string participant_, save_path_;
-  double nav_wait_s_ = 0.5, nav_buffer_s_ = 2.0, max_nav_age_s_ = 0.25, markers_period_ = 2.0, next_markers_ = 0.0;
-  double tile_m_ = 10.0;
+  DetectionOptions opts_;
+  hrov::LockstepParticipant lockstep_;
+  double next_markers_ = 0.0;
   std::unique_ptr<MapTiles> tiles_;  // what the subscribers hold, per tile
   ros::Time tiles_stamp_;
-  bool octomap_on_ = true;
-  int cloud_every_ = 1;
   std::uint64_t pings_ = 0;
   double total_ms_ = 0.0;
   std::deque<Pending> pending_;
   std::deque<hrov_msgs::NavState> nav_;
-  ros::Publisher obstacles_pub_, closest_pub_, det_markers_pub_, cloud_pub_, map_markers_pub_, ack_pub_;
+  ros::Publisher obstacles_pub_, closest_pub_, det_markers_pub_, cloud_pub_, map_markers_pub_;
   ros::Subscriber raw_sub_, nav_sub_;
   ros::ServiceServer save_srv_;
   ros::WallTimer timer_;

@@ -16,12 +16,12 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "hrov_common/angles.h"
 #include "hrov_common/limits.h"
 #include "hrov_sonar/detection.h"
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void usage(std::ostream& os) {
   os << "usage: detect_obstacles RAW.png [--range METRES] [--fov DEGREES] [--json]\n"
@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const double fov_rad = fov_deg * kPi / 180.0;
+  const double fov_rad = fov_deg * hrov::kPi / 180.0;
   hrov_sonar::DetectionResult res = detector->detect(raw, range_m, fov_rad);
   std::vector<double> times_ms;
   for (int k = 0; k < bench; ++k) {
@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
          << ", \"distance_m\": " << num(o.distance_m)
          << ", \"centroid_distance_m\": " << num(o.centroid_distance_m)
          << ", \"near_px\": [" << o.near_row << ", " << o.near_col << "], \"bearing_deg\": "
-         << num(o.bearing_rad * 180.0 / kPi) << ", \"side\": \"" << hrov_sonar::toString(o.side)
+         << num(o.bearing_rad * 180.0 / hrov::kPi) << ", \"side\": \"" << hrov_sonar::toString(o.side)
          << "\"}";
     }
     os << "]";
@@ -255,7 +255,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < res.obstacles.size(); ++i) {
       const auto& o = res.obstacles[i];
       std::printf("%3zu %10.3f %10.3f %8d %11.3f %12.3f %6s\n", i, o.centroid_row, o.centroid_col,
-                  o.area_px, o.distance_m, o.bearing_rad * 180.0 / kPi,
+                  o.area_px, o.distance_m, o.bearing_rad * 180.0 / hrov::kPi,
                   hrov_sonar::toString(o.side));
     }
     if (res.obstacles.empty()) std::printf("no obstacles\n");
