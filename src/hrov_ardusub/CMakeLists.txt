@@ -41,6 +41,10 @@ catkin_package(
 # of its catkin dependencies.
 find_path(HROV_COMMON_INCLUDE_DIR hrov_common/angles.h PATHS ${hrov_common_INCLUDE_DIRS} NO_DEFAULT_PATH)
 
+include_directories(include ${HROV_COMMON_INCLUDE_DIR})
+# The generated MAVLink headers (devel space, hrov_ardusub_mavlink/), by design outside the package.
+#catkin_lint: ignore_once external_directory
+include_directories(SYSTEM "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}")
 # ROS-free core: built without catkin's include paths and linked with --no-undefined (issue 16,
 # "enforce the split"). SYSTEM: the generated MAVLink library's own warnings are not ours.
 add_library(${PROJECT_NAME}_core
@@ -53,8 +57,6 @@ add_library(${PROJECT_NAME}_core
   src/core/vehicle_interface.cpp
   src/core/dvl_a50.cpp)
 add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${HROV_COMMON_INCLUDE_DIR})
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}")
 target_link_libraries(${PROJECT_NAME}_core JsonCpp::JsonCpp)
 target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
 
@@ -62,13 +64,15 @@ target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
 # test/config_files_test.cpp.
 add_library(${PROJECT_NAME}_options STATIC src/ros/node_options.cpp)
 target_include_directories(${PROJECT_NAME}_options PUBLIC src/ros)
-target_include_directories(${PROJECT_NAME}_options SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_options SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_options ${catkin_EXPORTED_TARGETS})
 add_executable(ardusub_node src/ros/ardusub_node.cpp)
+target_include_directories(ardusub_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(ardusub_node ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(ardusub_node ${catkin_EXPORTED_TARGETS})
 add_executable(dvl_node src/ros/dvl_node.cpp)
+target_include_directories(dvl_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(dvl_node ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(dvl_node ${catkin_EXPORTED_TARGETS})
 
@@ -105,6 +109,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_config_files_test test/config_files_test.cpp)
   target_compile_definitions(${PROJECT_NAME}_config_files_test PRIVATE
     HROV_ARDUSUB_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_include_directories(${PROJECT_NAME}_config_files_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_config_files_test ${PROJECT_NAME}_options ${PROJECT_NAME}_core
                         ${catkin_LIBRARIES})
   catkin_add_gtest(${PROJECT_NAME}_dvl_test test/dvl_test.cpp)

@@ -27,12 +27,12 @@ find_path(HROV_COMMON_INCLUDE_DIR hrov_common/angles.h PATHS ${hrov_common_INCLU
 
 # ROS-free core: wire format, TCP/UDP client, resampling into the detector layout. Built
 # without catkin's include paths and linked with --no-undefined (issue 16, "enforce the split").
+include_directories(include ${HROV_COMMON_INCLUDE_DIR})
 add_library(${PROJECT_NAME}_core
   src/core/protocol.cpp
   src/core/client.cpp
   src/core/polar_layout.cpp
 )
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${HROV_COMMON_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_core Threads::Threads)
 target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
 
@@ -41,10 +41,11 @@ target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
 add_library(${PROJECT_NAME}_options STATIC src/ros/oculus_options.cpp)
 set_target_properties(${PROJECT_NAME}_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(${PROJECT_NAME}_options PUBLIC src/ros)
-target_include_directories(${PROJECT_NAME}_options SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_options SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_options ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_nodelets src/ros/oculus_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 add_executable(oculus_node src/ros/oculus_node.cpp)
@@ -78,6 +79,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(hrov_oculus_config_files_test test/config_files_test.cpp)
   target_compile_definitions(hrov_oculus_config_files_test PRIVATE
     HROV_OCULUS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_include_directories(hrov_oculus_config_files_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(hrov_oculus_config_files_test ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
   find_package(roslaunch REQUIRED)

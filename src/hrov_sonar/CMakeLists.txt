@@ -29,6 +29,8 @@ find_path(HROV_COMMON_INCLUDE_DIR hrov_common/angles.h PATHS ${hrov_common_INCLU
 # ROS-free core: built without catkin's include paths (issue 16, "enforce the split": a core
 # file that includes a ROS message header does not compile) and linked with --no-undefined (one
 # that calls into roscpp does not link).
+include_directories(include ${HROV_COMMON_INCLUDE_DIR})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core
   src/core/config.cpp
   src/core/detection.cpp
@@ -37,16 +39,12 @@ add_library(${PROJECT_NAME}_core
   src/core/map_tiles.cpp
   src/core/preprocess.cpp
 )
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${HROV_COMMON_INCLUDE_DIR})
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
-                           ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES} yaml-cpp)
 target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
 
 # Synthetic frames (test helper, also used by the benchmark and the Python agreement test).
 add_library(${PROJECT_NAME}_synthetic STATIC test/synthetic_frames.cpp)
 set_target_properties(${PROJECT_NAME}_synthetic PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(${PROJECT_NAME}_synthetic SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_synthetic ${OpenCV_LIBS})
 
 # Tools (rosrun hrov_sonar detect_obstacles ...).
@@ -67,10 +65,11 @@ target_link_libraries(make_synthetic_frame ${PROJECT_NAME}_synthetic ${OpenCV_LI
 add_library(${PROJECT_NAME}_options STATIC src/ros/detection_options.cpp)
 set_target_properties(${PROJECT_NAME}_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(${PROJECT_NAME}_options PUBLIC src/ros)
-target_include_directories(${PROJECT_NAME}_options SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_options SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_options ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_nodelets src/ros/detection_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES}
                       ${OpenCV_LIBS})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
@@ -122,6 +121,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(hrov_sonar_config_files_test test/config_files_test.cpp)
   target_compile_definitions(hrov_sonar_config_files_test PRIVATE
     HROV_SONAR_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_include_directories(hrov_sonar_config_files_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(hrov_sonar_config_files_test ${PROJECT_NAME}_options ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
   # Closed loop with perception in ship_field (uses hrov_bringup/launch/sim.launch at run time).
