@@ -26,11 +26,17 @@ if(NOT YAML_CPP_LIBRARIES)
   set(YAML_CPP_LIBRARIES yaml-cpp)
 endif()
 
-include_directories(include ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR})
-# hrov_common/limits.h (header only, the bounds of the file readers) and the message headers.
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+# The core is ROS-free and built without catkin's include paths (issue 16): its include path is
+# its own headers, hrov_common's (through the hrov_common_core target) and hrov_fsm's own
+# include directory (the first of hrov_fsm_INCLUDE_DIRS; the rest are its dependencies',
+# roscpp and the messages among them), plus the SYSTEM third-party ones. A core file that
+# includes a message header does not build.
+list(GET hrov_fsm_INCLUDE_DIRS 0 HROV_FSM_OWN_INCLUDE_DIR)
 
 add_library(${PROJECT_NAME}_core
+  src/core/gateway.cpp
+  src/core/frame_schedule.cpp
+  src/core/image_fitter.cpp
   src/core/at_modem.cpp
   src/core/bit_io.cpp
   src/core/crypto.cpp
@@ -42,7 +48,10 @@ add_library(${PROJECT_NAME}_core
   src/core/schema.cpp
   src/core/shipped_file.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES} OpenSSL::Crypto)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR}
+  ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${HROV_FSM_OWN_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core hrov_common_core hrov_fsm_core ${YAML_CPP_LIBRARIES} OpenSSL::Crypto)
 # The exact VQ search compares float distances computed at several sites: no fused multiply-add
 # (gcc contracts by default on e.g. aarch64) so that every site rounds the same way.
 target_compile_options(${PROJECT_NAME}_core PRIVATE -ffp-contract=off)
@@ -61,7 +70,6 @@ add_executable(modem_emulator src/tools/modem_emulator.cpp)
 target_link_libraries(modem_emulator ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
 # Image codecs of the virtual tether (thesis 4.2): VQ sonar and DEBT-style camera codec.
-include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 target_sources(${PROJECT_NAME}_core PRIVATE
   src/core/vq_fan.cpp
   src/core/vq_codebook.cpp

@@ -100,7 +100,7 @@
 
   <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) hrov_comms/WiredLinkNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(find hrov_bringup)/config/wired_link.yaml"/>
-    <param name="lockstep" value="$(eval script != '')"/>
+    <param name="lockstep_participant" value="$(eval 'wired_link' if script != '' else '')"/>
     <!-- tick marks for the scripted operator's uplink bundles (below) -->
     <param if="$(eval script != '')" name="tick_topic" value="/sim/uplink_tick"/>
   </node>

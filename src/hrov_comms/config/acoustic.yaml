@@ -24,17 +24,17 @@ modem:                            # EvoLogics S2C R 18/34 pair (section 4.1)
 vehicle:
   period_s: 3.0                   # a frame about every 3 s (section 7.3.2)
   phase_s: 0.0
-  budget_bytes: 1800              # frame budget; the image takes what is left
+  budget_bytes: 1800              # frame budget (the code default, see VehicleOptions); the image takes what is left
   joystick_rate_hz: 10.0          # re-publication of the last joystick references
   joystick_timeout_s: 5.0         # no references for this long: stop re-publishing (vehicle stops)
   instant_alerts: true            # a new stopping alert also goes as an instant message
   images: true
-  obstacle_distance_topic: /hrov/sonar/closest_distance  # closest obstacle (Table A.3 obstacle_distance), m
+  obstacle_distance_topic: hrov/sonar/closest_distance  # closest obstacle (Table A.3 obstacle_distance), m
   obstacle_distance_type: std_msgs/Float64  # std_msgs/Float64 | std_msgs/Float32 | hrov_msgs/AvoidanceStatus
                                             # (closest_distance_m; e.g. /hrov/avoidance/status)
-  image_request_topic: /hrov/comms/image_request     # hrov_msgs/ImageRequest from the wired link (tethered)
-  sonar_topic: /hrov/sonar/display                   # sensor_msgs/Image 600x504 bgr8 (VQ coded)
-  camera_topic: /hrov/camera/image                   # sensor_msgs/Image 768x492 bgr8/mono8 (DEBT coded, gray)
+  image_request_topic: hrov/comms/image_request     # hrov_msgs/ImageRequest from the wired link (tethered)
+  sonar_topic: hrov/sonar/display                   # sensor_msgs/Image 600x504 bgr8 (VQ coded)
+  camera_topic: hrov/camera/image                   # sensor_msgs/Image 768x492 bgr8/mono8 (DEBT coded, gray)
   ratio_field_scale: 10.0         # debt_compression_ratio field (0..100) = ratio / scale: 1:10 .. 1:1000
 topside:
   period_s: 3.0
@@ -54,5 +54,5 @@ topside:
   ratio_field_scale: 10.0         # as vehicle/ratio_field_scale (both ends must agree)
   roi_shift: 4
   roi: []                         # [x0, y0, x1, y1] camera pixels, empty = no ROI
-  sonar_image_topic: /topside/sonar/image    # sensor_msgs/Image bgr8 600x504 (decoded VQ)
-  camera_image_topic: /topside/camera/image  # sensor_msgs/Image mono8 (decoded DEBT)
+  sonar_image_topic: topside/sonar/image    # sensor_msgs/Image bgr8 600x504 (decoded VQ)
+  camera_image_topic: topside/camera/image  # sensor_msgs/Image mono8 (decoded DEBT)

@@ -11,7 +11,7 @@
   <arg name="modem_host" default="127.0.0.1"/>
   <arg name="modem_port" doc="TCP port of the topside modem (AT commands)"/>
   <arg name="post_position" default="true" doc="post the ship position to the emulator (false for a real modem)"/>
-  <arg name="ship_topic" default="/topside/ship/position" doc="geometry_msgs/PointStamped, local NED"/>
+  <arg name="ship_topic" default="topside/ship/position" doc="geometry_msgs/PointStamped, local NED"/>
   <arg name="config" default="$(find hrov_comms)/config/acoustic.yaml" doc="gateway and modem parameters (path or config name)"/>
   <arg name="key_file" default="$(optenv HROV_LINK_KEY ~/.hrov/link.key)" doc="shared link key"/>
   <arg name="config_file" value="$(eval config if '/' in config else find('hrov_comms') + '/config/' + (config if config.endswith('.yaml') else config + '.yaml'))"/>

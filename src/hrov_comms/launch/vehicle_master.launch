@@ -13,7 +13,7 @@
   <arg name="seed" default="1" doc="emulator seed (emulator:=true)"/>
   <arg name="modem_host" default="127.0.0.1"/>
   <arg name="modem_port" doc="TCP port of the vehicle modem (AT commands)"/>
-  <arg name="lockstep" default="false" doc="step on /sim/ground_truth and ack the simulator's ticks"/>
+  <arg name="lockstep" default="false" doc="step on sim/ground_truth and ack the simulator's ticks as lockstep participant acoustic"/>
   <arg name="post_position" default="true" doc="post the vehicle position to the emulator (false for a real modem)"/>
   <arg name="emulator" default="false" doc="also start modem_emulator (simulation)"/>
   <arg name="topside_port" default="0" doc="with emulator:=true: the topside end's port"/>
@@ -33,7 +33,7 @@
     <param name="key_file" value="$(arg key_file)"/>
     <param name="modem_host" value="$(arg modem_host)"/>
     <param name="modem_port" type="int" value="$(arg modem_port)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="lockstep_participant" value="$(eval 'acoustic' if lockstep else '')"/>
     <param name="post_position" value="$(arg post_position)"/>
   </node>
 </launch>

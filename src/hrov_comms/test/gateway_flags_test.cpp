@@ -3,7 +3,7 @@
 // mask (a flag stored as 2, 4 or 8 compares unequal to true), and the mask round-trips.
 #include <gtest/gtest.h>
 
-#include "acoustic_gateways.h"
+#include "hrov_comms/gateway.h"
 #include "hrov_comms/crypto.h"
 #include "hrov_comms/field_codec.h"
 #include "hrov_comms/frame.h"
@@ -12,7 +12,7 @@ namespace hrov_comms {
 
 TEST(GatewayFlags, EveryMaskGivesZeroOrOneFlagsAndRoundTrips) {
   for (int mask = 0; mask < 64; ++mask) {
-    hrov_msgs::References r;
+    RefsData r;
     setJoystickValid(mask, r);
     const uint8_t flags[6] = {r.surge_valid, r.sway_valid, r.heave_valid, r.yaw_rate_valid, r.yaw_valid, r.depth_valid};
     for (int bit = 0; bit < 6; ++bit) {
@@ -25,7 +25,7 @@ TEST(GatewayFlags, EveryMaskGivesZeroOrOneFlagsAndRoundTrips) {
 }
 
 TEST(GatewayFlags, BitsAboveTheSixAreIgnored) {
-  hrov_msgs::References r;
+  RefsData r;
   setJoystickValid(0x40 | 0x02, r);
   EXPECT_EQ(joystickValidMask(r), 0x02);
 }
@@ -33,7 +33,7 @@ TEST(GatewayFlags, BitsAboveTheSixAreIgnored) {
 // Co-control over the link (issue 21): the mode request of a frame with its DOF mask. A mask
 // that is not a state of the mode machine is refused at the edge with the reason, not passed on.
 TEST(GatewayModeRequest, ValidAndForgedMasks) {
-  hrov_msgs::ModeRequest q;
+  ModeRequestData q;
   EXPECT_EQ(modeRequestFromFrame(true, 3, true, 8, q), "");
   EXPECT_EQ(q.mode, 3);
   EXPECT_EQ(q.dof_mask, 8);
@@ -51,7 +51,7 @@ TEST(GatewayModeRequest, ValidAndForgedMasks) {
                        Bad{true, 3, true, 16, "outside [0, 15]"}, Bad{true, 3, true, 3.5, "not an integer"},
                        Bad{true, 3, true, NAN, "not an integer"}, Bad{true, 5, true, 1, "outside 1..4"},
                        Bad{true, 0, false, 0, "outside 1..4"}}) {
-    hrov_msgs::ModeRequest r;
+    ModeRequestData r;
     r.mode = 9;
     const std::string why = modeRequestFromFrame(b.has_mode, b.mode, b.has_mask, b.mask, r);
     EXPECT_NE(why.find(b.says), std::string::npos) << b.mode << "/" << b.mask << ": " << why;
@@ -64,11 +64,11 @@ TEST(GatewayModeRequest, ValidAndForgedMasks) {
 TEST(GatewayModeRequest, JoystickRepublishedInRovUntAndCoUnt) {
   for (int mode = 1; mode <= 4; ++mode)
     for (int mask = 0; mask <= 15; ++mask) {
-      hrov_msgs::OperationalMode m;
+      ModeData m;
       m.mode = static_cast<uint8_t>(mode);
       m.dof_mask = static_cast<uint8_t>(mask);
-      const bool expect = mode == hrov_msgs::OperationalMode::ROV_UNT ||
-                          (mode == hrov_msgs::OperationalMode::AUV_UNT && mask != 0);
+      const bool expect = mode == mode::kRovUnt ||
+                          (mode == mode::kAuvUnt && mask != 0);
       EXPECT_EQ(joystickOverAcoustic(m), expect) << "mode " << mode << " mask " << mask;
     }
 }
@@ -104,7 +104,7 @@ TEST(GatewayModeRequest, CoControlFrameBudgetAndForgery) {
   const DecodeResult r = dec.decode(f.bytes);
   ASSERT_TRUE(r.ok()) << r.detail;
   EXPECT_EQ(r.message->get("dof_mask", "value"), 8.0);
-  hrov_msgs::ModeRequest q;
+  ModeRequestData q;
   EXPECT_EQ(modeRequestFromFrame(true, r.message->get("operational_mode_flag", "value"), true,
                                  r.message->get("dof_mask", "value"), q), "");
   EXPECT_EQ(q.dof_mask, 8);

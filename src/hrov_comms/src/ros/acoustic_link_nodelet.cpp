@@ -3,21 +3,25 @@
 // the topside gateway. It steps on every simulator tick (/sim/ground_truth), in that one thread:
 // gateways read their buffered inputs, emit frames, the emulator advances to the tick time,
 // received frames are decoded and published, then the tick is acknowledged as lockstep
-// participant `acoustic` -- so a run repeats exactly.
+// participant ~lockstep_participant (default `acoustic`) -- so a run repeats exactly.
 //
 // With at_server_port >= 0 the topside end is served over TCP (AT command subset, 127.0.0.1)
 // instead, for a topside gateway on another ROS master (TopsideGatewayNodelet).
 //
-// Parameters (private, see config/acoustic.yaml): modem/*, key_file, create_key_if_missing,
-// schema_file, codebook_file, vehicle/*, topside/*, at_server_port, participant.
+// Parameters (private, validated, unknown keys refused; see config/acoustic.yaml and
+// gateway_params.h): modem/*, key_file, create_key_if_missing, schema_file, codebook_file,
+// mac_bits, geo/*, vehicle/*, topside/*, at_server_port, the frame ids of hrov::FrameIds,
+// lockstep_participant.
+#include <geometry_msgs/PointStamped.h>
 #include <hrov_msgs/NavState.h>
-#include <hrov_msgs/StepAck.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
 #include "acoustic_gateways.h"
+#include "gateway_params.h"
 #include "hrov_comms/at_modem.h"
+#include "hrov_common/ros/lockstep.h"
 
 namespace hrov_comms {
 
@@ -26,32 +30,35 @@ class AcousticLinkNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      ModemConfig mc = loadModemConfig(ros::NodeHandle(pnh, "modem"));
-      channel_ = std::make_shared<AcousticChannel>(mc);
+      hrov::ParamLoader p(pnh, "hrov_comms/AcousticLinkNodelet");
+      const GatewayFileOptions o = readGatewayFile(p);
+      lockstep_.init(nh, p, "acoustic");
+      p.allow("at_server_port_bound");  // written back by this nodelet (a respawn reads it)
+      p.finish();
+      channel_ = std::make_shared<AcousticChannel>(o.modem);
       top_modem_ = std::make_unique<EmulatedModem>(channel_, 0);
       veh_modem_ = std::make_unique<EmulatedModem>(channel_, 1);
-      shared_ = std::make_shared<GatewayShared>(GatewayShared::load(pnh));
-      vehicle_ = std::make_unique<VehicleGateway>(nh, ros::NodeHandle(pnh, "vehicle"), shared_, *veh_modem_);
-      int port = -1;
-      pnh.param("at_server_port", port, -1);
-      if (port >= 0) {
-        server_ = std::make_unique<AtModemServer>(*top_modem_, port);
+      std::vector<LogLine> logs;
+      shared_ = std::make_shared<GatewayShared>(GatewayShared::load(o.shared, &logs));
+      printLogs(logs);
+      vehicle_ = std::make_unique<VehicleGatewayRos>(nh, o.vehicle, o.frames, shared_, *veh_modem_);
+      if (o.at_server_port >= 0) {
+        server_ = std::make_unique<AtModemServer>(*top_modem_, o.at_server_port);
         NODELET_INFO("acoustic: topside modem served on 127.0.0.1:%d (AT commands)", server_->port());
         pnh.setParam("at_server_port_bound", server_->port());
       } else {
-        topside_ = std::make_unique<TopsideGateway>(nh, ros::NodeHandle(pnh, "topside"), shared_, *top_modem_);
+        topside_ = std::make_unique<TopsideGatewayRos>(nh, o.topside, o.frames, shared_, *top_modem_);
       }
-      pnh.param<std::string>("participant", participant_, "acoustic");
+      const ModemConfig& mc = o.modem;
       NODELET_INFO("acoustic: S2C emulator (burst %.0f bit/s, instant %.0f bit/s, loss %.3f, BER %.1e, range %.0f m, %zu blackouts)",
                    mc.burst_bit_rate, mc.instant_bit_rate, mc.packet_loss, mc.bit_error_rate, mc.max_range_m,
                    mc.blackouts.size());
     } catch (const std::exception& e) {
       NODELET_FATAL("acoustic: %s", e.what());
-      throw;
+      throw std::runtime_error(std::string("acoustic: ") + e.what());
     }
-    ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
-    ship_sub_ = nh.subscribe("/sim/ship", 1, &AcousticLinkNodelet::onShip, this);
-    tick_sub_ = nh.subscribe("/sim/ground_truth", 10, &AcousticLinkNodelet::onTick, this,
+    ship_sub_ = nh.subscribe("sim/ship", 1, &AcousticLinkNodelet::onShip, this);
+    tick_sub_ = nh.subscribe("sim/ground_truth", 10, &AcousticLinkNodelet::onTick, this,
                              ros::TransportHints().tcpNoDelay());
   }
 
@@ -74,22 +81,18 @@ class AcousticLinkNodelet : public nodelet::Nodelet {
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "acoustic: %s", e.what());
     }
-    hrov_msgs::StepAck a;
-    a.header.stamp = gt->header.stamp;
-    a.participant = participant_;
-    ack_pub_.publish(a);
+    lockstep_.ack(gt->header.stamp);
   }
 
   std::mutex mu_;
   std::shared_ptr<AcousticChannel> channel_;
   std::unique_ptr<EmulatedModem> top_modem_, veh_modem_;
   std::shared_ptr<GatewayShared> shared_;
-  std::unique_ptr<VehicleGateway> vehicle_;
-  std::unique_ptr<TopsideGateway> topside_;
+  std::unique_ptr<VehicleGatewayRos> vehicle_;
+  std::unique_ptr<TopsideGatewayRos> topside_;
   std::unique_ptr<AtModemServer> server_;
   Vec3 ship_;
-  std::string participant_;
-  ros::Publisher ack_pub_;
+  hrov::LockstepParticipant lockstep_;
   ros::Subscriber ship_sub_, tick_sub_;
 };
 

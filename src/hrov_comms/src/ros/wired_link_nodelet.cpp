@@ -11,6 +11,9 @@
 //               (a list, not a map: a map key starting with '/' would be loaded by rosparam
 //               as a global parameter, and the throttle silently not apply)
 //   always_connected: relay whatever the mode (bench tests), default false
+//   lockstep_participant: "" (default, off) or the name under which each operator command is
+//               acknowledged on /sim/step_ack as it arrives (commands_received), for the
+//               simulator's exact repetition (`wired_link` in hrov_bringup/sim.launch)
 //   tick_topic: when set (simulation, lockstep), each /clock message taken from this nodelet's
 //               queue is published there again (rosgraph_msgs/Clock) after everything queued
 //               before it was relayed: the tick marks of hrov_bringup/UplinkBundleNodelet.
@@ -27,7 +30,6 @@
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/References.h>
 #include <hrov_msgs/SelectionStatus.h>
-#include <hrov_msgs/StepAck.h>
 #include <hrov_msgs/TaskStatus.h>
 #include <hrov_msgs/Waypoint.h>
 #include <nodelet/nodelet.h>
@@ -45,6 +47,10 @@
 #include <map>
 #include <memory>
 #include <set>
+
+#include "gateway_params.h"
+#include "hrov_common/ros/lockstep.h"
+#include "hrov_common/ros/param_loader.h"
 
 namespace hrov_comms {
 
@@ -80,7 +86,7 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         ~AckOnExit() {
           if (on) self->ackCommand();
         }
-      } ack{this, downlink && lockstep_};
+      } ack{this, downlink && lockstep_.active()};
       if (!connected()) {
         ++dropped_;
         if (latched) *held = m;
@@ -121,77 +127,28 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         {"std_msgs/Float64", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::Float64>(a, b, l, p, d); }},
         {"std_msgs/String", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::String>(a, b, l, p, d); }},
     };
-    pnh.param("always_connected", always_, false);
-    // lockstep (false): acknowledge each operator command as it arrives on /sim/step_ack
-    // (commands_received), for the simulator's exact repetition (hrov_msgs/StepAck).
-    pnh.param("lockstep", lockstep_, false);
-    if (lockstep_) ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 100);
-    std::vector<std::string> latched_v;
-    pnh.param("latched", latched_v, latched_v);
-    const std::set<std::string> latched(latched_v.begin(), latched_v.end());
-    const std::map<std::string, double> throttle = readThrottle(pnh);
-    std::set<std::string> destinations;
-    for (const char* key : {"downlink", "uplink"}) {
-      XmlRpc::XmlRpcValue list;
-      if (!pnh.getParam(key, list)) continue;
-      if (list.getType() != XmlRpc::XmlRpcValue::TypeArray) fail(std::string(key) + " must be a list");
-      for (int i = 0; i < list.size(); ++i) {
-        XmlRpc::XmlRpcValue& e = list[i];
-        if (e.getType() != XmlRpc::XmlRpcValue::TypeArray || e.size() != 3 ||
-            e[0].getType() != XmlRpc::XmlRpcValue::TypeString || e[1].getType() != XmlRpc::XmlRpcValue::TypeString ||
-            e[2].getType() != XmlRpc::XmlRpcValue::TypeString)
-          fail(std::string(key) + "[" + std::to_string(i) + "] must be [from, to, type] (strings)");
-        const std::string src = e[0], dst = e[1], type = e[2];
-        const auto it = types.find(type);
-        if (it == types.end()) fail(std::string(key) + "[" + std::to_string(i) + "]: type '" + type + "' is not relayable");
-        const auto th = throttle.find(dst);
-        it->second(src, dst, latched.count(dst) > 0, th == throttle.end() ? 0.0 : th->second,
-                   std::string(key) == "downlink");
-        destinations.insert(dst);
+    std::vector<std::string> names;
+    for (const auto& t : types) names.push_back(t.first);
+    try {
+      hrov::ParamLoader p(pnh, "hrov_comms/WiredLinkNodelet");
+      const WiredLinkOptions o = readWiredLinkOptions(p, names);
+      lockstep_.init(nh, p, "");
+      p.finish();
+      always_ = o.always_connected;
+      for (const auto& pr : o.pairs) types.at(pr.type)(pr.from, pr.to, pr.latched, pr.throttle_s, pr.downlink);
+      mode_sub_ = nh.subscribe("hrov/mode", 10, &WiredLinkNodelet::onMode, this);
+      if (!o.tick_topic.empty()) {
+        // Same queue as the relays (getNodeHandle(): single-threaded), so the mark follows them.
+        tick_pub_ = nh.advertise<rosgraph_msgs::Clock>(o.tick_topic, 1000);
+        clock_sub_ = nh.subscribe<rosgraph_msgs::Clock>("/clock", 1000, [this](const rosgraph_msgs::Clock::ConstPtr& c) {
+          tick_pub_.publish(c);
+        });
       }
-    }
-    for (const auto& th : throttle)
-      if (!destinations.count(th.first)) fail("throttle_s: topic '" + th.first + "' is not a relayed destination topic");
-    mode_sub_ = nh.subscribe("/hrov/mode", 10, &WiredLinkNodelet::onMode, this);
-    std::string tick_topic;
-    pnh.param<std::string>("tick_topic", tick_topic, "");
-    if (!tick_topic.empty()) {
-      // Same queue as the relays (getNodeHandle(): single-threaded), so the mark follows them.
-      tick_pub_ = nh.advertise<rosgraph_msgs::Clock>(tick_topic, 1000);
-      clock_sub_ = nh.subscribe<rosgraph_msgs::Clock>("/clock", 1000, [this](const rosgraph_msgs::Clock::ConstPtr& c) {
-        tick_pub_.publish(c);
-      });
+    } catch (const std::exception& e) {
+      NODELET_FATAL("wired_link: %s", e.what());
+      throw std::runtime_error(std::string("wired_link: ") + e.what());
     }
     NODELET_INFO("wired_link: %zu topic pairs%s", relays_.size(), always_ ? " (always connected)" : "");
-  }
-
-  // throttle_s: [[topic, period_s], ...]; each period finite and in (0, kMaxThrottleS].
-  std::map<std::string, double> readThrottle(const ros::NodeHandle& pnh) {
-    constexpr double kMaxThrottleS = 3600.0;
-    std::map<std::string, double> out;
-    XmlRpc::XmlRpcValue v;
-    if (!pnh.getParam("throttle_s", v)) return out;
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray)
-      fail("throttle_s must be a list of [topic, period_s] (a map with '/topic' keys is loaded as global parameters)");
-    for (int i = 0; i < v.size(); ++i) {
-      XmlRpc::XmlRpcValue& e = v[i];
-      const std::string at = "throttle_s[" + std::to_string(i) + "]";
-      if (e.getType() != XmlRpc::XmlRpcValue::TypeArray || e.size() != 2 || e[0].getType() != XmlRpc::XmlRpcValue::TypeString ||
-          (e[1].getType() != XmlRpc::XmlRpcValue::TypeDouble && e[1].getType() != XmlRpc::XmlRpcValue::TypeInt))
-        fail(at + " must be [topic, period_s]");
-      const std::string topic = e[0];
-      const double period = e[1].getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<int>(e[1]) : static_cast<double>(e[1]);
-      if (!(period > 0.0 && period <= kMaxThrottleS))
-        fail(at + ": period_s = " + std::to_string(period) + " for '" + topic + "' is outside (0, " +
-             std::to_string(kMaxThrottleS) + "] s");
-      if (!out.emplace(topic, period).second) fail(at + ": topic '" + topic + "' is throttled twice");
-    }
-    return out;
-  }
-
-  [[noreturn]] void fail(const std::string& what) {
-    NODELET_FATAL("wired_link: %s", what.c_str());
-    throw std::runtime_error("wired_link: " + what);
   }
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
@@ -208,13 +165,7 @@ class WiredLinkNodelet : public nodelet::Nodelet {
   bool connected() const { return always_ || tethered_; }
 
   // Called with mu_ held, after the command was relayed (or dropped).
-  void ackCommand() {
-    hrov_msgs::StepAck a;
-    a.header.stamp = ros::Time::now();
-    a.participant = "wired_link";
-    a.commands_received = static_cast<uint32_t>(++commands_received_);
-    ack_pub_.publish(a);
-  }
+  void ackCommand() { lockstep_.ack(ros::Time::now(), 0, static_cast<uint32_t>(++commands_received_)); }
 
   std::vector<std::shared_ptr<Relay>> relays_;
   ros::Subscriber mode_sub_, clock_sub_;
@@ -222,8 +173,7 @@ class WiredLinkNodelet : public nodelet::Nodelet {
   std::mutex mu_;  // the relays run on the manager's threads
   bool tethered_ = false;
   bool always_ = false;
-  bool lockstep_ = false;
-  ros::Publisher ack_pub_;
+  hrov::LockstepParticipant lockstep_;
   unsigned long commands_received_ = 0;
   unsigned long dropped_ = 0;
 };

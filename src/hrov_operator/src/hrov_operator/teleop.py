@@ -248,7 +248,7 @@ def references_msg(refs, stamp=None):
     r = References()
     if stamp is not None:
         r.header.stamp = stamp
-    r.header.frame_id = 'base_link_frd'
+    r.header.frame_id = 'map_ned'  # as every References producer: see hrov_comms msg_conversion.h
     r.source = References.SOURCE_JOYSTICK
     r.surge, r.surge_valid = float(refs['surge']), True
     r.sway, r.sway_valid = float(refs['sway']), True
