@@ -27,11 +27,13 @@ if(NOT YAML_CPP_LIBRARIES)
 endif()
 
 # The core is ROS-free and built without catkin's include paths (issue 16): its include path is
-# its own headers, hrov_common's (through the hrov_common_core target) and hrov_fsm's own
-# include directory (the first of hrov_fsm_INCLUDE_DIRS; the rest are its dependencies',
-# roscpp and the messages among them), plus the SYSTEM third-party ones. A core file that
-# includes a message header does not build.
-list(GET hrov_fsm_INCLUDE_DIRS 0 HROV_FSM_OWN_INCLUDE_DIR)
+# its own headers, hrov_common's (through the hrov_common_core target) and the directory of
+# hrov_fsm's own headers (hrov_fsm_INCLUDE_DIRS also holds its dependencies', roscpp and the
+# messages among them), plus the SYSTEM third-party ones. A core file that includes a message
+# header does not build.
+find_path(HROV_FSM_OWN_INCLUDE_DIR hrov_fsm/mode_machine.h PATHS ${hrov_fsm_INCLUDE_DIRS} NO_DEFAULT_PATH)
+# Third-party headers (not catkin's), for the core and everything built on it.
+include_directories(SYSTEM ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 add_library(${PROJECT_NAME}_core
   src/core/gateway.cpp
@@ -49,8 +51,7 @@ add_library(${PROJECT_NAME}_core
   src/core/shipped_file.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIR} ${OPENSSL_INCLUDE_DIR}
-  ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${HROV_FSM_OWN_INCLUDE_DIR})
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${HROV_FSM_OWN_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_core hrov_common_core hrov_fsm_core ${YAML_CPP_LIBRARIES} OpenSSL::Crypto)
 # The exact VQ search compares float distances computed at several sites: no fused multiply-add
 # (gcc contracts by default on e.g. aarch64) so that every site rounds the same way.
