@@ -20,10 +20,8 @@ catkin_package(
   DEPENDS EIGEN3
 )
 
-include_directories(include)
-include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
-
-# ROS-free core: Eigen + yaml-cpp only.
+# ROS-free core: Eigen + yaml-cpp + hrov_common's core headers only. Built without catkin's
+# include paths, so a core file that includes a ROS header does not build (issue 16).
 add_library(${PROJECT_NAME}_core
   src/core/ancf.cpp
   src/core/emergency_detector.cpp
@@ -32,8 +30,12 @@ add_library(${PROJECT_NAME}_core
   src/core/tether_cable.cpp
   src/core/tether_config.cpp
   src/core/tether_params.cpp
+  src/core/tether_supervisor.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core yaml-cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+# Eigen reaches the users of the core through hrov_common_core's own (public) include path.
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core hrov_common_core yaml-cpp)
 
 # Link-time optimisation inlines the element kernels into the step loop (about 2x faster).
 include(CheckIPOSupported)
@@ -50,8 +52,14 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition 
 
 # ROS layer: the tether nodelet and the sensorless force observer (exported in nodelet_plugins.xml);
 # the observer uses the vehicle model and thruster model of hrov_sim's core (thesis chapter 2).
+# Their parameters (hrov::ParamLoader) are read by ${PROJECT_NAME}_ros, shared with config_files_test.
+add_library(${PROJECT_NAME}_ros src/ros/nodelet_options.cpp)
+target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_nodelets src/ros/tether_nodelet.cpp src/ros/force_observer_nodelet.cpp)
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
 
 add_executable(tether_static src/tools/tether_static.cpp)
@@ -59,7 +67,7 @@ target_link_libraries(tether_static ${PROJECT_NAME}_core)
 add_executable(tether_bench src/tools/tether_bench.cpp)
 target_link_libraries(tether_bench ${PROJECT_NAME}_core)
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -73,14 +81,25 @@ catkin_install_python(PROGRAMS scripts/tether_effect_compare scripts/moordyn_com
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t ancf hydrodynamics emergency_detector force_observer tether_static tether_dynamics params config)
+  foreach(t ancf hydrodynamics emergency_detector force_observer tether_static tether_dynamics params config
+      tether_supervisor)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp)
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core gtest_main)
   endforeach()
   # The observer on the vehicle's models (hrov_sim_core, hrov_common_core via catkin_LIBRARIES).
   catkin_add_gtest(${PROJECT_NAME}_vehicle_force_observer_test test/vehicle_force_observer_test.cpp)
+  target_include_directories(${PROJECT_NAME}_vehicle_force_observer_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_vehicle_force_observer_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest_main)
+  # Every shipped YAML through the nodelets' own parameter readers (hrov::ParamLoader), plus typos.
+  catkin_add_gtest(${PROJECT_NAME}_config_files_test test/config_files_test.cpp)
+  target_include_directories(${PROJECT_NAME}_config_files_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_config_files_test ${PROJECT_NAME}_ros gtest_main)
+  target_compile_definitions(${PROJECT_NAME}_config_files_test PRIVATE
+    HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+    HROV_SIM_WORLDS_DIR="${hrov_sim_SOURCE_PREFIX}/worlds")
   target_compile_definitions(${PROJECT_NAME}_config_test PRIVATE
+    HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  target_compile_definitions(${PROJECT_NAME}_tether_supervisor_test PRIVATE
     HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   find_package(rostest REQUIRED)
   add_rostest(test/tether_coupling.test)

@@ -1,14 +1,14 @@
 <?xml version="1.0"?>
 <!-- The sensorless tether-force estimate (issue 15), vehicle side: hrov_tether/ForceObserverNodelet
-     into the vehicle manager. With participant set it is a lockstep participant (sim.launch lists
+     into the vehicle manager. With lockstep_participant set it is a lockstep participant (sim.launch lists
      it) so that the estimate of tick t is published before tick t + 1 on every run. -->
 <launch>
   <arg name="manager_args" default="load" doc="load (into a manager) or standalone"/>
   <arg name="manager" default="vehicle_manager"/>
   <arg name="config" default="$(find hrov_tether)/config/force_observer.yaml" doc="vehicle model and observer tuning"/>
-  <arg name="participant" default="force_observer" doc="lockstep participant name; empty: no acknowledgement (real vehicle)"/>
+  <arg name="lockstep_participant" default="force_observer" doc="lockstep participant name; empty: no acknowledgement (real vehicle)"/>
   <node pkg="nodelet" type="nodelet" name="force_observer" args="$(arg manager_args) hrov_tether/ForceObserverNodelet $(arg manager)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
-    <param name="participant" value="$(arg participant)"/>
+    <param name="lockstep_participant" value="$(arg lockstep_participant)"/>
   </node>
 </launch>

@@ -7,12 +7,13 @@
   <arg name="manager" default="vehicle_manager"/>
   <arg name="world" default="$(find hrov_sim)/worlds/wreck_site.yaml" doc="world file: support_ship = ship end of the cable"/>
   <arg name="config" default="$(find hrov_tether)/config/tether.yaml" doc="cable, emergency, start-up and node parameters"/>
+  <arg name="lockstep_participant" default="tether" doc="lockstep participant name (sim.launch lists it); empty: no acknowledgement"/>
   <arg name="emergency_source" default="" doc="measured | estimated (needs force_observer.launch); empty: node.emergency_source of the config"/>
   <node pkg="nodelet" type="nodelet" name="tether" args="$(arg manager_args) hrov_tether/TetherNodelet $(arg manager)" output="screen">
     <param name="config_file" value="$(arg config)"/>
     <param name="world_file" value="$(arg world)"/>
     <param name="sim_namespace" value="/sim"/>
-    <param name="participant" value="tether"/>
+    <param name="lockstep_participant" value="$(arg lockstep_participant)"/>
     <param name="emergency_source" value="$(arg emergency_source)"/>
   </node>
 </launch>

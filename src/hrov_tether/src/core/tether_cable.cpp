@@ -1,5 +1,6 @@
 #include "hrov_tether/tether_cable.h"
 
+#include "hrov_common/angles.h"
 #include "hrov_tether/hydrodynamics.h"
 #include "cpu_dispatch.h"
 
@@ -22,12 +23,6 @@ namespace {
 
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
-
-double wrapPi(double a) {
-  a = std::fmod(a + M_PI, 2.0 * M_PI);
-  if (a < 0) a += 2.0 * M_PI;
-  return a - M_PI;
-}
 
 Eigen::Matrix3d rotZ(double yaw) {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -246,7 +241,7 @@ TetherCable::EndKinematics TetherCable::interpolateEnd(const EndKinematics& ka, 
   k.e.head<3>() = h00 * P0 + h10 * V0 + h01 * P1 + h11 * V1;
   k.v.head<3>() = (d00 * P0 + d10 * V0 + d01 * P1 + d11 * V1) / T;
   k.a.head<3>() = (c00 * P0 + c10 * V0 + c01 * P1 + c11 * V1) / (T * T);
-  const double y0 = A.yaw_rad, y1 = A.yaw_rad + wrapPi(B.yaw_rad - A.yaw_rad);
+  const double y0 = A.yaw_rad, y1 = A.yaw_rad + hrov::wrapPi(B.yaw_rad - A.yaw_rad);
   const double r0 = T * A.yaw_rate_rad_s, r1 = T * B.yaw_rate_rad_s;
   const double psi = h00 * y0 + h10 * r0 + h01 * y1 + h11 * r1;
   const double dpsi = (d00 * y0 + d10 * r0 + d01 * y1 + d11 * r1) / T;
