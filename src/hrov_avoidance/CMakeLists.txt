@@ -8,21 +8,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS hrov_common hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs
+  CATKIN_DEPENDS hrov_common hrov_msgs nodelet pluginlib roscpp roslib sensor_msgs std_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
 
-include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
-
-# ROS-free core (thesis section 6.3)
+# ROS-free core (thesis section 6.3): built without catkin's include paths, so a core file that
+# includes a ROS header does not build (issue 16, "enforce the split").
 add_library(${PROJECT_NAME}_core
   src/core/avoider.cpp
   src/core/bk_fuzzy.cpp
@@ -30,9 +28,12 @@ add_library(${PROJECT_NAME}_core
   src/core/params.cpp
   src/core/rearm_latch.cpp
   src/core/sections.cpp
+  src/core/vertical.cpp
   src/core/yaw_rate_laws.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core hrov_common_core ${YAML_CPP_LIBRARIES})
 
 # rosrun hrov_avoidance bk_fuzzy
 add_executable(bk_fuzzy src/tools/bk_fuzzy_main.cpp)
@@ -40,7 +41,8 @@ target_link_libraries(bk_fuzzy ${PROJECT_NAME}_core)
 
 # ROS layer: the avoidance nodelet (nodelet_plugins.xml, launch/avoidance.launch).
 add_library(${PROJECT_NAME}_nodelets src/ros/avoidance_nodelet.cpp)
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core hrov_common_ros ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
@@ -63,7 +65,7 @@ if(CATKIN_ENABLE_TESTING)
     set(_gtest_main_src test/test_main.cpp)
   endif()
   foreach(t sections bk_fuzzy yaw_rate_laws rearm_latch params avoider bk_fuzzy_cli
-      veto_scenario)
+      veto_scenario vertical)
     catkin_add_gtest(${PROJECT_NAME}_${t}_test test/${t}_test.cpp ${_gtest_main_src})
     target_link_libraries(${PROJECT_NAME}_${t}_test ${PROJECT_NAME}_core ${_gtest_main_lib})
     target_compile_definitions(${PROJECT_NAME}_${t}_test PRIVATE
@@ -75,8 +77,16 @@ if(CATKIN_ENABLE_TESTING)
   # ROS layer: conversions (gtest) and the nodelet reacting to a synthetic obstacle (rostest).
   catkin_add_gtest(${PROJECT_NAME}_ros_conversions_test test/ros_conversions_test.cpp ${_gtest_main_src})
   target_include_directories(${PROJECT_NAME}_ros_conversions_test PRIVATE src/ros)
+  target_include_directories(${PROJECT_NAME}_ros_conversions_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_ros_conversions_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${_gtest_main_lib})
   add_dependencies(${PROJECT_NAME}_ros_conversions_test ${catkin_EXPORTED_TARGETS})
+  # Every shipped YAML through the nodelet's own reader (issue 16), plus a typo test.
+  catkin_add_gtest(${PROJECT_NAME}_config_files_test test/config_files_test.cpp ${_gtest_main_src})
+  target_include_directories(${PROJECT_NAME}_config_files_test PRIVATE src/ros)
+  target_include_directories(${PROJECT_NAME}_config_files_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_config_files_test ${PROJECT_NAME}_core hrov_common_ros ${catkin_LIBRARIES} ${_gtest_main_lib})
+  target_compile_definitions(${PROJECT_NAME}_config_files_test PRIVATE HROV_AVOIDANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_package(rostest REQUIRED)
   add_rostest(test/avoidance_nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
+  add_rostest(test/avoidance_vertical.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
 endif()

@@ -16,6 +16,7 @@
   <depend>roslib</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>hrov_common</depend>
   <depend>hrov_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>

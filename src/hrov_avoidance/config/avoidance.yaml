@@ -48,3 +48,24 @@ avoidance:
     hold_s: 5.0
     rearm_when_fov_empty: false
     min_interval_s: 10.0
+  # --- vertical avoidance: over, under or around (beyond the thesis, issue 21; vertical.h) ---
+  # Off here: the thesis's horizontal avoidance alone (every existing scenario). On in
+  # config/avoidance_vertical.yaml (sim.launch avoidance_vertical:=true).
+  vertical:
+    enabled: false
+    aperture_deg: 15             # full vertical aperture of the FLS (+-7.5 deg, section 6.1) [deg]
+    corridor_half_width_m: 2.5   # detections reaching into +-this ahead block the way [m]
+    lookahead_m: 40              # ... within this range [m]
+    keel_margin_m: 3.0           # clearance below a keel / ice and above a wreck [m]
+    seabed_margin_m: 3.0         # least altitude (altimeter) [m]
+    min_depth_m: 1.0             # shallowest passage depth [m]
+    max_depth_m: 100.0           # deepest passage depth, <= the 100 m depth rating [m]
+    step_m: 1.0                  # heave probing step [m]
+    depth_tolerance_m: 0.5       # a probe depth is reached within this [m]
+    clear_confirm_s: 3.0         # the fan must see the corridor free this long [s]
+    vertical_cost_per_m: 2.0     # metres of detour one metre of depth change costs [-]
+    around_unknown_penalty_m: 60 # added to around when the obstacle reaches the fan's edge [m]
+    pass_beyond_m: 20            # keep the passage depth this far past the face seen [m]
+    pass_surge_m_s: 0.3          # surge while passing and closing to the standoff [m/s]
+    standoff_m: 20               # probing closes to this range first [m]
+    layer_half_height_m: 1.0     # OctoMap voxels within this of the depth form its layer [m]

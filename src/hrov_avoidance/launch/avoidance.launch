@@ -8,7 +8,8 @@
   <arg name="lockstep_participant" default="avoidance"/>
   <!-- HROV_AVOIDANCE_CONFIG=FILE swaps the method parameters (e.g. emergency_corridor: false) for an experiment. -->
   <arg name="config_env" default="$(optenv HROV_AVOIDANCE_CONFIG)"/>
-  <arg name="config" default="$(eval arg('config_env') or find('hrov_avoidance') + '/config/avoidance.yaml')"/>
+  <arg name="vertical" default="false" doc="vertical avoidance (over / under / around): config/avoidance_vertical.yaml"/>
+  <arg name="config" default="$(eval arg('config_env') or find('hrov_avoidance') + ('/config/avoidance_vertical.yaml' if arg('vertical') else '/config/avoidance.yaml'))"/>
   <!-- The node's ROS parameters; the environment variable lets an experiment swap them without
        a new sim.launch argument (e.g. use_occupancy_veto: false). -->
   <arg name="node_config" default="$(optenv HROV_AVOIDANCE_NODE_CONFIG)" doc="empty: config/avoidance_node.yaml"/>

@@ -40,6 +40,7 @@
   <arg name="camera_source" default="sim" doc="with perception: sim = the simulated camera (camera:=true), blueos = the real BlueROV2 camera stream (hrov_camera, H.264 RTP on UDP camera_port)"/>
   <arg name="camera_port" default="5600" doc="with camera_source:=blueos: UDP port of the BlueOS video stream"/>
   <arg name="avoidance" default="false" doc="obstacle avoidance (hrov_avoidance/launch/avoidance.launch)"/>
+  <arg name="avoidance_vertical" default="false" doc="with avoidance: vertical avoidance too, over / under / around (hrov_avoidance/config/avoidance_vertical.yaml)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -150,6 +151,7 @@
   <include if="$(arg avoidance)" file="$(find hrov_avoidance)/launch/avoidance.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="vertical" value="$(arg avoidance_vertical)"/>
   </include>
 
   <group if="$(eval script != '')">

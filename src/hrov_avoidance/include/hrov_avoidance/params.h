@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hrov_avoidance/rearm_latch.h"
+#include "hrov_avoidance/vertical.h"
 
 namespace hrov_avoidance {
 
@@ -74,6 +75,9 @@ struct AvoidanceParams {
   // Re-arm rules (see rearm_latch.h).
   RearmRule emergency_rearm{2.0, 5.0, false, 0.0};
   RearmRule proximity_rearm{2.0, 5.0, false, 10.0};
+  // Vertical avoidance (over / under / around, vertical.h; beyond the thesis, issue 21). Off by
+  // default: the thesis's horizontal avoidance alone. YAML: a nested map "vertical".
+  VerticalParams vertical;
 
   // Throws std::invalid_argument with a message naming the offending key and what is wrong.
   void validate() const;
@@ -83,7 +87,8 @@ struct AvoidanceParams {
 // thesis_tables.yaml section_6_3_avoidance); a mapping may be nested under a top-level key
 // "section_6_3_avoidance" or "avoidance". Missing keys keep their defaults; unknown keys are
 // an error (catches typos); the result is validated. Re-arm rules are nested mappings
-// emergency_rearm: {margin_m, hold_s, rearm_when_fov_empty, min_interval_s}.
+// emergency_rearm: {margin_m, hold_s, rearm_when_fov_empty, min_interval_s}; vertical: {enabled,
+// aperture_deg, ...} (the fields of VerticalParams).
 // The thesis file's "worked_example" key is accepted and ignored.
 AvoidanceParams paramsFromYamlString(const std::string& yaml_text);
 AvoidanceParams paramsFromYamlFile(const std::string& path);

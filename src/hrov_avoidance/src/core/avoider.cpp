@@ -6,11 +6,11 @@
 #include <stdexcept>
 
 #include "hrov_avoidance/yaw_rate_laws.h"
+#include "hrov_common/angles.h"
 
 namespace hrov_avoidance {
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 const AvoidanceParams& validated(const AvoidanceParams& p) {
   p.validate();
   return p;
@@ -48,7 +48,7 @@ bool inEmergencyCorridor(const Obstacle& o, double w) {
 
 Avoider::Avoider(const AvoidanceParams& params)
     : params_(validated(params)),
-      geometry_(params_.fov_deg * kDeg, params_.sections),
+      geometry_(params_.fov_deg * hrov::kDegToRad, params_.sections),
       emergency_latch_(params_.emergency_range_m, params_.emergency_rearm),
       proximity_latch_(params_.proximity_alert_range_m, params_.proximity_rearm) {}
 
@@ -123,7 +123,7 @@ void Avoider::runBk(const std::vector<bool>& blocked, double tb, bool target_in_
     out.section = r.section;
     out.alpha = r.alpha;
   }
-  out.yaw_rate_ref_rad_s = sectionYawRateDegS(out.section, params_.bk_yaw_rate_deg_s) * kDeg;
+  out.yaw_rate_ref_rad_s = sectionYawRateDegS(out.section, params_.bk_yaw_rate_deg_s) * hrov::kDegToRad;
 }
 
 void Avoider::runGradual(double tb, double t, AvoidanceOutput& out) {
@@ -132,7 +132,7 @@ void Avoider::runGradual(double tb, double t, AvoidanceOutput& out) {
   const bool holding = gradual_.near && dt <= gradual_.hold_s;
   if (!holding) {
     // End of the manoeuvre: target (nearly) ahead, or it crossed the bow since last turn.
-    if (std::fabs(tb) <= params_.gradual_align_tolerance_deg * kDeg || dir == 0 ||
+    if (std::fabs(tb) <= params_.gradual_align_tolerance_deg * hrov::kDegToRad || dir == 0 ||
         (gradual_.last_dir != 0 && dir != gradual_.last_dir)) {
       gradual_ = Gradual();
       return;  // out stays "none"
@@ -151,8 +151,8 @@ void Avoider::runGradual(double tb, double t, AvoidanceOutput& out) {
   }
   if (occupancy_) {
     // Veto: do not turn back toward an obstacle that has just left the field of view.
-    const double ext = std::min(std::fabs(tb) + params_.veto_sector_margin_deg * kDeg,
-                                params_.veto_sector_max_deg * kDeg);
+    const double ext = std::min(std::fabs(tb) + params_.veto_sector_margin_deg * hrov::kDegToRad,
+                                params_.veto_sector_max_deg * hrov::kDegToRad);
     const double lo = dir > 0 ? 0.0 : -ext;
     const double hi = dir > 0 ? ext : 0.0;
     if (occupancy_(params_.veto_range_m, lo, hi)) {
@@ -165,7 +165,7 @@ void Avoider::runGradual(double tb, double t, AvoidanceOutput& out) {
   const double rate =
       gradual_.near ? params_.gradual_near_yaw_rate_deg_s : params_.gradual_far_yaw_rate_deg_s;
   const double hold = gradual_.near ? gradual_.hold_s : -1.0;  // far: no hold
-  out.yaw_rate_ref_rad_s = gradualYawRateDegS(dt, hold, tb, rate) * kDeg;  // (6.21)
+  out.yaw_rate_ref_rad_s = gradualYawRateDegS(dt, hold, tb, rate) * hrov::kDegToRad;  // (6.21)
   gradual_.last_dir = dir;
 }
 
@@ -308,18 +308,18 @@ AvoidanceOutput Avoider::decide(const std::vector<Obstacle>& obstacles, const Ta
       if (all_blocked) {
         out.method = Method::kUnbounded;
         out.yaw_rate_ref_rad_s =
-            unboundedYawRateDegS(tb, params_.reactive_unbounded_yaw_rate_deg_s) * kDeg;  // (6.20)
+            unboundedYawRateDegS(tb, params_.reactive_unbounded_yaw_rate_deg_s) * hrov::kDegToRad;  // (6.20)
       } else {
         out.method = Method::kReactive;
         out.yaw_rate_ref_rad_s =
             reactiveYawRateDegS(obstacles[ci].bearing_rad, closest, params_.reactive_gain,
                                 params_.reactive_saturation_deg_s) *
-            kDeg;  // (6.18)-(6.19)
+            hrov::kDegToRad;  // (6.18)-(6.19)
       }
     } else if (all_blocked) {  // Section 6.3.1, unbounded
       out.method = Method::kUnbounded;
       out.yaw_rate_ref_rad_s =
-          unboundedYawRateDegS(tb, params_.bk_unbounded_yaw_rate_deg_s) * kDeg;  // (6.17)
+          unboundedYawRateDegS(tb, params_.bk_unbounded_yaw_rate_deg_s) * hrov::kDegToRad;  // (6.17)
     } else {
       runBk(blocked, tb, target_in_fov, out);  // (6.7)-(6.16)
     }

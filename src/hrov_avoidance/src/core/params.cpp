@@ -69,6 +69,7 @@ void AvoidanceParams::validate() const {
   nonNegative("emergency_reactive_memory_s", emergency_reactive_memory_s);
   emergency_rearm.validate("avoidance parameter emergency_rearm");
   proximity_rearm.validate("avoidance parameter proximity_rearm");
+  vertical.validate();
 }
 
 namespace {
@@ -99,6 +100,48 @@ void readRule(const YAML::Node& n, const std::string& key, RearmRule& r) {
     else if (k == "min_interval_s") r.min_interval_s = asDouble(kv.second, full);
     else if (k == "rearm_when_fov_empty") r.rearm_when_fov_empty = asBool(kv.second, full);
     else throw std::invalid_argument("unknown avoidance parameter " + full);
+  }
+}
+
+void readVertical(const YAML::Node& n, VerticalParams& v) {
+  if (!n.IsMap()) throw std::invalid_argument("avoidance parameter vertical: expected a map");
+  struct D {
+    const char* key;
+    double* v;
+  };
+  const D doubles[] = {
+      {"aperture_deg", &v.aperture_deg},
+      {"corridor_half_width_m", &v.corridor_half_width_m},
+      {"lookahead_m", &v.lookahead_m},
+      {"keel_margin_m", &v.keel_margin_m},
+      {"seabed_margin_m", &v.seabed_margin_m},
+      {"min_depth_m", &v.min_depth_m},
+      {"max_depth_m", &v.max_depth_m},
+      {"step_m", &v.step_m},
+      {"depth_tolerance_m", &v.depth_tolerance_m},
+      {"clear_confirm_s", &v.clear_confirm_s},
+      {"vertical_cost_per_m", &v.vertical_cost_per_m},
+      {"around_unknown_penalty_m", &v.around_unknown_penalty_m},
+      {"pass_beyond_m", &v.pass_beyond_m},
+      {"pass_surge_m_s", &v.pass_surge_m_s},
+      {"layer_half_height_m", &v.layer_half_height_m},
+      {"standoff_m", &v.standoff_m},
+  };
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    const std::string full = "vertical." + k;
+    if (k == "enabled") {
+      v.enabled = asBool(kv.second, full);
+      continue;
+    }
+    bool done = false;
+    for (const D& d : doubles)
+      if (k == d.key) {
+        *d.v = asDouble(kv.second, full);
+        done = true;
+        break;
+      }
+    if (!done) throw std::invalid_argument("unknown avoidance parameter " + full);
   }
 }
 
@@ -170,6 +213,8 @@ AvoidanceParams fromNode(YAML::Node root) {
       readRule(kv.second, k, p.emergency_rearm);
     } else if (k == "proximity_rearm") {
       readRule(kv.second, k, p.proximity_rearm);
+    } else if (k == "vertical") {
+      readVertical(kv.second, p.vertical);
     } else if (k == "worked_example") {
       // thesis_tables.yaml test data; not a parameter
     } else {

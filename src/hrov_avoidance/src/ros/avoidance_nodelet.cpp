@@ -25,7 +25,7 @@
 // TCP connections per topic (tests/rosbag) can deliver them the other way round. As lockstep participant
 // "avoidance" the nodelet acknowledges the tick after publishing; when it raised an alert it
 // acknowledges once the FSM has answered with /hrov/mode (the stop is then in place), or after
-// alert_ack_timeout_s of wall time.
+// opt_.alert_ack_timeout_ss of wall time.
 //
 // Design of the shared occupancy: the detection nodelet owns the OctoMap; this nodelet keeps
 // the latest occupied-voxel list from /hrov/sonar/octomap_points (works across processes too).
@@ -36,7 +36,6 @@
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/References.h>
 #include <hrov_msgs/SonarObstacles.h>
-#include <hrov_msgs/StepAck.h>
 #include <hrov_msgs/TaskStatus.h>
 #include <hrov_msgs/ThrusterRpm.h>
 #include <nodelet/nodelet.h>
@@ -49,11 +48,16 @@
 #include <algorithm>
 #include <cstring>
 #include <deque>
+#include <limits>
 #include <memory>
 
 #include "conversions.h"
 #include "hrov_avoidance/avoider.h"
 #include "hrov_avoidance/params.h"
+#include "hrov_avoidance/vertical.h"
+#include "hrov_common/angles.h"
+#include "hrov_common/ros/lockstep.h"
+#include "options.h"
 
 namespace hrov_avoidance {
 
@@ -85,57 +89,43 @@ class AvoidanceNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string cfg_file;
-    pnh.param<std::string>("config_file", cfg_file, ros::package::getPath("hrov_avoidance") + "/config/avoidance.yaml");
-    pnh.param("enabled", enabled_, true);
-    pnh.param<std::string>("lockstep_participant", participant_, "");
-    pnh.param("control_period_s", control_period_, 0.05);
-    pnh.param("obstacle_timeout_s", obstacle_timeout_, 1.5);
-    pnh.param("veto_half_height_m", veto_half_height_, 3.0);
-    pnh.param("veto_min_range_m", veto_min_range_, 1.0);
-    pnh.param("alert_ack_timeout_s", alert_ack_timeout_, 0.5);
-    pnh.param("emergency_confirm_timeout_s", emergency_confirm_timeout_, 2.0);
-    pnh.param("require_task", require_task_, true);
-    pnh.param("use_occupancy_veto", use_veto_, true);
-    pnh.param("max_obstacle_range_m", max_obstacle_range_, 45.0);
-    pnh.param("nav_wait_s", nav_wait_s_, 0.5);
-    pnh.param("nav_stale_s", nav_stale_s_, 1.0);
-    if (pnh.hasParam("near_turn_latch"))
-      NODELET_WARN("avoidance: ROS parameter near_turn_latch is ignored; it is the method parameter near_turn_latch "
-                   "of %s now", cfg_file.c_str());
     try {
-      params_ = paramsFromYamlFile(cfg_file);
+      hrov::ParamLoader p(getPrivateNodeHandle(), "hrov_avoidance/AvoidanceNodelet");
+      opt_ = readOptions(p, ros::package::getPath("hrov_avoidance") + "/config/avoidance.yaml");
+      lockstep_.init(nh, p, "");
+      p.finish();
+      params_ = paramsFromYamlFile(opt_.config_file);
       avoider_ = std::make_unique<Avoider>(params_);
-      if (!(control_period_ > 0) || !(obstacle_timeout_ > 0) || !(veto_half_height_ > 0))
-        throw std::invalid_argument("control_period_s, obstacle_timeout_s and veto_half_height_m must be > 0");
-      if (!(nav_wait_s_ >= 0) || !(nav_stale_s_ > 0))
-        throw std::invalid_argument("nav_wait_s must be >= 0 and nav_stale_s > 0");
+      vertical_ = std::make_unique<VerticalAvoider>(params_.vertical);
     } catch (const std::exception& e) {
-      NODELET_FATAL("avoidance: %s (config %s)", e.what(), cfg_file.c_str());
+      NODELET_FATAL("avoidance: %s (config %s)", e.what(), opt_.config_file.c_str());
       throw std::runtime_error(std::string("hrov_avoidance/AvoidanceNodelet: ") + e.what());
     }
-    if (use_veto_)
+    enabled_ = opt_.enabled;
+    if (opt_.use_occupancy_veto)
       avoider_->setOccupancyQuery([this](double range, double bmin, double bmax) {
-        return ros_conv::sectorOccupied(voxels_, pose_, range, bmin, bmax, veto_half_height_, veto_min_range_);
+        return ros_conv::sectorOccupied(voxels_, pose_, range, bmin, bmax, opt_.veto_half_height_m,
+                                        opt_.veto_min_range_m);
       });
-    refs_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/avoidance", 10);
-    status_pub_ = nh.advertise<hrov_msgs::AvoidanceStatus>("/hrov/avoidance/status", 10);
-    alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/fsm/alert_request", 10);
-    ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
+    // Relative names: the nodelet is loaded in the root namespace (same resolved names), and a
+    // launch <group ns> can push the whole stack into a namespace.
+    refs_pub_ = nh.advertise<hrov_msgs::References>("hrov/refs/avoidance", 10);
+    status_pub_ = nh.advertise<hrov_msgs::AvoidanceStatus>("hrov/avoidance/status", 10);
+    alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
-    subs_.push_back(nh.subscribe("/hrov/sonar/obstacles", 10, &AvoidanceNodelet::onObstacles, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/sonar/octomap_points", 2, &AvoidanceNodelet::onCloud, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/nav/state", 50, &AvoidanceNodelet::onNav, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/control/task_status", 50, &AvoidanceNodelet::onTask, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/mode", 10, &AvoidanceNodelet::onMode, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/avoidance/enable", 10, &AvoidanceNodelet::onEnable, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/alerts", 10, &AvoidanceNodelet::onAlert, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/alert_response", 10, &AvoidanceNodelet::onResponse, this, hints));
-    subs_.push_back(nh.subscribe("/hrov/thrusters/command", 50, &AvoidanceNodelet::onTick, this, hints));
+    subs_.push_back(nh.subscribe("hrov/sonar/obstacles", 10, &AvoidanceNodelet::onObstacles, this, hints));
+    subs_.push_back(nh.subscribe("hrov/sonar/octomap_points", 2, &AvoidanceNodelet::onCloud, this, hints));
+    subs_.push_back(nh.subscribe("hrov/nav/state", 50, &AvoidanceNodelet::onNav, this, hints));
+    subs_.push_back(nh.subscribe("hrov/control/task_status", 50, &AvoidanceNodelet::onTask, this, hints));
+    subs_.push_back(nh.subscribe("hrov/mode", 10, &AvoidanceNodelet::onMode, this, hints));
+    subs_.push_back(nh.subscribe("hrov/avoidance/enable", 10, &AvoidanceNodelet::onEnable, this, hints));
+    subs_.push_back(nh.subscribe("hrov/alerts", 10, &AvoidanceNodelet::onAlert, this, hints));
+    subs_.push_back(nh.subscribe("hrov/alert_response", 10, &AvoidanceNodelet::onResponse, this, hints));
+    subs_.push_back(nh.subscribe("hrov/thrusters/command", 50, &AvoidanceNodelet::onTick, this, hints));
     timer_ = nh.createWallTimer(ros::WallDuration(0.05), &AvoidanceNodelet::onTimer, this);
-    NODELET_INFO("avoidance: %s by default, veto %s, lockstep '%s'", enabled_ ? "enabled" : "disabled",
-                 use_veto_ ? "on" : "off", participant_.c_str());
+    NODELET_INFO("avoidance: %s by default, veto %s, vertical %s, lockstep '%s'", enabled_ ? "enabled" : "disabled",
+                 opt_.use_occupancy_veto ? "on" : "off", params_.vertical.enabled ? "on" : "off",
+                 lockstep_.name().c_str());
   }
 
   // --- inputs ---
@@ -208,11 +198,11 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       if (!nav_.empty()) {
         const double newest = nav_.back()->header.stamp.toSec();
         const bool have = newest >= t - 1e-6;
-        const bool dropout = newest < t - nav_stale_s_;
+        const bool dropout = newest < t - opt_.nav_stale_s;
         if (!have && !dropout) {
-          if (!(timeout && (ros::WallTime::now() - pending_.front().second).toSec() >= nav_wait_s_)) return;
+          if (!(timeout && (ros::WallTime::now() - pending_.front().second).toSec() >= opt_.nav_wait_s)) return;
           NODELET_WARN_THROTTLE(10.0, "avoidance: no navigation state for the tick t=%.2f after %.2f s wall; "
-                                "deciding on the latest (t=%.2f)", t, nav_wait_s_, newest);
+                                "deciding on the latest (t=%.2f)", t, opt_.nav_wait_s, newest);
         }
       }
       const auto c = pending_.front().first;
@@ -229,6 +219,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     for (const auto& n : nav_)
       if (n->header.stamp.toSec() <= t + 1e-6) best = n.get();
     pose_.north = best->north; pose_.east = best->east; pose_.depth = best->depth; pose_.yaw = best->yaw;
+    altitude_ = best->altitude;
     return true;
   }
 
@@ -243,7 +234,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       have_task_ = true;
       task_queue_.pop_front();
     }
-    const double cutoff = t - 0.5 * control_period_;  // data stamped before this tick
+    const double cutoff = t - 0.5 * opt_.control_period_s;  // data stamped before this tick
     while (!obstacle_queue_.empty() && obstacle_queue_.front()->header.stamp.toSec() <= cutoff) {
       last_obstacles_ = obstacle_queue_.front();
       obstacle_queue_.pop_front();
@@ -261,9 +252,9 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       return;
     }
     std::vector<Obstacle> obs;
-    if (last_obstacles_ && t - last_obstacles_->header.stamp.toSec() <= obstacle_timeout_)
+    if (last_obstacles_ && t - last_obstacles_->header.stamp.toSec() <= opt_.obstacle_timeout_s)
       obs = ros_conv::obstaclesRelative(*last_obstacles_, pose_);
-    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Obstacle& o) { return o.distance_m > max_obstacle_range_; }),
+    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Obstacle& o) { return o.distance_m > opt_.max_obstacle_range_m; }),
               obs.end());
     const bool task_active = have_task_ && (task_.state == hrov_msgs::TaskStatus::STATE_RUNNING ||
                                             task_.state == hrov_msgs::TaskStatus::STATE_PAUSED);
@@ -271,11 +262,11 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     double tb = 0.0, td = 0.0;
     if (task_active) ros_conv::relative(pose_, task_.target_north, task_.target_east, &tb, &td);
     target.bearing_rad = tb;
-    avoider_->setAvoidanceEnabled(enabled_ && (task_active || !require_task_));
+    avoider_->setAvoidanceEnabled(enabled_ && (task_active || !opt_.require_task));
     avoider_->setAutonomous(!have_mode_ || autonomousMode(mode_));
-    if (avoider_->emergencyPending() && emergency_alert_id_ == 0 && t - emergency_time_ > emergency_confirm_timeout_) {
+    if (avoider_->emergencyPending() && emergency_alert_id_ == 0 && t - emergency_time_ > opt_.emergency_confirm_timeout_s) {
       NODELET_ERROR("avoidance: the FSM did not raise the emergency within %.1f s: treated as declined",
-                    emergency_confirm_timeout_);
+                    opt_.emergency_confirm_timeout_s);
       avoider_->declineEmergency(t);
     }
     AvoidanceOutput out;
@@ -286,6 +277,52 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       avoider_->reset();
       sendAckNow(c->header.stamp);
       return;
+    }
+    // Vertical avoidance (vertical.h, method parameter vertical.enabled): over, under or around
+    // when the horizontal way is blocked; it overrides surge, heading and depth while active.
+    const char* method = methodName(out.method);
+    bool depth_valid = false;
+    double depth_ref = 0.0;
+    if (params_.vertical.enabled) {
+      if (!(enabled_ && (task_active || !opt_.require_task) && avoider_->autonomous())) {
+        vertical_->reset();
+      } else {
+        const double decision_range = params_.bk_decision_range_m;
+        VerticalInput vin;
+        vin.time_s = t;
+        vin.north = pose_.north;
+        vin.east = pose_.east;
+        vin.depth = pose_.depth;
+        vin.yaw = pose_.yaw;
+        vin.altitude = altitude_;
+        vin.target_bearing_rad = tb;
+        vin.encounter = out.closest_distance_m <= decision_range;
+        vin.horizontally_blocked = out.unbounded && vin.encounter;
+        vin.closest_m = out.closest_distance_m;
+        vin.fov_rad = params_.fov_deg * hrov::kDegToRad;
+        vin.obstacles = &obs;
+        vin.voxels = &voxels_;
+        VerticalOutput v;
+        try {
+          v = vertical_->update(vin);
+        } catch (const std::exception& e) {
+          NODELET_ERROR_THROTTLE(5.0, "avoidance: vertical update refused: %s (state reset)", e.what());
+          vertical_->reset();
+        }
+        if (!v.note.empty())
+          NODELET_INFO("avoidance: t=%.2f vertical (%s, %s): %s", t, verticalDecisionName(v.decision),
+                       verticalPhaseName(v.phase), v.note.c_str());
+        if (v.active && !out.emergency_pending) {
+          out.active = true;
+          out.surge_ref_m_s = v.surge_ref_m_s;
+          out.has_yaw_ref = true;
+          out.yaw_ref_rad = v.yaw_ref_rad;
+          out.yaw_rate_ref_rad_s = 0.0;
+          depth_valid = true;
+          depth_ref = v.depth_ref_m;
+          method = v.decision == VerticalDecision::kOver ? "vertical_over" : "vertical_under";
+        }
+      }
     }
     bool alerted = false;
     if (out.emergency_request) {
@@ -300,7 +337,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     if (out.active) {
       hrov_msgs::References r;
       r.header.stamp = c->header.stamp;
-      r.header.frame_id = "map_ned";
+      r.header.frame_id = opt_.frames.map_ned;
       r.source = hrov_msgs::References::SOURCE_AVOIDANCE;
       r.surge = out.surge_ref_m_s;
       r.surge_valid = true;
@@ -311,11 +348,13 @@ class AvoidanceNodelet : public nodelet::Nodelet {
         r.yaw_rate = out.yaw_rate_ref_rad_s;
         r.yaw_rate_valid = true;
       }
+      r.depth = depth_ref;
+      r.depth_valid = depth_valid;
       refs_pub_.publish(r);
     }
     hrov_msgs::AvoidanceStatus s;
     s.header.stamp = c->header.stamp;
-    s.method = methodName(out.method);
+    s.method = method;
     s.enabled = enabled_;
     s.autonomous = avoider_->autonomous();
     s.active = out.active;
@@ -338,11 +377,11 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     s.proximity_alert = out.proximity_alert;
     s.num_obstacles = static_cast<int>(obs.size());
     status_pub_.publish(s);
-    if (out.method != last_method_) {
-      NODELET_INFO("avoidance: t=%.2f method %s (closest %.1f m)", t, methodName(out.method), out.closest_distance_m);
-      last_method_ = out.method;
+    if (last_method_ != method) {
+      NODELET_INFO("avoidance: t=%.2f method %s (closest %.1f m)", t, method, out.closest_distance_m);
+      last_method_ = method;
     }
-    if (alerted && !participant_.empty()) {
+    if (alerted && lockstep_.active()) {
       ack_pending_ = true;
       ack_stamp_ = c->header.stamp;
       ack_since_ = ros::WallTime::now();
@@ -367,8 +406,8 @@ class AvoidanceNodelet : public nodelet::Nodelet {
 
   void onTimer(const ros::WallTimerEvent&) {
     processTicks(true);
-    if (ack_pending_ && (ros::WallTime::now() - ack_since_).toSec() >= alert_ack_timeout_) {
-      NODELET_WARN("avoidance: no mode update after the alert request within %.2f s wall; acknowledging", alert_ack_timeout_);
+    if (ack_pending_ && (ros::WallTime::now() - ack_since_).toSec() >= opt_.alert_ack_timeout_s) {
+      NODELET_WARN("avoidance: no mode update after the alert request within %.2f s wall; acknowledging", opt_.alert_ack_timeout_s);
       sendAck();
     }
   }
@@ -377,28 +416,20 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     ack_pending_ = false;
     sendAckNow(ack_stamp_);
   }
-  void sendAckNow(const ros::Time& stamp) {
-    if (participant_.empty()) return;
-    hrov_msgs::StepAck a;
-    a.header.stamp = stamp;
-    a.participant = participant_;
-    ack_pub_.publish(a);
-  }
+  void sendAckNow(const ros::Time& stamp) { lockstep_.ack(stamp); }
 
   AvoidanceParams params_;
   std::unique_ptr<Avoider> avoider_;
-  bool enabled_ = true, require_task_ = true, use_veto_ = true;
-  std::string participant_;
-  double control_period_ = 0.05, obstacle_timeout_ = 1.5, veto_half_height_ = 3.0, veto_min_range_ = 1.0;
-  double max_obstacle_range_ = 45.0;
-  double alert_ack_timeout_ = 0.5, emergency_confirm_timeout_ = 2.0;
+  NodeOptions opt_;
+  hrov::LockstepParticipant lockstep_;
+  std::unique_ptr<VerticalAvoider> vertical_;
+  bool enabled_ = true;
   std::deque<hrov_msgs::SonarObstacles::ConstPtr> obstacle_queue_;
   std::deque<sensor_msgs::PointCloud2::ConstPtr> cloud_queue_;
   static constexpr double kNavBufferS = 2.0;  // navigation states kept behind the newest [s sim]
   std::deque<hrov_msgs::NavState::ConstPtr> nav_;
   std::deque<hrov_msgs::TaskStatus::ConstPtr> task_queue_;
   std::deque<std::pair<hrov_msgs::ThrusterRpm::ConstPtr, ros::WallTime>> pending_;
-  double nav_wait_s_ = 0.5, nav_stale_s_ = 1.0;
   hrov_msgs::SonarObstacles::ConstPtr last_obstacles_;
   std::vector<Eigen::Vector3d> voxels_;
   ros_conv::Pose2 pose_;
@@ -408,11 +439,12 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   uint32_t emergency_alert_id_ = 0;
   double emergency_time_ = -1e9, last_tick_ = -1.0;
   unsigned long ticks_ = 0, emergencies_ = 0;
-  Method last_method_ = Method::kNone;
+  std::string last_method_ = "none";
+  double altitude_ = std::numeric_limits<double>::quiet_NaN();
   bool ack_pending_ = false;
   ros::Time ack_stamp_;
   ros::WallTime ack_since_;
-  ros::Publisher refs_pub_, status_pub_, alert_pub_, ack_pub_;
+  ros::Publisher refs_pub_, status_pub_, alert_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::WallTimer timer_;
 };
