@@ -26,7 +26,8 @@ import numpy as np
 from . import metrics
 
 TYPE_OBSTACLE_EMERGENCY = 2
-METHODS = ('none', 'bk_fuzzy', 'reactive', 'unbounded', 'gradual', 'emergency')
+# vertical_over / vertical_under: the vertical avoidance (hrov_avoidance vertical.h) passing over / under.
+METHODS = ('none', 'bk_fuzzy', 'reactive', 'unbounded', 'gradual', 'emergency', 'vertical_over', 'vertical_under')
 _CACHE = {}
 
 

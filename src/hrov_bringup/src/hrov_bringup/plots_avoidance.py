@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from . import metrics_avoidance as ma  # noqa: E402
 
 COLORS = {'none': '#1f77b4', 'bk_fuzzy': '#2ca02c', 'reactive': '#d62728', 'unbounded': '#9467bd',
-          'gradual': '#ff7f0e', 'emergency': '#000000'}
+          'gradual': '#ff7f0e', 'emergency': '#000000', 'vertical_over': '#17becf', 'vertical_under': '#8c564b'}
 
 
 def _polygon_of(ob, origin=(0.0, 0.0), yaw=0.0):
