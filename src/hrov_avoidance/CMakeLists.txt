@@ -20,7 +20,9 @@ catkin_package(
 )
 
 # ROS-free core (thesis section 6.3): built without catkin's include paths, so a core file that
-# includes a ROS header does not build (issue 16, "enforce the split").
+# includes a ROS header does not build (issue 16, "enforce the split"). Eigen (a SYSTEM path, not
+# exported as a PUBLIC path: catkin_lint) for the core, the nodelet and the tests.
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core
   src/core/avoider.cpp
   src/core/bk_fuzzy.cpp
@@ -32,7 +34,7 @@ add_library(${PROJECT_NAME}_core
   src/core/yaw_rate_laws.cpp
 )
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_core hrov_common_core ${YAML_CPP_LIBRARIES})
 
 # rosrun hrov_avoidance bk_fuzzy
