@@ -10,9 +10,8 @@ target_sources(${PROJECT_NAME}_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/../src/core/sonar_sim.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim_reference.cpp)
-target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-# Targets defined from here on (tools, tests) see the OpenCV headers too.
-include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS})
+# The sonar and camera headers include OpenCV's: the imported OpenCV targets carry their include
+# path to everything that links the core (tools, tests, nodelets).
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} Threads::Threads)
 
 foreach(tool render_sonar render_camera sonar_bench camera_bench world_distance)
@@ -37,7 +36,9 @@ endforeach()
 # ROS layer of the perception simulators (hrov_sim/PerceptionNodelet, perception_plugins.xml).
 # visualization_msgs and tf2_msgs come with the catkin components of CMakeLists.txt.
 add_library(${PROJECT_NAME}_perception_nodelets ${CMAKE_CURRENT_LIST_DIR}/../src/ros/perception_nodelet.cpp)
-target_link_libraries(${PROJECT_NAME}_perception_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(${PROJECT_NAME}_perception_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_perception_nodelets ${PROJECT_NAME}_ros_options ${PROJECT_NAME}_core
+  ${catkin_LIBRARIES} ${OpenCV_LIBS})
 add_dependencies(${PROJECT_NAME}_perception_nodelets ${catkin_EXPORTED_TARGETS})
 install(TARGETS ${PROJECT_NAME}_perception_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

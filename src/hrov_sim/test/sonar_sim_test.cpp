@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hrov_common/angles.h"
+#include "hrov_common/frames.h"
 #include "hrov_sim/sonar_sim.h"
 
 using namespace hrov_sim;
@@ -69,7 +70,7 @@ TEST(SonarSim, SphereAppearsAtItsRangeAndBearing) {
       VehiclePose pose;
       pose.position_ned = {5, -3, 20};
       pose.yaw = 30 * hrov::kDegToRad;
-      const Eigen::Vector3d o = pose.position_ned + rotationNedFromBody(0, 0, pose.yaw) * cfg.mount_frd;
+      const Eigen::Vector3d o = pose.position_ned + hrov::rotationNedFrd(0, 0, pose.yaw) * cfg.mount_frd;
       const double az = pose.yaw + bearing_deg * hrov::kDegToRad;
       Obstacle sph;
       sph.name = "ball";

@@ -1,6 +1,7 @@
 """The simulator gives up, naming who is missing, when a lockstep participant never answers
 (a nodelet that failed to load, a crashed operator), instead of crawling at one tick per
-lockstep_timeout_s for ever. Runs sim_node against its own roscore on a free port."""
+lockstep_timeout_s for ever. Runs the simulator nodelet (nodelet standalone, the process
+sim.launch use_nodelets:=false starts) against its own roscore on a free port."""
 import os
 import signal
 import socket
@@ -51,7 +52,7 @@ def test_gives_up_naming_the_missing_participant(master, tmp_path):
     subprocess.run(['rosparam', 'set', '/use_sim_time', 'true'], env=master, check=True)
     # a list parameter cannot be given as _name:=value to a roscpp node: set it beforehand
     subprocess.run(['rosparam', 'set', '/sim/lockstep_participants', '[ghost]'], env=master, check=True)
-    args = ['rosrun', 'hrov_sim', 'sim_node', '_world_file:=' + world, '_rtf:=0', '_lockstep_timeout_s:=0.2',
+    args = ['rosrun', 'nodelet', 'nodelet', 'standalone', 'hrov_sim/SimNodelet', '__name:=sim', '_world_file:=' + world, '_rtf:=0', '_lockstep_timeout_s:=0.2',
             '_startup_timeout_s:=1.0', '_lockstep_give_up_misses:=5']
     t0 = time.time()
     p = subprocess.Popen(args, env=master, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

@@ -29,10 +29,13 @@
 
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
+#include "hrov_common/ros/frame_ids.h"
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_control/allocation.h"
 #include "hrov_control/inner_loops.h"
 #include "hrov_control/mission.h"
 #include "hrov_control/outer_loop.h"
+#include "hrov_control/ros/options.h"
 #include "hrov_control/thruster_monitor.h"
 
 #include <set>
@@ -41,15 +44,6 @@
 namespace hrov_control {
 
 namespace {
-void loadGains(ros::NodeHandle& nh, const std::string& name, PidGains& g) {
-  nh.param("inner/" + name + "/kp", g.kp, g.kp);
-  nh.param("inner/" + name + "/ki", g.ki, g.ki);
-  nh.param("inner/" + name + "/kd", g.kd, g.kd);
-  double lim = g.out_max;
-  nh.param("inner/" + name + "/limit", lim, lim);
-  g.out_min = -lim;
-  g.out_max = lim;
-}
 bool autonomous(uint8_t mode) {
   return mode == hrov_msgs::OperationalMode::AUV_UNT || mode == hrov_msgs::OperationalMode::AUV_T;
 }
@@ -58,66 +52,38 @@ bool autonomous(uint8_t mode) {
 class ControlNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    InnerLoopParams ip;
-    loadGains(pnh, "surge", ip.surge);
-    loadGains(pnh, "sway", ip.sway);
-    loadGains(pnh, "heave", ip.heave);
-    loadGains(pnh, "depth", ip.depth);
-    loadGains(pnh, "yaw", ip.yaw);
-    loadGains(pnh, "yaw_rate", ip.yaw_rate);
-    pnh.param("inner/reference_timeout_s", ip.timeout_s, ip.timeout_s);
-    pnh.param("inner/depth_ref_rate_m_s", ip.depth_ref_rate_m_s, ip.depth_ref_rate_m_s);
-    pnh.param("inner/depth_integral_band_m", ip.depth_integral_band_m, ip.depth_integral_band_m);
-    OuterLoopParams op;
-    pnh.param("outer/lookahead_m", op.lookahead_m, op.lookahead_m);
-    pnh.param("outer/k_along", op.k_along, op.k_along);
-    pnh.param("outer/sideslip_filter_s", op.sideslip_filter_s, op.sideslip_filter_s);
-    pnh.param("outer/slow_down_distance_m", op.slow_down_distance_m, op.slow_down_distance_m);
-    pnh.param("outer/depth_tolerance_m", op.depth_tolerance_m, op.depth_tolerance_m);
-    pnh.param("mission/max_speed_m_s", limits_.max_speed, limits_.max_speed);
-    pnh.param("mission/max_depth_m", limits_.max_depth, limits_.max_depth);
-    if (const std::string e = checkLimits(limits_); !e.empty()) {
-      NODELET_FATAL("hrov_control: config %s", e.c_str());
-      throw std::invalid_argument("hrov_control: " + e);
-    }
-    hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
-    pnh.param("thrusters/k_forward_n_rpm2", layout.curve.k_forward, layout.curve.k_forward);
-    pnh.param("thrusters/k_reverse_n_rpm2", layout.curve.k_reverse, layout.curve.k_reverse);
-    pnh.param("thrusters/max_rpm", layout.curve.max_rpm, layout.curve.max_rpm);
-    ThrusterMonitorParams mp;
-    mp.time_constant_s = layout.curve.time_constant_s;
-    pnh.param("thrusters/time_constant_s", mp.time_constant_s, mp.time_constant_s);
-    pnh.param("thruster_monitor/abs_bound_rpm", mp.abs_bound_rpm, mp.abs_bound_rpm);
-    pnh.param("thruster_monitor/rel_bound", mp.rel_bound, mp.rel_bound);
-    pnh.param("thruster_monitor/hold_s", mp.hold_s, mp.hold_s);
-    layout_ = layout;
     try {
-      inner_ = std::make_unique<InnerLoops>(ip);
-      outer_ = std::make_unique<OuterLoop>(op);
-      alloc_ = std::make_unique<ThrustAllocator>(layout);
-      monitor_ = std::make_unique<ThrusterMonitor>(layout.thrusters.size(), mp);
+      hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_control/ControlNodelet");
+      const ControlOptions opt = readControlOptions(params);
+      params.finish();
+      limits_ = opt.limits;
+      layout_ = opt.layout;
+      frames_ = opt.frames;
+      inner_ = std::make_unique<InnerLoops>(opt.inner);
+      outer_ = std::make_unique<OuterLoop>(opt.outer);
+      alloc_ = std::make_unique<ThrustAllocator>(opt.layout);
+      monitor_ = std::make_unique<ThrusterMonitor>(opt.layout.thrusters.size(), opt.monitor);
     } catch (const std::exception& e) {
       NODELET_FATAL("hrov_control: %s", e.what());
-      throw;
+      throw std::runtime_error(std::string("hrov_control/ControlNodelet: ") + e.what());
     }
-    mission_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/mission", 10);
-    status_pub_ = nh.advertise<hrov_msgs::TaskStatus>("/hrov/control/task_status", 10);
-    wrench_pub_ = nh.advertise<hrov_msgs::Wrench6>("/hrov/control/wrench", 10);
-    cmd_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("/hrov/thrusters/command", 10);
-    path_pub_ = nh.advertise<nav_msgs::Path>("/hrov/control/path", 1, true);
-    error_pub_ = nh.advertise<std_msgs::String>("/hrov/control/errors", 10, true);
+    mission_pub_ = nh.advertise<hrov_msgs::References>("hrov/refs/mission", 10);
+    status_pub_ = nh.advertise<hrov_msgs::TaskStatus>("hrov/control/task_status", 10);
+    wrench_pub_ = nh.advertise<hrov_msgs::Wrench6>("hrov/control/wrench", 10);
+    cmd_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("hrov/thrusters/command", 10);
+    path_pub_ = nh.advertise<nav_msgs::Path>("hrov/control/path", 1, true);
+    error_pub_ = nh.advertise<std_msgs::String>("hrov/control/errors", 10, true);
     const auto hints = ros::TransportHints().tcpNoDelay();
-    nav_sub_ = nh.subscribe("/hrov/nav/state", 10, &ControlNodelet::onNav, this, hints);
-    sel_sub_ = nh.subscribe("/hrov/refs/selected", 10, &ControlNodelet::onSelected, this, hints);
-    mode_sub_ = nh.subscribe("/hrov/mode", 10, &ControlNodelet::onMode, this, hints);
-    wp_sub_ = nh.subscribe("/hrov/control/waypoint", 10, &ControlNodelet::onWaypoint, this, hints);
-    mis_sub_ = nh.subscribe("/hrov/control/mission", 10, &ControlNodelet::onMission, this, hints);
-    cmd_sub_ = nh.subscribe("/hrov/control/task_command", 10, &ControlNodelet::onTaskCommand, this, hints);
-    detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("/hrov/faults/detections", 10);
-    alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/fsm/alert_request", 10);
-    esc_sub_ = nh.subscribe("/hrov/thrusters/rpm", 10, &ControlNodelet::onEsc, this, hints);
-    detect_sub_ = nh.subscribe("/hrov/faults/detections", 50, &ControlNodelet::onDetection, this, hints);
+    nav_sub_ = nh.subscribe("hrov/nav/state", 10, &ControlNodelet::onNav, this, hints);
+    sel_sub_ = nh.subscribe("hrov/refs/selected", 10, &ControlNodelet::onSelected, this, hints);
+    mode_sub_ = nh.subscribe("hrov/mode", 10, &ControlNodelet::onMode, this, hints);
+    wp_sub_ = nh.subscribe("hrov/control/waypoint", 10, &ControlNodelet::onWaypoint, this, hints);
+    mis_sub_ = nh.subscribe("hrov/control/mission", 10, &ControlNodelet::onMission, this, hints);
+    cmd_sub_ = nh.subscribe("hrov/control/task_command", 10, &ControlNodelet::onTaskCommand, this, hints);
+    detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("hrov/faults/detections", 10);
+    alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
+    esc_sub_ = nh.subscribe("hrov/thrusters/rpm", 10, &ControlNodelet::onEsc, this, hints);
+    detect_sub_ = nh.subscribe("hrov/faults/detections", 50, &ControlNodelet::onDetection, this, hints);
   }
 
   // ESC telemetry: a thruster whose RPM does not follow its command is failed and re-allocated.
@@ -237,7 +203,7 @@ class ControlNodelet : public nodelet::Nodelet {
     if (dt > 0) o = outer_->update(k, dt);
     hrov_msgs::References r;
     r.header.stamp = n->header.stamp;
-    r.header.frame_id = "map_ned";
+    r.header.frame_id = frames_.map_ned;
     r.source = hrov_msgs::References::SOURCE_MISSION;
     if (o.valid) {
       r.surge = o.surge; r.surge_valid = true;
@@ -248,7 +214,7 @@ class ControlNodelet : public nodelet::Nodelet {
     mission_pub_.publish(r);
     hrov_msgs::TaskStatus ts;
     ts.header.stamp = n->header.stamp;
-    ts.header.frame_id = "map_ned";
+    ts.header.frame_id = frames_.map_ned;
     const OuterLoop::State st = outer_->state();
     ts.type = outer_->mission().sections.empty() ? hrov_msgs::TaskStatus::TYPE_NONE
               : outer_->mission().sections.size() == 1 && outer_->mission().sections[0].kind == Section::Kind::kWaypoint
@@ -298,19 +264,19 @@ class ControlNodelet : public nodelet::Nodelet {
     monitor_->command(a.rpm);
     hrov_msgs::Wrench6 w;
     w.header.stamp = s->header.stamp;
-    w.header.frame_id = "base_link_frd";
+    w.header.frame_id = frames_.base_frd;
     for (int i = 0; i < 6; ++i) w.tau[i] = tau[i];
     wrench_pub_.publish(w);
     hrov_msgs::ThrusterRpm c;
     c.header.stamp = s->header.stamp;
-    c.header.frame_id = "base_link_frd";  // the thrusters' body frame (thruster layout, hrov_common)
+    c.header.frame_id = frames_.base_frd;  // the thrusters' body frame (thruster layout, hrov_common)
     c.rpm = a.rpm;
     cmd_pub_.publish(c);
   }
 
   void publishPath(const Mission& m) {
     nav_msgs::Path p;
-    p.header.frame_id = "map";
+    p.header.frame_id = frames_.map;
     p.header.stamp = ros::Time::now();
     for (const Section& s : m.sections) {
       const double l = s.length();
@@ -334,6 +300,7 @@ class ControlNodelet : public nodelet::Nodelet {
   std::unique_ptr<ThrustAllocator> alloc_;
   std::unique_ptr<ThrusterMonitor> monitor_;
   hrov::ThrusterLayout layout_;
+  hrov::FrameIds frames_;
   std::set<std::string> alerted_;
   MissionLimits limits_;
   hrov_msgs::NavState nav_;

@@ -19,7 +19,9 @@
 
 #include "hrov_common/tick_clock.h"
 #include "hrov_fsm/logbook.h"
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_fsm/mode_machine.h"
+#include "hrov_fsm/ros/options.h"
 #include "hrov_fsm/ros_conversions.h"
 
 namespace hrov_fsm {
@@ -27,51 +29,46 @@ namespace hrov_fsm {
 class FsmNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string initial, logbook_path;
-    pnh.param<std::string>("initial_mode", initial, "AUV-T");
-    pnh.param<std::string>("logbook_path", logbook_path, "");
-    ModeMachineConfig cfg;
-    pnh.param("allow_reconnect", cfg.allow_reconnect, false);
-    const auto m0 = modeFromName(initial);
-    if (!m0) {
-      NODELET_FATAL("hrov_fsm: initial_mode '%s' is not one of AUV-UNT, ROV-UNT, AUV-T, ROV-T", initial.c_str());
-      throw std::runtime_error("hrov_fsm: bad initial_mode '" + initial + "'");
+    FsmOptions opt;
+    try {
+      hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_fsm/FsmNodelet");
+      opt = readFsmOptions(params);
+      params.finish();
+    } catch (const hrov::ParamError& e) {
+      NODELET_FATAL("hrov_fsm: %s", e.what());
+      throw std::runtime_error(std::string("hrov_fsm/FsmNodelet: ") + e.what());
     }
-    double heartbeat_s = 0.25;
-    pnh.param("heartbeat_period_s", heartbeat_s, heartbeat_s);
-    if (!(heartbeat_s >= 0.01 && heartbeat_s <= 10.0)) {
-      NODELET_FATAL("hrov_fsm: heartbeat_period_s = %g outside [0.01, 10] s", heartbeat_s);
-      throw std::runtime_error("hrov_fsm: bad heartbeat_period_s");
-    }
+    const Mode m0 = opt.initial_mode;
+    const std::string& logbook_path = opt.logbook_path;
+    const double heartbeat_s = opt.heartbeat_period_s;
     if (!logbook_path.empty()) logfile_ = std::make_unique<LogbookFile>(logbook_path);
-    mode_pub_ = nh.advertise<hrov_msgs::OperationalMode>("/hrov/mode", 10, true);
-    conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("/hrov/mode_confirmation", 10, true);
-    alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/alerts", 10, true);
-    log_pub_ = nh.advertise<hrov_msgs::LogEntry>("/hrov/logbook", 100, true);
-    fsm_ = std::make_unique<ModeMachine>(*m0, cfg, [this](double t, const std::string& c, const std::string& x) {
+    mode_pub_ = nh.advertise<hrov_msgs::OperationalMode>("hrov/mode", 10, true);
+    conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("hrov/mode_confirmation", 10, true);
+    alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/alerts", 10, true);
+    log_pub_ = nh.advertise<hrov_msgs::LogEntry>("hrov/logbook", 100, true);
+    fsm_ = std::make_unique<ModeMachine>(m0, opt.machine, [this](double t, const std::string& c, const std::string& x) {
       logEntry(t, c, x);
     });
     tick_.start(nh);  // before the other subscriptions: each callback sees the tick it is queued in
     const auto hints = ros::TransportHints().tcpNoDelay();
-    req_sub_ = nh.subscribe("/hrov/mode_request", 10, &FsmNodelet::onRequest, this, hints);
-    alert_sub_ = nh.subscribe("/hrov/fsm/alert_request", 10, &FsmNodelet::onAlert, this, hints);
-    resp_sub_ = nh.subscribe("/hrov/alert_response", 10, &FsmNodelet::onResponse, this, hints);
-    task_sub_ = nh.subscribe("/hrov/control/task_status", 10, &FsmNodelet::onTask, this, hints);
-    err_sub_ = nh.subscribe("/hrov/control/errors", 10, &FsmNodelet::onControlError, this, hints);
-    note_sub_ = nh.subscribe("/hrov/logbook_note", 10, &FsmNodelet::onNote, this, hints);
-    srv_ = nh.advertiseService("/hrov/fsm/set_mode", &FsmNodelet::onSetMode, this);
+    req_sub_ = nh.subscribe("hrov/mode_request", 10, &FsmNodelet::onRequest, this, hints);
+    alert_sub_ = nh.subscribe("hrov/fsm/alert_request", 10, &FsmNodelet::onAlert, this, hints);
+    resp_sub_ = nh.subscribe("hrov/alert_response", 10, &FsmNodelet::onResponse, this, hints);
+    task_sub_ = nh.subscribe("hrov/control/task_status", 10, &FsmNodelet::onTask, this, hints);
+    err_sub_ = nh.subscribe("hrov/control/errors", 10, &FsmNodelet::onControlError, this, hints);
+    note_sub_ = nh.subscribe("hrov/logbook_note", 10, &FsmNodelet::onNote, this, hints);
+    srv_ = nh.advertiseService("hrov/fsm/set_mode", &FsmNodelet::onSetMode, this);
     // Heartbeat on the wall clock: the references selection holds the vehicle when it stops
     // (hrov_fsm/mode_watch.h). It runs in this nodelet's callback queue, so a hung mode
     // machine stops beating too.
-    heartbeat_pub_ = nh.advertise<std_msgs::Header>("/hrov/fsm/heartbeat", 1);
+    heartbeat_pub_ = nh.advertise<std_msgs::Header>("hrov/fsm/heartbeat", 1);
     heartbeat_timer_ = nh.createWallTimer(ros::WallDuration(heartbeat_s), [this](const ros::WallTimerEvent&) {
       std_msgs::Header h;
       h.stamp = ros::Time::now();
       h.frame_id = modeName(fsm_->mode());
       heartbeat_pub_.publish(h);
     });
-    logEntry(now(), "MODE", std::string("initial mode ") + modeName(*m0));
+    logEntry(now(), "MODE", std::string("initial mode ") + modeName(m0));
     publishMode();
   }
 

@@ -22,8 +22,11 @@
 #include <memory>
 
 #include "hrov_common/tick_clock.h"
+#include "hrov_common/ros/frame_ids.h"
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_fsm/mode_watch.h"
 #include "hrov_fsm/reference_selection.h"
+#include "hrov_fsm/ros/options.h"
 #include "hrov_fsm/ros_conversions.h"
 
 namespace hrov_fsm {
@@ -31,49 +34,34 @@ namespace hrov_fsm {
 class RefSelNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    RefLimits lim;
-    pnh.param("max_surge_m_s", lim.max_surge, lim.max_surge);
-    pnh.param("max_sway_m_s", lim.max_sway, lim.max_sway);
-    pnh.param("max_heave_m_s", lim.max_heave, lim.max_heave);
-    pnh.param("max_depth_m", lim.max_depth, lim.max_depth);
-    pnh.param("max_yaw_rate_rad_s", lim.max_yaw_rate, lim.max_yaw_rate);
-    pnh.param("source_timeout_s", lim.timeout_s, lim.timeout_s);
-    pnh.param("max_future_stamp_s", lim.max_future_s, lim.max_future_s);
-    if (!(lim.max_future_s >= lim.timeout_s && lim.max_future_s <= 60)) {
-      NODELET_FATAL("hrov_fsm/refsel: max_future_stamp_s = %g outside [source_timeout_s = %g, 60] s", lim.max_future_s,
-                    lim.timeout_s);
-      throw std::runtime_error("refsel: bad max_future_stamp_s");
-    }
-    if (!(lim.max_surge > 0 && lim.max_sway > 0 && lim.max_heave > 0 && lim.max_depth > 0 && lim.max_yaw_rate > 0 &&
-          lim.timeout_s > 0)) {
-      NODELET_FATAL("hrov_fsm/refsel: every limit and source_timeout_s must be > 0");
-      throw std::runtime_error("refsel: bad limits");
-    }
-    double watch_s = 2.0;
-    pnh.param("mode_heartbeat_timeout_s", watch_s, watch_s);
+    RefSelOptions opt;
     try {
-      watch_ = std::make_unique<ModeWatch>(watch_s);
-    } catch (const std::invalid_argument& e) {
+      hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_fsm/RefSelNodelet");
+      opt = readRefSelOptions(params);
+      params.finish();
+      watch_ = std::make_unique<ModeWatch>(opt.mode_heartbeat_timeout_s);
+    } catch (const std::exception& e) {
       NODELET_FATAL("hrov_fsm/refsel: %s", e.what());
-      throw;
+      throw std::runtime_error(std::string("hrov_fsm/RefSelNodelet: ") + e.what());
     }
+    const RefLimits& lim = opt.limits;
+    frames_ = opt.frames;
     sel_ = ReferenceSelector(lim);
-    sel_pub_ = nh.advertise<hrov_msgs::References>("/hrov/refs/selected", 10);
-    status_pub_ = nh.advertise<hrov_msgs::SelectionStatus>("/hrov/refs/status", 10, true);
+    sel_pub_ = nh.advertise<hrov_msgs::References>("hrov/refs/selected", 10);
+    status_pub_ = nh.advertise<hrov_msgs::SelectionStatus>("hrov/refs/status", 10, true);
     const auto hints = ros::TransportHints().tcpNoDelay();
     tick_.start(nh);  // before the other subscriptions: each callback sees the tick it is queued in
-    mode_sub_ = nh.subscribe("/hrov/mode", 10, &RefSelNodelet::onMode, this, hints);
-    nav_sub_ = nh.subscribe("/hrov/nav/state", 10, &RefSelNodelet::onNav, this, hints);
-    joy_sub_ = nh.subscribe("/hrov/refs/joystick", 10, &RefSelNodelet::onJoystick, this, hints);
-    avoid_sub_ = nh.subscribe("/hrov/refs/avoidance", 10, &RefSelNodelet::onAvoidance, this, hints);
-    mission_sub_ = nh.subscribe("/hrov/refs/mission", 10, &RefSelNodelet::onMission, this, hints);
-    alert_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/alerts", 10, true);
-    alert_req_pub_ = nh.advertise<hrov_msgs::Alert>("/hrov/fsm/alert_request", 10);
-    log_pub_ = nh.advertise<hrov_msgs::LogEntry>("/hrov/logbook", 10, true);
-    beat_sub_ = nh.subscribe("/hrov/fsm/heartbeat", 10, &RefSelNodelet::onHeartbeat, this, hints);
-    conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("/hrov/mode_confirmation", 10, true);
-    req_sub_ = nh.subscribe("/hrov/mode_request", 10, &RefSelNodelet::onModeRequest, this, hints);
+    mode_sub_ = nh.subscribe("hrov/mode", 10, &RefSelNodelet::onMode, this, hints);
+    nav_sub_ = nh.subscribe("hrov/nav/state", 10, &RefSelNodelet::onNav, this, hints);
+    joy_sub_ = nh.subscribe("hrov/refs/joystick", 10, &RefSelNodelet::onJoystick, this, hints);
+    avoid_sub_ = nh.subscribe("hrov/refs/avoidance", 10, &RefSelNodelet::onAvoidance, this, hints);
+    mission_sub_ = nh.subscribe("hrov/refs/mission", 10, &RefSelNodelet::onMission, this, hints);
+    alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/alerts", 10, true);
+    alert_req_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
+    log_pub_ = nh.advertise<hrov_msgs::LogEntry>("hrov/logbook", 10, true);
+    beat_sub_ = nh.subscribe("hrov/fsm/heartbeat", 10, &RefSelNodelet::onHeartbeat, this, hints);
+    conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("hrov/mode_confirmation", 10, true);
+    req_sub_ = nh.subscribe("hrov/mode_request", 10, &RefSelNodelet::onModeRequest, this, hints);
     watch_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &RefSelNodelet::onWatch, this);
   }
 
@@ -188,7 +176,7 @@ class RefSelNodelet : public nodelet::Nodelet {
     const Selected s = sel_.select(now, nav);
     hrov_msgs::References out;
     out.header.stamp = r->header.stamp;
-    out.header.frame_id = "map_ned";
+    out.header.frame_id = frames_.map_ned;
     out.source = static_cast<uint8_t>(s.source);
     toMsg(s.refs, out);
     sel_pub_.publish(out);
@@ -232,6 +220,7 @@ class RefSelNodelet : public nodelet::Nodelet {
     status_pub_.publish(st);
   }
 
+  hrov::FrameIds frames_;
   hrov::TickClock tick_;  // the tick this queue is at (hrov_common/tick_clock.h)
   ReferenceSelector sel_;
   hrov_msgs::NavState nav_;

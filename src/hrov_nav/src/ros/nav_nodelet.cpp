@@ -22,64 +22,55 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <memory>
+#include <string>
 
 #include "hrov_common/frames.h"
+#include "hrov_common/ros/frame_ids.h"
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_nav/nav_filter.h"
+#include "hrov_nav/ros/options.h"
 
 namespace hrov_nav {
 
 class NavNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    NavParams p;
-    pnh.param("dvl_sigma_m_s", p.dvl_sigma_m_s, p.dvl_sigma_m_s);
-    pnh.param("no_dvl_sigma_m_s", p.no_dvl_sigma_m_s, p.no_dvl_sigma_m_s);
-    pnh.param("usbl_sigma_m", p.usbl_sigma_m, p.usbl_sigma_m);
-    pnh.param("usbl_gate_sigma", p.usbl_gate_sigma, p.usbl_gate_sigma);
-    pnh.param("dvl_timeout_s", p.dvl_timeout_s, p.dvl_timeout_s);
-    pnh.param("initial_sigma_m", p.initial_sigma_m, p.initial_sigma_m);
-    pnh.param("usbl_timeout_s", p.usbl_timeout_s, p.usbl_timeout_s);
-    pnh.param("depth_check/window_s", p.depth_check_window_s, p.depth_check_window_s);
-    pnh.param("depth_check/bound_m", p.depth_check_bound_m, p.depth_check_bound_m);
-    pnh.param("depth_check/stuck_band_m", p.depth_stuck_band_m, p.depth_stuck_band_m);
-    pnh.param("depth_check/frozen_s", p.depth_frozen_s, p.depth_frozen_s);
-    pnh.param("heading_check/window_s", p.heading_check_window_s, p.heading_check_window_s);
-    pnh.param("heading_check/bound_rad", p.heading_check_bound_rad, p.heading_check_bound_rad);
-    pnh.param("depth_check/substitute", p.depth_substitute, p.depth_substitute);
-    pnh.param("heading_check/substitute", p.heading_substitute, p.heading_substitute);
-    pnh.param("use_ground_truth", use_truth_, false);
-    pnh.param("publish_tf", publish_tf_, true);
-    double n0 = 0, e0 = 0;
-    const bool have_init = pnh.getParam("initial/north_m", n0) && pnh.getParam("initial/east_m", e0);
+    NavOptions opt;
     try {
-      filter_ = std::make_unique<NavFilter>(p);
+      hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_nav/NavNodelet");
+      opt = readNavOptions(params);
+      params.finish();
+      filter_ = std::make_unique<NavFilter>(opt.filter);
     } catch (const std::exception& e) {
       NODELET_FATAL("hrov_nav: %s", e.what());
-      throw;
+      throw std::runtime_error(std::string("hrov_nav/NavNodelet: ") + e.what());
     }
+    use_truth_ = opt.use_ground_truth;
+    publish_tf_ = opt.publish_tf;
+    frames_ = opt.frames;
     // The surface GPS fix before the dive (or the first USBL fix) initialises the filter.
-    if (have_init) filter_->initialise(0.0, n0, e0);
-    state_pub_ = nh.advertise<hrov_msgs::NavState>("/hrov/nav/state", 10);
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>("/hrov/nav/odom", 10);
-    detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("/hrov/faults/detections", 50);
+    if (opt.have_initial) filter_->initialise(0.0, opt.initial_north_m, opt.initial_east_m);
+    state_pub_ = nh.advertise<hrov_msgs::NavState>("hrov/nav/state", 10);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("hrov/nav/odom", 10);
+    detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("hrov/faults/detections", 50);
     const auto hints = ros::TransportHints().tcpNoDelay();
     if (use_truth_) {
-      truth_sub_ = nh.subscribe("/sim/ground_truth", 10, &NavNodelet::onTruth, this, hints);
+      truth_sub_ = nh.subscribe("sim/ground_truth", 10, &NavNodelet::onTruth, this, hints);
       NODELET_WARN("hrov_nav: passing the simulator's ground truth through (use_ground_truth)");
     } else {
-      dvl_sub_ = nh.subscribe("/hrov/sensors/dvl", 10, &NavNodelet::onDvl, this, hints);
-      depth_sub_ = nh.subscribe("/hrov/sensors/depth", 10, &NavNodelet::onDepth, this, hints);
-      usbl_sub_ = nh.subscribe("/hrov/sensors/usbl", 10, &NavNodelet::onUsbl, this, hints);
-      ahrs_sub_ = nh.subscribe("/hrov/sensors/ahrs", 10, &NavNodelet::onAhrs, this, hints);
+      dvl_sub_ = nh.subscribe("hrov/sensors/dvl", 10, &NavNodelet::onDvl, this, hints);
+      depth_sub_ = nh.subscribe("hrov/sensors/depth", 10, &NavNodelet::onDepth, this, hints);
+      usbl_sub_ = nh.subscribe("hrov/sensors/usbl", 10, &NavNodelet::onUsbl, this, hints);
+      ahrs_sub_ = nh.subscribe("hrov/sensors/ahrs", 10, &NavNodelet::onAhrs, this, hints);
     }
     // Static frames (see the top): map -> odom (identity), map -> map_ned, base_link -> base_link_frd.
     static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{
-        staticTf("map", "odom", Eigen::Quaterniond::Identity()), staticTf("map", "map_ned", hrov::quatEnuNed()),
-        staticTf("base_link", "base_link_frd", hrov::quatFluFrd())});
+        staticTf(frames_.map, frames_.odom, Eigen::Quaterniond::Identity()),
+        staticTf(frames_.map, frames_.map_ned, hrov::quatEnuNed()),
+        staticTf(frames_.base, frames_.base_frd, hrov::quatFluFrd())});
   }
 
-  static geometry_msgs::TransformStamped staticTf(const char* parent, const char* child, const Eigen::Quaterniond& q) {
+  static geometry_msgs::TransformStamped staticTf(const std::string& parent, const std::string& child, const Eigen::Quaterniond& q) {
     geometry_msgs::TransformStamped t;
     t.header.frame_id = parent;
     t.child_frame_id = child;
@@ -126,7 +117,7 @@ class NavNodelet : public nodelet::Nodelet {
     }
     hrov_msgs::NavState s;
     s.header.stamp = m->header.stamp;
-    s.header.frame_id = "map_ned";
+    s.header.frame_id = frames_.map_ned;
     s.north = e.north; s.east = e.east; s.depth = e.depth; s.altitude = e.altitude;
     s.roll = e.roll; s.pitch = e.pitch; s.yaw = e.yaw;
     s.u = e.u; s.v = e.v; s.w = e.w; s.p = e.p; s.q = e.q; s.r = e.r;
@@ -138,8 +129,8 @@ class NavNodelet : public nodelet::Nodelet {
     state_pub_.publish(s);
     nav_msgs::Odometry od;
     od.header.stamp = s.header.stamp;
-    od.header.frame_id = "odom";
-    od.child_frame_id = "base_link";
+    od.header.frame_id = frames_.odom;
+    od.child_frame_id = frames_.base;
     const Eigen::Vector3d pe = hrov::nedToEnu({s.north, s.east, s.depth});
     od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
     const Eigen::Quaterniond q = hrov::orientationEnuFlu(s.roll, s.pitch, s.yaw);
@@ -163,6 +154,7 @@ class NavNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<NavFilter> filter_;
+  hrov::FrameIds frames_;
   bool use_truth_ = false, publish_tf_ = true;
   ros::Time last_tf_;
   ros::Publisher state_pub_, odom_pub_, detect_pub_;

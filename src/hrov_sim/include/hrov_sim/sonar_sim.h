@@ -18,9 +18,6 @@ struct VehiclePose {
   double roll = 0.0, pitch = 0.0, yaw = 0.0;
 };
 
-// Rotation {B} -> {I} of thesis eq. (2.2) (ZYX Euler angles).
-Eigen::Matrix3d rotationNedFromBody(double roll, double pitch, double yaw);
-
 struct SonarConfig {
   int beams = 512;                        // image width (section 6.1)
   int rows = 512;                         // image height h; row d <-> range d R / h (eq. 6.5)

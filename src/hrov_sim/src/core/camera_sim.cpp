@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hrov_common/angles.h"
+#include "hrov_common/frames.h"
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
 #include "camera_sim_detail.h"
@@ -63,8 +64,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
       !std::isfinite(pose.yaw) || !std::isfinite(t))
     throw std::invalid_argument("CameraSimulator::render: non-finite pose or time");
   const int W = cfg_.width, H = cfg_.height;
-  const Eigen::Matrix3d Rb = rotationNedFromBody(pose.roll, pose.pitch, pose.yaw);
-  const Eigen::Matrix3d Rc = Rb * rotationNedFromBody(0, -cfg_.tilt_deg * hrov::kDegToRad, 0);
+  const Eigen::Matrix3d Rb = hrov::rotationNedFrd(pose.roll, pose.pitch, pose.yaw);
+  const Eigen::Matrix3d Rc = Rb * hrov::rotationNedFrd(0, -cfg_.tilt_deg * hrov::kDegToRad, 0);
   const Eigen::Vector3d o = pose.position_ned + Rb * cfg_.mount_frd;
   const Eigen::Vector3d axis = Rc.col(0);
   const Eigen::Vector3d lamps[2] = {o + Rc.col(1) * (0.5 * cfg_.lamp_separation_m),

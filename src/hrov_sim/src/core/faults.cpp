@@ -253,7 +253,7 @@ void FaultInjector::applyUsbl(const std::vector<UsblMeasurement>& in, const Eige
     if (active(m.stamp, "usbl", "outliers", &f) && uni(rng_) < f->probability) {
       // A multipath or mis-detected reply: the position jumps magnitude_m in a random
       // horizontal direction; range, bearing and elevation are those of the jumped position.
-      const double a = 2.0 * M_PI * uni(rng_);
+      const double a = 2.0 * hrov::kPi * uni(rng_);
       m.position_ned += f->magnitude_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
       const Eigen::Vector3d d = m.position_ned - ship;
       m.range = d.norm();

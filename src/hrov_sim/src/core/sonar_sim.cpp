@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hrov_common/angles.h"
+#include "hrov_common/frames.h"  // rotationNedFrd: thesis eq. (2.2)
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
 
@@ -31,13 +32,6 @@ cv::Mat fanPalette() {
 }
 
 }  // namespace
-
-Eigen::Matrix3d rotationNedFromBody(double roll, double pitch, double yaw) {
-  // Thesis eq. (2.2): R = Rz(psi) Ry(theta) Rx(phi).
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 void SonarConfig::validate() const {
   auto bad = [](const std::string& f, const std::string& why) {
@@ -133,9 +127,9 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
   SonarFrame frame;
   frame.time_s = t;
   frame.pose = pose;
-  const Eigen::Matrix3d Rb = rotationNedFromBody(pose.roll, pose.pitch, pose.yaw);
+  const Eigen::Matrix3d Rb = hrov::rotationNedFrd(pose.roll, pose.pitch, pose.yaw);
   // Sonar frame: mount yaw, then tilt down (a negative pitch in FRD).
-  const Eigen::Matrix3d Rs = Rb * rotationNedFromBody(0, -cfg_.mount_tilt_deg * hrov::kDegToRad,
+  const Eigen::Matrix3d Rs = Rb * hrov::rotationNedFrd(0, -cfg_.mount_tilt_deg * hrov::kDegToRad,
                                                       cfg_.mount_yaw_deg * hrov::kDegToRad);
   const Eigen::Vector3d o = pose.position_ned + Rb * cfg_.mount_frd;
   frame.sonar_position_ned = o;

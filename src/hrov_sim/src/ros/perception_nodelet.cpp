@@ -18,7 +18,6 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/OperationalMode.h>
-#include <hrov_msgs/StepAck.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -36,8 +35,12 @@
 
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
+#include "hrov_common/ros/frame_ids.h"
+#include "hrov_common/ros/lockstep.h"
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_sim/camera_sim.h"
 #include "hrov_sim/mesh.h"
+#include "hrov_sim/ros/options.h"
 #include "hrov_sim/sonar_sim.h"
 #include "hrov_sim/sonar_util.h"
 #include "hrov_sim/world.h"
@@ -76,10 +79,10 @@ geometry_msgs::Quaternion enuYaw(double yaw_ned) {
 }
 
 // FLU child frame at offset (FRD) with a downward tilt (deg) about the lateral axis.
-geometry_msgs::TransformStamped mountTf(const std::string& child, const Eigen::Vector3d& offset_frd, double tilt_deg,
-                                        double yaw_deg) {
+geometry_msgs::TransformStamped mountTf(const std::string& parent, const std::string& child,
+                                        const Eigen::Vector3d& offset_frd, double tilt_deg, double yaw_deg) {
   geometry_msgs::TransformStamped tf;
-  tf.header.frame_id = "base_link";
+  tf.header.frame_id = parent;
   tf.child_frame_id = child;
   const Eigen::Vector3d o = hrov::frdToFlu(offset_frd);
   tf.transform.translation.x = o.x(); tf.transform.translation.y = o.y(); tf.transform.translation.z = o.z();
@@ -97,79 +100,55 @@ class PerceptionNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string world_file;
-    pnh.param<std::string>("world_file", world_file, "");
-    int seed = 1;
-    pnh.param("seed", seed, 1);
-    seed_ = static_cast<std::uint64_t>(seed);
-    pnh.param<std::string>("lockstep_participant", participant_, "perception");
-    pnh.param("defer_ping_ack", defer_ping_ack_, false);
-    pnh.param("sonar/enabled", sonar_on_, true);
-    pnh.param("sonar/display", display_on_, true);
-    pnh.param("camera/enabled", camera_on_, false);
-    pnh.param("camera/rate_hz", camera_rate_, 1.0);
-    // Render the camera only in these operational modes (names as hrov_msgs/OperationalMode,
-    // e.g. [ROV-T, ROV-UNT]); empty = in every mode. A 768 x 492 frame costs 0.1-0.3 s here,
-    // and the operator uses the camera in the remote modes (thesis 7.3.5): rendering it only
-    // there keeps a full scenario well above 10x real time.
-    pnh.param("camera/modes", camera_modes_, camera_modes_);
-    // First frame at this simulation time, then every 1 / rate_hz: e.g. half a gateway period
-    // before the vehicle's acoustic frames, so that the image a frame carries never depends on
-    // which of two callbacks of the same tick ran first.
-    pnh.param("camera/phase_s", next_camera_, 0.0);
-    pnh.param("markers/period_s", markers_period_, 1.0);
-    SonarConfig sc;
-    pnh.param("sonar/ping_rate_hz", sc.ping_rate_hz, 2.0);
-    pnh.param("sonar/beams", sc.beams, sc.beams);
-    pnh.param("sonar/rows", sc.rows, sc.rows);
-    pnh.param("sonar/max_range_m", sc.max_range_m, sc.max_range_m);
-    pnh.param("sonar/rays_per_beam", sc.rays_per_beam, sc.rays_per_beam);
-    pnh.param("sonar/mount_tilt_deg", sc.mount_tilt_deg, sc.mount_tilt_deg);
-    std::vector<double> mount{sc.mount_frd.x(), sc.mount_frd.y(), sc.mount_frd.z()};
-    pnh.param("sonar/mount_frd_m", mount, mount);
-    CameraConfig cc;
-    pnh.param("camera/width", cc.width, cc.width);
-    pnh.param("camera/height", cc.height, cc.height);
+    const ros::NodeHandle& pnh = getPrivateNodeHandle();
+    PerceptionOptions opt;
     try {
-      if (world_file.empty()) throw std::invalid_argument("parameter world_file is empty");
-      if (mount.size() != 3) throw std::invalid_argument("sonar/mount_frd_m must be a list of 3 numbers");
-      sc.mount_frd = {mount[0], mount[1], mount[2]};
-      if (!(camera_rate_ > 0) || !std::isfinite(camera_rate_)) throw std::invalid_argument("camera/rate_hz must be > 0");
-      for (const auto& name : camera_modes_)
-        if (modeValue(name) < 0) throw std::invalid_argument("camera/modes: unknown mode '" + name + "' (AUV-UNT, ROV-UNT, AUV-T, ROV-T)");
-      if (!(next_camera_ >= 0) || !std::isfinite(next_camera_)) throw std::invalid_argument("camera/phase_s must be >= 0");
-      if (!(markers_period_ >= 0)) throw std::invalid_argument("markers/period_s must be >= 0");
-      world_ = World::loadFile(world_file);
-      sonar_ = std::make_unique<SonarSimulator>(sc);  // validates (ping rate <= c / 2R, ...)
-      camera_ = std::make_unique<CameraSimulator>(cc);
+      hrov::ParamLoader params(pnh, "hrov_sim/PerceptionNodelet");
+      opt = readPerceptionOptions(params);
+      lockstep_.init(nh, params, "perception", "sim/step_ack");
+      params.finish();
+      if (opt.world_file.empty()) throw std::invalid_argument("parameter ~world_file is empty (a world is required)");
+      world_ = World::loadFile(opt.world_file);
+      sonar_ = std::make_unique<SonarSimulator>(opt.sonar);  // validates (ping rate <= c / 2R, ...)
+      camera_ = std::make_unique<CameraSimulator>(opt.camera);
     } catch (const std::exception& e) {
       NODELET_FATAL("perception: %s", e.what());
       throw std::runtime_error(std::string("hrov_sim/PerceptionNodelet: ") + e.what());
     }
+    seed_ = static_cast<std::uint64_t>(opt.seed);
+    defer_ping_ack_ = opt.defer_ping_ack;
+    sonar_on_ = opt.sonar_on;
+    display_on_ = opt.display_on;
+    camera_on_ = opt.camera_on;
+    camera_rate_ = opt.camera_rate_hz;
+    camera_modes_ = opt.camera_modes;
+    next_camera_ = opt.camera_phase_s;
+    markers_period_ = opt.markers_period_s;
+    frames_ = opt.frames;
+    const SonarConfig& sc = opt.sonar;
+    const CameraConfig& cc = opt.camera;
     ping_period_ = sonar_->pingPeriod();
     camera_period_ = 1.0 / camera_rate_;
-    raw_pub_ = nh.advertise<sensor_msgs::Image>("/hrov/sonar/raw", 2);
-    disp_pub_ = nh.advertise<sensor_msgs::Image>("/hrov/sonar/display", 2);
-    cam_pub_ = nh.advertise<sensor_msgs::Image>("/hrov/camera/image", 2);
-    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/sim/world_markers", 1, true);
-    ack_pub_ = nh.advertise<hrov_msgs::StepAck>("/sim/step_ack", 10);
-    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
+    raw_pub_ = nh.advertise<sensor_msgs::Image>("hrov/sonar/raw", 2);
+    disp_pub_ = nh.advertise<sensor_msgs::Image>("hrov/sonar/display", 2);
+    cam_pub_ = nh.advertise<sensor_msgs::Image>("hrov/camera/image", 2);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/world_markers", 1, true);
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);  // tf stays global, as tf2_ros has it
     tf2_msgs::TFMessage tfs;
-    tfs.transforms.push_back(mountTf("sonar_link", sc.mount_frd, sc.mount_tilt_deg, sc.mount_yaw_deg));
-    tfs.transforms.push_back(mountTf("camera_link", cc.mount_frd, cc.tilt_deg, 0.0));
+    tfs.transforms.push_back(mountTf(frames_.base, frames_.sonar, sc.mount_frd, sc.mount_tilt_deg, sc.mount_yaw_deg));
+    tfs.transforms.push_back(mountTf(frames_.base, frames_.camera, cc.mount_frd, cc.tilt_deg, 0.0));
     for (auto& t : tfs.transforms) t.header.stamp = ros::Time(0);
     tf_pub_.publish(tfs);
     publishMarkers(0.0);
     if (!camera_modes_.empty())
-      mode_sub_ = nh.subscribe<hrov_msgs::OperationalMode>("/hrov/mode", 5, [this](const hrov_msgs::OperationalMode::ConstPtr& m) {
+      mode_sub_ = nh.subscribe<hrov_msgs::OperationalMode>("hrov/mode", 5, [this](const hrov_msgs::OperationalMode::ConstPtr& m) {
         mode_ = m->mode;
       });
-    truth_sub_ = nh.subscribe("/sim/ground_truth", 10, &PerceptionNodelet::onTruth, this, ros::TransportHints().tcpNoDelay());
+    truth_sub_ = nh.subscribe("sim/ground_truth", 10, &PerceptionNodelet::onTruth, this, ros::TransportHints().tcpNoDelay());
     NODELET_INFO("perception: world '%s', sonar %s (%d beams x %d rows, %.0f m, %.2f Hz), camera %s (%.2f Hz), "
                  "lockstep '%s'%s",
                  world_.name.c_str(), sonar_on_ ? "on" : "off", sc.beams, sc.rows, sc.max_range_m, sc.ping_rate_hz,
-                 camera_on_ ? "on" : "off", camera_rate_, participant_.c_str(),
+                 camera_on_ ? "on" : "off", camera_rate_, lockstep_.name().c_str(),
                  defer_ping_ack_ ? " (ping ticks acknowledged by the detector)" : "");
   }
 
@@ -203,9 +182,9 @@ class PerceptionNodelet : public nodelet::Nodelet {
         const auto w0 = std::chrono::steady_clock::now();
         const SonarFrame f = sonar_->render(world_, pose, t, splitmix64(seed_ ^ (0x50A4ull + ping_count_++)));
         render_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
-        raw_pub_.publish(toImage(f.raw, "mono8", "sonar_link", m->header.stamp));
+        raw_pub_.publish(toImage(f.raw, "mono8", frames_.sonar, m->header.stamp));
         if (display_on_ && disp_pub_.getNumSubscribers() > 0)
-          disp_pub_.publish(toImage(sonar_->displayImage(f.raw), "bgr8", "sonar_link", m->header.stamp));
+          disp_pub_.publish(toImage(sonar_->displayImage(f.raw), "bgr8", frames_.sonar, m->header.stamp));
         pinged = true;
         if (ping_count_ % 100 == 0)
           NODELET_DEBUG("perception: %lu pings, mean render %.2f ms", static_cast<unsigned long>(ping_count_),
@@ -213,7 +192,7 @@ class PerceptionNodelet : public nodelet::Nodelet {
       }
       if (camera_on_ && cameraModeOk() && due(t, camera_period_, &next_camera_)) {
         const cv::Mat img = camera_->render(world_, pose, t, splitmix64(seed_ ^ (0xCA3ull + camera_count_++)));
-        cam_pub_.publish(toImage(img, "bgr8", "camera_link", m->header.stamp));
+        cam_pub_.publish(toImage(img, "bgr8", frames_.camera, m->header.stamp));
       }
       if (markers_period_ > 0 && !world_.moving_obstacles.empty() && due(t, markers_period_, &next_markers_))
         publishMarkers(t);
@@ -240,13 +219,7 @@ class PerceptionNodelet : public nodelet::Nodelet {
     return false;
   }
 
-  void ack(const ros::Time& stamp) {
-    if (participant_.empty()) return;
-    hrov_msgs::StepAck a;
-    a.header.stamp = stamp;
-    a.participant = participant_;
-    ack_pub_.publish(a);
-  }
+  void ack(const ros::Time& stamp) { lockstep_.ack(stamp); }
 
   void publishMarkers(double t) {
     visualization_msgs::MarkerArray arr;
@@ -257,7 +230,7 @@ class PerceptionNodelet : public nodelet::Nodelet {
     for (size_t i = 0; i < obs.size(); ++i) {
       const Obstacle& o = obs[i];
       visualization_msgs::Marker mk;
-      mk.header.frame_id = "map";
+      mk.header.frame_id = frames_.map;
       mk.header.stamp = stamp;
       mk.ns = i < n_static ? "obstacles" : "moving_obstacles";
       mk.id = id++;
@@ -339,7 +312,7 @@ class PerceptionNodelet : public nodelet::Nodelet {
     }
     for (const Target& tg : world_.targets) {
       visualization_msgs::Marker mk;
-      mk.header.frame_id = "map";
+      mk.header.frame_id = frames_.map;
       mk.header.stamp = stamp;
       mk.ns = "targets";
       mk.id = id++;
@@ -363,13 +336,14 @@ class PerceptionNodelet : public nodelet::Nodelet {
   std::atomic<int> mode_{-1};  // latest /hrov/mode (only followed when camera/modes is set)
   ros::Subscriber mode_sub_;
   std::uint64_t seed_ = 1;
-  std::string participant_;
+  hrov::LockstepParticipant lockstep_;  // default name "perception"
+  hrov::FrameIds frames_;
   bool defer_ping_ack_ = false, sonar_on_ = true, display_on_ = true, camera_on_ = false;
   double camera_rate_ = 1.0, markers_period_ = 1.0, ping_period_ = 0.5, camera_period_ = 1.0;
   double next_ping_ = 0.0, next_camera_ = 0.0, next_markers_ = 0.0;
   std::uint64_t ping_count_ = 0, camera_count_ = 0;
   double render_ms_ = 0.0;
-  ros::Publisher raw_pub_, disp_pub_, cam_pub_, markers_pub_, ack_pub_, tf_pub_;
+  ros::Publisher raw_pub_, disp_pub_, cam_pub_, markers_pub_, tf_pub_;
   ros::Subscriber truth_sub_;
 };
 

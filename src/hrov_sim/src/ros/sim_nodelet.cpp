@@ -8,7 +8,7 @@
 #include <hrov_msgs/FaultEvent.h>
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/ScenarioEvent.h>
-#include <hrov_msgs/StepAck.h>
+#include <hrov_msgs/StepAck.h>  // the participants' acknowledgements (hrov_common/ros/lockstep.h)
 #include <hrov_msgs/ThrusterRpm.h>
 #include <hrov_msgs/UsblFix.h>
 #include <hrov_msgs/Wrench6.h>
@@ -34,6 +34,9 @@
 
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
+#include "hrov_common/ros/frame_ids.h"
+#include "hrov_common/ros/param_loader.h"
+#include "hrov_sim/ros/options.h"
 #include "hrov_sim/simulator.h"
 
 namespace hrov_sim {
@@ -49,91 +52,36 @@ class SimNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    SimConfig cfg;
-    pnh.param("physics_dt_s", cfg.physics_dt_s, 0.01);
-    pnh.param("cmd_timeout_s", cfg.cmd_timeout_s, 0.5);
-    int seed;
-    pnh.param("seed", seed, 1);
-    cfg.seed = static_cast<unsigned>(seed);
-    pnh.param("control_period_s", control_period_, 0.05);
-    pnh.param("rtf", rtf_, 1.0);
-    pnh.param("lockstep", lockstep_, true);
-    pnh.param("lockstep_timeout_s", lockstep_timeout_, 2.0);
-    pnh.param("startup_timeout_s", startup_timeout_, 30.0);
-    pnh.param("max_sim_time_s", max_sim_time_, 0.0);
-    // Consecutive lockstep timeouts after which the simulation gives up: a participant that
-    // died (a nodelet that failed to load, a crashed operator) would otherwise make the run
-    // crawl at one tick per lockstep_timeout_s. 0 = never give up.
-    pnh.param("lockstep_give_up_misses", give_up_misses_, 15);
-    // Other processes (the scripted operator) that must acknowledge each tick.
-    pnh.param("lockstep_participants", participants_, participants_);
+    const ros::NodeHandle& pnh = getPrivateNodeHandle();
+    SimOptions opt;
+    try {
+      hrov::ParamLoader params(pnh, "hrov_sim/SimNodelet");
+      opt = readSimOptions(params);
+      params.finish();
+    } catch (const hrov::ParamError& e) {
+      fail(e.what());
+    }
+    SimConfig cfg = opt.sim;
+    control_period_ = opt.control_period_s;
+    rtf_ = opt.rtf;
+    lockstep_ = opt.lockstep;
+    lockstep_timeout_ = opt.lockstep_timeout_s;
+    startup_timeout_ = opt.startup_timeout_s;
+    max_sim_time_ = opt.max_sim_time_s;
+    give_up_misses_ = opt.give_up_misses;
+    participants_ = opt.participants;
     for (const std::string& p : participants_) acks_[p] = -1.0;
-    // The participant that relays the operator's commands to the vehicle (the wired link): a tick
-    // is done only once it has received every command the operator sent by then ("" = none).
-    pnh.param("lockstep_command_relay", command_relay_, command_relay_);
-    // Start-up barrier: the nodelets of this manager that must be loaded (their subscriptions in
-    // place) before the first tick, so that none of them misses t = 0 (a reference held one tick
-    // later makes a run differ). Processes outside the manager (use_nodelets:=false, a rostest's
-  // test node) still get the 1 s settle that follows.
-    pnh.param("startup_manager", startup_manager_, startup_manager_);
-    pnh.param("startup_nodelets", startup_nodelets_, startup_nodelets_);
-    // Vehicle (Table 2.2); every key may be overridden from hrov_bringup/config/vehicle.yaml.
-    VehicleParams& v = cfg.vehicle;
-    pnh.param("vehicle/mass_kg", v.m, v.m);
-    pnh.param("vehicle/iz_kg_m2", v.iz, v.iz);
-    pnh.param("vehicle/x_udot_kg", v.x_udot, v.x_udot);
-    pnh.param("vehicle/y_vdot_kg", v.y_vdot, v.y_vdot);
-    pnh.param("vehicle/z_wdot_kg", v.z_wdot, v.z_wdot);
-    pnh.param("vehicle/n_rdot_kg_m2", v.n_rdot, v.n_rdot);
-    pnh.param("vehicle/x_u_kg_s", v.x_u, v.x_u);
-    pnh.param("vehicle/y_v_kg_s", v.y_v, v.y_v);
-    pnh.param("vehicle/z_w_kg_s", v.z_w, v.z_w);
-    pnh.param("vehicle/n_r_kg_m_s", v.n_r, v.n_r);
-    pnh.param("vehicle/x_uu_kg_m", v.x_uu, v.x_uu);
-    pnh.param("vehicle/y_vv_kg_m", v.y_vv, v.y_vv);
-    pnh.param("vehicle/z_ww_kg_m", v.z_ww, v.z_ww);
-    pnh.param("vehicle/n_rr_kg_m", v.n_rr, v.n_rr);
-    pnh.param("vehicle/net_weight_n", v.net_weight_n, v.net_weight_n);
-    pnh.param("vehicle/linear_model", v.linear, v.linear);
-    hrov::ThrusterCurve& tc = cfg.thrusters.curve;
-    pnh.param("thrusters/k_forward_n_rpm2", tc.k_forward, tc.k_forward);
-    pnh.param("thrusters/k_reverse_n_rpm2", tc.k_reverse, tc.k_reverse);
-    pnh.param("thrusters/max_rpm", tc.max_rpm, tc.max_rpm);
-    pnh.param("thrusters/time_constant_s", tc.time_constant_s, tc.time_constant_s);
-    std::vector<double> cur{0, 0, 0};
-    pnh.param("current/mean_ned_m_s", cur, cur);
-    if (cur.size() != 3) fail("current/mean_ned_m_s must be a list of 3 numbers");
-    cfg.current.mean_ned = {cur[0], cur[1], cur[2]};
-    pnh.param("current/gm_sigma_m_s", cfg.current.gm_sigma, 0.0);
-    pnh.param("current/gm_time_constant_s", cfg.current.gm_time_constant_s, 60.0);
-    SensorNoise& n = cfg.noise;
-    pnh.param("noise/dvl_sigma_m_s", n.dvl_sigma_m_s, n.dvl_sigma_m_s);
-    pnh.param("noise/ahrs_yaw_sigma_rad", n.ahrs_yaw_sigma_rad, n.ahrs_yaw_sigma_rad);
-    pnh.param("noise/ahrs_rate_sigma_rad_s", n.ahrs_rate_sigma_rad_s, n.ahrs_rate_sigma_rad_s);
-    pnh.param("noise/depth_sigma_m", n.depth_sigma_m, n.depth_sigma_m);
-    pnh.param("noise/altimeter_sigma_m", n.altimeter_sigma_m, n.altimeter_sigma_m);
-    pnh.param("noise/usbl_period_s", n.usbl_period_s, n.usbl_period_s);
-    pnh.param("noise/usbl_range_sigma_m", n.usbl_range_sigma_m, n.usbl_range_sigma_m);
-    pnh.param("noise/usbl_bearing_sigma_rad", n.usbl_bearing_sigma_rad, n.usbl_bearing_sigma_rad);
-    pnh.param("noise/usbl_elevation_sigma_rad", n.usbl_elevation_sigma_rad, n.usbl_elevation_sigma_rad);
-    pnh.param("noise/usbl_processing_latency_s", n.usbl_processing_latency_s, n.usbl_processing_latency_s);
-    double yaw_deg = 0;
-    pnh.param("initial/north_m", cfg.initial.x, 0.0);
-    pnh.param("initial/east_m", cfg.initial.y, 0.0);
-    pnh.param("initial/depth_m", cfg.initial.z, 0.0);
-    pnh.param("initial/yaw_deg", yaw_deg, 0.0);
-    cfg.initial.psi = hrov::wrapPi(yaw_deg * hrov::kDegToRad);
-    std::string world_file;
-    pnh.param<std::string>("world_file", world_file, "");
-    if (!(control_period_ >= cfg.physics_dt_s)) fail("control_period_s must be >= physics_dt_s");
-    steps_per_tick_ = static_cast<int>(std::lround(control_period_ / cfg.physics_dt_s));
-    if (std::abs(steps_per_tick_ * cfg.physics_dt_s - control_period_) > 1e-9)
-      fail("control_period_s must be a whole multiple of physics_dt_s");
-    if (!(rtf_ >= 0)) fail("rtf must be >= 0 (0 = as fast as possible)");
+    command_relay_ = opt.command_relay;
+    // Processes outside the manager (use_nodelets:=false, a rostest's test node) still get
+    // the 1 s settle that follows the start-up barrier.
+    startup_manager_ = opt.startup_manager;
+    startup_nodelets_ = opt.startup_nodelets;
+    steps_per_tick_ = opt.steps_per_tick;
+    frames_ = opt.frames;
+    const std::string& world_file = opt.world_file;
+    const std::string& faults_file = opt.faults_file;
+    const int seed = static_cast<int>(cfg.seed);
     // Injected faults: the `faults:` list of this file (a scenario), checked whole.
-    std::string faults_file;
-    pnh.param<std::string>("faults_file", faults_file, "");
     World world;
     try {
       if (!faults_file.empty())
@@ -144,32 +92,30 @@ class SimNodelet : public nodelet::Nodelet {
       fail(e.what());
     }
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    truth_pub_ = nh.advertise<hrov_msgs::NavState>("/sim/ground_truth", 10);
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>("/sim/odom", 10);
-    applied_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("/sim/thrusters/applied", 10);
-    current_pub_ = nh.advertise<geometry_msgs::Vector3Stamped>("/sim/current", 10);
-    ship_pub_ = nh.advertise<geometry_msgs::PointStamped>("/sim/ship", 1, true);
-    dvl_pub_ = nh.advertise<hrov_msgs::Dvl>("/hrov/sensors/dvl", 10);
-    depth_pub_ = nh.advertise<hrov_msgs::Depth>("/hrov/sensors/depth", 10);
-    alt_pub_ = nh.advertise<sensor_msgs::Range>("/hrov/sensors/altimeter", 10);
-    usbl_pub_ = nh.advertise<hrov_msgs::UsblFix>("/hrov/sensors/usbl", 10);
-    ahrs_pub_ = nh.advertise<hrov_msgs::Ahrs>("/hrov/sensors/ahrs", 10);
-    rtf_pub_ = nh.advertise<std_msgs::Float64>("/sim/real_time_factor", 1);
+    truth_pub_ = nh.advertise<hrov_msgs::NavState>("sim/ground_truth", 10);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("sim/odom", 10);
+    applied_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("sim/thrusters/applied", 10);
+    current_pub_ = nh.advertise<geometry_msgs::Vector3Stamped>("sim/current", 10);
+    ship_pub_ = nh.advertise<geometry_msgs::PointStamped>("sim/ship", 1, true);
+    dvl_pub_ = nh.advertise<hrov_msgs::Dvl>("hrov/sensors/dvl", 10);
+    depth_pub_ = nh.advertise<hrov_msgs::Depth>("hrov/sensors/depth", 10);
+    alt_pub_ = nh.advertise<sensor_msgs::Range>("hrov/sensors/altimeter", 10);
+    usbl_pub_ = nh.advertise<hrov_msgs::UsblFix>("hrov/sensors/usbl", 10);
+    ahrs_pub_ = nh.advertise<hrov_msgs::Ahrs>("hrov/sensors/ahrs", 10);
+    rtf_pub_ = nh.advertise<std_msgs::Float64>("sim/real_time_factor", 1);
     // The ESCs' RPM telemetry: what each motor turns at (a vehicle sensor, as the real ESCs
     // report it), in the command's thruster order.
-    esc_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("/hrov/thrusters/rpm", 10);
-    fault_pub_ = nh.advertise<hrov_msgs::FaultEvent>("/sim/faults", 20, true);
-    inject_sub_ = nh.subscribe("/sim/faults/inject", 10, &SimNodelet::onInject, this);
+    esc_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("hrov/thrusters/rpm", 10);
+    fault_pub_ = nh.advertise<hrov_msgs::FaultEvent>("sim/faults", 20, true);
+    inject_sub_ = nh.subscribe("sim/faults/inject", 10, &SimNodelet::onInject, this);
     for (const Fault& f : cfg.faults) NODELET_INFO("hrov_sim: fault scheduled: %s", f.describe().c_str());
-    cmd_sub_ = nh.subscribe("/hrov/thrusters/command", 10, &SimNodelet::onCommand, this,
+    cmd_sub_ = nh.subscribe("hrov/thrusters/command", 10, &SimNodelet::onCommand, this,
                             ros::TransportHints().tcpNoDelay());
-    ext_sub_ = nh.subscribe("/sim/external_wrench", 10, &SimNodelet::onExternal, this,
+    ext_sub_ = nh.subscribe("sim/external_wrench", 10, &SimNodelet::onExternal, this,
                             ros::TransportHints().tcpNoDelay());
-    ack_sub_ = nh.subscribe("/sim/step_ack", 100, &SimNodelet::onAck, this, ros::TransportHints().tcpNoDelay());
+    ack_sub_ = nh.subscribe("sim/step_ack", 100, &SimNodelet::onAck, this, ros::TransportHints().tcpNoDelay());
     // The simulation freezes when the scenario ends, so a run's bag ends with it.
-    std::string stop_topic;
-    pnh.param<std::string>("stop_topic", stop_topic, "/topside/scenario");
-    if (!stop_topic.empty()) stop_sub_ = nh.subscribe(stop_topic, 1, &SimNodelet::onStop, this);
+    if (!opt.stop_topic.empty()) stop_sub_ = nh.subscribe(opt.stop_topic, 1, &SimNodelet::onStop, this);
     NODELET_INFO("hrov_sim: world '%s', dt %.3f s, control tick %.3f s, rtf %s, lockstep %s, seed %d",
                  world.name.c_str(), cfg.physics_dt_s, control_period_, rtf_ > 0 ? std::to_string(rtf_).c_str() : "max",
                  lockstep_ ? "on" : "off", seed);
@@ -324,14 +270,14 @@ class SimNodelet : public nodelet::Nodelet {
     const World& w = sim_->world();
     hrov_msgs::NavState gt;
     gt.header.stamp = stamp;
-    gt.header.frame_id = "map_ned";
+    gt.header.frame_id = frames_.map_ned;
     gt.north = s.x; gt.east = s.y; gt.depth = s.z; gt.altitude = w.seabedDepthAt(s.x, s.y) - s.z;
     gt.yaw = s.psi; gt.u = s.u; gt.v = s.v; gt.w = s.w; gt.r = s.r;
     truth_pub_.publish(gt);
     nav_msgs::Odometry od;
     od.header.stamp = stamp;
-    od.header.frame_id = "map";
-    od.child_frame_id = "base_link";
+    od.header.frame_id = frames_.map;
+    od.child_frame_id = frames_.base;
     const Eigen::Vector3d pe = hrov::nedToEnu({s.x, s.y, s.z});
     od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
     const Eigen::Quaterniond q = hrov::orientationEnuFlu(0, 0, s.psi);
@@ -343,7 +289,7 @@ class SimNodelet : public nodelet::Nodelet {
     odom_pub_.publish(od);
     hrov_msgs::ThrusterRpm ap;
     ap.header.stamp = stamp;
-    ap.header.frame_id = "base_link_frd";
+    ap.header.frame_id = frames_.base_frd;
     ap.rpm = sim_->thrusters().rpm();
     applied_pub_.publish(ap);
     esc_pub_.publish(ap);
@@ -354,7 +300,7 @@ class SimNodelet : public nodelet::Nodelet {
     }
     geometry_msgs::Vector3Stamped cur;
     cur.header.stamp = stamp;
-    cur.header.frame_id = "map_ned";
+    cur.header.frame_id = frames_.map_ned;
     const Eigen::Vector3d c = sim_->current();
     cur.vector.x = c.x(); cur.vector.y = c.y(); cur.vector.z = c.z();
     current_pub_.publish(cur);
@@ -365,18 +311,18 @@ class SimNodelet : public nodelet::Nodelet {
     faults.applyDvl(t, dm);
     hrov_msgs::Dvl dvl;
     dvl.header.stamp = stamp;
-    dvl.header.frame_id = "base_link_frd";
+    dvl.header.frame_id = frames_.base_frd;
     dvl.u = dm.u; dvl.v = dm.v; dvl.w = dm.w; dvl.altitude = dm.altitude; dvl.valid = dm.valid;
     if (!faults.dvlDropped(t)) dvl_pub_.publish(dvl);
     hrov_msgs::Depth dp;
     dp.header.stamp = stamp;
-    dp.header.frame_id = "base_link_frd";
+    dp.header.frame_id = frames_.base_frd;
     dp.depth = sens.depth(s);
     faults.applyDepth(t, dp.depth);
     depth_pub_.publish(dp);
     sensor_msgs::Range alt;
     alt.header.stamp = stamp;
-    alt.header.frame_id = "base_link";
+    alt.header.frame_id = frames_.base;
     alt.radiation_type = sensor_msgs::Range::ULTRASOUND;
     alt.field_of_view = 0.17;
     alt.min_range = 0.3;
@@ -387,7 +333,7 @@ class SimNodelet : public nodelet::Nodelet {
     for (const UsblMeasurement& u : usbl_fixes_) {
       hrov_msgs::UsblFix f;
       f.header.stamp.fromSec(u.stamp);
-      f.header.frame_id = "map_ned";
+      f.header.frame_id = frames_.map_ned;
       f.range = u.range; f.bearing = u.bearing; f.elevation = u.elevation;
       f.north = u.position_ned.x(); f.east = u.position_ned.y(); f.depth = u.position_ned.z();
       usbl_pub_.publish(f);
@@ -396,14 +342,14 @@ class SimNodelet : public nodelet::Nodelet {
     faults.applyAhrs(t, am);
     hrov_msgs::Ahrs ah;
     ah.header.stamp = stamp;
-    ah.header.frame_id = "base_link_frd";
+    ah.header.frame_id = frames_.base_frd;
     ah.roll = am.roll; ah.pitch = am.pitch; ah.yaw = am.yaw; ah.p = am.p; ah.q = am.q; ah.r = am.r;
     ahrs_pub_.publish(ah);
   }
 
   void loop() {
     geometry_msgs::PointStamped ship;
-    ship.header.frame_id = "map_ned";
+    ship.header.frame_id = frames_.map_ned;
     ship.point.x = sim_->world().ship_ned.x();
     ship.point.y = sim_->world().ship_ned.y();
     ship_pub_.publish(ship);
@@ -506,6 +452,7 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<Simulator> sim_;
+  hrov::FrameIds frames_;
   int give_up_misses_ = 15;
   double control_period_ = 0.05, rtf_ = 1.0, lockstep_timeout_ = 2.0, startup_timeout_ = 30.0, max_sim_time_ = 0.0;
   bool lockstep_ = true;

@@ -1,2 +1,0 @@
-#include "hrov_common/nodelet_node.h"
-int main(int argc, char** argv) { return hrov::runNodelet(argc, argv, "refsel", "hrov_fsm/RefSelNodelet"); }
