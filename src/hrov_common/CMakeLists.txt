@@ -19,7 +19,7 @@ catkin_package(
 # header does not build (issue 16, "enforce the split").
 add_library(hrov_common_core src/core/thruster_layout.cpp)
 target_include_directories(hrov_common_core PUBLIC include)
-target_include_directories(hrov_common_core SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(hrov_common_core PUBLIC Eigen3::Eigen)
 
 # Shared ROS layer: the validating parameter loader (hrov_common/ros/param_loader.h); the
 # lockstep participant, frame ids and tick clock are header-only.
