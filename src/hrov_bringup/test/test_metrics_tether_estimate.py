@@ -25,7 +25,7 @@ def _run(t, fx_cable, fx_est, with_cable=True):
                                  ('fx', 'fy', 'fz', 'mz', 'var_fx', 'var_fy', 'var_fz'))
     td.has_estimate = True
     td.alert_requests = []
-    return types.SimpleNamespace(_tether_data=td)
+    return types.SimpleNamespace(data={'tether': td})
 
 
 def test_rms_delay_and_an_early_crossing_is_not_false():

@@ -1,10 +1,17 @@
-"""Reads a scenario bag into plain numpy arrays (one place that knows the topic names)."""
+"""The core of a run's bag as plain numpy arrays: ground truth, navigation, references, thrusters,
+modes, logbook, tasks, alerts, scenario events, mission path, support ship (RunData), collected
+in the one pass of bagreader.read by CoreCollector."""
 import numpy as np
-import rosbag
+from hrov_msgs.msg import OperationalMode
 
-MODE_NAMES = {1: 'AUV-UNT', 2: 'ROV-UNT', 3: 'AUV-T', 4: 'ROV-T'}
+from . import bagreader
+
+# /hrov/mode names of the operational modes (OperationalMode.name carries them in the bag).
+MODE_NAMES = {OperationalMode.AUV_UNT: 'AUV-UNT', OperationalMode.ROV_UNT: 'ROV-UNT',
+              OperationalMode.AUV_T: 'AUV-T', OperationalMode.ROV_T: 'ROV-T'}
 NAV_FIELDS = ('north', 'east', 'depth', 'yaw', 'u', 'v', 'w', 'r')
 REF_FIELDS = ('surge', 'sway', 'heave', 'depth', 'yaw', 'yaw_rate')
+REF_TOPICS = {'/hrov/refs/selected': 'selected', '/hrov/refs/mission': 'mission', '/hrov/refs/joystick': 'joystick'}
 
 
 class Series(dict):
@@ -31,65 +38,98 @@ def _stack(rows, fields):
     return s
 
 
-class RunData:
-    def __init__(self, bag_path):
-        self.bag_path = bag_path  # the capability modules (metrics_*, plots_*) read their own topics
-        truth, nav, sel, mis, joy = [], [], [], [], []
-        cmd, applied, wrench, current = [], [], [], []
-        self.modes, self.logbook, self.tasks, self.alerts, self.events = [], [], [], [], []
-        self.path = []
+def _stamp(m):
+    return m.header.stamp.to_sec() if hasattr(m, 'header') else 0.0
+
+
+class CoreCollector:
+    """The topics every scenario records; finish() gives their lists to RunData."""
+    topics = ('/sim/ground_truth', '/hrov/nav/state', '/hrov/refs/selected', '/hrov/refs/mission',
+              '/hrov/refs/joystick', '/hrov/thrusters/command', '/sim/thrusters/applied', '/hrov/control/wrench',
+              '/sim/current', '/hrov/mode', '/hrov/logbook', '/hrov/control/task_status', '/hrov/alerts',
+              '/topside/scenario', '/hrov/control/path', '/sim/ship')
+
+    def __init__(self):
+        self.truth, self.nav, self.cmd, self.applied, self.wrench, self.current = [], [], [], [], [], []
+        self.refs = {k: [] for k in REF_TOPICS.values()}
+        self.modes, self.logbook, self.tasks, self.alerts, self.events, self.path = [], [], [], [], [], []
+        self.mode_events = []   # (t, 'mode' | 'alert', text): the snapshot times (see event_times)
+        self._last_mode = None
         self.ship = (0.0, 0.0)
-        self.topics = {}
-        with rosbag.Bag(bag_path) as bag:
-            info = bag.get_type_and_topic_info().topics
-            self.topics = {k: v.message_count for k, v in info.items()}
-            for topic, m, _ in bag.read_messages():
-                t = m.header.stamp.to_sec() if hasattr(m, 'header') else 0.0
-                if topic == '/sim/ground_truth':
-                    truth.append([t] + [getattr(m, f) for f in NAV_FIELDS])
-                elif topic == '/hrov/nav/state':
-                    nav.append([t] + [getattr(m, f) for f in NAV_FIELDS])
-                elif topic in ('/hrov/refs/selected', '/hrov/refs/mission', '/hrov/refs/joystick'):
-                    row = [t, m.source]
-                    for f in REF_FIELDS:
-                        row += [getattr(m, f), 1.0 if getattr(m, f + '_valid') else 0.0]
-                    {'/hrov/refs/selected': sel, '/hrov/refs/mission': mis, '/hrov/refs/joystick': joy}[topic].append(row)
-                elif topic == '/hrov/thrusters/command':
-                    cmd.append([t] + list(m.rpm))
-                elif topic == '/sim/thrusters/applied':
-                    applied.append([t] + list(m.rpm))
-                elif topic == '/hrov/control/wrench':
-                    wrench.append([t] + list(m.tau))
-                elif topic == '/sim/current':
-                    current.append([t, m.vector.x, m.vector.y, m.vector.z])
-                elif topic == '/hrov/mode':
-                    self.modes.append((t, m.name, bool(m.stopped)))
-                elif topic == '/hrov/logbook':
-                    self.logbook.append((t, m.category, m.text))
-                elif topic == '/hrov/control/task_status':
-                    self.tasks.append((t, m.name, m.type, m.state, m.target_north, m.target_east, m.target_depth,
-                                       m.distance_to_target, m.cross_track_error, m.along_track_error))
-                elif topic == '/hrov/alerts':
-                    self.alerts.append((t, m.id, m.type, m.text, m.value))
-                elif topic == '/topside/scenario':
-                    self.events.append((t, m.event, m.detail))
-                elif topic == '/hrov/control/path':
-                    # ENU -> NED
-                    self.path.append([(p.pose.position.y, p.pose.position.x, -p.pose.position.z) for p in m.poses])
-                elif topic == '/sim/ship':
-                    self.ship = (m.point.x, m.point.y)
-        self.truth = _stack(truth, NAV_FIELDS)
-        self.nav = _stack(nav, NAV_FIELDS)
+
+    def add(self, topic, m, bag_t):
+        t = _stamp(m)
+        if topic == '/sim/ground_truth':
+            self.truth.append([t] + [getattr(m, f) for f in NAV_FIELDS])
+        elif topic == '/hrov/nav/state':
+            self.nav.append([t] + [getattr(m, f) for f in NAV_FIELDS])
+        elif topic in REF_TOPICS:
+            row = [t, m.source]
+            for f in REF_FIELDS:
+                row += [getattr(m, f), 1.0 if getattr(m, f + '_valid') else 0.0]
+            self.refs[REF_TOPICS[topic]].append(row)
+        elif topic == '/hrov/thrusters/command':
+            self.cmd.append([t] + list(m.rpm))
+        elif topic == '/sim/thrusters/applied':
+            self.applied.append([t] + list(m.rpm))
+        elif topic == '/hrov/control/wrench':
+            self.wrench.append([t] + list(m.tau))
+        elif topic == '/sim/current':
+            self.current.append([t, m.vector.x, m.vector.y, m.vector.z])
+        elif topic == '/hrov/mode':
+            self.modes.append((t, m.name, bool(m.stopped)))
+            if m.name != self._last_mode:
+                self.mode_events.append((t if t > 0 else bag_t.to_sec(), 'mode', m.name))
+                self._last_mode = m.name
+        elif topic == '/hrov/logbook':
+            self.logbook.append((t, m.category, m.text))
+        elif topic == '/hrov/control/task_status':
+            self.tasks.append((t, m.name, m.type, m.state, m.target_north, m.target_east, m.target_depth,
+                               m.distance_to_target, m.cross_track_error, m.along_track_error))
+        elif topic == '/hrov/alerts':
+            self.alerts.append((t, m.id, m.type, m.text, m.value))
+            self.mode_events.append((t if t > 0 else bag_t.to_sec(), 'alert', m.text))
+        elif topic == '/topside/scenario':
+            self.events.append((t, m.event, m.detail))
+        elif topic == '/hrov/control/path':
+            # ENU -> NED
+            self.path.append([(p.pose.position.y, p.pose.position.x, -p.pose.position.z) for p in m.poses])
+        elif topic == '/sim/ship':
+            self.ship = (m.point.x, m.point.y)
+
+
+class RunData:
+    """The core series of a run. RunData(bag) reads the bag (core topics only);
+    analysis.load(bag) reads it once for every capability and keeps their data in .data."""
+
+    def __init__(self, bag_path, collector=None, topics=None):
+        self.bag_path = bag_path
+        if collector is None:
+            collector = CoreCollector()
+            topics = bagreader.read(bag_path, [collector])
+        self.topics = dict(topics or {})
+        self.data = {}   # capability name -> its collected data (analysis.load)
+        c = collector
+        self.truth = _stack(c.truth, NAV_FIELDS)
+        self.nav = _stack(c.nav, NAV_FIELDS)
         rf = ['source'] + [x for f in REF_FIELDS for x in (f, f + '_valid')]
-        self.selected = _stack(sel, rf)
-        self.mission = _stack(mis, rf)
-        self.joystick = _stack(joy, rf)
-        self.cmd = np.array(cmd) if cmd else np.zeros((0, 9))
-        self.applied = np.array(applied) if applied else np.zeros((0, 9))
-        self.wrench = np.array(wrench) if wrench else np.zeros((0, 7))
-        self.current = np.array(current) if current else np.zeros((0, 4))
-        self.modes.sort(key=lambda x: x[0])
-        self.logbook.sort(key=lambda x: x[0])
+        self.selected = _stack(c.refs['selected'], rf)
+        self.mission = _stack(c.refs['mission'], rf)
+        self.joystick = _stack(c.refs['joystick'], rf)
+        self.cmd = np.array(c.cmd) if c.cmd else np.zeros((0, 9))
+        self.applied = np.array(c.applied) if c.applied else np.zeros((0, 9))
+        self.wrench = np.array(c.wrench) if c.wrench else np.zeros((0, 7))
+        self.current = np.array(c.current) if c.current else np.zeros((0, 4))
+        self.modes = sorted(c.modes, key=lambda x: x[0])
+        self.logbook = sorted(c.logbook, key=lambda x: x[0])
+        self.tasks, self.alerts, self.events, self.path, self.ship = c.tasks, c.alerts, c.events, c.path, c.ship
+        self._event_times = sorted(c.mode_events)
+
+    def event_times(self):
+        """Times worth a snapshot: every mode change and every alert, sorted, with the kind:
+        [(t, 'mode'|'alert', text)] (the header stamp, else the record time; as
+        hrov_operator.snapshots.event_times reads them)."""
+        return list(self._event_times)
 
     def mode_at(self, times):
         """Mode name at each time (the last /hrov/mode message at or before it)."""

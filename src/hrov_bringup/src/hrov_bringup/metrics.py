@@ -1,4 +1,5 @@
-"""Success criteria of scenarios, computed from a run's bag (RunData).
+"""Success criteria of scenarios on the core series of a run (RunData), the kinds of the core
+capability (analysis.CAPABILITIES; the other capabilities' kinds are in metrics_*.py).
 
 Each criterion in a scenario file: {name, kind, bound | expected, ...}; every kind returns
 {value, bound or expected, pass, detail}.
@@ -16,10 +17,12 @@ Each criterion in a scenario file: {name, kind, bound | expected, ...}; every ki
 import math
 
 import numpy as np
+from hrov_msgs.msg import TaskStatus
 
-DONE = 3  # TaskStatus.STATE_DONE
-WAYPOINT = 1
-PATH = 2
+DONE = TaskStatus.STATE_DONE
+WAYPOINT = TaskStatus.TYPE_WAYPOINT
+PATH = TaskStatus.TYPE_PATH
+RUNNING = TaskStatus.STATE_RUNNING
 
 
 def _interp(t_src, v_src, t):
@@ -99,7 +102,7 @@ def cross_track_rms(run, c, ctx):
     runs = [(t, st) for (t, name, typ, st, *_r) in run.tasks if typ == PATH]
     if not runs:
         return {'value': None, 'bound': c['bound'], 'pass': False, 'detail': 'no path task'}
-    t0 = min(t for t, st in runs if st == 1) + c.get('skip_s', 0.0)
+    t0 = min(t for t, st in runs if st == RUNNING) + c.get('skip_s', 0.0)
     done = [t for t, st in runs if st == DONE]
     t1 = min(done) if done else run.truth.t[-1]
     m = (run.truth.t >= t0) & (run.truth.t <= t1)
@@ -126,25 +129,3 @@ CRITERIA = {
     'max_speed': max_speed,
 }
 
-
-EXTENSIONS = ('metrics_tether', 'metrics_comms', 'metrics_avoidance', 'metrics_faults', 'metrics_cocontrol')
-
-
-def load_extensions():
-    """Criteria of the optional capabilities live in their own modules (metrics_*.py), which
-    register their kinds into CRITERIA when imported."""
-    import importlib
-    for name in EXTENSIONS:
-        try:
-            importlib.import_module('hrov_bringup.' + name)
-        except ImportError as exc:
-            if ('hrov_bringup.' + name) not in str(exc) and name not in str(exc):
-                raise
-
-
-def evaluate(run, scenario, ctx):
-    load_extensions()
-    out = {}
-    for c in scenario['criteria']:
-        out[c['name']] = CRITERIA[c['kind']](run, c, ctx)
-    return out

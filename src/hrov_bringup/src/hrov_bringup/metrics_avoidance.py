@@ -1,5 +1,6 @@
-"""Success criteria of the obstacle-avoidance scenarios (issue 5). Importing this module
-registers the kinds into metrics.CRITERIA (metrics.load_extensions() does that).
+"""Success criteria of the obstacle-avoidance scenarios (issue 5). Its kinds are in CRITERIA (the
+avoidance capability of analysis.CAPABILITIES); AvoidanceCollector collects its topics in the
+one pass over the bag.
 
   goal_reached           min horizontal distance (truth) to `target` -- a target name of the
                          world (e.g. goal) or [north, east] -- m <= radius_m (default 2.5)
@@ -12,7 +13,8 @@ registers the kinds into metrics.CRITERIA (metrics.load_extensions() does that).
   emergencies            obstacle emergencies raised (/hrov/alerts of TYPE_OBSTACLE_EMERGENCY):
                          count <= bound, or == expected when given
 
-Where the data come from: the bag (ctx['bag'], else run.bag_path) for the avoidance topics, and
+Where the data come from: run.data['avoidance'] (analysis.load; else the bag run.bag_path read now)
+for the avoidance topics, and
 the world file (ctx['world_path'], else the criterion's `world`: a name of hrov_sim/worlds or a
 path) for the true obstacles.
 """
@@ -22,46 +24,65 @@ import subprocess
 import tempfile
 
 import numpy as np
+from hrov_msgs.msg import Alert
 
-from . import metrics
+from . import bagreader, worlds
 
-TYPE_OBSTACLE_EMERGENCY = 2
+TYPE_OBSTACLE_EMERGENCY = Alert.TYPE_OBSTACLE_EMERGENCY
 METHODS = ('none', 'bk_fuzzy', 'reactive', 'unbounded', 'gradual', 'emergency')
-_CACHE = {}
+TOPICS = ('/hrov/avoidance/status', '/hrov/sonar/obstacles', '/hrov/fsm/alert_request')
 
 
-class AvoidanceData:
-    """The avoidance topics of a run's bag: status per tick, detections per ping."""
+class AvoidanceCollector:
+    """Collects the avoidance topics (bagreader collector); finish() gives the AvoidanceData."""
+    topics = TOPICS
 
-    def __init__(self, bag_path):
-        import rosbag
+    def __init__(self):
         self.status_t, self.method, self.closest, self.yaw_rate_ref, self.section = [], [], [], [], []
         self.active = []
         self.detections = []  # (t, north, east, depth, area_px, distance_m)
         self.det_closest = []  # (t, closest_distance_m)
         self.alert_requests = []  # (t, type, value)
-        with rosbag.Bag(bag_path) as bag:
-            for topic, m, _ in bag.read_messages(topics=['/hrov/avoidance/status', '/hrov/sonar/obstacles',
-                                                         '/hrov/fsm/alert_request']):
-                t = m.header.stamp.to_sec()
-                if topic == '/hrov/avoidance/status':
-                    self.status_t.append(t)
-                    self.method.append(m.method)
-                    self.closest.append(m.closest_distance_m)
-                    self.yaw_rate_ref.append(m.yaw_rate_ref if m.active and not m.yaw_ref_valid else float('nan'))
-                    self.section.append(m.section)
-                    self.active.append(bool(m.active))
-                elif topic == '/hrov/sonar/obstacles':
-                    self.det_closest.append((t, m.closest_distance_m))
-                    for o in m.obstacles:
-                        if math.isfinite(o.north):
-                            self.detections.append((t, o.north, o.east, o.depth, o.area_px, o.distance_m))
-                else:
-                    self.alert_requests.append((t, m.type, m.value))
-        self.status_t = np.array(self.status_t)
-        self.method = np.array(self.method)
-        self.closest = np.array(self.closest, dtype=float)
-        self.yaw_rate_ref = np.array(self.yaw_rate_ref, dtype=float)
+
+    def add(self, topic, m, _bag_t):
+        t = m.header.stamp.to_sec()
+        if topic == '/hrov/avoidance/status':
+            self.status_t.append(t)
+            self.method.append(m.method)
+            self.closest.append(m.closest_distance_m)
+            self.yaw_rate_ref.append(m.yaw_rate_ref if m.active and not m.yaw_ref_valid else float('nan'))
+            self.section.append(m.section)
+            self.active.append(bool(m.active))
+        elif topic == '/hrov/sonar/obstacles':
+            self.det_closest.append((t, m.closest_distance_m))
+            for o in m.obstacles:
+                if math.isfinite(o.north):
+                    self.detections.append((t, o.north, o.east, o.depth, o.area_px, o.distance_m))
+        else:
+            self.alert_requests.append((t, m.type, m.value))
+
+    def finish(self, _run=None):
+        return AvoidanceData(self)
+
+
+class AvoidanceData:
+    """The avoidance topics of a run's bag: status per tick, detections per ping."""
+
+    def __init__(self, col):
+        self.section, self.active = col.section, col.active
+        self.detections, self.det_closest, self.alert_requests = col.detections, col.det_closest, col.alert_requests
+        self.status_t = np.array(col.status_t)
+        self.method = np.array(col.method)
+        self.closest = np.array(col.closest, dtype=float)
+        self.yaw_rate_ref = np.array(col.yaw_rate_ref, dtype=float)
+        self._true = {}   # world file -> (distances, names) along the run's ground truth
+
+    def true_distances(self, path, truth):
+        """world_distances along the ground truth, computed once per world file (the criterion
+        min_obstacle_distance and the figure avoidance_methods.png share it)."""
+        if path not in self._true:
+            self._true[path] = world_distances(path, truth.t, truth.north, truth.east, truth.depth)
+        return self._true[path]
 
     def method_times(self, dt=None):
         """Seconds per method: each status sample lasts until the next one."""
@@ -75,27 +96,21 @@ class AvoidanceData:
         return out
 
 
-def _bag_path(run, ctx):
-    return ctx.get('bag') or getattr(run, 'bag_path', None)
-
-
-def avoidance_data(run, ctx):
-    bag = _bag_path(run, ctx)
-    if not bag:
-        raise RuntimeError('metrics_avoidance needs the bag path (ctx["bag"]) to read the avoidance topics')
-    key = (os.path.abspath(bag), os.path.getmtime(bag))
-    if key not in _CACHE:
-        _CACHE.clear()
-        _CACHE[key] = AvoidanceData(bag)
-    return _CACHE[key]
+def avoidance_data(run, ctx=None):
+    """The run's AvoidanceData: collected in analysis.load's pass, else (a RunData read alone) read now."""
+    a = run.data.get('avoidance')
+    if a is None:
+        col = AvoidanceCollector()
+        bagreader.read(run.bag_path, [col])
+        a = run.data['avoidance'] = col.finish(run)
+    return a
 
 
 def world_path(ctx, c):
     p = ctx.get('world_path') or c.get('world')
     if not p:
         raise RuntimeError('metrics_avoidance needs the world file (ctx["world_path"] or the criterion key world)')
-    from . import scenario
-    return scenario.resolve_world(p)
+    return worlds.resolve_world(p)
 
 
 def world_distances(path, t, north, east, depth):
@@ -154,8 +169,8 @@ def min_obstacle_distance(run, c, ctx):
     try:
         path = world_path(ctx, c)
         tr = run.truth
-        d, names = world_distances(path, tr.t, tr.north, tr.east, tr.depth)
-    except (RuntimeError, OSError) as exc:
+        d, names = avoidance_data(run, ctx).true_distances(path, tr)
+    except (RuntimeError, OSError, worlds.WorldNotFound) as exc:
         return {'value': None, 'bound': bound, 'pass': False, 'detail': str(exc)}
     if len(d) == 0:
         return {'value': None, 'bound': bound, 'pass': False, 'detail': 'no ground truth'}
@@ -197,25 +212,9 @@ def emergencies(run, c, ctx):
     return {'value': n, 'bound': c.get('bound', 0), 'pass': n <= c.get('bound', 0), 'detail': ev}
 
 
-def _remember_bag_path():
-    # Fallback until run_scenario passes ctx['bag']: RunData objects remember their bag.
-    from . import bagdata
-    init = bagdata.RunData.__init__
-    if getattr(init, '_keeps_bag_path', False):
-        return
-
-    def __init__(self, bag_path, *args, **kwargs):
-        init(self, bag_path, *args, **kwargs)
-        self.bag_path = bag_path
-    __init__._keeps_bag_path = True
-    bagdata.RunData.__init__ = __init__
-
-
-_remember_bag_path()
-
-metrics.CRITERIA.update({
+CRITERIA = {
     'goal_reached': goal_reached,
     'min_obstacle_distance': min_obstacle_distance,
     'method_time': method_time,
     'emergencies': emergencies,
-})
+}

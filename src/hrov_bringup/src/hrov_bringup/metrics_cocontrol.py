@@ -1,6 +1,6 @@
 """Success criteria of co-control (issue 21: some DOF by the operator, the rest autonomous).
-Importing this module registers its kinds into metrics.CRITERIA (metrics.load_extensions()
-does that). The window of each criterion is the time the vehicle spent in the modes `modes`
+Its kinds are in CRITERIA (the co-control capability of analysis.CAPABILITIES; it needs only the
+core series). The window of each criterion is the time the vehicle spent in the modes `modes`
 (default [CO-T, CO-UNT]; /hrov/mode names), from its first entry to its last exit.
 
   position_hold             max horizontal distance (truth) from the position at the start of
@@ -13,11 +13,7 @@ does that). The window of each criterion is the time the vehicle spent in the mo
                             command from the window's start) against the one done (unwrapped
                             truth heading) and the largest difference of the two, deg.
 """
-import math
-
 import numpy as np
-
-from . import metrics
 
 CO_MODES = ('CO-T', 'CO-UNT')
 
@@ -93,7 +89,7 @@ def heading_follows_joystick(run, c, ctx):
                        'settled_samples': int(use.sum())}}
 
 
-metrics.CRITERIA.update({
+CRITERIA = {
     'position_hold': position_hold,
     'heading_follows_joystick': heading_follows_joystick,
-})
+}

@@ -1,6 +1,6 @@
 """Success criteria of the acoustic virtual tether (issue 6, thesis sections 4.1, 7.3.2).
-Importing this module registers the kinds into metrics.CRITERIA (metrics.load_extensions()
-does that).
+Its kinds are in CRITERIA (the comms capability of analysis.CAPABILITIES); the link topics are
+collected by CommsCollector in the one pass over the bag.
 
   frames_within_budget  every frame handed to a modem (LinkStats SENT, both directions) is at
                         most its budget_bytes; value = number of frames over budget (pass: 0)
@@ -36,34 +36,35 @@ does that).
                         (truth) from the path after skip_s seconds of the task, m <= bound;
                         fails if the task did not complete.
 
-Where the data come from: the bag (ctx['bag'], else run.bag_path, else the `bag` variable of
-the calling report function -- run_scenario's report(); see _bag_path).
+Where the data come from: run.data['comms'] (analysis.load), else the bag run.bag_path read now.
 """
 import math
-import os
 
 import numpy as np
+from hrov_msgs.msg import LinkStats, References, TaskStatus
 
-from . import metrics
+from . import bagreader, metrics
 
-SENT, RECEIVED, REJECTED, DELIVERED, FAILED = 0, 1, 2, 3, 4
-O2V, V2O = 0, 1
-SOURCE_STOP = 4
+SENT, RECEIVED, REJECTED, DELIVERED, FAILED = (LinkStats.SENT, LinkStats.RECEIVED, LinkStats.REJECTED,
+                                               LinkStats.DELIVERED, LinkStats.FAILED)
+O2V, V2O = LinkStats.OPERATOR_TO_VEHICLE, LinkStats.VEHICLE_TO_OPERATOR
+SOURCE_STOP = References.SOURCE_STOP
 COMMAND_TOPICS = {
     'mission': ('/topside/cmd/mission', '/hrov/control/mission'),
     'waypoint': ('/topside/cmd/waypoint', '/hrov/control/waypoint'),
     'mode_request': ('/topside/cmd/mode_request', '/hrov/mode_request'),
 }
+IMAGE_REQUEST_TOPIC = '/topside/cmd/image_request'
 TOPICS = ['/topside/link/stats', '/hrov/comms/link_stats', '/topside/link/image', '/topside/cmd/joystick',
           '/hrov/refs/joystick', '/hrov/refs/selected', '/hrov/control/path'] + [t for p in COMMAND_TOPICS.values() for t in p]
-_CACHE = {}
+_COMMAND_OF = {t: (k, i) for k, p in COMMAND_TOPICS.items() for i, t in enumerate(p)}
 
 
-class CommsData:
-    """The virtual-tether topics of a run's bag, as plain lists."""
+class CommsCollector:
+    """Collects the virtual-tether topics (bagreader collector); finish() gives the CommsData."""
+    topics = tuple(TOPICS) + (IMAGE_REQUEST_TOPIC,)
 
-    def __init__(self, bag_path):
-        import rosbag
+    def __init__(self):
         # frames: (t, end, direction, event, instant, sequence, frame_bytes, budget_bytes,
         #          groups, group_bits, reason); end = 'topside' | 'vehicle'
         self.frames = []
@@ -73,32 +74,42 @@ class CommsData:
         self.joy_veh = []
         self.selected = []     # (t, source, surge, sway, heave, yaw_rate)
         self.paths = []        # (t, [(north, east), ...]) NED
-        with rosbag.Bag(bag_path) as bag:
-            for topic, m, bt in bag.read_messages(topics=TOPICS):
-                t = m.header.stamp.to_sec()
-                if topic == '/hrov/control/path':
-                    # ENU -> NED; an unstamped path takes the bag time
-                    self.paths.append((t if t > 0 else bt.to_sec(),
-                                       [(p.pose.position.y, p.pose.position.x) for p in m.poses]))
-                    continue
-                if topic in ('/topside/link/stats', '/hrov/comms/link_stats'):
-                    self.frames.append((t, 'topside' if topic.startswith('/topside') else 'vehicle', m.direction,
-                                        m.event, bool(m.instant), m.sequence, m.frame_bytes, m.budget_bytes,
-                                        list(m.groups), list(m.group_bits), m.reason))
-                elif topic == '/topside/link/image':
-                    self.images.append((t, m.kind, m.bits, m.sequence, m.ratio, bool(m.roi), bytes(m.data)))
-                elif topic in ('/topside/cmd/joystick', '/hrov/refs/joystick'):
-                    row = (t, m.surge if m.surge_valid else 0.0, m.sway if m.sway_valid else 0.0,
-                           m.heave if m.heave_valid else 0.0, m.yaw_rate if m.yaw_rate_valid else 0.0)
-                    (self.joy_cmd if topic.startswith('/topside') else self.joy_veh).append(row)
-                elif topic == '/hrov/refs/selected':
-                    self.selected.append((t, m.source, m.surge, m.sway, m.heave, m.yaw_rate))
-                else:
-                    for k, (src, dst) in COMMAND_TOPICS.items():
-                        if topic == src:
-                            self.commands[k][0].append(t)
-                        elif topic == dst:
-                            self.commands[k][1].append(t)
+        self.requests = []     # (t, source, compression_ratio, roi_enabled, roi_shift): the operator's image requests
+
+    def add(self, topic, m, bt):
+        t = m.header.stamp.to_sec()
+        if topic == '/hrov/control/path':
+            # ENU -> NED; an unstamped path takes the bag time
+            self.paths.append((t if t > 0 else bt.to_sec(), [(p.pose.position.y, p.pose.position.x) for p in m.poses]))
+        elif topic in ('/topside/link/stats', '/hrov/comms/link_stats'):
+            self.frames.append((t, 'topside' if topic.startswith('/topside') else 'vehicle', m.direction,
+                                m.event, bool(m.instant), m.sequence, m.frame_bytes, m.budget_bytes,
+                                list(m.groups), list(m.group_bits), m.reason))
+        elif topic == '/topside/link/image':
+            self.images.append((t, m.kind, m.bits, m.sequence, m.ratio, bool(m.roi), bytes(m.data)))
+        elif topic in ('/topside/cmd/joystick', '/hrov/refs/joystick'):
+            row = (t, m.surge if m.surge_valid else 0.0, m.sway if m.sway_valid else 0.0,
+                   m.heave if m.heave_valid else 0.0, m.yaw_rate if m.yaw_rate_valid else 0.0)
+            (self.joy_cmd if topic.startswith('/topside') else self.joy_veh).append(row)
+        elif topic == '/hrov/refs/selected':
+            self.selected.append((t, m.source, m.surge, m.sway, m.heave, m.yaw_rate))
+        elif topic == IMAGE_REQUEST_TOPIC:
+            self.requests.append((t, m.source, m.compression_ratio, bool(m.roi_enabled), m.roi_shift))
+        elif topic in _COMMAND_OF:
+            k, i = _COMMAND_OF[topic]
+            self.commands[k][i].append(t)
+
+    def finish(self, _run=None):
+        return CommsData(self)
+
+
+class CommsData:
+    """The virtual-tether topics of a run's bag, as plain lists (from a CommsCollector)."""
+
+    def __init__(self, col):
+        self.frames, self.images, self.commands = col.frames, col.images, col.commands
+        self.joy_cmd, self.joy_veh, self.selected, self.paths = col.joy_cmd, col.joy_veh, col.selected, col.paths
+        self.requests = col.requests
         for k in self.commands:
             self.commands[k][0].sort()
             self.commands[k][1].sort()
@@ -109,20 +120,14 @@ class CommsData:
                 and (end is None or f[1] == end)]
 
 
-def _bag_path(run, ctx):
-    p = ctx.get('bag') or getattr(run, 'bag_path', None)
-    if p:
-        return p
-    raise RuntimeError('metrics_comms needs the bag path (ctx["bag"] or RunData.bag_path) to read the link topics')
-
-
-def data(run, ctx):
-    p = _bag_path(run, ctx)
-    key = (p, os.path.getmtime(p))
-    if key not in _CACHE:
-        _CACHE.clear()
-        _CACHE[key] = CommsData(p)
-    return _CACHE[key]
+def data(run, ctx=None):
+    """The run's CommsData: collected in analysis.load's pass, else (a RunData read alone) read now."""
+    d = run.data.get('comms')
+    if d is None:
+        col = CommsCollector()
+        bagreader.read(run.bag_path, [col])
+        d = run.data['comms'] = col.finish(run)
+    return d
 
 
 def frames_within_budget(run, c, ctx):
@@ -282,12 +287,12 @@ def link_recovery(run, c, ctx):
 def task_cross_track_rms(run, c, ctx):
     d = data(run, ctx)
     name = c['task']
-    rows = [(t, st) for (t, n, typ, st, *_r) in run.tasks if n == name and typ == metrics.PATH]
-    start = [t for t, st in rows if st == 1]
+    rows = [(t, st) for (t, n, typ, st, *_r) in run.tasks if n == name and typ == TaskStatus.TYPE_PATH]
+    start = [t for t, st in rows if st == TaskStatus.STATE_RUNNING]
     if not start:
         return {'value': None, 'bound': c['bound'], 'pass': False, 'detail': 'path task %r never ran' % name}
     t_start = start[0]
-    done = [t for t, st in rows if st == metrics.DONE and t > t_start]
+    done = [t for t, st in rows if st == TaskStatus.STATE_DONE and t > t_start]
     before = [p for p in d.paths if p[0] <= t_start + 0.5 and len(p[1]) >= 2]
     after = [p for p in d.paths if p[0] > t_start + 0.5 and len(p[1]) >= 2]
     path = before[-1] if before else (after[0] if after else None)
@@ -305,7 +310,7 @@ def task_cross_track_rms(run, c, ctx):
             'detail': 'max %.3f m over %.0f s%s' % (dist.max(), t1 - t0, '' if done else ' (task not completed)')}
 
 
-metrics.CRITERIA.update({
+CRITERIA = {
     'task_cross_track_rms': task_cross_track_rms,
     'frames_within_budget': frames_within_budget,
     'frames_rejected': frames_rejected,
@@ -314,4 +319,4 @@ metrics.CRITERIA.update({
     'images_received': images_received,
     'link_loss_stop': link_loss_stop,
     'link_recovery': link_recovery,
-})
+}

@@ -1,5 +1,5 @@
-"""Success criteria of the fault scenarios (issue 19). Importing this module registers the kinds
-into metrics.CRITERIA (metrics.load_extensions() does that). They read the fault marks of the
+"""Success criteria of the fault scenarios (issue 19). Its kinds are in CRITERIA (the faults
+capability of analysis.CAPABILITIES); FaultCollector collects its topics. They read the fault marks of the
 simulator (/sim/faults, hrov_msgs/FaultEvent: what was injected, when) and the vehicle's
 detections (/hrov/faults/detections, hrov_msgs/FaultDetection: found without the truth).
 
@@ -21,43 +21,50 @@ detections (/hrov/faults/detections, hrov_msgs/FaultDetection: found without the
                      the run: max - min of the true depth, m <= bound
 """
 import math
-import os
 
 import numpy as np
-import rosbag
 
-from . import metrics
+from . import bagreader
 
 TOPICS = ('/sim/faults', '/hrov/faults/detections', '/hrov/sensors/usbl')
-_CACHE = {}
+
+
+class FaultCollector:
+    """Collects the fault marks, detections and USBL fixes (bagreader collector)."""
+    topics = TOPICS
+
+    def __init__(self):
+        self.marks, self.detections, self.fixes = [], [], []
+
+    def add(self, topic, m, _bag_t):
+        t = m.header.stamp.to_sec()
+        if topic == '/sim/faults':
+            self.marks.append((t, m.event, m.kind, m.target, m.detail))
+        elif topic == '/hrov/faults/detections':
+            self.detections.append((t, m.kind, m.target, bool(m.active), m.value, m.bound, m.response))
+        else:
+            self.fixes.append((t, m.north, m.east))
+
+    def finish(self, _run=None):
+        return FaultData(self)
 
 
 class FaultData:
-    def __init__(self, path):
-        self.marks, self.detections, self.fixes = [], [], []
-        with rosbag.Bag(path) as bag:
-            for topic, m, _ in bag.read_messages(topics=list(TOPICS)):
-                t = m.header.stamp.to_sec()
-                if topic == '/sim/faults':
-                    self.marks.append((t, m.event, m.kind, m.target, m.detail))
-                elif topic == '/hrov/faults/detections':
-                    self.detections.append((t, m.kind, m.target, bool(m.active), m.value, m.bound, m.response))
-                else:
-                    self.fixes.append((t, m.north, m.east))
-        self.marks.sort()
-        self.detections.sort()
+    def __init__(self, col):
+        self.marks, self.detections, self.fixes = sorted(col.marks), sorted(col.detections), col.fixes
 
     def starts(self):
         return [x for x in self.marks if x[1] == 'start']
 
 
-def data(run, ctx):
-    p = ctx.get('bag') or run.bag_path
-    key = (p, os.path.getmtime(p))
-    if key not in _CACHE:
-        _CACHE.clear()
-        _CACHE[key] = FaultData(p)
-    return _CACHE[key]
+def data(run, ctx=None):
+    """The run's FaultData: collected in analysis.load's pass, else (a RunData read alone) read now."""
+    d = run.data.get('faults')
+    if d is None:
+        col = FaultCollector()
+        bagreader.read(run.bag_path, [col])
+        d = run.data['faults'] = col.finish(run)
+    return d
 
 
 def fault_marks(run, c, ctx):
@@ -160,7 +167,7 @@ def depth_held(run, c, ctx):
             'detail': 'true depth %.2f..%.2f m from %.1f to %.1f s' % (d.min(), d.max(), t0, tr.t[-1])}
 
 
-metrics.CRITERIA.update({
+CRITERIA = {
     'fault_marks': fault_marks,
     'detection_delay': detection_delay,
     'false_alarms': false_alarms,
@@ -168,4 +175,4 @@ metrics.CRITERIA.update({
     'outlier_effect': outlier_effect,
     'alert_raised': alert_raised,
     'depth_held': depth_held,
-})
+}

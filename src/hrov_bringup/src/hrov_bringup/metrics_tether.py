@@ -1,8 +1,8 @@
 """Success criteria of the tether scenarios (hrov_tether, thesis section 5.5 / 7.3.3), from the bag.
 
-Importing this module registers its kinds into metrics.CRITERIA (metrics.load_extensions() does
-it). They read the tether topics of the bag (record them: /hrov/tether/state, /sim/external_wrench,
-/hrov/tether/shape, /hrov/fsm/alert_request) through tether_data(run). Every kind returns
+Its kinds are in CRITERIA (the tether capability of analysis.CAPABILITIES). They read the tether
+topics of the bag (record them: /hrov/tether/state, /sim/external_wrench, /hrov/tether/shape,
+/hrov/fsm/alert_request), collected by TetherCollector, through tether_data(run). Every kind returns
 {value, bound or expected, pass, detail} and possibly more numeric keys for the goldens.
 
   tether_emergency_fired   the tether alert was requested at the first tick with |Fx body| >
@@ -38,8 +38,9 @@ With source: estimated, tether_emergency_fired checks that the alert came at the
 the first estimate above the threshold (the emergency reads the estimate of the previous tick).
 """
 import numpy as np
+from hrov_msgs.msg import Alert, TaskStatus
 
-from . import bagdata, metrics
+from . import bagdata, bagreader
 
 STATE_TOPIC = '/hrov/tether/state'
 WRENCH_TOPIC = '/sim/external_wrench'
@@ -47,43 +48,51 @@ SHAPE_TOPIC = '/hrov/tether/shape'
 ALERT_REQ_TOPIC = '/hrov/fsm/alert_request'
 ESTIMATE_TOPIC = '/hrov/tether/force_estimate'
 TETHER_TOPICS = (STATE_TOPIC, WRENCH_TOPIC, SHAPE_TOPIC, ALERT_REQ_TOPIC, ESTIMATE_TOPIC)
-TYPE_TETHER_FORCE = 1
-PATH = 2
-DONE = 3
-RUNNING = 1
+TYPE_TETHER_FORCE = Alert.TYPE_TETHER_FORCE
+PATH = TaskStatus.TYPE_PATH
+DONE = TaskStatus.STATE_DONE
+RUNNING = TaskStatus.STATE_RUNNING
 
 
+class TetherCollector:
+    """Collects the tether topics (bagreader collector); finish() gives the TetherData."""
+    topics = TETHER_TOPICS
+
+    def __init__(self):
+        self.st, self.wr, self.est, self.shapes, self.alert_requests, self.detector = [], [], [], [], [], []
+
+    def add(self, topic, m, _bag_t):
+        t = m.header.stamp.to_sec()
+        if topic == STATE_TOPIC:
+            self.st.append([t, 1.0 if m.connected else 0.0, m.force_body.x, m.force_body.y, m.force_body.z,
+                            m.tension, m.lowest_depth, m.span, m.force_ned.x, m.force_ned.y, m.force_ned.z])
+            self.detector.append(m.detector_state)
+        elif topic == WRENCH_TOPIC:
+            self.wr.append([t] + list(m.tau))
+        elif topic == SHAPE_TOPIC:
+            self.shapes.append((t, np.array([(p.pose.position.x, p.pose.position.y, p.pose.position.z)
+                                             for p in m.poses])))
+        elif topic == ALERT_REQ_TOPIC:
+            self.alert_requests.append((t, m.type, m.value, m.text))
+        elif topic == ESTIMATE_TOPIC:
+            f, c = m.wrench.force, m.covariance
+            self.est.append([t, f.x, f.y, f.z, m.wrench.torque.z, c[0], c[7], c[14]])
+
+    def finish(self, _run=None):
+        return TetherData(self)
 
 
 class TetherData:
-    """The tether topics of a bag as numpy arrays."""
+    """The tether topics of a bag as numpy arrays (from a TetherCollector)."""
 
-    def __init__(self, bag_path):
-        import rosbag
-        st, wr, est, self.shapes, self.alert_requests, self.detector = [], [], [], [], [], []
-        with rosbag.Bag(bag_path) as bag:
-            for topic, m, _ in bag.read_messages(topics=list(TETHER_TOPICS)):
-                t = m.header.stamp.to_sec()
-                if topic == STATE_TOPIC:
-                    st.append([t, 1.0 if m.connected else 0.0, m.force_body.x, m.force_body.y, m.force_body.z,
-                               m.tension, m.lowest_depth, m.span, m.force_ned.x, m.force_ned.y, m.force_ned.z])
-                    self.detector.append(m.detector_state)
-                elif topic == WRENCH_TOPIC:
-                    wr.append([t] + list(m.tau))
-                elif topic == SHAPE_TOPIC:
-                    self.shapes.append((t, np.array([(p.pose.position.x, p.pose.position.y, p.pose.position.z)
-                                                     for p in m.poses])))
-                elif topic == ALERT_REQ_TOPIC:
-                    self.alert_requests.append((t, m.type, m.value, m.text))
-                elif topic == ESTIMATE_TOPIC:
-                    f, c = m.wrench.force, m.covariance
-                    est.append([t, f.x, f.y, f.z, m.wrench.torque.z, c[0], c[7], c[14]])
+    def __init__(self, col):
+        self.shapes, self.alert_requests, self.detector = col.shapes, col.alert_requests, col.detector
         fields = ('connected', 'fx', 'fy', 'fz', 'tension', 'lowest_depth', 'span', 'fn', 'fe', 'fd')
-        self.state = bagdata._stack(st, fields)
-        self.wrench = np.array(wr) if wr else np.zeros((0, 7))
-        self.has_tether = len(st) > 0
-        self.estimate = bagdata._stack(est, ('fx', 'fy', 'fz', 'mz', 'var_fx', 'var_fy', 'var_fz'))
-        self.has_estimate = len(est) > 0
+        self.state = bagdata._stack(col.st, fields)
+        self.wrench = np.array(col.wr) if col.wr else np.zeros((0, 7))
+        self.has_tether = len(col.st) > 0
+        self.estimate = bagdata._stack(col.est, ('fx', 'fy', 'fz', 'mz', 'var_fx', 'var_fy', 'var_fz'))
+        self.has_estimate = len(col.est) > 0
 
     def reference_at(self, t):
         """The cable force in {B} (N x 3) applied just before each time t: the TetherState of the
@@ -102,14 +111,12 @@ class TetherData:
 
 
 def tether_data(run):
-    td = getattr(run, '_tether_data', None)
+    """The run's TetherData: collected in analysis.load's pass, else (a RunData read alone) read now."""
+    td = run.data.get('tether')
     if td is None:
-        path = getattr(run, 'bag_path', None)
-        if path is None:
-            raise RuntimeError('metrics_tether: the run has no bag_path (RunData must be built after importing '
-                               'hrov_bringup.metrics_tether, or set run.bag_path)')
-        td = TetherData(path)
-        run._tether_data = td
+        col = TetherCollector()
+        bagreader.read(run.bag_path, [col])
+        td = run.data['tether'] = col.finish(run)
     return td
 
 
@@ -322,7 +329,7 @@ def force_estimate(run, c, ctx):
     return out
 
 
-KINDS = {
+CRITERIA = {
     'tether_emergency_fired': emergency_fired,
     'tether_vehicle_stopped': vehicle_stopped,
     'tether_force_zero_after_disconnect': force_zero_after_disconnect,
@@ -332,4 +339,3 @@ KINDS = {
     'tether_alert_count': alert_count,
     'tether_force_estimate': force_estimate,
 }
-metrics.CRITERIA.update(KINDS)

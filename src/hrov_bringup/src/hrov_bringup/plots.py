@@ -1,4 +1,8 @@
-"""Figures of a run, made from its bag (matplotlib, Agg backend: no display needed)."""
+"""The core figures of a run (matplotlib, Agg backend: no display needed) and the drawing helpers
+the capabilities' figures share (mode colours and shading, obstacle wireframes). This module
+imports no other figure module: plots_tether, plots_comms and plots_avoidance import it.
+figure_jobs(run, world, out_dir, ctx) lists the core figures (the capability interface).
+"""
 import math
 
 import matplotlib
@@ -164,19 +168,8 @@ def thrusters(run, path):
     plt.close(fig)
 
 
-def all_figures(run, world, out_dir, world_path=None):
-    import os
-    made = []
-    for name, fn in (('trajectory_3d.png', lambda p: trajectory_3d(run, world, p)),
-                     ('motion.png', lambda p: motion(run, p)),
-                     ('thrusters.png', lambda p: thrusters(run, p))):
-        p = os.path.join(out_dir, name)
-        fn(p)
-        made.append(p)
-    # Figures of the optional capabilities, each drawing only when its topics are in the bag.
-    from . import plots_comms, plots_tether
-    made += plots_tether.figures(run, world, out_dir)
-    made += plots_comms.all_figures(run, world, out_dir, run.bag_path)
-    from . import plots_avoidance
-    made += plots_avoidance.all_figures(run, world, out_dir, bag=run.bag_path, world_path=world_path)
-    return made
+def figure_jobs(run, world, out_dir, ctx=None):
+    """The core figures: [(file name, draw(path))]."""
+    return [('trajectory_3d.png', lambda p: trajectory_3d(run, world, p)),
+            ('motion.png', lambda p: motion(run, p)),
+            ('thrusters.png', lambda p: thrusters(run, p))]

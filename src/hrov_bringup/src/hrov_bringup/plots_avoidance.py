@@ -1,16 +1,14 @@
 """Figures of the obstacle-avoidance scenarios (issue 5, thesis Fig. 7.20-7.25), from the bag.
 
-figures(run, world, out_dir) (the hook called from plots.all_figures; draws only when the bag
-has the avoidance topics) and all_figures(run, world, out_dir, bag=None, world_path=None) write
+figure_jobs(run, world, out_dir, ctx) lists (when the bag has the avoidance topics; ctx['world_path']
+for the true distances)
   avoidance_trajectory.png  2D track (truth) coloured by the avoidance method, the true
                             obstacles (static; moving ones along their track and where they
                             end), the detected centroids and the target
   avoidance_yaw.png         yaw and yaw rate (truth) against the selected references
   avoidance_methods.png     method timeline and the closest distance (detected / true)
-Returns the list of files written (empty when the bag has no avoidance status).
 """
 import math
-import os
 
 import matplotlib
 
@@ -18,7 +16,7 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import metrics_avoidance as ma  # noqa: E402
+from . import metrics_avoidance as ma, worlds  # noqa: E402
 
 COLORS = {'none': '#1f77b4', 'bk_fuzzy': '#2ca02c', 'reactive': '#d62728', 'unbounded': '#9467bd',
           'gradual': '#ff7f0e', 'emergency': '#000000'}
@@ -163,48 +161,20 @@ def methods(run, a, path, true_dist=None):
     plt.close(fig)
 
 
-def figures(run, world, out_dir):
-    """Hook for plots.all_figures: the bag from run.bag_path, the world from its YAML mapping
-    (written to a temporary file for the true distances unless it uses meshes, whose paths are
-    relative to the original file)."""
-    import tempfile
-    import yaml
-    bag = getattr(run, 'bag_path', None)
-    if not bag:
-        return []
-    wp = None
-    uses_mesh = any(o.get('type') == 'mesh' for o in (world.get('obstacles') or [])) or \
-        any((o.get('shape') or {}).get('type') == 'mesh' for o in (world.get('moving_obstacles') or []))
-    if not uses_mesh:
-        with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
-            yaml.safe_dump(world, f)
-            wp = f.name
-    try:
-        return all_figures(run, world, out_dir, bag=bag, world_path=wp)
-    finally:
-        if wp:
-            os.remove(wp)
-
-
-def all_figures(run, world, out_dir, bag=None, world_path=None):
-    bag = bag or getattr(run, 'bag_path', None)
-    if not bag:
-        return []
-    a = ma.AvoidanceData(bag)
+def figure_jobs(run, world, out_dir, ctx=None):
+    """The avoidance figures, [(file name, draw(path))]; [] without avoidance status and
+    detections. The true distances (world_distance, along the ground truth) are the ones the
+    criterion min_obstacle_distance computed, when it ran on the same world file."""
+    a = ma.avoidance_data(run)
     if len(a.status_t) == 0 and not a.detections:
         return []
+    world_path = (ctx or {}).get('world_path')
     true_dist = None
     if world_path:
         try:
-            true_dist, _ = ma.world_distances(world_path, run.truth.t, run.truth.north, run.truth.east,
-                                              run.truth.depth)
-        except (RuntimeError, OSError):
+            true_dist, _ = a.true_distances(worlds.resolve_world(world_path), run.truth)
+        except (RuntimeError, OSError, worlds.WorldNotFound):
             true_dist = None
-    made = []
-    for name, fn in (('avoidance_trajectory.png', lambda p: trajectory(run, a, world, p)),
-                     ('avoidance_yaw.png', lambda p: yaw(run, a, p)),
-                     ('avoidance_methods.png', lambda p: methods(run, a, p, true_dist))):
-        p = os.path.join(out_dir, name)
-        fn(p)
-        made.append(p)
-    return made
+    return [('avoidance_trajectory.png', lambda p: trajectory(run, a, world, p)),
+            ('avoidance_yaw.png', lambda p: yaw(run, a, p)),
+            ('avoidance_methods.png', lambda p: methods(run, a, p, true_dist))]

@@ -9,7 +9,8 @@
                         the hrov_comms vq_codec / debt_codec tools, as the console does)
   link_trajectory.png   top-down trajectory by mode with where each image was received
 
-all_figures(run_data, world, out_dir, bag_path) makes them all and returns their paths.
+figure_jobs(run, world, out_dir, ctx) lists them (when the bag has link statistics);
+all_figures(run, world, out_dir) draws them now and returns their paths.
 """
 import os
 import subprocess
@@ -88,19 +89,10 @@ def link_payload(run, d, path):
     plt.close(fig)
 
 
-def _requests(bag_path):
-    import rosbag
-    out = []
-    with rosbag.Bag(bag_path) as bag:
-        for _topic, m, _ in bag.read_messages(topics=['/topside/cmd/image_request']):
-            out.append((m.header.stamp.to_sec(), m.source, m.compression_ratio, bool(m.roi_enabled), m.roi_shift))
-    return out
-
-
-def link_image_request(run, d, bag_path, path, default_source=0, default_ratio=500.0):
+def link_image_request(run, d, path, default_source=0, default_ratio=500.0):
     """Compression ratio and ROI flag over time (the operator's request) and the images received."""
     t_end = float(run.truth.t[-1]) if len(run.truth.t) else 1.0
-    req = _requests(bag_path)
+    req = d.requests
     fig, axs = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
     for ax in axs:
         _shade_modes(ax, run, t_end)
@@ -223,16 +215,22 @@ def link_trajectory(run, d, world, path):
     plt.close(fig)
 
 
-def all_figures(run, world, out_dir, bag_path):
-    """The virtual-tether figures when the bag has link statistics; returns their paths."""
-    d = mc.CommsData(bag_path)
+def figure_jobs(run, world, out_dir, ctx=None):
+    """The virtual-tether figures, [(file name, draw(path))]; [] without link statistics."""
+    d = mc.data(run)
     if not d.frames:
         return []
+    return [('link_payload.png', lambda p: link_payload(run, d, p)),
+            ('link_image_request.png', lambda p: link_image_request(run, d, p)),
+            ('link_images.png', lambda p: link_images(run, d, p)),
+            ('link_trajectory.png', lambda p: link_trajectory(run, d, world, p))]
+
+
+def all_figures(run, world, out_dir, bag_path=None):
+    """Draws the virtual-tether figures now; returns their paths (bag_path: unused, the data
+    come from run)."""
     made = []
-    for name, fn in (('link_payload.png', lambda p: link_payload(run, d, p)),
-                     ('link_image_request.png', lambda p: link_image_request(run, d, bag_path, p)),
-                     ('link_images.png', lambda p: link_images(run, d, p)),
-                     ('link_trajectory.png', lambda p: link_trajectory(run, d, world, p))):
+    for name, fn in figure_jobs(run, world, out_dir):
         p = os.path.join(out_dir, name)
         fn(p)
         made.append(p)

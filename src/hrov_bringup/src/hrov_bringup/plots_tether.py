@@ -1,6 +1,6 @@
 """Figures of the tether scenarios (thesis Fig. 7.14-7.19), from a run's bag (matplotlib, Agg).
 
-figures(run, world, out_dir) makes, when the bag has the tether topics:
+figure_jobs(run, world, out_dir, ctx) lists, when the bag has the tether topics:
   tether_shapes_3d.png   vehicle trajectory by mode with the cable shape at moments along the path
                          (Fig. 7.14 / 7.18b)
   tether_forces.png      cable force on the vehicle in {B}: Fx, Fy, Fz, and |F| (Fig. 7.15-7.16),
@@ -174,18 +174,10 @@ def force_estimate(run, td, path, threshold=50.0):
     _save(fig, path, 'Sensorless tether force: EKF estimate from thrust, model and navigation vs the cable')
 
 
-def figures(run, world, out_dir):
-    """The tether figures of one run; [] when the bag has no tether state."""
-    if getattr(run, '_tether_figures_done', False):
-        return []
-    try:
-        td = metrics_tether.tether_data(run)
-    except RuntimeError:
-        return []
-    if not td.has_tether and not td.has_estimate:
-        return []
-    run._tether_figures_done = True
-    made = []
+def figure_jobs(run, world, out_dir, ctx=None):
+    """The tether figures of one run, [(file name, draw(path))]; [] when the bag has no tether
+    state and no force estimate."""
+    td = metrics_tether.tether_data(run)
     todo = []
     if td.has_tether:
         todo += [('tether_shapes_3d.png', lambda p: shapes_3d(run, td, p, world=world)),
@@ -193,7 +185,13 @@ def figures(run, world, out_dir):
                  ('tether_emergency.png', lambda p: emergency(run, td, p))]
     if td.has_estimate:
         todo.append(('tether_force_estimate.png', lambda p: force_estimate(run, td, p)))
-    for name, fn in todo:
+    return todo
+
+
+def figures(run, world, out_dir):
+    """Draws the tether figures of one run now; returns their paths."""
+    made = []
+    for name, fn in figure_jobs(run, world, out_dir):
         p = os.path.join(out_dir, name)
         fn(p)
         made.append(p)

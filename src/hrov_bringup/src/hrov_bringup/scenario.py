@@ -13,7 +13,7 @@ Keys:
   record_topics    optional list of extra topics recorded in the bag
   snapshot_times   optional list of simulation times (s) for extra snapshots and console
                    screenshots in the report (mode changes and alerts always get one)
-  criteria         list of {name, kind, bound | expected, ...} (see metrics.py)
+  criteria         list of {name, kind, bound | expected, ...} (the kinds of analysis.CAPABILITIES)
   faults           optional list of injected faults {kind, target, start_s, duration_s |
                    permanent: true, ...}: checked by the simulator's own loader
                    (hrov_sim/faults.h, `rosrun hrov_sim check_faults FILE`), which run_scenario
@@ -31,7 +31,7 @@ import xml.etree.ElementTree as ET
 
 import yaml
 
-from . import limits as lim
+from . import limits as lim, worlds
 
 KEYS = {'description', 'world', 'operator_script', 'initial', 'current', 'max_sim_time_s', 'max_wall_time_s',
         'rtf', 'criteria', 'launch_args', 'record_topics', 'snapshot_times', 'faults'}
@@ -51,18 +51,14 @@ def scenarios_dir():
 
 
 def find_package_path(pkg):
-    import rospkg
-    return rospkg.RosPack().get_path(pkg)
+    return worlds.find_package_path(pkg)
 
 
 def resolve_world(world):
-    if os.path.sep in world or world.endswith('.yaml'):
-        path = os.path.abspath(world)
-    else:
-        path = os.path.join(find_package_path('hrov_sim'), 'worlds', world + '.yaml')
-    if not os.path.isfile(path):
-        raise ScenarioError('world %r not found (%s)' % (world, path))
-    return path
+    try:
+        return worlds.resolve_world(world)
+    except worlds.WorldNotFound as exc:
+        raise ScenarioError(str(exc))
 
 
 def launch_arg_names():
@@ -178,11 +174,11 @@ def load(name_or_path):
     if not isinstance(crit, list):
         errs.append('criteria must be a list')
         crit = []
-    from . import metrics
-    metrics.load_extensions()
+    from . import analysis
+    kinds = analysis.criteria()
     for i, c in enumerate(crit):
-        if not isinstance(c, dict) or 'name' not in c or c.get('kind') not in metrics.CRITERIA:
-            errs.append('criteria[%d]: needs name and kind (one of %s)' % (i, ', '.join(sorted(metrics.CRITERIA))))
+        if not isinstance(c, dict) or 'name' not in c or c.get('kind') not in kinds:
+            errs.append('criteria[%d]: needs name and kind (one of %s)' % (i, ', '.join(sorted(kinds))))
             continue
         for k, v in c.items():
             for key, x in _numbers(v, 'criteria[%d].%s' % (i, k)):
