@@ -50,3 +50,6 @@ section "Tether vs MoorDyn (PyPI moordyn, installed on demand): static tension a
 
 section "Campaign throughput (avoid_waypoint worlds, --jobs 1 and --jobs 2); BENCH_CAMPAIGN=0 skips"
 [ "${BENCH_CAMPAIGN:-1}" != 0 ] && /usr/bin/python3 scripts/bench_campaign.py --worlds 4
+
+section "Report of one under_ice run: the analysis of 79d4d9a vs this tree (median of 3, metrics compared); BENCH_REPORT=0 skips, BENCH_REPORT_RUN=DIR reuses a run (else under_ice is simulated once)"
+[ "${BENCH_REPORT:-1}" != 0 ] && /usr/bin/python3 scripts/bench_report.py ${BENCH_REPORT_RUN:-} --repeat "${BENCH_REPORT_REPEAT:-3}"

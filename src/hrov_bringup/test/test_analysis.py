@@ -104,6 +104,11 @@ def test_event_times_are_those_of_the_snapshot_module(run):
 def test_rundata_alone_reads_the_core_only_and_capabilities_read_lazily():
     r = bagdata.RunData(BAG)
     assert r.data == {} and len(r.nav.t) == 1200 and len(r.truth.t) == 0
+    # the series nobody uses are read on first access only
+    assert 'applied' not in r.__dict__
+    assert r.applied.shape == (0, 9) and len(r.mission.t) == 0 and 'current' in r.__dict__
+    with pytest.raises(AttributeError):
+        r.no_such_series
     a = ma.avoidance_data(r)   # not remapped: the bag has no /hrov/avoidance/status
     assert len(a.status_t) == 0 and r.data['avoidance'] is a
 

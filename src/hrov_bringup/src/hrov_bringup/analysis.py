@@ -10,11 +10,10 @@ collector, criteria, figures); nothing registers itself at import.
 run is the core RunData (truth, nav, selected, modes, tasks, alerts...) with run.data[name] the
 data of each capability that has a collector.
 """
-import multiprocessing
 import os
 
 from . import (bagdata, bagreader, metrics, metrics_avoidance, metrics_cocontrol, metrics_comms, metrics_faults,
-               metrics_tether, plots, plots_avoidance, plots_comms, plots_tether)
+               metrics_tether, plots, plots_avoidance, plots_comms, plots_tether, report_jobs)
 from .capability import Capability
 
 CAPABILITIES = (
@@ -87,28 +86,8 @@ def figure_jobs(run, world, out_dir, ctx=None, capabilities=CAPABILITIES):
     return jobs
 
 
-_JOBS = []   # the jobs of draw_figures, inherited by its forked workers (draw functions are closures)
-
-
-def _draw(i):
-    path, fn = _JOBS[i]
-    fn(path)
-    return path
-
-
 def draw_figures(jobs, processes=1):
     """Draws every job (path, draw(path)); returns the paths in the jobs' order. processes > 1
-    draws them in that many forked processes (each figure is independent; the workers inherit
-    the run's data, nothing is pickled but the index)."""
-    if processes <= 1 or len(jobs) <= 1:
-        for path, fn in jobs:
-            fn(path)
-        return [p for p, _ in jobs]
-    global _JOBS
-    _JOBS = list(jobs)
-    try:
-        ctx = multiprocessing.get_context('fork')
-        with ctx.Pool(min(processes, len(jobs))) as pool:
-            return pool.map(_draw, range(len(jobs)), chunksize=1)
-    finally:
-        _JOBS = []
+    draws them in that many forked processes (report_jobs.run: each figure is independent, the
+    workers inherit the run's data, nothing is pickled but an index)."""
+    return report_jobs.run(report_jobs.figure_tasks(jobs), processes)

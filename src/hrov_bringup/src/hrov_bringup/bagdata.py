@@ -11,6 +11,7 @@ MODE_NAMES = {OperationalMode.AUV_UNT: 'AUV-UNT', OperationalMode.ROV_UNT: 'ROV-
               OperationalMode.AUV_T: 'AUV-T', OperationalMode.ROV_T: 'ROV-T'}
 NAV_FIELDS = ('north', 'east', 'depth', 'yaw', 'u', 'v', 'w', 'r')
 REF_FIELDS = ('surge', 'sway', 'heave', 'depth', 'yaw', 'yaw_rate')
+REF_COLUMNS = ['source'] + [x for f in REF_FIELDS for x in (f, f + '_valid')]
 REF_TOPICS = {'/hrov/refs/selected': 'selected', '/hrov/refs/mission': 'mission', '/hrov/refs/joystick': 'joystick'}
 
 
@@ -42,14 +43,22 @@ def _stamp(m):
     return m.header.stamp.to_sec() if hasattr(m, 'header') else 0.0
 
 
-class CoreCollector:
-    """The topics every scenario records; finish() gives their lists to RunData."""
-    topics = ('/sim/ground_truth', '/hrov/nav/state', '/hrov/refs/selected', '/hrov/refs/mission',
-              '/hrov/refs/joystick', '/hrov/thrusters/command', '/sim/thrusters/applied', '/hrov/control/wrench',
-              '/sim/current', '/hrov/mode', '/hrov/logbook', '/hrov/control/task_status', '/hrov/alerts',
-              '/topside/scenario', '/hrov/control/path', '/sim/ship')
+# Series no criterion or figure uses (58 000 messages of a 12-minute run): RunData reads them
+# from the bag on first access only (RunData.__getattr__).
+EXTRA_TOPICS = ('/hrov/refs/mission', '/sim/thrusters/applied', '/hrov/control/wrench', '/sim/current')
+EXTRAS = ('mission', 'applied', 'wrench', 'current')
 
-    def __init__(self):
+
+class CoreCollector:
+    """The topics every scenario records; RunData takes their lists. extras: also the
+    EXTRA_TOPICS (else RunData reads them when first asked for)."""
+    BASE_TOPICS = ('/sim/ground_truth', '/hrov/nav/state', '/hrov/refs/selected', '/hrov/refs/joystick',
+                   '/hrov/thrusters/command', '/hrov/mode', '/hrov/logbook', '/hrov/control/task_status',
+                   '/hrov/alerts', '/topside/scenario', '/hrov/control/path', '/sim/ship')
+
+    def __init__(self, extras=False):
+        self.extras = extras
+        self.topics = self.BASE_TOPICS + (EXTRA_TOPICS if extras else ())
         self.truth, self.nav, self.cmd, self.applied, self.wrench, self.current = [], [], [], [], [], []
         self.refs = {k: [] for k in REF_TOPICS.values()}
         self.modes, self.logbook, self.tasks, self.alerts, self.events, self.path = [], [], [], [], [], []
@@ -100,7 +109,9 @@ class CoreCollector:
 
 class RunData:
     """The core series of a run. RunData(bag) reads the bag (core topics only);
-    analysis.load(bag) reads it once for every capability and keeps their data in .data."""
+    analysis.load(bag) reads it once for every capability and keeps their data in .data.
+    mission, applied, wrench and current (EXTRAS) are read from the bag when first used unless
+    the collector had extras."""
 
     def __init__(self, bag_path, collector=None, topics=None):
         self.bag_path = bag_path
@@ -112,18 +123,31 @@ class RunData:
         c = collector
         self.truth = _stack(c.truth, NAV_FIELDS)
         self.nav = _stack(c.nav, NAV_FIELDS)
-        rf = ['source'] + [x for f in REF_FIELDS for x in (f, f + '_valid')]
-        self.selected = _stack(c.refs['selected'], rf)
-        self.mission = _stack(c.refs['mission'], rf)
-        self.joystick = _stack(c.refs['joystick'], rf)
+        self.selected = _stack(c.refs['selected'], REF_COLUMNS)
+        self.joystick = _stack(c.refs['joystick'], REF_COLUMNS)
         self.cmd = np.array(c.cmd) if c.cmd else np.zeros((0, 9))
-        self.applied = np.array(c.applied) if c.applied else np.zeros((0, 9))
-        self.wrench = np.array(c.wrench) if c.wrench else np.zeros((0, 7))
-        self.current = np.array(c.current) if c.current else np.zeros((0, 4))
+        if c.extras:
+            self._take_extras(c)
         self.modes = sorted(c.modes, key=lambda x: x[0])
         self.logbook = sorted(c.logbook, key=lambda x: x[0])
         self.tasks, self.alerts, self.events, self.path, self.ship = c.tasks, c.alerts, c.events, c.path, c.ship
         self._event_times = sorted(c.mode_events)
+
+    def _take_extras(self, c):
+        self.mission = _stack(c.refs['mission'], REF_COLUMNS)
+        self.applied = np.array(c.applied) if c.applied else np.zeros((0, 9))
+        self.wrench = np.array(c.wrench) if c.wrench else np.zeros((0, 7))
+        self.current = np.array(c.current) if c.current else np.zeros((0, 4))
+
+    def __getattr__(self, name):
+        # only called for a missing attribute: the extras not read yet
+        if name in EXTRAS and 'bag_path' in self.__dict__:
+            col = CoreCollector(extras=True)
+            col.topics = EXTRA_TOPICS
+            bagreader.read(self.bag_path, [col])
+            self._take_extras(col)
+            return self.__dict__[name]
+        raise AttributeError(name)
 
     def event_times(self):
         """Times worth a snapshot: every mode change and every alert, sorted, with the kind:
