@@ -120,7 +120,8 @@ def main():
         status = 0
         if 'old' in med:
             print('ratio old / new: %.2f' % (med['old'] / med['new']))
-            mo, mn = load_metrics(last['old']), load_metrics(last['new'])
+            # the validator's detail names the bag's folder: compare with it replaced
+            mo, mn = [json.loads(json.dumps(load_metrics(last[k])).replace(last[k], 'RUN_DIR')) for k in ('old', 'new')]
             if mo == mn:
                 print('metrics.json: identical (old and new)')
             else:

@@ -310,3 +310,50 @@ def test_figures_drawn_by_forked_processes(run, tmp_path):
     for p in made:
         with open(p, 'rb') as f:
             assert f.read(8) == b'\x89PNG\r\n\x1a\n', p
+
+
+def _segments(x):
+    """The runs of non-NaN values of x (what a line plot draws)."""
+    out, cur = [], []
+    for v in x:
+        if np.isnan(v):
+            if cur:
+                out.append(cur)
+            cur = []
+        else:
+            cur.append(float(v))
+    return out + ([cur] if cur else [])
+
+
+def test_runs_of_draws_the_same_lines_with_fewer_points():
+    from hrov_bringup import plots
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=500)
+    for p in (0.05, 0.5, 0.95):
+        m = rng.random(500) < p
+        (y,) = plots._runs_of(m, x)
+        assert _segments(y) == _segments(np.where(m, x, np.nan))
+        assert len(y) < 500 or m.all()
+
+
+def test_report_jobs_run_in_forked_processes(tmp_path):
+    from hrov_bringup import report_jobs
+    assert report_jobs._chunks(list(range(7)), 3) == [[0, 1, 2], [3, 4], [5, 6]]
+    assert report_jobs._chunks([1], 4) == [[1]]
+
+    def write(name):
+        def draw():
+            p = str(tmp_path / name)
+            with open(p, 'w') as f:
+                f.write('%d' % os.getpid())
+            return [p]
+        return draw
+
+    def broken():
+        raise RuntimeError('no scene')
+    tasks = [('a', write('a')), ('snapshot b', broken), ('c', write('c'))]
+    made = report_jobs.run(tasks, 2)       # a snapshot that fails is reported, not fatal
+    assert made == [str(tmp_path / 'a'), str(tmp_path / 'c')]
+    assert all(open(p).read() != str(os.getpid()) for p in made)   # drawn by the workers
+    with pytest.raises(RuntimeError, match='no scene'):
+        report_jobs.run(report_jobs.figure_tasks([(str(tmp_path / 'f.png'), lambda p: broken())]), 1)

@@ -31,6 +31,19 @@ def _shade_modes(ax, run, t_end):
         ax.axvspan(t0, t1, color=MODE_COLOURS.get(name, '#999999'), alpha=0.08, lw=0)
 
 
+def _runs_of(mask, *series):
+    """The samples where mask holds, a NaN between runs that are not consecutive: the same lines
+    as the full series with NaN outside the mask, with far fewer points for a 3D axes to
+    project."""
+    idx = np.nonzero(mask)[0]
+    breaks = np.nonzero(np.diff(idx) > 1)[0] + 1
+    out = []
+    for x in series:
+        parts = np.split(np.asarray(x, dtype=float)[idx], breaks)
+        out.append(np.concatenate([np.append(p, np.nan) for p in parts])[:-1])
+    return out
+
+
 def _obstacle_edges(ob):
     """Wireframe polylines [(N, 3) arrays of north, east, depth] of one world obstacle
     (hrov_sim/worlds/README.md): enough to see the ice and the hulls in a 3D figure."""
@@ -101,8 +114,8 @@ def trajectory_3d(run, world, path):
     for name, col in MODE_COLOURS.items():
         m = modes == name
         if m.any():
-            ax.plot(np.where(m, tr.east, np.nan), np.where(m, tr.north, np.nan), np.where(m, -tr.depth, np.nan),
-                    color=col, lw=1.6, label=name)
+            e, n, d = _runs_of(m, tr.east, tr.north, -tr.depth)
+            ax.plot(e, n, d, color=col, lw=1.6, label=name)
     for p in run.path[-1:]:
         p = np.array(p)
         ax.plot(p[:, 1], p[:, 0], -p[:, 2], 'k--', lw=0.8, label='mission path')

@@ -127,6 +127,24 @@ def link_image_request(run, d, path, default_source=0, default_ratio=500.0):
     plt.close(fig)
 
 
+_TOOLS = {}
+
+
+def _tool(name):
+    """The hrov_comms executable `name` (found once: rosrun would run catkin_find per image)."""
+    if name not in _TOOLS:
+        try:
+            out = subprocess.run(['catkin_find', '--without-underlays', '--libexec', 'hrov_comms'],
+                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, universal_newlines=True).stdout
+        except OSError:
+            out = ''
+        found = [os.path.join(d, name) for d in out.split() if os.access(os.path.join(d, name), os.X_OK)]
+        _TOOLS[name] = found[0] if found else None
+    if _TOOLS[name] is None:
+        raise OSError('hrov_comms/%s not found (catkin_find --libexec hrov_comms; build first)' % name)
+    return _TOOLS[name]
+
+
 def decode_image(kind, bits, data, workdir):
     """Decodes one received image with the hrov_comms tools; returns an RGB/gray array or None."""
     src = os.path.join(workdir, 'img.bin')
@@ -135,8 +153,11 @@ def decode_image(kind, bits, data, workdir):
         f.write(data)
     if os.path.exists(dst):
         os.remove(dst)
-    cmd = (['rosrun', 'hrov_comms', 'vq_codec', 'decode', src, dst, '--bits', str(bits)] if kind == 0 else
-           ['rosrun', 'hrov_comms', 'debt_codec', 'decode', src, dst])
+    try:
+        cmd = ([_tool('vq_codec'), 'decode', src, dst, '--bits', str(bits)] if kind == 0 else
+               [_tool('debt_codec'), 'decode', src, dst])
+    except OSError:
+        return None
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
     if p.returncode != 0 or not os.path.exists(dst):
         return None

@@ -53,8 +53,8 @@ def shapes_3d(run, td, path, n_shapes=10, world=None):
     for name, col in plots.MODE_COLOURS.items():
         m = modes == name
         if m.any():
-            ax.plot(np.where(m, tr.east, np.nan), np.where(m, tr.north, np.nan), np.where(m, -tr.depth, np.nan),
-                    color=col, lw=1.8, label='vehicle, %s' % name)
+            e, n, d = plots._runs_of(m, tr.east, tr.north, -tr.depth)
+            ax.plot(e, n, d, color=col, lw=1.8, label='vehicle, %s' % name)
     for p in run.path[-1:]:
         p = np.array(p)
         ax.plot(p[:, 1], p[:, 0], -p[:, 2], 'k--', lw=0.7, label='mission path')

@@ -35,21 +35,24 @@ def _chunks(items, n):
 def snapshot_jobs(bag, out, world_path, times, processes):
     """The timeline pictures of hrov_operator.report.snapshot_run (same times and file names:
     snapshot_%06.1f_<view>.png top-down and 3D, console_%06.1f.png) as independent jobs
-    [(label, draw())], the times split over the processes: each job reads the bag itself (one
-    pass up to its last time) and renders its share."""
+    [(label, draw())]. The scenes at every time come from one pass over the bag, here (the
+    forked workers inherit them); each job renders one time's two views. The console
+    screenshots are one job (one pass over the bag, the console model fed as it goes), or
+    processes // 2 jobs over consecutive shares of the times when more processes are given."""
     from hrov_operator import snapshots
-    jobs = []
     at = [(t, max(t + 0.2, 0.1)) for t in times]   # just after the event, so its effect shows
+    if not at:
+        return []
+    scenes = snapshots.load_scenes(bag, [tt for _, tt in at])
+    obstacles = snapshots.world_obstacles(world_path)
 
-    def scenes(chunk):
+    def views(t, scene):
         def draw():
-            obstacles = snapshots.world_obstacles(world_path)
             made = []
-            for (t, _), scene in zip(chunk, snapshots.load_scenes(bag, [tt for _, tt in chunk])):
-                for v in ('top', '3d'):
-                    p = os.path.join(out, 'snapshot_%06.1f_%s.png' % (t, v))
-                    snapshots.render_scene(scene, p, view=v, obstacles=obstacles)
-                    made.append(p)
+            for v in ('top', '3d'):
+                p = os.path.join(out, 'snapshot_%06.1f_%s.png' % (t, v))
+                snapshots.render_scene(scene, p, view=v, obstacles=obstacles)
+                made.append(p)
             return made
         return draw
 
@@ -60,10 +63,8 @@ def snapshot_jobs(bag, out, world_path, times, processes):
                                                       for t, tt in chunk])
         return draw
 
-    if at:
-        jobs += [('snapshots %.1f-%.1f s' % (c[0][0], c[-1][0]), scenes(c)) for c in _chunks(at, processes)]
-        jobs += [('consoles %.1f-%.1f s' % (c[0][0], c[-1][0]), consoles(c)) for c in _chunks(at, max(1, processes // 2))]
-    return jobs
+    jobs = [('consoles %.1f-%.1f s' % (c[0][0], c[-1][0]), consoles(c)) for c in _chunks(at, max(1, processes // 2))]
+    return jobs + [('snapshots %.1f s' % t, views(t, sc)) for (t, _), sc in zip(at, scenes)]
 
 
 def figure_tasks(fig_jobs):
@@ -102,18 +103,40 @@ def pool(processes):
     return multiprocessing.get_context('fork').Pool(processes)
 
 
+class Drawing:
+    """Tasks started by start(): wait() returns the files written, in the tasks' order."""
+
+    def __init__(self, tasks, processes):
+        self.tasks, self.processes = list(tasks), processes
+        self._pool = self._async = None
+        if processes > 1 and len(self.tasks) > 1:
+            global _TASKS
+            _TASKS = self.tasks      # the workers are forked now and inherit it
+            self._pool = pool(min(processes, len(self.tasks)))
+            self._async = self._pool.map_async(_task, range(len(self.tasks)), chunksize=1)
+
+    def wait(self):
+        global _TASKS
+        try:
+            if self._pool is None:
+                _TASKS = self.tasks
+                made = [_task(i) for i in range(len(self.tasks))]
+            else:
+                made = self._async.get()
+        finally:
+            _TASKS = []
+            if self._pool is not None:
+                self._pool.close()
+                self._pool.join()
+        return [f for m in made for f in m]
+
+
+def start(tasks, processes):
+    """Starts every task [(label, draw())] in processes forked workers now (in this process at
+    wait() when processes is 1); HROV_REPORT_TIMES=1 prints each task's CPU and wall time."""
+    return Drawing(tasks, processes)
+
+
 def run(tasks, processes):
-    """Runs every task [(label, draw())] in processes forked workers (in this process when 1);
-    returns the files they wrote, in the tasks' order. HROV_REPORT_TIMES=1 prints each task's
-    CPU and wall time."""
-    global _TASKS
-    _TASKS = list(tasks)
-    try:
-        if processes > 1 and len(tasks) > 1:
-            with pool(min(processes, len(tasks))) as p:
-                made = p.map(_task, range(len(tasks)), chunksize=1)
-        else:
-            made = [_task(i) for i in range(len(tasks))]
-    finally:
-        _TASKS = []
-    return [f for m in made for f in m]
+    """start(tasks, processes).wait(): the files written, in the tasks' order."""
+    return start(tasks, processes).wait()
