@@ -30,6 +30,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 def old_tree(commit, dest):
     """Extracts the old analysis; None and a note when git cannot."""
     try:
+        os.makedirs(dest, exist_ok=True)
         arch = subprocess.run(['git', '-C', ROOT, 'archive', commit, 'src/hrov_bringup', 'src/hrov_operator'],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=True).stdout
         subprocess.run(['tar', '-x', '-C', dest], input=arch, check=True)
