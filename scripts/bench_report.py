@@ -130,8 +130,9 @@ def main():
                 for k in sorted(set(mo) | set(mn)):
                     if mo.get(k) != mn.get(k):
                         print('metrics.json differs at %s:\n  old %s\n  new %s' % (k, mo.get(k), mn.get(k)))
-        print('target (issue 16): the under_ice report in <= 30 s: %s' % (
-            'met' if med['new'] <= 30.0 else 'NOT met (%.1f s)' % med['new']))
+        if scenario == 'under_ice':
+            print('target (issue 16): the under_ice report in <= 30 s: %s' % (
+                'met' if med['new'] <= 30.0 else 'NOT met (%.1f s)' % med['new']))
         return status
     finally:
         if a.keep:
