@@ -1,4 +1,8 @@
-"""Figures of a run, made from its bag (matplotlib, Agg backend: no display needed)."""
+"""The core figures of a run (matplotlib, Agg backend: no display needed) and the drawing helpers
+the capabilities' figures share (mode colours and shading, obstacle wireframes). This module
+imports no other figure module: plots_tether, plots_comms and plots_avoidance import it.
+figure_jobs(run, world, out_dir, ctx) lists the core figures (the capability interface).
+"""
 import math
 
 import matplotlib
@@ -25,6 +29,19 @@ def _mode_spans(run, t_end):
 def _shade_modes(ax, run, t_end):
     for t0, t1, name in _mode_spans(run, t_end):
         ax.axvspan(t0, t1, color=MODE_COLOURS.get(name, '#999999'), alpha=0.08, lw=0)
+
+
+def _runs_of(mask, *series):
+    """The samples where mask holds, a NaN between runs that are not consecutive: the same lines
+    as the full series with NaN outside the mask, with far fewer points for a 3D axes to
+    project."""
+    idx = np.nonzero(mask)[0]
+    breaks = np.nonzero(np.diff(idx) > 1)[0] + 1
+    out = []
+    for x in series:
+        parts = np.split(np.asarray(x, dtype=float)[idx], breaks)
+        out.append(np.concatenate([np.append(p, np.nan) for p in parts])[:-1])
+    return out
 
 
 def _obstacle_edges(ob):
@@ -97,8 +114,8 @@ def trajectory_3d(run, world, path):
     for name, col in MODE_COLOURS.items():
         m = modes == name
         if m.any():
-            ax.plot(np.where(m, tr.east, np.nan), np.where(m, tr.north, np.nan), np.where(m, -tr.depth, np.nan),
-                    color=col, lw=1.6, label=name)
+            e, n, d = _runs_of(m, tr.east, tr.north, -tr.depth)
+            ax.plot(e, n, d, color=col, lw=1.6, label=name)
     for p in run.path[-1:]:
         p = np.array(p)
         ax.plot(p[:, 1], p[:, 0], -p[:, 2], 'k--', lw=0.8, label='mission path')
@@ -164,19 +181,8 @@ def thrusters(run, path):
     plt.close(fig)
 
 
-def all_figures(run, world, out_dir, world_path=None):
-    import os
-    made = []
-    for name, fn in (('trajectory_3d.png', lambda p: trajectory_3d(run, world, p)),
-                     ('motion.png', lambda p: motion(run, p)),
-                     ('thrusters.png', lambda p: thrusters(run, p))):
-        p = os.path.join(out_dir, name)
-        fn(p)
-        made.append(p)
-    # Figures of the optional capabilities, each drawing only when its topics are in the bag.
-    from . import plots_comms, plots_tether
-    made += plots_tether.figures(run, world, out_dir)
-    made += plots_comms.all_figures(run, world, out_dir, run.bag_path)
-    from . import plots_avoidance
-    made += plots_avoidance.all_figures(run, world, out_dir, bag=run.bag_path, world_path=world_path)
-    return made
+def figure_jobs(run, world, out_dir, ctx=None):
+    """The core figures: [(file name, draw(path))]."""
+    return [('trajectory_3d.png', lambda p: trajectory_3d(run, world, p)),
+            ('motion.png', lambda p: motion(run, p)),
+            ('thrusters.png', lambda p: thrusters(run, p))]

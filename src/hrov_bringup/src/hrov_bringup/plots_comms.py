@@ -9,7 +9,8 @@
                         the hrov_comms vq_codec / debt_codec tools, as the console does)
   link_trajectory.png   top-down trajectory by mode with where each image was received
 
-all_figures(run_data, world, out_dir, bag_path) makes them all and returns their paths.
+figure_jobs(run, world, out_dir, ctx) lists them (when the bag has link statistics);
+all_figures(run, world, out_dir) draws them now and returns their paths.
 """
 import os
 import subprocess
@@ -88,19 +89,10 @@ def link_payload(run, d, path):
     plt.close(fig)
 
 
-def _requests(bag_path):
-    import rosbag
-    out = []
-    with rosbag.Bag(bag_path) as bag:
-        for _topic, m, _ in bag.read_messages(topics=['/topside/cmd/image_request']):
-            out.append((m.header.stamp.to_sec(), m.source, m.compression_ratio, bool(m.roi_enabled), m.roi_shift))
-    return out
-
-
-def link_image_request(run, d, bag_path, path, default_source=0, default_ratio=500.0):
+def link_image_request(run, d, path, default_source=0, default_ratio=500.0):
     """Compression ratio and ROI flag over time (the operator's request) and the images received."""
     t_end = float(run.truth.t[-1]) if len(run.truth.t) else 1.0
-    req = _requests(bag_path)
+    req = d.requests
     fig, axs = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
     for ax in axs:
         _shade_modes(ax, run, t_end)
@@ -135,6 +127,24 @@ def link_image_request(run, d, bag_path, path, default_source=0, default_ratio=5
     plt.close(fig)
 
 
+_TOOLS = {}
+
+
+def _tool(name):
+    """The hrov_comms executable `name` (found once: rosrun would run catkin_find per image)."""
+    if name not in _TOOLS:
+        try:
+            out = subprocess.run(['catkin_find', '--without-underlays', '--libexec', 'hrov_comms'],
+                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, universal_newlines=True).stdout
+        except OSError:
+            out = ''
+        found = [os.path.join(d, name) for d in out.split() if os.access(os.path.join(d, name), os.X_OK)]
+        _TOOLS[name] = found[0] if found else None
+    if _TOOLS[name] is None:
+        raise OSError('hrov_comms/%s not found (catkin_find --libexec hrov_comms; build first)' % name)
+    return _TOOLS[name]
+
+
 def decode_image(kind, bits, data, workdir):
     """Decodes one received image with the hrov_comms tools; returns an RGB/gray array or None."""
     src = os.path.join(workdir, 'img.bin')
@@ -143,8 +153,11 @@ def decode_image(kind, bits, data, workdir):
         f.write(data)
     if os.path.exists(dst):
         os.remove(dst)
-    cmd = (['rosrun', 'hrov_comms', 'vq_codec', 'decode', src, dst, '--bits', str(bits)] if kind == 0 else
-           ['rosrun', 'hrov_comms', 'debt_codec', 'decode', src, dst])
+    try:
+        cmd = ([_tool('vq_codec'), 'decode', src, dst, '--bits', str(bits)] if kind == 0 else
+               [_tool('debt_codec'), 'decode', src, dst])
+    except OSError:
+        return None
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
     if p.returncode != 0 or not os.path.exists(dst):
         return None
@@ -223,16 +236,22 @@ def link_trajectory(run, d, world, path):
     plt.close(fig)
 
 
-def all_figures(run, world, out_dir, bag_path):
-    """The virtual-tether figures when the bag has link statistics; returns their paths."""
-    d = mc.CommsData(bag_path)
+def figure_jobs(run, world, out_dir, ctx=None):
+    """The virtual-tether figures, [(file name, draw(path))]; [] without link statistics."""
+    d = mc.data(run)
     if not d.frames:
         return []
+    return [('link_payload.png', lambda p: link_payload(run, d, p)),
+            ('link_image_request.png', lambda p: link_image_request(run, d, p)),
+            ('link_images.png', lambda p: link_images(run, d, p)),
+            ('link_trajectory.png', lambda p: link_trajectory(run, d, world, p))]
+
+
+def all_figures(run, world, out_dir, bag_path=None):
+    """Draws the virtual-tether figures now; returns their paths (bag_path: unused, the data
+    come from run)."""
     made = []
-    for name, fn in (('link_payload.png', lambda p: link_payload(run, d, p)),
-                     ('link_image_request.png', lambda p: link_image_request(run, d, bag_path, p)),
-                     ('link_images.png', lambda p: link_images(run, d, p)),
-                     ('link_trajectory.png', lambda p: link_trajectory(run, d, world, p))):
+    for name, fn in figure_jobs(run, world, out_dir):
         p = os.path.join(out_dir, name)
         fn(p)
         made.append(p)
