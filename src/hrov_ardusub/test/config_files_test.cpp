@@ -23,21 +23,25 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-std::vector<std::string> ardusubProblems(const XmlRpc::XmlRpcValue& v, hrov_ardusub::ArdusubNodeOptions* out = nullptr) {
+std::vector<std::string> ardusubProblems(const XmlRpc::XmlRpcValue& v,
+                                         hrov_ardusub::ArdusubNodeOptions* out = nullptr) {
   hrov::ParamLoader p(v, "hrov_ardusub/ardusub_node");
   const auto o = hrov_ardusub::readArdusubOptions(p, "/home/test");
   if (out) *out = o;
   return p.problems();
 }
 
-std::vector<std::string> dvlProblems(const XmlRpc::XmlRpcValue& v, hrov_ardusub::DvlNodeOptions* out = nullptr) {
+std::vector<std::string> dvlProblems(const XmlRpc::XmlRpcValue& v,
+                                     hrov_ardusub::DvlNodeOptions* out = nullptr) {
   hrov::ParamLoader p(v, "hrov_ardusub/dvl_node");
   const auto o = hrov_ardusub::readDvlOptions(p);
   if (out) *out = o;
   return p.problems();
 }
 
-XmlRpc::XmlRpcValue ardusubFile() { return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/ardusub.yaml"); }
+XmlRpc::XmlRpcValue ardusubFile() {
+  return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/ardusub.yaml");
+}
 
 bool anyContains(const std::vector<std::string>& v, const std::string& text) {
   for (const auto& s : v)
@@ -50,7 +54,8 @@ bool anyContains(const std::vector<std::string>& v, const std::string& text) {
 TEST(ConfigFiles, EveryFileOfConfigIsCovered) {
   for (const auto& e : std::filesystem::directory_iterator(kDir)) {
     if (e.path().extension() != ".yaml") continue;
-    EXPECT_TRUE(kArdusubFiles.count(e.path().filename().string())) << e.path() << " is not loaded by this test";
+    EXPECT_TRUE(kArdusubFiles.count(e.path().filename().string()))
+        << e.path() << " is not loaded by this test";
   }
 }
 
@@ -71,7 +76,8 @@ TEST(ConfigFiles, ArdusubFileLoads) {
 TEST(ConfigFiles, VehicleLaunchSetsNoUnknownKey) {
   const std::string launch = "hrov_ardusub vehicle.launch";
   const XmlRpc::XmlRpcValue ardusub = hrov::launchParams(launch, "/ardusub");
-  ASSERT_TRUE(ardusub.valid() && ardusub.hasMember("mavlink_url")) << "no /ardusub parameters in " << launch;
+  ASSERT_TRUE(ardusub.valid() && ardusub.hasMember("mavlink_url"))
+      << "no /ardusub parameters in " << launch;
   const auto pa = ardusubProblems(ardusub);
   EXPECT_TRUE(pa.empty()) << "/ardusub in " << launch << ":\n" << joined(pa);
   const XmlRpc::XmlRpcValue dvl = hrov::launchParams(launch, "/dvl");
@@ -105,7 +111,8 @@ TEST(ConfigFiles, BadValuesNameFieldValueAndBound) {
   v["flight_mode"] = std::string("HOVER");
   const auto probs = ardusubProblems(v);
   EXPECT_TRUE(anyContains(probs, "~attitude_hz = 500 is outside [1, 200] Hz")) << joined(probs);
-  EXPECT_TRUE(anyContains(probs, "~depth/water_density_kg_m3 = 1200 is outside [990, 1050] kg/m^3")) << joined(probs);
+  EXPECT_TRUE(anyContains(probs, "~depth/water_density_kg_m3 = 1200 is outside [990, 1050] kg/m^3"))
+      << joined(probs);
   EXPECT_TRUE(anyContains(probs, "~mode")) << joined(probs);
   EXPECT_TRUE(anyContains(probs, "~servo_outputs[3] = 17")) << joined(probs);
   EXPECT_TRUE(anyContains(probs, "rc_channels: 2 is used twice")) << joined(probs);

@@ -76,13 +76,17 @@ TEST(MavlinkUrl, ParsesEveryScheme) {
 
 TEST(MavlinkUrl, RejectsBadInputNamingIt) {
   EXPECT_NE(errorOf("udp:1.2.3.4:5").find("unknown scheme 'udp'"), std::string::npos);
-  EXPECT_NE(errorOf("tcp:127.0.0.1:70000").find("port 70000 is outside [1, 65535]"), std::string::npos);
+  EXPECT_NE(errorOf("tcp:127.0.0.1:70000").find("port 70000 is outside [1, 65535]"),
+            std::string::npos);
   EXPECT_NE(errorOf("tcp:127.0.0.1:0").find("port 0 is outside [1, 65535]"), std::string::npos);
   EXPECT_NE(errorOf("tcp:127.0.0.1:-5").find("'-5' is not a whole number"), std::string::npos);
   EXPECT_NE(errorOf("tcp:127.0.0.1:").find("port is empty"), std::string::npos);
-  EXPECT_NE(errorOf("udpin:bluerov:14550").find("host 'bluerov' is not an IPv4 address"), std::string::npos);
-  EXPECT_NE(errorOf("serial:/dev/ttyACM0:12345").find("baud 12345 is not a standard"), std::string::npos);
-  EXPECT_NE(errorOf("serial:/dev/ttyACM0:99999999").find("outside [1, 4000000]"), std::string::npos);
+  EXPECT_NE(errorOf("udpin:bluerov:14550").find("host 'bluerov' is not an IPv4 address"),
+            std::string::npos);
+  EXPECT_NE(errorOf("serial:/dev/ttyACM0:12345").find("baud 12345 is not a standard"),
+            std::string::npos);
+  EXPECT_NE(errorOf("serial:/dev/ttyACM0:99999999").find("outside [1, 4000000]"),
+            std::string::npos);
   EXPECT_NE(errorOf("serial:ttyACM0:115200").find("absolute path"), std::string::npos);
   EXPECT_NE(errorOf("tcp5760").find("expected SCHEME"), std::string::npos);
   EXPECT_NE(errorOf("tcp:5760").find("expected tcp:HOST:PORT"), std::string::npos);
@@ -92,7 +96,8 @@ TEST(MavlinkLink, IgnoresAndCountsGarbageBadCrcAndOtherSystems) {
   MavlinkLink rx(std::make_unique<CaptureTransport>(), 255, 191, 1);
   std::vector<float> yaws;
   std::vector<int> foreign;
-  rx.setHandler([&](const mavlink_message_t& m) { yaws.push_back(mavlink_msg_attitude_get_yaw(&m)); });
+  rx.setHandler(
+      [&](const mavlink_message_t& m) { yaws.push_back(mavlink_msg_attitude_get_yaw(&m)); });
   rx.setForeignHandler([&](const mavlink_message_t& m) { foreign.push_back(m.sysid); });
   std::vector<uint8_t> stream;
   const uint8_t garbage[] = {0x00, 0x11, 0x42, 0xff, 0x13, 0x37, 0x20};
@@ -107,7 +112,8 @@ TEST(MavlinkLink, IgnoresAndCountsGarbageBadCrcAndOtherSystems) {
   auto good2 = attitudeFrame(1, -0.25f);
   stream.insert(stream.end(), good2.begin(), good2.end());
   // Fed in awkward pieces, as a stream arrives.
-  for (size_t i = 0; i < stream.size(); i += 5) rx.feed(stream.data() + i, std::min<size_t>(5, stream.size() - i));
+  for (size_t i = 0; i < stream.size(); i += 5)
+    rx.feed(stream.data() + i, std::min<size_t>(5, stream.size() - i));
   ASSERT_EQ(yaws.size(), 2u);
   EXPECT_FLOAT_EQ(yaws[0], 0.5f);
   EXPECT_FLOAT_EQ(yaws[1], -0.25f);
@@ -171,7 +177,8 @@ TEST(Conversions, DepthConfigBoundsAreNamed) {
     c.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("water_density_kg_m3 = 1.2 is outside [990, 1050]"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("water_density_kg_m3 = 1.2 is outside [990, 1050]"),
+              std::string::npos);
   }
   c = DepthConfig();
   c.surface_pressure_hpa = 500;
@@ -187,7 +194,7 @@ TEST(ThrusterPwm, T200CurveNeutralDeadbandLimits) {
   EXPECT_DOUBLE_EQ(rpmToPwm(c, -3600), 1100.0);
   EXPECT_DOUBLE_EQ(rpmToPwm(c, 1800), 1525.0 + 187.5);
   EXPECT_DOUBLE_EQ(rpmToPwm(c, 9000), 1900.0);  // clamped to the full scale
-  c.limit_us = 200;                              // e.g. a bench test at reduced power
+  c.limit_us = 200;                             // e.g. a bench test at reduced power
   EXPECT_DOUBLE_EQ(rpmToPwm(c, rpmLimit(c)), 1700.0);
   std::vector<double> rpm = {3000, -1500, 0, 600};
   const double s = scaleToLimit(c, &rpm);
@@ -222,8 +229,8 @@ TEST(ThrusterPwm, MotorMapMatchesArduSubHeavyFactors) {
         }
         continue;
       }
-      EXPECT_GT(map[i].sign * w[r] * col, 0.0) << "thruster " << i + 1 << " (" << layout.thrusters[i].name
-                                                << ") row " << r;
+      EXPECT_GT(map[i].sign * w[r] * col, 0.0)
+          << "thruster " << i + 1 << " (" << layout.thrusters[i].name << ") row " << r;
     }
   }
   MotorMap twice = map;
@@ -249,9 +256,12 @@ TEST(ThrusterPwm, MotorDirectionsAndSignsApply) {
 
 namespace {
 
-std::vector<ParamSpec> twoServos() { return {{"SERVO1_FUNCTION", 1.0f}, {"SERVO2_FUNCTION", 1.0f}, {"MOT_1_DIRECTION", {}}}; }
+std::vector<ParamSpec> twoServos() {
+  return {{"SERVO1_FUNCTION", 1.0f}, {"SERVO2_FUNCTION", 1.0f}, {"MOT_1_DIRECTION", {}}};
+}
 
-void answerAll(ParamSwitch& s, std::map<std::string, float>& vehicle, double t, const std::set<std::string>& refuse = {}) {
+void answerAll(ParamSwitch& s, std::map<std::string, float>& vehicle, double t,
+               const std::set<std::string>& refuse = {}) {
   for (const ParamRequest& r : s.takeRequests()) {
     if (r.kind == ParamRequest::Kind::Set && !refuse.count(r.name)) vehicle[r.name] = r.value;
     s.onParamValue(r.name, vehicle[r.name], t);
@@ -262,9 +272,11 @@ void answerAll(ParamSwitch& s, std::map<std::string, float>& vehicle, double t, 
 
 TEST(ParamSwitch, ReadsSetsConfirmsAndRestores) {
   // In a directory that does not exist yet (~/.hrov on a fresh companion computer).
-  const std::string file = testing::TempDir() + std::to_string(getpid()) + "_new_dir/param_switch_a.txt";
+  const std::string file =
+      testing::TempDir() + std::to_string(getpid()) + "_new_dir/param_switch_a.txt";
   std::remove(file.c_str());
-  std::map<std::string, float> v = {{"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", -1}};
+  std::map<std::string, float> v = {
+      {"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", -1}};
   ParamSwitch s(twoServos(), file, nullptr);
   s.start(0);
   EXPECT_EQ(s.state(), ParamSwitch::State::ReadingOriginals);
@@ -285,7 +297,8 @@ TEST(ParamSwitch, ReadsSetsConfirmsAndRestores) {
 }
 
 TEST(ParamSwitch, UnconfirmedChangeFailsNamingTheParameter) {
-  std::map<std::string, float> v = {{"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
+  std::map<std::string, float> v = {
+      {"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
   ParamSwitch s(twoServos(), "", nullptr, 0.5, 3);
   s.start(0);
   answerAll(s, v, 0);
@@ -296,7 +309,8 @@ TEST(ParamSwitch, UnconfirmedChangeFailsNamingTheParameter) {
     s.tick(t);
   }
   EXPECT_EQ(s.state(), ParamSwitch::State::Failed);
-  EXPECT_NE(s.failure().find("SERVO2_FUNCTION = 1 was answered with 34"), std::string::npos) << s.failure();
+  EXPECT_NE(s.failure().find("SERVO2_FUNCTION = 1 was answered with 34"), std::string::npos)
+      << s.failure();
 }
 
 TEST(ParamSwitch, SilenceFailsAfterTheRetries) {
@@ -304,14 +318,17 @@ TEST(ParamSwitch, SilenceFailsAfterTheRetries) {
   s.start(0);
   for (double t = 0; t < 3; t += 0.1) s.tick(t);
   EXPECT_EQ(s.state(), ParamSwitch::State::Failed);
-  EXPECT_NE(s.failure().find("no PARAM_VALUE for SERVO1_FUNCTION after 3 tries"), std::string::npos) << s.failure();
+  EXPECT_NE(s.failure().find("no PARAM_VALUE for SERVO1_FUNCTION after 3 tries"), std::string::npos)
+      << s.failure();
   EXPECT_EQ(s.takeRequests().size(), 9u);  // 3 parameters x 3 tries
 }
 
 TEST(ParamSwitch, ValidatorRefusesAnUnexpectedOriginal) {
-  std::map<std::string, float> v = {{"SERVO1_FUNCTION", 0}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
+  std::map<std::string, float> v = {
+      {"SERVO1_FUNCTION", 0}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
   ParamSwitch s(twoServos(), "", [](const std::string& n, float x) {
-    return n == "SERVO1_FUNCTION" && x != 33 ? std::string("SERVO1_FUNCTION is not Motor1") : std::string();
+    return n == "SERVO1_FUNCTION" && x != 33 ? std::string("SERVO1_FUNCTION is not Motor1")
+                                             : std::string();
   });
   s.start(0);
   answerAll(s, v, 0);
@@ -323,7 +340,8 @@ TEST(ParamSwitch, ValidatorRefusesAnUnexpectedOriginal) {
 TEST(ParamSwitch, StateFileOfAKilledRunGivesTheOriginals) {
   const std::string file = testing::TempDir() + std::to_string(getpid()) + "_param_switch_kill.txt";
   std::remove(file.c_str());
-  std::map<std::string, float> v = {{"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
+  std::map<std::string, float> v = {
+      {"SERVO1_FUNCTION", 33}, {"SERVO2_FUNCTION", 34}, {"MOT_1_DIRECTION", 1}};
   {
     ParamSwitch first(twoServos(), file, nullptr);
     first.start(0);
@@ -358,15 +376,39 @@ TEST(InterfaceConfig, BadValuesAreNamedWithTheirBounds) {
     return std::string();
   };
   EXPECT_EQ(err([](InterfaceConfig&) {}), "");
-  EXPECT_NE(err([](InterfaceConfig& c) { c.rc_channels[2] = 17; }).find("rc_channels[2] = 17 is outside [1, 16]"), std::string::npos);
-  EXPECT_NE(err([](InterfaceConfig& c) { c.servo_outputs[1] = 1; }).find("servo_outputs: 1 is used twice"), std::string::npos);
-  EXPECT_NE(err([](InterfaceConfig& c) { c.heartbeat_timeout_s = 60; }).find("heartbeat_timeout_s = 60 is outside [0.5, 10]"), std::string::npos);
-  EXPECT_NE(err([](InterfaceConfig& c) { c.sysid = 1; }).find("sysid and autopilot_sysid are both 1"), std::string::npos);
-  EXPECT_NE(err([](InterfaceConfig& c) { c.url = "tcp:1.2.3.4:99999"; }).find("port 99999"), std::string::npos);
-  EXPECT_NE(err([](InterfaceConfig& c) { c.pwm.limit_us = 0; }).find("limit_us = 0"), std::string::npos);
-  EXPECT_NE(err([](InterfaceConfig& c) { c.flight_mode = 2; }).find("flight_mode ALT_HOLD (2) in thruster mode: only MANUAL (19)"), std::string::npos);
-  EXPECT_EQ(err([](InterfaceConfig& c) { c.mode = InterfaceConfig::Mode::Wrench; c.flight_mode = 2; }), "");
-  EXPECT_NE(err([](InterfaceConfig& c) { c.mode = InterfaceConfig::Mode::Wrench; c.flight_mode = 4; }).find("flight_mode GUIDED (4) in wrench mode"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) {
+              c.rc_channels[2] = 17;
+            }).find("rc_channels[2] = 17 is outside [1, 16]"),
+            std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) {
+              c.servo_outputs[1] = 1;
+            }).find("servo_outputs: 1 is used twice"),
+            std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) {
+              c.heartbeat_timeout_s = 60;
+            }).find("heartbeat_timeout_s = 60 is outside [0.5, 10]"),
+            std::string::npos);
+  EXPECT_NE(
+      err([](InterfaceConfig& c) { c.sysid = 1; }).find("sysid and autopilot_sysid are both 1"),
+      std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.url = "tcp:1.2.3.4:99999"; }).find("port 99999"),
+            std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) { c.pwm.limit_us = 0; }).find("limit_us = 0"),
+            std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) {
+              c.flight_mode = 2;
+            }).find("flight_mode ALT_HOLD (2) in thruster mode: only MANUAL (19)"),
+            std::string::npos);
+  EXPECT_EQ(err([](InterfaceConfig& c) {
+              c.mode = InterfaceConfig::Mode::Wrench;
+              c.flight_mode = 2;
+            }),
+            "");
+  EXPECT_NE(err([](InterfaceConfig& c) {
+              c.mode = InterfaceConfig::Mode::Wrench;
+              c.flight_mode = 4;
+            }).find("flight_mode GUIDED (4) in wrench mode"),
+            std::string::npos);
   EXPECT_EQ(arduSubModeNumber("ALT_HOLD"), 2u);
   EXPECT_EQ(arduSubModeName(19), "MANUAL");
   EXPECT_EQ(arduSubModeName(5), "MODE 5");
@@ -374,9 +416,15 @@ TEST(InterfaceConfig, BadValuesAreNamedWithTheirBounds) {
     arduSubModeNumber("manual");
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("flight_mode 'manual' is not an ArduSub mode (STABILIZE, ACRO"), std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("flight_mode 'manual' is not an ArduSub mode (STABILIZE, ACRO"),
+        std::string::npos)
+        << e.what();
   }
-  EXPECT_NE(err([](InterfaceConfig& c) { c.depth.water_density_kg_m3 = 2000; }).find("water_density_kg_m3 = 2000"), std::string::npos);
+  EXPECT_NE(err([](InterfaceConfig& c) {
+              c.depth.water_density_kg_m3 = 2000;
+            }).find("water_density_kg_m3 = 2000"),
+            std::string::npos);
   InterfaceConfig bad;
   bad.attitude_hz = 0;
   EXPECT_THROW(VehicleInterface v(bad), std::invalid_argument);  // the constructor validates

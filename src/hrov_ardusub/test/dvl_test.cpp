@@ -3,8 +3,8 @@
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <sys/socket.h>
 #include <poll.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -28,7 +28,9 @@ std::string readAll(const std::string& path) {
   return ss.str();
 }
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 }  // namespace
 
@@ -45,7 +47,8 @@ TEST(DvlParser, LinesInTheProtocolsFormat) {
   const std::string all = readAll(dataFile());
   ASSERT_FALSE(all.empty());
   // The stream in irregular pieces, as TCP delivers it.
-  for (size_t i = 0; i < all.size(); i += 37) p.feed(all.data() + i, std::min<size_t>(37, all.size() - i));
+  for (size_t i = 0; i < all.size(); i += 37)
+    p.feed(all.data() + i, std::min<size_t>(37, all.size() - i));
   // Valid, invalid (no bottom lock), status 1, and the last valid one; the one cut short and
   // the one missing vx are malformed; the old text line is not JSON.
   ASSERT_EQ(v.size(), 4u);
@@ -58,10 +61,10 @@ TEST(DvlParser, LinesInTheProtocolsFormat) {
   EXPECT_DOUBLE_EQ(v[0].covariance[1], -1.2e-07);
   EXPECT_EQ(v[0].time_of_validity_us, 1638191471563017LL);
   EXPECT_EQ(v[0].time_of_transmission_us, 1638191471752336LL);
-  EXPECT_FALSE(v[1].valid);               // out of the water / no lock: not a zero velocity
+  EXPECT_FALSE(v[1].valid);  // out of the water / no lock: not a zero velocity
   EXPECT_TRUE(std::isnan(v[1].vx) && std::isnan(v[1].vy) && std::isnan(v[1].vz));
   EXPECT_TRUE(std::isnan(v[1].altitude));
-  EXPECT_FALSE(v[2].valid);               // status 1: an operational issue
+  EXPECT_FALSE(v[2].valid);  // status 1: an operational issue
   EXPECT_TRUE(std::isnan(v[2].vx));
   EXPECT_DOUBLE_EQ(v[2].altitude, 3.2);
   EXPECT_TRUE(v[3].valid);
@@ -88,8 +91,9 @@ TEST(DvlParser, MountingYawRotatesIntoTheBodyFrame) {
   DvlParser p(c);
   DvlVelocity got;
   p.on_velocity = [&](const DvlVelocity& x) { got = x; };
-  ASSERT_TRUE(p.parseLine(R"({"type":"velocity","vx":0.5,"vy":0.0,"vz":0.1,"fom":0.01,"altitude":1.0,)"
-                          R"("covariance":[[4e-6,0,0],[0,1e-6,0],[0,0,1e-6]],"velocity_valid":true,"status":0})"));
+  ASSERT_TRUE(p.parseLine(
+      R"({"type":"velocity","vx":0.5,"vy":0.0,"vz":0.1,"fom":0.01,"altitude":1.0,)"
+      R"("covariance":[[4e-6,0,0],[0,1e-6,0],[0,0,1e-6]],"velocity_valid":true,"status":0})"));
   EXPECT_NEAR(got.vx, 0.0, 1e-12);
   EXPECT_NEAR(got.vy, 0.5, 1e-12);
   EXPECT_NEAR(got.vz, 0.1, 1e-12);
@@ -124,7 +128,8 @@ TEST(DvlCommands, LinesAndBounds) {
     dvlSetConfig(c);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("speed_of_sound = 340 is outside [1400, 1600]"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("speed_of_sound = 340 is outside [1400, 1600]"),
+              std::string::npos);
   }
   c.speed_of_sound = 1500;
   c.range_mode = "far; rm -rf";
@@ -166,7 +171,9 @@ TEST(DvlClient, DisconnectInTheMiddleOfALineThenReconnect) {
     const size_t before = client.parser().stats().velocity + client.parser().stats().truncated;
     close(c);
     // Until the client has seen what was sent and the close.
-    while (now() < drain && (client.connected() || client.parser().stats().velocity + client.parser().stats().truncated == before))
+    while (now() < drain &&
+           (client.connected() ||
+            client.parser().stats().velocity + client.parser().stats().truncated == before))
       client.poll(10);
     return w == static_cast<ssize_t>(bytes.size());
   };
@@ -174,7 +181,7 @@ TEST(DvlClient, DisconnectInTheMiddleOfALineThenReconnect) {
   EXPECT_EQ(v.size(), 1u);
   EXPECT_EQ(client.parser().stats().truncated, 1u);
   EXPECT_EQ(client.parser().stats().malformed, 0u);  // the half line was never parsed
-  ASSERT_TRUE(serveOnce(full));  // after the backoff
+  ASSERT_TRUE(serveOnce(full));                      // after the backoff
   EXPECT_EQ(v.size(), 2u);
   EXPECT_EQ(client.parser().stats().connections, 2u);
   close(srv);

@@ -9,7 +9,8 @@ double FakeArduSub::now() {
 }
 
 FakeArduSub::FakeArduSub(const std::string& url) {
-  link_ = std::make_unique<MavlinkLink>(openTransport(parseMavlinkUrl(url)), 1, MAV_COMP_ID_AUTOPILOT1, 0);
+  link_ = std::make_unique<MavlinkLink>(openTransport(parseMavlinkUrl(url)), 1,
+                                        MAV_COMP_ID_AUTOPILOT1, 0);
   link_->setHandler([this](const mavlink_message_t& m) { handle(m); });
   // ArduSub's Heavy frame (Tools/autotest/default_params/sub-6dof.parm): SERVO1..8 = Motor1..8.
   params["SYSID_MYGCS"] = 255;
@@ -53,15 +54,19 @@ void FakeArduSub::handle(const mavlink_message_t& m) {
       mavlink_command_long_t c;
       mavlink_msg_command_long_decode(&m, &c);
       uint8_t result = MAV_RESULT_ACCEPTED;
-      if (c.command == MAV_CMD_COMPONENT_ARM_DISARM) armed = c.param1 > 0.5f;
-      else if (c.command == MAV_CMD_SET_MESSAGE_INTERVAL) intervals_us[uint32_t(c.param1)] = c.param2;
+      if (c.command == MAV_CMD_COMPONENT_ARM_DISARM)
+        armed = c.param1 > 0.5f;
+      else if (c.command == MAV_CMD_SET_MESSAGE_INTERVAL)
+        intervals_us[uint32_t(c.param1)] = c.param2;
       else if (c.command == MAV_CMD_DO_SET_MODE) {
         // ArduPilot: param1 carries MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, param2 the custom mode.
         ++mode_requests;
-        if (refuse_mode_change || !(uint32_t(c.param1) & MAV_MODE_FLAG_CUSTOM_MODE_ENABLED)) result = MAV_RESULT_FAILED;
-        else custom_mode = uint32_t(c.param2);
-      }
-      else result = MAV_RESULT_UNSUPPORTED;
+        if (refuse_mode_change || !(uint32_t(c.param1) & MAV_MODE_FLAG_CUSTOM_MODE_ENABLED))
+          result = MAV_RESULT_FAILED;
+        else
+          custom_mode = uint32_t(c.param2);
+      } else
+        result = MAV_RESULT_UNSUPPORTED;
       if (!ack_commands) break;
       mavlink_command_ack_t a{};
       a.command = c.command;
@@ -82,10 +87,14 @@ void FakeArduSub::handle(const mavlink_message_t& m) {
       mavlink_rc_channels_override_t o;
       mavlink_msg_rc_channels_override_decode(&m, &o);
       if (m.sysid != uint8_t(params["SYSID_MYGCS"])) break;  // ArduPilot ignores other GCSs
-      Override r{now(), m.sysid, {{o.chan1_raw, o.chan2_raw, o.chan3_raw, o.chan4_raw, o.chan5_raw, o.chan6_raw,
-                                   o.chan7_raw, o.chan8_raw, o.chan9_raw, o.chan10_raw, o.chan11_raw, o.chan12_raw,
-                                   o.chan13_raw, o.chan14_raw, o.chan15_raw, o.chan16_raw, o.chan17_raw, o.chan18_raw}},
-                 true, armed};
+      Override r{
+          now(),
+          m.sysid,
+          {{o.chan1_raw, o.chan2_raw, o.chan3_raw, o.chan4_raw, o.chan5_raw, o.chan6_raw,
+            o.chan7_raw, o.chan8_raw, o.chan9_raw, o.chan10_raw, o.chan11_raw, o.chan12_raw,
+            o.chan13_raw, o.chan14_raw, o.chan15_raw, o.chan16_raw, o.chan17_raw, o.chan18_raw}},
+          true,
+          armed};
       for (int n = 1; n <= 8; ++n) {
         const float fn = params["SERVO" + std::to_string(n) + "_FUNCTION"];
         r.passthrough = r.passthrough && (fn == 1.0f || (fn >= 51.0f && fn <= 66.0f));
@@ -93,7 +102,8 @@ void FakeArduSub::handle(const mavlink_message_t& m) {
       overrides.push_back(r);
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -112,11 +122,16 @@ void FakeArduSub::spinOnce(int timeout_ms) {
   }
 }
 
-void FakeArduSub::sendAttitude(uint32_t boot_ms, float roll, float pitch, float yaw, float p, float q, float r) {
+void FakeArduSub::sendAttitude(uint32_t boot_ms, float roll, float pitch, float yaw, float p,
+                               float q, float r) {
   mavlink_attitude_t a{};
   a.time_boot_ms = boot_ms;
-  a.roll = roll; a.pitch = pitch; a.yaw = yaw;
-  a.rollspeed = p; a.pitchspeed = q; a.yawspeed = r;
+  a.roll = roll;
+  a.pitch = pitch;
+  a.yaw = yaw;
+  a.rollspeed = p;
+  a.pitchspeed = q;
+  a.yawspeed = r;
   link_->send(&mavlink_msg_attitude_encode_status, a);
 }
 

@@ -33,7 +33,7 @@ class FakeArduSub {
   bool heartbeat_enabled = true;
   bool armed = false;
   bool ack_commands = true;
-  uint32_t custom_mode = 19;  // MANUAL
+  uint32_t custom_mode = 19;        // MANUAL
   bool refuse_mode_change = false;  // MAV_CMD_DO_SET_MODE answered MAV_RESULT_FAILED
   int mode_requests = 0;
   std::vector<Override> overrides;
@@ -48,7 +48,8 @@ class FakeArduSub {
   int param_reads = 0;
   double last_heartbeat = -1e9;
 
-  void sendAttitude(uint32_t boot_ms, float roll, float pitch, float yaw, float p, float q, float r);
+  void sendAttitude(uint32_t boot_ms, float roll, float pitch, float yaw, float p, float q,
+                    float r);
   void sendPressure2(uint32_t boot_ms, float press_abs_hpa);
   MavlinkLink& link() { return *link_; }
   int localPort() { return link_->transport().localPort(); }

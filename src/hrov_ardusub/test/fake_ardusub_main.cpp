@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const long m = std::strtol(argv[2], &end, 10);
       if (*end != '\0' || m < 0 || m > 255)
-        throw std::invalid_argument(std::string("CUSTOM_MODE '") + argv[2] + "' is not a number in [0, 255]");
+        throw std::invalid_argument(std::string("CUSTOM_MODE '") + argv[2] +
+                                    "' is not a number in [0, 255]");
       peer.custom_mode = uint32_t(m);
     }
     const double t0 = hrov_ardusub::FakeArduSub::now();
@@ -47,14 +48,16 @@ int main(int argc, char** argv) {
       if (t_client < 0 && peer.link().transport().connected()) t_client = t;
       if (t >= next_press) {
         const bool surface = t_client < 0 || t - t_client < 3.0;
-        peer.sendPressure2(boot_ms, float(surface ? 1070.0 : 1070.0 + 1025.0 * 9.80665 * 2.0 / 100.0));
+        peer.sendPressure2(boot_ms,
+                           float(surface ? 1070.0 : 1070.0 + 1025.0 * 9.80665 * 2.0 / 100.0));
         next_press += 0.1;
       }
     }
     // Like a vehicle, stay for the client's shutdown (neutral, disarm, parameters back): roslaunch
     // signals every process at once. Until the client has gone, at most 8 s.
     const double until = hrov_ardusub::FakeArduSub::now() + 8.0;
-    while (peer.link().transport().connected() && hrov_ardusub::FakeArduSub::now() < until) peer.spinOnce(5);
+    while (peer.link().transport().connected() && hrov_ardusub::FakeArduSub::now() < until)
+      peer.spinOnce(5);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fake_ardusub: %s\n", e.what());
     return 1;

@@ -3,10 +3,10 @@
 // condition with a bounded (wall-clock) timeout.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <atomic>
 #include <functional>
 #include <thread>
 
@@ -23,7 +23,8 @@ namespace {
 
 struct Rig {
   enum class Link { Udp, Tcp };
-  explicit Rig(Link kind = Link::Udp, const std::string& state_file = "", InterfaceConfig cfg = InterfaceConfig()) {
+  explicit Rig(Link kind = Link::Udp, const std::string& state_file = "",
+               InterfaceConfig cfg = InterfaceConfig()) {
     cfg.state_file = state_file;
     cfg.command_retry_s = 0.2;
     if (kind == Link::Tcp) {
@@ -37,7 +38,8 @@ struct Rig {
       iface = std::make_unique<VehicleInterface>(cfg);
       hook();
       iface->start();
-      peer = std::make_unique<FakeArduSub>("udpout:127.0.0.1:" + std::to_string(iface->localPort()));
+      peer =
+          std::make_unique<FakeArduSub>("udpout:127.0.0.1:" + std::to_string(iface->localPort()));
     }
   }
   void hook() {
@@ -57,15 +59,19 @@ struct Rig {
     }
     return false;
   }
-  bool active() { return spinUntil([&] { return iface->switchState() == ParamSwitch::State::Active; }, 5.0); }
+  bool active() {
+    return spinUntil([&] { return iface->switchState() == ParamSwitch::State::Active; }, 5.0);
+  }
   bool armAndWait() {
     std::string why;
     if (!iface->requestArm(true, &why)) return false;
     return spinUntil([&] { return iface->armed(); }, 5.0);
   }
   // Spins until the peer has recorded an override whose motor channels satisfy pred.
-  bool overrideWhere(const std::function<bool(const FakeArduSub::Override&)>& pred, double timeout_s) {
-    return spinUntil([&] { return !peer->overrides.empty() && pred(peer->overrides.back()); }, timeout_s);
+  bool overrideWhere(const std::function<bool(const FakeArduSub::Override&)>& pred,
+                     double timeout_s) {
+    return spinUntil([&] { return !peer->overrides.empty() && pred(peer->overrides.back()); },
+                     timeout_s);
   }
   std::unique_ptr<FakeArduSub> peer;
   std::unique_ptr<VehicleInterface> iface;
@@ -87,7 +93,9 @@ struct Rig {
   std::vector<double> depths;
 };
 
-float servoFunction(FakeArduSub& p, int k) { return p.params["SERVO" + std::to_string(k) + "_FUNCTION"]; }
+float servoFunction(FakeArduSub& p, int k) {
+  return p.params["SERVO" + std::to_string(k) + "_FUNCTION"];
+}
 
 bool allNeutral(const FakeArduSub::Override& o) {
   for (int k = 0; k < 8; ++k)
@@ -108,9 +116,11 @@ TEST(Loopback, SwitchesConfirmsAndRestoresTheServoFunctions) {
   const std::string state = tmpFile("ardusub_switch.txt");
   Rig rig(Rig::Link::Udp, state);
   ASSERT_TRUE(rig.active()) << rig.iface->switchFailure();
-  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), 1.0f) << "SERVO" << k;  // RCPassThru
+  for (int k = 1; k <= 8; ++k)
+    EXPECT_EQ(servoFunction(*rig.peer, k), 1.0f) << "SERVO" << k;  // RCPassThru
   EXPECT_TRUE(std::ifstream(state).good());
-  // Message intervals requested and acknowledged (ATTITUDE 50 Hz, SCALED_PRESSURE2 10 Hz, SYS_STATUS 2 Hz).
+  // Message intervals requested and acknowledged (ATTITUDE 50 Hz, SCALED_PRESSURE2 10 Hz,
+  // SYS_STATUS 2 Hz).
   ASSERT_TRUE(rig.spinUntil([&] { return rig.peer->intervals_us.size() == 3; }, 5.0));
   EXPECT_FLOAT_EQ(rig.peer->intervals_us[MAVLINK_MSG_ID_ATTITUDE], 20000.0f);
   EXPECT_FLOAT_EQ(rig.peer->intervals_us[MAVLINK_MSG_ID_SCALED_PRESSURE2], 100000.0f);
@@ -120,7 +130,8 @@ TEST(Loopback, SwitchesConfirmsAndRestoresTheServoFunctions) {
   for (const auto& o : rig.peer->overrides) EXPECT_TRUE(o.passthrough);
   EXPECT_EQ(rig.iface->neutralReason(), "disarmed");
   ASSERT_TRUE(rig.shutdown());
-  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
+  for (int k = 1; k <= 8; ++k)
+    EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
   EXPECT_FALSE(std::ifstream(state).good());
   // The last override released the channels (0 on 1..8).
   ASSERT_TRUE(rig.spinUntil([&] { return rig.peer->overrides.back().ch[0] == 0; }, 2.0));
@@ -129,8 +140,10 @@ TEST(Loopback, SwitchesConfirmsAndRestoresTheServoFunctions) {
 TEST(Loopback, RefusesToDriveWhenAChangeIsNotConfirmed) {
   Rig rig(Rig::Link::Udp);
   rig.peer->refuse_set = {"SERVO3_FUNCTION"};
-  ASSERT_TRUE(rig.spinUntil([&] { return rig.iface->switchState() == ParamSwitch::State::Failed; }, 8.0));
-  EXPECT_NE(rig.iface->switchFailure().find("SERVO3_FUNCTION = 1"), std::string::npos) << rig.iface->switchFailure();
+  ASSERT_TRUE(
+      rig.spinUntil([&] { return rig.iface->switchState() == ParamSwitch::State::Failed; }, 8.0));
+  EXPECT_NE(rig.iface->switchFailure().find("SERVO3_FUNCTION = 1"), std::string::npos)
+      << rig.iface->switchFailure();
   ASSERT_FALSE(rig.alerts.empty());
   EXPECT_EQ(rig.alerts.back().kind, InterfaceAlert::Kind::SwitchFailed);
   EXPECT_NE(rig.alerts.back().text.find("refusing to drive"), std::string::npos);
@@ -139,18 +152,22 @@ TEST(Loopback, RefusesToDriveWhenAChangeIsNotConfirmed) {
   EXPECT_NE(why.find("SERVO3_FUNCTION"), std::string::npos) << why;
   rig.iface->setThrusterRpm(std::vector<double>(8, 2000.0));
   for (int i = 0; i < 50; ++i) rig.spin();
-  EXPECT_TRUE(rig.peer->overrides.empty());  // never an override while ArduSub's mixer has the motors
+  EXPECT_TRUE(
+      rig.peer->overrides.empty());  // never an override while ArduSub's mixer has the motors
   EXPECT_FALSE(rig.peer->armed);
   // The changes that did go through are undone at shutdown.
   EXPECT_TRUE(rig.shutdown());
-  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
+  for (int k = 1; k <= 8; ++k)
+    EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
 }
 
 TEST(Loopback, AnUnexpectedServoFunctionIsRefusedBeforeAnyChange) {
   Rig rig(Rig::Link::Tcp);
   rig.peer->params["SERVO5_FUNCTION"] = 0;  // not Motor5
-  ASSERT_TRUE(rig.spinUntil([&] { return rig.iface->switchState() == ParamSwitch::State::Failed; }, 8.0));
-  EXPECT_NE(rig.iface->switchFailure().find("SERVO5_FUNCTION is 0, expected 37 (Motor5)"), std::string::npos)
+  ASSERT_TRUE(
+      rig.spinUntil([&] { return rig.iface->switchState() == ParamSwitch::State::Failed; }, 8.0));
+  EXPECT_NE(rig.iface->switchFailure().find("SERVO5_FUNCTION is 0, expected 37 (Motor5)"),
+            std::string::npos)
       << rig.iface->switchFailure();
   EXPECT_EQ(rig.peer->param_sets, 0);
 }
@@ -186,9 +203,12 @@ TEST(Loopback, ParametersAreRestoredAfterAKill) {
 
 TEST(Loopback, WithoutTheStateFileAKilledRunIsDetected) {
   Rig rig(Rig::Link::Udp);
-  for (int k = 1; k <= 8; ++k) rig.peer->params["SERVO" + std::to_string(k) + "_FUNCTION"] = 1;  // left switched
-  ASSERT_TRUE(rig.spinUntil([&] { return rig.iface->switchState() == ParamSwitch::State::Failed; }, 8.0));
-  EXPECT_NE(rig.iface->switchFailure().find("SERVO1_FUNCTION is 1, expected 33 (Motor1)"), std::string::npos);
+  for (int k = 1; k <= 8; ++k)
+    rig.peer->params["SERVO" + std::to_string(k) + "_FUNCTION"] = 1;  // left switched
+  ASSERT_TRUE(
+      rig.spinUntil([&] { return rig.iface->switchState() == ParamSwitch::State::Failed; }, 8.0));
+  EXPECT_NE(rig.iface->switchFailure().find("SERVO1_FUNCTION is 1, expected 33 (Motor1)"),
+            std::string::npos);
 }
 
 // Known wrenches through hrov_control's allocation: the PWM on each motor channel is the T200
@@ -212,7 +232,8 @@ TEST(Loopback, PwmMatchesTheAllocationAndSaturationKeepsTheDirection) {
       const double d = o.ch[n - 1] - pwm.neutral_us;  // SERVOn follows channel n
       double rpm = 0;
       if (std::abs(d) > pwm.deadband_us)
-        rpm = std::copysign((std::abs(d) - pwm.deadband_us) / (pwm.range_us - pwm.deadband_us) * pwm.max_rpm, d);
+        rpm = std::copysign(
+            (std::abs(d) - pwm.deadband_us) / (pwm.range_us - pwm.deadband_us) * pwm.max_rpm, d);
       f[i] = layout.curve.thrust(map[i].sign * dir[n - 1] * rpm);
     }
     return Eigen::Matrix<double, 6, 1>(alloc.wrenchOf(f));
@@ -225,10 +246,12 @@ TEST(Loopback, PwmMatchesTheAllocationAndSaturationKeepsTheDirection) {
   for (int i = 0; i < 8; ++i) {
     const int n = map[i].motor;
     const double r = map[i].sign * dir[n - 1] * a.rpm[i];
-    expected[n - 1] = uint16_t(std::lround(r == 0 ? 1500.0 : 1500.0 + std::copysign(25.0 + std::abs(r) / 3600.0 * 375.0, r)));
+    expected[n - 1] = uint16_t(std::lround(
+        r == 0 ? 1500.0 : 1500.0 + std::copysign(25.0 + std::abs(r) / 3600.0 * 375.0, r)));
   }
   rig.iface->setThrusterRpm(a.rpm);
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
+  ASSERT_TRUE(
+      rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
   const FakeArduSub::Override o = rig.peer->overrides.back();
   EXPECT_TRUE(o.armed && o.passthrough);
   for (int k = 0; k < 8; ++k) EXPECT_EQ(o.ch[k], expected[k]) << "channel " << k + 1;
@@ -241,7 +264,8 @@ TEST(Loopback, PwmMatchesTheAllocationAndSaturationKeepsTheDirection) {
   const hrov_control::Allocation big = alloc.allocate(tau);
   ASSERT_LT(big.scale, 1.0);
   rig.iface->setThrusterRpm(big.rpm);
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& x) { return x.ch[0] != o.ch[0]; }, 2.0));
+  ASSERT_TRUE(
+      rig.overrideWhere([&](const FakeArduSub::Override& x) { return x.ch[0] != o.ch[0]; }, 2.0));
   const FakeArduSub::Override s = rig.peer->overrides.back();
   int peak = 0;
   for (int k = 0; k < 8; ++k) peak = std::max(peak, std::abs(int(s.ch[k]) - 1500));
@@ -263,7 +287,8 @@ TEST(Loopback, ALimitedPwmRangeKeepsTheWrenchDirection) {
   tau << 40.0, 0.0, 30.0, 0.0, 0.0, 5.0;
   const hrov_control::Allocation a = alloc.allocate(tau);
   rig.iface->setThrusterRpm(a.rpm);
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
+  ASSERT_TRUE(
+      rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
   const FakeArduSub::Override o = rig.peer->overrides.back();
   Eigen::VectorXd f(8);
   const MotorMap map = heavyMotorMap();
@@ -286,14 +311,17 @@ TEST(Loopback, HeartbeatLossStopsTheVehicleAndRaisesTheAlert) {
   ASSERT_TRUE(rig.armAndWait());
   const std::vector<double> rpm = {1000, 1000, 1000, 1000, 0, 0, 0, 0};
   rig.iface->setThrusterRpm(rpm);
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
+  ASSERT_TRUE(
+      rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
   rig.peer->heartbeat_enabled = false;
   const double last_hb = rig.peer->last_heartbeat;
   // Keep commanding, as the controller would.
-  ASSERT_TRUE(rig.spinUntil([&] {
-    rig.iface->setThrusterRpm(rpm);
-    return !rig.alerts.empty();
-  }, 4.0));
+  ASSERT_TRUE(rig.spinUntil(
+      [&] {
+        rig.iface->setThrusterRpm(rpm);
+        return !rig.alerts.empty();
+      },
+      4.0));
   const double after = FakeArduSub::now() - last_hb;
   EXPECT_EQ(rig.alerts.back().kind, InterfaceAlert::Kind::HeartbeatLost);
   EXPECT_TRUE(rig.alerts.back().stops_vehicle);
@@ -310,10 +338,12 @@ TEST(Loopback, HeartbeatLossStopsTheVehicleAndRaisesTheAlert) {
   EXPECT_TRUE(allNeutral(rig.peer->overrides.back()));
   EXPECT_NE(rig.iface->neutralReason().find("waiting for the operator"), std::string::npos);
   rig.iface->clearHold();
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) {
-    rig.iface->setThrusterRpm(rpm);
-    return !allNeutral(o);
-  }, 2.0));
+  ASSERT_TRUE(rig.overrideWhere(
+      [&](const FakeArduSub::Override& o) {
+        rig.iface->setThrusterRpm(rpm);
+        return !allNeutral(o);
+      },
+      2.0));
   EXPECT_TRUE(rig.shutdown());
 }
 
@@ -322,7 +352,8 @@ TEST(Loopback, StaleCommandsGiveNeutral) {
   ASSERT_TRUE(rig.active());
   ASSERT_TRUE(rig.armAndWait());
   rig.iface->setThrusterRpm({1000, 1000, 1000, 1000, 0, 0, 0, 0});
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
+  ASSERT_TRUE(
+      rig.overrideWhere([&](const FakeArduSub::Override& o) { return !allNeutral(o); }, 2.0));
   const double t0 = FakeArduSub::now();
   ASSERT_TRUE(rig.overrideWhere(allNeutral, 2.0));  // command_timeout_s = 0.5
   EXPECT_GT(FakeArduSub::now() - t0, 0.3);
@@ -403,28 +434,36 @@ TEST(Loopback, WrenchModeSendsManualControl) {
   InterfaceConfig cfg;
   cfg.mode = InterfaceConfig::Mode::Wrench;
   Rig rig(Rig::Link::Udp, "", cfg);
-  ASSERT_TRUE(rig.spinUntil([&] { return rig.iface->heartbeatAlive() && !rig.peer->manual.empty(); }, 3.0));
+  ASSERT_TRUE(
+      rig.spinUntil([&] { return rig.iface->heartbeatAlive() && !rig.peer->manual.empty(); }, 3.0));
   EXPECT_EQ(rig.iface->switchState(), ParamSwitch::State::Idle);
   EXPECT_EQ(rig.peer->param_sets, 0);
   EXPECT_EQ(rig.peer->manual.back().z, 500);  // neutral while disarmed
   EXPECT_THROW(rig.iface->setThrusterRpm(std::vector<double>(8, 0.0)), std::logic_error);
   ASSERT_TRUE(rig.armAndWait());
   auto live = [&](const std::array<double, 4>& w, int x, int y, int z, int r) {
-    return rig.spinUntil([&] {
-      rig.iface->setWrench(w);
-      const auto& m = rig.peer->manual.back();
-      return m.x == x && m.y == y && m.z == z && m.r == r;
-    }, 2.0);
+    return rig.spinUntil(
+        [&] {
+          rig.iface->setWrench(w);
+          const auto& m = rig.peer->manual.back();
+          return m.x == x && m.y == y && m.z == z && m.r == r;
+        },
+        2.0);
   };
-  EXPECT_TRUE(live({{0.5, -0.25, 0.2, 0.1}}, 500, -250, 400, 100));  // heave down: throttle below 500
-  EXPECT_TRUE(live({{2.0, 0.0, -1.0, 0.0}}, 1000, 0, 750, 0));        // scaled by 1/2: direction kept
+  EXPECT_TRUE(
+      live({{0.5, -0.25, 0.2, 0.1}}, 500, -250, 400, 100));     // heave down: throttle below 500
+  EXPECT_TRUE(live({{2.0, 0.0, -1.0, 0.0}}, 1000, 0, 750, 0));  // scaled by 1/2: direction kept
   EXPECT_THROW(rig.iface->setWrench({{NAN, 0, 0, 0}}), std::invalid_argument);
   rig.peer->custom_mode = 7;  // not a pilot mode
-  ASSERT_TRUE(rig.spinUntil([&] {
-    rig.iface->setWrench({{0.5, 0, 0, 0}});
-    return rig.peer->manual.back().x == 0;
-  }, 3.0));
-  EXPECT_NE(rig.iface->neutralReason().find("ArduSub mode CIRCLE (7), not MANUAL (19)"), std::string::npos) << rig.iface->neutralReason();
+  ASSERT_TRUE(rig.spinUntil(
+      [&] {
+        rig.iface->setWrench({{0.5, 0, 0, 0}});
+        return rig.peer->manual.back().x == 0;
+      },
+      3.0));
+  EXPECT_NE(rig.iface->neutralReason().find("ArduSub mode CIRCLE (7), not MANUAL (19)"),
+            std::string::npos)
+      << rig.iface->neutralReason();
   EXPECT_TRUE(rig.shutdown());
   EXPECT_FALSE(rig.peer->armed);
 }
@@ -436,15 +475,19 @@ TEST(Loopback, MotorsOnChannelsNineToSixteen) {
   cfg.rc_channels = {{9, 10, 11, 12, 13, 14, 15, 16}};
   Rig rig(Rig::Link::Udp, "", cfg);
   ASSERT_TRUE(rig.active()) << rig.iface->switchFailure();
-  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(58 + k)) << "SERVO" << k;
+  for (int k = 1; k <= 8; ++k)
+    EXPECT_EQ(servoFunction(*rig.peer, k), float(58 + k)) << "SERVO" << k;
   ASSERT_TRUE(rig.armAndWait());
   rig.iface->setThrusterRpm({0, 0, 1000, 0, 0, 0, 0, 0});
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) { return o.ch[10] != 1500; }, 2.0));
+  ASSERT_TRUE(
+      rig.overrideWhere([&](const FakeArduSub::Override& o) { return o.ch[10] != 1500; }, 2.0));
   const FakeArduSub::Override o = rig.peer->overrides.back();
-  for (int k = 0; k < 8; ++k) EXPECT_EQ(o.ch[k], UINT16_MAX) << "channel " << k + 1 << " must be left alone";
+  for (int k = 0; k < 8; ++k)
+    EXPECT_EQ(o.ch[k], UINT16_MAX) << "channel " << k + 1 << " must be left alone";
   EXPECT_EQ(o.ch[10], 1500 + std::lround(25.0 + 1000.0 / 3600.0 * 375.0));  // Motor3, sign +1
   EXPECT_TRUE(rig.shutdown());
-  for (int k = 1; k <= 8; ++k) EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
+  for (int k = 1; k <= 8; ++k)
+    EXPECT_EQ(servoFunction(*rig.peer, k), float(32 + k)) << "SERVO" << k;
 }
 
 // The flight mode (item of issue 17's SITL check): ArduSub starts in another mode, the interface
@@ -456,17 +499,20 @@ TEST(Loopback, FlightModeIsSetAndConfirmedBeforeDriving) {
   EXPECT_FALSE(rig.iface->flightModeConfirmed());
   std::string why;
   EXPECT_FALSE(rig.iface->requestArm(true, &why));
-  EXPECT_NE(why.find("ArduSub mode ALT_HOLD (2), waiting for MANUAL (19)"), std::string::npos) << why;
+  EXPECT_NE(why.find("ArduSub mode ALT_HOLD (2), waiting for MANUAL (19)"), std::string::npos)
+      << why;
   ASSERT_TRUE(rig.spinUntil([&] { return rig.iface->flightModeConfirmed(); }, 5.0));
   EXPECT_EQ(rig.peer->custom_mode, 19u);
   EXPECT_EQ(rig.peer->mode_requests, 1);
   ASSERT_TRUE(rig.active());
   ASSERT_TRUE(rig.armAndWait());
   const std::vector<double> rpm = {1000, 1000, 1000, 1000, 0, 0, 0, 0};
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) {
-    rig.iface->setThrusterRpm(rpm);
-    return !allNeutral(o);
-  }, 2.0));
+  ASSERT_TRUE(rig.overrideWhere(
+      [&](const FakeArduSub::Override& o) {
+        rig.iface->setThrusterRpm(rpm);
+        return !allNeutral(o);
+      },
+      2.0));
   EXPECT_TRUE(rig.shutdown());
 }
 
@@ -474,14 +520,20 @@ TEST(Loopback, ARefusedFlightModeRefusesToDriveAndToArm) {
   Rig rig(Rig::Link::Udp);
   rig.peer->custom_mode = 0;  // STABILIZE
   rig.peer->refuse_mode_change = true;
-  ASSERT_TRUE(rig.spinUntil([&] {
-    return !rig.alerts.empty() && rig.alerts.back().kind == InterfaceAlert::Kind::FlightModeFailed;
-  }, 5.0));
+  ASSERT_TRUE(rig.spinUntil(
+      [&] {
+        return !rig.alerts.empty() &&
+               rig.alerts.back().kind == InterfaceAlert::Kind::FlightModeFailed;
+      },
+      5.0));
   EXPECT_TRUE(rig.alerts.back().stops_vehicle);
-  EXPECT_NE(rig.alerts.back().text.find("refusing to drive: ArduSub refused flight mode MANUAL (19) (MAV_RESULT 4)"),
-            std::string::npos) << rig.alerts.back().text;
+  EXPECT_NE(rig.alerts.back().text.find(
+                "refusing to drive: ArduSub refused flight mode MANUAL (19) (MAV_RESULT 4)"),
+            std::string::npos)
+      << rig.alerts.back().text;
   ASSERT_TRUE(rig.active());  // the passthrough switch is independent of the mode
-  EXPECT_NE(rig.iface->neutralReason().find("flight mode: ArduSub refused"), std::string::npos) << rig.iface->neutralReason();
+  EXPECT_NE(rig.iface->neutralReason().find("flight mode: ArduSub refused"), std::string::npos)
+      << rig.iface->neutralReason();
   std::string why;
   EXPECT_FALSE(rig.iface->requestArm(true, &why));
   EXPECT_NE(why.find("ArduSub refused flight mode MANUAL"), std::string::npos) << why;
@@ -504,18 +556,23 @@ TEST(Loopback, AFlightModeChangeByAnotherGcsStopsAndAsks) {
   ASSERT_TRUE(rig.armAndWait());
   EXPECT_EQ(rig.peer->mode_requests, 0);  // already MANUAL: nothing asked
   const std::vector<double> rpm = {1000, 1000, 1000, 1000, 0, 0, 0, 0};
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) {
-    rig.iface->setThrusterRpm(rpm);
-    return !allNeutral(o);
-  }, 2.0));
+  ASSERT_TRUE(rig.overrideWhere(
+      [&](const FakeArduSub::Override& o) {
+        rig.iface->setThrusterRpm(rpm);
+        return !allNeutral(o);
+      },
+      2.0));
   rig.peer->custom_mode = 2;  // ALT_HOLD from QGroundControl
-  ASSERT_TRUE(rig.spinUntil([&] {
-    rig.iface->setThrusterRpm(rpm);
-    return !rig.alerts.empty();
-  }, 3.0));
+  ASSERT_TRUE(rig.spinUntil(
+      [&] {
+        rig.iface->setThrusterRpm(rpm);
+        return !rig.alerts.empty();
+      },
+      3.0));
   EXPECT_EQ(rig.alerts.back().kind, InterfaceAlert::Kind::FlightModeChanged);
   EXPECT_TRUE(rig.alerts.back().stops_vehicle);
-  EXPECT_NE(rig.alerts.back().text.find("ArduSub switched to ALT_HOLD (2)"), std::string::npos) << rig.alerts.back().text;
+  EXPECT_NE(rig.alerts.back().text.find("ArduSub switched to ALT_HOLD (2)"), std::string::npos)
+      << rig.alerts.back().text;
   ASSERT_TRUE(rig.overrideWhere(allNeutral, 1.0));
   // Two more heartbeats: still neutral, the mode not asked for.
   const double until = FakeArduSub::now() + 2.2;
@@ -526,13 +583,17 @@ TEST(Loopback, AFlightModeChangeByAnotherGcsStopsAndAsks) {
   EXPECT_TRUE(allNeutral(rig.peer->overrides.back()));
   EXPECT_EQ(rig.peer->mode_requests, 0);
   EXPECT_EQ(rig.peer->custom_mode, 2u);
-  EXPECT_NE(rig.iface->neutralReason().find("ArduSub mode ALT_HOLD (2), not MANUAL (19): waiting for the operator"),
-            std::string::npos) << rig.iface->neutralReason();
+  EXPECT_NE(rig.iface->neutralReason().find(
+                "ArduSub mode ALT_HOLD (2), not MANUAL (19): waiting for the operator"),
+            std::string::npos)
+      << rig.iface->neutralReason();
   rig.iface->clearHold();
-  ASSERT_TRUE(rig.overrideWhere([&](const FakeArduSub::Override& o) {
-    rig.iface->setThrusterRpm(rpm);
-    return !allNeutral(o);
-  }, 4.0));
+  ASSERT_TRUE(rig.overrideWhere(
+      [&](const FakeArduSub::Override& o) {
+        rig.iface->setThrusterRpm(rpm);
+        return !allNeutral(o);
+      },
+      4.0));
   EXPECT_EQ(rig.peer->custom_mode, 19u);
   EXPECT_EQ(rig.peer->mode_requests, 1);
   EXPECT_TRUE(rig.shutdown());

@@ -399,7 +399,7 @@ TEST(Avoider, OccupancyVetoHoldsTheTurn) {
   a.update({obs(25, 10.5)}, tgt(40), 0.0, 0.0);  // reactive; 10.5 m
   AvoidanceOutput r = a.update(kNone, tgt(40), 0.0, 1.0);
   EXPECT_TRUE(r.gradual_holding);
-  EXPECT_TRUE(calls.empty());  // no query during the hold
+  EXPECT_TRUE(calls.empty());               // no query during the hold
   r = a.update(kNone, tgt(40), 0.0, 11.6);  // dt = 10.6 > 10.5: wants to turn right
   ASSERT_EQ(calls.size(), 1u);
   EXPECT_DOUBLE_EQ(calls[0].r, 20.0);
@@ -478,7 +478,7 @@ TEST(Avoider, TurnLatchKeepsTheFirstNearTurnForTheEncounter) {
   EXPECT_EQ(r.turn_direction, 1);
   EXPECT_FALSE(r.turn_corrected);
   r = a.update({obs(5, 15)}, tgt(0), 0.0, 0.2);  // the centroid flipped sides: law says port
-  EXPECT_NEAR(degS(r), 8.0, 1e-12);                // magnitude of (6.18), latched sign
+  EXPECT_NEAR(degS(r), 8.0, 1e-12);              // magnitude of (6.18), latched sign
   EXPECT_TRUE(r.turn_corrected);
   r = a.update({obs(0, 15, 80)}, tgt(-20), 0.0, 0.3);  // (6.20) unbounded, target to port
   EXPECT_EQ(r.method, Method::kUnbounded);
@@ -486,7 +486,7 @@ TEST(Avoider, TurnLatchKeepsTheFirstNearTurnForTheEncounter) {
   r = a.update({obs(0, 30)}, tgt(-20), 0.0, 0.4);  // back to BK: its section choice unchanged
   EXPECT_EQ(r.method, Method::kBkFuzzy);
   EXPECT_NEAR(degS(r), bk, 1e-12);
-  EXPECT_EQ(a.latchedTurnDirection(), 1);  // still the same encounter
+  EXPECT_EQ(a.latchedTurnDirection(), 1);   // still the same encounter
   r = a.update(kNone, tgt(-20), 0.0, 0.5);  // the obstacle left: gradual releases the latch
   EXPECT_EQ(r.method, Method::kGradual);
   EXPECT_EQ(a.latchedTurnDirection(), 0);
@@ -526,8 +526,8 @@ TEST(Avoider, TurnLatchReleasedByEmergencyModeAndParamFromYaml) {
 TEST(Avoider, CorridorTestLateralExtent) {
   const double w = 2.5;
   EXPECT_TRUE(inEmergencyCorridor(obs(0, 9), w));
-  EXPECT_TRUE(inEmergencyCorridor(obs(15, 9), w));    // 9 sin 15 = 2.33 m
-  EXPECT_FALSE(inEmergencyCorridor(obs(17, 9), w));   // 2.63 m
+  EXPECT_TRUE(inEmergencyCorridor(obs(15, 9), w));   // 9 sin 15 = 2.33 m
+  EXPECT_FALSE(inEmergencyCorridor(obs(17, 9), w));  // 2.63 m
   EXPECT_FALSE(inEmergencyCorridor(obs(-17, 9), w));
   // Measured in campaign world 0 (seed 1): a hull corner at the starboard edge of the field of
   // view, 9.4 m, bearings 26-29.2 deg: 4.1-4.6 m abeam of the path.
@@ -612,7 +612,7 @@ TEST(Avoider, ObstacleEmergingInsideTheDangerZoneStops) {
   // ... until the memory of 30 s without the reactive method ran out: an obstacle emerging
   // then counts again.
   c.update(kNone, tgt(0), 0.0, 10.0);
-  c.update({obs(20, 30)}, tgt(0), 0.0, 30.9);  // BK only
+  c.update({obs(20, 30)}, tgt(0), 0.0, 30.9);                                        // BK only
   EXPECT_FALSE(c.update({obs(20, 30), ship}, tgt(0), 0.0, 31.0).emergency_request);  // 30 s after
   Avoider d;
   d.update({obs(-27.5, 15, 5)}, tgt(0), 0.0, 0.0);
@@ -646,7 +646,8 @@ TEST(Avoider, CorridorParamsFromYamlAndBadBounds) {
   EXPECT_DOUBLE_EQ(p.emergency_corridor_half_width_m, 4.0);
   EXPECT_THROW(paramsFromYamlString("emergency_corridor_half_width_m: -1"), std::invalid_argument);
   EXPECT_THROW(paramsFromYamlString("emergency_corridor: maybe"), std::invalid_argument);
-  EXPECT_DOUBLE_EQ(paramsFromYamlString("emergency_reactive_memory_s: 12").emergency_reactive_memory_s, 12.0);
+  EXPECT_DOUBLE_EQ(
+      paramsFromYamlString("emergency_reactive_memory_s: 12").emergency_reactive_memory_s, 12.0);
   EXPECT_THROW(paramsFromYamlString("emergency_reactive_memory_s: -1"), std::invalid_argument);
   Avoider a;
   Obstacle o = obs(0, 9);

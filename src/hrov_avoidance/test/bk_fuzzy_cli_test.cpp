@@ -57,7 +57,7 @@ TEST(BkFuzzyCli, ExactAndTargetSection) {
   EXPECT_NE(e.out.find("\"section\":4"), std::string::npos);
   // Free field, target in S9.
   const CliRun f = run({"--safety", "1,1,1,1,1,1,1,1,1", "--remoteness", "1,1,1,1,1,1,2,3,4",
-                     "--json", "--target-section", "9"});
+                        "--json", "--target-section", "9"});
   ASSERT_EQ(f.code, 0) << f.err;
   EXPECT_NE(f.out.find("\"section\":9,\"yaw_rate_deg_s\":4}"), std::string::npos) << f.out;
 }
@@ -88,7 +88,8 @@ TEST(BkFuzzyCli, BadArgumentsExit2WithUsage) {
 TEST(BkFuzzyCli, Executable) {
   const std::string exe = HROV_AVOIDANCE_BK_FUZZY_EXE;
   int st = std::system((exe + " --safety 4,4,4,2,1,2,4,4,2 --remoteness 1,2,3,4,3,2,1,1,1 --json"
-                               " > /dev/null").c_str());
+                              " > /dev/null")
+                           .c_str());
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 0);
   st = std::system((exe + " --safety 1,2 2> /dev/null").c_str());

@@ -8,25 +8,23 @@
 using namespace hrov_avoidance;
 
 namespace {
-const std::vector<int> kSafety{4, 4, 4, 2, 1, 2, 4, 4, 2};      // worked example (6.10)
+const std::vector<int> kSafety{4, 4, 4, 2, 1, 2, 4, 4, 2};  // worked example (6.10)
 const std::vector<int> kRemoteness{1, 2, 3, 4, 3, 2, 1, 1, 1};
 
 // (6.10) as printed (R^T: first row remoteness, second safety).
-const double kRPrinted[2][9] = {
-    {0.018, 0.047, 0.119, 0.269, 0.119, 0.047, 0.018, 0.018, 0.018},
-    {0.731, 0.731, 0.731, 0.953, 0.982, 0.953, 0.731, 0.731, 0.953}};
+const double kRPrinted[2][9] = {{0.018, 0.047, 0.119, 0.269, 0.119, 0.047, 0.018, 0.018, 0.018},
+                                {0.731, 0.731, 0.731, 0.953, 0.982, 0.953, 0.731, 0.731, 0.953}};
 
 // (6.11) as printed.
-const double kTPrinted[9][9] = {
-    {1, 1, 1, 1, 1, 1, 1, 1, 1},
-    {0.986, 1, 1, 1, 1, 1, 0.986, 0.986, 0.986},
-    {0.950, 0.964, 1, 1, 1, 0.964, 0.950, 0.950, 0.950},
-    {0.764, 0.778, 0.814, 1, 0.925, 0.889, 0.764, 0.764, 0.875},
-    {0.824, 0.853, 0.875, 0.986, 1, 0.950, 0.839, 0.839, 0.935},
-    {0.875, 0.889, 0.889, 1, 1, 1, 0.875, 0.875, 0.986},
-    {1, 1, 1, 1, 1, 1, 1, 1, 1},
-    {1, 1, 1, 1, 1, 1, 1, 1, 1},
-    {0.889, 0.889, 0.889, 1, 1, 1, 0.889, 0.889, 1}};
+const double kTPrinted[9][9] = {{1, 1, 1, 1, 1, 1, 1, 1, 1},
+                                {0.986, 1, 1, 1, 1, 1, 0.986, 0.986, 0.986},
+                                {0.950, 0.964, 1, 1, 1, 0.964, 0.950, 0.950, 0.950},
+                                {0.764, 0.778, 0.814, 1, 0.925, 0.889, 0.764, 0.764, 0.875},
+                                {0.824, 0.853, 0.875, 0.986, 1, 0.950, 0.839, 0.839, 0.935},
+                                {0.875, 0.889, 0.889, 1, 1, 1, 0.875, 0.875, 0.986},
+                                {1, 1, 1, 1, 1, 1, 1, 1, 1},
+                                {1, 1, 1, 1, 1, 1, 1, 1, 1},
+                                {0.889, 0.889, 0.889, 1, 1, 1, 0.889, 0.889, 1}};
 
 // (6.14) as printed.
 const int kTAlphaPrinted[9][9] = {
@@ -132,7 +130,8 @@ TEST(BkFuzzy, WorkedExampleAlphaAndSection) {
   EXPECT_EQ(std::round(r.alpha * 1000.0) / 1000.0, 0.986);  // printed alpha
   for (int i = 0; i < 9; ++i)
     for (int k = 0; k < 9; ++k)
-      EXPECT_EQ(r.T_alpha(i, k), kTAlphaPrinted[i][k]) << "T_alpha(" << i + 1 << "," << k + 1 << ")";
+      EXPECT_EQ(r.T_alpha(i, k), kTAlphaPrinted[i][k])
+          << "T_alpha(" << i + 1 << "," << k + 1 << ")";
   EXPECT_EQ(r.favourable, std::vector<int>({4}));
   EXPECT_EQ(r.section, 4);
 
@@ -154,8 +153,7 @@ TEST(BkFuzzy, Eq612AsPrintedGivesOne) {
 
 TEST(BkFuzzy, FreeFieldChoosesTargetSection) {
   for (int target = 1; target <= 9; ++target) {
-    const BkResult r =
-        bkFuzzy(std::vector<int>(9, 1), remotenessLevels(9, target), target, target);
+    const BkResult r = bkFuzzy(std::vector<int>(9, 1), remotenessLevels(9, target), target, target);
     EXPECT_EQ(r.section, target);
   }
 }

@@ -28,10 +28,13 @@ std::vector<std::string> yamlFiles() {
   return out;
 }
 
-bool isNodeFile(const std::string& n) { return n.size() > 10 && n.compare(n.size() - 10, 10, "_node.yaml") == 0; }
+bool isNodeFile(const std::string& n) {
+  return n.size() > 10 && n.compare(n.size() - 10, 10, "_node.yaml") == 0;
+}
 
 std::vector<std::string> nodeProblems(const std::string& path) {
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(path), "hrov_avoidance/AvoidanceNodelet", path + ": ");
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(path), "hrov_avoidance/AvoidanceNodelet",
+                      path + ": ");
   hrov_avoidance::readOptions(p, kConfig + "/avoidance.yaml");
   return p.problems();
 }
@@ -58,7 +61,8 @@ TEST(ConfigFiles, EveryShippedYamlLoads) {
 
 TEST(ConfigFiles, ShippedDefaultsKeepTheThesisBehaviour) {
   EXPECT_FALSE(hrov_avoidance::paramsFromYamlFile(kConfig + "/avoidance.yaml").vertical.enabled);
-  EXPECT_TRUE(hrov_avoidance::paramsFromYamlFile(kConfig + "/avoidance_vertical.yaml").vertical.enabled);
+  EXPECT_TRUE(
+      hrov_avoidance::paramsFromYamlFile(kConfig + "/avoidance_vertical.yaml").vertical.enabled);
 }
 
 TEST(ConfigFiles, TypoKeyIsRefused) {

@@ -25,7 +25,8 @@ TEST(Params, DefaultsAreValid) { EXPECT_NO_THROW(AvoidanceParams().validate()); 
 
 TEST(Params, DefaultsEqualThesisTables) {
   // test/data holds thesis_tables.yaml section_6_3_avoidance verbatim.
-  const AvoidanceParams t = paramsFromYamlFile(kSrc + "/test/data/thesis_section_6_3_avoidance.yaml");
+  const AvoidanceParams t =
+      paramsFromYamlFile(kSrc + "/test/data/thesis_section_6_3_avoidance.yaml");
   const AvoidanceParams d;
   EXPECT_EQ(t.sections, d.sections);
   EXPECT_EQ(t.bk_decision_range_m, d.bk_decision_range_m);

@@ -24,7 +24,9 @@ hrov_msgs::SonarObstacle obstacle(double n, double e, double d_ping, double bmin
 
 TEST(AvoidanceRosConversions, RelativeBearingAndDistance) {
   Pose2 p;
-  p.north = 10; p.east = 5; p.yaw = M_PI / 2;  // heading east
+  p.north = 10;
+  p.east = 5;
+  p.yaw = M_PI / 2;  // heading east
   double b, d;
   ros_conv::relative(p, 10, 25, &b, &d);  // 20 m due east: dead ahead
   EXPECT_NEAR(b, 0.0, 1e-12);
@@ -44,8 +46,8 @@ TEST(AvoidanceRosConversions, ObstaclesFollowTheVehiclesMotion) {
   EXPECT_NEAR(obs[0].distance_m, 30, 1e-12);
   EXPECT_NEAR(obs[0].bearing_rad, 0, 1e-12);
   EXPECT_NEAR(obs[0].extent_rad, 0.1, 1e-12);
-  p.north = 15;           // halfway: twice the angular width
-  p.yaw = -M_PI / 6;      // turned 30 deg to port: the obstacle is now 30 deg to starboard
+  p.north = 15;       // halfway: twice the angular width
+  p.yaw = -M_PI / 6;  // turned 30 deg to port: the obstacle is now 30 deg to starboard
   obs = ros_conv::obstaclesRelative(m, p);
   EXPECT_NEAR(obs[0].distance_m, 15, 1e-12);
   EXPECT_NEAR(obs[0].bearing_rad, M_PI / 6, 1e-12);
@@ -72,11 +74,11 @@ TEST(AvoidanceRosConversions, SectorOccupiedVeto) {
   p.depth = 20;
   std::vector<Eigen::Vector3d> vox{{10, 10, 20}};  // 45 deg to starboard, 14.1 m
   EXPECT_TRUE(ros_conv::sectorOccupied(vox, p, 20, 0.0, 1.0, 3.0));
-  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, -1.0, 0.0, 3.0));   // port sector
-  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 10, 0.0, 1.0, 3.0));    // beyond range
-  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, 0.0, 0.5, 3.0));    // outside the sector
+  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, -1.0, 0.0, 3.0));  // port sector
+  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 10, 0.0, 1.0, 3.0));   // beyond range
+  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, 0.0, 0.5, 3.0));   // outside the sector
   vox[0].z() = 25;
-  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, 0.0, 1.0, 3.0));    // 5 m below
+  EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, 0.0, 1.0, 3.0));  // 5 m below
   vox = {{0.5, 0.5, 20}};
   EXPECT_FALSE(ros_conv::sectorOccupied(vox, p, 20, 0.0, 1.0, 3.0, 1.0));  // closer than min range
   EXPECT_FALSE(ros_conv::sectorOccupied({}, p, 20, -1.0, 1.0, 3.0));

@@ -45,9 +45,9 @@ TEST(Sections, TargetSectionOutsideFovEq616) {
   EXPECT_EQ(kGeo.targetSection(-31.0 * kDeg), 1);
   EXPECT_EQ(kGeo.targetSection(-179.0 * kDeg), 1);
   EXPECT_EQ(kGeo.targetSection(31.0 * kDeg), 9);
-  EXPECT_EQ(kGeo.targetSection(180.0 * kDeg), 9);    // ]30, 180] -> S9
-  EXPECT_EQ(kGeo.targetSection(-180.0 * kDeg), 9);   // wraps to +180
-  EXPECT_EQ(kGeo.targetSection(350.0 * kDeg), 4);    // wraps to -10 deg
+  EXPECT_EQ(kGeo.targetSection(180.0 * kDeg), 9);   // ]30, 180] -> S9
+  EXPECT_EQ(kGeo.targetSection(-180.0 * kDeg), 9);  // wraps to +180
+  EXPECT_EQ(kGeo.targetSection(350.0 * kDeg), 4);   // wraps to -10 deg
   EXPECT_EQ(kGeo.targetSection(-5.0 * kDeg), 4);
 }
 

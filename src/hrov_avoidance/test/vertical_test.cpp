@@ -29,7 +29,9 @@ struct Wall {
     const double h = *r * std::tan(7.5 * M_PI / 180.0);
     return z + h >= top && z - h <= bottom;
   }
-  bool inside(double n, double z) const { return n >= wall_n && n <= wall_n + thickness && z >= top && z <= bottom; }
+  bool inside(double n, double z) const {
+    return n >= wall_n && n <= wall_n + thickness && z >= top && z <= bottom;
+  }
 };
 
 VerticalParams on() {
@@ -233,13 +235,14 @@ TEST(Vertical, ParamsAreValidatedAndReadFromYaml) {
     VerticalAvoider v(p);
     FAIL() << "accepted a negative margin";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("vertical.keel_margin_m = -1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("vertical.keel_margin_m = -1"), std::string::npos)
+        << e.what();
   }
   p = on();
   p.max_depth_m = 150.0;
   EXPECT_THROW(VerticalAvoider{p}, std::invalid_argument);
-  const hrov_avoidance::AvoidanceParams a =
-      hrov_avoidance::paramsFromYamlString("avoidance: {vertical: {enabled: true, keel_margin_m: 4.5}}");
+  const hrov_avoidance::AvoidanceParams a = hrov_avoidance::paramsFromYamlString(
+      "avoidance: {vertical: {enabled: true, keel_margin_m: 4.5}}");
   EXPECT_TRUE(a.vertical.enabled);
   EXPECT_EQ(a.vertical.keel_margin_m, 4.5);
   EXPECT_FALSE(hrov_avoidance::paramsFromYamlString("avoidance: {}").vertical.enabled);

@@ -81,7 +81,8 @@ Metrics simulate(bool use_veto, const std::vector<P2>& hull, const P2& target, d
       for (double b : bs) sum += b;
       o.bearing_rad = sum / bs.size();
       o.distance_m = *std::min_element(ds.begin(), ds.end());
-      o.extent_rad = *std::max_element(bs.begin(), bs.end()) - *std::min_element(bs.begin(), bs.end());
+      o.extent_rad =
+          *std::max_element(bs.begin(), bs.end()) - *std::min_element(bs.begin(), bs.end());
       obs.push_back(o);
     }
     const double tb = bearingTo(p, psi, target);

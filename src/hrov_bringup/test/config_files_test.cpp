@@ -17,8 +17,8 @@ const std::string kDir = HROV_BRINGUP_CONFIG_DIR;
 const std::set<std::string> kUplinkFiles = {"uplink_bundle.yaml"};
 // The other nodelets' files (nav, control, refsel, fsm, wired link, simulator): read and
 // tested by their own packages.
-const std::set<std::string> kOtherPackages = {"control.yaml", "fsm.yaml", "nav.yaml", "refsel.yaml", "sim.yaml",
-                                              "wired_link.yaml"};
+const std::set<std::string> kOtherPackages = {"control.yaml", "fsm.yaml", "nav.yaml",
+                                              "refsel.yaml",  "sim.yaml", "wired_link.yaml"};
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -26,21 +26,25 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-std::vector<std::string> uplinkProblems(const XmlRpc::XmlRpcValue& v, hrov_bringup::UplinkBundleOptions* out = nullptr) {
+std::vector<std::string> uplinkProblems(const XmlRpc::XmlRpcValue& v,
+                                        hrov_bringup::UplinkBundleOptions* out = nullptr) {
   hrov::ParamLoader p(v, "hrov_bringup/UplinkBundleNodelet");
   const auto o = hrov_bringup::readUplinkBundleOptions(p);
   if (out) *out = o;
   return p.problems();
 }
 
-std::vector<std::string> recorderProblems(const XmlRpc::XmlRpcValue& v, hrov_bringup::RecorderOptions* out = nullptr) {
+std::vector<std::string> recorderProblems(const XmlRpc::XmlRpcValue& v,
+                                          hrov_bringup::RecorderOptions* out = nullptr) {
   hrov::ParamLoader p(v, "hrov_bringup/RecorderNodelet");
   const auto o = hrov_bringup::readRecorderOptions(p);
   if (out) *out = o;
   return p.problems();
 }
 
-XmlRpc::XmlRpcValue uplinkFile() { return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/uplink_bundle.yaml"); }
+XmlRpc::XmlRpcValue uplinkFile() {
+  return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/uplink_bundle.yaml");
+}
 
 XmlRpc::XmlRpcValue list(const std::vector<std::string>& items) {
   XmlRpc::XmlRpcValue v;
@@ -61,7 +65,8 @@ TEST(ConfigFiles, EveryFileOfConfigIsCovered) {
   for (const auto& e : std::filesystem::directory_iterator(kDir)) {
     if (e.path().extension() != ".yaml") continue;
     const std::string n = e.path().filename().string();
-    EXPECT_TRUE(kUplinkFiles.count(n) || kOtherPackages.count(n)) << n << " is not listed by this test";
+    EXPECT_TRUE(kUplinkFiles.count(n) || kOtherPackages.count(n))
+        << n << " is not listed by this test";
   }
 }
 
@@ -85,7 +90,8 @@ TEST(UplinkBundleParams, TypoKeyIsRefusedByName) {
 TEST(UplinkBundleParams, TopicsAreRequiredNonEmptyAndDistinct) {
   XmlRpc::XmlRpcValue none;
   none["bundle_topic"] = std::string("sim/uplink_bundle");
-  EXPECT_TRUE(anyContains(uplinkProblems(none), "~topics (the /topside topics to bundle) is required"));
+  EXPECT_TRUE(
+      anyContains(uplinkProblems(none), "~topics (the /topside topics to bundle) is required"));
   XmlRpc::XmlRpcValue empty = uplinkFile();
   empty["topics"] = list({});
   EXPECT_TRUE(anyContains(uplinkProblems(empty), "must not be empty"));
@@ -108,7 +114,8 @@ TEST(UplinkBundleParams, MaxHeldBounds) {
     v["max_held"] = bad;
     const auto probs = uplinkProblems(v);
     ASSERT_EQ(probs.size(), 1u) << joined(probs);
-    EXPECT_NE(probs[0].find("~max_held = " + std::to_string(bad) + " is outside [1, 1000000]"), std::string::npos)
+    EXPECT_NE(probs[0].find("~max_held = " + std::to_string(bad) + " is outside [1, 1000000]"),
+              std::string::npos)
         << probs[0];
   }
   for (int good : {1, 1000000}) {

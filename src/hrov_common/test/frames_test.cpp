@@ -38,7 +38,8 @@ TEST(Frames, RotationMatchesThesisEq24) {
   EXPECT_NEAR(r(0, 0), std::cos(psi) * std::cos(th), 1e-12);
   EXPECT_NEAR(r(2, 0), -std::sin(th), 1e-12);
   EXPECT_NEAR(r(2, 2), std::cos(th) * std::cos(phi), 1e-12);
-  EXPECT_NEAR(r(0, 1), -std::sin(psi) * std::cos(phi) + std::cos(psi) * std::sin(th) * std::sin(phi), 1e-12);
+  EXPECT_NEAR(r(0, 1),
+              -std::sin(psi) * std::cos(phi) + std::cos(psi) * std::sin(th) * std::sin(phi), 1e-12);
 }
 
 TEST(Frames, Rep105TreeComposesToTheNedPose) {
@@ -46,7 +47,8 @@ TEST(Frames, Rep105TreeComposesToTheNedPose) {
   // NED/FRD pose seen from map_ned (map -> map_ned static): the tree nav publishes.
   const double phi = 0.1, th = -0.2, psi = 0.7;
   const Eigen::Vector3d ned(3, -4, 12);
-  const Eigen::Isometry3d map_base = Eigen::Translation3d(nedToEnu(ned)) * orientationEnuFlu(phi, th, psi);
+  const Eigen::Isometry3d map_base =
+      Eigen::Translation3d(nedToEnu(ned)) * orientationEnuFlu(phi, th, psi);
   const Eigen::Isometry3d map_frd = map_base * Eigen::Isometry3d(quatFluFrd());
   const Eigen::Isometry3d ned_frd = Eigen::Isometry3d(quatEnuNed()).inverse() * map_frd;
   EXPECT_TRUE(ned_frd.translation().isApprox(ned, 1e-12));

@@ -68,7 +68,8 @@ TEST(ParamLoader, UnknownKeyIsRefusedByName) {
     p.finish();
     FAIL() << "finish() accepted an unknown key";
   } catch (const hrov::ParamError& e) {
-    EXPECT_NE(std::string(e.what()).find("test: 1 parameter problem"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test: 1 parameter problem"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -121,11 +122,13 @@ TEST(ParamLoader, ListSizeIsChecked) {
   hrov::ParamLoader p(v, "test");
   p.numbers("xyz", {0, 0, 0}, -10, 10, 3, 3, "m");
   ASSERT_EQ(p.problems().size(), 1u);
-  EXPECT_NE(p.problems()[0].find("~xyz has 2 elements, expected 3"), std::string::npos) << p.problems()[0];
+  EXPECT_NE(p.problems()[0].find("~xyz has 2 elements, expected 3"), std::string::npos)
+      << p.problems()[0];
 }
 
 TEST(ParamLoader, YamlFileTypesAndDuplicateKeys) {
-  const std::string f = writeTemp("a: 1\nb: 2.5\nc: true\nd: hello\ne: '3'\nl: [1, 2.0]\ng: {h: -4}\n");
+  const std::string f =
+      writeTemp("a: 1\nb: 2.5\nc: true\nd: hello\ne: '3'\nl: [1, 2.0]\ng: {h: -4}\n");
   hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(f), "test", f + ": ");
   EXPECT_EQ(p.integer("a", 0, 0, 9), 1);
   EXPECT_DOUBLE_EQ(p.number("a", 0, 0, 9), 1.0);  // an integer is a number

@@ -31,7 +31,7 @@
 using namespace hrov_comms;
 
 namespace {
-const std::string kInt = "[+-]?[0-9]+";                             // binary_to_integer
+const std::string kInt = "[+-]?[0-9]+";                               // binary_to_integer
 const std::string kFloat = "[+-]?[0-9]+\\.[0-9]+([eE][+-]?[0-9]+)?";  // binary_to_float
 
 // Modem -> host lines without data (role_at.erl answer_split and the *_extract functions).
@@ -54,10 +54,11 @@ const std::vector<Form>& modemLineForms() {
 // RECV,[p<pid>,]len,src,dst,bitrate,rssi,int,ptime,vel,data\r\n and
 // RECVIM,[p<pid>,]len,src,dst,flag,dur,rssi,int,vel,data\r\n (recv_extract_helper; the flag
 // is binary_to_flag's ack | noack | force).
-const std::regex kRecvHead("^RECV,(p[0-9]+,)?([0-9]+)," + kInt + "," + kInt + "," + kInt + "," + kInt + "," + kInt +
-                           "," + kInt + "," + kFloat + ",");
-const std::regex kRecvImHead("^RECVIM,(p[0-9]+,)?([0-9]+)," + kInt + "," + kInt + ",(ack|noack|force)," + kInt + "," +
-                             kInt + "," + kInt + "," + kFloat + ",");
+const std::regex kRecvHead("^RECV,(p[0-9]+,)?([0-9]+)," + kInt + "," + kInt + "," + kInt + "," +
+                           kInt + "," + kInt + "," + kInt + "," + kFloat + ",");
+const std::regex kRecvImHead("^RECVIM,(p[0-9]+,)?([0-9]+)," + kInt + "," + kInt +
+                             ",(ack|noack|force)," + kInt + "," + kInt + "," + kInt + "," + kFloat +
+                             ",");
 
 struct ModemOutput {
   std::string kind;  // the form's name, "RECV", "RECVIM"
@@ -80,7 +81,8 @@ std::vector<ModemOutput> readAsEvins(std::string s) {
       EXPECT_GE(s.size(), at + len + 2) << "truncated " << head;
       if (s.size() < at + len + 2) break;
       EXPECT_EQ(s.substr(at + len, 2), "\r\n") << "RECV data not followed by \\r\\n: " << head;
-      out.push_back({recv ? "RECV" : "RECVIM", s.substr(0, at), s.substr(at, len), recvim ? m[3].str() : ""});
+      out.push_back(
+          {recv ? "RECV" : "RECVIM", s.substr(0, at), s.substr(at, len), recvim ? m[3].str() : ""});
       s.erase(0, at + len + 2);
       continue;
     }
@@ -112,11 +114,14 @@ class RawHost {
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<uint16_t>(port));
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) throw std::runtime_error("connect");
+    if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0)
+      throw std::runtime_error("connect");
     fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL, 0) | O_NONBLOCK);
   }
   ~RawHost() { ::close(fd_); }
-  void send(const std::string& s) { ASSERT_EQ(::send(fd_, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size())); }
+  void send(const std::string& s) {
+    ASSERT_EQ(::send(fd_, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size()));
+  }
   // Reads what is there; false once the modem closed the connection.
   bool read() {
     char b[4096];
@@ -154,7 +159,9 @@ class RawModem {
     ::close(lfd_);
   }
   void accept() { fd_ = ::accept(lfd_, nullptr, nullptr); }
-  void send(const std::string& s) { ASSERT_EQ(::send(fd_, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size())); }
+  void send(const std::string& s) {
+    ASSERT_EQ(::send(fd_, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size()));
+  }
   std::string readSome() {
     char b[4096];
     const ssize_t n = ::recv(fd_, b, sizeof b, MSG_DONTWAIT);
@@ -262,7 +269,8 @@ TEST(AtConformance, ClientCommandsInTheHostGrammar) {
   ASSERT_TRUE(std::regex_search(send, m, std::regex("^AT\\*SEND(,p([0-9]*))?,([0-9]+),([0-9]+),")));
   EXPECT_EQ(std::stoul(m[3].str()), d.size());
   EXPECT_EQ(send.substr(static_cast<size_t>(m.length(0))), std::string(d.begin(), d.end()) + eol);
-  ASSERT_TRUE(std::regex_search(im, m, std::regex("^AT\\*SENDIM(,p([0-9]*))?,([0-9]+),([0-9]+),([^,]+),")));
+  ASSERT_TRUE(
+      std::regex_search(im, m, std::regex("^AT\\*SENDIM(,p([0-9]*))?,([0-9]+),([0-9]+),([^,]+),")));
   EXPECT_EQ(std::stoul(m[3].str()), d.size());
   EXPECT_EQ(m[5].str(), "ack");  // binary_to_atom: ack | noack | force
   EXPECT_EQ(im.substr(static_cast<size_t>(m.length(0))), std::string(d.begin(), d.end()) + eol);
@@ -274,10 +282,10 @@ TEST(AtConformance, ClientCommandsInTheHostGrammar) {
 TEST(AtConformance, ClientReadsEvinsFormattedAnswers) {
   const std::string evins =
       "RECVSTART\r\n"
-      "RECV,5,2,1,8000,-50,200,100000,0.00,hello\r\n"                // {recv,...}
-      "RECV,p0,5,2,1,8000,-48,190,200000,-0.25,world\r\n"            // {pid,0},{recv,...}
-      "RECVIM,4,2,1,ack,32000,-50,200,0.00,ping\r\n"                  // {recvim,...}
-      "RECVIM,p3,4,2,1,noack,32000,-50,200,1.50,p\r\ng\r\n"           // {pid,3}, data with \r\n
+      "RECV,5,2,1,8000,-50,200,100000,0.00,hello\r\n"        // {recv,...}
+      "RECV,p0,5,2,1,8000,-48,190,200000,-0.25,world\r\n"    // {pid,0},{recv,...}
+      "RECVIM,4,2,1,ack,32000,-50,200,0.00,ping\r\n"         // {recvim,...}
+      "RECVIM,p3,4,2,1,noack,32000,-50,200,1.50,p\r\ng\r\n"  // {pid,3}, data with \r\n
       "SENDSTART,2,im,32000,0\r\n"
       "SENDEND,2,im,123456,32000\r\n"
       "RECVEND,123456,32000,-50,200\r\n"
@@ -320,9 +328,12 @@ TEST(AtConformance, ClientReadsEvinsFormattedAnswers) {
     sent += modem.readSome();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  EXPECT_EQ(sent, "AT*SEND,3,2,one\r\nAT*SEND,3,2,two\r\nAT*SENDIM,3,2,ack,im1\r\nAT*SENDIM,3,2,ack,im2\r\n"
-                  "AT*SEND,5,2,three\r\nAT*SEND,4,2,four\r\n");
-  modem.send("OK\r\nOK\r\nOK\r\nOK\r\nOK\r\nBUSY BACKOFF STATE\r\n");  // from_term {sync,_,Sync} / {busy,...}
+  EXPECT_EQ(
+      sent,
+      "AT*SEND,3,2,one\r\nAT*SEND,3,2,two\r\nAT*SENDIM,3,2,ack,im1\r\nAT*SENDIM,3,2,ack,im2\r\n"
+      "AT*SEND,5,2,three\r\nAT*SEND,4,2,four\r\n");
+  modem.send("OK\r\nOK\r\nOK\r\nOK\r\nOK\r\nBUSY BACKOFF STATE\r\n");  // from_term {sync,_,Sync} /
+                                                                       // {busy,...}
   modem.send("DELIVERED,1,2\r\nDELIVEREDIM,2\r\nFAILED,2,2\r\nFAILEDIM,2\r\n");
   modem.send(evins);
   std::vector<ModemEvent> ev;
@@ -343,8 +354,10 @@ TEST(AtConformance, ClientReadsEvinsFormattedAnswers) {
   EXPECT_EQ(ev[0].type, ModemEvent::kFailed);
   EXPECT_EQ(ev[0].id, b4);
   EXPECT_EQ(ev[0].reason, "BUSY BACKOFF STATE");
-  const std::vector<std::pair<ModemEvent::Type, uint32_t>> notes = {
-      {ModemEvent::kDelivered, b1}, {ModemEvent::kDelivered, i1}, {ModemEvent::kFailed, b2}, {ModemEvent::kFailed, i2}};
+  const std::vector<std::pair<ModemEvent::Type, uint32_t>> notes = {{ModemEvent::kDelivered, b1},
+                                                                    {ModemEvent::kDelivered, i1},
+                                                                    {ModemEvent::kFailed, b2},
+                                                                    {ModemEvent::kFailed, i2}};
   for (size_t k = 0; k < notes.size(); ++k) {
     EXPECT_EQ(ev[1 + k].type, notes[k].first) << k;
     EXPECT_EQ(ev[1 + k].id, notes[k].second) << k;

@@ -33,7 +33,8 @@ std::vector<std::string> yamlFiles(const std::string& dir) {
 
 // `over` on top of `base`, map by map (what rosparam load does with two files).
 void merge(XmlRpc::XmlRpcValue& base, XmlRpc::XmlRpcValue& over) {
-  if (base.getType() != XmlRpc::XmlRpcValue::TypeStruct || over.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+  if (base.getType() != XmlRpc::XmlRpcValue::TypeStruct ||
+      over.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
     base = over;
     return;
   }
@@ -90,7 +91,8 @@ TEST(ConfigFiles, EveryGatewayFileLoadsInEveryNodelet) {
         EXPECT_EQ(o.modem.blackouts[0], std::make_pair(30.0, 40.0));
       }
     }
-    for (const std::string side : {"vehicle", "topside"}) {  // vehicle_master / topside_master.launch
+    for (const std::string side :
+         {"vehicle", "topside"}) {  // vehicle_master / topside_master.launch
       XmlRpc::XmlRpcValue v = base;
       v["create_key_if_missing"] = false;
       v["modem_host"] = std::string("127.0.0.1");
@@ -119,13 +121,26 @@ TEST(ConfigFiles, SchemasLoad) {
 
 TEST(ConfigFiles, WiredLinkFileLoads) {
   const std::string path = std::string(HROV_BRINGUP_CONFIG_DIR) + "/wired_link.yaml";
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(path), "hrov_comms/WiredLinkNodelet", path + ": ");
-  const std::vector<std::string> types{"hrov_msgs/ModeRequest", "hrov_msgs/Waypoint", "hrov_msgs/Mission",
-                                       "std_msgs/String", "hrov_msgs/References", "hrov_msgs/AlertResponse",
-                                       "std_msgs/Bool", "hrov_msgs/ImageRequest", "hrov_msgs/NavState",
-                                       "hrov_msgs/OperationalMode", "hrov_msgs/ModeConfirmation", "hrov_msgs/Alert",
-                                       "hrov_msgs/LogEntry", "hrov_msgs/TaskStatus", "hrov_msgs/SelectionStatus",
-                                       "nav_msgs/Path", "std_msgs/Float64", "hrov_msgs/AutopilotStatus"};
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(path), "hrov_comms/WiredLinkNodelet",
+                      path + ": ");
+  const std::vector<std::string> types{"hrov_msgs/ModeRequest",
+                                       "hrov_msgs/Waypoint",
+                                       "hrov_msgs/Mission",
+                                       "std_msgs/String",
+                                       "hrov_msgs/References",
+                                       "hrov_msgs/AlertResponse",
+                                       "std_msgs/Bool",
+                                       "hrov_msgs/ImageRequest",
+                                       "hrov_msgs/NavState",
+                                       "hrov_msgs/OperationalMode",
+                                       "hrov_msgs/ModeConfirmation",
+                                       "hrov_msgs/Alert",
+                                       "hrov_msgs/LogEntry",
+                                       "hrov_msgs/TaskStatus",
+                                       "hrov_msgs/SelectionStatus",
+                                       "nav_msgs/Path",
+                                       "std_msgs/Float64",
+                                       "hrov_msgs/AutopilotStatus"};
   const WiredLinkOptions o = readWiredLinkOptions(p, types);
   EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
   EXPECT_GE(o.pairs.size(), 20u);
@@ -182,7 +197,8 @@ TEST(ConfigFiles, WiredLinkBadThrottleRefused) {
   hrov::ParamLoader p(v, "hrov_comms/WiredLinkNodelet");
   readWiredLinkOptions(p, {"hrov_msgs/NavState"});
   const std::string all = joined(p.problems());
-  EXPECT_NE(all.find("'/topside/nav/stat' is not a relayed destination topic"), std::string::npos) << all;
+  EXPECT_NE(all.find("'/topside/nav/stat' is not a relayed destination topic"), std::string::npos)
+      << all;
   EXPECT_NE(all.find("throtle_s"), std::string::npos) << all;
 }
 

@@ -26,7 +26,8 @@ TEST(DebtWavelet, PerfectReconstructionOnDoubles) {
     inverse97(y.data(), n, &tmp);
     for (int i = 0; i < n; ++i) ASSERT_NEAR(x[i], y[i], 1e-9) << n;
   }
-  for (auto [w, h] : {std::pair{768, 492}, std::pair{97, 61}, std::pair{33, 2}, std::pair{5, 130}}) {
+  for (auto [w, h] :
+       {std::pair{768, 492}, std::pair{97, 61}, std::pair{33, 2}, std::pair{5, 130}}) {
     std::vector<double> img(static_cast<size_t>(w) * h);
     for (auto& v : img) v = u(rng);
     std::vector<double> c = img;
@@ -46,7 +47,10 @@ TEST(DebtWavelet, PerfectReconstructionOnDoubles) {
   c = img;
   forward97_2d(c.data(), 256, 256, 256, 4);
   double e0 = 0, e1 = 0;
-  for (size_t i = 0; i < c.size(); ++i) { e0 += img[i] * img[i]; e1 += c[i] * c[i]; }
+  for (size_t i = 0; i < c.size(); ++i) {
+    e0 += img[i] * img[i];
+    e1 += c[i] * c[i];
+  }
   EXPECT_NEAR(e1 / e0, 1.0, 0.1);
   EXPECT_THROW(forward97_2d(c.data(), 4, 4, 4, 5), std::invalid_argument);
 }

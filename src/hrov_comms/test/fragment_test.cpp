@@ -8,9 +8,9 @@
 #include "test_util.h"
 
 using namespace hrov_comms;
+using hrov_comms::test::o2v;
 using hrov_comms::test::shippedSchema;
 using hrov_comms::test::v2o;
-using hrov_comms::test::o2v;
 
 namespace {
 Message imageMessage(size_t bytes, uint8_t seed = 1) {
@@ -74,7 +74,8 @@ TEST(Fragment, InstantMessageSizeLimit) {
     r = rx.receive(p, 0.0);
   }
   ASSERT_TRUE(r && r->ok());
-  EXPECT_THROW(tx.send(imageMessage(20000), kInstantPacketBytes), std::invalid_argument);  // > 255 fragments
+  EXPECT_THROW(tx.send(imageMessage(20000), kInstantPacketBytes),
+               std::invalid_argument);  // > 255 fragments
   EXPECT_THROW(tx.send(imageMessage(10), kFragmentHeaderBytes), std::invalid_argument);
 }
 
@@ -139,7 +140,8 @@ TEST(Fragment, TooManyPendingEvictsOldest) {
   rc.max_pending = 2;
   LinkReceiver rx(shippedSchema(), Direction::kVehicleToOperator, key, {}, rc);
   std::vector<std::vector<std::vector<uint8_t>>> msgs;
-  for (int i = 0; i < 3; ++i) msgs.push_back(tx.send(imageMessage(2000, static_cast<uint8_t>(i)), 1024));
+  for (int i = 0; i < 3; ++i)
+    msgs.push_back(tx.send(imageMessage(2000, static_cast<uint8_t>(i)), 1024));
   for (int i = 0; i < 3; ++i) EXPECT_FALSE(rx.receive(msgs[i][0], i));
   EXPECT_EQ(rx.count(RejectReason::kFragmentEvicted), 1u);
   EXPECT_EQ(rx.reassembler().pending(), 2u);

@@ -17,13 +17,15 @@ using hrov_comms::test::v2o;
 namespace {
 
 const Key& testKey() {
-  static const Key k = parseKeyHex("00112233445566778899aabbccddeeff0123456789abcdef0011223344556677");
+  static const Key k =
+      parseKeyHex("00112233445566778899aabbccddeeff0123456789abcdef0011223344556677");
   return k;
 }
 
 Message fullOperatorMessage() {
   Message m(o2v());
-  m.set("support_ship_position", "latitude", 38.7223).set("support_ship_position", "longitude", -9.1393);
+  m.set("support_ship_position", "latitude", 38.7223)
+      .set("support_ship_position", "longitude", -9.1393);
   m.set("joystick_commands", "surge_ref", 0.3).set("joystick_commands", "sway_ref", -0.2);
   m.set("joystick_commands", "heave_ref", 0.05).set("joystick_commands", "yaw_rate_ref", -12.34);
   m.set("joystick_commands", "yaw_ref", 97.5).set("joystick_commands", "depth_ref", 21.0);
@@ -39,7 +41,8 @@ Message fullOperatorMessage() {
 
 Message fig45Message(size_t image_bits = 3476) {
   Message m(v2o());
-  const double st[] = {4301234.567, 492001.2345, 0.25, -0.1, 0.0, 3.2, 1.5, -2.25, 123.456, 12.345, 3.21};
+  const double st[] = {4301234.567, 492001.2345, 0.25,    -0.1,   0.0, 3.2,
+                       1.5,         -2.25,       123.456, 12.345, 3.21};
   for (size_t f = 0; f < 11; ++f) m.set(0, f, st[f]);
   m.setValue("obstacle_distance", 17.42).setValue("task_flag", 1);
   std::vector<uint8_t> img((image_bits + 7) / 8);
@@ -346,6 +349,7 @@ TEST(Frame, SequenceNumbersIncrease) {
 
 TEST(Frame, ReasonNamesAreDistinct) {
   std::set<std::string> names;
-  for (size_t i = 0; i < kRejectReasonCount; ++i) names.insert(reasonName(static_cast<RejectReason>(i)));
+  for (size_t i = 0; i < kRejectReasonCount; ++i)
+    names.insert(reasonName(static_cast<RejectReason>(i)));
   EXPECT_EQ(names.size(), kRejectReasonCount);
 }

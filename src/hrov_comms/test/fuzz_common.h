@@ -59,7 +59,8 @@ inline std::vector<uint8_t> mutate(const std::vector<uint8_t>& in, std::mt19937_
     case Mutation::kFlipAndFixCrc: {
       if (f.empty()) break;
       const int flips = 1 + static_cast<int>(rng() % 8);
-      for (int i = 0; i < flips; ++i) f[rng() % f.size()] ^= static_cast<uint8_t>(1u << (rng() % 8));
+      for (int i = 0; i < flips; ++i)
+        f[rng() % f.size()] ^= static_cast<uint8_t>(1u << (rng() % 8));
       if (kind == Mutation::kFlipAndFixCrc && f.size() >= 2) {
         const uint16_t c = crc16Ccitt(f.data(), f.size() - 2);
         f[f.size() - 2] = static_cast<uint8_t>(c >> 8);
@@ -180,7 +181,8 @@ inline FuzzStats runMutationFuzz(const Schema& schema, uint64_t seed, uint64_t n
       if (body_end > body_start) {
         const int flips = 1 + static_cast<int>(rng() % 6);
         for (int k = 0; k < flips; ++k) {
-          rs[body_start + rng() % (body_end - body_start)] ^= static_cast<uint8_t>(1u << (rng() % 8));
+          rs[body_start + rng() % (body_end - body_start)] ^=
+              static_cast<uint8_t>(1u << (rng() % 8));
         }
       }
       resign(&rs, key);

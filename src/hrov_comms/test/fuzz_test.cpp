@@ -39,7 +39,7 @@ TEST(Fuzz, RandomGarbageNeverAccepted) {
     std::vector<uint8_t> b(rng() % 80);
     for (auto& x : b) x = static_cast<uint8_t>(rng());
     if (!b.empty() && i % 2) b[0] = static_cast<uint8_t>((b[0] & 0x1F) | 0x20);  // version 1
-    if (b.size() > 1 && i % 4 == 1) b[1] = static_cast<uint8_t>(b.size());     // right length
+    if (b.size() > 1 && i % 4 == 1) b[1] = static_cast<uint8_t>(b.size());       // right length
     EXPECT_FALSE(dec.decode(b).ok());
     auto r = rx.receive(b, i * 0.01);
     EXPECT_FALSE(r && r->ok());

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <limits>
 
+#include "hrov_common/angles.h"
 #include "hrov_comms/crypto.h"
 #include "hrov_comms/frame_schedule.h"
 #include "hrov_comms/gateway.h"
 #include "hrov_comms/image_fitter.h"
-#include "hrov_common/angles.h"
 
 namespace hrov_comms {
 namespace {
@@ -78,7 +78,8 @@ cv::Mat speckledFan() {
   cv::RNG rng(7);
   rng.fill(fan, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(56));
   for (int i = 0; i < 6; ++i)
-    cv::circle(fan, cv::Point(100 + 70 * i, 150 + 40 * i), 12, cv::Scalar(255, 230, 200), cv::FILLED);
+    cv::circle(fan, cv::Point(100 + 70 * i, 150 + 40 * i), 12, cv::Scalar(255, 230, 200),
+               cv::FILLED);
   return fan;
 }
 
@@ -249,7 +250,8 @@ TEST(GatewayTaskFlag, RunningThenRejected) {
   // the frames that carried the flag: exactly two
   int flagged = 0;
   for (const LinkStatsData& s : all<LinkStatsData>(l.from_vehicle))
-    if (s.event == link_event::kSent && std::find(s.groups.begin(), s.groups.end(), "task_flag") != s.groups.end())
+    if (s.event == link_event::kSent &&
+        std::find(s.groups.begin(), s.groups.end(), "task_flag") != s.groups.end())
       ++flagged;
   EXPECT_EQ(flagged, 2);
   // rejected by the controller: the flag goes to 0 and the topside reports the error
@@ -305,14 +307,16 @@ TEST(GatewayAlert, EmergencyRoundTripAndTetherForceNeverAnswered) {
     AlertData a;
     a.id = 7;
     a.type = type;
-    a.options = type == alert_type::kTetherForce ? std::vector<std::string>{"disconnect", "dismiss"}
-                                                 : std::vector<std::string>{"switch_to_rov", "continue"};
+    a.options = type == alert_type::kTetherForce
+                    ? std::vector<std::string>{"disconnect", "dismiss"}
+                    : std::vector<std::string>{"switch_to_rov", "continue"};
     l.vehicle.onAlert(a);
     l.vehicle.onMode(modeOf(mode::kAuvUnt, 7));
     l.vehicle.onNav(someNav());
     l.runTo(2.0);
     bool instant = false;
-    for (const LinkStatsData& s : all<LinkStatsData>(l.from_vehicle)) instant |= s.instant && s.event == link_event::kSent;
+    for (const LinkStatsData& s : all<LinkStatsData>(l.from_vehicle))
+      instant |= s.instant && s.event == link_event::kSent;
     EXPECT_TRUE(instant) << "a stopping alert goes as an instant message";
     const auto alerts = all<AlertData>(l.from_topside);
     ASSERT_EQ(alerts.size(), 1u);
@@ -395,12 +399,17 @@ TEST(GatewayBudget, ProbeAndFramesWithinBudget) {
   auto sh = makeShared();
   const DirectionSchema& ds = sh->schema->direction(Direction::kVehicleToOperator);
   Message m(ds);
-  m.set("vehicle_mode", "mode", 2).set("vehicle_mode", "stopped", 0).set("vehicle_mode", "dof_mask", 0);
+  m.set("vehicle_mode", "mode", 2)
+      .set("vehicle_mode", "stopped", 0)
+      .set("vehicle_mode", "dof_mask", 0);
   FrameEncoder enc(*sh->schema, Direction::kVehicleToOperator, sh->key, sh->frame);
   const size_t bare = enc.encode(m).bytes.size();
-  EXPECT_EQ(imageRoom(m, *sh->schema, Direction::kVehicleToOperator, sh->key, sh->frame, 1800), 1800 - bare - 11);
-  EXPECT_EQ(imageRoom(m, *sh->schema, Direction::kVehicleToOperator, sh->key, sh->frame, bare + 11), 0u);
-  EXPECT_EQ(VehicleOptions{}.schedule.budget_bytes, 1800u) << "the one default (see VehicleOptions)";
+  EXPECT_EQ(imageRoom(m, *sh->schema, Direction::kVehicleToOperator, sh->key, sh->frame, 1800),
+            1800 - bare - 11);
+  EXPECT_EQ(imageRoom(m, *sh->schema, Direction::kVehicleToOperator, sh->key, sh->frame, bare + 11),
+            0u);
+  EXPECT_EQ(VehicleOptions{}.schedule.budget_bytes, 1800u)
+      << "the one default (see VehicleOptions)";
   // A speckled sonar fan: the image fills the frame up to the budget, never beyond.
   for (const size_t budget : {size_t{600}, size_t{1800}}) {
     VehicleOptions vo;

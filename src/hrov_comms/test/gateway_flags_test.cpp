@@ -3,10 +3,10 @@
 // mask (a flag stored as 2, 4 or 8 compares unequal to true), and the mask round-trips.
 #include <gtest/gtest.h>
 
-#include "hrov_comms/gateway.h"
 #include "hrov_comms/crypto.h"
 #include "hrov_comms/field_codec.h"
 #include "hrov_comms/frame.h"
+#include "hrov_comms/gateway.h"
 
 namespace hrov_comms {
 
@@ -14,7 +14,8 @@ TEST(GatewayFlags, EveryMaskGivesZeroOrOneFlagsAndRoundTrips) {
   for (int mask = 0; mask < 64; ++mask) {
     RefsData r;
     setJoystickValid(mask, r);
-    const uint8_t flags[6] = {r.surge_valid, r.sway_valid, r.heave_valid, r.yaw_rate_valid, r.yaw_valid, r.depth_valid};
+    const uint8_t flags[6] = {r.surge_valid,    r.sway_valid, r.heave_valid,
+                              r.yaw_rate_valid, r.yaw_valid,  r.depth_valid};
     for (int bit = 0; bit < 6; ++bit) {
       const bool set = (mask >> bit) & 1;
       EXPECT_EQ(flags[bit], set ? 1 : 0) << "mask " << mask << " bit " << bit;
@@ -46,11 +47,13 @@ TEST(GatewayModeRequest, ValidAndForgedMasks) {
     double mask;
     const char* says;
   };
-  for (const Bad& b : {Bad{true, 4, true, 8, "only to the AUV modes"}, Bad{true, 2, true, 15, "only to the AUV modes"},
-                       Bad{false, 0, true, 8, "dof_mask without operational_mode_flag"},
-                       Bad{true, 3, true, 16, "outside [0, 15]"}, Bad{true, 3, true, 3.5, "not an integer"},
-                       Bad{true, 3, true, NAN, "not an integer"}, Bad{true, 5, true, 1, "outside 1..4"},
-                       Bad{true, 0, false, 0, "outside 1..4"}}) {
+  for (const Bad& b :
+       {Bad{true, 4, true, 8, "only to the AUV modes"},
+        Bad{true, 2, true, 15, "only to the AUV modes"},
+        Bad{false, 0, true, 8, "dof_mask without operational_mode_flag"},
+        Bad{true, 3, true, 16, "outside [0, 15]"}, Bad{true, 3, true, 3.5, "not an integer"},
+        Bad{true, 3, true, NAN, "not an integer"}, Bad{true, 5, true, 1, "outside 1..4"},
+        Bad{true, 0, false, 0, "outside 1..4"}}) {
     ModeRequestData r;
     r.mode = 9;
     const std::string why = modeRequestFromFrame(b.has_mode, b.mode, b.has_mask, b.mask, r);
@@ -67,8 +70,7 @@ TEST(GatewayModeRequest, JoystickRepublishedInRovUntAndCoUnt) {
       ModeData m;
       m.mode = static_cast<uint8_t>(mode);
       m.dof_mask = static_cast<uint8_t>(mask);
-      const bool expect = mode == mode::kRovUnt ||
-                          (mode == mode::kAuvUnt && mask != 0);
+      const bool expect = mode == mode::kRovUnt || (mode == mode::kAuvUnt && mask != 0);
       EXPECT_EQ(joystickOverAcoustic(m), expect) << "mode " << mode << " mask " << mask;
     }
 }
@@ -99,14 +101,16 @@ TEST(GatewayModeRequest, CoControlFrameBudgetAndForgery) {
   EXPECT_EQ(f.clamped_fields, 0u);
   EXPECT_EQ(f.body_bits, ds.groups.size() + 78 + 6 + 2 + 4);
   EXPECT_LE(f.bytes.size(), 64u) << "co-control command frame: " << f.bytes.size() << " bytes";
-  std::printf("co-control command frame: body %zu bits, frame %zu bytes\n", f.body_bits, f.bytes.size());
+  std::printf("co-control command frame: body %zu bits, frame %zu bytes\n", f.body_bits,
+              f.bytes.size());
   FrameDecoder dec(s, Direction::kOperatorToVehicle, key);
   const DecodeResult r = dec.decode(f.bytes);
   ASSERT_TRUE(r.ok()) << r.detail;
   EXPECT_EQ(r.message->get("dof_mask", "value"), 8.0);
   ModeRequestData q;
   EXPECT_EQ(modeRequestFromFrame(true, r.message->get("operational_mode_flag", "value"), true,
-                                 r.message->get("dof_mask", "value"), q), "");
+                                 r.message->get("dof_mask", "value"), q),
+            "");
   EXPECT_EQ(q.dof_mask, 8);
   // Forged: every single-bit flip of the frame is refused (MAC or structure), never decoded.
   FrameEncoder enc2(s, Direction::kOperatorToVehicle, key);

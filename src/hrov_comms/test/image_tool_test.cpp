@@ -30,14 +30,16 @@ TEST(ImageTools, VqCodecRoundTrip) {
 TEST(ImageTools, DebtCodecRoundTrip) {
   const std::string d = ::testing::TempDir();
   ASSERT_EQ(run(kDebt + " synth " + d + "/c.png --seed 2"), 0);
-  ASSERT_EQ(run(kDebt + " encode " + d + "/c.png " + d + "/c.bin --ratio 500 --roi 100,100,300,200 --roi-shift 4"), 0);
+  ASSERT_EQ(run(kDebt + " encode " + d + "/c.png " + d +
+                "/c.bin --ratio 500 --roi 100,100,300,200 --roi-shift 4"),
+            0);
   std::ifstream f(d + "/c.bin", std::ios::binary | std::ios::ate);
   EXPECT_EQ(static_cast<long>(f.tellg()), 768L * 492 / 500);
   ASSERT_EQ(run(kDebt + " decode " + d + "/c.bin " + d + "/c_out.png --truncate 300"), 0);
   EXPECT_EQ(run(kDebt + " psnr " + d + "/c.png " + d + "/c_out.png"), 0);
-  EXPECT_EQ(run(kDebt + " encode " + d + "/c.png " + d + "/c.bin"), 2);                  // no budget
+  EXPECT_EQ(run(kDebt + " encode " + d + "/c.png " + d + "/c.bin"), 2);  // no budget
   EXPECT_EQ(run(kDebt + " encode " + d + "/c.png " + d + "/c.bin --ratio 10 --roi-shift 3"), 2);
-  EXPECT_EQ(run(kDebt + " encode " + d + "/c.png " + d + "/c.bin --bytes 5"), 1);        // too small
+  EXPECT_EQ(run(kDebt + " encode " + d + "/c.png " + d + "/c.bin --bytes 5"), 1);  // too small
   std::ofstream(d + "/junk.bin") << "junkjunkjunk";
   EXPECT_EQ(run(kDebt + " decode " + d + "/junk.bin " + d + "/x.png"), 1);
 }

@@ -40,7 +40,8 @@ TEST(MessageJson, PrintsQuantisedValuesAndRoundTrips) {
   m.set("image", "kind", 0).setPayload("image", {0xde, 0xad, 0xbe}, 20);
   FrameEncoder enc(test::shippedSchema(), Direction::kVehicleToOperator, generateKey());
   const std::string compact = messageToJson(m, false);
-  EXPECT_EQ(compact, R"({"obstacle_distance":{"value":12.35},"image":{"kind":0,"bits":20,"hex":"deadb0"}})");
+  EXPECT_EQ(compact,
+            R"({"obstacle_distance":{"value":12.35},"image":{"kind":0,"bits":20,"hex":"deadb0"}})");
   const Message back = messageFromJson(v2o(), messageToJson(m));
   EXPECT_EQ(messageToJson(back, false), compact);
 }
@@ -49,13 +50,19 @@ TEST(MessageJson, ErrorsNameThePath) {
   EXPECT_NE(errorOf(v2o(), R"({"hrov_stat": {}})").find("hrov_stat"), std::string::npos);
   EXPECT_NE(errorOf(v2o(), R"({"obstacle_distance": {"valu": 1}})").find("obstacle_distance.valu"),
             std::string::npos);
-  EXPECT_NE(errorOf(v2o(), R"({"hrov_state": {"yaw": 1}})").find("hrov_state.northing"), std::string::npos);
-  EXPECT_NE(errorOf(v2o(), R"({"obstacle_distance": {"value": "nan"}})").find("NaN"), std::string::npos);
-  EXPECT_NE(errorOf(v2o(), R"({"obstacle_distance": {"value": 1})").find("JSON"), std::string::npos);
-  EXPECT_NE(errorOf(v2o(), R"({"task_flag": {"value": 1}, "task_flag": {"value": 0}})").find("duplicate"),
+  EXPECT_NE(errorOf(v2o(), R"({"hrov_state": {"yaw": 1}})").find("hrov_state.northing"),
             std::string::npos);
-  EXPECT_NE(errorOf(o2v(), R"({"mission_file": {"text": "\u00e9"}})").find("ASCII"), std::string::npos);
-  EXPECT_NE(errorOf(v2o(), R"({"image": {"kind": 0, "hex": "abc"}})").find("image.hex"), std::string::npos);
+  EXPECT_NE(errorOf(v2o(), R"({"obstacle_distance": {"value": "nan"}})").find("NaN"),
+            std::string::npos);
+  EXPECT_NE(errorOf(v2o(), R"({"obstacle_distance": {"value": 1})").find("JSON"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf(v2o(), R"({"task_flag": {"value": 1}, "task_flag": {"value": 0}})").find("duplicate"),
+      std::string::npos);
+  EXPECT_NE(errorOf(o2v(), R"({"mission_file": {"text": "\u00e9"}})").find("ASCII"),
+            std::string::npos);
+  EXPECT_NE(errorOf(v2o(), R"({"image": {"kind": 0, "hex": "abc"}})").find("image.hex"),
+            std::string::npos);
   EXPECT_NE(errorOf(v2o(), R"([1, 2])").find("top level"), std::string::npos);
 }
 

@@ -148,7 +148,8 @@ TEST(ModemEmulator, OutOfRangeAndBlackoutFail) {
   p.veh.send(PacketKind::kBurst, bytes(10));
   ev = run(p, 1.05, 10.0);
   for (const auto& e : ev) {
-    SCOPED_TRACE(std::to_string(e.second.time_s) + " " + std::to_string(e.second.type) + " " + e.second.reason);
+    SCOPED_TRACE(std::to_string(e.second.time_s) + " " + std::to_string(e.second.type) + " " +
+                 e.second.reason);
     EXPECT_EQ(e.second.type, ModemEvent::kFailed);
     EXPECT_EQ(e.second.reason, "blackout");
   }
@@ -206,7 +207,8 @@ TEST(AtParser, ParsesBinaryDataAndPlainLines) {
   AtParser p;
   std::vector<uint8_t> d = {'a', '\r', '\n', ',', 0, 255};
   const std::string s = formatSend(PacketKind::kBurst, 2, d) + "OK\r\nDELIVERED,2\r\n" +
-                        formatRecv(PacketKind::kInstant, 2, 1, d, 0.1, 1000) + "AT*SEND,x,2,abc\r\n";
+                        formatRecv(PacketKind::kInstant, 2, 1, d, 0.1, 1000) +
+                        "AT*SEND,x,2,abc\r\n";
   // fed byte by byte: nothing comes out before a message is complete
   std::vector<AtMessage> got;
   for (char c : s) {
@@ -247,7 +249,8 @@ TEST(AtModem, ClientAgainstEmulatorOnLoopback) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     for (auto& e : client.poll(t)) at_client.push_back(e);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   EXPECT_LT(wall, 5.0);
   // vehicle got both packets, byte for byte
   std::vector<std::vector<uint8_t>> rx;
@@ -425,7 +428,8 @@ TEST(AtParser, HostileInputIsRejectedWithABoundedBuffer) {
   EXPECT_EQ(got[0].keyword, "");
   EXPECT_NE(got[0].error.find("line longer than 1024 bytes"), std::string::npos) << got[0].error;
   EXPECT_EQ(got[1].keyword, "");
-  EXPECT_NE(got[1].error.find("length 999999999 exceeds the maximum of 1024 bytes"), std::string::npos)
+  EXPECT_NE(got[1].error.find("length 999999999 exceeds the maximum of 1024 bytes"),
+            std::string::npos)
       << got[1].error;
   EXPECT_EQ(got[2].keyword, "AT*SEND");
   EXPECT_EQ(got[2].pid, 0);

@@ -52,8 +52,10 @@ TEST(MsgConversion, NavStateRoundTripInMapNed) {
   const hrov_msgs::NavState b = toMsg(fromMsg(m), f);
   EXPECT_EQ(b.header.stamp, m.header.stamp);
   EXPECT_EQ(b.header.frame_id, "world_ned");
-  EXPECT_EQ(std::make_tuple(b.north, b.east, b.depth, b.altitude, b.roll, b.pitch, b.yaw, b.u, b.v, b.w, b.r),
-            std::make_tuple(m.north, m.east, m.depth, m.altitude, m.roll, m.pitch, m.yaw, m.u, m.v, m.w, m.r));
+  EXPECT_EQ(std::make_tuple(b.north, b.east, b.depth, b.altitude, b.roll, b.pitch, b.yaw, b.u, b.v,
+                            b.w, b.r),
+            std::make_tuple(m.north, m.east, m.depth, m.altitude, m.roll, m.pitch, m.yaw, m.u, m.v,
+                            m.w, m.r));
 }
 
 TEST(MsgConversion, ReferencesStampedMapNedWithZeroOneFlags) {
@@ -90,8 +92,10 @@ TEST(MsgConversion, CommandsAndStatusRoundTrip) {
   om.pending_alert = 9;
   om.dof_mask = 5;
   const auto om2 = toMsg(fromMsg(om));
-  EXPECT_EQ(std::make_tuple(om2.header.stamp, om2.mode, om2.name, om2.stopped, om2.pending_alert, om2.dof_mask),
-            std::make_tuple(om.header.stamp, om.mode, om.name, om.stopped, om.pending_alert, om.dof_mask));
+  EXPECT_EQ(std::make_tuple(om2.header.stamp, om2.mode, om2.name, om2.stopped, om2.pending_alert,
+                            om2.dof_mask),
+            std::make_tuple(om.header.stamp, om.mode, om.name, om.stopped, om.pending_alert,
+                            om.dof_mask));
   hrov_msgs::Alert a;
   a.id = 3;
   a.type = 2;
@@ -123,14 +127,17 @@ TEST(MsgConversion, CommandsAndStatusRoundTrip) {
   t.target_north = 1;
   t.cross_track_error = 0.5;
   const auto t2 = toMsg(fromMsg(t), hrov::FrameIds{});
-  EXPECT_EQ(std::make_tuple(t2.type, t2.state, t2.name, t2.section, t2.sections, t2.target_north, t2.cross_track_error),
-            std::make_tuple(t.type, t.state, t.name, t.section, t.sections, t.target_north, t.cross_track_error));
+  EXPECT_EQ(std::make_tuple(t2.type, t2.state, t2.name, t2.section, t2.sections, t2.target_north,
+                            t2.cross_track_error),
+            std::make_tuple(t.type, t.state, t.name, t.section, t.sections, t.target_north,
+                            t.cross_track_error));
   hrov_msgs::ModeRequest q;
   q.request_id = 11;
   q.mode = 3;
   q.dof_mask = 8;
   const auto q2 = toMsg(fromMsg(q));
-  EXPECT_EQ(std::make_tuple(q2.request_id, q2.mode, q2.dof_mask), std::make_tuple(q.request_id, q.mode, q.dof_mask));
+  EXPECT_EQ(std::make_tuple(q2.request_id, q2.mode, q2.dof_mask),
+            std::make_tuple(q.request_id, q.mode, q.dof_mask));
   hrov_msgs::ModeConfirmation c;
   c.request_id = 11;
   c.accepted = true;
@@ -168,10 +175,11 @@ TEST(MsgConversion, LinkMessagesAndImages) {
   s.airtime_s = 0.1;
   const auto m = toMsg(s);
   EXPECT_EQ(m.header.stamp, ros::Time(2.5));
-  EXPECT_EQ(std::make_tuple(m.direction, m.event, m.instant, m.sequence, m.frame_bytes, m.body_bits, m.budget_bytes,
-                            m.packets, m.groups, m.group_bits, m.airtime_s),
-            std::make_tuple(s.direction, s.event, static_cast<uint8_t>(s.instant), s.sequence, s.frame_bytes, s.body_bits,
-                            s.budget_bytes, s.packets, s.groups, s.group_bits, s.airtime_s));
+  EXPECT_EQ(std::make_tuple(m.direction, m.event, m.instant, m.sequence, m.frame_bytes, m.body_bits,
+                            m.budget_bytes, m.packets, m.groups, m.group_bits, m.airtime_s),
+            std::make_tuple(s.direction, s.event, static_cast<uint8_t>(s.instant), s.sequence,
+                            s.frame_bytes, s.body_bits, s.budget_bytes, s.packets, s.groups,
+                            s.group_bits, s.airtime_s));
   DecodedImage d;
   d.kind = 0;
   d.width = 2;

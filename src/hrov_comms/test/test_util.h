@@ -13,8 +13,12 @@ inline const Schema& shippedSchema() {
   return s;
 }
 
-inline const DirectionSchema& o2v() { return shippedSchema().direction(Direction::kOperatorToVehicle); }
-inline const DirectionSchema& v2o() { return shippedSchema().direction(Direction::kVehicleToOperator); }
+inline const DirectionSchema& o2v() {
+  return shippedSchema().direction(Direction::kOperatorToVehicle);
+}
+inline const DirectionSchema& v2o() {
+  return shippedSchema().direction(Direction::kVehicleToOperator);
+}
 
 }  // namespace test
 }  // namespace hrov_comms

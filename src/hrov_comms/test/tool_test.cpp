@@ -74,9 +74,9 @@ TEST_F(ToolTest, KeygenEncodeDecodeAndRejections) {
       "'{\"hrov_state\": {\"northing\": 4300000.1234, \"easting\": 492000.5, \"surge\": 0.2, "
       "\"sway\": 0, \"heave\": 0, \"yaw_rate\": 1, \"roll\": 0, \"pitch\": 0, \"yaw\": 200, "
       "\"depth\": 10, \"altitude\": 2}, \"obstacle_distance\": {\"value\": 80}}'";
-  const ToolRun e = run("encode --key " + key + " --direction vehicle_to_operator --json " + values +
-                        " --out " + frame + " --seq 7",
-                    dir_);
+  const ToolRun e = run("encode --key " + key + " --direction vehicle_to_operator --json " +
+                            values + " --out " + frame + " --seq 7",
+                        dir_);
   ASSERT_EQ(e.status, 0) << e.err;
   EXPECT_NE(e.err.find("1 field(s) clamped"), std::string::npos) << e.err;
   const ToolRun d = run("decode --key " + key + " " + frame, dir_);
@@ -93,7 +93,9 @@ TEST_F(ToolTest, KeygenEncodeDecodeAndRejections) {
   }
   ASSERT_EQ(run("encode --key " + key + " --direction operator_to_vehicle --json @" + dir_ +
                     "/v.json --out " + dir_ + "/g.bin",
-                dir_).status, 0);
+                dir_)
+                .status,
+            0);
   const ToolRun g = run("decode --key " + key + " " + dir_ + "/g.bin", dir_);
   ASSERT_EQ(g.status, 0) << g.err;
   EXPECT_NE(g.out.find("\"text\": \"GO\\n\""), std::string::npos) << g.out;
@@ -116,8 +118,11 @@ TEST_F(ToolTest, KeygenEncodeDecodeAndRejections) {
   EXPECT_EQ(w.status, 1);
   EXPECT_NE(w.err.find("wrong_direction"), std::string::npos) << w.err;
   // Bad values: NaN-like string, unknown field.
-  const ToolRun n = run("encode --key " + key + " --direction vehicle_to_operator --json "
-                    "'{\"task_flag\": {\"valu\": 1}}' --out " + dir_ + "/x.bin", dir_);
+  const ToolRun n = run("encode --key " + key +
+                            " --direction vehicle_to_operator --json "
+                            "'{\"task_flag\": {\"valu\": 1}}' --out " +
+                            dir_ + "/x.bin",
+                        dir_);
   EXPECT_EQ(n.status, 1);
   EXPECT_NE(n.err.find("task_flag.valu"), std::string::npos) << n.err;
   EXPECT_EQ(run("encode --bogus", dir_).status, 2);

@@ -57,7 +57,8 @@ TEST(VqCodebook, ShippedFile) {
   EXPECT_EQ(cb.pcaComponents(), 5);
   for (int i = 0; i < cb.size(); ++i) {
     const uint8_t* w = cb.codeword(i);
-    ASSERT_GE(*std::max_element(w, w + kTileDim), cb.blackThreshold()) << "codeword " << i << " is black";
+    ASSERT_GE(*std::max_element(w, w + kTileDim), cb.blackThreshold())
+        << "codeword " << i << " is black";
   }
   for (int a = 0; a < 5; ++a)
     for (int b = 0; b < 5; ++b) {
@@ -66,7 +67,8 @@ TEST(VqCodebook, ShippedFile) {
       EXPECT_NEAR(d, a == b ? 1.0 : 0.0, 1e-4);
     }
   const auto& h = cb.hash();
-  EXPECT_EQ(cb.id(), (uint32_t(h[0]) << 24) | (uint32_t(h[1]) << 16) | (uint32_t(h[2]) << 8) | h[3]);
+  EXPECT_EQ(cb.id(),
+            (uint32_t(h[0]) << 24) | (uint32_t(h[1]) << 16) | (uint32_t(h[2]) << 8) | h[3]);
   EXPECT_EQ(cb.hashHex().size(), 64u);
 }
 
@@ -133,7 +135,8 @@ TEST(VqCodebook, FastSearchEqualsExhaustiveSearch) {
       for (int i = 0; i < n; ++i) {  // the fast projection of a tile == the stored one, bit for bit
         float t[kTileDim];
         cb.project(cb.codeword(i), t);
-        ASSERT_EQ(0, std::memcmp(t, cb.projected(i), sizeof(float) * k)) << "k " << k << " codeword " << i;
+        ASSERT_EQ(0, std::memcmp(t, cb.projected(i), sizeof(float) * k))
+            << "k " << k << " codeword " << i;
       }
       std::uniform_int_distribution<int> byte(0, 255);
       int prev = -1;
@@ -150,7 +153,8 @@ TEST(VqCodebook, FastSearchEqualsExhaustiveSearch) {
         ASSERT_EQ(cb.nearest(tile), want) << "k " << k << " n " << n << " q " << q;
         ASSERT_EQ(cb.nearest(tile, prev), want) << "hint " << prev;
         ASSERT_EQ(cb.nearest(tile, static_cast<int>(rng() % n)), want);
-        ASSERT_EQ(cb.nearestProjected(t, prev, SearchKernel::kPortable), want) << "portable kernels";
+        ASSERT_EQ(cb.nearestProjected(t, prev, SearchKernel::kPortable), want)
+            << "portable kernels";
         if (Codebook::searchKernelAvailable(SearchKernel::kAvx2)) {
           ASSERT_EQ(cb.nearestProjected(t, prev, SearchKernel::kAvx2), want) << "AVX2 kernels";
         }
@@ -174,13 +178,15 @@ TEST(VqCodebook, EveryKernelEqualsExhaustiveSearchOnNoiseAndTies) {
   if (Codebook::searchKernelAvailable(SearchKernel::kAvx2)) {
     kernels.push_back(SearchKernel::kAvx2);
   } else {
-    EXPECT_THROW(shipped().nearestProjected(shipped().projected(0), -1, SearchKernel::kAvx2), VqError);
+    EXPECT_THROW(shipped().nearestProjected(shipped().projected(0), -1, SearchKernel::kAvx2),
+                 VqError);
   }
   std::mt19937 rng(23);
   // The shipped codebook plus a copy whose codewords 1000.. repeat codewords 0.. (ties).
   std::vector<uint8_t> dup(shipped().codeword(0), shipped().codeword(0) + 2000 * kTileDim);
   for (int i = 1000; i < 2000; ++i)
-    std::copy(shipped().codeword(i - 1000), shipped().codeword(i - 1000) + kTileDim, &dup[i * kTileDim]);
+    std::copy(shipped().codeword(i - 1000), shipped().codeword(i - 1000) + kTileDim,
+              &dup[i * kTileDim]);
   const Codebook dupcb = Codebook::fromCodewords(dup);
   int ties = 0;
   for (const Codebook* cb : {&shipped(), &dupcb}) {
@@ -206,9 +212,12 @@ TEST(VqCodebook, EveryKernelEqualsExhaustiveSearchOnNoiseAndTies) {
         ++ties;
       }
       for (SearchKernel k : kernels) {
-        ASSERT_EQ(cb->nearestProjected(t, -1, k), want) << "q " << q << " kernel " << static_cast<int>(k);
+        ASSERT_EQ(cb->nearestProjected(t, -1, k), want)
+            << "q " << q << " kernel " << static_cast<int>(k);
         ASSERT_EQ(cb->nearestProjected(t, prev, k), want) << "q " << q << " hint " << prev;
-        ASSERT_EQ(cb->nearestProjected(t, want + 1000 < cb->size() ? want + 1000 : any(rng), k), want) << q;
+        ASSERT_EQ(cb->nearestProjected(t, want + 1000 < cb->size() ? want + 1000 : any(rng), k),
+                  want)
+            << q;
       }
       prev = want;
     }
@@ -278,7 +287,10 @@ TEST(VqCodec, RoundTripTilesAreTheChosenCodewords) {
     // Unsent fan tiles are black in the source.
     size_t j = 0;
     for (int i = 0; i < mask().fanTiles(); ++i) {
-      if (j < e.fan_tiles.size() && e.fan_tiles[j] == i) { ++j; continue; }
+      if (j < e.fan_tiles.size() && e.fan_tiles[j] == i) {
+        ++j;
+        continue;
+      }
       extractTile(img, mask(), i, tile);
       ASSERT_LT(*std::max_element(tile, tile + 48), shipped().blackThreshold());
     }
@@ -309,11 +321,13 @@ TEST(VqCodec, BitstreamLayout) {
   const VqCodec codec(shipped(), mask());
   cv::Mat img(504, 600, CV_8UC3, cv::Scalar(0, 0, 0));
   const std::vector<int> tiles = {5, 6, 7, 20, 100, 101, 102};
-  for (size_t j = 0; j < tiles.size(); ++j) paint(&img, tiles[j], shipped().codeword(static_cast<int>(100 * j + 1)));
+  for (size_t j = 0; j < tiles.size(); ++j)
+    paint(&img, tiles[j], shipped().codeword(static_cast<int>(100 * j + 1)));
   const VqEncoded e = codec.encode(img);
   ASSERT_EQ(e.fan_tiles, tiles);
   ASSERT_EQ(e.clusters, 3);
-  // clusters c = last - first: 2, 0, 2 -> 2 bits; gaps = next first - previous last: 13, 80 -> 7 bits
+  // clusters c = last - first: 2, 0, 2 -> 2 bits; gaps = next first - previous last: 13, 80 -> 7
+  // bits
   EXPECT_EQ(e.cluster_bits, 2);
   EXPECT_EQ(e.gap_bits, 7);
   EXPECT_EQ(e.bits, 13u + 13 + 4 + 4 + 2 + 7 + 2 + 7 + 2 + 7 * 11);
@@ -330,7 +344,8 @@ TEST(VqCodec, BitstreamLayout) {
   for (size_t j = 0; j < tiles.size(); ++j) {
     const uint64_t idx = r.read(11);
     EXPECT_EQ(idx, static_cast<uint64_t>(e.indices[j]));
-    EXPECT_EQ(0, std::memcmp(shipped().codeword(static_cast<int>(idx)), shipped().codeword(static_cast<int>(100 * j + 1)), 48));
+    EXPECT_EQ(0, std::memcmp(shipped().codeword(static_cast<int>(idx)),
+                             shipped().codeword(static_cast<int>(100 * j + 1)), 48));
   }
 }
 
@@ -338,7 +353,9 @@ TEST(VqCodec, ThesisFigure44Prefix) {
   // Fig. 4.4: first 4598, last 5749, first cluster 4598..4618 (c = 20), gap 30 to 4648,
   // second cluster 4648..4657 (c = 9); a later gap of 40 makes the gap width 6 bits.
   std::vector<int> t;
-  auto run = [&](int a, int b) { for (int i = a; i <= b; ++i) t.push_back(i); };
+  auto run = [&](int a, int b) {
+    for (int i = a; i <= b; ++i) t.push_back(i);
+  };
   run(4598, 4618);
   run(4648, 4657);
   int last = 4657;
@@ -354,13 +371,13 @@ TEST(VqCodec, ThesisFigure44Prefix) {
   for (int i : t) paint(&img, i, shipped().codeword(1));
   const VqEncoded e = VqCodec(shipped(), mask()).encode(img);
   ASSERT_EQ(e.fan_tiles, t);
-  EXPECT_EQ(bitsOf(e.bytes, 0, 13), "1000111110110");  // 4598, as printed
-  EXPECT_EQ(bitsOf(e.bytes, 13, 13), "1011001110101"); // 5749, as printed
-  EXPECT_EQ(bitsOf(e.bytes, 26, 4), "0101");           // figure prints 1001; text: 5 bits
-  EXPECT_EQ(bitsOf(e.bytes, 30, 4), "0110");           // figure prints 1010; text: 6 bits
-  EXPECT_EQ(bitsOf(e.bytes, 34, 5), "10100");          // 20, as printed
-  EXPECT_EQ(bitsOf(e.bytes, 39, 6), "011110");         // 30, as printed
-  EXPECT_EQ(bitsOf(e.bytes, 45, 5), "01001");          // 9, as printed
+  EXPECT_EQ(bitsOf(e.bytes, 0, 13), "1000111110110");   // 4598, as printed
+  EXPECT_EQ(bitsOf(e.bytes, 13, 13), "1011001110101");  // 5749, as printed
+  EXPECT_EQ(bitsOf(e.bytes, 26, 4), "0101");            // figure prints 1001; text: 5 bits
+  EXPECT_EQ(bitsOf(e.bytes, 30, 4), "0110");            // figure prints 1010; text: 6 bits
+  EXPECT_EQ(bitsOf(e.bytes, 34, 5), "10100");           // 20, as printed
+  EXPECT_EQ(bitsOf(e.bytes, 39, 6), "011110");          // 30, as printed
+  EXPECT_EQ(bitsOf(e.bytes, 45, 5), "01001");           // 9, as printed
 }
 
 TEST(VqCodec, BadStreamsGiveCleanErrors) {
@@ -377,7 +394,8 @@ TEST(VqCodec, BadStreamsGiveCleanErrors) {
   for (int k = 0; k < 2000; ++k) {
     std::vector<uint8_t> b = e.bytes;
     const int flips = 1 + static_cast<int>(rng() % 4);
-    for (int f = 0; f < flips; ++f) b[rng() % 8] ^= static_cast<uint8_t>(1u << (rng() % 8));  // header region
+    for (int f = 0; f < flips; ++f)
+      b[rng() % 8] ^= static_cast<uint8_t>(1u << (rng() % 8));  // header region
     try {
       codec.decode(b);
     } catch (const VqError&) {

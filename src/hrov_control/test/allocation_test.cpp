@@ -13,7 +13,8 @@ TEST(Allocation, ReproducesFeasibleWrench) {
   EXPECT_TRUE(a.wrenchOf(r.force).isApprox(tau, 1e-9)) << a.wrenchOf(r.force).transpose();
   // RPMs invert the thrust curve.
   hrov::ThrusterCurve c;
-  for (size_t i = 0; i < r.rpm.size(); ++i) EXPECT_NEAR(c.thrust(r.rpm[i]), r.force[static_cast<int>(i)], 1e-6);
+  for (size_t i = 0; i < r.rpm.size(); ++i)
+    EXPECT_NEAR(c.thrust(r.rpm[i]), r.force[static_cast<int>(i)], 1e-6);
 }
 
 TEST(Allocation, SaturationKeepsDirection) {
@@ -30,7 +31,8 @@ TEST(Allocation, SaturationKeepsDirection) {
   for (int i = 0; i < r.force.size(); ++i) {
     EXPECT_LE(r.force[i], c.maxForward() + 1e-9);
     EXPECT_GE(r.force[i], -c.maxReverse() - 1e-9);
-    at_limit |= std::abs(r.force[i] - c.maxForward()) < 1e-6 || std::abs(r.force[i] + c.maxReverse()) < 1e-6;
+    at_limit |= std::abs(r.force[i] - c.maxForward()) < 1e-6 ||
+                std::abs(r.force[i] + c.maxReverse()) < 1e-6;
   }
   EXPECT_TRUE(at_limit);  // the scaling uses the whole capacity of the busiest thruster
 }

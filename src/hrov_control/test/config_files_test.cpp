@@ -17,7 +17,8 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-bool anyContains(const std::vector<std::string>& v, const std::string& a, const std::string& b = "") {
+bool anyContains(const std::vector<std::string>& v, const std::string& a,
+                 const std::string& b = "") {
   for (const auto& x : v)
     if (x.find(a) != std::string::npos && x.find(b) != std::string::npos) return true;
   return false;
@@ -28,8 +29,8 @@ const std::string kControlYaml = std::string(HROV_BRINGUP_CONFIG_DIR) + "/contro
 }  // namespace
 
 TEST(ConfigFiles, ControlYamlIsReadWhole) {
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kControlYaml), "hrov_control/ControlNodelet",
-                      kControlYaml + ": ");
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kControlYaml),
+                      "hrov_control/ControlNodelet", kControlYaml + ": ");
   const hrov_control::ControlOptions o = hrov_control::readControlOptions(p);
   EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
   EXPECT_DOUBLE_EQ(o.inner.depth.kd, 40.0);
@@ -50,14 +51,15 @@ TEST(ConfigFiles, TypoKeyIsRefusedByName) {
   hrov::ParamLoader p(v, "hrov_control/ControlNodelet");
   hrov_control::readControlOptions(p);
   ASSERT_EQ(p.problems().size(), 1u) << joined(p.problems());
-  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "inner/yaw/kpp")) << joined(p.problems());
+  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "inner/yaw/kpp"))
+      << joined(p.problems());
   EXPECT_THROW(p.finish(), hrov::ParamError);
 }
 
 TEST(ConfigFiles, OutOfBoundValuesNameFieldValueAndBound) {
   XmlRpc::XmlRpcValue v = hrov::ParamLoader::yamlFileToXmlRpc(kControlYaml);
-  v["mission"]["max_speed_m_s"] = 2.0;   // beyond the BlueROV2 Heavy's 1.5 m/s
-  v["inner"]["surge"]["ki"] = -6.0;      // a negative integral gain
+  v["mission"]["max_speed_m_s"] = 2.0;           // beyond the BlueROV2 Heavy's 1.5 m/s
+  v["inner"]["surge"]["ki"] = -6.0;              // a negative integral gain
   v["outer"]["lookahead_m"] = std::string("4");  // a string, not a number
   hrov::ParamLoader p(v, "hrov_control/ControlNodelet");
   hrov_control::readControlOptions(p);

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <dirent.h>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -53,7 +53,10 @@ TEST(Mission, LawnmowerExpands) {
 }
 
 TEST(Mission, RejectsBadFilesWithLineNumbers) {
-  struct Case { const char* text; const char* expect; };
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
   const Case cases[] = {
       {"LINE 0 0 10\n", "line 1: LINE takes 4 arguments"},
       {"SPEED 0.3\nLINE 0 0 x 1\n", "line 2: LINE argument 3 (n2) 'x' is not a number"},
@@ -86,14 +89,20 @@ TEST(Mission, RejectsBadFilesWithLineNumbers) {
 // Finite but absurd numbers (issue 14): each is refused with the field, its value and the
 // bound, and no inf/NaN length can come out of the derived geometry.
 TEST(Mission, RejectsAbsurdNumbersNamingTheField) {
-  struct Case { const char* text; const char* expect; };
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
   const Case cases[] = {
-      {"LINE 0 0 1e308 0\n", "line 1: LINE n2 = 1e+308 is outside [-5000, 5000] m (operating area)"},
+      {"LINE 0 0 1e308 0\n",
+       "line 1: LINE n2 = 1e+308 is outside [-5000, 5000] m (operating area)"},
       {"LINE 0 0 1e999 0\n", "line 1: LINE n2 '1e999' is out of the range of a number"},
-      {"LAWNMOWER 0 0 0 1e308 1e308 3 LEFT\n", "line 1: LAWNMOWER leg_m = 1e+308 is outside (0, 10000]"},
+      {"LAWNMOWER 0 0 0 1e308 1e308 3 LEFT\n",
+       "line 1: LAWNMOWER leg_m = 1e+308 is outside (0, 10000]"},
       {"LAWNMOWER 4900 0 0 200 10 2 LEFT\n", "line 1: LAWNMOWER reaches 5100 m from the origin"},
       {"LAWNMOWER 0 0 0 9000 9000 2 LEFT\n", "outside the operating area"},
-      {"LAWNMOWER 0 0 1e9 10 10 2 LEFT\n", "line 1: LAWNMOWER heading_deg = 1e+09 is outside [-360, 360] deg"},
+      {"LAWNMOWER 0 0 1e9 10 10 2 LEFT\n",
+       "line 1: LAWNMOWER heading_deg = 1e+09 is outside [-360, 360] deg"},
       {"LAWNMOWER 0 0 0 10 10 2.5 LEFT\n", "line 1: LAWNMOWER legs = 2.5 is not an integer"},
       {"LAWNMOWER 0 0 0 10 10 1e9 LEFT\n", "line 1: LAWNMOWER legs = 1e+09 is outside [1, 100]"},
       {"RADIUS 1e308\nWAYPOINT 1 1\n", "line 1: RADIUS radius_m = 1e+308 is outside [0.1, 100] m"},
@@ -128,16 +137,19 @@ TEST(Mission, RejectsAbsurdNumbersNamingTheField) {
   MissionLimits lim;
   lim.max_depth = 1e308;
   EXPECT_THROW(parseMission("WAYPOINT 1 1\n", "m", lim), MissionError);
-  EXPECT_NE(checkLimits(lim).find("mission/max_depth_m = 1e+308 is outside (0, 100]"), std::string::npos);
+  EXPECT_NE(checkLimits(lim).find("mission/max_depth_m = 1e+308 is outside (0, 100]"),
+            std::string::npos);
 }
 
 TEST(Mission, WaypointCheckNamesTheField) {
   const MissionLimits lim;
   EXPECT_EQ(checkWaypoint(10, 20, 5, 0.5, 1, lim), "");
   EXPECT_EQ(checkWaypoint(10, 20, std::nan(""), 0.5, 1, lim), "");  // keep the depth
-  EXPECT_EQ(checkWaypoint(1e308, 1e308, 5, 0.5, 1, lim), "north = 1e+308 is outside [-5000, 5000] m (operating area)");
+  EXPECT_EQ(checkWaypoint(1e308, 1e308, 5, 0.5, 1, lim),
+            "north = 1e+308 is outside [-5000, 5000] m (operating area)");
   EXPECT_EQ(checkWaypoint(0, 0, 5, 0.5, 1e308, lim), "radius = 1e+308 is outside [0.1, 100] m");
-  EXPECT_EQ(checkWaypoint(0, 0, 500, 0.5, 1, lim), "depth = 500 is outside [0, 100] m (NaN keeps the depth)");
+  EXPECT_EQ(checkWaypoint(0, 0, 500, 0.5, 1, lim),
+            "depth = 500 is outside [0, 100] m (NaN keeps the depth)");
   EXPECT_EQ(checkWaypoint(0, 0, 5, std::nan(""), 1, lim), "speed = nan is not finite");
   EXPECT_EQ(checkWaypoint(0, 0, 5, 0.0, 1, lim), "speed = 0 is outside (0, 1] m/s");
 }
@@ -159,7 +171,8 @@ TEST(Mission, CapsSizeAndErrorCount) {
     parseMission(huge, "huge");
     FAIL();
   } catch (const MissionError& e) {
-    EXPECT_NE(std::string(e.what()).find("'huge' is larger than 1048576 bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'huge' is larger than 1048576 bytes"), std::string::npos)
+        << e.what();
   }
   // /dev/zero is refused after reading at most the cap.
   EXPECT_THROW(loadMissionFile("/dev/zero"), MissionError);

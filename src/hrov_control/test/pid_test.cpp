@@ -86,6 +86,6 @@ TEST(InnerLoops, SourceChangeClearsSpeedButNotDepthIntegrators) {
   const auto before = loops.update(refs, m, 1.0, 0.005);
   loops.resetSpeedIntegrators();
   const auto after = loops.update(refs, m, 1.0, 0.005);
-  EXPECT_LT(after[0], before[0] - 0.5);            // the surge integral is gone
-  EXPECT_NEAR(after[2], before[2], 0.05);          // the depth integral is kept
+  EXPECT_LT(after[0], before[0] - 0.5);    // the surge integral is gone
+  EXPECT_NEAR(after[2], before[2], 0.05);  // the depth integral is kept
 }

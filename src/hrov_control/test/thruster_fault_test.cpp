@@ -24,7 +24,8 @@ struct Esc {
   }
 };
 
-double firstFailure(int bad, bool reversed, double fault_at, double duration, std::vector<size_t>* which) {
+double firstFailure(int bad, bool reversed, double fault_at, double duration,
+                    std::vector<size_t>* which) {
   ThrusterMonitor mon(8, ThrusterMonitorParams());
   Esc esc;
   std::mt19937 rng(7);

@@ -17,7 +17,8 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-bool anyContains(const std::vector<std::string>& v, const std::string& a, const std::string& b = "") {
+bool anyContains(const std::vector<std::string>& v, const std::string& a,
+                 const std::string& b = "") {
   for (const auto& x : v)
     if (x.find(a) != std::string::npos && x.find(b) != std::string::npos) return true;
   return false;
@@ -41,7 +42,8 @@ TEST(ConfigFiles, FsmYamlIsReadWhole) {
 }
 
 TEST(ConfigFiles, RefSelYamlIsReadWhole) {
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml), "hrov_fsm/RefSelNodelet", kRefSelYaml + ": ");
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml), "hrov_fsm/RefSelNodelet",
+                      kRefSelYaml + ": ");
   const hrov_fsm::RefSelOptions o = hrov_fsm::readRefSelOptions(p);
   EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
   EXPECT_DOUBLE_EQ(o.limits.max_heave, 1.0);
@@ -55,7 +57,8 @@ TEST(ConfigFiles, TypoKeyIsRefusedByName) {
   hrov::ParamLoader p(v, "hrov_fsm/FsmNodelet");
   hrov_fsm::readFsmOptions(p);
   ASSERT_EQ(p.problems().size(), 1u) << joined(p.problems());
-  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "allow_reconect")) << joined(p.problems());
+  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "allow_reconect"))
+      << joined(p.problems());
   EXPECT_THROW(p.finish(), hrov::ParamError);
 
   XmlRpc::XmlRpcValue w = hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml);
@@ -73,15 +76,18 @@ TEST(ConfigFiles, OutOfBoundValuesNameFieldValueAndBound) {
   hrov::ParamLoader p(v, "hrov_fsm/FsmNodelet");
   hrov_fsm::readFsmOptions(p);
   EXPECT_EQ(p.problems().size(), 2u) << joined(p.problems());
-  EXPECT_TRUE(anyContains(p.problems(), "initial_mode = 'SUBMARINE'", "AUV-UNT")) << joined(p.problems());
-  EXPECT_TRUE(anyContains(p.problems(), "heartbeat_period_s = 30", "[0.01, 10] s")) << joined(p.problems());
+  EXPECT_TRUE(anyContains(p.problems(), "initial_mode = 'SUBMARINE'", "AUV-UNT"))
+      << joined(p.problems());
+  EXPECT_TRUE(anyContains(p.problems(), "heartbeat_period_s = 30", "[0.01, 10] s"))
+      << joined(p.problems());
 
   XmlRpc::XmlRpcValue w = hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml);
-  w["max_surge_m_s"] = 3.0;         // twice the vehicle's top speed
-  w["max_future_stamp_s"] = 0.5;    // below source_timeout_s = 1 s
+  w["max_surge_m_s"] = 3.0;       // twice the vehicle's top speed
+  w["max_future_stamp_s"] = 0.5;  // below source_timeout_s = 1 s
   hrov::ParamLoader q(w, "hrov_fsm/RefSelNodelet");
   hrov_fsm::readRefSelOptions(q);
   EXPECT_EQ(q.problems().size(), 2u) << joined(q.problems());
-  EXPECT_TRUE(anyContains(q.problems(), "max_surge_m_s = 3", "(0, 1.5] m/s")) << joined(q.problems());
+  EXPECT_TRUE(anyContains(q.problems(), "max_surge_m_s = 3", "(0, 1.5] m/s"))
+      << joined(q.problems());
   EXPECT_TRUE(anyContains(q.problems(), "max_future_stamp_s", "below")) << joined(q.problems());
 }

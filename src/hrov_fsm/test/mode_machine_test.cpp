@@ -51,7 +51,8 @@ TEST(ModeMachine, CableStaysAcrossAutonomySwitches) {
 
 // Every (mode, alert type, option) triple of the stop-and-ask mechanism.
 TEST(ModeMachine, EveryAlertOptionInEveryMode) {
-  const AlertType types[] = {AlertType::kTetherForce, AlertType::kObstacleEmergency, AlertType::kProximity};
+  const AlertType types[] = {AlertType::kTetherForce, AlertType::kObstacleEmergency,
+                             AlertType::kProximity};
   for (Mode from : kModes)
     for (AlertType type : types) {
       ModeMachine probe(from);
@@ -83,7 +84,9 @@ TEST(ModeMachine, EveryAlertOptionInEveryMode) {
 
 TEST(ModeMachine, PendingAlertRules) {
   std::vector<std::string> log;
-  ModeMachine m(Mode::kAuvT, {}, [&](double, const std::string& c, const std::string& t) { log.push_back(c + ": " + t); });
+  ModeMachine m(Mode::kAuvT, {}, [&](double, const std::string& c, const std::string& t) {
+    log.push_back(c + ": " + t);
+  });
   Alert a;
   a.type = AlertType::kTetherForce;
   a.stops_vehicle = true;
@@ -138,7 +141,8 @@ std::vector<St> coStates() {
   for (Mode m : kModes) {
     v.push_back({m, 0});
     if (isAutonomous(m))
-      for (uint8_t k : {uint8_t(kDofYaw), uint8_t(kDofSurge | kDofYaw), kDofAll}) v.push_back({m, k});
+      for (uint8_t k : {uint8_t(kDofYaw), uint8_t(kDofSurge | kDofYaw), kDofAll})
+        v.push_back({m, k});
   }
   return v;
 }
@@ -150,33 +154,40 @@ TEST(ModeMachine, EveryCoControlRequestPair) {
   for (const St& from : coStates())
     for (const St& to : coStates()) {
       ModeMachine m(from.mode);
-      if (from.mask) { ASSERT_TRUE(m.request(from.mode, 0.5, "setup", from.mask).accepted); }
+      if (from.mask) {
+        ASSERT_TRUE(m.request(from.mode, 0.5, "setup", from.mask).accepted);
+      }
       const Outcome o = m.request(to.mode, 1.0, "operator", to.mask);
       const bool same = from.mode == to.mode && from.mask == to.mask;
       const bool teth = isTethered(from.mode) != isTethered(to.mode);
       const bool other = levelOf(from) != levelOf(to) || from.mask != to.mask;
       const bool expect = !same && !(teth && other);
-      const std::string what = modeLabel(from.mode, from.mask) + "/" + maskName(from.mask) + " -> " +
-                               modeLabel(to.mode, to.mask) + "/" + maskName(to.mask);
+      const std::string what = modeLabel(from.mode, from.mask) + "/" + maskName(from.mask) +
+                               " -> " + modeLabel(to.mode, to.mask) + "/" + maskName(to.mask);
       EXPECT_EQ(o.accepted, expect) << what << ": " << o.reason;
       EXPECT_EQ(m.mode(), expect ? to.mode : from.mode) << what;
       EXPECT_EQ(m.dofMask(), expect ? to.mask : from.mask) << what;
       EXPECT_EQ(o.dof_mask, m.dofMask()) << what;
       EXPECT_EQ(isTethered(m.mode()), expect ? isTethered(to.mode) : isTethered(from.mode)) << what;
-      if (!expect) { EXPECT_FALSE(o.reason.empty()) << what; }
+      if (!expect) {
+        EXPECT_FALSE(o.reason.empty()) << what;
+      }
     }
 }
 
 TEST(ModeMachine, BadMasksRefusedWithReason) {
   std::vector<std::string> log;
-  ModeMachine m(Mode::kRovT, {}, [&](double, const std::string& c, const std::string& t) { log.push_back(c + ": " + t); });
+  ModeMachine m(Mode::kRovT, {}, [&](double, const std::string& c, const std::string& t) {
+    log.push_back(c + ": " + t);
+  });
   Outcome o = m.request(Mode::kRovT, 1, "operator", kDofYaw);  // a mask on a ROV mode
   EXPECT_FALSE(o.accepted);
   EXPECT_NE(o.reason.find("only to the AUV modes"), std::string::npos) << o.reason;
   for (int bad : {16, 255, -1}) {
     o = m.request(Mode::kAuvT, 1, "operator", bad);
     EXPECT_FALSE(o.accepted) << bad;
-    EXPECT_NE(o.reason.find(std::to_string(bad) + " outside [0, 15]"), std::string::npos) << o.reason;
+    EXPECT_NE(o.reason.find(std::to_string(bad) + " outside [0, 15]"), std::string::npos)
+        << o.reason;
   }
   EXPECT_EQ(m.mode(), Mode::kRovT);
   EXPECT_EQ(m.dofMask(), 0);
@@ -187,11 +198,14 @@ TEST(ModeMachine, BadMasksRefusedWithReason) {
 
 TEST(ModeMachine, CoControlLogbookAndNames) {
   std::vector<std::string> log;
-  ModeMachine m(Mode::kAuvT, {}, [&](double, const std::string& c, const std::string& t) { log.push_back(c + ": " + t); });
+  ModeMachine m(Mode::kAuvT, {}, [&](double, const std::string& c, const std::string& t) {
+    log.push_back(c + ": " + t);
+  });
   ASSERT_TRUE(m.request(Mode::kAuvT, 1, "operator", kDofYaw).accepted);
   EXPECT_TRUE(m.coControl());
   ASSERT_TRUE(m.request(Mode::kAuvT, 2, "operator", kDofYaw | kDofSurge).accepted);
-  ASSERT_TRUE(m.request(Mode::kAuvUnt, 3, "operator", kDofYaw | kDofSurge).accepted);  // cable off, mask kept
+  ASSERT_TRUE(m.request(Mode::kAuvUnt, 3, "operator", kDofYaw | kDofSurge)
+                  .accepted);  // cable off, mask kept
   ASSERT_GE(log.size(), 3u);
   EXPECT_EQ(log[0], "MODE: AUV-T -> CO-T [yaw] (operator)");
   EXPECT_EQ(log[1], "MODE: CO-T [yaw] -> CO-T [surge+yaw] (operator)");
@@ -210,14 +224,16 @@ TEST(ModeMachine, CoControlLogbookAndNames) {
   std::string why;
   EXPECT_FALSE(maskFromName("yaw+roll", &why).has_value());
   EXPECT_NE(why.find("'roll'"), std::string::npos) << why;
-  for (int k = 0; k <= kDofAll; ++k) EXPECT_EQ(maskFromName(maskName(static_cast<uint8_t>(k))), uint8_t(k)) << k;
+  for (int k = 0; k <= kDofAll; ++k)
+    EXPECT_EQ(maskFromName(maskName(static_cast<uint8_t>(k))), uint8_t(k)) << k;
 }
 
 // The emergencies of the four modes apply in co-control with the same options; their effects:
 // switch_to_rov gives every DOF to the operator, disconnect keeps the mask (the cable is the
 // only change). A mode request equal to an option's effect answers the alert.
 TEST(ModeMachine, CoControlAlertsEveryOption) {
-  const AlertType types[] = {AlertType::kTetherForce, AlertType::kObstacleEmergency, AlertType::kProximity};
+  const AlertType types[] = {AlertType::kTetherForce, AlertType::kObstacleEmergency,
+                             AlertType::kProximity};
   for (Mode from : {Mode::kAuvT, Mode::kAuvUnt})
     for (AlertType type : types) {
       const uint8_t mask = kDofYaw;
@@ -228,7 +244,8 @@ TEST(ModeMachine, CoControlAlertsEveryOption) {
         ModeMachine probe(from);
         ASSERT_TRUE(probe.request(from, 0.1, "setup", mask).accepted);
         const uint32_t id = probe.raise(a, 0.2);
-        EXPECT_EQ(id != 0, !(type == AlertType::kTetherForce && !isTethered(from))) << modeName(from);
+        EXPECT_EQ(id != 0, !(type == AlertType::kTetherForce && !isTethered(from)))
+            << modeName(from);
         if (!id) continue;
         EXPECT_EQ(probe.pending().front().options, ModeMachine::defaultOptions(type, from));
       }
@@ -246,7 +263,8 @@ TEST(ModeMachine, CoControlAlertsEveryOption) {
             ek = 0;
           }
           if (by_request && em == from && ek == mask) continue;  // no mode change to request
-          const Outcome o = by_request ? m.request(em, 1.0, "operator", ek) : m.answer(id, opt, 1.0);
+          const Outcome o =
+              by_request ? m.request(em, 1.0, "operator", ek) : m.answer(id, opt, 1.0);
           EXPECT_TRUE(o.accepted) << modeName(from) << " " << opt << ": " << o.reason;
           EXPECT_TRUE(m.pending().empty()) << opt;
           EXPECT_EQ(m.mode(), em) << opt;

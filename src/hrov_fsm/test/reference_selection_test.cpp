@@ -44,7 +44,7 @@ TEST(ReferenceSelection, PrioritiesPerMode) {
   EXPECT_EQ(a.source, Source::kAvoidance);
   EXPECT_DOUBLE_EQ(a.refs.surge.value, 0.3);
   EXPECT_TRUE(a.refs.yaw_rate.valid);
-  EXPECT_FALSE(a.refs.yaw.valid);           // the heading reference gives way to the yaw rate
+  EXPECT_FALSE(a.refs.yaw.valid);            // the heading reference gives way to the yaw rate
   EXPECT_DOUBLE_EQ(a.refs.depth.value, 10);  // the mission's depth stays
   s.setMode(Mode::kRovT, false);
   EXPECT_EQ(s.select(10.2, 5, 0).source, Source::kJoystick);  // avoidance/mission ignored in ROV
@@ -131,24 +131,34 @@ namespace {
 // heave, yaw rate; avoidance(): surge, yaw rate).
 bool gives(Source s, int g) {
   switch (s) {
-    case Source::kMission: return g == 0 || g == 2 || g == 3;
-    case Source::kJoystick: return g == 0 || g == 2 || g == 3;
-    case Source::kAvoidance: return g == 0 || g == 3;
-    default: return false;
+    case Source::kMission:
+      return g == 0 || g == 2 || g == 3;
+    case Source::kJoystick:
+      return g == 0 || g == 2 || g == 3;
+    case Source::kAvoidance:
+      return g == 0 || g == 3;
+    default:
+      return false;
   }
 }
 // The rules of reference_selection.h for one DOF group, stated per group.
-Source expectedSource(Mode mode, bool stopped, uint8_t mask, bool has_m, bool has_j, bool has_a, int g) {
+Source expectedSource(Mode mode, bool stopped, uint8_t mask, bool has_m, bool has_j, bool has_a,
+                      int g) {
   if (stopped) return Source::kStop;
-  if (!isAutonomous(mode)) return has_j ? (gives(Source::kJoystick, g) ? Source::kJoystick : Source::kNone) : Source::kStop;
+  if (!isAutonomous(mode))
+    return has_j ? (gives(Source::kJoystick, g) ? Source::kJoystick : Source::kNone)
+                 : Source::kStop;
   const Source aut = has_a && gives(Source::kAvoidance, g) ? Source::kAvoidance
                      : has_m && gives(Source::kMission, g) ? Source::kMission
                                                            : Source::kNone;
   if (mask == 0) return (has_a || has_m) ? aut : Source::kStop;
-  if (mask & (1u << g)) return has_j && gives(Source::kJoystick, g) ? Source::kJoystick : Source::kStop;
+  if (mask & (1u << g))
+    return has_j && gives(Source::kJoystick, g) ? Source::kJoystick : Source::kStop;
   return aut == Source::kNone ? Source::kStop : aut;
 }
-double surgeOf(Source s) { return s == Source::kMission ? 0.5 : s == Source::kJoystick ? 0.2 : 0.3; }
+double surgeOf(Source s) {
+  return s == Source::kMission ? 0.5 : s == Source::kJoystick ? 0.2 : 0.3;
+}
 }  // namespace
 
 // Every (mode, mask, stop, set of fresh sources) combination: the source of each DOF group,
@@ -163,9 +173,15 @@ TEST(ReferenceSelection, EveryModeMaskSourceCombination) {
           const bool has_m = present & 1, has_j = present & 2, has_a = present & 4;
           ReferenceSelector s;
           s.setMode(mode, stopped, static_cast<uint8_t>(mask));
-          if (has_m) { ASSERT_TRUE(s.submit(Source::kMission, mission(10))); }
-          if (has_j) { ASSERT_TRUE(s.submit(Source::kJoystick, joystick(10))); }
-          if (has_a) { ASSERT_TRUE(s.submit(Source::kAvoidance, avoidance(10))); }
+          if (has_m) {
+            ASSERT_TRUE(s.submit(Source::kMission, mission(10)));
+          }
+          if (has_j) {
+            ASSERT_TRUE(s.submit(Source::kJoystick, joystick(10)));
+          }
+          if (has_a) {
+            ASSERT_TRUE(s.submit(Source::kAvoidance, avoidance(10)));
+          }
           NavSample nav;
           nav.north = 3;
           nav.east = 4;
@@ -181,28 +197,50 @@ TEST(ReferenceSelection, EveryModeMaskSourceCombination) {
           for (int g = 0; g < kDofCount; ++g) {
             const Source e = expectedSource(mode, stopped, eff_mask, has_m, has_j, has_a, g);
             EXPECT_EQ(sel.dof_source[g], e) << what << " dof " << dofName(g);
-            if (!stopped && eff_mask & (1u << g) && has_a && gives(Source::kAvoidance, g)) conflict |= 1u << g;
+            if (!stopped && eff_mask & (1u << g) && has_a && gives(Source::kAvoidance, g))
+              conflict |= 1u << g;
             const RefSet& r = sel.refs;
             switch (g) {
               case 0:
                 EXPECT_EQ(r.surge.valid, e != Source::kNone) << what;
-                if (e == Source::kStop) { EXPECT_DOUBLE_EQ(r.surge.value, 0.0) << what; }  // at the held point
-                else if (e != Source::kNone) { EXPECT_DOUBLE_EQ(r.surge.value, surgeOf(e)) << what; }
+                if (e == Source::kStop) {
+                  EXPECT_DOUBLE_EQ(r.surge.value, 0.0) << what;
+                }  // at the held point
+                else if (e != Source::kNone) {
+                  EXPECT_DOUBLE_EQ(r.surge.value, surgeOf(e)) << what;
+                }
                 break;
               case 1:  // no test source gives sway: held in co-control and STOP, else off
                 EXPECT_EQ(r.sway.valid, e == Source::kStop) << what;
-                if (e == Source::kStop) { EXPECT_DOUBLE_EQ(r.sway.value, 0.0) << what; }
+                if (e == Source::kStop) {
+                  EXPECT_DOUBLE_EQ(r.sway.value, 0.0) << what;
+                }
                 break;
               case 2:
-                if (e == Source::kStop) { EXPECT_TRUE(r.depth.valid && r.depth.value == 7.0 && !r.heave.valid) << what; }
-                if (e == Source::kMission) { EXPECT_TRUE(r.depth.valid && r.depth.value == 10.0) << what; }
-                if (e == Source::kJoystick) { EXPECT_TRUE(r.heave.valid && !r.depth.valid) << what; }
+                if (e == Source::kStop) {
+                  EXPECT_TRUE(r.depth.valid && r.depth.value == 7.0 && !r.heave.valid) << what;
+                }
+                if (e == Source::kMission) {
+                  EXPECT_TRUE(r.depth.valid && r.depth.value == 10.0) << what;
+                }
+                if (e == Source::kJoystick) {
+                  EXPECT_TRUE(r.heave.valid && !r.depth.valid) << what;
+                }
                 break;
               default:
-                if (e == Source::kStop) { EXPECT_TRUE(r.yaw.valid && r.yaw.value == 0.25 && !r.yaw_rate.valid) << what; }
-                if (e == Source::kMission) { EXPECT_TRUE(r.yaw.valid && r.yaw.value == 1.0 && !r.yaw_rate.valid) << what; }
-                if (e == Source::kJoystick) { EXPECT_TRUE(r.yaw_rate.valid && r.yaw_rate.value == 0.1 && !r.yaw.valid) << what; }
-                if (e == Source::kAvoidance) { EXPECT_TRUE(r.yaw_rate.valid && r.yaw_rate.value == -0.05 && !r.yaw.valid) << what; }
+                if (e == Source::kStop) {
+                  EXPECT_TRUE(r.yaw.valid && r.yaw.value == 0.25 && !r.yaw_rate.valid) << what;
+                }
+                if (e == Source::kMission) {
+                  EXPECT_TRUE(r.yaw.valid && r.yaw.value == 1.0 && !r.yaw_rate.valid) << what;
+                }
+                if (e == Source::kJoystick) {
+                  EXPECT_TRUE(r.yaw_rate.valid && r.yaw_rate.value == 0.1 && !r.yaw.valid) << what;
+                }
+                if (e == Source::kAvoidance) {
+                  EXPECT_TRUE(r.yaw_rate.valid && r.yaw_rate.value == -0.05 && !r.yaw.valid)
+                      << what;
+                }
                 break;
             }
           }
@@ -231,7 +269,9 @@ TEST(ReferenceSelection, StaleJoystickHoldsOnlyTheOperatorsDof) {
     EXPECT_EQ(sel.source, Source::kMission);
     EXPECT_DOUBLE_EQ(sel.refs.surge.value, 0.5);
     EXPECT_DOUBLE_EQ(sel.refs.depth.value, 10.0);
-    if (!fresh) { EXPECT_DOUBLE_EQ(sel.refs.yaw.value, 0.4) << t; }
+    if (!fresh) {
+      EXPECT_DOUBLE_EQ(sel.refs.yaw.value, 0.4) << t;
+    }
     if (!fresh) nav.yaw = 0.9;  // the held heading is the one of when the hold began
   }
 }
@@ -253,7 +293,8 @@ TEST(ReferenceSelection, InvalidDofRejectedAlone) {
   bad.surge.value = 0.4;
   bad.yaw_rate.value = 5.0;  // out of bounds
   EXPECT_FALSE(s.submit(Source::kJoystick, bad, &why));
-  EXPECT_NE(why.find("yaw_rate = 5.000000 outside [-1.000000, 1.000000]"), std::string::npos) << why;
+  EXPECT_NE(why.find("yaw_rate = 5.000000 outside [-1.000000, 1.000000]"), std::string::npos)
+      << why;
   EXPECT_EQ(s.rejected(), 2u);
   s.submit(Source::kMission, mission(10.6));
   Selected sel = s.select(10.7, 5, 0.3);

@@ -16,7 +16,8 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-bool anyContains(const std::vector<std::string>& v, const std::string& a, const std::string& b = "") {
+bool anyContains(const std::vector<std::string>& v, const std::string& a,
+                 const std::string& b = "") {
   for (const auto& x : v)
     if (x.find(a) != std::string::npos && x.find(b) != std::string::npos) return true;
   return false;
@@ -27,7 +28,8 @@ const std::string kNavYaml = std::string(HROV_BRINGUP_CONFIG_DIR) + "/nav.yaml";
 }  // namespace
 
 TEST(ConfigFiles, NavYamlIsReadWhole) {
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kNavYaml), "hrov_nav/NavNodelet", kNavYaml + ": ");
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kNavYaml), "hrov_nav/NavNodelet",
+                      kNavYaml + ": ");
   const hrov_nav::NavOptions o = hrov_nav::readNavOptions(p);
   EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
   EXPECT_DOUBLE_EQ(o.filter.depth_check_bound_m, 0.3);
@@ -58,14 +60,15 @@ TEST(ConfigFiles, TypoKeyIsRefusedByName) {
   hrov::ParamLoader p(v, "hrov_nav/NavNodelet");
   hrov_nav::readNavOptions(p);
   ASSERT_EQ(p.problems().size(), 1u) << joined(p.problems());
-  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "heading_check/bound_deg")) << joined(p.problems());
+  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "heading_check/bound_deg"))
+      << joined(p.problems());
   EXPECT_THROW(p.finish(), hrov::ParamError);
 }
 
 TEST(ConfigFiles, OutOfBoundValuesNameFieldValueAndBound) {
   XmlRpc::XmlRpcValue v = hrov::ParamLoader::yamlFileToXmlRpc(kNavYaml);
-  v["dvl_sigma_m_s"] = 0.0;             // a zero process noise: the filter would never move
-  v["initial"]["north_m"] = 6000.0;     // outside the operating area
+  v["dvl_sigma_m_s"] = 0.0;          // a zero process noise: the filter would never move
+  v["initial"]["north_m"] = 6000.0;  // outside the operating area
   hrov::ParamLoader p(v, "hrov_nav/NavNodelet");
   hrov_nav::readNavOptions(p);
   const auto pr = p.problems();

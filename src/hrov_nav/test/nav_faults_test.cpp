@@ -21,7 +21,8 @@ struct DiveResult {
   double yaw_end = 0, yaw_measured_end = 0;  // the estimate's heading and the last measured one
 };
 
-DiveResult dive(double stuck_at, double drift_at, double duration, unsigned seed, bool substitute = true) {
+DiveResult dive(double stuck_at, double drift_at, double duration, unsigned seed,
+                bool substitute = true) {
   NavParams p;
   p.depth_substitute = p.heading_substitute = substitute;
   NavFilter f(p);
@@ -38,8 +39,10 @@ DiveResult dive(double stuck_at, double drift_at, double duration, unsigned seed
     z += w * 0.05;
     yaw = hrov::wrapPi(yaw + r * 0.05);
     double zm = z + 0.02 * n(rng);
-    if (stuck_at >= 0 && t >= stuck_at) zm = stuck;
-    else stuck = zm;
+    if (stuck_at >= 0 && t >= stuck_at)
+      zm = stuck;
+    else
+      stuck = zm;
     double ym = yaw + 0.005 * n(rng);
     if (drift_at >= 0 && t >= drift_at) ym += (t - drift_at) * M_PI / 180.0;  // 1 deg/s
     f.dvl(t, 0.5 + 0.01 * n(rng), 0.01 * n(rng), w + 0.01 * n(rng), 20, true);
@@ -144,7 +147,8 @@ TEST(NavFaults, DvlLossAndReturnUsblOutlierAndSilence) {
   EXPECT_NEAR(f.estimate().north, 0.0, 1e-9);  // the outlier did not move the estimate
   EXPECT_EQ(all[1].kind, "dvl_lost");
   EXPECT_TRUE(all[1].active);
-  EXPECT_NEAR(all[1].t, 6.0, 1e-6);  // more than the 1 s DVL timeout after the last message at 4.95 s
+  EXPECT_NEAR(all[1].t, 6.0,
+              1e-6);  // more than the 1 s DVL timeout after the last message at 4.95 s
   EXPECT_EQ(all[2].kind, "dvl_lost");
   EXPECT_FALSE(all[2].active);
   EXPECT_EQ(all[3].kind, "usbl_dropout");  // last fix at 9 s, 5 s timeout
@@ -163,5 +167,6 @@ TEST(NavFaults, DetectOnlyReportsOnceAndKeepsTheSensors) {
   EXPECT_EQ(h.detections, 1u);
   EXPECT_NEAR(h.yaw_end, h.yaw_measured_end, 1e-9);
   const DiveResult s = dive(-1, 100.0, 160.0, 3, true);
-  EXPECT_GT(std::abs(hrov::wrapPi(s.yaw_end - s.yaw_measured_end)), 0.5);  // substituted: not the sensor
+  EXPECT_GT(std::abs(hrov::wrapPi(s.yaw_end - s.yaw_measured_end)),
+            0.5);  // substituted: not the sensor
 }

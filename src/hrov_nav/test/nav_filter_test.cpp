@@ -34,7 +34,7 @@ TEST(NavFilter, DelayedUsblFixCorrectsDrift) {
     f.ahrs(t, 0, 0, 0, 0, 0, 0);
     if (i % 20 == 0 && i > 40) {
       const double stamp = t - 1.0;  // a fix measured 1 s ago arrives now
-      f.usbl(stamp, (stamp) * 0.3 + 0.5 * n(rng), 0.5 * n(rng));
+      f.usbl(stamp, (stamp)*0.3 + 0.5 * n(rng), 0.5 * n(rng));
     }
   }
   EXPECT_NEAR(f.estimate().north, truth_n, 1.5);

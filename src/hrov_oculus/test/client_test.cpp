@@ -46,7 +46,10 @@ int listenOn(int port) {  // 127.0.0.1:port (0 = any free); returns the fd
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<uint16_t>(port));
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 4) != 0) { close(fd); return -1; }
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 4) != 0) {
+    close(fd);
+    return -1;
+  }
   return fd;
 }
 int portOf(int fd) {
@@ -78,7 +81,9 @@ double readFire(int fd, double s = 3.0) {
   uint8_t m[kSimpleFire2Size];
   if (!readExact(fd, m, sizeof m, s)) return std::nan("");
   const MessageHeader h = readHeader(m);
-  if (h.oculus_id != kOculusId || h.msg_id != kMsgSimpleFire || h.msg_version != 2 || h.payload_size != 73) return std::nan("");
+  if (h.oculus_id != kOculusId || h.msg_id != kMsgSimpleFire || h.msg_version != 2 ||
+      h.payload_size != 73)
+    return std::nan("");
   double r;
   std::memcpy(&r, m + 21, 8);
   return r;
@@ -102,7 +107,10 @@ struct Recorder {
     for (auto& e : states) n += e.first == s;
     return n;
   }
-  size_t pings() { std::lock_guard<std::mutex> l(mu); return ids.size(); }
+  size_t pings() {
+    std::lock_guard<std::mutex> l(mu);
+    return ids.size();
+  }
 };
 
 ClientOptions fastOptions(int port) {
@@ -130,8 +138,14 @@ TEST(OculusClient, StreamsDropsBadPacketsReconnectsWithBoundedBackoff) {
   fire.range_m = 2.0;
   OculusClient client(
       fastOptions(port), fire,
-      [&](const Ping& p) { std::lock_guard<std::mutex> l(r.mu); r.ids.push_back(p.ping_id); },
-      [&](ClientState s, const std::string&) { std::lock_guard<std::mutex> l(r.mu); r.states.push_back({s, Clock::now()}); });
+      [&](const Ping& p) {
+        std::lock_guard<std::mutex> l(r.mu);
+        r.ids.push_back(p.ping_id);
+      },
+      [&](ClientState s, const std::string&) {
+        std::lock_guard<std::mutex> l(r.mu);
+        r.states.push_back({s, Clock::now()});
+      });
   client.start();
 
   // Connection 1: fire request, then 3 recorded pings with a duplicate, garbage, a
@@ -144,9 +158,9 @@ TEST(OculusClient, StreamsDropsBadPacketsReconnectsWithBoundedBackoff) {
   const uint8_t garbage[10] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   sendAll(c, rec[0]);
   sendAll(c, rec[1]);
-  sendAll(c, rec[1]);                       // duplicate: out of sequence
+  sendAll(c, rec[1]);  // duplicate: out of sequence
   sendAll(c, std::vector<uint8_t>(garbage, garbage + 10));
-  sendAll(c, corrupt);                      // malformed
+  sendAll(c, corrupt);  // malformed
   sendAll(c, rec[2]);
   ForgeSpec s;
   s.ping_id = 415400;
@@ -194,7 +208,8 @@ TEST(OculusClient, StreamsDropsBadPacketsReconnectsWithBoundedBackoff) {
     for (auto& e : r.states) {
       if (e.first != ClientState::kConnecting) continue;
       ++connecting;
-      if (last != Clock::time_point{}) gaps.push_back(std::chrono::duration<double>(e.second - last).count());
+      if (last != Clock::time_point{})
+        gaps.push_back(std::chrono::duration<double>(e.second - last).count());
       last = e.second;
     }
     // Attempts after the drop: delay 0.05 (pings were delivered; this gap also holds the
@@ -206,7 +221,8 @@ TEST(OculusClient, StreamsDropsBadPacketsReconnectsWithBoundedBackoff) {
   }
   EXPECT_DOUBLE_EQ(client.counters().backoff_s, 0.2);
   EXPECT_GE(client.counters().connect_failures, 5u);
-  EXPECT_NE(client.counters().last_error.find("Connection refused"), std::string::npos) << client.counters().last_error;
+  EXPECT_NE(client.counters().last_error.find("Connection refused"), std::string::npos)
+      << client.counters().last_error;
 
   // The peer comes back on the same port: the client reconnects and streams again.
   lfd = listenOn(port);
@@ -239,7 +255,8 @@ TEST(OculusClient, SilentPeerTimesOutAndFireIsRepeated) {
   while (!std::isnan(readFire(c, 2.0))) ++fires;  // until the client gives up on the silent peer
   EXPECT_GE(fires, 3);                            // ~0.5 s / 0.1 s
   ASSERT_TRUE(waitUntil([&] { return client.counters().disconnects >= 1; }, 5));
-  EXPECT_NE(client.counters().last_error.find("no ping for"), std::string::npos) << client.counters().last_error;
+  EXPECT_NE(client.counters().last_error.find("no ping for"), std::string::npos)
+      << client.counters().last_error;
   EXPECT_EQ(pings.load(), 0);
   client.stop();
   close(c);
@@ -273,7 +290,8 @@ TEST(OculusClient, DiscoversTheSonarFromItsStatusBroadcast) {
     const std::vector<uint8_t> st = forgeStatus(7892, 1042);
     const uint8_t junk[20] = {0};
     while (!done) {
-      sendto(u, junk, sizeof junk, 0, reinterpret_cast<sockaddr*>(&a), sizeof a);  // refused, counted
+      sendto(u, junk, sizeof junk, 0, reinterpret_cast<sockaddr*>(&a),
+             sizeof a);  // refused, counted
       sendto(u, st.data(), st.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));  // broadcast period
     }
@@ -297,13 +315,21 @@ TEST(OculusClient, OptionsOutOfBoundsAreRefused) {
   auto msg = [](const std::function<void(ClientOptions&)>& edit) {
     ClientOptions o;
     edit(o);
-    try { o.validate(); } catch (const std::invalid_argument& e) { return std::string(e.what()); }
+    try {
+      o.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
     return std::string("accepted");
   };
-  EXPECT_EQ(msg([](ClientOptions& o) { o.backoff_max_s = 400; }), "backoff_max_s = 400 outside [0.5, 300]");
-  EXPECT_EQ(msg([](ClientOptions& o) { o.backoff_initial_s = 0; }), "backoff_initial_s = 0 outside [0.01, 60]");
-  EXPECT_EQ(msg([](ClientOptions& o) { o.data_port = 70000; }), "data_port = 70000 outside [1, 65535]");
-  EXPECT_EQ(msg([](ClientOptions& o) { o.host = "sonar.local"; }), "host = 'sonar.local' is not an IPv4 address (\"\" = discover)");
+  EXPECT_EQ(msg([](ClientOptions& o) { o.backoff_max_s = 400; }),
+            "backoff_max_s = 400 outside [0.5, 300]");
+  EXPECT_EQ(msg([](ClientOptions& o) { o.backoff_initial_s = 0; }),
+            "backoff_initial_s = 0 outside [0.01, 60]");
+  EXPECT_EQ(msg([](ClientOptions& o) { o.data_port = 70000; }),
+            "data_port = 70000 outside [1, 65535]");
+  EXPECT_EQ(msg([](ClientOptions& o) { o.host = "sonar.local"; }),
+            "host = 'sonar.local' is not an IPv4 address (\"\" = discover)");
   EXPECT_EQ(msg([](ClientOptions&) {}), "accepted");
 }
 

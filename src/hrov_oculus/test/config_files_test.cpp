@@ -27,14 +27,17 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-std::vector<std::string> problemsOf(XmlRpc::XmlRpcValue v, hrov_oculus::OculusOptions* out = nullptr) {
+std::vector<std::string> problemsOf(XmlRpc::XmlRpcValue v,
+                                    hrov_oculus::OculusOptions* out = nullptr) {
   hrov::ParamLoader p(v, "hrov_oculus/OculusNodelet");
   const hrov_oculus::OculusOptions o = hrov_oculus::readOculusOptions(p, kDetector);
   if (out) *out = o;
   return p.problems();
 }
 
-XmlRpc::XmlRpcValue nodeFile() { return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/oculus.yaml"); }
+XmlRpc::XmlRpcValue nodeFile() {
+  return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/oculus.yaml");
+}
 
 bool anyContains(const std::vector<std::string>& v, const std::string& text) {
   for (const auto& s : v)
@@ -48,7 +51,8 @@ TEST(ConfigFiles, EveryFileOfConfigIsCovered) {
   for (const auto& e : std::filesystem::directory_iterator(kDir)) {
     if (e.path().extension() != ".yaml") continue;
     const std::string name = e.path().filename().string();
-    EXPECT_TRUE(kNodeFiles.count(name) || kDetectorFiles.count(name)) << name << " is not loaded by this test";
+    EXPECT_TRUE(kNodeFiles.count(name) || kDetectorFiles.count(name))
+        << name << " is not loaded by this test";
   }
 }
 
@@ -69,10 +73,12 @@ TEST(ConfigFiles, NodeFileLoadsWithEveryDetectorFile) {
 
 // The launch files set no key the driver does not read (both start it as /oculus).
 TEST(ConfigFiles, LaunchFilesSetNoUnknownKey) {
-  for (const std::string launch : {"hrov_oculus oculus.launch", "hrov_oculus oculus.launch use_nodelets:=true",
-                                   "hrov_oculus oculus_perception.launch"}) {
+  for (const std::string launch :
+       {"hrov_oculus oculus.launch", "hrov_oculus oculus.launch use_nodelets:=true",
+        "hrov_oculus oculus_perception.launch"}) {
     const XmlRpc::XmlRpcValue v = hrov::launchParams(launch, "/oculus");
-    ASSERT_TRUE(v.valid() && v.hasMember("detector_config")) << "no /oculus parameters in " << launch;
+    ASSERT_TRUE(v.valid() && v.hasMember("detector_config"))
+        << "no /oculus parameters in " << launch;
     const auto probs = problemsOf(v);
     EXPECT_TRUE(probs.empty()) << launch << ":\n" << joined(probs);
   }
@@ -93,13 +99,14 @@ TEST(ConfigFiles, TypoKeyIsRefusedByName) {
 TEST(ConfigFiles, BadValuesNameFieldValueAndBound) {
   XmlRpc::XmlRpcValue v = nodeFile();
   v["data_port"] = 70000;
-  v["range_m"] = 50.0;  // within [0.1, 120] but beyond the M1200d's 40 m in mode 1
+  v["range_m"] = 50.0;       // within [0.1, 120] but beyond the M1200d's 40 m in mode 1
   v["backoff_max_s"] = 0.1;  // below backoff_initial_s
   v["raw_width"] = 5;
   v["model"] = std::string("M900");
   const auto probs = problemsOf(v);
   EXPECT_TRUE(anyContains(probs, "~data_port = 70000 is outside [1, 65535]")) << joined(probs);
-  EXPECT_TRUE(anyContains(probs, "range_m = 50 outside [0.1, 40] (M1200d in master mode 1)")) << joined(probs);
+  EXPECT_TRUE(anyContains(probs, "range_m = 50 outside [0.1, 40] (M1200d in master mode 1)"))
+      << joined(probs);
   EXPECT_TRUE(anyContains(probs, "backoff_max_s")) << joined(probs);
   EXPECT_TRUE(anyContains(probs, "~raw_width = 5 is outside [16, 4096]")) << joined(probs);
   EXPECT_TRUE(anyContains(probs, "model = 'M900'")) << joined(probs);
@@ -110,7 +117,8 @@ TEST(ConfigFiles, MissingDetectorFileIsReported) {
   v["detector_config"] = std::string("/nonexistent/sonar.yaml");
   const auto probs = problemsOf(v);
   ASSERT_EQ(probs.size(), 1u) << joined(probs);
-  EXPECT_NE(probs[0].find("~detector_config /nonexistent/sonar.yaml"), std::string::npos) << probs[0];
+  EXPECT_NE(probs[0].find("~detector_config /nonexistent/sonar.yaml"), std::string::npos)
+      << probs[0];
 }
 
 int main(int argc, char** argv) {

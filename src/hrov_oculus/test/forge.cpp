@@ -13,7 +13,9 @@ void put(std::vector<uint8_t>& m, size_t off, const void* v, size_t n) {
   std::memcpy(&m[off], v, n);  // the test machine is little-endian, as the wire
 }
 template <class T>
-void put(std::vector<uint8_t>& m, size_t off, T v) { put(m, off, &v, sizeof v); }
+void put(std::vector<uint8_t>& m, size_t off, T v) {
+  put(m, off, &v, sizeof v);
+}
 }  // namespace
 
 void putU32(uint8_t* p, uint32_t v) { std::memcpy(p, &v, 4); }
@@ -41,7 +43,8 @@ std::vector<uint8_t> forgePing(const ForgeSpec& s) {
   m[17] = 0;    // ping rate
   m[18] = 255;  // network speed
   m[19] = 127;  // gamma
-  m[20] = static_cast<uint8_t>(0x01 | 0x08 | (s.bytes_per_pixel == 2 ? 0x02 : 0) | (s.gains ? 0x04 : 0));
+  m[20] = static_cast<uint8_t>(0x01 | 0x08 | (s.bytes_per_pixel == 2 ? 0x02 : 0) |
+                               (s.gains ? 0x04 : 0));
   put<double>(m, 21, s.n_ranges * s.range_resolution_m);
   put<double>(m, 29, 40.0);
   put<double>(m, 37, 0.0);
@@ -78,11 +81,16 @@ std::vector<uint8_t> forgePing(const ForgeSpec& s) {
   }
   for (int r = 0; r < s.n_ranges; ++r) {
     size_t o = image_offset + r * row_bytes;
-    if (s.gains) { put<float>(m, o, forgedGain(r)); o += 4; }
+    if (s.gains) {
+      put<float>(m, o, forgedGain(r));
+      o += 4;
+    }
     for (int c = 0; c < s.n_beams; ++c) {
       const uint16_t v = forgedPixel(s, r, c);
-      if (s.bytes_per_pixel == 2) put<uint16_t>(m, o + 2 * c, v);
-      else m[o + c] = static_cast<uint8_t>(v);
+      if (s.bytes_per_pixel == 2)
+        put<uint16_t>(m, o + 2 * c, v);
+      else
+        m[o + c] = static_cast<uint8_t>(v);
     }
   }
   return m;

@@ -9,11 +9,11 @@
 namespace hrov_oculus_test {
 
 struct ForgeSpec {
-  int version = 2;            // 1 or 2
+  int version = 2;  // 1 or 2
   uint32_t ping_id = 1;
   int n_beams = 256;
   int n_ranges = 100;
-  int bytes_per_pixel = 1;    // 1 or 2
+  int bytes_per_pixel = 1;  // 1 or 2
   bool gains = false;
   double range_resolution_m = 0.05;
   double half_aperture_deg = 65.0;

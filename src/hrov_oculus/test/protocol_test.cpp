@@ -21,7 +21,9 @@ const std::string kRecording = std::string(HROV_OCULUS_TEST_DATA) + "/three_ping
 
 std::vector<std::vector<uint8_t>> recorded() { return splitMessages(readFile(kRecording)); }
 
-ParseResult parse(const std::vector<uint8_t>& m, Ping& p) { return parsePing(m.data(), m.size(), p); }
+ParseResult parse(const std::vector<uint8_t>& m, Ping& p) {
+  return parsePing(m.data(), m.size(), p);
+}
 }  // namespace
 
 // --- real pings --------------------------------------------------------------------------
@@ -46,14 +48,15 @@ TEST(RecordedPings, GeometryAndKnownValues) {
     EXPECT_EQ(p.bytes_per_pixel, 1);
     EXPECT_TRUE(p.row_gains.empty());
     EXPECT_NEAR(p.range_resolution_m, 0.0028421889710794315, 1e-15);
-    EXPECT_NEAR(p.maxRange(), 2.0, 0.005);       // the 2 m range demand
+    EXPECT_NEAR(p.maxRange(), 2.0, 0.005);  // the 2 m range demand
     EXPECT_DOUBLE_EQ(p.range_demand, 2.0);
     EXPECT_DOUBLE_EQ(p.gain_percent, 50.0);
     EXPECT_EQ(p.gamma, 127);
-    EXPECT_NEAR(p.frequency_hz, 2.1e6, 5e3);      // M1200d high-frequency mode
+    EXPECT_NEAR(p.frequency_hz, 2.1e6, 5e3);  // M1200d high-frequency mode
     EXPECT_NEAR(p.speed_of_sound_m_s, 1490.66, 0.01);
-    EXPECT_NEAR(p.temperature_c, 0.0, 1e-70);  // 2.6e-76 deg C in the file: unset, but within bounds
-    EXPECT_TRUE(std::isnan(p.pressure_bar));   // -1.4e194 bar: not a reading
+    EXPECT_NEAR(p.temperature_c, 0.0,
+                1e-70);                       // 2.6e-76 deg C in the file: unset, but within bounds
+    EXPECT_TRUE(std::isnan(p.pressure_bar));  // -1.4e194 bar: not a reading
     ASSERT_EQ(p.bearings_rad.size(), 256u);
     const double lim = modeLimits(Model::kM1200d, 2).aperture_deg / 2 * M_PI / 180;
     EXPECT_NEAR(p.bearings_rad.front(), -lim, 1e-9);
@@ -119,7 +122,10 @@ TEST(RecordedPings, ResampledIntoTheDetectorLayout) {
     inside += in;
     for (int d = 0; d < l.height; d += 37) {
       const uint8_t v = out[static_cast<size_t>(d) * l.width + c];
-      if (!in) { ASSERT_EQ(v, 0) << "column " << c << " outside the aperture"; continue; }
+      if (!in) {
+        ASSERT_EQ(v, 0) << "column " << c << " outside the aperture";
+        continue;
+      }
       // Independent interpolation between the two beams around b.
       size_t j = 0;
       while (j + 2 < p.bearings_rad.size() && p.bearings_rad[j + 1] <= b) ++j;
@@ -135,8 +141,10 @@ TEST(RecordedPings, ResampledIntoTheDetectorLayout) {
   sim.resample(p, out);
   int last_nonzero_row = -1;
   for (int d = 0; d < 512; ++d)
-    for (int c = 0; c < 512; ++c) if (out[d * 512 + c]) last_nonzero_row = d;
-  EXPECT_EQ(last_nonzero_row, static_cast<int>((p.n_ranges - 1) * p.range_resolution_m / (60.0 / 512)));
+    for (int c = 0; c < 512; ++c)
+      if (out[d * 512 + c]) last_nonzero_row = d;
+  EXPECT_EQ(last_nonzero_row,
+            static_cast<int>((p.n_ranges - 1) * p.range_resolution_m / (60.0 / 512)));
 }
 
 TEST(RecordedPings, SixteenBitDataIsScaledIntoTheMono8Layout) {
@@ -206,7 +214,8 @@ TEST(ForgedPings, EveryTruncationIsRefused) {
       const std::vector<uint8_t> cut(m.begin(), m.begin() + n);
       Ping p;
       const ParseResult r = parse(cut, p);
-      ASSERT_EQ(r.status, ParseStatus::kTruncated) << "v" << v << " cut at " << n << ": " << r.message;
+      ASSERT_EQ(r.status, ParseStatus::kTruncated)
+          << "v" << v << " cut at " << n << ": " << r.message;
     }
     // Header fields consistent with the cut (payload_size shortened): still refused.
     for (size_t n = 16; n < m.size(); n += 7) {
@@ -220,14 +229,15 @@ TEST(ForgedPings, EveryTruncationIsRefused) {
 
 namespace {
 // Applies `edit` to a valid v2 message and expects refusal with `status` and `field` named.
-void expectRefused(const std::function<void(std::vector<uint8_t>&)>& edit, ParseStatus status, const std::string& field,
-                   ForgeSpec s = ForgeSpec()) {
+void expectRefused(const std::function<void(std::vector<uint8_t>&)>& edit, ParseStatus status,
+                   const std::string& field, ForgeSpec s = ForgeSpec()) {
   std::vector<uint8_t> m = forgePing(s);
   edit(m);
   Ping p;
   const ParseResult r = parse(m, p);
   EXPECT_EQ(r.status, status) << r.message;
-  EXPECT_NE(r.message.find(field), std::string::npos) << "message '" << r.message << "' should name " << field;
+  EXPECT_NE(r.message.find(field), std::string::npos)
+      << "message '" << r.message << "' should name " << field;
 }
 void put16(std::vector<uint8_t>& m, size_t o, uint16_t v) { std::memcpy(&m[o], &v, 2); }
 void putD(std::vector<uint8_t>& m, size_t o, double v) { std::memcpy(&m[o], &v, 8); }
@@ -240,23 +250,37 @@ TEST(ForgedPings, CorruptedFieldsAreRefusedWithTheFieldNamed) {
   expectRefused([](auto& m) { put16(m, 8, 7); }, ParseStatus::kUnsupported, "msg_version = 7");
   expectRefused([](auto& m) { m[89 + 72] = 2; }, ParseStatus::kUnsupported, "data_size = 2");
   expectRefused([](auto& m) { put16(m, 89 + 83, 0); }, ParseStatus::kMalformed, "n_beams = 0");
-  expectRefused([](auto& m) { put16(m, 89 + 83, 2000); }, ParseStatus::kMalformed, "n_beams = 2000");
+  expectRefused([](auto& m) { put16(m, 89 + 83, 2000); }, ParseStatus::kMalformed,
+                "n_beams = 2000");
   expectRefused([](auto& m) { put16(m, 89 + 81, 0); }, ParseStatus::kMalformed, "n_ranges = 0");
-  expectRefused([](auto& m) { putD(m, 89 + 73, 0.0); }, ParseStatus::kMalformed, "range_resolution_m = 0");
-  expectRefused([](auto& m) { putD(m, 89 + 73, std::nan("")); }, ParseStatus::kMalformed, "range_resolution_m");
-  expectRefused([](auto& m) { putU32(&m[89 + 105], 12345); }, ParseStatus::kMalformed, "image_size = 12345");
-  expectRefused([](auto& m) { putU32(&m[89 + 101], 300); }, ParseStatus::kMalformed, "image_offset = 300");
-  expectRefused([](auto& m) { putU32(&m[89 + 109], 99); }, ParseStatus::kMalformed, "message_size = 99");
-  expectRefused([](auto& m) { put16(m, 202 + 2 * 10, static_cast<uint16_t>(-6500)); }, ParseStatus::kMalformed, "bearing[10]");
-  expectRefused([](auto& m) { std::memcpy(&m[202 + 2 * 11], &m[202 + 2 * 10], 2); }, ParseStatus::kMalformed,
+  expectRefused([](auto& m) { putD(m, 89 + 73, 0.0); }, ParseStatus::kMalformed,
+                "range_resolution_m = 0");
+  expectRefused([](auto& m) { putD(m, 89 + 73, std::nan("")); }, ParseStatus::kMalformed,
+                "range_resolution_m");
+  expectRefused([](auto& m) { putU32(&m[89 + 105], 12345); }, ParseStatus::kMalformed,
+                "image_size = 12345");
+  expectRefused([](auto& m) { putU32(&m[89 + 101], 300); }, ParseStatus::kMalformed,
+                "image_offset = 300");
+  expectRefused([](auto& m) { putU32(&m[89 + 109], 99); }, ParseStatus::kMalformed,
+                "message_size = 99");
+  expectRefused([](auto& m) { put16(m, 202 + 2 * 10, static_cast<uint16_t>(-6500)); },
+                ParseStatus::kMalformed, "bearing[10]");
+  expectRefused([](auto& m) { std::memcpy(&m[202 + 2 * 11], &m[202 + 2 * 10], 2); },
+                ParseStatus::kMalformed,
                 "bearing[11]");  // equal to its neighbour: not strictly increasing
-  expectRefused([](auto& m) { put16(m, 202, static_cast<uint16_t>(-9500)); }, ParseStatus::kMalformed, "bearing[0] = -95");
+  expectRefused([](auto& m) { put16(m, 202, static_cast<uint16_t>(-9500)); },
+                ParseStatus::kMalformed, "bearing[0] = -95");
   ForgeSpec g;
   g.gains = true;
-  expectRefused([](auto& m) { const float n = std::nanf(""); std::memcpy(&m[202 + 2 * 256 + 4 * 260], &n, 4); },
-                ParseStatus::kMalformed, "row_gain[4]", g);
+  expectRefused(
+      [](auto& m) {
+        const float n = std::nanf("");
+        std::memcpy(&m[202 + 2 * 256 + 4 * 260], &n, 4);
+      },
+      ParseStatus::kMalformed, "row_gain[4]", g);
   // Image offset pushed past the end of the message (a forged "big" image).
-  expectRefused([](auto& m) { putU32(&m[89 + 101], static_cast<uint32_t>(m.size() - 10)); }, ParseStatus::kTruncated, "image [");
+  expectRefused([](auto& m) { putU32(&m[89 + 101], static_cast<uint32_t>(m.size() - 10)); },
+                ParseStatus::kTruncated, "image [");
   // Other message types are recognised and ignored, not errors.
   expectRefused([](auto& m) { put16(m, 6, 0x15); }, ParseStatus::kNotAPing, "msg_id = 21");
 }
@@ -272,14 +296,16 @@ TEST(ForgedPings, RandomCorruptionNeverCrashesAndNeverAcceptsBadGeometry) {
   for (int t = 0; t < 20000; ++t) {
     std::vector<uint8_t> m = good;
     const int flips = 1 + rng() % 8;
-    for (int k = 0; k < flips; ++k) m[rng() % 400] = static_cast<uint8_t>(rng());  // header, tables, gains
+    for (int k = 0; k < flips; ++k)
+      m[rng() % 400] = static_cast<uint8_t>(rng());  // header, tables, gains
     if (rng() % 4 == 0) m.resize(rng() % m.size());
     Ping p;
     if (!parse(m, p).ok()) continue;
     ++accepted;  // whatever got through is self-consistent
     ASSERT_EQ(p.image.size(), static_cast<size_t>(p.n_ranges) * p.n_beams);
     ASSERT_EQ(p.bearings_rad.size(), static_cast<size_t>(p.n_beams));
-    for (size_t i = 1; i < p.bearings_rad.size(); ++i) ASSERT_GT(p.bearings_rad[i], p.bearings_rad[i - 1]);
+    for (size_t i = 1; i < p.bearings_rad.size(); ++i)
+      ASSERT_GT(p.bearings_rad[i], p.bearings_rad[i - 1]);
     ASSERT_GT(p.range_resolution_m, 0.0);
   }
   EXPECT_GT(accepted, 0);  // flips of the pixel bytes are harmless
@@ -316,7 +342,7 @@ TEST(PingSequence, DropsOldAndDuplicateIdsCountsGapsAndFollowsARestartedCounter)
   EXPECT_TRUE(q.accept(3));
   EXPECT_TRUE(q.accept(4));
   EXPECT_EQ(q.missed(), 2u);
-  q.reset();                   // a new connection: any id starts the sequence
+  q.reset();  // a new connection: any id starts the sequence
   EXPECT_TRUE(q.accept(2));
 }
 
@@ -342,7 +368,8 @@ TEST(SimpleFire2, EncodesTheRequestedFields) {
   EXPECT_EQ(m[16], 1);
   EXPECT_EQ(m[17], 1);
   EXPECT_EQ(m[19], 200);
-  EXPECT_EQ(m[20], kFlagRangeAsMeters | kFlagSimpleReturn | kFlagData16Bit | kFlagSendGain | kFlagGainAssist | kFlag512Beams);
+  EXPECT_EQ(m[20], kFlagRangeAsMeters | kFlagSimpleReturn | kFlagData16Bit | kFlagSendGain |
+                       kFlagGainAssist | kFlag512Beams);
   double range, gain;
   std::memcpy(&range, &m[21], 8);
   std::memcpy(&gain, &m[29], 8);
@@ -361,14 +388,26 @@ TEST(SimpleFire2, OutOfBoundsFieldsAreRefusedNamingFieldValueAndBound) {
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
     }
   };
-  expectThrow([](FireConfig& c) { c.range_m = 50; }, "range_m = 50 outside [0.1, 40] (M1200d in master mode 1)");
-  expectThrow([](FireConfig& c) { c.master_mode = 2; c.range_m = 12; }, "range_m = 12 outside [0.1, 10]");
-  expectThrow([](FireConfig& c) { c.model = Model::kM750d; c.range_m = 121; }, "range_m = 121 outside [0.1, 120]");
+  expectThrow([](FireConfig& c) { c.range_m = 50; },
+              "range_m = 50 outside [0.1, 40] (M1200d in master mode 1)");
+  expectThrow(
+      [](FireConfig& c) {
+        c.master_mode = 2;
+        c.range_m = 12;
+      },
+      "range_m = 12 outside [0.1, 10]");
+  expectThrow(
+      [](FireConfig& c) {
+        c.model = Model::kM750d;
+        c.range_m = 121;
+      },
+      "range_m = 121 outside [0.1, 120]");
   expectThrow([](FireConfig& c) { c.range_m = std::nan(""); }, "range_m = nan");
   expectThrow([](FireConfig& c) { c.gain_percent = 101; }, "gain_percent = 101 outside [0, 100]");
   expectThrow([](FireConfig& c) { c.gamma = 0; }, "gamma = 0 outside [1, 255]");
   expectThrow([](FireConfig& c) { c.master_mode = 3; }, "master_mode = 3 outside [1, 2]");
-  expectThrow([](FireConfig& c) { c.speed_of_sound_m_s = 1000; }, "speed_of_sound_m_s = 1000 outside [1400, 1600]");
+  expectThrow([](FireConfig& c) { c.speed_of_sound_m_s = 1000; },
+              "speed_of_sound_m_s = 1000 outside [1400, 1600]");
   expectThrow([](FireConfig& c) { c.salinity_ppt = -1; }, "salinity_ppt = -1");
   EXPECT_THROW(modelFromString("M900"), std::invalid_argument);
   EXPECT_EQ(modelFromString("m750D"), Model::kM750d);

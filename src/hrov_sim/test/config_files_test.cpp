@@ -16,7 +16,8 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-bool anyContains(const std::vector<std::string>& v, const std::string& a, const std::string& b = "") {
+bool anyContains(const std::vector<std::string>& v, const std::string& a,
+                 const std::string& b = "") {
   for (const auto& x : v)
     if (x.find(a) != std::string::npos && x.find(b) != std::string::npos) return true;
   return false;
@@ -28,7 +29,8 @@ const std::string kPerceptionYaml = std::string(HROV_SONAR_CONFIG_DIR) + "/perce
 }  // namespace
 
 TEST(ConfigFiles, SimYamlIsReadWhole) {
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kSimYaml), "hrov_sim/SimNodelet", kSimYaml + ": ");
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kSimYaml), "hrov_sim/SimNodelet",
+                      kSimYaml + ": ");
   const hrov_sim::SimOptions o = hrov_sim::readSimOptions(p);
   EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
   // The file's values, not the defaults, arrived (they differ for these two).
@@ -40,8 +42,8 @@ TEST(ConfigFiles, SimYamlIsReadWhole) {
 }
 
 TEST(ConfigFiles, PerceptionSimYamlIsReadWhole) {
-  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kPerceptionYaml), "hrov_sim/PerceptionNodelet",
-                      kPerceptionYaml + ": ");
+  hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kPerceptionYaml),
+                      "hrov_sim/PerceptionNodelet", kPerceptionYaml + ": ");
   const hrov_sim::PerceptionOptions o = hrov_sim::readPerceptionOptions(p);
   EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
   EXPECT_EQ(o.lockstep_participant, "perception");
@@ -57,14 +59,16 @@ TEST(ConfigFiles, TypoKeyIsRefusedByName) {
   hrov::ParamLoader p(v, "hrov_sim/SimNodelet", "~");
   hrov_sim::readSimOptions(p);
   ASSERT_EQ(p.problems().size(), 1u) << joined(p.problems());
-  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "noise/dvl_sigma_ms")) << joined(p.problems());
+  EXPECT_TRUE(anyContains(p.problems(), "unknown parameter", "noise/dvl_sigma_ms"))
+      << joined(p.problems());
   EXPECT_THROW(p.finish(), hrov::ParamError);
 
   XmlRpc::XmlRpcValue w = hrov::ParamLoader::yamlFileToXmlRpc(kPerceptionYaml);
   w["participant"] = std::string("perception");  // the old name of lockstep_participant
   hrov::ParamLoader q(w, "hrov_sim/PerceptionNodelet", "~");
   hrov_sim::readPerceptionOptions(q);
-  EXPECT_TRUE(anyContains(q.problems(), "unknown parameter", "participant")) << joined(q.problems());
+  EXPECT_TRUE(anyContains(q.problems(), "unknown parameter", "participant"))
+      << joined(q.problems());
 }
 
 TEST(ConfigFiles, OutOfBoundValuesNameFieldValueAndBound) {

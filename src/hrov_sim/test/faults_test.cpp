@@ -10,9 +10,12 @@
 using namespace hrov_sim;
 
 namespace {
-const std::vector<std::string> kNames = Simulator::thrusterNames(hrov::ThrusterLayout::blueRovHeavy());
+const std::vector<std::string> kNames =
+    Simulator::thrusterNames(hrov::ThrusterLayout::blueRovHeavy());
 
-std::vector<Fault> parse(const std::string& text) { return parseFaults(YAML::Load(text)["faults"], kNames); }
+std::vector<Fault> parse(const std::string& text) {
+  return parseFaults(YAML::Load(text)["faults"], kNames);
+}
 
 std::string refusal(const std::string& text) {
   try {
@@ -46,7 +49,8 @@ faults:
 
 TEST(Faults, RefusesWithKeyValueBoundAndLine) {
   // Unknown thruster: names the target, lists the thrusters, gives the line of the key.
-  std::string e = refusal("faults:\n  - {kind: stopped, target: t9, start_s: 1, permanent: true}\n");
+  std::string e =
+      refusal("faults:\n  - {kind: stopped, target: t9, start_s: 1, permanent: true}\n");
   EXPECT_NE(e.find("faults[0].target = 't9' is not a thruster"), std::string::npos) << e;
   EXPECT_NE(e.find("t1_front_starboard"), std::string::npos) << e;
   EXPECT_NE(e.find("(line 2)"), std::string::npos) << e;
@@ -62,29 +66,37 @@ TEST(Faults, RefusesWithKeyValueBoundAndLine) {
   EXPECT_NE(e.find("faults[0].duration_s = -2 is outside (0, 86400] s"), std::string::npos) << e;
   EXPECT_NE(e.find("(line 5)"), std::string::npos) << e;
   // Out-of-range fraction.
-  e = refusal("faults:\n  - {kind: weakened, target: t2_front_port, start_s: 1, permanent: true, fraction: 1.5}\n");
+  e = refusal(
+      "faults:\n  - {kind: weakened, target: t2_front_port, start_s: 1, permanent: true, fraction: "
+      "1.5}\n");
   EXPECT_NE(e.find("faults[0].fraction = 1.5 is outside [0, 1]"), std::string::npos) << e;
   // An outlier under 20 m, a probability of 0.
-  e = refusal("faults:\n  - {kind: outliers, target: usbl, start_s: 1, permanent: true, magnitude_m: 5}\n");
+  e = refusal(
+      "faults:\n  - {kind: outliers, target: usbl, start_s: 1, permanent: true, magnitude_m: 5}\n");
   EXPECT_NE(e.find("magnitude_m = 5 is outside [20, 1000] m"), std::string::npos) << e;
-  e = refusal("faults:\n  - {kind: outliers, target: usbl, start_s: 1, permanent: true, probability: 0}\n");
+  e = refusal(
+      "faults:\n  - {kind: outliers, target: usbl, start_s: 1, permanent: true, probability: 0}\n");
   EXPECT_NE(e.find("probability = 0 is outside (0, 1]"), std::string::npos) << e;
   // A kind that does not apply to the target; an unknown key; duration and permanent both/none.
   e = refusal("faults:\n  - {kind: stuck, target: dvl, start_s: 1, permanent: true}\n");
-  EXPECT_NE(e.find("faults[0].kind = 'stuck' does not apply to dvl (kinds: dropout, invalid)"), std::string::npos) << e;
+  EXPECT_NE(e.find("faults[0].kind = 'stuck' does not apply to dvl (kinds: dropout, invalid)"),
+            std::string::npos)
+      << e;
   e = refusal("faults:\n  - {kind: stuck, target: depth, start_s: 1, permanent: true, strat: 2}\n");
   EXPECT_NE(e.find("unknown key 'strat'"), std::string::npos) << e;
   e = refusal("faults:\n  - {kind: stuck, target: depth, start_s: 1}\n");
   EXPECT_NE(e.find("exactly one of duration_s and permanent"), std::string::npos) << e;
-  e = refusal("faults:\n  - {kind: stuck, target: depth, start_s: 1, permanent: true, duration_s: 3}\n");
+  e = refusal(
+      "faults:\n  - {kind: stuck, target: depth, start_s: 1, permanent: true, duration_s: 3}\n");
   EXPECT_NE(e.find("exactly one of duration_s and permanent"), std::string::npos) << e;
   e = refusal("faults:\n  - {kind: stuck, target: depth, start_s: soon, permanent: true}\n");
   EXPECT_NE(e.find("start_s = 'soon' is not a number"), std::string::npos) << e;
   e = refusal("faults:\n  - {kind: stuck, start_s: 1, permanent: true}\n");
   EXPECT_NE(e.find("missing key 'target'"), std::string::npos) << e;
   // The second entry is the bad one: its index and its line.
-  e = refusal("faults:\n  - {kind: stuck, target: depth, start_s: 1, permanent: true}\n"
-              "  - {kind: drift, target: ahrs, start_s: 1, permanent: true, rate_deg_s: 50}\n");
+  e = refusal(
+      "faults:\n  - {kind: stuck, target: depth, start_s: 1, permanent: true}\n"
+      "  - {kind: drift, target: ahrs, start_s: 1, permanent: true, rate_deg_s: 50}\n");
   EXPECT_NE(e.find("faults[1].rate_deg_s = 50 is outside [-10, 10] deg/s"), std::string::npos) << e;
   EXPECT_NE(e.find("(line 3)"), std::string::npos) << e;
 }

@@ -45,7 +45,8 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
   VehiclePose pose;
   pose.position_ned = {48, 28, 26};
   pose.yaw = 35 * hrov::kDegToRad;
-  const cv::Mat a = cam.render(w, pose, 0, 5), b = cam.render(w, pose, 0, 5), c = cam.render(w, pose, 0, 6);
+  const cv::Mat a = cam.render(w, pose, 0, 5), b = cam.render(w, pose, 0, 5),
+                c = cam.render(w, pose, 0, 6);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
   EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 0.0);
   // Not flat: texture and objects give grey-level variance; the water's colour cast is blue-green.
@@ -66,7 +67,8 @@ TEST(CameraSim, SameImageAsTheReferenceRenderer) {
     const char* world;
     double n, e, d, yaw_deg;
   };
-  const View views[] = {{"under_ice", 38, 2, 25, 0}, {"under_ice", 66, 4, 10, 180}, {"wreck_site", 48, 28, 26, 35}};
+  const View views[] = {
+      {"under_ice", 38, 2, 25, 0}, {"under_ice", 66, 4, 10, 180}, {"wreck_site", 48, 28, 26, 35}};
   CameraConfig small;  // a quarter of the pixels keeps the test fast; same code paths
   small.width = 384;
   small.height = 246;
@@ -102,7 +104,8 @@ TEST(CameraSim, CapGridSameHitsAsCrossingTest) {
   for (int i = 0; i < 20000; ++i) {
     const Eigen::Vector3d o(20 + 40 * rng.uniformOpen(), -50 + 100 * rng.uniformOpen(), 7.5);
     const Eigen::Vector3d d = Eigen::Vector3d(rng.uniformOpen() - 0.5, rng.uniformOpen() - 0.5,
-                                              rng.uniformOpen() < 0.5 ? -1.0 : 1.0).normalized();
+                                              rng.uniformOpen() < 0.5 ? -1.0 : 1.0)
+                                  .normalized();
     RayHit a, b;
     const bool ha = plain.intersect(o, d, 60.0, &a), hb = fast.intersect(o, d, 60.0, &b);
     ASSERT_EQ(ha, hb) << i;

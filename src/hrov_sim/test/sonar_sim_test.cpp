@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <vector>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
@@ -70,7 +70,8 @@ TEST(SonarSim, SphereAppearsAtItsRangeAndBearing) {
       VehiclePose pose;
       pose.position_ned = {5, -3, 20};
       pose.yaw = 30 * hrov::kDegToRad;
-      const Eigen::Vector3d o = pose.position_ned + hrov::rotationNedFrd(0, 0, pose.yaw) * cfg.mount_frd;
+      const Eigen::Vector3d o =
+          pose.position_ned + hrov::rotationNedFrd(0, 0, pose.yaw) * cfg.mount_frd;
       const double az = pose.yaw + bearing_deg * hrov::kDegToRad;
       Obstacle sph;
       sph.name = "ball";
@@ -84,8 +85,9 @@ TEST(SonarSim, SphereAppearsAtItsRangeAndBearing) {
       int row;
       double col;
       ASSERT_TRUE(blob(f.raw, 120, &row, &col)) << bearing_deg << " " << range;
-      const double want_row = range * cfg.rows / cfg.max_range_m;                          // eq. (6.5)
-      const double want_col = bearing_deg / (cfg.fov_azimuth_deg / cfg.beams) + cfg.beams / 2.0;  // section 6.1
+      const double want_row = range * cfg.rows / cfg.max_range_m;  // eq. (6.5)
+      const double want_col =
+          bearing_deg / (cfg.fov_azimuth_deg / cfg.beams) + cfg.beams / 2.0;  // section 6.1
       EXPECT_NEAR(row, want_row, 1.0) << bearing_deg << " " << range;
       EXPECT_NEAR(col, want_col, 1.0) << bearing_deg << " " << range;
       // Ground truth of the centre beam.
@@ -164,13 +166,13 @@ TEST(SonarSim, DisplayFanBlackOutside) {
   const cv::Mat mask = sim.displayMask();
   cv::Mat grey;
   cv::cvtColor(fan, grey, cv::COLOR_BGR2GRAY);
-  EXPECT_EQ(cv::countNonZero(grey & ~mask), 0);           // black outside the fan
+  EXPECT_EQ(cv::countNonZero(grey & ~mask), 0);                            // black outside the fan
   EXPECT_EQ(cv::countNonZero((grey > 0) & mask), cv::countNonZero(mask));  // lit inside
   EXPECT_EQ(mask.at<uchar>(500, 300), 255);  // apex at the bottom centre: narrow there
   EXPECT_EQ(mask.at<uchar>(500, 295), 0);
   EXPECT_EQ(mask.at<uchar>(0, 0), 0);
   EXPECT_EQ(mask.at<uchar>(503, 10), 0);
-  EXPECT_EQ(mask.at<uchar>(2, 300), 255);    // top of the arc, centre
+  EXPECT_EQ(mask.at<uchar>(2, 300), 255);  // top of the arc, centre
   // Edges at +-30 deg: 200 px from the apex.
   const double r = 200;
   EXPECT_EQ(mask.at<uchar>(503 - int(r * std::cos(0.5)), 300 + int(r * std::sin(0.5))), 255);
@@ -194,7 +196,8 @@ TEST(SonarSim, DisplayFanEqualsTheDirectRemap) {
   // The palette, read back from uniform images (a uniform source interpolates to itself).
   std::vector<cv::Vec3b> palette(256);
   for (int level = 0; level < 256; ++level)
-    palette[level] = sim.displayImage(cv::Mat(cfg.rows, cfg.beams, CV_8UC1, cv::Scalar(level))).at<cv::Vec3b>(2, W / 2);
+    palette[level] = sim.displayImage(cv::Mat(cfg.rows, cfg.beams, CV_8UC1, cv::Scalar(level)))
+                         .at<cv::Vec3b>(2, W / 2);
   EXPECT_NE(palette[255], cv::Vec3b(0, 0, 0));
   cv::RNG rng(3);
   for (int k = 0; k < 4; ++k) {
@@ -202,14 +205,15 @@ TEST(SonarSim, DisplayFanEqualsTheDirectRemap) {
     rng.fill(raw, cv::RNG::UNIFORM, 0, 256);
     if (k == 1) raw.setTo(0);
     if (k == 2) raw(cv::Rect(0, 0, cfg.beams / 2, cfg.rows)).setTo(255);  // a sharp edge
-    if (k == 3) raw.row(cfg.rows - 1).setTo(255);                          // the fan's rim
+    if (k == 3) raw.row(cfg.rows - 1).setTo(255);                         // the fan's rim
     cv::Mat fan;
     cv::remap(raw, fan, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     const cv::Mat got = sim.displayImage(raw);
     int diff = 0;
     for (int y = 0; y < got.rows; ++y)
       for (int x = 0; x < got.cols; ++x) {
-        const cv::Vec3b expected = mask.at<uchar>(y, x) ? palette[fan.at<uchar>(y, x)] : cv::Vec3b(0, 0, 0);
+        const cv::Vec3b expected =
+            mask.at<uchar>(y, x) ? palette[fan.at<uchar>(y, x)] : cv::Vec3b(0, 0, 0);
         diff += got.at<cv::Vec3b>(y, x) != expected;
       }
     EXPECT_EQ(diff, 0) << "image " << k;
@@ -222,7 +226,8 @@ TEST(SonarSim, DeterministicForASeed) {
   VehiclePose pose;
   pose.position_ned = {30, 20, 25};
   pose.yaw = 35 * hrov::kDegToRad;
-  const SonarFrame a = sim.render(w, pose, 0, 42), b = sim.render(w, pose, 0, 42), c = sim.render(w, pose, 0, 43);
+  const SonarFrame a = sim.render(w, pose, 0, 42), b = sim.render(w, pose, 0, 42),
+                   c = sim.render(w, pose, 0, 43);
   EXPECT_EQ(cv::countNonZero(a.raw != b.raw), 0);
   EXPECT_GT(cv::countNonZero(a.raw != c.raw), 100);
   // The wreck is in view: some beam's first obstacle is a part of it.
@@ -241,7 +246,8 @@ TEST(SonarSim, MovingShipEntersTheView) {
     const SonarFrame f = sim.render(w, pose, t, 1);
     double best = std::numeric_limits<double>::infinity();
     for (const BeamTruth& bt : f.truth)
-      if (bt.obstacle >= 0 && f.obstacle_names[bt.obstacle] == "crossing_ship") best = std::min(best, bt.obstacle_range_m);
+      if (bt.obstacle >= 0 && f.obstacle_names[bt.obstacle] == "crossing_ship")
+        best = std::min(best, bt.obstacle_range_m);
     return best;
   };
   EXPECT_TRUE(std::isinf(seen(0.0)));

@@ -14,7 +14,9 @@
 using namespace hrov_sim;
 
 namespace {
-std::string worldPath(const std::string& name) { return std::string(HROV_SIM_WORLDS_DIR) + "/" + name + ".yaml"; }
+std::string worldPath(const std::string& name) {
+  return std::string(HROV_SIM_WORLDS_DIR) + "/" + name + ".yaml";
+}
 }  // namespace
 
 TEST(ShippedWorlds, EveryWorldLoads) {
@@ -31,7 +33,8 @@ TEST(ShippedWorlds, EveryWorldLoads) {
     ++n;
   }
   EXPECT_EQ(n, 6);
-  for (const char* name : {"wreck_site", "ship_field", "lawnmower_ships", "dynamic_ship", "under_ice", "open_water"})
+  for (const char* name :
+       {"wreck_site", "ship_field", "lawnmower_ships", "dynamic_ship", "under_ice", "open_water"})
     EXPECT_TRUE(std::filesystem::exists(worldPath(name))) << name;
 }
 
@@ -59,7 +62,8 @@ TEST(ShippedWorlds, ContentMatchesTheirPurpose) {
       const Obstacle& b = sf.obstacles[j];
       ASSERT_EQ(a.type, Obstacle::Type::kPrism);
       for (const auto& v : a.polygon_ne)
-        EXPECT_GE(b.distance({v.x(), v.y(), 0.5 * (b.top_depth + b.bottom_depth)}), 15.0) << a.name << " " << b.name;
+        EXPECT_GE(b.distance({v.x(), v.y(), 0.5 * (b.top_depth + b.bottom_depth)}), 15.0)
+            << a.name << " " << b.name;
     }
   for (const auto& o : sf.obstacles) {
     EXPECT_GT(o.center_ned.x(), 10);
@@ -92,44 +96,72 @@ TEST(WorldFormat, NewKeysRefusedNamingTheKey) {
     const char* key;
   };
   const Case cases[] = {
-      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0]], top_depth: 0, bottom_depth: 1}]\n", "points"},
-      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0],[0,1]], top_depth: 3, bottom_depth: 1}]\n",
+      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0]], top_depth: 0, "
+       "bottom_depth: 1}]\n",
+       "points"},
+      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0],[0,1]], top_depth: 3, "
+       "bottom_depth: 1}]\n",
        "bottom_depth"},
-      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[3,3],[3,0],[0,1]], top_depth: 0, bottom_depth: 1}]\n",
+      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[3,3],[3,0],[0,1]], top_depth: "
+       "0, bottom_depth: 1}]\n",
        "intersects itself"},
-      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0],[0,1]], bottom_depth: 1}]\n", "top_depth"},
-      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0],[0,1]], top_depth: 0, bottom_depth: 1, radius: 2}]\n",
+      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0],[0,1]], bottom_depth: "
+       "1}]\n",
+       "top_depth"},
+      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,0],[0,1]], top_depth: 0, "
+       "bottom_depth: 1, radius: 2}]\n",
        "radius"},
-      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,x],[0,1]], top_depth: 0, bottom_depth: 1}]\n",
+      {"name: t\nobstacles: [{name: p, type: prism, points: [[0,0],[1,x],[0,1]], top_depth: 0, "
+       "bottom_depth: 1}]\n",
        "points[1][1]"},
       {"name: t\nobstacles: [{name: m, type: mesh, position: [0,0,0]}]\n", "file"},
-      {"name: t\nobstacles: [{name: m, type: mesh, file: /nonexistent/x.obj, position: [0,0,0]}]\n", "file"},
-      {"name: t\nobstacles: [{name: m, type: mesh, file: /nonexistent/x.obj, position: [0,0,0], scale: -1}]\n", "scale"},
-      {"name: t\nobstacles: [{name: b, type: box, center: [0,0,0], size: [1,1,1], reflectivity: 1.5}]\n", "reflectivity"},
-      {"name: t\nobstacles: [{name: b, type: box, center: [0,0,0], size: [1,1,1], color: [1, 2, 0]}]\n", "color"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: [[0,0,0]]}]\n", "speed_m_s"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: [[0,0,0]], speed_m_s: -1}]\n",
+      {"name: t\nobstacles: [{name: m, type: mesh, file: /nonexistent/x.obj, position: [0,0,0]}]\n",
+       "file"},
+      {"name: t\nobstacles: [{name: m, type: mesh, file: /nonexistent/x.obj, position: [0,0,0], "
+       "scale: -1}]\n",
+       "scale"},
+      {"name: t\nobstacles: [{name: b, type: box, center: [0,0,0], size: [1,1,1], reflectivity: "
+       "1.5}]\n",
+       "reflectivity"},
+      {"name: t\nobstacles: [{name: b, type: box, center: [0,0,0], size: [1,1,1], color: [1, 2, "
+       "0]}]\n",
+       "color"},
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: "
+       "[[0,0,0]]}]\n",
        "speed_m_s"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: [[0,0,0], [1,1]], speed_m_s: 1}]\n",
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: "
+       "[[0,0,0]], speed_m_s: -1}]\n",
+       "speed_m_s"},
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: "
+       "[[0,0,0], [1,1]], speed_m_s: 1}]\n",
        "waypoints[1]"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: [[0,0,0]], speed_m_s: 1, at_end: "
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: "
+       "[[0,0,0]], speed_m_s: 1, at_end: "
        "bounce}]\n",
        "at_end"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: [[0,0,0]], speed_m_s: 1, "
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: "
+       "[[0,0,0]], speed_m_s: 1, "
        "start_time_s: -2}]\n",
        "start_time_s"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: cone}, waypoints: [[0,0,0]], speed_m_s: 1}]\n", "shape.type"},
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: cone}, waypoints: [[0,0,0]], "
+       "speed_m_s: 1}]\n",
+       "shape.type"},
       {"name: t\nmoving_obstacles: [{name: s, waypoints: [[0,0,0]], speed_m_s: 1}]\n", "shape"},
-      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: [[0,0,0]], speed_m_s: 1, "
+      {"name: t\nmoving_obstacles: [{name: s, shape: {type: sphere, radius: 1}, waypoints: "
+       "[[0,0,0]], speed_m_s: 1, "
        "yaw_mode: spin}]\n",
        "yaw_mode"},
-      {"name: t\nseabed: {grid: {origin: [0, 0], cell_m: 1, depths: [[10, 10], [10]]}}\n", "depths[1]"},
-      {"name: t\nseabed: {grid: {origin: [0, 0], cell_m: 1, depths: [[10, 10], [10, -1]]}}\n", "depths[1][1]"},
-      {"name: t\nseabed: {grid: {origin: [0, 0], cell_m: 0, depths: [[10, 10], [10, 10]]}}\n", "cell_m"},
+      {"name: t\nseabed: {grid: {origin: [0, 0], cell_m: 1, depths: [[10, 10], [10]]}}\n",
+       "depths[1]"},
+      {"name: t\nseabed: {grid: {origin: [0, 0], cell_m: 1, depths: [[10, 10], [10, -1]]}}\n",
+       "depths[1][1]"},
+      {"name: t\nseabed: {grid: {origin: [0, 0], cell_m: 0, depths: [[10, 10], [10, 10]]}}\n",
+       "cell_m"},
       {"name: t\nseabed: {grid: {cell_m: 1, depths: [[10, 10], [10, 10]]}}\n", "origin"},
       {"name: t\nseabed: {depth_m: 30, scatterer_density: 2}\n", "scatterer_density"},
       {"name: t\nseabed: {depth_m: 30, reflectivity: -0.1}\n", "reflectivity"},
-      {"name: t\nobstacles: [{name: a, type: sphere, center: [0,0,0], radius: 1}]\nmoving_obstacles: [{name: a, shape: "
+      {"name: t\nobstacles: [{name: a, type: sphere, center: [0,0,0], radius: "
+       "1}]\nmoving_obstacles: [{name: a, shape: "
        "{type: sphere, radius: 1}, waypoints: [[0,0,0]], speed_m_s: 1}]\n",
        "duplicate"},
       {"[1, 2, 3]\n", "mapping"},
@@ -139,12 +171,14 @@ TEST(WorldFormat, NewKeysRefusedNamingTheKey) {
       World::loadString(c.yaml);
       ADD_FAILURE() << "accepted: " << c.yaml;
     } catch (const WorldError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what() << " -- expected '" << c.key << "'";
+      EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos)
+          << e.what() << " -- expected '" << c.key << "'";
     }
   }
   try {
-    World::loadString("name: t\nmoving_obstacles:\n  - name: s\n    shape: {type: sphere, radius: 1}\n"
-                      "    waypoints: [[0, 0, 0]]\n    speed_m_s: fast\n");
+    World::loadString(
+        "name: t\nmoving_obstacles:\n  - name: s\n    shape: {type: sphere, radius: 1}\n"
+        "    waypoints: [[0, 0, 0]]\n    speed_m_s: fast\n");
     FAIL();
   } catch (const WorldError& e) {
     EXPECT_NE(std::string(e.what()).find("line 6"), std::string::npos) << e.what();
@@ -162,7 +196,8 @@ TEST(WorldFormat, SeabedGridPrismAndMeshGeometry) {
   }
   {
     std::ofstream o(dir + "/tri.stl");
-    o << "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n"
+    o << "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex "
+         "0 1 0\n"
          "  endloop\n endfacet\nendsolid t\n";
   }
   {
@@ -170,8 +205,10 @@ TEST(WorldFormat, SeabedGridPrismAndMeshGeometry) {
     o << "name: geo\n"
          "seabed: {grid: {origin: [0, 0], cell_m: 10, depths: [[20, 30], [40, 50]]}}\n"
          "obstacles:\n"
-         "  - {name: l, type: prism, points: [[0,0],[10,0],[10,2],[2,2],[2,10],[0,10]], top_depth: 5, bottom_depth: 9}\n"
-         "  - {name: cube, type: mesh, file: cube.obj, position: [50, 0, 10], yaw_deg: 45, scale: 2}\n"
+         "  - {name: l, type: prism, points: [[0,0],[10,0],[10,2],[2,2],[2,10],[0,10]], top_depth: "
+         "5, bottom_depth: 9}\n"
+         "  - {name: cube, type: mesh, file: cube.obj, position: [50, 0, 10], yaw_deg: 45, scale: "
+         "2}\n"
          "  - {name: tri, type: mesh, file: tri.stl, position: [0, 50, 10]}\n";
   }
   const World w = World::loadFile(dir + "/w.yaml");
@@ -181,14 +218,15 @@ TEST(WorldFormat, SeabedGridPrismAndMeshGeometry) {
   EXPECT_NEAR(w.seabedDepthAt(10, 0), 40, 1e-9);
   EXPECT_NEAR(w.seabedDepthAt(100, 100), 50, 1e-9);  // clamped outside
   const Obstacle& l = w.obstacles[0];
-  EXPECT_NEAR(l.distance({5, 5, 7}), 3.0, 1e-9);     // in the notch of the L, 3 m from both arms
-  EXPECT_NEAR(l.distance({1, 1, 7}), -1.0, 1e-9);    // inside
-  EXPECT_NEAR(l.distance({1, 5, 3}), 2.0, 1e-9);     // above the top
+  EXPECT_NEAR(l.distance({5, 5, 7}), 3.0, 1e-9);   // in the notch of the L, 3 m from both arms
+  EXPECT_NEAR(l.distance({1, 1, 7}), -1.0, 1e-9);  // inside
+  EXPECT_NEAR(l.distance({1, 5, 3}), 2.0, 1e-9);   // above the top
   const Obstacle& cube = w.obstacles[1];
   ASSERT_TRUE(cube.mesh);
   EXPECT_EQ(cube.mesh->triangles().size(), 12u);
-  EXPECT_NEAR(cube.distance({50, 0, 15}), 3.0, 1e-9);               // 2 m half size, 5 m below centre
-  EXPECT_NEAR(cube.distance({50 + 5, 0, 10}), 5 - 2 * std::sqrt(2.0), 1e-9);  // corner towards north at 45 deg
+  EXPECT_NEAR(cube.distance({50, 0, 15}), 3.0, 1e-9);  // 2 m half size, 5 m below centre
+  EXPECT_NEAR(cube.distance({50 + 5, 0, 10}), 5 - 2 * std::sqrt(2.0),
+              1e-9);  // corner towards north at 45 deg
   ASSERT_TRUE(w.obstacles[2].mesh);
   EXPECT_EQ(w.obstacles[2].mesh->triangles().size(), 1u);
 
@@ -199,7 +237,8 @@ TEST(WorldFormat, SeabedGridPrismAndMeshGeometry) {
   EXPECT_EQ(h.object, 0);
   EXPECT_NEAR(h.t, 3.0, 1e-9);
   EXPECT_NEAR(h.normal.x(), 1.0, 1e-9);
-  ASSERT_TRUE(s.intersect({40, 0.1, 10}, {1, 0, 0}, 100, &h));  // near the vertical edge facing south
+  ASSERT_TRUE(
+      s.intersect({40, 0.1, 10}, {1, 0, 0}, 100, &h));  // near the vertical edge facing south
   EXPECT_EQ(h.object, 1);
   EXPECT_NEAR(h.t, 10 - 2 * std::sqrt(2.0) + 0.1, 1e-9);
   ASSERT_TRUE(s.intersect({5, 5, 10}, {0, 0, 1}, 100, &h));
@@ -211,11 +250,15 @@ TEST(MovingObstacles, PoseAtTime) {
   const World w = World::loadString(
       "name: m\n"
       "moving_obstacles:\n"
-      "  - {name: a, shape: {type: box, size: [4, 2, 2]}, waypoints: [[0, 0, 5], [10, 0, 5], [10, 10, 5]],"
+      "  - {name: a, shape: {type: box, size: [4, 2, 2]}, waypoints: [[0, 0, 5], [10, 0, 5], [10, "
+      "10, 5]],"
       " speed_m_s: 2, start_time_s: 1}\n"
-      "  - {name: b, shape: {type: sphere, radius: 1}, waypoints: [[0, 0, 5], [10, 0, 5]], speed_m_s: 1, at_end: loop}\n"
-      "  - {name: c, shape: {type: sphere, radius: 1}, waypoints: [[0, 0, 5], [10, 0, 5]], speed_m_s: 1, at_end: reverse}\n"
-      "  - {name: d, shape: {type: prism, points: [[-1,-1],[1,-1],[1,1],[-1,1]], top_depth: -1, bottom_depth: 1},"
+      "  - {name: b, shape: {type: sphere, radius: 1}, waypoints: [[0, 0, 5], [10, 0, 5]], "
+      "speed_m_s: 1, at_end: loop}\n"
+      "  - {name: c, shape: {type: sphere, radius: 1}, waypoints: [[0, 0, 5], [10, 0, 5]], "
+      "speed_m_s: 1, at_end: reverse}\n"
+      "  - {name: d, shape: {type: prism, points: [[-1,-1],[1,-1],[1,1],[-1,1]], top_depth: -1, "
+      "bottom_depth: 1},"
       " waypoints: [[0, 0, 5], [0, 10, 5]], speed_m_s: 1, yaw_mode: fixed, yaw_deg: 45}\n");
   const MovingObstacle& a = w.moving_obstacles[0];
   MovingPose p = a.poseAt(0.0);
@@ -240,7 +283,8 @@ TEST(MovingObstacles, PoseAtTime) {
   // Loop closes back to the start: path 20 m; t = 25 -> 5 m along the first leg again.
   EXPECT_NEAR(w.moving_obstacles[1].pathLength(), 20, 1e-12);
   EXPECT_TRUE(w.moving_obstacles[1].poseAt(25).position_ned.isApprox(Eigen::Vector3d(5, 0, 5)));
-  EXPECT_TRUE(w.moving_obstacles[1].poseAt(15).position_ned.isApprox(Eigen::Vector3d(5, 0, 5)));  // closing leg
+  EXPECT_TRUE(w.moving_obstacles[1].poseAt(15).position_ned.isApprox(
+      Eigen::Vector3d(5, 0, 5)));  // closing leg
   // Reverse: t = 13 -> 7 m on the way back, heading south.
   p = w.moving_obstacles[2].poseAt(13);
   EXPECT_TRUE(p.position_ned.isApprox(Eigen::Vector3d(7, 0, 5))) << p.position_ned.transpose();
@@ -248,7 +292,8 @@ TEST(MovingObstacles, PoseAtTime) {
   // Fixed yaw prism, translated along east.
   const Obstacle od = w.moving_obstacles[3].obstacleAt(4);
   EXPECT_NEAR(od.distance({0, 4, 5}), -1.0, 1e-9);
-  EXPECT_NEAR(od.distance({std::sqrt(2.0) + 1, 4, 5}), 1.0, 1e-9);  // the square rotated 45 deg: corner north
+  EXPECT_NEAR(od.distance({std::sqrt(2.0) + 1, 4, 5}), 1.0,
+              1e-9);  // the square rotated 45 deg: corner north
   EXPECT_NEAR(od.distance({0, 4, 7}), 1.0, 1e-9);
   // World queries at a time.
   std::string name;
@@ -259,12 +304,13 @@ TEST(MovingObstacles, PoseAtTime) {
 }
 
 TEST(Mesh, ParsersRefuseBadInput) {
-  EXPECT_THROW(TriangleMesh::parseObj("v 0 0 0\nv 1 0 0\nf 1 2 3\n", Eigen::Vector3d::Ones(), "x"), MeshError);
+  EXPECT_THROW(TriangleMesh::parseObj("v 0 0 0\nv 1 0 0\nf 1 2 3\n", Eigen::Vector3d::Ones(), "x"),
+               MeshError);
   EXPECT_THROW(TriangleMesh::parseObj("v 0 0\n", Eigen::Vector3d::Ones(), "x"), MeshError);
   EXPECT_THROW(TriangleMesh::parseObj("# nothing\n", Eigen::Vector3d::Ones(), "x"), MeshError);
   EXPECT_THROW(TriangleMesh::parseStl("garbage", Eigen::Vector3d::Ones(), "x"), MeshError);
-  const TriangleMesh q = TriangleMesh::parseObj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1/1 2/2/2 3/3/3 -1\n",
-                                                Eigen::Vector3d::Ones(), "x");
+  const TriangleMesh q = TriangleMesh::parseObj(
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1/1 2/2/2 3/3/3 -1\n", Eigen::Vector3d::Ones(), "x");
   EXPECT_EQ(q.triangles().size(), 2u);
   double t;
   Eigen::Vector3d n;

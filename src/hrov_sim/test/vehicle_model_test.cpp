@@ -9,7 +9,9 @@ using namespace hrov_sim;
 
 namespace {
 // Root of tau = d(x) x with d(x) = a + b|x| (x >= 0): b x^2 + a x - tau = 0.
-double steady(double tau, double a, double b) { return (-a + std::sqrt(a * a + 4 * b * tau)) / (2 * b); }
+double steady(double tau, double a, double b) {
+  return (-a + std::sqrt(a * a + 4 * b * tau)) / (2 * b);
+}
 }  // namespace
 
 TEST(VehicleModel, SteadySurgeSpeedIsRootOfDamping) {
@@ -45,7 +47,7 @@ TEST(VehicleModel, YawRateStepResponse) {
     if (t63 < 0 && s.r >= 0.632 * r_ss) t63 = i * 0.01;
   }
   EXPECT_NEAR(s.r, r_ss, 1e-4);
-  const double tc_lin = p.mr() / (-p.n_r);             // linearised at r = 0 (slowest)
+  const double tc_lin = p.mr() / (-p.n_r);                     // linearised at r = 0 (slowest)
   const double tc_ss = p.mr() / (-p.n_r - 2 * p.n_rr * r_ss);  // linearised at r_ss (fastest)
   EXPECT_GT(t63, tc_ss * 0.9);
   EXPECT_LT(t63, tc_lin * 1.1);
@@ -141,7 +143,8 @@ TEST(Sensors, UsblLatencyAndPeriod) {
       ++fixes;
     }
   }
-  EXPECT_NEAR(first_available, n.usbl_processing_latency_s + 2 * std::hypot(150.0, 20.0) / 1500.0, 0.011);
+  EXPECT_NEAR(first_available, n.usbl_processing_latency_s + 2 * std::hypot(150.0, 20.0) / 1500.0,
+              0.011);
   EXPECT_GE(fixes, 9);
   EXPECT_LE(fixes, 10);
 }

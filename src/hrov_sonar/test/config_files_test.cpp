@@ -20,7 +20,8 @@
 namespace {
 
 const std::string kDir = HROV_SONAR_CONFIG_DIR;
-// Node parameter files (hrov_sonar/DetectionNodelet) and method files (config/sonar_detection.yaml's format).
+// Node parameter files (hrov_sonar/DetectionNodelet) and method files
+// (config/sonar_detection.yaml's format).
 const std::set<std::string> kNodeFiles = {"detection_node.yaml"};
 const std::set<std::string> kMethodFiles = {"sonar_detection.yaml", "sonar_detection_sim.yaml"};
 // Read by another package's node, and tested there: hrov_sim/PerceptionNodelet's parameters.
@@ -37,14 +38,18 @@ std::vector<std::string> problemsOf(const XmlRpc::XmlRpcValue& params, const std
                                     hrov_sonar::DetectionOptions* out = nullptr) {
   hrov::ParamLoader p(params, "hrov_sonar/DetectionNodelet " + what);
   p.text("lockstep_participant", "");
-  const hrov_sonar::DetectionOptions o = hrov_sonar::readDetectionOptions(p, kDir + "/sonar_detection_sim.yaml");
+  const hrov_sonar::DetectionOptions o =
+      hrov_sonar::readDetectionOptions(p, kDir + "/sonar_detection_sim.yaml");
   if (out) *out = o;
   return p.problems();
 }
 
-XmlRpc::XmlRpcValue nodeFile() { return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/detection_node.yaml"); }
+XmlRpc::XmlRpcValue nodeFile() {
+  return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/detection_node.yaml");
+}
 
-std::vector<std::string> errorsContaining(const std::vector<std::string>& probs, const std::string& text) {
+std::vector<std::string> errorsContaining(const std::vector<std::string>& probs,
+                                          const std::string& text) {
   std::vector<std::string> r;
   for (const auto& s : probs)
     if (s.find(text) != std::string::npos) r.push_back(s);
@@ -88,9 +93,11 @@ TEST(ConfigFiles, MethodFilesLoadThroughTheNodeReader) {
 
 // The launch files that start the detector set no key it does not read.
 TEST(ConfigFiles, LaunchFilesSetNoUnknownKey) {
-  for (const std::string launch : {"hrov_sonar perception.launch", "hrov_oculus oculus_perception.launch"}) {
+  for (const std::string launch :
+       {"hrov_sonar perception.launch", "hrov_oculus oculus_perception.launch"}) {
     const XmlRpc::XmlRpcValue v = hrov::launchParams(launch, "/sonar_detection");
-    ASSERT_TRUE(v.valid() && v.hasMember("config_file")) << "no /sonar_detection parameters in " << launch;
+    ASSERT_TRUE(v.valid() && v.hasMember("config_file"))
+        << "no /sonar_detection parameters in " << launch;
     const auto probs = problemsOf(v, launch);
     EXPECT_TRUE(probs.empty()) << launch << ":\n" << joined(probs);
   }
@@ -116,14 +123,17 @@ TEST(ConfigFiles, BadValuesNameFieldValueAndBound) {
   v["octomap_save_path"] = std::string("maps/x.bt");
   const auto probs = problemsOf(v, "bad");
   EXPECT_EQ(probs.size(), 4u) << joined(probs);
-  EXPECT_EQ(errorsContaining(probs, "~nav_buffer_s = 0 is outside (0, 600] s").size(), 1u) << joined(probs);
-  EXPECT_EQ(errorsContaining(probs, "~cloud_every_n_pings = 0 is outside [1, 100000]").size(), 1u) << joined(probs);
+  EXPECT_EQ(errorsContaining(probs, "~nav_buffer_s = 0 is outside (0, 600] s").size(), 1u)
+      << joined(probs);
+  EXPECT_EQ(errorsContaining(probs, "~cloud_every_n_pings = 0 is outside [1, 100000]").size(), 1u)
+      << joined(probs);
   EXPECT_EQ(errorsContaining(probs, "~octomap_marker_tile_m = 0.2").size(), 1u) << joined(probs);
   EXPECT_EQ(errorsContaining(probs, "relative").size(), 1u) << joined(probs);
 }
 
 TEST(ConfigFiles, BadMethodFileIsReportedWithItsKey) {
-  const std::string f = std::filesystem::temp_directory_path() / "hrov_sonar_config_files_test.yaml";
+  const std::string f =
+      std::filesystem::temp_directory_path() / "hrov_sonar_config_files_test.yaml";
   {
     std::ofstream out(f);
     out << "detection: {power_law_gian: 0.1}\n";

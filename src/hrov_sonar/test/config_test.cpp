@@ -41,7 +41,8 @@ TEST(Config, RefusesTyposBadTypesAndBadValues) {
 }
 
 TEST(Config, RobustOptionsOffInTheShippedFileAndParsed) {
-  const auto shipped = loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection.yaml");
+  const auto shipped =
+      loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection.yaml");
   EXPECT_FALSE(shipped.detection.range_gain_normalization);
   EXPECT_EQ(shipped.detection.speckle_filter, SpeckleFilter::kNone);
   EXPECT_EQ(shipped.detection.min_persistence_pings, 1);
@@ -65,13 +66,17 @@ TEST(Config, RobustOptionsOffInTheShippedFileAndParsed) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message("detection: {speckle_filter: gauss}").find("detection.speckle_filter"), std::string::npos);
-  EXPECT_NE(message("detection: {speckle_filter: gauss}").find("gauss"), std::string::npos);
-  EXPECT_NE(message("detection: {speckle_window_px: 4}").find("speckle_window_px"), std::string::npos);
-  EXPECT_NE(message("detection: {min_persistence_pings: 0}").find("min_persistence_pings"), std::string::npos);
-  EXPECT_NE(message("detection: {range_gain_max: 0.5}").find("range_gain_max"), std::string::npos);
-  EXPECT_NE(message("detection: {range_gain_normalization: maybe}").find("range_gain_normalization"),
+  EXPECT_NE(message("detection: {speckle_filter: gauss}").find("detection.speckle_filter"),
             std::string::npos);
+  EXPECT_NE(message("detection: {speckle_filter: gauss}").find("gauss"), std::string::npos);
+  EXPECT_NE(message("detection: {speckle_window_px: 4}").find("speckle_window_px"),
+            std::string::npos);
+  EXPECT_NE(message("detection: {min_persistence_pings: 0}").find("min_persistence_pings"),
+            std::string::npos);
+  EXPECT_NE(message("detection: {range_gain_max: 0.5}").find("range_gain_max"), std::string::npos);
+  EXPECT_NE(
+      message("detection: {range_gain_normalization: maybe}").find("range_gain_normalization"),
+      std::string::npos);
 }
 
 int main(int argc, char** argv) {

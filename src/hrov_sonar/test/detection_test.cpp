@@ -102,7 +102,8 @@ TEST(Otsu, MatchesDirectEvaluationOnRandomHistograms) {
   for (int trial = 0; trial < 200; ++trial) {
     std::array<std::int64_t, 256> h{};
     const int lo = static_cast<int>(rng() % 100), hi = lo + 1 + static_cast<int>(rng() % 150);
-    for (int i = lo; i <= hi; ++i) h[i] = (rng() % 3 == 0) ? 0 : static_cast<std::int64_t>(rng() % 5000);
+    for (int i = lo; i <= hi; ++i)
+      h[i] = (rng() % 3 == 0) ? 0 : static_cast<std::int64_t>(rng() % 5000);
     h[lo] = 1 + rng() % 100;
     h[hi] = 1 + rng() % 100;
     EXPECT_EQ(otsuThreshold(h), directOtsu(h)) << "trial " << trial;
@@ -119,8 +120,12 @@ TEST(Otsu, EdgeCases) {
 }
 
 TEST(N20Counter, OnePassEqualsBruteForceRelabelling) {
-  struct Case { int rows, cols, levels; std::uint32_t seed; int t_min; };
-  const Case cases[] = {{40, 50, 8, 1, -1}, {64, 64, 16, 2, 3},   {31, 77, 4, 3, 0},
+  struct Case {
+    int rows, cols, levels;
+    std::uint32_t seed;
+    int t_min;
+  };
+  const Case cases[] = {{40, 50, 8, 1, -1},  {64, 64, 16, 2, 3},  {31, 77, 4, 3, 0},
                         {90, 33, 30, 4, 10}, {1, 200, 6, 5, -1},  {200, 1, 6, 6, -1},
                         {50, 50, 2, 7, -1},  {120, 90, 64, 8, 20}};
   N20Counter counter(20);
@@ -128,8 +133,7 @@ TEST(N20Counter, OnePassEqualsBruteForceRelabelling) {
     const cv::Mat img = test::makeRandomLevelImage(k.rows, k.cols, k.levels, k.seed);
     counter.compute(img, k.t_min);
     for (int t = k.t_min; t <= 255; ++t)
-      ASSERT_EQ(counter.count(t), bruteForceN20(img, t, 20))
-          << "seed " << k.seed << " t " << t;
+      ASSERT_EQ(counter.count(t), bruteForceN20(img, t, 20)) << "seed " << k.seed << " t " << t;
   }
   // Other small-area bounds, and a reused counter on a different size.
   for (int s : {1, 2, 5, 50}) {
@@ -172,7 +176,10 @@ TEST(N20Counter, EarlyExitSearchBoundsCoarseSpeckle) {
   // Coarse speckle has no isolated pixels: the isolated-pixel bound proves nothing and the
   // early-exit search must settle the low levels. Its bound never exceeds the true N20, the
   // levels above exactFrom() stay exact, and a zero budget falls back to the exact pass.
-  struct Case { int grain, speckle_max, specks; std::uint32_t seed; };
+  struct Case {
+    int grain, speckle_max, specks;
+    std::uint32_t seed;
+  };
   for (const Case& k : {Case{2, 72, 12, 42}, Case{2, 72, 30, 43}, Case{3, 120, 20, 43}}) {
     const int grain = k.grain;
     test::SyntheticFrameSpec spec;  // small frame: no blobs, few specks (else Otsu is high)
@@ -214,7 +221,8 @@ TEST(N20Counter, EarlyExitSearchBoundsCoarseSpeckle) {
     N20Counter tight(20);
     tight.setProofBudget(1e-4);
     tight.compute(tr, otsu, 30);
-    for (int t = tight.exactFrom(); t <= 30; ++t) ASSERT_EQ(tight.count(t), bruteForceN20(tr, t, 20));
+    for (int t = tight.exactFrom(); t <= 30; ++t)
+      ASSERT_EQ(tight.count(t), bruteForceN20(tr, t, 20));
   }
   N20Counter c;
   EXPECT_THROW(c.setProofBudget(-1.0), std::invalid_argument);
@@ -417,9 +425,10 @@ TEST(Geometry, LocalizeFollowsEq64) {
       std::sin(ps) * std::sin(ph) + std::cos(ps) * std::cos(ph) * std::sin(th),
       std::sin(ps) * std::cos(th),
       std::cos(ps) * std::cos(ph) + std::sin(ph) * std::sin(th) * std::sin(ps),
-      -std::cos(ps) * std::sin(ph) + std::sin(th) * std::sin(ps) * std::cos(ph),
-      -std::sin(th), std::cos(th) * std::sin(ph), std::cos(th) * std::cos(ph);
-  EXPECT_TRUE(hrov::rotationNedFrd(ph, th, ps).isApprox(r, 1e-12));  // the one sonarPoseInWorld uses
+      -std::cos(ps) * std::sin(ph) + std::sin(th) * std::sin(ps) * std::cos(ph), -std::sin(th),
+      std::cos(th) * std::sin(ph), std::cos(th) * std::cos(ph);
+  EXPECT_TRUE(
+      hrov::rotationNedFrd(ph, th, ps).isApprox(r, 1e-12));  // the one sonarPoseInWorld uses
 }
 
 TEST(Detector, MalformedImagesGiveCleanResults) {
@@ -503,7 +512,6 @@ TEST(Detector, ReusedDetectorIsStatelessAcrossFrames) {
     EXPECT_EQ(a1.obstacles[i].area_px, a2.obstacles[i].area_px);
 }
 
-
 // ---- Robust options (issue 18) ----
 
 // Every option off (the defaults) gives exactly what the detector gave before the options
@@ -551,12 +559,14 @@ namespace {
 
 // A frame of multiplicative speckle (exponential intensity, one look) over a grey level
 // `level`, with a `size` x `size` bright square target at (row, col).
-cv::Mat speckleFrame(std::uint32_t seed, double level, int row, int col, int size, int target = 240) {
+cv::Mat speckleFrame(std::uint32_t seed, double level, int row, int col, int size,
+                     int target = 240) {
   std::mt19937 rng(seed);
   std::exponential_distribution<double> ex(1.0);
   cv::Mat img(300, 256, CV_8UC1);
   for (int r = 0; r < img.rows; ++r)
-    for (int c = 0; c < img.cols; ++c) img.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(level * ex(rng));
+    for (int c = 0; c < img.cols; ++c)
+      img.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(level * ex(rng));
   img(cv::Rect(col, row, size, size)).setTo(target);
   return img;
 }
@@ -564,7 +574,9 @@ cv::Mat speckleFrame(std::uint32_t seed, double level, int row, int col, int siz
 int obstaclesAt(const DetectionResult& r, int row, int col, int size) {
   int n = 0;
   for (const auto& o : r.obstacles)
-    if (o.centroid_row >= row && o.centroid_row < row + size && o.centroid_col >= col && o.centroid_col < col + size) ++n;
+    if (o.centroid_row >= row && o.centroid_row < row + size && o.centroid_col >= col &&
+        o.centroid_col < col + size)
+      ++n;
   return n;
 }
 
@@ -603,8 +615,8 @@ TEST(RobustOptions, LeeFilterFlattensSpeckleKeepsEdges) {
   const cv::Rect flat(10, 200, 100, 80);
   cv::meanStdDev(img(flat), m0, s0);
   cv::meanStdDev(out(flat), m1, s1);
-  EXPECT_LT(s1[0], 0.5 * s0[0]);             // speckle variance down
-  EXPECT_NEAR(m1[0], m0[0], 0.15 * m0[0]);   // mean level kept
+  EXPECT_LT(s1[0], 0.5 * s0[0]);                   // speckle variance down
+  EXPECT_NEAR(m1[0], m0[0], 0.15 * m0[0]);         // mean level kept
   EXPECT_EQ(out.at<std::uint8_t>(120, 120), 240);  // inside the target (Ci = 0 there: its mean)
 }
 
@@ -617,7 +629,8 @@ TEST(RobustOptions, RangeGainNormalizationFindsAFarTargetUnderABrightNearField) 
   cv::Mat img(300, 256, CV_8UC1);
   for (int r = 0; r < img.rows; ++r) {
     const double level = r < 60 ? 60.0 : 6.0;
-    for (int c = 0; c < img.cols; ++c) img.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(level * ex(rng));
+    for (int c = 0; c < img.cols; ++c)
+      img.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(level * ex(rng));
   }
   img(cv::Rect(150, 240, 12, 12)).setTo(110);
   DetectorConfig gain;
@@ -697,7 +710,8 @@ TEST(RobustOptions, ParametersAreBoundsChecked) {
   bad([](DetectorConfig& c) { c.min_persistence_pings = 51; }, "min_persistence_pings");
   bad([](DetectorConfig& c) { c.persistence_gate_px = -1; }, "persistence_gate_px");
   bad([](DetectorConfig& c) { c.persistence_gate_px = 51; }, "persistence_gate_px");
-  bad([](DetectorConfig& c) { c.speckle_filter = static_cast<SpeckleFilter>(7); }, "speckle_filter");
+  bad([](DetectorConfig& c) { c.speckle_filter = static_cast<SpeckleFilter>(7); },
+      "speckle_filter");
   // The edges themselves are accepted.
   DetectorConfig edge;
   edge.range_gain_percentile = 99;

@@ -23,10 +23,13 @@ std::vector<Eigen::Vector3d> sorted(std::vector<Eigen::Vector3d> v) {
   return v;
 }
 
-void fold(std::map<int, std::vector<Eigen::Vector3d>>& view, const std::vector<MapTiles::Tile>& changes) {
+void fold(std::map<int, std::vector<Eigen::Vector3d>>& view,
+          const std::vector<MapTiles::Tile>& changes) {
   for (const auto& t : changes) {
-    if (t.points.empty()) view.erase(t.id);
-    else view[t.id] = t.points;
+    if (t.points.empty())
+      view.erase(t.id);
+    else
+      view[t.id] = t.points;
   }
 }
 
@@ -49,9 +52,12 @@ TEST(MapTiles, FoldedChangesAreTheMapAtEveryUpdate) {
     // a survey: voxels appear near a moving point, a few disappear anywhere
     const double cx = -50.0 + step * 0.5, cy = 10.0 * std::sin(step * 0.05);
     for (int k = 0; k < 20; ++k) map.emplace_back(cx + xy(rng) / 10.0, cy + xy(rng) / 10.0, z(rng));
-    if (step % 7 == 0 && !map.empty()) map.erase(map.begin() + static_cast<long>(rng() % map.size()));
-    if (step == 150) map.erase(std::remove_if(map.begin(), map.end(), [](const Eigen::Vector3d& p) { return p.x() < -20; }),
-                               map.end());  // whole tiles emptied
+    if (step % 7 == 0 && !map.empty())
+      map.erase(map.begin() + static_cast<long>(rng() % map.size()));
+    if (step == 150)
+      map.erase(std::remove_if(map.begin(), map.end(),
+                               [](const Eigen::Vector3d& p) { return p.x() < -20; }),
+                map.end());  // whole tiles emptied
     const auto changes = tiles.update(map);
     fold(view, changes);
     ASSERT_EQ(sorted(flatten(view)), sorted(map)) << "step " << step;

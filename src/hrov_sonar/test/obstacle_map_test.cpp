@@ -275,7 +275,8 @@ TEST(ObstacleMap, OccupiedListMatchesTheTreeAfterEveryScan) {
         walk.emplace_back(it.getCoordinate().x(), it.getCoordinate().y(), it.getCoordinate().z());
     }
     ASSERT_EQ(got.size(), walk.size()) << "scan " << k;
-    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], walk[i]) << "scan " << k << ", voxel " << i;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      ASSERT_EQ(got[i], walk[i]) << "scan " << k << ", voxel " << i;
     EXPECT_EQ(tree.getRoot()->getLogOdds(), max_log_odds) << "scan " << k;
     max_occupied = std::max(max_occupied, got.size());
     if (got.size() < prev) erased += prev - got.size();
@@ -318,13 +319,15 @@ TEST(ObstacleMap, SavedFileIsInTheEnuMapFrameAndNeedsAnAbsolutePath) {
   // as many occupied leaves as the map (at full resolution)
   loaded.expand();
   std::size_t occ = 0;
-  for (auto it = loaded.begin_leafs(); it != loaded.end_leafs(); ++it) occ += loaded.isNodeOccupied(*it) ? 1 : 0;
+  for (auto it = loaded.begin_leafs(); it != loaded.end_leafs(); ++it)
+    occ += loaded.isNodeOccupied(*it) ? 1 : 0;
   EXPECT_EQ(occ, map.occupiedVoxelCentres().size());
   // a relative path is refused, naming it
   try {
     map.saveBinary("octomap.bt");
     FAIL() << "a relative path was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("'octomap.bt' is relative"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'octomap.bt' is relative"), std::string::npos)
+        << e.what();
   }
 }

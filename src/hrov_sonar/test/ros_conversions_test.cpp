@@ -11,7 +11,9 @@ using namespace hrov_sonar;
 TEST(RosConversions, MonoViewRejectsBadImages) {
   sensor_msgs::Image img;
   img.encoding = "bgr8";
-  img.width = 4; img.height = 2; img.step = 12;
+  img.width = 4;
+  img.height = 2;
+  img.step = 12;
   img.data.resize(24);
   EXPECT_THROW(ros_conv::monoView(img), std::invalid_argument);
   img.encoding = "mono8";
@@ -33,7 +35,9 @@ TEST(RosConversions, MonoViewRejectsBadImages) {
 TEST(RosConversions, MonoViewHonoursPaddedStep) {
   sensor_msgs::Image img;
   img.encoding = "mono8";
-  img.width = 3; img.height = 2; img.step = 5;
+  img.width = 3;
+  img.height = 2;
+  img.step = 5;
   img.data = {1, 2, 3, 9, 9, 4, 5, 6, 9, 9};
   const cv::Mat m = ros_conv::monoView(img);
   EXPECT_EQ(m.at<uint8_t>(1, 0), 4);
@@ -49,9 +53,9 @@ TEST(RosConversions, CloudRoundTripNedEnu) {
   std::memcpy(&x, &c.data[0], 4);
   std::memcpy(&y, &c.data[4], 4);
   std::memcpy(&z, &c.data[8], 4);
-  EXPECT_FLOAT_EQ(x, -5.f);  // ENU x = east
-  EXPECT_FLOAT_EQ(y, 10.f);  // ENU y = north
-  EXPECT_FLOAT_EQ(z, -20.f); // ENU z = -down
+  EXPECT_FLOAT_EQ(x, -5.f);   // ENU x = east
+  EXPECT_FLOAT_EQ(y, 10.f);   // ENU y = north
+  EXPECT_FLOAT_EQ(z, -20.f);  // ENU z = -down
   const auto back = ros_conv::cloudToNed(c);
   ASSERT_EQ(back.size(), 2u);
   for (int i = 0; i < 2; ++i) EXPECT_LT((back[i] - ned[i]).norm(), 1e-5);

@@ -70,8 +70,7 @@ SyntheticFrame makeSyntheticFrame(const SyntheticFrameSpec& s) {
       const double margin_r = blob.half_rows + 4.0, margin_c = blob.half_cols + 4.0;
       blob.row = margin_r + u01(rng) * (s.rows - 2.0 * margin_r);
       blob.col = margin_c + u01(rng) * (s.cols - 2.0 * margin_c);
-      blob.peak = s.blob_peak_min +
-                  static_cast<int>(u01(rng) * (255 - s.blob_peak_min + 1));
+      blob.peak = s.blob_peak_min + static_cast<int>(u01(rng) * (255 - s.blob_peak_min + 1));
       blob.peak = std::min(blob.peak, 255);
       placed = true;
       for (const auto& o : f.blobs) {
@@ -106,7 +105,8 @@ SyntheticFrame makeSyntheticFrame(const SyntheticFrameSpec& s) {
     const double sigma = s.speck_sigma_min + u01(rng) * (s.speck_sigma_max - s.speck_sigma_min);
     bool on_blob = false;
     for (const auto& o : f.blobs) {
-      const double dr = (o.row - row) / (o.half_rows + 6.0), dc = (o.col - col) / (o.half_cols + 6.0);
+      const double dr = (o.row - row) / (o.half_rows + 6.0),
+                   dc = (o.col - col) / (o.half_cols + 6.0);
       if (dr * dr + dc * dc < 1.0) on_blob = true;
     }
     if (on_blob) continue;
@@ -122,7 +122,8 @@ SyntheticFrame makeSyntheticFrame(const SyntheticFrameSpec& s) {
   }
   f.image.create(s.rows, s.cols, CV_8UC1);
   for (int r = 0; r < s.rows; ++r)
-    for (int c = 0; c < s.cols; ++c) f.image.at<std::uint8_t>(r, c) = clampLevel(img.at<double>(r, c));
+    for (int c = 0; c < s.cols; ++c)
+      f.image.at<std::uint8_t>(r, c) = clampLevel(img.at<double>(r, c));
   return f;
 }
 
@@ -134,7 +135,8 @@ cv::Mat makeRandomLevelImage(int rows, int cols, int levels, std::uint32_t seed)
   std::uniform_int_distribution<int> block(1, 6);
   cv::Mat img(rows, cols, CV_8UC1);
   for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(level(rng));
+    for (int c = 0; c < cols; ++c)
+      img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(level(rng));
   // Paint random rectangles so that larger components (>= 20 px) exist at several levels.
   const int n_rect = rows * cols / 60;
   std::uniform_int_distribution<int> rr(0, rows - 1), cc(0, cols - 1);
@@ -150,8 +152,7 @@ cv::Mat makeRandomLevelImage(int rows, int cols, int levels, std::uint32_t seed)
 std::string blobsToJson(const SyntheticFrame& frame) {
   std::ostringstream os;
   os.precision(10);
-  os << "{\"rows\": " << frame.image.rows << ", \"cols\": " << frame.image.cols
-     << ", \"blobs\": [";
+  os << "{\"rows\": " << frame.image.rows << ", \"cols\": " << frame.image.cols << ", \"blobs\": [";
   for (std::size_t i = 0; i < frame.blobs.size(); ++i) {
     const auto& b = frame.blobs[i];
     os << (i ? ", " : "") << "{\"row\": " << b.row << ", \"col\": " << b.col

@@ -15,9 +15,9 @@ namespace hrov_sonar {
 namespace test {
 
 struct SyntheticBlob {
-  double row, col;        ///< centre [px]
+  double row, col;              ///< centre [px]
   double half_rows, half_cols;  ///< ellipse semi-axes [px]
-  int peak;               ///< raw plateau grey level
+  int peak;                     ///< raw plateau grey level
 };
 
 struct SyntheticFrameSpec {
@@ -32,10 +32,10 @@ struct SyntheticFrameSpec {
   /// 0: per-pixel speckle (default). G > 0: the speckle is drawn per G x G grain (coarse
   /// speckle, no isolated pixels: the detector's worst case, see README "Worst case").
   int speckle_grain = 0;
-  int speck_peak_min = 110, speck_peak_max = 215;  ///< raw peak of the seabed specks
+  int speck_peak_min = 110, speck_peak_max = 215;       ///< raw peak of the seabed specks
   double speck_sigma_min = 0.5, speck_sigma_max = 0.9;  ///< Gaussian spot radius [px]
-  int blob_peak_min = 235;         ///< raw plateau of the obstacles (to 255)
-  double blob_half_min = 5.0, blob_half_max = 14.0;  ///< obstacle semi-axes [px]
+  int blob_peak_min = 235;                              ///< raw plateau of the obstacles (to 255)
+  double blob_half_min = 5.0, blob_half_max = 14.0;     ///< obstacle semi-axes [px]
 };
 
 struct SyntheticFrame {

@@ -37,7 +37,7 @@ TEST(ShapeFunctions, PartitionOfUnityAndNodalValues) {
   const double l = 16.0;
   for (double xi = 0.0; xi <= 1.0; xi += 0.05) {
     const ShapeValues v = shapeFunctions(xi, l);
-    EXPECT_NEAR(v.s(0) + v.s(2), 1.0, 1e-14);   // rigid translation
+    EXPECT_NEAR(v.s(0) + v.s(2), 1.0, 1e-14);  // rigid translation
     EXPECT_NEAR(v.sx(0) + v.sx(2), 0.0, 1e-14);
     // A straight line r = x is reproduced: r_l = 0, r_r = l, slopes 1.
     EXPECT_NEAR(v.s(1) + v.s(2) * l + v.s(3), xi * l, 1e-12);
@@ -52,7 +52,8 @@ TEST(ShapeFunctions, PartitionOfUnityAndNodalValues) {
   // Derivatives against finite differences.
   for (double xi : {0.1, 0.37, 0.8}) {
     const double h = 1e-6;
-    const ShapeValues p = shapeFunctions(xi + h, l), m = shapeFunctions(xi - h, l), c = shapeFunctions(xi, l);
+    const ShapeValues p = shapeFunctions(xi + h, l), m = shapeFunctions(xi - h, l),
+                      c = shapeFunctions(xi, l);
     for (int i = 0; i < 4; ++i) {
       EXPECT_NEAR((p.s(i) - m.s(i)) / (2 * h * l), c.sx(i), 1e-7);
       EXPECT_NEAR((p.sx(i) - m.sx(i)) / (2 * h * l), c.sxx(i), 1e-7);
@@ -100,8 +101,10 @@ TEST(ElasticForce, GradientOfStrainEnergyMatchesFiniteDifferences) {
         const double h = 1e-6;
         Ep(i) += h;
         Em(i) -= h;
-        const double fd = (elasticEnergy(Ep, ea, ei, q5, q3) - elasticEnergy(Em, ea, ei, q5, q3)) / (2 * h);
-        EXPECT_NEAR(Q(i), fd, 1e-6 * (1.0 + std::abs(fd))) << "trial " << trial << " part " << part << " coord " << i;
+        const double fd =
+            (elasticEnergy(Ep, ea, ei, q5, q3) - elasticEnergy(Em, ea, ei, q5, q3)) / (2 * h);
+        EXPECT_NEAR(Q(i), fd, 1e-6 * (1.0 + std::abs(fd)))
+            << "trial " << trial << " part " << part << " coord " << i;
       }
     }
   }
@@ -124,11 +127,13 @@ TEST(Curvature, CircleArc) {
   // (the cubic is not an exact circle; the error shrinks with the arc angle).
   const double R = 5.0, th = M_PI / 6, l = R * th;
   Matrix34d E;
-  E << Eigen::Vector3d(R, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(R * std::cos(th), R * std::sin(th), 0),
+  E << Eigen::Vector3d(R, 0, 0), Eigen::Vector3d(0, 1, 0),
+      Eigen::Vector3d(R * std::cos(th), R * std::sin(th), 0),
       Eigen::Vector3d(-std::sin(th), std::cos(th), 0);
   for (double xi : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     const ShapeValues v = shapeFunctions(xi, l);
     EXPECT_NEAR(curvature(E * v.sx, E * v.sxx), 1.0 / R, 0.03 / R) << xi;
   }
-  EXPECT_NEAR(curvature(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0)), 2.0 / 8.0, 1e-15);  // |a x b| / |a|^3
+  EXPECT_NEAR(curvature(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0)), 2.0 / 8.0,
+              1e-15);  // |a x b| / |a|^3
 }

@@ -63,8 +63,8 @@ TEST(ConfigFiles, EveryShippedYamlLoadsThroughItsNodeletsReader) {
       EXPECT_EQ(o.estimate_topic, "hrov/tether/force_estimate");
       EXPECT_EQ(o.frames.base_frd, "base_link_frd");
     } else if (f == "force_observer.yaml") {
-      hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(path), "hrov_tether/ForceObserverNodelet",
-                          path + ": ");
+      hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(path),
+                          "hrov_tether/ForceObserverNodelet", path + ": ");
       const ForceObserverOptions o = readForceObserverOptions(p);
       EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
       EXPECT_EQ(o.vehicle.x_uu, -46.27);  // Table 2.2, read from the file
@@ -109,7 +109,8 @@ TEST(ConfigFiles, BadValuesAreRefusedNamingTheField) {
   v["emergency_source"] = std::string("load_cell");
   hrov::ParamLoader p(v, "hrov_tether/TetherNodelet");
   readTetherOptions(p);
-  EXPECT_NE(joined(p.problems()).find("emergency_source"), std::string::npos) << joined(p.problems());
+  EXPECT_NE(joined(p.problems()).find("emergency_source"), std::string::npos)
+      << joined(p.problems());
 
   XmlRpc::XmlRpcValue bad_file = tetherParams(kDir + "/no_such_file.yaml");
   hrov::ParamLoader pf(bad_file, "hrov_tether/TetherNodelet");

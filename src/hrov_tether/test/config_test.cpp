@@ -20,7 +20,7 @@ std::string errorOf(const std::string& yaml) {
 
 TEST(Config, ShippedFileLoadsWithTheThesisValues) {
   const TetherConfig c = loadTetherConfigFile(std::string(HROV_TETHER_CONFIG_DIR) + "/tether.yaml");
-  EXPECT_EQ(c.cable.length_m, 100.0);                 // Table 5.1
+  EXPECT_EQ(c.cable.length_m, 100.0);  // Table 5.1
   EXPECT_EQ(c.cable.elements, 6);
   EXPECT_EQ(c.cable.element_grading, TetherParams().element_grading);  // file and code agree
   EXPECT_EQ(c.cable.youngs_modulus_Pa, 0.16e9);
@@ -29,7 +29,7 @@ TEST(Config, ShippedFileLoadsWithTheThesisValues) {
   EXPECT_EQ(c.cable.kinematic_viscosity_m2_s, 9.1e-7);
   EXPECT_EQ(c.cable.added_mass_coefficient, 1.0);
   EXPECT_EQ(c.cable.dt_s, 0.001);
-  EXPECT_EQ(c.emergency.threshold_N, 50.0);           // section 5.5.1
+  EXPECT_EQ(c.emergency.threshold_N, 50.0);  // section 5.5.1
   EXPECT_EQ(c.emergency.rearm_fraction, 0.8);
   EXPECT_EQ(c.emergency.rearm_hold_s, 5.0);
   EXPECT_EQ(c.startup.method, "relax");
@@ -39,7 +39,8 @@ TEST(Config, ShippedFileLoadsWithTheThesisValues) {
   EXPECT_EQ(c.cable.end_condition, TetherParams().end_condition);
   EXPECT_EQ(c.cable.axial_strain, TetherParams().axial_strain);
   EXPECT_EQ(c.cable.breaking_strain, TetherParams().breaking_strain);
-  const TetherConfig t = parseTetherConfig("cable: {end_condition: clamped, axial_strain: green}", "thesis");
+  const TetherConfig t =
+      parseTetherConfig("cable: {end_condition: clamped, axial_strain: green}", "thesis");
   EXPECT_EQ(t.cable.end_condition, EndCondition::kClamped);
   EXPECT_EQ(t.cable.axial_strain, AxialStrain::kGreen);
 }
@@ -57,7 +58,8 @@ TEST(Config, ValuesAreRead) {
       "integration: {mass_refresh_steps: 1}\n"
       "emergency: {threshold_N: 40}\n"
       "startup: {method: static}\n"
-      "node: {shape_period_s: 1.0, inflow_source: sim, ship_depth_m: 1.5, emergency_source: estimated}\n");
+      "node: {shape_period_s: 1.0, inflow_source: sim, ship_depth_m: 1.5, emergency_source: "
+      "estimated}\n");
   EXPECT_EQ(c.cable.length_m, 80.0);
   EXPECT_EQ(c.cable.elements, 12);
   EXPECT_EQ(c.cable.inflow_m_s, Eigen::Vector3d(0.1, 0.0, 0.0));
@@ -72,15 +74,21 @@ TEST(Config, ValuesAreRead) {
 }
 
 TEST(Config, ErrorsNameTheKey) {
-  EXPECT_NE(errorOf("cable: {lenght_m: 100}").find("cable.lenght_m: unknown key"), std::string::npos)
+  EXPECT_NE(errorOf("cable: {lenght_m: 100}").find("cable.lenght_m: unknown key"),
+            std::string::npos)
       << errorOf("cable: {lenght_m: 100}");
   EXPECT_NE(errorOf("cabel: {}").find("cabel: unknown key"), std::string::npos);
-  EXPECT_NE(errorOf("cable: {length_m: long}").find("cable.length_m: must be a number"), std::string::npos);
-  EXPECT_NE(errorOf("cable: {elements: 6.5}").find("cable.elements: must be an integer"), std::string::npos);
-  EXPECT_NE(errorOf("environment: {inflow_m_s: [0, 1]}").find("environment.inflow_m_s: must be a list of 3"),
+  EXPECT_NE(errorOf("cable: {length_m: long}").find("cable.length_m: must be a number"),
             std::string::npos);
-  EXPECT_NE(errorOf("environment: {inflow_m_s: [0, x, 0]}").find("environment.inflow_m_s[1]"), std::string::npos);
-  EXPECT_NE(errorOf("environment: {enable_drag: maybe}").find("environment.enable_drag: must be true or false"),
+  EXPECT_NE(errorOf("cable: {elements: 6.5}").find("cable.elements: must be an integer"),
+            std::string::npos);
+  EXPECT_NE(errorOf("environment: {inflow_m_s: [0, 1]}")
+                .find("environment.inflow_m_s: must be a list of 3"),
+            std::string::npos);
+  EXPECT_NE(errorOf("environment: {inflow_m_s: [0, x, 0]}").find("environment.inflow_m_s[1]"),
+            std::string::npos);
+  EXPECT_NE(errorOf("environment: {enable_drag: maybe}")
+                .find("environment.enable_drag: must be true or false"),
             std::string::npos);
   EXPECT_NE(errorOf("cable: [1, 2]").find("cable: must be a mapping"), std::string::npos);
   EXPECT_NE(errorOf("cable: {length_m: 100\n").find("YAML syntax error"), std::string::npos);
@@ -94,16 +102,20 @@ TEST(Config, ErrorsNameTheKey) {
   EXPECT_NE(errorOf("cable: {element_grading: 0.5}").find("element_grading"), std::string::npos);
   // Validation of the physics names the field too (TetherParams::validate).
   EXPECT_NE(errorOf("cable: {length_m: -1}").find("length_m"), std::string::npos);
-  EXPECT_NE(errorOf("environment: {kinematic_viscosity_m2_s: 0.0091}").find("kinematic_viscosity_m2_s"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("environment: {kinematic_viscosity_m2_s: 0.0091}").find("kinematic_viscosity_m2_s"),
+      std::string::npos);
   EXPECT_NE(errorOf("emergency: {rearm_fraction: 1.5}").find("rearm_fraction"), std::string::npos);
-  EXPECT_NE(errorOf("cable: {end_condition: welded}").find("cable.end_condition: must be 'pinned' or 'clamped'"),
+  EXPECT_NE(errorOf("cable: {end_condition: welded}")
+                .find("cable.end_condition: must be 'pinned' or 'clamped'"),
             std::string::npos);
   EXPECT_NE(errorOf("cable: {axial_strain: true}").find("cable.axial_strain"), std::string::npos);
-  EXPECT_NE(errorOf("cable: {breaking_strain: 0}").find("breaking_strain = 0 is outside (0, 1]"), std::string::npos)
+  EXPECT_NE(errorOf("cable: {breaking_strain: 0}").find("breaking_strain = 0 is outside (0, 1]"),
+            std::string::npos)
       << errorOf("cable: {breaking_strain: 0}");
-  EXPECT_NE(errorOf("cable: {diameter_m: 1.0e+308}").find("diameter_m = 1e+308 is outside (0, 0.5] m"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("cable: {diameter_m: 1.0e+308}").find("diameter_m = 1e+308 is outside (0, 0.5] m"),
+      std::string::npos);
   // Every message names the source.
   EXPECT_EQ(errorOf("cabel: {}").rfind("test.yaml", 0), 0u);
 }

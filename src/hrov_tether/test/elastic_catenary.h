@@ -19,16 +19,17 @@ namespace hrov_tether_test {
 enum class StrainLaw { kLinear, kGreen };
 
 struct CatenaryResult {
-  double H = 0.0;        // horizontal tension (N), constant
-  double V0 = 0.0;       // vertical tension at the upper (first) end, +down (N)
-  double V_end = 0.0;    // V0 - w L
-  double lowest_z = 0.0; // largest z along the cable relative to the first end
+  double H = 0.0;         // horizontal tension (N), constant
+  double V0 = 0.0;        // vertical tension at the upper (first) end, +down (N)
+  double V_end = 0.0;     // V0 - w L
+  double lowest_z = 0.0;  // largest z along the cable relative to the first end
   int iterations = 0;
 };
 
 class ElasticCatenary {
  public:
-  ElasticCatenary(double length, double w, double EA, StrainLaw law) : L_(length), w_(w), EA_(EA), law_(law) {}
+  ElasticCatenary(double length, double w, double EA, StrainLaw law)
+      : L_(length), w_(w), EA_(EA), law_(law) {}
 
   double stretch(double T) const {
     if (law_ == StrainLaw::kLinear) return 1.0 + T / EA_;
@@ -45,8 +46,10 @@ class ElasticCatenary {
 
   /// End point (X, z) for given (H, V0), and the largest z on the way.
   Eigen::Vector2d endPoint(double H, double V0, double* zmax = nullptr) const {
-    const double gp[5] = {-0.906179845938664, -0.538469310105683, 0.0, 0.538469310105683, 0.906179845938664};
-    const double gw[5] = {0.236926885056189, 0.478628670499366, 0.568888888888889, 0.478628670499366, 0.236926885056189};
+    const double gp[5] = {-0.906179845938664, -0.538469310105683, 0.0, 0.538469310105683,
+                          0.906179845938664};
+    const double gw[5] = {0.236926885056189, 0.478628670499366, 0.568888888888889,
+                          0.478628670499366, 0.236926885056189};
     const int panels = 400;
     const double ds = L_ / panels;
     Eigen::Vector2d p(0, 0);
@@ -103,7 +106,10 @@ class ElasticCatenary {
       double alpha = 1.0;
       while (alpha > 1e-6) {
         Eigen::Vector2d xn = x + alpha * dx;
-        if (xn(0) > 0 && (endPoint(xn(0), xn(1)) - target).norm() < f.norm()) { x = xn; break; }
+        if (xn(0) > 0 && (endPoint(xn(0), xn(1)) - target).norm() < f.norm()) {
+          x = xn;
+          break;
+        }
         alpha *= 0.5;
       }
       if (alpha <= 1e-6) throw std::runtime_error("ElasticCatenary: Newton stalled");

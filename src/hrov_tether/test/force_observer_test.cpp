@@ -21,9 +21,9 @@ const double mu = 11.5 + 27.08, mv = 11.5 + 25.95, mw = 11.5 + 29.91, mr = 0.245
 Eigen::VectorXd model(const Eigen::VectorXd& x) {
   const double u = x(0), v = x(1), w = x(2), r = x(3);
   Eigen::VectorXd n(4);
-  n << -mv * v * r + (1.17 + 46.27 * std::abs(u)) * u,   // (2.18): Coriolis + damping
+  n << -mv * v * r + (1.17 + 46.27 * std::abs(u)) * u,  // (2.18): Coriolis + damping
       mu * u * r + (1.17 + 46.27 * std::abs(v)) * v,
-      (1.11 + 50.28 * std::abs(w)) * w + 0.5,              // (2.16), net weight -0.5 N (rises)
+      (1.11 + 50.28 * std::abs(w)) * w + 0.5,  // (2.16), net weight -0.5 N (rises)
       -(mu - mv) * u * v + (0.5 + 1.0 * std::abs(r)) * r;
   return n;
 }
@@ -68,15 +68,18 @@ PullRun simulate(double noise, unsigned seed) {
     tau(3) = 0.5 * std::sin(0.2 * t0);
     for (int i = 0; i < 20; ++i) {  // RK4 at 1 ms, disturbance at the sub-step times
       const double t = t0 + i * h;
-      const Eigen::VectorXd k1 = f(nu, tau, dist(t)), k2 = f(nu + 0.5 * h * k1, tau, dist(t + 0.5 * h));
-      const Eigen::VectorXd k3 = f(nu + 0.5 * h * k2, tau, dist(t + 0.5 * h)), k4 = f(nu + h * k3, tau, dist(t + h));
+      const Eigen::VectorXd k1 = f(nu, tau, dist(t)),
+                            k2 = f(nu + 0.5 * h * k1, tau, dist(t + 0.5 * h));
+      const Eigen::VectorXd k3 = f(nu + 0.5 * h * k2, tau, dist(t + 0.5 * h)),
+                            k4 = f(nu + h * k3, tau, dist(t + h));
       nu += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     Eigen::VectorXd meas = nu;
     for (int j = 0; j < 4; ++j) meas(j) += gauss(rng);
     obs.update(T, tau, meas);
     const double t1 = t0 + T, est = obs.disturbance()(0), truth = dist(t1);
-    if (t1 < 60.0 && t1 > 5.0) r.max_abs_before = std::max(r.max_abs_before, obs.disturbance().cwiseAbs().maxCoeff());
+    if (t1 < 60.0 && t1 > 5.0)
+      r.max_abs_before = std::max(r.max_abs_before, obs.disturbance().cwiseAbs().maxCoeff());
     if (r.t_true_50 < 0 && truth < -50.0) r.t_true_50 = t1;
     if (r.t_est_50 < 0 && est < -50.0 && t1 > 5.0) r.t_est_50 = t1;
     if (t1 >= 90.0) {
@@ -95,9 +98,12 @@ PullRun simulate(double noise, unsigned seed) {
 
 TEST(ForceObserver, EstimatesATighteningTetherForce) {
   const PullRun r = simulate(0.01, 7);
-  std::printf("RMS error %.3f N over 90-120 s (70 N applied), est. sigma %.3f N, error std %.3f N; 50 N crossing: "
-              "true %.2f s, estimate %.2f s (delay %.2f s); max |d| before the pull %.2f N\n",
-              r.rms_err, r.sigma, r.err_std, r.t_true_50, r.t_est_50, r.t_est_50 - r.t_true_50, r.max_abs_before);
+  std::printf(
+      "RMS error %.3f N over 90-120 s (70 N applied), est. sigma %.3f N, error std %.3f N; 50 N "
+      "crossing: "
+      "true %.2f s, estimate %.2f s (delay %.2f s); max |d| before the pull %.2f N\n",
+      r.rms_err, r.sigma, r.err_std, r.t_true_50, r.t_est_50, r.t_est_50 - r.t_true_50,
+      r.max_abs_before);
   // Measured (seed 7, 0.01 m/s noise): RMS 2.12 N, sigma 4.21 N, 50 N crossing 0.58 s early,
   // at most 7.4 N estimated before the pull.
   EXPECT_LT(r.rms_err, 0.05 * 70.0);
@@ -124,7 +130,8 @@ TEST(ForceObserver, BadInputIsRefusedAndTheStateKept) {
     ForceObserver o(p, model);
     FAIL();
   } catch (const ObserverError& e) {
-    EXPECT_NE(std::string(e.what()).find("velocity_measurement_sigma[2] = 0 is outside (0, 10]"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("velocity_measurement_sigma[2] = 0 is outside (0, 10]"),
+              std::string::npos)
         << e.what();
   }
   p = params();

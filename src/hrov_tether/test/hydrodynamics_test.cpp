@@ -41,7 +41,8 @@ TEST(DragForce, CrossFlowMagnitudeAndDirection) {
   const Eigen::Vector3d rx(1, 0, 0), vr(0, 0.2, 0);  // flow normal to the cable
   const Eigen::Vector3d f = dragForcePerLength(rx, vr, c);
   const double re = c.diameter * 0.2 / c.kinematic_viscosity;
-  const double expect = 0.5 * c.water_density * dragCoefficient(re) * c.diameter * 0.04 * loadingNormal(M_PI / 2);
+  const double expect =
+      0.5 * c.water_density * dragCoefficient(re) * c.diameter * 0.04 * loadingNormal(M_PI / 2);
   EXPECT_NEAR(f.y(), -expect, 1e-12);
   EXPECT_NEAR(f.x(), 0.0, 1e-12);
   EXPECT_NEAR(expect, 0.101, 0.001);  // ~0.1 N/m: 10 N on 100 m across a 0.2 m/s current
@@ -54,8 +55,12 @@ TEST(DragForce, OpposesRelativeVelocityAndIsBoundedWhenAligned) {
     EXPECT_LT(dragForcePerLength(rx, vr, c).dot(vr), 0.0);
   }
   // Flow exactly along the cable: only the tangential part, bounded by the Reynolds floor.
-  const Eigen::Vector3d f = dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0.2, 0), c);
-  EXPECT_NEAR(f.y(), -0.5 * c.water_density * dragCoefficient(c.reynolds_floor) * c.diameter * 0.04 * 0.02008, 1e-12);
+  const Eigen::Vector3d f =
+      dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0.2, 0), c);
+  EXPECT_NEAR(
+      f.y(),
+      -0.5 * c.water_density * dragCoefficient(c.reynolds_floor) * c.diameter * 0.04 * 0.02008,
+      1e-12);
   EXPECT_TRUE(dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero(), c).isZero());
 }
 
@@ -71,11 +76,16 @@ TEST(DragForce, BatchMatchesThePointwiseLaw) {
     const double scale = std::pow(10.0, -4.0 + 4.0 * (i % 9) / 8.0);  // 1e-4 .. 1 m/s
     vr.emplace_back(scale * rnd(), scale * rnd(), scale * rnd());
   }
-  rx.emplace_back(0, 1, 0); vr.emplace_back(0, 0, 0);        // at rest
-  rx.emplace_back(0, 1, 0); vr.emplace_back(0, 0.3, 0);      // along
-  rx.emplace_back(0, 1.01, 0); vr.emplace_back(0.2, 0, 0);   // across, stretched
-  rx.emplace_back(1, 0, 0); vr.emplace_back(0.1, 6.0e-3, 0); // Re_n = 26
-  rx.emplace_back(1, 0, 0); vr.emplace_back(0.1, 7.5e-3, 0); // Re_n = 33
+  rx.emplace_back(0, 1, 0);
+  vr.emplace_back(0, 0, 0);  // at rest
+  rx.emplace_back(0, 1, 0);
+  vr.emplace_back(0, 0.3, 0);  // along
+  rx.emplace_back(0, 1.01, 0);
+  vr.emplace_back(0.2, 0, 0);  // across, stretched
+  rx.emplace_back(1, 0, 0);
+  vr.emplace_back(0.1, 6.0e-3, 0);  // Re_n = 26
+  rx.emplace_back(1, 0, 0);
+  vr.emplace_back(0.1, 7.5e-3, 0);  // Re_n = 33
   for (double floor : {30.0, 1.0, 1e-6}) {
     DragConstants c;
     c.reynolds_floor = floor;
@@ -83,11 +93,13 @@ TEST(DragForce, BatchMatchesThePointwiseLaw) {
     std::vector<double> in(6 * n), out(3 * n);
     for (int i = 0; i < n; ++i)
       for (int d = 0; d < 3; ++d) in[d * n + i] = rx[i](d), in[(3 + d) * n + i] = vr[i](d);
-    dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0], &out[n], &out[2 * n]);
+    dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0],
+                   &out[n], &out[2 * n]);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d ref = dragForcePerLength(rx[i], vr[i], c);
       const Eigen::Vector3d got(out[i], out[n + i], out[2 * n + i]);
-      EXPECT_LE((got - ref).norm(), 1e-12 * ref.norm() + 1e-300) << "point " << i << " floor " << floor;
+      EXPECT_LE((got - ref).norm(), 1e-12 * ref.norm() + 1e-300)
+          << "point " << i << " floor " << floor;
     }
   }
 }

@@ -1,5 +1,5 @@
-#include "hrov_tether/tether_params.h"
 #include "hrov_tether/tether_cable.h"
+#include "hrov_tether/tether_params.h"
 
 #include <gtest/gtest.h>
 
@@ -108,13 +108,16 @@ TEST(Params, NonPhysicalCableIsRefusedWithFieldValueAndBound) {
   const Case cases[] = {
       {"length_m", [](TetherParams* p, double v) { p->length_m = v; }, 0.0, "(0, 20000] m"},
       {"length_m", [](TetherParams* p, double v) { p->length_m = v; }, 1e308, "(0, 20000] m"},
-      {"youngs_modulus_Pa", [](TetherParams* p, double v) { p->youngs_modulus_Pa = v; }, -1.0, "(0, 1e+12] Pa"},
+      {"youngs_modulus_Pa", [](TetherParams* p, double v) { p->youngs_modulus_Pa = v; }, -1.0,
+       "(0, 1e+12] Pa"},
       {"area_m2", [](TetherParams* p, double v) { p->area_m2 = v; }, 0.0, "(0, 0.2] m^2"},
       {"diameter_m", [](TetherParams* p, double v) { p->diameter_m = v; }, 0.0, "(0, 0.5] m"},
       {"diameter_m", [](TetherParams* p, double v) { p->diameter_m = v; }, nan, "(0, 0.5] m"},
-      {"density_kg_m3", [](TetherParams* p, double v) { p->density_kg_m3 = v; }, -1273.0, "(0, 25000] kg/m^3"},
+      {"density_kg_m3", [](TetherParams* p, double v) { p->density_kg_m3 = v; }, -1273.0,
+       "(0, 25000] kg/m^3"},
       {"breaking_strain", [](TetherParams* p, double v) { p->breaking_strain = v; }, 0.0, "(0, 1]"},
-      {"water_density_kg_m3", [](TetherParams* p, double v) { p->water_density_kg_m3 = v; }, 1e6, "[900, 1300]"},
+      {"water_density_kg_m3", [](TetherParams* p, double v) { p->water_density_kg_m3 = v; }, 1e6,
+       "[900, 1300]"},
       {"dt_s", [](TetherParams* p, double v) { p->dt_s = v; }, 1.0, "(0, 0.1] s"},
   };
   for (const Case& c : cases) {

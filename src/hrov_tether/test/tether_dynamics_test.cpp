@@ -68,11 +68,13 @@ TEST(Dynamics, EnergyConservedWithoutDragAndDamping) {
     worst = std::max(worst, std::abs(e.total() - e0.total()));
     kmin = std::min(kmin, e.kinetic_J);
   }
-  std::printf("initial kinetic %.5f J (min over 60 s %.5f J), max |E(t) - E(0)|: %.3e J (%.2e of the kinetic)\n",
-              e0.kinetic_J, kmin, worst, worst / e0.kinetic_J);
+  std::printf(
+      "initial kinetic %.5f J (min over 60 s %.5f J), max |E(t) - E(0)|: %.3e J (%.2e of the "
+      "kinetic)\n",
+      e0.kinetic_J, kmin, worst, worst / e0.kinetic_J);
   ASSERT_TRUE(c.isFinite());
   EXPECT_GT(e0.kinetic_J, 1e-3);
-  EXPECT_LT(kmin, 0.5 * e0.kinetic_J);  // it really swings: kinetic <-> potential + elastic
+  EXPECT_LT(kmin, 0.5 * e0.kinetic_J);    // it really swings: kinetic <-> potential + elastic
   EXPECT_LT(worst, 1e-5 * e0.kinetic_J);  // measured 2.6e-10
 }
 
@@ -121,12 +123,15 @@ TEST(Dynamics, TenMinutesOfCircleAtOneMillisecond) {
   }
   const auto t2 = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(t2 - t1).count();
-  std::printf("static init %.2f s; 600 s simulated in %.2f s wall (RTF %.0f); static |F| %.3f N, max |F| %.3f N\n",
-              std::chrono::duration<double>(t1 - t0).count(), wall, 600.0 / wall, f0.norm(), fmax);
+  std::printf(
+      "static init %.2f s; 600 s simulated in %.2f s wall (RTF %.0f); static |F| %.3f N, max |F| "
+      "%.3f N\n",
+      std::chrono::duration<double>(t1 - t0).count(), wall, 600.0 / wall, f0.norm(), fmax);
   EXPECT_NEAR(c.time(), 600.0, 1e-6);
   EXPECT_LT(fmax, 30.0);  // slack cable, 0.5 m/s: a few newtons, never a blow-up
   // The prescribed end is exactly at the attachment point.
-  EXPECT_LT((c.coordinates().segment<3>(6 * p.elements) - c.attachmentPoint(veh(600.0))).norm(), 1e-9);
+  EXPECT_LT((c.coordinates().segment<3>(6 * p.elements) - c.attachmentPoint(veh(600.0))).norm(),
+            1e-9);
 }
 
 TEST(Dynamics, WrenchIsRcCrossForceInBodyFrame) {
@@ -138,8 +143,8 @@ TEST(Dynamics, WrenchIsRcCrossForceInBodyFrame) {
   c.initialize(Eigen::Vector3d::Zero(), v);
   const Vector6d w = c.vehicleWrenchBody();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  EXPECT_LT((w.head<3>() - R.transpose() * c.vehicleForceNed()).norm(), 1e-12);           // (5.23)
-  EXPECT_LT((w.tail<3>() - p.attachment_body_m.cross(w.head<3>())).norm(), 1e-12);        // (5.24)
+  EXPECT_LT((w.head<3>() - R.transpose() * c.vehicleForceNed()).norm(), 1e-12);     // (5.23)
+  EXPECT_LT((w.tail<3>() - p.attachment_body_m.cross(w.head<3>())).norm(), 1e-12);  // (5.24)
   EXPECT_NEAR(w(5), -0.228 * w(1), 1e-12);  // M_z = r_cx F_y = -0.228 F_y
   EXPECT_GT(std::abs(w(5)), 1e-3);
 }
@@ -188,9 +193,9 @@ TEST(Robustness, RelaxStartupWith24ElementsAndCurrent) {
   TetherCable a(p), b(p);
   const StaticSolveReport ra = a.initialize(Eigen::Vector3d::Zero(), v, relax);
   b.initialize(Eigen::Vector3d::Zero(), v, cont);
-  std::printf("24 elements: relax %.1f s pseudo-time, |F| %.4f N (continuation %.4f N)%s%s\n", ra.relaxation_time_s,
-              a.vehicleForceNed().norm(), b.vehicleForceNed().norm(), ra.notes.empty() ? "" : ", notes: ",
-              ra.notes.c_str());
+  std::printf("24 elements: relax %.1f s pseudo-time, |F| %.4f N (continuation %.4f N)%s%s\n",
+              ra.relaxation_time_s, a.vehicleForceNed().norm(), b.vehicleForceNed().norm(),
+              ra.notes.empty() ? "" : ", notes: ", ra.notes.c_str());
   EXPECT_TRUE(ra.converged);
   EXPECT_TRUE(ra.notes.empty()) << ra.notes;  // no fallback was needed
   ASSERT_TRUE(a.isFinite());
@@ -249,24 +254,26 @@ TEST(Robustness, DisconnectedCableStaysCalm) {
   // default mesh (16:1, 2 m ends; both two sub-steps per dt once disconnected) and 12:1 (2.63 m
   // ends, stable at dt).
   for (const double grading : {14.0, TetherParams().element_grading, 12.0}) {
-  TetherParams p;
-  p.element_grading = grading;
-  TetherCable c(p);
-  VehicleState v = at(80.0, 20.0);
-  c.initialize(Eigen::Vector3d::Zero(), v);
-  c.disconnect();
-  double vmax = 0.0, fmin = 1e9, fmax = 0.0;
-  for (int i = 0; i < 1200; ++i) {  // 60 s of 50 ms ticks
-    c.step(v, 0.05);
-    ASSERT_TRUE(c.isFinite());
-    if (i >= 600) {  // the last 30 s
-      vmax = std::max(vmax, c.velocities().cwiseAbs().maxCoeff());
-      fmin = std::min(fmin, c.shipForceNed().norm());
-      fmax = std::max(fmax, c.shipForceNed().norm());
+    TetherParams p;
+    p.element_grading = grading;
+    TetherCable c(p);
+    VehicleState v = at(80.0, 20.0);
+    c.initialize(Eigen::Vector3d::Zero(), v);
+    c.disconnect();
+    double vmax = 0.0, fmin = 1e9, fmax = 0.0;
+    for (int i = 0; i < 1200; ++i) {  // 60 s of 50 ms ticks
+      c.step(v, 0.05);
+      ASSERT_TRUE(c.isFinite());
+      if (i >= 600) {  // the last 30 s
+        vmax = std::max(vmax, c.velocities().cwiseAbs().maxCoeff());
+        fmin = std::min(fmin, c.shipForceNed().norm());
+        fmax = std::max(fmax, c.shipForceNed().norm());
+      }
     }
-  }
-  EXPECT_LT(vmax, 2.0) << "nodal velocities (incl. slopes) of the hanging cable, grading " << grading;
-  EXPECT_LT(fmax - fmin, 0.5) << "ship-end tension " << fmin << " .. " << fmax << " N, grading " << grading;
+    EXPECT_LT(vmax, 2.0) << "nodal velocities (incl. slopes) of the hanging cable, grading "
+                         << grading;
+    EXPECT_LT(fmax - fmin, 0.5) << "ship-end tension " << fmin << " .. " << fmax << " N, grading "
+                                << grading;
   }
 }
 

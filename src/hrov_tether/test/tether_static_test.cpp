@@ -23,7 +23,8 @@ struct Outcome {
 // Ship at the origin, attachment point at (0, h, v) (east h, depth v), cable in the y-z plane,
 // vehicle yaw 90 deg (slope [0 1 0], (5.22)), no current. `base` sets the end condition and the
 // strain law; the reference catenary uses the same strain law.
-Outcome solve(double h, double v, int elements, const Eigen::Vector3d& ship_slope = Eigen::Vector3d(0, 1, 0),
+Outcome solve(double h, double v, int elements,
+              const Eigen::Vector3d& ship_slope = Eigen::Vector3d(0, 1, 0),
               double grading = TetherParams().element_grading, TetherParams p = TetherParams()) {
   p.inflow_m_s.setZero();
   p.elements = elements;
@@ -36,7 +37,8 @@ Outcome solve(double h, double v, int elements, const Eigen::Vector3d& ship_slop
   EXPECT_NEAR((cable.attachmentPoint(veh) - Eigen::Vector3d(0, h, v)).norm(), 0.0, 1e-12);
   const StaticSolveReport rep = cable.initialize(Eigen::Vector3d::Zero(), veh);
   EXPECT_TRUE(rep.converged);
-  const StrainLaw law = p.axial_strain == AxialStrain::kGreen ? StrainLaw::kGreen : StrainLaw::kLinear;
+  const StrainLaw law =
+      p.axial_strain == AxialStrain::kGreen ? StrainLaw::kGreen : StrainLaw::kLinear;
   ElasticCatenary cat(p.length_m, p.submergedWeightPerLength(), p.axialStiffness(), law);
   return Outcome{cable.vehicleForceNed(), cable.shipForceNed(), cat.solve(h, v), cable.lowestZ()};
 }
@@ -51,7 +53,8 @@ TetherParams thesisModel() {
 
 // Tension at the vehicle of the default model, no current, attachment point at horizontal
 // distance h on the given bearing from the ship (vehicle heading along the bearing) and depth v.
-double tensionOnBearing(double bearing_deg, double h, double v, const TetherParams& base = TetherParams()) {
+double tensionOnBearing(double bearing_deg, double h, double v,
+                        const TetherParams& base = TetherParams()) {
   TetherParams p = base;
   p.inflow_m_s.setZero();
   TetherCable cable(p);
@@ -72,8 +75,10 @@ double tensionOnBearing(double bearing_deg, double h, double v, const TetherPara
 }
 
 double catenaryTension(double h, double v, const TetherParams& p = TetherParams()) {
-  const StrainLaw law = p.axial_strain == AxialStrain::kGreen ? StrainLaw::kGreen : StrainLaw::kLinear;
-  const auto r = ElasticCatenary(p.length_m, p.submergedWeightPerLength(), p.axialStiffness(), law).solve(h, v);
+  const StrainLaw law =
+      p.axial_strain == AxialStrain::kGreen ? StrainLaw::kGreen : StrainLaw::kLinear;
+  const auto r = ElasticCatenary(p.length_m, p.submergedWeightPerLength(), p.axialStiffness(), law)
+                     .solve(h, v);
   return std::hypot(r.H, r.V_end);
 }
 
@@ -114,8 +119,9 @@ TEST(StaticTension, NearTautCatenaryWithinOneAndAHalfPercent) {
   vertexCase(200.0, &h, &v, &slope);  // chord 99.1 m of 100 m, H ~ 6 N, stretch 0.3 %
   const Outcome o = solve(h, v, 6, slope);
   const double eH = relErr(-o.f_vehicle.y(), o.ref.H), eV = relErr(o.f_ship.z(), o.ref.V0);
-  std::printf("[near-taut a=200] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
-              -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
+  std::printf(
+      "[near-taut a=200] H ANCF %.4f ref %.4f (%.2f %%); V_ship ANCF %.4f ref %.4f (%.2f %%)\n",
+      -o.f_vehicle.y(), o.ref.H, 100 * eH, o.f_ship.z(), o.ref.V0, 100 * eV);
   EXPECT_LT(eH, 0.015);  // measured 0.51 % (slack) / 0.30 % (near-taut) with the default mesh
   EXPECT_LT(eV, 0.015);
   // The elasticity matters here: the inextensible catenary's H is far off.
@@ -126,9 +132,9 @@ TEST(StaticTension, NearTautCatenaryWithinOneAndAHalfPercent) {
 TEST(StaticTension, ForceBalanceAndSymmetry) {
   const Outcome o = solve(90.0, 10.0, 6);
   const double W = TetherParams().submergedWeightPerLength() * 100.0;
-  EXPECT_NEAR(o.f_vehicle.z() + o.f_ship.z(), W, 1e-6);       // the ends carry the weight
-  EXPECT_NEAR(o.f_vehicle.y() + o.f_ship.y(), 0.0, 1e-6);     // no current: no net horizontal load
-  EXPECT_NEAR(o.f_vehicle.x(), 0.0, 1e-9);                    // stays in its plane
+  EXPECT_NEAR(o.f_vehicle.z() + o.f_ship.z(), W, 1e-6);    // the ends carry the weight
+  EXPECT_NEAR(o.f_vehicle.y() + o.f_ship.y(), 0.0, 1e-6);  // no current: no net horizontal load
+  EXPECT_NEAR(o.f_vehicle.x(), 0.0, 1e-9);                 // stays in its plane
 }
 
 TEST(StaticTension, ConvergenceWithThesisBoundaryConditions) {
@@ -143,8 +149,10 @@ TEST(StaticTension, ConvergenceWithThesisBoundaryConditions) {
     for (int k = 0; k < 3; ++k) {
       const Outcome o = solve(c[0], c[1], ns[k], Eigen::Vector3d(0, 1, 0), 1.0, thesisModel());
       err[k] = relErr(o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end));
-      std::printf("[thesis BC h=%.0f v=%.0f] %2d equal elements: |F| %.4f N, catenary %.4f N, error %.2f %%\n",
-                  c[0], c[1], ns[k], o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end), 100 * err[k]);
+      std::printf(
+          "[thesis BC h=%.0f v=%.0f] %2d equal elements: |F| %.4f N, catenary %.4f N, error %.2f "
+          "%%\n",
+          c[0], c[1], ns[k], o.f_vehicle.norm(), std::hypot(o.ref.H, o.ref.V_end), 100 * err[k]);
     }
     EXPECT_LT(err[1], err[0]);
     EXPECT_LT(err[2], err[1]);
@@ -162,11 +170,15 @@ TEST(StaticTension, GradedElementsResolveTheClampsOfTheThesisModel) {
   const TetherParams t = thesisModel();
   for (const auto& c : cases) {
     const double ref = catenaryTension(c[0], c[1], t);
-    const double e_uniform = relErr(solve(c[0], c[1], 6, Eigen::Vector3d(0, 1, 0), 1.0, t).f_vehicle.norm(), ref);
-    const double e6 = relErr(solve(c[0], c[1], 6, Eigen::Vector3d(0, 1, 0), 16.0, t).f_vehicle.norm(), ref);
-    const double e12 = relErr(solve(c[0], c[1], 12, Eigen::Vector3d(0, 1, 0), 16.0, t).f_vehicle.norm(), ref);
-    std::printf("[thesis BC h=%.0f v=%.0f] error: 6 equal %.2f %%, 6 graded %.2f %%, 12 graded %.2f %%\n", c[0],
-                c[1], 100 * e_uniform, 100 * e6, 100 * e12);
+    const double e_uniform =
+        relErr(solve(c[0], c[1], 6, Eigen::Vector3d(0, 1, 0), 1.0, t).f_vehicle.norm(), ref);
+    const double e6 =
+        relErr(solve(c[0], c[1], 6, Eigen::Vector3d(0, 1, 0), 16.0, t).f_vehicle.norm(), ref);
+    const double e12 =
+        relErr(solve(c[0], c[1], 12, Eigen::Vector3d(0, 1, 0), 16.0, t).f_vehicle.norm(), ref);
+    std::printf(
+        "[thesis BC h=%.0f v=%.0f] error: 6 equal %.2f %%, 6 graded %.2f %%, 12 graded %.2f %%\n",
+        c[0], c[1], 100 * e_uniform, 100 * e6, 100 * e12);
     EXPECT_LT(e6, 0.5 * e_uniform);
     EXPECT_LT(e6, 0.06);
     EXPECT_LT(e12, e6);
@@ -186,11 +198,12 @@ TEST(StaticTension, NearTautInEveryDirectionMatchesTheElasticCatenary) {
     const double chord = ratio * 100.0, h = std::sqrt(chord * chord - depth * depth);
     const double ref = catenaryTension(h, depth), ours = tensionOnBearing(bearing, h, depth);
     const double e = ours / ref - 1.0;
-    std::printf("[bearing %3.0f chord/L %.2f] ANCF %8.4f N, catenary %8.4f N: %+.2f %%\n", bearing, ratio, ours, ref,
-                100 * e);
+    std::printf("[bearing %3.0f chord/L %.2f] ANCF %8.4f N, catenary %8.4f N: %+.2f %%\n", bearing,
+                ratio, ours, ref, 100 * e);
     worst = std::max(worst, std::abs(e));
   };
-  for (const double ratio : {0.5, 0.8, 0.9, 0.95, 0.97, 0.99, 1.0, 1.01, 1.02, 1.03}) check(0.0, ratio);
+  for (const double ratio : {0.5, 0.8, 0.9, 0.95, 0.97, 0.99, 1.0, 1.01, 1.02, 1.03})
+    check(0.0, ratio);
   for (double bearing = 45.0; bearing < 360.0; bearing += 45.0)
     for (const double ratio : {0.97, 1.01, 1.03}) check(bearing, ratio);
   std::printf("worst |error| %.2f %%\n", 100 * worst);
@@ -206,9 +219,11 @@ TEST(StaticTension, TheThesisEndConditionsOverTensionTheNearTautCableOffEast) {
   const TetherParams t = thesisModel();
   const double depth = 6.0, h = std::sqrt(102.0 * 102.0 - depth * depth);
   const double ref = catenaryTension(h, depth, t);
-  const double east = tensionOnBearing(90.0, h, depth, t), west = tensionOnBearing(270.0, h, depth, t);
+  const double east = tensionOnBearing(90.0, h, depth, t),
+               west = tensionOnBearing(270.0, h, depth, t);
   const double north = tensionOnBearing(0.0, h, depth, t);
-  std::printf("[thesis BC chord 102 m] catenary %.3f N: east %.3f, north %.3f, west %.3f N\n", ref, east, north, west);
+  std::printf("[thesis BC chord 102 m] catenary %.3f N: east %.3f, north %.3f, west %.3f N\n", ref,
+              east, north, west);
   EXPECT_LT(relErr(east, ref), 0.10);
   EXPECT_GT(north / ref, 1.15);
   EXPECT_GT(west / ref, 1.5);
@@ -222,7 +237,8 @@ TEST(StaticTension, DefaultMeshCloseToTheConvergedModelOnThePeerCases) {
   // vehicle north of it, yaw 0, with the 0.2 m/s current east and without): the default 6
   // elements against the converged 24 equal ones (README "Accuracy").
   const double cases[3][2] = {{40.0, 20.0}, {70.0, 30.0}, {90.0, 10.0}};
-  auto tension = [](double north, double down, const Eigen::Vector3d& u, int n, double grading, double sag) {
+  auto tension = [](double north, double down, const Eigen::Vector3d& u, int n, double grading,
+                    double sag) {
     TetherParams p;
     p.inflow_m_s = u;
     p.elements = n;
@@ -242,7 +258,8 @@ TEST(StaticTension, DefaultMeshCloseToTheConvergedModelOnThePeerCases) {
     for (const auto& c : cases) {
       const double ref = tension(c[0], c[1], u, 24, 1.0, 1.0);
       const double e6 = tension(c[0], c[1], u, 6, d.element_grading, d.sag_refinement) / ref - 1.0;
-      std::printf("[%g,0,%g U=%g] converged %.4f N: default %+.2f %%\n", c[0], c[1], u.y(), ref, 100 * e6);
+      std::printf("[%g,0,%g U=%g] converged %.4f N: default %+.2f %%\n", c[0], c[1], u.y(), ref,
+                  100 * e6);
       worst_default = std::max(worst_default, std::abs(e6));
     }
   }

@@ -57,7 +57,8 @@ double restFx() {
   return fx;
 }
 
-// A supervisor whose threshold is half the resting |Fx|: the emergency fires at once in a tethered mode.
+// A supervisor whose threshold is half the resting |Fx|: the emergency fires at once in a tethered
+// mode.
 struct Fixture {
   explicit Fixture(bool low_threshold = false, const std::string& source = "measured") {
     TetherConfig c = baseConfig();
@@ -106,7 +107,8 @@ TEST(TetherSupervisor, TetheredModeKeepsTheCableConnectedUntetheredDisconnects) 
 
 TEST(TetherSupervisor, FirstUntetheredModeDisconnectsAtTheFirstTick) {
   Fixture f;
-  f.sup->onMode(mode(5.0, OperationalMode::kAuvUntethered));  // stamped after the tick: applied anyway
+  f.sup->onMode(
+      mode(5.0, OperationalMode::kAuvUntethered));  // stamped after the tick: applied anyway
   const TickResult r = f.tick();
   EXPECT_FALSE(r.connected);
   EXPECT_EQ(r.wrench_body, Vector6d::Zero());
@@ -115,10 +117,10 @@ TEST(TetherSupervisor, FirstUntetheredModeDisconnectsAtTheFirstTick) {
 TEST(TetherSupervisor, AModeTakesEffectAtTheFirstTickAfterItsStamp) {
   Fixture f;
   f.sup->onMode(mode(0.0, OperationalMode::kAuvTethered));
-  f.tick();                                                     // t = 0
+  f.tick();                                                    // t = 0
   f.sup->onMode(mode(0.05, OperationalMode::kAuvUntethered));  // stamped at the next tick itself
-  EXPECT_TRUE(f.tick().connected);                              // t = 0.05: not yet (s < t required)
-  EXPECT_FALSE(f.tick().connected);                             // t = 0.10
+  EXPECT_TRUE(f.tick().connected);                             // t = 0.05: not yet (s < t required)
+  EXPECT_FALSE(f.tick().connected);                            // t = 0.10
 }
 
 TEST(TetherSupervisor, TetheredToTetheredKeepsTheConnection) {
@@ -145,8 +147,9 @@ TEST(TetherSupervisor, ReconnectionResolvesTheStaticsAndRearmsTheDetector) {
   ASSERT_EQ(r.connected_published.size(), 1u);
   EXPECT_TRUE(r.connected_published[0]);
   EXPECT_TRUE(logHas(r, "cable connected (operational mode)"));
-  EXPECT_NEAR(r.wrench_body[0], restFx(), 1e-3 * std::abs(restFx()));  // same geometry, same statics
-  EXPECT_TRUE(r.alert);  // re-armed: fires again in the same tick
+  EXPECT_NEAR(r.wrench_body[0], restFx(),
+              1e-3 * std::abs(restFx()));  // same geometry, same statics
+  EXPECT_TRUE(r.alert);                    // re-armed: fires again in the same tick
 }
 
 TEST(TetherSupervisor, EmergencyFiresOnlyConnectedInATetheredMode) {
@@ -247,9 +250,10 @@ TEST(TetherSupervisor, EstimatedSourceUsesTheNewestEstimateStampedBeforeTheTick)
   EXPECT_FALSE(f.tick().alert);  // t = 0: no estimate yet, nothing to test
   EXPECT_FALSE(f.sup->onEstimate(0.0, std::numeric_limits<double>::quiet_NaN()));
   EXPECT_TRUE(f.sup->onEstimate(0.0, -0.5 * threshold));
-  EXPECT_TRUE(f.sup->onEstimate(0.05, -2.0 * threshold));  // the estimate of tick 0.05: used at 0.10
-  EXPECT_FALSE(f.tick().alert);                            // t = 0.05 sees the one of t = 0
-  const TickResult r = f.tick();                           // t = 0.10
+  EXPECT_TRUE(
+      f.sup->onEstimate(0.05, -2.0 * threshold));  // the estimate of tick 0.05: used at 0.10
+  EXPECT_FALSE(f.tick().alert);                    // t = 0.05 sees the one of t = 0
+  const TickResult r = f.tick();                   // t = 0.10
   ASSERT_TRUE(r.alert);
   EXPECT_DOUBLE_EQ(r.alert->fx_body_N, -2.0 * threshold);
   EXPECT_NE(r.alert->text.find("estimated tether force"), std::string::npos);
@@ -336,8 +340,10 @@ TEST(TetherSupervisor, TheShapeIsDueEveryShapePeriod) {
     const TickResult r = f.tick();
     if (r.shape_due) {
       ++due;
-      EXPECT_EQ(r.shape.size(), static_cast<size_t>(f.sup->config().cable.elements *
-                                                    f.sup->config().node.shape_points_per_element + 1));
+      EXPECT_EQ(
+          r.shape.size(),
+          static_cast<size_t>(
+              f.sup->config().cable.elements * f.sup->config().node.shape_points_per_element + 1));
       lowest = r.lowest_depth_m;
     } else {
       EXPECT_TRUE(r.shape.empty());

@@ -36,7 +36,8 @@ struct Result {
 Result run(const Eigen::Vector3d& current_ned, unsigned seed = 7) {
   const hrov_sim::VehicleParams vp;
   const hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
-  const Eigen::MatrixXd Tpinv = layout.configurationMatrix().completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd Tpinv =
+      layout.configurationMatrix().completeOrthogonalDecomposition().pseudoInverse();
   hrov_sim::VehicleModel plant(vp);
   hrov_sim::ThrusterBank plant_thrusters(layout);
   VehicleForceObserver obs(vp, layout, tuning());
@@ -67,7 +68,8 @@ Result run(const Eigen::Vector3d& current_ned, unsigned seed = 7) {
         sum_x += ex;
         ++n;
       }
-      if (t > 5.0 && t < 40.0) r.max_before = std::max(r.max_before, std::abs(obs.disturbance()(0)));
+      if (t > 5.0 && t < 40.0)
+        r.max_before = std::max(r.max_before, std::abs(obs.disturbance()(0)));
       if (r.t_true_50 < 0 && std::abs(w[0]) > 50.0) r.t_true_50 = t;
       if (r.t_est_50 < 0 && t > 5.0 && std::abs(obs.disturbance()(0)) > 50.0) r.t_est_50 = t;
     }
@@ -98,8 +100,10 @@ Result run(const Eigen::Vector3d& current_ned, unsigned seed = 7) {
 
 TEST(VehicleForceObserver, FollowsTheTetherForceOnTheSimulatorsModel) {
   const Result r = run(Eigen::Vector3d::Zero());
-  std::printf("Fx RMS %.3f N, Fy RMS %.3f N, max |Fx| before the pull %.2f N, 50 N at %.2f s (true %.2f s)\n",
-              r.rms_fx, r.rms_fy, r.max_before, r.t_est_50, r.t_true_50);
+  std::printf(
+      "Fx RMS %.3f N, Fy RMS %.3f N, max |Fx| before the pull %.2f N, 50 N at %.2f s (true %.2f "
+      "s)\n",
+      r.rms_fx, r.rms_fy, r.max_before, r.t_est_50, r.t_true_50);
   EXPECT_LT(r.rms_fx, 1.5);
   EXPECT_LT(r.rms_fy, 1.5);
   EXPECT_LT(r.max_before, 8.0);  // no false alarm at 50 N, far from it
@@ -115,8 +119,8 @@ TEST(VehicleForceObserver, AnUnmeasuredCurrentBiasesTheEstimateByItsDrag) {
   // turns, up to ~0.8 m/s, so the current's direction in {B} changes).
   const Result still = run(Eigen::Vector3d::Zero());
   const Result cur = run(Eigen::Vector3d(-0.2, 0.0, 0.0));
-  std::printf("Fx RMS error: still water %.3f N, 0.2 m/s current %.3f N (mean %.3f N)\n", still.rms_fx, cur.rms_fx,
-              cur.mean_err_fx);
+  std::printf("Fx RMS error: still water %.3f N, 0.2 m/s current %.3f N (mean %.3f N)\n",
+              still.rms_fx, cur.rms_fx, cur.mean_err_fx);
   EXPECT_LT(still.rms_fx, 1.5);
   EXPECT_GT(cur.rms_fx, 4.0 * still.rms_fx);
   EXPECT_LT(cur.rms_fx, 15.0);
@@ -143,7 +147,8 @@ TEST(VehicleForceObserver, RestartsOnGapsAndRefusesBadInput) {
     VehicleForceObserver o(vp, layout, bad);
     FAIL() << "negative noise accepted";
   } catch (const ObserverError& e) {
-    EXPECT_NE(std::string(e.what()).find("disturbance_process_noise[1] = -1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("disturbance_process_noise[1] = -1"), std::string::npos)
+        << e.what();
   }
   const std::array<double, 36> c = obs.covariance6();
   EXPECT_EQ(c[3 * 6 + 3], -1.0);

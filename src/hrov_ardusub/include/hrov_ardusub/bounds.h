@@ -7,7 +7,8 @@
 
 namespace hrov_ardusub {
 
-inline void checkRange(const std::string& what, const std::string& name, double v, double lo, double hi) {
+inline void checkRange(const std::string& what, const std::string& name, double v, double lo,
+                       double hi) {
   if (!(v >= lo && v <= hi)) {
     std::ostringstream os;
     os << what << ": " << name << " = " << v << " is outside [" << lo << ", " << hi << "]";

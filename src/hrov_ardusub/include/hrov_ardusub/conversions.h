@@ -23,21 +23,21 @@ class BootClock {
 };
 
 struct AhrsSample {
-  double stamp = 0;  // s, local clock
+  double stamp = 0;                     // s, local clock
   double roll = 0, pitch = 0, yaw = 0;  // rad, yaw wrapped to (-pi, pi]
   double p = 0, q = 0, r = 0;           // rad/s
 };
 
 // ATTITUDE (ArduPilot: NED earth frame, FRD body, rad, rad/s) is already in the stack's
 // convention: a copy with yaw wrapped. Throws std::invalid_argument on a non-finite field.
-AhrsSample attitudeToAhrs(float roll, float pitch, float yaw, float rollspeed, float pitchspeed, float yawspeed,
-                          double stamp);
+AhrsSample attitudeToAhrs(float roll, float pitch, float yaw, float rollspeed, float pitchspeed,
+                          float yawspeed, double stamp);
 
 struct DepthConfig {
   double water_density_kg_m3 = 1025.0;  // sea water; fresh water 997
   double gravity_m_s2 = 9.80665;
-  double surface_pressure_hpa = 0.0;    // 0: calibrate from the first samples
-  int calibration_samples = 20;         // samples averaged for the surface pressure
+  double surface_pressure_hpa = 0.0;  // 0: calibrate from the first samples
+  int calibration_samples = 20;       // samples averaged for the surface pressure
   // Throws std::invalid_argument naming the field, its value and the bound.
   void validate() const;
 };

@@ -47,9 +47,9 @@ struct DvlResponse {
 
 struct DvlStats {
   uint64_t velocity = 0, velocity_invalid = 0, dead_reckoning = 0, responses = 0;
-  uint64_t malformed = 0;   // not JSON, or a report missing fields (counted, dropped)
-  uint64_t truncated = 0;   // a line cut by a disconnect or longer than kMaxLine
-  uint64_t other = 0;       // well-formed objects of other types
+  uint64_t malformed = 0;    // not JSON, or a report missing fields (counted, dropped)
+  uint64_t truncated = 0;    // a line cut by a disconnect or longer than kMaxLine
+  uint64_t other = 0;        // well-formed objects of other types
   uint64_t connections = 0;  // TCP connections made (the first one included)
 };
 
@@ -88,11 +88,11 @@ std::string dvlResetDeadReckoning();
 std::string dvlCalibrateGyro();
 std::string dvlGetConfig();
 struct DvlSetConfig {
-  double speed_of_sound = 1475.0;     // m/s, [1400, 1600]
+  double speed_of_sound = 1475.0;         // m/s, [1400, 1600]
   double mounting_rotation_offset = 0.0;  // deg, [-180, 180]
   bool acoustic_enabled = true;
   bool dark_mode_enabled = false;
-  std::string range_mode = "auto";    // "auto" or the DVL's range-mode syntax (digits, =, <)
+  std::string range_mode = "auto";  // "auto" or the DVL's range-mode syntax (digits, =, <)
 };
 // Throws std::invalid_argument naming the field, its value and the bound.
 std::string dvlSetConfig(const DvlSetConfig& c);

@@ -14,10 +14,10 @@ namespace hrov_ardusub {
 
 struct LinkStats {
   uint64_t bytes_in = 0;
-  uint64_t frames_ok = 0;        // good CRC, from the peer system (handed to the handler)
-  uint64_t frames_foreign = 0;   // good CRC, from another system id (handed to the foreign handler)
-  uint64_t bad_crc = 0;          // framed but the CRC (or signature) did not check
-  uint64_t garbage_bytes = 0;    // bytes outside any frame
+  uint64_t frames_ok = 0;       // good CRC, from the peer system (handed to the handler)
+  uint64_t frames_foreign = 0;  // good CRC, from another system id (handed to the foreign handler)
+  uint64_t bad_crc = 0;         // framed but the CRC (or signature) did not check
+  uint64_t garbage_bytes = 0;   // bytes outside any frame
   uint64_t frames_out = 0;
   uint64_t send_failures = 0;
 };
@@ -28,7 +28,8 @@ class MavlinkLink {
 
   // sysid/compid: this side's ids. peer_sysid: the system whose frames are ours to handle
   // (0: any).
-  MavlinkLink(std::unique_ptr<Transport> transport, uint8_t sysid, uint8_t compid, uint8_t peer_sysid);
+  MavlinkLink(std::unique_ptr<Transport> transport, uint8_t sysid, uint8_t compid,
+              uint8_t peer_sysid);
 
   void setHandler(Handler h) { handler_ = std::move(h); }
   void setForeignHandler(Handler h) { foreign_ = std::move(h); }
@@ -41,7 +42,8 @@ class MavlinkLink {
 
   // Encodes with this side's ids and sends: link.send(&mavlink_msg_heartbeat_encode_status, hb).
   template <typename T>
-  bool send(uint16_t (*encode)(uint8_t, uint8_t, mavlink_status_t*, mavlink_message_t*, const T*), const T& m) {
+  bool send(uint16_t (*encode)(uint8_t, uint8_t, mavlink_status_t*, mavlink_message_t*, const T*),
+            const T& m) {
     mavlink_message_t msg;
     encode(sysid_, compid_, &tx_, &msg, &m);
     return sendMessage(msg);

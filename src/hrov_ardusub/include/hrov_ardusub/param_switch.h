@@ -36,13 +36,13 @@ class ParamSwitch {
   // Returns an error text when the original value is not acceptable, empty when fine.
   using Validator = std::function<std::string(const std::string& name, float value)>;
 
-  ParamSwitch(std::vector<ParamSpec> specs, std::string state_file, Validator validator, double retry_s = 0.5,
-              int max_tries = 6);
+  ParamSwitch(std::vector<ParamSpec> specs, std::string state_file, Validator validator,
+              double retry_s = 0.5, int max_tries = 6);
 
   void start(double now);
-  void restore(double now);                     // from Active, Setting or Failed
+  void restore(double now);  // from Active, Setting or Failed
   void onParamValue(const std::string& name, float value, double now);
-  void tick(double now);                        // retries and time-outs
+  void tick(double now);  // retries and time-outs
   std::vector<ParamRequest> takeRequests();
 
   State state() const { return state_; }

@@ -28,10 +28,10 @@ namespace hrov_ardusub {
 
 struct PwmConfig {
   double neutral_us = 1500.0;
-  double deadband_us = 25.0;     // half-width of the ESC's deadband
-  double range_us = 400.0;       // neutral +- range_us is the ESC's full scale (max_rpm)
-  double limit_us = 400.0;       // the outputs stay within neutral +- limit_us (<= range_us)
-  double max_rpm = 3600.0;       // the thruster curve's max_rpm (hrov_common ThrusterCurve)
+  double deadband_us = 25.0;  // half-width of the ESC's deadband
+  double range_us = 400.0;    // neutral +- range_us is the ESC's full scale (max_rpm)
+  double limit_us = 400.0;    // the outputs stay within neutral +- limit_us (<= range_us)
+  double max_rpm = 3600.0;    // the thruster curve's max_rpm (hrov_common ThrusterCurve)
   // Throws std::invalid_argument naming the field, its value and the bound.
   void validate() const;
 };
@@ -61,7 +61,8 @@ std::array<std::array<double, 6>, 8> ardusubHeavyFactors();
 
 // Per ArduSub motor 1..8 (index 0..7): the pulse widths for the stack's RPMs (stack order),
 // after the saturation scaling; directions[n] is MOT_{n+1}_DIRECTION (+-1).
-std::array<double, 8> motorPwm(const PwmConfig& c, const MotorMap& map, const std::array<int, 8>& directions,
-                               std::vector<double> rpm, double* scale = nullptr);
+std::array<double, 8> motorPwm(const PwmConfig& c, const MotorMap& map,
+                               const std::array<int, 8>& directions, std::vector<double> rpm,
+                               double* scale = nullptr);
 
 }  // namespace hrov_ardusub

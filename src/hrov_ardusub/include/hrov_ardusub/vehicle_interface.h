@@ -43,15 +43,15 @@ struct InterfaceConfig {
   enum class Mode { Thruster, Wrench };
   Mode mode = Mode::Thruster;
   std::string url = "udpin:0.0.0.0:14550";
-  int sysid = 255;     // ArduSub takes RC overrides only from SYSID_MYGCS (default 255)
+  int sysid = 255;  // ArduSub takes RC overrides only from SYSID_MYGCS (default 255)
   int compid = MAV_COMP_ID_ONBOARD_COMPUTER;
   int autopilot_sysid = 1;
   int autopilot_compid = MAV_COMP_ID_AUTOPILOT1;
   double heartbeat_period_s = 1.0;
   double heartbeat_timeout_s = 2.0;
   double command_timeout_s = 0.5;
-  double override_period_s = 0.1;   // overrides are re-sent at least this often
-  double command_retry_s = 0.5;     // COMMAND_LONG and PARAM_* retries
+  double override_period_s = 0.1;  // overrides are re-sent at least this often
+  double command_retry_s = 0.5;    // COMMAND_LONG and PARAM_* retries
   int command_tries = 5;
   double attitude_hz = 50.0;
   double pressure_hz = 10.0;
@@ -89,13 +89,21 @@ struct AutopilotStatus {
   bool armed = false;
   uint32_t custom_mode = 0;  // ArduSub flight mode number (0 STABILIZE, 2 ALT_HOLD, 19 MANUAL)
   uint8_t system_status = 0;
-  double battery_voltage = std::numeric_limits<double>::quiet_NaN();  // V (NaN: unknown, no SYS_STATUS yet)
+  double battery_voltage =
+      std::numeric_limits<double>::quiet_NaN();  // V (NaN: unknown, no SYS_STATUS yet)
   double battery_current = std::numeric_limits<double>::quiet_NaN();  // A (NaN: unknown)
-  int battery_remaining = -1;    // % (-1 unknown)
+  int battery_remaining = -1;                                         // % (-1 unknown)
 };
 
 struct InterfaceAlert {
-  enum class Kind { HeartbeatLost, SecondGcs, SwitchFailed, CommandFailed, FlightModeChanged, FlightModeFailed } kind;
+  enum class Kind {
+    HeartbeatLost,
+    SecondGcs,
+    SwitchFailed,
+    CommandFailed,
+    FlightModeChanged,
+    FlightModeFailed
+  } kind;
   std::string text;
   bool stops_vehicle = false;
   double value = 0;
@@ -146,7 +154,7 @@ class VehicleInterface {
   bool flightModeConfirmed() const;
   // "" or why the mode could not be set (refused, or not reached after the request).
   std::string flightModeFailure() const;
-  double heartbeatAge() const;  // s since the last autopilot heartbeat (inf: none yet)
+  double heartbeatAge() const;            // s since the last autopilot heartbeat (inf: none yet)
   std::array<double, 8> lastPwm() const;  // per ArduSub motor 1..8, as last sent
   LinkStats linkStats() const;
   std::array<int, 8> motorDirections() const;

@@ -18,12 +18,13 @@ double BootClock::toLocal(uint32_t time_boot_ms, double received_s) {
   return boot_s + offset_;
 }
 
-AhrsSample attitudeToAhrs(float roll, float pitch, float yaw, float rollspeed, float pitchspeed, float yawspeed,
-                          double stamp) {
+AhrsSample attitudeToAhrs(float roll, float pitch, float yaw, float rollspeed, float pitchspeed,
+                          float yawspeed, double stamp) {
   const float v[6] = {roll, pitch, yaw, rollspeed, pitchspeed, yawspeed};
   static const char* kNames[6] = {"roll", "pitch", "yaw", "rollspeed", "pitchspeed", "yawspeed"};
   for (int i = 0; i < 6; ++i)
-    if (!std::isfinite(v[i])) throw std::invalid_argument(std::string("ATTITUDE.") + kNames[i] + " is not finite");
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(std::string("ATTITUDE.") + kNames[i] + " is not finite");
   AhrsSample s;
   s.stamp = stamp;
   s.roll = roll;
@@ -36,10 +37,13 @@ AhrsSample attitudeToAhrs(float roll, float pitch, float yaw, float rollspeed, f
 }
 
 void DepthConfig::validate() const {
-  auto check = [](const char* name, double v, double lo, double hi) { checkRange("depth", name, v, lo, hi); };
+  auto check = [](const char* name, double v, double lo, double hi) {
+    checkRange("depth", name, v, lo, hi);
+  };
   check("water_density_kg_m3", water_density_kg_m3, 990.0, 1050.0);
   check("gravity_m_s2", gravity_m_s2, 9.76, 9.84);
-  if (surface_pressure_hpa != 0.0) check("surface_pressure_hpa", surface_pressure_hpa, 800.0, 1100.0);
+  if (surface_pressure_hpa != 0.0)
+    check("surface_pressure_hpa", surface_pressure_hpa, 800.0, 1100.0);
   check("calibration_samples", calibration_samples, 1, 1000);
 }
 

@@ -13,7 +13,9 @@
 namespace hrov_ardusub {
 namespace {
 
-void checkRange(const char* name, double v, double lo, double hi) { hrov_ardusub::checkRange("dvl", name, v, lo, hi); }
+void checkRange(const char* name, double v, double lo, double hi) {
+  hrov_ardusub::checkRange("dvl", name, v, lo, hi);
+}
 
 std::string writeLine(const Json::Value& v) {
   Json::StreamWriterBuilder b;
@@ -23,13 +25,16 @@ std::string writeLine(const Json::Value& v) {
 
 double number(const Json::Value& o, const char* key) {
   const Json::Value& v = o[key];
-  if (!v.isNumeric()) throw std::runtime_error(std::string("'") + key + "' is missing or not a number");
+  if (!v.isNumeric())
+    throw std::runtime_error(std::string("'") + key + "' is missing or not a number");
   return v.asDouble();
 }
 
 }  // namespace
 
-void DvlConfig::validate() const { checkRange("mounting_yaw_deg", mounting_yaw_deg, -180.0, 180.0); }
+void DvlConfig::validate() const {
+  checkRange("mounting_yaw_deg", mounting_yaw_deg, -180.0, 180.0);
+}
 
 DvlParser::DvlParser(const DvlConfig& cfg) : cfg_(cfg) { cfg_.validate(); }
 
@@ -73,7 +78,8 @@ bool DvlParser::parseLine(const std::string& line) {
     if (on_malformed) on_malformed(line, why);
     return false;
   };
-  if (!reader->parse(line.data(), line.data() + line.size(), &root, &errs)) return malformed("not JSON: " + errs);
+  if (!reader->parse(line.data(), line.data() + line.size(), &root, &errs))
+    return malformed("not JSON: " + errs);
   if (!root.isObject()) return malformed("not a JSON object");
   const std::string type = root["type"].isString() ? root["type"].asString() : "";
   try {
@@ -82,22 +88,28 @@ bool DvlParser::parseLine(const std::string& line) {
       const double vx = number(root, "vx"), vy = number(root, "vy"), vz = number(root, "vz");
       v.fom = number(root, "fom");
       const double alt = number(root, "altitude");
-      if (!root["velocity_valid"].isBool()) throw std::runtime_error("'velocity_valid' is missing or not a boolean");
+      if (!root["velocity_valid"].isBool())
+        throw std::runtime_error("'velocity_valid' is missing or not a boolean");
       v.status = root["status"].isInt() ? root["status"].asInt() : 0;
-      v.time_of_validity_us = root["time_of_validity"].isNumeric() ? root["time_of_validity"].asInt64() : 0;
-      v.time_of_transmission_us = root["time_of_transmission"].isNumeric() ? root["time_of_transmission"].asInt64() : 0;
+      v.time_of_validity_us =
+          root["time_of_validity"].isNumeric() ? root["time_of_validity"].asInt64() : 0;
+      v.time_of_transmission_us =
+          root["time_of_transmission"].isNumeric() ? root["time_of_transmission"].asInt64() : 0;
       const Json::Value& cov = root["covariance"];
-      if (!cov.isArray() || cov.size() != 3) throw std::runtime_error("'covariance' is not a 3x3 array");
+      if (!cov.isArray() || cov.size() != 3)
+        throw std::runtime_error("'covariance' is not a 3x3 array");
       std::array<double, 9> c{};
       for (Json::ArrayIndex r = 0; r < 3; ++r) {
-        if (!cov[r].isArray() || cov[r].size() != 3) throw std::runtime_error("'covariance' is not a 3x3 array");
+        if (!cov[r].isArray() || cov[r].size() != 3)
+          throw std::runtime_error("'covariance' is not a 3x3 array");
         for (Json::ArrayIndex k = 0; k < 3; ++k) {
           if (!cov[r][k].isNumeric()) throw std::runtime_error("'covariance' has a non-number");
           c[r * 3 + k] = cov[r][k].asDouble();
         }
       }
       // Mounting yaw: v_B = Rz(psi) v_DVL, C_B = Rz C_DVL Rz^T.
-      const double psi = cfg_.mounting_yaw_deg * hrov::kDegToRad, cs = std::cos(psi), sn = std::sin(psi);
+      const double psi = cfg_.mounting_yaw_deg * hrov::kDegToRad, cs = std::cos(psi),
+                   sn = std::sin(psi);
       const double rz[9] = {cs, -sn, 0, sn, cs, 0, 0, 0, 1};
       v.vx = cs * vx - sn * vy;
       v.vy = sn * vx + cs * vy;
@@ -109,7 +121,8 @@ bool DvlParser::parseLine(const std::string& line) {
             for (int d = 0; d < 3; ++d) s += rz[r * 3 + a] * c[a * 3 + d] * rz[k * 3 + d];
           v.covariance[r * 3 + k] = s;
         }
-      bool finite = std::isfinite(v.vx) && std::isfinite(v.vy) && std::isfinite(v.vz) && std::isfinite(v.fom);
+      bool finite =
+          std::isfinite(v.vx) && std::isfinite(v.vy) && std::isfinite(v.vz) && std::isfinite(v.fom);
       for (double x : v.covariance) finite = finite && std::isfinite(x);
       v.valid = root["velocity_valid"].asBool() && v.status == 0 && finite;
       // The DVL reports a negative altitude without bottom lock.
@@ -125,9 +138,13 @@ bool DvlParser::parseLine(const std::string& line) {
     if (type == "position_local") {
       DvlDeadReckoning d;
       d.ts = number(root, "ts");
-      d.x = number(root, "x"); d.y = number(root, "y"); d.z = number(root, "z");
+      d.x = number(root, "x");
+      d.y = number(root, "y");
+      d.z = number(root, "z");
       d.std = number(root, "std");
-      d.roll = number(root, "roll"); d.pitch = number(root, "pitch"); d.yaw = number(root, "yaw");
+      d.roll = number(root, "roll");
+      d.pitch = number(root, "pitch");
+      d.yaw = number(root, "yaw");
       d.status = root["status"].isInt() ? root["status"].asInt() : 0;
       ++stats_.dead_reckoning;
       if (on_dead_reckoning) on_dead_reckoning(d);
@@ -172,8 +189,10 @@ std::string dvlSetConfig(const DvlSetConfig& c) {
   checkRange("speed_of_sound", c.speed_of_sound, 1400.0, 1600.0);
   checkRange("mounting_rotation_offset", c.mounting_rotation_offset, -180.0, 180.0);
   if (c.range_mode.empty() || c.range_mode.size() > 16 ||
-      (c.range_mode != "auto" && c.range_mode.find_first_not_of("0123456789=<") != std::string::npos))
-    throw std::invalid_argument("dvl: range_mode '" + c.range_mode + "' is not 'auto' or a range such as '=2' or '1<=3'");
+      (c.range_mode != "auto" &&
+       c.range_mode.find_first_not_of("0123456789=<") != std::string::npos))
+    throw std::invalid_argument("dvl: range_mode '" + c.range_mode +
+                                "' is not 'auto' or a range such as '=2' or '1<=3'");
   Json::Value v;
   v["command"] = "set_config";
   Json::Value p;
@@ -187,7 +206,8 @@ std::string dvlSetConfig(const DvlSetConfig& c) {
 }
 
 DvlClient::DvlClient(const std::string& host, int port, const DvlConfig& cfg)
-    : transport_(openTransport(parseMavlinkUrl("tcp:" + host + ":" + std::to_string(port)))), parser_(cfg) {}
+    : transport_(openTransport(parseMavlinkUrl("tcp:" + host + ":" + std::to_string(port)))),
+      parser_(cfg) {}
 
 void DvlClient::poll(int timeout_ms) {
   char buf[4096];

@@ -5,7 +5,8 @@
 
 namespace hrov_ardusub {
 
-MavlinkLink::MavlinkLink(std::unique_ptr<Transport> transport, uint8_t sysid, uint8_t compid, uint8_t peer_sysid)
+MavlinkLink::MavlinkLink(std::unique_ptr<Transport> transport, uint8_t sysid, uint8_t compid,
+                         uint8_t peer_sysid)
     : transport_(std::move(transport)), sysid_(sysid), compid_(compid), peer_sysid_(peer_sysid) {}
 
 int MavlinkLink::feed(const uint8_t* data, size_t n) {
@@ -59,8 +60,10 @@ bool MavlinkLink::sendMessage(const mavlink_message_t& msg) {
 
 bool MavlinkLink::sendRaw(const uint8_t* data, size_t n) {
   const bool ok = transport_->write(data, n);
-  if (ok) ++stats_.frames_out;
-  else ++stats_.send_failures;
+  if (ok)
+    ++stats_.frames_out;
+  else
+    ++stats_.send_failures;
   return ok;
 }
 

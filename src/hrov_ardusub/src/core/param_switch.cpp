@@ -20,27 +20,42 @@ bool same(float a, float b) { return std::abs(a - b) <= 1e-4f * std::max(1.0f, s
 
 }  // namespace
 
-ParamSwitch::ParamSwitch(std::vector<ParamSpec> specs, std::string state_file, Validator validator, double retry_s,
-                         int max_tries)
-    : state_file_(std::move(state_file)), validator_(std::move(validator)), retry_s_(retry_s), max_tries_(max_tries) {
+ParamSwitch::ParamSwitch(std::vector<ParamSpec> specs, std::string state_file, Validator validator,
+                         double retry_s, int max_tries)
+    : state_file_(std::move(state_file)),
+      validator_(std::move(validator)),
+      retry_s_(retry_s),
+      max_tries_(max_tries) {
   if (specs.empty()) throw std::invalid_argument("param switch: no parameters");
-  if (!(retry_s > 0 && retry_s <= 10)) throw std::invalid_argument("param switch: retry_s = " + fmt(retry_s) + " is outside (0, 10]");
-  if (max_tries < 1 || max_tries > 100) throw std::invalid_argument("param switch: max_tries = " + std::to_string(max_tries) + " is outside [1, 100]");
+  if (!(retry_s > 0 && retry_s <= 10))
+    throw std::invalid_argument("param switch: retry_s = " + fmt(retry_s) + " is outside (0, 10]");
+  if (max_tries < 1 || max_tries > 100)
+    throw std::invalid_argument("param switch: max_tries = " + std::to_string(max_tries) +
+                                " is outside [1, 100]");
   for (auto& s : specs) {
-    if (s.name.empty() || s.name.size() > 16) throw std::invalid_argument("param switch: parameter name '" + s.name + "' must have 1..16 characters");
+    if (s.name.empty() || s.name.size() > 16)
+      throw std::invalid_argument("param switch: parameter name '" + s.name +
+                                  "' must have 1..16 characters");
     entries_.push_back(Entry{std::move(s), std::nullopt, false, 0, -1e9});
   }
 }
 
 const char* ParamSwitch::stateName(State s) {
   switch (s) {
-    case State::Idle: return "idle";
-    case State::ReadingOriginals: return "reading originals";
-    case State::Setting: return "setting";
-    case State::Active: return "active";
-    case State::Restoring: return "restoring";
-    case State::Restored: return "restored";
-    case State::Failed: return "failed";
+    case State::Idle:
+      return "idle";
+    case State::ReadingOriginals:
+      return "reading originals";
+    case State::Setting:
+      return "setting";
+    case State::Active:
+      return "active";
+    case State::Restoring:
+      return "restoring";
+    case State::Restored:
+      return "restored";
+    case State::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -78,29 +93,37 @@ void ParamSwitch::enter(State s, double now) {
   sendPending(now, true);
 }
 
-float ParamSwitch::wanted(const Entry& e) const { return state_ == State::Setting ? *e.spec.target : *e.original; }
+float ParamSwitch::wanted(const Entry& e) const {
+  return state_ == State::Setting ? *e.spec.target : *e.original;
+}
 
 void ParamSwitch::sendPending(double now, bool force) {
   for (auto& e : entries_) {
     if (e.done) continue;
     if (!force && now - e.last_sent < retry_s_) continue;
     if (e.tries >= max_tries_) {
-      const std::string what = state_ == State::ReadingOriginals ? "no PARAM_VALUE for " + e.spec.name
-                                                                 : e.spec.name + " = " + fmt(wanted(e)) + " not confirmed";
-      fail(what + " after " + std::to_string(max_tries_) + " tries, " + fmt(static_cast<float>(max_tries_ * retry_s_)) + " s");
+      const std::string what = state_ == State::ReadingOriginals
+                                   ? "no PARAM_VALUE for " + e.spec.name
+                                   : e.spec.name + " = " + fmt(wanted(e)) + " not confirmed";
+      fail(what + " after " + std::to_string(max_tries_) + " tries, " +
+           fmt(static_cast<float>(max_tries_ * retry_s_)) + " s");
       return;
     }
     ++e.tries;
     e.last_sent = now;
-    if (state_ == State::ReadingOriginals) out_.push_back({ParamRequest::Kind::Read, e.spec.name, 0});
-    else out_.push_back({ParamRequest::Kind::Set, e.spec.name, wanted(e)});
+    if (state_ == State::ReadingOriginals)
+      out_.push_back({ParamRequest::Kind::Read, e.spec.name, 0});
+    else
+      out_.push_back({ParamRequest::Kind::Set, e.spec.name, wanted(e)});
   }
 }
 
 void ParamSwitch::fail(const std::string& why) {
   const State was = state_;
   state_ = State::Failed;
-  failure_ = std::string(was == State::Restoring ? "restoring the parameters: " : "switching to passthrough: ") + why;
+  failure_ = std::string(was == State::Restoring ? "restoring the parameters: "
+                                                 : "switching to passthrough: ") +
+             why;
 }
 
 bool ParamSwitch::phaseDone() const {
@@ -138,8 +161,10 @@ void ParamSwitch::onParamValue(const std::string& name, float value, double now)
     }
   }
   if (!phaseDone()) return;
-  if (state_ == State::ReadingOriginals) enter(State::Setting, now);
-  else if (state_ == State::Setting) state_ = State::Active;
+  if (state_ == State::ReadingOriginals)
+    enter(State::Setting, now);
+  else if (state_ == State::Setting)
+    state_ = State::Active;
   else if (state_ == State::Restoring) {
     state_ = State::Restored;
     if (!state_file_.empty()) std::remove(state_file_.c_str());
@@ -147,7 +172,8 @@ void ParamSwitch::onParamValue(const std::string& name, float value, double now)
 }
 
 void ParamSwitch::tick(double now) {
-  if (state_ == State::ReadingOriginals || state_ == State::Setting || state_ == State::Restoring) sendPending(now, false);
+  if (state_ == State::ReadingOriginals || state_ == State::Setting || state_ == State::Restoring)
+    sendPending(now, false);
 }
 
 std::vector<ParamRequest> ParamSwitch::takeRequests() {
@@ -166,8 +192,11 @@ void ParamSwitch::saveStateFile() const {
   if (state_file_.empty()) return;
   const std::filesystem::path dir = std::filesystem::path(state_file_).parent_path();
   std::error_code ec;
-  if (!dir.empty()) std::filesystem::create_directories(dir, ec);  // e.g. ~/.hrov on a fresh computer
-  if (ec) throw std::runtime_error("param switch: cannot create " + dir.string() + " for the state file: " + ec.message());
+  if (!dir.empty())
+    std::filesystem::create_directories(dir, ec);  // e.g. ~/.hrov on a fresh computer
+  if (ec)
+    throw std::runtime_error("param switch: cannot create " + dir.string() +
+                             " for the state file: " + ec.message());
   const std::string tmp = state_file_ + ".tmp";
   {
     std::ofstream f(tmp);
@@ -194,7 +223,8 @@ std::map<std::string, float> ParamSwitch::loadStateFile() const {
     std::string name;
     float v;
     if (!(is >> name >> v) || !std::isfinite(v))
-      throw std::runtime_error("param switch: state file " + state_file_ + " line " + std::to_string(n) + " is not 'NAME VALUE': '" + line + "'");
+      throw std::runtime_error("param switch: state file " + state_file_ + " line " +
+                               std::to_string(n) + " is not 'NAME VALUE': '" + line + "'");
     m[name] = v;
   }
   return m;

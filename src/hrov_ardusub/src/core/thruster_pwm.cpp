@@ -9,7 +9,9 @@
 namespace hrov_ardusub {
 
 void PwmConfig::validate() const {
-  auto check = [](const char* name, double v, double lo, double hi) { checkRange("pwm", name, v, lo, hi); };
+  auto check = [](const char* name, double v, double lo, double hi) {
+    checkRange("pwm", name, v, lo, hi);
+  };
   check("neutral_us", neutral_us, 1400.0, 1600.0);
   check("range_us", range_us, 100.0, 500.0);
   check("deadband_us", deadband_us, 0.0, 0.5 * range_us);
@@ -31,7 +33,8 @@ double scaleToLimit(const PwmConfig& c, std::vector<double>* rpm) {
   double peak = 0.0;
   for (size_t i = 0; i < rpm->size(); ++i) {
     const double r = (*rpm)[i];
-    if (!std::isfinite(r)) throw std::invalid_argument("thruster " + std::to_string(i + 1) + ": RPM is not finite");
+    if (!std::isfinite(r))
+      throw std::invalid_argument("thruster " + std::to_string(i + 1) + ": RPM is not finite");
     peak = std::max(peak, std::abs(r));
   }
   const double lim = rpmLimit(c);
@@ -50,9 +53,13 @@ void validateMotorMap(const MotorMap& m) {
   for (size_t i = 0; i < m.size(); ++i) {
     const auto& e = m[i];
     const std::string who = "motor map: thruster " + std::to_string(i + 1);
-    if (e.motor < 1 || e.motor > 8) throw std::invalid_argument(who + ": motor " + std::to_string(e.motor) + " is outside [1, 8]");
-    if (e.sign != 1 && e.sign != -1) throw std::invalid_argument(who + ": sign " + std::to_string(e.sign) + " is not +1 or -1");
-    if (seen[e.motor]) throw std::invalid_argument(who + ": motor " + std::to_string(e.motor) + " is used twice");
+    if (e.motor < 1 || e.motor > 8)
+      throw std::invalid_argument(who + ": motor " + std::to_string(e.motor) +
+                                  " is outside [1, 8]");
+    if (e.sign != 1 && e.sign != -1)
+      throw std::invalid_argument(who + ": sign " + std::to_string(e.sign) + " is not +1 or -1");
+    if (seen[e.motor])
+      throw std::invalid_argument(who + ": motor " + std::to_string(e.motor) + " is used twice");
     seen[e.motor] = true;
   }
 }
@@ -69,11 +76,12 @@ std::array<std::array<double, 6>, 8> ardusubHeavyFactors() {
            {-1, 1, 0, -1, 0, 0}}};
 }
 
-std::array<double, 8> motorPwm(const PwmConfig& c, const MotorMap& map, const std::array<int, 8>& directions,
-                               std::vector<double> rpm, double* scale) {
+std::array<double, 8> motorPwm(const PwmConfig& c, const MotorMap& map,
+                               const std::array<int, 8>& directions, std::vector<double> rpm,
+                               double* scale) {
   if (rpm.size() != map.size())
-    throw std::invalid_argument("thruster command has " + std::to_string(rpm.size()) + " RPMs, expected " +
-                                std::to_string(map.size()));
+    throw std::invalid_argument("thruster command has " + std::to_string(rpm.size()) +
+                                " RPMs, expected " + std::to_string(map.size()));
   const double s = scaleToLimit(c, &rpm);
   if (scale) *scale = s;
   std::array<double, 8> out;

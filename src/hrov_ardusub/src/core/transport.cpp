@@ -79,7 +79,8 @@ class UdpTransport : public Transport {
   }
   bool write(const uint8_t* buf, size_t n) override {
     if (!have_peer_) return false;
-    return sendto(fd_, buf, n, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof(peer_)) == static_cast<ssize_t>(n);
+    return sendto(fd_, buf, n, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof(peer_)) ==
+           static_cast<ssize_t>(n);
   }
   bool connected() const override { return have_peer_; }
   int localPort() const override { return boundPort(fd_); }
@@ -102,7 +103,8 @@ class TcpTransport : public Transport {
       const int one = 1;
       setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
       const sockaddr_in a = toAddr(u.host, u.port);
-      if (bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0 || listen(listen_fd_, 1) != 0) {
+      if (bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0 ||
+          listen(listen_fd_, 1) != 0) {
         close(listen_fd_);
         osError(u, "listen on " + u.host + ":" + std::to_string(u.port));
       }
@@ -194,22 +196,38 @@ class TcpTransport : public Transport {
 
 speed_t termiosSpeed(int baud) {
   switch (baud) {
-    case 1200: return B1200;
-    case 2400: return B2400;
-    case 4800: return B4800;
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 576000: return B576000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 1500000: return B1500000;
-    default: return B2000000;  // parseMavlinkUrl admits only the rates above and this one
+    case 1200:
+      return B1200;
+    case 2400:
+      return B2400;
+    case 4800:
+      return B4800;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 576000:
+      return B576000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 1500000:
+      return B1500000;
+    default:
+      return B2000000;  // parseMavlinkUrl admits only the rates above and this one
   }
 }
 
@@ -238,7 +256,9 @@ class SerialTransport : public Transport {
     const ssize_t r = ::read(fd_, buf, n);
     return r > 0 ? static_cast<size_t>(r) : 0;
   }
-  bool write(const uint8_t* buf, size_t n) override { return ::write(fd_, buf, n) == static_cast<ssize_t>(n); }
+  bool write(const uint8_t* buf, size_t n) override {
+    return ::write(fd_, buf, n) == static_cast<ssize_t>(n);
+  }
   bool connected() const override { return true; }
   int localPort() const override { return 0; }
   std::string describe() const override { return url_.text; }
@@ -253,10 +273,13 @@ class SerialTransport : public Transport {
 std::unique_ptr<Transport> openTransport(const MavlinkUrl& url) {
   switch (url.kind) {
     case MavlinkUrl::Kind::UdpIn:
-    case MavlinkUrl::Kind::UdpOut: return std::make_unique<UdpTransport>(url);
+    case MavlinkUrl::Kind::UdpOut:
+      return std::make_unique<UdpTransport>(url);
     case MavlinkUrl::Kind::Tcp:
-    case MavlinkUrl::Kind::TcpIn: return std::make_unique<TcpTransport>(url);
-    case MavlinkUrl::Kind::Serial: return std::make_unique<SerialTransport>(url);
+    case MavlinkUrl::Kind::TcpIn:
+      return std::make_unique<TcpTransport>(url);
+    case MavlinkUrl::Kind::Serial:
+      return std::make_unique<SerialTransport>(url);
   }
   throw std::invalid_argument("mavlink_url '" + url.text + "': unknown kind");
 }

@@ -12,25 +12,28 @@
 namespace hrov_ardusub {
 namespace {
 
-constexpr int kRcPassThru = 1;    // SERVOn_FUNCTION: output n follows RC input channel n
-constexpr int kRcIn0 = 50;        // SERVOn_FUNCTION: RCIN1..RCIN16 = 51..66
-constexpr int kMotor1 = 33;       // SERVOn_FUNCTION: Motor1..Motor8 = 33..40
+constexpr int kRcPassThru = 1;  // SERVOn_FUNCTION: output n follows RC input channel n
+constexpr int kRcIn0 = 50;      // SERVOn_FUNCTION: RCIN1..RCIN16 = 51..66
+constexpr int kMotor1 = 33;     // SERVOn_FUNCTION: Motor1..Motor8 = 33..40
 constexpr uint16_t kIgnore1to8 = UINT16_MAX;  // RC_CHANNELS_OVERRIDE: leave channel 1..8 alone
 
 double steadyNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void checkRange(const char* name, double v, double lo, double hi) { hrov_ardusub::checkRange("ardusub", name, v, lo, hi); }
+void checkRange(const char* name, double v, double lo, double hi) {
+  hrov_ardusub::checkRange("ardusub", name, v, lo, hi);
+}
 
 // ArduSub/mode.h, Mode::Number.
 struct ModeName {
   uint32_t number;
   const char* name;
 };
-constexpr ModeName kArduSubModes[] = {{0, "STABILIZE"}, {1, "ACRO"},     {2, "ALT_HOLD"}, {3, "AUTO"},
-                                      {4, "GUIDED"},    {7, "CIRCLE"},   {9, "SURFACE"},  {16, "POSHOLD"},
-                                      {19, "MANUAL"},   {20, "MOTOR_DETECT"}, {21, "SURFTRAK"}};
+constexpr ModeName kArduSubModes[] = {{0, "STABILIZE"},     {1, "ACRO"},     {2, "ALT_HOLD"},
+                                      {3, "AUTO"},          {4, "GUIDED"},   {7, "CIRCLE"},
+                                      {9, "SURFACE"},       {16, "POSHOLD"}, {19, "MANUAL"},
+                                      {20, "MOTOR_DETECT"}, {21, "SURFTRAK"}};
 constexpr uint32_t kManual = 19, kStabilize = 0, kAltHold = 2;
 
 std::string modeLabel(uint32_t m) { return arduSubModeName(m) + " (" + std::to_string(m) + ")"; }
@@ -52,7 +55,8 @@ uint32_t arduSubModeNumber(const std::string& name) {
     if (name == m.name) return m.number;
     known += (known.empty() ? "" : ", ") + std::string(m.name);
   }
-  throw std::invalid_argument("ardusub: flight_mode '" + name + "' is not an ArduSub mode (" + known + ")");
+  throw std::invalid_argument("ardusub: flight_mode '" + name + "' is not an ArduSub mode (" +
+                              known + ")");
 }
 
 void InterfaceConfig::validate() const {
@@ -61,7 +65,9 @@ void InterfaceConfig::validate() const {
   checkRange("compid", compid, 1, 255);
   checkRange("autopilot_sysid", autopilot_sysid, 1, 255);
   checkRange("autopilot_compid", autopilot_compid, 1, 255);
-  if (sysid == autopilot_sysid) throw std::invalid_argument("ardusub: sysid and autopilot_sysid are both " + std::to_string(sysid));
+  if (sysid == autopilot_sysid)
+    throw std::invalid_argument("ardusub: sysid and autopilot_sysid are both " +
+                                std::to_string(sysid));
   checkRange("heartbeat_period_s", heartbeat_period_s, 0.1, 5.0);
   checkRange("heartbeat_timeout_s", heartbeat_timeout_s, 0.5, 10.0);
   checkRange("command_timeout_s", command_timeout_s, 0.05, 5.0);
@@ -79,8 +85,11 @@ void InterfaceConfig::validate() const {
     for (size_t n = 0; n < a.size(); ++n) {
       const int k = a[n];
       if (k < 1 || k > 16)
-        throw std::invalid_argument(std::string("ardusub: ") + name + "[" + std::to_string(n) + "] = " + std::to_string(k) + " is outside [1, 16]");
-      if (seen[k]) throw std::invalid_argument(std::string("ardusub: ") + name + ": " + std::to_string(k) + " is used twice");
+        throw std::invalid_argument(std::string("ardusub: ") + name + "[" + std::to_string(n) +
+                                    "] = " + std::to_string(k) + " is outside [1, 16]");
+      if (seen[k])
+        throw std::invalid_argument(std::string("ardusub: ") + name + ": " + std::to_string(k) +
+                                    " is used twice");
       seen[k] = true;
     }
   };
@@ -88,11 +97,14 @@ void InterfaceConfig::validate() const {
   distinct("rc_channels", rc_channels);
   depth.validate();
   if (mode == Mode::Thruster && flight_mode != kManual)
+    throw std::invalid_argument(
+        "ardusub: flight_mode " + modeLabel(flight_mode) +
+        " in thruster mode: only MANUAL (19), the stack's loops do all the control");
+  if (mode == Mode::Wrench && flight_mode != kManual && flight_mode != kStabilize &&
+      flight_mode != kAltHold)
     throw std::invalid_argument("ardusub: flight_mode " + modeLabel(flight_mode) +
-                                " in thruster mode: only MANUAL (19), the stack's loops do all the control");
-  if (mode == Mode::Wrench && flight_mode != kManual && flight_mode != kStabilize && flight_mode != kAltHold)
-    throw std::invalid_argument("ardusub: flight_mode " + modeLabel(flight_mode) +
-                                " in wrench mode: expected MANUAL (19), STABILIZE (0) or ALT_HOLD (2), the modes that take MANUAL_CONTROL as the pilot's sticks");
+                                " in wrench mode: expected MANUAL (19), STABILIZE (0) or ALT_HOLD "
+                                "(2), the modes that take MANUAL_CONTROL as the pilot's sticks");
 }
 
 VehicleInterface::VehicleInterface(const InterfaceConfig& cfg, Clock clock)
@@ -109,22 +121,25 @@ VehicleInterface::VehicleInterface(const InterfaceConfig& cfg, Clock clock)
   auto validator = [outputs](const std::string& name, float v) -> std::string {
     for (int n = 1; n <= 8; ++n) {
       if (name == servoFunctionName(outputs[n - 1]) && v != float(kMotor1 + n - 1))
-        return name + " is " + std::to_string(int(v)) + ", expected " + std::to_string(kMotor1 + n - 1) + " (Motor" +
-               std::to_string(n) + "): is this the vectored 6-DOF (Heavy) frame, and servo_outputs right?";
+        return name + " is " + std::to_string(int(v)) + ", expected " +
+               std::to_string(kMotor1 + n - 1) + " (Motor" + std::to_string(n) +
+               "): is this the vectored 6-DOF (Heavy) frame, and servo_outputs right?";
       if (name == motorDirectionName(n) && v != 1.0f && v != -1.0f)
         return name + " is " + std::to_string(v) + ", expected 1 or -1";
     }
     return "";
   };
-  switch_ = std::make_unique<ParamSwitch>(specs, cfg_.state_file, validator, cfg_.command_retry_s, cfg_.command_tries);
+  switch_ = std::make_unique<ParamSwitch>(specs, cfg_.state_file, validator, cfg_.command_retry_s,
+                                          cfg_.command_tries);
 }
 
 VehicleInterface::~VehicleInterface() = default;
 
 void VehicleInterface::start() {
   std::lock_guard<std::mutex> lk(mu_);
-  link_ = std::make_unique<MavlinkLink>(openTransport(parseMavlinkUrl(cfg_.url)), uint8_t(cfg_.sysid),
-                                        uint8_t(cfg_.compid), uint8_t(cfg_.autopilot_sysid));
+  link_ =
+      std::make_unique<MavlinkLink>(openTransport(parseMavlinkUrl(cfg_.url)), uint8_t(cfg_.sysid),
+                                    uint8_t(cfg_.compid), uint8_t(cfg_.autopilot_sysid));
   link_->setHandler([this](const mavlink_message_t& m) { handle(m); });
   link_->setForeignHandler([this](const mavlink_message_t& m) { handleForeign(m); });
   log("ardusub: link " + cfg_.url + " open; waiting for the autopilot's heartbeat");
@@ -134,7 +149,8 @@ void VehicleInterface::log(const std::string& s) {
   if (on_log) on_log(s);
 }
 
-void VehicleInterface::alert(InterfaceAlert::Kind k, const std::string& text, bool stops, double value) {
+void VehicleInterface::alert(InterfaceAlert::Kind k, const std::string& text, bool stops,
+                             double value) {
   log("ALERT: " + text);
   if (on_alert) on_alert({k, text, stops, value});
 }
@@ -149,8 +165,8 @@ void VehicleInterface::handle(const mavlink_message_t& m) {
       last_hb_rx_ = now;
       if (!hb_seen_) {
         hb_seen_ = true;
-        log("ardusub: autopilot heartbeat (type " + std::to_string(hb.type) + ", mode " + std::to_string(hb.custom_mode) +
-            "); reading the motor parameters");
+        log("ardusub: autopilot heartbeat (type " + std::to_string(hb.type) + ", mode " +
+            std::to_string(hb.custom_mode) + "); reading the motor parameters");
         if (cfg_.mode == InterfaceConfig::Mode::Thruster) switch_->start(now);
       } else if (hb_lost_) {
         log("ardusub: autopilot heartbeat back; outputs stay neutral until the operator answers");
@@ -187,17 +203,22 @@ void VehicleInterface::handle(const mavlink_message_t& m) {
         if (c.command == MAV_CMD_COMPONENT_ARM_DISARM) armed_ = status_.armed = c.params[0] > 0.5f;
       } else if (c.command == MAV_CMD_DO_SET_MODE && fm_state_ == FlightMode::Requested) {
         fm_state_ = FlightMode::Failed;
-        fm_failure_ = "ArduSub refused " + c.what + " (MAV_RESULT " + std::to_string(ack.result) + ")";
-        alert(InterfaceAlert::Kind::FlightModeFailed, "refusing to drive: " + fm_failure_, true, ack.result);
-      } else alert(InterfaceAlert::Kind::CommandFailed, c.what + " refused by ArduSub (MAV_RESULT " + std::to_string(ack.result) + ")", false, ack.result);
+        fm_failure_ =
+            "ArduSub refused " + c.what + " (MAV_RESULT " + std::to_string(ack.result) + ")";
+        alert(InterfaceAlert::Kind::FlightModeFailed, "refusing to drive: " + fm_failure_, true,
+              ack.result);
+      } else
+        alert(InterfaceAlert::Kind::CommandFailed,
+              c.what + " refused by ArduSub (MAV_RESULT " + std::to_string(ack.result) + ")", false,
+              ack.result);
       break;
     }
     case MAVLINK_MSG_ID_ATTITUDE: {
       mavlink_attitude_t a;
       mavlink_msg_attitude_decode(&m, &a);
       try {
-        const AhrsSample s = attitudeToAhrs(a.roll, a.pitch, a.yaw, a.rollspeed, a.pitchspeed, a.yawspeed,
-                                            boot_clock_.toLocal(a.time_boot_ms, now));
+        const AhrsSample s = attitudeToAhrs(a.roll, a.pitch, a.yaw, a.rollspeed, a.pitchspeed,
+                                            a.yawspeed, boot_clock_.toLocal(a.time_boot_ms, now));
         if (on_ahrs) on_ahrs(s);
       } catch (const std::invalid_argument& e) {
         log(std::string("ardusub: ATTITUDE dropped: ") + e.what());
@@ -226,7 +247,8 @@ void VehicleInterface::handle(const mavlink_message_t& m) {
       status_.battery_remaining = s.battery_remaining;
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -244,8 +266,11 @@ void VehicleInterface::trackFlightMode(uint32_t custom_mode, double now) {
         break;
       }
       log("ardusub: ArduSub is in " + modeLabel(custom_mode) + "; asking for " + modeLabel(want));
-      commands_.push_back({MAV_CMD_DO_SET_MODE, {float(MAV_MODE_FLAG_CUSTOM_MODE_ENABLED), float(want), 0, 0, 0, 0, 0}, 0,
-                           -1e9, "flight mode " + modeLabel(want)});
+      commands_.push_back({MAV_CMD_DO_SET_MODE,
+                           {float(MAV_MODE_FLAG_CUSTOM_MODE_ENABLED), float(want), 0, 0, 0, 0, 0},
+                           0,
+                           -1e9,
+                           "flight mode " + modeLabel(want)});
       fm_state_ = FlightMode::Requested;
       // The request's retries, then one heartbeat timeout for the heartbeat to show the mode.
       fm_deadline_ = now + cfg_.command_retry_s * cfg_.command_tries + cfg_.heartbeat_timeout_s;
@@ -262,38 +287,48 @@ void VehicleInterface::trackFlightMode(uint32_t custom_mode, double now) {
         held_ = true;
         hold_reason_ = "stopped after the flight mode change: waiting for the operator";
         alert(InterfaceAlert::Kind::FlightModeChanged,
-              "ArduSub switched to " + modeLabel(custom_mode) + " (the stack needs " + modeLabel(want) +
-                  "): thrusters neutral; answer to ask for " + arduSubModeName(want) + " again",
+              "ArduSub switched to " + modeLabel(custom_mode) + " (the stack needs " +
+                  modeLabel(want) + "): thrusters neutral; answer to ask for " +
+                  arduSubModeName(want) + " again",
               true, custom_mode);
         sendOutputs(now, true);
       }
       break;
     case FlightMode::Lost:
-    case FlightMode::Failed: break;
+    case FlightMode::Failed:
+      break;
   }
 }
 
 void VehicleInterface::runFlightMode(double now) {
   if (fm_state_ != FlightMode::Requested || now < fm_deadline_) return;
   fm_state_ = FlightMode::Failed;
-  fm_failure_ = "ArduSub stayed in " + modeLabel(status_.custom_mode) + " after asking for " + modeLabel(cfg_.flight_mode);
-  alert(InterfaceAlert::Kind::FlightModeFailed, "refusing to drive: " + fm_failure_, true, status_.custom_mode);
+  fm_failure_ = "ArduSub stayed in " + modeLabel(status_.custom_mode) + " after asking for " +
+                modeLabel(cfg_.flight_mode);
+  alert(InterfaceAlert::Kind::FlightModeFailed, "refusing to drive: " + fm_failure_, true,
+        status_.custom_mode);
 }
 
 std::string VehicleInterface::flightModeReasonLocked() const {
   const std::string want = modeLabel(cfg_.flight_mode);
   switch (fm_state_) {
-    case FlightMode::Confirmed: return "";
-    case FlightMode::Failed: return "flight mode: " + fm_failure_;
-    case FlightMode::Lost: return "ArduSub mode " + modeLabel(status_.custom_mode) + ", not " + want + ": waiting for the operator";
+    case FlightMode::Confirmed:
+      return "";
+    case FlightMode::Failed:
+      return "flight mode: " + fm_failure_;
+    case FlightMode::Lost:
+      return "ArduSub mode " + modeLabel(status_.custom_mode) + ", not " + want +
+             ": waiting for the operator";
     case FlightMode::Unknown:
-    case FlightMode::Requested: break;
+    case FlightMode::Requested:
+      break;
   }
   return "ArduSub mode " + modeLabel(status_.custom_mode) + ", waiting for " + want;
 }
 
 void VehicleInterface::handleForeign(const mavlink_message_t& m) {
-  if (m.msgid != MAVLINK_MSG_ID_RC_CHANNELS_OVERRIDE && m.msgid != MAVLINK_MSG_ID_MANUAL_CONTROL) return;
+  if (m.msgid != MAVLINK_MSG_ID_RC_CHANNELS_OVERRIDE && m.msgid != MAVLINK_MSG_ID_MANUAL_CONTROL)
+    return;
   if (!foreign_gcs_reported_.insert(m.sysid).second) return;
   alert(InterfaceAlert::Kind::SecondGcs,
         "a second GCS (system " + std::to_string(m.sysid) + ") sends " +
@@ -336,8 +371,13 @@ void VehicleInterface::sendCommand(uint16_t command, const std::array<float, 7>&
   c.target_system = uint8_t(cfg_.autopilot_sysid);
   c.target_component = uint8_t(cfg_.autopilot_compid);
   c.command = command;
-  c.param1 = p[0]; c.param2 = p[1]; c.param3 = p[2]; c.param4 = p[3];
-  c.param5 = p[4]; c.param6 = p[5]; c.param7 = p[6];
+  c.param1 = p[0];
+  c.param2 = p[1];
+  c.param3 = p[2];
+  c.param4 = p[3];
+  c.param5 = p[4];
+  c.param6 = p[5];
+  c.param7 = p[6];
   link_->send(&mavlink_msg_command_long_encode_status, c);
 }
 
@@ -348,7 +388,8 @@ void VehicleInterface::runCommands(double now) {
   if (c.tries >= cfg_.command_tries) {
     const std::string what = c.what;
     commands_.erase(commands_.begin());
-    alert(InterfaceAlert::Kind::CommandFailed, what + ": no COMMAND_ACK after " + std::to_string(cfg_.command_tries) + " tries", false);
+    alert(InterfaceAlert::Kind::CommandFailed,
+          what + ": no COMMAND_ACK after " + std::to_string(cfg_.command_tries) + " tries", false);
     return;
   }
   ++c.tries;
@@ -367,7 +408,8 @@ std::string VehicleInterface::neutralReasonLocked(double now) const {
     if (now - rpm_stamp_ > cfg_.command_timeout_s) return "no fresh wrench command";
     return "";
   }
-  if (switch_->state() == ParamSwitch::State::Failed) return "passthrough refused: " + switch_->failure();
+  if (switch_->state() == ParamSwitch::State::Failed)
+    return "passthrough refused: " + switch_->failure();
   if (switch_->state() != ParamSwitch::State::Active)
     return std::string("passthrough switch ") + ParamSwitch::stateName(switch_->state());
   if (hb_lost_) return "autopilot heartbeat lost";
@@ -391,9 +433,10 @@ void VehicleInterface::sendOverride(const std::array<uint16_t, 8>& pwm_by_motor,
   mavlink_rc_channels_override_t o{};
   o.target_system = uint8_t(cfg_.autopilot_sysid);
   o.target_component = uint8_t(cfg_.autopilot_compid);
-  uint16_t* f[18] = {&o.chan1_raw,  &o.chan2_raw,  &o.chan3_raw,  &o.chan4_raw,  &o.chan5_raw,  &o.chan6_raw,
-                     &o.chan7_raw,  &o.chan8_raw,  &o.chan9_raw,  &o.chan10_raw, &o.chan11_raw, &o.chan12_raw,
-                     &o.chan13_raw, &o.chan14_raw, &o.chan15_raw, &o.chan16_raw, &o.chan17_raw, &o.chan18_raw};
+  uint16_t* f[18] = {&o.chan1_raw,  &o.chan2_raw,  &o.chan3_raw,  &o.chan4_raw,  &o.chan5_raw,
+                     &o.chan6_raw,  &o.chan7_raw,  &o.chan8_raw,  &o.chan9_raw,  &o.chan10_raw,
+                     &o.chan11_raw, &o.chan12_raw, &o.chan13_raw, &o.chan14_raw, &o.chan15_raw,
+                     &o.chan16_raw, &o.chan17_raw, &o.chan18_raw};
   for (int i = 0; i < 18; ++i) *f[i] = ch[i];
   link_->send(&mavlink_msg_rc_channels_override_encode_status, o);
 }
@@ -449,7 +492,8 @@ void VehicleInterface::spinOnce(int timeout_ms) {
     held_ = true;
     hold_reason_ = "stopped after a heartbeat loss: waiting for the operator";
     alert(InterfaceAlert::Kind::HeartbeatLost,
-          "autopilot heartbeat missing for more than " + std::to_string(cfg_.heartbeat_timeout_s).substr(0, 4) +
+          "autopilot heartbeat missing for more than " +
+              std::to_string(cfg_.heartbeat_timeout_s).substr(0, 4) +
               " s: thrusters neutral; answer to continue",
           true, now - last_hb_rx_);
     sendOutputs(now, true);
@@ -457,7 +501,10 @@ void VehicleInterface::spinOnce(int timeout_ms) {
   if (hb_seen_ && !intervals_requested_) {
     intervals_requested_ = true;
     auto interval = [&](uint32_t id, double hz, const char* name) {
-      commands_.push_back({MAV_CMD_SET_MESSAGE_INTERVAL, {float(id), float(1e6 / hz), 0, 0, 0, 0, 0}, 0, -1e9,
+      commands_.push_back({MAV_CMD_SET_MESSAGE_INTERVAL,
+                           {float(id), float(1e6 / hz), 0, 0, 0, 0, 0},
+                           0,
+                           -1e9,
                            std::string("message interval ") + name});
     };
     interval(MAVLINK_MSG_ID_ATTITUDE, cfg_.attitude_hz, "ATTITUDE");
@@ -469,7 +516,8 @@ void VehicleInterface::spinOnce(int timeout_ms) {
   const ParamSwitch::State after = switch_->state();
   if (after != reported_switch_) {
     reported_switch_ = after;
-    if (after == ParamSwitch::State::Active) log("ardusub: motors switched to RC passthrough, every change confirmed");
+    if (after == ParamSwitch::State::Active)
+      log("ardusub: motors switched to RC passthrough, every change confirmed");
     if (after == ParamSwitch::State::Failed)
       alert(InterfaceAlert::Kind::SwitchFailed, "refusing to drive: " + switch_->failure(), true);
   }
@@ -481,7 +529,8 @@ void VehicleInterface::spinOnce(int timeout_ms) {
 void VehicleInterface::setThrusterRpm(const std::vector<double>& rpm) {
   std::vector<double> copy = rpm;
   std::lock_guard<std::mutex> lk(mu_);
-  if (cfg_.mode != InterfaceConfig::Mode::Thruster) throw std::logic_error("ardusub: setThrusterRpm() in wrench mode");
+  if (cfg_.mode != InterfaceConfig::Mode::Thruster)
+    throw std::logic_error("ardusub: setThrusterRpm() in wrench mode");
   motorPwm(cfg_.pwm, cfg_.motors, directions_, copy);  // throws on a bad command: nothing applied
   rpm_ = rpm;
   rpm_stamp_ = clock_();
@@ -490,11 +539,14 @@ void VehicleInterface::setThrusterRpm(const std::vector<double>& rpm) {
 void VehicleInterface::setWrench(const std::array<double, 4>& xyzr) {
   double peak = 0;
   for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(xyzr[i])) throw std::invalid_argument("wrench command: component " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(xyzr[i]))
+      throw std::invalid_argument("wrench command: component " + std::to_string(i) +
+                                  " is not finite");
     peak = std::max(peak, std::abs(xyzr[i]));
   }
   std::lock_guard<std::mutex> lk(mu_);
-  if (cfg_.mode != InterfaceConfig::Mode::Wrench) throw std::logic_error("ardusub: setWrench() in thruster mode");
+  if (cfg_.mode != InterfaceConfig::Mode::Wrench)
+    throw std::logic_error("ardusub: setWrench() in thruster mode");
   const double s = peak > 1.0 ? 1.0 / peak : 1.0;
   for (int i = 0; i < 4; ++i) wrench_[i] = s * xyzr[i];
   rpm_stamp_ = clock_();
@@ -519,7 +571,8 @@ bool VehicleInterface::requestArm(bool arm, std::string* why) {
   }
   if (arm && cfg_.mode == InterfaceConfig::Mode::Thruster) {
     const std::string r = switch_->state() != ParamSwitch::State::Active
-                              ? std::string("passthrough switch ") + ParamSwitch::stateName(switch_->state()) +
+                              ? std::string("passthrough switch ") +
+                                    ParamSwitch::stateName(switch_->state()) +
                                     (switch_->failure().empty() ? "" : ": " + switch_->failure())
                               : (hb_lost_ || !hb_seen_ ? "no autopilot heartbeat" : "");
     if (!r.empty()) {
@@ -528,7 +581,11 @@ bool VehicleInterface::requestArm(bool arm, std::string* why) {
       return false;
     }
   }
-  commands_.push_back({MAV_CMD_COMPONENT_ARM_DISARM, {arm ? 1.0f : 0.0f, 0, 0, 0, 0, 0, 0}, 0, -1e9, arm ? "arm" : "disarm"});
+  commands_.push_back({MAV_CMD_COMPONENT_ARM_DISARM,
+                       {arm ? 1.0f : 0.0f, 0, 0, 0, 0, 0, 0},
+                       0,
+                       -1e9,
+                       arm ? "arm" : "disarm"});
   return true;
 }
 
@@ -553,7 +610,8 @@ bool VehicleInterface::shutdown(double timeout_s) {
     rpm_.clear();
     sendOutputs(clock_(), true);
     commands_.clear();
-    if (armed_) commands_.push_back({MAV_CMD_COMPONENT_ARM_DISARM, {0, 0, 0, 0, 0, 0, 0}, 0, -1e9, "disarm"});
+    if (armed_)
+      commands_.push_back({MAV_CMD_COMPONENT_ARM_DISARM, {0, 0, 0, 0, 0, 0, 0}, 0, -1e9, "disarm"});
     switch_->restore(clock_());
   }
   const double until = clock_() + timeout_s;
@@ -567,16 +625,23 @@ bool VehicleInterface::shutdown(double timeout_s) {
   };
   while (!done() && clock_() < until) spinOnce(10);
   std::lock_guard<std::mutex> lk(mu_);
-  const bool ok = (switch_->state() == ParamSwitch::State::Restored || switch_->state() == ParamSwitch::State::Idle) && !armed_;
+  const bool ok = (switch_->state() == ParamSwitch::State::Restored ||
+                   switch_->state() == ParamSwitch::State::Idle) &&
+                  !armed_;
   if (switch_->state() == ParamSwitch::State::Restored) {
     std::array<uint16_t, 8> none{};
     sendOverride(none, true);
   }
-  log(ok ? (switch_->state() == ParamSwitch::State::Idle ? "ardusub: shut down: disarmed (no parameter was changed)"
-                                                         : "ardusub: shut down: disarmed, parameters restored")
-         : "ardusub: shut down INCOMPLETE: " + std::string(ParamSwitch::stateName(switch_->state())) +
-               (switch_->failure().empty() ? "" : " (" + switch_->failure() + ")") + (armed_ ? ", still armed" : "") +
-               (cfg_.state_file.empty() ? "" : "; the originals stay in " + cfg_.state_file + " for the next start"));
+  log(ok ? (switch_->state() == ParamSwitch::State::Idle
+                ? "ardusub: shut down: disarmed (no parameter was changed)"
+                : "ardusub: shut down: disarmed, parameters restored")
+         : "ardusub: shut down INCOMPLETE: " +
+               std::string(ParamSwitch::stateName(switch_->state())) +
+               (switch_->failure().empty() ? "" : " (" + switch_->failure() + ")") +
+               (armed_ ? ", still armed" : "") +
+               (cfg_.state_file.empty()
+                    ? ""
+                    : "; the originals stay in " + cfg_.state_file + " for the next start"));
   return ok;
 }
 

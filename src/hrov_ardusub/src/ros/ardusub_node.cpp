@@ -13,10 +13,10 @@
 
 #include <atomic>
 #include <chrono>
-#include <mutex>
-#include <set>
 #include <csignal>
 #include <cstdlib>
+#include <mutex>
+#include <set>
 
 #include "hrov_ardusub/vehicle_interface.h"
 #include "hrov_common/ros/param_loader.h"
@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
   try {
     hrov::ParamLoader params(pnh, "hrov_ardusub/ardusub_node");
     const char* home = std::getenv("HOME");
-    const hrov_ardusub::ArdusubNodeOptions opts = hrov_ardusub::readArdusubOptions(params, home ? home : "/tmp");
+    const hrov_ardusub::ArdusubNodeOptions opts =
+        hrov_ardusub::readArdusubOptions(params, home ? home : "/tmp");
     params.finish();
     const InterfaceConfig& cfg = opts.interface;
     frames = opts.frames;
@@ -91,8 +92,8 @@ int main(int argc, char** argv) {
     flight_mode_wanted = hrov_ardusub::arduSubModeName(cfg.flight_mode);
     if (wrench_mode) {
       authority = wrenchAuthority(opts.layout);
-      ROS_INFO("ardusub: wrench mode; full authority X %.1f N, Y %.1f N, Z %.1f N, N %.1f N m", authority[0],
-               authority[1], authority[2], authority[3]);
+      ROS_INFO("ardusub: wrench mode; full authority X %.1f N, Y %.1f N, Z %.1f N, N %.1f N m",
+               authority[0], authority[1], authority[2], authority[3]);
     }
   } catch (const std::exception& e) {
     ROS_FATAL("%s", e.what());
@@ -133,7 +134,12 @@ int main(int argc, char** argv) {
     hrov_msgs::Ahrs m;
     m.header.stamp = toRos(s.stamp, steadyNow());
     m.header.frame_id = frames.base_frd;
-    m.roll = s.roll; m.pitch = s.pitch; m.yaw = s.yaw; m.p = s.p; m.q = s.q; m.r = s.r;
+    m.roll = s.roll;
+    m.pitch = s.pitch;
+    m.yaw = s.yaw;
+    m.p = s.p;
+    m.q = s.q;
+    m.r = s.r;
     ahrs_pub.publish(m);
   };
   vi->on_depth = [&](double stamp, double depth) {
@@ -149,29 +155,34 @@ int main(int argc, char** argv) {
   ros::Subscriber cmd_sub;
   if (!wrench_mode) {
     cmd_sub = nh.subscribe<hrov_msgs::ThrusterRpm>(
-        "hrov/thrusters/command", 10, [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
+        "hrov/thrusters/command", 10,
+        [&](const hrov_msgs::ThrusterRpm::ConstPtr& m) {
           try {
             vi->setThrusterRpm(m->rpm);
           } catch (const std::invalid_argument& e) {
             ROS_ERROR_THROTTLE(5.0, "ardusub: thruster command refused: %s", e.what());
           }
-        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   } else {
     cmd_sub = nh.subscribe<hrov_msgs::Wrench6>(
-        "hrov/control/wrench", 10, [&](const hrov_msgs::Wrench6::ConstPtr& m) {
+        "hrov/control/wrench", 10,
+        [&](const hrov_msgs::Wrench6::ConstPtr& m) {
           try {
-            vi->setWrench({{m->tau[0] / authority[0], m->tau[1] / authority[1], m->tau[2] / authority[2],
-                            m->tau[5] / authority[3]}});
+            vi->setWrench({{m->tau[0] / authority[0], m->tau[1] / authority[1],
+                            m->tau[2] / authority[2], m->tau[5] / authority[3]}});
           } catch (const std::invalid_argument& e) {
             ROS_ERROR_THROTTLE(5.0, "ardusub: wrench command refused: %s", e.what());
           }
-        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
   // The mode machine assigns the ids: remember those of our alerts, release on their answer.
-  ros::Subscriber alerts_sub = nh.subscribe<hrov_msgs::Alert>("hrov/alerts", 10, [&](const hrov_msgs::Alert::ConstPtr& a) {
-    std::lock_guard<std::mutex> lk(alert_mu);
-    if (our_alert_texts.count(a->text)) our_alert_ids.insert(a->id);
-  });
+  ros::Subscriber alerts_sub =
+      nh.subscribe<hrov_msgs::Alert>("hrov/alerts", 10, [&](const hrov_msgs::Alert::ConstPtr& a) {
+        std::lock_guard<std::mutex> lk(alert_mu);
+        if (our_alert_texts.count(a->text)) our_alert_ids.insert(a->id);
+      });
   ros::Subscriber resp_sub = nh.subscribe<hrov_msgs::AlertResponse>(
       "hrov/alert_response", 10, [&](const hrov_msgs::AlertResponse::ConstPtr& r) {
         bool ours = false;
@@ -183,13 +194,14 @@ int main(int argc, char** argv) {
         }
         if (ours) vi->clearHold();
       });
-  ros::ServiceServer arm_srv = pnh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
-      "arm", [&](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
-        std::string why;
-        res.success = vi->requestArm(req.data, &why);
-        res.message = res.success ? (req.data ? "arm requested" : "disarm requested") : why;
-        return true;
-      });
+  ros::ServiceServer arm_srv =
+      pnh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+          "arm", [&](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+            std::string why;
+            res.success = vi->requestArm(req.data, &why);
+            res.message = res.success ? (req.data ? "arm requested" : "disarm requested") : why;
+            return true;
+          });
 
   ros::AsyncSpinner spinner(1);
   spinner.start();
@@ -212,14 +224,17 @@ int main(int argc, char** argv) {
         m.flight_mode_confirmed = vi->flightModeConfirmed();
         m.heartbeat_age_s = vi->heartbeatAge();
         m.battery_voltage = float(last_status.battery_voltage);
-        m.battery_remaining = last_status.battery_remaining < 0 ? NAN : last_status.battery_remaining / 100.0f;
+        m.battery_remaining =
+            last_status.battery_remaining < 0 ? NAN : last_status.battery_remaining / 100.0f;
         m.system_status = last_status.system_status;
         m.passthrough = hrov_ardusub::ParamSwitch::stateName(vi->switchState());
         m.neutral_reason = vi->neutralReason();
         const auto pwm = vi->lastPwm();
         m.pwm_us.assign(pwm.begin(), pwm.end());
         const auto st = vi->linkStats();
-        m.frames_ok = st.frames_ok; m.bad_crc = st.bad_crc; m.frames_foreign = st.frames_foreign;
+        m.frames_ok = st.frames_ok;
+        m.bad_crc = st.bad_crc;
+        m.frames_foreign = st.frames_foreign;
         m.garbage_bytes = st.garbage_bytes;
         ap_pub.publish(m);
         sensor_msgs::BatteryState b;

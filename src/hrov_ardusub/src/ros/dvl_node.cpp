@@ -47,7 +47,9 @@ int main(int argc, char** argv) {
     hrov_msgs::Dvl m;
     m.header.stamp = stamp;
     m.header.frame_id = frames.base_frd;
-    m.u = v.vx; m.v = v.vy; m.w = v.vz;
+    m.u = v.vx;
+    m.v = v.vy;
+    m.w = v.vz;
     m.altitude = v.altitude;
     m.valid = v.valid;
     dvl_pub.publish(m);
@@ -58,11 +60,15 @@ int main(int argc, char** argv) {
     r.field_of_view = 0.79f;  // the A50's beams are 22.5 deg off its axis
     r.min_range = 0.05f;
     r.max_range = 50.0f;
-    r.range = std::isfinite(v.altitude) ? float(v.altitude) : std::numeric_limits<float>::infinity();
+    r.range =
+        std::isfinite(v.altitude) ? float(v.altitude) : std::numeric_limits<float>::infinity();
     alt_pub.publish(r);
     hrov_msgs::DvlReport rep;
     rep.header = m.header;
-    rep.vx = v.vx; rep.vy = v.vy; rep.vz = v.vz; rep.fom = v.fom;
+    rep.vx = v.vx;
+    rep.vy = v.vy;
+    rep.vz = v.vz;
+    rep.fom = v.fom;
     for (int i = 0; i < 9; ++i) rep.covariance[i] = v.covariance[i];
     rep.altitude = v.altitude;
     rep.valid = v.valid;
@@ -70,8 +76,10 @@ int main(int argc, char** argv) {
     rep_pub.publish(rep);
   };
   parser.on_response = [](const hrov_ardusub::DvlResponse& r) {
-    if (r.success) ROS_INFO("dvl: %s done", r.response_to.c_str());
-    else ROS_ERROR("dvl: %s failed: %s", r.response_to.c_str(), r.error_message.c_str());
+    if (r.success)
+      ROS_INFO("dvl: %s done", r.response_to.c_str());
+    else
+      ROS_ERROR("dvl: %s failed: %s", r.response_to.c_str(), r.error_message.c_str());
   };
   parser.on_malformed = [](const std::string& line, const std::string& why) {
     ROS_WARN_THROTTLE(5.0, "dvl: line dropped (%s): %.80s", why.c_str(), line.c_str());
@@ -81,21 +89,26 @@ int main(int argc, char** argv) {
     res.message = res.success ? "sent; the DVL's answer is logged" : "not connected to the DVL";
     return true;
   };
-  ros::ServiceServer reset_srv = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
-      "reset_dead_reckoning", [&](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-        return command(hrov_ardusub::dvlResetDeadReckoning(), res);
-      });
-  ros::ServiceServer gyro_srv = pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
-      "calibrate_gyro", [&](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-        return command(hrov_ardusub::dvlCalibrateGyro(), res);
-      });
+  ros::ServiceServer reset_srv =
+      pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+          "reset_dead_reckoning",
+          [&](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+            return command(hrov_ardusub::dvlResetDeadReckoning(), res);
+          });
+  ros::ServiceServer gyro_srv =
+      pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+          "calibrate_gyro", [&](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+            return command(hrov_ardusub::dvlCalibrateGyro(), res);
+          });
   bool was = false;
   while (ros::ok()) {
     dvl->poll(20);
     if (dvl->connected() != was) {
       was = dvl->connected();
-      if (was) ROS_INFO("dvl: connected to %s:%d", host.c_str(), port);
-      else ROS_WARN("dvl: connection to %s:%d lost; retrying with backoff", host.c_str(), port);
+      if (was)
+        ROS_INFO("dvl: connected to %s:%d", host.c_str(), port);
+      else
+        ROS_WARN("dvl: connection to %s:%d lost; retrying with backoff", host.c_str(), port);
     }
     ros::spinOnce();
   }

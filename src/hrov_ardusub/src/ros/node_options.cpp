@@ -14,7 +14,8 @@ void readEight(hrov::ParamLoader& p, const std::string& key, std::array<int, 8>&
   if (v.size() != 8) return;  // already reported
   for (size_t i = 0; i < 8; ++i) {
     if (v[i] != std::floor(v[i])) {
-      p.fail("~" + key + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " is not an integer");
+      p.fail("~" + key + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) +
+             " is not an integer");
       return;
     }
   }
@@ -26,8 +27,9 @@ void readEight(hrov::ParamLoader& p, const std::string& key, std::array<int, 8>&
 ArdusubNodeOptions readArdusubOptions(hrov::ParamLoader& p, const std::string& home) {
   ArdusubNodeOptions o;
   InterfaceConfig& c = o.interface;
-  c.mode = p.choice("mode", "thruster", {"thruster", "wrench"}) == "wrench" ? InterfaceConfig::Mode::Wrench
-                                                                             : InterfaceConfig::Mode::Thruster;
+  c.mode = p.choice("mode", "thruster", {"thruster", "wrench"}) == "wrench"
+               ? InterfaceConfig::Mode::Wrench
+               : InterfaceConfig::Mode::Thruster;
   c.url = p.text("mavlink_url", c.url);
   const std::string flight_mode = p.text("flight_mode", "MANUAL");
   try {
@@ -47,19 +49,24 @@ ArdusubNodeOptions readArdusubOptions(hrov::ParamLoader& p, const std::string& h
   c.pwm.limit_us = p.number("pwm/limit_us", c.pwm.limit_us, 1.0, 500.0, "us");
   c.pwm.deadband_us = p.number("pwm/deadband_us", c.pwm.deadband_us, 0.0, 250.0, "us");
   hrov::ThrusterCurve& curve = o.layout.curve;
-  curve.k_forward = p.number("thrusters/k_forward_n_rpm2", curve.k_forward, 0.0, 1e-3, "N/rpm^2", true);
-  curve.k_reverse = p.number("thrusters/k_reverse_n_rpm2", curve.k_reverse, 0.0, 1e-3, "N/rpm^2", true);
+  curve.k_forward =
+      p.number("thrusters/k_forward_n_rpm2", curve.k_forward, 0.0, 1e-3, "N/rpm^2", true);
+  curve.k_reverse =
+      p.number("thrusters/k_reverse_n_rpm2", curve.k_reverse, 0.0, 1e-3, "N/rpm^2", true);
   curve.max_rpm = p.number("thrusters/max_rpm", curve.max_rpm, 100.0, 10000.0, "rpm");
   c.pwm.max_rpm = curve.max_rpm;
   c.depth.water_density_kg_m3 =
       p.number("depth/water_density_kg_m3", c.depth.water_density_kg_m3, 990.0, 1050.0, "kg/m^3");
   // 0 = calibrate at the surface; else [800, 1100] hPa (DepthConfig::validate).
-  c.depth.surface_pressure_hpa = p.number("depth/surface_pressure_hpa", c.depth.surface_pressure_hpa, 0.0, 1100.0, "hPa");
-  c.depth.calibration_samples = p.integer("depth/calibration_samples", c.depth.calibration_samples, 1, 1000);
+  c.depth.surface_pressure_hpa =
+      p.number("depth/surface_pressure_hpa", c.depth.surface_pressure_hpa, 0.0, 1100.0, "hPa");
+  c.depth.calibration_samples =
+      p.integer("depth/calibration_samples", c.depth.calibration_samples, 1, 1000);
   readEight(p, "servo_outputs", c.servo_outputs);
   readEight(p, "rc_channels", c.rc_channels);
   c.state_file = p.text("state_file", home + "/.hrov/ardusub_params.txt");
-  if (c.state_file.empty()) p.fail("~state_file is empty (the motors' original parameters are kept there)");
+  if (c.state_file.empty())
+    p.fail("~state_file is empty (the motors' original parameters are kept there)");
   o.frames = hrov::FrameIds::load(p);
   try {
     c.validate();
@@ -79,7 +86,8 @@ DvlNodeOptions readDvlOptions(hrov::ParamLoader& p) {
   o.host = p.text("host", o.host);
   if (o.host.empty()) p.fail("~host is empty (the DVL-A50's address)");
   o.port = p.integer("port", o.port, 1, 65535);
-  o.dvl.mounting_yaw_deg = p.number("mounting_yaw_deg", o.dvl.mounting_yaw_deg, -180.0, 180.0, "deg");
+  o.dvl.mounting_yaw_deg =
+      p.number("mounting_yaw_deg", o.dvl.mounting_yaw_deg, -180.0, 180.0, "deg");
   o.frames = hrov::FrameIds::load(p);
   return o;
 }

@@ -125,13 +125,13 @@ struct AvoidanceOutput {
   double yaw_ref_rad = 0;         // NED heading to hold (valid when has_yaw_ref)
   double surge_ref_m_s = 0;
   double closest_distance_m = std::numeric_limits<double>::infinity();
-  bool unbounded = false;         // all sections blocked
-  bool reactive_zone = false;     // unbounded rule (6.20) (true) vs (6.17) (false)
-  bool gradual_holding = false;   // gradual manoeuvre in its hold phase (or vetoed)
-  bool vetoed = false;            // gradual turn vetoed by the occupancy query
+  bool unbounded = false;        // all sections blocked
+  bool reactive_zone = false;    // unbounded rule (6.20) (true) vs (6.17) (false)
+  bool gradual_holding = false;  // gradual manoeuvre in its hold phase (or vetoed)
+  bool vetoed = false;           // gradual turn vetoed by the occupancy query
   double alpha = std::numeric_limits<double>::quiet_NaN();  // BK alpha cut when BK ran
-  std::vector<int> safety;        // Table 6.1 levels when BK ran
-  std::vector<int> remoteness;    // Table 6.2 levels when BK ran
+  std::vector<int> safety;                                  // Table 6.1 levels when BK ran
+  std::vector<int> remoteness;                              // Table 6.2 levels when BK ran
   bool emergency_request = false;  // the emergency fired on this update: stop and ask
   bool emergency_pending = false;  // waiting for the operator's answer
   bool proximity_alert = false;    // the proximity alert fired on this update
@@ -139,8 +139,8 @@ struct AvoidanceOutput {
   // the reactive method is steering clear, any otherwise or with emergency_corridor false);
   // +inf if none.
   double emergency_distance_m = std::numeric_limits<double>::infinity();
-  int turn_direction = 0;          // turn latch: latched direction (+1 starboard, -1 port, 0 none)
-  bool turn_corrected = false;     // turn latch: the law's sign was overridden on this update
+  int turn_direction = 0;       // turn latch: latched direction (+1 starboard, -1 port, 0 none)
+  bool turn_corrected = false;  // turn latch: the law's sign was overridden on this update
 };
 
 // "Is there an occupied cell within range_m in the bearing sector [bearing_min, bearing_max]
@@ -191,8 +191,8 @@ class Avoider {
 
  private:
   struct Encounter {
-    bool active = false;     // an obstacle was within the decision range since last clear
-    bool near = false;       // the reactive method / emergency acted during it
+    bool active = false;  // an obstacle was within the decision range since last clear
+    bool near = false;    // the reactive method / emergency acted during it
     double last_distance_m = 0.0;
   };
   struct Gradual {
@@ -225,9 +225,9 @@ class Avoider {
   double last_time_s_ = 0.0;
   Encounter encounter_;
   Gradual gradual_;
-  int turn_dir_ = 0;  // turn latch
-  bool have_reactive_ = false;   // emergency corridor: the reactive method (or the emergency)
-  double last_reactive_s_ = 0.0; //   acted, last at this time
+  int turn_dir_ = 0;              // turn latch
+  bool have_reactive_ = false;    // emergency corridor: the reactive method (or the emergency)
+  double last_reactive_s_ = 0.0;  //   acted, last at this time
 };
 
 }  // namespace hrov_avoidance

@@ -65,8 +65,8 @@ struct BkResult {
 // target's continuous position in section units, see SectionGeometry::sectionPosition),
 // then to the one nearer the centre section (less turning), then to the lower index.
 // Throws std::invalid_argument if favourable is empty.
-int selectSection(const std::vector<int>& favourable, int target_section,
-                  double target_position, int count);
+int selectSection(const std::vector<int>& favourable, int target_section, double target_position,
+                  int count);
 
 // Memberships are rounded to this many decimals before the relation is built, as the thesis
 // does: (6.10) tabulates R with three decimals and (6.11)/(6.12) are computed from those

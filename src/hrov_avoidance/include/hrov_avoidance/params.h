@@ -14,16 +14,16 @@ namespace hrov_avoidance {
 
 struct AvoidanceParams {
   // --- sonar (section 6.1) ---
-  double fov_deg = 60.0;         // horizontal field of view of the FLS
-  double sonar_range_m = 60.0;   // maximum range of the FLS
+  double fov_deg = 60.0;        // horizontal field of view of the FLS
+  double sonar_range_m = 60.0;  // maximum range of the FLS
   // --- thesis section 6.3 ---
-  int sections = 9;                 // sections S1..S9 (6.3.1)
-  double bk_decision_range_m = 40;  // BK-fuzzy decisions only when an obstacle is this close
-  double reactive_range_m = 20;     // potential field below this (6.3.2)
-  double emergency_range_m = 10;    // emergency in autonomous modes (6.3.4)
+  int sections = 9;                     // sections S1..S9 (6.3.1)
+  double bk_decision_range_m = 40;      // BK-fuzzy decisions only when an obstacle is this close
+  double reactive_range_m = 20;         // potential field below this (6.3.2)
+  double emergency_range_m = 10;        // emergency in autonomous modes (6.3.4)
   double proximity_alert_range_m = 10;  // proximity alert in ROV modes (section 3.2)
   std::vector<double> bk_yaw_rate_deg_s{-4, -3, -2, -1, 0, 1, 2, 3, 4};  // (6.15)
-  double bk_unbounded_yaw_rate_deg_s = 3;        // (6.17)
+  double bk_unbounded_yaw_rate_deg_s = 3;                                // (6.17)
   double reactive_gain = 120;                    // Gain of (6.18) [deg/s * m]
   double reactive_saturation_deg_s = 20;         // saturation of (6.18)
   double reactive_unbounded_yaw_rate_deg_s = 6;  // (6.20)

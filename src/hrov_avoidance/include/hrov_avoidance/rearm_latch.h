@@ -15,10 +15,10 @@
 namespace hrov_avoidance {
 
 struct RearmRule {
-  double margin_m = 2.0;       // hysteresis beyond the trigger range [m]
-  double hold_s = 5.0;         // how long the scene must stay clear [s]
+  double margin_m = 2.0;              // hysteresis beyond the trigger range [m]
+  double hold_s = 5.0;                // how long the scene must stay clear [s]
   bool rearm_when_fov_empty = false;  // an empty detection list re-arms immediately
-  double min_interval_s = 0.0;  // minimum time between two firings [s]
+  double min_interval_s = 0.0;        // minimum time between two firings [s]
   // Throws std::invalid_argument naming the offending field (prefix names the owner).
   void validate(const char* prefix) const;
 };

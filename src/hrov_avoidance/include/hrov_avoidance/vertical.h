@@ -50,23 +50,23 @@ namespace hrov_avoidance {
 struct Obstacle;
 
 struct VerticalParams {
-  bool enabled = false;                 // off: the thesis's horizontal avoidance only
-  double aperture_deg = 15.0;           // full vertical aperture of the FLS (+-7.5 deg)
-  double corridor_half_width_m = 2.5;   // what counts as "ahead" (as the emergency corridor)
-  double lookahead_m = 40.0;            // detections / voxels ahead within this block the way
-  double keel_margin_m = 3.0;           // clearance below a keel / ice, above a wreck
-  double seabed_margin_m = 3.0;         // least altitude above the seabed
-  double min_depth_m = 1.0;             // shallowest passage depth
-  double max_depth_m = 100.0;           // deepest passage depth (hrov::kDepthRatingM)
-  double step_m = 1.0;                  // heave probing step
-  double depth_tolerance_m = 0.5;       // depth reached within this
-  double clear_confirm_s = 3.0;         // the fan must see the corridor free this long
-  double vertical_cost_per_m = 2.0;     // metres of detour one metre of depth change costs
+  bool enabled = false;                    // off: the thesis's horizontal avoidance only
+  double aperture_deg = 15.0;              // full vertical aperture of the FLS (+-7.5 deg)
+  double corridor_half_width_m = 2.5;      // what counts as "ahead" (as the emergency corridor)
+  double lookahead_m = 40.0;               // detections / voxels ahead within this block the way
+  double keel_margin_m = 3.0;              // clearance below a keel / ice, above a wreck
+  double seabed_margin_m = 3.0;            // least altitude above the seabed
+  double min_depth_m = 1.0;                // shallowest passage depth
+  double max_depth_m = 100.0;              // deepest passage depth (hrov::kDepthRatingM)
+  double step_m = 1.0;                     // heave probing step
+  double depth_tolerance_m = 0.5;          // depth reached within this
+  double clear_confirm_s = 3.0;            // the fan must see the corridor free this long
+  double vertical_cost_per_m = 2.0;        // metres of detour one metre of depth change costs
   double around_unknown_penalty_m = 60.0;  // obstacle's edge not seen on that side
-  double pass_beyond_m = 20.0;          // keep the passage depth this far past the face
-  double pass_surge_m_s = 0.3;          // surge while passing (and closing to the standoff)
-  double standoff_m = 20.0;             // probing closes to this range first (a thinner fan band)
-  double layer_half_height_m = 1.0;     // voxels within this of the depth count as its layer
+  double pass_beyond_m = 20.0;             // keep the passage depth this far past the face
+  double pass_surge_m_s = 0.3;             // surge while passing (and closing to the standoff)
+  double standoff_m = 20.0;          // probing closes to this range first (a thinner fan band)
+  double layer_half_height_m = 1.0;  // voxels within this of the depth count as its layer
   // Throws std::invalid_argument naming the field, its value and its bound.
   void validate() const;
 };
@@ -78,9 +78,9 @@ const char* verticalPhaseName(VerticalPhase p);        // "idle", "heave", "pass
 
 struct VerticalInput {
   double time_s = 0.0;
-  double north = 0.0, east = 0.0, depth = 0.0, yaw = 0.0;  // NED pose, rad
+  double north = 0.0, east = 0.0, depth = 0.0, yaw = 0.0;      // NED pose, rad
   double altitude = std::numeric_limits<double>::quiet_NaN();  // above the seabed, NaN unknown
-  double target_bearing_rad = 0.0;  // FRD, from the bow
+  double target_bearing_rad = 0.0;                             // FRD, from the bow
   bool horizontally_blocked = false;  // every section blocked within the decision range
   bool encounter = false;             // an obstacle within the decision range
   double closest_m = std::numeric_limits<double>::infinity();

@@ -30,8 +30,7 @@ double reactiveYawRateDegS(double obstacle_bearing_rad, double distance_m, doubl
 // Thesis eq. (6.21): 0 while dt <= hold_s, then +-rate toward the target (- if the target
 // is on the left, + on the right, 0 if dead ahead). With hold_s = 0 and rate 2 deg/s this
 // is the gradual manoeuvre after a BK-fuzzy avoidance ("psi_d +- 2", printed "+- 2%").
-double gradualYawRateDegS(double dt_s, double hold_s, double target_bearing_rad,
-                          double rate_deg_s);
+double gradualYawRateDegS(double dt_s, double hold_s, double target_bearing_rad, double rate_deg_s);
 
 }  // namespace hrov_avoidance
 

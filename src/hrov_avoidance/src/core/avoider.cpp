@@ -19,12 +19,18 @@ const AvoidanceParams& validated(const AvoidanceParams& p) {
 
 const char* methodName(Method m) {
   switch (m) {
-    case Method::kNone: return "none";
-    case Method::kBkFuzzy: return "bk_fuzzy";
-    case Method::kReactive: return "reactive";
-    case Method::kUnbounded: return "unbounded";
-    case Method::kGradual: return "gradual";
-    case Method::kEmergency: return "emergency";
+    case Method::kNone:
+      return "none";
+    case Method::kBkFuzzy:
+      return "bk_fuzzy";
+    case Method::kReactive:
+      return "reactive";
+    case Method::kUnbounded:
+      return "unbounded";
+    case Method::kGradual:
+      return "gradual";
+    case Method::kEmergency:
+      return "emergency";
   }
   return "unknown";
 }
@@ -112,8 +118,8 @@ std::vector<bool> Avoider::blockedSections(const std::vector<Obstacle>& obstacle
 void Avoider::runBk(const std::vector<bool>& blocked, double tb, bool target_in_fov,
                     AvoidanceOutput& out) const {
   out.method = Method::kBkFuzzy;
-  const int target_section = geometry_.targetSection(tb);  // (6.16) outside the FOV
-  out.safety = safetyLevels(blocked);                       // Table 6.1
+  const int target_section = geometry_.targetSection(tb);                // (6.16) outside the FOV
+  out.safety = safetyLevels(blocked);                                    // Table 6.1
   out.remoteness = remotenessLevels(geometry_.count(), target_section);  // Table 6.2
   if (params_.outside_fov_direct && !target_in_fov) {
     out.section = target_section;  // (6.16) read literally
@@ -123,7 +129,8 @@ void Avoider::runBk(const std::vector<bool>& blocked, double tb, bool target_in_
     out.section = r.section;
     out.alpha = r.alpha;
   }
-  out.yaw_rate_ref_rad_s = sectionYawRateDegS(out.section, params_.bk_yaw_rate_deg_s) * hrov::kDegToRad;
+  out.yaw_rate_ref_rad_s =
+      sectionYawRateDegS(out.section, params_.bk_yaw_rate_deg_s) * hrov::kDegToRad;
 }
 
 void Avoider::runGradual(double tb, double t, AvoidanceOutput& out) {
@@ -226,10 +233,12 @@ AvoidanceOutput Avoider::decide(const std::vector<Obstacle>& obstacles, const Ta
     if (!std::isfinite(o.extent_rad) || o.extent_rad < 0.0 || o.extent_rad > 2.0 * M_PI)
       throw std::invalid_argument(where.str() + "extent must be within [0, 2*pi]");
     const bool has_min = !std::isnan(o.bearing_min_rad), has_max = !std::isnan(o.bearing_max_rad);
-    if (has_min != has_max || (has_min && !(std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) &&
-                                            o.bearing_min_rad <= o.bearing_max_rad)))
-      throw std::invalid_argument(where.str() +
-                                  "bearing_min_rad/bearing_max_rad must both be NaN or finite with min <= max");
+    if (has_min != has_max ||
+        (has_min && !(std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) &&
+                      o.bearing_min_rad <= o.bearing_max_rad)))
+      throw std::invalid_argument(
+          where.str() +
+          "bearing_min_rad/bearing_max_rad must both be NaN or finite with min <= max");
     for (int s : o.sections)
       if (s < 1 || s > geometry_.count()) {
         std::ostringstream os;
@@ -308,7 +317,8 @@ AvoidanceOutput Avoider::decide(const std::vector<Obstacle>& obstacles, const Ta
       if (all_blocked) {
         out.method = Method::kUnbounded;
         out.yaw_rate_ref_rad_s =
-            unboundedYawRateDegS(tb, params_.reactive_unbounded_yaw_rate_deg_s) * hrov::kDegToRad;  // (6.20)
+            unboundedYawRateDegS(tb, params_.reactive_unbounded_yaw_rate_deg_s) *
+            hrov::kDegToRad;  // (6.20)
       } else {
         out.method = Method::kReactive;
         out.yaw_rate_ref_rad_s =
@@ -318,8 +328,8 @@ AvoidanceOutput Avoider::decide(const std::vector<Obstacle>& obstacles, const Ta
       }
     } else if (all_blocked) {  // Section 6.3.1, unbounded
       out.method = Method::kUnbounded;
-      out.yaw_rate_ref_rad_s =
-          unboundedYawRateDegS(tb, params_.bk_unbounded_yaw_rate_deg_s) * hrov::kDegToRad;  // (6.17)
+      out.yaw_rate_ref_rad_s = unboundedYawRateDegS(tb, params_.bk_unbounded_yaw_rate_deg_s) *
+                               hrov::kDegToRad;  // (6.17)
     } else {
       runBk(blocked, tb, target_in_fov, out);  // (6.7)-(6.16)
     }
@@ -332,8 +342,8 @@ AvoidanceOutput Avoider::decide(const std::vector<Obstacle>& obstacles, const Ta
     gradual_.active = true;
     gradual_.near = encounter_.near;
     gradual_.start_s = t;
-    gradual_.hold_s = encounter_.near ? params_.gradual_hold_s_per_m * encounter_.last_distance_m
-                                      : 0.0;
+    gradual_.hold_s =
+        encounter_.near ? params_.gradual_hold_s_per_m * encounter_.last_distance_m : 0.0;
     gradual_.hold_yaw_rad = nav_yaw_rad;
     encounter_ = Encounter();
   }

@@ -32,8 +32,8 @@ double roundDecimals(double v, int decimals) {
 Eigen::MatrixXd triangleSubproduct(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   if (a.cols() != b.rows() || a.cols() == 0) {
     std::ostringstream os;
-    os << "triangleSubproduct: inner dimensions must agree and be non-zero, got " << a.rows()
-       << "x" << a.cols() << " and " << b.rows() << "x" << b.cols();
+    os << "triangleSubproduct: inner dimensions must agree and be non-zero, got " << a.rows() << "x"
+       << a.cols() << " and " << b.rows() << "x" << b.cols();
     throw std::invalid_argument(os.str());
   }
   const Eigen::Index n = a.cols();
@@ -118,8 +118,8 @@ BkResult bkFuzzy(const std::vector<int>& safety, const std::vector<int>& remoten
                  int target_section, double target_position, int membership_decimals) {
   if (safety.empty() || safety.size() != remoteness.size()) {
     std::ostringstream os;
-    os << "bkFuzzy: need one safety and one remoteness level per section, got "
-       << safety.size() << " and " << remoteness.size();
+    os << "bkFuzzy: need one safety and one remoteness level per section, got " << safety.size()
+       << " and " << remoteness.size();
     throw std::invalid_argument(os.str());
   }
   checkLevels(safety, "safety");
@@ -137,7 +137,7 @@ BkResult bkFuzzy(const std::vector<int>& safety, const std::vector<int>& remoten
   r.R.resize(n, 2);  // R = S x P (6.10): columns [remoteness, safety]
   for (int i = 0; i < n; ++i) {
     r.R(i, 0) = roundDecimals(remotenessMembership(remoteness[i]), membership_decimals);  // (6.9)
-    r.R(i, 1) = roundDecimals(safetyMembership(safety[i]), membership_decimals);  // (6.8)
+    r.R(i, 1) = roundDecimals(safetyMembership(safety[i]), membership_decimals);          // (6.8)
   }
   r.T = triangleSubproduct(r.R, r.R.transpose());  // (6.11)
 

@@ -95,11 +95,16 @@ void readRule(const YAML::Node& n, const std::string& key, RearmRule& r) {
   for (const auto& kv : n) {
     const std::string k = kv.first.as<std::string>();
     const std::string full = key + "." + k;
-    if (k == "margin_m") r.margin_m = asDouble(kv.second, full);
-    else if (k == "hold_s") r.hold_s = asDouble(kv.second, full);
-    else if (k == "min_interval_s") r.min_interval_s = asDouble(kv.second, full);
-    else if (k == "rearm_when_fov_empty") r.rearm_when_fov_empty = asBool(kv.second, full);
-    else throw std::invalid_argument("unknown avoidance parameter " + full);
+    if (k == "margin_m")
+      r.margin_m = asDouble(kv.second, full);
+    else if (k == "hold_s")
+      r.hold_s = asDouble(kv.second, full);
+    else if (k == "min_interval_s")
+      r.min_interval_s = asDouble(kv.second, full);
+    else if (k == "rearm_when_fov_empty")
+      r.rearm_when_fov_empty = asBool(kv.second, full);
+    else
+      throw std::invalid_argument("unknown avoidance parameter " + full);
   }
 }
 
@@ -147,8 +152,10 @@ void readVertical(const YAML::Node& n, VerticalParams& v) {
 
 AvoidanceParams fromNode(YAML::Node root) {
   if (root.IsMap()) {
-    if (root["section_6_3_avoidance"]) root = root["section_6_3_avoidance"];
-    else if (root["avoidance"]) root = root["avoidance"];
+    if (root["section_6_3_avoidance"])
+      root = root["section_6_3_avoidance"];
+    else if (root["avoidance"])
+      root = root["avoidance"];
   }
   AvoidanceParams p;
   if (root.IsNull()) {
@@ -232,8 +239,7 @@ AvoidanceParams paramsFromYamlString(const std::string& text) {
   try {
     n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(std::string("avoidance parameters: YAML parse error: ") +
-                                e.what());
+    throw std::invalid_argument(std::string("avoidance parameters: YAML parse error: ") + e.what());
   }
   return fromNode(n);
 }

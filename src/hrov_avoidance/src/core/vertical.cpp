@@ -38,7 +38,8 @@ void VerticalParams::validate() const {
   nonNegative("seabed_margin_m", seabed_margin_m);
   nonNegative("min_depth_m", min_depth_m);
   positive("max_depth_m", max_depth_m);
-  if (max_depth_m > 100.0) bad("max_depth_m", max_depth_m, "must be <= 100 (the depth rating, hrov::kDepthRatingM)");
+  if (max_depth_m > 100.0)
+    bad("max_depth_m", max_depth_m, "must be <= 100 (the depth rating, hrov::kDepthRatingM)");
   if (!(min_depth_m < max_depth_m)) bad("min_depth_m", min_depth_m, "must be < max_depth_m");
   positive("step_m", step_m);
   positive("depth_tolerance_m", depth_tolerance_m);
@@ -47,26 +48,34 @@ void VerticalParams::validate() const {
   nonNegative("around_unknown_penalty_m", around_unknown_penalty_m);
   nonNegative("pass_beyond_m", pass_beyond_m);
   nonNegative("pass_surge_m_s", pass_surge_m_s);
-  if (pass_surge_m_s > 1.5) bad("pass_surge_m_s", pass_surge_m_s, "must be <= 1.5 (hrov::kVehicleMaxSpeedMS)");
+  if (pass_surge_m_s > 1.5)
+    bad("pass_surge_m_s", pass_surge_m_s, "must be <= 1.5 (hrov::kVehicleMaxSpeedMS)");
   positive("layer_half_height_m", layer_half_height_m);
   positive("standoff_m", standoff_m);
 }
 
 const char* verticalDecisionName(VerticalDecision d) {
   switch (d) {
-    case VerticalDecision::kNone: return "none";
-    case VerticalDecision::kAround: return "around";
-    case VerticalDecision::kUnder: return "under";
-    case VerticalDecision::kOver: return "over";
+    case VerticalDecision::kNone:
+      return "none";
+    case VerticalDecision::kAround:
+      return "around";
+    case VerticalDecision::kUnder:
+      return "under";
+    case VerticalDecision::kOver:
+      return "over";
   }
   return "unknown";
 }
 
 const char* verticalPhaseName(VerticalPhase p) {
   switch (p) {
-    case VerticalPhase::kIdle: return "idle";
-    case VerticalPhase::kHeave: return "heave";
-    case VerticalPhase::kPass: return "pass";
+    case VerticalPhase::kIdle:
+      return "idle";
+    case VerticalPhase::kHeave:
+      return "heave";
+    case VerticalPhase::kPass:
+      return "pass";
   }
   return "unknown";
 }
@@ -85,7 +94,8 @@ double VerticalAvoider::aheadDistance(const VerticalInput& in) const {
   double best = kInf;
   if (!in.obstacles) return best;
   for (const Obstacle& o : *in.obstacles)
-    if (o.distance_m <= p_.lookahead_m && o.distance_m < best && inEmergencyCorridor(o, p_.corridor_half_width_m))
+    if (o.distance_m <= p_.lookahead_m && o.distance_m < best &&
+        inEmergencyCorridor(o, p_.corridor_half_width_m))
       best = o.distance_m;
   return best;
 }
@@ -129,17 +139,21 @@ void VerticalAvoider::costs(const VerticalInput& in, double r, VerticalOutput& o
   // Under / over: the least depth change the fan's aperture allows, within the limits.
   const double dz = r * std::tan(half) + p_.keel_margin_m;
   double deepest = p_.max_depth_m;
-  if (std::isfinite(in.altitude)) deepest = std::min(deepest, in.depth + in.altitude - p_.seabed_margin_m);
-  out.cost_under = (!under_failed_ && in.depth + dz <= deepest) ? p_.vertical_cost_per_m * 2.0 * dz : kInf;
-  out.cost_over = (!over_failed_ && in.depth - dz >= p_.min_depth_m) ? p_.vertical_cost_per_m * 2.0 * dz : kInf;
+  if (std::isfinite(in.altitude))
+    deepest = std::min(deepest, in.depth + in.altitude - p_.seabed_margin_m);
+  out.cost_under =
+      (!under_failed_ && in.depth + dz <= deepest) ? p_.vertical_cost_per_m * 2.0 * dz : kInf;
+  out.cost_over =
+      (!over_failed_ && in.depth - dz >= p_.min_depth_m) ? p_.vertical_cost_per_m * 2.0 * dz : kInf;
 }
 
 VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
   VerticalOutput out;
   if (!p_.enabled) return out;
-  if (!std::isfinite(in.north) || !std::isfinite(in.east) || !std::isfinite(in.depth) || !std::isfinite(in.yaw) ||
-      !std::isfinite(in.target_bearing_rad) || !std::isfinite(in.time_s))
-    throw std::invalid_argument("VerticalAvoider::update: pose, target bearing and time must be finite");
+  if (!std::isfinite(in.north) || !std::isfinite(in.east) || !std::isfinite(in.depth) ||
+      !std::isfinite(in.yaw) || !std::isfinite(in.target_bearing_rad) || !std::isfinite(in.time_s))
+    throw std::invalid_argument(
+        "VerticalAvoider::update: pose, target bearing and time must be finite");
   out.ahead_m = aheadDistance(in);
   // End of the encounter: no obstacle within the decision range for kQuietS (idle only).
   if (in.encounter) {
@@ -147,15 +161,17 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
   } else if (quiet_since_ < 0.0) {
     quiet_since_ = in.time_s;
   }
-  if (phase_ == VerticalPhase::kIdle && decision_ != VerticalDecision::kNone && quiet_since_ >= 0.0 &&
-      in.time_s - quiet_since_ >= kQuietS) {
+  if (phase_ == VerticalPhase::kIdle && decision_ != VerticalDecision::kNone &&
+      quiet_since_ >= 0.0 && in.time_s - quiet_since_ >= kQuietS) {
     decision_ = VerticalDecision::kNone;
     under_failed_ = over_failed_ = false;
   }
   double deepest = p_.max_depth_m;
-  if (std::isfinite(in.altitude)) deepest = std::min(deepest, in.depth + in.altitude - p_.seabed_margin_m);
+  if (std::isfinite(in.altitude))
+    deepest = std::min(deepest, in.depth + in.altitude - p_.seabed_margin_m);
 
-  if (phase_ == VerticalPhase::kIdle && decision_ == VerticalDecision::kNone && in.horizontally_blocked) {
+  if (phase_ == VerticalPhase::kIdle && decision_ == VerticalDecision::kNone &&
+      in.horizontally_blocked) {
     const double r = std::isfinite(out.ahead_m) ? out.ahead_m : in.closest_m;
     costs(in, r, out);
     last_cost_around_ = out.cost_around;
@@ -165,12 +181,14 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
     const double v = std::min(out.cost_under, out.cost_over);
     std::ostringstream os;
     os.precision(3);
-    os << "horizontal way blocked at " << r << " m: cost around " << out.cost_around << ", under " << out.cost_under
-       << ", over " << out.cost_over;
+    os << "horizontal way blocked at " << r << " m: cost around " << out.cost_around << ", under "
+       << out.cost_under << ", over " << out.cost_over;
     if (std::isfinite(v) && v < out.cost_around) {
-      decision_ = out.cost_under <= out.cost_over ? VerticalDecision::kUnder : VerticalDecision::kOver;
+      decision_ =
+          out.cost_under <= out.cost_over ? VerticalDecision::kUnder : VerticalDecision::kOver;
       const double dir = decision_ == VerticalDecision::kUnder ? 1.0 : -1.0;
-      goal_depth_ = in.depth + dir * (r * std::tan(0.5 * p_.aperture_deg * hrov::kDegToRad) + p_.keel_margin_m);
+      goal_depth_ = in.depth + dir * (r * std::tan(0.5 * p_.aperture_deg * hrov::kDegToRad) +
+                                      p_.keel_margin_m);
       hold_yaw_ = hrov::wrapPi(in.yaw + in.target_bearing_rad);
       obstacle_range_ = r;
       clear_since_ = -1.0;
@@ -203,8 +221,8 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
         if (next > deepest || next < p_.min_depth_m) {
           (decision_ == VerticalDecision::kUnder ? under_failed_ : over_failed_) = true;
           std::ostringstream os;
-          os << verticalDecisionName(decision_) << " given up: the way is still blocked at " << in.depth
-             << " m and the next probe depth " << next << " m is beyond the limit ("
+          os << verticalDecisionName(decision_) << " given up: the way is still blocked at "
+             << in.depth << " m and the next probe depth " << next << " m is beyond the limit ("
              << (dir > 0 ? deepest : p_.min_depth_m) << " m); around";
           out.note = os.str();
           decision_ = VerticalDecision::kAround;
@@ -224,8 +242,8 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
           pass_length_ = obstacle_range_ + p_.pass_beyond_m;
           phase_ = VerticalPhase::kPass;
           std::ostringstream os;
-          os << "way free at " << in.depth << " m: passing " << verticalDecisionName(decision_) << " at "
-             << goal_depth_ << " m for " << pass_length_ << " m";
+          os << "way free at " << in.depth << " m: passing " << verticalDecisionName(decision_)
+             << " at " << goal_depth_ << " m for " << pass_length_ << " m";
           out.note = os.str();
         }
       }
@@ -233,7 +251,8 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
       clear_since_ = -1.0;
     }
   }
-  if (phase_ == VerticalPhase::kPass && std::hypot(in.north - pass_n_, in.east - pass_e_) >= pass_length_) {
+  if (phase_ == VerticalPhase::kPass &&
+      std::hypot(in.north - pass_n_, in.east - pass_e_) >= pass_length_) {
     phase_ = VerticalPhase::kIdle;
     decision_ = VerticalDecision::kNone;  // a new obstacle gets a new decision
     out.note = "passed: the mission's depth resumes";
@@ -245,7 +264,8 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
     out.depth_ref_m = goal_depth_;
     out.yaw_ref_rad = hold_yaw_;
     // Probing: close to the standoff while the obstacle is seen farther, else stop.
-    const bool closing = phase_ == VerticalPhase::kHeave && std::isfinite(out.ahead_m) && out.ahead_m > p_.standoff_m;
+    const bool closing = phase_ == VerticalPhase::kHeave && std::isfinite(out.ahead_m) &&
+                         out.ahead_m > p_.standoff_m;
     out.surge_ref_m_s = phase_ == VerticalPhase::kPass || closing ? p_.pass_surge_m_s : 0.0;
   }
   return out;

@@ -22,10 +22,10 @@
 // arrived yet waits for it (at most nav_wait_s of wall time, and not at all when the navigation
 // is more than nav_stale_s behind, a dropout). Live, the state of the tick always arrives first
 // (the control computed the command from it), so nothing waits; a bag replayed over separate
-// TCP connections per topic (tests/rosbag) can deliver them the other way round. As lockstep participant
-// "avoidance" the nodelet acknowledges the tick after publishing; when it raised an alert it
-// acknowledges once the FSM has answered with /hrov/mode (the stop is then in place), or after
-// opt_.alert_ack_timeout_ss of wall time.
+// TCP connections per topic (tests/rosbag) can deliver them the other way round. As lockstep
+// participant "avoidance" the nodelet acknowledges the tick after publishing; when it raised an
+// alert it acknowledges once the FSM has answered with /hrov/mode (the stop is then in place), or
+// after opt_.alert_ack_timeout_ss of wall time.
 //
 // Design of the shared occupancy: the detection nodelet owns the OctoMap; this nodelet keeps
 // the latest occupied-voxel list from /hrov/sonar/octomap_points (works across processes too).
@@ -39,11 +39,11 @@
 #include <hrov_msgs/TaskStatus.h>
 #include <hrov_msgs/ThrusterRpm.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Bool.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <algorithm>
 #include <cstring>
@@ -71,7 +71,8 @@ std::vector<Eigen::Vector3d> cloudToNed(const sensor_msgs::PointCloud2& c) {
         off[i] = static_cast<int>(f.offset);
   const size_t n = static_cast<size_t>(c.width) * c.height;
   if (off[0] < 0 || off[1] < 0 || off[2] < 0 || c.is_bigendian || c.data.size() < n * c.point_step)
-    throw std::invalid_argument("occupied-voxel cloud needs float32 x, y, z fields and width x height points");
+    throw std::invalid_argument(
+        "occupied-voxel cloud needs float32 x, y, z fields and width x height points");
   std::vector<Eigen::Vector3d> out(n);
   for (size_t i = 0; i < n; ++i) {
     float v[3];
@@ -113,19 +114,25 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     status_pub_ = nh.advertise<hrov_msgs::AvoidanceStatus>("hrov/avoidance/status", 10);
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
-    subs_.push_back(nh.subscribe("hrov/sonar/obstacles", 10, &AvoidanceNodelet::onObstacles, this, hints));
-    subs_.push_back(nh.subscribe("hrov/sonar/octomap_points", 2, &AvoidanceNodelet::onCloud, this, hints));
+    subs_.push_back(
+        nh.subscribe("hrov/sonar/obstacles", 10, &AvoidanceNodelet::onObstacles, this, hints));
+    subs_.push_back(
+        nh.subscribe("hrov/sonar/octomap_points", 2, &AvoidanceNodelet::onCloud, this, hints));
     subs_.push_back(nh.subscribe("hrov/nav/state", 50, &AvoidanceNodelet::onNav, this, hints));
-    subs_.push_back(nh.subscribe("hrov/control/task_status", 50, &AvoidanceNodelet::onTask, this, hints));
+    subs_.push_back(
+        nh.subscribe("hrov/control/task_status", 50, &AvoidanceNodelet::onTask, this, hints));
     subs_.push_back(nh.subscribe("hrov/mode", 10, &AvoidanceNodelet::onMode, this, hints));
-    subs_.push_back(nh.subscribe("hrov/avoidance/enable", 10, &AvoidanceNodelet::onEnable, this, hints));
+    subs_.push_back(
+        nh.subscribe("hrov/avoidance/enable", 10, &AvoidanceNodelet::onEnable, this, hints));
     subs_.push_back(nh.subscribe("hrov/alerts", 10, &AvoidanceNodelet::onAlert, this, hints));
-    subs_.push_back(nh.subscribe("hrov/alert_response", 10, &AvoidanceNodelet::onResponse, this, hints));
-    subs_.push_back(nh.subscribe("hrov/thrusters/command", 50, &AvoidanceNodelet::onTick, this, hints));
+    subs_.push_back(
+        nh.subscribe("hrov/alert_response", 10, &AvoidanceNodelet::onResponse, this, hints));
+    subs_.push_back(
+        nh.subscribe("hrov/thrusters/command", 50, &AvoidanceNodelet::onTick, this, hints));
     timer_ = nh.createWallTimer(ros::WallDuration(0.05), &AvoidanceNodelet::onTimer, this);
-    NODELET_INFO("avoidance: %s by default, veto %s, vertical %s, lockstep '%s'", enabled_ ? "enabled" : "disabled",
-                 opt_.use_occupancy_veto ? "on" : "off", params_.vertical.enabled ? "on" : "off",
-                 lockstep_.name().c_str());
+    NODELET_INFO("avoidance: %s by default, veto %s, vertical %s, lockstep '%s'",
+                 enabled_ ? "enabled" : "disabled", opt_.use_occupancy_veto ? "on" : "off",
+                 params_.vertical.enabled ? "on" : "off", lockstep_.name().c_str());
   }
 
   // --- inputs ---
@@ -133,17 +140,19 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& c) { cloud_queue_.push_back(c); }
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
     if (!std::isfinite(n->north) || !std::isfinite(n->east) || !std::isfinite(n->yaw)) {
-      NODELET_WARN_THROTTLE(10.0, "avoidance: navigation state at t=%.2f with NaN/Inf position or yaw ignored",
-                            n->header.stamp.toSec());
+      NODELET_WARN_THROTTLE(
+          10.0, "avoidance: navigation state at t=%.2f with NaN/Inf position or yaw ignored",
+          n->header.stamp.toSec());
       return;
     }
     nav_.push_back(n);
     const double newest = nav_.back()->header.stamp.toSec();
-    while (nav_.size() > 1 && nav_.front()->header.stamp.toSec() < newest - kNavBufferS) nav_.pop_front();
+    while (nav_.size() > 1 && nav_.front()->header.stamp.toSec() < newest - kNavBufferS)
+      nav_.pop_front();
     processTicks(false);
   }
   void onTask(const hrov_msgs::TaskStatus::ConstPtr& t) {
-    task_queue_.push_back(t);  // applied at the first tick stamped at or after it (decide)
+    task_queue_.push_back(t);           // applied at the first tick stamped at or after it (decide)
     while (task_queue_.size() > 100) {  // no tick for a long time: keep only the latest statuses
       task_ = *task_queue_.front();
       have_task_ = true;
@@ -151,23 +160,27 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     }
   }
   void onEnable(const std_msgs::Bool::ConstPtr& b) {
-    if (b->data != enabled_) NODELET_INFO("avoidance: %s by the operator", b->data ? "enabled" : "disabled");
+    if (b->data != enabled_)
+      NODELET_INFO("avoidance: %s by the operator", b->data ? "enabled" : "disabled");
     enabled_ = b->data;
   }
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
     mode_ = m->mode;
     have_mode_ = true;
     // The emergency was answered some other way (e.g. by a mode request) and is no longer pending.
-    if (emergency_alert_id_ != 0 && m->pending_alert != emergency_alert_id_ && avoider_->emergencyPending() &&
-        autonomousMode(m->mode)) {
-      NODELET_INFO("avoidance: emergency alert %u no longer pending: the task resumes", emergency_alert_id_);
+    if (emergency_alert_id_ != 0 && m->pending_alert != emergency_alert_id_ &&
+        avoider_->emergencyPending() && autonomousMode(m->mode)) {
+      NODELET_INFO("avoidance: emergency alert %u no longer pending: the task resumes",
+                   emergency_alert_id_);
       avoider_->declineEmergency(last_tick_);
       emergency_alert_id_ = 0;
     }
-    if (ack_pending_) sendAck();  // the FSM has processed our alert request (it publishes the mode after it)
+    if (ack_pending_)
+      sendAck();  // the FSM has processed our alert request (it publishes the mode after it)
   }
   void onAlert(const hrov_msgs::Alert::ConstPtr& a) {
-    if (a->type == hrov_msgs::Alert::TYPE_OBSTACLE_EMERGENCY && avoider_->emergencyPending()) emergency_alert_id_ = a->id;
+    if (a->type == hrov_msgs::Alert::TYPE_OBSTACLE_EMERGENCY && avoider_->emergencyPending())
+      emergency_alert_id_ = a->id;
   }
   void onResponse(const hrov_msgs::AlertResponse::ConstPtr& r) {
     if (emergency_alert_id_ == 0 || r->alert_id != emergency_alert_id_) return;
@@ -176,7 +189,8 @@ class AvoidanceNodelet : public nodelet::Nodelet {
       NODELET_INFO("avoidance: emergency %u accepted (switch to ROV mode)", emergency_alert_id_);
     } else {
       avoider_->declineEmergency(last_tick_);
-      NODELET_INFO("avoidance: emergency %u declined ('%s'): the task resumes", emergency_alert_id_, r->option.c_str());
+      NODELET_INFO("avoidance: emergency %u declined ('%s'): the task resumes", emergency_alert_id_,
+                   r->option.c_str());
     }
     emergency_alert_id_ = 0;
   }
@@ -200,9 +214,14 @@ class AvoidanceNodelet : public nodelet::Nodelet {
         const bool have = newest >= t - 1e-6;
         const bool dropout = newest < t - opt_.nav_stale_s;
         if (!have && !dropout) {
-          if (!(timeout && (ros::WallTime::now() - pending_.front().second).toSec() >= opt_.nav_wait_s)) return;
-          NODELET_WARN_THROTTLE(10.0, "avoidance: no navigation state for the tick t=%.2f after %.2f s wall; "
-                                "deciding on the latest (t=%.2f)", t, opt_.nav_wait_s, newest);
+          if (!(timeout &&
+                (ros::WallTime::now() - pending_.front().second).toSec() >= opt_.nav_wait_s))
+            return;
+          NODELET_WARN_THROTTLE(
+              10.0,
+              "avoidance: no navigation state for the tick t=%.2f after %.2f s wall; "
+              "deciding on the latest (t=%.2f)",
+              t, opt_.nav_wait_s, newest);
         }
       }
       const auto c = pending_.front().first;
@@ -218,7 +237,10 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     const hrov_msgs::NavState* best = nav_.front().get();
     for (const auto& n : nav_)
       if (n->header.stamp.toSec() <= t + 1e-6) best = n.get();
-    pose_.north = best->north; pose_.east = best->east; pose_.depth = best->depth; pose_.yaw = best->yaw;
+    pose_.north = best->north;
+    pose_.east = best->east;
+    pose_.depth = best->depth;
+    pose_.yaw = best->yaw;
     altitude_ = best->altitude;
     return true;
   }
@@ -254,8 +276,10 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     std::vector<Obstacle> obs;
     if (last_obstacles_ && t - last_obstacles_->header.stamp.toSec() <= opt_.obstacle_timeout_s)
       obs = ros_conv::obstaclesRelative(*last_obstacles_, pose_);
-    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const Obstacle& o) { return o.distance_m > opt_.max_obstacle_range_m; }),
-              obs.end());
+    obs.erase(
+        std::remove_if(obs.begin(), obs.end(),
+                       [&](const Obstacle& o) { return o.distance_m > opt_.max_obstacle_range_m; }),
+        obs.end());
     const bool task_active = have_task_ && (task_.state == hrov_msgs::TaskStatus::STATE_RUNNING ||
                                             task_.state == hrov_msgs::TaskStatus::STATE_PAUSED);
     Target target;
@@ -264,16 +288,19 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     target.bearing_rad = tb;
     avoider_->setAvoidanceEnabled(enabled_ && (task_active || !opt_.require_task));
     avoider_->setAutonomous(!have_mode_ || autonomousMode(mode_));
-    if (avoider_->emergencyPending() && emergency_alert_id_ == 0 && t - emergency_time_ > opt_.emergency_confirm_timeout_s) {
-      NODELET_ERROR("avoidance: the FSM did not raise the emergency within %.1f s: treated as declined",
-                    opt_.emergency_confirm_timeout_s);
+    if (avoider_->emergencyPending() && emergency_alert_id_ == 0 &&
+        t - emergency_time_ > opt_.emergency_confirm_timeout_s) {
+      NODELET_ERROR(
+          "avoidance: the FSM did not raise the emergency within %.1f s: treated as declined",
+          opt_.emergency_confirm_timeout_s);
       avoider_->declineEmergency(t);
     }
     AvoidanceOutput out;
     try {
       out = avoider_->update(obs, target, pose_.yaw, t);
     } catch (const std::exception& e) {
-      NODELET_ERROR_THROTTLE(5.0, "avoidance: update refused: %s (clock jump? state reset)", e.what());
+      NODELET_ERROR_THROTTLE(5.0, "avoidance: update refused: %s (clock jump? state reset)",
+                             e.what());
       avoider_->reset();
       sendAckNow(c->header.stamp);
       return;
@@ -306,12 +333,14 @@ class AvoidanceNodelet : public nodelet::Nodelet {
         try {
           v = vertical_->update(vin);
         } catch (const std::exception& e) {
-          NODELET_ERROR_THROTTLE(5.0, "avoidance: vertical update refused: %s (state reset)", e.what());
+          NODELET_ERROR_THROTTLE(5.0, "avoidance: vertical update refused: %s (state reset)",
+                                 e.what());
           vertical_->reset();
         }
         if (!v.note.empty())
-          NODELET_INFO("avoidance: t=%.2f vertical (%s, %s): %s", t, verticalDecisionName(v.decision),
-                       verticalPhaseName(v.phase), v.note.c_str());
+          NODELET_INFO("avoidance: t=%.2f vertical (%s, %s): %s", t,
+                       verticalDecisionName(v.decision), verticalPhaseName(v.phase),
+                       v.note.c_str());
         if (v.active && !out.emergency_pending) {
           out.active = true;
           out.surge_ref_m_s = v.surge_ref_m_s;
@@ -333,7 +362,9 @@ class AvoidanceNodelet : public nodelet::Nodelet {
                       "obstacle emergency: obstacle %.1f m ahead during autonomous avoidance");
     }
     if (out.proximity_alert)
-      alerted = raise(hrov_msgs::Alert::TYPE_PROXIMITY, false, out.closest_distance_m, "proximity alert: obstacle at %.1f m") || alerted;
+      alerted = raise(hrov_msgs::Alert::TYPE_PROXIMITY, false, out.closest_distance_m,
+                      "proximity alert: obstacle at %.1f m") ||
+                alerted;
     if (out.active) {
       hrov_msgs::References r;
       r.header.stamp = c->header.stamp;
@@ -378,7 +409,8 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     s.num_obstacles = static_cast<int>(obs.size());
     status_pub_.publish(s);
     if (last_method_ != method) {
-      NODELET_INFO("avoidance: t=%.2f method %s (closest %.1f m)", t, method, out.closest_distance_m);
+      NODELET_INFO("avoidance: t=%.2f method %s (closest %.1f m)", t, method,
+                   out.closest_distance_m);
       last_method_ = method;
     }
     if (alerted && lockstep_.active()) {
@@ -399,7 +431,8 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     char buf[160];
     std::snprintf(buf, sizeof(buf), fmt, value);
     a.text = buf;
-    alert_pub_.publish(a);  // options empty: the FSM fills them in (switch_to_rov / continue, acknowledge)
+    alert_pub_.publish(
+        a);  // options empty: the FSM fills them in (switch_to_rov / continue, acknowledge)
     NODELET_WARN("avoidance: %s", buf);
     return true;
   }
@@ -407,7 +440,9 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   void onTimer(const ros::WallTimerEvent&) {
     processTicks(true);
     if (ack_pending_ && (ros::WallTime::now() - ack_since_).toSec() >= opt_.alert_ack_timeout_s) {
-      NODELET_WARN("avoidance: no mode update after the alert request within %.2f s wall; acknowledging", opt_.alert_ack_timeout_s);
+      NODELET_WARN(
+          "avoidance: no mode update after the alert request within %.2f s wall; acknowledging",
+          opt_.alert_ack_timeout_s);
       sendAck();
     }
   }

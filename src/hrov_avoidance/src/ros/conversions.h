@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Core>
 #include <hrov_msgs/SonarObstacles.h>
+#include <Eigen/Core>
 
 #include "hrov_avoidance/avoider.h"
 #include "hrov_avoidance/sections.h"
@@ -35,7 +35,8 @@ inline void relative(const Pose2& p, double north, double east, double* bearing,
 /// by d_ping / d_now (small angles), and so are the bounding box's edges about the centroid
 /// (bearing_min/max_rad, for the emergency corridor). Without a world position the ping's values
 /// are used.
-inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& msg, const Pose2& pose) {
+inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& msg,
+                                               const Pose2& pose) {
   std::vector<Obstacle> out;
   out.reserve(msg.obstacles.size());
   for (const auto& o : msg.obstacles) {
@@ -46,8 +47,9 @@ inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& 
       const double scale = a.distance_m > 1e-3 ? o.distance_m / a.distance_m : 1.0;
       a.extent_rad = std::min(width * scale, 2.0 * M_PI);
       // The bounding box about the re-expressed centroid, scaled alike (emergency corridor).
-      if (std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) && o.bearing_min_rad <= o.bearing_max_rad &&
-          std::isfinite(o.bearing_rad) && a.extent_rad < 2.0 * M_PI) {
+      if (std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) &&
+          o.bearing_min_rad <= o.bearing_max_rad && std::isfinite(o.bearing_rad) &&
+          a.extent_rad < 2.0 * M_PI) {
         a.bearing_min_rad = a.bearing_rad + (o.bearing_min_rad - o.bearing_rad) * scale;
         a.bearing_max_rad = a.bearing_rad + (o.bearing_max_rad - o.bearing_rad) * scale;
       }
@@ -55,12 +57,15 @@ inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& 
       a.bearing_rad = o.bearing_rad;
       a.distance_m = o.distance_m;
       a.extent_rad = width;
-      if (std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) && o.bearing_min_rad <= o.bearing_max_rad) {
+      if (std::isfinite(o.bearing_min_rad) && std::isfinite(o.bearing_max_rad) &&
+          o.bearing_min_rad <= o.bearing_max_rad) {
         a.bearing_min_rad = o.bearing_min_rad;
         a.bearing_max_rad = o.bearing_max_rad;
       }
     }
-    if (!std::isfinite(a.bearing_rad) || !std::isfinite(a.distance_m) || !std::isfinite(a.extent_rad)) continue;
+    if (!std::isfinite(a.bearing_rad) || !std::isfinite(a.distance_m) ||
+        !std::isfinite(a.extent_rad))
+      continue;
     out.push_back(a);
   }
   return out;
@@ -70,8 +75,9 @@ inline std::vector<Obstacle> obstaclesRelative(const hrov_msgs::SonarObstacles& 
 /// centres (NED): true if a voxel within range_m (horizontal) lies in the bearing sector
 /// [bmin, bmax] relative to the heading and within half_height_m of the vehicle depth.
 /// Voxels closer than min_range_m (the vehicle's own surroundings) are ignored.
-inline bool sectorOccupied(const std::vector<Eigen::Vector3d>& voxels_ned, const Pose2& pose, double range_m,
-                           double bmin, double bmax, double half_height_m, double min_range_m = 0.0) {
+inline bool sectorOccupied(const std::vector<Eigen::Vector3d>& voxels_ned, const Pose2& pose,
+                           double range_m, double bmin, double bmax, double half_height_m,
+                           double min_range_m = 0.0) {
   for (const Eigen::Vector3d& v : voxels_ned) {
     if (std::abs(v.z() - pose.depth) > half_height_m) continue;
     double b, d;

@@ -13,8 +13,8 @@
 namespace hrov_avoidance {
 
 struct NodeOptions {
-  std::string config_file;  // the method parameters (config/avoidance.yaml)
-  bool enabled = true;      // initial operator flag
+  std::string config_file;           // the method parameters (config/avoidance.yaml)
+  bool enabled = true;               // initial operator flag
   std::string lockstep_participant;  // "" = not a participant (hrov::LockstepParticipant reads it)
   double control_period_s = 0.05;
   double obstacle_timeout_s = 1.5;
@@ -35,25 +35,30 @@ struct NodeOptions {
 inline NodeOptions readOptions(hrov::ParamLoader& p, const std::string& default_config) {
   NodeOptions o;
   o.config_file = p.text("config_file", default_config);
-  if (o.config_file.empty()) p.fail("~config_file is empty (the method parameters' YAML file is required)");
+  if (o.config_file.empty())
+    p.fail("~config_file is empty (the method parameters' YAML file is required)");
   o.enabled = p.flag("enabled", o.enabled);
   o.lockstep_participant = p.text("lockstep_participant", "");
   o.control_period_s = p.number("control_period_s", o.control_period_s, 0.0, 1.0, "s", true);
   o.obstacle_timeout_s = p.number("obstacle_timeout_s", o.obstacle_timeout_s, 0.0, 60.0, "s", true);
-  o.veto_half_height_m = p.number("veto_half_height_m", o.veto_half_height_m, 0.0, hrov::limits::kDepthRatingM, "m", true);
+  o.veto_half_height_m = p.number("veto_half_height_m", o.veto_half_height_m, 0.0,
+                                  hrov::limits::kDepthRatingM, "m", true);
   o.veto_min_range_m = p.number("veto_min_range_m", o.veto_min_range_m, 0.0, 100.0, "m");
   o.alert_ack_timeout_s = p.number("alert_ack_timeout_s", o.alert_ack_timeout_s, 0.0, 60.0, "s");
   o.emergency_confirm_timeout_s =
       p.number("emergency_confirm_timeout_s", o.emergency_confirm_timeout_s, 0.0, 600.0, "s", true);
   o.require_task = p.flag("require_task", o.require_task);
   o.use_occupancy_veto = p.flag("use_occupancy_veto", o.use_occupancy_veto);
-  o.max_obstacle_range_m = p.number("max_obstacle_range_m", o.max_obstacle_range_m, 0.0, 1000.0, "m", true);
+  o.max_obstacle_range_m =
+      p.number("max_obstacle_range_m", o.max_obstacle_range_m, 0.0, 1000.0, "m", true);
   o.nav_wait_s = p.number("nav_wait_s", o.nav_wait_s, 0.0, 60.0, "s");
   o.nav_stale_s = p.number("nav_stale_s", o.nav_stale_s, 0.0, 60.0, "s", true);
   if (p.has("near_turn_latch")) {
     p.allow("near_turn_latch");
-    p.fail("~near_turn_latch is no ROS parameter any more: it is the method parameter near_turn_latch of " +
-           o.config_file);
+    p.fail(
+        "~near_turn_latch is no ROS parameter any more: it is the method parameter near_turn_latch "
+        "of " +
+        o.config_file);
   }
   o.frames = hrov::FrameIds::load(p);
   return o;

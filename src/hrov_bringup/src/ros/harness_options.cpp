@@ -21,12 +21,15 @@ RecorderOptions readRecorderOptions(hrov::ParamLoader& p) {
 UplinkBundleOptions readUplinkBundleOptions(hrov::ParamLoader& p) {
   UplinkBundleOptions o;
   o.topics = p.texts("topics", o.topics);
-  if (o.topics.empty()) p.fail("~topics (the /topside topics to bundle) is required and must not be empty");
+  if (o.topics.empty())
+    p.fail("~topics (the /topside topics to bundle) is required and must not be empty");
   std::set<std::string> seen;
   for (size_t i = 0; i < o.topics.size(); ++i) {
     const std::string& t = o.topics[i];
-    if (t.empty()) p.fail("~topics[" + std::to_string(i) + "] is empty");
-    else if (!seen.insert(t).second) p.fail("~topics: '" + t + "' is listed twice");
+    if (t.empty())
+      p.fail("~topics[" + std::to_string(i) + "] is empty");
+    else if (!seen.insert(t).second)
+      p.fail("~topics: '" + t + "' is listed twice");
   }
   o.bundle_topic = p.text("bundle_topic", o.bundle_topic);
   if (o.bundle_topic.empty()) p.fail("~bundle_topic is empty");

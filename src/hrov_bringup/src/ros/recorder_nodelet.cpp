@@ -23,10 +23,10 @@
 // of the stop event and is in the bag in every run.
 #include <hrov_msgs/ScenarioEvent.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <topic_tools/shape_shifter.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <cstring>
 #include <map>
@@ -57,7 +57,9 @@ class RecorderNodelet : public nodelet::Nodelet {
       throw std::runtime_error(std::string("hrov_bringup/RecorderNodelet: ") + e.what());
     }
     const std::map<std::string, rosbag::compression::CompressionType> kinds{
-        {"none", rosbag::compression::Uncompressed}, {"lz4", rosbag::compression::LZ4}, {"bz2", rosbag::compression::BZ2}};
+        {"none", rosbag::compression::Uncompressed},
+        {"lz4", rosbag::compression::LZ4},
+        {"bz2", rosbag::compression::BZ2}};
     const std::string& path = o.bag;
     try {
       bag_.setCompression(kinds.at(o.compression));
@@ -75,9 +77,12 @@ class RecorderNodelet : public nodelet::Nodelet {
     stop_topic_ = stop_topic;  // before the subscriptions: write() reads it
     for (const std::string& t : topics) {
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
-          t, queue, [this, t](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) { write(t, ev); }));
+          t, queue, [this, t](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+            write(t, ev);
+          }));
     }
-    if (!stop_topic.empty()) stop_sub_ = nh.subscribe(stop_topic, 10, &RecorderNodelet::onStop, this);
+    if (!stop_topic.empty())
+      stop_sub_ = nh.subscribe(stop_topic, 10, &RecorderNodelet::onStop, this);
     // Same queue as the topics: a tick's messages are ahead of the next /clock in it.
     tick_.start(nh, [this](const ros::Time& t) {
       std::lock_guard<std::mutex> lk(mu_);
@@ -107,7 +112,8 @@ class RecorderNodelet : public nodelet::Nodelet {
   // little endian); zero when the type has no header.
   ros::Time stampOf(const std::string& topic, const topic_tools::ShapeShifter& msg) {
     auto it = has_header_.find(topic);
-    if (it == has_header_.end()) it = has_header_.emplace(topic, startsWithHeader(msg.getMessageDefinition())).first;
+    if (it == has_header_.end())
+      it = has_header_.emplace(topic, startsWithHeader(msg.getMessageDefinition())).first;
     if (!it->second || msg.size() < 12) return ros::Time();
     buffer_.resize(msg.size());
     ros::serialization::OStream out(buffer_.data(), static_cast<uint32_t>(buffer_.size()));
@@ -119,7 +125,8 @@ class RecorderNodelet : public nodelet::Nodelet {
     return ros::Time(sec, nsec);
   }
 
-  void write(const std::string& topic, const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+  void write(const std::string& topic,
+             const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
     std::lock_guard<std::mutex> lk(mu_);
     if (!open_ || topic == stop_topic_) return;  // the stop event: onStop writes it, once
     ros::Time t = stampOf(topic, *ev.getConstMessage());
@@ -157,7 +164,9 @@ class RecorderNodelet : public nodelet::Nodelet {
         flush(t, false);  // before T: in the bag; from T on: dropped (see the header)
         const size_t dropped = held_.size();
         held_.clear();
-        if (dropped) NODELET_INFO("recorder: %zu messages of the last tick (t >= %.2f) left out", dropped, t.toSec());
+        if (dropped)
+          NODELET_INFO("recorder: %zu messages of the last tick (t >= %.2f) left out", dropped,
+                       t.toSec());
         bag_.write(stop_topic_, t, *e);
       }
     }
@@ -181,7 +190,7 @@ class RecorderNodelet : public nodelet::Nodelet {
     boost::shared_ptr<ros::M_string> header;
   };
   std::vector<Held> held_;  // not yet past a /clock of this queue
-  hrov::TickClock tick_;  // the tick this queue is at
+  hrov::TickClock tick_;    // the tick this queue is at
   rosbag::Bag bag_;
   std::string path_, stop_topic_;
   bool open_ = true;

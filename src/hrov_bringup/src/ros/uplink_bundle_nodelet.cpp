@@ -32,10 +32,10 @@
 //                          default 10000, 1..1000000); past it the oldest are dropped and counted
 #include <hrov_msgs/UplinkBundle.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <topic_tools/shape_shifter.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <deque>
 #include <mutex>
@@ -69,7 +69,8 @@ class UplinkBundleNodelet : public nodelet::Nodelet {
     // message carries its topic as listed (the operator dispatches on that name).
     for (const std::string& t : o.topics)
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
-          t, 100000, [this, t](const topic_tools::ShapeShifter::ConstPtr& m) { onMessage(t, *m); }));
+          t, 100000,
+          [this, t](const topic_tools::ShapeShifter::ConstPtr& m) { onMessage(t, *m); }));
     tick_sub_ = nh.subscribe(o.tick_topic, 1000, &UplinkBundleNodelet::onTick, this);
     NODELET_INFO("uplink_bundle: %zu topics -> %s at each tick mark of %s", o.topics.size(),
                  nh.resolveName(o.bundle_topic).c_str(), nh.resolveName(o.tick_topic).c_str());
@@ -88,7 +89,8 @@ class UplinkBundleNodelet : public nodelet::Nodelet {
     if (held_.size() > max_held_) {
       held_.pop_front();
       if (++dropped_ % 1000 == 1)
-        NODELET_WARN("uplink_bundle: nobody reads the bundles; %lu held messages dropped", dropped_);
+        NODELET_WARN("uplink_bundle: nobody reads the bundles; %lu held messages dropped",
+                     dropped_);
     }
   }
 
@@ -127,7 +129,7 @@ class UplinkBundleNodelet : public nodelet::Nodelet {
   std::deque<hrov_msgs::SerializedMessage> held_;
   size_t max_held_ = 10000;
   unsigned long dropped_ = 0, sent_ = 0;
-  ros::Time last_;      // the last tick mark
+  ros::Time last_;       // the last tick mark
   bool marked_ = false;  // a tick mark has been seen
 };
 

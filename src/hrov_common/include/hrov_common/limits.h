@@ -20,27 +20,27 @@
 namespace hrov {
 namespace limits {
 
-constexpr double kAreaHalfWidthM = 5000.0;      // |north|, |east| of every position, m
-constexpr double kDepthRatingM = 100.0;          // vehicle depth (missions, waypoints, initial), m
-constexpr double kWorldMaxDepthM = 1000.0;       // deepest world object or seabed, m
-constexpr double kWorldMinDepthM = -100.0;       // highest world object (above the surface), m
-constexpr double kMaxObjectSizeM = 1000.0;       // any dimension of a world object, m
-constexpr double kVehicleMaxSpeedMS = 1.5;       // BlueROV2 Heavy top speed, m/s
+constexpr double kAreaHalfWidthM = 5000.0;  // |north|, |east| of every position, m
+constexpr double kDepthRatingM = 100.0;     // vehicle depth (missions, waypoints, initial), m
+constexpr double kWorldMaxDepthM = 1000.0;  // deepest world object or seabed, m
+constexpr double kWorldMinDepthM = -100.0;  // highest world object (above the surface), m
+constexpr double kMaxObjectSizeM = 1000.0;  // any dimension of a world object, m
+constexpr double kVehicleMaxSpeedMS = 1.5;  // BlueROV2 Heavy top speed, m/s
 constexpr double kMovingObstacleMaxSpeedMS = 20.0;  // ships in a world, m/s
-constexpr double kMaxCurrentMS = 3.0;            // ocean current component or sigma, m/s
-constexpr double kMinArrivalRadiusM = 0.1;       // waypoint arrival radius, m
-constexpr double kMaxArrivalRadiusM = 100.0;     // m
-constexpr double kMaxPathLengthM = 50000.0;      // one mission's path, m (about 9 h at 1.5 m/s)
-constexpr double kMaxDurationS = 86400.0;        // any time in a scenario or world (one day), s
-constexpr double kMaxRealTimeFactor = 1000.0;    // simulation pace, x real time
-constexpr double kMaxInputFileBytes = 1048576.0;  // mission, world, scenario files, bytes (1 MiB)
-constexpr double kMaxBulkFileBytes = 67108864.0;  // meshes, images, codebooks, bytes (64 MiB)
-constexpr double kMaxReportedErrors = 20.0;      // errors listed for one file; the rest are counted
+constexpr double kMaxCurrentMS = 3.0;               // ocean current component or sigma, m/s
+constexpr double kMinArrivalRadiusM = 0.1;          // waypoint arrival radius, m
+constexpr double kMaxArrivalRadiusM = 100.0;        // m
+constexpr double kMaxPathLengthM = 50000.0;         // one mission's path, m (about 9 h at 1.5 m/s)
+constexpr double kMaxDurationS = 86400.0;           // any time in a scenario or world (one day), s
+constexpr double kMaxRealTimeFactor = 1000.0;       // simulation pace, x real time
+constexpr double kMaxInputFileBytes = 1048576.0;    // mission, world, scenario files, bytes (1 MiB)
+constexpr double kMaxBulkFileBytes = 67108864.0;    // meshes, images, codebooks, bytes (64 MiB)
+constexpr double kMaxReportedErrors = 20.0;  // errors listed for one file; the rest are counted
 
 // Empty when v is finite and in [lo, hi] ((lo, hi] with lo_open); else
 // "FIELD = V is outside [LO, HI] UNIT" (or "is not finite"): the field, its value and the bound.
-inline std::string rangeError(const std::string& field, double v, double lo, double hi, const std::string& unit = "",
-                              bool lo_open = false) {
+inline std::string rangeError(const std::string& field, double v, double lo, double hi,
+                              const std::string& unit = "", bool lo_open = false) {
   if (std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi) return "";
   std::ostringstream os;
   os.precision(6);

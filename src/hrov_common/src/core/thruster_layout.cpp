@@ -53,8 +53,10 @@ void ThrusterLayout::validate() const {
     if (std::abs(t.direction.norm() - 1.0) > 1e-6)
       throw std::invalid_argument("thruster '" + t.name + "': direction is not a unit vector");
   }
-  if (!(curve.k_forward > 0 && curve.k_reverse > 0 && curve.max_rpm > 0 && curve.time_constant_s >= 0))
-    throw std::invalid_argument("thruster curve: k_forward, k_reverse, max_rpm must be > 0, time_constant_s >= 0");
+  if (!(curve.k_forward > 0 && curve.k_reverse > 0 && curve.max_rpm > 0 &&
+        curve.time_constant_s >= 0))
+    throw std::invalid_argument(
+        "thruster curve: k_forward, k_reverse, max_rpm must be > 0, time_constant_s >= 0");
 }
 
 }  // namespace hrov

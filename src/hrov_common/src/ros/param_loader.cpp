@@ -14,25 +14,34 @@ namespace {
 
 std::string typeName(const XmlRpc::XmlRpcValue& v) {
   switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean: return "a boolean";
-    case XmlRpc::XmlRpcValue::TypeInt: return "an integer";
-    case XmlRpc::XmlRpcValue::TypeDouble: return "a number";
-    case XmlRpc::XmlRpcValue::TypeString: return "a string";
-    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
-    case XmlRpc::XmlRpcValue::TypeStruct: return "a group";
-    default: return "an unsupported value";
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return "a boolean";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return "an integer";
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return "a number";
+    case XmlRpc::XmlRpcValue::TypeString:
+      return "a string";
+    case XmlRpc::XmlRpcValue::TypeArray:
+      return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      return "a group";
+    default:
+      return "an unsupported value";
   }
 }
 
 bool isNumber(const XmlRpc::XmlRpcValue& v) {
-  return v.getType() == XmlRpc::XmlRpcValue::TypeInt || v.getType() == XmlRpc::XmlRpcValue::TypeDouble;
+  return v.getType() == XmlRpc::XmlRpcValue::TypeInt ||
+         v.getType() == XmlRpc::XmlRpcValue::TypeDouble;
 }
 double toDouble(XmlRpc::XmlRpcValue v) {  // by value: the XmlRpc accessors are not const
   return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(v))
                                                      : static_cast<double>(v);
 }
 
-void leaves(const XmlRpc::XmlRpcValue& v, const std::string& prefix, std::vector<std::string>* out) {
+void leaves(const XmlRpc::XmlRpcValue& v, const std::string& prefix,
+            std::vector<std::string>* out) {
   if (v.getType() == XmlRpc::XmlRpcValue::TypeStruct && v.size() > 0) {
     for (auto it = v.begin(); it != v.end(); ++it)
       leaves(it->second, prefix.empty() ? it->first : prefix + "/" + it->first, out);
@@ -55,7 +64,8 @@ XmlRpc::XmlRpcValue fromYaml(const YAML::Node& n, const std::string& where) {
     }
     case YAML::NodeType::Sequence: {
       v.setSize(static_cast<int>(n.size()));
-      for (size_t i = 0; i < n.size(); ++i) v[static_cast<int>(i)] = fromYaml(n[i], where + "[" + std::to_string(i) + "]");
+      for (size_t i = 0; i < n.size(); ++i)
+        v[static_cast<int>(i)] = fromYaml(n[i], where + "[" + std::to_string(i) + "]");
       return v;
     }
     case YAML::NodeType::Scalar: {
@@ -67,7 +77,8 @@ XmlRpc::XmlRpcValue fromYaml(const YAML::Node& n, const std::string& where) {
       try {
         size_t used = 0;
         const long long i = std::stoll(s, &used, 0);
-        if (used == s.size() && i >= INT32_MIN && i <= INT32_MAX) return XmlRpc::XmlRpcValue(static_cast<int>(i));
+        if (used == s.size() && i >= INT32_MIN && i <= INT32_MAX)
+          return XmlRpc::XmlRpcValue(static_cast<int>(i));
       } catch (const std::exception&) {
       }
       double d;
@@ -86,7 +97,8 @@ XmlRpc::XmlRpcValue fromYaml(const YAML::Node& n, const std::string& where) {
 ParamLoader::ParamLoader(const ros::NodeHandle& pnh, std::string owner) : owner_(std::move(owner)) {
   ns_ = pnh.getNamespace() + "/";
   XmlRpc::XmlRpcValue all;
-  if (pnh.getParam(pnh.getNamespace(), all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) root_ = all;
+  if (pnh.getParam(pnh.getNamespace(), all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct)
+    root_ = all;
 }
 
 ParamLoader::ParamLoader(XmlRpc::XmlRpcValue params, std::string owner, std::string ns)
@@ -113,13 +125,14 @@ void ParamLoader::markKnown(const std::string& key) { known_.insert(key); }
 
 bool ParamLoader::isKnown(const std::string& leaf) const {
   for (const auto& k : known_)
-    if (leaf == k || (leaf.size() > k.size() && leaf.compare(0, k.size(), k) == 0 && leaf[k.size()] == '/'))
+    if (leaf == k ||
+        (leaf.size() > k.size() && leaf.compare(0, k.size(), k) == 0 && leaf[k.size()] == '/'))
       return true;
   return false;
 }
 
-double ParamLoader::number(const std::string& key, double def, double lo, double hi, const std::string& unit,
-                           bool lo_open) {
+double ParamLoader::number(const std::string& key, double def, double lo, double hi,
+                           const std::string& unit, bool lo_open) {
   markKnown(key);
   double v = def;
   if (const auto* x = find(key)) {
@@ -148,8 +161,8 @@ int ParamLoader::integer(const std::string& key, int def, int lo, int hi) {
     v = static_cast<int>(*const_cast<XmlRpc::XmlRpcValue*>(x));
   }
   if (v < lo || v > hi) {
-    errors_.push_back(name(key) + " = " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "]");
+    errors_.push_back(name(key) + " = " + std::to_string(v) + " is outside [" + std::to_string(lo) +
+                      ", " + std::to_string(hi) + "]");
     return def;
   }
   return v;
@@ -188,8 +201,9 @@ std::string ParamLoader::choice(const std::string& key, const std::string& def,
   return def;
 }
 
-std::vector<double> ParamLoader::numbers(const std::string& key, const std::vector<double>& def, double lo, double hi,
-                                         size_t min_size, size_t max_size, const std::string& unit) {
+std::vector<double> ParamLoader::numbers(const std::string& key, const std::vector<double>& def,
+                                         double lo, double hi, size_t min_size, size_t max_size,
+                                         const std::string& unit) {
   markKnown(key);
   std::vector<double> out = def;
   if (const auto* x = find(key)) {
@@ -201,7 +215,8 @@ std::vector<double> ParamLoader::numbers(const std::string& key, const std::vect
     auto& arr = *const_cast<XmlRpc::XmlRpcValue*>(x);
     for (int i = 0; i < arr.size(); ++i) {
       if (!isNumber(arr[i])) {
-        errors_.push_back(name(key) + "[" + std::to_string(i) + "]: expected a number, got " + typeName(arr[i]));
+        errors_.push_back(name(key) + "[" + std::to_string(i) + "]: expected a number, got " +
+                          typeName(arr[i]));
         return def;
       }
       out.push_back(toDouble(arr[i]));
@@ -209,12 +224,14 @@ std::vector<double> ParamLoader::numbers(const std::string& key, const std::vect
   }
   if (out.size() < min_size || out.size() > max_size) {
     errors_.push_back(name(key) + " has " + std::to_string(out.size()) + " elements, expected " +
-                      (min_size == max_size ? std::to_string(min_size)
-                                            : std::to_string(min_size) + " to " + std::to_string(max_size)));
+                      (min_size == max_size
+                           ? std::to_string(min_size)
+                           : std::to_string(min_size) + " to " + std::to_string(max_size)));
     return def;
   }
   for (size_t i = 0; i < out.size(); ++i) {
-    const std::string e = limits::rangeError(name(key) + "[" + std::to_string(i) + "]", out[i], lo, hi, unit);
+    const std::string e =
+        limits::rangeError(name(key) + "[" + std::to_string(i) + "]", out[i], lo, hi, unit);
     if (!e.empty()) {
       errors_.push_back(e);
       return def;
@@ -223,7 +240,8 @@ std::vector<double> ParamLoader::numbers(const std::string& key, const std::vect
   return out;
 }
 
-std::vector<std::string> ParamLoader::texts(const std::string& key, const std::vector<std::string>& def) {
+std::vector<std::string> ParamLoader::texts(const std::string& key,
+                                            const std::vector<std::string>& def) {
   markKnown(key);
   const auto* x = find(key);
   if (!x) return def;
@@ -235,7 +253,8 @@ std::vector<std::string> ParamLoader::texts(const std::string& key, const std::v
   auto& arr = *const_cast<XmlRpc::XmlRpcValue*>(x);
   for (int i = 0; i < arr.size(); ++i) {
     if (arr[i].getType() != XmlRpc::XmlRpcValue::TypeString) {
-      errors_.push_back(name(key) + "[" + std::to_string(i) + "]: expected a string, got " + typeName(arr[i]));
+      errors_.push_back(name(key) + "[" + std::to_string(i) + "]: expected a string, got " +
+                        typeName(arr[i]));
       return def;
     }
     out.push_back(static_cast<std::string>(arr[i]));
@@ -264,7 +283,8 @@ std::vector<std::string> ParamLoader::problems() const {
     std::vector<std::string> known(known_.begin(), known_.end());
     std::string k;
     for (const auto& s : known) k += (k.empty() ? "" : ", ") + s;
-    for (const auto& u : unknown) out.push_back("unknown parameter " + name(u) + " (known: " + k + ")");
+    for (const auto& u : unknown)
+      out.push_back("unknown parameter " + name(u) + " (known: " + k + ")");
   }
   return out;
 }

@@ -12,18 +12,23 @@
 //                                                                  <flag> ack | noack
 //                   AT?PC                                          packet counter of the last burst
 //                   ATI0                                           identification (a text line)
-//                   AT@HRPOS,<north>,<east>,<depth>                emulator extension (not S2C): the
-//                                                                  position of this end (local NED, m)
-//                                                                  for the propagation delay; OK, or
-//                                                                  ERROR on a real modem
+//                   AT@HRPOS,<north>,<east>,<depth>                emulator extension (not S2C):
+//                   the
+//                                                                  position of this end (local NED,
+//                                                                  m) for the propagation delay;
+//                                                                  OK, or ERROR on a real modem
 //                   Lines end with \n or \r\n (evins' host default is \n). p<pid> (the protocol id
 //                   of extended networking) is accepted and ignored.
 //   modem -> host   OK | ERROR <reason> | <value>                 answer to each command, in order
-//                   DELIVERED,<cnt>,<dst> | FAILED,<cnt>,<dst>      burst notification, in send order;
+//                   DELIVERED,<cnt>,<dst> | FAILED,<cnt>,<dst>      burst notification, in send
+//                   order;
 //                                                                  <cnt> the burst's packet counter
-//                                                                  (what AT?PC answered after its OK)
-//                   DELIVEREDIM,<dst> | FAILEDIM,<dst>              instant message with flag ack only;
-//                                                                  a noack message gets no notification
+//                                                                  (what AT?PC answered after its
+//                                                                  OK)
+//                   DELIVEREDIM,<dst> | FAILEDIM,<dst>              instant message with flag ack
+//                   only;
+//                                                                  a noack message gets no
+//                                                                  notification
 //                   RECV,<len>,<src>,<dst>,<bitrate>,<rssi>,<integrity>,<ptime_us>,<velocity>,<data>
 //                   RECVIM,<len>,<src>,<dst>,<flag>,<duration_us>,<rssi>,<integrity>,<velocity>,<data>
 //                   Every line ends with \r\n. <velocity> is a decimal number with two digits
@@ -53,12 +58,13 @@ namespace hrov_comms {
 
 // One parsed line of the AT protocol.
 struct AtMessage {
-  std::string keyword;              // "AT*SEND", "RECV", "OK", "ERROR", "DELIVERED", ...; "" if rejected
-  std::vector<std::string> fields;  // comma-separated fields after the keyword (not p<pid>, not the data)
-  std::vector<uint8_t> data;        // the raw data of SEND/SENDIM/RECV/RECVIM
-  std::string text;                 // the whole line for plain lines (no data)
-  long pid = -1;                    // the p<pid> field of a data command, -1 without
-  std::string error;                // why the parser rejected it (keyword ""), e.g. "WRONG FORMAT"
+  std::string keyword;  // "AT*SEND", "RECV", "OK", "ERROR", "DELIVERED", ...; "" if rejected
+  std::vector<std::string>
+      fields;                 // comma-separated fields after the keyword (not p<pid>, not the data)
+  std::vector<uint8_t> data;  // the raw data of SEND/SENDIM/RECV/RECVIM
+  std::string text;           // the whole line for plain lines (no data)
+  long pid = -1;              // the p<pid> field of a data command, -1 without
+  std::string error;          // why the parser rejected it (keyword ""), e.g. "WRONG FORMAT"
 };
 
 // Incremental parser of a byte stream. push() at most a read chunk, then next() until it
@@ -105,7 +111,7 @@ class AtModemServer {
   void setPositionHandler(std::function<void(const Vec3&)> h) { position_handler_ = std::move(h); }
   uint64_t commands() const { return commands_; }
   uint64_t errors() const { return errors_; }
-  uint64_t droppedEvents() const { return dropped_; }  // events while no client was connected
+  uint64_t droppedEvents() const { return dropped_; }   // events while no client was connected
   uint64_t refusedClients() const { return refused_; }  // connections refused while one was served
   size_t bufferedBytes() const { return parser_.buffered(); }
   size_t bufferHighWater() const { return parser_.highWater(); }
@@ -121,8 +127,8 @@ class AtModemServer {
   int listen_ = -1, client_ = -1, port_ = 0, local_, remote_;
   AtParser parser_;
   uint64_t commands_ = 0, errors_ = 0, dropped_ = 0, refused_ = 0;
-  uint32_t packet_counter_ = 0;              // bursts accepted (AT?PC, DELIVERED,<cnt>,...)
-  std::map<uint32_t, uint32_t> burst_pc_;    // modem send id -> packet counter, until notified
+  uint32_t packet_counter_ = 0;            // bursts accepted (AT?PC, DELIVERED,<cnt>,...)
+  std::map<uint32_t, uint32_t> burst_pc_;  // modem send id -> packet counter, until notified
 };
 
 // ModemLink over TCP with the AT subset above.
@@ -170,8 +176,8 @@ class AtModemClient : public ModemLink {
 // frame as refused). Packets in flight when a connection drops are reported FAILED.
 class ReconnectingAtModem : public ModemLink {
  public:
-  ReconnectingAtModem(std::string host, int port, int remote_addr = 2, size_t max_burst_bytes = 1024,
-                      size_t max_instant_bytes = 64);
+  ReconnectingAtModem(std::string host, int port, int remote_addr = 2,
+                      size_t max_burst_bytes = 1024, size_t max_instant_bytes = 64);
   uint32_t send(PacketKind kind, const std::vector<uint8_t>& data) override;
   std::vector<ModemEvent> poll(double now_s) override;
   size_t maxPacketBytes(PacketKind kind) const override {
@@ -194,13 +200,13 @@ class ReconnectingAtModem : public ModemLink {
   std::unique_ptr<AtModemClient> client_;
   std::string error_;
   uint64_t connects_ = 0;
-  uint32_t next_id_ = 1;                   // ids stay unique across reconnections
+  uint32_t next_id_ = 1;  // ids stay unique across reconnections
   struct Pending {
     uint32_t client, ours;
     PacketKind kind;
   };
-  std::deque<Pending> ids_;                // in send order
-  std::vector<ModemEvent> lost_;           // failed by a lost connection, reported on poll
+  std::deque<Pending> ids_;       // in send order
+  std::vector<ModemEvent> lost_;  // failed by a lost connection, reported on poll
 };
 
 }  // namespace hrov_comms

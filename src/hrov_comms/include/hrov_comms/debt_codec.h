@@ -38,22 +38,22 @@ struct Roi {
 };
 
 struct EncodeParams {
-  size_t budget_bytes = 0;   // total stream size, header included (exact unless all planes fit)
-  int levels = -1;           // -1: automatic (up to 6, while the LL band stays >= 4 px)
+  size_t budget_bytes = 0;  // total stream size, header included (exact unless all planes fit)
+  int levels = -1;          // -1: automatic (up to 6, while the LL band stays >= 4 px)
   std::optional<Roi> roi;
-  int roi_shift = 0;         // S in 0..100 (Table A.2); 0 with a ROI = ROI ignored for coding
+  int roi_shift = 0;  // S in 0..100 (Table A.2); 0 with a ROI = ROI ignored for coding
 };
 
 struct Header {
   int width = 0, height = 0, levels = 0, planes = 0;
   std::optional<Roi> roi;
-  int roi_shift = 0;         // effective shift (<= the background's number of planes)
-  size_t bytes = 0;          // header length
+  int roi_shift = 0;  // effective shift (<= the background's number of planes)
+  size_t bytes = 0;   // header length
 };
 
 struct EncodeStats {
   size_t header_bytes = 0;
-  size_t coded_bytes = 0;      // range coder output before padding
+  size_t coded_bytes = 0;         // range coder output before padding
   bool all_planes_coded = false;  // true if the whole image fitted below the budget
   int planes = 0, roi_shift_effective = 0;
 };
@@ -67,7 +67,8 @@ size_t headerBytes(bool with_roi);
 // gray: CV_8UC1 (a CV_8UC3 image is converted to gray first, as in section 7.2.1).
 // Throws DebtError for an empty image, sizes above 65535, a budget below the header + 6
 // bytes, a ROI outside the image or empty, or a shift outside 0..100.
-std::vector<uint8_t> encode(const cv::Mat& image, const EncodeParams& params, EncodeStats* stats = nullptr);
+std::vector<uint8_t> encode(const cv::Mat& image, const EncodeParams& params,
+                            EncodeStats* stats = nullptr);
 
 // Parses and validates the header (CRC-8, version, sizes, ROI). Throws DebtError.
 Header parseHeader(const uint8_t* data, size_t n);

@@ -102,7 +102,8 @@ void forward97_2d(T* img, int w, int h, size_t stride, int levels) {
     for (int r = 0; r < ch; ++r) forward97(img + r * stride, cw, &tmp);
     // Columns: lift whole rows at once (vectorises, cache friendly), then de-interleave.
     block.resize(static_cast<size_t>(cw) * ch);
-    for (int r = 0; r < ch; ++r) std::copy(img + r * stride, img + r * stride + cw, &block[r * size_t(cw)]);
+    for (int r = 0; r < ch; ++r)
+      std::copy(img + r * stride, img + r * stride + cw, &block[r * size_t(cw)]);
     detail::liftRows(block.data(), ch, cw, cw, 1, T(kAlpha));
     detail::liftRows(block.data(), ch, cw, cw, 0, T(kBeta));
     detail::liftRows(block.data(), ch, cw, cw, 1, T(kGamma));
@@ -146,7 +147,8 @@ void inverse97_2d(T* img, int w, int h, size_t stride, int levels) {
     detail::liftRows(block.data(), ch, cw, cw, 1, T(-kGamma));
     detail::liftRows(block.data(), ch, cw, cw, 0, T(-kBeta));
     detail::liftRows(block.data(), ch, cw, cw, 1, T(-kAlpha));
-    for (int r = 0; r < ch; ++r) std::copy(&block[r * size_t(cw)], &block[r * size_t(cw)] + cw, img + r * stride);
+    for (int r = 0; r < ch; ++r)
+      std::copy(&block[r * size_t(cw)], &block[r * size_t(cw)] + cw, img + r * stride);
     for (int r = 0; r < ch; ++r) inverse97(img + r * stride, cw, &tmp);
   }
 }

@@ -31,9 +31,9 @@ int fieldDecimals(const FieldSpec& f);
 // Values of one group: one double per field (schema order) plus the variable data.
 struct GroupValue {
   std::vector<double> fields;
-  std::vector<bool> set;       // which fields were assigned
-  std::vector<uint8_t> data;   // payload bytes, MSB first
-  uint64_t data_bits = 0;      // payload length in bits (multiple of 8 for byte payloads)
+  std::vector<bool> set;      // which fields were assigned
+  std::vector<uint8_t> data;  // payload bytes, MSB first
+  uint64_t data_bits = 0;     // payload length in bits (multiple of 8 for byte payloads)
 };
 
 // The content of one frame in one direction: a subset of the direction's groups.
@@ -65,7 +65,10 @@ class Message {
   double get(const std::string& group, const std::string& field) const;
   double get(size_t group, size_t field) const { return values_[group].fields[field]; }
   const GroupValue& group(size_t g) const { return values_[g]; }
-  GroupValue& mutableGroup(size_t g) { present_[g] = true; return values_[g]; }
+  GroupValue& mutableGroup(size_t g) {
+    present_[g] = true;
+    return values_[g];
+  }
   std::string text(const std::string& group) const;  // payload as string
   size_t presentCount() const;
 

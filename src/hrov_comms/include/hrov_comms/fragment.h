@@ -25,8 +25,8 @@ namespace hrov_comms {
 
 constexpr size_t kFragmentHeaderBytes = 5;
 constexpr size_t kMaxFragments = 255;
-constexpr size_t kBurstPacketBytes = 1024;   // default burst packet size
-constexpr size_t kInstantPacketBytes = 64;   // S2C instant message limit (section 4.1)
+constexpr size_t kBurstPacketBytes = 1024;  // default burst packet size
+constexpr size_t kInstantPacketBytes = 64;  // S2C instant message limit (section 4.1)
 
 inline bool isFragment(const uint8_t* p, size_t n) { return n > 0 && (p[0] >> 5) == 7; }
 
@@ -46,8 +46,8 @@ class Fragmenter {
 };
 
 struct ReassemblerConfig {
-  double timeout_s = 30.0;       // a message whose fragments are not all in by then is dropped
-  size_t max_pending = 8;        // messages in reassembly at once; the oldest is dropped
+  double timeout_s = 30.0;  // a message whose fragments are not all in by then is dropped
+  size_t max_pending = 8;   // messages in reassembly at once; the oldest is dropped
   size_t max_frame_bytes = 1 << 20;
 };
 
@@ -57,7 +57,7 @@ class Reassembler {
   explicit Reassembler(Direction direction, ReassemblerConfig config = {});
 
   struct Result {
-    std::optional<std::vector<uint8_t>> frame;  // a complete frame (or a whole-frame packet)
+    std::optional<std::vector<uint8_t>> frame;      // a complete frame (or a whole-frame packet)
     RejectReason reason = RejectReason::kAccepted;  // kAccepted also for "stored, incomplete"
   };
   // Feeds one packet. Non-fragment packets are passed through unchanged.

@@ -60,9 +60,9 @@ constexpr size_t kRejectReasonCount = static_cast<size_t>(RejectReason::kCount);
 const char* reasonName(RejectReason r);  // snake_case, e.g. "bad_mac"
 
 struct FrameConfig {
-  int mac_bits = 32;                     // HMAC-SHA256 tag length: 8..256, multiple of 8
-  uint32_t replay_window = 64;           // sliding window size in frames, 1..64 (RFC 4303)
-  std::optional<uint32_t> codebook_id;   // VQ codebook id (e.g. hash of the codebook file)
+  int mac_bits = 32;                    // HMAC-SHA256 tag length: 8..256, multiple of 8
+  uint32_t replay_window = 64;          // sliding window size in frames, 1..64 (RFC 4303)
+  std::optional<uint32_t> codebook_id;  // VQ codebook id (e.g. hash of the codebook file)
   // Throws std::invalid_argument naming the bad setting.
   void validate() const;
 };
@@ -90,9 +90,9 @@ class ReplayWindow {
 struct EncodedFrame {
   std::vector<uint8_t> bytes;
   uint32_t sequence = 0;
-  size_t clamped_fields = 0;          // fields clamped into range in this frame
-  std::vector<uint64_t> group_bits;   // bits each group used in the body (0 if absent)
-  size_t body_bits = 0;               // header bitmask + groups, before padding
+  size_t clamped_fields = 0;         // fields clamped into range in this frame
+  std::vector<uint64_t> group_bits;  // bits each group used in the body (0 if absent)
+  size_t body_bits = 0;              // header bitmask + groups, before padding
 };
 
 struct EncoderStats {
@@ -114,7 +114,10 @@ class FrameEncoder {
   EncodedFrame encode(const Message& msg);
   // After a restart, continue above the last sequence number used (else the receiver's
   // replay window rejects the frames); e.g. persist it or derive it from the clock.
-  void setNextSequence(uint32_t seq) { next_seq_ = seq; exhausted_ = false; }
+  void setNextSequence(uint32_t seq) {
+    next_seq_ = seq;
+    exhausted_ = false;
+  }
   uint32_t nextSequence() const { return next_seq_; }
   const EncoderStats& stats() const { return stats_; }
   Direction direction() const { return direction_; }
@@ -131,11 +134,11 @@ class FrameEncoder {
 
 struct DecodeResult {
   RejectReason reason = RejectReason::kTruncated;
-  std::string detail;           // human-readable explanation
-  uint32_t sequence = 0;        // valid once the frame is authenticated
-  std::optional<Message> message;  // set iff accepted
-  size_t frame_bytes = 0;       // size of the decoded frame (reassembled, overhead included)
-  size_t body_bits = 0;         // accepted: header bitmask + groups, before padding
+  std::string detail;                // human-readable explanation
+  uint32_t sequence = 0;             // valid once the frame is authenticated
+  std::optional<Message> message;    // set iff accepted
+  size_t frame_bytes = 0;            // size of the decoded frame (reassembled, overhead included)
+  size_t body_bits = 0;              // accepted: header bitmask + groups, before padding
   std::vector<uint64_t> group_bits;  // accepted: bits each group used in the body (0 if absent)
   bool ok() const { return reason == RejectReason::kAccepted; }
 };

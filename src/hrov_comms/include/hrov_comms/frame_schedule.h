@@ -36,7 +36,7 @@ class FrameSchedule {
 // Bytes a frame may add for its image: the budget minus the encoded size of the frame without
 // the image and the image group's own overhead (3 bytes of length, 4 of codebook id, 1 of kind
 // and padding, 3 of varint growth). 0 when nothing is left.
-size_t imageRoom(const Message& frame_without_image, const Schema& schema, Direction tx, const Key& key,
-                 const FrameConfig& config, size_t budget_bytes);
+size_t imageRoom(const Message& frame_without_image, const Schema& schema, Direction tx,
+                 const Key& key, const FrameConfig& config, size_t budget_bytes);
 
 }  // namespace hrov_comms

@@ -63,7 +63,8 @@ bool joystickOverAcoustic(const ModeData& m);
 // issue 21). Empty when q is filled with a valid request, else why the frame's request is
 // refused: a mask without a mode, a mode outside 1..4, a mask outside [0, 15] or not an
 // integer, or a mask on a ROV mode (hrov_fsm::checkMask). q is left alone then.
-std::string modeRequestFromFrame(bool has_mode, double mode, bool has_mask, double mask, ModeRequestData& q);
+std::string modeRequestFromFrame(bool has_mode, double mode, bool has_mask, double mask,
+                                 ModeRequestData& q);
 
 // The answer the vehicle gives to its pending alert from the 1-bit obstacle_emergency_response
 // of Table A.2: switch_to_rov when asked and offered, else the first offered of continue,
@@ -81,7 +82,8 @@ class LogThrottle {
 
 class GatewayBase {
  public:
-  GatewayBase(std::shared_ptr<GatewayShared> shared, ModemLink& modem, Direction tx, const ScheduleOptions& schedule);
+  GatewayBase(std::shared_ptr<GatewayShared> shared, ModemLink& modem, Direction tx,
+              const ScheduleOptions& schedule);
   virtual ~GatewayBase() = default;
   const ScheduleOptions& schedule() const { return schedule_.options(); }
   uint64_t framesSent() const { return frames_sent_; }
@@ -110,14 +112,16 @@ class GatewayBase {
   std::vector<Received> pollModem(double now);
   Direction txDir() const { return tx_; }
   Direction rxDir() const {
-    return tx_ == Direction::kOperatorToVehicle ? Direction::kVehicleToOperator : Direction::kOperatorToVehicle;
+    return tx_ == Direction::kOperatorToVehicle ? Direction::kVehicleToOperator
+                                                : Direction::kOperatorToVehicle;
   }
   const DirectionSchema& txSchema() const { return shared_->schema->direction(tx_); }
   const DirectionSchema& rxSchema() const { return shared_->schema->direction(rxDir()); }
   void emitStats(LinkStatsData s, double now);
   void log(LogLine::Level level, const std::string& text) { out_.logs.push_back({level, text}); }
   // A log line at most once per period_s per key.
-  void logThrottled(LogLine::Level level, const std::string& key, double period_s, double now, const std::string& text);
+  void logThrottled(LogLine::Level level, const std::string& key, double period_s, double now,
+                    const std::string& text);
   template <class T>
   void emit(T&& v) {
     out_.outputs.emplace_back(std::forward<T>(v));
@@ -206,10 +210,10 @@ class VehicleGateway : public GatewayBase {
   std::optional<bool> confirmation_;  // to send in the next frame
   int task_flag_frames_ = 0;          // frames still to carry task_flag
   std::optional<bool> task_flag_;
-  std::string task_name_;             // task received over the link (or adopted from the cable)
+  std::string task_name_;  // task received over the link (or adopted from the cable)
   uint32_t alert_sent_instant_ = 0;
-  int image_kind_ = -1;               // requested: -1 none, 0 sonar, 1 camera
-  double ratio_ = 0;                  // camera compression ratio (1:ratio)
+  int image_kind_ = -1;  // requested: -1 none, 0 sonar, 1 camera
+  double ratio_ = 0;     // camera compression ratio (1:ratio)
   bool roi_on_ = false;
   int roi_shift_ = 0, roi_[4] = {0, 0, 0, 0};
   uint32_t wp_count_ = 0;

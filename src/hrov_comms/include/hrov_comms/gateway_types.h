@@ -22,12 +22,13 @@ constexpr uint8_t kOther = 0, kTetherForce = 1, kObstacleEmergency = 2, kProximi
 namespace task {
 constexpr uint8_t kTypeNone = 0, kTypeWaypoint = 1, kTypePath = 2;  // TaskStatus.TYPE_*
 constexpr uint8_t kStateRunning = 1;                                // TaskStatus.STATE_RUNNING
-}
+}  // namespace task
 namespace image_source {
 constexpr uint8_t kSonar = 0, kCamera = 1;  // ImageRequest.SONAR / CAMERA
 }
 namespace link_event {
-constexpr uint8_t kSent = 0, kReceived = 1, kRejected = 2, kDelivered = 3, kFailed = 4;  // LinkStats
+constexpr uint8_t kSent = 0, kReceived = 1, kRejected = 2, kDelivered = 3,
+                  kFailed = 4;  // LinkStats
 }
 constexpr uint8_t kSourceJoystick = 2;  // References.SOURCE_JOYSTICK
 
@@ -95,8 +96,8 @@ struct RefsData {
   uint8_t source = 0;
   double source_stamp = 0;
   double surge = 0, sway = 0, heave = 0, depth = 0, yaw = 0, yaw_rate = 0;
-  bool surge_valid = false, sway_valid = false, heave_valid = false, depth_valid = false, yaw_valid = false,
-       yaw_rate_valid = false;
+  bool surge_valid = false, sway_valid = false, heave_valid = false, depth_valid = false,
+       yaw_valid = false, yaw_rate_valid = false;
 };
 
 struct WaypointData {  // hrov_msgs/Waypoint (map_ned)
@@ -181,9 +182,10 @@ struct ObstacleDistance {  // std_msgs/Float64 on topside/obstacle_distance
 
 // One thing a gateway step gives out. The ROS layer publishes the outputs in order (the
 // order of the step, so that every subscriber sees what the former ROS-only gateway gave).
-using Output = std::variant<LinkStatsData, WaypointData, MissionData, TaskCommand, RefsData, ModeRequestData,
-                            ModeConfirmationData, AlertAnswer, ShipPosition, AvoidanceEnable, NavData, ModeData,
-                            AlertData, TaskData, ControlError, ObstacleDistance, LinkImageData, DecodedImage>;
+using Output = std::variant<LinkStatsData, WaypointData, MissionData, TaskCommand, RefsData,
+                            ModeRequestData, ModeConfirmationData, AlertAnswer, ShipPosition,
+                            AvoidanceEnable, NavData, ModeData, AlertData, TaskData, ControlError,
+                            ObstacleDistance, LinkImageData, DecodedImage>;
 
 // Log lines of a step (the ROS layer prints them; throttling is done by the core, on the
 // step's time).

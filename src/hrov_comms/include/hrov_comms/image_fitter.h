@@ -24,8 +24,8 @@ cv::Mat imageToMat(const ImageData& im, bool want_color);
 
 struct FittedImage {
   std::vector<uint8_t> bytes;
-  size_t bits = 0;          // payload bits (VQ streams are not byte aligned); 0 = 8 * bytes
-  int black_level = 0;      // sonar: the black level it took (0: the whole fan)
+  size_t bits = 0;      // payload bits (VQ streams are not byte aligned); 0 = 8 * bytes
+  int black_level = 0;  // sonar: the black level it took (0: the whole fan)
 };
 
 // The black levels tried in turn (0 = the image as it is).

@@ -23,8 +23,9 @@
 //     burst_retries times, then FAILED. Burst packets stream back to back; an instant message
 //     is stop-and-wait and sent once (DELIVERED or FAILED). Notifications are reported in send
 //     order. An instant message sent without acknowledgement (noack) is sent once; it is
-//     received or not, and its sender is never notified. The acknowledgement itself is not lost and takes no channel time at the sender
-//     (it only delays the receiver's own next transmission by ack_s).
+//     received or not, and its sender is never notified. The acknowledgement itself is not lost and
+//     takes no channel time at the sender (it only delays the receiver's own next transmission by
+//     ack_s).
 #pragma once
 #include <cstdint>
 #include <deque>
@@ -44,12 +45,12 @@ struct ModemEvent {
   enum Type : uint8_t { kReceived = 0, kDelivered = 1, kFailed = 2 };
   Type type = kReceived;
   PacketKind kind = PacketKind::kBurst;
-  uint32_t id = 0;             // send id for kDelivered / kFailed (as returned by send())
-  std::vector<uint8_t> data;   // kReceived: the bytes as they arrived (maybe corrupted)
-  double time_s = 0;           // when it happened (emulator: simulation time)
-  double propagation_s = 0;    // kReceived: one-way propagation delay of that packet
-  std::string reason;          // kFailed: why (lost, out_of_range, blackout, half_duplex, ...)
-  bool ack = true;             // instant message: sent with flag ack (false: noack, never notified)
+  uint32_t id = 0;            // send id for kDelivered / kFailed (as returned by send())
+  std::vector<uint8_t> data;  // kReceived: the bytes as they arrived (maybe corrupted)
+  double time_s = 0;          // when it happened (emulator: simulation time)
+  double propagation_s = 0;   // kReceived: one-way propagation delay of that packet
+  std::string reason;         // kFailed: why (lost, out_of_range, blackout, half_duplex, ...)
+  bool ack = true;            // instant message: sent with flag ack (false: noack, never notified)
 };
 
 class ModemLink {
@@ -69,20 +70,20 @@ class ModemLink {
 };
 
 struct ModemConfig {
-  double burst_bit_rate = 8000.0;      // bit/s, effective (section 4.1)
-  double instant_bit_rate = 1000.0;    // bit/s (section 4.1)
-  double burst_overhead_s = 0.05;      // preamble + synchronisation per burst packet
+  double burst_bit_rate = 8000.0;    // bit/s, effective (section 4.1)
+  double instant_bit_rate = 1000.0;  // bit/s (section 4.1)
+  double burst_overhead_s = 0.05;    // preamble + synchronisation per burst packet
   double instant_overhead_s = 0.05;
-  double ack_s = 0.05;                 // airtime of the remote modem's acknowledgement
+  double ack_s = 0.05;  // airtime of the remote modem's acknowledgement
   double sound_speed_m_s = 1500.0;
-  double max_range_m = 3500.0;         // S2C R 18/34 specification
-  size_t max_burst_bytes = 1024;       // kBurstPacketBytes
-  size_t max_instant_bytes = 64;       // kInstantPacketBytes
-  int burst_retries = 2;               // retransmissions of a lost burst packet
-  double retry_backoff_s = 0.5;        // a retransmission waits U(0, this) after the ack timeout
-  double packet_loss = 0.0;            // probability a packet is lost, per attempt
-  double bit_error_rate = 0.0;         // per bit of a delivered packet
-  size_t max_queue = 64;               // packets queued per modem; send() beyond throws
+  double max_range_m = 3500.0;    // S2C R 18/34 specification
+  size_t max_burst_bytes = 1024;  // kBurstPacketBytes
+  size_t max_instant_bytes = 64;  // kInstantPacketBytes
+  int burst_retries = 2;          // retransmissions of a lost burst packet
+  double retry_backoff_s = 0.5;   // a retransmission waits U(0, this) after the ack timeout
+  double packet_loss = 0.0;       // probability a packet is lost, per attempt
+  double bit_error_rate = 0.0;    // per bit of a delivered packet
+  size_t max_queue = 64;          // packets queued per modem; send() beyond throws
   uint64_t seed = 1;
   std::vector<std::pair<double, double>> blackouts;  // [start, end) simulation seconds
   // Throws std::invalid_argument naming the bad member.
@@ -100,8 +101,9 @@ struct ModemCounters {
   uint64_t sent_packets = 0, sent_bytes = 0, transmissions = 0;  // transmissions include retries
   uint64_t delivered = 0, failed = 0;
   uint64_t received_packets = 0, received_bytes = 0, corrupted = 0;
-  uint64_t lost_random = 0, lost_range = 0, lost_blackout = 0, lost_half_duplex = 0;  // arrivals at this end
-  double airtime_s = 0;  // time spent transmitting
+  uint64_t lost_random = 0, lost_range = 0, lost_blackout = 0,
+           lost_half_duplex = 0;  // arrivals at this end
+  double airtime_s = 0;           // time spent transmitting
 };
 
 // Two modems (end 0 = topside/ship, end 1 = vehicle) and the water between them.
@@ -153,10 +155,10 @@ class AcousticChannel {
     std::vector<std::pair<double, double>> tx_history;  // recent transmission intervals
     std::vector<ModemEvent> out;
     ModemCounters counters;
-    size_t unresolved = 0;                              // queued + on the air, not notified
-    bool awaiting = false;                              // an instant message is not yet notified
-    std::deque<uint32_t> order;                         // unresolved send ids, in send order
-    std::map<uint32_t, ModemEvent> resolved;            // notifications held for order
+    size_t unresolved = 0;                    // queued + on the air, not notified
+    bool awaiting = false;                    // an instant message is not yet notified
+    std::deque<uint32_t> order;               // unresolved send ids, in send order
+    std::map<uint32_t, ModemEvent> resolved;  // notifications held for order
   };
   static int check(int end);
   double earliestStart(int e) const;
@@ -178,7 +180,8 @@ class AcousticChannel {
 // One end of an AcousticChannel as a ModemLink. poll(now) advances the (shared) channel.
 class EmulatedModem : public ModemLink {
  public:
-  EmulatedModem(std::shared_ptr<AcousticChannel> channel, int end) : channel_(std::move(channel)), end_(end) {}
+  EmulatedModem(std::shared_ptr<AcousticChannel> channel, int end)
+      : channel_(std::move(channel)), end_(end) {}
   uint32_t send(PacketKind kind, const std::vector<uint8_t>& data) override {
     return channel_->send(end_, kind, data);
   }
@@ -190,7 +193,8 @@ class EmulatedModem : public ModemLink {
     return channel_->take(end_);
   }
   size_t maxPacketBytes(PacketKind kind) const override {
-    return kind == PacketKind::kBurst ? channel_->config().max_burst_bytes : channel_->config().max_instant_bytes;
+    return kind == PacketKind::kBurst ? channel_->config().max_burst_bytes
+                                      : channel_->config().max_instant_bytes;
   }
   size_t pending() const override { return channel_->pending(end_); }
   int end() const { return end_; }

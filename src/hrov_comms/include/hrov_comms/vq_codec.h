@@ -27,12 +27,12 @@ class VqError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr int kTilePx = 4;                        // Thesis 4.2.2: 4x4 tiles
+constexpr int kTilePx = 4;  // Thesis 4.2.2: 4x4 tiles
 constexpr int kChannels = 3;
-constexpr int kTileDim = kTilePx * kTilePx * kChannels;   // 48-dim vectors
-constexpr int kDefaultCodebookSize = 2000;        // thesis: 2000 tiles -> 11-bit indices
-constexpr int kDefaultPcaComponents = 5;          // thesis: k = 5
-constexpr int kWidthFieldBits = 4;                // Fig. 4.4: 4-bit width fields
+constexpr int kTileDim = kTilePx * kTilePx * kChannels;  // 48-dim vectors
+constexpr int kDefaultCodebookSize = 2000;               // thesis: 2000 tiles -> 11-bit indices
+constexpr int kDefaultPcaComponents = 5;                 // thesis: k = 5
+constexpr int kWidthFieldBits = 4;                       // Fig. 4.4: 4-bit width fields
 
 // Geometry of the sonar fan on the display image (thesis Fig. 6.2, Table section_6_1_sonar).
 //
@@ -123,13 +123,14 @@ class Codebook {
   const float* projected(int i) const { return &proj_[static_cast<size_t>(i) * k_]; }
 
   // Nearest codeword to a tile by L2 distance in the projected space (eq. 4.3), exact in
-  // that space (same result as nearestProjectedBrute); ties go to the lower index. `hint` (a codeword index, e.g. the
-  // answer for the previous, neighbouring tile; -1 = none) only seeds the search bound: the
-  // result is the same for any hint.
+  // that space (same result as nearestProjectedBrute); ties go to the lower index. `hint` (a
+  // codeword index, e.g. the answer for the previous, neighbouring tile; -1 = none) only seeds the
+  // search bound: the result is the same for any hint.
   int nearest(const uint8_t* tile48, int hint = -1) const;
   // `kernel` selects the vector code (for tests and benchmarks; throws VqError for kAvx2 on a
   // CPU without AVX2).
-  int nearestProjected(const float* t, int hint = -1, SearchKernel kernel = SearchKernel::kAuto) const;
+  int nearestProjected(const float* t, int hint = -1,
+                       SearchKernel kernel = SearchKernel::kAuto) const;
   static bool searchKernelAvailable(SearchKernel kernel);
   // Brute force over all codewords (reference for tests): the exhaustive L2 search.
   int nearestProjectedBrute(const float* t) const;
@@ -171,13 +172,13 @@ class Codebook {
   std::vector<uint8_t> codewords_;
   std::vector<float> mean_, basis_, proj_;
   static constexpr int kProjLanes = 8;
-  std::vector<float> basis_t_;           // 48 x kProjLanes transposed basis (k <= 8), zero padded
-  int groups_ = 0, group_rows_ = 0;         // groups, groups rounded up to a multiple of 8
+  std::vector<float> basis_t_;       // 48 x kProjLanes transposed basis (k <= 8), zero padded
+  int groups_ = 0, group_rows_ = 0;  // groups, groups rounded up to a multiple of 8
   std::vector<float> group_lo_, group_hi_;  // k rows of group_rows_ box corners (padding far away)
   std::vector<int> group_leaves_;           // leaves of each group (1..kGroupLeaves)
   std::vector<float> leaf_lo_, leaf_hi_;    // per group: k rows of kGroupLeaves leaf box corners
   std::vector<float> leaf_soa_;             // per leaf slot (group * kGroupLeaves + l): k x kLeaf
-  std::vector<int> leaf_idx_;               // per leaf slot: kLeaf codeword indices (padding INT_MAX)
+  std::vector<int> leaf_idx_;  // per leaf slot: kLeaf codeword indices (padding INT_MAX)
   mutable SearchStats* stats_ = nullptr;
   std::array<uint8_t, 32> hash_{};
 };
@@ -201,16 +202,16 @@ void collectTiles(const cv::Mat& bgr, const FanMask& mask, int black_threshold,
 
 // Result of encoding one image.
 struct VqEncoded {
-  std::vector<uint8_t> bytes;    // bitstream, zero padded to a byte
-  size_t bits = 0;               // exact bit length (the frame's image `bits` field)
-  std::vector<int> fan_tiles;    // fan-tile indices sent, increasing
-  std::vector<int> indices;      // their codebook indices
+  std::vector<uint8_t> bytes;  // bitstream, zero padded to a byte
+  size_t bits = 0;             // exact bit length (the frame's image `bits` field)
+  std::vector<int> fan_tiles;  // fan-tile indices sent, increasing
+  std::vector<int> indices;    // their codebook indices
   int clusters = 0;
   int cluster_bits = 0, gap_bits = 0;
 };
 
 struct VqDecoded {
-  cv::Mat image;                 // CV_8UC3, black where nothing was sent
+  cv::Mat image;  // CV_8UC3, black where nothing was sent
   std::vector<int> fan_tiles;
   std::vector<int> indices;
 };

@@ -98,9 +98,9 @@ bool readMessages(int fd, AtParser& parser, std::vector<AtMessage>& out, size_t 
 // Data fields before <data> after the keyword and the optional p<pid> (role_at_impl.erl
 // at_send_extract for the host's commands, role_at.erl recv_extract_helper for the modem's).
 int dataFields(const std::string& kw) {
-  if (kw == "AT*SEND") return 2;                     // len, dst
-  if (kw == "AT*SENDIM") return 3;                   // len, dst, flag
-  if (kw == "RECV" || kw == "RECVIM") return 8;      // len, src, dst, 5 more
+  if (kw == "AT*SEND") return 2;                 // len, dst
+  if (kw == "AT*SENDIM") return 3;               // len, dst, flag
+  if (kw == "RECV" || kw == "RECVIM") return 8;  // len, src, dst, 5 more
   return -1;
 }
 
@@ -112,7 +112,8 @@ std::string fixed2(double v) {
 }  // namespace
 
 AtParser::AtParser(size_t max_data, size_t max_line) : max_data_(max_data), max_line_(max_line) {
-  if (max_data == 0 || max_line < 32) throw std::invalid_argument("AtParser: max_data must be > 0, max_line >= 32");
+  if (max_data == 0 || max_line < 32)
+    throw std::invalid_argument("AtParser: max_data must be > 0, max_line >= 32");
 }
 
 void AtParser::push(const char* data, size_t n) {
@@ -150,7 +151,8 @@ std::optional<AtMessage> AtParser::next() {
   while (s < buf_.size() && (buf_[s] == '\r' || buf_[s] == '\n')) ++s;
   buf_.erase(0, s);
   if (buf_.empty()) return std::nullopt;
-  const std::string too_long = "line longer than " + std::to_string(max_line_) + " bytes without a line end";
+  const std::string too_long =
+      "line longer than " + std::to_string(max_line_) + " bytes without a line end";
   const size_t k = buf_.find_first_of(",\r\n");
   if (k == std::string::npos) {
     if (buf_.size() > max_line_) return reject(too_long, 0);
@@ -185,7 +187,8 @@ std::optional<AtMessage> AtParser::next() {
                         std::to_string(max_data_) + " bytes)",
                     pos);
     const size_t end = pos + static_cast<size_t>(len);
-    if (buf_.size() < end + 1) return std::nullopt;  // bounded: len <= max_data_, header <= max_line_
+    if (buf_.size() < end + 1)
+      return std::nullopt;  // bounded: len <= max_data_, header <= max_line_
     size_t consumed;
     if (buf_[end] == '\n') {
       consumed = end + 1;
@@ -234,14 +237,15 @@ std::string formatSend(PacketKind kind, int addr, const std::vector<uint8_t>& da
 std::string formatRecv(PacketKind kind, int remote, int local, const std::vector<uint8_t>& data,
                        double propagation_s, double bit_rate, bool ack) {
   const long us = std::lround(propagation_s * 1e6);
-  const std::string head = std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local);
+  const std::string head =
+      std::to_string(data.size()) + "," + std::to_string(remote) + "," + std::to_string(local);
   std::string s;
   if (kind == PacketKind::kBurst)
-    s = "RECV," + head + "," + std::to_string(std::lround(bit_rate)) + ",-50,200," + std::to_string(us) + "," +
-        fixed2(0.0) + ",";
+    s = "RECV," + head + "," + std::to_string(std::lround(bit_rate)) + ",-50,200," +
+        std::to_string(us) + "," + fixed2(0.0) + ",";
   else
-    s = "RECVIM," + head + (ack ? ",ack," : ",noack,") + std::to_string(std::lround(8e6 * data.size() / bit_rate)) +
-        ",-50,200," + fixed2(0.0) + ",";
+    s = "RECVIM," + head + (ack ? ",ack," : ",noack,") +
+        std::to_string(std::lround(8e6 * data.size() / bit_rate)) + ",-50,200," + fixed2(0.0) + ",";
   s.append(data.begin(), data.end());
   s += "\r\n";
   return s;
@@ -253,7 +257,8 @@ AtModemServer::AtModemServer(ModemLink& modem, int port, int local_addr, int rem
     : modem_(modem), local_(local_addr), remote_(remote_addr), parser_(makeParser()) {
   if (port < 0 || port > 65535) throw std::invalid_argument("AtModemServer: port must be 0..65535");
   listen_ = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (listen_ < 0) throw std::runtime_error(std::string("AtModemServer: socket: ") + std::strerror(errno));
+  if (listen_ < 0)
+    throw std::runtime_error(std::string("AtModemServer: socket: ") + std::strerror(errno));
   int one = 1;
   setsockopt(listen_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
   sockaddr_in a{};
@@ -263,7 +268,8 @@ AtModemServer::AtModemServer(ModemLink& modem, int port, int local_addr, int rem
   if (::bind(listen_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) < 0 || ::listen(listen_, 2) < 0) {
     const std::string err = std::strerror(errno);
     ::close(listen_);
-    throw std::runtime_error("AtModemServer: cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + err);
+    throw std::runtime_error("AtModemServer: cannot listen on 127.0.0.1:" + std::to_string(port) +
+                             ": " + err);
   }
   socklen_t len = sizeof(a);
   getsockname(listen_, reinterpret_cast<sockaddr*>(&a), &len);
@@ -278,7 +284,8 @@ AtModemServer::~AtModemServer() {
 
 // Data commands are bounded by the modem's largest packet (AT*SEND's maximum burst).
 AtParser AtModemServer::makeParser() const {
-  return AtParser(std::max(modem_.maxPacketBytes(PacketKind::kBurst), modem_.maxPacketBytes(PacketKind::kInstant)));
+  return AtParser(std::max(modem_.maxPacketBytes(PacketKind::kBurst),
+                           modem_.maxPacketBytes(PacketKind::kInstant)));
 }
 
 void AtModemServer::closeClient() {
@@ -301,7 +308,8 @@ void AtModemServer::execute(const AtMessage& m) {
   if (m.keyword == "AT*SEND" || m.keyword == "AT*SENDIM") {
     const bool instant = m.keyword == "AT*SENDIM";
     long dst = 0;
-    if (!parseInt(m.fields[1], dst)) return error("WRONG FORMAT (destination address '" + m.fields[1] + "')");
+    if (!parseInt(m.fields[1], dst))
+      return error("WRONG FORMAT (destination address '" + m.fields[1] + "')");
     bool ack = true;
     if (instant) {
       if (m.fields[2] == "noack")
@@ -383,13 +391,17 @@ void AtModemServer::service(double now_s) {
     const std::string dst = std::to_string(remote_);
     switch (ev.type) {
       case ModemEvent::kReceived:
-        write(formatRecv(ev.kind, remote_, local_, ev.data, ev.propagation_s, burst ? 8000.0 : 1000.0, ev.ack));
+        write(formatRecv(ev.kind, remote_, local_, ev.data, ev.propagation_s,
+                         burst ? 8000.0 : 1000.0, ev.ack));
         break;
-      case ModemEvent::kDelivered:  // role_at.erl delivered_extract: DELIVERED,<cnt>,<dst> | DELIVEREDIM,<dst>
-        write(burst ? "DELIVERED," + std::to_string(pc) + "," + dst + "\r\n" : "DELIVEREDIM," + dst + "\r\n");
+      case ModemEvent::kDelivered:  // role_at.erl delivered_extract: DELIVERED,<cnt>,<dst> |
+                                    // DELIVEREDIM,<dst>
+        write(burst ? "DELIVERED," + std::to_string(pc) + "," + dst + "\r\n"
+                    : "DELIVEREDIM," + dst + "\r\n");
         break;
       case ModemEvent::kFailed:  // failed_extract: FAILED,<cnt>,<dst> | FAILEDIM,<dst>
-        write(burst ? "FAILED," + std::to_string(pc) + "," + dst + "\r\n" : "FAILEDIM," + dst + "\r\n");
+        write(burst ? "FAILED," + std::to_string(pc) + "," + dst + "\r\n"
+                    : "FAILEDIM," + dst + "\r\n");
         break;
     }
   }
@@ -399,19 +411,23 @@ void AtModemServer::service(double now_s) {
 
 AtModemClient::AtModemClient(const std::string& host, int port, double timeout_s, int remote_addr,
                              size_t max_burst_bytes, size_t max_instant_bytes)
-    : remote_(remote_addr), max_burst_(max_burst_bytes), max_instant_(max_instant_bytes),
+    : remote_(remote_addr),
+      max_burst_(max_burst_bytes),
+      max_instant_(max_instant_bytes),
       parser_(std::max<size_t>(1, std::max(max_burst_bytes, max_instant_bytes))) {
   const std::string where = host + ":" + std::to_string(port);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<uint16_t>(port));
   if (port <= 0 || port > 65535 || ::inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1)
-    throw std::runtime_error("AtModemClient: bad address " + where + " (IPv4 address and port 1..65535)");
+    throw std::runtime_error("AtModemClient: bad address " + where +
+                             " (IPv4 address and port 1..65535)");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   std::string err = "timeout";
   while (std::chrono::steady_clock::now() < deadline) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
-    if (fd_ < 0) throw std::runtime_error(std::string("AtModemClient: socket: ") + std::strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error(std::string("AtModemClient: socket: ") + std::strerror(errno));
     if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0) break;
     err = std::strerror(errno);
     ::close(fd_);
@@ -430,8 +446,9 @@ AtModemClient::~AtModemClient() {
 uint32_t AtModemClient::send(PacketKind kind, const std::vector<uint8_t>& data) {
   if (data.empty()) throw std::invalid_argument("AtModemClient::send: empty packet");
   if (data.size() > maxPacketBytes(kind))
-    throw std::invalid_argument(std::string("AtModemClient::send: ") + packetKindName(kind) + " packet of " +
-                                std::to_string(data.size()) + " bytes exceeds " + std::to_string(maxPacketBytes(kind)));
+    throw std::invalid_argument(std::string("AtModemClient::send: ") + packetKindName(kind) +
+                                " packet of " + std::to_string(data.size()) + " bytes exceeds " +
+                                std::to_string(maxPacketBytes(kind)));
   if (fd_ < 0) throw std::runtime_error("AtModemClient::send: not connected");
   if (!writeAll(fd_, formatSend(kind, remote_, data))) {
     ::close(fd_);
@@ -507,7 +524,8 @@ std::vector<ModemEvent> AtModemClient::poll(double now_s) {
       ev.data = std::move(m->data);
       ev.time_s = now_s;
       long us = 0;
-      if (k == "RECV" && m->fields.size() >= 7 && parseInt(m->fields[6], us)) ev.propagation_s = us * 1e-6;
+      if (k == "RECV" && m->fields.size() >= 7 && parseInt(m->fields[6], us))
+        ev.propagation_s = us * 1e-6;
       out.push_back(std::move(ev));
     } else {
       ++unknown_;  // identification, extended notifications, malformed lines
@@ -532,13 +550,17 @@ void AtModemClient::postPosition(const Vec3& p) {
 
 // ---------------------------------------------------------------- reconnecting client
 
-ReconnectingAtModem::ReconnectingAtModem(std::string host, int port, int remote_addr, size_t max_burst_bytes,
-                                         size_t max_instant_bytes)
-    : host_(std::move(host)), port_(port), remote_(remote_addr), max_burst_(max_burst_bytes),
+ReconnectingAtModem::ReconnectingAtModem(std::string host, int port, int remote_addr,
+                                         size_t max_burst_bytes, size_t max_instant_bytes)
+    : host_(std::move(host)),
+      port_(port),
+      remote_(remote_addr),
+      max_burst_(max_burst_bytes),
       max_instant_(max_instant_bytes) {
   sockaddr_in a{};
   if (port <= 0 || port > 65535 || ::inet_pton(AF_INET, host_.c_str(), &a.sin_addr) != 1)
-    throw std::invalid_argument("ReconnectingAtModem: bad address " + where() + " (IPv4 address and port 1..65535)");
+    throw std::invalid_argument("ReconnectingAtModem: bad address " + where() +
+                                " (IPv4 address and port 1..65535)");
 }
 
 bool ReconnectingAtModem::ensureConnected() {
@@ -554,7 +576,8 @@ bool ReconnectingAtModem::ensureConnected() {
   }
   ids_.clear();
   try {
-    client_ = std::make_unique<AtModemClient>(host_, port_, 0.02, remote_, max_burst_, max_instant_);
+    client_ =
+        std::make_unique<AtModemClient>(host_, port_, 0.02, remote_, max_burst_, max_instant_);
     ++connects_;
     error_.clear();
   } catch (const std::exception& e) {
@@ -564,7 +587,9 @@ bool ReconnectingAtModem::ensureConnected() {
 }
 
 uint32_t ReconnectingAtModem::send(PacketKind kind, const std::vector<uint8_t>& data) {
-  if (!connected()) throw std::runtime_error("modem " + where() + " not connected" + (error_.empty() ? "" : ": " + error_));
+  if (!connected())
+    throw std::runtime_error("modem " + where() + " not connected" +
+                             (error_.empty() ? "" : ": " + error_));
   const uint32_t cid = client_->send(kind, data);
   const uint32_t id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;
@@ -577,12 +602,14 @@ std::vector<ModemEvent> ReconnectingAtModem::poll(double now_s) {
   if (ensureConnected()) evs = client_->poll(now_s);
   for (ModemEvent& ev : evs) {
     if (ev.type == ModemEvent::kReceived) continue;
-    const auto it = std::find_if(ids_.begin(), ids_.end(), [&](const Pending& p) { return p.client == ev.id; });
+    const auto it =
+        std::find_if(ids_.begin(), ids_.end(), [&](const Pending& p) { return p.client == ev.id; });
     if (it == ids_.end()) continue;
     ev.id = it->ours;
     ids_.erase(it);
   }
-  if (client_ && !client_->connected()) ensureConnected();  // dropped while reading: fail its packets
+  if (client_ && !client_->connected())
+    ensureConnected();  // dropped while reading: fail its packets
   for (ModemEvent& ev : lost_) {
     ev.time_s = now_s;
     evs.push_back(std::move(ev));

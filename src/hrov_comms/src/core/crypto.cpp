@@ -25,8 +25,8 @@ struct Crc16Table {
   Crc16Table() {
     for (int i = 0; i < 256; ++i) {
       uint16_t c = static_cast<uint16_t>(i << 8);
-      for (int k = 0; k < 8; ++k) c = (c & 0x8000) ? static_cast<uint16_t>((c << 1) ^ 0x1021)
-                                                   : static_cast<uint16_t>(c << 1);
+      for (int k = 0; k < 8; ++k)
+        c = (c & 0x8000) ? static_cast<uint16_t>((c << 1) ^ 0x1021) : static_cast<uint16_t>(c << 1);
       t[i] = c;
     }
   }
@@ -99,7 +99,8 @@ Key loadKeyFile(const std::string& path) {
   // A key readable by group or others is refused, as OpenSSH refuses such private keys:
   // keygen writes 0600, and a copy that lost its mode must be fixed, not used.
   struct stat st;
-  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error("key file " + path + ": cannot open: " + std::strerror(errno));
+  if (::stat(path.c_str(), &st) != 0)
+    throw std::runtime_error("key file " + path + ": cannot open: " + std::strerror(errno));
   if (st.st_mode & 077) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));

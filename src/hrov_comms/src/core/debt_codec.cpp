@@ -8,9 +8,9 @@
 // coefficients significant since an earlier plane (LSP) - the SPIHT order (Said & Pearlman
 // 1996) on spatial-orientation trees. Every decision is coded with an adaptive binary range
 // coder in a context (subband level, significance of neighbours, parent and siblings;
-// signs in the context of the neighbours' signs). The stream is embedded: each symbol is coded only while the bytes it
-// may need fit into the budget, a test the decoder repeats with the bytes it has, so that a
-// stream cut anywhere decodes exactly the symbols it fully contains.
+// signs in the context of the neighbours' signs). The stream is embedded: each symbol is coded only
+// while the bytes it may need fit into the budget, a test the decoder repeats with the bytes it
+// has, so that a stream cut anywhere decodes exactly the symbols it fully contains.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -29,10 +29,10 @@ namespace {
 
 constexpr uint8_t kMagic = 0xDB;
 constexpr int kVersion = 1;
-constexpr int kFracBits = 1;         // magnitudes are round(|c| * 2): half-unit precision
+constexpr int kFracBits = 1;  // magnitudes are round(|c| * 2): half-unit precision
 constexpr int kMaxPlanes = 32;
-constexpr int kMaxRoiShift = 100;    // Table A.2 roi_shift range
-constexpr int kRoiMargin = 2;        // ROI mask dilation per level (9/7 filter support)
+constexpr int kMaxRoiShift = 100;  // Table A.2 roi_shift range
+constexpr int kRoiMargin = 2;      // ROI mask dilation per level (9/7 filter support)
 // Reconstruction points inside the uncertainty interval [rec, rec + 2^low): coefficients only
 // known to be significant sit a bit below the middle (Laplacian-like distribution), refined ones
 // at the middle (tuned on the synthetic and scikit-image pictures).
@@ -173,24 +173,30 @@ class RcDecoder {
 // The encoder's bit() returns the bit it was given.
 struct EncAdapter {
   RcEncoder rc;
-  int bit(int b, Prob* p) { rc.bit(b, p); return b; }
-  int direct(int b) { rc.direct(b); return b; }
+  int bit(int b, Prob* p) {
+    rc.bit(b, p);
+    return b;
+  }
+  int direct(int b) {
+    rc.direct(b);
+    return b;
+  }
 };
 
 // ----------------------------------------------------------------- tree geometry
 struct Band {
-  int level;            // 1 = finest ... L; LL is level 0 here for contexts (see below)
-  int x0, y0, w, h;     // rectangle in the Mallat layout
+  int level;         // 1 = finest ... L; LL is level 0 here for contexts (see below)
+  int x0, y0, w, h;  // rectangle in the Mallat layout
 };
 
 struct Geometry {
   int w = 0, h = 0, levels = 0;
-  std::vector<int> ws, hs;           // LL size after each level (ws[0] = w)
-  std::vector<Band> bands;           // detail bands from the finest level up, then LL
-  std::vector<int32_t> parent;       // -1 for LL
-  std::vector<uint8_t> ctx_level;    // 0 = LL, 1..L (L = coarsest detail level)
+  std::vector<int> ws, hs;              // LL size after each level (ws[0] = w)
+  std::vector<Band> bands;              // detail bands from the finest level up, then LL
+  std::vector<int32_t> parent;          // -1 for LL
+  std::vector<uint8_t> ctx_level;       // 0 = LL, 1..L (L = coarsest detail level)
   std::vector<uint32_t> cstart, clist;  // children (CSR)
-  std::vector<uint32_t> ll;          // LL nodes
+  std::vector<uint32_t> ll;             // LL nodes
 
   Geometry(int w_, int h_, int levels_) : w(w_), h(h_), levels(levels_) {
     ws.assign(levels + 1, w);
@@ -215,7 +221,8 @@ struct Geometry {
       const Band& pb = top ? bands.back() : bands[bi + 3];
       for (int i = 0; i < b.h; ++i)
         for (int j = 0; j < b.w; ++j) {
-          const int pi = std::min(top ? i : i / 2, pb.h - 1), pj = std::min(top ? j : j / 2, pb.w - 1);
+          const int pi = std::min(top ? i : i / 2, pb.h - 1),
+                    pj = std::min(top ? j : j / 2, pb.w - 1);
           const size_t id = static_cast<size_t>(b.y0 + i) * w + b.x0 + j;
           parent[id] = (pb.y0 + pi) * w + pb.x0 + pj;
           ctx_level[id] = static_cast<uint8_t>(b.level);
@@ -256,7 +263,8 @@ std::vector<uint8_t> roiMask(const Geometry& g, const Roi& roi) {
   for (const Band& b : g.bands) {
     const int l = std::min(b.level, g.levels);
     const int s = 1 << l;
-    const int bx0 = std::max(0, roi.x0 / s - kRoiMargin), by0 = std::max(0, roi.y0 / s - kRoiMargin);
+    const int bx0 = std::max(0, roi.x0 / s - kRoiMargin),
+              by0 = std::max(0, roi.y0 / s - kRoiMargin);
     const int bx1 = std::min(b.w, (roi.x1 + s - 1) / s + kRoiMargin);
     const int by1 = std::min(b.h, (roi.y1 + s - 1) / s + kRoiMargin);
     for (int i = by0; i < by1; ++i)
@@ -288,7 +296,8 @@ struct State {
     rec.assign(n, 0);
   }
   int nbr(uint32_t n) const {
-    const int x = static_cast<int>(n % static_cast<uint32_t>(g.w)), y = static_cast<int>(n / static_cast<uint32_t>(g.w));
+    const int x = static_cast<int>(n % static_cast<uint32_t>(g.w)),
+              y = static_cast<int>(n / static_cast<uint32_t>(g.w));
     int c = 0;
     if (x > 0) c += sig[n - 1];
     if (x + 1 < g.w) c += sig[n + 1];
@@ -346,7 +355,8 @@ void spihtPasses(RC& rc, State& st, int planes) {
         int sibs = 0;
         for (uint32_t k = g.cstart[n]; k < g.cstart[n + 1]; ++k) {
           const uint32_t c = g.clist[k];
-          if (rc.bit(kEnc ? st.mag[c] >= thr : 0, &ctx.child[g.ctx_level[c]][st.nbr(c)][std::min(sibs, 2)])) {
+          if (rc.bit(kEnc ? st.mag[c] >= thr : 0,
+                     &ctx.child[g.ctx_level[c]][st.nbr(c)][std::min(sibs, 2)])) {
             significant(c, p);
             ++sibs;
           } else {
@@ -354,7 +364,8 @@ void spihtPasses(RC& rc, State& st, int planes) {
           }
         }
         bool grand = false;
-        for (uint32_t k = g.cstart[n]; k < g.cstart[n + 1] && !grand; ++k) grand = g.hasChildren(g.clist[k]);
+        for (uint32_t k = g.cstart[n]; k < g.cstart[n + 1] && !grand; ++k)
+          grand = g.hasChildren(g.clist[k]);
         if (grand) lis.push_back((n << 1) | 1);
       } else {  // type B: descendants except the children, L(n)
         if (!rc.bit(kEnc ? st.lmax[n] >= thr : 0, &ctx.setb[lvl][st.sig[n]])) {
@@ -387,7 +398,10 @@ uint8_t crc8(const uint8_t* d, size_t n) {
 
 int bitLength(uint64_t v) {
   int b = 0;
-  while (v) { ++b; v >>= 1; }
+  while (v) {
+    ++b;
+    v >>= 1;
+  }
   return b;
 }
 
@@ -398,9 +412,10 @@ void put16(std::vector<uint8_t>* b, int v) {
 
 void checkRoi(const Roi& r, int w, int h) {
   if (r.x0 < 0 || r.y0 < 0 || r.x1 > w || r.y1 > h || r.x0 >= r.x1 || r.y0 >= r.y1)
-    throw DebtError("ROI " + std::to_string(r.x0) + "," + std::to_string(r.y0) + "," + std::to_string(r.x1) +
-                    "," + std::to_string(r.y1) + " is empty or outside the " + std::to_string(w) + "x" +
-                    std::to_string(h) + " image (need 0 <= x0 < x1 <= width, 0 <= y0 < y1 <= height)");
+    throw DebtError("ROI " + std::to_string(r.x0) + "," + std::to_string(r.y0) + "," +
+                    std::to_string(r.x1) + "," + std::to_string(r.y1) +
+                    " is empty or outside the " + std::to_string(w) + "x" + std::to_string(h) +
+                    " image (need 0 <= x0 < x1 <= width, 0 <= y0 < y1 <= height)");
 }
 
 }  // namespace
@@ -413,7 +428,9 @@ size_t budgetForRatio(int width, int height, double ratio) {
 int defaultLevels(int w, int h) {
   int l = 0;
   const int maxl = maxLevels(w, h);
-  while (l < 6 && l < maxl && (w + (2 << l) - 1) / (2 << l) >= 4 && (h + (2 << l) - 1) / (2 << l) >= 4) ++l;
+  while (l < 6 && l < maxl && (w + (2 << l) - 1) / (2 << l) >= 4 &&
+         (h + (2 << l) - 1) / (2 << l) >= 4)
+    ++l;
   return l;
 }
 
@@ -424,28 +441,32 @@ std::vector<uint8_t> encode(const cv::Mat& image, const EncodeParams& prm, Encod
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw DebtError("debt encode: image must be 8-bit gray or 8-bit 3-channel");
   cv::Mat gray;
-  if (image.channels() == 3) cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
-  else gray = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = image;
   const int w = gray.cols, h = gray.rows;
   if (w > 65535 || h > 65535) throw DebtError("debt encode: image larger than 65535 px");
   const int levels = prm.levels < 0 ? defaultLevels(w, h) : prm.levels;
   if (levels > maxLevels(w, h) || levels > 15)
-    throw DebtError("debt encode: " + std::to_string(levels) + " levels too many for " + std::to_string(w) + "x" +
-                    std::to_string(h) + " (max " + std::to_string(std::min(15, maxLevels(w, h))) + ")");
+    throw DebtError("debt encode: " + std::to_string(levels) + " levels too many for " +
+                    std::to_string(w) + "x" + std::to_string(h) + " (max " +
+                    std::to_string(std::min(15, maxLevels(w, h))) + ")");
   if (prm.roi) checkRoi(*prm.roi, w, h);
   if (prm.roi_shift < 0 || prm.roi_shift > kMaxRoiShift)
     throw DebtError("debt encode: ROI shift " + std::to_string(prm.roi_shift) + " outside 0..100");
   const size_t hdr_len = headerBytes(prm.roi.has_value());
   if (prm.budget_bytes < hdr_len + kReserve)
-    throw DebtError("debt encode: budget " + std::to_string(prm.budget_bytes) + " bytes below the minimum " +
-                    std::to_string(hdr_len + kReserve));
+    throw DebtError("debt encode: budget " + std::to_string(prm.budget_bytes) +
+                    " bytes below the minimum " + std::to_string(hdr_len + kReserve));
 
   // Level shift and transform.
   const size_t n = static_cast<size_t>(w) * h;
   std::vector<float> c(n);
   for (int r = 0; r < h; ++r) {
     const uint8_t* s = gray.ptr<uint8_t>(r);
-    for (int j = 0; j < w; ++j) c[static_cast<size_t>(r) * w + j] = static_cast<float>(s[j]) - 128.f;
+    for (int j = 0; j < w; ++j)
+      c[static_cast<size_t>(r) * w + j] = static_cast<float>(s[j]) - 128.f;
   }
   forward97_2d(c.data(), w, h, static_cast<size_t>(w), levels);
   const Geometry& g = geometryFor(w, h, levels);
@@ -524,9 +545,11 @@ std::vector<uint8_t> encode(const cv::Mat& image, const EncodeParams& prm, Encod
 }
 
 Header parseHeader(const uint8_t* d, size_t n) {
-  if (n < 7) throw DebtError("debt stream: " + std::to_string(n) + " bytes, too short for a header");
+  if (n < 7)
+    throw DebtError("debt stream: " + std::to_string(n) + " bytes, too short for a header");
   if (d[0] != kMagic) throw DebtError("debt stream: bad magic byte (not a DEBT stream)");
-  if ((d[1] >> 4) != kVersion) throw DebtError("debt stream: unsupported version " + std::to_string(d[1] >> 4));
+  if ((d[1] >> 4) != kVersion)
+    throw DebtError("debt stream: unsupported version " + std::to_string(d[1] >> 4));
   Header h;
   h.levels = d[1] & 0x0F;
   h.width = (d[2] << 8) | d[3];
@@ -534,14 +557,18 @@ Header parseHeader(const uint8_t* d, size_t n) {
   const bool roi = d[6] & 0x80;
   h.planes = d[6] & 0x3F;
   h.bytes = headerBytes(roi);
-  if (n < h.bytes) throw DebtError("debt stream: truncated header (" + std::to_string(n) + " of " + std::to_string(h.bytes) + " bytes)");
-  if (crc8(d, h.bytes - 1) != d[h.bytes - 1]) throw DebtError("debt stream: header CRC mismatch (corrupted header)");
+  if (n < h.bytes)
+    throw DebtError("debt stream: truncated header (" + std::to_string(n) + " of " +
+                    std::to_string(h.bytes) + " bytes)");
+  if (crc8(d, h.bytes - 1) != d[h.bytes - 1])
+    throw DebtError("debt stream: header CRC mismatch (corrupted header)");
   if (d[6] & 0x40) throw DebtError("debt stream: reserved header bit set");
   if (h.width < 1 || h.height < 1) throw DebtError("debt stream: zero image size");
   if (h.levels > maxLevels(h.width, h.height))
-    throw DebtError("debt stream: " + std::to_string(h.levels) + " levels impossible for " + std::to_string(h.width) + "x" +
-                    std::to_string(h.height));
-  if (h.planes > kMaxPlanes) throw DebtError("debt stream: " + std::to_string(h.planes) + " bit planes (max 32)");
+    throw DebtError("debt stream: " + std::to_string(h.levels) + " levels impossible for " +
+                    std::to_string(h.width) + "x" + std::to_string(h.height));
+  if (h.planes > kMaxPlanes)
+    throw DebtError("debt stream: " + std::to_string(h.planes) + " bit planes (max 32)");
   if (roi) {
     Roi r;
     r.x0 = (d[7] << 8) | d[8];
@@ -551,7 +578,8 @@ Header parseHeader(const uint8_t* d, size_t n) {
     checkRoi(r, h.width, h.height);
     h.roi = r;
     h.roi_shift = d[15];
-    if (h.roi_shift >= kMaxPlanes) throw DebtError("debt stream: ROI shift " + std::to_string(h.roi_shift) + " too large");
+    if (h.roi_shift >= kMaxPlanes)
+      throw DebtError("debt stream: ROI shift " + std::to_string(h.roi_shift) + " too large");
   }
   return h;
 }

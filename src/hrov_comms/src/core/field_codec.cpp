@@ -25,9 +25,12 @@ Quantized quantize(const FieldSpec& f, double v) {
   const double half = 0.5 * f.resolution;
   if (v < f.lower - half || v > f.upper + half) q.clamped = true;
   const double r = std::round((v - f.lower) / f.resolution);
-  if (r <= 0) q.code = 0;
-  else if (r >= static_cast<double>(f.steps)) q.code = f.steps;
-  else q.code = static_cast<uint64_t>(r);
+  if (r <= 0)
+    q.code = 0;
+  else if (r >= static_cast<double>(f.steps))
+    q.code = f.steps;
+  else
+    q.code = static_cast<uint64_t>(r);
   return q;
 }
 
@@ -70,11 +73,12 @@ Message& Message::set(size_t g, size_t f, double v) {
   if (g >= values_.size()) throw std::invalid_argument("Message::set: group index out of range");
   const GroupSpec& gs = schema_->groups[g];
   if (f >= gs.fields.size()) {
-    throw std::invalid_argument("Message::set: field index out of range in group '" + gs.name + "'");
+    throw std::invalid_argument("Message::set: field index out of range in group '" + gs.name +
+                                "'");
   }
   if (!std::isfinite(v)) {
-    throw std::invalid_argument(gs.name + "." + gs.fields[f].name + ": value " +
-                                std::to_string(v) + " is not finite (NaN/inf refused)");
+    throw std::invalid_argument(gs.name + "." + gs.fields[f].name + ": value " + std::to_string(v) +
+                                " is not finite (NaN/inf refused)");
   }
   present_[g] = true;
   values_[g].fields[f] = v;
@@ -90,7 +94,8 @@ Message& Message::set(const std::string& group, const std::string& field, double
 Message& Message::setValue(const std::string& group, double v) { return set(group, "value", v); }
 
 Message& Message::setPayload(size_t g, std::vector<uint8_t> bytes, uint64_t bits) {
-  if (g >= values_.size()) throw std::invalid_argument("Message::setPayload: group index out of range");
+  if (g >= values_.size())
+    throw std::invalid_argument("Message::setPayload: group index out of range");
   const GroupSpec& gs = schema_->groups[g];
   if (!gs.has_payload) throw std::invalid_argument("group '" + gs.name + "' has no payload");
   if (bits == ~0ull) bits = 8ull * bytes.size();
@@ -99,7 +104,8 @@ Message& Message::setPayload(size_t g, std::vector<uint8_t> bytes, uint64_t bits
                                 std::to_string(bytes.size()) + " bytes");
   }
   if (gs.payload.unit == PayloadUnit::kBytes && bits % 8) {
-    throw std::invalid_argument(gs.name + ": payload is counted in bytes, bits must be a multiple of 8");
+    throw std::invalid_argument(gs.name +
+                                ": payload is counted in bytes, bits must be a multiple of 8");
   }
   if (bits > gs.payload.maxDataBits()) {
     throw std::invalid_argument(gs.name + ": payload of " + std::to_string(bits) +

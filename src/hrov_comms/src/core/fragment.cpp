@@ -77,13 +77,16 @@ Reassembler::Result Reassembler::push(const uint8_t* p, size_t n, double now_s) 
   expire(now_s);
   Result res;
   if (!isFragment(p, n)) {
-    if (p && n) res.frame.emplace(p, p + n);
-    else return fail(RejectReason::kTruncated);
+    if (p && n)
+      res.frame.emplace(p, p + n);
+    else
+      return fail(RejectReason::kTruncated);
     return res;
   }
   if (n <= kFragmentHeaderBytes) return fail(RejectReason::kFragmentMalformed);
   if (p[0] & 0x0F) return fail(RejectReason::kFragmentMalformed);
-  if (static_cast<Direction>((p[0] >> 4) & 1) != direction_) return fail(RejectReason::kWrongDirection);
+  if (static_cast<Direction>((p[0] >> 4) & 1) != direction_)
+    return fail(RejectReason::kWrongDirection);
   const uint16_t id = static_cast<uint16_t>((p[1] << 8) | p[2]);
   const uint8_t index = p[3];
   const uint8_t count = p[4];

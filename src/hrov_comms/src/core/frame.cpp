@@ -9,25 +9,44 @@ namespace hrov_comms {
 
 const char* reasonName(RejectReason r) {
   switch (r) {
-    case RejectReason::kAccepted: return "accepted";
-    case RejectReason::kTruncated: return "truncated";
-    case RejectReason::kLengthMismatch: return "length_mismatch";
-    case RejectReason::kBadCrc: return "bad_crc";
-    case RejectReason::kBadVersion: return "bad_version";
-    case RejectReason::kBadMac: return "bad_mac";
-    case RejectReason::kWrongDirection: return "wrong_direction";
-    case RejectReason::kSchemaMismatch: return "schema_mismatch";
-    case RejectReason::kCodebookMismatch: return "codebook_mismatch";
-    case RejectReason::kReplayed: return "replayed";
-    case RejectReason::kMalformedBody: return "malformed_body";
-    case RejectReason::kFieldOutOfRange: return "field_out_of_range";
-    case RejectReason::kBadPayload: return "bad_payload";
-    case RejectReason::kFragmentMalformed: return "fragment_malformed";
-    case RejectReason::kFragmentInconsistent: return "fragment_inconsistent";
-    case RejectReason::kFragmentDuplicate: return "fragment_duplicate";
-    case RejectReason::kFragmentTimeout: return "fragment_timeout";
-    case RejectReason::kFragmentEvicted: return "fragment_evicted";
-    case RejectReason::kCount: break;
+    case RejectReason::kAccepted:
+      return "accepted";
+    case RejectReason::kTruncated:
+      return "truncated";
+    case RejectReason::kLengthMismatch:
+      return "length_mismatch";
+    case RejectReason::kBadCrc:
+      return "bad_crc";
+    case RejectReason::kBadVersion:
+      return "bad_version";
+    case RejectReason::kBadMac:
+      return "bad_mac";
+    case RejectReason::kWrongDirection:
+      return "wrong_direction";
+    case RejectReason::kSchemaMismatch:
+      return "schema_mismatch";
+    case RejectReason::kCodebookMismatch:
+      return "codebook_mismatch";
+    case RejectReason::kReplayed:
+      return "replayed";
+    case RejectReason::kMalformedBody:
+      return "malformed_body";
+    case RejectReason::kFieldOutOfRange:
+      return "field_out_of_range";
+    case RejectReason::kBadPayload:
+      return "bad_payload";
+    case RejectReason::kFragmentMalformed:
+      return "fragment_malformed";
+    case RejectReason::kFragmentInconsistent:
+      return "fragment_inconsistent";
+    case RejectReason::kFragmentDuplicate:
+      return "fragment_duplicate";
+    case RejectReason::kFragmentTimeout:
+      return "fragment_timeout";
+    case RejectReason::kFragmentEvicted:
+      return "fragment_evicted";
+    case RejectReason::kCount:
+      break;
   }
   return "unknown";
 }
@@ -118,7 +137,8 @@ FrameEncoder::FrameEncoder(const Schema& schema, Direction direction, Key key, F
   if (key_.bytes.size() < kMinKeyBytes) throw std::invalid_argument("FrameEncoder: key too short");
   const DirectionSchema& ds = schema.direction(direction);
   stats_.clamped.resize(ds.groups.size());
-  for (size_t g = 0; g < ds.groups.size(); ++g) stats_.clamped[g].assign(ds.groups[g].fields.size(), 0);
+  for (size_t g = 0; g < ds.groups.size(); ++g)
+    stats_.clamped[g].assign(ds.groups[g].fields.size(), 0);
 }
 
 EncodedFrame FrameEncoder::encode(const Message& msg) {
@@ -196,8 +216,8 @@ EncodedFrame FrameEncoder::encode(const Message& msg) {
   }
   std::vector<uint8_t>& f = out.bytes;
   f.reserve(total);
-  f.push_back(static_cast<uint8_t>((kFrameVersion << 5) |
-                                   (static_cast<int>(direction_) << 4) | (with_codebook ? 8 : 0)));
+  f.push_back(static_cast<uint8_t>((kFrameVersion << 5) | (static_cast<int>(direction_) << 4) |
+                                   (with_codebook ? 8 : 0)));
   putVarint(&f, total);
   putU32(&f, next_seq_);
   putU32(&f, schema_->hash());
@@ -212,8 +232,10 @@ EncodedFrame FrameEncoder::encode(const Message& msg) {
 
   // Commit statistics only once the frame is complete.
   out.sequence = next_seq_;
-  if (next_seq_ == UINT32_MAX) exhausted_ = true;
-  else ++next_seq_;
+  if (next_seq_ == UINT32_MAX)
+    exhausted_ = true;
+  else
+    ++next_seq_;
   for (size_t g = 0; g < clamped_now.size(); ++g)
     for (size_t k = 0; k < clamped_now[g].size(); ++k)
       if (clamped_now[g][k]) {
@@ -252,47 +274,52 @@ DecodeResult FrameDecoder::decode(const uint8_t* p, size_t n) {
 
 DecodeResult FrameDecoder::decodeFrame(const uint8_t* p, size_t n) {
   try {
-    if (n < 2 || p == nullptr) return reject(RejectReason::kTruncated, "frame of " + std::to_string(n) + " bytes");
+    if (n < 2 || p == nullptr)
+      return reject(RejectReason::kTruncated, "frame of " + std::to_string(n) + " bytes");
     // Length first: a short frame is "truncated", not merely "corrupted".
     size_t total = 0, vlen = 0;
     for (;;) {
       if (1 + vlen >= n) return reject(RejectReason::kTruncated, "length field cut off");
       const uint8_t b = p[1 + vlen];
-      if (vlen == 0 && b == 0x80) return reject(RejectReason::kMalformedBody, "non-minimal length field");
+      if (vlen == 0 && b == 0x80)
+        return reject(RejectReason::kMalformedBody, "non-minimal length field");
       total = (total << 7) | (b & 0x7F);
       ++vlen;
       if (!(b & 0x80)) break;
-      if (vlen == kMaxVarintBytes) return reject(RejectReason::kMalformedBody, "length field longer than 3 bytes");
+      if (vlen == kMaxVarintBytes)
+        return reject(RejectReason::kMalformedBody, "length field longer than 3 bytes");
     }
     const bool with_cb = (p[0] >> 3) & 1;
     const size_t tag_bytes = static_cast<size_t>(config_.mac_bits / 8);
     const size_t min_total = fixedHeaderBytes(with_cb) + vlen + tag_bytes + 2;
     if (n < total) {
-      return reject(RejectReason::kTruncated, "got " + std::to_string(n) + " of " +
-                                                  std::to_string(total) + " bytes");
+      return reject(RejectReason::kTruncated,
+                    "got " + std::to_string(n) + " of " + std::to_string(total) + " bytes");
     }
     if (total < min_total) {
       // Either corrupted or truncated; the CRC cannot be located, call it what it looks like.
       if (n < min_total) return reject(RejectReason::kTruncated, "shorter than a frame header");
-      return reject(RejectReason::kMalformedBody, "length field " + std::to_string(total) +
-                                                      " below the header size");
+      return reject(RejectReason::kMalformedBody,
+                    "length field " + std::to_string(total) + " below the header size");
     }
     if (n > total) {
-      return reject(RejectReason::kLengthMismatch, std::to_string(n - total) +
-                                                       " bytes beyond the frame length " +
-                                                       std::to_string(total));
+      return reject(
+          RejectReason::kLengthMismatch,
+          std::to_string(n - total) + " bytes beyond the frame length " + std::to_string(total));
     }
     const uint16_t crc = static_cast<uint16_t>((p[n - 2] << 8) | p[n - 1]);
     if (crc16Ccitt(p, n - 2) != crc) return reject(RejectReason::kBadCrc, "CRC-16 mismatch");
     const int version = p[0] >> 5;
-    if (version != kFrameVersion) return reject(RejectReason::kBadVersion, "version " + std::to_string(version));
+    if (version != kFrameVersion)
+      return reject(RejectReason::kBadVersion, "version " + std::to_string(version));
     if (p[0] & 0x07) return reject(RejectReason::kBadVersion, "reserved header bits set");
     // Authenticate before trusting any field (a stranger's frames all end here).
     const size_t mac_pos = n - 2 - tag_bytes;
     uint8_t tag[32];
     hmacSha256Truncated(key_, p, mac_pos, tag, tag_bytes);
     if (!constantTimeEqual(tag, p + mac_pos, tag_bytes)) {
-      return reject(RejectReason::kBadMac, "HMAC-SHA256 tag mismatch (forged frame or different key)");
+      return reject(RejectReason::kBadMac,
+                    "HMAC-SHA256 tag mismatch (forged frame or different key)");
     }
     const Direction dir = static_cast<Direction>((p[0] >> 4) & 1);
     if (dir != direction_) {
@@ -314,15 +341,19 @@ DecodeResult FrameDecoder::decodeFrame(const uint8_t* p, size_t n) {
       off += 4;
       if (!config_.codebook_id || *config_.codebook_id != cb) {
         char buf[96];
-        if (config_.codebook_id) std::snprintf(buf, sizeof buf, "frame codebook %08x, ours %08x", cb, *config_.codebook_id);
-        else std::snprintf(buf, sizeof buf, "frame codebook %08x, we have none", cb);
+        if (config_.codebook_id)
+          std::snprintf(buf, sizeof buf, "frame codebook %08x, ours %08x", cb,
+                        *config_.codebook_id);
+        else
+          std::snprintf(buf, sizeof buf, "frame codebook %08x, we have none", cb);
         return reject(RejectReason::kCodebookMismatch, buf);
       }
     }
     if (!window_.acceptable(seq)) {
-      return reject(RejectReason::kReplayed, "sequence " + std::to_string(seq) +
-                                                 " already seen or older than the window (highest " +
-                                                 std::to_string(window_.highest()) + ")");
+      return reject(RejectReason::kReplayed,
+                    "sequence " + std::to_string(seq) +
+                        " already seen or older than the window (highest " +
+                        std::to_string(window_.highest()) + ")");
     }
 
     // Body.
@@ -367,14 +398,16 @@ DecodeResult FrameDecoder::decodeFrame(const uint8_t* p, size_t n) {
       if (gs.payload.ascii) {
         for (size_t i = 0; i < gv.data.size(); ++i) {
           if (gv.data[i] > 127) {
-            return reject(RejectReason::kBadPayload, gs.name + ": byte " + std::to_string(i) + " is not ASCII");
+            return reject(RejectReason::kBadPayload,
+                          gs.name + ": byte " + std::to_string(i) + " is not ASCII");
           }
         }
       }
     }
     const size_t body_bits = r.position();
     if (r.remaining() >= 8) {
-      return reject(RejectReason::kMalformedBody, std::to_string(r.remaining()) + " unused bits after the body");
+      return reject(RejectReason::kMalformedBody,
+                    std::to_string(r.remaining()) + " unused bits after the body");
     }
     if (r.remaining() > 0 && r.read(static_cast<int>(r.remaining())) != 0) {
       return reject(RejectReason::kMalformedBody, "non-zero padding");

@@ -16,12 +16,13 @@ bool FrameSchedule::due(double now) {
   return true;
 }
 
-size_t imageRoom(const Message& frame_without_image, const Schema& schema, Direction tx, const Key& key,
-                 const FrameConfig& config, size_t budget_bytes) {
+size_t imageRoom(const Message& frame_without_image, const Schema& schema, Direction tx,
+                 const Key& key, const FrameConfig& config, size_t budget_bytes) {
   // A throw-away encoder: the probe must not advance the real sender's sequence number.
   FrameEncoder enc(schema, tx, key, config);
   const EncodedFrame info = enc.encode(frame_without_image);
-  const size_t overhead = 3 /* image length */ + 4 /* codebook id */ + 1 /* kind + padding */ + 3 /* varint growth */;
+  const size_t overhead =
+      3 /* image length */ + 4 /* codebook id */ + 1 /* kind + padding */ + 3 /* varint growth */;
   const size_t used = info.bytes.size() + overhead;
   return budget_bytes > used ? budget_bytes - used : 0;
 }

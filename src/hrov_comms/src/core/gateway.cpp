@@ -9,10 +9,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "hrov_common/angles.h"
 #include "hrov_comms/crypto.h"
 #include "hrov_comms/debt_codec.h"
 #include "hrov_comms/image_fitter.h"
-#include "hrov_common/angles.h"
 #include "hrov_fsm/mode_machine.h"
 
 namespace hrov_comms {
@@ -34,10 +34,14 @@ std::string expandHome(const std::string& p) {
 
 const char* modeName(int m) {
   switch (m) {
-    case mode::kAuvUnt: return "AUV-UNT";
-    case mode::kRovUnt: return "ROV-UNT";
-    case mode::kAuvT: return "AUV-T";
-    case mode::kRovT: return "ROV-T";
+    case mode::kAuvUnt:
+      return "AUV-UNT";
+    case mode::kRovUnt:
+      return "ROV-UNT";
+    case mode::kAuvT:
+      return "AUV-T";
+    case mode::kRovT:
+      return "ROV-T";
   }
   return "?";
 }
@@ -57,24 +61,28 @@ GatewayShared GatewayShared::load(const SharedOptions& o, std::vector<LogLine>* 
   struct stat st;
   if (::stat(key_file.c_str(), &st) != 0) {
     if (!o.create_key_if_missing)
-      throw std::runtime_error("key file " + key_file + " not found: create it with `rosrun hrov_comms hrov_codec keygen " +
+      throw std::runtime_error("key file " + key_file +
+                               " not found: create it with `rosrun hrov_comms hrov_codec keygen " +
                                key_file + "` and copy it to both ends");
     const std::string dir = key_file.substr(0, key_file.rfind('/'));
     if (!dir.empty()) ::mkdir(dir.c_str(), 0700);
     saveKeyFile(key_file, generateKey(), false);
     if (logs)
-      logs->push_back({LogLine::kWarn, "acoustic: created a new link key " + key_file + " (simulation: both ends read it)"});
+      logs->push_back({LogLine::kWarn, "acoustic: created a new link key " + key_file +
+                                           " (simulation: both ends read it)"});
   }
   g.key = loadKeyFile(key_file);
   g.frame.mac_bits = o.mac_bits;
-  const std::string codebook_file = o.codebook_file.empty() ? vq::defaultCodebookPath() : o.codebook_file;
+  const std::string codebook_file =
+      o.codebook_file.empty() ? vq::defaultCodebookPath() : o.codebook_file;
   try {
     g.codebook = std::make_shared<vq::Codebook>(vq::Codebook::load(codebook_file));
     g.mask = std::make_shared<vq::FanMask>();
     g.frame.codebook_id = g.codebook->id();
   } catch (const std::exception& e) {
     if (logs)
-      logs->push_back({LogLine::kWarn, std::string("acoustic: no VQ codebook (") + e.what() + "): sonar images are not sent"});
+      logs->push_back({LogLine::kWarn, std::string("acoustic: no VQ codebook (") + e.what() +
+                                           "): sonar images are not sent"});
   }
   g.geo = o.geo;
   g.frame.validate();
@@ -91,16 +99,19 @@ void setJoystickValid(int mask, RefsData& r) {
 }
 
 int joystickValidMask(const RefsData& r) {
-  return (r.surge_valid ? 1 : 0) | (r.sway_valid ? 2 : 0) | (r.heave_valid ? 4 : 0) | (r.yaw_rate_valid ? 8 : 0) |
-         (r.yaw_valid ? 16 : 0) | (r.depth_valid ? 32 : 0);
+  return (r.surge_valid ? 1 : 0) | (r.sway_valid ? 2 : 0) | (r.heave_valid ? 4 : 0) |
+         (r.yaw_rate_valid ? 8 : 0) | (r.yaw_valid ? 16 : 0) | (r.depth_valid ? 32 : 0);
 }
 
 bool joystickOverAcoustic(const ModeData& m) {
   return m.mode == mode::kRovUnt || (m.mode == mode::kAuvUnt && m.dof_mask != 0);
 }
 
-std::string modeRequestFromFrame(bool has_mode, double md, bool has_mask, double mask, ModeRequestData& q) {
-  if (!has_mode) return has_mask ? "dof_mask without operational_mode_flag: no mode request to apply it to" : "no mode request";
+std::string modeRequestFromFrame(bool has_mode, double md, bool has_mask, double mask,
+                                 ModeRequestData& q) {
+  if (!has_mode)
+    return has_mask ? "dof_mask without operational_mode_flag: no mode request to apply it to"
+                    : "no mode request";
   const double m_int = std::round(md), k_int = has_mask ? std::round(mask) : 0.0;
   if (!std::isfinite(md) || m_int != md || m_int < 1 || m_int > 4)
     return "operational_mode_flag = " + std::to_string(md) + " outside 1..4";
@@ -115,7 +126,9 @@ std::string modeRequestFromFrame(bool has_mode, double md, bool has_mask, double
 }
 
 std::string alertAnswerOption(const AlertData& alert, bool to_rov) {
-  auto offered = [&](const char* o) { return std::find(alert.options.begin(), alert.options.end(), o) != alert.options.end(); };
+  auto offered = [&](const char* o) {
+    return std::find(alert.options.begin(), alert.options.end(), o) != alert.options.end();
+  };
   if (to_rov && offered("switch_to_rov")) return "switch_to_rov";
   for (const char* o : {"continue", "dismiss", "acknowledge"})
     if (offered(o)) return o;
@@ -139,7 +152,8 @@ GatewayBase::GatewayBase(std::shared_ptr<GatewayShared> shared, ModemLink& modem
       tx_(tx),
       sender_(*shared_->schema, tx, shared_->key, shared_->frame),
       receiver_(*shared_->schema,
-                tx == Direction::kOperatorToVehicle ? Direction::kVehicleToOperator : Direction::kOperatorToVehicle,
+                tx == Direction::kOperatorToVehicle ? Direction::kVehicleToOperator
+                                                    : Direction::kOperatorToVehicle,
                 shared_->key, shared_->frame) {
   if (!(schedule.period_s > 0)) throw std::invalid_argument("period_s must be > 0");
   if (!std::isfinite(schedule.phase_s)) throw std::invalid_argument("phase_s must be finite");
@@ -151,8 +165,8 @@ StepOutput GatewayBase::takeOutput() {
   return o;
 }
 
-void GatewayBase::logThrottled(LogLine::Level level, const std::string& key, double period_s, double now,
-                               const std::string& text) {
+void GatewayBase::logThrottled(LogLine::Level level, const std::string& key, double period_s,
+                               double now, const std::string& text) {
   if (throttle_.allow(key, period_s, now)) log(level, text);
 }
 
@@ -169,8 +183,9 @@ bool GatewayBase::sendFrame(const Message& msg, PacketKind kind, size_t budget_b
     packets = sender_.send(msg, modem_.maxPacketBytes(kind), &info);
   } catch (const std::exception& e) {
     ++send_errors_;
-    logThrottled(LogLine::kError, "encode", 5.0, now,
-                 std::string("acoustic: cannot encode a ") + directionName(tx_) + " frame: " + e.what());
+    logThrottled(
+        LogLine::kError, "encode", 5.0, now,
+        std::string("acoustic: cannot encode a ") + directionName(tx_) + " frame: " + e.what());
     if (on_done) on_done(false);
     return false;
   }
@@ -200,7 +215,8 @@ bool GatewayBase::sendFrame(const Message& msg, PacketKind kind, size_t budget_b
     }
   } catch (const std::exception& e) {
     ++send_errors_;
-    logThrottled(LogLine::kWarn, "refused", 5.0, now, std::string("acoustic: modem refused a frame: ") + e.what());
+    logThrottled(LogLine::kWarn, "refused", 5.0, now,
+                 std::string("acoustic: modem refused a frame: ") + e.what());
     sent->failed = true;
     sent->reason = e.what();
     if (sent->packets_left == 0) {
@@ -223,7 +239,8 @@ std::vector<GatewayBase::Received> GatewayBase::pollModem(double now) {
   try {
     evs = modem_.poll(now);
   } catch (const std::exception& e) {
-    logThrottled(LogLine::kError, "poll", 5.0, now, std::string("acoustic: modem poll: ") + e.what());
+    logThrottled(LogLine::kError, "poll", 5.0, now,
+                 std::string("acoustic: modem poll: ") + e.what());
   }
   for (ModemEvent& ev : evs) {
     if (ev.type == ModemEvent::kReceived) {
@@ -242,7 +259,8 @@ std::vector<GatewayBase::Received> GatewayBase::pollModem(double now) {
         for (size_t g = 0; g < ds.groups.size(); ++g)
           if (r->message->has(g)) {
             s.groups.push_back(ds.groups[g].name);
-            s.group_bits.push_back(static_cast<uint32_t>(g < r->group_bits.size() ? r->group_bits[g] : 0));
+            s.group_bits.push_back(
+                static_cast<uint32_t>(g < r->group_bits.size() ? r->group_bits[g] : 0));
           }
         out.push_back(Received{r->sequence, std::move(*r->message)});
       } else {
@@ -276,11 +294,13 @@ std::vector<GatewayBase::Received> GatewayBase::pollModem(double now) {
 
 // ------------------------------------------------------------------------------ vehicle
 
-VehicleGateway::VehicleGateway(std::shared_ptr<GatewayShared> shared, ModemLink& modem, const VehicleOptions& o)
+VehicleGateway::VehicleGateway(std::shared_ptr<GatewayShared> shared, ModemLink& modem,
+                               const VehicleOptions& o)
     : GatewayBase(std::move(shared), modem, Direction::kVehicleToOperator, o.schedule), o_(o) {
   if (!(o_.joystick_rate_hz > 0) || !(o_.joystick_timeout_s > 0))
     throw std::invalid_argument("vehicle/joystick_rate_hz and joystick_timeout_s must be > 0");
-  if (!(o_.ratio_field_scale > 0)) throw std::invalid_argument("vehicle/ratio_field_scale must be > 0");
+  if (!(o_.ratio_field_scale > 0))
+    throw std::invalid_argument("vehicle/ratio_field_scale must be > 0");
 }
 
 bool VehicleGateway::untethered() const {
@@ -289,7 +309,8 @@ bool VehicleGateway::untethered() const {
 
 void VehicleGateway::applyImageRequest(const ImageRequestData& r) {
   image_kind_ = r.source == image_source::kCamera ? 1 : 0;
-  ratio_ = std::isfinite(r.compression_ratio) && r.compression_ratio > 0 ? r.compression_ratio : 0.0;
+  ratio_ =
+      std::isfinite(r.compression_ratio) && r.compression_ratio > 0 ? r.compression_ratio : 0.0;
   roi_on_ = r.roi_enabled && r.x1 > r.x0 && r.y1 > r.y0;
   roi_[0] = r.x0;
   roi_[1] = r.y0;
@@ -347,8 +368,10 @@ StepOutput VehicleGateway::tick(double now) {
       }
     } else if (!joy_stopped_logged_) {
       char buf[128];
-      std::snprintf(buf, sizeof buf, "acoustic: no joystick references for %.1f s: stopped re-publishing (vehicle stops)",
-                    now - joy_rx_);
+      std::snprintf(
+          buf, sizeof buf,
+          "acoustic: no joystick references for %.1f s: stopped re-publishing (vehicle stops)",
+          now - joy_rx_);
       log(LogLine::kWarn, buf);
       joy_stopped_logged_ = true;
     }
@@ -376,7 +399,8 @@ void VehicleGateway::apply(const Message& m, double now) {
   // operator inputs (image request on hrov/comms/image_request, avoidance flag, commands).
   if (!untethered()) return;
   // Settings first (image request, ROI, avoidance); they do not move the vehicle.
-  if (has("sonar_or_camera_flag")) image_kind_ = static_cast<int>(m.get("sonar_or_camera_flag", "value"));
+  if (has("sonar_or_camera_flag"))
+    image_kind_ = static_cast<int>(m.get("sonar_or_camera_flag", "value"));
   if (has("debt_compression_ratio")) {
     // Table A.2 gives 0..100 in steps of 1; read as ratio / ratio_field_scale (default tens:
     // 1:10 .. 1:1000, 0 = no camera image).
@@ -398,7 +422,8 @@ void VehicleGateway::apply(const Message& m, double now) {
   }
   if (has("joystick_commands")) {
     // Table A.2 ROV commands: surge, sway, heave (m/s), yaw rate (deg/s), yaw (deg), depth (m).
-    const int mask = has("joystick_valid") ? static_cast<int>(m.get("joystick_valid", "value")) : 0x0F;
+    const int mask =
+        has("joystick_valid") ? static_cast<int>(m.get("joystick_valid", "value")) : 0x0F;
     RefsData r;
     r.source = kSourceJoystick;
     r.source_stamp = now;
@@ -416,8 +441,9 @@ void VehicleGateway::apply(const Message& m, double now) {
   if (has("operational_mode_flag") || has("dof_mask")) {
     ModeRequestData q;
     const bool hm = has("operational_mode_flag"), hk = has("dof_mask");
-    const std::string bad = modeRequestFromFrame(hm, hm ? m.get("operational_mode_flag", "value") : 0, hk,
-                                                 hk ? m.get("dof_mask", "value") : 0, q);
+    const std::string bad =
+        modeRequestFromFrame(hm, hm ? m.get("operational_mode_flag", "value") : 0, hk,
+                             hk ? m.get("dof_mask", "value") : 0, q);
     if (bad.empty()) {
       q.stamp = now;
       q.request_id = ++request_seq_;
@@ -438,8 +464,8 @@ void VehicleGateway::apply(const Message& m, double now) {
   // answered over the cable) is never answered from this field: its "0" would read as
   // "dismiss" instead of "disconnect". Nor is an alert that is no longer pending (a frame
   // composed before the cable's answer).
-  if (has("obstacle_emergency_response") && alert_ && alert_->type != alert_type::kTetherForce && mode_ &&
-      mode_->pending_alert == alert_->id) {
+  if (has("obstacle_emergency_response") && alert_ && alert_->type != alert_type::kTetherForce &&
+      mode_ && mode_->pending_alert == alert_->id) {
     AlertAnswer a;
     a.stamp = now;
     a.alert_id = alert_->id;
@@ -457,7 +483,8 @@ void VehicleGateway::apply(const Message& m, double now) {
     w.speed = 0.5;
     w.radius = 1.0;
     if (has("waypoint_params")) {
-      if (m.get("waypoint_params", "depth_valid") > 0.5) w.depth = m.get("waypoint_params", "depth");
+      if (m.get("waypoint_params", "depth_valid") > 0.5)
+        w.depth = m.get("waypoint_params", "depth");
       w.speed = m.get("waypoint_params", "speed");
       w.radius = m.get("waypoint_params", "radius");
     }
@@ -496,7 +523,8 @@ bool VehicleGateway::addImage(Message& m, size_t left_bytes, double now) {
         return false;
       }
       if (f.black_level > 0)
-        log(LogLine::kDebug, "acoustic: sonar image sent with black level " + std::to_string(f.black_level) + " (" +
+        log(LogLine::kDebug, "acoustic: sonar image sent with black level " +
+                                 std::to_string(f.black_level) + " (" +
                                  std::to_string(f.bytes.size()) + " bytes)");
       m.setPayload("image", std::move(f.bytes), f.bits);
       m.set("image", "kind", 0);
@@ -515,7 +543,8 @@ bool VehicleGateway::addImage(Message& m, size_t left_bytes, double now) {
     m.set("image", "kind", 1);
     return true;
   } catch (const std::exception& e) {
-    logThrottled(LogLine::kWarn, "image", 10.0, now, std::string("acoustic: image not sent: ") + e.what());
+    logThrottled(LogLine::kWarn, "image", 10.0, now,
+                 std::string("acoustic: image not sent: ") + e.what());
     return false;
   }
 }
@@ -547,7 +576,8 @@ void VehicleGateway::sendState(double now) {
         m.setValue("emergency_request", 1);
     }
   }
-  if (obstacle_ && now - obstacle_->first < 2 * schedule_.options().period_s && finite(obstacle_->second))
+  if (obstacle_ && now - obstacle_->first < 2 * schedule_.options().period_s &&
+      finite(obstacle_->second))
     m.setValue("obstacle_distance", clamp(obstacle_->second, 0, 60));
   if (confirmation_) {
     m.setValue("mode_transition_confirmation", *confirmation_ ? 1 : 0);
@@ -580,17 +610,21 @@ void VehicleGateway::sendInstantAlert(double now) {
     m.set("vehicle_mode", "stopped", mode_->stopped ? 1 : 0);
     m.set("vehicle_mode", "dof_mask", mode_->dof_mask & 15);
   }
-  if (obstacle_ && finite(obstacle_->second)) m.setValue("obstacle_distance", clamp(obstacle_->second, 0, 60));
+  if (obstacle_ && finite(obstacle_->second))
+    m.setValue("obstacle_distance", clamp(obstacle_->second, 0, 60));
   alert_sent_instant_ = alert_->id;
   sendFrame(m, PacketKind::kInstant, modem_.maxPacketBytes(PacketKind::kInstant), now);
 }
 
 // ------------------------------------------------------------------------------ topside
 
-TopsideGateway::TopsideGateway(std::shared_ptr<GatewayShared> shared, ModemLink& modem, const TopsideOptions& o)
+TopsideGateway::TopsideGateway(std::shared_ptr<GatewayShared> shared, ModemLink& modem,
+                               const TopsideOptions& o)
     : GatewayBase(std::move(shared), modem, Direction::kOperatorToVehicle, o.schedule), o_(o) {
-  if (o_.image_kind < -1 || o_.image_kind > 1) throw std::invalid_argument("topside/image must be none, sonar or camera");
-  if (!(o_.ratio_field_scale > 0)) throw std::invalid_argument("topside/ratio_field_scale must be > 0");
+  if (o_.image_kind < -1 || o_.image_kind > 1)
+    throw std::invalid_argument("topside/image must be none, sonar or camera");
+  if (!(o_.ratio_field_scale > 0))
+    throw std::invalid_argument("topside/ratio_field_scale must be > 0");
   image_kind_ = o_.image_kind;
   ratio_ = o_.compression_ratio;
   roi_shift_ = o_.roi_shift;
@@ -618,7 +652,8 @@ void TopsideGateway::onMission(const MissionData& m) {
 
 bool TopsideGateway::onImageRequest(const ImageRequestData& r) {
   if (r.source != image_source::kSonar && r.source != image_source::kCamera) {
-    log(LogLine::kWarn, "acoustic: image request with unknown source " + std::to_string(r.source) + " ignored");
+    log(LogLine::kWarn,
+        "acoustic: image request with unknown source " + std::to_string(r.source) + " ignored");
     return false;
   }
   image_kind_ = r.source == image_source::kCamera ? 1 : 0;
@@ -661,7 +696,8 @@ void TopsideGateway::sendCommands(double now) {
   if (image_kind_ >= 0) {
     m.setValue("sonar_or_camera_flag", image_kind_);
     if (image_kind_ == 1) {
-      m.setValue("debt_compression_ratio", clamp(std::round(ratio_ / o_.ratio_field_scale), 0, 100));
+      m.setValue("debt_compression_ratio",
+                 clamp(std::round(ratio_ / o_.ratio_field_scale), 0, 100));
       m.setValue("roi_flag", roi_on_ ? 1 : 0);
       if (roi_on_) {
         m.setValue("roi_shift", clamp(roi_shift_, 0, 100));
@@ -696,13 +732,15 @@ void TopsideGateway::sendCommands(double now) {
     }
     if (mission_) {
       ms = mission_;
-      const std::string text = "#name: " + (ms->name.empty() ? std::string("mission") : ms->name) + "\n" + ms->text;
+      const std::string text =
+          "#name: " + (ms->name.empty() ? std::string("mission") : ms->name) + "\n" + ms->text;
       try {
         m.setText("mission_file", text);
         budget = std::max(budget, o_.mission_budget_bytes);
         carries = true;
       } catch (const std::exception& e) {
-        emit(ControlError{"mission '" + ms->name + "' not sent over the acoustic link: " + e.what()});
+        emit(ControlError{"mission '" + ms->name +
+                          "' not sent over the acoustic link: " + e.what()});
         mission_.reset();
         ms.reset();
       }
@@ -710,7 +748,8 @@ void TopsideGateway::sendCommands(double now) {
     if (mode_req_) {
       const ModeRequestData req = *mode_req_;
       ModeRequestData checked;
-      const std::string bad = modeRequestFromFrame(true, req.mode, req.dof_mask != 0, req.dof_mask, checked);
+      const std::string bad =
+          modeRequestFromFrame(true, req.mode, req.dof_mask != 0, req.dof_mask, checked);
       if (bad.empty()) {
         m.setValue("operational_mode_flag", req.mode);
         if (req.dof_mask) m.setValue("dof_mask", req.dof_mask);
@@ -864,7 +903,8 @@ void TopsideGateway::apply(const Message& m, uint32_t sequence, double now) {
     t.name = task_name_;
     t.section = static_cast<uint32_t>(m.get("task_state", "section"));
     t.sections = static_cast<uint32_t>(m.get("task_state", "sections"));
-    t.distance_to_target = t.cross_track_error = t.along_track_error = std::numeric_limits<double>::quiet_NaN();
+    t.distance_to_target = t.cross_track_error = t.along_track_error =
+        std::numeric_limits<double>::quiet_NaN();
     t.target_north = t.target_east = t.target_depth = std::numeric_limits<double>::quiet_NaN();
     emit(t);
   }
@@ -903,7 +943,8 @@ void TopsideGateway::outputImage(const Message& m, uint32_t sequence, double now
     out.data.assign(img.data, img.data + img.total() * img.elemSize());
     emit(std::move(out));
   } catch (const std::exception& e) {
-    logThrottled(LogLine::kWarn, "decode", 10.0, now, std::string("acoustic: received image does not decode: ") + e.what());
+    logThrottled(LogLine::kWarn, "decode", 10.0, now,
+                 std::string("acoustic: received image does not decode: ") + e.what());
   }
 }
 

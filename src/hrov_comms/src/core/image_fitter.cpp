@@ -17,11 +17,13 @@ cv::Mat imageToMat(const ImageData& im, bool want_color) {
   else if (im.encoding == "mono8")
     type = CV_8UC1;
   else
-    throw std::invalid_argument("image encoding '" + im.encoding + "' not supported (bgr8, rgb8, mono8)");
+    throw std::invalid_argument("image encoding '" + im.encoding +
+                                "' not supported (bgr8, rgb8, mono8)");
   const size_t need = static_cast<size_t>(im.step) * im.height;
   if (im.data == nullptr || im.size < need || im.step < im.width * (type == CV_8UC3 ? 3u : 1u))
     throw std::invalid_argument("image data shorter than step * height");
-  cv::Mat m(static_cast<int>(im.height), static_cast<int>(im.width), type, const_cast<uint8_t*>(im.data), im.step);
+  cv::Mat m(static_cast<int>(im.height), static_cast<int>(im.width), type,
+            const_cast<uint8_t*>(im.data), im.step);
   cv::Mat out;
   if (want_color) {
     if (type == CV_8UC1)

@@ -152,14 +152,30 @@ class JsonParser {
       if (i_ >= s_.size()) break;
       const char e = s_[i_++];
       switch (e) {
-        case '"': out.push_back('"'); break;
-        case '\\': out.push_back('\\'); break;
-        case '/': out.push_back('/'); break;
-        case 'b': out.push_back('\b'); break;
-        case 'f': out.push_back('\f'); break;
-        case 'n': out.push_back('\n'); break;
-        case 'r': out.push_back('\r'); break;
-        case 't': out.push_back('\t'); break;
+        case '"':
+          out.push_back('"');
+          break;
+        case '\\':
+          out.push_back('\\');
+          break;
+        case '/':
+          out.push_back('/');
+          break;
+        case 'b':
+          out.push_back('\b');
+          break;
+        case 'f':
+          out.push_back('\f');
+          break;
+        case 'n':
+          out.push_back('\n');
+          break;
+        case 'r':
+          out.push_back('\r');
+          break;
+        case 't':
+          out.push_back('\t');
+          break;
         case 'u': {
           if (i_ + 4 > s_.size()) error("short \\u escape");
           const std::string h = s_.substr(i_, 4);
@@ -171,7 +187,8 @@ class JsonParser {
           out.push_back(static_cast<char>(cp));
           break;
         }
-        default: error(std::string("bad escape '\\") + e + "'");
+        default:
+          error(std::string("bad escape '\\") + e + "'");
       }
     }
     error("unterminated string");
@@ -184,11 +201,21 @@ void appendEscaped(std::string* o, const std::string& s) {
   o->push_back('"');
   for (unsigned char c : s) {
     switch (c) {
-      case '"': *o += "\\\""; break;
-      case '\\': *o += "\\\\"; break;
-      case '\n': *o += "\\n"; break;
-      case '\r': *o += "\\r"; break;
-      case '\t': *o += "\\t"; break;
+      case '"':
+        *o += "\\\"";
+        break;
+      case '\\':
+        *o += "\\\\";
+        break;
+      case '\n':
+        *o += "\\n";
+        break;
+      case '\r':
+        *o += "\\r";
+        break;
+      case '\t':
+        *o += "\\t";
+        break;
       default:
         if (c < 0x20 || c > 0x7E) {
           char b[8];
@@ -219,7 +246,8 @@ std::vector<uint8_t> parseHex(const std::string& h, const std::string& where) {
 
 Message messageFromJson(const DirectionSchema& ds, const std::string& json) {
   const JsonValue root = JsonParser(json).parseDocument();
-  if (root.type != JsonValue::kObject) throw std::invalid_argument("JSON: top level must be an object {GROUP: {FIELD: value}}");
+  if (root.type != JsonValue::kObject)
+    throw std::invalid_argument("JSON: top level must be an object {GROUP: {FIELD: value}}");
   Message m(ds);
   for (const auto& [gname, gval] : root.obj) {
     const int gi = ds.findGroup(gname);
@@ -227,7 +255,8 @@ Message messageFromJson(const DirectionSchema& ds, const std::string& json) {
       throw std::invalid_argument(gname + ": no such group in " + directionName(ds.direction));
     }
     const GroupSpec& gs = ds.groups[static_cast<size_t>(gi)];
-    if (gval.type != JsonValue::kObject) throw std::invalid_argument(gname + ": must be an object {FIELD: value}");
+    if (gval.type != JsonValue::kObject)
+      throw std::invalid_argument(gname + ": must be an object {FIELD: value}");
     std::string hex;
     bool has_hex = false, has_text = false;
     double bits = -1;
@@ -235,13 +264,15 @@ Message messageFromJson(const DirectionSchema& ds, const std::string& json) {
     for (const auto& [fname, fval] : gval.obj) {
       const std::string where = gname + "." + fname;
       if (gs.has_payload && fname == "text") {
-        if (fval.type != JsonValue::kString) throw std::invalid_argument(where + ": must be a string");
+        if (fval.type != JsonValue::kString)
+          throw std::invalid_argument(where + ": must be a string");
         text = fval.str;
         has_text = true;
         continue;
       }
       if (gs.has_payload && fname == "hex") {
-        if (fval.type != JsonValue::kString) throw std::invalid_argument(where + ": must be a string");
+        if (fval.type != JsonValue::kString)
+          throw std::invalid_argument(where + ": must be a string");
         hex = fval.str;
         has_hex = true;
         continue;
@@ -255,25 +286,33 @@ Message messageFromJson(const DirectionSchema& ds, const std::string& json) {
       const int fi = gs.findField(fname);
       if (fi < 0) throw std::invalid_argument(where + ": no such field in group " + gname);
       double v;
-      if (fval.type == JsonValue::kNumber) v = fval.num;
-      else if (fval.type == JsonValue::kBool) v = fval.b ? 1.0 : 0.0;
-      else if (fval.type == JsonValue::kString && (fval.str == "nan" || fval.str == "NaN")) v = std::nan("");
-      else throw std::invalid_argument(where + ": must be a number");
+      if (fval.type == JsonValue::kNumber)
+        v = fval.num;
+      else if (fval.type == JsonValue::kBool)
+        v = fval.b ? 1.0 : 0.0;
+      else if (fval.type == JsonValue::kString && (fval.str == "nan" || fval.str == "NaN"))
+        v = std::nan("");
+      else
+        throw std::invalid_argument(where + ": must be a number");
       if (!std::isfinite(v)) throw std::invalid_argument(where + ": NaN/inf refused");
       m.set(static_cast<size_t>(gi), static_cast<size_t>(fi), v);
     }
     m.mark(gname);
-    if (has_text && has_hex) throw std::invalid_argument(gname + ": give either text or hex, not both");
-    if (has_text) m.setPayload(static_cast<size_t>(gi), std::vector<uint8_t>(text.begin(), text.end()));
+    if (has_text && has_hex)
+      throw std::invalid_argument(gname + ": give either text or hex, not both");
+    if (has_text)
+      m.setPayload(static_cast<size_t>(gi), std::vector<uint8_t>(text.begin(), text.end()));
     if (has_hex) {
       std::vector<uint8_t> data = parseHex(hex, gname + ".hex");
       const uint64_t nb = bits < 0 ? 8ull * data.size() : static_cast<uint64_t>(bits);
       m.setPayload(static_cast<size_t>(gi), std::move(data), nb);
     }
-    if (!has_text && !has_hex && bits >= 0) throw std::invalid_argument(gname + ".bits: given without hex");
+    if (!has_text && !has_hex && bits >= 0)
+      throw std::invalid_argument(gname + ".bits: given without hex");
     for (size_t f = 0; f < gs.fields.size(); ++f) {
       if (!m.group(static_cast<size_t>(gi)).set[f]) {
-        throw std::invalid_argument(gname + "." + gs.fields[f].name + ": missing (a group is sent whole)");
+        throw std::invalid_argument(gname + "." + gs.fields[f].name +
+                                    ": missing (a group is sent whole)");
       }
     }
   }
@@ -345,7 +384,8 @@ std::string reportJson(const Schema& s) {
     for (size_t g = 0; g < ds.groups.size(); ++g) {
       o << (g ? ", " : "") << "\"" << ds.groups[g].name << "\": {";
       const auto& fs = ds.groups[g].fields;
-      for (size_t f = 0; f < fs.size(); ++f) o << (f ? ", " : "") << "\"" << fs[f].name << "\": " << fs[f].bits;
+      for (size_t f = 0; f < fs.size(); ++f)
+        o << (f ? ", " : "") << "\"" << fs[f].name << "\": " << fs[f].bits;
       if (ds.groups[g].has_payload)
         o << (fs.empty() ? "" : ", ") << "\"length_field\": " << ds.groups[g].payload.length_bits;
       o << "}";
@@ -374,13 +414,15 @@ std::string reportText(const Schema& s) {
                     g.has_payload ? " + variable data" : "");
       o << b;
       for (const auto& f : g.fields) {
-        std::snprintf(b, sizeof b, "      %-14s [%.10g, %.10g] step %.10g%s -> %llu values, %d bits\n",
+        std::snprintf(b, sizeof b,
+                      "      %-14s [%.10g, %.10g] step %.10g%s -> %llu values, %d bits\n",
                       f.name.c_str(), f.lower, f.upper, f.resolution, f.wrap ? " (wraps)" : "",
                       static_cast<unsigned long long>(f.steps + 1), f.bits);
         o << b;
       }
       if (g.has_payload) {
-        std::snprintf(b, sizeof b, "      %-14s %d bits (counts %s%s)\n", "length", g.payload.length_bits,
+        std::snprintf(b, sizeof b, "      %-14s %d bits (counts %s%s)\n", "length",
+                      g.payload.length_bits,
                       g.payload.unit == PayloadUnit::kBits ? "bits" : "bytes",
                       g.payload.ascii ? ", ASCII" : "");
         o << b;

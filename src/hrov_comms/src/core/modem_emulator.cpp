@@ -24,13 +24,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void ModemConfig::validate() const {
   require(std::isfinite(burst_bit_rate) && burst_bit_rate > 0, "burst_bit_rate must be > 0");
   require(std::isfinite(instant_bit_rate) && instant_bit_rate > 0, "instant_bit_rate must be > 0");
-  require(std::isfinite(burst_overhead_s) && burst_overhead_s >= 0, "burst_overhead_s must be >= 0");
-  require(std::isfinite(instant_overhead_s) && instant_overhead_s >= 0, "instant_overhead_s must be >= 0");
+  require(std::isfinite(burst_overhead_s) && burst_overhead_s >= 0,
+          "burst_overhead_s must be >= 0");
+  require(std::isfinite(instant_overhead_s) && instant_overhead_s >= 0,
+          "instant_overhead_s must be >= 0");
   require(std::isfinite(ack_s) && ack_s >= 0, "ack_s must be >= 0");
   require(std::isfinite(sound_speed_m_s) && sound_speed_m_s > 0, "sound_speed_m_s must be > 0");
   require(max_range_m > 0, "max_range_m must be > 0");
   require(max_burst_bytes > 0, "max_burst_bytes must be > 0");
-  require(max_instant_bytes > 0 && max_instant_bytes <= 64, "max_instant_bytes must be in 1..64 (S2C instant messages)");
+  require(max_instant_bytes > 0 && max_instant_bytes <= 64,
+          "max_instant_bytes must be in 1..64 (S2C instant messages)");
   require(burst_retries >= 0 && burst_retries <= 100, "burst_retries must be in 0..100");
   require(packet_loss >= 0 && packet_loss <= 1, "packet_loss must be in [0, 1]");
   require(bit_error_rate >= 0 && bit_error_rate <= 1, "bit_error_rate must be in [0, 1]");
@@ -52,19 +55,22 @@ AcousticChannel::AcousticChannel(ModemConfig config) : config_(std::move(config)
 }
 
 int AcousticChannel::check(int end) {
-  if (end != 0 && end != 1) throw std::invalid_argument("AcousticChannel: end must be 0 (topside) or 1 (vehicle)");
+  if (end != 0 && end != 1)
+    throw std::invalid_argument("AcousticChannel: end must be 0 (topside) or 1 (vehicle)");
   return end;
 }
 
 void AcousticChannel::setPositions(const Vec3& ship, const Vec3& vehicle) {
   for (double v : {ship.x, ship.y, ship.z, vehicle.x, vehicle.y, vehicle.z})
-    if (!std::isfinite(v)) throw std::invalid_argument("AcousticChannel::setPositions: non-finite position");
+    if (!std::isfinite(v))
+      throw std::invalid_argument("AcousticChannel::setPositions: non-finite position");
   ship_ = ship;
   vehicle_ = vehicle;
 }
 
 double AcousticChannel::range() const {
-  return std::sqrt((ship_.x - vehicle_.x) * (ship_.x - vehicle_.x) + (ship_.y - vehicle_.y) * (ship_.y - vehicle_.y) +
+  return std::sqrt((ship_.x - vehicle_.x) * (ship_.x - vehicle_.x) +
+                   (ship_.y - vehicle_.y) * (ship_.y - vehicle_.y) +
                    (ship_.z - vehicle_.z) * (ship_.z - vehicle_.z));
 }
 
@@ -74,17 +80,21 @@ void AcousticChannel::addBlackout(double start_s, double end_s) {
   config_.blackouts.emplace_back(start_s, end_s);
 }
 
-uint32_t AcousticChannel::send(int from, PacketKind kind, const std::vector<uint8_t>& data, bool ack) {
+uint32_t AcousticChannel::send(int from, PacketKind kind, const std::vector<uint8_t>& data,
+                               bool ack) {
   End& e = ends_[check(from)];
   if (!ack && kind != PacketKind::kInstant)
     throw std::invalid_argument("modem send: only instant messages can go without acknowledgement");
-  const size_t limit = kind == PacketKind::kBurst ? config_.max_burst_bytes : config_.max_instant_bytes;
+  const size_t limit =
+      kind == PacketKind::kBurst ? config_.max_burst_bytes : config_.max_instant_bytes;
   if (data.empty()) throw std::invalid_argument("modem send: empty packet");
   if (data.size() > limit)
     throw std::invalid_argument(std::string("modem send: ") + packetKindName(kind) + " packet of " +
-                                std::to_string(data.size()) + " bytes exceeds " + std::to_string(limit));
+                                std::to_string(data.size()) + " bytes exceeds " +
+                                std::to_string(limit));
   if (e.queue.size() >= config_.max_queue)
-    throw std::runtime_error("modem send: queue full (" + std::to_string(config_.max_queue) + " packets)");
+    throw std::runtime_error("modem send: queue full (" + std::to_string(config_.max_queue) +
+                             " packets)");
   Packet p;
   p.id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;
@@ -158,7 +168,8 @@ void AcousticChannel::corrupt(std::vector<uint8_t>& d) {
     return;
   }
   std::geometric_distribution<uint64_t> gap(ber);  // independent flips: gaps are geometric
-  for (uint64_t pos = gap(rng_); pos < nbits; pos += 1 + gap(rng_)) d[pos / 8] ^= static_cast<uint8_t>(1u << (pos % 8));
+  for (uint64_t pos = gap(rng_); pos < nbits; pos += 1 + gap(rng_))
+    d[pos / 8] ^= static_cast<uint8_t>(1u << (pos % 8));
 }
 
 void AcousticChannel::completeArrival(size_t idx) {
@@ -167,7 +178,8 @@ void AcousticChannel::completeArrival(size_t idx) {
   const int r = 1 - f.from;
   End& rx = ends_[r];
   End& tx = ends_[f.from];
-  const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng_);  // always drawn: stable sequence
+  const double u =
+      std::uniform_real_distribution<double>(0.0, 1.0)(rng_);  // always drawn: stable sequence
   std::string why;
   if (!f.in_range) {
     why = "out_of_range";
@@ -212,7 +224,8 @@ void AcousticChannel::completeArrival(size_t idx) {
       notices_.push_back({f.arr_end, f.from, std::move(n)});
       return;
     }
-    rx.tx_free = std::max(rx.tx_free, f.arr_end + config_.ack_s);  // the receiver sends the acknowledgement
+    rx.tx_free =
+        std::max(rx.tx_free, f.arr_end + config_.ack_s);  // the receiver sends the acknowledgement
     n.time_s = t_ack;
     notices_.push_back({t_ack, f.from, std::move(n)});
     return;
@@ -220,7 +233,8 @@ void AcousticChannel::completeArrival(size_t idx) {
   if (f.packet.kind == PacketKind::kBurst && f.packet.attempts <= config_.burst_retries) {
     // acknowledgement timeout, then retransmit after a seeded random backoff (so that two
     // modems that collided do not collide again)
-    f.packet.ready_s = t_ack + std::uniform_real_distribution<double>(0.0, config_.retry_backoff_s)(rng_);
+    f.packet.ready_s =
+        t_ack + std::uniform_real_distribution<double>(0.0, config_.retry_backoff_s)(rng_);
     tx.queue.push_front(std::move(f.packet));
     tx.awaiting = false;
     return;
@@ -231,7 +245,8 @@ void AcousticChannel::completeArrival(size_t idx) {
   n.id = f.packet.id;
   n.reason = why;
   n.ack = f.packet.ack;
-  const double t_n = f.packet.ack ? t_ack : f.arr_end;  // noack: nobody waits for an acknowledgement
+  const double t_n =
+      f.packet.ack ? t_ack : f.arr_end;  // noack: nobody waits for an acknowledgement
   n.time_s = t_n;
   notices_.push_back({t_n, f.from, std::move(n)});
 }
@@ -287,7 +302,9 @@ void AcousticChannel::advance(double t) {
   now_ = t;
   for (End& en : ends_) {
     auto& h = en.tx_history;
-    h.erase(std::remove_if(h.begin(), h.end(), [&](const std::pair<double, double>& iv) { return iv.second < now_ - 120.0; }),
+    h.erase(std::remove_if(
+                h.begin(), h.end(),
+                [&](const std::pair<double, double>& iv) { return iv.second < now_ - 120.0; }),
             h.end());
   }
 }

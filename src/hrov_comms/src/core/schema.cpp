@@ -155,7 +155,8 @@ GroupSpec parseGroup(const YAML::Node& n, const std::string& where) {
     std::set<std::string> seen;
     for (size_t i = 0; i < fs.size(); ++i) {
       FieldSpec f = parseField(fs[i], w + ".fields[" + std::to_string(i) + "]");
-      if (!seen.insert(f.name).second) throw SchemaError(w + ".fields: duplicate field '" + f.name + "'");
+      if (!seen.insert(f.name).second)
+        throw SchemaError(w + ".fields: duplicate field '" + f.name + "'");
       g.fields.push_back(f);
     }
   }
@@ -166,11 +167,15 @@ GroupSpec parseGroup(const YAML::Node& n, const std::string& where) {
     const YAML::Node u = p["unit"];
     if (!u) throw SchemaError(pw + ": missing key 'unit'");
     const std::string us = u.as<std::string>();
-    if (us == "bits") g.payload.unit = PayloadUnit::kBits;
-    else if (us == "bytes") g.payload.unit = PayloadUnit::kBytes;
-    else throw SchemaError(pw + ".unit: '" + us + "' is neither bits nor bytes");
+    if (us == "bits")
+      g.payload.unit = PayloadUnit::kBits;
+    else if (us == "bytes")
+      g.payload.unit = PayloadUnit::kBytes;
+    else
+      throw SchemaError(pw + ".unit: '" + us + "' is neither bits nor bytes");
     const double lb = getDouble(p, "length_bits", pw);
-    if (lb != std::floor(lb) || lb < 1 || lb > 32) throw SchemaError(pw + ".length_bits: integer 1..32 required");
+    if (lb != std::floor(lb) || lb < 1 || lb > 32)
+      throw SchemaError(pw + ".length_bits: integer 1..32 required");
     g.payload.length_bits = static_cast<int>(lb);
     g.payload.ascii = getBool(p, "ascii", pw);
     g.payload.codebook = getBool(p, "codebook", pw);
@@ -186,7 +191,8 @@ DirectionSchema parseDirectionNode(const YAML::Node& root, Direction d) {
   const std::string key = directionName(d);
   const YAML::Node n = root[key];
   if (!n) throw SchemaError("missing key '" + key + "'");
-  if (!n.IsSequence() || n.size() == 0) throw SchemaError(key + ": expected a non-empty list of groups");
+  if (!n.IsSequence() || n.size() == 0)
+    throw SchemaError(key + ": expected a non-empty list of groups");
   if (n.size() > 64) throw SchemaError(key + ": more than 64 groups");
   DirectionSchema ds;
   ds.direction = d;
@@ -240,7 +246,8 @@ Schema Schema::fromYaml(const std::string& text, const std::string& origin) {
   } catch (const YAML::Exception& e) {
     throw SchemaError("schema " + origin + ": " + e.what());
   }
-  s.canonical_ = "hrov_comms schema v1\n" + canonicalText(s.op_to_veh_) + canonicalText(s.veh_to_op_);
+  s.canonical_ =
+      "hrov_comms schema v1\n" + canonicalText(s.op_to_veh_) + canonicalText(s.veh_to_op_);
   const auto h = sha256(reinterpret_cast<const uint8_t*>(s.canonical_.data()), s.canonical_.size());
   s.hash_ = (uint32_t{h[0]} << 24) | (uint32_t{h[1]} << 16) | (uint32_t{h[2]} << 8) | h[3];
   return s;

@@ -29,7 +29,8 @@ std::string findShippedConfig(const std::string& name, const char* env_var, cons
   tried.push_back(std::string(HROV_COMMS_SOURCE_DIR) + "/config/" + name);
   for (const auto& p : tried)
     if (exists(p)) return p;
-  std::string msg = "shipped " + name + " not found; set " + env_var + " or pass " + option + ". Tried:";
+  std::string msg =
+      "shipped " + name + " not found; set " + env_var + " or pass " + option + ". Tried:";
   for (const auto& p : tried) msg += " " + p;
   throw std::runtime_error(msg);
 }

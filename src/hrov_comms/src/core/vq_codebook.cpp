@@ -58,7 +58,12 @@ struct Reader {
       throw VqError("codebook " + origin + ": truncated (needs " + std::to_string(pos + n) +
                     " bytes, has " + std::to_string(b.size()) + ")");
   }
-  uint32_t u16() { need(2); uint32_t v = b[pos] | (b[pos + 1] << 8); pos += 2; return v; }
+  uint32_t u16() {
+    need(2);
+    uint32_t v = b[pos] | (b[pos + 1] << 8);
+    pos += 2;
+    return v;
+  }
   uint32_t u32() {
     need(4);
     uint32_t v = 0;
@@ -66,7 +71,12 @@ struct Reader {
     pos += 4;
     return v;
   }
-  float f32() { uint32_t v = u32(); float f; std::memcpy(&f, &v, 4); return f; }
+  float f32() {
+    uint32_t v = u32();
+    float f;
+    std::memcpy(&f, &v, 4);
+    return f;
+  }
 };
 
 inline float dist2(const float* a, const float* b, int k) {
@@ -114,7 +124,8 @@ void nipalsPca(const std::vector<float>& data, int n, int dim, int k, std::vecto
     if (p(big) < 0) p = -p;
     t = X * p;
     X -= t * p.transpose();  // deflation: X_m = P T + E
-    for (int j = 0; j < dim; ++j) (*basis)[static_cast<size_t>(c) * dim + j] = static_cast<float>(p(j));
+    for (int j = 0; j < dim; ++j)
+      (*basis)[static_cast<size_t>(c) * dim + j] = static_cast<float>(p(j));
   }
 }
 
@@ -123,7 +134,8 @@ Codebook Codebook::fromCodewords(std::vector<uint8_t> codewords, int pca_k, int 
   if (codewords.empty() || codewords.size() % kTileDim)
     throw VqError("Codebook: codeword bytes must be a positive multiple of 48");
   if (pca_k < 1 || pca_k > kTileDim) throw VqError("Codebook: pca_k must be 1..48");
-  if (black_threshold < 0 || black_threshold > 255) throw VqError("Codebook: black_threshold 0..255");
+  if (black_threshold < 0 || black_threshold > 255)
+    throw VqError("Codebook: black_threshold 0..255");
   Codebook cb;
   cb.count_ = static_cast<int>(codewords.size() / kTileDim);
   if (cb.count_ < 2) throw VqError("Codebook: needs at least 2 codewords");
@@ -144,8 +156,8 @@ namespace {
 // Codebook::project's transposed-basis sums with one 8-lane register for the components: the
 // same single-precision operations in the same order per lane (x_j - mean_j is exact-converted
 // then rounded once, as in the scalar code; separate multiply and add).
-__attribute__((target("avx2"))) void projectAvx2(const uint8_t* x, const float* mean, const float* bt,
-                                                 float* acc8) {
+__attribute__((target("avx2"))) void projectAvx2(const uint8_t* x, const float* mean,
+                                                 const float* bt, float* acc8) {
   alignas(32) float xc[kTileDim];
   for (int j = 0; j < kTileDim; j += 8) {
     const __m128i b8 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(x + j));
@@ -154,7 +166,8 @@ __attribute__((target("avx2"))) void projectAvx2(const uint8_t* x, const float* 
   }
   __m256 acc = _mm256_setzero_ps();
   for (int j = 0; j < kTileDim; ++j)
-    acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(bt + 8 * j), _mm256_broadcast_ss(xc + j)));
+    acc =
+        _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(bt + 8 * j), _mm256_broadcast_ss(xc + j)));
   _mm256_storeu_ps(acc8, acc);
 }
 }  // namespace
@@ -203,7 +216,8 @@ void Codebook::finish() {
   if (k_ <= kProjLanes) {
     basis_t_.assign(static_cast<size_t>(kTileDim) * kProjLanes, 0.f);
     for (int c = 0; c < k_; ++c)
-      for (int j = 0; j < kTileDim; ++j) basis_t_[static_cast<size_t>(j) * kProjLanes + c] = basis(c)[j];
+      for (int j = 0; j < kTileDim; ++j)
+        basis_t_[static_cast<size_t>(j) * kProjLanes + c] = basis(c)[j];
   }
   const std::vector<uint8_t> b = toBytes();
   std::copy(b.end() - 32, b.end(), hash_.begin());
@@ -232,7 +246,10 @@ void kdSplit(std::vector<int>* order, int b, int e, int unit, const std::vector<
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }
-    if (hi - lo > extent) { extent = hi - lo; dim = d; }
+    if (hi - lo > extent) {
+      extent = hi - lo;
+      dim = d;
+    }
   }
   auto c = [&](int i) { return std::make_pair(proj[static_cast<size_t>(i) * k + dim], i); };
   std::sort(order->begin() + b, order->begin() + e, [&](int x, int y) { return c(x) < c(y); });
@@ -263,7 +280,8 @@ inline void takeBest(const float* d, unsigned mask, const int* idx, int* best, f
 // is finite), so they all give the same bits; the fastest the CPU has is used.
 struct PortableKernels {  // SSE2 (every x86-64) or plain loops
   template <int K>
-  static void bounds(const float* lo, const float* hi, size_t stride, int k, const float* t, float* out) {
+  static void bounds(const float* lo, const float* hi, size_t stride, int k, const float* t,
+                     float* out) {
     const int kk = K > 0 ? K : k;
 #if HROV_VQ_SSE
     const __m128 zero = _mm_setzero_ps();
@@ -294,7 +312,8 @@ struct PortableKernels {  // SSE2 (every x86-64) or plain loops
   }
 
   template <int K>
-  static void leaf(const float* x, const int* idx, int k, const float* t, int* best, float* best_d) {
+  static void leaf(const float* x, const int* idx, int k, const float* t, int* best,
+                   float* best_d) {
     const int kk = K > 0 ? K : k;
     float d[kLanes];
     unsigned mask;  // lanes with d <= best_d
@@ -332,8 +351,9 @@ struct PortableKernels {  // SSE2 (every x86-64) or plain loops
 #if HROV_VQ_AVX2
 struct Avx2Kernels {  // one 8-lane register per row
   template <int K>
-  __attribute__((target("avx2"))) static void bounds(const float* lo, const float* hi, size_t stride, int k,
-                                                     const float* t, float* out) {
+  __attribute__((target("avx2"))) static void bounds(const float* lo, const float* hi,
+                                                     size_t stride, int k, const float* t,
+                                                     float* out) {
     const int kk = K > 0 ? K : k;
     const __m256 zero = _mm256_setzero_ps();
     __m256 acc = zero;
@@ -347,16 +367,16 @@ struct Avx2Kernels {  // one 8-lane register per row
   }
 
   template <int K>
-  __attribute__((target("avx2"))) static void leaf(const float* x, const int* idx, int k, const float* t,
-                                                   int* best, float* best_d) {
+  __attribute__((target("avx2"))) static void leaf(const float* x, const int* idx, int k,
+                                                   const float* t, int* best, float* best_d) {
     const int kk = K > 0 ? K : k;
     __m256 acc = _mm256_setzero_ps();
     for (int j = 0; j < kk; ++j, x += kLanes) {
       const __m256 e = _mm256_sub_ps(_mm256_set1_ps(t[j]), _mm256_loadu_ps(x));
       acc = _mm256_add_ps(acc, _mm256_mul_ps(e, e));
     }
-    const unsigned mask =
-        static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(acc, _mm256_set1_ps(*best_d), _CMP_LE_OQ)));
+    const unsigned mask = static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_cmp_ps(acc, _mm256_set1_ps(*best_d), _CMP_LE_OQ)));
     if (!mask) return;
     float d[kLanes];
     _mm256_storeu_ps(d, acc);
@@ -369,8 +389,8 @@ struct Avx2Kernels {  // one 8-lane register per row
 inline unsigned lanesAtMost(const float* v, float lim) {
 #if HROV_VQ_SSE
   const __m128 x = _mm_loadu_ps(v);
-  return static_cast<unsigned>(
-      _mm_movemask_ps(_mm_and_ps(_mm_cmple_ps(x, _mm_set1_ps(lim)), _mm_cmplt_ps(x, _mm_set1_ps(kFar)))));
+  return static_cast<unsigned>(_mm_movemask_ps(
+      _mm_and_ps(_mm_cmple_ps(x, _mm_set1_ps(lim)), _mm_cmplt_ps(x, _mm_set1_ps(kFar)))));
 #else
   unsigned m = 0;
   for (int i = 0; i < 4; ++i) m |= (v[i] <= lim && v[i] < kFar ? 1u : 0u) << i;
@@ -396,7 +416,10 @@ inline int argminFinite(const float* v, int n) {
   int a = -1;
   float m = kFar;
   for (int i = 0; i < n; ++i)
-    if (v[i] < m) { m = v[i]; a = i; }
+    if (v[i] < m) {
+      m = v[i];
+      a = i;
+    }
   return a;
 #endif
 }
@@ -434,7 +457,8 @@ void Codebook::buildSearch() {
   leaf_lo_.assign(groups_ * k * kGroupLeaves, kFar);
   leaf_hi_.assign(groups_ * k * kGroupLeaves, kFar);
   leaf_soa_.assign(static_cast<size_t>(groups_) * kGroupLeaves * k * kLeaf, kFar);
-  leaf_idx_.assign(static_cast<size_t>(groups_) * kGroupLeaves * kLeaf, std::numeric_limits<int>::max());
+  leaf_idx_.assign(static_cast<size_t>(groups_) * kGroupLeaves * kLeaf,
+                   std::numeric_limits<int>::max());
   auto c = [&](int i, size_t d) { return proj_[static_cast<size_t>(i) * k + d]; };
   int gb = 0;
   for (int g = 0; g < groups_; ++g) {
@@ -495,7 +519,8 @@ int Codebook::searchKd(const float* t, int best, float best_d) const {
   static_assert(kMaxGroupRows % kLanes == 0, "group rows come in whole vectors");
   static_assert(kGroupLeaves == kLanes, "one box-bound pass covers the leaves of a group");
   float gb[kMaxGroupRows];
-  for (size_t r = 0; r < rows; r += kLanes) Kern::template bounds<K>(group_lo + r, group_hi + r, rows, k, t, gb + r);
+  for (size_t r = 0; r < rows; r += kLanes)
+    Kern::template bounds<K>(group_lo + r, group_hi + r, rows, k, t, gb + r);
   auto scanGroup = [&](int g) {
     float lb[kGroupLeaves];
     const size_t off = static_cast<size_t>(g) * k * kGroupLeaves;
@@ -504,7 +529,8 @@ int Codebook::searchKd(const float* t, int best, float best_d) const {
     // Absent leaves of a group have +inf bounds: never visited.
     visitByBound(lb, kGroupLeaves, &best_d, [&](int l) {
       const size_t slot = static_cast<size_t>(g) * kGroupLeaves + l;
-      Kern::template leaf<K>(leaf_soa + slot * k * kLeaf, leaf_idx + slot * kLeaf, k, t, &best, &best_d);
+      Kern::template leaf<K>(leaf_soa + slot * k * kLeaf, leaf_idx + slot * kLeaf, k, t, &best,
+                             &best_d);
       if (stats) {
         ++stats->blocks;
         stats->distances += kLeaf;
@@ -518,8 +544,9 @@ int Codebook::searchKd(const float* t, int best, float best_d) const {
 }
 
 float Codebook::projectedDistance2(const float* t, int i) const {
-  if (i < 0 || i >= count_) throw VqError("Codebook: codeword index " + std::to_string(i) + " outside 0.." +
-                                          std::to_string(count_ - 1));
+  if (i < 0 || i >= count_)
+    throw VqError("Codebook: codeword index " + std::to_string(i) + " outside 0.." +
+                  std::to_string(count_ - 1));
   return dist2(t, projected(i), k_);
 }
 
@@ -528,14 +555,15 @@ float Codebook::projectedDistance2(const float* t, int i) const {
 struct KdSearch {
   template <class Kern>
   static int run(const Codebook& cb, const float* t, int best, float best_d) {
-    return cb.k_ == 5 ? cb.searchKd<Kern, 5>(t, best, best_d) : cb.searchKd<Kern, 0>(t, best, best_d);
+    return cb.k_ == 5 ? cb.searchKd<Kern, 5>(t, best, best_d)
+                      : cb.searchKd<Kern, 0>(t, best, best_d);
   }
   static int portable(const Codebook& cb, const float* t, int best, float best_d) {
     return run<PortableKernels>(cb, t, best, best_d);
   }
 #if HROV_VQ_AVX2
-  __attribute__((target("avx2"), flatten)) static int avx2(const Codebook& cb, const float* t, int best,
-                                                           float best_d) {
+  __attribute__((target("avx2"), flatten)) static int avx2(const Codebook& cb, const float* t,
+                                                           int best, float best_d) {
     return run<Avx2Kernels>(cb, t, best, best_d);
   }
 #endif
@@ -559,7 +587,8 @@ bool Codebook::searchKernelAvailable(SearchKernel kernel) {
 int Codebook::nearestProjected(const float* t, int hint, SearchKernel kernel) const {
   if (count_ == 0) throw VqError("Codebook: empty");
   for (int j = 0; j < k_; ++j)
-    if (!std::isfinite(t[j])) throw VqError("Codebook: non-finite projected coordinate " + std::to_string(j));
+    if (!std::isfinite(t[j]))
+      throw VqError("Codebook: non-finite projected coordinate " + std::to_string(j));
   int best = -1;
   float best_d = kFar;
   if (hint >= 0 && hint < count_) {  // seed the bound (neighbouring tiles are alike)
@@ -581,7 +610,10 @@ int Codebook::nearestProjectedBrute(const float* t) const {
   float best_d = std::numeric_limits<float>::infinity();
   for (int i = 0; i < count_; ++i) {
     const float d = dist2(t, projected(i), k_);
-    if (d < best_d) { best_d = d; best = i; }
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
   }
   return best;
 }
@@ -593,7 +625,8 @@ int Codebook::nearest(const uint8_t* tile48, int hint) const {
 }
 
 uint32_t Codebook::id() const {
-  return (uint32_t{hash_[0]} << 24) | (uint32_t{hash_[1]} << 16) | (uint32_t{hash_[2]} << 8) | hash_[3];
+  return (uint32_t{hash_[0]} << 24) | (uint32_t{hash_[1]} << 16) | (uint32_t{hash_[2]} << 8) |
+         hash_[3];
 }
 
 std::string Codebook::hashHex() const { return toHex(hash_.data(), hash_.size()); }
@@ -634,7 +667,8 @@ Codebook Codebook::fromBytes(const std::vector<uint8_t>& b, const std::string& o
   if (b.size() < 8 || std::memcmp(b.data(), kMagic, 6) != 0)
     throw VqError("codebook " + origin + ": not a codebook file (bad magic)");
   if (b[6] != 0 || b[7] != 1)
-    throw VqError("codebook " + origin + ": unsupported version " + std::to_string(b[6] * 256 + b[7]));
+    throw VqError("codebook " + origin + ": unsupported version " +
+                  std::to_string(b[6] * 256 + b[7]));
   if (b.size() < 8 + 32) throw VqError("codebook " + origin + ": truncated");
   const auto h = sha256(b.data(), b.size() - 32);
   if (!std::equal(h.begin(), h.end(), b.end() - 32))
@@ -647,14 +681,17 @@ Codebook Codebook::fromBytes(const std::vector<uint8_t>& b, const std::string& o
   const int thr = b[r.pos];
   r.pos += 4;
   if (tile != kTilePx || ch != kChannels)
-    throw VqError("codebook " + origin + ": tile " + std::to_string(tile) + "x" + std::to_string(tile) +
-                  "x" + std::to_string(ch) + " unsupported (need 4x4x3)");
-  if (k < 1 || k > kTileDim) throw VqError("codebook " + origin + ": pca_k " + std::to_string(k) + " outside 1..48");
-  if (count < 2 || count > (1u << 16)) throw VqError("codebook " + origin + ": count " + std::to_string(count));
-  const size_t expect = 8 + 16 + count * size_t{kTileDim} + 4 * (kTileDim + k * size_t{kTileDim}) + 32;
+    throw VqError("codebook " + origin + ": tile " + std::to_string(tile) + "x" +
+                  std::to_string(tile) + "x" + std::to_string(ch) + " unsupported (need 4x4x3)");
+  if (k < 1 || k > kTileDim)
+    throw VqError("codebook " + origin + ": pca_k " + std::to_string(k) + " outside 1..48");
+  if (count < 2 || count > (1u << 16))
+    throw VqError("codebook " + origin + ": count " + std::to_string(count));
+  const size_t expect =
+      8 + 16 + count * size_t{kTileDim} + 4 * (kTileDim + k * size_t{kTileDim}) + 32;
   if (b.size() != expect)
-    throw VqError("codebook " + origin + ": size " + std::to_string(b.size()) + " bytes, expected " +
-                  std::to_string(expect));
+    throw VqError("codebook " + origin + ": size " + std::to_string(b.size()) +
+                  " bytes, expected " + std::to_string(expect));
   Codebook cb;
   cb.count_ = static_cast<int>(count);
   cb.k_ = static_cast<int>(k);
@@ -678,12 +715,15 @@ Codebook Codebook::fromBytes(const std::vector<uint8_t>& b, const std::string& o
 void extractTile(const cv::Mat& img, const FanMask& mask, int i, uint8_t* out) {
   const int x0 = mask.tileX(i) * kTilePx, y0 = mask.tileY(i) * kTilePx;
   for (int r = 0; r < kTilePx; ++r)
-    std::memcpy(out + r * kTilePx * kChannels, img.ptr<uint8_t>(y0 + r) + x0 * kChannels, kTilePx * kChannels);
+    std::memcpy(out + r * kTilePx * kChannels, img.ptr<uint8_t>(y0 + r) + x0 * kChannels,
+                kTilePx * kChannels);
 }
 
 void collectTiles(const cv::Mat& img, const FanMask& mask, int thr, std::vector<uint8_t>* tiles) {
-  if (img.type() != CV_8UC3 || img.cols != mask.geometry().width || img.rows != mask.geometry().height)
-    throw VqError("collectTiles: image must be CV_8UC3 of " + std::to_string(mask.geometry().width) + "x" +
+  if (img.type() != CV_8UC3 || img.cols != mask.geometry().width ||
+      img.rows != mask.geometry().height)
+    throw VqError("collectTiles: image must be CV_8UC3 of " +
+                  std::to_string(mask.geometry().width) + "x" +
                   std::to_string(mask.geometry().height));
   uint8_t t[kTileDim];
   for (int i = 0; i < mask.fanTiles(); ++i) {
@@ -701,11 +741,13 @@ std::vector<uint8_t> trainCodewords(const std::vector<uint8_t>& tiles, int count
   std::iota(pick.begin(), pick.end(), 0);
   std::mt19937_64 rng(seed);
   for (size_t i = n_all; i > 1; --i) std::swap(pick[i - 1], pick[rng() % i]);  // Fisher-Yates
-  if (max_training > 0 && pick.size() > static_cast<size_t>(max_training)) pick.resize(max_training);
+  if (max_training > 0 && pick.size() > static_cast<size_t>(max_training))
+    pick.resize(max_training);
   std::sort(pick.begin(), pick.end());
   {
     std::unordered_set<std::string> distinct;
-    for (size_t i : pick) distinct.emplace(reinterpret_cast<const char*>(&tiles[i * kTileDim]), kTileDim);
+    for (size_t i : pick)
+      distinct.emplace(reinterpret_cast<const char*>(&tiles[i * kTileDim]), kTileDim);
     if (distinct.size() < static_cast<size_t>(count))
       throw VqError("trainCodewords: only " + std::to_string(distinct.size()) +
                     " distinct non-black training tiles, need at least " + std::to_string(count));
@@ -734,7 +776,10 @@ std::vector<uint8_t> trainCodewords(const std::vector<uint8_t>& tiles, int count
     cur = n - 1;
     for (int i = 0; i < n; ++i) {
       acc += d2[i];
-      if (acc > u && d2[i] > 0) { cur = i; break; }
+      if (acc > u && d2[i] > 0) {
+        cur = i;
+        break;
+      }
     }
   }
 
@@ -753,20 +798,32 @@ std::vector<uint8_t> trainCodewords(const std::vector<uint8_t>& tiles, int count
         float bd = std::numeric_limits<float>::max();
         for (int c = 0; c < count; ++c) {
           const float d = cn(c) - 2.f * G(i, c);
-          if (d < bd) { bd = d; arg = c; }
+          if (d < bd) {
+            bd = d;
+            arg = c;
+          }
         }
-        if (assign[b0 + i] != arg) { assign[b0 + i] = arg; ++changed; }
+        if (assign[b0 + i] != arg) {
+          assign[b0 + i] = arg;
+          ++changed;
+        }
         best[b0 + i] = std::max(0.f, bd + xn(b0 + i));
         sse += best[b0 + i];
       }
     }
     Mat S = Mat::Zero(count, kTileDim);
     std::vector<int> cnt(count, 0);
-    for (int i = 0; i < n; ++i) { S.row(assign[i]) += X.row(i); ++cnt[assign[i]]; }
+    for (int i = 0; i < n; ++i) {
+      S.row(assign[i]) += X.row(i);
+      ++cnt[assign[i]];
+    }
     std::vector<char> taken(n, 0);
     int empty = 0;
     for (int c = 0; c < count; ++c) {
-      if (cnt[c] > 0) { C.row(c) = S.row(c) / static_cast<float>(cnt[c]); continue; }
+      if (cnt[c] > 0) {
+        C.row(c) = S.row(c) / static_cast<float>(cnt[c]);
+        continue;
+      }
       // Empty cluster: move it to the worst-fitted training tile (deterministic).
       int far = -1;
       for (int i = 0; i < n; ++i)
@@ -797,7 +854,10 @@ std::vector<uint8_t> trainCodewords(const std::vector<uint8_t>& tiles, int count
       for (int i = 0; i < n; ++i) {
         if (assign[i] != c) continue;
         const float d = (X.row(i) - C.row(c)).squaredNorm();
-        if (bi < 0 || d < bd) { bd = d; bi = i; }
+        if (bi < 0 || d < bd) {
+          bd = d;
+          bi = i;
+        }
       }
       if (bi >= 0)
         for (int j = 0; j < kTileDim; ++j) w[j] = static_cast<uint8_t>(X(bi, j));

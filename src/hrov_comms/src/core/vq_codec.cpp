@@ -33,14 +33,18 @@ namespace vq {
 namespace {
 int bitLength(uint64_t v) {
   int b = 0;
-  while (v) { ++b; v >>= 1; }
+  while (v) {
+    ++b;
+    v >>= 1;
+  }
   return std::max(1, b);
 }
 }  // namespace
 
 VqCodec::VqCodec(const Codebook& cb, const FanMask& mask) : cb_(cb), mask_(mask) {
   if (cb.size() < 2) throw VqError("VqCodec: empty codebook");
-  if (mask.positionBits() > 15) throw VqError("VqCodec: fan has too many tiles for 4-bit width fields");
+  if (mask.positionBits() > 15)
+    throw VqError("VqCodec: fan has too many tiles for 4-bit width fields");
 }
 
 VqEncoded VqCodec::encode(const cv::Mat& img) const {
@@ -59,7 +63,7 @@ VqEncoded VqCodec::encode(const cv::Mat& img) const {
     extractTile(img, mask_, i, t);
     uint8_t mx = 0;
     for (int j = 0; j < kTileDim; ++j) mx = std::max(mx, t[j]);  // (vectorises, unlike max_element)
-    if (mx < thr) continue;  // black tile: not sent
+    if (mx < thr) continue;                                      // black tile: not sent
     out.fan_tiles.push_back(i);
     hint = cb_.nearest(t, hint);
     out.indices.push_back(hint);
@@ -83,7 +87,10 @@ VqEncoded VqCodec::encode(const cv::Mat& img) const {
     }
     out.clusters = static_cast<int>(cl.size());
     out.cluster_bits = bitLength(static_cast<uint64_t>(*std::max_element(cl.begin(), cl.end())));
-    out.gap_bits = gaps.empty() ? 1 : bitLength(static_cast<uint64_t>(*std::max_element(gaps.begin(), gaps.end())));
+    out.gap_bits =
+        gaps.empty()
+            ? 1
+            : bitLength(static_cast<uint64_t>(*std::max_element(gaps.begin(), gaps.end())));
     w.write(static_cast<uint64_t>(out.fan_tiles.front()), pb);
     w.write(static_cast<uint64_t>(out.fan_tiles.back()), pb);
     w.write(static_cast<uint64_t>(out.cluster_bits), kWidthFieldBits);
@@ -123,7 +130,8 @@ VqDecoded VqCodec::decode(const std::vector<uint8_t>& bytes, size_t bits) const 
   const size_t min_payload = 2 * kWidthFieldBits + 1 + static_cast<size_t>(ib);
   if (first == 0 && last == 0 && limit - r.position() < min_payload) return out;  // all black
   if (first > last)
-    throw VqError("vq decode: first tile index " + std::to_string(first) + " > last " + std::to_string(last));
+    throw VqError("vq decode: first tile index " + std::to_string(first) + " > last " +
+                  std::to_string(last));
   if (last >= fan)
     throw VqError("vq decode: last tile index " + std::to_string(last) + " outside the " +
                   std::to_string(fan) + " fan tiles");
@@ -136,17 +144,19 @@ VqDecoded VqCodec::decode(const std::vector<uint8_t>& bytes, size_t bits) const 
   for (;;) {
     const int c = static_cast<int>(rd(wc, "a cluster size"));
     if (pos + c > last)
-      throw VqError("vq decode: cluster at " + std::to_string(pos) + " of " + std::to_string(c + 1) +
-                    " tiles runs past the last index " + std::to_string(last));
+      throw VqError("vq decode: cluster at " + std::to_string(pos) + " of " +
+                    std::to_string(c + 1) + " tiles runs past the last index " +
+                    std::to_string(last));
     for (int i = pos; i <= pos + c; ++i) out.fan_tiles.push_back(i);
     if (pos + c == last) break;
     const int gap = static_cast<int>(rd(wg, "a gap"));
     if (gap < 2)
-      throw VqError("vq decode: gap " + std::to_string(gap) + " < 2 after tile " + std::to_string(pos + c));
+      throw VqError("vq decode: gap " + std::to_string(gap) + " < 2 after tile " +
+                    std::to_string(pos + c));
     pos = pos + c + gap;
     if (pos > last)
-      throw VqError("vq decode: gap leads to tile " + std::to_string(pos) + " past the last index " +
-                    std::to_string(last));
+      throw VqError("vq decode: gap leads to tile " + std::to_string(pos) +
+                    " past the last index " + std::to_string(last));
   }
   const size_t need = out.fan_tiles.size() * static_cast<size_t>(ib);
   if (limit - r.position() < need)
@@ -160,14 +170,16 @@ VqDecoded VqCodec::decode(const std::vector<uint8_t>& bytes, size_t bits) const 
       throw VqError("vq decode: codebook index " + std::to_string(idx) + " >= codebook size " +
                     std::to_string(cb_.size()));
     out.indices.push_back(idx);
-    const int x0 = mask_.tileX(out.fan_tiles[j]) * kTilePx, y0 = mask_.tileY(out.fan_tiles[j]) * kTilePx;
+    const int x0 = mask_.tileX(out.fan_tiles[j]) * kTilePx,
+              y0 = mask_.tileY(out.fan_tiles[j]) * kTilePx;
     const uint8_t* cw = cb_.codeword(idx);
     for (int rr = 0; rr < kTilePx; ++rr)
       std::memcpy(out.image.ptr<uint8_t>(y0 + rr) + x0 * kChannels, cw + rr * kTilePx * kChannels,
                   kTilePx * kChannels);
   }
   if (limit - r.position() >= 8)
-    throw VqError("vq decode: " + std::to_string(limit - r.position()) + " unexpected trailing bits");
+    throw VqError("vq decode: " + std::to_string(limit - r.position()) +
+                  " unexpected trailing bits");
   return out;
 }
 

@@ -53,7 +53,9 @@ bool FanMask::pixelInFan(int c, int r) const {
 }
 
 cv::Vec3b sonarColour(double v) {
-  auto c = [](double x) { return static_cast<uint8_t>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
+  auto c = [](double x) {
+    return static_cast<uint8_t>(std::lround(255.0 * std::clamp(x, 0.0, 1.0)));
+  };
   // BGR: red rises first (copper), then green (orange -> yellow), blue last (white).
   return cv::Vec3b(c(2.5 * v - 1.45), c(1.6 * v - 0.25), c(1.8 * v));
 }
@@ -73,7 +75,10 @@ cv::Mat syntheticSonarImage(uint64_t seed, const FanGeometry& g) {
   Rng rng(seed * 0x9E3779B97F4A7C15ULL + 0x1234567ULL);
   const double range_m = 60.0, px_per_m = g.radius_px / range_m;
   const double half = g.half_angle_deg;
-  struct Obj { double r, th, dr, dth, a; bool arc; };
+  struct Obj {
+    double r, th, dr, dth, a;
+    bool arc;
+  };
   std::vector<Obj> objs;
   const int nobj = 1 + static_cast<int>(rng.uni() * 5);  // 1..5
   for (int i = 0; i < nobj; ++i) {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "gateway_params.h"
-#include "hrov_comms/gateway.h"
 #include "hrov_common/ros/frame_ids.h"
+#include "hrov_comms/gateway.h"
 
 namespace hrov_comms {
 
@@ -31,8 +31,8 @@ class VehicleGatewayRos {
   std::mutex mu_;
   VehicleGateway core_;
   hrov::FrameIds frames_;
-  ros::Publisher stats_pub_, wp_pub_, mission_pub_, task_cmd_pub_, joy_pub_, mode_req_pub_, conf_refuse_pub_,
-      answer_pub_, ship_pub_, avoid_pub_;
+  ros::Publisher stats_pub_, wp_pub_, mission_pub_, task_cmd_pub_, joy_pub_, mode_req_pub_,
+      conf_refuse_pub_, answer_pub_, ship_pub_, avoid_pub_;
   std::vector<ros::Subscriber> subs_;
 };
 
@@ -49,8 +49,8 @@ class TopsideGatewayRos {
   std::mutex mu_;
   TopsideGateway core_;
   hrov::FrameIds frames_;
-  ros::Publisher stats_pub_, nav_pub_, mode_pub_, confirm_pub_, alerts_pub_, task_pub_, errors_pub_, obstacle_pub_,
-      sonar_image_pub_, camera_image_pub_, raw_image_pub_;
+  ros::Publisher stats_pub_, nav_pub_, mode_pub_, confirm_pub_, alerts_pub_, task_pub_, errors_pub_,
+      obstacle_pub_, sonar_image_pub_, camera_image_pub_, raw_image_pub_;
   std::vector<ros::Subscriber> subs_;
 };
 

@@ -15,13 +15,13 @@
 #include <geometry_msgs/PointStamped.h>
 #include <hrov_msgs/NavState.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "acoustic_gateways.h"
 #include "gateway_params.h"
-#include "hrov_comms/at_modem.h"
 #include "hrov_common/ros/lockstep.h"
+#include "hrov_comms/at_modem.h"
 
 namespace hrov_comms {
 
@@ -44,15 +44,19 @@ class AcousticLinkNodelet : public nodelet::Nodelet {
       vehicle_ = std::make_unique<VehicleGatewayRos>(nh, o.vehicle, o.frames, shared_, *veh_modem_);
       if (o.at_server_port >= 0) {
         server_ = std::make_unique<AtModemServer>(*top_modem_, o.at_server_port);
-        NODELET_INFO("acoustic: topside modem served on 127.0.0.1:%d (AT commands)", server_->port());
+        NODELET_INFO("acoustic: topside modem served on 127.0.0.1:%d (AT commands)",
+                     server_->port());
         pnh.setParam("at_server_port_bound", server_->port());
       } else {
-        topside_ = std::make_unique<TopsideGatewayRos>(nh, o.topside, o.frames, shared_, *top_modem_);
+        topside_ =
+            std::make_unique<TopsideGatewayRos>(nh, o.topside, o.frames, shared_, *top_modem_);
       }
       const ModemConfig& mc = o.modem;
-      NODELET_INFO("acoustic: S2C emulator (burst %.0f bit/s, instant %.0f bit/s, loss %.3f, BER %.1e, range %.0f m, %zu blackouts)",
-                   mc.burst_bit_rate, mc.instant_bit_rate, mc.packet_loss, mc.bit_error_rate, mc.max_range_m,
-                   mc.blackouts.size());
+      NODELET_INFO(
+          "acoustic: S2C emulator (burst %.0f bit/s, instant %.0f bit/s, loss %.3f, BER %.1e, "
+          "range %.0f m, %zu blackouts)",
+          mc.burst_bit_rate, mc.instant_bit_rate, mc.packet_loss, mc.bit_error_rate, mc.max_range_m,
+          mc.blackouts.size());
     } catch (const std::exception& e) {
       NODELET_FATAL("acoustic: %s", e.what());
       throw std::runtime_error(std::string("acoustic: ") + e.what());

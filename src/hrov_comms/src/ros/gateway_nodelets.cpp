@@ -25,8 +25,8 @@
 #include <geometry_msgs/PointStamped.h>
 #include <hrov_msgs/NavState.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <cmath>
 #include <memory>
@@ -35,8 +35,8 @@
 
 #include "acoustic_gateways.h"
 #include "gateway_params.h"
-#include "hrov_comms/at_modem.h"
 #include "hrov_common/ros/lockstep.h"
+#include "hrov_comms/at_modem.h"
 
 namespace hrov_comms {
 
@@ -45,8 +45,11 @@ namespace {
 void logConnection(const char* who, ReconnectingAtModem& m, bool& was) {
   const bool now = m.connected();
   if (now && !was) ROS_INFO("%s: modem %s connected", who, m.where().c_str());
-  if (!now && was) ROS_WARN("%s: modem %s lost (%s): reconnecting", who, m.where().c_str(), m.lastError().c_str());
-  if (!now && !was) ROS_WARN_THROTTLE(10.0, "%s: waiting for modem %s (%s)", who, m.where().c_str(), m.lastError().c_str());
+  if (!now && was)
+    ROS_WARN("%s: modem %s lost (%s): reconnecting", who, m.where().c_str(), m.lastError().c_str());
+  if (!now && !was)
+    ROS_WARN_THROTTLE(10.0, "%s: waiting for modem %s (%s)", who, m.where().c_str(),
+                      m.lastError().c_str());
   was = now;
 }
 }  // namespace
@@ -62,13 +65,15 @@ class GatewayNodelet : public nodelet::Nodelet {
   // Reads and checks every parameter, then builds the modem link, the shared configuration
   // and the gateway.
   void setUp(ros::NodeHandle& nh, const ros::NodeHandle& pnh, const char* default_participant) {
-    hrov::ParamLoader p(pnh, std::string("hrov_comms/") + (side_ == std::string("vehicle") ? "Vehicle" : "Topside") +
+    hrov::ParamLoader p(pnh, std::string("hrov_comms/") +
+                                 (side_ == std::string("vehicle") ? "Vehicle" : "Topside") +
                                  "GatewayNodelet");
     const GatewayFileOptions file = readGatewayFile(p);
     tcp_ = readTcpGatewayOptions(p, side_);
     lockstep_.init(nh, p, default_participant);
     p.finish();
-    modem_ = std::make_unique<ReconnectingAtModem>(tcp_.modem_host, tcp_.modem_port, 2, file.modem.max_burst_bytes,
+    modem_ = std::make_unique<ReconnectingAtModem>(tcp_.modem_host, tcp_.modem_port, 2,
+                                                   file.modem.max_burst_bytes,
                                                    file.modem.max_instant_bytes);
     std::vector<LogLine> logs;
     shared_ = std::make_shared<GatewayShared>(GatewayShared::load(file.shared, &logs));
@@ -79,10 +84,11 @@ class GatewayNodelet : public nodelet::Nodelet {
 
   // Steps the gateway on a wall timer, at the current ROS time.
   void startTimer(ros::NodeHandle& nh) {
-    timer_ = nh.createWallTimer(ros::WallDuration(1.0 / tcp_.tick_rate_hz), [this](const ros::WallTimerEvent&) {
-      std::lock_guard<std::mutex> lk(mu_);
-      step(ros::Time::now().toSec());
-    });
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0 / tcp_.tick_rate_hz),
+                                [this](const ros::WallTimerEvent&) {
+                                  std::lock_guard<std::mutex> lk(mu_);
+                                  step(ros::Time::now().toSec());
+                                });
   }
   // One tick: poll the modem (connecting if needed), publish, send what is due, post the
   // position. Under mu_.
@@ -130,13 +136,14 @@ class VehicleGatewayNodelet : public GatewayNodelet<VehicleGatewayRos> {
     try {
       setUp(nh, pnh, "");
       if (lockstep_.active()) {
-        tick_sub_ = nh.subscribe("sim/ground_truth", 10, &VehicleGatewayNodelet::onGroundTruth, this,
-                                 ros::TransportHints().tcpNoDelay());
+        tick_sub_ = nh.subscribe("sim/ground_truth", 10, &VehicleGatewayNodelet::onGroundTruth,
+                                 this, ros::TransportHints().tcpNoDelay());
       } else {
-        pos_sub_ = nh.subscribe<hrov_msgs::NavState>(tcp_.position_topic, 2, [this](const hrov_msgs::NavState::ConstPtr& m) {
-          std::lock_guard<std::mutex> lk(mu_);
-          position_ = Vec3{m->north, m->east, m->depth};
-        });
+        pos_sub_ = nh.subscribe<hrov_msgs::NavState>(
+            tcp_.position_topic, 2, [this](const hrov_msgs::NavState::ConstPtr& m) {
+              std::lock_guard<std::mutex> lk(mu_);
+              position_ = Vec3{m->north, m->east, m->depth};
+            });
         startTimer(nh);
       }
       NODELET_INFO("vehicle gateway: modem %s over TCP (AT commands), %s", modem_->where().c_str(),
@@ -171,12 +178,13 @@ class TopsideGatewayNodelet : public GatewayNodelet<TopsideGatewayRos> {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
       setUp(nh, pnh, "");
-      if (tcp_.ship_ned.size() == 3) setShip(Vec3{tcp_.ship_ned[0], tcp_.ship_ned[1], tcp_.ship_ned[2]});
-      ship_sub_ = nh.subscribe<geometry_msgs::PointStamped>(tcp_.ship_topic, 2,
-                                                            [this](const geometry_msgs::PointStamped::ConstPtr& m) {
-        std::lock_guard<std::mutex> lk(mu_);
-        setShip(Vec3{m->point.x, m->point.y, m->point.z});
-      });
+      if (tcp_.ship_ned.size() == 3)
+        setShip(Vec3{tcp_.ship_ned[0], tcp_.ship_ned[1], tcp_.ship_ned[2]});
+      ship_sub_ = nh.subscribe<geometry_msgs::PointStamped>(
+          tcp_.ship_topic, 2, [this](const geometry_msgs::PointStamped::ConstPtr& m) {
+            std::lock_guard<std::mutex> lk(mu_);
+            setShip(Vec3{m->point.x, m->point.y, m->point.z});
+          });
       startTimer(nh);
       NODELET_INFO("topside gateway: modem %s over TCP (AT commands)", modem_->where().c_str());
     } catch (const std::exception& e) {

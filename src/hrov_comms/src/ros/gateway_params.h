@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "hrov_comms/gateway.h"
-#include "hrov_comms/modem.h"
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
+#include "hrov_comms/gateway.h"
+#include "hrov_comms/modem.h"
 
 namespace hrov_comms {
 
@@ -54,9 +54,9 @@ struct TcpGatewayOptions {
   double tick_rate_hz = 20.0;
   bool post_position = true;
   double position_rate_hz = 2.0;
-  std::string position_topic = "hrov/nav/state";  // vehicle, without lockstep
+  std::string position_topic = "hrov/nav/state";     // vehicle, without lockstep
   std::string ship_topic = "topside/ship/position";  // topside
-  std::vector<double> ship_ned;                       // topside, optional [n, e, d]
+  std::vector<double> ship_ned;                      // topside, optional [n, e, d]
 };
 // side: "vehicle" or "topside" (which of position_topic / ship_topic, ship_ned it reads).
 TcpGatewayOptions readTcpGatewayOptions(hrov::ParamLoader& p, const std::string& side);

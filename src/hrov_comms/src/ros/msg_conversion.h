@@ -25,8 +25,8 @@
 #include <hrov_msgs/Waypoint.h>
 #include <sensor_msgs/Image.h>
 
-#include "hrov_comms/gateway_types.h"
 #include "hrov_common/ros/frame_ids.h"
+#include "hrov_comms/gateway_types.h"
 
 namespace hrov_comms {
 

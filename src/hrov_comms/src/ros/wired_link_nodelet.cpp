@@ -32,20 +32,20 @@
 #include <hrov_msgs/SelectionStatus.h>
 #include <hrov_msgs/TaskStatus.h>
 #include <hrov_msgs/Waypoint.h>
+#include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
-#include <nav_msgs/Path.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
 #include <std_msgs/String.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
-#include <mutex>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 
 #include "gateway_params.h"
@@ -61,11 +61,13 @@ class WiredLinkNodelet : public nodelet::Nodelet {
     double period = 0.0;
     ros::Time last;
     unsigned long relayed = 0;
-    std::function<void()> flush;  // latched topics: deliver the last value held back while disconnected
+    std::function<void()>
+        flush;  // latched topics: deliver the last value held back while disconnected
   };
 
   template <class M>
-  void add(const std::string& src, const std::string& dst, bool latched, double period, bool downlink) {
+  void add(const std::string& src, const std::string& dst, bool latched, double period,
+           bool downlink) {
     auto r = std::make_shared<Relay>();
     r->period = period;
     ros::NodeHandle& nh = getNodeHandle();
@@ -76,30 +78,33 @@ class WiredLinkNodelet : public nodelet::Nodelet {
         if (*held) r->pub.publish(*held);
         held->reset();
       };
-    r->sub = nh.subscribe<M>(src, 100, [this, r, held, latched, downlink](const typename M::ConstPtr& m) {
-      std::lock_guard<std::mutex> lk(mu_);
-      // Lockstep: whatever happens to it below, the command has arrived (relayed first, then
-      // acknowledged, so that it is queued at the vehicle before the next tick).
-      struct AckOnExit {
-        WiredLinkNodelet* self;
-        bool on;
-        ~AckOnExit() {
-          if (on) self->ackCommand();
-        }
-      } ack{this, downlink && lockstep_.active()};
-      if (!connected()) {
-        ++dropped_;
-        if (latched) *held = m;
-        return;
-      }
-      if (r->period > 0) {
-        const ros::Time now = ros::Time::now();
-        if (!r->last.isZero() && (now - r->last).toSec() < r->period) return;
-        r->last = now;
-      }
-      r->pub.publish(m);
-      ++r->relayed;
-    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    r->sub = nh.subscribe<M>(
+        src, 100,
+        [this, r, held, latched, downlink](const typename M::ConstPtr& m) {
+          std::lock_guard<std::mutex> lk(mu_);
+          // Lockstep: whatever happens to it below, the command has arrived (relayed first, then
+          // acknowledged, so that it is queued at the vehicle before the next tick).
+          struct AckOnExit {
+            WiredLinkNodelet* self;
+            bool on;
+            ~AckOnExit() {
+              if (on) self->ackCommand();
+            }
+          } ack{this, downlink && lockstep_.active()};
+          if (!connected()) {
+            ++dropped_;
+            if (latched) *held = m;
+            return;
+          }
+          if (r->period > 0) {
+            const ros::Time now = ros::Time::now();
+            if (!r->last.isZero() && (now - r->last).toSec() < r->period) return;
+            r->last = now;
+          }
+          r->pub.publish(m);
+          ++r->relayed;
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     relays_.push_back(r);
   }
 
@@ -108,24 +113,52 @@ class WiredLinkNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     using Adder = std::function<void(const std::string&, const std::string&, bool, double, bool)>;
     const std::map<std::string, Adder> types{
-        {"hrov_msgs/Alert", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::Alert>(a, b, l, p, d); }},
-        {"hrov_msgs/AlertResponse", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::AlertResponse>(a, b, l, p, d); }},
-        {"hrov_msgs/AutopilotStatus", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::AutopilotStatus>(a, b, l, p, d); }},
-        {"hrov_msgs/LogEntry", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::LogEntry>(a, b, l, p, d); }},
-        {"hrov_msgs/Mission", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::Mission>(a, b, l, p, d); }},
-        {"hrov_msgs/ModeConfirmation", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::ModeConfirmation>(a, b, l, p, d); }},
-        {"hrov_msgs/ModeRequest", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::ModeRequest>(a, b, l, p, d); }},
-        {"hrov_msgs/NavState", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::NavState>(a, b, l, p, d); }},
-        {"hrov_msgs/OperationalMode", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::OperationalMode>(a, b, l, p, d); }},
-        {"hrov_msgs/References", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::References>(a, b, l, p, d); }},
-        {"hrov_msgs/SelectionStatus", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::SelectionStatus>(a, b, l, p, d); }},
-        {"hrov_msgs/TaskStatus", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::TaskStatus>(a, b, l, p, d); }},
-        {"hrov_msgs/Waypoint", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::Waypoint>(a, b, l, p, d); }},
-        {"hrov_msgs/ImageRequest", [this](auto& a, auto& b, bool l, double p, bool d) { add<hrov_msgs::ImageRequest>(a, b, l, p, d); }},
-        {"nav_msgs/Path", [this](auto& a, auto& b, bool l, double p, bool d) { add<nav_msgs::Path>(a, b, l, p, d); }},
-        {"std_msgs/Bool", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::Bool>(a, b, l, p, d); }},
-        {"std_msgs/Float64", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::Float64>(a, b, l, p, d); }},
-        {"std_msgs/String", [this](auto& a, auto& b, bool l, double p, bool d) { add<std_msgs::String>(a, b, l, p, d); }},
+        {"hrov_msgs/Alert", [this](auto& a, auto& b, bool l, double p,
+                                   bool d) { add<hrov_msgs::Alert>(a, b, l, p, d); }},
+        {"hrov_msgs/AlertResponse",
+         [this](auto& a, auto& b, bool l, double p, bool d) {
+           add<hrov_msgs::AlertResponse>(a, b, l, p, d);
+         }},
+        {"hrov_msgs/AutopilotStatus",
+         [this](auto& a, auto& b, bool l, double p, bool d) {
+           add<hrov_msgs::AutopilotStatus>(a, b, l, p, d);
+         }},
+        {"hrov_msgs/LogEntry", [this](auto& a, auto& b, bool l, double p,
+                                      bool d) { add<hrov_msgs::LogEntry>(a, b, l, p, d); }},
+        {"hrov_msgs/Mission", [this](auto& a, auto& b, bool l, double p,
+                                     bool d) { add<hrov_msgs::Mission>(a, b, l, p, d); }},
+        {"hrov_msgs/ModeConfirmation",
+         [this](auto& a, auto& b, bool l, double p, bool d) {
+           add<hrov_msgs::ModeConfirmation>(a, b, l, p, d);
+         }},
+        {"hrov_msgs/ModeRequest", [this](auto& a, auto& b, bool l, double p,
+                                         bool d) { add<hrov_msgs::ModeRequest>(a, b, l, p, d); }},
+        {"hrov_msgs/NavState", [this](auto& a, auto& b, bool l, double p,
+                                      bool d) { add<hrov_msgs::NavState>(a, b, l, p, d); }},
+        {"hrov_msgs/OperationalMode",
+         [this](auto& a, auto& b, bool l, double p, bool d) {
+           add<hrov_msgs::OperationalMode>(a, b, l, p, d);
+         }},
+        {"hrov_msgs/References", [this](auto& a, auto& b, bool l, double p,
+                                        bool d) { add<hrov_msgs::References>(a, b, l, p, d); }},
+        {"hrov_msgs/SelectionStatus",
+         [this](auto& a, auto& b, bool l, double p, bool d) {
+           add<hrov_msgs::SelectionStatus>(a, b, l, p, d);
+         }},
+        {"hrov_msgs/TaskStatus", [this](auto& a, auto& b, bool l, double p,
+                                        bool d) { add<hrov_msgs::TaskStatus>(a, b, l, p, d); }},
+        {"hrov_msgs/Waypoint", [this](auto& a, auto& b, bool l, double p,
+                                      bool d) { add<hrov_msgs::Waypoint>(a, b, l, p, d); }},
+        {"hrov_msgs/ImageRequest", [this](auto& a, auto& b, bool l, double p,
+                                          bool d) { add<hrov_msgs::ImageRequest>(a, b, l, p, d); }},
+        {"nav_msgs/Path", [this](auto& a, auto& b, bool l, double p,
+                                 bool d) { add<nav_msgs::Path>(a, b, l, p, d); }},
+        {"std_msgs/Bool", [this](auto& a, auto& b, bool l, double p,
+                                 bool d) { add<std_msgs::Bool>(a, b, l, p, d); }},
+        {"std_msgs/Float64", [this](auto& a, auto& b, bool l, double p,
+                                    bool d) { add<std_msgs::Float64>(a, b, l, p, d); }},
+        {"std_msgs/String", [this](auto& a, auto& b, bool l, double p,
+                                   bool d) { add<std_msgs::String>(a, b, l, p, d); }},
     };
     std::vector<std::string> names;
     for (const auto& t : types) names.push_back(t.first);
@@ -135,26 +168,29 @@ class WiredLinkNodelet : public nodelet::Nodelet {
       lockstep_.init(nh, p, "");
       p.finish();
       always_ = o.always_connected;
-      for (const auto& pr : o.pairs) types.at(pr.type)(pr.from, pr.to, pr.latched, pr.throttle_s, pr.downlink);
+      for (const auto& pr : o.pairs)
+        types.at(pr.type)(pr.from, pr.to, pr.latched, pr.throttle_s, pr.downlink);
       mode_sub_ = nh.subscribe("hrov/mode", 10, &WiredLinkNodelet::onMode, this);
       if (!o.tick_topic.empty()) {
         // Same queue as the relays (getNodeHandle(): single-threaded), so the mark follows them.
         tick_pub_ = nh.advertise<rosgraph_msgs::Clock>(o.tick_topic, 1000);
-        clock_sub_ = nh.subscribe<rosgraph_msgs::Clock>("/clock", 1000, [this](const rosgraph_msgs::Clock::ConstPtr& c) {
-          tick_pub_.publish(c);
-        });
+        clock_sub_ = nh.subscribe<rosgraph_msgs::Clock>(
+            "/clock", 1000,
+            [this](const rosgraph_msgs::Clock::ConstPtr& c) { tick_pub_.publish(c); });
       }
     } catch (const std::exception& e) {
       NODELET_FATAL("wired_link: %s", e.what());
       throw std::runtime_error(std::string("wired_link: ") + e.what());
     }
-    NODELET_INFO("wired_link: %zu topic pairs%s", relays_.size(), always_ ? " (always connected)" : "");
+    NODELET_INFO("wired_link: %zu topic pairs%s", relays_.size(),
+                 always_ ? " (always connected)" : "");
   }
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
     std::lock_guard<std::mutex> lk(mu_);
     const bool was = connected();
-    tethered_ = m->mode == hrov_msgs::OperationalMode::AUV_T || m->mode == hrov_msgs::OperationalMode::ROV_T;
+    tethered_ = m->mode == hrov_msgs::OperationalMode::AUV_T ||
+                m->mode == hrov_msgs::OperationalMode::ROV_T;
     if (was == connected()) return;
     NODELET_INFO("wired_link: cable %s", connected() ? "connected" : "disconnected");
     if (connected())
@@ -165,7 +201,9 @@ class WiredLinkNodelet : public nodelet::Nodelet {
   bool connected() const { return always_ || tethered_; }
 
   // Called with mu_ held, after the command was relayed (or dropped).
-  void ackCommand() { lockstep_.ack(ros::Time::now(), 0, static_cast<uint32_t>(++commands_received_)); }
+  void ackCommand() {
+    lockstep_.ack(ros::Time::now(), 0, static_cast<uint32_t>(++commands_received_));
+  }
 
   std::vector<std::shared_ptr<Relay>> relays_;
   ros::Subscriber mode_sub_, clock_sub_;

@@ -25,9 +25,15 @@ double medianUs(std::vector<double> v) {
 Message fig45Message(const DirectionSchema& ds) {
   Message m(ds);
   m.set("hrov_state", "northing", 4301234.567).set("hrov_state", "easting", 492001.2345);
-  m.set("hrov_state", "surge", 0.25).set("hrov_state", "sway", -0.1).set("hrov_state", "heave", 0.0);
-  m.set("hrov_state", "yaw_rate", 3.2).set("hrov_state", "roll", 1.5).set("hrov_state", "pitch", -2.25);
-  m.set("hrov_state", "yaw", 123.456).set("hrov_state", "depth", 12.345).set("hrov_state", "altitude", 3.21);
+  m.set("hrov_state", "surge", 0.25)
+      .set("hrov_state", "sway", -0.1)
+      .set("hrov_state", "heave", 0.0);
+  m.set("hrov_state", "yaw_rate", 3.2)
+      .set("hrov_state", "roll", 1.5)
+      .set("hrov_state", "pitch", -2.25);
+  m.set("hrov_state", "yaw", 123.456)
+      .set("hrov_state", "depth", 12.345)
+      .set("hrov_state", "altitude", 3.21);
   m.setValue("obstacle_distance", 17.42).setValue("task_flag", 1);
   std::vector<uint8_t> img((3476 + 7) / 8);
   for (size_t i = 0; i < img.size(); ++i) img[i] = static_cast<uint8_t>(i * 37 + 11);
@@ -64,8 +70,8 @@ void timeFrame(const char* name, const Schema& s, Direction d, const Message& m,
     te.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     td.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
   }
-  std::printf("%-34s %5zu bytes  encode median %7.2f us  decode median %7.2f us  (%d reps)\n",
-              name, bytes, medianUs(te), medianUs(td), reps);
+  std::printf("%-34s %5zu bytes  encode median %7.2f us  decode median %7.2f us  (%d reps)\n", name,
+              bytes, medianUs(te), medianUs(td), reps);
 }
 
 }  // namespace
@@ -75,9 +81,12 @@ int main(int argc, char** argv) {
   std::string schema_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (i + 1 < argc && a == "--frames") frames = std::strtoull(argv[++i], nullptr, 10);
-    else if (i + 1 < argc && a == "--seed") seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (i + 1 < argc && a == "--schema") schema_path = argv[++i];
+    if (i + 1 < argc && a == "--frames")
+      frames = std::strtoull(argv[++i], nullptr, 10);
+    else if (i + 1 < argc && a == "--seed")
+      seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (i + 1 < argc && a == "--schema")
+      schema_path = argv[++i];
     else {
       std::fprintf(stderr, "usage: codec_bench [--frames N] [--seed S] [--schema FILE]\n");
       return 2;
@@ -96,19 +105,22 @@ int main(int argc, char** argv) {
     std::printf("mutation fuzz: %llu mutated frames (seed %llu) in %.1f s, %.2f us/frame\n",
                 static_cast<unsigned long long>(st.frames), static_cast<unsigned long long>(seed),
                 secs, 1e6 * secs / static_cast<double>(std::max<uint64_t>(1, st.frames)));
-    std::printf("  unchanged by mutation %llu, originals accepted %llu, mutated frames accepted %llu\n",
-                static_cast<unsigned long long>(st.unchanged),
-                static_cast<unsigned long long>(st.accepted_original),
-                static_cast<unsigned long long>(st.accepted_mutated));
+    std::printf(
+        "  unchanged by mutation %llu, originals accepted %llu, mutated frames accepted %llu\n",
+        static_cast<unsigned long long>(st.unchanged),
+        static_cast<unsigned long long>(st.accepted_original),
+        static_cast<unsigned long long>(st.accepted_mutated));
     for (size_t r = 0; r < kRejectReasonCount; ++r) {
       if (st.reasons[r]) {
         std::printf("  %-22s %llu\n", reasonName(static_cast<RejectReason>(r)),
                     static_cast<unsigned long long>(st.reasons[r]));
       }
     }
-    std::printf("re-signed body mutations (reach the parser): %llu, accepted with out-of-range values %llu\n",
-                static_cast<unsigned long long>(st.resigned),
-                static_cast<unsigned long long>(st.resigned_out_of_range));
+    std::printf(
+        "re-signed body mutations (reach the parser): %llu, accepted with out-of-range values "
+        "%llu\n",
+        static_cast<unsigned long long>(st.resigned),
+        static_cast<unsigned long long>(st.resigned_out_of_range));
     for (size_t r = 0; r < kRejectReasonCount; ++r) {
       if (st.resigned_reasons[r]) {
         std::printf("  %-22s %llu\n", reasonName(static_cast<RejectReason>(r)),

@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "hrov_common/limits.h"
 #include "hrov_comms/crypto.h"
 #include "hrov_comms/frame.h"
 #include "hrov_comms/message_json.h"
 #include "hrov_comms/schema.h"
-#include "hrov_common/limits.h"
 
 using namespace hrov_comms;
 
@@ -51,11 +51,11 @@ class UsageError : public std::runtime_error {
 };
 
 Args parseArgs(int argc, char** argv, int first, bool json_is_flag) {
-  std::map<std::string, bool> kKnown = {  // option -> takes a value
-      {"--json", true},       {"--schema", true},      {"--key", true},
-      {"--direction", true},  {"--out", true},         {"--seq", true},
-      {"--mac-bits", true},   {"--codebook-id", true}, {"--bytes", true},
-      {"--force", false}};
+  std::map<std::string, bool> kKnown = {
+      // option -> takes a value
+      {"--json", true},  {"--schema", true}, {"--key", true},      {"--direction", true},
+      {"--out", true},   {"--seq", true},    {"--mac-bits", true}, {"--codebook-id", true},
+      {"--bytes", true}, {"--force", false}};
   if (json_is_flag) kKnown["--json"] = false;  // `report --json` vs `encode --json VALUES`
   Args a;
   for (int i = first; i < argc; ++i) {
@@ -80,7 +80,8 @@ Args parseArgs(int argc, char** argv, int first, bool json_is_flag) {
 // the input cap (1 MiB) is refused without reading it all (e.g. /dev/zero).
 std::string readFile(const std::string& path) {
   std::string bytes;
-  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxInputFileBytes, &bytes);
+  const std::string e =
+      hrov::limits::readFileBounded(path, hrov::limits::kMaxInputFileBytes, &bytes);
   if (!e.empty()) throw std::runtime_error(path + " " + e);
   return bytes;
 }
@@ -89,13 +90,15 @@ uint64_t parseUnsigned(const std::string& s, const std::string& what, int base =
   char* end = nullptr;
   errno = 0;
   const unsigned long long v = std::strtoull(s.c_str(), &end, base);
-  if (s.empty() || *end || errno || s[0] == '-') throw UsageError(what + ": bad number '" + s + "'");
+  if (s.empty() || *end || errno || s[0] == '-')
+    throw UsageError(what + ": bad number '" + s + "'");
   return v;
 }
 
 FrameConfig frameConfig(const Args& a) {
   FrameConfig c;
-  if (a.opts.count("--mac-bits")) c.mac_bits = static_cast<int>(parseUnsigned(a.opts.at("--mac-bits"), "--mac-bits"));
+  if (a.opts.count("--mac-bits"))
+    c.mac_bits = static_cast<int>(parseUnsigned(a.opts.at("--mac-bits"), "--mac-bits"));
   if (a.opts.count("--codebook-id")) {
     const uint64_t v = parseUnsigned(a.opts.at("--codebook-id"), "--codebook-id", 16);
     if (v > 0xFFFFFFFFull) throw UsageError("--codebook-id: more than 32 bits");
@@ -117,7 +120,8 @@ int cmdReport(const Args& a) {
 
 int cmdKeygen(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("keygen needs exactly one KEYFILE");
-  const size_t n = a.opts.count("--bytes") ? parseUnsigned(a.opts.at("--bytes"), "--bytes") : kDefaultKeyBytes;
+  const size_t n =
+      a.opts.count("--bytes") ? parseUnsigned(a.opts.at("--bytes"), "--bytes") : kDefaultKeyBytes;
   saveKeyFile(a.positional[0], generateKey(n), a.opts.count("--force") > 0);
   std::cerr << "wrote " << n << "-byte key to " << a.positional[0]
             << " (mode 0600); copy the same file to the other end of the link\n";
@@ -142,7 +146,8 @@ int cmdEncode(const Args& a) {
   const EncodedFrame f = enc.encode(m);
   std::ofstream out(a.opts.at("--out"), std::ios::binary);
   if (!out) throw std::runtime_error("cannot create " + a.opts.at("--out"));
-  out.write(reinterpret_cast<const char*>(f.bytes.data()), static_cast<std::streamsize>(f.bytes.size()));
+  out.write(reinterpret_cast<const char*>(f.bytes.data()),
+            static_cast<std::streamsize>(f.bytes.size()));
   if (!out) throw std::runtime_error("write failed: " + a.opts.at("--out"));
   std::cerr << "frame: " << f.bytes.size() << " bytes, body " << f.body_bits << " bits, seq "
             << f.sequence << ", " << f.clamped_fields << " field(s) clamped\n";
@@ -171,7 +176,8 @@ int cmdDecode(const Args& a) {
     return 1;
   }
   std::cout << messageToJson(*r.message);
-  std::cerr << directionName(d) << " frame, seq " << r.sequence << ", " << bytes.size() << " bytes\n";
+  std::cerr << directionName(d) << " frame, seq " << r.sequence << ", " << bytes.size()
+            << " bytes\n";
   return 0;
 }
 

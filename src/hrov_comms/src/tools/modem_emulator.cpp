@@ -17,7 +17,8 @@
 // Port 0 (default) picks a free port. The first line on stdout says where it listens:
 //   modem_emulator: topside 127.0.0.1:P1 vehicle 127.0.0.1:P2
 // --config reads the `modem:` map of an acoustic.yaml (or a file that is that map; a file with
-// neither leaves the defaults, which are acoustic.yaml's); unknown modem keys are refused. Runs until SIGINT/SIGTERM. Arguments of the form name:=value (roslaunch) are ignored.
+// neither leaves the defaults, which are acoustic.yaml's); unknown modem keys are refused. Runs
+// until SIGINT/SIGTERM. Arguments of the form name:=value (roslaunch) are ignored.
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -63,10 +64,22 @@ ModemConfig loadModemYaml(const std::string& path) {
     throw std::runtime_error("cannot read " + path + ": " + e.what());
   }
   ModemConfig c;
-  const std::set<std::string> known = {"burst_bit_rate", "instant_bit_rate", "burst_overhead_s", "instant_overhead_s",
-                                       "ack_s", "sound_speed_m_s", "max_range_m", "max_burst_bytes",
-                                       "max_instant_bytes", "burst_retries", "retry_backoff_s", "packet_loss",
-                                       "bit_error_rate", "blackouts_s", "seed", "max_queue"};
+  const std::set<std::string> known = {"burst_bit_rate",
+                                       "instant_bit_rate",
+                                       "burst_overhead_s",
+                                       "instant_overhead_s",
+                                       "ack_s",
+                                       "sound_speed_m_s",
+                                       "max_range_m",
+                                       "max_burst_bytes",
+                                       "max_instant_bytes",
+                                       "burst_retries",
+                                       "retry_backoff_s",
+                                       "packet_loss",
+                                       "bit_error_rate",
+                                       "blackouts_s",
+                                       "seed",
+                                       "max_queue"};
   if (!root.IsMap()) throw std::runtime_error(path + ": not a YAML map");
   // An acoustic config (gateway keys + `modem:`), or just the modem map. A config variant
   // without a `modem:` map (it changes only gateway parameters) leaves the defaults.
@@ -80,7 +93,9 @@ ModemConfig loadModemYaml(const std::string& path) {
     if (!known.count(k)) throw std::runtime_error(path + ": unknown modem key '" + k + "'");
   }
   try {
-    auto num = [&](const char* k, double& v) { if (m[k]) v = m[k].as<double>(); };
+    auto num = [&](const char* k, double& v) {
+      if (m[k]) v = m[k].as<double>();
+    };
     num("burst_bit_rate", c.burst_bit_rate);
     num("instant_bit_rate", c.instant_bit_rate);
     num("burst_overhead_s", c.burst_overhead_s);
@@ -98,7 +113,8 @@ ModemConfig loadModemYaml(const std::string& path) {
     if (m["seed"]) c.seed = m["seed"].as<uint64_t>();
     if (m["blackouts_s"]) {
       for (const auto& b : m["blackouts_s"]) {
-        if (!b.IsSequence() || b.size() != 2) throw std::runtime_error("blackouts_s entries must be [start, end]");
+        if (!b.IsSequence() || b.size() != 2)
+          throw std::runtime_error("blackouts_s entries must be [start, end]");
         c.blackouts.emplace_back(b[0].as<double>(), b[1].as<double>());
       }
     }
@@ -116,13 +132,17 @@ int main(int argc, char** argv) {
     for (int i = 0; i < argc; ++i)
       if (i == 0 || std::string(argv[i]).find(":=") == std::string::npos) args.push_back(argv[i]);
     const Args a(static_cast<int>(args.size()), args.data(), 1,
-                 {"--topside-port", "--vehicle-port", "--config", "--seed", "--ship", "--vehicle", "--rate-hz"});
+                 {"--topside-port", "--vehicle-port", "--config", "--seed", "--ship", "--vehicle",
+                  "--rate-hz"});
     if (!a.pos.empty()) throw UsageError("unexpected argument '" + a.pos[0] + "'");
     ModemConfig mc = a.has("--config") ? loadModemYaml(a.get("--config")) : ModemConfig{};
-    if (a.has("--seed")) mc.seed = static_cast<uint64_t>(parseInt(a.get("--seed"), "--seed", 0, 1L << 40));
+    if (a.has("--seed"))
+      mc.seed = static_cast<uint64_t>(parseInt(a.get("--seed"), "--seed", 0, 1L << 40));
     mc.validate();
-    const int top_port = static_cast<int>(parseInt(a.get("--topside-port", "0"), "--topside-port", 0, 65535));
-    const int veh_port = static_cast<int>(parseInt(a.get("--vehicle-port", "0"), "--vehicle-port", 0, 65535));
+    const int top_port =
+        static_cast<int>(parseInt(a.get("--topside-port", "0"), "--topside-port", 0, 65535));
+    const int veh_port =
+        static_cast<int>(parseInt(a.get("--vehicle-port", "0"), "--vehicle-port", 0, 65535));
     const double rate = parseDouble(a.get("--rate-hz", "500"), "--rate-hz");
     if (!(rate >= 1 && rate <= 10000)) throw UsageError("--rate-hz must be in 1..10000");
     Vec3 ship = a.has("--ship") ? parseVec3(a.get("--ship"), "--ship") : Vec3{};
@@ -136,18 +156,21 @@ int main(int argc, char** argv) {
     veh_srv.setPositionHandler([&](const Vec3& p) { vehicle = p; });
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
-    std::printf("modem_emulator: topside 127.0.0.1:%d vehicle 127.0.0.1:%d\n", top_srv.port(), veh_srv.port());
+    std::printf("modem_emulator: topside 127.0.0.1:%d vehicle 127.0.0.1:%d\n", top_srv.port(),
+                veh_srv.port());
     std::fflush(stdout);
-    std::fprintf(stderr,
-                 "modem_emulator: burst %.0f bit/s, instant %.0f bit/s, loss %.3f, BER %.1e, range %.0f m, "
-                 "%zu blackouts, seed %llu\n",
-                 mc.burst_bit_rate, mc.instant_bit_rate, mc.packet_loss, mc.bit_error_rate, mc.max_range_m,
-                 mc.blackouts.size(), static_cast<unsigned long long>(mc.seed));
+    std::fprintf(
+        stderr,
+        "modem_emulator: burst %.0f bit/s, instant %.0f bit/s, loss %.3f, BER %.1e, range %.0f m, "
+        "%zu blackouts, seed %llu\n",
+        mc.burst_bit_rate, mc.instant_bit_rate, mc.packet_loss, mc.bit_error_rate, mc.max_range_m,
+        mc.blackouts.size(), static_cast<unsigned long long>(mc.seed));
     const auto t0 = std::chrono::steady_clock::now();
     const auto step = std::chrono::duration<double>(1.0 / rate);
     auto next = t0;
     while (!g_stop) {
-      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double now =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       channel->setPositions(ship, vehicle);
       top_srv.service(now);
       veh_srv.service(now);
@@ -159,13 +182,17 @@ int main(int argc, char** argv) {
     const auto& ct = channel->counters(0);
     const auto& cv = channel->counters(1);
     std::fprintf(stderr,
-                 "modem_emulator: stopped; topside sent %llu received %llu, vehicle sent %llu received %llu packets\n",
-                 static_cast<unsigned long long>(ct.sent_packets), static_cast<unsigned long long>(ct.received_packets),
-                 static_cast<unsigned long long>(cv.sent_packets), static_cast<unsigned long long>(cv.received_packets));
+                 "modem_emulator: stopped; topside sent %llu received %llu, vehicle sent %llu "
+                 "received %llu packets\n",
+                 static_cast<unsigned long long>(ct.sent_packets),
+                 static_cast<unsigned long long>(ct.received_packets),
+                 static_cast<unsigned long long>(cv.sent_packets),
+                 static_cast<unsigned long long>(cv.received_packets));
     return 0;
   } catch (const UsageError& e) {
     std::cerr << "modem_emulator: " << e.what()
-              << "\nusage: modem_emulator [--topside-port P] [--vehicle-port P] [--config FILE] [--seed S]"
+              << "\nusage: modem_emulator [--topside-port P] [--vehicle-port P] [--config FILE] "
+                 "[--seed S]"
                  " [--ship N,E,D] [--vehicle N,E,D] [--rate-hz 500]\n";
     return 2;
   } catch (const std::exception& e) {

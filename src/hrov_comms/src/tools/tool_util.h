@@ -20,7 +20,8 @@ struct UsageError : std::runtime_error {
 // Image and codebook files: refused above 64 MiB without reading them all.
 inline std::vector<uint8_t> readFile(const std::string& path) {
   std::string bytes;
-  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
+  const std::string e =
+      hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
   if (!e.empty()) throw std::runtime_error(path + " " + e);
   return std::vector<uint8_t>(bytes.begin(), bytes.end());
 }
@@ -33,7 +34,9 @@ inline void writeFile(const std::string& path, const std::vector<uint8_t>& b) {
 }
 
 inline double nowMs() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 inline double median(std::vector<double> v) {
@@ -52,7 +55,9 @@ inline long parseInt(const std::string& s, const std::string& what, long lo, lon
     throw UsageError(what + ": '" + s + "' is not an integer");
   }
   if (pos != s.size()) throw UsageError(what + ": '" + s + "' is not an integer");
-  if (v < lo || v > hi) throw UsageError(what + ": " + s + " outside " + std::to_string(lo) + ".." + std::to_string(hi));
+  if (v < lo || v > hi)
+    throw UsageError(what + ": " + s + " outside " + std::to_string(lo) + ".." +
+                     std::to_string(hi));
   return v;
 }
 

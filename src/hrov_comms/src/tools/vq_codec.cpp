@@ -40,31 +40,42 @@ int main(int argc, char** argv) {
       const vq::VqEncoded e = codec.encode(img);
       const double t1 = nowMs();
       writeFile(a.pos[1], e.bytes);
-      std::printf("bits=%zu bytes=%zu tiles=%zu clusters=%d cluster_bits=%d gap_bits=%d codebook_id=%08x ms=%.3f\n",
-                  e.bits, e.bytes.size(), e.fan_tiles.size(), e.clusters, e.cluster_bits, e.gap_bits, cb.id(), t1 - t0);
+      std::printf(
+          "bits=%zu bytes=%zu tiles=%zu clusters=%d cluster_bits=%d gap_bits=%d codebook_id=%08x "
+          "ms=%.3f\n",
+          e.bits, e.bytes.size(), e.fan_tiles.size(), e.clusters, e.cluster_bits, e.gap_bits,
+          cb.id(), t1 - t0);
     } else if (cmd == "decode") {
       if (a.pos.size() != 2) throw UsageError("decode needs IN.bin OUT.png");
       const vq::Codebook cb = loadCodebook(a);
       const std::vector<uint8_t> bytes = readFile(a.pos[0]);
-      const size_t bits = a.has("--bits") ? static_cast<size_t>(parseInt(a.get("--bits"), "--bits", 1, 1L << 40)) : 0;
+      const size_t bits =
+          a.has("--bits") ? static_cast<size_t>(parseInt(a.get("--bits"), "--bits", 1, 1L << 40))
+                          : 0;
       const vq::VqCodec codec(cb, mask);
       const double t0 = nowMs();
       const vq::VqDecoded d = codec.decode(bytes, bits);
       const double t1 = nowMs();
-      if (!cv::imwrite(a.pos[1], d.image)) throw std::runtime_error("cannot write image " + a.pos[1]);
+      if (!cv::imwrite(a.pos[1], d.image))
+        throw std::runtime_error("cannot write image " + a.pos[1]);
       std::printf("tiles=%zu codebook_id=%08x ms=%.3f\n", d.fan_tiles.size(), cb.id(), t1 - t0);
     } else if (cmd == "synth") {
       if (a.pos.size() != 1) throw UsageError("synth needs OUT.png");
-      const uint64_t seed = static_cast<uint64_t>(parseInt(a.get("--seed", "1"), "--seed", 0, 1L << 62));
-      if (!cv::imwrite(a.pos[0], vq::syntheticSonarImage(seed))) throw std::runtime_error("cannot write " + a.pos[0]);
+      const uint64_t seed =
+          static_cast<uint64_t>(parseInt(a.get("--seed", "1"), "--seed", 0, 1L << 62));
+      if (!cv::imwrite(a.pos[0], vq::syntheticSonarImage(seed)))
+        throw std::runtime_error("cannot write " + a.pos[0]);
     } else if (cmd == "info") {
       if (!a.pos.empty()) throw UsageError("info takes no positional arguments");
-      const std::string path = a.has("--codebook") ? a.get("--codebook") : vq::defaultCodebookPath();
+      const std::string path =
+          a.has("--codebook") ? a.get("--codebook") : vq::defaultCodebookPath();
       const vq::Codebook cb = vq::Codebook::load(path);
-      std::printf("codebook %s\n  codewords %d (index bits %d), pca_k %d, black threshold %d\n  id %08x\n  sha256 %s\n"
-                  "fan tiles %d of %d (position bits %d)\n",
-                  path.c_str(), cb.size(), cb.indexBits(), cb.pcaComponents(), cb.blackThreshold(), cb.id(),
-                  cb.hashHex().c_str(), mask.fanTiles(), mask.allTiles(), mask.positionBits());
+      std::printf(
+          "codebook %s\n  codewords %d (index bits %d), pca_k %d, black threshold %d\n  id %08x\n  "
+          "sha256 %s\n"
+          "fan tiles %d of %d (position bits %d)\n",
+          path.c_str(), cb.size(), cb.indexBits(), cb.pcaComponents(), cb.blackThreshold(), cb.id(),
+          cb.hashHex().c_str(), mask.fanTiles(), mask.allTiles(), mask.positionBits());
     } else if (cmd == "-h" || cmd == "--help") {
       std::cout << kUsage;
     } else {

@@ -14,9 +14,9 @@
 namespace hrov_control {
 
 struct Allocation {
-  Eigen::VectorXd force;      // N per thruster
-  std::vector<double> rpm;    // commanded RPM per thruster
-  double scale = 1.0;         // 1 = unsaturated; < 1 = scaled down to the thruster limits
+  Eigen::VectorXd force;    // N per thruster
+  std::vector<double> rpm;  // commanded RPM per thruster
+  double scale = 1.0;       // 1 = unsaturated; < 1 = scaled down to the thruster limits
 };
 
 class ThrustAllocator {

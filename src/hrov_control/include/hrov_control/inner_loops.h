@@ -38,7 +38,8 @@ struct InnerLoopParams {
   double depth_ref_rate_m_s = 0.3;
   double depth_integral_band_m = 1.0;
   // Hydrodynamic feedforward d(x) x of the reference (eq. 2.15), from Table 2.2.
-  double x_u = -1.17, x_uu = -46.27, y_v = -1.17, y_vv = -46.27, z_w = -1.11, z_ww = -50.28, n_r = -0.5, n_rr = -1.0;
+  double x_u = -1.17, x_uu = -46.27, y_v = -1.17, y_vv = -46.27, z_w = -1.11, z_ww = -50.28,
+         n_r = -0.5, n_rr = -1.0;
   void validate() const;
 };
 
@@ -51,7 +52,8 @@ class InnerLoops {
   explicit InnerLoops(const InnerLoopParams& p);
   // Returns tau = [X, Y, Z, K, M, N] in {B}. Depth takes precedence over heave when both are
   // valid (and yaw rate over yaw): the joystick sends rates, autonomy sends positions.
-  Eigen::Matrix<double, 6, 1> update(const InnerRefs& refs, const Measured& m, double now, double dt);
+  Eigen::Matrix<double, 6, 1> update(const InnerRefs& refs, const Measured& m, double now,
+                                     double dt);
   const LoopActivity& active() const { return active_; }
   void reset();
   // Clears the integrators of the speed loops (surge, sway, heave, yaw rate) but keeps those

@@ -32,7 +32,8 @@ namespace hrov_control {
 struct Section {
   enum class Kind { kLine, kArc, kWaypoint };
   Kind kind = Kind::kLine;
-  Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero(), center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero(),
+                  center = Eigen::Vector2d::Zero();
   bool clockwise = true;
   double speed = 0.5;
   double depth = std::numeric_limits<double>::quiet_NaN();  // NaN: keep the current depth
@@ -60,8 +61,8 @@ struct MissionError : std::runtime_error {
 };
 
 struct MissionLimits {
-  double max_speed = 1.0;   // m/s, in (0, hrov::limits::kVehicleMaxSpeedMS]
-  double max_depth = 100.0; // m, in (0, hrov::limits::kDepthRatingM]
+  double max_speed = 1.0;    // m/s, in (0, hrov::limits::kVehicleMaxSpeedMS]
+  double max_depth = 100.0;  // m, in (0, hrov::limits::kDepthRatingM]
 };
 
 // Empty when the limits are within the vehicle's (hrov_common/limits.h), else the error.

@@ -27,7 +27,7 @@ struct OuterLoopParams {
   double min_speed_for_sideslip = 0.15;
   double slow_down_distance_m = 4.0;  // waypoints: speed ramps down inside this distance
   double min_approach_speed = 0.1;
-  double depth_tolerance_m = 0.5;     // waypoints with a depth: reached within this
+  double depth_tolerance_m = 0.5;  // waypoints with a depth: reached within this
   void validate() const;
 };
 
@@ -51,9 +51,15 @@ class OuterLoop {
   explicit OuterLoop(const OuterLoopParams& p = OuterLoopParams());
 
   void start(const Mission& m, double current_depth);
-  void pause() { if (state_ == State::kRunning) state_ = State::kPaused; }
-  void resume() { if (state_ == State::kPaused) state_ = State::kRunning; }
-  void abort() { if (state_ == State::kRunning || state_ == State::kPaused) state_ = State::kAborted; }
+  void pause() {
+    if (state_ == State::kRunning) state_ = State::kPaused;
+  }
+  void resume() {
+    if (state_ == State::kPaused) state_ = State::kRunning;
+  }
+  void abort() {
+    if (state_ == State::kRunning || state_ == State::kPaused) state_ = State::kAborted;
+  }
   State state() const { return state_; }
   const Mission& mission() const { return mission_; }
   size_t section() const { return idx_; }

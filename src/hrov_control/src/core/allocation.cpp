@@ -16,8 +16,9 @@ ThrustAllocator::ThrustAllocator(const hrov::ThrusterLayout& layout) : layout_(l
 
 void ThrustAllocator::setFailed(const std::vector<bool>& failed) {
   if (failed.size() != failed_.size())
-    throw std::invalid_argument("allocation: " + std::to_string(failed.size()) + " failure flags for " +
-                                std::to_string(failed_.size()) + " thrusters");
+    throw std::invalid_argument("allocation: " + std::to_string(failed.size()) +
+                                " failure flags for " + std::to_string(failed_.size()) +
+                                " thrusters");
   failed_ = failed;
   Eigen::MatrixXd t = t_;
   for (size_t i = 0; i < failed.size(); ++i)
@@ -42,7 +43,8 @@ Eigen::Matrix<double, 6, 2> ThrustAllocator::axisEnvelope() const {
       for (int i = 0; i < f.size(); ++i) {
         const double fi = sgn * f[i];
         if (std::abs(fi) < 1e-12) continue;
-        a = std::min(a, (fi > 0 ? layout_.curve.maxForward() : layout_.curve.maxReverse()) / std::abs(fi));
+        a = std::min(
+            a, (fi > 0 ? layout_.curve.maxForward() : layout_.curve.maxReverse()) / std::abs(fi));
       }
       env(k, side) = std::isfinite(a) ? sgn * a : 0.0;
     }

@@ -80,7 +80,8 @@ double Section::project(const Eigen::Vector2d& p) const {
 MissionError::MissionError(const std::vector<std::string>& errs, size_t total)
     : std::runtime_error([&] {
         const size_t n = std::max(total, errs.size());
-        std::string m = "mission rejected (" + std::to_string(n) + " error" + (n == 1 ? "" : "s") + "):";
+        std::string m =
+            "mission rejected (" + std::to_string(n) + " error" + (n == 1 ? "" : "s") + "):";
         for (const auto& e : errs) m += "\n  " + e;
         if (n > errs.size()) m += "\n  ... and " + std::to_string(n - errs.size()) + " more";
         return m;
@@ -90,18 +91,26 @@ MissionError::MissionError(const std::vector<std::string>& errs, size_t total)
 
 std::string checkLimits(const MissionLimits& lim) {
   namespace L = hrov::limits;
-  std::string e = L::rangeError("mission/max_speed_m_s", lim.max_speed, 0.0, L::kVehicleMaxSpeedMS, "m/s (vehicle top speed)", true);
-  if (e.empty()) e = L::rangeError("mission/max_depth_m", lim.max_depth, 0.0, L::kDepthRatingM, "m (depth rating)", true);
+  std::string e = L::rangeError("mission/max_speed_m_s", lim.max_speed, 0.0, L::kVehicleMaxSpeedMS,
+                                "m/s (vehicle top speed)", true);
+  if (e.empty())
+    e = L::rangeError("mission/max_depth_m", lim.max_depth, 0.0, L::kDepthRatingM,
+                      "m (depth rating)", true);
   return e;
 }
 
-std::string checkWaypoint(double north, double east, double depth, double speed, double radius, const MissionLimits& lim) {
+std::string checkWaypoint(double north, double east, double depth, double speed, double radius,
+                          const MissionLimits& lim) {
   namespace L = hrov::limits;
-  std::string e = L::rangeError("north", north, -L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)");
-  if (e.empty()) e = L::rangeError("east", east, -L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)");
-  if (e.empty() && !std::isnan(depth)) e = L::rangeError("depth", depth, 0.0, lim.max_depth, "m (NaN keeps the depth)");
+  std::string e =
+      L::rangeError("north", north, -L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)");
+  if (e.empty())
+    e = L::rangeError("east", east, -L::kAreaHalfWidthM, L::kAreaHalfWidthM, "m (operating area)");
+  if (e.empty() && !std::isnan(depth))
+    e = L::rangeError("depth", depth, 0.0, lim.max_depth, "m (NaN keeps the depth)");
   if (e.empty()) e = L::rangeError("speed", speed, 0.0, lim.max_speed, "m/s", true);
-  if (e.empty()) e = L::rangeError("radius", radius, L::kMinArrivalRadiusM, L::kMaxArrivalRadiusM, "m");
+  if (e.empty())
+    e = L::rangeError("radius", radius, L::kMinArrivalRadiusM, L::kMaxArrivalRadiusM, "m");
   return e;
 }
 
@@ -121,7 +130,8 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
   } errs;
   if (const std::string e = checkLimits(lim); !e.empty()) throw MissionError({"limits: " + e});
   if (text.size() > static_cast<size_t>(L::kMaxInputFileBytes))
-    throw MissionError({"'" + name + "' is larger than " + std::to_string(static_cast<size_t>(L::kMaxInputFileBytes)) +
+    throw MissionError({"'" + name + "' is larger than " +
+                        std::to_string(static_cast<size_t>(L::kMaxInputFileBytes)) +
                         " bytes (hrov_common/limits.h kMaxInputFileBytes)"});
   std::istringstream in(text);
   std::string raw;
@@ -156,10 +166,12 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
           v = std::stod(tok[i], &pos);
           if (pos != tok[i].size()) throw std::invalid_argument("trailing");
         } catch (const std::out_of_range&) {
-          errs.push_back(lns + kw + " " + a.name + " '" + tok[i] + "' is out of the range of a number");
+          errs.push_back(lns + kw + " " + a.name + " '" + tok[i] +
+                         "' is out of the range of a number");
           return false;
         } catch (const std::exception&) {
-          errs.push_back(lns + kw + " argument " + std::to_string(i) + " (" + a.name + ") '" + tok[i] + "' is not a number");
+          errs.push_back(lns + kw + " argument " + std::to_string(i) + " (" + a.name + ") '" +
+                         tok[i] + "' is not a number");
           return false;
         }
         const std::string e = L::rangeError(a.name, v, a.lo, a.hi, a.unit, a.lo_open);
@@ -175,7 +187,8 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
     auto pos = [A](const char* name) { return Arg{name, -A, A, "m (operating area)", false}; };
     auto arity = [&](size_t n) {
       if (tok.size() != n + 1) {
-        errs.push_back(lns + kw + " takes " + std::to_string(n) + " arguments, got " + std::to_string(tok.size() - 1));
+        errs.push_back(lns + kw + " takes " + std::to_string(n) + " arguments, got " +
+                       std::to_string(tok.size() - 1));
         return false;
       }
       return true;
@@ -189,19 +202,22 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
       s.line = ln;
       if (have_prev_path && (s.start - prev_end).norm() > 0.5) {
         std::ostringstream os;
-        os << lns << kw << " starts at (" << s.start.x() << ", " << s.start.y() << ") but the previous section ends at ("
-           << prev_end.x() << ", " << prev_end.y() << ")";
+        os << lns << kw << " starts at (" << s.start.x() << ", " << s.start.y()
+           << ") but the previous section ends at (" << prev_end.x() << ", " << prev_end.y() << ")";
         errs.push_back(os.str());
       }
       if (s.length() < 0.1) errs.push_back(lns + kw + " has (near) zero length");
       // Derived geometry (an ARC's far side, a LAWNMOWER's legs) stays in the operating area.
-      const Eigen::Vector2d far = s.kind == Section::Kind::kArc
-                                      ? Eigen::Vector2d(s.center.cwiseAbs() + Eigen::Vector2d::Constant((s.start - s.center).norm()))
-                                      : Eigen::Vector2d(s.end.cwiseAbs());
+      const Eigen::Vector2d far =
+          s.kind == Section::Kind::kArc
+              ? Eigen::Vector2d(s.center.cwiseAbs() +
+                                Eigen::Vector2d::Constant((s.start - s.center).norm()))
+              : Eigen::Vector2d(s.end.cwiseAbs());
       if (!(far.maxCoeff() <= A) && !area_reported) {
         area_reported = true;  // once per command (a LAWNMOWER has many sections)
         std::ostringstream os;
-        os << lns << kw << " reaches " << far.maxCoeff() << " m from the origin, outside the operating area of +-" << A << " m";
+        os << lns << kw << " reaches " << far.maxCoeff()
+           << " m from the origin, outside the operating area of +-" << A << " m";
         errs.push_back(os.str());
       }
       m.sections.push_back(s);
@@ -213,7 +229,9 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
     } else if (kw == "DEPTH") {
       if (arity(1) && nums({{"depth_m", 0.0, lim.max_depth, "m", false}}, v)) depth = v[0];
     } else if (kw == "RADIUS") {
-      if (arity(1) && nums({{"radius_m", L::kMinArrivalRadiusM, L::kMaxArrivalRadiusM, "m", false}}, v)) radius = v[0];
+      if (arity(1) &&
+          nums({{"radius_m", L::kMinArrivalRadiusM, L::kMaxArrivalRadiusM, "m", false}}, v))
+        radius = v[0];
     } else if (kw == "WAYPOINT") {
       if (arity(2) && nums({pos("north"), pos("east")}, v)) {
         Section s;
@@ -240,7 +258,8 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
         if (dir != "CW" && dir != "CCW") {
           errs.push_back(lns + "ARC direction must be CW or CCW, got '" + tok[5] + "'");
         } else if (!have_prev_path) {
-          errs.push_back(lns + "ARC must follow a LINE or ARC (it starts at the previous end point)");
+          errs.push_back(lns +
+                         "ARC must follow a LINE or ARC (it starts at the previous end point)");
         } else {
           Section s;
           s.kind = Section::Kind::kArc;
@@ -249,24 +268,31 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
           s.end = {v[2], v[3]};
           s.clockwise = dir == "CW";
           const double r0 = (s.start - s.center).norm(), r1 = (s.end - s.center).norm();
-          if (r0 < 0.5) errs.push_back(lns + "ARC radius is below 0.5 m");
+          if (r0 < 0.5)
+            errs.push_back(lns + "ARC radius is below 0.5 m");
           else if (std::abs(r0 - r1) > std::max(0.1, 0.01 * r0)) {
             std::ostringstream os;
-            os << lns << "ARC end point is " << r1 << " m from the centre but the start is " << r0 << " m";
+            os << lns << "ARC end point is " << r1 << " m from the centre but the start is " << r0
+               << " m";
             errs.push_back(os.str());
           }
           addPath(s);
         }
       }
     } else if (kw == "LAWNMOWER") {
-      if (arity(7) && nums({pos("n0"), pos("e0"), {"heading_deg", -360.0, 360.0, "deg", false},
+      if (arity(7) && nums({pos("n0"),
+                            pos("e0"),
+                            {"heading_deg", -360.0, 360.0, "deg", false},
                             {"leg_m", 0.0, 2 * A, "m (operating area)", true},
-                            {"spacing_m", 0.0, 2 * A, "m (operating area)", true}, {"legs", 1.0, 100.0, "", false}},
+                            {"spacing_m", 0.0, 2 * A, "m (operating area)", true},
+                            {"legs", 1.0, 100.0, "", false}},
                            v)) {
         const std::string side = upper(tok[7]);
         const double legs_d = v[5];
-        if (side != "LEFT" && side != "RIGHT") errs.push_back(lns + "LAWNMOWER side must be LEFT or RIGHT, got '" + tok[7] + "'");
-        else if (legs_d != std::floor(legs_d)) errs.push_back(lns + "LAWNMOWER legs = " + tok[6] + " is not an integer");
+        if (side != "LEFT" && side != "RIGHT")
+          errs.push_back(lns + "LAWNMOWER side must be LEFT or RIGHT, got '" + tok[7] + "'");
+        else if (legs_d != std::floor(legs_d))
+          errs.push_back(lns + "LAWNMOWER legs = " + tok[6] + " is not an integer");
         else {
           const double h = v[2] * hrov::kDegToRad;
           Eigen::Vector2d d(std::cos(h), std::sin(h));
@@ -298,14 +324,17 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
         }
       }
     } else {
-      errs.push_back(lns + "unknown command '" + tok[0] + "' (SPEED, DEPTH, RADIUS, WAYPOINT, LINE, ARC, LAWNMOWER)");
+      errs.push_back(lns + "unknown command '" + tok[0] +
+                     "' (SPEED, DEPTH, RADIUS, WAYPOINT, LINE, ARC, LAWNMOWER)");
     }
   }
-  if (errs.empty() && m.sections.empty()) errs.push_back("the mission has no WAYPOINT, LINE, ARC or LAWNMOWER");
+  if (errs.empty() && m.sections.empty())
+    errs.push_back("the mission has no WAYPOINT, LINE, ARC or LAWNMOWER");
   if (errs.empty()) {
     double len = 0;
     for (const Section& s : m.sections) len += s.length();
-    if (const std::string e = L::rangeError("path length", len, 0.0, L::kMaxPathLengthM, "m"); !e.empty())
+    if (const std::string e = L::rangeError("path length", len, 0.0, L::kMaxPathLengthM, "m");
+        !e.empty())
       errs.push_back(e);
   }
   if (!errs.empty()) throw MissionError(errs.list, errs.total);
@@ -314,7 +343,8 @@ Mission parseMission(const std::string& text, const std::string& name, const Mis
 
 Mission loadMissionFile(const std::string& path, const MissionLimits& limits) {
   std::string text;
-  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxInputFileBytes, &text);
+  const std::string e =
+      hrov::limits::readFileBounded(path, hrov::limits::kMaxInputFileBytes, &text);
   if (!e.empty()) throw MissionError({"mission file '" + path + "' " + e});
   std::string name = path.substr(path.find_last_of('/') + 1);
   return parseMission(text, name, limits);

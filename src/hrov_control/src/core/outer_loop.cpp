@@ -10,18 +10,26 @@ namespace hrov_control {
 void OuterLoopParams::validate() const {
   if (!(lookahead_m > 0)) throw std::invalid_argument("outer loop: lookahead_m must be > 0");
   if (!(k_along >= 0)) throw std::invalid_argument("outer loop: k_along must be >= 0");
-  if (!(sideslip_filter_s > 0)) throw std::invalid_argument("outer loop: sideslip_filter_s must be > 0");
-  if (!(depth_tolerance_m > 0)) throw std::invalid_argument("outer loop: depth_tolerance_m must be > 0");
-  if (!(slow_down_distance_m >= 0)) throw std::invalid_argument("outer loop: slow_down_distance_m must be >= 0");
+  if (!(sideslip_filter_s > 0))
+    throw std::invalid_argument("outer loop: sideslip_filter_s must be > 0");
+  if (!(depth_tolerance_m > 0))
+    throw std::invalid_argument("outer loop: depth_tolerance_m must be > 0");
+  if (!(slow_down_distance_m >= 0))
+    throw std::invalid_argument("outer loop: slow_down_distance_m must be >= 0");
 }
 
 const char* toString(OuterLoop::State s) {
   switch (s) {
-    case OuterLoop::State::kIdle: return "idle";
-    case OuterLoop::State::kRunning: return "running";
-    case OuterLoop::State::kPaused: return "paused";
-    case OuterLoop::State::kDone: return "done";
-    case OuterLoop::State::kAborted: return "aborted";
+    case OuterLoop::State::kIdle:
+      return "idle";
+    case OuterLoop::State::kRunning:
+      return "running";
+    case OuterLoop::State::kPaused:
+      return "paused";
+    case OuterLoop::State::kDone:
+      return "done";
+    case OuterLoop::State::kAborted:
+      return "aborted";
   }
   return "?";
 }
@@ -40,7 +48,8 @@ void OuterLoop::start(const Mission& m, double current_depth) {
 }
 
 bool OuterLoop::isWaypointTask() const {
-  return idx_ < mission_.sections.size() && mission_.sections[idx_].kind == Section::Kind::kWaypoint;
+  return idx_ < mission_.sections.size() &&
+         mission_.sections[idx_].kind == Section::Kind::kWaypoint;
 }
 
 void OuterLoop::advance() {
@@ -75,7 +84,8 @@ OuterOutput OuterLoop::goTo(const Kinematics& k) {
   o.depth_valid = true;
   // A waypoint with a depth is reached in 3D: inside the radius and at the depth; inside the
   // radius the vehicle stops and only changes depth.
-  const bool depth_ok = std::isnan(sec.depth) || std::abs(k.depth - sec.depth) < p_.depth_tolerance_m;
+  const bool depth_ok =
+      std::isnan(sec.depth) || std::abs(k.depth - sec.depth) < p_.depth_tolerance_m;
   if (o.distance < sec.radius && depth_ok) {
     advance();
     o.valid = false;
@@ -122,7 +132,8 @@ OuterOutput OuterLoop::followPath(const Kinematics& k, double dt) {
     const bool next_is_path = !last && mission_.sections[idx_ + 1].kind != Section::Kind::kWaypoint;
     if (last || !next_is_path) {
       s_ = sec->length();
-      const bool passed = sec->project(k.pos) >= sec->length() - 1e-6 || (k.pos - sec->end).norm() < sec->radius;
+      const bool passed =
+          sec->project(k.pos) >= sec->length() - 1e-6 || (k.pos - sec->end).norm() < sec->radius;
       if (passed) {
         advance();
         OuterOutput o;

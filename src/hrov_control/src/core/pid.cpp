@@ -8,8 +8,10 @@ namespace hrov_control {
 
 void PidGains::validate(const char* name) const {
   if (!std::isfinite(kp) || !std::isfinite(ki) || !std::isfinite(kd) || kp < 0 || ki < 0 || kd < 0)
-    throw std::invalid_argument(std::string("gains of '") + name + "': kp, ki, kd must be finite and >= 0");
-  if (!(out_min < out_max)) throw std::invalid_argument(std::string("gains of '") + name + "': out_min must be < out_max");
+    throw std::invalid_argument(std::string("gains of '") + name +
+                                "': kp, ki, kd must be finite and >= 0");
+  if (!(out_min < out_max))
+    throw std::invalid_argument(std::string("gains of '") + name + "': out_min must be < out_max");
 }
 
 double Pid::update(double e, double de, double dt, double ff) {

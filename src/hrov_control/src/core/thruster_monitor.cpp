@@ -9,22 +9,30 @@ namespace hrov_control {
 
 void ThrusterMonitorParams::validate() const {
   if (!(time_constant_s >= 0 && abs_bound_rpm > 0 && rel_bound >= 0 && hold_s >= 0))
-    throw std::invalid_argument("thruster monitor: time constant, bounds and hold must be >= 0 (abs bound > 0)");
+    throw std::invalid_argument(
+        "thruster monitor: time constant, bounds and hold must be >= 0 (abs bound > 0)");
 }
 
 ThrusterMonitor::ThrusterMonitor(size_t n, const ThrusterMonitorParams& p)
-    : p_(p), cmd_(n, 0.0), expected_(n, 0.0), residual_(n, 0.0), bad_since_(n, -1.0), failed_(n, false) {
+    : p_(p),
+      cmd_(n, 0.0),
+      expected_(n, 0.0),
+      residual_(n, 0.0),
+      bad_since_(n, -1.0),
+      failed_(n, false) {
   p_.validate();
 }
 
 void ThrusterMonitor::command(const std::vector<double>& rpm) {
   if (rpm.size() != cmd_.size())
-    throw std::invalid_argument("thruster monitor: " + std::to_string(rpm.size()) + " commands for " +
-                                std::to_string(cmd_.size()) + " thrusters");
+    throw std::invalid_argument("thruster monitor: " + std::to_string(rpm.size()) +
+                                " commands for " + std::to_string(cmd_.size()) + " thrusters");
   for (size_t i = 0; i < rpm.size(); ++i) cmd_[i] = std::isfinite(rpm[i]) ? rpm[i] : 0.0;
 }
 
-double ThrusterMonitor::bound(size_t i) const { return std::max(p_.abs_bound_rpm, p_.rel_bound * std::abs(expected_[i])); }
+double ThrusterMonitor::bound(size_t i) const {
+  return std::max(p_.abs_bound_rpm, p_.rel_bound * std::abs(expected_[i]));
+}
 
 std::vector<size_t> ThrusterMonitor::feedback(double t, const std::vector<double>& rpm) {
   std::vector<size_t> out;

@@ -21,9 +21,9 @@
 #include <hrov_msgs/Wrench6.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
 
@@ -79,11 +79,13 @@ class ControlNodelet : public nodelet::Nodelet {
     mode_sub_ = nh.subscribe("hrov/mode", 10, &ControlNodelet::onMode, this, hints);
     wp_sub_ = nh.subscribe("hrov/control/waypoint", 10, &ControlNodelet::onWaypoint, this, hints);
     mis_sub_ = nh.subscribe("hrov/control/mission", 10, &ControlNodelet::onMission, this, hints);
-    cmd_sub_ = nh.subscribe("hrov/control/task_command", 10, &ControlNodelet::onTaskCommand, this, hints);
+    cmd_sub_ =
+        nh.subscribe("hrov/control/task_command", 10, &ControlNodelet::onTaskCommand, this, hints);
     detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("hrov/faults/detections", 10);
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
     esc_sub_ = nh.subscribe("hrov/thrusters/rpm", 10, &ControlNodelet::onEsc, this, hints);
-    detect_sub_ = nh.subscribe("hrov/faults/detections", 50, &ControlNodelet::onDetection, this, hints);
+    detect_sub_ =
+        nh.subscribe("hrov/faults/detections", 50, &ControlNodelet::onDetection, this, hints);
   }
 
   // ESC telemetry: a thruster whose RPM does not follow its command is failed and re-allocated.
@@ -93,9 +95,9 @@ class ControlNodelet : public nodelet::Nodelet {
       const Eigen::Matrix<double, 6, 2> e = alloc_->axisEnvelope();
       std::ostringstream os;
       os.precision(3);
-      os << "re-allocated over the other thrusters; envelope surge " << e(0, 0) << "/" << e(0, 1) << " N, sway "
-         << e(1, 0) << "/" << e(1, 1) << " N, heave " << e(2, 0) << "/" << e(2, 1) << " N, yaw " << e(5, 0) << "/"
-         << e(5, 1) << " N m";
+      os << "re-allocated over the other thrusters; envelope surge " << e(0, 0) << "/" << e(0, 1)
+         << " N, sway " << e(1, 0) << "/" << e(1, 1) << " N, heave " << e(2, 0) << "/" << e(2, 1)
+         << " N, yaw " << e(5, 0) << "/" << e(5, 1) << " N m";
       hrov_msgs::FaultDetection d;
       d.header.stamp = m->header.stamp;
       d.kind = "thruster_failed";
@@ -107,8 +109,8 @@ class ControlNodelet : public nodelet::Nodelet {
       d.response = os.str();
       d.detail = "reported " + std::to_string(static_cast<int>(m->rpm[i])) + " RPM, expected " +
                  std::to_string(static_cast<int>(monitor_->expected(i)));
-      NODELET_WARN("hrov_control: t=%.2f thruster %s failed (%s): %s", d.header.stamp.toSec(), d.target.c_str(),
-                   d.detail.c_str(), d.response.c_str());
+      NODELET_WARN("hrov_control: t=%.2f thruster %s failed (%s): %s", d.header.stamp.toSec(),
+                   d.target.c_str(), d.detail.c_str(), d.response.c_str());
       detect_pub_.publish(d);  // onDetection raises the alert
     }
   }
@@ -125,10 +127,13 @@ class ControlNodelet : public nodelet::Nodelet {
     a.type = hrov_msgs::Alert::TYPE_OTHER;
     a.stops_vehicle = hold;
     a.value = d->value;
-    if (autonomous(mode_)) a.options = {"switch_to_rov", "continue"};
-    else a.options = {"acknowledge"};
+    if (autonomous(mode_))
+      a.options = {"switch_to_rov", "continue"};
+    else
+      a.options = {"acknowledge"};
     a.text = "fault: " + d->kind + " " + d->target + " (" + d->response + "); proposed: " +
-             (hold ? "hold (vehicle stopped), hand over to ROV or surface" : "continue or hand over to ROV");
+             (hold ? "hold (vehicle stopped), hand over to ROV or surface"
+                   : "continue or hand over to ROV");
     alert_pub_.publish(a);
   }
 
@@ -143,13 +148,16 @@ class ControlNodelet : public nodelet::Nodelet {
     outer_->start(m, have_nav_ ? nav_.depth : 0.0);
     publishPath(m);
     if (!autonomous(mode_) || stopped_) outer_->pause();
-    NODELET_INFO("hrov_control: task '%s' started (%zu sections)%s", m.name.c_str(), m.sections.size(),
-                 outer_->state() == OuterLoop::State::kPaused ? ", paused until an autonomous mode" : "");
+    NODELET_INFO(
+        "hrov_control: task '%s' started (%zu sections)%s", m.name.c_str(), m.sections.size(),
+        outer_->state() == OuterLoop::State::kPaused ? ", paused until an autonomous mode" : "");
   }
 
   void onWaypoint(const hrov_msgs::Waypoint::ConstPtr& w) {
     // Rejected whole before any task starts; the running task (if any) goes on.
-    if (const std::string e = checkWaypoint(w->north, w->east, w->depth, w->speed, w->radius, limits_); !e.empty()) {
+    if (const std::string e =
+            checkWaypoint(w->north, w->east, w->depth, w->speed, w->radius, limits_);
+        !e.empty()) {
       reportError("waypoint '" + w->name + "' rejected: " + e);
       return;
     }
@@ -175,8 +183,10 @@ class ControlNodelet : public nodelet::Nodelet {
   }
 
   void onTaskCommand(const std_msgs::String::ConstPtr& c) {
-    if (c->data == "abort") outer_->abort();
-    else reportError("unknown task command '" + c->data + "' (abort)");
+    if (c->data == "abort")
+      outer_->abort();
+    else
+      reportError("unknown task command '" + c->data + "' (abort)");
   }
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
@@ -184,8 +194,10 @@ class ControlNodelet : public nodelet::Nodelet {
     stopped_ = m->stopped;
     // The task pauses while the operator drives or the vehicle is held, and resumes when
     // autonomy returns (thesis section 3.2).
-    if (autonomous(mode_) && !stopped_) outer_->resume();
-    else outer_->pause();
+    if (autonomous(mode_) && !stopped_)
+      outer_->resume();
+    else
+      outer_->pause();
   }
 
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
@@ -206,10 +218,14 @@ class ControlNodelet : public nodelet::Nodelet {
     r.header.frame_id = frames_.map_ned;
     r.source = hrov_msgs::References::SOURCE_MISSION;
     if (o.valid) {
-      r.surge = o.surge; r.surge_valid = true;
-      r.sway = 0.0; r.sway_valid = true;
-      r.yaw = o.yaw; r.yaw_valid = true;
-      r.depth = o.depth; r.depth_valid = o.depth_valid;
+      r.surge = o.surge;
+      r.surge_valid = true;
+      r.sway = 0.0;
+      r.sway_valid = true;
+      r.yaw = o.yaw;
+      r.yaw_valid = true;
+      r.depth = o.depth;
+      r.depth_valid = o.depth_valid;
     }
     mission_pub_.publish(r);
     hrov_msgs::TaskStatus ts;
@@ -217,12 +233,14 @@ class ControlNodelet : public nodelet::Nodelet {
     ts.header.frame_id = frames_.map_ned;
     const OuterLoop::State st = outer_->state();
     ts.type = outer_->mission().sections.empty() ? hrov_msgs::TaskStatus::TYPE_NONE
-              : outer_->mission().sections.size() == 1 && outer_->mission().sections[0].kind == Section::Kind::kWaypoint
+              : outer_->mission().sections.size() == 1 &&
+                      outer_->mission().sections[0].kind == Section::Kind::kWaypoint
                   ? hrov_msgs::TaskStatus::TYPE_WAYPOINT
                   : hrov_msgs::TaskStatus::TYPE_PATH;
     ts.state = static_cast<uint8_t>(st);
     ts.name = outer_->mission().name;
-    ts.section = static_cast<uint32_t>(std::min(outer_->section(), outer_->mission().sections.size()));
+    ts.section =
+        static_cast<uint32_t>(std::min(outer_->section(), outer_->mission().sections.size()));
     ts.sections = static_cast<uint32_t>(outer_->mission().sections.size());
     if (o.valid || before != st) {
       last_out_ = o;
@@ -234,7 +252,8 @@ class ControlNodelet : public nodelet::Nodelet {
     ts.cross_track_error = last_out_.cross_track;
     ts.along_track_error = last_out_.along_track;
     // On every change of task, state or section, else at 2 Hz of simulation time.
-    const bool changed = ts.state != last_status_.state || ts.name != last_status_.name || ts.section != last_status_.section;
+    const bool changed = ts.state != last_status_.state || ts.name != last_status_.name ||
+                         ts.section != last_status_.section;
     if (changed || (n->header.stamp - last_status_.header.stamp).toSec() >= 0.5) {
       status_pub_.publish(ts);
       last_status_ = ts;
@@ -253,7 +272,12 @@ class ControlNodelet : public nodelet::Nodelet {
     refs.yaw = {s->yaw, s->yaw_valid != 0, src};
     refs.yaw_rate = {s->yaw_rate, s->yaw_rate_valid != 0, src};
     Measured m;
-    m.depth = nav_.depth; m.yaw = nav_.yaw; m.u = nav_.u; m.v = nav_.v; m.w = nav_.w; m.r = nav_.r;
+    m.depth = nav_.depth;
+    m.yaw = nav_.yaw;
+    m.u = nav_.u;
+    m.v = nav_.v;
+    m.w = nav_.w;
+    m.r = nav_.r;
     if (s->source != last_source_) inner_->resetSpeedIntegrators();
     last_source_ = s->source;
     const double dt = last_inner_ > 0 ? now - last_inner_ : 0.0;
@@ -269,7 +293,8 @@ class ControlNodelet : public nodelet::Nodelet {
     wrench_pub_.publish(w);
     hrov_msgs::ThrusterRpm c;
     c.header.stamp = s->header.stamp;
-    c.header.frame_id = frames_.base_frd;  // the thrusters' body frame (thruster layout, hrov_common)
+    c.header.frame_id =
+        frames_.base_frd;  // the thrusters' body frame (thruster layout, hrov_common)
     c.rpm = a.rpm;
     cmd_pub_.publish(c);
   }
@@ -287,7 +312,9 @@ class ControlNodelet : public nodelet::Nodelet {
         const Eigen::Vector3d e = hrov::nedToEnu({q.x(), q.y(), depth});
         geometry_msgs::PoseStamped ps;
         ps.header = p.header;
-        ps.pose.position.x = e.x(); ps.pose.position.y = e.y(); ps.pose.position.z = e.z();
+        ps.pose.position.x = e.x();
+        ps.pose.position.y = e.y();
+        ps.pose.position.z = e.z();
         ps.pose.orientation.w = 1.0;
         p.poses.push_back(ps);
       }
@@ -311,7 +338,8 @@ class ControlNodelet : public nodelet::Nodelet {
   bool stopped_ = false;
   double last_inner_ = -1.0;
   uint8_t last_source_ = 0;
-  ros::Publisher mission_pub_, status_pub_, wrench_pub_, cmd_pub_, path_pub_, error_pub_, detect_pub_, alert_pub_;
+  ros::Publisher mission_pub_, status_pub_, wrench_pub_, cmd_pub_, path_pub_, error_pub_,
+      detect_pub_, alert_pub_;
   ros::Subscriber nav_sub_, sel_sub_, mode_sub_, wp_sub_, mis_sub_, cmd_sub_, esc_sub_, detect_sub_;
 };
 

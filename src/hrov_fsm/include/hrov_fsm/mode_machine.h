@@ -42,7 +42,7 @@ namespace hrov_fsm {
 
 enum class Mode : uint8_t { kAuvUnt = 1, kRovUnt = 2, kAuvT = 3, kRovT = 4 };
 
-const char* modeName(Mode m);                       // "AUV-UNT", ...
+const char* modeName(Mode m);                            // "AUV-UNT", ...
 std::optional<Mode> modeFromName(const std::string& s);  // accepts AUV-UNT / AUV_UNT / auv-unt
 std::optional<Mode> modeFromValue(int v);
 inline bool isAutonomous(Mode m) { return m == Mode::kAuvUnt || m == Mode::kAuvT; }
@@ -54,8 +54,8 @@ Mode makeMode(bool autonomous, bool tethered);
 enum DofBit : uint8_t { kDofSurge = 1, kDofSway = 2, kDofVertical = 4, kDofYaw = 8 };
 constexpr uint8_t kDofAll = kDofSurge | kDofSway | kDofVertical | kDofYaw;
 constexpr int kDofCount = 4;
-const char* dofName(int i);                  // "surge", "sway", "vertical", "yaw"
-std::string maskName(uint8_t mask);          // "surge+yaw", "none"
+const char* dofName(int i);          // "surge", "sway", "vertical", "yaw"
+std::string maskName(uint8_t mask);  // "surge+yaw", "none"
 // Parses "yaw", "surge+yaw", "surge,sway", "none", "all"; empty optional on an unknown name.
 std::optional<uint8_t> maskFromName(const std::string& s, std::string* why = nullptr);
 // "CO-T" / "CO-UNT" for an AUV mode with a mask, else modeName(m).
@@ -63,7 +63,12 @@ std::string modeLabel(Mode m, uint8_t mask);
 // Empty when (m, mask) is a state of the machine, else why not (mask > 15, mask on ROV).
 std::string checkMask(Mode m, int mask);
 
-enum class AlertType : uint8_t { kOther = 0, kTetherForce = 1, kObstacleEmergency = 2, kProximity = 3 };
+enum class AlertType : uint8_t {
+  kOther = 0,
+  kTetherForce = 1,
+  kObstacleEmergency = 2,
+  kProximity = 3
+};
 
 struct Alert {
   uint32_t id = 0;
@@ -77,8 +82,8 @@ struct Alert {
 
 struct Outcome {
   bool accepted = false;
-  std::string reason;  // why refused
-  Mode mode;           // mode after the call
+  std::string reason;    // why refused
+  Mode mode;             // mode after the call
   uint8_t dof_mask = 0;  // operator's DOF after the call (co-control)
 };
 
@@ -88,9 +93,11 @@ struct ModeMachineConfig {
 
 class ModeMachine {
  public:
-  using Logger = std::function<void(double t, const std::string& category, const std::string& text)>;
+  using Logger =
+      std::function<void(double t, const std::string& category, const std::string& text)>;
 
-  ModeMachine(Mode initial, const ModeMachineConfig& cfg = ModeMachineConfig(), Logger log = nullptr);
+  ModeMachine(Mode initial, const ModeMachineConfig& cfg = ModeMachineConfig(),
+              Logger log = nullptr);
 
   Mode mode() const { return mode_; }
   uint8_t dofMask() const { return mask_; }

@@ -57,7 +57,9 @@ struct Dof {
 struct RefSet {
   Dof surge, sway, heave, depth, yaw, yaw_rate;
   double stamp = -1e9;  // when the source produced it
-  bool any() const { return surge.valid || sway.valid || heave.valid || depth.valid || yaw.valid || yaw_rate.valid; }
+  bool any() const {
+    return surge.valid || sway.valid || heave.valid || depth.valid || yaw.valid || yaw_rate.valid;
+  }
 };
 
 struct RefLimits {
@@ -65,7 +67,7 @@ struct RefLimits {
   double max_depth = 100.0;                                 // m
   double max_yaw_rate = 1.0;                                // rad/s
   double timeout_s = 1.0;
-  double max_future_s = 5.0;  // s; >= timeout_s
+  double max_future_s = 5.0;    // s; >= timeout_s
   double hold_gain = 0.3;       // 1/s, co-control station keeping: speed per metre of error
   double hold_max_speed = 0.3;  // m/s, its saturation
 };
@@ -81,8 +83,8 @@ struct Selected {
   Source source = Source::kStop;  // overall: the autonomous DOFs' source in co-control
   RefSet refs;
   std::array<Source, kDofCount> dof_source{};  // per DOF group (DofBit order); kNone: loop off
-  uint8_t mask = 0;                 // the operator's DOF
-  uint8_t avoidance_conflict = 0;   // operator's DOF that active avoidance also commands
+  uint8_t mask = 0;                            // the operator's DOF
+  uint8_t avoidance_conflict = 0;              // operator's DOF that active avoidance also commands
 };
 
 class ReferenceSelector {

@@ -21,12 +21,18 @@ inline RefSet fromMsg(const hrov_msgs::References& m) {
 }
 
 inline void toMsg(const RefSet& r, hrov_msgs::References& m) {
-  m.surge = r.surge.value; m.surge_valid = r.surge.valid;
-  m.sway = r.sway.value; m.sway_valid = r.sway.valid;
-  m.heave = r.heave.value; m.heave_valid = r.heave.valid;
-  m.depth = r.depth.value; m.depth_valid = r.depth.valid;
-  m.yaw = r.yaw.value; m.yaw_valid = r.yaw.valid;
-  m.yaw_rate = r.yaw_rate.value; m.yaw_rate_valid = r.yaw_rate.valid;
+  m.surge = r.surge.value;
+  m.surge_valid = r.surge.valid;
+  m.sway = r.sway.value;
+  m.sway_valid = r.sway.valid;
+  m.heave = r.heave.value;
+  m.heave_valid = r.heave.valid;
+  m.depth = r.depth.value;
+  m.depth_valid = r.depth.valid;
+  m.yaw = r.yaw.value;
+  m.yaw_valid = r.yaw.valid;
+  m.yaw_rate = r.yaw_rate.value;
+  m.yaw_rate_valid = r.yaw_rate.valid;
   m.source_stamp.fromSec(std::max(0.0, r.stamp));
 }
 

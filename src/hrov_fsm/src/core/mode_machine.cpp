@@ -7,17 +7,22 @@ namespace hrov_fsm {
 
 const char* modeName(Mode m) {
   switch (m) {
-    case Mode::kAuvUnt: return "AUV-UNT";
-    case Mode::kRovUnt: return "ROV-UNT";
-    case Mode::kAuvT: return "AUV-T";
-    case Mode::kRovT: return "ROV-T";
+    case Mode::kAuvUnt:
+      return "AUV-UNT";
+    case Mode::kRovUnt:
+      return "ROV-UNT";
+    case Mode::kAuvT:
+      return "AUV-T";
+    case Mode::kRovT:
+      return "ROV-T";
   }
   return "?";
 }
 
 std::optional<Mode> modeFromName(const std::string& s) {
   std::string u;
-  for (char c : s) u += c == '_' ? '-' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  for (char c : s)
+    u += c == '_' ? '-' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   for (Mode m : {Mode::kAuvUnt, Mode::kRovUnt, Mode::kAuvT, Mode::kRovT})
     if (u == modeName(m)) return m;
   return std::nullopt;
@@ -29,7 +34,8 @@ std::optional<Mode> modeFromValue(int v) {
 }
 
 Mode makeMode(bool autonomous, bool tethered) {
-  return autonomous ? (tethered ? Mode::kAuvT : Mode::kAuvUnt) : (tethered ? Mode::kRovT : Mode::kRovUnt);
+  return autonomous ? (tethered ? Mode::kAuvT : Mode::kAuvUnt)
+                    : (tethered ? Mode::kRovT : Mode::kRovUnt);
 }
 
 const char* dofName(int i) {
@@ -42,7 +48,8 @@ std::string maskName(uint8_t mask) {
   std::string s;
   for (int i = 0; i < kDofCount; ++i)
     if (mask & (1u << i)) s += (s.empty() ? "" : "+") + std::string(dofName(i));
-  if (mask & ~kDofAll) s += (s.empty() ? "" : "+") + std::string("bits ") + std::to_string(mask & ~kDofAll);
+  if (mask & ~kDofAll)
+    s += (s.empty() ? "" : "+") + std::string("bits ") + std::to_string(mask & ~kDofAll);
   return s;
 }
 
@@ -61,7 +68,9 @@ std::optional<uint8_t> maskFromName(const std::string& s, std::string* why) {
     for (int i = 0; i < kDofCount; ++i)
       if (tok == dofName(i)) bit = i;
     if (bit < 0) {
-      if (why) *why = "unknown DOF '" + tok + "' in mask '" + s + "' (surge, sway, heave/depth, yaw, none, all)";
+      if (why)
+        *why = "unknown DOF '" + tok + "' in mask '" + s +
+               "' (surge, sway, heave/depth, yaw, none, all)";
       return std::nullopt;
     }
     m |= static_cast<uint8_t>(1u << bit);
@@ -80,8 +89,9 @@ std::string checkMask(Mode m, int mask) {
   if (mask < 0 || mask > kDofAll)
     return "DOF mask " + std::to_string(mask) + " outside [0, " + std::to_string(kDofAll) + "]";
   if (mask != 0 && !isAutonomous(m))
-    return std::string("a DOF mask (") + maskName(static_cast<uint8_t>(mask)) + ") applies only to the AUV modes (co-control); " +
-           modeName(m) + " gives every DOF to the operator";
+    return std::string("a DOF mask (") + maskName(static_cast<uint8_t>(mask)) +
+           ") applies only to the AUV modes (co-control); " + modeName(m) +
+           " gives every DOF to the operator";
   return "";
 }
 
@@ -106,7 +116,8 @@ Outcome ModeMachine::refused(const std::string& reason) const {
 }
 
 bool ModeMachine::stopped() const {
-  return std::any_of(pending_.begin(), pending_.end(), [](const Alert& a) { return a.stops_vehicle; });
+  return std::any_of(pending_.begin(), pending_.end(),
+                     [](const Alert& a) { return a.stops_vehicle; });
 }
 
 std::vector<std::string> ModeMachine::defaultOptions(AlertType type, Mode m) {
@@ -141,7 +152,8 @@ Outcome ModeMachine::apply(State target, double t, const std::string& why) {
   const bool teth_change = isTethered(target.mode) != isTethered(mode_);
   if ((aut_change || mask_change) && teth_change)
     return refused(label(mode_, mask_) + " -> " + label(target.mode, target.mask) + " changes " +
-                   (aut_change ? "autonomy" : "the DOF mask") + " and tether at once; request one change at a time");
+                   (aut_change ? "autonomy" : "the DOF mask") +
+                   " and tether at once; request one change at a time");
   if (teth_change && isTethered(target.mode) && cable_released_ && !cfg_.allow_reconnect)
     return refused("the cable was released and cannot be reconnected underwater");
   mode_ = target.mode;
@@ -156,9 +168,10 @@ Outcome ModeMachine::apply(State target, double t, const std::string& why) {
 }
 
 Outcome ModeMachine::request(Mode target, double t, const std::string& who, int dof_mask) {
-  const std::string what = "mode request " + (dof_mask >= 0 && dof_mask <= kDofAll
-                                                  ? label(target, static_cast<uint8_t>(dof_mask))
-                                                  : std::string(modeName(target)) + " mask " + std::to_string(dof_mask));
+  const std::string what =
+      "mode request " + (dof_mask >= 0 && dof_mask <= kDofAll
+                             ? label(target, static_cast<uint8_t>(dof_mask))
+                             : std::string(modeName(target)) + " mask " + std::to_string(dof_mask));
   const std::string bad_mask = checkMask(target, dof_mask);
   if (!bad_mask.empty()) {
     log(t, "OPERATOR", what + " refused: " + bad_mask);
@@ -173,7 +186,8 @@ Outcome ModeMachine::request(Mode target, double t, const std::string& who, int 
         if (eff && *eff == st) return answer(a.id, opt, t);
       }
     if (stopped()) {
-      const Outcome o = refused("alert " + std::to_string(pending_.front().id) + " is pending: answer it first");
+      const Outcome o =
+          refused("alert " + std::to_string(pending_.front().id) + " is pending: answer it first");
       log(t, "OPERATOR", what + " refused: " + o.reason);
       return o;
     }
@@ -189,32 +203,38 @@ uint32_t ModeMachine::raise(Alert a, double t, std::string* reason) {
     log(t, "ALARM", "alert refused: " + r);
     return 0u;
   };
-  if (a.type == AlertType::kTetherForce && !isTethered(mode_)) return refuse("tether alert while untethered");
+  if (a.type == AlertType::kTetherForce && !isTethered(mode_))
+    return refuse("tether alert while untethered");
   if (a.type == AlertType::kObstacleEmergency && !isAutonomous(mode_))
     return refuse("obstacle emergency outside an autonomous mode (a proximity alert applies)");
   if (a.options.empty()) a.options = defaultOptions(a.type, mode_);
   for (const std::string& opt : a.options) {
     const auto eff = effectOf(opt);
-    if (opt != "dismiss" && opt != "continue" && opt != "acknowledge" && !eff) return refuse("unknown option '" + opt + "'");
-    if (eff && *eff == State{mode_, mask_}) return refuse("option '" + opt + "' does not apply in " + modeName(mode_));
+    if (opt != "dismiss" && opt != "continue" && opt != "acknowledge" && !eff)
+      return refuse("unknown option '" + opt + "'");
+    if (eff && *eff == State{mode_, mask_})
+      return refuse("option '" + opt + "' does not apply in " + modeName(mode_));
   }
   // One pending alert per type: a second one of the same type is not stacked.
   for (const Alert& p : pending_)
-    if (p.type == a.type) return refuse("an alert of the same type (" + std::to_string(p.id) + ") is pending");
+    if (p.type == a.type)
+      return refuse("an alert of the same type (" + std::to_string(p.id) + ") is pending");
   a.id = next_id_++;
   a.time = t;
   pending_.push_back(a);
   std::string opts;
   for (const auto& o : a.options) opts += (opts.empty() ? "" : "/") + o;
-  log(t, "ALARM", "alert " + std::to_string(a.id) + ": " + a.text + (a.stops_vehicle ? " - vehicle stopped" : "") +
-                      " [" + opts + "]");
+  log(t, "ALARM",
+      "alert " + std::to_string(a.id) + ": " + a.text +
+          (a.stops_vehicle ? " - vehicle stopped" : "") + " [" + opts + "]");
   if (reason) reason->clear();
   return a.id;
 }
 
 Outcome ModeMachine::answer(uint32_t id, const std::string& option, double t) {
   Outcome o = refused("");
-  auto it = std::find_if(pending_.begin(), pending_.end(), [&](const Alert& a) { return a.id == id; });
+  auto it =
+      std::find_if(pending_.begin(), pending_.end(), [&](const Alert& a) { return a.id == id; });
   if (it == pending_.end()) {
     o.reason = "no pending alert " + std::to_string(id);
     return o;

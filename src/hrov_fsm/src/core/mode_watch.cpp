@@ -9,7 +9,8 @@ namespace hrov_fsm {
 
 ModeWatch::ModeWatch(double timeout_s) : timeout_(timeout_s) {
   if (!(std::isfinite(timeout_s) && timeout_s > 0 && timeout_s <= 60))
-    throw std::invalid_argument("mode_heartbeat_timeout_s = " + std::to_string(timeout_s) + " outside (0, 60] s");
+    throw std::invalid_argument("mode_heartbeat_timeout_s = " + std::to_string(timeout_s) +
+                                " outside (0, 60] s");
 }
 
 void ModeWatch::beat(double now) {

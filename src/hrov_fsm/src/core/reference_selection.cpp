@@ -10,23 +10,36 @@ namespace hrov_fsm {
 
 const char* sourceName(Source s) {
   switch (s) {
-    case Source::kMission: return "mission";
-    case Source::kJoystick: return "joystick";
-    case Source::kAvoidance: return "avoidance";
-    case Source::kStop: return "stop";
+    case Source::kMission:
+      return "mission";
+    case Source::kJoystick:
+      return "joystick";
+    case Source::kAvoidance:
+      return "avoidance";
+    case Source::kStop:
+      return "stop";
     case Source::kNone:
-    default: return "none";
+    default:
+      return "none";
   }
 }
 
 bool ReferenceSelector::submit(Source s, const RefSet& r, std::string* why) {
   RefSet* stored = nullptr;
   switch (s) {
-    case Source::kMission: stored = &mission_; break;
-    case Source::kJoystick: stored = &joystick_; break;
-    case Source::kAvoidance: stored = &avoidance_; break;
+    case Source::kMission:
+      stored = &mission_;
+      break;
+    case Source::kJoystick:
+      stored = &joystick_;
+      break;
+    case Source::kAvoidance:
+      stored = &avoidance_;
+      break;
     default:
-      return reject(s, std::string("references from source '") + sourceName(s) + "' are not accepted", why, false);
+      return reject(s,
+                    std::string("references from source '") + sourceName(s) + "' are not accepted",
+                    why, false);
   }
   if (!std::isfinite(r.stamp)) return reject(s, "stamp is not finite", why);
   // Each DOF on its own: a bad one keeps the stored value (and its stamp, so it ages out
@@ -39,9 +52,11 @@ bool ReferenceSelector::submit(Source s, const RefSet& r, std::string* why) {
       return;
     }
     std::string e;
-    if (!std::isfinite(d.value)) e = std::string(name) + " is not finite";
+    if (!std::isfinite(d.value))
+      e = std::string(name) + " is not finite";
     else if (d.value < lo || d.value > hi)
-      e = std::string(name) + " = " + std::to_string(d.value) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      e = std::string(name) + " = " + std::to_string(d.value) + " outside [" + std::to_string(lo) +
+          ", " + std::to_string(hi) + "]";
     if (!e.empty()) {
       err += (err.empty() ? "" : "; ") + e;
       return;
@@ -69,9 +84,11 @@ bool ReferenceSelector::reject(Source s, const std::string& err, std::string* wh
 }
 
 bool ReferenceSelector::submitAt(double now, Source s, const RefSet& r, std::string* why) {
-  if (r.any() && std::isfinite(now) && std::isfinite(r.stamp) && r.stamp > now + lim_.max_future_s) {
+  if (r.any() && std::isfinite(now) && std::isfinite(r.stamp) &&
+      r.stamp > now + lim_.max_future_s) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "stamp %.3f s is %.3f s in the future (now %.3f s, max_future_stamp_s %.3f s)",
+    std::snprintf(buf, sizeof buf,
+                  "stamp %.3f s is %.3f s in the future (now %.3f s, max_future_stamp_s %.3f s)",
                   r.stamp, r.stamp - now, now, lim_.max_future_s);
     return reject(s, buf, why);
   }
@@ -87,18 +104,32 @@ void ReferenceSelector::setMode(Mode m, bool stopped, uint8_t dof_mask) {
 namespace {
 bool provides(const RefSet& r, int g) {
   switch (g) {
-    case 0: return r.surge.valid;
-    case 1: return r.sway.valid;
-    case 2: return r.heave.valid || r.depth.valid;
-    default: return r.yaw.valid || r.yaw_rate.valid;
+    case 0:
+      return r.surge.valid;
+    case 1:
+      return r.sway.valid;
+    case 2:
+      return r.heave.valid || r.depth.valid;
+    default:
+      return r.yaw.valid || r.yaw_rate.valid;
   }
 }
 void copyGroup(const RefSet& from, int g, RefSet& to) {
   switch (g) {
-    case 0: to.surge = from.surge; break;
-    case 1: to.sway = from.sway; break;
-    case 2: to.heave = from.heave; to.depth = from.depth; break;
-    default: to.yaw = from.yaw; to.yaw_rate = from.yaw_rate; break;
+    case 0:
+      to.surge = from.surge;
+      break;
+    case 1:
+      to.sway = from.sway;
+      break;
+    case 2:
+      to.heave = from.heave;
+      to.depth = from.depth;
+      break;
+    default:
+      to.yaw = from.yaw;
+      to.yaw_rate = from.yaw_rate;
+      break;
   }
 }
 }  // namespace
@@ -120,10 +151,11 @@ void ReferenceSelector::hold(int g, const NavSample& nav, bool station, RefSet& 
     case 0:
     case 1: {
       double v = 0.0;
-      if (station && std::isfinite(hold_north_) && std::isfinite(hold_east_) && std::isfinite(nav.north) &&
-          std::isfinite(nav.east)) {
+      if (station && std::isfinite(hold_north_) && std::isfinite(hold_east_) &&
+          std::isfinite(nav.north) && std::isfinite(nav.east)) {
         // Station keeping: NED speed towards the held point, saturated, in body axes.
-        double vn = lim_.hold_gain * (hold_north_ - nav.north), ve = lim_.hold_gain * (hold_east_ - nav.east);
+        double vn = lim_.hold_gain * (hold_north_ - nav.north),
+               ve = lim_.hold_gain * (hold_east_ - nav.east);
         const double n = std::hypot(vn, ve);
         if (n > lim_.hold_max_speed) {
           vn *= lim_.hold_max_speed / n;
@@ -181,14 +213,17 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
       }
       aut.stamp = a.stamp;
       for (int g = 0; g < kDofCount; ++g)
-        aut_src[g] = provides(a, g) ? Source::kAvoidance : provides(m, g) ? Source::kMission : Source::kNone;
+        aut_src[g] = provides(a, g)   ? Source::kAvoidance
+                     : provides(m, g) ? Source::kMission
+                                      : Source::kNone;
       stale = static_cast<uint8_t>(st_a | (st_m & ~st_a));
       for (int g = 0; g < kDofCount; ++g)
         if (aut_src[g] != Source::kNone) stale &= static_cast<uint8_t>(~(1u << g));
     } else if (m.any()) {
       aut_source = Source::kMission;
       aut = m;
-      for (int g = 0; g < kDofCount; ++g) aut_src[g] = provides(m, g) ? Source::kMission : Source::kNone;
+      for (int g = 0; g < kDofCount; ++g)
+        aut_src[g] = provides(m, g) ? Source::kMission : Source::kNone;
       stale = st_m;
     }
     if (out.mask == 0) {  // AUV: as Fig. 7.1
@@ -207,8 +242,10 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
       stale = 0;  // every group without a source is held below
       for (int g = 0; g < kDofCount; ++g) {
         const bool op = out.mask & (1u << g);
-        if (op && a.any() && provides(a, g)) out.avoidance_conflict |= static_cast<uint8_t>(1u << g);
-        const RefSet* from = op ? (provides(j, g) ? &j : nullptr) : (aut_src[g] != Source::kNone ? &aut : nullptr);
+        if (op && a.any() && provides(a, g))
+          out.avoidance_conflict |= static_cast<uint8_t>(1u << g);
+        const RefSet* from =
+            op ? (provides(j, g) ? &j : nullptr) : (aut_src[g] != Source::kNone ? &aut : nullptr);
         if (!from) {
           src[g] = Source::kStop;
           continue;
@@ -224,8 +261,8 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
           if (src[g] == s) return true;
         return false;
       };
-      out.source = uses(Source::kAvoidance) ? Source::kAvoidance
-                   : uses(Source::kMission) ? Source::kMission
+      out.source = uses(Source::kAvoidance)  ? Source::kAvoidance
+                   : uses(Source::kMission)  ? Source::kMission
                    : uses(Source::kJoystick) ? Source::kJoystick
                                              : Source::kStop;
     }
@@ -235,7 +272,8 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
       out.source = Source::kJoystick;
       refs = j;
       stamp = j.stamp;
-      for (int g = 0; g < kDofCount; ++g) src[g] = provides(j, g) ? Source::kJoystick : Source::kNone;
+      for (int g = 0; g < kDofCount; ++g)
+        src[g] = provides(j, g) ? Source::kJoystick : Source::kNone;
     } else {
       stop_all = true;
     }

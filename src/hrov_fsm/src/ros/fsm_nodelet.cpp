@@ -9,17 +9,17 @@
 #include <hrov_msgs/SetMode.h>
 #include <hrov_msgs/TaskStatus.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Header.h>
 #include <std_msgs/String.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <map>
 #include <memory>
 
+#include "hrov_common/ros/param_loader.h"
 #include "hrov_common/tick_clock.h"
 #include "hrov_fsm/logbook.h"
-#include "hrov_common/ros/param_loader.h"
 #include "hrov_fsm/mode_machine.h"
 #include "hrov_fsm/ros/options.h"
 #include "hrov_fsm/ros_conversions.h"
@@ -46,9 +46,9 @@ class FsmNodelet : public nodelet::Nodelet {
     conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("hrov/mode_confirmation", 10, true);
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/alerts", 10, true);
     log_pub_ = nh.advertise<hrov_msgs::LogEntry>("hrov/logbook", 100, true);
-    fsm_ = std::make_unique<ModeMachine>(m0, opt.machine, [this](double t, const std::string& c, const std::string& x) {
-      logEntry(t, c, x);
-    });
+    fsm_ = std::make_unique<ModeMachine>(
+        m0, opt.machine,
+        [this](double t, const std::string& c, const std::string& x) { logEntry(t, c, x); });
     tick_.start(nh);  // before the other subscriptions: each callback sees the tick it is queued in
     const auto hints = ros::TransportHints().tcpNoDelay();
     req_sub_ = nh.subscribe("hrov/mode_request", 10, &FsmNodelet::onRequest, this, hints);
@@ -62,12 +62,13 @@ class FsmNodelet : public nodelet::Nodelet {
     // (hrov_fsm/mode_watch.h). It runs in this nodelet's callback queue, so a hung mode
     // machine stops beating too.
     heartbeat_pub_ = nh.advertise<std_msgs::Header>("hrov/fsm/heartbeat", 1);
-    heartbeat_timer_ = nh.createWallTimer(ros::WallDuration(heartbeat_s), [this](const ros::WallTimerEvent&) {
-      std_msgs::Header h;
-      h.stamp = ros::Time::now();
-      h.frame_id = modeName(fsm_->mode());
-      heartbeat_pub_.publish(h);
-    });
+    heartbeat_timer_ =
+        nh.createWallTimer(ros::WallDuration(heartbeat_s), [this](const ros::WallTimerEvent&) {
+          std_msgs::Header h;
+          h.stamp = ros::Time::now();
+          h.frame_id = modeName(fsm_->mode());
+          heartbeat_pub_.publish(h);
+        });
     logEntry(now(), "MODE", std::string("initial mode ") + modeName(m0));
     publishMode();
   }
@@ -77,7 +78,8 @@ class FsmNodelet : public nodelet::Nodelet {
   double now() const { return tick_.nowSec(); }
 
   void logEntry(double t, const std::string& cat, const std::string& text) {
-    static const std::map<std::string, uint8_t> cats{{"MODE", 1}, {"ALARM", 2}, {"TASK", 3}, {"NOTE", 4}, {"OPERATOR", 5}, {"SYSTEM", 6}};
+    static const std::map<std::string, uint8_t> cats{{"MODE", 1}, {"ALARM", 2},    {"TASK", 3},
+                                                     {"NOTE", 4}, {"OPERATOR", 5}, {"SYSTEM", 6}};
     hrov_msgs::LogEntry e;
     e.header.stamp.fromSec(std::max(0.0, t));
     const auto it = cats.find(cat);
@@ -151,7 +153,10 @@ class FsmNodelet : public nodelet::Nodelet {
 
   void onResponse(const hrov_msgs::AlertResponse::ConstPtr& r) {
     const Outcome o = fsm_->answer(r->alert_id, r->option, now());
-    if (!o.accepted) logEntry(now(), "OPERATOR", "answer '" + r->option + "' to alert " + std::to_string(r->alert_id) + " refused: " + o.reason);
+    if (!o.accepted)
+      logEntry(now(), "OPERATOR",
+               "answer '" + r->option + "' to alert " + std::to_string(r->alert_id) +
+                   " refused: " + o.reason);
     confirm(0, o);
     publishMode();
   }
@@ -161,18 +166,21 @@ class FsmNodelet : public nodelet::Nodelet {
     if (t->state == last_task_state_ && t->name == last_task_name_) return;
     const char* to = t->state < 5 ? names[t->state] : "?";
     std::string text;
-    if (t->state == hrov_msgs::TaskStatus::STATE_RUNNING && last_task_state_ == hrov_msgs::TaskStatus::STATE_PAUSED && t->name == last_task_name_)
+    if (t->state == hrov_msgs::TaskStatus::STATE_RUNNING &&
+        last_task_state_ == hrov_msgs::TaskStatus::STATE_PAUSED && t->name == last_task_name_)
       text = "task '" + t->name + "' resumed";
     else if (t->state == hrov_msgs::TaskStatus::STATE_RUNNING)
       text = "task '" + t->name + "' started";
     else
       text = "task '" + t->name + "' " + to;
-    if (t->state == hrov_msgs::TaskStatus::STATE_DONE && t->type == hrov_msgs::TaskStatus::TYPE_WAYPOINT) {
+    if (t->state == hrov_msgs::TaskStatus::STATE_DONE &&
+        t->type == hrov_msgs::TaskStatus::TYPE_WAYPOINT) {
       char buf[64];
       std::snprintf(buf, sizeof(buf), " (%.2f m from the waypoint)", t->distance_to_target);
       text += buf;
     }
-    if (t->state != hrov_msgs::TaskStatus::STATE_IDLE) logEntry(t->header.stamp.toSec(), "TASK", text);
+    if (t->state != hrov_msgs::TaskStatus::STATE_IDLE)
+      logEntry(t->header.stamp.toSec(), "TASK", text);
     last_task_state_ = t->state;
     last_task_name_ = t->name;
   }

@@ -18,7 +18,8 @@ FsmOptions readFsmOptions(hrov::ParamLoader& p) {
   o.logbook_path = p.text("logbook_path", "");
   // A released cable cannot be reconnected underwater (thesis ch. 3) unless this is set.
   o.machine.allow_reconnect = p.flag("allow_reconnect", false);
-  o.heartbeat_period_s = p.number("heartbeat_period_s", o.heartbeat_period_s, 0.01, 10.0, "s (wall clock)");
+  o.heartbeat_period_s =
+      p.number("heartbeat_period_s", o.heartbeat_period_s, 0.01, 10.0, "s (wall clock)");
   return o;
 }
 
@@ -26,18 +27,22 @@ RefSelOptions readRefSelOptions(hrov::ParamLoader& p) {
   RefSelOptions o;
   RefLimits& l = o.limits;
   // References beyond these are rejected (not clamped): at most what the vehicle can do.
-  l.max_surge = p.number("max_surge_m_s", l.max_surge, 0.0, lim::kVehicleMaxSpeedMS, "m/s (vehicle top speed)", true);
-  l.max_sway = p.number("max_sway_m_s", l.max_sway, 0.0, lim::kVehicleMaxSpeedMS, "m/s (vehicle top speed)", true);
-  l.max_heave = p.number("max_heave_m_s", l.max_heave, 0.0, lim::kVehicleMaxSpeedMS, "m/s (vehicle top speed)", true);
-  l.max_depth = p.number("max_depth_m", l.max_depth, 0.0, lim::kDepthRatingM, "m (depth rating)", true);
+  l.max_surge = p.number("max_surge_m_s", l.max_surge, 0.0, lim::kVehicleMaxSpeedMS,
+                         "m/s (vehicle top speed)", true);
+  l.max_sway = p.number("max_sway_m_s", l.max_sway, 0.0, lim::kVehicleMaxSpeedMS,
+                        "m/s (vehicle top speed)", true);
+  l.max_heave = p.number("max_heave_m_s", l.max_heave, 0.0, lim::kVehicleMaxSpeedMS,
+                         "m/s (vehicle top speed)", true);
+  l.max_depth =
+      p.number("max_depth_m", l.max_depth, 0.0, lim::kDepthRatingM, "m (depth rating)", true);
   l.max_yaw_rate = p.number("max_yaw_rate_rad_s", l.max_yaw_rate, 0.0, 10.0, "rad/s", true);
   l.timeout_s = p.number("source_timeout_s", l.timeout_s, 0.0, 60.0, "s", true);
   l.max_future_s = p.number("max_future_stamp_s", l.max_future_s, 0.0, 60.0, "s", true);
   if (l.max_future_s < l.timeout_s)
-    p.fail("~max_future_stamp_s = " + std::to_string(l.max_future_s) + " is below ~source_timeout_s = " +
-           std::to_string(l.timeout_s) + " s");
-  o.mode_heartbeat_timeout_s =
-      p.number("mode_heartbeat_timeout_s", o.mode_heartbeat_timeout_s, 0.0, 60.0, "s (wall clock)", true);
+    p.fail("~max_future_stamp_s = " + std::to_string(l.max_future_s) +
+           " is below ~source_timeout_s = " + std::to_string(l.timeout_s) + " s");
+  o.mode_heartbeat_timeout_s = p.number("mode_heartbeat_timeout_s", o.mode_heartbeat_timeout_s, 0.0,
+                                        60.0, "s (wall clock)", true);
   o.frames = hrov::FrameIds::load(p);
   return o;
 }

@@ -14,16 +14,16 @@
 #include <hrov_msgs/References.h>
 #include <hrov_msgs/SelectionStatus.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Header.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <cstdio>
 #include <memory>
 
-#include "hrov_common/tick_clock.h"
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
+#include "hrov_common/tick_clock.h"
 #include "hrov_fsm/mode_watch.h"
 #include "hrov_fsm/reference_selection.h"
 #include "hrov_fsm/ros/options.h"
@@ -78,7 +78,8 @@ class RefSelNodelet : public nodelet::Nodelet {
         sel_.setMode(mode_, true);  // STOP from the next tick on
         char text[200];
         std::snprintf(text, sizeof text,
-                      "mode machine lost: no heartbeat from hrov_fsm for %.2f s (timeout %.2f s); vehicle held "
+                      "mode machine lost: no heartbeat from hrov_fsm for %.2f s (timeout %.2f s); "
+                      "vehicle held "
                       "(STOP), mode requests refused",
                       age, watch_->timeout());
         NODELET_ERROR("refsel: %s", text);
@@ -93,7 +94,8 @@ class RefSelNodelet : public nodelet::Nodelet {
         break;
       }
       case ModeWatch::Change::kRecovered:
-        log(hrov_msgs::LogEntry::SYSTEM, "mode machine back (hrov_fsm heartbeat); waiting for its mode");
+        log(hrov_msgs::LogEntry::SYSTEM,
+            "mode machine back (hrov_fsm heartbeat); waiting for its mode");
         NODELET_WARN("refsel: mode machine heartbeat back");
         // Held until the (new) mode machine has published a mode after the loss.
         if (mode_received_ > lost_at_) sel_.setMode(mode_, stopped_, mask_);
@@ -111,9 +113,11 @@ class RefSelNodelet : public nodelet::Nodelet {
     c.request_id = r->request_id;
     c.accepted = false;
     c.mode = static_cast<uint8_t>(mode_);
-    c.reason = "mode machine lost (no hrov_fsm heartbeat): the vehicle is held, no mode change possible";
+    c.reason =
+        "mode machine lost (no hrov_fsm heartbeat): the vehicle is held, no mode change possible";
     conf_pub_.publish(c);
-    log(hrov_msgs::LogEntry::OPERATOR, "mode request " + std::to_string(r->request_id) + " refused: " + c.reason);
+    log(hrov_msgs::LogEntry::OPERATOR,
+        "mode request " + std::to_string(r->request_id) + " refused: " + c.reason);
   }
 
   void log(uint8_t category, const std::string& text) {
@@ -181,8 +185,8 @@ class RefSelNodelet : public nodelet::Nodelet {
     toMsg(s.refs, out);
     sel_pub_.publish(out);
     if (s.avoidance_conflict & ~last_.avoidance_conflict) alertConflict(s);
-    const bool changed = s.source != last_.source || s.dof_source != last_.dof_source || s.mask != last_.mask ||
-                         s.avoidance_conflict != last_.avoidance_conflict;
+    const bool changed = s.source != last_.source || s.dof_source != last_.dof_source ||
+                         s.mask != last_.mask || s.avoidance_conflict != last_.avoidance_conflict;
     last_ = s;
     if (changed) publishStatus(r->header.stamp);
   }
@@ -212,7 +216,8 @@ class RefSelNodelet : public nodelet::Nodelet {
     st.header.stamp = tick;
     st.source = static_cast<uint8_t>(last_.source);
     st.source_name = sourceName(last_.source);
-    for (int g = 0; g < kDofCount; ++g) st.dof_source[g] = static_cast<uint8_t>(last_.dof_source[g]);
+    for (int g = 0; g < kDofCount; ++g)
+      st.dof_source[g] = static_cast<uint8_t>(last_.dof_source[g]);
     st.dof_mask = last_.mask;
     st.avoidance_conflict = last_.avoidance_conflict;
     st.rejected = sel_.rejected();

@@ -15,8 +15,8 @@ namespace hrov_nav {
 class RateConsistency {
  public:
   enum class Verdict { kOk, kStuck, kInconsistent };
-  // window_s > 0, bound > 0 (|r| beyond it is a fault), stuck_band >= 0 (repeats within it = stuck);
-  // angle: the measurement is an angle (differences wrapped to (-pi, pi]).
+  // window_s > 0, bound > 0 (|r| beyond it is a fault), stuck_band >= 0 (repeats within it =
+  // stuck); angle: the measurement is an angle (differences wrapped to (-pi, pi]).
   RateConsistency(double window_s, double bound, double stuck_band, bool angle);
   // A sample; rate_valid false (no DVL) restarts the window.
   void add(double t, double measured, double rate, bool rate_valid);

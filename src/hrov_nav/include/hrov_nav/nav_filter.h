@@ -29,19 +29,19 @@
 namespace hrov_nav {
 
 struct NavParams {
-  double dvl_sigma_m_s = 0.02;     // process noise from the DVL velocity
-  double no_dvl_sigma_m_s = 0.3;   // process noise while the DVL has no bottom lock
-  double usbl_sigma_m = 1.0;       // USBL horizontal position noise (1 sigma)
-  double usbl_gate_sigma = 5.0;    // fixes further than this many sigmas are rejected
-  double dvl_timeout_s = 1.0;      // older DVL data counts as a dropout
-  double history_s = 10.0;         // how far back a late fix may refer
+  double dvl_sigma_m_s = 0.02;    // process noise from the DVL velocity
+  double no_dvl_sigma_m_s = 0.3;  // process noise while the DVL has no bottom lock
+  double usbl_sigma_m = 1.0;      // USBL horizontal position noise (1 sigma)
+  double usbl_gate_sigma = 5.0;   // fixes further than this many sigmas are rejected
+  double dvl_timeout_s = 1.0;     // older DVL data counts as a dropout
+  double history_s = 10.0;        // how far back a late fix may refer
   double initial_sigma_m = 2.0;
-  double usbl_timeout_s = 5.0;           // no fix for this long (after a first one): USBL lost
-  double depth_check_window_s = 2.0;     // depth vs DVL heave consistency window, s
-  double depth_check_bound_m = 0.3;      // |residual| beyond this: depth fault, m
-  double depth_stuck_band_m = 0.005;     // repeats within this of the previous depth: stuck, m
-  double depth_frozen_s = 2.0;           // a depth repeated this long is stuck even at rest (0 = off), s
-  double heading_check_window_s = 10.0;  // heading vs yaw rate consistency window, s
+  double usbl_timeout_s = 5.0;        // no fix for this long (after a first one): USBL lost
+  double depth_check_window_s = 2.0;  // depth vs DVL heave consistency window, s
+  double depth_check_bound_m = 0.3;   // |residual| beyond this: depth fault, m
+  double depth_stuck_band_m = 0.005;  // repeats within this of the previous depth: stuck, m
+  double depth_frozen_s = 2.0;  // a depth repeated this long is stuck even at rest (0 = off), s
+  double heading_check_window_s = 10.0;   // heading vs yaw rate consistency window, s
   double heading_check_bound_rad = 0.05;  // |residual| beyond this: heading drift, rad
   // What a depth / heading fault does: true = the sensor is replaced by the integrated rate
   // (simulation, where the thresholds were set); false = detected and reported once, the sensor
@@ -80,7 +80,8 @@ class NavFilter {
   void dvl(double t, double u, double v, double w, double altitude, bool valid);
   void depth(double t, double depth);
   // Propagates to t with the last DVL velocity and the AHRS heading; returns the estimate.
-  const NavEstimate& ahrs(double t, double roll, double pitch, double yaw, double p, double q, double r);
+  const NavEstimate& ahrs(double t, double roll, double pitch, double yaw, double p, double q,
+                          double r);
   // Returns false when the fix is rejected (outside the gate, too old, not finite).
   bool usbl(double stamp, double north, double east);
 
@@ -107,11 +108,13 @@ class NavFilter {
   std::deque<Past> hist_;
   unsigned rejected_ = 0, accepted_ = 0;
   bool dvlFresh(double t) const { return est_.dvl_ok && t - dvl_t_ <= p_.dvl_timeout_s; }
-  void detect(double t, const char* kind, const char* target, bool active, double confidence, double value,
-              double bound, const char* response);
+  void detect(double t, const char* kind, const char* target, bool active, double confidence,
+              double value, double bound, const char* response);
   RateConsistency depth_chk_, heading_chk_;
-  bool depth_reported_ = false, heading_reported_ = false;  // detect-only (no substitution): said once
-  bool depth_faulty_ = false, heading_faulty_ = false, was_fresh_ = false, dvl_lost_ = false, usbl_lost_ = false;
+  bool depth_reported_ = false,
+       heading_reported_ = false;  // detect-only (no substitution): said once
+  bool depth_faulty_ = false, heading_faulty_ = false, was_fresh_ = false, dvl_lost_ = false,
+       usbl_lost_ = false;
   double last_fix_rx_ = -1.0;
   std::vector<Detection> detections_;
 };

@@ -26,13 +26,15 @@ void RateConsistency::add(double t, double m, double rate, bool rate_valid) {
     return;
   }
   if (!s_.empty() && !(t > s_.back().t)) return;
-  const double integral = s_.empty() ? 0.0 : s_.back().integral + 0.5 * (rate + last_rate_) * (t - s_.back().t);
+  const double integral =
+      s_.empty() ? 0.0 : s_.back().integral + 0.5 * (rate + last_rate_) * (t - s_.back().t);
   last_rate_ = rate;
   s_.push_back({t, m, integral});
   // Keep one sample at or before t - W.
   while (s_.size() > 2 && s_[1].t <= t - window_s_ + 1e-9) s_.pop_front();
   // How long the measurement has repeated its latest value (within the stuck band).
-  if (s_.size() >= 2 && std::abs(angle_ ? hrov::wrapPi(m - s_[s_.size() - 2].m) : m - s_[s_.size() - 2].m) <= stuck_band_)
+  if (s_.size() >= 2 && std::abs(angle_ ? hrov::wrapPi(m - s_[s_.size() - 2].m)
+                                        : m - s_[s_.size() - 2].m) <= stuck_band_)
     constant_s_ += t - s_[s_.size() - 2].t;
   else
     constant_s_ = 0.0;

@@ -8,23 +8,25 @@
 namespace hrov_nav {
 
 void NavParams::validate() const {
-  if (!(dvl_sigma_m_s > 0 && no_dvl_sigma_m_s > 0 && usbl_sigma_m > 0 && usbl_gate_sigma > 0 && dvl_timeout_s > 0 &&
-        history_s > 0 && initial_sigma_m > 0 && usbl_timeout_s > 0 && depth_check_window_s > 0 &&
-        depth_check_bound_m > 0 && depth_stuck_band_m >= 0 && depth_frozen_s >= 0 && heading_check_window_s > 0 &&
-        heading_check_bound_rad > 0))
-    throw std::invalid_argument("nav filter: every sigma, gate, timeout, window, bound and history must be > 0");
+  if (!(dvl_sigma_m_s > 0 && no_dvl_sigma_m_s > 0 && usbl_sigma_m > 0 && usbl_gate_sigma > 0 &&
+        dvl_timeout_s > 0 && history_s > 0 && initial_sigma_m > 0 && usbl_timeout_s > 0 &&
+        depth_check_window_s > 0 && depth_check_bound_m > 0 && depth_stuck_band_m >= 0 &&
+        depth_frozen_s >= 0 && heading_check_window_s > 0 && heading_check_bound_rad > 0))
+    throw std::invalid_argument(
+        "nav filter: every sigma, gate, timeout, window, bound and history must be > 0");
 }
 
 NavFilter::NavFilter(const NavParams& p)
     : p_(p),
       depth_chk_(std::max(p.depth_check_window_s, 1e-3), std::max(p.depth_check_bound_m, 1e-3),
                  std::max(p.depth_stuck_band_m, 0.0), false),
-      heading_chk_(std::max(p.heading_check_window_s, 1e-3), std::max(p.heading_check_bound_rad, 1e-3), 0.0, true) {
+      heading_chk_(std::max(p.heading_check_window_s, 1e-3),
+                   std::max(p.heading_check_bound_rad, 1e-3), 0.0, true) {
   p_.validate();
 }
 
-void NavFilter::detect(double t, const char* kind, const char* target, bool active, double confidence, double value,
-                       double bound, const char* response) {
+void NavFilter::detect(double t, const char* kind, const char* target, bool active,
+                       double confidence, double value, double bound, const char* response) {
   detections_.push_back({t, kind, target, active, confidence, value, bound, response});
 }
 
@@ -68,8 +70,10 @@ void NavFilter::depth(double t, double d) {
     depth_faulty_ = true;
     est_.depth = depth_chk_.predicted();
   }
-  const char* response = p_.depth_substitute ? "depth integrated from the DVL heave speed"
-                                             : "reported only (depth_check/substitute false): the sensor is still used";
+  const char* response =
+      p_.depth_substitute
+          ? "depth integrated from the DVL heave speed"
+          : "reported only (depth_check/substitute false): the sensor is still used";
   if (v == RateConsistency::Verdict::kOk) {
     detect(t, "depth_stuck", "depth", true, 1.0 - p_.depth_frozen_s / depth_chk_.constantFor(),
            depth_chk_.constantFor(), p_.depth_frozen_s, response);
@@ -80,7 +84,8 @@ void NavFilter::depth(double t, double d) {
          1.0 - p_.depth_check_bound_m / r, r, p_.depth_check_bound_m, response);
 }
 
-const NavEstimate& NavFilter::ahrs(double t, double roll, double pitch, double yaw, double p, double q, double r) {
+const NavEstimate& NavFilter::ahrs(double t, double roll, double pitch, double yaw, double p,
+                                   double q, double r) {
   const double dt = t - est_.t;
   if (std::isfinite(yaw) && std::isfinite(r)) {
     est_.roll = roll;
@@ -97,7 +102,8 @@ const NavEstimate& NavFilter::ahrs(double t, double roll, double pitch, double y
           heading_reported_ = true;
           const double res = std::abs(heading_chk_.residual());
           detect(t, "heading_drift", "ahrs", true, 1.0 - p_.heading_check_bound_rad / res, res,
-                 p_.heading_check_bound_rad, "reported only (heading_check/substitute false): the sensor is still used");
+                 p_.heading_check_bound_rad,
+                 "reported only (heading_check/substitute false): the sensor is still used");
         }
       } else if (heading_chk_.verdict() != RateConsistency::Verdict::kOk) {
         heading_faulty_ = true;
@@ -184,8 +190,8 @@ bool NavFilter::usbl(double stamp, double north, double east) {
   if (d > p_.usbl_gate_sigma) {
     ++rejected_;
     // Confidence: the chi-square (2 dof) probability that a healthy fix falls within d.
-    detect(est_.t, "usbl_outlier", "usbl", true, 1.0 - std::exp(-0.5 * d * d), d, p_.usbl_gate_sigma,
-           "fix rejected");
+    detect(est_.t, "usbl_outlier", "usbl", true, 1.0 - std::exp(-0.5 * d * d), d,
+           p_.usbl_gate_sigma, "fix rejected");
     return false;
   }
   const double k = at->var / s;

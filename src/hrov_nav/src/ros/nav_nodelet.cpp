@@ -16,10 +16,10 @@
 #include <hrov_msgs/UsblFix.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
 #include <string>
@@ -63,18 +63,24 @@ class NavNodelet : public nodelet::Nodelet {
       usbl_sub_ = nh.subscribe("hrov/sensors/usbl", 10, &NavNodelet::onUsbl, this, hints);
       ahrs_sub_ = nh.subscribe("hrov/sensors/ahrs", 10, &NavNodelet::onAhrs, this, hints);
     }
-    // Static frames (see the top): map -> odom (identity), map -> map_ned, base_link -> base_link_frd.
+    // Static frames (see the top): map -> odom (identity), map -> map_ned, base_link ->
+    // base_link_frd.
     static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{
         staticTf(frames_.map, frames_.odom, Eigen::Quaterniond::Identity()),
         staticTf(frames_.map, frames_.map_ned, hrov::quatEnuNed()),
         staticTf(frames_.base, frames_.base_frd, hrov::quatFluFrd())});
   }
 
-  static geometry_msgs::TransformStamped staticTf(const std::string& parent, const std::string& child, const Eigen::Quaterniond& q) {
+  static geometry_msgs::TransformStamped staticTf(const std::string& parent,
+                                                  const std::string& child,
+                                                  const Eigen::Quaterniond& q) {
     geometry_msgs::TransformStamped t;
     t.header.frame_id = parent;
     t.child_frame_id = child;
-    t.transform.rotation.w = q.w(); t.transform.rotation.x = q.x(); t.transform.rotation.y = q.y(); t.transform.rotation.z = q.z();
+    t.transform.rotation.w = q.w();
+    t.transform.rotation.x = q.x();
+    t.transform.rotation.y = q.y();
+    t.transform.rotation.z = q.z();
     return t;
   }
 
@@ -87,7 +93,8 @@ class NavNodelet : public nodelet::Nodelet {
   }
   void onUsbl(const hrov_msgs::UsblFix::ConstPtr& m) {
     if (!filter_->usbl(m->header.stamp.toSec(), m->north, m->east))
-      NODELET_WARN_THROTTLE(10.0, "hrov_nav: USBL fix rejected (%u so far)", filter_->rejectedFixes());
+      NODELET_WARN_THROTTLE(10.0, "hrov_nav: USBL fix rejected (%u so far)",
+                            filter_->rejectedFixes());
     publishDetections();
   }
   // The filter's fault detections (issue 19), stamped with the simulation time they were made.
@@ -103,24 +110,37 @@ class NavNodelet : public nodelet::Nodelet {
       f.bound = d.bound;
       f.response = d.response;
       if (d.kind != "usbl_outlier" || !d.active)
-        NODELET_WARN("hrov_nav: t=%.2f %s %s %s (%.3f, bound %.3f): %s", d.t, d.kind.c_str(), d.target.c_str(),
-                     d.active ? "detected" : "cleared", d.value, d.bound, d.response.c_str());
+        NODELET_WARN("hrov_nav: t=%.2f %s %s %s (%.3f, bound %.3f): %s", d.t, d.kind.c_str(),
+                     d.target.c_str(), d.active ? "detected" : "cleared", d.value, d.bound,
+                     d.response.c_str());
       detect_pub_.publish(f);
     }
   }
   void onAhrs(const hrov_msgs::Ahrs::ConstPtr& m) {
-    const NavEstimate& e = filter_->ahrs(m->header.stamp.toSec(), m->roll, m->pitch, m->yaw, m->p, m->q, m->r);
+    const NavEstimate& e =
+        filter_->ahrs(m->header.stamp.toSec(), m->roll, m->pitch, m->yaw, m->p, m->q, m->r);
     publishDetections();
     if (!filter_->initialised()) {
-      NODELET_WARN_THROTTLE(5.0, "hrov_nav: waiting for an initial position (parameter initial/* or a USBL fix)");
+      NODELET_WARN_THROTTLE(
+          5.0, "hrov_nav: waiting for an initial position (parameter initial/* or a USBL fix)");
       return;
     }
     hrov_msgs::NavState s;
     s.header.stamp = m->header.stamp;
     s.header.frame_id = frames_.map_ned;
-    s.north = e.north; s.east = e.east; s.depth = e.depth; s.altitude = e.altitude;
-    s.roll = e.roll; s.pitch = e.pitch; s.yaw = e.yaw;
-    s.u = e.u; s.v = e.v; s.w = e.w; s.p = e.p; s.q = e.q; s.r = e.r;
+    s.north = e.north;
+    s.east = e.east;
+    s.depth = e.depth;
+    s.altitude = e.altitude;
+    s.roll = e.roll;
+    s.pitch = e.pitch;
+    s.yaw = e.yaw;
+    s.u = e.u;
+    s.v = e.v;
+    s.w = e.w;
+    s.p = e.p;
+    s.q = e.q;
+    s.r = e.r;
     publish(s);
   }
   void onTruth(const hrov_msgs::NavState::ConstPtr& m) { publish(*m); }
@@ -132,14 +152,22 @@ class NavNodelet : public nodelet::Nodelet {
     od.header.frame_id = frames_.odom;
     od.child_frame_id = frames_.base;
     const Eigen::Vector3d pe = hrov::nedToEnu({s.north, s.east, s.depth});
-    od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
+    od.pose.pose.position.x = pe.x();
+    od.pose.pose.position.y = pe.y();
+    od.pose.pose.position.z = pe.z();
     const Eigen::Quaterniond q = hrov::orientationEnuFlu(s.roll, s.pitch, s.yaw);
-    od.pose.pose.orientation.w = q.w(); od.pose.pose.orientation.x = q.x();
-    od.pose.pose.orientation.y = q.y(); od.pose.pose.orientation.z = q.z();
+    od.pose.pose.orientation.w = q.w();
+    od.pose.pose.orientation.x = q.x();
+    od.pose.pose.orientation.y = q.y();
+    od.pose.pose.orientation.z = q.z();
     const Eigen::Vector3d vb = hrov::frdToFlu({s.u, s.v, s.w});
-    od.twist.twist.linear.x = vb.x(); od.twist.twist.linear.y = vb.y(); od.twist.twist.linear.z = vb.z();
+    od.twist.twist.linear.x = vb.x();
+    od.twist.twist.linear.y = vb.y();
+    od.twist.twist.linear.z = vb.z();
     const Eigen::Vector3d wb = hrov::frdToFlu({s.p, s.q, s.r});
-    od.twist.twist.angular.x = wb.x(); od.twist.twist.angular.y = wb.y(); od.twist.twist.angular.z = wb.z();
+    od.twist.twist.angular.x = wb.x();
+    od.twist.twist.angular.y = wb.y();
+    od.twist.twist.angular.z = wb.z();
     odom_pub_.publish(od);
     if (publish_tf_ && s.header.stamp != last_tf_) {
       last_tf_ = s.header.stamp;
@@ -147,7 +175,9 @@ class NavNodelet : public nodelet::Nodelet {
       geometry_msgs::TransformStamped t;
       t.header = od.header;
       t.child_frame_id = od.child_frame_id;
-      t.transform.translation.x = pe.x(); t.transform.translation.y = pe.y(); t.transform.translation.z = pe.z();
+      t.transform.translation.x = pe.x();
+      t.transform.translation.y = pe.y();
+      t.transform.translation.z = pe.z();
       t.transform.rotation = od.pose.pose.orientation;
       tf_.sendTransform(t);
     }

@@ -28,10 +28,11 @@ struct ClientOptions {
   double discovery_timeout_s = 5.0;  // (0, 60]: one discovery attempt
   double connect_timeout_s = 2.0;    // (0, 60]
   double data_timeout_s = 3.0;       // (0, 60]: no complete ping for this long = connection lost
-  double fire_period_s = 1.0;        // [0, 60]: resend the fire request this often; 0 = on connect only
-  double backoff_initial_s = 0.5;    // [0.01, 60]
-  double backoff_max_s = 8.0;        // [backoff_initial_s, 300]
-  int sequence_resync_after = 3;     // [1, 1000] out-of-sequence pings in a row before following a reset counter
+  double fire_period_s = 1.0;  // [0, 60]: resend the fire request this often; 0 = on connect only
+  double backoff_initial_s = 0.5;  // [0.01, 60]
+  double backoff_max_s = 8.0;      // [backoff_initial_s, 300]
+  int sequence_resync_after =
+      3;  // [1, 1000] out-of-sequence pings in a row before following a reset counter
   // Throws std::invalid_argument naming the field, its value and the bound.
   void validate() const;
 };
@@ -40,21 +41,21 @@ enum class ClientState { kStopped, kDiscovering, kConnecting, kStreaming, kBacko
 const char* toString(ClientState s);
 
 struct ClientCounters {
-  uint64_t pings = 0;              // delivered to the callback
-  uint64_t messages = 0;           // complete messages framed
-  uint64_t other_messages = 0;     // valid messages that are not pings (ignored)
-  uint64_t bad_messages = 0;       // framed messages that failed to parse (bad header/version/geometry)
-  uint64_t truncated = 0;          // of which truncated
-  uint64_t out_of_sequence = 0;    // pings dropped for a ping id not newer than the last
-  uint64_t missed_pings = 0;       // gaps in the ping ids
-  uint64_t discarded_bytes = 0;    // stream bytes skipped while resynchronising
-  uint64_t connects = 0;           // successful connections
-  uint64_t connect_failures = 0;   // failed discovery / connection attempts
-  uint64_t disconnects = 0;        // connections lost
+  uint64_t pings = 0;           // delivered to the callback
+  uint64_t messages = 0;        // complete messages framed
+  uint64_t other_messages = 0;  // valid messages that are not pings (ignored)
+  uint64_t bad_messages = 0;  // framed messages that failed to parse (bad header/version/geometry)
+  uint64_t truncated = 0;     // of which truncated
+  uint64_t out_of_sequence = 0;   // pings dropped for a ping id not newer than the last
+  uint64_t missed_pings = 0;      // gaps in the ping ids
+  uint64_t discarded_bytes = 0;   // stream bytes skipped while resynchronising
+  uint64_t connects = 0;          // successful connections
+  uint64_t connect_failures = 0;  // failed discovery / connection attempts
+  uint64_t disconnects = 0;       // connections lost
   uint64_t fires_sent = 0;
-  double backoff_s = 0;            // current retry delay
-  std::string last_error;          // the last problem, with its cause
-  std::string device;              // address connected to (or last tried)
+  double backoff_s = 0;    // current retry delay
+  std::string last_error;  // the last problem, with its cause
+  std::string device;      // address connected to (or last tried)
 };
 
 class OculusClient {
@@ -63,7 +64,8 @@ class OculusClient {
   using StateCallback = std::function<void(ClientState, const std::string& detail)>;
 
   // Validates options and fire config (throws std::invalid_argument); does not start.
-  OculusClient(ClientOptions opts, FireConfig fire, PingCallback on_ping, StateCallback on_state = nullptr);
+  OculusClient(ClientOptions opts, FireConfig fire, PingCallback on_ping,
+               StateCallback on_state = nullptr);
   ~OculusClient();
   OculusClient(const OculusClient&) = delete;
   OculusClient& operator=(const OculusClient&) = delete;

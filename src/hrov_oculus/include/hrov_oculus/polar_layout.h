@@ -17,11 +17,11 @@
 namespace hrov_oculus {
 
 struct DetectorLayout {
-  int width = 512;           // beams (columns), [16, 4096]
-  int height = 512;          // range bins (rows), [16, 8192]
-  double max_range_m = 60;   // R of eq. 6.5, (0, 200]
+  int width = 512;                      // beams (columns), [16, 4096]
+  int height = 512;                     // range bins (rows), [16, 8192]
+  double max_range_m = 60;              // R of eq. 6.5, (0, 200]
   double fov_rad = 1.0471975511965976;  // (0, pi]
-  void validate() const;     // throws std::invalid_argument naming the field
+  void validate() const;                // throws std::invalid_argument naming the field
   double rangeResolution() const { return max_range_m / height; }
   double bearingOfColumn(int c) const { return (c - width / 2.0) * fov_rad / width; }
 };
@@ -35,7 +35,10 @@ class PolarResampler {
   const DetectorLayout& layout() const { return layout_; }
 
  private:
-  struct Tap { int i0 = -1; float w1 = 0; };  // value = (1 - w1) v[i0] + w1 v[i0 + 1]; i0 < 0: outside
+  struct Tap {
+    int i0 = -1;
+    float w1 = 0;
+  };  // value = (1 - w1) v[i0] + w1 v[i0 + 1]; i0 < 0: outside
   void rebuild(const Ping& ping);
   DetectorLayout layout_;
   std::vector<Tap> cols_, rows_;

@@ -21,7 +21,9 @@ namespace hrov_oculus {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 void bound(const char* field, double v, double lo, double hi, bool open_lo = false) {
   if (!(open_lo ? v > lo : v >= lo) || !(v <= hi)) {
@@ -40,7 +42,8 @@ int msOf(double s) { return static_cast<int>(std::max(0.0, std::min(s, 3600.0)) 
 void ClientOptions::validate() const {
   if (!host.empty()) {
     in_addr a;
-    if (inet_pton(AF_INET, host.c_str(), &a) != 1) throw std::invalid_argument("host = '" + host + "' is not an IPv4 address (\"\" = discover)");
+    if (inet_pton(AF_INET, host.c_str(), &a) != 1)
+      throw std::invalid_argument("host = '" + host + "' is not an IPv4 address (\"\" = discover)");
   }
   bound("data_port", data_port, 1, 65535);
   bound("status_port", status_port, 1, 65535);
@@ -55,17 +58,26 @@ void ClientOptions::validate() const {
 
 const char* toString(ClientState s) {
   switch (s) {
-    case ClientState::kStopped: return "stopped";
-    case ClientState::kDiscovering: return "discovering";
-    case ClientState::kConnecting: return "connecting";
-    case ClientState::kStreaming: return "streaming";
-    case ClientState::kBackoff: return "backoff";
+    case ClientState::kStopped:
+      return "stopped";
+    case ClientState::kDiscovering:
+      return "discovering";
+    case ClientState::kConnecting:
+      return "connecting";
+    case ClientState::kStreaming:
+      return "streaming";
+    case ClientState::kBackoff:
+      return "backoff";
   }
   return "?";
 }
 
-OculusClient::OculusClient(ClientOptions opts, FireConfig fire, PingCallback on_ping, StateCallback on_state)
-    : opts_(std::move(opts)), on_ping_(std::move(on_ping)), on_state_(std::move(on_state)), fire_(fire) {
+OculusClient::OculusClient(ClientOptions opts, FireConfig fire, PingCallback on_ping,
+                           StateCallback on_state)
+    : opts_(std::move(opts)),
+      on_ping_(std::move(on_ping)),
+      on_state_(std::move(on_state)),
+      fire_(fire) {
   opts_.validate();
   fire_.validate();
   if (!on_ping_) throw std::invalid_argument("OculusClient: no ping callback");
@@ -75,7 +87,8 @@ OculusClient::OculusClient(ClientOptions opts, FireConfig fire, PingCallback on_
 
 OculusClient::~OculusClient() {
   stop();
-  for (int fd : wake_) if (fd >= 0) close(fd);
+  for (int fd : wake_)
+    if (fd >= 0) close(fd);
 }
 
 void OculusClient::start() {
@@ -91,7 +104,8 @@ void OculusClient::stop() {
   }
   cv_.notify_all();
   const char b = 's';
-  if (write(wake_[1], &b, 1) < 0) { /* pipe full: a wake-up is already pending */ }
+  if (write(wake_[1], &b, 1) < 0) { /* pipe full: a wake-up is already pending */
+  }
   if (thread_.joinable()) thread_.join();
   state_ = ClientState::kStopped;
 }
@@ -104,7 +118,8 @@ void OculusClient::setFireConfig(const FireConfig& fire) {
     fire_changed_ = true;
   }
   const char b = 'f';
-  if (write(wake_[1], &b, 1) < 0) { /* a wake-up is already pending */ }
+  if (write(wake_[1], &b, 1) < 0) { /* a wake-up is already pending */
+  }
 }
 
 ClientCounters OculusClient::counters() const {
@@ -133,7 +148,8 @@ void OculusClient::run() {
     std::string host = opts_.host;
     bool delivered = false;
     if (host.empty()) {
-      setState(ClientState::kDiscovering, "listening for status broadcasts on UDP " + std::to_string(opts_.status_port));
+      setState(ClientState::kDiscovering,
+               "listening for status broadcasts on UDP " + std::to_string(opts_.status_port));
       if (!discover(host)) host.clear();
     }
     if (!host.empty() && !stop_) {
@@ -184,7 +200,10 @@ void OculusClient::run() {
 
 bool OculusClient::discover(std::string& host) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) { fail(errnoText("discovery socket")); return false; }
+  if (fd < 0) {
+    fail(errnoText("discovery socket"));
+    return false;
+  }
   const int one = 1;
   setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   setsockopt(fd, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one);
@@ -203,13 +222,23 @@ bool OculusClient::discover(std::string& host) {
   bool found = false;
   while (!stop_ && !found) {
     const double left = opts_.discovery_timeout_s - since(t0);
-    if (left <= 0) { fail("no Oculus status broadcast within " + std::to_string(opts_.discovery_timeout_s) + " s on UDP " + std::to_string(opts_.status_port)); break; }
+    if (left <= 0) {
+      fail("no Oculus status broadcast within " + std::to_string(opts_.discovery_timeout_s) +
+           " s on UDP " + std::to_string(opts_.status_port));
+      break;
+    }
     pollfd p[2] = {{fd, POLLIN, 0}, {wake_[0], POLLIN, 0}};
     if (poll(p, 2, msOf(left)) <= 0) continue;
-    if (p[1].revents) { char c[64]; while (read(wake_[0], c, sizeof c) > 0) {} continue; }
+    if (p[1].revents) {
+      char c[64];
+      while (read(wake_[0], c, sizeof c) > 0) {
+      }
+      continue;
+    }
     sockaddr_in from{};
     socklen_t fl = sizeof from;
-    const ssize_t n = recvfrom(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
+    const ssize_t n =
+        recvfrom(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &fl);
     if (n <= 0) continue;
     DeviceStatus st;
     const ParseResult r = parseStatus(buf.data(), static_cast<size_t>(n), st);
@@ -230,7 +259,10 @@ bool OculusClient::discover(std::string& host) {
 
 int OculusClient::connectTo(const std::string& host) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) { fail(errnoText("socket")); return -1; }
+  if (fd < 0) {
+    fail(errnoText("socket"));
+    return -1;
+  }
   fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
   const int one = 1;
   setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -248,8 +280,12 @@ int OculusClient::connectTo(const std::string& host) {
   const int n = poll(p, 2, msOf(opts_.connect_timeout_s));
   int err = 0;
   socklen_t el = sizeof err;
-  if (n <= 0 || !(p[0].revents & (POLLOUT | POLLERR | POLLHUP)) || getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &el) != 0 || err != 0) {
-    fail("connect " + where + ": " + (err ? std::strerror(err) : n == 0 ? "timed out" : "interrupted"));
+  if (n <= 0 || !(p[0].revents & (POLLOUT | POLLERR | POLLHUP)) ||
+      getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &el) != 0 || err != 0) {
+    fail("connect " + where + ": " +
+         (err      ? std::strerror(err)
+          : n == 0 ? "timed out"
+                   : "interrupted"));
     close(fd);
     return -1;
   }
@@ -262,7 +298,10 @@ bool sendAll(int fd, const std::vector<uint8_t>& m, std::string& err) {
   const auto t0 = Clock::now();
   while (off < m.size()) {
     const ssize_t n = send(fd, m.data() + off, m.size() - off, MSG_NOSIGNAL);
-    if (n > 0) { off += static_cast<size_t>(n); continue; }
+    if (n > 0) {
+      off += static_cast<size_t>(n);
+      continue;
+    }
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) && since(t0) < 1.0) {
       pollfd p{fd, POLLOUT, 0};
       poll(&p, 1, 100);
@@ -304,29 +343,43 @@ void OculusClient::stream(int fd) {
         fire_changed_ = false;
       }
       std::string err;
-      if (!sendAll(fd, m, err)) { fail(err); return; }
+      if (!sendAll(fd, m, err)) {
+        fail(err);
+        return;
+      }
       std::lock_guard<std::mutex> l(mu_);
       ++counters_.fires_sent;
       last_fire = Clock::now();
       send_fire = false;
     }
     double wait = opts_.data_timeout_s - since(last_ping);
-    if (wait <= 0) { fail("no ping for " + std::to_string(opts_.data_timeout_s) + " s"); return; }
-    if (opts_.fire_period_s > 0) wait = std::min(wait, std::max(0.0, opts_.fire_period_s - since(last_fire)));
+    if (wait <= 0) {
+      fail("no ping for " + std::to_string(opts_.data_timeout_s) + " s");
+      return;
+    }
+    if (opts_.fire_period_s > 0)
+      wait = std::min(wait, std::max(0.0, opts_.fire_period_s - since(last_fire)));
     pollfd p[2] = {{fd, POLLIN, 0}, {wake_[0], POLLIN, 0}};
     const int n = poll(p, 2, msOf(wait));
-    if (n < 0 && errno != EINTR) { fail(errnoText("poll")); return; }
+    if (n < 0 && errno != EINTR) {
+      fail(errnoText("poll"));
+      return;
+    }
     if (opts_.fire_period_s > 0 && since(last_fire) >= opts_.fire_period_s) send_fire = true;
     if (n <= 0) continue;
     if (p[1].revents) {
       char c[64];
-      while (read(wake_[0], c, sizeof c) > 0) {}
+      while (read(wake_[0], c, sizeof c) > 0) {
+      }
       std::lock_guard<std::mutex> l(mu_);
       if (fire_changed_) send_fire = true;
     }
     if (!(p[0].revents & (POLLIN | POLLERR | POLLHUP))) continue;
     const ssize_t got = recv(fd, buf.data(), buf.size(), 0);
-    if (got == 0) { fail("peer closed the connection"); return; }
+    if (got == 0) {
+      fail("peer closed the connection");
+      return;
+    }
     if (got < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
       fail(errnoText("recv"));
@@ -340,14 +393,17 @@ void OculusClient::stream(int fd) {
       {
         std::lock_guard<std::mutex> l(mu_);
         ++counters_.messages;
-        if (r.status == ParseStatus::kNotAPing) ++counters_.other_messages;
+        if (r.status == ParseStatus::kNotAPing)
+          ++counters_.other_messages;
         else if (!r.ok()) {
           ++counters_.bad_messages;
           if (r.status == ParseStatus::kTruncated) ++counters_.truncated;
-          counters_.last_error = std::string("ping dropped: ") + toString(r.status) + ": " + r.message;
+          counters_.last_error =
+              std::string("ping dropped: ") + toString(r.status) + ": " + r.message;
         } else if (!seq.accept(ping.ping_id)) {
           ++counters_.out_of_sequence;
-          counters_.last_error = "ping " + std::to_string(ping.ping_id) + " out of sequence: dropped";
+          counters_.last_error =
+              "ping " + std::to_string(ping.ping_id) + " out of sequence: dropped";
         } else {
           deliver = true;
           ++counters_.pings;

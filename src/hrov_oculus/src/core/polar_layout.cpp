@@ -13,7 +13,8 @@ namespace {
 void bound(const char* f, double v, double lo, double hi, bool open_lo) {
   if (!(open_lo ? v > lo : v >= lo) || !(v <= hi)) {
     std::ostringstream s;
-    s << "layout " << f << " = " << v << " outside " << (open_lo ? "(" : "[") << lo << ", " << hi << "]";
+    s << "layout " << f << " = " << v << " outside " << (open_lo ? "(" : "[") << lo << ", " << hi
+      << "]";
     throw std::invalid_argument(s.str());
   }
 }
@@ -26,7 +27,9 @@ void DetectorLayout::validate() const {
   bound("fov_rad", fov_rad, 0, hrov::kPi, true);
 }
 
-PolarResampler::PolarResampler(const DetectorLayout& layout) : layout_(layout) { layout_.validate(); }
+PolarResampler::PolarResampler(const DetectorLayout& layout) : layout_(layout) {
+  layout_.validate();
+}
 
 void PolarResampler::rebuild(const Ping& p) {
   bearings_ = p.bearings_rad;
@@ -38,21 +41,25 @@ void PolarResampler::rebuild(const Ping& p) {
     if (b < bearings_.front() || b > bearings_.back()) continue;  // outside the aperture
     const auto it = std::upper_bound(bearings_.begin(), bearings_.end(), b);
     const int j = std::min(static_cast<int>(it - bearings_.begin()) - 1, p.n_beams - 2);
-    if (p.n_beams == 1) { cols_[c] = {0, 0.0f}; continue; }
+    if (p.n_beams == 1) {
+      cols_[c] = {0, 0.0f};
+      continue;
+    }
     const double w = (b - bearings_[j]) / (bearings_[j + 1] - bearings_[j]);
     cols_[c] = {j, static_cast<float>(std::clamp(w, 0.0, 1.0))};
   }
   rows_.assign(layout_.height, Tap{});
   for (int d = 0; d < layout_.height; ++d) {
     const double x = d * layout_.rangeResolution() / res_;  // fractional Oculus row
-    if (x > p.n_ranges - 1) continue;                         // beyond the sonar's range
+    if (x > p.n_ranges - 1) continue;                       // beyond the sonar's range
     const int i = std::min(static_cast<int>(x), std::max(p.n_ranges - 2, 0));
     rows_[d] = {i, p.n_ranges == 1 ? 0.0f : static_cast<float>(x - i)};
   }
 }
 
 void PolarResampler::resample(const Ping& p, std::vector<uint8_t>& out) {
-  if (p.n_ranges != n_ranges_ || p.range_resolution_m != res_ || p.bearings_rad != bearings_) rebuild(p);
+  if (p.n_ranges != n_ranges_ || p.range_resolution_m != res_ || p.bearings_rad != bearings_)
+    rebuild(p);
   const int W = layout_.width, H = layout_.height;
   out.assign(static_cast<size_t>(W) * H, 0);
   const float scale = p.bytes_per_pixel == 2 ? 1.0f / 256.0f : 1.0f;

@@ -14,18 +14,18 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <hrov_oculus/OculusPing.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
-#include <vector>
 #include <mutex>
+#include <vector>
 
+#include "hrov_common/angles.h"
 #include "hrov_oculus/client.h"
 #include "hrov_oculus/polar_layout.h"
-#include "hrov_common/angles.h"
 #include "oculus_options.h"
 
 namespace hrov_oculus {
@@ -42,8 +42,8 @@ class OculusNodelet : public nodelet::Nodelet {
     hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_oculus/OculusNodelet");
     try {
       // oculus.launch passes config/sonar_detection_oculus.yaml as detector_config.
-      const OculusOptions o =
-          readOculusOptions(params, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
+      const OculusOptions o = readOculusOptions(
+          params, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
       params.finish();
       frame_id_ = o.frames.sonar;
       stale_after_s_ = o.stale_after_s;
@@ -51,14 +51,20 @@ class OculusNodelet : public nodelet::Nodelet {
       const DetectorLayout& l = o.layout;
       const ModeLimits lim = modeLimits(o.fire.model, o.fire.master_mode);
       if (o.fire.range_m > l.max_range_m)
-        NODELET_WARN("oculus: range_m %.1f m > the detector's max_range_m %.1f m (%s): echoes beyond are cut",
-                     o.fire.range_m, l.max_range_m, o.detector_config.c_str());
+        NODELET_WARN(
+            "oculus: range_m %.1f m > the detector's max_range_m %.1f m (%s): echoes beyond are "
+            "cut",
+            o.fire.range_m, l.max_range_m, o.detector_config.c_str());
       if (lim.aperture_deg * hrov::kDegToRad > l.fov_rad + 1e-9)
-        NODELET_WARN("oculus: the %.0f deg aperture is wider than the detector's %.0f deg fov: the sides are cut",
-                     lim.aperture_deg, l.fov_rad * hrov::kRadToDeg);
+        NODELET_WARN(
+            "oculus: the %.0f deg aperture is wider than the detector's %.0f deg fov: the sides "
+            "are cut",
+            lim.aperture_deg, l.fov_rad * hrov::kRadToDeg);
       client_ = std::make_unique<OculusClient>(
           o.client, o.fire, [this](const Ping& p) { onPing(p); },
-          [this](ClientState s, const std::string& d) { NODELET_INFO("oculus: %s %s", toString(s), d.c_str()); });
+          [this](ClientState s, const std::string& d) {
+            NODELET_INFO("oculus: %s %s", toString(s), d.c_str());
+          });
     } catch (const std::exception& e) {
       NODELET_FATAL("oculus: %s", e.what());
       throw std::runtime_error(std::string("hrov_oculus/OculusNodelet: ") + e.what());
@@ -67,7 +73,8 @@ class OculusNodelet : public nodelet::Nodelet {
     raw_pub_ = nh.advertise<sensor_msgs::Image>("hrov/sonar/raw", 5);
     ping_pub_ = nh.advertise<hrov_oculus::OculusPing>("hrov/sonar/oculus/ping", 5);
     diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 5);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &OculusNodelet::publishDiagnostics, this);
+    diag_timer_ =
+        nh.createWallTimer(ros::WallDuration(1.0), &OculusNodelet::publishDiagnostics, this);
     last_ping_ = ros::WallTime::now();
     client_->start();
   }
@@ -143,9 +150,10 @@ class OculusNodelet : public nodelet::Nodelet {
       s.level = diagnostic_msgs::DiagnosticStatus::OK;
       s.message = "streaming";
     } else {
-      s.level = age > stale_after_s_ ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::WARN;
-      s.message = std::string(toString(st)) + (have ? ", last ping " : ", no ping yet after ") + std::to_string(age) +
-                  " s" + (k.last_error.empty() ? "" : ": " + k.last_error);
+      s.level = age > stale_after_s_ ? diagnostic_msgs::DiagnosticStatus::ERROR
+                                     : diagnostic_msgs::DiagnosticStatus::WARN;
+      s.message = std::string(toString(st)) + (have ? ", last ping " : ", no ping yet after ") +
+                  std::to_string(age) + " s" + (k.last_error.empty() ? "" : ": " + k.last_error);
     }
     auto kv = [&s](const std::string& key, const std::string& v) {
       diagnostic_msgs::KeyValue e;

@@ -26,7 +26,8 @@ OculusOptions readOculusOptions(hrov::ParamLoader& p, const std::string& default
   c.host = p.text("host", c.host);
   c.data_port = p.integer("data_port", c.data_port, 1, 65535);
   c.status_port = p.integer("status_port", c.status_port, 1, 65535);
-  c.discovery_timeout_s = p.number("discovery_timeout_s", c.discovery_timeout_s, 0.0, 60.0, "s", true);
+  c.discovery_timeout_s =
+      p.number("discovery_timeout_s", c.discovery_timeout_s, 0.0, 60.0, "s", true);
   c.connect_timeout_s = p.number("connect_timeout_s", c.connect_timeout_s, 0.0, 60.0, "s", true);
   c.data_timeout_s = p.number("data_timeout_s", c.data_timeout_s, 0.0, 60.0, "s", true);
   c.fire_period_s = p.number("fire_period_s", c.fire_period_s, 0.0, 60.0, "s");
@@ -43,7 +44,8 @@ OculusOptions readOculusOptions(hrov::ParamLoader& p, const std::string& default
   }
   f.master_mode = p.integer("master_mode", f.master_mode, 1, 2);
   f.ping_rate = static_cast<PingRate>(p.integer("ping_rate", static_cast<int>(f.ping_rate), 0, 5));
-  f.range_m = p.number("range_m", f.range_m, 0.1, 120.0, "m");  // the model's mode: FireConfig::validate
+  f.range_m =
+      p.number("range_m", f.range_m, 0.1, 120.0, "m");  // the model's mode: FireConfig::validate
   f.gain_percent = p.number("gain_percent", f.gain_percent, 0.0, 100.0, "%");
   f.gamma = p.integer("gamma", f.gamma, 1, 255);
   f.data_16bit = p.flag("data_16bit", f.data_16bit);

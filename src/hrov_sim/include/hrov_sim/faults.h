@@ -13,7 +13,8 @@
 //     - {kind: stuck,    target: depth, start_s: 12, permanent: true}    # repeats its last value
 //     - {kind: bias,     target: depth, start_s: 12, duration_s: 20, bias_m: 1.5}
 //     - {kind: drift,    target: ahrs,  start_s: 12, duration_s: 60, rate_deg_s: 0.5}
-//     - {kind: outliers, target: usbl,  start_s: 20, duration_s: 60, magnitude_m: 25, probability: 0.3}
+//     - {kind: outliers, target: usbl,  start_s: 20, duration_s: 60, magnitude_m: 25, probability:
+//     0.3}
 //     - {kind: dropout,  target: usbl,  start_s: 20, duration_s: 30}
 //
 // Thruster faults: `stopped` (the motor does not turn: 0 RPM, 0 thrust), `weakened` (turns at
@@ -43,15 +44,15 @@ struct FaultError : std::runtime_error {
 };
 
 struct Fault {
-  std::string kind;    // stopped, weakened, reversed, dropout, invalid, stuck, bias, drift, outliers
+  std::string kind;  // stopped, weakened, reversed, dropout, invalid, stuck, bias, drift, outliers
   std::string target;  // a thruster name of the layout, or dvl, depth, ahrs, usbl
   double start_s = 0.0;
   double duration_s = std::numeric_limits<double>::infinity();  // infinity = permanent
-  double fraction = 0.5;     // weakened: thrust fraction in [0, 1)
-  double bias_m = 1.0;       // depth bias step, m, 0 < |bias| <= 100
-  double rate_deg_s = 0.5;   // AHRS heading drift, deg/s, 0 < |rate| <= 10
+  double fraction = 0.5;      // weakened: thrust fraction in [0, 1)
+  double bias_m = 1.0;        // depth bias step, m, 0 < |bias| <= 100
+  double rate_deg_s = 0.5;    // AHRS heading drift, deg/s, 0 < |rate| <= 10
   double magnitude_m = 25.0;  // USBL outlier displacement, m, [20, 1000]
-  double probability = 1.0;  // USBL: fraction of the fixes made outliers, (0, 1]
+  double probability = 1.0;   // USBL: fraction of the fixes made outliers, (0, 1]
 
   bool permanent() const { return !(duration_s < std::numeric_limits<double>::infinity()); }
   double end() const { return start_s + duration_s; }
@@ -62,10 +63,12 @@ struct Fault {
 };
 
 // The kinds each target takes.
-std::vector<std::string> faultKindsFor(const std::string& target, const std::vector<std::string>& thrusters);
+std::vector<std::string> faultKindsFor(const std::string& target,
+                                       const std::vector<std::string>& thrusters);
 
 // The `faults:` list of a scenario file (absent: none). Throws FaultError with the line.
-std::vector<Fault> loadFaultsFromFile(const std::string& path, const std::vector<std::string>& thrusters);
+std::vector<Fault> loadFaultsFromFile(const std::string& path,
+                                      const std::vector<std::string>& thrusters);
 std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::string>& thrusters);
 
 // A start or end of a fault, for the bag.
@@ -79,7 +82,8 @@ struct FaultMark {
 // (seeded), so a run without faults draws exactly the numbers it drew before.
 class FaultInjector {
  public:
-  FaultInjector(std::vector<Fault> faults, const std::vector<std::string>& thrusters, unsigned seed);
+  FaultInjector(std::vector<Fault> faults, const std::vector<std::string>& thrusters,
+                unsigned seed);
   // Adds one at run time (validated; throws FaultError). A start in the past starts now.
   void add(Fault f, double now);
   const std::vector<Fault>& faults() const { return faults_; }

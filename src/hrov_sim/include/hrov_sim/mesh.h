@@ -20,14 +20,17 @@ class TriangleMesh {
   // Wavefront OBJ (v / f lines; polygons fan-triangulated; v/vt/vn and negative indices
   // accepted) or STL (ASCII or binary), chosen by the file extension (.obj / .stl).
   // Every vertex is multiplied component-wise by scale.
-  static TriangleMesh load(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
-  static TriangleMesh parseObj(const std::string& text, const Eigen::Vector3d& scale, const std::string& what);
-  static TriangleMesh parseStl(const std::string& bytes, const Eigen::Vector3d& scale, const std::string& what);
+  static TriangleMesh load(const std::string& path,
+                           const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+  static TriangleMesh parseObj(const std::string& text, const Eigen::Vector3d& scale,
+                               const std::string& what);
+  static TriangleMesh parseStl(const std::string& bytes, const Eigen::Vector3d& scale,
+                               const std::string& what);
 
   // Closest intersection of o + t d with t in (tmin, tmax). Returns false if none; else
   // sets *t and the unit geometric normal facing the ray origin.
-  bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmin, double tmax, double* t,
-                 Eigen::Vector3d* normal) const;
+  bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmin, double tmax,
+                 double* t, Eigen::Vector3d* normal) const;
   double distance(const Eigen::Vector3d& p) const;  // unsigned, to the closest triangle
 
   const std::vector<Eigen::Vector3d>& vertices() const { return v_; }

@@ -7,7 +7,7 @@ namespace hrov_sim {
 
 struct CurrentParams {
   Eigen::Vector3d mean_ned = Eigen::Vector3d::Zero();  // m/s
-  double gm_sigma = 0.0;       // stationary standard deviation of the random part, m/s
+  double gm_sigma = 0.0;  // stationary standard deviation of the random part, m/s
   double gm_time_constant_s = 60.0;
   void validate() const;
 };

@@ -12,9 +12,9 @@
 namespace hrov_sim {
 
 struct RayHit {
-  double t = 0.0;                                     // range along the unit direction, m
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   // unit, facing the ray origin
-  int object = -1;                                    // index in Scene::obstacles(), or kSeabed
+  double t = 0.0;                                    // range along the unit direction, m
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, facing the ray origin
+  int object = -1;                                   // index in Scene::obstacles(), or kSeabed
   static constexpr int kSeabed = -1;
 };
 
@@ -27,8 +27,8 @@ class Scene {
   // to test (nullptr: all); the seabed is always tested. hit->object is the obstacle index.
   bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, RayHit* hit,
                  const std::vector<int>* candidates = nullptr) const;
-  bool intersectPrimitive(int index, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
-                          Eigen::Vector3d* normal) const;
+  bool intersectPrimitive(int index, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                          double tmax, double* t, Eigen::Vector3d* normal) const;
   bool intersectSeabed(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
                        Eigen::Vector3d* normal) const;
 

@@ -13,8 +13,9 @@
 namespace hrov_sim {
 
 struct SimConfig {
-  double physics_dt_s = 0.01;    // RK4 step (>= 100 Hz)
-  double cmd_timeout_s = 0.5;    // ESC failsafe: a thruster command older than this stops the thrusters
+  double physics_dt_s = 0.01;  // RK4 step (>= 100 Hz)
+  double cmd_timeout_s =
+      0.5;  // ESC failsafe: a thruster command older than this stops the thrusters
   VehicleParams vehicle;
   hrov::ThrusterLayout thrusters = hrov::ThrusterLayout::blueRovHeavy();
   CurrentParams current;

@@ -55,7 +55,8 @@ inline float fastLog2(float x) {
   bits = (bits & 0x007FFFFFu) | 0x3F800000u;
   float m;
   std::memcpy(&m, &bits, 4);
-  return e + (-1.7417939f + (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m);
+  return e + (-1.7417939f +
+              (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m);
 }
 inline float fastLn(float x) { return 0.69314718f * fastLog2(x); }
 
@@ -67,7 +68,9 @@ inline float fastExp(float x) {
   // libm-style sequence without SSE4.1 (the x86-64 baseline has no roundss).
   const auto ti = static_cast<std::int32_t>(t);
   const float fi = static_cast<float>(t < static_cast<float>(ti) ? ti - 1 : ti), f = t - fi;
-  const float p = 1.0f + f * (0.69314718f + f * (0.24022651f + f * (0.05550411f + f * (0.00961813f + f * 0.00133336f))));
+  const float p =
+      1.0f + f * (0.69314718f +
+                  f * (0.24022651f + f * (0.05550411f + f * (0.00961813f + f * 0.00133336f))));
   const std::int32_t bits = (static_cast<std::int32_t>(fi) + 127) << 23;
   float scale;
   std::memcpy(&scale, &bits, 4);
@@ -90,7 +93,9 @@ inline double valueNoise(double x, double y, std::uint64_t seed, ValueNoiseCell*
   double u = x - fx, v = y - fy;
   u = u * u * (3 - 2 * u);
   v = v * v * (3 - 2 * v);
-  auto h = [&](std::int64_t a, std::int64_t b) { return (hashCell(a, b, seed) >> 11) * (1.0 / 9007199254740992.0); };
+  auto h = [&](std::int64_t a, std::int64_t b) {
+    return (hashCell(a, b, seed) >> 11) * (1.0 / 9007199254740992.0);
+  };
   double a, b, c, d;
   if (cell && cell->i == i && cell->j == j && cell->seed == seed) {
     a = cell->a, b = cell->b, c = cell->c, d = cell->d;

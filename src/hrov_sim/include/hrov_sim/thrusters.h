@@ -22,7 +22,7 @@ class ThrusterBank {
   // Commanded RPMs (saturated to +-max_rpm). Throws std::invalid_argument on a wrong size.
   // Non-finite entries are taken as 0 (a corrupted command stops that thruster).
   void command(const std::vector<double>& rpm);
-  void stop();  // all commands to zero (ESC failsafe on a stale command)
+  void stop();           // all commands to zero (ESC failsafe on a stale command)
   void step(double dt);  // first-order RPM dynamics (exact discretisation)
   // Injected faults (hrov_sim/faults.h), one per thruster; held until changed.
   void setFaults(const std::vector<ThrusterFaultState>& f);

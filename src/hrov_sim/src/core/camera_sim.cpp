@@ -7,11 +7,11 @@
 #include <thread>
 #include <vector>
 
+#include "camera_sim_detail.h"
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
-#include "camera_sim_detail.h"
 
 namespace hrov_sim {
 using camera_detail::expNeg4;
@@ -32,11 +32,14 @@ void CameraConfig::validate() const {
   if (!mount_frd.allFinite()) bad("mount_frd", "must be finite");
   if (!std::isfinite(tilt_deg) || std::abs(tilt_deg) > 90) bad("tilt_deg", "must be in [-90, 90]");
   if (!(max_range_m > 0)) bad("max_range_m", "must be > 0");
-  if (!attenuation_per_m.allFinite() || (attenuation_per_m.array() < 0).any()) bad("attenuation_per_m", "must be >= 0");
+  if (!attenuation_per_m.allFinite() || (attenuation_per_m.array() < 0).any())
+    bad("attenuation_per_m", "must be >= 0");
   if (!diffuse_attenuation_per_m.allFinite() || (diffuse_attenuation_per_m.array() < 0).any())
     bad("diffuse_attenuation_per_m", "must be >= 0");
-  if (!surface_irradiance.allFinite() || (surface_irradiance.array() < 0).any()) bad("surface_irradiance", "must be >= 0");
-  if (!backscatter_coeff.allFinite() || (backscatter_coeff.array() < 0).any()) bad("backscatter_coeff", "must be >= 0");
+  if (!surface_irradiance.allFinite() || (surface_irradiance.array() < 0).any())
+    bad("surface_irradiance", "must be >= 0");
+  if (!backscatter_coeff.allFinite() || (backscatter_coeff.array() < 0).any())
+    bad("backscatter_coeff", "must be >= 0");
   if (!(lamp_power >= 0)) bad("lamp_power", "must be >= 0");
   if (!(lamp_cos_exponent >= 0)) bad("lamp_cos_exponent", "must be >= 0");
   if (!(lamp_separation_m >= 0)) bad("lamp_separation_m", "must be >= 0");
@@ -44,7 +47,8 @@ void CameraConfig::validate() const {
   if (!(exposure_target > 0 && exposure_target < 1)) bad("exposure_target", "must be in (0, 1)");
   if (!(exposure > 0)) bad("exposure", "must be > 0");
   if (!(noise_sigma >= 0 && noise_sigma < 1)) bad("noise_sigma", "must be in [0, 1)");
-  if (threads < 1 || threads > 16) bad("threads", "must be in [1, 16], got " + std::to_string(threads));
+  if (threads < 1 || threads > 16)
+    bad("threads", "must be in [1, 16], got " + std::to_string(threads));
 }
 
 CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) { cfg_.validate(); }
@@ -59,7 +63,8 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) { cfg_.val
 //  - the float radiance buffer is kept between frames (no 4.5 MB allocation and page faults);
 //  - the three colour channels' fastExp run in one SSE2 register (expNeg4, same bits);
 //  - CameraConfig::threads threads render interleaved rows of tiles.
-cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t, std::uint64_t seed) const {
+cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
+                                std::uint64_t seed) const {
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
       !std::isfinite(pose.yaw) || !std::isfinite(t))
     throw std::invalid_argument("CameraSimulator::render: non-finite pose or time");
@@ -70,7 +75,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const Eigen::Vector3d axis = Rc.col(0);
   const Eigen::Vector3d lamps[2] = {o + Rc.col(1) * (0.5 * cfg_.lamp_separation_m),
                                     o - Rc.col(1) * (0.5 * cfg_.lamp_separation_m)};
-  const double f = 0.5 * W / std::tan(0.5 * cfg_.hfov_deg * hrov::kDegToRad);  // pinhole focal length, px
+  const double f =
+      0.5 * W / std::tan(0.5 * cfg_.hfov_deg * hrov::kDegToRad);  // pinhole focal length, px
   Scene scene(world, t);
   scene.accelerateCaps();
   const int M = scene.primitiveCount();
@@ -78,8 +84,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const Eigen::Vector3d& kd = cfg_.diffuse_attenuation_per_m;
   const Eigen::Array3d E0 = cfg_.surface_irradiance.array();
   const double camDepth = std::max(0.0, o.z());
-  const Eigen::Array3d Binf =
-      cfg_.backscatter_coeff.array() * E0 * expNeg4(kd, camDepth) + cfg_.lamp_backscatter * cfg_.lamp_power;
+  const Eigen::Array3d Binf = cfg_.backscatter_coeff.array() * E0 * expNeg4(kd, camDepth) +
+                              cfg_.lamp_backscatter * cfg_.lamp_power;
 
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
@@ -139,21 +145,26 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
               if (hit.object == RayHit::kSeabed) {
                 albedo = seabedAlbedo(p, cfg_.texture_seed, &tc);
               } else {
-                const double nz = valueNoise(1.7 * p.x() + 1.1 * p.z(), 1.7 * p.y() - 0.9 * p.z(), cfg_.texture_seed + 11,
-                                             &tc.obj1);
-                const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(), cfg_.texture_seed + 12,
-                                             &tc.obj2);
+                const double nz = valueNoise(1.7 * p.x() + 1.1 * p.z(), 1.7 * p.y() - 0.9 * p.z(),
+                                             cfg_.texture_seed + 11, &tc.obj1);
+                const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(),
+                                             cfg_.texture_seed + 12, &tc.obj2);
                 albedo = scene.color(hit.object).array() * (0.6 + 0.5 * nz + 0.3 * nf);
               }
               const Eigen::Vector3d& n = hit.normal;
-              Eigen::Array3d E = E0 * expNeg4(kd, std::max(0.0, p.z())) * (0.35 + 0.65 * std::max(0.0, -n.z()));
+              Eigen::Array3d E =
+                  E0 * expNeg4(kd, std::max(0.0, p.z())) * (0.35 + 0.65 * std::max(0.0, -n.z()));
               for (const Eigen::Vector3d& lp : lamps) {
                 const Eigen::Vector3d l = p - lp;
                 const double dl = std::max(l.norm(), 0.05);
                 const Eigen::Vector3d lh = l / dl;
-                const double cosAxis = std::max(0.0, lh.dot(axis)), cosSurf = std::max(0.0, -n.dot(lh));
+                const double cosAxis = std::max(0.0, lh.dot(axis)),
+                             cosSurf = std::max(0.0, -n.dot(lh));
                 if (cosAxis <= 0 || cosSurf <= 0) continue;
-                E += cfg_.lamp_power * fastExp(static_cast<float>(cfg_.lamp_cos_exponent) * fastLn(static_cast<float>(cosAxis))) * cosSurf / (dl * dl) * expNeg4(c, dl);
+                E += cfg_.lamp_power *
+                     fastExp(static_cast<float>(cfg_.lamp_cos_exponent) *
+                             fastLn(static_cast<float>(cosAxis))) *
+                     cosSurf / (dl * dl) * expNeg4(c, dl);
               }
               const Eigen::Array3d tr = expNeg4(c, hit.t);
               L = albedo * E * tr + Binf * (1 - tr);

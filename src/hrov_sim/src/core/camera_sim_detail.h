@@ -2,12 +2,12 @@
 // the texture, the per-channel attenuation and the finishing stage (auto exposure, gamma,
 // seeded sensor noise). Internal to hrov_sim_core.
 #pragma once
+#include <emmintrin.h>
 #include <Eigen/Dense>
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <emmintrin.h>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -18,7 +18,8 @@ namespace hrov_sim {
 namespace camera_detail {
 
 inline Eigen::Array3d expNeg(const Eigen::Vector3d& k, double x) {
-  return Eigen::Array3d(fastExp(static_cast<float>(-k.x() * x)), fastExp(static_cast<float>(-k.y() * x)),
+  return Eigen::Array3d(fastExp(static_cast<float>(-k.x() * x)),
+                        fastExp(static_cast<float>(-k.y() * x)),
                         fastExp(static_cast<float>(-k.z() * x)));
 }
 
@@ -31,7 +32,8 @@ inline Eigen::Array3d expNeg4(const Eigen::Vector3d& k, double x) {
   v = _mm_max_ps(_mm_set1_ps(-80.f), _mm_min_ps(v, _mm_set1_ps(80.f)));
   const __m128 t = _mm_mul_ps(v, _mm_set1_ps(1.44269504f));
   __m128i ti = _mm_cvttps_epi32(t);
-  ti = _mm_add_epi32(ti, _mm_castps_si128(_mm_cmplt_ps(t, _mm_cvtepi32_ps(ti))));  // floor: -1 where t < trunc
+  ti = _mm_add_epi32(
+      ti, _mm_castps_si128(_mm_cmplt_ps(t, _mm_cvtepi32_ps(ti))));  // floor: -1 where t < trunc
   const __m128 f = _mm_sub_ps(t, _mm_cvtepi32_ps(ti));
   __m128 p = _mm_mul_ps(f, _mm_set1_ps(0.00133336f));
   p = _mm_mul_ps(f, _mm_add_ps(_mm_set1_ps(0.00961813f), p));
@@ -53,14 +55,16 @@ struct TextureCache {
 };
 
 // Sand with ripples, mottling and pebbles; deterministic in the seabed position.
-inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed, TextureCache* tc = nullptr) {
+inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed,
+                                   TextureCache* tc = nullptr) {
   const double n1 = valueNoise(p.x() / 2.5, p.y() / 2.5, seed, tc ? &tc->n1 : nullptr);
   const double n2 = valueNoise(p.x() / 0.6, p.y() / 0.6, seed + 1, tc ? &tc->n2 : nullptr);
   const double n3 = valueNoise(p.x() / 0.12, p.y() / 0.12, seed + 2, tc ? &tc->n3 : nullptr);
   const double ripple = 0.5 + 0.5 * std::sin(5.0 * (p.x() + 0.35 * p.y()) + 3.0 * n1);
   double f = 0.45 + 0.35 * n1 + 0.2 * n2 + 0.15 * n3 + 0.12 * ripple;
   // Pebbles: some 0.3 m cells hold a darker or lighter stone.
-  const auto ci = static_cast<std::int64_t>(std::floor(p.x() / 0.3)), cj = static_cast<std::int64_t>(std::floor(p.y() / 0.3));
+  const auto ci = static_cast<std::int64_t>(std::floor(p.x() / 0.3)),
+             cj = static_cast<std::int64_t>(std::floor(p.y() / 0.3));
   std::uint64_t h;
   if (tc && tc->pebble_i == ci && tc->pebble_j == cj) {
     h = tc->pebble_h;
@@ -76,15 +80,16 @@ inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed,
   return Eigen::Array3d(0.62, 0.56, 0.42) * f;
 }
 
-
 // Linear BGR radiance (H x W x 3 floats) -> 8-bit BGR: exposure (auto or fixed), gamma 2.2 and
 // Gaussian sensor noise drawn from Rng(seed).
-inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cfg_, std::uint64_t seed) {
+inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cfg_,
+                           std::uint64_t seed) {
   const int W = cfg_.width, H = cfg_.height;
   double gain = cfg_.exposure;
   if (cfg_.auto_exposure) {
     double sum = 0;
-    for (size_t i = 0; i < img.size(); i += 3) sum += 0.114 * img[i] + 0.587 * img[i + 1] + 0.299 * img[i + 2];
+    for (size_t i = 0; i < img.size(); i += 3)
+      sum += 0.114 * img[i] + 0.587 * img[i + 1] + 0.299 * img[i + 2];
     const double mean = sum / (static_cast<double>(W) * H);
     gain = mean > 1e-12 ? std::clamp(cfg_.exposure_target / mean, 0.05, 1000.0) : 1.0;
   }
@@ -92,7 +97,8 @@ inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cf
   constexpr int kLevels = 4096;
   static const std::vector<float> gammaLut = [] {
     std::vector<float> g(kLevels + 1);
-    for (int i = 0; i <= kLevels; ++i) g[i] = static_cast<float>(std::pow(double(i) / kLevels, 1.0 / 2.2));
+    for (int i = 0; i <= kLevels; ++i)
+      g[i] = static_cast<float>(std::pow(double(i) / kLevels, 1.0 / 2.2));
     return g;
   }();
   static const std::vector<float> normalLut = [] {

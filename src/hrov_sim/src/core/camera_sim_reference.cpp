@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "camera_sim_detail.h"
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
 #include "hrov_sim/camera_sim.h"
-#include "camera_sim_detail.h"
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
 
@@ -23,8 +23,8 @@ namespace {
 constexpr int kTile = 16;
 }  // namespace
 
-cv::Mat renderCameraReference(const CameraConfig& cfg_, const World& world, const VehiclePose& pose, double t,
-                              std::uint64_t seed) {
+cv::Mat renderCameraReference(const CameraConfig& cfg_, const World& world, const VehiclePose& pose,
+                              double t, std::uint64_t seed) {
   cfg_.validate();
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
       !std::isfinite(pose.yaw) || !std::isfinite(t))
@@ -36,15 +36,16 @@ cv::Mat renderCameraReference(const CameraConfig& cfg_, const World& world, cons
   const Eigen::Vector3d axis = Rc.col(0);
   const Eigen::Vector3d lamps[2] = {o + Rc.col(1) * (0.5 * cfg_.lamp_separation_m),
                                     o - Rc.col(1) * (0.5 * cfg_.lamp_separation_m)};
-  const double f = 0.5 * W / std::tan(0.5 * cfg_.hfov_deg * hrov::kDegToRad);  // pinhole focal length, px
+  const double f =
+      0.5 * W / std::tan(0.5 * cfg_.hfov_deg * hrov::kDegToRad);  // pinhole focal length, px
   const Scene scene(world, t);
   const int M = scene.primitiveCount();
   const Eigen::Vector3d& c = cfg_.attenuation_per_m;
   const Eigen::Vector3d& kd = cfg_.diffuse_attenuation_per_m;
   const Eigen::Array3d E0 = cfg_.surface_irradiance.array();
   const double camDepth = std::max(0.0, o.z());
-  const Eigen::Array3d Binf =
-      cfg_.backscatter_coeff.array() * E0 * expNeg(kd, camDepth) + cfg_.lamp_backscatter * cfg_.lamp_power;
+  const Eigen::Array3d Binf = cfg_.backscatter_coeff.array() * E0 * expNeg(kd, camDepth) +
+                              cfg_.lamp_backscatter * cfg_.lamp_power;
 
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
@@ -66,7 +67,9 @@ cv::Mat renderCameraReference(const CameraConfig& cfg_, const World& world, cons
         const Eigen::Vector3d v = scene.boundCenter(j) - o;
         const double dist = v.norm(), r = scene.boundRadius(j);
         if (dist - r > cfg_.max_range_m) continue;
-        if (dist > r && std::acos(std::clamp(dc.dot(v / dist), -1.0, 1.0)) > half + std::asin(r / dist)) continue;
+        if (dist > r &&
+            std::acos(std::clamp(dc.dot(v / dist), -1.0, 1.0)) > half + std::asin(r / dist))
+          continue;
         cand.push_back(j);
       }
       for (int y = ty; y < ty + th; ++y)
@@ -80,19 +83,26 @@ cv::Mat renderCameraReference(const CameraConfig& cfg_, const World& world, cons
             if (hit.object == RayHit::kSeabed) {
               albedo = seabedAlbedo(p, cfg_.texture_seed);
             } else {
-              const double nz = valueNoise(1.7 * p.x() + 1.1 * p.z(), 1.7 * p.y() - 0.9 * p.z(), cfg_.texture_seed + 11);
-              const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(), cfg_.texture_seed + 12);
+              const double nz = valueNoise(1.7 * p.x() + 1.1 * p.z(), 1.7 * p.y() - 0.9 * p.z(),
+                                           cfg_.texture_seed + 11);
+              const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(),
+                                           cfg_.texture_seed + 12);
               albedo = scene.color(hit.object).array() * (0.6 + 0.5 * nz + 0.3 * nf);
             }
             const Eigen::Vector3d& n = hit.normal;
-            Eigen::Array3d E = E0 * expNeg(kd, std::max(0.0, p.z())) * (0.35 + 0.65 * std::max(0.0, -n.z()));
+            Eigen::Array3d E =
+                E0 * expNeg(kd, std::max(0.0, p.z())) * (0.35 + 0.65 * std::max(0.0, -n.z()));
             for (const Eigen::Vector3d& lp : lamps) {
               const Eigen::Vector3d l = p - lp;
               const double dl = std::max(l.norm(), 0.05);
               const Eigen::Vector3d lh = l / dl;
-              const double cosAxis = std::max(0.0, lh.dot(axis)), cosSurf = std::max(0.0, -n.dot(lh));
+              const double cosAxis = std::max(0.0, lh.dot(axis)),
+                           cosSurf = std::max(0.0, -n.dot(lh));
               if (cosAxis <= 0 || cosSurf <= 0) continue;
-              E += cfg_.lamp_power * fastExp(static_cast<float>(cfg_.lamp_cos_exponent) * fastLn(static_cast<float>(cosAxis))) * cosSurf / (dl * dl) * expNeg(c, dl);
+              E += cfg_.lamp_power *
+                   fastExp(static_cast<float>(cfg_.lamp_cos_exponent) *
+                           fastLn(static_cast<float>(cosAxis))) *
+                   cosSurf / (dl * dl) * expNeg(c, dl);
             }
             const Eigen::Array3d tr = expNeg(c, hit.t);
             L = albedo * E * tr + Binf * (1 - tr);

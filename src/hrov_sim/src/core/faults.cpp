@@ -28,15 +28,18 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-void bound(const std::string& what, double v, double lo, double hi, const std::string& unit, bool lo_open = false) {
+void bound(const std::string& what, double v, double lo, double hi, const std::string& unit,
+           bool lo_open = false) {
   const std::string e = L::rangeError(what, v, lo, hi, unit, lo_open);
   if (!e.empty()) throw FaultError(e);
 }
 
 }  // namespace
 
-std::vector<std::string> faultKindsFor(const std::string& target, const std::vector<std::string>& thrusters) {
-  if (std::find(thrusters.begin(), thrusters.end(), target) != thrusters.end()) return kThrusterKinds;
+std::vector<std::string> faultKindsFor(const std::string& target,
+                                       const std::vector<std::string>& thrusters) {
+  if (std::find(thrusters.begin(), thrusters.end(), target) != thrusters.end())
+    return kThrusterKinds;
   if (target == "dvl") return {"dropout", "invalid"};
   if (target == "depth") return {"stuck", "bias"};
   if (target == "ahrs") return {"drift"};
@@ -62,14 +65,17 @@ std::string Fault::describe() const {
 void Fault::validate(const std::vector<std::string>& thrusters, const std::string& what) const {
   const std::vector<std::string> kinds = faultKindsFor(target, thrusters);
   if (kinds.empty())
-    throw FaultError(what + ".target = '" + target + "' is not a thruster (" + join(thrusters) + ") or a sensor (" +
-                     join(kSensors) + ")");
+    throw FaultError(what + ".target = '" + target + "' is not a thruster (" + join(thrusters) +
+                     ") or a sensor (" + join(kSensors) + ")");
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
-    throw FaultError(what + ".kind = '" + kind + "' does not apply to " + target + " (kinds: " + join(kinds) + ")");
+    throw FaultError(what + ".kind = '" + kind + "' does not apply to " + target +
+                     " (kinds: " + join(kinds) + ")");
   bound(what + ".start_s", start_s, 0.0, L::kMaxDurationS, "s");
   if (!permanent()) bound(what + ".duration_s", duration_s, 0.0, L::kMaxDurationS, "s", true);
-  if (kind == "weakened") bound(what + ".fraction", fraction, 0.0, 1.0, "(thrust fraction; 0 = stopped)");
-  if (kind == "weakened" && !(fraction < 1.0)) throw FaultError(what + ".fraction = 1 is no fault (must be < 1)");
+  if (kind == "weakened")
+    bound(what + ".fraction", fraction, 0.0, 1.0, "(thrust fraction; 0 = stopped)");
+  if (kind == "weakened" && !(fraction < 1.0))
+    throw FaultError(what + ".fraction = 1 is no fault (must be < 1)");
   if (kind == "bias") {
     bound(what + ".bias_m", bias_m, -L::kDepthRatingM, L::kDepthRatingM, "m (depth rating)");
     if (bias_m == 0.0) throw FaultError(what + ".bias_m = 0 is no fault");
@@ -87,18 +93,22 @@ void Fault::validate(const std::vector<std::string>& thrusters, const std::strin
 std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::string>& thrusters) {
   std::vector<Fault> out;
   if (!list || list.IsNull()) return out;
-  if (!list.IsSequence()) throw FaultError("faults: must be a list of {kind, target, start_s, ...}" + line(list));
-  const std::set<std::string> keys{"kind", "target", "start_s", "duration_s", "permanent", "fraction",
-                                   "bias_m", "rate_deg_s", "magnitude_m", "probability"};
+  if (!list.IsSequence())
+    throw FaultError("faults: must be a list of {kind, target, start_s, ...}" + line(list));
+  const std::set<std::string> keys{"kind",        "target",     "start_s", "duration_s",
+                                   "permanent",   "fraction",   "bias_m",  "rate_deg_s",
+                                   "magnitude_m", "probability"};
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
     const std::string what = "faults[" + std::to_string(i) + "]";
-    if (!n.IsMap()) throw FaultError(what + ": expected a mapping {kind, target, start_s, ...}" + line(n));
+    if (!n.IsMap())
+      throw FaultError(what + ": expected a mapping {kind, target, start_s, ...}" + line(n));
     std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string k = kv.first.as<std::string>();
       if (!keys.count(k)) throw FaultError(what + ": unknown key '" + k + "'" + line(kv.first));
-      if (!seen.insert(k).second) throw FaultError(what + ": duplicate key '" + k + "'" + line(kv.first));
+      if (!seen.insert(k).second)
+        throw FaultError(what + ": duplicate key '" + k + "'" + line(kv.first));
     }
     Fault f;
     // The node of the key that a problem is about, for its line (reset: = would assign into it).
@@ -115,7 +125,8 @@ std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::st
       const bool perm = n["permanent"] && n["permanent"].as<bool>();
       if (has_dur == perm)
         throw FaultError(what + ": give exactly one of duration_s and permanent: true");
-      for (const char* k : {"start_s", "duration_s", "fraction", "bias_m", "rate_deg_s", "magnitude_m", "probability"}) {
+      for (const char* k : {"start_s", "duration_s", "fraction", "bias_m", "rate_deg_s",
+                            "magnitude_m", "probability"}) {
         if (!n[k]) continue;
         at.reset(n[k]);
         double v;
@@ -124,13 +135,20 @@ std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::st
         } catch (const YAML::Exception&) {
           throw FaultError(what + "." + k + " = '" + n[k].Scalar() + "' is not a number");
         }
-        if (std::string(k) == "start_s") f.start_s = v;
-        else if (std::string(k) == "duration_s") f.duration_s = v;
-        else if (std::string(k) == "fraction") f.fraction = v;
-        else if (std::string(k) == "bias_m") f.bias_m = v;
-        else if (std::string(k) == "rate_deg_s") f.rate_deg_s = v;
-        else if (std::string(k) == "magnitude_m") f.magnitude_m = v;
-        else f.probability = v;
+        if (std::string(k) == "start_s")
+          f.start_s = v;
+        else if (std::string(k) == "duration_s")
+          f.duration_s = v;
+        else if (std::string(k) == "fraction")
+          f.fraction = v;
+        else if (std::string(k) == "bias_m")
+          f.bias_m = v;
+        else if (std::string(k) == "rate_deg_s")
+          f.rate_deg_s = v;
+        else if (std::string(k) == "magnitude_m")
+          f.magnitude_m = v;
+        else
+          f.probability = v;
       }
       at.reset(n);
       f.validate(thrusters, what);
@@ -141,7 +159,8 @@ std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::st
       YAML::Node where;
       where.reset(n);
       if (msg.compare(0, pre.size(), pre) == 0) {
-        const std::string key = msg.substr(pre.size(), msg.find_first_of(" :", pre.size()) - pre.size());
+        const std::string key =
+            msg.substr(pre.size(), msg.find_first_of(" :", pre.size()) - pre.size());
         if (n[key]) where.reset(n[key]);
       } else if (!at.is(n)) {
         where.reset(at);
@@ -155,7 +174,8 @@ std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::st
   return out;
 }
 
-std::vector<Fault> loadFaultsFromFile(const std::string& path, const std::vector<std::string>& thrusters) {
+std::vector<Fault> loadFaultsFromFile(const std::string& path,
+                                      const std::vector<std::string>& thrusters) {
   std::string text;
   const std::string err = L::readFileBounded(path, L::kMaxInputFileBytes, &text);
   if (!err.empty()) throw FaultError(path + ": " + err);
@@ -173,9 +193,11 @@ std::vector<Fault> loadFaultsFromFile(const std::string& path, const std::vector
   }
 }
 
-FaultInjector::FaultInjector(std::vector<Fault> faults, const std::vector<std::string>& thrusters, unsigned seed)
+FaultInjector::FaultInjector(std::vector<Fault> faults, const std::vector<std::string>& thrusters,
+                             unsigned seed)
     : thrusters_(thrusters), rng_(seed) {
-  for (size_t i = 0; i < faults.size(); ++i) faults[i].validate(thrusters_, "faults[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < faults.size(); ++i)
+    faults[i].validate(thrusters_, "faults[" + std::to_string(i) + "]");
   for (Fault& f : faults) add(f, 0.0);
 }
 
@@ -188,7 +210,8 @@ void FaultInjector::add(Fault f, double now) {
   stuck_value_.push_back(std::nan(""));
 }
 
-bool FaultInjector::active(double t, const char* target, const char* kind, const Fault** which) const {
+bool FaultInjector::active(double t, const char* target, const char* kind,
+                           const Fault** which) const {
   for (const Fault& f : faults_)
     if (f.target == target && f.kind == kind && f.activeAt(t)) {
       if (which) *which = &f;
@@ -239,7 +262,8 @@ void FaultInjector::applyDepth(double t, double& depth) {
 void FaultInjector::applyAhrs(double t, AhrsMeasurement& m) const {
   double off = 0.0;
   for (const Fault& f : faults_)
-    if (f.target == "ahrs" && f.kind == "drift" && f.activeAt(t)) off += f.rate_deg_s * hrov::kDegToRad * (t - f.start_s);
+    if (f.target == "ahrs" && f.kind == "drift" && f.activeAt(t))
+      off += f.rate_deg_s * hrov::kDegToRad * (t - f.start_s);
   if (off != 0.0) m.yaw = hrov::wrapPi(m.yaw + off);
 }
 
@@ -277,7 +301,8 @@ std::vector<FaultMark> FaultInjector::marks(double t) {
       out.push_back({f.end(), false, f});
     }
   }
-  std::sort(out.begin(), out.end(), [](const FaultMark& a, const FaultMark& b) { return a.t < b.t; });
+  std::sort(out.begin(), out.end(),
+            [](const FaultMark& a, const FaultMark& b) { return a.t < b.t; });
   return out;
 }
 

@@ -15,8 +15,8 @@ namespace {
 
 constexpr int kLeafSize = 4;
 
-double pointTriangleDistanceSq(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                               const Eigen::Vector3d& c) {
+double pointTriangleDistanceSq(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   // Closest point on a triangle (Ericson, Real-Time Collision Detection, 5.1.5), written anew.
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -38,13 +38,14 @@ double pointTriangleDistanceSq(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   return (p - (a + ab * (vb * denom) + ac * (vc * denom))).squaredNorm();
 }
 
-double boxDistanceSq(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+double boxDistanceSq(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                     const Eigen::Vector3d& hi) {
   const Eigen::Vector3d q = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
   return q.squaredNorm();
 }
 
-bool slab(const Eigen::Vector3d& o, const Eigen::Vector3d& inv, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-          double tmin, double tmax, double* tenter) {
+bool slab(const Eigen::Vector3d& o, const Eigen::Vector3d& inv, const Eigen::Vector3d& lo,
+          const Eigen::Vector3d& hi, double tmin, double tmax, double* tenter) {
   for (int k = 0; k < 3; ++k) {
     double t0 = (lo[k] - o[k]) * inv[k], t1 = (hi[k] - o[k]) * inv[k];
     if (t0 > t1) std::swap(t0, t1);
@@ -67,7 +68,8 @@ std::string lower(std::string s) {
 
 }  // namespace
 
-TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> vertices, std::vector<Eigen::Vector3i> triangles)
+TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> vertices,
+                           std::vector<Eigen::Vector3i> triangles)
     : v_(std::move(vertices)), f_(std::move(triangles)) {
   if (f_.empty()) throw MeshError("mesh has no triangles");
   for (const auto& v : v_)
@@ -75,7 +77,8 @@ TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> vertices, std::vector<Ei
   const int n = static_cast<int>(v_.size());
   for (const auto& f : f_)
     for (int k = 0; k < 3; ++k)
-      if (f[k] < 0 || f[k] >= n) throw MeshError("mesh triangle index " + std::to_string(f[k]) + " out of range");
+      if (f[k] < 0 || f[k] >= n)
+        throw MeshError("mesh triangle index " + std::to_string(f[k]) + " out of range");
   order_.resize(f_.size());
   for (size_t i = 0; i < f_.size(); ++i) order_[i] = static_cast<int>(i);
   nodes_.reserve(2 * f_.size() / kLeafSize + 2);
@@ -109,10 +112,12 @@ int TriangleMesh::build(int first, int count) {
   }
   // Median split along the widest centroid axis.
   const int mid = first + count / 2;
-  std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + first + count, [&](int a, int b) {
-    const auto &fa = f_[a], &fb = f_[b];
-    return v_[fa[0]][axis] + v_[fa[1]][axis] + v_[fa[2]][axis] < v_[fb[0]][axis] + v_[fb[1]][axis] + v_[fb[2]][axis];
-  });
+  std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + first + count,
+                   [&](int a, int b) {
+                     const auto &fa = f_[a], &fb = f_[b];
+                     return v_[fa[0]][axis] + v_[fa[1]][axis] + v_[fa[2]][axis] <
+                            v_[fb[0]][axis] + v_[fb[1]][axis] + v_[fb[2]][axis];
+                   });
   const int l = build(first, mid - first);
   const int r = build(mid, first + count - mid);
   nodes_[id].left = l;
@@ -120,8 +125,8 @@ int TriangleMesh::build(int first, int count) {
   return id;
 }
 
-bool TriangleMesh::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmin, double tmax, double* t,
-                             Eigen::Vector3d* normal) const {
+bool TriangleMesh::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmin,
+                             double tmax, double* t, Eigen::Vector3d* normal) const {
   const Eigen::Vector3d inv(1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z());
   int stack[64];
   int sp = 0;
@@ -190,7 +195,8 @@ double TriangleMesh::distance(const Eigen::Vector3d& p) const {
   return std::sqrt(best);
 }
 
-TriangleMesh TriangleMesh::parseObj(const std::string& text, const Eigen::Vector3d& scale, const std::string& what) {
+TriangleMesh TriangleMesh::parseObj(const std::string& text, const Eigen::Vector3d& scale,
+                                    const std::string& what) {
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3i> f;
   std::istringstream in(text);
@@ -218,7 +224,8 @@ TriangleMesh TriangleMesh::parseObj(const std::string& text, const Eigen::Vector
           throw MeshError(at + ": bad face index '" + tok + "'");
         }
         if (i < 0) i = static_cast<int>(v.size()) + i + 1;  // negative: relative to the end
-        if (i < 1 || i > static_cast<int>(v.size())) throw MeshError(at + ": face index " + tok + " out of range");
+        if (i < 1 || i > static_cast<int>(v.size()))
+          throw MeshError(at + ": face index " + tok + " out of range");
         idx.push_back(i - 1);
       }
       if (idx.size() < 3) throw MeshError(at + ": face needs >= 3 vertices");
@@ -230,7 +237,8 @@ TriangleMesh TriangleMesh::parseObj(const std::string& text, const Eigen::Vector
   return TriangleMesh(std::move(v), std::move(f));
 }
 
-TriangleMesh TriangleMesh::parseStl(const std::string& bytes, const Eigen::Vector3d& scale, const std::string& what) {
+TriangleMesh TriangleMesh::parseStl(const std::string& bytes, const Eigen::Vector3d& scale,
+                                    const std::string& what) {
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3i> f;
   // Binary STL: 80-byte header, uint32 count, 50 bytes per triangle. Prefer binary when the
@@ -252,7 +260,8 @@ TriangleMesh TriangleMesh::parseStl(const std::string& bytes, const Eigen::Vecto
       f.emplace_back(3 * i, 3 * i + 1, 3 * i + 2);
     }
   } else {
-    if (bytes.compare(0, 5, "solid") != 0) throw MeshError(what + ": neither ASCII ('solid ...') nor binary STL");
+    if (bytes.compare(0, 5, "solid") != 0)
+      throw MeshError(what + ": neither ASCII ('solid ...') nor binary STL");
     std::istringstream in(bytes);
     std::string tok;
     int in_facet = 0;
@@ -276,7 +285,8 @@ TriangleMesh TriangleMesh::parseStl(const std::string& bytes, const Eigen::Vecto
 
 TriangleMesh TriangleMesh::load(const std::string& path, const Eigen::Vector3d& scale) {
   std::string bytes;
-  const std::string e = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
+  const std::string e =
+      hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
   if (!e.empty()) throw MeshError("mesh file '" + path + "' " + e);
   const std::string ext = lower(path.size() >= 4 ? path.substr(path.size() - 4) : "");
   if (ext == ".obj") return parseObj(bytes, scale, path);

@@ -8,10 +8,13 @@ namespace hrov_sim {
 void CurrentParams::validate() const {
   if (!mean_ned.allFinite()) throw std::invalid_argument("current: mean_ned is not finite");
   if (!(gm_sigma >= 0)) throw std::invalid_argument("current: gm_sigma must be >= 0");
-  if (!(gm_time_constant_s > 0)) throw std::invalid_argument("current: gm_time_constant_s must be > 0");
+  if (!(gm_time_constant_s > 0))
+    throw std::invalid_argument("current: gm_time_constant_s must be > 0");
 }
 
-OceanCurrent::OceanCurrent(const CurrentParams& p, unsigned seed) : p_(p), rng_(seed) { p_.validate(); }
+OceanCurrent::OceanCurrent(const CurrentParams& p, unsigned seed) : p_(p), rng_(seed) {
+  p_.validate();
+}
 
 void OceanCurrent::step(double dt) {
   if (p_.gm_sigma <= 0) return;

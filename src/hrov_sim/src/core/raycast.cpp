@@ -21,9 +21,10 @@ inline Eigen::Vector3d toWorld(const Eigen::Vector3d& v, double c, double s) {
 }
 
 // Ray against an axis-aligned box centred at the origin with half extents h.
-bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h, double tmax, double* t,
-            Eigen::Vector3d* n) {
-  double tn = -std::numeric_limits<double>::infinity(), tf = std::numeric_limits<double>::infinity();
+bool rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h,
+            double tmax, double* t, Eigen::Vector3d* n) {
+  double tn = -std::numeric_limits<double>::infinity(),
+         tf = std::numeric_limits<double>::infinity();
   int an = -1, af = -1;
   for (int k = 0; k < 3; ++k) {
     if (std::abs(d[k]) < kEps) {
@@ -77,8 +78,8 @@ bool raySphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, dou
   return true;
 }
 
-bool rayCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double hh, double tmax, double* t,
-                 Eigen::Vector3d* n) {
+bool rayCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double hh,
+                 double tmax, double* t, Eigen::Vector3d* n) {
   double best = tmax;
   bool hit = false;
   const double a = d.x() * d.x() + d.y() * d.y();
@@ -120,13 +121,14 @@ bool pointInPolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y
   const size_t m = poly.size();
   for (size_t i = 0, j = m - 1; i < m; j = i++) {
     const Eigen::Vector2d &a = poly[j], &b = poly[i];
-    if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) inside = !inside;
+    if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+      inside = !inside;
   }
   return inside;
 }
 
-bool rayWall(const Obstacle& ob, size_t j, size_t i, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double best,
-             double* t, Eigen::Vector3d* n) {
+bool rayWall(const Obstacle& ob, size_t j, size_t i, const Eigen::Vector3d& o,
+             const Eigen::Vector3d& d, double best, double* t, Eigen::Vector3d* n) {
   const Eigen::Vector2d a = ob.polygon_ne[j], e = ob.polygon_ne[i] - ob.polygon_ne[j];
   // o2 + t d2 = a + u e  ->  solve 2x2.
   const double den = d.x() * (-e.y()) - d.y() * (-e.x());
@@ -147,8 +149,8 @@ bool rayWall(const Obstacle& ob, size_t j, size_t i, const Eigen::Vector3d& o, c
 // inside: optional classification of the hit point (accelerateCaps): 0 outside, 1 inside,
 // 2 (or no classifier) run the crossing test.
 template <typename Classify>
-bool rayCapWith(const Obstacle& ob, double zc, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double best,
-                double* t, Eigen::Vector3d* n, Classify inside) {
+bool rayCapWith(const Obstacle& ob, double zc, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                double best, double* t, Eigen::Vector3d* n, Classify inside) {
   if (std::abs(d.z()) <= kEps) return false;
   const double th = (zc - o.z()) / d.z();
   if (th <= kEps || th > best) return false;
@@ -160,13 +162,13 @@ bool rayCapWith(const Obstacle& ob, double zc, const Eigen::Vector3d& o, const E
   return true;
 }
 
-bool rayCap(const Obstacle& ob, double zc, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double best, double* t,
-            Eigen::Vector3d* n) {
+bool rayCap(const Obstacle& ob, double zc, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+            double best, double* t, Eigen::Vector3d* n) {
   return rayCapWith(ob, zc, o, d, best, t, n, [](double, double) { return 2; });
 }
 
-bool rayPrism(const Obstacle& ob, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
-              Eigen::Vector3d* n) {
+bool rayPrism(const Obstacle& ob, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax,
+              double* t, Eigen::Vector3d* n) {
   double best = tmax, th;
   Eigen::Vector3d nn;
   bool hit = false;
@@ -194,7 +196,8 @@ Scene::Scene(const World& world, double t) : world_(world), obs_(world.obstacles
   for (int k = 0; k < static_cast<int>(obs_.size()); ++k) {
     const Obstacle& o = obs_[k];
     if (o.type == Obstacle::Type::kPrism && o.polygon_ne.size() > kSplitEdges) {
-      const double hh = 0.5 * (o.bottom_depth - o.top_depth), zm = 0.5 * (o.bottom_depth + o.top_depth);
+      const double hh = 0.5 * (o.bottom_depth - o.top_depth),
+                   zm = 0.5 * (o.bottom_depth + o.top_depth);
       const size_t m = o.polygon_ne.size();
       for (size_t i = 0, j = m - 1; i < m; j = i++) {
         Primitive p;
@@ -207,7 +210,8 @@ Scene::Scene(const World& world, double t) : world_(world), obs_(world.obstacles
         prims_.push_back(p);
       }
       double r2 = 0;
-      for (const auto& q : o.polygon_ne) r2 = std::max(r2, (q - o.center_ned.head<2>()).squaredNorm());
+      for (const auto& q : o.polygon_ne)
+        r2 = std::max(r2, (q - o.center_ned.head<2>()).squaredNorm());
       for (double zc : {o.top_depth, o.bottom_depth}) {
         Primitive p;
         p.kind = Primitive::Kind::kCap;
@@ -228,8 +232,9 @@ Scene::Scene(const World& world, double t) : world_(world), obs_(world.obstacles
 }
 
 void Scene::accelerateCaps(int cells) {
-  if (cells < 4 || cells > 4096) throw std::invalid_argument("Scene::accelerateCaps: cells must be in [4, 4096], got " +
-                                                             std::to_string(cells));
+  if (cells < 4 || cells > 4096)
+    throw std::invalid_argument("Scene::accelerateCaps: cells must be in [4, 4096], got " +
+                                std::to_string(cells));
   cap_grids_.assign(obs_.size(), CapGrid());
   for (const Primitive& p : prims_) {
     if (p.kind != Primitive::Kind::kCap || !cap_grids_[p.owner].state.empty()) continue;
@@ -254,10 +259,14 @@ void Scene::accelerateCaps(int cells) {
     const double margin = 1e-3 * cell;
     for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
       const Eigen::Vector2d a = poly[j].cwiseMin(poly[i]), b = poly[j].cwiseMax(poly[i]);
-      const int i0 = std::max(0, static_cast<int>(std::floor((a.x() - margin - g.x0) * g.inv_cell)));
-      const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((b.x() + margin - g.x0) * g.inv_cell)));
-      const int j0 = std::max(0, static_cast<int>(std::floor((a.y() - margin - g.y0) * g.inv_cell)));
-      const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((b.y() + margin - g.y0) * g.inv_cell)));
+      const int i0 =
+          std::max(0, static_cast<int>(std::floor((a.x() - margin - g.x0) * g.inv_cell)));
+      const int i1 =
+          std::min(g.nx - 1, static_cast<int>(std::floor((b.x() + margin - g.x0) * g.inv_cell)));
+      const int j0 =
+          std::max(0, static_cast<int>(std::floor((a.y() - margin - g.y0) * g.inv_cell)));
+      const int j1 =
+          std::min(g.ny - 1, static_cast<int>(std::floor((b.y() + margin - g.y0) * g.inv_cell)));
       for (int cy = j0; cy <= j1; ++cy)
         for (int cx = i0; cx <= i1; ++cx) g.state[static_cast<size_t>(cy) * g.nx + cx] = 2;
     }
@@ -265,7 +274,8 @@ void Scene::accelerateCaps(int cells) {
     for (int cy = 0; cy < g.ny; ++cy)
       for (int cx = 0; cx < g.nx; ++cx) {
         std::uint8_t& st = g.state[static_cast<size_t>(cy) * g.nx + cx];
-        if (st != 2) st = pointInPolygon(poly, g.x0 + (cx + 0.5) * cell, g.y0 + (cy + 0.5) * cell) ? 1 : 0;
+        if (st != 2)
+          st = pointInPolygon(poly, g.x0 + (cx + 0.5) * cell, g.y0 + (cy + 0.5) * cell) ? 1 : 0;
       }
   }
 }
@@ -278,8 +288,8 @@ Eigen::Vector3d Scene::color(int object) const {
   return object == RayHit::kSeabed ? Eigen::Vector3d(0.62, 0.56, 0.42) : obs_[object].color;
 }
 
-bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
-                               Eigen::Vector3d* n) const {
+bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                               double tmax, double* t, Eigen::Vector3d* n) const {
   // Bounding-sphere rejection first.
   const Primitive& pr = prims_[i];
   const Eigen::Vector3d oc = pr.bc - o;
@@ -293,7 +303,8 @@ bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vec
     return rayWall(ob, (pr.edge + m - 1) % m, pr.edge, o, d, tmax, t, n);
   }
   if (pr.kind == Primitive::Kind::kCap) {
-    if (cap_grids_.empty() || cap_grids_[pr.owner].state.empty()) return rayCap(ob, pr.depth, o, d, tmax, t, n);
+    if (cap_grids_.empty() || cap_grids_[pr.owner].state.empty())
+      return rayCap(ob, pr.depth, o, d, tmax, t, n);
     const CapGrid& g = cap_grids_[pr.owner];
     return rayCapWith(ob, pr.depth, o, d, tmax, t, n, [&g](double x, double y) {
       const double fx = (x - g.x0) * g.inv_cell, fy = (y - g.y0) * g.inv_cell;
@@ -313,7 +324,8 @@ bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vec
       if (!ob.mesh) return false;
       const double c = std::cos(ob.yaw), s = std::sin(ob.yaw);
       Eigen::Vector3d nl;
-      if (!ob.mesh->intersect(toLocal(lo, c, s), toLocal(d, c, s), kEps, tmax, t, &nl)) return false;
+      if (!ob.mesh->intersect(toLocal(lo, c, s), toLocal(d, c, s), kEps, tmax, t, &nl))
+        return false;
       *n = toWorld(nl, c, s);
       return true;
     }
@@ -328,8 +340,8 @@ bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vec
   }
 }
 
-bool Scene::intersectSeabed(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
-                            Eigen::Vector3d* n) const {
+bool Scene::intersectSeabed(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax,
+                            double* t, Eigen::Vector3d* n) const {
   const SeabedGrid& g = world_.seabed_grid;
   if (g.empty()) {
     if (d.z() <= kEps) return false;

@@ -8,27 +8,40 @@
 namespace hrov_sim {
 
 void SensorNoise::validate() const {
-  const double v[] = {dvl_sigma_m_s, ahrs_yaw_sigma_rad, ahrs_rate_sigma_rad_s, depth_sigma_m, altimeter_sigma_m,
-                      usbl_range_sigma_m, usbl_range_sigma_rel, usbl_bearing_sigma_rad, usbl_elevation_sigma_rad,
+  const double v[] = {dvl_sigma_m_s,
+                      ahrs_yaw_sigma_rad,
+                      ahrs_rate_sigma_rad_s,
+                      depth_sigma_m,
+                      altimeter_sigma_m,
+                      usbl_range_sigma_m,
+                      usbl_range_sigma_rel,
+                      usbl_bearing_sigma_rad,
+                      usbl_elevation_sigma_rad,
                       usbl_processing_latency_s};
   for (double x : v)
-    if (!(x >= 0)) throw std::invalid_argument("sensor noise: every sigma and latency must be >= 0");
+    if (!(x >= 0))
+      throw std::invalid_argument("sensor noise: every sigma and latency must be >= 0");
   if (!(usbl_period_s > 0)) throw std::invalid_argument("sensor noise: usbl_period_s must be > 0");
-  if (!(sound_speed_m_s > 0)) throw std::invalid_argument("sensor noise: sound_speed_m_s must be > 0");
+  if (!(sound_speed_m_s > 0))
+    throw std::invalid_argument("sensor noise: sound_speed_m_s must be > 0");
 }
 
-SensorSuite::SensorSuite(const SensorNoise& n, unsigned seed) : n_cfg_(n), rng_(seed) { n_cfg_.validate(); }
+SensorSuite::SensorSuite(const SensorNoise& n, unsigned seed) : n_cfg_(n), rng_(seed) {
+  n_cfg_.validate();
+}
 
 DvlMeasurement SensorSuite::dvl(const VehicleState& s, double seabed_depth) {
   const double alt = seabed_depth - s.z;
-  DvlMeasurement m{s.u + g(n_cfg_.dvl_sigma_m_s), s.v + g(n_cfg_.dvl_sigma_m_s), s.w + g(n_cfg_.dvl_sigma_m_s),
-                   alt + g(n_cfg_.altimeter_sigma_m), alt > 0.3 && alt < n_cfg_.dvl_max_altitude_m};
+  DvlMeasurement m{s.u + g(n_cfg_.dvl_sigma_m_s), s.v + g(n_cfg_.dvl_sigma_m_s),
+                   s.w + g(n_cfg_.dvl_sigma_m_s), alt + g(n_cfg_.altimeter_sigma_m),
+                   alt > 0.3 && alt < n_cfg_.dvl_max_altitude_m};
   if (!m.valid) m.altitude = std::nan("");
   return m;
 }
 
 AhrsMeasurement SensorSuite::ahrs(const VehicleState& s) {
-  return {0.0, 0.0, hrov::wrapPi(s.psi + g(n_cfg_.ahrs_yaw_sigma_rad)), 0.0, 0.0, s.r + g(n_cfg_.ahrs_rate_sigma_rad_s)};
+  return {0.0, 0.0, hrov::wrapPi(s.psi + g(n_cfg_.ahrs_yaw_sigma_rad)),
+          0.0, 0.0, s.r + g(n_cfg_.ahrs_rate_sigma_rad_s)};
 }
 
 double SensorSuite::depth(const VehicleState& s) { return s.z + g(n_cfg_.depth_sigma_m); }
@@ -37,7 +50,8 @@ double SensorSuite::altimeter(const VehicleState& s, double seabed_depth) {
   return seabed_depth - s.z + g(n_cfg_.altimeter_sigma_m);
 }
 
-std::vector<UsblMeasurement> SensorSuite::usbl(double t, const VehicleState& s, const Eigen::Vector3d& ship) {
+std::vector<UsblMeasurement> SensorSuite::usbl(double t, const VehicleState& s,
+                                               const Eigen::Vector3d& ship) {
   if (t + 1e-9 >= next_usbl_) {
     next_usbl_ += n_cfg_.usbl_period_s;
     if (next_usbl_ < t) next_usbl_ = t + n_cfg_.usbl_period_s;

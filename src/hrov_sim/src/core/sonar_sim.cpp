@@ -39,31 +39,38 @@ void SonarConfig::validate() const {
   };
   if (beams < 2 || beams > 4096) bad("beams", "must be in [2, 4096]");
   if (rows < 2 || rows > 8192) bad("rows", "must be in [2, 8192]");
-  if (!(fov_azimuth_deg > 0 && fov_azimuth_deg < 180)) bad("fov_azimuth_deg", "must be in (0, 180)");
-  if (!(fov_elevation_deg > 0 && fov_elevation_deg < 90)) bad("fov_elevation_deg", "must be in (0, 90)");
+  if (!(fov_azimuth_deg > 0 && fov_azimuth_deg < 180))
+    bad("fov_azimuth_deg", "must be in (0, 180)");
+  if (!(fov_elevation_deg > 0 && fov_elevation_deg < 90))
+    bad("fov_elevation_deg", "must be in (0, 90)");
   if (!(beam_width_elevation_deg > 0)) bad("beam_width_elevation_deg", "must be > 0");
   if (!(max_range_m > 0 && max_range_m <= 1000)) bad("max_range_m", "must be in (0, 1000]");
-  if (!(min_range_m >= 0 && min_range_m < max_range_m)) bad("min_range_m", "must be in [0, max_range_m)");
+  if (!(min_range_m >= 0 && min_range_m < max_range_m))
+    bad("min_range_m", "must be in [0, max_range_m)");
   if (!(frequency_hz > 0)) bad("frequency_hz", "must be > 0");
   if (!(sound_speed_m_s > 0)) bad("sound_speed_m_s", "must be > 0");
   if (rays_per_beam < 2 || rays_per_beam > 256) bad("rays_per_beam", "must be in [2, 256]");
   if (!mount_frd.allFinite()) bad("mount_frd", "must be finite");
-  if (!std::isfinite(mount_tilt_deg) || std::abs(mount_tilt_deg) > 90) bad("mount_tilt_deg", "must be in [-90, 90]");
+  if (!std::isfinite(mount_tilt_deg) || std::abs(mount_tilt_deg) > 90)
+    bad("mount_tilt_deg", "must be in [-90, 90]");
   if (!std::isfinite(mount_yaw_deg)) bad("mount_yaw_deg", "must be finite");
   const double max_rate = sound_speed_m_s / (2.0 * max_range_m);
   if (!(ping_rate_hz > 0 && ping_rate_hz <= max_rate * (1 + 1e-9)))
-    bad("ping_rate_hz", "must be in (0, c / (2 R) = " + std::to_string(max_rate) + "] (two-way travel time)");
+    bad("ping_rate_hz",
+        "must be in (0, c / (2 R) = " + std::to_string(max_rate) + "] (two-way travel time)");
   if (!(absorption_db_per_m >= 0)) bad("absorption_db_per_m", "must be >= 0");
   if (!(tvg_spreading_db_per_decade >= 0 && tvg_spreading_db_per_decade <= 40))
     bad("tvg_spreading_db_per_decade", "must be in [0, 40]");
   if (!(incidence_exponent >= 0)) bad("incidence_exponent", "must be >= 0");
   if (!(scatterer_gain >= 0)) bad("scatterer_gain", "must be >= 0");
-  if (!(scatterer_radius_m > 0 && scatterer_radius_m < 0.5 * kCell)) bad("scatterer_radius_m", "must be in (0, 0.125)");
+  if (!(scatterer_radius_m > 0 && scatterer_radius_m < 0.5 * kCell))
+    bad("scatterer_radius_m", "must be in (0, 0.125)");
   if (!(reference_level > 0)) bad("reference_level", "must be > 0");
   if (!(dynamic_range_db > 0)) bad("dynamic_range_db", "must be > 0");
   if (!std::isfinite(noise_db)) bad("noise_db", "must be finite");
   if (speckle_looks < 0 || speckle_looks > 16) bad("speckle_looks", "must be in [0, 16]");
-  if (!(crosstalk_sigma_beams >= 0 && crosstalk_sigma_beams <= 16)) bad("crosstalk_sigma_beams", "must be in [0, 16]");
+  if (!(crosstalk_sigma_beams >= 0 && crosstalk_sigma_beams <= 16))
+    bad("crosstalk_sigma_beams", "must be in [0, 16]");
   if (display_width < 16 || display_height < 16) bad("display_width/height", "must be >= 16");
 }
 
@@ -74,7 +81,8 @@ SonarSimulator::SonarSimulator(const SonarConfig& cfg) : cfg_(cfg) {
     const int rad = static_cast<int>(std::ceil(3 * cfg_.crosstalk_sigma_beams));
     double sum = 0;
     for (int k = -rad; k <= rad; ++k) {
-      kernel_.push_back(static_cast<float>(std::exp(-0.5 * k * k / (cfg_.crosstalk_sigma_beams * cfg_.crosstalk_sigma_beams))));
+      kernel_.push_back(static_cast<float>(
+          std::exp(-0.5 * k * k / (cfg_.crosstalk_sigma_beams * cfg_.crosstalk_sigma_beams))));
       sum += kernel_.back();
     }
     for (float& k : kernel_) k = static_cast<float>(k / sum);
@@ -104,7 +112,8 @@ void SonarSimulator::displayMaps(cv::Mat* map_x, cv::Mat* map_y) const {
       if (rho <= radius && std::abs(th) <= half && dy >= 0) {
         mx = static_cast<float>((th / (2 * half) + 0.5) * cfg_.beams);  // column (eq. 6.6 layout)
         mx = std::min(mx, cfg_.beams - 1.0f);
-        my = static_cast<float>(std::min(rho / radius * cfg_.rows, cfg_.rows - 1.0));  // row (eq. 6.5)
+        my = static_cast<float>(
+            std::min(rho / radius * cfg_.rows, cfg_.rows - 1.0));  // row (eq. 6.5)
       }
       map_x->at<float>(y, x) = mx;
       map_y->at<float>(y, x) = my;
@@ -114,11 +123,16 @@ void SonarSimulator::displayMaps(cv::Mat* map_x, cv::Mat* map_y) const {
 double SonarSimulator::beamAzimuth(int beam) const {
   return (beam - 0.5 * cfg_.beams) * cfg_.fov_azimuth_deg / cfg_.beams * hrov::kDegToRad;
 }
-double SonarSimulator::rowRange(double row) const { return row * cfg_.max_range_m / cfg_.rows; }  // eq. (6.5)
-double SonarSimulator::minPingPeriod() const { return 2.0 * cfg_.max_range_m / cfg_.sound_speed_m_s; }
+double SonarSimulator::rowRange(double row) const {
+  return row * cfg_.max_range_m / cfg_.rows;
+}  // eq. (6.5)
+double SonarSimulator::minPingPeriod() const {
+  return 2.0 * cfg_.max_range_m / cfg_.sound_speed_m_s;
+}
 double SonarSimulator::pingPeriod() const { return 1.0 / cfg_.ping_rate_hz; }
 
-SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, double t, std::uint64_t seed) const {
+SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, double t,
+                                  std::uint64_t seed) const {
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
       !std::isfinite(pose.yaw) || !std::isfinite(t))
     throw std::invalid_argument("SonarSimulator::render: non-finite pose or time");
@@ -130,7 +144,7 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
   const Eigen::Matrix3d Rb = hrov::rotationNedFrd(pose.roll, pose.pitch, pose.yaw);
   // Sonar frame: mount yaw, then tilt down (a negative pitch in FRD).
   const Eigen::Matrix3d Rs = Rb * hrov::rotationNedFrd(0, -cfg_.mount_tilt_deg * hrov::kDegToRad,
-                                                      cfg_.mount_yaw_deg * hrov::kDegToRad);
+                                                       cfg_.mount_yaw_deg * hrov::kDegToRad);
   const Eigen::Vector3d o = pose.position_ned + Rb * cfg_.mount_frd;
   frame.sonar_position_ned = o;
   frame.sonar_rotation = Rs;
@@ -202,7 +216,8 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
     const std::uint64_t h = hashCell(ci, cj, cfg_.seabed_seed);
     if ((h & 0xFFFFFF) * (1.0 / 16777216.0) >= dens) return false;
     const double u1 = ((h >> 24) & 0xFFFF) / 65536.0, u2 = ((h >> 40) & 0xFFFF) / 65536.0;
-    *c = {(ci + 0.0) * kCell + rs + u1 * (kCell - 2 * rs), (cj + 0.0) * kCell + rs + u2 * (kCell - 2 * rs)};
+    *c = {(ci + 0.0) * kCell + rs + u1 * (kCell - 2 * rs),
+          (cj + 0.0) * kCell + rs + u2 * (kCell - 2 * rs)};
     *s = std::pow(10.0, -1.5 * (h >> 56) / 255.0);  // strengths log-uniform over 15 dB
     return true;
   };
@@ -219,7 +234,8 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
     candB.assign(cand.begin() + start[b], cand.begin() + start[b + 1]);
     for (int i = 0; i < N; ++i) {
       // Thesis eq. (6.1): direction of azimuth theta, elevation phi in the sonar frame.
-      const Eigen::Vector3d ds(std::cos(phi[i]) * std::cos(th), std::cos(phi[i]) * std::sin(th), std::sin(phi[i]));
+      const Eigen::Vector3d ds(std::cos(phi[i]) * std::cos(th), std::cos(phi[i]) * std::sin(th),
+                               std::sin(phi[i]));
       const Eigen::Vector3d d = Rs * ds;
       RayHit hit;
       obj[i] = -2;
@@ -230,7 +246,8 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
       rr[i] = hit.t;
       pts[i] = o + hit.t * d;
       const double cosInc = std::max(0.0, -hit.normal.dot(d));
-      ee[i] = wgt[i] * scene.reflectivity(hit.object) * std::pow(cosInc, cfg_.incidence_exponent) * rangeGain(hit.t);
+      ee[i] = wgt[i] * scene.reflectivity(hit.object) * std::pow(cosInc, cfg_.incidence_exponent) *
+              rangeGain(hit.t);
       if (hit.t > R) {
         if (hit.object != RayHit::kSeabed) obj[i] = -2;
         continue;
@@ -259,7 +276,8 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
     for (int i = 0; i + 1 < N; ++i) {
       const bool h0 = obj[i] != -2, h1 = obj[i + 1] != -2;
       const bool paired = h0 && h1 && obj[i] == obj[i + 1] &&
-                          (obj[i] == RayHit::kSeabed || std::abs(rr[i] - rr[i + 1]) < 0.25 * std::max(rr[i], rr[i + 1]) + 0.5);
+                          (obj[i] == RayHit::kSeabed ||
+                           std::abs(rr[i] - rr[i + 1]) < 0.25 * std::max(rr[i], rr[i + 1]) + 0.5);
       if (paired) {
         const bool rev = rr[i] > rr[i + 1];
         const int lo = rev ? i + 1 : i, hi = rev ? i : i + 1;
@@ -271,7 +289,8 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
         // seabed brightness has no steps at the ray boundaries; scaled to keep the energy.
         const double dlo = ee[lo] / span[lo], dhi = ee[hi] / span[hi];
         double tot = 0;
-        for (int k = klo; k <= khi; ++k) tot += dlo + (n > 1 ? double(k - klo) / (n - 1) : 0.5) * (dhi - dlo);
+        for (int k = klo; k <= khi; ++k)
+          tot += dlo + (n > 1 ? double(k - klo) / (n - 1) : 0.5) * (dhi - dlo);
         const double norm = tot > 0 ? 0.5 * (ee[lo] + ee[hi]) / tot : 0.0;
         for (int k = klo; k <= std::min(khi, H - 1); ++k) {
           const double s = n > 1 ? double(k - klo) / (n - 1) : 0.5;
@@ -282,8 +301,10 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
           const double dr = rr[hi] - rr[lo];
           for (int k = std::max(klo, kMin); k <= khi && k < H; ++k) {
             if (k / binPerM > R) break;
-            const double sa = dr > 1e-9 ? std::clamp((k - 0.5) / binPerM - rr[lo], 0.0, dr) / dr : 0.0;
-            const double sb = dr > 1e-9 ? std::clamp((k + 0.5) / binPerM - rr[lo], 0.0, dr) / dr : 1.0;
+            const double sa =
+                dr > 1e-9 ? std::clamp((k - 0.5) / binPerM - rr[lo], 0.0, dr) / dr : 0.0;
+            const double sb =
+                dr > 1e-9 ? std::clamp((k + 0.5) / binPerM - rr[lo], 0.0, dr) / dr : 1.0;
             const Eigen::Vector2d pa = (pts[lo] + sa * (pts[hi] - pts[lo])).head<2>();
             const Eigen::Vector2d pb = (pts[lo] + sb * (pts[hi] - pts[lo])).head<2>();
             const std::int64_t ca[2] = {static_cast<std::int64_t>(std::floor(pa.x() / kCell)),
@@ -297,7 +318,9 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
               double strength;
               if (!scatterer(ci, cj, &c, &strength)) continue;
               const Eigen::Vector2d ab = pb - pa;
-              const double u = ab.squaredNorm() > 0 ? std::clamp((c - pa).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+              const double u = ab.squaredNorm() > 0
+                                   ? std::clamp((c - pa).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                                   : 0.0;
               if ((pa + u * ab - c).norm() > rs) continue;
               const double s = 0.5 * (sa + sb);
               const double w = (wgt[lo] + s * (wgt[hi] - wgt[lo])) * (N - 1);
@@ -306,8 +329,10 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
           }
         }
       } else {
-        if (h0 && rr[i] <= R) deposit(b, static_cast<int>(std::lround(rr[i] * binPerM)), 0.5 * ee[i]);
-        if (h1 && rr[i + 1] <= R) deposit(b, static_cast<int>(std::lround(rr[i + 1] * binPerM)), 0.5 * ee[i + 1]);
+        if (h0 && rr[i] <= R)
+          deposit(b, static_cast<int>(std::lround(rr[i] * binPerM)), 0.5 * ee[i]);
+        if (h1 && rr[i + 1] <= R)
+          deposit(b, static_cast<int>(std::lround(rr[i + 1] * binPerM)), 0.5 * ee[i + 1]);
       }
     }
   }
@@ -344,7 +369,8 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
     }
   }
   frame.raw.create(H, W, CV_8UC1);
-  const float noise = static_cast<float>(cfg_.reference_level * std::pow(10.0, cfg_.noise_db / 10.0));
+  const float noise =
+      static_cast<float>(cfg_.reference_level * std::pow(10.0, cfg_.noise_db / 10.0));
   const float dbRef = static_cast<float>(10.0 * std::log10(cfg_.reference_level));
   const float scale = static_cast<float>(255.0 / cfg_.dynamic_range_db);
   const float floorDb = dbRef - static_cast<float>(cfg_.dynamic_range_db);

@@ -18,10 +18,11 @@ ThrusterBank::ThrusterBank(const hrov::ThrusterLayout& layout)
 
 void ThrusterBank::command(const std::vector<double>& rpm) {
   if (rpm.size() != cmd_.size())
-    throw std::invalid_argument("thruster command has " + std::to_string(rpm.size()) + " entries, expected " +
-                                std::to_string(cmd_.size()));
+    throw std::invalid_argument("thruster command has " + std::to_string(rpm.size()) +
+                                " entries, expected " + std::to_string(cmd_.size()));
   const double lim = layout_.curve.max_rpm;
-  for (size_t i = 0; i < rpm.size(); ++i) cmd_[i] = std::isfinite(rpm[i]) ? hrov::clamp(rpm[i], -lim, lim) : 0.0;
+  for (size_t i = 0; i < rpm.size(); ++i)
+    cmd_[i] = std::isfinite(rpm[i]) ? hrov::clamp(rpm[i], -lim, lim) : 0.0;
 }
 
 void ThrusterBank::stop() { std::fill(cmd_.begin(), cmd_.end(), 0.0); }
@@ -37,14 +38,15 @@ void ThrusterBank::step(double dt) {
 
 void ThrusterBank::setFaults(const std::vector<ThrusterFaultState>& f) {
   if (f.size() != faults_.size())
-    throw std::invalid_argument("thruster faults: " + std::to_string(f.size()) + " entries, expected " +
-                                std::to_string(faults_.size()));
+    throw std::invalid_argument("thruster faults: " + std::to_string(f.size()) +
+                                " entries, expected " + std::to_string(faults_.size()));
   faults_ = f;
 }
 
 Eigen::Matrix<double, 6, 1> ThrusterBank::wrench() const {
   Eigen::VectorXd f(static_cast<int>(rpm_.size()));
-  for (size_t i = 0; i < rpm_.size(); ++i) f[static_cast<int>(i)] = faults_[i].thrust_gain * layout_.curve.thrust(rpm_[i]);
+  for (size_t i = 0; i < rpm_.size(); ++i)
+    f[static_cast<int>(i)] = faults_[i].thrust_gain * layout_.curve.thrust(rpm_[i]);
   return t_ * f;
 }
 

@@ -10,23 +10,46 @@ namespace hrov_sim {
 
 void VehicleParams::validate() const {
   auto fin = [](double v, const char* n) {
-    if (!std::isfinite(v)) throw std::invalid_argument(std::string("vehicle parameter '") + n + "' is not finite");
+    if (!std::isfinite(v))
+      throw std::invalid_argument(std::string("vehicle parameter '") + n + "' is not finite");
   };
-  fin(m, "m"); fin(iz, "iz"); fin(x_udot, "x_udot"); fin(y_vdot, "y_vdot"); fin(z_wdot, "z_wdot");
-  fin(n_rdot, "n_rdot"); fin(x_u, "x_u"); fin(y_v, "y_v"); fin(z_w, "z_w"); fin(n_r, "n_r");
-  fin(x_uu, "x_uu"); fin(y_vv, "y_vv"); fin(z_ww, "z_ww"); fin(n_rr, "n_rr"); fin(net_weight_n, "net_weight_n");
+  fin(m, "m");
+  fin(iz, "iz");
+  fin(x_udot, "x_udot");
+  fin(y_vdot, "y_vdot");
+  fin(z_wdot, "z_wdot");
+  fin(n_rdot, "n_rdot");
+  fin(x_u, "x_u");
+  fin(y_v, "y_v");
+  fin(z_w, "z_w");
+  fin(n_r, "n_r");
+  fin(x_uu, "x_uu");
+  fin(y_vv, "y_vv");
+  fin(z_ww, "z_ww");
+  fin(n_rr, "n_rr");
+  fin(net_weight_n, "net_weight_n");
   if (m <= 0) throw std::invalid_argument("vehicle parameter 'm' must be > 0");
   if (mu() <= 0 || mv() <= 0 || mw() <= 0)
-    throw std::invalid_argument("vehicle parameters: m - X_udot, m - Y_vdot, m - Z_wdot must be > 0");
-  if (mr() <= 0) throw std::invalid_argument("vehicle parameters: Iz - N_rdot must be > 0 (see the note on N_rdot in vehicle_model.h)");
+    throw std::invalid_argument(
+        "vehicle parameters: m - X_udot, m - Y_vdot, m - Z_wdot must be > 0");
+  if (mr() <= 0)
+    throw std::invalid_argument(
+        "vehicle parameters: Iz - N_rdot must be > 0 (see the note on N_rdot in vehicle_model.h)");
   if (x_u > 0 || y_v > 0 || z_w > 0 || n_r > 0 || x_uu > 0 || y_vv > 0 || z_ww > 0 || n_rr > 0)
-    throw std::invalid_argument("vehicle parameters: damping derivatives (X_u, X_uu, ...) must be <= 0");
+    throw std::invalid_argument(
+        "vehicle parameters: damping derivatives (X_u, X_uu, ...) must be <= 0");
 }
 
 VehicleState VehicleState::fromVec(const Eigen::Matrix<double, 8, 1>& s) {
   VehicleState v;
-  v.x = s[0]; v.y = s[1]; v.z = s[2]; v.psi = s[3];
-  v.u = s[4]; v.v = s[5]; v.w = s[6]; v.r = s[7];
+  v.x = s[0];
+  v.y = s[1];
+  v.z = s[2];
+  v.psi = s[3];
+  v.u = s[4];
+  v.v = s[5];
+  v.w = s[6];
+  v.r = s[7];
   return v;
 }
 

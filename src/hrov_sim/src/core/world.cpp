@@ -70,27 +70,29 @@ void noDuplicateKeys(const YAML::Node& n, const std::string& ctx) {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
       const auto it = seen.find(k);
       if (it != seen.end())
-        throw WorldError(ctx + ": duplicate key '" + k + "'" + where(kv.first) + ", first at line " +
-                         std::to_string(it->second));
+        throw WorldError(ctx + ": duplicate key '" + k + "'" + where(kv.first) +
+                         ", first at line " + std::to_string(it->second));
       seen[k] = kv.first.Mark().line + 1;
       noDuplicateKeys(kv.second, ctx == "world" ? k : ctx + "." + k);
     }
   } else if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i) noDuplicateKeys(n[i], ctx + "[" + std::to_string(i) + "]");
+    for (size_t i = 0; i < n.size(); ++i)
+      noDuplicateKeys(n[i], ctx + "[" + std::to_string(i) + "]");
   }
 }
 
 // A position [N, E, D] (or its horizontal part): north and east in the operating area, the
 // depth within the world's depths.
-Eigen::Vector3d boundedPosition(const Eigen::Vector3d& p, const std::string& what, const YAML::Node& n) {
+Eigen::Vector3d boundedPosition(const Eigen::Vector3d& p, const std::string& what,
+                                const YAML::Node& n) {
   bounded(p.x(), kHorizontal, what + "[0] (north)", n);
   bounded(p.y(), kHorizontal, what + "[1] (east)", n);
   bounded(p.z(), kWorldDepth, what + "[2] (depth)", n);
   return p;
 }
 
-double num(const YAML::Node& parent, const std::string& key, const std::string& ctx, bool required = true,
-           double def = 0.0) {
+double num(const YAML::Node& parent, const std::string& key, const std::string& ctx,
+           bool required = true, double def = 0.0) {
   const YAML::Node n = parent[key];
   if (!n) {
     if (required) throw WorldError(ctx + ": missing key '" + key + "'" + where(parent));
@@ -101,7 +103,8 @@ double num(const YAML::Node& parent, const std::string& key, const std::string& 
 
 double num(const YAML::Node& parent, const std::string& key, const std::string& ctx, const Bound& b,
            bool required = true, double def = 0.0) {
-  return bounded(num(parent, key, ctx, required, def), b, ctx + "." + key, parent[key] ? parent[key] : parent);
+  return bounded(num(parent, key, ctx, required, def), b, ctx + "." + key,
+                 parent[key] ? parent[key] : parent);
 }
 
 template <int N>
@@ -121,23 +124,29 @@ Eigen::Vector3d vec3(const YAML::Node& parent, const std::string& key, const std
 
 std::string str(const YAML::Node& parent, const std::string& key, const std::string& ctx) {
   const YAML::Node n = parent[key];
-  if (!n || !n.IsScalar()) throw WorldError(ctx + ": missing or non-scalar key '" + key + "'" + where(parent));
+  if (!n || !n.IsScalar())
+    throw WorldError(ctx + ": missing or non-scalar key '" + key + "'" + where(parent));
   return n.as<std::string>();
 }
 
-double unitInterval(const YAML::Node& parent, const std::string& key, const std::string& ctx, double def) {
+double unitInterval(const YAML::Node& parent, const std::string& key, const std::string& ctx,
+                    double def) {
   const double v = num(parent, key, ctx, false, def);
-  if (v < 0 || v > 1) throw WorldError(ctx + "." + key + ": must be in [0, 1]" + where(parent[key]));
+  if (v < 0 || v > 1)
+    throw WorldError(ctx + "." + key + ": must be in [0, 1]" + where(parent[key]));
   return v;
 }
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 bool segmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                    const Eigen::Vector2d& d) {
   const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a);
   const double d3 = cross2(d - c, a - c), d4 = cross2(d - c, b - c);
-  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
+         d4 != 0;
 }
 
 void finishPrism(Obstacle* ob) {
@@ -163,12 +172,14 @@ const std::map<std::string, std::set<std::string>>& typeKeys() {
 
 // One obstacle geometry. For moving shapes (`relative`), name and centre are optional and
 // coordinates are relative to the track point.
-Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::string& base_dir, bool relative) {
+Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::string& base_dir,
+                    bool relative) {
   if (!n.IsMap()) throw WorldError(ctx + ": expected a mapping" + where(n));
   const std::string type = str(n, "type", ctx);
   const auto it = typeKeys().find(type);
   if (it == typeKeys().end())
-    throw WorldError(ctx + ".type: unknown type '" + type + "' (box, cylinder, sphere, prism, mesh)" + where(n));
+    throw WorldError(ctx + ".type: unknown type '" + type +
+                     "' (box, cylinder, sphere, prism, mesh)" + where(n));
   std::set<std::string> allowed = it->second;
   allowed.insert({"type", "reflectivity", "color"});
   if (!relative) allowed.insert("name");
@@ -194,7 +205,8 @@ Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::stri
     ob.type = Obstacle::Type::kBox;
     ob.center_ned = center();
     ob.size = vec3(n, "size", ctx);
-    for (int i = 0; i < 3; ++i) bounded(ob.size[i], kSize, ctx + ".size[" + std::to_string(i) + "]", n["size"]);
+    for (int i = 0; i < 3; ++i)
+      bounded(ob.size[i], kSize, ctx + ".size[" + std::to_string(i) + "]", n["size"]);
   } else if (type == "cylinder") {
     ob.type = Obstacle::Type::kCylinder;
     ob.center_ned = center();
@@ -220,32 +232,36 @@ Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::stri
     double area2 = 0;
     const size_t m = ob.polygon_ne.size();
     for (size_t i = 0; i < m; ++i) area2 += cross2(ob.polygon_ne[i], ob.polygon_ne[(i + 1) % m]);
-    if (std::abs(area2) < 1e-9) throw WorldError(ctx + ".points: the polygon has no area" + where(pts));
+    if (std::abs(area2) < 1e-9)
+      throw WorldError(ctx + ".points: the polygon has no area" + where(pts));
     for (size_t i = 0; i < m; ++i)
       for (size_t j = i + 2; j < m; ++j) {
         if (i == 0 && j == m - 1) continue;  // adjacent through the closing edge
-        if (segmentsCross(ob.polygon_ne[i], ob.polygon_ne[(i + 1) % m], ob.polygon_ne[j], ob.polygon_ne[(j + 1) % m]))
-          throw WorldError(ctx + ".points: the polygon intersects itself (edges " + std::to_string(i) + " and " +
-                           std::to_string(j) + ")" + where(pts));
+        if (segmentsCross(ob.polygon_ne[i], ob.polygon_ne[(i + 1) % m], ob.polygon_ne[j],
+                          ob.polygon_ne[(j + 1) % m]))
+          throw WorldError(ctx + ".points: the polygon intersects itself (edges " +
+                           std::to_string(i) + " and " + std::to_string(j) + ")" + where(pts));
       }
     ob.top_depth = num(n, "top_depth", ctx, kWorldDepth);
     ob.bottom_depth = num(n, "bottom_depth", ctx, kWorldDepth);
     if (ob.bottom_depth <= ob.top_depth)
-      throw WorldError(ctx + ".bottom_depth: must be greater than top_depth" + where(n["bottom_depth"]));
+      throw WorldError(ctx + ".bottom_depth: must be greater than top_depth" +
+                       where(n["bottom_depth"]));
     finishPrism(&ob);
   } else {  // mesh
     ob.type = Obstacle::Type::kMesh;
     const std::string file = str(n, "file", ctx);
-    ob.center_ned = relative && !n["position"]
-                        ? Eigen::Vector3d::Zero().eval()
-                        : boundedPosition(vec3(n, "position", ctx), ctx + ".position", n["position"]);
+    ob.center_ned = relative && !n["position"] ? Eigen::Vector3d::Zero().eval()
+                                               : boundedPosition(vec3(n, "position", ctx),
+                                                                 ctx + ".position", n["position"]);
     Eigen::Vector3d scale = Eigen::Vector3d::Ones();
     if (const YAML::Node s = n["scale"]) {
       if (s.IsSequence())
         scale = vecN<3>(s, ctx + ".scale");
       else
         scale.setConstant(toNum(s, ctx + ".scale"));
-      for (int i = 0; i < 3; ++i) bounded(scale[i], kSize, ctx + ".scale[" + std::to_string(i) + "]", s);
+      for (int i = 0; i < 3; ++i)
+        bounded(scale[i], kSize, ctx + ".scale[" + std::to_string(i) + "]", s);
     }
     const std::string path = !file.empty() && file[0] == '/' ? file : base_dir + "/" + file;
     try {
@@ -254,13 +270,18 @@ Obstacle parseShape(const YAML::Node& n, const std::string& ctx, const std::stri
       throw WorldError(ctx + ".file: " + e.what() + where(n["file"]));
     }
     const Eigen::Vector3d ext = ob.mesh->boundsMax() - ob.mesh->boundsMin();
-    bounded(ext.maxCoeff(), {0.0, L::kMaxObjectSizeM, "m", false}, ctx + " extent (scaled mesh)", n["file"]);
+    bounded(ext.maxCoeff(), {0.0, L::kMaxObjectSizeM, "m", false}, ctx + " extent (scaled mesh)",
+            n["file"]);
   }
   return ob;
 }
 
-MovingObstacle parseMoving(const YAML::Node& n, const std::string& ctx, const std::string& base_dir) {
-  onlyKeys(n, {"name", "shape", "waypoints", "speed_m_s", "start_time_s", "at_end", "yaw_mode", "yaw_deg"}, ctx);
+MovingObstacle parseMoving(const YAML::Node& n, const std::string& ctx,
+                           const std::string& base_dir) {
+  onlyKeys(
+      n,
+      {"name", "shape", "waypoints", "speed_m_s", "start_time_s", "at_end", "yaw_mode", "yaw_deg"},
+      ctx);
   MovingObstacle m;
   m.name = str(n, "name", ctx);
   if (!n["shape"]) throw WorldError(ctx + ": missing key 'shape'" + where(n));
@@ -285,7 +306,8 @@ MovingObstacle parseMoving(const YAML::Node& n, const std::string& ctx, const st
     else if (e == "reverse")
       m.at_end = MovingObstacle::AtEnd::kReverse;
     else
-      throw WorldError(ctx + ".at_end: unknown value '" + e + "' (stop, loop, reverse)" + where(n["at_end"]));
+      throw WorldError(ctx + ".at_end: unknown value '" + e + "' (stop, loop, reverse)" +
+                       where(n["at_end"]));
   }
   if (n["yaw_mode"]) {
     const std::string y = str(n, "yaw_mode", ctx);
@@ -294,7 +316,8 @@ MovingObstacle parseMoving(const YAML::Node& n, const std::string& ctx, const st
     else if (y == "fixed")
       m.yaw_follows_heading = false;
     else
-      throw WorldError(ctx + ".yaw_mode: unknown value '" + y + "' (heading, fixed)" + where(n["yaw_mode"]));
+      throw WorldError(ctx + ".yaw_mode: unknown value '" + y + "' (heading, fixed)" +
+                       where(n["yaw_mode"]));
   }
   m.yaw_offset = num(n, "yaw_deg", ctx, kYawDeg, false, 0.0) * hrov::kDegToRad;
   return m;
@@ -316,21 +339,24 @@ SeabedGrid parseGrid(const YAML::Node& g) {
   grid.rows = static_cast<int>(d.size());
   for (size_t r = 0; r < d.size(); ++r) {
     const std::string rc = ctx + ".depths[" + std::to_string(r) + "]";
-    if (!d[r].IsSequence() || d[r].size() < 2) throw WorldError(rc + ": expected a list of >= 2 depths" + where(d[r]));
+    if (!d[r].IsSequence() || d[r].size() < 2)
+      throw WorldError(rc + ": expected a list of >= 2 depths" + where(d[r]));
     if (r == 0) grid.cols = static_cast<int>(d[r].size());
     if (static_cast<int>(d[r].size()) != grid.cols)
       throw WorldError(rc + ": has " + std::to_string(d[r].size()) + " depths, row 0 has " +
                        std::to_string(grid.cols) + where(d[r]));
     for (size_t c = 0; c < d[r].size(); ++c) {
       const double v = bounded(toNum(d[r][c], rc + "[" + std::to_string(c) + "]"),
-                               {0.0, L::kWorldMaxDepthM, "m (world depths)", true}, rc + "[" + std::to_string(c) + "]",
-                               d[r][c]);
+                               {0.0, L::kWorldMaxDepthM, "m (world depths)", true},
+                               rc + "[" + std::to_string(c) + "]", d[r][c]);
       grid.depths.push_back(v);
     }
   }
   // The far corner stays in the operating area.
-  bounded(grid.origin_n + (grid.rows - 1) * grid.cell_m, kHorizontal, ctx + " north end (origin + rows x cell_m)", g);
-  bounded(grid.origin_e + (grid.cols - 1) * grid.cell_m, kHorizontal, ctx + " east end (origin + columns x cell_m)", g);
+  bounded(grid.origin_n + (grid.rows - 1) * grid.cell_m, kHorizontal,
+          ctx + " north end (origin + rows x cell_m)", g);
+  bounded(grid.origin_e + (grid.cols - 1) * grid.cell_m, kHorizontal,
+          ctx + " east end (origin + columns x cell_m)", g);
   grid.min_depth = *std::min_element(grid.depths.begin(), grid.depths.end());
   grid.max_depth = *std::max_element(grid.depths.begin(), grid.depths.end());
   return grid;
@@ -339,15 +365,19 @@ SeabedGrid parseGrid(const YAML::Node& g) {
 World parse(const YAML::Node& root, const std::string& base_dir) {
   World w;
   if (!root.IsMap()) throw WorldError("world: expected a mapping at the top level" + where(root));
-  onlyKeys(root, {"name", "seabed", "support_ship", "targets", "obstacles", "moving_obstacles"}, "world");
+  onlyKeys(root, {"name", "seabed", "support_ship", "targets", "obstacles", "moving_obstacles"},
+           "world");
   w.name = str(root, "name", "world");
   if (const YAML::Node sb = root["seabed"]) {
-    onlyKeys(sb, {"depth_m", "reflectivity", "scatterer_density", "scatterer_reflectivity", "grid"}, "seabed");
+    onlyKeys(sb, {"depth_m", "reflectivity", "scatterer_density", "scatterer_reflectivity", "grid"},
+             "seabed");
     if (sb["grid"]) w.seabed_grid = parseGrid(sb["grid"]);
-    w.seabed_depth = num(sb, "depth_m", "seabed", {0.0, L::kWorldMaxDepthM, "m (world depths)", true},
-                         w.seabed_grid.empty(), w.seabed_grid.max_depth);
+    w.seabed_depth =
+        num(sb, "depth_m", "seabed", {0.0, L::kWorldMaxDepthM, "m (world depths)", true},
+            w.seabed_grid.empty(), w.seabed_grid.max_depth);
     w.seabed_reflectivity = unitInterval(sb, "reflectivity", "seabed", w.seabed_reflectivity);
-    w.seabed_scatterer_density = unitInterval(sb, "scatterer_density", "seabed", w.seabed_scatterer_density);
+    w.seabed_scatterer_density =
+        unitInterval(sb, "scatterer_density", "seabed", w.seabed_scatterer_density);
     w.seabed_scatterer_reflectivity =
         unitInterval(sb, "scatterer_reflectivity", "seabed", w.seabed_scatterer_reflectivity);
   }
@@ -364,8 +394,10 @@ World parse(const YAML::Node& root, const std::string& base_dir) {
       const std::string ctx = "targets[" + std::to_string(i) + "]";
       onlyKeys(t[i], {"name", "north", "east", "depth"}, ctx);
       Target tg{str(t[i], "name", ctx),
-                {num(t[i], "north", ctx, kHorizontal), num(t[i], "east", ctx, kHorizontal), num(t[i], "depth", ctx, kWorldDepth)}};
-      if (!tnames.insert(tg.name).second) throw WorldError(ctx + ": duplicate name '" + tg.name + "'" + where(t[i]));
+                {num(t[i], "north", ctx, kHorizontal), num(t[i], "east", ctx, kHorizontal),
+                 num(t[i], "depth", ctx, kWorldDepth)}};
+      if (!tnames.insert(tg.name).second)
+        throw WorldError(ctx + ": duplicate name '" + tg.name + "'" + where(t[i]));
       w.targets.push_back(tg);
     }
   }
@@ -374,7 +406,8 @@ World parse(const YAML::Node& root, const std::string& base_dir) {
     for (size_t i = 0; i < o.size(); ++i) {
       const std::string ctx = "obstacles[" + std::to_string(i) + "]";
       Obstacle ob = parseShape(o[i], ctx, base_dir, false);
-      if (!names.insert(ob.name).second) throw WorldError(ctx + ": duplicate name '" + ob.name + "'" + where(o[i]));
+      if (!names.insert(ob.name).second)
+        throw WorldError(ctx + ": duplicate name '" + ob.name + "'" + where(o[i]));
       w.obstacles.push_back(std::move(ob));
     }
   }
@@ -383,7 +416,8 @@ World parse(const YAML::Node& root, const std::string& base_dir) {
     for (size_t i = 0; i < mo.size(); ++i) {
       const std::string ctx = "moving_obstacles[" + std::to_string(i) + "]";
       MovingObstacle m = parseMoving(mo[i], ctx, base_dir);
-      if (!names.insert(m.name).second) throw WorldError(ctx + ": duplicate name '" + m.name + "'" + where(mo[i]));
+      if (!names.insert(m.name).second)
+        throw WorldError(ctx + ": duplicate name '" + m.name + "'" + where(mo[i]));
       w.moving_obstacles.push_back(std::move(m));
     }
   }
@@ -400,7 +434,8 @@ double polygonSignedDistance(const std::vector<Eigen::Vector2d>& poly, const Eig
     const Eigen::Vector2d ab = b - a;
     const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
     best = std::min(best, (p - (a + u * ab)).norm());
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
       inside = !inside;
   }
   return inside ? -best : best;
@@ -421,8 +456,9 @@ double Obstacle::distance(const Eigen::Vector3d& p) const {
     case Type::kCylinder:
       return combine(std::hypot(d.x(), d.y()) - radius, std::abs(d.z()) - 0.5 * height);
     case Type::kPrism:
-      return combine(polygonSignedDistance(polygon_ne, p.head<2>()),
-                     std::abs(p.z() - 0.5 * (top_depth + bottom_depth)) - 0.5 * (bottom_depth - top_depth));
+      return combine(
+          polygonSignedDistance(polygon_ne, p.head<2>()),
+          std::abs(p.z() - 0.5 * (top_depth + bottom_depth)) - 0.5 * (bottom_depth - top_depth));
     case Type::kMesh: {
       if (!mesh) return std::numeric_limits<double>::infinity();
       const double c = std::cos(yaw), s = std::sin(yaw);
@@ -470,7 +506,9 @@ double Obstacle::boundingRadius() const {
 Obstacle Obstacle::transformed(const Eigen::Vector3d& t, double dyaw) const {
   Obstacle o = *this;
   const double c = std::cos(dyaw), s = std::sin(dyaw);
-  auto rot = [&](const Eigen::Vector2d& q) { return Eigen::Vector2d(c * q.x() - s * q.y(), s * q.x() + c * q.y()); };
+  auto rot = [&](const Eigen::Vector2d& q) {
+    return Eigen::Vector2d(c * q.x() - s * q.y(), s * q.x() + c * q.y());
+  };
   if (type == Type::kPrism) {
     for (auto& q : o.polygon_ne) q = rot(q) + t.head<2>();
     o.top_depth += t.z();
@@ -486,8 +524,10 @@ Obstacle Obstacle::transformed(const Eigen::Vector3d& t, double dyaw) const {
 
 double MovingObstacle::pathLength() const {
   double L = 0;
-  for (size_t i = 1; i < waypoints_ned.size(); ++i) L += (waypoints_ned[i] - waypoints_ned[i - 1]).norm();
-  if (at_end == AtEnd::kLoop && waypoints_ned.size() > 1) L += (waypoints_ned.front() - waypoints_ned.back()).norm();
+  for (size_t i = 1; i < waypoints_ned.size(); ++i)
+    L += (waypoints_ned[i] - waypoints_ned[i - 1]).norm();
+  if (at_end == AtEnd::kLoop && waypoints_ned.size() > 1)
+    L += (waypoints_ned.front() - waypoints_ned.back()).norm();
   return L;
 }
 
@@ -559,7 +599,8 @@ double SeabedGrid::depthAt(double north, double east) const {
   if (empty()) return std::numeric_limits<double>::quiet_NaN();
   const double fr = std::clamp((north - origin_n) / cell_m, 0.0, rows - 1.0);
   const double fc = std::clamp((east - origin_e) / cell_m, 0.0, cols - 1.0);
-  const int r0 = std::min(static_cast<int>(fr), rows - 2), c0 = std::min(static_cast<int>(fc), cols - 2);
+  const int r0 = std::min(static_cast<int>(fr), rows - 2),
+            c0 = std::min(static_cast<int>(fc), cols - 2);
   const double ur = fr - r0, uc = fc - c0;
   const double* d = depths.data();
   const double a = d[r0 * cols + c0], b = d[r0 * cols + c0 + 1];
@@ -589,7 +630,8 @@ double World::closestObstacleDistance(const Eigen::Vector3d& p, std::string* nam
   return best;
 }
 
-double World::closestObstacleDistanceAt(const Eigen::Vector3d& p, double t, std::string* name) const {
+double World::closestObstacleDistanceAt(const Eigen::Vector3d& p, double t,
+                                        std::string* name) const {
   double best = closestObstacleDistance(p, name);
   for (const MovingObstacle& m : moving_obstacles) {
     const double d = m.obstacleAt(t).distance(p);
@@ -627,7 +669,8 @@ World World::loadFile(const std::string& path) {
   const std::string e = L::readFileBounded(path, L::kMaxInputFileBytes, &text);
   if (!e.empty()) throw WorldError("world file '" + path + "' " + e);
   const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string dir =
+      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   try {
     return loadString(text, dir);
   } catch (const WorldError& e) {

@@ -33,7 +33,8 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   cfg.cmd_timeout_s = p.number("cmd_timeout_s", 0.5, 0.0, 60.0, "s", true);
   cfg.seed = static_cast<unsigned>(p.integer("seed", 1, 0, INT_MAX));
   o.control_period_s = p.number("control_period_s", 0.05, 0.0, 1.0, "s", true);
-  o.rtf = p.number("rtf", 1.0, 0.0, lim::kMaxRealTimeFactor, "x real time (0 = as fast as possible)");
+  o.rtf =
+      p.number("rtf", 1.0, 0.0, lim::kMaxRealTimeFactor, "x real time (0 = as fast as possible)");
   o.lockstep = p.flag("lockstep", true);
   o.lockstep_timeout_s = p.number("lockstep_timeout_s", 2.0, 0.0, 600.0, "s (wall clock)", true);
   o.startup_timeout_s = p.number("startup_timeout_s", 30.0, 0.0, 3600.0, "s (wall clock)", true);
@@ -45,7 +46,8 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   // Other processes (the scripted operator, the tether, ...) that must acknowledge each tick.
   o.participants = p.texts("lockstep_participants", {});
   for (const std::string& n : o.participants)
-    if (n.empty()) p.fail("~lockstep_participants: an empty name (nobody could acknowledge under it)");
+    if (n.empty())
+      p.fail("~lockstep_participants: an empty name (nobody could acknowledge under it)");
   // The participant that relays the operator's commands to the vehicle (the wired link): a
   // tick is done only once it has received every command the operator sent by then.
   o.command_relay = p.text("lockstep_command_relay", "");
@@ -61,7 +63,8 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   v.x_udot = p.number("vehicle/x_udot_kg", v.x_udot, -kMaxCoefficient, 0.0, "kg");
   v.y_vdot = p.number("vehicle/y_vdot_kg", v.y_vdot, -kMaxCoefficient, 0.0, "kg");
   v.z_wdot = p.number("vehicle/z_wdot_kg", v.z_wdot, -kMaxCoefficient, 0.0, "kg");
-  v.n_rdot = p.number("vehicle/n_rdot_kg_m2", v.n_rdot, -kMaxCoefficient, 0.0, "kg m^2 (see vehicle_model.h)");
+  v.n_rdot = p.number("vehicle/n_rdot_kg_m2", v.n_rdot, -kMaxCoefficient, 0.0,
+                      "kg m^2 (see vehicle_model.h)");
   v.x_u = p.number("vehicle/x_u_kg_s", v.x_u, -kMaxCoefficient, 0.0, "kg/s");
   v.y_v = p.number("vehicle/y_v_kg_s", v.y_v, -kMaxCoefficient, 0.0, "kg/s");
   v.z_w = p.number("vehicle/z_w_kg_s", v.z_w, -kMaxCoefficient, 0.0, "kg/s");
@@ -70,7 +73,8 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   v.y_vv = p.number("vehicle/y_vv_kg_m", v.y_vv, -kMaxCoefficient, 0.0, "kg/m");
   v.z_ww = p.number("vehicle/z_ww_kg_m", v.z_ww, -kMaxCoefficient, 0.0, "kg/m");
   v.n_rr = p.number("vehicle/n_rr_kg_m", v.n_rr, -kMaxCoefficient, 0.0, "kg m");
-  v.net_weight_n = p.number("vehicle/net_weight_n", v.net_weight_n, -1000.0, 1000.0, "N (eq. 2.16 g_w)");
+  v.net_weight_n =
+      p.number("vehicle/net_weight_n", v.net_weight_n, -1000.0, 1000.0, "N (eq. 2.16 g_w)");
   v.linear = p.flag("vehicle/linear_model", v.linear);
   // Thrust curve, thrust = k rpm |rpm| (a T200: about 51 N forward at 3600 RPM).
   hrov::ThrusterCurve& tc = cfg.thrusters.curve;
@@ -79,8 +83,8 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   tc.max_rpm = p.number("thrusters/max_rpm", tc.max_rpm, 0.0, 10000.0, "rpm", true);
   tc.time_constant_s = p.number("thrusters/time_constant_s", tc.time_constant_s, 0.0, 10.0, "s");
   // Ocean current (a constant part plus a first-order Gauss-Markov part).
-  const std::vector<double> cur = p.numbers("current/mean_ned_m_s", {0.0, 0.0, 0.0}, -lim::kMaxCurrentMS,
-                                            lim::kMaxCurrentMS, 3, 3, "m/s");
+  const std::vector<double> cur = p.numbers("current/mean_ned_m_s", {0.0, 0.0, 0.0},
+                                            -lim::kMaxCurrentMS, lim::kMaxCurrentMS, 3, 3, "m/s");
   cfg.current.mean_ned = {cur[0], cur[1], cur[2]};
   cfg.current.gm_sigma = p.number("current/gm_sigma_m_s", 0.0, 0.0, lim::kMaxCurrentMS, "m/s");
   cfg.current.gm_time_constant_s =
@@ -88,20 +92,26 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   // Sensor noise (1 sigma) and the USBL's timing.
   SensorNoise& n = cfg.noise;
   n.dvl_sigma_m_s = p.number("noise/dvl_sigma_m_s", n.dvl_sigma_m_s, 0.0, 1.0, "m/s");
-  n.ahrs_yaw_sigma_rad = p.number("noise/ahrs_yaw_sigma_rad", n.ahrs_yaw_sigma_rad, 0.0, hrov::kPi, "rad");
-  n.ahrs_rate_sigma_rad_s = p.number("noise/ahrs_rate_sigma_rad_s", n.ahrs_rate_sigma_rad_s, 0.0, 1.0, "rad/s");
+  n.ahrs_yaw_sigma_rad =
+      p.number("noise/ahrs_yaw_sigma_rad", n.ahrs_yaw_sigma_rad, 0.0, hrov::kPi, "rad");
+  n.ahrs_rate_sigma_rad_s =
+      p.number("noise/ahrs_rate_sigma_rad_s", n.ahrs_rate_sigma_rad_s, 0.0, 1.0, "rad/s");
   n.depth_sigma_m = p.number("noise/depth_sigma_m", n.depth_sigma_m, 0.0, 10.0, "m");
   n.altimeter_sigma_m = p.number("noise/altimeter_sigma_m", n.altimeter_sigma_m, 0.0, 10.0, "m");
   n.usbl_period_s = p.number("noise/usbl_period_s", n.usbl_period_s, 0.0, 3600.0, "s", true);
-  n.usbl_range_sigma_m = p.number("noise/usbl_range_sigma_m", n.usbl_range_sigma_m, 0.0, 100.0, "m");
-  n.usbl_bearing_sigma_rad = p.number("noise/usbl_bearing_sigma_rad", n.usbl_bearing_sigma_rad, 0.0, hrov::kPi, "rad");
+  n.usbl_range_sigma_m =
+      p.number("noise/usbl_range_sigma_m", n.usbl_range_sigma_m, 0.0, 100.0, "m");
+  n.usbl_bearing_sigma_rad =
+      p.number("noise/usbl_bearing_sigma_rad", n.usbl_bearing_sigma_rad, 0.0, hrov::kPi, "rad");
   n.usbl_elevation_sigma_rad =
       p.number("noise/usbl_elevation_sigma_rad", n.usbl_elevation_sigma_rad, 0.0, hrov::kPi, "rad");
   n.usbl_processing_latency_s =
       p.number("noise/usbl_processing_latency_s", n.usbl_processing_latency_s, 0.0, 60.0, "s");
   // Initial state (the scenario's `initial`, same bounds as hrov_bringup/scenario.py).
-  cfg.initial.x = p.number("initial/north_m", 0.0, -lim::kAreaHalfWidthM, lim::kAreaHalfWidthM, "m (operating area)");
-  cfg.initial.y = p.number("initial/east_m", 0.0, -lim::kAreaHalfWidthM, lim::kAreaHalfWidthM, "m (operating area)");
+  cfg.initial.x = p.number("initial/north_m", 0.0, -lim::kAreaHalfWidthM, lim::kAreaHalfWidthM,
+                           "m (operating area)");
+  cfg.initial.y = p.number("initial/east_m", 0.0, -lim::kAreaHalfWidthM, lim::kAreaHalfWidthM,
+                           "m (operating area)");
   cfg.initial.z = p.number("initial/depth_m", 0.0, 0.0, lim::kDepthRatingM, "m (depth rating)");
   const double yaw_deg = p.number("initial/yaw_deg", 0.0, -360.0, 360.0, "deg");
   cfg.initial.psi = hrov::wrapPi(yaw_deg * hrov::kDegToRad);
@@ -113,12 +123,14 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   o.frames = hrov::FrameIds::load(p);
 
   if (o.control_period_s < cfg.physics_dt_s) {
-    p.fail("~control_period_s = " + std::to_string(o.control_period_s) + " is below ~physics_dt_s = " +
-           std::to_string(cfg.physics_dt_s) + " (one tick is a whole number of physics steps)");
+    p.fail("~control_period_s = " + std::to_string(o.control_period_s) +
+           " is below ~physics_dt_s = " + std::to_string(cfg.physics_dt_s) +
+           " (one tick is a whole number of physics steps)");
   } else {
     o.steps_per_tick = static_cast<int>(std::lround(o.control_period_s / cfg.physics_dt_s));
     if (std::abs(o.steps_per_tick * cfg.physics_dt_s - o.control_period_s) > 1e-9)
-      p.fail("~control_period_s = " + std::to_string(o.control_period_s) + " is not a whole multiple of " +
+      p.fail("~control_period_s = " + std::to_string(o.control_period_s) +
+             " is not a whole multiple of " +
              "~physics_dt_s = " + std::to_string(cfg.physics_dt_s));
   }
   return o;
@@ -159,7 +171,8 @@ PerceptionOptions readPerceptionOptions(hrov::ParamLoader& p) {
   sc.mount_tilt_deg = p.number("sonar/mount_tilt_deg", sc.mount_tilt_deg, -90.0, 90.0, "deg");
   // On the vehicle: within 2 m of the body origin (a BlueROV2 Heavy is 0.46 m long).
   const std::vector<double> mount =
-      p.numbers("sonar/mount_frd_m", {sc.mount_frd.x(), sc.mount_frd.y(), sc.mount_frd.z()}, -2.0, 2.0, 3, 3, "m");
+      p.numbers("sonar/mount_frd_m", {sc.mount_frd.x(), sc.mount_frd.y(), sc.mount_frd.z()}, -2.0,
+                2.0, 3, 3, "m");
   sc.mount_frd = {mount[0], mount[1], mount[2]};
   CameraConfig& cc = o.camera;
   cc.width = p.integer("camera/width", cc.width, 1, 8192);

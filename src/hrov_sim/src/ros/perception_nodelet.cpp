@@ -19,16 +19,16 @@
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/OperationalMode.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,7 +49,8 @@ namespace hrov_sim {
 
 namespace {
 
-sensor_msgs::Image toImage(const cv::Mat& m, const std::string& encoding, const std::string& frame, const ros::Time& t) {
+sensor_msgs::Image toImage(const cv::Mat& m, const std::string& encoding, const std::string& frame,
+                           const ros::Time& t) {
   sensor_msgs::Image img;
   img.header.stamp = t;
   img.header.frame_id = frame;
@@ -59,14 +60,17 @@ sensor_msgs::Image toImage(const cv::Mat& m, const std::string& encoding, const 
   img.is_bigendian = 0;
   img.step = static_cast<uint32_t>(m.cols * m.elemSize());
   img.data.resize(static_cast<size_t>(img.step) * m.rows);
-  for (int r = 0; r < m.rows; ++r) std::memcpy(&img.data[static_cast<size_t>(r) * img.step], m.ptr(r), img.step);
+  for (int r = 0; r < m.rows; ++r)
+    std::memcpy(&img.data[static_cast<size_t>(r) * img.step], m.ptr(r), img.step);
   return img;
 }
 
 geometry_msgs::Point enuPoint(const Eigen::Vector3d& ned) {
   const Eigen::Vector3d e = hrov::nedToEnu(ned);
   geometry_msgs::Point p;
-  p.x = e.x(); p.y = e.y(); p.z = e.z();
+  p.x = e.x();
+  p.y = e.y();
+  p.z = e.z();
   return p;
 }
 
@@ -74,23 +78,32 @@ geometry_msgs::Point enuPoint(const Eigen::Vector3d& ned) {
 geometry_msgs::Quaternion enuYaw(double yaw_ned) {
   const double a = 0.5 * (0.5 * hrov::kPi - yaw_ned);
   geometry_msgs::Quaternion q;
-  q.w = std::cos(a); q.z = std::sin(a); q.x = 0; q.y = 0;
+  q.w = std::cos(a);
+  q.z = std::sin(a);
+  q.x = 0;
+  q.y = 0;
   return q;
 }
 
 // FLU child frame at offset (FRD) with a downward tilt (deg) about the lateral axis.
 geometry_msgs::TransformStamped mountTf(const std::string& parent, const std::string& child,
-                                        const Eigen::Vector3d& offset_frd, double tilt_deg, double yaw_deg) {
+                                        const Eigen::Vector3d& offset_frd, double tilt_deg,
+                                        double yaw_deg) {
   geometry_msgs::TransformStamped tf;
   tf.header.frame_id = parent;
   tf.child_frame_id = child;
   const Eigen::Vector3d o = hrov::frdToFlu(offset_frd);
-  tf.transform.translation.x = o.x(); tf.transform.translation.y = o.y(); tf.transform.translation.z = o.z();
+  tf.transform.translation.x = o.x();
+  tf.transform.translation.y = o.y();
+  tf.transform.translation.z = o.z();
   // FLU: a positive pitch about y (left) turns x downwards; FRD yaw to starboard is -yaw in FLU.
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(-yaw_deg * hrov::kDegToRad, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(tilt_deg * hrov::kDegToRad, Eigen::Vector3d::UnitY());
-  tf.transform.rotation.w = q.w(); tf.transform.rotation.x = q.x();
-  tf.transform.rotation.y = q.y(); tf.transform.rotation.z = q.z();
+  const Eigen::Quaterniond q =
+      Eigen::AngleAxisd(-yaw_deg * hrov::kDegToRad, Eigen::Vector3d::UnitZ()) *
+      Eigen::AngleAxisd(tilt_deg * hrov::kDegToRad, Eigen::Vector3d::UnitY());
+  tf.transform.rotation.w = q.w();
+  tf.transform.rotation.x = q.x();
+  tf.transform.rotation.y = q.y();
+  tf.transform.rotation.z = q.z();
   return tf;
 }
 
@@ -107,7 +120,8 @@ class PerceptionNodelet : public nodelet::Nodelet {
       opt = readPerceptionOptions(params);
       lockstep_.init(nh, params, "perception", "sim/step_ack");
       params.finish();
-      if (opt.world_file.empty()) throw std::invalid_argument("parameter ~world_file is empty (a world is required)");
+      if (opt.world_file.empty())
+        throw std::invalid_argument("parameter ~world_file is empty (a world is required)");
       world_ = World::loadFile(opt.world_file);
       sonar_ = std::make_unique<SonarSimulator>(opt.sonar);  // validates (ping rate <= c / 2R, ...)
       camera_ = std::make_unique<CameraSimulator>(opt.camera);
@@ -133,23 +147,28 @@ class PerceptionNodelet : public nodelet::Nodelet {
     disp_pub_ = nh.advertise<sensor_msgs::Image>("hrov/sonar/display", 2);
     cam_pub_ = nh.advertise<sensor_msgs::Image>("hrov/camera/image", 2);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/world_markers", 1, true);
-    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);  // tf stays global, as tf2_ros has it
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1,
+                                                true);  // tf stays global, as tf2_ros has it
     tf2_msgs::TFMessage tfs;
-    tfs.transforms.push_back(mountTf(frames_.base, frames_.sonar, sc.mount_frd, sc.mount_tilt_deg, sc.mount_yaw_deg));
+    tfs.transforms.push_back(
+        mountTf(frames_.base, frames_.sonar, sc.mount_frd, sc.mount_tilt_deg, sc.mount_yaw_deg));
     tfs.transforms.push_back(mountTf(frames_.base, frames_.camera, cc.mount_frd, cc.tilt_deg, 0.0));
     for (auto& t : tfs.transforms) t.header.stamp = ros::Time(0);
     tf_pub_.publish(tfs);
     publishMarkers(0.0);
     if (!camera_modes_.empty())
-      mode_sub_ = nh.subscribe<hrov_msgs::OperationalMode>("hrov/mode", 5, [this](const hrov_msgs::OperationalMode::ConstPtr& m) {
-        mode_ = m->mode;
-      });
-    truth_sub_ = nh.subscribe("sim/ground_truth", 10, &PerceptionNodelet::onTruth, this, ros::TransportHints().tcpNoDelay());
-    NODELET_INFO("perception: world '%s', sonar %s (%d beams x %d rows, %.0f m, %.2f Hz), camera %s (%.2f Hz), "
-                 "lockstep '%s'%s",
-                 world_.name.c_str(), sonar_on_ ? "on" : "off", sc.beams, sc.rows, sc.max_range_m, sc.ping_rate_hz,
-                 camera_on_ ? "on" : "off", camera_rate_, lockstep_.name().c_str(),
-                 defer_ping_ack_ ? " (ping ticks acknowledged by the detector)" : "");
+      mode_sub_ = nh.subscribe<hrov_msgs::OperationalMode>(
+          "hrov/mode", 5,
+          [this](const hrov_msgs::OperationalMode::ConstPtr& m) { mode_ = m->mode; });
+    truth_sub_ = nh.subscribe("sim/ground_truth", 10, &PerceptionNodelet::onTruth, this,
+                              ros::TransportHints().tcpNoDelay());
+    NODELET_INFO(
+        "perception: world '%s', sonar %s (%d beams x %d rows, %.0f m, %.2f Hz), camera %s (%.2f "
+        "Hz), "
+        "lockstep '%s'%s",
+        world_.name.c_str(), sonar_on_ ? "on" : "off", sc.beams, sc.rows, sc.max_range_m,
+        sc.ping_rate_hz, camera_on_ ? "on" : "off", camera_rate_, lockstep_.name().c_str(),
+        defer_ping_ack_ ? " (ping ticks acknowledged by the detector)" : "");
   }
 
   static VehiclePose poseOf(const hrov_msgs::NavState& s) {
@@ -161,7 +180,8 @@ class PerceptionNodelet : public nodelet::Nodelet {
     return p;
   }
 
-  // True when a periodic event at `period` with its next occurrence `next` is due at t; advances next.
+  // True when a periodic event at `period` with its next occurrence `next` is due at t; advances
+  // next.
   static bool due(double t, double period, double* next) {
     if (t + 1e-6 < *next) return false;
     while (*next <= t + 1e-6) *next += period;
@@ -170,7 +190,8 @@ class PerceptionNodelet : public nodelet::Nodelet {
 
   void onTruth(const hrov_msgs::NavState::ConstPtr& m) {
     const double t = m->header.stamp.toSec();
-    if (!std::isfinite(m->north) || !std::isfinite(m->east) || !std::isfinite(m->depth) || !std::isfinite(m->yaw)) {
+    if (!std::isfinite(m->north) || !std::isfinite(m->east) || !std::isfinite(m->depth) ||
+        !std::isfinite(m->yaw)) {
       NODELET_ERROR_THROTTLE(5.0, "perception: non-finite ground truth at t=%.2f ignored", t);
       ack(m->header.stamp);
       return;
@@ -180,21 +201,27 @@ class PerceptionNodelet : public nodelet::Nodelet {
     try {
       if (sonar_on_ && due(t, ping_period_, &next_ping_)) {
         const auto w0 = std::chrono::steady_clock::now();
-        const SonarFrame f = sonar_->render(world_, pose, t, splitmix64(seed_ ^ (0x50A4ull + ping_count_++)));
-        render_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+        const SonarFrame f =
+            sonar_->render(world_, pose, t, splitmix64(seed_ ^ (0x50A4ull + ping_count_++)));
+        render_ms_ +=
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0)
+                .count();
         raw_pub_.publish(toImage(f.raw, "mono8", frames_.sonar, m->header.stamp));
         if (display_on_ && disp_pub_.getNumSubscribers() > 0)
-          disp_pub_.publish(toImage(sonar_->displayImage(f.raw), "bgr8", frames_.sonar, m->header.stamp));
+          disp_pub_.publish(
+              toImage(sonar_->displayImage(f.raw), "bgr8", frames_.sonar, m->header.stamp));
         pinged = true;
         if (ping_count_ % 100 == 0)
-          NODELET_DEBUG("perception: %lu pings, mean render %.2f ms", static_cast<unsigned long>(ping_count_),
-                        render_ms_ / ping_count_);
+          NODELET_DEBUG("perception: %lu pings, mean render %.2f ms",
+                        static_cast<unsigned long>(ping_count_), render_ms_ / ping_count_);
       }
       if (camera_on_ && cameraModeOk() && due(t, camera_period_, &next_camera_)) {
-        const cv::Mat img = camera_->render(world_, pose, t, splitmix64(seed_ ^ (0xCA3ull + camera_count_++)));
+        const cv::Mat img =
+            camera_->render(world_, pose, t, splitmix64(seed_ ^ (0xCA3ull + camera_count_++)));
         cam_pub_.publish(toImage(img, "bgr8", frames_.camera, m->header.stamp));
       }
-      if (markers_period_ > 0 && !world_.moving_obstacles.empty() && due(t, markers_period_, &next_markers_))
+      if (markers_period_ > 0 && !world_.moving_obstacles.empty() &&
+          due(t, markers_period_, &next_markers_))
         publishMarkers(t);
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "perception: rendering failed at t=%.2f: %s", t, e.what());
@@ -246,12 +273,15 @@ class PerceptionNodelet : public nodelet::Nodelet {
           mk.type = visualization_msgs::Marker::CUBE;
           mk.pose.position = enuPoint(o.center_ned);
           mk.pose.orientation = enuYaw(o.yaw);
-          mk.scale.x = o.size.x(); mk.scale.y = o.size.y(); mk.scale.z = o.size.z();
+          mk.scale.x = o.size.x();
+          mk.scale.y = o.size.y();
+          mk.scale.z = o.size.z();
           break;
         case Obstacle::Type::kCylinder:
           mk.type = visualization_msgs::Marker::CYLINDER;
           mk.pose.position = enuPoint(o.center_ned);
-          mk.scale.x = mk.scale.y = 2 * o.radius; mk.scale.z = o.height;
+          mk.scale.x = mk.scale.y = 2 * o.radius;
+          mk.scale.z = o.height;
           break;
         case Obstacle::Type::kSphere:
           mk.type = visualization_msgs::Marker::SPHERE;
@@ -266,8 +296,10 @@ class PerceptionNodelet : public nodelet::Nodelet {
           for (size_t k = 0; k < n; ++k) {
             const Eigen::Vector2d& a = o.polygon_ne[k];
             const Eigen::Vector2d& b = o.polygon_ne[(k + 1) % n];
-            const auto at = enuPoint({a.x(), a.y(), o.top_depth}), ab = enuPoint({a.x(), a.y(), o.bottom_depth});
-            const auto bt = enuPoint({b.x(), b.y(), o.top_depth}), bb = enuPoint({b.x(), b.y(), o.bottom_depth});
+            const auto at = enuPoint({a.x(), a.y(), o.top_depth}),
+                       ab = enuPoint({a.x(), a.y(), o.bottom_depth});
+            const auto bt = enuPoint({b.x(), b.y(), o.top_depth}),
+                       bb = enuPoint({b.x(), b.y(), o.bottom_depth});
             mk.points.insert(mk.points.end(), {at, ab, bb, at, bb, bt});
           }
           visualization_msgs::Marker top = mk;
@@ -286,7 +318,8 @@ class PerceptionNodelet : public nodelet::Nodelet {
           mk.type = visualization_msgs::Marker::TRIANGLE_LIST;
           mk.scale.x = mk.scale.y = mk.scale.z = 1.0;
           if (o.mesh) {
-            const Eigen::Matrix3d R = Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            const Eigen::Matrix3d R =
+                Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
             const auto& v = o.mesh->vertices();
             for (const Eigen::Vector3i& f : o.mesh->triangles())
               for (int k = 0; k < 3; ++k) mk.points.push_back(enuPoint(R * v[f[k]] + o.center_ned));

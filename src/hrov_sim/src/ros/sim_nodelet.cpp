@@ -2,6 +2,8 @@
 // publishes ground truth and the vehicle's sensors. Lockstep mode: after each control tick
 // the simulator waits until the vehicle side has answered with a thruster command stamped
 // with that tick, so a run repeats and goes as fast as the machine allows.
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <hrov_msgs/Ahrs.h>
 #include <hrov_msgs/Depth.h>
 #include <hrov_msgs/Dvl.h>
@@ -12,21 +14,19 @@
 #include <hrov_msgs/ThrusterRpm.h>
 #include <hrov_msgs/UsblFix.h>
 #include <hrov_msgs/Wrench6.h>
-#include <geometry_msgs/PointStamped.h>
-#include <geometry_msgs/Vector3Stamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/NodeletList.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Float64.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
+#include <condition_variable>
 #include <limits>
 #include <map>
-#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -108,17 +108,21 @@ class SimNodelet : public nodelet::Nodelet {
     esc_pub_ = nh.advertise<hrov_msgs::ThrusterRpm>("hrov/thrusters/rpm", 10);
     fault_pub_ = nh.advertise<hrov_msgs::FaultEvent>("sim/faults", 20, true);
     inject_sub_ = nh.subscribe("sim/faults/inject", 10, &SimNodelet::onInject, this);
-    for (const Fault& f : cfg.faults) NODELET_INFO("hrov_sim: fault scheduled: %s", f.describe().c_str());
+    for (const Fault& f : cfg.faults)
+      NODELET_INFO("hrov_sim: fault scheduled: %s", f.describe().c_str());
     cmd_sub_ = nh.subscribe("hrov/thrusters/command", 10, &SimNodelet::onCommand, this,
                             ros::TransportHints().tcpNoDelay());
     ext_sub_ = nh.subscribe("sim/external_wrench", 10, &SimNodelet::onExternal, this,
                             ros::TransportHints().tcpNoDelay());
-    ack_sub_ = nh.subscribe("sim/step_ack", 100, &SimNodelet::onAck, this, ros::TransportHints().tcpNoDelay());
+    ack_sub_ = nh.subscribe("sim/step_ack", 100, &SimNodelet::onAck, this,
+                            ros::TransportHints().tcpNoDelay());
     // The simulation freezes when the scenario ends, so a run's bag ends with it.
-    if (!opt.stop_topic.empty()) stop_sub_ = nh.subscribe(opt.stop_topic, 1, &SimNodelet::onStop, this);
-    NODELET_INFO("hrov_sim: world '%s', dt %.3f s, control tick %.3f s, rtf %s, lockstep %s, seed %d",
-                 world.name.c_str(), cfg.physics_dt_s, control_period_, rtf_ > 0 ? std::to_string(rtf_).c_str() : "max",
-                 lockstep_ ? "on" : "off", seed);
+    if (!opt.stop_topic.empty())
+      stop_sub_ = nh.subscribe(opt.stop_topic, 1, &SimNodelet::onStop, this);
+    NODELET_INFO(
+        "hrov_sim: world '%s', dt %.3f s, control tick %.3f s, rtf %s, lockstep %s, seed %d",
+        world.name.c_str(), cfg.physics_dt_s, control_period_,
+        rtf_ > 0 ? std::to_string(rtf_).c_str() : "max", lockstep_ ? "on" : "off", seed);
     running_ = true;
     thread_ = std::thread(&SimNodelet::loop, this);
   }
@@ -162,7 +166,8 @@ class SimNodelet : public nodelet::Nodelet {
       nodelet::NodeletList srv;
       missing.clear();
       if (ros::service::call(startup_manager_ + "/list", srv)) {
-        const std::set<std::string> loaded(srv.response.nodelets.begin(), srv.response.nodelets.end());
+        const std::set<std::string> loaded(srv.response.nodelets.begin(),
+                                           srv.response.nodelets.end());
         for (const std::string& n : startup_nodelets_)
           if (!loaded.count(ros::names::resolve(n))) missing += (missing.empty() ? "" : ", ") + n;
       } else {
@@ -187,7 +192,8 @@ class SimNodelet : public nodelet::Nodelet {
     for (const auto& kv : acks_)
       if (kv.second < t - 1e-6) out += (out.empty() ? "" : ", ") + kv.first;
     if (!commandsDone())
-      out += (out.empty() ? "" : ", ") + command_relay_ + " (" + std::to_string(commands_received_) + " of " +
+      out += (out.empty() ? "" : ", ") + command_relay_ + " (" +
+             std::to_string(commands_received_) + " of " +
              std::to_string(commands_sent_ - commands_lost_) + " operator commands received)";
     return out;
   }
@@ -218,8 +224,11 @@ class SimNodelet : public nodelet::Nodelet {
     m.start_s = f.start_s;
     m.permanent = f.permanent();
     m.duration_s = f.permanent() ? 0.0 : f.duration_s;
-    m.value = f.kind == "weakened" ? f.fraction : f.kind == "bias" ? f.bias_m : f.kind == "drift" ? f.rate_deg_s
-              : f.kind == "outliers" ? f.magnitude_m : 0.0;
+    m.value = f.kind == "weakened"   ? f.fraction
+              : f.kind == "bias"     ? f.bias_m
+              : f.kind == "drift"    ? f.rate_deg_s
+              : f.kind == "outliers" ? f.magnitude_m
+                                     : 0.0;
     m.probability = f.kind == "outliers" ? f.probability : 0.0;
     m.detail = f.describe();
     return m;
@@ -242,7 +251,8 @@ class SimNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lk(mu_);
     try {
       sim_->faults().add(f, sim_->time());
-      NODELET_INFO("hrov_sim: fault injected: %s", sim_->faults().faults().back().describe().c_str());
+      NODELET_INFO("hrov_sim: fault injected: %s",
+                   sim_->faults().faults().back().describe().c_str());
     } catch (const FaultError& e) {
       NODELET_ERROR("hrov_sim: fault refused: %s", e.what());
       hrov_msgs::FaultEvent m = toMsg(f, "refused", sim_->time());
@@ -252,7 +262,8 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   void onStop(const hrov_msgs::ScenarioEvent::ConstPtr& e) {
-    NODELET_INFO("hrov_sim: scenario ended (%s): simulation frozen at t = %.2f s", e->event.c_str(), sim_->time());
+    NODELET_INFO("hrov_sim: scenario ended (%s): simulation frozen at t = %.2f s", e->event.c_str(),
+                 sim_->time());
     running_ = false;
     cv_.notify_all();
   }
@@ -271,20 +282,33 @@ class SimNodelet : public nodelet::Nodelet {
     hrov_msgs::NavState gt;
     gt.header.stamp = stamp;
     gt.header.frame_id = frames_.map_ned;
-    gt.north = s.x; gt.east = s.y; gt.depth = s.z; gt.altitude = w.seabedDepthAt(s.x, s.y) - s.z;
-    gt.yaw = s.psi; gt.u = s.u; gt.v = s.v; gt.w = s.w; gt.r = s.r;
+    gt.north = s.x;
+    gt.east = s.y;
+    gt.depth = s.z;
+    gt.altitude = w.seabedDepthAt(s.x, s.y) - s.z;
+    gt.yaw = s.psi;
+    gt.u = s.u;
+    gt.v = s.v;
+    gt.w = s.w;
+    gt.r = s.r;
     truth_pub_.publish(gt);
     nav_msgs::Odometry od;
     od.header.stamp = stamp;
     od.header.frame_id = frames_.map;
     od.child_frame_id = frames_.base;
     const Eigen::Vector3d pe = hrov::nedToEnu({s.x, s.y, s.z});
-    od.pose.pose.position.x = pe.x(); od.pose.pose.position.y = pe.y(); od.pose.pose.position.z = pe.z();
+    od.pose.pose.position.x = pe.x();
+    od.pose.pose.position.y = pe.y();
+    od.pose.pose.position.z = pe.z();
     const Eigen::Quaterniond q = hrov::orientationEnuFlu(0, 0, s.psi);
-    od.pose.pose.orientation.w = q.w(); od.pose.pose.orientation.x = q.x();
-    od.pose.pose.orientation.y = q.y(); od.pose.pose.orientation.z = q.z();
+    od.pose.pose.orientation.w = q.w();
+    od.pose.pose.orientation.x = q.x();
+    od.pose.pose.orientation.y = q.y();
+    od.pose.pose.orientation.z = q.z();
     const Eigen::Vector3d vb = hrov::frdToFlu({s.u, s.v, s.w});
-    od.twist.twist.linear.x = vb.x(); od.twist.twist.linear.y = vb.y(); od.twist.twist.linear.z = vb.z();
+    od.twist.twist.linear.x = vb.x();
+    od.twist.twist.linear.y = vb.y();
+    od.twist.twist.linear.z = vb.z();
     od.twist.twist.angular.z = -s.r;
     odom_pub_.publish(od);
     hrov_msgs::ThrusterRpm ap;
@@ -295,14 +319,17 @@ class SimNodelet : public nodelet::Nodelet {
     esc_pub_.publish(ap);
     FaultInjector& faults = sim_->faults();
     for (const FaultMark& fm : faults.marks(t)) {
-      NODELET_INFO("hrov_sim: t=%.2f fault %s: %s", t, fm.start ? "starts" : "ends", fm.fault.describe().c_str());
+      NODELET_INFO("hrov_sim: t=%.2f fault %s: %s", t, fm.start ? "starts" : "ends",
+                   fm.fault.describe().c_str());
       fault_pub_.publish(toMsg(fm.fault, fm.start ? "start" : "end", fm.t));
     }
     geometry_msgs::Vector3Stamped cur;
     cur.header.stamp = stamp;
     cur.header.frame_id = frames_.map_ned;
     const Eigen::Vector3d c = sim_->current();
-    cur.vector.x = c.x(); cur.vector.y = c.y(); cur.vector.z = c.z();
+    cur.vector.x = c.x();
+    cur.vector.y = c.y();
+    cur.vector.z = c.z();
     current_pub_.publish(cur);
     // Sensors. The AHRS goes last: the navigation filter publishes its estimate on it, so
     // within a nodelet manager every sensor of the tick has been seen by then.
@@ -312,7 +339,11 @@ class SimNodelet : public nodelet::Nodelet {
     hrov_msgs::Dvl dvl;
     dvl.header.stamp = stamp;
     dvl.header.frame_id = frames_.base_frd;
-    dvl.u = dm.u; dvl.v = dm.v; dvl.w = dm.w; dvl.altitude = dm.altitude; dvl.valid = dm.valid;
+    dvl.u = dm.u;
+    dvl.v = dm.v;
+    dvl.w = dm.w;
+    dvl.altitude = dm.altitude;
+    dvl.valid = dm.valid;
     if (!faults.dvlDropped(t)) dvl_pub_.publish(dvl);
     hrov_msgs::Depth dp;
     dp.header.stamp = stamp;
@@ -334,8 +365,12 @@ class SimNodelet : public nodelet::Nodelet {
       hrov_msgs::UsblFix f;
       f.header.stamp.fromSec(u.stamp);
       f.header.frame_id = frames_.map_ned;
-      f.range = u.range; f.bearing = u.bearing; f.elevation = u.elevation;
-      f.north = u.position_ned.x(); f.east = u.position_ned.y(); f.depth = u.position_ned.z();
+      f.range = u.range;
+      f.bearing = u.bearing;
+      f.elevation = u.elevation;
+      f.north = u.position_ned.x();
+      f.east = u.position_ned.y();
+      f.depth = u.position_ned.z();
       usbl_pub_.publish(f);
     }
     AhrsMeasurement am = sens.ahrs(s);
@@ -343,7 +378,12 @@ class SimNodelet : public nodelet::Nodelet {
     hrov_msgs::Ahrs ah;
     ah.header.stamp = stamp;
     ah.header.frame_id = frames_.base_frd;
-    ah.roll = am.roll; ah.pitch = am.pitch; ah.yaw = am.yaw; ah.p = am.p; ah.q = am.q; ah.r = am.r;
+    ah.roll = am.roll;
+    ah.pitch = am.pitch;
+    ah.yaw = am.yaw;
+    ah.p = am.p;
+    ah.q = am.q;
+    ah.r = am.r;
     ahrs_pub_.publish(ah);
   }
 
@@ -357,17 +397,20 @@ class SimNodelet : public nodelet::Nodelet {
     // Wait for the vehicle side (the thruster command publisher) before time starts.
     if (lockstep_) {
       const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(startup_timeout_);
-      while (running_ && ros::ok() && cmd_sub_.getNumPublishers() == 0 && ros::WallTime::now() < until) {
+      while (running_ && ros::ok() && cmd_sub_.getNumPublishers() == 0 &&
+             ros::WallTime::now() < until) {
         publishClock(0.0);
         ros::WallDuration(0.02).sleep();
       }
       if (cmd_sub_.getNumPublishers() == 0)
-        NODELET_WARN("hrov_sim: no thruster command publisher after %.0f s; running without one", startup_timeout_);
+        NODELET_WARN("hrov_sim: no thruster command publisher after %.0f s; running without one",
+                     startup_timeout_);
       if (!startup_manager_.empty() && !startup_nodelets_.empty()) {
         const std::string missing = waitForNodelets(until);
         if (!missing.empty())
-          NODELET_WARN("hrov_sim: after %.0f s, nodelets not loaded in %s: %s; starting without them",
-                       startup_timeout_, startup_manager_.c_str(), missing.c_str());
+          NODELET_WARN(
+              "hrov_sim: after %.0f s, nodelets not loaded in %s: %s; starting without them",
+              startup_timeout_, startup_manager_.c_str(), missing.c_str());
       }
       // Processes outside the manager (standalone nodes, a rostest's test node) have no barrier:
       // give their subscriptions 1 s of wall time to connect before t = 0.
@@ -395,27 +438,30 @@ class SimNodelet : public nodelet::Nodelet {
         const double t = sim_->time();
         const double timeout = first ? startup_timeout_ : lockstep_timeout_;
         first = false;
-        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout),
-                                     [&] {
-                                       return !running_ || (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 &&
-                                                            participantsDone(t) && commandsDone());
-                                     });
+        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout), [&] {
+          return !running_ ||
+                 (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t) && commandsDone());
+        });
         if (ok) {
           consecutive = 0;
         } else if (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)) {
           // Only commands are missing: a command published before the relay subscribed is lost
           // for good. Count it as lost, say so, and go on (one lockstep timeout, not a give-up).
-          NODELET_WARN("hrov_sim: tick t=%.2f: %s; counting %lu command(s) as lost", t, missing(t).c_str(),
-                       commands_sent_ - commands_lost_ - commands_received_);
+          NODELET_WARN("hrov_sim: tick t=%.2f: %s; counting %lu command(s) as lost", t,
+                       missing(t).c_str(), commands_sent_ - commands_lost_ - commands_received_);
           commands_lost_ = commands_sent_ - commands_received_;
         } else {
           ++consecutive;
           if (++misses % 10 == 1)
-            NODELET_WARN("hrov_sim: tick t=%.2f not answered within %.1f s wall by: %s (%lu misses)", t, timeout,
-                         missing(t).c_str(), misses);
+            NODELET_WARN(
+                "hrov_sim: tick t=%.2f not answered within %.1f s wall by: %s (%lu misses)", t,
+                timeout, missing(t).c_str(), misses);
           if (give_up_misses_ > 0 && consecutive >= static_cast<unsigned long>(give_up_misses_)) {
-            NODELET_FATAL("hrov_sim: %lu ticks in a row not answered by: %s -- giving up at t=%.2f (is it running? "
-                          "see its log)", consecutive, missing(t).c_str(), t);
+            NODELET_FATAL(
+                "hrov_sim: %lu ticks in a row not answered by: %s -- giving up at t=%.2f (is it "
+                "running? "
+                "see its log)",
+                consecutive, missing(t).c_str(), t);
             running_ = false;
             lk.unlock();
             ros::requestShutdown();
@@ -454,7 +500,8 @@ class SimNodelet : public nodelet::Nodelet {
   std::unique_ptr<Simulator> sim_;
   hrov::FrameIds frames_;
   int give_up_misses_ = 15;
-  double control_period_ = 0.05, rtf_ = 1.0, lockstep_timeout_ = 2.0, startup_timeout_ = 30.0, max_sim_time_ = 0.0;
+  double control_period_ = 0.05, rtf_ = 1.0, lockstep_timeout_ = 2.0, startup_timeout_ = 30.0,
+         max_sim_time_ = 0.0;
   bool lockstep_ = true;
   int steps_per_tick_ = 5;
   std::mutex mu_;
@@ -463,8 +510,8 @@ class SimNodelet : public nodelet::Nodelet {
   std::thread thread_;
   double last_cmd_stamp_ = -1.0;
   bool got_cmd_ = false;
-  ros::Publisher clock_pub_, truth_pub_, odom_pub_, applied_pub_, current_pub_, ship_pub_, dvl_pub_, depth_pub_,
-      alt_pub_, usbl_pub_, ahrs_pub_, rtf_pub_, esc_pub_, fault_pub_;
+  ros::Publisher clock_pub_, truth_pub_, odom_pub_, applied_pub_, current_pub_, ship_pub_, dvl_pub_,
+      depth_pub_, alt_pub_, usbl_pub_, ahrs_pub_, rtf_pub_, esc_pub_, fault_pub_;
   ros::Subscriber cmd_sub_, ext_sub_, stop_sub_, ack_sub_, inject_sub_;
   std::vector<UsblMeasurement> usbl_fixes_;
   std::vector<std::string> participants_;

@@ -10,8 +10,8 @@
 // wreck_site view with a textured seabed and meshes.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -54,19 +54,22 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       if (a == "--repeat" && i + 1 < argc) {
         repeat = std::stoi(argv[++i]);
-        if (repeat < 1 || repeat > 1000) throw std::invalid_argument("--repeat must be in [1, 1000], got " + std::to_string(repeat));
+        if (repeat < 1 || repeat > 1000)
+          throw std::invalid_argument("--repeat must be in [1, 1000], got " +
+                                      std::to_string(repeat));
       } else if (a == "--worlds" && i + 1 < argc) {
         dir = argv[++i];
       } else {
-        throw std::invalid_argument("unknown argument '" + a + "' (camera_bench [--repeat N] [--worlds DIR])");
+        throw std::invalid_argument("unknown argument '" + a +
+                                    "' (camera_bench [--repeat N] [--worlds DIR])");
       }
     }
     const View views[] = {
-        {"under_ice", 33.0, 0.0, 5.0, 0.0},     // ROV-T, inner face 12 m ahead
-        {"under_ice", 38.0, 2.0, 25.0, 0.0},    // ROV-T after the dive: under the iceberg's bottom
-        {"under_ice", 66.0, 4.0, 10.0, 180.0},  // ROV-UNT, outer face 11 m ahead
-        {"under_ice", 10.0, 0.0, 10.0, 20.0},   // sonar_bench pass along the arc
-        {"wreck_site", 48.0, 28.0, 26.0, 35.0}, // textured seabed, meshes
+        {"under_ice", 33.0, 0.0, 5.0, 0.0},      // ROV-T, inner face 12 m ahead
+        {"under_ice", 38.0, 2.0, 25.0, 0.0},     // ROV-T after the dive: under the iceberg's bottom
+        {"under_ice", 66.0, 4.0, 10.0, 180.0},   // ROV-UNT, outer face 11 m ahead
+        {"under_ice", 10.0, 0.0, 10.0, 20.0},    // sonar_bench pass along the arc
+        {"wreck_site", 48.0, 28.0, 26.0, 35.0},  // textured seabed, meshes
     };
     hrov_sim::CameraConfig one, two;
     one.threads = 1;
@@ -74,8 +77,10 @@ int main(int argc, char** argv) {
     const hrov_sim::CameraSimulator cam1(one), cam2(two);
     std::vector<double> t_ref, t_one, t_two, c_ref, c_one;
     double max_diff = 0, sum_diff = 0, n_vals = 0, n_diff = 0;
-    std::printf("camera_bench: %dx%d, %d repetitions per view, interleaved (reference, new 1 thread, new 2 threads)\n",
-                one.width, one.height, repeat);
+    std::printf(
+        "camera_bench: %dx%d, %d repetitions per view, interleaved (reference, new 1 thread, new 2 "
+        "threads)\n",
+        one.width, one.height, repeat);
     for (const View& v : views) {
       const hrov_sim::World w = hrov_sim::World::loadFile(dir + "/" + v.world + ".yaml");
       hrov_sim::VehiclePose p;
@@ -87,19 +92,27 @@ int main(int argc, char** argv) {
         auto t0 = std::chrono::steady_clock::now();
         double c0 = cpuMs();
         a = hrov_sim::renderCameraReference(one, w, p, 1.5, 7);
-        vr.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        vr.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
         c_ref.push_back(cpuMs() - c0);
         t0 = std::chrono::steady_clock::now();
         c0 = cpuMs();
         b = cam1.render(w, p, 1.5, 7);
-        v1.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        v1.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
         c_one.push_back(cpuMs() - c0);
         t0 = std::chrono::steady_clock::now();
         c = cam2.render(w, p, 1.5, 7);
-        v2.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        v2.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
       }
-      if (a.size() != b.size() || a.type() != b.type()) throw std::runtime_error("image sizes or types differ");
-      if (cv::norm(b, c, cv::NORM_INF) != 0) throw std::runtime_error("1-thread and 2-thread images differ");
+      if (a.size() != b.size() || a.type() != b.type())
+        throw std::runtime_error("image sizes or types differ");
+      if (cv::norm(b, c, cv::NORM_INF) != 0)
+        throw std::runtime_error("1-thread and 2-thread images differ");
       cv::Mat d;
       cv::absdiff(a, b, d);
       double mx = 0;
@@ -110,20 +123,28 @@ int main(int argc, char** argv) {
       sum_diff += mean * static_cast<double>(d.total() * 3);
       n_vals += static_cast<double>(d.total() * 3);
       n_diff += nz;
-      std::printf("camera_bench:   %-10s (%5.1f, %5.1f, %4.1f, yaw %5.1f): reference %6.1f ms, new %6.1f ms (%.2fx), "
-                  "2 threads %6.1f ms (%.2fx); |diff| max %.0f mean %.4f, %.3f %% of values differ\n",
-                  v.world, v.n, v.e, v.d, v.yaw_deg, median(vr), median(v1), median(vr) / median(v1), median(v2),
-                  median(vr) / median(v2), mx, mean, 100.0 * nz / static_cast<double>(d.total() * 3));
+      std::printf(
+          "camera_bench:   %-10s (%5.1f, %5.1f, %4.1f, yaw %5.1f): reference %6.1f ms, new %6.1f "
+          "ms (%.2fx), "
+          "2 threads %6.1f ms (%.2fx); |diff| max %.0f mean %.4f, %.3f %% of values differ\n",
+          v.world, v.n, v.e, v.d, v.yaw_deg, median(vr), median(v1), median(vr) / median(v1),
+          median(v2), median(vr) / median(v2), mx, mean,
+          100.0 * nz / static_cast<double>(d.total() * 3));
       t_ref.insert(t_ref.end(), vr.begin(), vr.end());
       t_one.insert(t_one.end(), v1.begin(), v1.end());
       t_two.insert(t_two.end(), v2.begin(), v2.end());
     }
-    std::printf("camera_bench: all views, median ms/frame (%zu frames each): reference %.1f, new 1 thread %.1f (%.2fx), "
-                "new 2 threads %.1f (%.2fx); CPU time reference %.1f, new %.1f (%.2fx)\n",
-                t_ref.size(), median(t_ref), median(t_one), median(t_ref) / median(t_one), median(t_two),
-                median(t_ref) / median(t_two), median(c_ref), median(c_one), median(c_ref) / median(c_one));
-    std::printf("camera_bench: images new vs reference: |diff| max %.0f mean %.4f grey levels, %.3f %% of channel values "
-                "differ; 1 and 2 threads identical\n", max_diff, sum_diff / n_vals, 100.0 * n_diff / n_vals);
+    std::printf(
+        "camera_bench: all views, median ms/frame (%zu frames each): reference %.1f, new 1 thread "
+        "%.1f (%.2fx), "
+        "new 2 threads %.1f (%.2fx); CPU time reference %.1f, new %.1f (%.2fx)\n",
+        t_ref.size(), median(t_ref), median(t_one), median(t_ref) / median(t_one), median(t_two),
+        median(t_ref) / median(t_two), median(c_ref), median(c_one), median(c_ref) / median(c_one));
+    std::printf(
+        "camera_bench: images new vs reference: |diff| max %.0f mean %.4f grey levels, %.3f %% of "
+        "channel values "
+        "differ; 1 and 2 threads identical\n",
+        max_diff, sum_diff / n_vals, 100.0 * n_diff / n_vals);
   } catch (const std::exception& e) {
     std::cerr << "camera_bench: " << e.what() << "\n";
     return 1;

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     try {
       const hrov_sim::World w = hrov_sim::World::loadFile(argv[i]);
-      std::printf("%s: ok, world '%s', %zu obstacles, %zu moving, %zu targets\n", argv[i], w.name.c_str(),
-                  w.obstacles.size(), w.moving_obstacles.size(), w.targets.size());
+      std::printf("%s: ok, world '%s', %zu obstacles, %zu moving, %zu targets\n", argv[i],
+                  w.name.c_str(), w.obstacles.size(), w.moving_obstacles.size(), w.targets.size());
     } catch (const hrov_sim::WorldError& e) {
       std::cerr << e.what() << "\n";
       ++bad;

@@ -14,7 +14,9 @@ inline bool parsePoseArg(const std::string& s, VehiclePose* p) {
   std::stringstream ss(s);
   double v[4];
   char c1 = 0, c2 = 0, c3 = 0;
-  if (!(ss >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' || c2 != ',' || c3 != ',') return false;
+  if (!(ss >> v[0] >> c1 >> v[1] >> c2 >> v[2] >> c3 >> v[3]) || c1 != ',' || c2 != ',' ||
+      c3 != ',')
+    return false;
   p->position_ned = {v[0], v[1], v[2]};
   p->yaw = v[3] * hrov::kDegToRad;
   return p->position_ned.allFinite() && std::isfinite(p->yaw);

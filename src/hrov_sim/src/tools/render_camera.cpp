@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   unsigned long long seed = 1;
   hrov_sim::CameraConfig cfg;
   auto usage = [] {
-    std::cerr << "usage: render_camera --world FILE --pose N,E,D,YAW_DEG --out cam.png [--time T] [--seed S]"
+    std::cerr << "usage: render_camera --world FILE --pose N,E,D,YAW_DEG --out cam.png [--time T] "
+                 "[--seed S]"
                  " [--hfov DEG] [--tilt DEG]\n";
   };
   try {
@@ -28,15 +29,25 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw std::invalid_argument("missing value after " + a);
         return argv[++i];
       };
-      if (a == "--world") world_file = next();
-      else if (a == "--pose") pose_s = next();
-      else if (a == "--out") out = next();
-      else if (a == "--time") t = std::stod(next());
-      else if (a == "--seed") seed = std::stoull(next());
-      else if (a == "--hfov") cfg.hfov_deg = std::stod(next());
-      else if (a == "--tilt") cfg.tilt_deg = std::stod(next());
-      else if (a == "-h" || a == "--help") { usage(); return 0; }
-      else throw std::invalid_argument("unknown argument " + a);
+      if (a == "--world")
+        world_file = next();
+      else if (a == "--pose")
+        pose_s = next();
+      else if (a == "--out")
+        out = next();
+      else if (a == "--time")
+        t = std::stod(next());
+      else if (a == "--seed")
+        seed = std::stoull(next());
+      else if (a == "--hfov")
+        cfg.hfov_deg = std::stod(next());
+      else if (a == "--tilt")
+        cfg.tilt_deg = std::stod(next());
+      else if (a == "-h" || a == "--help") {
+        usage();
+        return 0;
+      } else
+        throw std::invalid_argument("unknown argument " + a);
     }
     if (world_file.empty() || pose_s.empty() || out.empty()) {
       usage();
@@ -49,7 +60,8 @@ int main(int argc, char** argv) {
     const hrov_sim::CameraSimulator cam(cfg);
     const auto t0 = std::chrono::steady_clock::now();
     const cv::Mat img = cam.render(world, pose, t, seed);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!cv::imwrite(out, img)) throw std::runtime_error("cannot write " + out);
     std::printf("render_camera: %s, %dx%d, %.1f ms\n", world.name.c_str(), img.cols, img.rows, ms);
   } catch (const std::exception& e) {

@@ -28,11 +28,13 @@ int main() {
       }
       sim.step();
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rtf.push_back(sim.time() / wall);
     if (sink == 12345.678) std::printf(" ");
   }
   std::sort(rtf.begin(), rtf.end());
-  std::printf("sim_core_rtf_median %.0f (min %.0f, max %.0f, 5 x 600 s at 100 Hz)\n", rtf[2], rtf[0], rtf[4]);
+  std::printf("sim_core_rtf_median %.0f (min %.0f, max %.0f, 5 x 600 s at 100 Hz)\n", rtf[2],
+              rtf[0], rtf[4]);
   return 0;
 }

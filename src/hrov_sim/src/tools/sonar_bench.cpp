@@ -27,8 +27,10 @@ int main(int argc, char** argv) {
   int frames = 30;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
-    else file = a;
+    if (a == "--frames" && i + 1 < argc)
+      frames = std::max(1, std::atoi(argv[++i]));
+    else
+      file = a;
   }
   try {
     const hrov_sim::World w = hrov_sim::World::loadFile(file);
@@ -60,30 +62,42 @@ int main(int argc, char** argv) {
       p.yaw = (10.0 + i) * hrov::kDegToRad;
       auto t0 = std::chrono::steady_clock::now();
       const hrov_sim::SonarFrame f = sonar.render(w, p, 0.5 * i, i);
-      ts.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ts.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       for (int k = 0; k < 3; ++k) {
         t0 = std::chrono::steady_clock::now();
         const cv::Mat base = previous_display(f.raw);
-        tb.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        tb.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
         t0 = std::chrono::steady_clock::now();
         const cv::Mat disp = sonar.displayImage(f.raw);
-        td.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        td.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
         if (disp.size() != base.size()) throw std::runtime_error("display sizes differ");
       }
       if (i < 5) {
         t0 = std::chrono::steady_clock::now();
         const cv::Mat img = cam.render(w, p, 0.5 * i, i);
-        tc.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        tc.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
       }
     }
     const auto& c = sonar.config();
-    std::printf("sonar_bench: world %s, %d beams x %d rows, %d rays/beam, %.0f m: median %.2f ms/frame (%d frames)\n",
-                w.name.c_str(), c.beams, c.rows, c.rays_per_beam, c.max_range_m, median(ts), frames);
-    std::printf("sonar_bench: camera %dx%d: median %.1f ms/frame (%zu frames)\n", cam.config().width,
-                cam.config().height, median(tc), tc.size());
-    std::printf("sonar_bench: display fan %dx%d: median %.3f ms, previous implementation %.3f ms (%.2fx, %zu each, "
-                "interleaved)\n", c.display_width, c.display_height, median(td), median(tb), median(tb) / median(td),
-                td.size());
+    std::printf(
+        "sonar_bench: world %s, %d beams x %d rows, %d rays/beam, %.0f m: median %.2f ms/frame (%d "
+        "frames)\n",
+        w.name.c_str(), c.beams, c.rows, c.rays_per_beam, c.max_range_m, median(ts), frames);
+    std::printf("sonar_bench: camera %dx%d: median %.1f ms/frame (%zu frames)\n",
+                cam.config().width, cam.config().height, median(tc), tc.size());
+    std::printf(
+        "sonar_bench: display fan %dx%d: median %.3f ms, previous implementation %.3f ms (%.2fx, "
+        "%zu each, "
+        "interleaved)\n",
+        c.display_width, c.display_height, median(td), median(tb), median(tb) / median(td),
+        td.size());
   } catch (const std::exception& e) {
     std::cerr << "sonar_bench: " << e.what() << "\n";
     return 1;

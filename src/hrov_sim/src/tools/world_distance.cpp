@@ -62,18 +62,21 @@ int main(int argc, char** argv) {
   int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;
+    if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0])))
+      continue;
     std::stringstream ss(line);
     double v[4];
     char c[3];
-    if (!(ss >> v[0] >> c[0] >> v[1] >> c[1] >> v[2] >> c[2] >> v[3]) || c[0] != ',' || c[1] != ',' || c[2] != ',' ||
-        !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]) || !std::isfinite(v[3])) {
-      std::cerr << "world_distance: line " << lineno << ": expected t,north,east,depth (finite numbers), got '" << line
-                << "'\n";
+    if (!(ss >> v[0] >> c[0] >> v[1] >> c[1] >> v[2] >> c[2] >> v[3]) || c[0] != ',' ||
+        c[1] != ',' || c[2] != ',' || !std::isfinite(v[0]) || !std::isfinite(v[1]) ||
+        !std::isfinite(v[2]) || !std::isfinite(v[3])) {
+      std::cerr << "world_distance: line " << lineno
+                << ": expected t,north,east,depth (finite numbers), got '" << line << "'\n";
       return 2;
     }
     std::string name;
-    const double d = world.closestObstacleDistanceAt(Eigen::Vector3d(v[1], v[2], v[3]), v[0], &name);
+    const double d =
+        world.closestObstacleDistanceAt(Eigen::Vector3d(v[1], v[2], v[3]), v[0], &name);
     out << v[0] << ',' << d << ',' << name << '\n';
   }
   return 0;

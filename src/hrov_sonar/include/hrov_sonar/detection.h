@@ -62,7 +62,7 @@ struct DetectorConfig {
   /// Work cap of the early-exit N20 search (N20Counter::setProofBudget), pixel visits per
   /// image pixel; 0 = exact one-pass counts only. Speed only: the result is the same.
   double n20_search_budget = 1.0;
-  bool keep_obstacle_pixels = true; ///< fill Obstacle::pixels (needed by the OctoMap)
+  bool keep_obstacle_pixels = true;  ///< fill Obstacle::pixels (needed by the OctoMap)
 
   /// Robust options for real sonar (issue 18, preprocess.h). All off by default: the
   /// pipeline is then the thesis's (steps 1-5 above) exactly. Order when on: range gain
@@ -71,10 +71,11 @@ struct DetectorConfig {
   int range_gain_percentile = 50;         ///< row level = this percentile over the beams, [1, 99]
   double range_gain_max = 8.0;            ///< gain clamp [1 / max, max], [1, 100]
   SpeckleFilter speckle_filter = SpeckleFilter::kNone;  ///< none, median or Lee
-  int speckle_window_px = 3;              ///< odd window of the speckle filter, [3, 15]
-  double lee_noise_cv = 0.5;              ///< Lee: speckle coefficient of variation, (0, 2]
-  int min_persistence_pings = 1;          ///< report obstacles seen in this many consecutive pings, [1, 50]; 1 = off
-  int persistence_gate_px = 3;            ///< matching radius between consecutive pings, [0, 50] px
+  int speckle_window_px = 3;  ///< odd window of the speckle filter, [3, 15]
+  double lee_noise_cv = 0.5;  ///< Lee: speckle coefficient of variation, (0, 2]
+  int min_persistence_pings =
+      1;  ///< report obstacles seen in this many consecutive pings, [1, 50]; 1 = off
+  int persistence_gate_px = 3;  ///< matching radius between consecutive pings, [0, 50] px
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -101,9 +102,9 @@ struct PixelRC {
 };
 
 struct Obstacle {
-  double centroid_row = 0.0;  ///< mean row of the region's pixels
-  double centroid_col = 0.0;  ///< mean column
-  int area_px = 0;            ///< number of pixels
+  double centroid_row = 0.0;                               ///< mean row of the region's pixels
+  double centroid_col = 0.0;                               ///< mean column
+  int area_px = 0;                                         ///< number of pixels
   int min_row = 0, max_row = 0, min_col = 0, max_col = 0;  ///< bounding box (inclusive)
   /// Range of the obstacle, eq. (6.5) applied to near_row: the near edge of the region at
   /// the centroid bearing (see README "Obstacle position"). The echo's first sample in a
@@ -111,10 +112,10 @@ struct Obstacle {
   /// elevation fan, both faces of a bow), which puts the centroid inside the hull.
   double distance_m = 0.0;
   double centroid_distance_m = 0.0;  ///< eq. (6.5) of the centroid row (literal thesis value)
-  int near_col = 0;           ///< centroid column rounded (always inside the region's columns)
-  int near_row = 0;           ///< smallest row of the region in column near_col
-  double bearing_rad = 0.0;   ///< azimuth of the centroid column
-  Side side = Side::kLeft;    ///< eq. (6.6)
+  int near_col = 0;          ///< centroid column rounded (always inside the region's columns)
+  int near_row = 0;          ///< smallest row of the region in column near_col
+  double bearing_rad = 0.0;  ///< azimuth of the centroid column
+  Side side = Side::kLeft;   ///< eq. (6.6)
   bool has_world_position = false;
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< eq. (6.4), set by localize()
   std::vector<PixelRC> pixels;  ///< region pixels (if DetectorConfig::keep_obstacle_pixels)
@@ -122,19 +123,19 @@ struct Obstacle {
 
 struct DetectionResult {
   DetectionStatus status = DetectionStatus::kEmptyImage;
-  std::string message;     ///< human-readable explanation when status != kOk
-  int rows = 0, cols = 0;  ///< image size
-  int otsu_threshold = -1; ///< Otsu level of the transformed image (-1 if not computed)
-  int threshold = -1;      ///< final level t (foreground = transformed > t)
-  int n20 = 0;             ///< N20 at the final threshold (see n20_is_lower_bound)
+  std::string message;      ///< human-readable explanation when status != kOk
+  int rows = 0, cols = 0;   ///< image size
+  int otsu_threshold = -1;  ///< Otsu level of the transformed image (-1 if not computed)
+  int threshold = -1;       ///< final level t (foreground = transformed > t)
+  int n20 = 0;              ///< N20 at the final threshold (see n20_is_lower_bound)
   /// True only if the search failed at a threshold whose N20 was not built because a lower
   /// bound already exceeded the limit (N20Counter::lowerBound): n20 is then that bound.
   bool n20_is_lower_bound = false;
-  int threshold_steps = 0; ///< how many times the walk moved the threshold
-  int n20_exact_from = -1; ///< lowest level whose N20 was counted exactly (N20Counter)
-  int n20_proven_levels = 0;  ///< levels settled by the early-exit search
-  int num_regions = 0;     ///< regions of transformed > threshold (any size)
-  int persistence_rejected = 0;  ///< obstacles dropped by the persistence filter this ping
+  int threshold_steps = 0;          ///< how many times the walk moved the threshold
+  int n20_exact_from = -1;          ///< lowest level whose N20 was counted exactly (N20Counter)
+  int n20_proven_levels = 0;        ///< levels settled by the early-exit search
+  int num_regions = 0;              ///< regions of transformed > threshold (any size)
+  int persistence_rejected = 0;     ///< obstacles dropped by the persistence filter this ping
   std::vector<Obstacle> obstacles;  ///< sorted by increasing distance_m
 
   bool ok() const { return status == DetectionStatus::kOk; }
@@ -211,19 +212,19 @@ class N20Counter {
   std::vector<std::uint8_t> chunk_max_;  // max of each 32-px run of a row (proof search)
   std::vector<std::uint32_t> mark_;      // proof search marks (epoch-stamped)
   std::uint32_t epoch_ = 0;
-  std::vector<std::int32_t> fill_;       // proof search flood-fill scratch
+  std::vector<std::int32_t> fill_;  // proof search flood-fill scratch
   int t_min_ = 255;
   int exact_from_ = 255;
-  int rows_ = 0, cols_ = 0, stride_ = 0;  // the forest lives on a grid padded by 1 px
-  std::array<int, 257> counts_{};   // counts_[t + 1] for t in [-1, 255]
-  std::array<int, 257> lower_{};    // isolated-pixel counts, same indexing
-  std::array<int, 257> proven_{};   // early-exit search counts (0 where not run)
-  cv::Mat padded_;                  // image with a 1-px zero border
+  int rows_ = 0, cols_ = 0, stride_ = 0;       // the forest lives on a grid padded by 1 px
+  std::array<int, 257> counts_{};              // counts_[t + 1] for t in [-1, 255]
+  std::array<int, 257> lower_{};               // isolated-pixel counts, same indexing
+  std::array<int, 257> proven_{};              // early-exit search counts (0 where not run)
+  cv::Mat padded_;                             // image with a 1-px zero border
   std::vector<std::uint8_t> nbr_max_, flags_;  // per-row scratch of the isolated-pixel pass
   // Per padded pixel: 0 = not in the foreground, < 0 = root of a tree of -value pixels,
   // > 0 = parent index. Index 0 is a border pixel and never in the foreground.
   std::vector<std::int32_t> parent_;
-  std::vector<std::int32_t> order_;   // foreground padded indices, descending grey level
+  std::vector<std::int32_t> order_;              // foreground padded indices, descending grey level
   std::array<std::int32_t, 257> level_start_{};  // order_ offset of each level's bucket
 };
 

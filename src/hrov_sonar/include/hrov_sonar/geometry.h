@@ -17,9 +17,9 @@ namespace hrov_sonar {
 
 /// Geometry of one raw sonar image: beams (columns), samples (rows), range and field of view.
 struct SonarImageGeometry {
-  int width = 512;              ///< number of beams (columns)
-  int height = 0;               ///< number of range samples (rows), h in eq. (6.5)
-  double max_range_m = 60.0;    ///< R in eq. (6.5)
+  int width = 512;            ///< number of beams (columns)
+  int height = 0;             ///< number of range samples (rows), h in eq. (6.5)
+  double max_range_m = 60.0;  ///< R in eq. (6.5)
   double fov_rad = 60.0 * 3.14159265358979323846 / 180.0;  ///< horizontal field of view
 
   /// Throws std::invalid_argument naming the bad field.
@@ -43,7 +43,7 @@ struct SonarImageGeometry {
 
 /// Vehicle pose in NED {I}: position and Z-Y-X Euler angles (roll phi, pitch theta, yaw psi).
 struct VehiclePose {
-  double x = 0.0, y = 0.0, z = 0.0;          ///< north, east, down [m]
+  double x = 0.0, y = 0.0, z = 0.0;           ///< north, east, down [m]
   double roll = 0.0, pitch = 0.0, yaw = 0.0;  ///< [rad]
 };
 
@@ -51,7 +51,7 @@ struct VehiclePose {
 /// beam, y to starboard, z down (the sonar plane phi = 0 is its x-y plane).
 struct SonarMount {
   Eigen::Vector3d offset_frd = Eigen::Vector3d::Zero();  ///< sonar origin in {B} [m]
-  double roll = 0.0, pitch = 0.0, yaw = 0.0;  ///< mount rotation {B} <- {S}, Z-Y-X [rad]
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;             ///< mount rotation {B} <- {S}, Z-Y-X [rad]
 };
 
 /// World-from-sonar transform for a vehicle pose and mount.
@@ -60,8 +60,7 @@ Eigen::Isometry3d sonarPoseInWorld(const VehiclePose& vehicle, const SonarMount&
 /// A point of the sonar image projected on the plane phi = 0, eq. (6.2): (r cos t, r sin t, 0)
 /// in the sonar frame.
 inline Eigen::Vector3d sonarPlanePoint(double range_m, double bearing_rad) {
-  return Eigen::Vector3d(range_m * std::cos(bearing_rad), range_m * std::sin(bearing_rad),
-                         0.0);
+  return Eigen::Vector3d(range_m * std::cos(bearing_rad), range_m * std::sin(bearing_rad), 0.0);
 }
 
 /// Global (NED) position of a sonar-plane point, eq. (6.4) extended with the mount:

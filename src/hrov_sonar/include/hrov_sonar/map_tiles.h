@@ -21,8 +21,8 @@ class MapTiles {
   explicit MapTiles(double tile_m);
 
   struct Tile {
-    int id = 0;                            ///< stable per tile, 0, 1, 2, ... in order of appearance
-    std::vector<Eigen::Vector3d> points;   ///< the tile's voxel centres; empty: the tile emptied
+    int id = 0;                           ///< stable per tile, 0, 1, 2, ... in order of appearance
+    std::vector<Eigen::Vector3d> points;  ///< the tile's voxel centres; empty: the tile emptied
   };
 
   /// The tiles whose points differ from the previous update (an emptied tile with no points),

@@ -77,8 +77,8 @@ struct SectorResult {
   std::size_t occupied_voxels = 0;  ///< occupied leaves (at map resolution) in the sector
   bool has_closest = false;
   Eigen::Vector3d closest_ned = Eigen::Vector3d::Zero();  ///< centre of the closest one
-  double closest_range_m = 0.0;    ///< its horizontal range from the pose
-  double closest_bearing_rad = 0.0;  ///< its bearing relative to the heading
+  double closest_range_m = 0.0;                           ///< its horizontal range from the pose
+  double closest_bearing_rad = 0.0;                       ///< its bearing relative to the heading
 };
 
 class ObstacleMap {
@@ -95,8 +95,7 @@ class ObstacleMap {
   ScanInsertStats insertScan(const SonarScan& scan, const Eigen::Isometry3d& world_T_sonar);
 
   /// Convenience: scanFromDetection + sonarPoseInWorld + insertScan.
-  ScanInsertStats insertDetection(const DetectionResult& result,
-                                  const SonarImageGeometry& geometry,
+  ScanInsertStats insertDetection(const DetectionResult& result, const SonarImageGeometry& geometry,
                                   const VehiclePose& vehicle, const SonarMount& mount);
 
   /// Centres of the occupied leaves (expanded to map resolution), in the order of OctoMap's

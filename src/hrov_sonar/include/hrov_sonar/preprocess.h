@@ -45,7 +45,8 @@ class PersistenceFilter {
   PersistenceFilter(int min_pings = 1, int gate_px = 3);  ///< throws std::invalid_argument
   /// candidates: pixel lists (row, col) of the candidate obstacles of one ping of a rows x
   /// cols image. Returns, per candidate, whether it persisted.
-  std::vector<bool> update(int rows, int cols, const std::vector<std::vector<cv::Point>>& candidates);
+  std::vector<bool> update(int rows, int cols,
+                           const std::vector<std::vector<cv::Point>>& candidates);
   void reset() { streak_.release(); }
   int minPings() const { return min_pings_; }
 

@@ -33,8 +33,8 @@ void read(const YAML::Node& node, const std::string& section, const std::string&
   }
 }
 
-Eigen::Vector3d readVec3(const YAML::Node& node, const std::string& section,
-                         const std::string& key, const Eigen::Vector3d& def) {
+Eigen::Vector3d readVec3(const YAML::Node& node, const std::string& section, const std::string& key,
+                         const Eigen::Vector3d& def) {
   if (!node[key]) return def;
   std::vector<double> v;
   read(node, section, key, v);
@@ -60,12 +60,12 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
   if (!root || root.IsNull()) return c;
   checkKeys(root, "<root>", {"detection", "sonar", "octomap"});
   if (const YAML::Node d = root["detection"]) {
-    checkKeys(d, "detection", {"power_law_exponent", "power_law_gain", "n20_area_px",
-                               "n20_max_count", "min_obstacle_area_px", "max_threshold_steps",
-                               "n20_search_budget", "range_gain_normalization",
-                               "range_gain_percentile", "range_gain_max", "speckle_filter",
-                               "speckle_window_px", "lee_noise_cv", "min_persistence_pings",
-                               "persistence_gate_px"});
+    checkKeys(
+        d, "detection",
+        {"power_law_exponent", "power_law_gain", "n20_area_px", "n20_max_count",
+         "min_obstacle_area_px", "max_threshold_steps", "n20_search_budget",
+         "range_gain_normalization", "range_gain_percentile", "range_gain_max", "speckle_filter",
+         "speckle_window_px", "lee_noise_cv", "min_persistence_pings", "persistence_gate_px"});
     read(d, "detection", "power_law_exponent", c.detection.power_law_exponent);
     read(d, "detection", "power_law_gain", c.detection.power_law_gain);
     read(d, "detection", "n20_area_px", c.detection.n20_area_px);
@@ -81,7 +81,8 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
     try {
       c.detection.speckle_filter = speckleFilterFromString(speckle);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("sonar config: 'detection.speckle_filter' ") + e.what());
+      throw std::invalid_argument(std::string("sonar config: 'detection.speckle_filter' ") +
+                                  e.what());
     }
     read(d, "detection", "speckle_window_px", c.detection.speckle_window_px);
     read(d, "detection", "lee_noise_cv", c.detection.lee_noise_cv);
@@ -101,9 +102,9 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
     c.mount.yaw = rpy.z() * hrov::kDegToRad;
   }
   if (const YAML::Node o = root["octomap"]) {
-    checkKeys(o, "octomap", {"resolution_m", "prob_hit", "prob_miss", "clamping_min",
-                             "clamping_max", "occupancy_threshold", "clear_empty_beams",
-                             "clear_beam_stride"});
+    checkKeys(o, "octomap",
+              {"resolution_m", "prob_hit", "prob_miss", "clamping_min", "clamping_max",
+               "occupancy_threshold", "clear_empty_beams", "clear_beam_stride"});
     read(o, "octomap", "resolution_m", c.octomap.resolution_m);
     read(o, "octomap", "prob_hit", c.octomap.prob_hit);
     read(o, "octomap", "prob_miss", c.octomap.prob_miss);

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include <opencv2/core.hpp>
 #include <cmath>
 #include <cstring>
+#include <opencv2/core.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,7 +25,7 @@ std::array<RingGroups, 256> makeRingGroups() {
   std::array<RingGroups, 256> table{};
   auto touching = [](int a, int b) {
     const int d = (a - b + 8) % 8;
-    if (d == 1 || d == 7) return true;                         // ring neighbours
+    if (d == 1 || d == 7) return true;                          // ring neighbours
     return (d == 2 || d == 6) && (a % 2 == 1) && (b % 2 == 1);  // two edge neighbours
   };
   for (int mask = 0; mask < 256; ++mask) {
@@ -59,8 +59,7 @@ const std::array<RingGroups, 256>& ringGroups() {
 
 std::string describeType(const cv::Mat& m) {
   std::ostringstream os;
-  os << "depth " << m.depth() << " (CV_8U is " << CV_8U << "), " << m.channels()
-     << " channel(s)";
+  os << "depth " << m.depth() << " (CV_8U is " << CV_8U << "), " << m.channels() << " channel(s)";
   return os.str();
 }
 
@@ -120,11 +119,16 @@ void DetectorConfig::validate() const {
 
 const char* toString(DetectionStatus status) {
   switch (status) {
-    case DetectionStatus::kOk: return "ok";
-    case DetectionStatus::kEmptyImage: return "empty_image";
-    case DetectionStatus::kInvalidType: return "invalid_type";
-    case DetectionStatus::kUniformImage: return "uniform_image";
-    case DetectionStatus::kThresholdSearchFailed: return "threshold_search_failed";
+    case DetectionStatus::kOk:
+      return "ok";
+    case DetectionStatus::kEmptyImage:
+      return "empty_image";
+    case DetectionStatus::kInvalidType:
+      return "invalid_type";
+    case DetectionStatus::kUniformImage:
+      return "uniform_image";
+    case DetectionStatus::kThresholdSearchFailed:
+      return "threshold_search_failed";
   }
   return "unknown";
 }
@@ -265,8 +269,7 @@ void N20Counter::compute(const cv::Mat& image, int t_min, int prune_above) {
 }
 
 void N20Counter::computeImpl(const cv::Mat& image, int t_min,
-                             const std::array<std::int64_t, 256>* known_hist,
-                             int prune_above) {
+                             const std::array<std::int64_t, 256>* known_hist, int prune_above) {
   if (image.type() != CV_8UC1 || image.dims != 2)
     throw std::invalid_argument("N20Counter: expected a mono8 (CV_8UC1) image, got " +
                                 describeType(image));
@@ -559,8 +562,7 @@ bool N20Counter::exceeds(int t, int limit) const {
   if (t < exact_from_) {
     if (lowerBound(t) > limit) return true;  // N20 >= lower bound
     throw std::logic_error("N20Counter::exceeds: N20(" + std::to_string(t) +
-                           ") was pruned with a bound below the limit " +
-                           std::to_string(limit));
+                           ") was pruned with a bound below the limit " + std::to_string(limit));
   }
   return count(t) > limit;
 }
@@ -576,8 +578,7 @@ ObstacleDetector::ObstacleDetector(const DetectorConfig& config)
   lut_ = powerLawLut(config_.power_law_exponent, config_.power_law_gain);
 }
 
-DetectionResult ObstacleDetector::detect(const cv::Mat& raw, double max_range_m,
-                                         double fov_rad) {
+DetectionResult ObstacleDetector::detect(const cv::Mat& raw, double max_range_m, double fov_rad) {
   DetectionResult res = detectFrame(raw, max_range_m, fov_rad);
   if (config_.min_persistence_pings <= 1) return res;
   // Minimum persistence over consecutive pings (issue 18; preprocess.h).
@@ -631,7 +632,8 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
   // 0. Robust options (issue 18), before the thesis pipeline; off by default.
   const cv::Mat* input = &raw;
   if (config_.range_gain_normalization) {
-    normalizeRangeGain(*input, gain_normalized_, config_.range_gain_percentile, config_.range_gain_max);
+    normalizeRangeGain(*input, gain_normalized_, config_.range_gain_percentile,
+                       config_.range_gain_max);
     input = &gain_normalized_;
   }
   if (config_.speckle_filter == SpeckleFilter::kMedian) {
@@ -758,7 +760,8 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
     o.centroid_distance_m = geom.rowToRange(o.centroid_row);  // eq. (6.5), centroid row
     // The region's columns form an interval (8-connected), so the rounded centroid column
     // holds pixels of the region; its smallest row is found in the pass below.
-    o.near_col = std::min(a.max_c, std::max(a.min_c, static_cast<int>(std::floor(o.centroid_col + 0.5))));
+    o.near_col =
+        std::min(a.max_c, std::max(a.min_c, static_cast<int>(std::floor(o.centroid_col + 0.5))));
     o.near_row = a.max_r;
     o.bearing_rad = geom.colToBearing(o.centroid_col);
     o.side = geom.isLeft(o.centroid_col) ? Side::kLeft : Side::kRight;  // eq. (6.6)
@@ -783,8 +786,9 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
     }
   }
   for (std::size_t k = 0; k < fg; ++k) label_[findRoot(parent, counter_.order_[k])] = -1;
-  std::stable_sort(res.obstacles.begin(), res.obstacles.end(),
-                   [](const Obstacle& a, const Obstacle& b) { return a.distance_m < b.distance_m; });
+  std::stable_sort(
+      res.obstacles.begin(), res.obstacles.end(),
+      [](const Obstacle& a, const Obstacle& b) { return a.distance_m < b.distance_m; });
   res.status = DetectionStatus::kOk;
   return res;
 }

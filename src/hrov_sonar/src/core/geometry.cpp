@@ -9,10 +9,12 @@
 namespace hrov_sonar {
 
 void SonarImageGeometry::validate() const {
-  if (width <= 0) throw std::invalid_argument("SonarImageGeometry: width must be > 0, got " +
-                                              std::to_string(width));
-  if (height <= 0) throw std::invalid_argument("SonarImageGeometry: height must be > 0, got " +
-                                               std::to_string(height));
+  if (width <= 0)
+    throw std::invalid_argument("SonarImageGeometry: width must be > 0, got " +
+                                std::to_string(width));
+  if (height <= 0)
+    throw std::invalid_argument("SonarImageGeometry: height must be > 0, got " +
+                                std::to_string(height));
   if (!(max_range_m > 0.0) || !std::isfinite(max_range_m))
     throw std::invalid_argument("SonarImageGeometry: max_range_m must be finite and > 0, got " +
                                 std::to_string(max_range_m));

@@ -8,14 +8,16 @@ namespace hrov_sonar {
 
 MapTiles::MapTiles(double tile_m) : tile_m_(tile_m) {
   if (!(std::isfinite(tile_m) && tile_m > 0.0))
-    throw std::invalid_argument("MapTiles: tile side " + std::to_string(tile_m) + " m must be finite and > 0");
+    throw std::invalid_argument("MapTiles: tile side " + std::to_string(tile_m) +
+                                " m must be finite and > 0");
 }
 
 std::vector<MapTiles::Tile> MapTiles::update(const std::vector<Eigen::Vector3d>& points) {
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<Eigen::Vector3d>> now;
   for (const Eigen::Vector3d& p : points) {
     if (!p.allFinite()) throw std::invalid_argument("MapTiles::update: a point is not finite");
-    now[{static_cast<std::int64_t>(std::floor(p.x() / tile_m_)), static_cast<std::int64_t>(std::floor(p.y() / tile_m_))}]
+    now[{static_cast<std::int64_t>(std::floor(p.x() / tile_m_)),
+         static_cast<std::int64_t>(std::floor(p.y() / tile_m_))}]
         .push_back(p);
   }
   for (const auto& kv : tiles_)

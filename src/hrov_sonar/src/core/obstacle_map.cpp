@@ -73,11 +73,15 @@ void ObstacleMapConfig::validate() const {
   prob(clamping_max, "clamping_max");
   prob(occupancy_threshold, "occupancy_threshold");
   if (prob_hit <= 0.5)
-    throw std::invalid_argument("ObstacleMapConfig.prob_hit must be > 0.5 (a hit must raise "
-                                "the occupancy), got " + std::to_string(prob_hit));
+    throw std::invalid_argument(
+        "ObstacleMapConfig.prob_hit must be > 0.5 (a hit must raise "
+        "the occupancy), got " +
+        std::to_string(prob_hit));
   if (prob_miss >= 0.5)
-    throw std::invalid_argument("ObstacleMapConfig.prob_miss must be < 0.5 (a miss must lower "
-                                "the occupancy), got " + std::to_string(prob_miss));
+    throw std::invalid_argument(
+        "ObstacleMapConfig.prob_miss must be < 0.5 (a miss must lower "
+        "the occupancy), got " +
+        std::to_string(prob_miss));
   if (clamping_min >= clamping_max)
     throw std::invalid_argument("ObstacleMapConfig.clamping_min must be < clamping_max");
   if (occupancy_threshold <= clamping_min || occupancy_threshold >= clamping_max)
@@ -93,16 +97,18 @@ SonarScan scanFromDetection(const DetectionResult& result, const SonarImageGeome
   if (result.rows != 0 && (result.rows != g.height || result.cols != g.width))
     throw std::invalid_argument("scanFromDetection: geometry " + std::to_string(g.height) + "x" +
                                 std::to_string(g.width) + " does not match the detection's " +
-                                std::to_string(result.rows) + "x" +
-                                std::to_string(result.cols) + " image");
+                                std::to_string(result.rows) + "x" + std::to_string(result.cols) +
+                                " image");
   SonarScan scan;
   scan.max_range_m = g.max_range_m;
   scan.beams.resize(static_cast<std::size_t>(g.width));
-  for (int c = 0; c < g.width; ++c) scan.beams[static_cast<std::size_t>(c)].bearing_rad = g.colToBearing(c);
+  for (int c = 0; c < g.width; ++c)
+    scan.beams[static_cast<std::size_t>(c)].bearing_rad = g.colToBearing(c);
   for (const auto& o : result.obstacles) {
     if (o.area_px > 0 && o.pixels.empty())
-      throw std::invalid_argument("scanFromDetection: obstacles carry no pixels; enable "
-                                  "DetectorConfig::keep_obstacle_pixels");
+      throw std::invalid_argument(
+          "scanFromDetection: obstacles carry no pixels; enable "
+          "DetectorConfig::keep_obstacle_pixels");
     for (const auto& px : o.pixels) {
       if (px.col < 0 || px.col >= g.width || px.row < 0 || px.row >= g.height)
         throw std::invalid_argument("scanFromDetection: obstacle pixel outside the image");
@@ -155,7 +161,8 @@ ScanInsertStats ObstacleMap::insertScan(const SonarScan& scan,
                                b % static_cast<std::size_t>(config_.clear_beam_stride) == 0);
     if (!clear) continue;
     const double clear_to = any ? first : scan.max_range_m;
-    const octomap::point3d end = toOcto(world_T_sonar * sonarPlanePoint(clear_to, beam.bearing_rad));
+    const octomap::point3d end =
+        toOcto(world_T_sonar * sonarPlanePoint(clear_to, beam.bearing_rad));
     if (tree_->computeRayKeys(origin, end, ray))  // end voxel excluded
       free_cells.insert(ray.begin(), ray.end());
   }
@@ -178,8 +185,7 @@ ScanInsertStats ObstacleMap::insertScan(const SonarScan& scan,
 
 ScanInsertStats ObstacleMap::insertDetection(const DetectionResult& result,
                                              const SonarImageGeometry& geometry,
-                                             const VehiclePose& vehicle,
-                                             const SonarMount& mount) {
+                                             const VehiclePose& vehicle, const SonarMount& mount) {
   return insertScan(scanFromDetection(result, geometry), sonarPoseInWorld(vehicle, mount));
 }
 
@@ -223,21 +229,23 @@ SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading
     throw std::invalid_argument("ObstacleMap::querySector: need 0 <= range_min_m < range_max_m");
   if (!(q.bearing_max_rad >= q.bearing_min_rad) || !std::isfinite(q.bearing_min_rad) ||
       !std::isfinite(q.bearing_max_rad))
-    throw std::invalid_argument("ObstacleMap::querySector: need bearing_min_rad <= bearing_max_rad");
+    throw std::invalid_argument(
+        "ObstacleMap::querySector: need bearing_min_rad <= bearing_max_rad");
   if (!(q.half_height_m >= 0.0))
     throw std::invalid_argument("ObstacleMap::querySector: half_height_m must be >= 0");
   SectorResult out;
   const double res = tree_->getResolution();
   const double hz = q.half_height_m + 0.5 * res;
   const double rmax = q.range_max_m + res;
-  const octomap::point3d bmin(static_cast<float>(pos.x() - rmax), static_cast<float>(pos.y() - rmax),
-                              static_cast<float>(pos.z() - hz));
-  const octomap::point3d bmax(static_cast<float>(pos.x() + rmax), static_cast<float>(pos.y() + rmax),
-                              static_cast<float>(pos.z() + hz));
+  const octomap::point3d bmin(static_cast<float>(pos.x() - rmax),
+                              static_cast<float>(pos.y() - rmax), static_cast<float>(pos.z() - hz));
+  const octomap::point3d bmax(static_cast<float>(pos.x() + rmax),
+                              static_cast<float>(pos.y() + rmax), static_cast<float>(pos.z() + hz));
   const bool full_circle = q.bearing_max_rad - q.bearing_min_rad >= 2.0 * hrov::kPi;
   const double mid = 0.5 * (q.bearing_min_rad + q.bearing_max_rad);
   const double half = 0.5 * (q.bearing_max_rad - q.bearing_min_rad);
-  for (auto it = tree_->begin_leafs_bbx(bmin, bmax), end = tree_->end_leafs_bbx(); it != end; ++it) {
+  for (auto it = tree_->begin_leafs_bbx(bmin, bmax), end = tree_->end_leafs_bbx(); it != end;
+       ++it) {
     if (!tree_->isNodeOccupied(*it)) continue;
     forEachCell(it.getCoordinate(), it.getSize(), res, [&](const Eigen::Vector3d& c) {
       if (std::abs(c.z() - pos.z()) > hz) return;
@@ -261,9 +269,10 @@ SectorResult ObstacleMap::querySector(const Eigen::Vector3d& pos, double heading
 void ObstacleMap::saveBinary(const std::string& path) const {
   if (path.empty()) throw std::runtime_error("ObstacleMap::saveBinary: empty file name");
   if (path.front() != '/')
-    throw std::runtime_error("ObstacleMap::saveBinary: path '" + path +
-                             "' is relative; give an absolute path (a relative one would depend on the process's "
-                             "working directory, ~/.ros for a ROS node)");
+    throw std::runtime_error(
+        "ObstacleMap::saveBinary: path '" + path +
+        "' is relative; give an absolute path (a relative one would depend on the process's "
+        "working directory, ~/.ros for a ROS node)");
   // The file is in the ROS map frame (ENU), as the markers and the cloud are: octovis,
   // octomap_server and RViz read it without a frame of their own. NED -> ENU swaps x and y
   // and mirrors z; on OctoMap's grid (key = floor(c / res) + 2^15) the mirror of key k is

@@ -13,12 +13,14 @@ namespace {
 
 void requireMono8(const cv::Mat& m, const char* who) {
   if (m.empty() || m.type() != CV_8UC1 || m.dims != 2)
-    throw std::invalid_argument(std::string(who) + ": image must be a non-empty mono8 (CV_8UC1) image");
+    throw std::invalid_argument(std::string(who) +
+                                ": image must be a non-empty mono8 (CV_8UC1) image");
 }
 
 void requireWindow(int window, const char* who) {
   if (window < 3 || window > 15 || window % 2 == 0)
-    throw std::invalid_argument(std::string(who) + ": window must be odd in [3, 15], got " + std::to_string(window));
+    throw std::invalid_argument(std::string(who) + ": window must be odd in [3, 15], got " +
+                                std::to_string(window));
 }
 
 }  // namespace
@@ -45,9 +47,11 @@ SpeckleFilter speckleFilterFromString(const std::string& name) {
 void normalizeRangeGain(const cv::Mat& raw, cv::Mat& out, int percentile, double max_gain) {
   requireMono8(raw, "normalizeRangeGain");
   if (percentile < 1 || percentile > 99)
-    throw std::invalid_argument("normalizeRangeGain: percentile must be in [1, 99], got " + std::to_string(percentile));
+    throw std::invalid_argument("normalizeRangeGain: percentile must be in [1, 99], got " +
+                                std::to_string(percentile));
   if (!std::isfinite(max_gain) || max_gain < 1.0 || max_gain > 100.0)
-    throw std::invalid_argument("normalizeRangeGain: max_gain must be in [1, 100], got " + std::to_string(max_gain));
+    throw std::invalid_argument("normalizeRangeGain: max_gain must be in [1, 100], got " +
+                                std::to_string(max_gain));
   const int rows = raw.rows, cols = raw.cols;
   // Rank of the percentile within a row: the smallest level whose cumulative count reaches it.
   const int rank = std::max(1, static_cast<int>(std::ceil(percentile / 100.0 * cols)));
@@ -68,9 +72,11 @@ void normalizeRangeGain(const cv::Mat& raw, cv::Mat& out, int percentile, double
   const double target = std::max(1, sorted[static_cast<std::size_t>(rows / 2)]);
   out.create(rows, cols, CV_8UC1);
   for (int r = 0; r < rows; ++r) {
-    const double g = std::clamp(target / std::max(1, level[static_cast<std::size_t>(r)]), 1.0 / max_gain, max_gain);
+    const double g = std::clamp(target / std::max(1, level[static_cast<std::size_t>(r)]),
+                                1.0 / max_gain, max_gain);
     std::array<std::uint8_t, 256> lut;
-    for (int i = 0; i < 256; ++i) lut[static_cast<std::size_t>(i)] = cv::saturate_cast<std::uint8_t>(i * g);
+    for (int i = 0; i < 256; ++i)
+      lut[static_cast<std::size_t>(i)] = cv::saturate_cast<std::uint8_t>(i * g);
     const std::uint8_t* p = raw.ptr<std::uint8_t>(r);
     std::uint8_t* q = out.ptr<std::uint8_t>(r);
     for (int c = 0; c < cols; ++c) q[c] = lut[p[c]];
@@ -87,7 +93,8 @@ void leeSpeckle(const cv::Mat& raw, cv::Mat& out, int window, double noise_cv) {
   requireMono8(raw, "leeSpeckle");
   requireWindow(window, "leeSpeckle");
   if (!std::isfinite(noise_cv) || noise_cv <= 0.0 || noise_cv > 2.0)
-    throw std::invalid_argument("leeSpeckle: noise_cv must be in (0, 2], got " + std::to_string(noise_cv));
+    throw std::invalid_argument("leeSpeckle: noise_cv must be in (0, 2], got " +
+                                std::to_string(noise_cv));
   cv::Mat x, m, m2;
   raw.convertTo(x, CV_32F);
   const cv::Size k(window, window);
@@ -109,20 +116,26 @@ void leeSpeckle(const cv::Mat& raw, cv::Mat& out, int window, double noise_cv) {
   }
 }
 
-PersistenceFilter::PersistenceFilter(int min_pings, int gate_px) : min_pings_(min_pings), gate_px_(gate_px) {
+PersistenceFilter::PersistenceFilter(int min_pings, int gate_px)
+    : min_pings_(min_pings), gate_px_(gate_px) {
   if (min_pings < 1 || min_pings > 50)
-    throw std::invalid_argument("PersistenceFilter: min_pings must be in [1, 50], got " + std::to_string(min_pings));
+    throw std::invalid_argument("PersistenceFilter: min_pings must be in [1, 50], got " +
+                                std::to_string(min_pings));
   if (gate_px < 0 || gate_px > 50)
-    throw std::invalid_argument("PersistenceFilter: gate_px must be in [0, 50], got " + std::to_string(gate_px));
+    throw std::invalid_argument("PersistenceFilter: gate_px must be in [0, 50], got " +
+                                std::to_string(gate_px));
 }
 
-std::vector<bool> PersistenceFilter::update(int rows, int cols, const std::vector<std::vector<cv::Point>>& candidates) {
+std::vector<bool> PersistenceFilter::update(int rows, int cols,
+                                            const std::vector<std::vector<cv::Point>>& candidates) {
   std::vector<bool> keep(candidates.size(), true);
   if (min_pings_ <= 1) return keep;
   const bool have_prev = !streak_.empty() && streak_.rows == rows && streak_.cols == cols;
   if (have_prev) {
     if (gate_px_ > 0)
-      cv::dilate(streak_, dilated_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * gate_px_ + 1, 2 * gate_px_ + 1)));
+      cv::dilate(
+          streak_, dilated_,
+          cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * gate_px_ + 1, 2 * gate_px_ + 1)));
     else
       streak_.copyTo(dilated_);
   }
@@ -130,9 +143,11 @@ std::vector<bool> PersistenceFilter::update(int rows, int cols, const std::vecto
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     int prev = 0;
     if (have_prev)
-      for (const cv::Point& p : candidates[i]) prev = std::max(prev, static_cast<int>(dilated_.at<std::uint8_t>(p)));
+      for (const cv::Point& p : candidates[i])
+        prev = std::max(prev, static_cast<int>(dilated_.at<std::uint8_t>(p)));
     const int s = std::min(prev + 1, min_pings_);  // capped: only ">= min_pings" matters
-    for (const cv::Point& p : candidates[i]) next.at<std::uint8_t>(p) = static_cast<std::uint8_t>(s);
+    for (const cv::Point& p : candidates[i])
+      next.at<std::uint8_t>(p) = static_cast<std::uint8_t>(s);
     keep[i] = s >= min_pings_;
   }
   streak_ = next;

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/SonarObstacles.h>
-#include <opencv2/core.hpp>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include "hrov_common/frames.h"
 #include "hrov_sonar/detection.h"
@@ -35,7 +35,8 @@ inline cv::Mat monoView(const sensor_msgs::Image& msg) {
     throw std::invalid_argument("sonar image step " + std::to_string(msg.step) + " < width " +
                                 std::to_string(msg.width));
   if (msg.data.size() < static_cast<size_t>(msg.step) * msg.height)
-    throw std::invalid_argument("sonar image has " + std::to_string(msg.data.size()) + " bytes, expected " +
+    throw std::invalid_argument("sonar image has " + std::to_string(msg.data.size()) +
+                                " bytes, expected " +
                                 std::to_string(static_cast<size_t>(msg.step) * msg.height));
   return cv::Mat(static_cast<int>(msg.height), static_cast<int>(msg.width), CV_8UC1,
                  const_cast<uint8_t*>(msg.data.data()), msg.step);
@@ -70,7 +71,8 @@ int closestStamp(const Buffer& buf, double t) {
 }
 
 /// Fills the message from a detection (the world positions only when localised).
-inline void toMsg(const DetectionResult& r, const SonarImageGeometry& g, hrov_msgs::SonarObstacles& out) {
+inline void toMsg(const DetectionResult& r, const SonarImageGeometry& g,
+                  hrov_msgs::SonarObstacles& out) {
   out.status = toString(r.status);
   out.threshold = r.threshold;
   out.n20 = r.n20;
@@ -91,7 +93,8 @@ inline void toMsg(const DetectionResult& r, const SonarImageGeometry& g, hrov_ms
     m.bearing_rad = o.bearing_rad;
     m.bearing_min_rad = g.colToBearing(o.min_col);
     m.bearing_max_rad = g.colToBearing(o.max_col + 1);
-    m.side = o.side == Side::kLeft ? hrov_msgs::SonarObstacle::SIDE_LEFT : hrov_msgs::SonarObstacle::SIDE_RIGHT;
+    m.side = o.side == Side::kLeft ? hrov_msgs::SonarObstacle::SIDE_LEFT
+                                   : hrov_msgs::SonarObstacle::SIDE_RIGHT;
     m.north = o.has_world_position ? o.position_ned.x() : nan;
     m.east = o.has_world_position ? o.position_ned.y() : nan;
     m.depth = o.has_world_position ? o.position_ned.z() : nan;
@@ -127,7 +130,8 @@ inline sensor_msgs::PointCloud2 cloudEnu(const std::vector<Eigen::Vector3d>& poi
   c.data.resize(c.row_step);
   for (size_t i = 0; i < points_ned.size(); ++i) {
     const Eigen::Vector3d e = nedToEnu(points_ned[i]);
-    const float v[3] = {static_cast<float>(e.x()), static_cast<float>(e.y()), static_cast<float>(e.z())};
+    const float v[3] = {static_cast<float>(e.x()), static_cast<float>(e.y()),
+                        static_cast<float>(e.z())};
     std::memcpy(&c.data[i * 12], v, 12);
   }
   return c;
@@ -145,7 +149,8 @@ inline std::vector<Eigen::Vector3d> cloudToNed(const sensor_msgs::PointCloud2& c
         off[i] = static_cast<int>(f.offset);
       }
   for (int i = 0; i < 3; ++i)
-    if (off[i] < 0) throw std::invalid_argument(std::string("point cloud has no field ") + "xyz"[i]);
+    if (off[i] < 0)
+      throw std::invalid_argument(std::string("point cloud has no field ") + "xyz"[i]);
   const size_t n = static_cast<size_t>(c.width) * c.height;
   if (c.is_bigendian) throw std::invalid_argument("big-endian point clouds are not supported");
   if (c.point_step < 12 || c.data.size() < n * c.point_step)

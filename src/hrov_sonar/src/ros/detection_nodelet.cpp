@@ -30,13 +30,13 @@
 #include <hrov_msgs/SaveMap.h>
 #include <hrov_msgs/SonarObstacles.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Float64.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <chrono>
 #include <deque>
@@ -59,7 +59,8 @@ class DetectionNodelet : public nodelet::Nodelet {
     hrov::ParamLoader p(getPrivateNodeHandle(), "hrov_sonar/DetectionNodelet");
     try {
       lockstep_.init(nh, p, "");
-      opts_ = readDetectionOptions(p, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
+      opts_ = readDetectionOptions(
+          p, ros::package::getPath("hrov_sonar") + "/config/sonar_detection.yaml");
       p.finish();
       cfg_ = opts_.pipeline;
       detector_ = std::make_unique<ObstacleDetector>(cfg_.detection);
@@ -72,13 +73,13 @@ class DetectionNodelet : public nodelet::Nodelet {
     // Relative names (resolved in the nodelet's namespace: /hrov/... in the root one).
     obstacles_pub_ = nh.advertise<hrov_msgs::SonarObstacles>("hrov/sonar/obstacles", 10);
     closest_pub_ = nh.advertise<std_msgs::Float64>("hrov/sonar/closest_distance", 10);
-    det_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("hrov/sonar/detection_markers", 2);
+    det_markers_pub_ =
+        nh.advertise<visualization_msgs::MarkerArray>("hrov/sonar/detection_markers", 2);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("hrov/sonar/octomap_points", 2, true);
     // Not latched: the messages are changes. A new subscriber gets the whole map on connection
     // (the callback runs on this nodelet's single-threaded queue, as process() does).
     map_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>(
-        "hrov/sonar/octomap_markers", 10,
-        [this](const ros::SingleSubscriberPublisher& p) {
+        "hrov/sonar/octomap_markers", 10, [this](const ros::SingleSubscriberPublisher& p) {
           const std::vector<MapTiles::Tile> all = tiles_->all();
           if (!all.empty()) p.publish(markersOf(all, tiles_stamp_));
         });
@@ -89,7 +90,8 @@ class DetectionNodelet : public nodelet::Nodelet {
     timer_ = nh.createWallTimer(ros::WallDuration(0.05), &DetectionNodelet::onTimer, this);
     NODELET_INFO("sonar detection: power law r=%.2f c=%.2f, OctoMap %s (%.2f m), lockstep '%s'",
                  cfg_.detection.power_law_exponent, cfg_.detection.power_law_gain,
-                 opts_.octomap_enabled ? "on" : "off", cfg_.octomap.resolution_m, lockstep_.name().c_str());
+                 opts_.octomap_enabled ? "on" : "off", cfg_.octomap.resolution_m,
+                 lockstep_.name().c_str());
   }
 
   struct Pending {
@@ -105,7 +107,8 @@ class DetectionNodelet : public nodelet::Nodelet {
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
     nav_.push_back(*n);
     const double t = n->header.stamp.toSec();
-    while (!nav_.empty() && nav_.front().header.stamp.toSec() < t - opts_.nav_buffer_s) nav_.pop_front();
+    while (!nav_.empty() && nav_.front().header.stamp.toSec() < t - opts_.nav_buffer_s)
+      nav_.pop_front();
     processReady(false);
   }
 
@@ -118,8 +121,12 @@ class DetectionNodelet : public nodelet::Nodelet {
       const Pending& p = pending_.front();
       const double t = p.img->header.stamp.toSec();
       const bool have = !nav_.empty() && nav_.back().header.stamp.toSec() >= t - 1e-6;
-      if (!have && !(timeout && (ros::WallTime::now() - p.arrived).toSec() >= opts_.nav_wait_s)) return;
-      if (!have) NODELET_WARN_THROTTLE(10.0, "sonar detection: no navigation state at t=%.2f after %.2f s; using the latest", t, opts_.nav_wait_s);
+      if (!have && !(timeout && (ros::WallTime::now() - p.arrived).toSec() >= opts_.nav_wait_s))
+        return;
+      if (!have)
+        NODELET_WARN_THROTTLE(
+            10.0, "sonar detection: no navigation state at t=%.2f after %.2f s; using the latest",
+            t, opts_.nav_wait_s);
       const sensor_msgs::Image::ConstPtr img = p.img;
       pending_.pop_front();
       process(*img);
@@ -144,13 +151,19 @@ class DetectionNodelet : public nodelet::Nodelet {
       r.status = DetectionStatus::kInvalidType;
       r.message = e.what();
     }
-    if (!r.ok()) NODELET_WARN_THROTTLE(10.0, "sonar detection: frame at t=%.2f: %s (%s)", t, toString(r.status), r.message.c_str());
+    if (!r.ok())
+      NODELET_WARN_THROTTLE(10.0, "sonar detection: frame at t=%.2f: %s (%s)", t,
+                            toString(r.status), r.message.c_str());
     const int k = ros_conv::closestStamp(nav_, t);
-    const bool localised = k >= 0 && std::abs(nav_[k].header.stamp.toSec() - t) <= opts_.max_nav_age_s;
+    const bool localised =
+        k >= 0 && std::abs(nav_[k].header.stamp.toSec() - t) <= opts_.max_nav_age_s;
     if (localised) {
       const VehiclePose pose = ros_conv::poseFromNav(nav_[k]);
       ObstacleDetector::localize(r, pose, cfg_.mount);
-      out.nav_north = pose.x; out.nav_east = pose.y; out.nav_depth = pose.z; out.nav_yaw = pose.yaw;
+      out.nav_north = pose.x;
+      out.nav_east = pose.y;
+      out.nav_depth = pose.z;
+      out.nav_yaw = pose.yaw;
       if (opts_.octomap_enabled && r.ok() && g.height > 0) {
         try {
           map_->insertDetection(r, g, pose, cfg_.mount);
@@ -161,10 +174,13 @@ class DetectionNodelet : public nodelet::Nodelet {
     } else {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       out.nav_north = out.nav_east = out.nav_depth = out.nav_yaw = nan;
-      NODELET_WARN_THROTTLE(10.0, "sonar detection: no navigation state within %.2f s of t=%.2f: obstacles not localised",
-                            opts_.max_nav_age_s, t);
+      NODELET_WARN_THROTTLE(
+          10.0,
+          "sonar detection: no navigation state within %.2f s of t=%.2f: obstacles not localised",
+          opts_.max_nav_age_s, t);
     }
-    if (g.height > 0 && g.width > 0) ros_conv::toMsg(r, g, out);
+    if (g.height > 0 && g.width > 0)
+      ros_conv::toMsg(r, g, out);
     else {
       out.status = toString(r.status);
       out.closest_distance_m = std::numeric_limits<double>::infinity();
@@ -185,7 +201,8 @@ class DetectionNodelet : public nodelet::Nodelet {
         publishMapMarkers(vox, img.header.stamp);
       }
     }
-    total_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+    total_ms_ +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
     if (pings_ % 200 == 0)
       NODELET_INFO("sonar detection: %lu pings, mean %.2f ms per ping (detection + OctoMap)",
                    static_cast<unsigned long>(pings_), total_ms_ / pings_);
@@ -204,11 +221,15 @@ class DetectionNodelet : public nodelet::Nodelet {
     m.action = visualization_msgs::Marker::ADD;
     m.pose.orientation.w = 1.0;
     m.scale.x = m.scale.y = m.scale.z = 1.0;
-    m.color.r = 1.0f; m.color.g = 0.3f; m.color.a = 1.0f;
+    m.color.r = 1.0f;
+    m.color.g = 0.3f;
+    m.color.a = 1.0f;
     for (const auto& ob : o.obstacles) {
       if (!std::isfinite(ob.north)) continue;
       geometry_msgs::Point p;
-      p.x = ob.east; p.y = ob.north; p.z = -ob.depth;
+      p.x = ob.east;
+      p.y = ob.north;
+      p.z = -ob.depth;
       m.points.push_back(p);
     }
     arr.markers.push_back(m);
@@ -232,17 +253,23 @@ class DetectionNodelet : public nodelet::Nodelet {
     m.type = visualization_msgs::Marker::CUBE_LIST;
     m.action = visualization_msgs::Marker::ADD;
     m.scale.x = m.scale.y = m.scale.z = cfg_.octomap.resolution_m;
-    m.color.r = 0.2f; m.color.g = 0.6f; m.color.b = 1.0f; m.color.a = 0.8f;
+    m.color.r = 0.2f;
+    m.color.g = 0.6f;
+    m.color.b = 1.0f;
+    m.color.a = 0.8f;
     m.points.reserve(t.points.size());
     for (const Eigen::Vector3d& e : t.points) {
       geometry_msgs::Point p;
-      p.x = e.x(); p.y = e.y(); p.z = e.z();
+      p.x = e.x();
+      p.y = e.y();
+      p.z = e.z();
       m.points.push_back(p);
     }
     return m;
   }
 
-  visualization_msgs::MarkerArray markersOf(const std::vector<MapTiles::Tile>& tiles, const ros::Time& stamp) const {
+  visualization_msgs::MarkerArray markersOf(const std::vector<MapTiles::Tile>& tiles,
+                                            const ros::Time& stamp) const {
     visualization_msgs::MarkerArray arr;
     for (const MapTiles::Tile& t : tiles) arr.markers.push_back(tileMarker(t, stamp));
     return arr;
@@ -262,8 +289,9 @@ class DetectionNodelet : public nodelet::Nodelet {
     res.frame_id = opts_.frames.map;
     try {
       if (res.path.empty())
-        throw std::runtime_error("no path: the request's path is empty and parameter octomap_save_path is not set "
-                                 "(give an absolute path)");
+        throw std::runtime_error(
+            "no path: the request's path is empty and parameter octomap_save_path is not set "
+            "(give an absolute path)");
       map_->saveBinary(res.path);
       res.success = true;
       res.occupied_voxels = map_->occupiedVoxelCentres().size();

@@ -15,11 +15,11 @@
 namespace hrov_sonar {
 
 struct DetectionOptions {
-  std::string config_file;        // the method file (detection, sonar, OctoMap)
-  SonarPipelineConfig pipeline;   // its contents (defaults when it could not be read)
-  double nav_wait_s = 0.5;        // wall time a ping waits for its navigation state [s]
-  double nav_buffer_s = 2.0;      // navigation states kept [s sim]
-  double max_nav_age_s = 0.25;    // a ping farther from every state is not localised [s]
+  std::string config_file;       // the method file (detection, sonar, OctoMap)
+  SonarPipelineConfig pipeline;  // its contents (defaults when it could not be read)
+  double nav_wait_s = 0.5;       // wall time a ping waits for its navigation state [s]
+  double nav_buffer_s = 2.0;     // navigation states kept [s sim]
+  double max_nav_age_s = 0.25;   // a ping farther from every state is not localised [s]
   bool octomap_enabled = true;
   int cloud_every_n_pings = 1;
   double octomap_markers_period_s = 2.0;  // 0 = never [s sim]

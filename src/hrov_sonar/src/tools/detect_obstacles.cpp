@@ -22,7 +22,6 @@
 
 namespace {
 
-
 void usage(std::ostream& os) {
   os << "usage: detect_obstacles RAW.png [--range METRES] [--fov DEGREES] [--json]\n"
         "                        [--exponent R] [--gain C] [--max-steps N] [--search-budget F]\n"
@@ -169,14 +168,16 @@ int main(int argc, char** argv) {
 
   cv::Mat raw;
   std::string bytes;  // bounded read: a device or a huge file is refused, not decoded
-  const std::string read_error = hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
+  const std::string read_error =
+      hrov::limits::readFileBounded(path, hrov::limits::kMaxBulkFileBytes, &bytes);
   if (!read_error.empty() || bytes.empty()) {
     std::cerr << "detect_obstacles: cannot read image '" << path << "': the file "
               << (read_error.empty() ? "is empty" : read_error) << "\n";
     return 2;
   }
   try {
-    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, &bytes[0]), cv::IMREAD_UNCHANGED);
+    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, &bytes[0]),
+                       cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     std::cerr << "detect_obstacles: cannot read image '" << path << "': " << e.what() << "\n";
     return 2;
@@ -189,8 +190,11 @@ int main(int argc, char** argv) {
   // The detector takes mono8 only (its status would say invalid_type and list no obstacle,
   // which reads as "nothing there"): any other pixel format is an input error.
   if (raw.type() != CV_8UC1) {
-    std::cerr << "detect_obstacles: image '" << path << "' has " << raw.channels() << " channel(s) of "
-              << (raw.depth() == CV_8U ? 8 : raw.depth() == CV_16U || raw.depth() == CV_16S ? 16 : 32)
+    std::cerr << "detect_obstacles: image '" << path << "' has " << raw.channels()
+              << " channel(s) of "
+              << (raw.depth() == CV_8U                             ? 8
+                  : raw.depth() == CV_16U || raw.depth() == CV_16S ? 16
+                                                                   : 32)
               << " bit; a raw sonar image is mono8 (1 channel, 8 bit)\n";
     return 2;
   }
@@ -233,10 +237,10 @@ int main(int argc, char** argv) {
       os << (i ? ", " : "") << "{\"centroid_px\": [" << num(o.centroid_row, 9) << ", "
          << num(o.centroid_col, 9) << "], \"area_px\": " << o.area_px
          << ", \"distance_m\": " << num(o.distance_m)
-         << ", \"centroid_distance_m\": " << num(o.centroid_distance_m)
-         << ", \"near_px\": [" << o.near_row << ", " << o.near_col << "], \"bearing_deg\": "
-         << num(o.bearing_rad * 180.0 / hrov::kPi) << ", \"side\": \"" << hrov_sonar::toString(o.side)
-         << "\"}";
+         << ", \"centroid_distance_m\": " << num(o.centroid_distance_m) << ", \"near_px\": ["
+         << o.near_row << ", " << o.near_col
+         << "], \"bearing_deg\": " << num(o.bearing_rad * 180.0 / hrov::kPi) << ", \"side\": \""
+         << hrov_sonar::toString(o.side) << "\"}";
     }
     os << "]";
     if (bench > 0)
@@ -258,8 +262,10 @@ int main(int argc, char** argv) {
                   o.area_px, o.distance_m, o.bearing_rad * 180.0 / hrov::kPi,
                   hrov_sonar::toString(o.side));
     }
-    if (res.obstacles.empty()) std::printf("no obstacles\n");
-    else std::printf("closest obstacle %.3f m\n", res.closestDistance());
+    if (res.obstacles.empty())
+      std::printf("no obstacles\n");
+    else
+      std::printf("closest obstacle %.3f m\n", res.closestDistance());
     if (bench > 0)
       std::printf("timing over %d runs: median %.3f ms, min %.3f ms, max %.3f ms\n", bench,
                   median_ms, min_ms, max_ms);

@@ -58,12 +58,13 @@ int main(int argc, char** argv) {
       const hrov_sonar::DetectionResult r = det.detect(raw, cfg.max_range_m, cfg.fov_rad);
       std::ostringstream os;
       os << "{\"image\": \"" << path << "\", \"status\": \"" << hrov_sonar::toString(r.status)
-         << "\", \"threshold\": " << r.threshold << ", \"persistence_rejected\": " << r.persistence_rejected
-         << ", \"obstacles\": [";
+         << "\", \"threshold\": " << r.threshold
+         << ", \"persistence_rejected\": " << r.persistence_rejected << ", \"obstacles\": [";
       for (std::size_t i = 0; i < r.obstacles.size(); ++i) {
         os << (i ? ", " : "") << "{\"pixels\": [";
         const auto& px = r.obstacles[i].pixels;
-        for (std::size_t k = 0; k < px.size(); ++k) os << (k ? ", " : "") << "[" << px[k].row << ", " << px[k].col << "]";
+        for (std::size_t k = 0; k < px.size(); ++k)
+          os << (k ? ", " : "") << "[" << px[k].row << ", " << px[k].col << "]";
         os << "]}";
       }
       os << "]}";

@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
         std::cerr << "make_synthetic_frame: --blocky takes 1..256 levels and no --truth\n";
         return 2;
       }
-      const cv::Mat img = hrov_sonar::test::makeRandomLevelImage(spec.rows, spec.cols, blocky,
-                                                                 spec.seed);
+      const cv::Mat img =
+          hrov_sonar::test::makeRandomLevelImage(spec.rows, spec.cols, blocky, spec.seed);
       if (!cv::imwrite(out, img)) {
         std::cerr << "make_synthetic_frame: cannot write " << out << "\n";
         return 2;

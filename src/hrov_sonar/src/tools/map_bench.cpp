@@ -33,7 +33,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+double ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -116,10 +118,12 @@ int main(int argc, char** argv) {
       const octomap::OcTree& tree = map.tree();
       std::vector<Eigen::Vector3d> prev;
       for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
-        if (tree.isNodeOccupied(*it)) prev.emplace_back(it.getCoordinate().x(), it.getCoordinate().y(), it.getCoordinate().z());
+        if (tree.isNodeOccupied(*it))
+          prev.emplace_back(it.getCoordinate().x(), it.getCoordinate().y(), it.getCoordinate().z());
       const auto t3 = Clock::now();
       if (prev != now) {
-        std::cerr << "map_bench: ping " << k << ": the occupied centres differ from the full walk\n";
+        std::cerr << "map_bench: ping " << k
+                  << ": the occupied centres differ from the full walk\n";
         return 1;
       }
       t_insert.push_back(ms(t0, t1));
@@ -129,18 +133,25 @@ int main(int argc, char** argv) {
     }
     auto window = [](const std::vector<double>& v, bool last) {
       const std::size_t n = std::min<std::size_t>(200, v.size());
-      return median(last ? std::vector<double>(v.end() - n, v.end()) : std::vector<double>(v.begin(), v.begin() + n));
+      return median(last ? std::vector<double>(v.end() - n, v.end())
+                         : std::vector<double>(v.begin(), v.begin() + n));
     };
-    std::printf("map_bench: %d pings, %d beams, resolution %.2f m, clear stride %d: %zu occupied voxels, %zu leaves at the end\n",
-                pings, beams, cfg.octomap.resolution_m, cfg.octomap.clear_beam_stride, occupied, map.numLeaves());
-    std::printf("map_bench: per ping (insert + occupied centres), median of the first / last 200 pings:\n");
-    std::printf("  now       %.3f / %.3f ms (insertScan alone %.3f / %.3f ms)\n", window(t_now, false), window(t_now, true),
-                window(t_insert, false), window(t_insert, true));
-    std::printf("  previous  %.3f / %.3f ms (+ full inner-node update and leaf walk)\n", window(t_prev, false),
-                window(t_prev, true));
+    std::printf(
+        "map_bench: %d pings, %d beams, resolution %.2f m, clear stride %d: %zu occupied voxels, "
+        "%zu leaves at the end\n",
+        pings, beams, cfg.octomap.resolution_m, cfg.octomap.clear_beam_stride, occupied,
+        map.numLeaves());
+    std::printf(
+        "map_bench: per ping (insert + occupied centres), median of the first / last 200 pings:\n");
+    std::printf("  now       %.3f / %.3f ms (insertScan alone %.3f / %.3f ms)\n",
+                window(t_now, false), window(t_now, true), window(t_insert, false),
+                window(t_insert, true));
+    std::printf("  previous  %.3f / %.3f ms (+ full inner-node update and leaf walk)\n",
+                window(t_prev, false), window(t_prev, true));
     std::printf("  ratio     %.2fx / %.2fx; whole run median %.3f vs %.3f ms (%.2fx)\n",
-                window(t_prev, false) / window(t_now, false), window(t_prev, true) / window(t_now, true),
-                median(t_now), median(t_prev), median(t_prev) / median(t_now));
+                window(t_prev, false) / window(t_now, false),
+                window(t_prev, true) / window(t_now, true), median(t_now), median(t_prev),
+                median(t_prev) / median(t_now));
   } catch (const std::exception& e) {
     std::cerr << "map_bench: " << e.what() << "\n";
     return 1;

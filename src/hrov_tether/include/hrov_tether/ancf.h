@@ -22,8 +22,8 @@ enum class AxialStrain { kEngineering, kGreen };
 /// beta * strain rate on the same direction. rx2 = |r_x|^2, rx_rxd = r_x . r_x_dot.
 inline double axialForceFactor(double rx2, double rx_rxd, double beta_s, AxialStrain law) {
   if (law == AxialStrain::kGreen) return 0.5 * (rx2 - 1.0) + beta_s * rx_rxd;  // eps11, d eps11/dt
-  const double inv = 1.0 / std::sqrt(rx2);                   // eps = |r_x| - 1, d eps/d r_x = r_x/|r_x|
-  return (1.0 - inv) + beta_s * rx_rxd * inv * inv;          // (eps + beta eps_dot) / |r_x|
+  const double inv = 1.0 / std::sqrt(rx2);           // eps = |r_x| - 1, d eps/d r_x = r_x/|r_x|
+  return (1.0 - inv) + beta_s * rx_rxd * inv * inv;  // (eps + beta eps_dot) / |r_x|
 }
 
 /// Axial strain energy density divided by EA: eps^2 / 2 of the chosen law.
@@ -75,8 +75,8 @@ Matrix4d scalarMassMatrix(double mass_per_length, const ElementQuadrature& q);
 /// `axial` rule (5 points), bending part with the `bending` rule (3 points), plus the optional
 /// Kelvin-Voigt axial damping beta*EA*eps_dot. Edot may be null when beta_s == 0.
 void addElasticForce(const Matrix34d& E, const Matrix34d* Edot, double EA, double EI, double beta_s,
-                     const ElementQuadrature& axial, const ElementQuadrature& bending,
-                     Matrix34d* Q, AxialStrain law = AxialStrain::kEngineering);
+                     const ElementQuadrature& axial, const ElementQuadrature& bending, Matrix34d* Q,
+                     AxialStrain law = AxialStrain::kEngineering);
 
 /// Strain energy int EA/2 eps^2 + EI/2 k^2 dx with the same quadrature as the forces.
 double elasticEnergy(const Matrix34d& E, double EA, double EI, const ElementQuadrature& axial,

@@ -18,18 +18,18 @@
 namespace hrov_tether {
 
 struct EmergencyConfig {
-  double threshold_N = 50.0;      // section 5.5.1
-  double rearm_fraction = 0.8;    // hysteresis: re-arm below this fraction of the threshold...
-  double rearm_hold_s = 5.0;      // ...held for this long
-  void validate() const;          // throws std::invalid_argument
+  double threshold_N = 50.0;    // section 5.5.1
+  double rearm_fraction = 0.8;  // hysteresis: re-arm below this fraction of the threshold...
+  double rearm_hold_s = 5.0;    // ...held for this long
+  void validate() const;        // throws std::invalid_argument
 };
 
 enum class OperatorResponse { kDisconnect, kSwitchToRov, kDismiss };
 enum class DetectorState {
-  kArmed,       // watching; the next sample with |Fx| > threshold fires
-  kAlerting,    // fired, waiting for acknowledge()
-  kRearming,    // dismissed / ROV: waiting for |Fx| < rearm level during rearm_hold_s
-  kInactive     // cable disconnected
+  kArmed,     // watching; the next sample with |Fx| > threshold fires
+  kAlerting,  // fired, waiting for acknowledge()
+  kRearming,  // dismissed / ROV: waiting for |Fx| < rearm level during rearm_hold_s
+  kInactive   // cable disconnected
 };
 const char* toString(DetectorState s);
 const char* toString(OperatorResponse r);

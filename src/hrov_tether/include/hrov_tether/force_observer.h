@@ -29,14 +29,15 @@ class ObserverError : public std::invalid_argument {
 };
 
 struct ForceObserverParams {
-  int dof = 4;                       // e.g. surge, sway, heave, yaw (thesis section 2.4)
-  Eigen::MatrixXd mass;              // M (dof x dof): rigid body + added mass, symmetric positive definite
+  int dof = 4;           // e.g. surge, sway, heave, yaw (thesis section 2.4)
+  Eigen::MatrixXd mass;  // M (dof x dof): rigid body + added mass, symmetric positive definite
   // Process noise intensities (per second): velocity model error, (m/s)^2/s, and the random walk
   // of the disturbance, N^2/s (or (N m)^2/s for a moment): how fast a tether force may change.
   Eigen::VectorXd velocity_process_noise;     // dof
   Eigen::VectorXd disturbance_process_noise;  // dof
-  Eigen::VectorXd velocity_measurement_sigma;  // dof, m/s (rad/s): navigation velocity noise (1 sigma)
-  Eigen::VectorXd initial_disturbance_sigma;   // dof, N (N m)
+  Eigen::VectorXd
+      velocity_measurement_sigma;  // dof, m/s (rad/s): navigation velocity noise (1 sigma)
+  Eigen::VectorXd initial_disturbance_sigma;  // dof, N (N m)
   void validate() const;  // throws ObserverError naming the field, its value and the bound
 };
 

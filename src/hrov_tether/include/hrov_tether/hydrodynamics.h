@@ -25,14 +25,14 @@ inline double dragCoefficient(double re) {
     return 8.0 * M_PI / (re * S) * (1.0 - 0.87 / (S * S));
   }
   if (re <= 30.0) return 1.45 + 8.55 / std::pow(re, 0.90);  // (5.11) second branch
-  return 1.1 + 4.0 / std::sqrt(re);                          // (5.11) third branch (and beyond 1e5)
+  return 1.1 + 4.0 / std::sqrt(re);                         // (5.11) third branch (and beyond 1e5)
 }
 
 /// Loading functions (5.8) of the relative angle eta in [0, pi/2].
 inline double loadingTangential(double eta) {
   // Eq. (5.8), f_t (Driscoll and Nahon), Horner form.
-  return 0.01 *
-         (2.008 + eta * (-0.385 + eta * (1.9159 + eta * (-4.1615 + eta * (3.5064 - 1.1873 * eta)))));
+  return 0.01 * (2.008 +
+                 eta * (-0.385 + eta * (1.9159 + eta * (-4.1615 + eta * (3.5064 - 1.1873 * eta)))));
 }
 double loadingNormal(double eta);
 
@@ -43,9 +43,14 @@ inline double relativeAngle(double vn, double vt) {
   // std::atan2.
   auto atan01 = [](double x) {
     const double x2 = x * x;
-    return x * (1.0 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 +
-           x2 * (0.1065626393 + x2 * (-0.0752896400 + x2 * (0.0429096138 +
-           x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
+    return x * (1.0 +
+                x2 * (-0.3333314528 +
+                      x2 * (0.1999355085 +
+                            x2 * (-0.1420889944 +
+                                  x2 * (0.1065626393 +
+                                        x2 * (-0.0752896400 +
+                                              x2 * (0.0429096138 +
+                                                    x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
   };
   if (vn <= 0.0 && vt <= 0.0) return 0.0;
   return vn <= vt ? atan01(vn / vt) : 0.5 * M_PI - atan01(vt / vn);
@@ -64,8 +69,8 @@ struct DragConstants {
 /// Drag force per unit length f_D (5.7) at a point with slope r_x and relative velocity
 /// V_R = r_dot - U (5.6). Returns zero for a vanishing relative velocity.
 template <typename RX, typename VR>
-inline Eigen::Vector3d dragForcePerLength(const Eigen::MatrixBase<RX>& rx, const Eigen::MatrixBase<VR>& vr,
-                                          const DragConstants& c) {
+inline Eigen::Vector3d dragForcePerLength(const Eigen::MatrixBase<RX>& rx,
+                                          const Eigen::MatrixBase<VR>& vr, const DragConstants& c) {
   const double vr2 = vr.squaredNorm();
   if (vr2 < 1e-24) return Eigen::Vector3d::Zero();
   // Eq. (5.6): V_R,t = r_x r_x^T / |r_x|^2 V_R, V_R,n = V_R - V_R,t.
@@ -74,16 +79,16 @@ inline Eigen::Vector3d dragForcePerLength(const Eigen::MatrixBase<RX>& rx, const
   const double vr_n = std::sqrt(vr2);
   const double vt_n = vt.norm();
   const double vn_n = vn.norm();
-  // Eq. (5.9): cos(eta) = V_R,t . V_R / (|V_R,t||V_R|) = |V_R,t| / |V_R| since V_R,t.V_R = |V_R,t|^2.
-  // atan2(|V_R,n|, |V_R,t|) gives the same angle in [0, pi/2] without the loss of accuracy of
-  // acos near 0.
+  // Eq. (5.9): cos(eta) = V_R,t . V_R / (|V_R,t||V_R|) = |V_R,t| / |V_R| since V_R,t.V_R =
+  // |V_R,t|^2. atan2(|V_R,n|, |V_R,t|) gives the same angle in [0, pi/2] without the loss of
+  // accuracy of acos near 0.
   const double eta = relativeAngle(vn_n, vt_n);
   const double cos_e = vt_n / vr_n, sin_e = vn_n / vr_n;
   const double ft = loadingTangential(eta);
   // f_n of (5.8) written with cos(eta), sin(eta) already known (no trig calls):
   // cos 2eta = c^2 - s^2, sin 2eta = 2 s c.
-  const double fn = 0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) -
-                    0.22 * sin_e * cos_e;
+  const double fn =
+      0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) - 0.22 * sin_e * cos_e;
   // Eq. (5.12) with the floor documented in TetherParams::reynolds_floor. (A NaN Re_n is passed
   // on to dragCoefficient, which refuses it.)
   const double re_raw = c.diameter * vn_n / c.kinematic_viscosity;
@@ -102,8 +107,8 @@ inline Eigen::Vector3d dragForcePerLength(const Eigen::MatrixBase<RX>& rx, const
 /// branches so that the compiler vectorises the loop (the divisions and square roots of the drag
 /// law dominate the cable's force evaluation). Results agree with dragForcePerLength to rounding
 /// (tested). Requires reynolds_floor > 0.
-void dragForceBatch(int n, const double* rx_x, const double* rx_y, const double* rx_z, const double* vr_x,
-                    const double* vr_y, const double* vr_z, const DragConstants& c, double* f_x, double* f_y,
-                    double* f_z);
+void dragForceBatch(int n, const double* rx_x, const double* rx_y, const double* rx_z,
+                    const double* vr_x, const double* vr_y, const double* vr_z,
+                    const DragConstants& c, double* f_x, double* f_y, double* f_z);
 
 }  // namespace hrov_tether

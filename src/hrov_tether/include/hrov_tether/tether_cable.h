@@ -13,8 +13,8 @@
 #include "hrov_tether/ancf.h"
 #include "hrov_tether/tether_params.h"
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <Eigen/StdVector>
 
 #include <stdexcept>
@@ -52,9 +52,9 @@ struct VehicleState {
 };
 
 struct StaticSolveOptions {
-  double tolerance_N = 1e-6;     // max |generalized residual| at the free coordinates
-  int max_newton_iterations = 200;  // per continuation stage and method
-  int current_ramp_stages = 4;   // the inflow U is ramped 1/k, 2/k, ..., 1 (continuation)
+  double tolerance_N = 1e-6;             // max |generalized residual| at the free coordinates
+  int max_newton_iterations = 200;       // per continuation stage and method
+  int current_ramp_stages = 4;           // the inflow U is ramped 1/k, 2/k, ..., 1 (continuation)
   double max_relaxation_time_s = 600.0;  // fallback: damped dynamic relaxation, simulated time
   // Start-up "relax" (ours): instead of Newton continuation from the catenary guess (which
   // stalls on a slack cable clamped by (5.22), then falls back to a long physical relaxation),
@@ -74,7 +74,8 @@ struct StaticSolveReport {
   double residual_N = 0.0;
   bool used_relaxation = false;
   double relaxation_time_s = 0.0;  // simulated time spent in damped relaxation
-  std::string notes;  // what went wrong on the way (e.g. a diverged relaxation and the fallback used)
+  std::string
+      notes;  // what went wrong on the way (e.g. a diverged relaxation and the fallback used)
 };
 
 struct CableEnergy {
@@ -100,8 +101,8 @@ class TetherCable {
 
   /// Sets the ship end and the vehicle, connects the cable, solves the static equilibrium for this
   /// geometry (with the inflow U) and puts the cable at rest there, time = 0.
-  /// Throws GeometryError (state unchanged) if the ends are farther apart than TetherParams::reach(),
-  /// std::runtime_error if no equilibrium is found.
+  /// Throws GeometryError (state unchanged) if the ends are farther apart than
+  /// TetherParams::reach(), std::runtime_error if no equilibrium is found.
   StaticSolveReport initialize(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle,
                                const StaticSolveOptions& opt = StaticSolveOptions());
 
@@ -177,14 +178,15 @@ class TetherCable {
   };
   EndKinematics shipEnd() const;
   EndKinematics vehicleEnd(const VehicleState& v) const;
-  EndKinematics interpolateEnd(const EndKinematics& ka, const EndKinematics& kb, const VehicleState& a,
-                               const VehicleState& b, double T, double tau) const;
+  EndKinematics interpolateEnd(const EndKinematics& ka, const EndKinematics& kb,
+                               const VehicleState& a, const VehicleState& b, double T,
+                               double tau) const;
   void applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v, const EndKinematics& end) const;
   void assembleMass(const Eigen::VectorXd& e);
   // Q of (5.20) without the added-mass term. drag_at_rest: the drag is that of the inflow on the
   // cable at rest (static forces); the internal (Kelvin-Voigt) damping still uses edot.
-  void forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale, bool drag_at_rest,
-              Eigen::VectorXd* Q) const;
+  void forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+              bool drag_at_rest, Eigen::VectorXd* Q) const;
   void computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
                            const EndKinematics& end, double extra_damping, Eigen::VectorXd* a);
   void updateEndForces(const EndKinematics& end);
@@ -230,11 +232,12 @@ class TetherCable {
   std::vector<double> len_;     // element lengths
   std::vector<double> s_node_;  // unstretched arc length of node j, s_node_[ne_] = L
   std::vector<ElementKernel, Eigen::aligned_allocator<ElementKernel>> el_;
-  double max_frequency_rad_s_ = 0.0, max_growth_1_s_ = 0.0, max_growth_free_1_s_ = 0.0, max_growth_free_dt_1_s_ = 0.0;
+  double max_frequency_rad_s_ = 0.0, max_growth_1_s_ = 0.0, max_growth_free_1_s_ = 0.0,
+         max_growth_free_dt_1_s_ = 0.0;
   static constexpr int kMaxFreeSubsteps = 16;
   int free_substeps_ = 1;
   double cd_floor_ = 0.0;  // C_d(reynolds_floor) of (5.11)
-  bool mass_constant_;  // C_a == 0: mass factorised once and reused
+  bool mass_constant_;     // C_a == 0: mass factorised once and reused
   bool mass_factored_ = false;
   int evals_since_mass_ = 0;
   Eigen::VectorXd qhs_;  // (5.4), precomputed
@@ -244,7 +247,7 @@ class TetherCable {
   Eigen::VectorXd e_save_, v_save_;
   // Drag law inputs [r_x (x,y,z); V_R (x,y,z)] and outputs f_D (x,y,z) at the 5 n_e Gauss points,
   // structure of arrays (see dragForceBatch).
-  mutable std::vector<double> drag_in_, drag_out_;          // state before a step() (restored on a blow-up)
+  mutable std::vector<double> drag_in_, drag_out_;  // state before a step() (restored on a blow-up)
   bool relax_static_ = false;  // relaxation: forces of the statics (see solveRelaxed)
   std::vector<Matrix6d, Eigen::aligned_allocator<Matrix6d>> diag_, off_;  // off_[k] = M(k,k+1)
   // Block-tridiagonal Cholesky M_ff = L L^T of the free coordinates: lsub_[k] = L(k+1,k) and

@@ -28,8 +28,8 @@ class ParameterError : public std::invalid_argument {
 ///    the bearing of the vehicle) it also fixes |r_x| = 1, i.e. zero axial strain at both ends.
 ///    Near taut (chord / length 0.9-1.03, strain up to 3 %) that is what over-tensioned the cable:
 ///    at chord / length 1.02, 6 m deep, the thesis model gave 41.6 N east, 53.4 N north, 76.1 N
-///    west of the ship for MoorDyn's 40.17 N (README "Near taut"). Reading (ours): the ends are held
-///    by a shackle / sheave that transmits no moment; the thesis's model stays available.
+///    west of the ship for MoorDyn's 40.17 N (README "Near taut"). Reading (ours): the ends are
+///    held by a shackle / sheave that transmits no moment; the thesis's model stays available.
 enum class EndCondition { kPinned, kClamped };
 
 /// "pinned" / "clamped" -> EndCondition, "engineering" / "green" -> AxialStrain; false if unknown.
@@ -40,12 +40,12 @@ const char* toString(AxialStrain a);
 
 struct TetherParams {
   // --- Cable (Table 5.1) ---
-  double length_m = 100.0;                  // L
-  double diameter_m = 0.004;                // d_c
-  double density_kg_m3 = 1273.0;            // rho_c
-  double youngs_modulus_Pa = 0.16e9;        // E
-  double area_m2 = 1.2566e-5;               // A
-  double area_moment_m4 = 6.0e-9;           // I
+  double length_m = 100.0;            // L
+  double diameter_m = 0.004;          // d_c
+  double density_kg_m3 = 1273.0;      // rho_c
+  double youngs_modulus_Pa = 0.16e9;  // E
+  double area_m2 = 1.2566e-5;         // A
+  double area_moment_m4 = 6.0e-9;     // I
   // Relative elongation at which the cable breaks (ours; Table 5.1 gives none). It bounds the
   // geometry: an anchor-to-vehicle distance above length_m * (1 + breaking_strain), the reach of
   // the stretched cable, is refused (TetherCable::initialize / connect). At 10 % the tension of
@@ -55,7 +55,7 @@ struct TetherParams {
   double reach() const { return length_m * (1.0 + breaking_strain); }
 
   // --- Environment and discretisation (section 7.1.5, section 7.1.2) ---
-  int elements = 6;                         // n_e gradient-deficient ANCF beams
+  int elements = 6;  // n_e gradient-deficient ANCF beams
   // Element lengths (ours; the thesis uses 6 equal elements, section 7.1.2). The mesh was chosen
   // with the clamped ends of (5.22) (below); with the default pinned ends it is kept (measured
   // with current: the 2 m ends still resolve the drag-bent slack cable best, e.g. +0.3 % against
@@ -91,17 +91,17 @@ struct TetherParams {
   // used for fewer than 5 elements (no interior to refine).
   double element_grading = 16.0;
   double sag_refinement = 2.0;
-  double water_density_kg_m3 = 1023.0;      // rho_w (section 5.2.2)
-  double gravity_m_s2 = 9.81;               // g (NED: +z is down)
+  double water_density_kg_m3 = 1023.0;        // rho_w (section 5.2.2)
+  double gravity_m_s2 = 9.81;                 // g (NED: +z is down)
   Eigen::Vector3d inflow_m_s{0.0, 0.2, 0.0};  // U, NED
   // Kinematic viscosity nu. The thesis prints "0.0091" without a unit (section 7.1.5); that is
   // the value of sea water in cm^2/s, i.e. 9.1e-7 m^2/s. Read in m^2/s it would put Re_n below 1
   // and the Stokes branch of (5.11) would give hundreds of newtons of drag. SI is used here.
   double kinematic_viscosity_m2_s = 9.1e-7;
-  double added_mass_coefficient = 1.0;      // C_a (5.14)
-  double dt_s = 0.001;                      // ANCF step (section 7.1.2)
+  double added_mass_coefficient = 1.0;                  // C_a (5.14)
+  double dt_s = 0.001;                                  // ANCF step (section 7.1.2)
   Eigen::Vector3d attachment_body_m{-0.228, 0.0, 0.0};  // r_c (5.24), body frame FRD
-  Eigen::Vector3d ship_slope{0.0, 1.0, 0.0};           // r_x at the ship end (5.22), kClamped only
+  Eigen::Vector3d ship_slope{0.0, 1.0, 0.0};            // r_x at the ship end (5.22), kClamped only
   EndCondition end_condition = EndCondition::kPinned;   // see EndCondition (ours; thesis: kClamped)
   AxialStrain axial_strain = AxialStrain::kEngineering;  // see AxialStrain (ours; thesis: kGreen)
 

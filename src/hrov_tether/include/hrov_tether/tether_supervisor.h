@@ -48,7 +48,13 @@
 namespace hrov_tether {
 
 /// Operational modes, numbered as hrov_msgs/OperationalMode (the nodelet passes the number).
-enum class OperationalMode : uint8_t { kUnknown = 0, kAuvUntethered = 1, kRovUntethered = 2, kAuvTethered = 3, kRovTethered = 4 };
+enum class OperationalMode : uint8_t {
+  kUnknown = 0,
+  kAuvUntethered = 1,
+  kRovUntethered = 2,
+  kAuvTethered = 3,
+  kRovTethered = 4
+};
 bool tetheredMode(OperationalMode m);
 bool autonomousMode(OperationalMode m);
 
@@ -80,19 +86,19 @@ struct AlertRequest {
 };
 
 struct TickResult {
-  bool ignored = false;      // non-finite vehicle state: nothing done (acknowledge the tick only)
+  bool ignored = false;  // non-finite vehicle state: nothing done (acknowledge the tick only)
   bool connected = false;
-  Vector6d wrench_body = Vector6d::Zero();        // (5.23)-(5.24), {B} FRD; zero when disconnected
+  Vector6d wrench_body = Vector6d::Zero();  // (5.23)-(5.24), {B} FRD; zero when disconnected
   Eigen::Vector3d force_ned = Eigen::Vector3d::Zero();  // zero when disconnected
-  double tension_N = 0.0;                         // |force|
+  double tension_N = 0.0;                               // |force|
   double ship_tension_N = 0.0;
-  double span_m = 0.0;                            // ship end -> attachment point, 0 if disconnected
-  double lowest_depth_m = 0.0;                    // of the last published shape
+  double span_m = 0.0;          // ship end -> attachment point, 0 if disconnected
+  double lowest_depth_m = 0.0;  // of the last published shape
   std::string detector_state;
   std::optional<AlertRequest> alert;
   bool shape_due = false;
-  std::vector<Eigen::Vector3d> shape;             // NED, when shape_due
-  std::vector<bool> connected_published;          // values to publish on the connected topic, in order
+  std::vector<Eigen::Vector3d> shape;     // NED, when shape_due
+  std::vector<bool> connected_published;  // values to publish on the connected topic, in order
   std::vector<LogLine> log;
 };
 
@@ -107,7 +113,8 @@ class TetherSupervisor {
  public:
   /// Validates and builds the cable and the detector (throws on a bad configuration). `ship` is
   /// the ship end (NED), `initial` the vehicle's pose given to the simulator.
-  TetherSupervisor(const TetherConfig& cfg, const Eigen::Vector3d& ship, const VehicleState& initial);
+  TetherSupervisor(const TetherConfig& cfg, const Eigen::Vector3d& ship,
+                   const VehicleState& initial);
   ~TetherSupervisor();
 
   /// The static equilibrium before the first tick (throws when it fails).
@@ -154,7 +161,8 @@ class TetherSupervisor {
   VehicleState init_vehicle_, vehicle_;
   bool estimated_ = false;
   bool reinit_ = false, have_mode_ = false;
-  bool failed_ = false;  // numerical failure of the cable (NonFiniteStateError): not stepped, zero force
+  bool failed_ =
+      false;  // numerical failure of the cable (NonFiniteStateError): not stepped, zero force
   ModeInput mode_;
   std::deque<Queued> queue_;
   std::optional<bool> bench_request_;

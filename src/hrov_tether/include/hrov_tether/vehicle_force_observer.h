@@ -27,7 +27,7 @@ namespace hrov_tether {
 
 class VehicleForceObserver {
  public:
-  static constexpr int kDof = 4;                                    // surge, sway, heave, yaw
+  static constexpr int kDof = 4;                                       // surge, sway, heave, yaw
   static constexpr std::array<int, kDof> kWrenchIndex = {0, 1, 2, 5};  // rows in the 6-DOF wrench
 
   /// `tuning`: the noise intensities (its dof and mass are set here). substep_s: sub-step of the
@@ -37,9 +37,11 @@ class VehicleForceObserver {
                        ForceObserverParams tuning, double substep_s = 0.01, double max_gap_s = 1.0)
       : model_(vp), bank_(layout), substep_s_(substep_s), max_gap_s_(max_gap_s) {
     if (!(substep_s > 0.0) || substep_s > 0.1)
-      throw ObserverError("VehicleForceObserver: substep_s = " + std::to_string(substep_s) + " is outside (0, 0.1] s");
+      throw ObserverError("VehicleForceObserver: substep_s = " + std::to_string(substep_s) +
+                          " is outside (0, 0.1] s");
     if (!(max_gap_s > 0.0) || max_gap_s > 1.0)
-      throw ObserverError("VehicleForceObserver: max_gap_s = " + std::to_string(max_gap_s) + " is outside (0, 1] s");
+      throw ObserverError("VehicleForceObserver: max_gap_s = " + std::to_string(max_gap_s) +
+                          " is outside (0, 1] s");
     tuning.dof = kDof;
     const Eigen::Vector4d m(vp.mu(), vp.mv(), vp.mw(), vp.mr());
     tuning.mass = m.asDiagonal();
@@ -64,7 +66,8 @@ class VehicleForceObserver {
   /// sample, time going back, a gap > max_gap_s, or a failed update); throws ObserverError on a
   /// non-finite sample without changing the state.
   bool update(double t, const Eigen::Vector4d& nu) {
-    if (!nu.allFinite() || !std::isfinite(t)) throw ObserverError("VehicleForceObserver: non-finite sample");
+    if (!nu.allFinite() || !std::isfinite(t))
+      throw ObserverError("VehicleForceObserver: non-finite sample");
     bool ok = observer_->initialized() && t > last_t_ && t - last_t_ <= max_gap_s_;
     if (ok) {
       const double dt = t - last_t_;

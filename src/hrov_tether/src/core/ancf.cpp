@@ -65,7 +65,8 @@ ElementQuadrature ElementQuadrature::make(int n_points, double l) {
 Matrix4d scalarMassMatrix(double mass_per_length, const ElementQuadrature& q) {
   // Eq. (5.18): M_i = int rho_c A S^T S dx = (int rho_c A s s^T dx) (x) I3.
   Matrix4d m = Matrix4d::Zero();
-  for (int i = 0; i < q.n; ++i) m += q.pts[i].w * mass_per_length * q.pts[i].sv.s * q.pts[i].sv.s.transpose();
+  for (int i = 0; i < q.n; ++i)
+    m += q.pts[i].w * mass_per_length * q.pts[i].sv.s * q.pts[i].sv.s.transpose();
   return m;
 }
 
@@ -75,8 +76,8 @@ double curvature(const Eigen::Vector3d& rx, const Eigen::Vector3d& rxx) {
 }
 
 void addElasticForce(const Matrix34d& E, const Matrix34d* Edot, double EA, double EI, double beta_s,
-                     const ElementQuadrature& axial, const ElementQuadrature& bending,
-                     Matrix34d* Q, AxialStrain law) {
+                     const ElementQuadrature& axial, const ElementQuadrature& bending, Matrix34d* Q,
+                     AxialStrain law) {
   // Axial term of (5.3): int EA eps (d eps/de)^T dx. Thesis (kGreen): eps11 = (r_x.r_x - 1)/2,
   // d eps11/de = r_x^T S_x, so the contribution to the 3x4 layout is EA eps r_x s_x^T; with
   // eps = |r_x| - 1 (kEngineering) d eps/de = r_x^T S_x / |r_x| (axialForceFactor).

@@ -16,19 +16,26 @@ void EmergencyConfig::validate() const {
 
 const char* toString(DetectorState s) {
   switch (s) {
-    case DetectorState::kArmed: return "armed";
-    case DetectorState::kAlerting: return "alerting";
-    case DetectorState::kRearming: return "rearming";
-    case DetectorState::kInactive: return "inactive";
+    case DetectorState::kArmed:
+      return "armed";
+    case DetectorState::kAlerting:
+      return "alerting";
+    case DetectorState::kRearming:
+      return "rearming";
+    case DetectorState::kInactive:
+      return "inactive";
   }
   return "?";
 }
 
 const char* toString(OperatorResponse r) {
   switch (r) {
-    case OperatorResponse::kDisconnect: return "disconnect";
-    case OperatorResponse::kSwitchToRov: return "switch_to_rov";
-    case OperatorResponse::kDismiss: return "dismiss";
+    case OperatorResponse::kDisconnect:
+      return "disconnect";
+    case OperatorResponse::kSwitchToRov:
+      return "switch_to_rov";
+    case OperatorResponse::kDismiss:
+      return "dismiss";
   }
   return "?";
 }
@@ -40,7 +47,8 @@ TensionEmergencyDetector::TensionEmergencyDetector(const EmergencyConfig& cfg) :
 std::optional<EmergencyEvent> TensionEmergencyDetector::update(double t, double fx) {
   if (!std::isfinite(t) || !std::isfinite(fx))
     throw std::invalid_argument("TensionEmergencyDetector::update: non-finite sample");
-  if (t < last_time_) throw std::invalid_argument("TensionEmergencyDetector::update: time went backwards");
+  if (t < last_time_)
+    throw std::invalid_argument("TensionEmergencyDetector::update: time went backwards");
   last_time_ = t;
   const double f = std::abs(fx);
   switch (state_) {
@@ -71,8 +79,9 @@ std::optional<EmergencyEvent> TensionEmergencyDetector::update(double t, double 
 
 void TensionEmergencyDetector::acknowledge(OperatorResponse r, double /*time_s*/) {
   if (state_ != DetectorState::kAlerting)
-    throw std::logic_error(std::string("TensionEmergencyDetector::acknowledge: no pending alert (state ") +
-                           toString(state_) + ")");
+    throw std::logic_error(
+        std::string("TensionEmergencyDetector::acknowledge: no pending alert (state ") +
+        toString(state_) + ")");
   below_since_ = -1.0;
   state_ = r == OperatorResponse::kDisconnect ? DetectorState::kInactive : DetectorState::kRearming;
 }

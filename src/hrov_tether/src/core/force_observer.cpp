@@ -12,25 +12,30 @@ namespace {
 void positiveVector(const Eigen::VectorXd& v, int n, const char* name, double hi) {
   std::ostringstream os;
   if (v.size() != n) {
-    os << "ForceObserverParams: " << name << " has " << v.size() << " entries, expected dof = " << n;
+    os << "ForceObserverParams: " << name << " has " << v.size()
+       << " entries, expected dof = " << n;
     throw ObserverError(os.str());
   }
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v(i)) || !(v(i) > 0.0) || v(i) > hi) {
-      os << "ForceObserverParams: " << name << "[" << i << "] = " << v(i) << " is outside (0, " << hi << "]";
+      os << "ForceObserverParams: " << name << "[" << i << "] = " << v(i) << " is outside (0, "
+         << hi << "]";
       throw ObserverError(os.str());
     }
 }
 }  // namespace
 
 void ForceObserverParams::validate() const {
-  if (dof < 1 || dof > 6) throw ObserverError("ForceObserverParams: dof = " + std::to_string(dof) + " is outside [1, 6]");
+  if (dof < 1 || dof > 6)
+    throw ObserverError("ForceObserverParams: dof = " + std::to_string(dof) + " is outside [1, 6]");
   if (mass.rows() != dof || mass.cols() != dof || !mass.allFinite())
-    throw ObserverError("ForceObserverParams: mass must be a finite " + std::to_string(dof) + " x " +
-                        std::to_string(dof) + " matrix");
+    throw ObserverError("ForceObserverParams: mass must be a finite " + std::to_string(dof) +
+                        " x " + std::to_string(dof) + " matrix");
   if ((mass - mass.transpose()).cwiseAbs().maxCoeff() > 1e-9 * mass.cwiseAbs().maxCoeff() ||
-      Eigen::LLT<Eigen::MatrixXd>(mass).info() != Eigen::Success || mass.diagonal().maxCoeff() > 1e6)
-    throw ObserverError("ForceObserverParams: mass must be symmetric positive definite (entries <= 1e6 kg)");
+      Eigen::LLT<Eigen::MatrixXd>(mass).info() != Eigen::Success ||
+      mass.diagonal().maxCoeff() > 1e6)
+    throw ObserverError(
+        "ForceObserverParams: mass must be symmetric positive definite (entries <= 1e6 kg)");
   positiveVector(velocity_process_noise, dof, "velocity_process_noise", 1e3);
   positiveVector(disturbance_process_noise, dof, "disturbance_process_noise", 1e8);
   positiveVector(velocity_measurement_sigma, dof, "velocity_measurement_sigma", 10.0);
@@ -57,21 +62,26 @@ void ForceObserver::reset(const Eigen::VectorXd& nu_measured) {
   nu_ = nu_measured;
   d_.setZero();
   P_.setZero();
-  P_.topLeftCorner(dof_, dof_) = p_.velocity_measurement_sigma.array().square().matrix().asDiagonal();
-  P_.bottomRightCorner(dof_, dof_) = p_.initial_disturbance_sigma.array().square().matrix().asDiagonal();
+  P_.topLeftCorner(dof_, dof_) =
+      p_.velocity_measurement_sigma.array().square().matrix().asDiagonal();
+  P_.bottomRightCorner(dof_, dof_) =
+      p_.initial_disturbance_sigma.array().square().matrix().asDiagonal();
   initialized_ = true;
 }
 
-void ForceObserver::update(double dt, const Eigen::VectorXd& tau, const Eigen::VectorXd& nu_measured) {
+void ForceObserver::update(double dt, const Eigen::VectorXd& tau,
+                           const Eigen::VectorXd& nu_measured) {
   if (!initialized_) throw ObserverError("ForceObserver::update: call reset() first");
   if (!std::isfinite(dt) || !(dt > 0.0) || dt > 1.0)
-    throw ObserverError("ForceObserver::update: dt = " + std::to_string(dt) + " s is outside (0, 1] s");
+    throw ObserverError("ForceObserver::update: dt = " + std::to_string(dt) +
+                        " s is outside (0, 1] s");
   check(tau, "tau");
   check(nu_measured, "measured velocity");
   const int n = dof_;
   // Predict: nu += dt M^-1 (tau - n(nu) + d), d constant; F = d(prediction)/d(x).
   const Eigen::VectorXd nn = n_(nu_);
-  if (nn.size() != n || !nn.allFinite()) throw ObserverError("ForceObserver: the model n(nu) is not finite");
+  if (nn.size() != n || !nn.allFinite())
+    throw ObserverError("ForceObserver: the model n(nu) is not finite");
   Eigen::MatrixXd J(n, n);  // dn/dnu by central differences
   for (int j = 0; j < n; ++j) {
     Eigen::VectorXd a = nu_, b = nu_;
@@ -90,7 +100,8 @@ void ForceObserver::update(double dt, const Eigen::VectorXd& tau, const Eigen::V
   const Eigen::MatrixXd Pp = F * P_ * F.transpose() + Q;
   // Correct with y = nu_measured, H = [I 0].
   const Eigen::MatrixXd S =
-      Pp.topLeftCorner(n, n) + Eigen::MatrixXd(p_.velocity_measurement_sigma.array().square().matrix().asDiagonal());
+      Pp.topLeftCorner(n, n) +
+      Eigen::MatrixXd(p_.velocity_measurement_sigma.array().square().matrix().asDiagonal());
   const Eigen::MatrixXd K = Pp.leftCols(n) * S.inverse();  // (2n x n)
   const Eigen::VectorXd innov = nu_measured - nu_pred;
   Eigen::VectorXd x(2 * n);
@@ -99,10 +110,12 @@ void ForceObserver::update(double dt, const Eigen::VectorXd& tau, const Eigen::V
   Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(2 * n, 2 * n);
   IKH.leftCols(n) -= K;
   // Joseph form: stays symmetric positive semi-definite.
-  Eigen::MatrixXd Pn = IKH * Pp * IKH.transpose() +
-                       K * p_.velocity_measurement_sigma.array().square().matrix().asDiagonal() * K.transpose();
+  Eigen::MatrixXd Pn =
+      IKH * Pp * IKH.transpose() +
+      K * p_.velocity_measurement_sigma.array().square().matrix().asDiagonal() * K.transpose();
   Pn = 0.5 * (Pn + Pn.transpose());
-  if (!x.allFinite() || !Pn.allFinite()) throw ObserverError("ForceObserver::update: the estimate became non-finite");
+  if (!x.allFinite() || !Pn.allFinite())
+    throw ObserverError("ForceObserver::update: the estimate became non-finite");
   nu_ = x.head(n);
   d_ = x.tail(n);
   P_ = Pn;

@@ -11,8 +11,8 @@ namespace hrov_tether {
 
 namespace detail {
 void throwBadReynolds(double re) {
-  throw std::invalid_argument("dragCoefficient: Reynolds number must be > 0, got " + std::to_string(re) +
-                              " (a non-finite cable state?)");
+  throw std::invalid_argument("dragCoefficient: Reynolds number must be > 0, got " +
+                              std::to_string(re) + " (a non-finite cable state?)");
 }
 }  // namespace detail
 
@@ -22,12 +22,15 @@ double loadingNormal(double eta) {
          0.11 * std::sin(2.0 * eta);
 }
 
-HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x, const double* __restrict rx_y,
-                    const double* __restrict rx_z, const double* __restrict vr_x, const double* __restrict vr_y,
-                    const double* __restrict vr_z, const DragConstants& c, double* __restrict f_x,
-                    double* __restrict f_y, double* __restrict f_z) {
+HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x,
+                                    const double* __restrict rx_y, const double* __restrict rx_z,
+                                    const double* __restrict vr_x, const double* __restrict vr_y,
+                                    const double* __restrict vr_z, const DragConstants& c,
+                                    double* __restrict f_x, double* __restrict f_y,
+                                    double* __restrict f_z) {
   const double floor = c.reynolds_floor;
-  const double cd_floor = c.cd_at_floor > 0.0 ? c.cd_at_floor : dragCoefficient(floor);  // C_d at the floor
+  const double cd_floor =
+      c.cd_at_floor > 0.0 ? c.cd_at_floor : dragCoefficient(floor);  // C_d at the floor
   const double re_per_v = c.diameter / c.kinematic_viscosity;
   const double half_rho_d = 0.5 * c.water_density * c.diameter;
   // Pass 1 (vectorisable): points with Re_n <= floor take C_d(floor); above it the third branch
@@ -51,14 +54,21 @@ HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x, const 
     const double lo = vn_n < vt_n ? vn_n : vt_n, hi = vn_n < vt_n ? vt_n : vn_n;
     const double x = lo / (hi > 0.0 ? hi : 1.0);
     const double x2 = x * x;
-    const double at = x * (1.0 + x2 * (-0.3333314528 + x2 * (0.1999355085 + x2 * (-0.1420889944 +
-                      x2 * (0.1065626393 + x2 * (-0.0752896400 + x2 * (0.0429096138 +
-                      x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
+    const double at =
+        x *
+        (1.0 + x2 * (-0.3333314528 +
+                     x2 * (0.1999355085 +
+                           x2 * (-0.1420889944 +
+                                 x2 * (0.1065626393 +
+                                       x2 * (-0.0752896400 +
+                                             x2 * (0.0429096138 +
+                                                   x2 * (-0.0161657367 + x2 * 0.0028662257))))))));
     const double eta = vn_n <= vt_n ? at : 0.5 * M_PI - at;
     const double inv_vr = 1.0 / (vr_n > 0.0 ? vr_n : 1.0);
     const double cos_e = vt_n * inv_vr, sin_e = vn_n * inv_vr;
     const double ft = loadingTangential(eta);
-    const double fn = 0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) - 0.22 * sin_e * cos_e;
+    const double fn =
+        0.5 + 0.1 * (sin_e - cos_e) - 0.4 * (cos_e * cos_e - sin_e * sin_e) - 0.22 * sin_e * cos_e;
     // (5.12) with the floor, (5.11) third branch, (5.10)
     const double re_raw = re_per_v * vn_n;
     const double re = re_raw < floor ? floor : re_raw;
@@ -74,7 +84,7 @@ HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x, const 
     f_y[i] = ct * ty + cn * ny;
     f_z[i] = ct * tz + cn * nz;
   }
-  if (floor >= 30.0) return;  // then Re_n > floor implies the third branch: pass 1 was exact
+  if (floor >= 30.0) return;     // then Re_n > floor implies the third branch: pass 1 was exact
   for (int i = 0; i < n; ++i) {  // pass 2: the points with floor < Re_n <= 30, exactly
     // Same arithmetic as pass 1 for the decision, so that the same points are selected.
     const double rx = rx_x[i], ry = rx_y[i], rz = rx_z[i];
@@ -84,7 +94,8 @@ HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x, const 
     const double re_raw = re_per_v * std::sqrt(nx * nx + ny * ny + nz * nz);
     const double re = re_raw < floor ? floor : re_raw;
     if (re > floor && re <= 30.0) {
-      const Eigen::Vector3d f = dragForcePerLength(Eigen::Vector3d(rx, ry, rz), Eigen::Vector3d(vx, vy, vz), c);
+      const Eigen::Vector3d f =
+          dragForcePerLength(Eigen::Vector3d(rx, ry, rz), Eigen::Vector3d(vx, vy, vz), c);
       f_x[i] = f.x();
       f_y[i] = f.y();
       f_z[i] = f.z();

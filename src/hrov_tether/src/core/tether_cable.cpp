@@ -1,19 +1,19 @@
 #include "hrov_tether/tether_cable.h"
 
+#include "cpu_dispatch.h"
 #include "hrov_common/angles.h"
 #include "hrov_tether/hydrodynamics.h"
-#include "cpu_dispatch.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstdio>
-#include <limits>
 #include <cstdlib>
-#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -88,7 +88,8 @@ TetherCable::TetherCable(const TetherParams& params) : p_(params) {
     const Eigen::Vector3d fg(0.0, 0.0, p_.submergedWeightPerLength());
     for (int i = 0; i < ne_; ++i) {
       Eigen::Map<Matrix34d> Q(qhs_.data() + 6 * i);
-      for (int k = 0; k < el_[i].q5.n; ++k) Q += el_[i].q5.pts[k].w * fg * el_[i].q5.pts[k].sv.s.transpose();
+      for (int k = 0; k < el_[i].q5.n; ++k)
+        Q += el_[i].q5.pts[k].w * fg * el_[i].q5.pts[k].sv.s.transpose();
     }
   }
 }
@@ -145,7 +146,8 @@ void TetherCable::checkStepStability() {
   // disconnected cable is integrated with dt / k, k the smallest power of two (<= 16) at which
   // it is stable too (disconnectedSubsteps(); a disconnected cable costs nothing on the vehicle,
   // and the connected step, the one of section 7.1.2, stays dt).
-  std::vector<std::pair<double, double>> free_modes;  // (w^2, damping rate) of the disconnected cable
+  std::vector<std::pair<double, double>>
+      free_modes;  // (w^2, damping rate) of the disconnected cable
   for (const bool free_end : {false, true}) {
     // Free scalar coordinates [r_j, r_x,j]: clamped ends hold both, pinned ends only r_j.
     std::vector<int> idx;
@@ -164,7 +166,8 @@ void TetherCable::checkStepStability() {
       return B;
     };
     auto check = [&](const Eigen::MatrixXd& Kg, const Eigen::MatrixXd& Mg, double beta) {
-      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(sub(Kg), sub(Mg), Eigen::EigenvaluesOnly);
+      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(sub(Kg), sub(Mg),
+                                                                         Eigen::EigenvaluesOnly);
       for (int j = 0; j < nf; ++j) {
         const double w2 = std::max(es.eigenvalues()(j), 0.0);
         if (free_end) {
@@ -196,15 +199,18 @@ void TetherCable::checkStepStability() {
     throw ParameterError(buf);
   };
   if (max_growth_1_s_ > kMaxGrowth_1_s)
-    refuse("TetherParams: dt_s = %.3g s is above the explicit RK2 stability limit of these elements "
-           "(shortest %.3g m, highest frequency %.0f rad/s, modes would grow by e^%.1f per second): "
-           "use a smaller dt_s, fewer elements or a smaller element_grading",
-           h, *std::min_element(len_.begin(), len_.end()), max_frequency_rad_s_, max_growth_1_s_);
+    refuse(
+        "TetherParams: dt_s = %.3g s is above the explicit RK2 stability limit of these elements "
+        "(shortest %.3g m, highest frequency %.0f rad/s, modes would grow by e^%.1f per second): "
+        "use a smaller dt_s, fewer elements or a smaller element_grading",
+        h, *std::min_element(len_.begin(), len_.end()), max_frequency_rad_s_, max_growth_1_s_);
   if (max_growth_free_1_s_ > kMaxGrowth_1_s)
-    refuse("TetherParams: the disconnected cable (free end element %.3g m) is unstable under RK2 even at "
-           "dt_s / %d (modes grow by e^%.1f per second): use longer end elements (a smaller "
-           "element_grading) or a smaller dt_s",
-           len_.back(), kMaxFreeSubsteps, max_growth_free_1_s_);
+    refuse(
+        "TetherParams: the disconnected cable (free end element %.3g m) is unstable under RK2 even "
+        "at "
+        "dt_s / %d (modes grow by e^%.1f per second): use longer end elements (a smaller "
+        "element_grading) or a smaller dt_s",
+        len_.back(), kMaxFreeSubsteps, max_growth_free_1_s_);
 }
 
 Eigen::Vector3d TetherCable::attachmentPoint(const VehicleState& v) const {
@@ -227,13 +233,16 @@ TetherCable::EndKinematics TetherCable::vehicleEnd(const VehicleState& v) const 
   return k;
 }
 
-TetherCable::EndKinematics TetherCable::interpolateEnd(const EndKinematics& ka, const EndKinematics& kb,
+TetherCable::EndKinematics TetherCable::interpolateEnd(const EndKinematics& ka,
+                                                       const EndKinematics& kb,
                                                        const VehicleState& A, const VehicleState& B,
                                                        double T, double tau) const {
   const double s = tau / T, s2 = s * s, s3 = s2 * s;
   // Cubic Hermite basis and its derivatives in s.
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
+               d11 = 3 * s2 - 2 * s;
   const double c00 = 12 * s - 6, c10 = 6 * s - 4, c01 = -12 * s + 6, c11 = 6 * s - 2;
   const Eigen::Vector3d P0 = ka.e.head<3>(), P1 = kb.e.head<3>();
   const Eigen::Vector3d V0 = T * ka.v.head<3>(), V1 = T * kb.v.head<3>();
@@ -253,7 +262,8 @@ TetherCable::EndKinematics TetherCable::interpolateEnd(const EndKinematics& ka, 
   return k;
 }
 
-void TetherCable::applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v, const EndKinematics& end) const {
+void TetherCable::applyBoundary(Eigen::VectorXd* e, Eigen::VectorXd* v,
+                                const EndKinematics& end) const {
   // Clamped, (5.22): position and slope of both end nodes prescribed. Pinned (default, ours,
   // EndCondition): only the positions; the end slopes are free coordinates.
   const int np = pinned() ? 3 : 6;
@@ -278,13 +288,16 @@ void TetherCable::generalizedForces(const Eigen::VectorXd& e, const Eigen::Vecto
   forces(e, edot, inflow_scale, false, Q);
 }
 
-HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
-                         bool drag_at_rest, Eigen::VectorXd* Q) const {
+HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
+                                         double inflow_scale, bool drag_at_rest,
+                                         Eigen::VectorXd* Q) const {
   // Q = Q^hs (5.4, constant, precomputed) + Q^d (5.13) - Q^e (5.3), element by element (5.21).
   // Per element: slopes and velocities at the Gauss points by one product with the precomputed
   // shape tables, the nonlinear point loads, then one product with the weighted tables.
-  if (p_.enable_weight) *Q = qhs_;
-  else Q->setZero();
+  if (p_.enable_weight)
+    *Q = qhs_;
+  else
+    Q->setZero();
   const double EA = p_.axialStiffness(), EI = p_.bendingStiffness(), beta = p_.axial_damping_s;
   const bool damp = beta > 0.0;
   const bool drag = p_.enable_drag;
@@ -312,11 +325,13 @@ HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::
     if (damp) {
       const M35 RXD = Ed.lazyProduct(K.SX5);
       for (int k = 0; k < 5; ++k) {
-        const double n = axialForceFactor(RX.col(k).squaredNorm(), RX.col(k).dot(RXD.col(k)), beta, law);
+        const double n =
+            axialForceFactor(RX.col(k).squaredNorm(), RX.col(k).dot(RXD.col(k)), beta, law);
         FX.col(k) = (-EA * n) * RX.col(k);
       }
     } else {
-      for (int k = 0; k < 5; ++k) FX.col(k) = (-EA * axialForceFactor(RX.col(k).squaredNorm(), 0.0, 0.0, law)) * RX.col(k);
+      for (int k = 0; k < 5; ++k)
+        FX.col(k) = (-EA * axialForceFactor(RX.col(k).squaredNorm(), 0.0, 0.0, law)) * RX.col(k);
     }
     Matrix34d Qi = FX.lazyProduct(K.WSX5t);
     if (drag) {  // (5.6): V_R = S e_dot - U at the 5 points, gathered for the batched drag law
@@ -354,7 +369,8 @@ HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::
     const int N = 5 * ne_;
     const double* in = drag_in_.data();
     double* out = drag_out_.data();
-    dragForceBatch(N, in, in + N, in + 2 * N, in + 3 * N, in + 4 * N, in + 5 * N, dc, out, out + N, out + 2 * N);
+    dragForceBatch(N, in, in + N, in + 2 * N, in + 3 * N, in + 4 * N, in + 5 * N, dc, out, out + N,
+                   out + 2 * N);
     for (int i = 0; i < ne_; ++i) {
       M35 FS;
       for (int k = 0; k < 5; ++k)
@@ -413,9 +429,8 @@ void TetherCable::assembleMass(const Eigen::VectorXd& e) {
     if (k > f0) S.noalias() -= lsub_[k - 1].lazyProduct(lsub_[k - 1].transpose());
     Eigen::LLT<Matrix6d> llt(S);
     if (llt.info() != Eigen::Success || !S.allFinite())
-      throw NonFiniteStateError(
-          "TetherCable: mass matrix not positive definite at node " + std::to_string(k) +
-          " (degenerate or non-finite cable shape)");
+      throw NonFiniteStateError("TetherCable: mass matrix not positive definite at node " +
+                                std::to_string(k) + " (degenerate or non-finite cable shape)");
     linv_[k] = llt.matrixL().solve(Matrix6d::Identity());
     if (k < f1) {  // L(k+1,k) = M(k,k+1)^T L^-T
       O = off_[k];
@@ -427,9 +442,10 @@ void TetherCable::assembleMass(const Eigen::VectorXd& e) {
   mass_factored_ = true;
 }
 
-HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
-                                      const EndKinematics& end, double extra_damping,
-                                      Eigen::VectorXd* a) {
+HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e,
+                                                      const Eigen::VectorXd& v,
+                                                      const EndKinematics& end,
+                                                      double extra_damping, Eigen::VectorXd* a) {
   if (!mass_factored_ || (!mass_constant_ && evals_since_mass_ >= 2 * p_.mass_refresh_steps)) {
     assembleMass(e);
     evals_since_mass_ = 0;
@@ -459,7 +475,8 @@ HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e, 
   for (int k = f0; k <= f1; ++k) {  // forward substitution: y_k = L_kk^-1 (b_k - L(k,k-1) y_{k-1})
     y = q_.segment<6>(6 * k);
     if (clamped_vehicle && k == ne_ - 1) y.noalias() -= off_[ne_ - 1] * end.a;
-    if (pinned_vehicle && k == ne_ - 1) y.noalias() -= off_[ne_ - 1].leftCols<3>() * end.a.head<3>();
+    if (pinned_vehicle && k == ne_ - 1)
+      y.noalias() -= off_[ne_ - 1].leftCols<3>() * end.a.head<3>();
     if (pinned_vehicle && k == ne_) {  // prescribed rows: a_p; slope rows: - M_(slope, p) a_p
       y.tail<3>().noalias() -= diag_[ne_].bottomLeftCorner<3, 3>() * end.a.head<3>();
       y.head<3>() = end.a.head<3>();
@@ -510,7 +527,8 @@ void TetherCable::rk2Step(double h, const EndKinematics& mid, const EndKinematic
 void TetherCable::step(const VehicleState& vehicle, double duration_s) {
   if (!initialized_) throw std::logic_error("TetherCable::step: call initialize() first");
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
-    throw std::invalid_argument("TetherCable::step: duration_s must be > 0, got " + std::to_string(duration_s));
+    throw std::invalid_argument("TetherCable::step: duration_s must be > 0, got " +
+                                std::to_string(duration_s));
   checkFinite(vehicle, "TetherCable::step");
   // Disconnected: dt / disconnectedSubsteps() (the free end element's higher modes).
   const double dt = connected_ ? p_.dt_s : p_.dt_s / free_substeps_;
@@ -547,12 +565,13 @@ void TetherCable::step(const VehicleState& vehicle, double duration_s) {
     mass_factored_ = false;
     updateEndForces(end_now_);
     char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "TetherCable::step: the cable state became non-finite between t = %.4f s and %.4f s "
-                  "(numerical blow-up of the explicit RK2, dt %.3g s, shortest element %.3g m%s%s); "
-                  "the state before this step was kept",
-                  t_save, t_fail, p_.dt_s, *std::min_element(len_.begin(), len_.end()),
-                  ex.what()[0] ? ": " : "", ex.what());
+    std::snprintf(
+        buf, sizeof buf,
+        "TetherCable::step: the cable state became non-finite between t = %.4f s and %.4f s "
+        "(numerical blow-up of the explicit RK2, dt %.3g s, shortest element %.3g m%s%s); "
+        "the state before this step was kept",
+        t_save, t_fail, p_.dt_s, *std::min_element(len_.begin(), len_.end()),
+        ex.what()[0] ? ": " : "", ex.what());
     throw NonFiniteStateError(buf);
   }
 }
@@ -563,14 +582,16 @@ void TetherCable::disconnect() {
   f_vehicle_.setZero();
 }
 
-void TetherCable::checkReach(const Eigen::Vector3d& ship, const VehicleState& vehicle, const char* who) const {
+void TetherCable::checkReach(const Eigen::Vector3d& ship, const VehicleState& vehicle,
+                             const char* who) const {
   const double d = (attachmentPoint(vehicle) - ship).norm();
   if (!(d <= p_.reach())) {
     char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "%s: the vehicle's attachment point is %.6g m from the ship end, beyond the reach of the "
-                  "cable (length_m %.6g m stretched by breaking_strain %.3g: %.6g m)",
-                  who, d, p_.length_m, p_.breaking_strain, p_.reach());
+    std::snprintf(
+        buf, sizeof buf,
+        "%s: the vehicle's attachment point is %.6g m from the ship end, beyond the reach of the "
+        "cable (length_m %.6g m stretched by breaking_strain %.3g: %.6g m)",
+        who, d, p_.length_m, p_.breaking_strain, p_.reach());
     throw GeometryError(buf);
   }
 }
@@ -586,9 +607,11 @@ StaticSolveReport TetherCable::connect(const VehicleState& vehicle, const Static
   return solveStatic(opt);
 }
 
-StaticSolveReport TetherCable::initialize(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle,
+StaticSolveReport TetherCable::initialize(const Eigen::Vector3d& ship_ned,
+                                          const VehicleState& vehicle,
                                           const StaticSolveOptions& opt) {
-  if (!ship_ned.allFinite()) throw GeometryError("TetherCable::initialize: ship position not finite");
+  if (!ship_ned.allFinite())
+    throw GeometryError("TetherCable::initialize: ship position not finite");
   checkFinite(vehicle, "TetherCable::initialize");
   checkReach(ship_ned, vehicle, "TetherCable::initialize");
   ship_ = ship_ned;
@@ -597,20 +620,23 @@ StaticSolveReport TetherCable::initialize(const Eigen::Vector3d& ship_ned, const
   return connect(vehicle, opt);
 }
 
-Vector6d TetherCable::vehicleWrenchBody() const { return vehicleWrenchBody(rotZ(vehicle_.yaw_rad)); }
+Vector6d TetherCable::vehicleWrenchBody() const {
+  return vehicleWrenchBody(rotZ(vehicle_.yaw_rad));
+}
 
 Vector6d TetherCable::vehicleWrenchBody(const Eigen::Matrix3d& R_ib) const {
   Vector6d w;
   const Eigen::Vector3d f = R_ib.transpose() * f_vehicle_;  // (5.23) F_c = R^-1 T_c
-  w << f, p_.attachment_body_m.cross(f);                     // (5.24) M_c = r_c x F_c
+  w << f, p_.attachment_body_m.cross(f);                    // (5.24) M_c = r_c x F_c
   return w;
 }
 
 void TetherCable::setState(const Eigen::VectorXd& e, const Eigen::VectorXd& edot) {
   if (e.size() != numCoordinates() || edot.size() != numCoordinates())
-    throw std::invalid_argument("TetherCable::setState: expected " + std::to_string(numCoordinates()) +
-                                " coordinates");
-  if (!e.allFinite() || !edot.allFinite()) throw std::invalid_argument("TetherCable::setState: not finite");
+    throw std::invalid_argument("TetherCable::setState: expected " +
+                                std::to_string(numCoordinates()) + " coordinates");
+  if (!e.allFinite() || !edot.allFinite())
+    throw std::invalid_argument("TetherCable::setState: not finite");
   e_ = e;
   v_ = edot;
   mass_factored_ = false;  // configuration jumped: re-assemble the added mass
@@ -637,7 +663,8 @@ std::vector<Eigen::Vector3d> TetherCable::shape(int per_element) const {
   pts.reserve(ne_ * per_element + 1);
   for (int i = 0; i < ne_; ++i) {
     const Eigen::Map<const Matrix34d> E(e_.data() + 6 * i);
-    for (int k = 0; k < per_element; ++k) pts.push_back(E * shapeFunctions(double(k) / per_element, len_[i]).s);
+    for (int k = 0; k < per_element; ++k)
+      pts.push_back(E * shapeFunctions(double(k) / per_element, len_[i]).s);
   }
   pts.push_back(e_.segment<3>(6 * ne_));
   return pts;
@@ -682,8 +709,10 @@ void TetherCable::initialGuess() {
   double h = dh.norm();
   const double vz = d.z();
   Eigen::Vector3d uh;
-  if (h > 1e-9) uh << dh / h, 0.0;
-  else uh << p_.ship_slope.x(), p_.ship_slope.y(), 0.0;
+  if (h > 1e-9)
+    uh << dh / h, 0.0;
+  else
+    uh << p_.ship_slope.x(), p_.ship_slope.y(), 0.0;
   if (uh.norm() < 1e-9) uh = Eigen::Vector3d::UnitX();
   uh.normalize();
   v_.setZero();
@@ -697,14 +726,16 @@ void TetherCable::initialGuess() {
     } else {
       // Ends nearly on one vertical: hang the slack as a narrow "V" below the deeper end.
       const double bottom = std::max(P0.z(), P1.z()) + 0.5 * (L - std::abs(vz));
-      const Eigen::Vector3d B = 0.5 * (P0 + P1) + Eigen::Vector3d(0, 0, bottom - 0.5 * (P0.z() + P1.z())) + 0.05 * L * uh;
+      const Eigen::Vector3d B =
+          0.5 * (P0 + P1) + Eigen::Vector3d(0, 0, bottom - 0.5 * (P0.z() + P1.z())) + 0.05 * L * uh;
       const double l1 = (B - P0).norm(), l2 = (P1 - B).norm();
       for (int j = 0; j <= ne_; ++j) {
         const double s = s_node_[j] * (l1 + l2) / L;
         const Eigen::Vector3d p = s <= l1 ? Eigen::Vector3d(P0 + (B - P0) * (s / l1))
                                           : Eigen::Vector3d(B + (P1 - B) * ((s - l1) / l2));
         e_.segment<3>(6 * j) = p;
-        e_.segment<3>(6 * j + 3) = s <= l1 ? Eigen::Vector3d((B - P0) / l1) : Eigen::Vector3d((P1 - B) / l2);
+        e_.segment<3>(6 * j + 3) =
+            s <= l1 ? Eigen::Vector3d((B - P0) / l1) : Eigen::Vector3d((P1 - B) / l2);
       }
     }
   } else {
@@ -732,7 +763,8 @@ void TetherCable::initialGuess() {
   applyBoundary(&e_, &v_, end_now_);
 }
 
-void TetherCable::staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r) {
+void TetherCable::staticResidual(const Eigen::VectorXd& e, double inflow_scale,
+                                 Eigen::VectorXd* r) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(e.size());
   generalizedForces(e, zero, inflow_scale, &q_);
   const std::vector<int> idx = freeCoordinates();
@@ -740,7 +772,8 @@ void TetherCable::staticResidual(const Eigen::VectorXd& e, double inflow_scale, 
   for (size_t j = 0; j < idx.size(); ++j) (*r)(j) = q_(idx[j]);
 }
 
-bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc) {
+bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolveReport* rep,
+                         bool ptc) {
   // ptc == false: Newton's method with a backtracking line search on |r|, r = Q_f(e) the static
   // residual, J = dr/de_f by central differences.
   // ptc == true: pseudo-transient continuation: solve (M / tau^2 - J) dx = r, one implicit step of
@@ -769,7 +802,8 @@ bool TetherCable::newton(double scale, const StaticSolveOptions& opt, StaticSolv
   for (int it = 0; it < opt.max_newton_iterations; ++it) {
     rep->residual_N = r.lpNorm<Eigen::Infinity>();
     if (std::getenv("HROV_TETHER_DEBUG"))
-      std::fprintf(stderr, "static(scale %.3f) iteration %d: residual %.3e tau %.3g\n", scale, it, rep->residual_N, tau);
+      std::fprintf(stderr, "static(scale %.3f) iteration %d: residual %.3e tau %.3g\n", scale, it,
+                   rep->residual_N, tau);
     if (rep->residual_N < opt.tolerance_N) return true;
     ++rep->newton_iterations;
     Eigen::VectorXd x = e_;
@@ -850,14 +884,15 @@ double TetherCable::relax(double damping, double rest_velocity, double max_time_
     try {
       for (int i = 0; i < chunk; ++i) rk2Step(p_.dt_s, end, end, damping);
     } catch (const std::exception& ex) {
-      throw NonFiniteStateError(std::string("relaxation diverged near t = ") + std::to_string(t) + " s: " +
-                                ex.what());
+      throw NonFiniteStateError(std::string("relaxation diverged near t = ") + std::to_string(t) +
+                                " s: " + ex.what());
     }
     t += chunk * p_.dt_s;
     // 1e3 m/s of a coordinate rate is far beyond anything physical here: a blow-up in progress.
     if (!isFinite() || v_.lpNorm<Eigen::Infinity>() > 1e3)
-      throw NonFiniteStateError("relaxation diverged at t = " + std::to_string(t) + " s (max |e_dot| " +
-                                std::to_string(v_.lpNorm<Eigen::Infinity>()) + ")");
+      throw NonFiniteStateError("relaxation diverged at t = " + std::to_string(t) +
+                                " s (max |e_dot| " + std::to_string(v_.lpNorm<Eigen::Infinity>()) +
+                                ")");
     if (v_.lpNorm<Eigen::Infinity>() < rest_velocity) break;
   }
   return t;
@@ -876,7 +911,8 @@ bool TetherCable::solveRelaxed(const StaticSolveOptions& opt, StaticSolveReport*
   relax_static_ = true;
   rep->used_relaxation = true;
   try {
-    rep->relaxation_time_s = relax(opt.relax_damping_1_s, opt.rest_velocity_m_s, opt.max_relaxation_time_s);
+    rep->relaxation_time_s =
+        relax(opt.relax_damping_1_s, opt.rest_velocity_m_s, opt.max_relaxation_time_s);
   } catch (const NonFiniteStateError& ex) {
     relax_static_ = false;
     mass_factored_ = false;
@@ -963,9 +999,10 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
       ok = false;
     }
   }
-  if (!ok) throw std::runtime_error("TetherCable: no static equilibrium found (residual " +
-                                    std::to_string(rep.residual_N) + " N)" +
-                                    (rep.notes.empty() ? std::string() : "; " + rep.notes));
+  if (!ok)
+    throw std::runtime_error("TetherCable: no static equilibrium found (residual " +
+                             std::to_string(rep.residual_N) + " N)" +
+                             (rep.notes.empty() ? std::string() : "; " + rep.notes));
   return atRest();
 }
 

@@ -20,7 +20,8 @@ class Reader {
   }
 
   // Checks that `node` (a section) is a mapping with only the given keys.
-  void onlyKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& keys) const {
+  void onlyKeys(const YAML::Node& node, const std::string& where,
+                const std::set<std::string>& keys) const {
     if (!node.IsMap()) fail(where, "must be a mapping");
     for (const auto& kv : node) {
       const std::string k = kv.first.as<std::string>();
@@ -53,7 +54,8 @@ class Reader {
     const std::string name = where + "." + key;
     double v = 0;
     number(sec, where, key, &v);
-    if (std::floor(v) != v || std::abs(v) > 1e9) fail(name, "must be an integer, got " + n.Scalar());
+    if (std::floor(v) != v || std::abs(v) > 1e9)
+      fail(name, "must be an integer, got " + n.Scalar());
     *out = static_cast<int>(v);
   }
 
@@ -67,14 +69,16 @@ class Reader {
     }
   }
 
-  void string(const YAML::Node& sec, const std::string& where, const char* key, std::string* out) const {
+  void string(const YAML::Node& sec, const std::string& where, const char* key,
+              std::string* out) const {
     const YAML::Node n = sec[key];
     if (!n) return;
     if (!n.IsScalar()) fail(where + "." + key, "must be a string");
     *out = n.Scalar();
   }
 
-  void vec3(const YAML::Node& sec, const std::string& where, const char* key, Eigen::Vector3d* out) const {
+  void vec3(const YAML::Node& sec, const std::string& where, const char* key,
+            Eigen::Vector3d* out) const {
     const YAML::Node n = sec[key];
     if (!n) return;
     const std::string name = where + "." + key;
@@ -117,7 +121,8 @@ void NodeSettings::validate() const {
     throw ConfigError("node.inflow_source must be 'config' or 'sim', got '" + inflow_source + "'");
   if (!std::isfinite(ship_depth_m)) throw ConfigError("node.ship_depth_m must be finite");
   if (emergency_source != "measured" && emergency_source != "estimated")
-    throw ConfigError("node.emergency_source must be 'measured' or 'estimated', got '" + emergency_source + "'");
+    throw ConfigError("node.emergency_source must be 'measured' or 'estimated', got '" +
+                      emergency_source + "'");
   if (!(alert_timeout_s > 0.0) || !std::isfinite(alert_timeout_s))
     throw ConfigError("node.alert_timeout_s must be > 0");
 }
@@ -132,12 +137,15 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
   TetherConfig c;
   if (root.IsNull()) return c;  // empty file: all defaults
   Reader r(source);
-  r.onlyKeys(root, "", {"cable", "environment", "integration", "vehicle", "ship", "emergency", "startup", "node"});
+  r.onlyKeys(
+      root, "",
+      {"cable", "environment", "integration", "vehicle", "ship", "emergency", "startup", "node"});
   TetherParams& p = c.cable;
   if (const YAML::Node s = root["cable"]) {
-    r.onlyKeys(s, "cable", {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
-                            "area_moment_m4", "breaking_strain", "elements", "element_grading", "sag_refinement",
-                            "end_condition", "axial_strain"});
+    r.onlyKeys(s, "cable",
+               {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
+                "area_moment_m4", "breaking_strain", "elements", "element_grading",
+                "sag_refinement", "end_condition", "axial_strain"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);
@@ -161,8 +169,9 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     }
   }
   if (const YAML::Node s = root["environment"]) {
-    r.onlyKeys(s, "environment", {"water_density_kg_m3", "gravity_m_s2", "inflow_m_s", "kinematic_viscosity_m2_s",
-                                  "added_mass_coefficient", "enable_drag", "enable_weight"});
+    r.onlyKeys(s, "environment",
+               {"water_density_kg_m3", "gravity_m_s2", "inflow_m_s", "kinematic_viscosity_m2_s",
+                "added_mass_coefficient", "enable_drag", "enable_weight"});
     r.number(s, "environment", "water_density_kg_m3", &p.water_density_kg_m3);
     r.number(s, "environment", "gravity_m_s2", &p.gravity_m_s2);
     r.vec3(s, "environment", "inflow_m_s", &p.inflow_m_s);
@@ -172,7 +181,8 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     r.boolean(s, "environment", "enable_weight", &p.enable_weight);
   }
   if (const YAML::Node s = root["integration"]) {
-    r.onlyKeys(s, "integration", {"dt_s", "axial_damping_s", "mass_refresh_steps", "reynolds_floor"});
+    r.onlyKeys(s, "integration",
+               {"dt_s", "axial_damping_s", "mass_refresh_steps", "reynolds_floor"});
     r.number(s, "integration", "dt_s", &p.dt_s);
     r.number(s, "integration", "axial_damping_s", &p.axial_damping_s);
     r.integer(s, "integration", "mass_refresh_steps", &p.mass_refresh_steps);
@@ -193,15 +203,17 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     r.number(s, "emergency", "rearm_hold_s", &c.emergency.rearm_hold_s);
   }
   if (const YAML::Node s = root["startup"]) {
-    r.onlyKeys(s, "startup", {"method", "max_relax_time_s", "relax_damping_1_s", "rest_velocity_m_s"});
+    r.onlyKeys(s, "startup",
+               {"method", "max_relax_time_s", "relax_damping_1_s", "rest_velocity_m_s"});
     r.string(s, "startup", "method", &c.startup.method);
     r.number(s, "startup", "max_relax_time_s", &c.startup.max_relax_time_s);
     r.number(s, "startup", "relax_damping_1_s", &c.startup.relax_damping_1_s);
     r.number(s, "startup", "rest_velocity_m_s", &c.startup.rest_velocity_m_s);
   }
   if (const YAML::Node s = root["node"]) {
-    r.onlyKeys(s, "node", {"shape_period_s", "shape_points_per_element", "inflow_source", "ship_depth_m",
-                           "alert_timeout_s", "emergency_source"});
+    r.onlyKeys(s, "node",
+               {"shape_period_s", "shape_points_per_element", "inflow_source", "ship_depth_m",
+                "alert_timeout_s", "emergency_source"});
     r.number(s, "node", "shape_period_s", &c.node.shape_period_s);
     r.integer(s, "node", "shape_points_per_element", &c.node.shape_points_per_element);
     r.string(s, "node", "inflow_source", &c.node.inflow_source);
@@ -233,7 +245,8 @@ TetherConfig loadTetherConfigFile(const std::string& path) {
   if (!f) throw ConfigError("cannot read tether configuration file '" + path + "'");
   std::stringstream ss;
   ss << f.rdbuf();
-  const std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const std::string name =
+      path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
   return parseTetherConfig(ss.str(), name);
 }
 

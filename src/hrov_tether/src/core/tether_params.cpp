@@ -40,15 +40,19 @@ void TetherParams::validate() const {
   inRange(area_moment_m4, "area_moment_m4", 0.0, 1e-2, true, "m^4");
   if (!(axialStiffness() > 0.0) || !std::isfinite(axialStiffness()))
     refuse("EA (youngs_modulus_Pa * area_m2)", axialStiffness(), "(0, inf) N");
-  inRange(breaking_strain, "breaking_strain", 0.0, 1.0, true, "(relative elongation at which the cable breaks)");
+  inRange(breaking_strain, "breaking_strain", 0.0, 1.0, true,
+          "(relative elongation at which the cable breaks)");
   if (elements < 1 || elements > 1000)
-    throw ParameterError("TetherParams: elements must be in [1, 1000], got " + std::to_string(elements));
+    throw ParameterError("TetherParams: elements must be in [1, 1000], got " +
+                         std::to_string(elements));
   if (!std::isfinite(element_grading) || element_grading < 1.0 || element_grading > 100.0)
-    throw ParameterError("TetherParams: element_grading must be in [1, 100] (longest / shortest element), got " +
-                         std::to_string(element_grading));
+    throw ParameterError(
+        "TetherParams: element_grading must be in [1, 100] (longest / shortest element), got " +
+        std::to_string(element_grading));
   if (!std::isfinite(sag_refinement) || sag_refinement < 1.0 || sag_refinement > 100.0)
-    throw ParameterError("TetherParams: sag_refinement must be in [1, 100] (leg / central element length), got " +
-                         std::to_string(sag_refinement));
+    throw ParameterError(
+        "TetherParams: sag_refinement must be in [1, 100] (leg / central element length), got " +
+        std::to_string(sag_refinement));
   inRange(water_density_kg_m3, "water_density_kg_m3", 900.0, 1300.0, false, "kg/m^3");
   inRange(gravity_m_s2, "gravity_m_s2", 0.0, 30.0, false, "m/s^2");
   vectorBound(inflow_m_s, "inflow_m_s", 10.0, "m/s");
@@ -61,27 +65,36 @@ void TetherParams::validate() const {
     throw ParameterError("TetherParams: ship_slope must be a unit vector (5.22)");
   inRange(reynolds_floor, "reynolds_floor", 0.0, 1e4, true, "");
   if (mass_refresh_steps < 1 || mass_refresh_steps > 100000)
-    throw ParameterError("TetherParams: mass_refresh_steps must be in [1, 100000], got " + std::to_string(mass_refresh_steps));
+    throw ParameterError("TetherParams: mass_refresh_steps must be in [1, 100000], got " +
+                         std::to_string(mass_refresh_steps));
   inRange(axial_damping_s, "axial_damping_s", 0.0, 1.0, false, "s");
   inRange(relaxation_damping_1_s, "relaxation_damping_1_s", 0.0, 100.0, false, "1/s");
 }
 
 bool parseEndCondition(const std::string& word, EndCondition* out) {
-  if (word == "pinned") *out = EndCondition::kPinned;
-  else if (word == "clamped") *out = EndCondition::kClamped;
-  else return false;
+  if (word == "pinned")
+    *out = EndCondition::kPinned;
+  else if (word == "clamped")
+    *out = EndCondition::kClamped;
+  else
+    return false;
   return true;
 }
 
 bool parseAxialStrain(const std::string& word, AxialStrain* out) {
-  if (word == "engineering") *out = AxialStrain::kEngineering;
-  else if (word == "green") *out = AxialStrain::kGreen;
-  else return false;
+  if (word == "engineering")
+    *out = AxialStrain::kEngineering;
+  else if (word == "green")
+    *out = AxialStrain::kGreen;
+  else
+    return false;
   return true;
 }
 
 const char* toString(EndCondition c) { return c == EndCondition::kPinned ? "pinned" : "clamped"; }
-const char* toString(AxialStrain a) { return a == AxialStrain::kEngineering ? "engineering" : "green"; }
+const char* toString(AxialStrain a) {
+  return a == AxialStrain::kEngineering ? "engineering" : "green";
+}
 
 std::vector<double> TetherParams::elementLengths() const {
   // Element k (from the ship end) is at level min(k, n-1-k) of m = ceil(n/2) levels (0 = end).
@@ -96,7 +109,8 @@ std::vector<double> TetherParams::elementLengths() const {
   double sum = 0.0;
   for (int k = 0; k < n; ++k) {
     const int level = std::min(k, n - 1 - k);
-    rel[k] = sag ? (level == 0 ? 1.0 : element_grading * std::pow(q, level - 1)) : std::pow(q, level);
+    rel[k] =
+        sag ? (level == 0 ? 1.0 : element_grading * std::pow(q, level - 1)) : std::pow(q, level);
     sum += rel[k];
   }
   for (double& r : rel) r *= length_m / sum;

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdarg>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
 
@@ -32,7 +32,8 @@ bool autonomousMode(OperationalMode m) {
   return m == OperationalMode::kAuvTethered || m == OperationalMode::kAuvUntethered;
 }
 
-TetherSupervisor::TetherSupervisor(const TetherConfig& cfg, const Eigen::Vector3d& ship, const VehicleState& initial)
+TetherSupervisor::TetherSupervisor(const TetherConfig& cfg, const Eigen::Vector3d& ship,
+                                   const VehicleState& initial)
     : cfg_(cfg), ship_(ship), init_vehicle_(initial) {
   cfg_.node.validate();
   estimated_ = cfg_.node.emergency_source == "estimated";
@@ -125,9 +126,10 @@ TickResult TetherSupervisor::tick(double t, const VehicleSample& g) {
     // Fail safe: the core kept its last finite state; the vehicle gets exactly zero force from
     // now on and the cable is not stepped any more (it would only blow up again) until a
     // reconnection or a ship change re-solves the statics successfully.
-    out.log.push_back({LogLine::kError, format("t = %.2f: %s. The cable model is stopped and disconnected: zero "
-                                               "force on the vehicle from now on",
-                                               t, e.what())});
+    out.log.push_back(
+        {LogLine::kError, format("t = %.2f: %s. The cable model is stopped and disconnected: zero "
+                                 "force on the vehicle from now on",
+                                 t, e.what())});
     failed_ = true;
     if (cable_->connected()) cable_->disconnect();
     out.connected_published.push_back(cable_->connected());
@@ -160,11 +162,14 @@ void TetherSupervisor::step(double t, const VehicleState& v, TickResult& out) {
     if (!cable_->isFinite()) throw NonFiniteStateError("cable state is not finite");
     if (stepped_sim_ - last_report_ >= 60.0) {
       last_report_ = stepped_sim_;
-      out.log.push_back({LogLine::kInfo, format("t = %.0f s, cable real-time factor %.0f (%.3f ms wall per 50 ms tick)",
-                                                t, stepped_sim_ / step_wall_, 1e3 * step_wall_ / stepped_sim_ * 0.05)});
+      out.log.push_back(
+          {LogLine::kInfo,
+           format("t = %.0f s, cable real-time factor %.0f (%.3f ms wall per 50 ms tick)", t,
+                  stepped_sim_ / step_wall_, 1e3 * step_wall_ / stepped_sim_ * 0.05)});
     }
   }
-  if (t < last_t_) out.log.push_back({LogLine::kWarn, format("time went back from %.3f to %.3f", last_t_, t)});
+  if (t < last_t_)
+    out.log.push_back({LogLine::kWarn, format("time went back from %.3f to %.3f", last_t_, t)});
   last_t_ = std::max(t, last_t_);
   vehicle_ = v;
   applyModes(t, first, out);
@@ -175,20 +180,24 @@ void TetherSupervisor::step(double t, const VehicleState& v, TickResult& out) {
   }
 }
 
-void TetherSupervisor::setConnected(bool on, const VehicleState& v, const char* why, TickResult& out) {
+void TetherSupervisor::setConnected(bool on, const VehicleState& v, const char* why,
+                                    TickResult& out) {
   if (on == cable_->connected()) return;
   if (on) {
     const StaticSolveReport rep = cable_->connect(v, solveOptions());
-    if (failed_) out.log.push_back({LogLine::kWarn, "the cable model runs again after a new static solve"});
+    if (failed_)
+      out.log.push_back({LogLine::kWarn, "the cable model runs again after a new static solve"});
     failed_ = false;
     detector_->reset();
-    out.log.push_back({LogLine::kInfo, format("cable connected (%s), |F| = %.3f N (%d Newton iterations)", why,
-                                              cable_->vehicleForceNed().norm(), rep.newton_iterations)});
+    out.log.push_back(
+        {LogLine::kInfo, format("cable connected (%s), |F| = %.3f N (%d Newton iterations)", why,
+                                cable_->vehicleForceNed().norm(), rep.newton_iterations)});
   } else {
     cable_->disconnect();
     if (detector_->alerting()) detector_->acknowledge(OperatorResponse::kDisconnect, last_t_);
     out.log.push_back({LogLine::kInfo,
-                       format("cable disconnected (%s) at t = %.2f: the force is zero from now on", why, last_t_)});
+                       format("cable disconnected (%s) at t = %.2f: the force is zero from now on",
+                              why, last_t_)});
   }
   out.connected_published.push_back(cable_->connected());
 }
@@ -200,7 +209,9 @@ void TetherSupervisor::applyModes(double t, bool first, TickResult& out) {
     if (q.echo_id != 0) {
       if (detector_->alerting() && alert_id_ == 0) {
         alert_id_ = q.echo_id;
-        out.log.push_back({LogLine::kInfo, format("tether alert raised by the mode machine as alert %u", alert_id_)});
+        out.log.push_back(
+            {LogLine::kInfo,
+             format("tether alert raised by the mode machine as alert %u", alert_id_)});
       }
       continue;
     }
@@ -211,15 +222,18 @@ void TetherSupervisor::applyModes(double t, bool first, TickResult& out) {
     mode_.stamp = q.stamp;
     have_mode_ = true;
     const bool teth = tetheredMode(m.mode);
-    if (!had_mode || teth != tetheredMode(prev.mode)) setConnected(teth, vehicle_, "operational mode", out);
+    if (!had_mode || teth != tetheredMode(prev.mode))
+      setConnected(teth, vehicle_, "operational mode", out);
     // The operator's answer to our alert, read from the mode machine's state.
     if (detector_->alerting() && alert_id_ != 0 && m.pending_alert == 0) {
       OperatorResponse r = OperatorResponse::kDismiss;
-      if (!teth) r = OperatorResponse::kDisconnect;  // already acknowledged by setConnected
-      else if (had_mode && autonomousMode(prev.mode) && !autonomousMode(m.mode)) r = OperatorResponse::kSwitchToRov;
+      if (!teth)
+        r = OperatorResponse::kDisconnect;  // already acknowledged by setConnected
+      else if (had_mode && autonomousMode(prev.mode) && !autonomousMode(m.mode))
+        r = OperatorResponse::kSwitchToRov;
       if (detector_->alerting()) detector_->acknowledge(r, t);
-      out.log.push_back({LogLine::kInfo, format("alert %u answered (%s); detector %s", alert_id_, toString(r),
-                                                toString(detector_->state()))});
+      out.log.push_back({LogLine::kInfo, format("alert %u answered (%s); detector %s", alert_id_,
+                                                toString(r), toString(detector_->state()))});
       alert_id_ = 0;
     }
   }
@@ -236,20 +250,24 @@ void TetherSupervisor::outputs(double t, const Eigen::Matrix3d& R, TickResult& o
       AlertRequest a;
       a.fx_body_N = ev->fx_body_N;
       if (estimated_)
-        a.text = format("estimated tether force Fx = %.1f N exceeds %.0f N", ev->fx_body_N, cfg_.emergency.threshold_N);
+        a.text = format("estimated tether force Fx = %.1f N exceeds %.0f N", ev->fx_body_N,
+                        cfg_.emergency.threshold_N);
       else
         a.text = format("tether force Fx = %.1f N exceeds %.0f N (|F| = %.1f N)", ev->fx_body_N,
                         cfg_.emergency.threshold_N, w.head<3>().norm());
-      out.log.push_back({LogLine::kWarn, format("t = %.2f: %s: alert requested", t, a.text.c_str())});
+      out.log.push_back(
+          {LogLine::kWarn, format("t = %.2f: %s: alert requested", t, a.text.c_str())});
       out.alert = a;
       alert_time_ = t;
       alert_id_ = 0;
     }
   }
   if (detector_->alerting() && alert_id_ == 0 && t - alert_time_ > cfg_.node.alert_timeout_s) {
-    out.log.push_back({LogLine::kWarn, format("the mode machine did not raise the tether alert within %.1f s: treated "
-                                              "as dismissed (re-arm rule applies)",
-                                              cfg_.node.alert_timeout_s)});
+    out.log.push_back(
+        {LogLine::kWarn,
+         format("the mode machine did not raise the tether alert within %.1f s: treated "
+                "as dismissed (re-arm rule applies)",
+                cfg_.node.alert_timeout_s)});
     detector_->acknowledge(OperatorResponse::kDismiss, t);
   }
   out.connected = conn;

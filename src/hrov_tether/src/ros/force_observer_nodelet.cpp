@@ -2,16 +2,17 @@
 // "detecting significant tether forces without requiring additional hardware").
 //
 // Vehicle side only: it reads what the vehicle itself has, never the simulator's truth:
-//   hrov/nav/state            (hrov_msgs/NavState)   the navigation filter's body velocity u, v, w, r
-//   hrov/thrusters/command   (hrov_msgs/ThrusterRpm) the RPMs the controller commanded
+//   hrov/nav/state            (hrov_msgs/NavState)   the navigation filter's body velocity u, v, w,
+//   r hrov/thrusters/command   (hrov_msgs/ThrusterRpm) the RPMs the controller commanded
 // and the vehicle's own model: the thruster curve and first-order RPM lag of section 2.7 (the
 // commanded RPMs go through the same ThrusterBank model the thrust allocation assumes, eq. (2.22))
 // and the 4-DOF model of eq. (2.18) + heave (2.16)-(2.17) with the coefficients of Table 2.2 (from
 // this nodelet's own parameters, config/force_observer.yaml).
 // It publishes, per navigation sample, the estimated external force/moment in {B} (FRD) with its
 // covariance (hrov_msgs/WrenchEstimate on hrov/tether/force_estimate) and, when
-// `lockstep_participant` is set, acknowledges the lockstep tick of that sample (hrov_msgs/StepAck) after publishing it, so
-// that the tether nodelet's emergency sees the estimate of tick t at tick t + 1 on every run.
+// `lockstep_participant` is set, acknowledges the lockstep tick of that sample (hrov_msgs/StepAck)
+// after publishing it, so that the tether nodelet's emergency sees the estimate of tick t at tick t
+// + 1 on every run.
 //
 // Why an extended Kalman filter with disturbance states and not a momentum-based observer (both
 // estimate d in M nu_dot = tau - n(nu) + d; see force_observer.h):
@@ -34,8 +35,8 @@
 #include <hrov_msgs/ThrusterRpm.h>
 #include <hrov_msgs/WrenchEstimate.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Core>
 
@@ -66,8 +67,8 @@ class ForceObserverNodelet : public nodelet::Nodelet {
       hrov::ParamLoader p(getPrivateNodeHandle(), "hrov_tether/ForceObserverNodelet");
       o = readForceObserverOptions(p);
       p.finish();
-      observer_ = std::make_unique<VehicleForceObserver>(o.vehicle, o.layout, o.observer, o.thrust_substep_s,
-                                                         o.max_gap_s);
+      observer_ = std::make_unique<VehicleForceObserver>(o.vehicle, o.layout, o.observer,
+                                                         o.thrust_substep_s, o.max_gap_s);
       lockstep_.init(nh, p, "", "sim/step_ack");  // ~lockstep_participant, read above too
     } catch (const std::exception& e) {
       fail(e.what());
@@ -77,15 +78,18 @@ class ForceObserverNodelet : public nodelet::Nodelet {
     pub_ = nh.advertise<hrov_msgs::WrenchEstimate>(o.output_topic, 10);
     cmd_sub_ = nh.subscribe(o.command_topic, 10, &ForceObserverNodelet::onCommand, this, hints);
     nav_sub_ = nh.subscribe(o.nav_topic, 10, &ForceObserverNodelet::onNav, this, hints);
-    NODELET_INFO("hrov_tether/ForceObserver: %s + %s -> %s (EKF with disturbance states, 4 DOF)%s",
-                 nav_sub_.getTopic().c_str(), cmd_sub_.getTopic().c_str(), pub_.getTopic().c_str(),
-                 lockstep_.active() ? (", lockstep participant '" + lockstep_.name() + "'").c_str() : "");
+    NODELET_INFO(
+        "hrov_tether/ForceObserver: %s + %s -> %s (EKF with disturbance states, 4 DOF)%s",
+        nav_sub_.getTopic().c_str(), cmd_sub_.getTopic().c_str(), pub_.getTopic().c_str(),
+        lockstep_.active() ? (", lockstep participant '" + lockstep_.name() + "'").c_str() : "");
   }
   void onCommand(const hrov_msgs::ThrusterRpm::ConstPtr& c) {
     std::lock_guard<std::mutex> lk(mu_);
     if (c->rpm.size() != observer_->thrusters()) {
-      NODELET_ERROR_THROTTLE(5.0, "hrov_tether/ForceObserver: thruster command with %zu entries (expected %zu) ignored",
-                             c->rpm.size(), observer_->thrusters());
+      NODELET_ERROR_THROTTLE(
+          5.0,
+          "hrov_tether/ForceObserver: thruster command with %zu entries (expected %zu) ignored",
+          c->rpm.size(), observer_->thrusters());
       return;
     }
     commands_.push_back({c->header.stamp.toSec(), c->rpm});
@@ -105,10 +109,14 @@ class ForceObserverNodelet : public nodelet::Nodelet {
     try {
       const bool continued = observer_->update(t, Eigen::Vector4d(n->u, n->v, n->w, n->r));
       if (!continued && last >= 0.0)
-        NODELET_WARN("hrov_tether/ForceObserver: navigation at t = %.3f after %.3f (gap, time going back or a "
-                     "failed update): estimate restarted from 0", t, last);
+        NODELET_WARN(
+            "hrov_tether/ForceObserver: navigation at t = %.3f after %.3f (gap, time going back or "
+            "a "
+            "failed update): estimate restarted from 0",
+            t, last);
     } catch (const std::exception& e) {
-      NODELET_ERROR_THROTTLE(5.0, "hrov_tether/ForceObserver: t = %.3f: %s: sample ignored", t, e.what());
+      NODELET_ERROR_THROTTLE(5.0, "hrov_tether/ForceObserver: t = %.3f: %s: sample ignored", t,
+                             e.what());
       lockstep_.ack(n->header.stamp);
       return;
     }

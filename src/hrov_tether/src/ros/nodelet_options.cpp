@@ -12,7 +12,8 @@ TetherNodeOptions readTetherOptions(hrov::ParamLoader& p) {
   o.world_file = p.text("world_file", o.world_file);
   o.sim_namespace = p.text("sim_namespace", o.sim_namespace);
   o.lockstep_participant = p.text("lockstep_participant", o.lockstep_participant);
-  o.emergency_source = p.choice("emergency_source", o.emergency_source, {"", "measured", "estimated"});
+  o.emergency_source =
+      p.choice("emergency_source", o.emergency_source, {"", "measured", "estimated"});
   o.estimate_topic = p.text("estimate_topic", o.estimate_topic);
   if (o.estimate_topic.empty()) p.fail("~estimate_topic is empty");
   o.frames = hrov::FrameIds::load(p);
@@ -45,14 +46,15 @@ TetherNodeOptions readTetherOptions(hrov::ParamLoader& p) {
 namespace {
 
 // A 4-vector (surge, sway, heave, yaw) of positive numbers up to hi.
-Eigen::VectorXd positive4(hrov::ParamLoader& p, const std::string& key, const Eigen::Vector4d& def, double hi,
-                          const std::string& unit) {
+Eigen::VectorXd positive4(hrov::ParamLoader& p, const std::string& key, const Eigen::Vector4d& def,
+                          double hi, const std::string& unit) {
   const std::vector<double> v =
       p.numbers(key, std::vector<double>(def.data(), def.data() + 4), 0.0, hi, 4, 4, unit);
   Eigen::Vector4d out = def;
   if (v.size() != 4) return out;  // already reported
   for (size_t i = 0; i < 4; ++i) {
-    if (!(v[i] > 0.0)) p.fail("~" + key + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " must be > 0");
+    if (!(v[i] > 0.0))
+      p.fail("~" + key + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " must be > 0");
     out[static_cast<int>(i)] = v[i];
   }
   return out;
@@ -69,15 +71,23 @@ ForceObserverOptions readForceObserverOptions(hrov::ParamLoader& p) {
     double* field;
     const char* unit;
   };
-  const Key keys[] = {{"mass_kg", &vp.m, "kg"},           {"iz_kg_m2", &vp.iz, "kg m^2"},
-                      {"x_udot_kg", &vp.x_udot, "kg"},    {"y_vdot_kg", &vp.y_vdot, "kg"},
-                      {"z_wdot_kg", &vp.z_wdot, "kg"},    {"n_rdot_kg_m2", &vp.n_rdot, "kg m^2"},
-                      {"x_u_kg_s", &vp.x_u, "kg/s"},      {"y_v_kg_s", &vp.y_v, "kg/s"},
-                      {"z_w_kg_s", &vp.z_w, "kg/s"},      {"n_r_kg_m_s", &vp.n_r, "kg m/s"},
-                      {"x_uu_kg_m", &vp.x_uu, "kg/m"},    {"y_vv_kg_m", &vp.y_vv, "kg/m"},
-                      {"z_ww_kg_m", &vp.z_ww, "kg/m"},    {"n_rr_kg_m", &vp.n_rr, "kg m"},
+  const Key keys[] = {{"mass_kg", &vp.m, "kg"},
+                      {"iz_kg_m2", &vp.iz, "kg m^2"},
+                      {"x_udot_kg", &vp.x_udot, "kg"},
+                      {"y_vdot_kg", &vp.y_vdot, "kg"},
+                      {"z_wdot_kg", &vp.z_wdot, "kg"},
+                      {"n_rdot_kg_m2", &vp.n_rdot, "kg m^2"},
+                      {"x_u_kg_s", &vp.x_u, "kg/s"},
+                      {"y_v_kg_s", &vp.y_v, "kg/s"},
+                      {"z_w_kg_s", &vp.z_w, "kg/s"},
+                      {"n_r_kg_m_s", &vp.n_r, "kg m/s"},
+                      {"x_uu_kg_m", &vp.x_uu, "kg/m"},
+                      {"y_vv_kg_m", &vp.y_vv, "kg/m"},
+                      {"z_ww_kg_m", &vp.z_ww, "kg/m"},
+                      {"n_rr_kg_m", &vp.n_rr, "kg m"},
                       {"net_weight_n", &vp.net_weight_n, "N"}};
-  for (const Key& k : keys) *k.field = p.number(std::string("vehicle/") + k.name, *k.field, -1e4, 1e4, k.unit);
+  for (const Key& k : keys)
+    *k.field = p.number(std::string("vehicle/") + k.name, *k.field, -1e4, 1e4, k.unit);
   vp.linear = p.flag("vehicle/linear_model", vp.linear);
   hrov::ThrusterCurve& c = o.layout.curve;
   c.k_forward = p.number("thrusters/k_forward_n_rpm2", c.k_forward, 1e-9, 1e-3, "N/rpm^2");
@@ -85,12 +95,12 @@ ForceObserverOptions readForceObserverOptions(hrov::ParamLoader& p) {
   c.max_rpm = p.number("thrusters/max_rpm", c.max_rpm, 1.0, 1e5, "rpm");
   c.time_constant_s = p.number("thrusters/time_constant_s", c.time_constant_s, 0.0, 10.0, "s");
   ForceObserverParams& op = o.observer;
-  op.velocity_process_noise =
-      positive4(p, "observer/velocity_process_noise", Eigen::Vector4d::Constant(1e-6), 1e3, "(m/s)^2/s");
-  op.disturbance_process_noise =
-      positive4(p, "observer/disturbance_process_noise", Eigen::Vector4d(20, 20, 20, 2), 1e8, "N^2/s");
-  op.velocity_measurement_sigma =
-      positive4(p, "observer/velocity_measurement_sigma", Eigen::Vector4d(0.01, 0.01, 0.01, 0.002), 10.0, "m/s");
+  op.velocity_process_noise = positive4(p, "observer/velocity_process_noise",
+                                        Eigen::Vector4d::Constant(1e-6), 1e3, "(m/s)^2/s");
+  op.disturbance_process_noise = positive4(p, "observer/disturbance_process_noise",
+                                           Eigen::Vector4d(20, 20, 20, 2), 1e8, "N^2/s");
+  op.velocity_measurement_sigma = positive4(p, "observer/velocity_measurement_sigma",
+                                            Eigen::Vector4d(0.01, 0.01, 0.01, 0.002), 10.0, "m/s");
   op.initial_disturbance_sigma =
       positive4(p, "observer/initial_disturbance_sigma", Eigen::Vector4d(50, 50, 50, 10), 1e5, "N");
   o.thrust_substep_s = p.number("observer/thrust_substep_s", o.thrust_substep_s, 1e-4, 0.1, "s");

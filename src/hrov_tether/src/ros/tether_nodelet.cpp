@@ -22,16 +22,16 @@
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/TetherState.h>
-#include <hrov_msgs/WrenchEstimate.h>
 #include <hrov_msgs/Wrench6.h>
+#include <hrov_msgs/WrenchEstimate.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
 #include <visualization_msgs/Marker.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <cmath>
 #include <memory>
@@ -61,7 +61,8 @@ class TetherNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     try {
-      params_ = std::make_unique<hrov::ParamLoader>(getPrivateNodeHandle(), "hrov_tether/TetherNodelet");
+      params_ =
+          std::make_unique<hrov::ParamLoader>(getPrivateNodeHandle(), "hrov_tether/TetherNodelet");
       opt_ = readTetherOptions(*params_);
       params_->finish();
     } catch (const std::exception& e) {
@@ -81,7 +82,8 @@ class TetherNodelet : public nodelet::Nodelet {
     if (cfg.node.inflow_source == "sim") {
       std::vector<double> cur;
       if (!ros::param::get(sim_ns + "/current/mean_ned_m_s", cur) || cur.size() != 3)
-        fail("node.inflow_source is 'sim' but " + sim_ns + "/current/mean_ned_m_s is not a list of 3 numbers");
+        fail("node.inflow_source is 'sim' but " + sim_ns +
+             "/current/mean_ned_m_s is not a list of 3 numbers");
       cfg.cable.inflow_m_s = Eigen::Vector3d(cur[0], cur[1], cur[2]);
     }
     try {
@@ -121,10 +123,13 @@ class TetherNodelet : public nodelet::Nodelet {
     const Eigen::Vector3d& s = sup_->ship();
     const Eigen::Vector3d& v = init_vehicle_.position_ned;
     NODELET_INFO(
-        "hrov_tether: ship end [%.2f %.2f %.2f] m, vehicle [%.2f %.2f %.2f] m NED, span %.1f m; static equilibrium "
-        "(%s) in %.3f s wall (%d Newton iterations, %.1f s relaxation, residual %.1e N): |F| = %.3f N, lowest %.1f m",
-        s.x(), s.y(), s.z(), v.x(), v.y(), v.z(), r.span_m, sup_->config().startup.method.c_str(), r.wall_s,
-        r.report.newton_iterations, r.report.relaxation_time_s, r.report.residual_N, r.force_ned.norm(), r.lowest_z_m);
+        "hrov_tether: ship end [%.2f %.2f %.2f] m, vehicle [%.2f %.2f %.2f] m NED, span %.1f m; "
+        "static equilibrium "
+        "(%s) in %.3f s wall (%d Newton iterations, %.1f s relaxation, residual %.1e N): |F| = "
+        "%.3f N, lowest %.1f m",
+        s.x(), s.y(), s.z(), v.x(), v.y(), v.z(), r.span_m, sup_->config().startup.method.c_str(),
+        r.wall_s, r.report.newton_iterations, r.report.relaxation_time_s, r.report.residual_N,
+        r.force_ned.norm(), r.lowest_z_m);
     if (!r.report.notes.empty()) NODELET_WARN("hrov_tether: start-up: %s", r.report.notes.c_str());
     ros::NodeHandle& nh = getNodeHandle();
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -136,7 +141,8 @@ class TetherNodelet : public nodelet::Nodelet {
     alerts_sub_ = nh.subscribe("hrov/alerts", 10, &TetherNodelet::onAlertEcho, this, hints);
     ship_sub_ = nh.subscribe("sim/ship", 1, &TetherNodelet::onShip, this);
     if (sup_->estimated()) {
-      estimate_sub_ = nh.subscribe(opt_.estimate_topic, 10, &TetherNodelet::onEstimate, this, hints);
+      estimate_sub_ =
+          nh.subscribe(opt_.estimate_topic, 10, &TetherNodelet::onEstimate, this, hints);
       NODELET_INFO("hrov_tether: emergency on the estimated force (%s), not on the cable force",
                    nh.resolveName(opt_.estimate_topic).c_str());
     }
@@ -149,13 +155,14 @@ class TetherNodelet : public nodelet::Nodelet {
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
     std::lock_guard<std::mutex> lk(mu_);
-    sup_->onMode({m->header.stamp.toSec(), static_cast<OperationalMode>(m->mode), static_cast<bool>(m->stopped),
-                  m->pending_alert});
+    sup_->onMode({m->header.stamp.toSec(), static_cast<OperationalMode>(m->mode),
+                  static_cast<bool>(m->stopped), m->pending_alert});
   }
 
   void onAlertEcho(const hrov_msgs::Alert::ConstPtr& a) {
     std::lock_guard<std::mutex> lk(mu_);
-    if (a->type == hrov_msgs::Alert::TYPE_TETHER_FORCE) sup_->onAlertEcho(a->header.stamp.toSec(), a->id);
+    if (a->type == hrov_msgs::Alert::TYPE_TETHER_FORCE)
+      sup_->onAlertEcho(a->header.stamp.toSec(), a->id);
   }
 
   void onEstimate(const hrov_msgs::WrenchEstimate::ConstPtr& e) {
@@ -168,15 +175,19 @@ class TetherNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lk(mu_);
     const Eigen::Vector3d old = sup_->ship();
     if (sup_->setShip(s->point.x, s->point.y))
-      NODELET_WARN("hrov_tether: sim/ship [%.2f %.2f] differs from the world file's support_ship [%.2f %.2f]: "
-                   "re-solving the cable at the next tick", s->point.x, s->point.y, old.x(), old.y());
+      NODELET_WARN(
+          "hrov_tether: sim/ship [%.2f %.2f] differs from the world file's support_ship [%.2f "
+          "%.2f]: "
+          "re-solving the cable at the next tick",
+          s->point.x, s->point.y, old.x(), old.y());
   }
 
   bool onSetConnected(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lk(mu_);
     sup_->requestConnected(req.data);
     res.success = true;
-    res.message = std::string("cable will be ") + (req.data ? "connected" : "disconnected") + " at the next tick";
+    res.message = std::string("cable will be ") + (req.data ? "connected" : "disconnected") +
+                  " at the next tick";
     return true;
   }
 
@@ -194,14 +205,18 @@ class TetherNodelet : public nodelet::Nodelet {
     v.yaw_rate_rad_s = g->r;
     const TickResult r = sup_->tick(t, v);
     if (r.ignored) {
-      NODELET_ERROR_THROTTLE(5.0, "hrov_tether: non-finite ground truth at t = %.3f ignored (tick acknowledged)", t);
+      NODELET_ERROR_THROTTLE(
+          5.0, "hrov_tether: non-finite ground truth at t = %.3f ignored (tick acknowledged)", t);
       lockstep_.ack(g->header.stamp);
       return;
     }
     for (const LogLine& l : r.log) {
-      if (l.level == LogLine::kInfo) NODELET_INFO("hrov_tether: %s", l.text.c_str());
-      else if (l.level == LogLine::kWarn) NODELET_WARN("hrov_tether: %s", l.text.c_str());
-      else NODELET_ERROR("hrov_tether: %s", l.text.c_str());
+      if (l.level == LogLine::kInfo)
+        NODELET_INFO("hrov_tether: %s", l.text.c_str());
+      else if (l.level == LogLine::kWarn)
+        NODELET_WARN("hrov_tether: %s", l.text.c_str());
+      else
+        NODELET_ERROR("hrov_tether: %s", l.text.c_str());
     }
     for (const bool c : r.connected_published) publishConnected(c);
     publishOutputs(g->header.stamp, r);
@@ -294,7 +309,8 @@ class TetherNodelet : public nodelet::Nodelet {
   VehicleState init_vehicle_;
   hrov::LockstepParticipant lockstep_;
   std::mutex mu_;
-  ros::Publisher wrench_pub_, tension_pub_, norm_pub_, state_pub_, connected_pub_, marker_pub_, shape_pub_, alert_pub_;
+  ros::Publisher wrench_pub_, tension_pub_, norm_pub_, state_pub_, connected_pub_, marker_pub_,
+      shape_pub_, alert_pub_;
   ros::Subscriber truth_sub_, mode_sub_, alerts_sub_, ship_sub_, estimate_sub_;
   ros::ServiceServer srv_;
 };

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 
 #include <cmath>
-#include <iostream>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,12 +25,13 @@ inline std::string boundText(double lo, double hi, const char* unit) {
 }
 
 /// A finite number in [lo, hi].
-inline double number(const std::string& s, const std::string& opt, double lo, double hi, const char* unit,
-                     Usage usage) {
+inline double number(const std::string& s, const std::string& opt, double lo, double hi,
+                     const char* unit, Usage usage) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-    usage("bad number '" + s + "' for " + opt + " (expected a finite number in " + boundText(lo, hi, unit) + ")");
+    usage("bad number '" + s + "' for " + opt + " (expected a finite number in " +
+          boundText(lo, hi, unit) + ")");
   if (v < lo || v > hi) usage(opt + " = " + s + " is outside " + boundText(lo, hi, unit));
   return v;
 }

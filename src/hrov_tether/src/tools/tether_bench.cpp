@@ -1,8 +1,8 @@
 // tether_bench: speed of the cable alone (no ROS), at dt = 1 ms, with the vehicle moving on a
 // circle (radius 5 m, 0.5 m/s) around a point 40 m from the ship and the cable stepped by 20 ms
 // vehicle steps, as in the simulator. Prints the median over several repetitions.
-#include "hrov_tether/tether_cable.h"
 #include "cli_args.h"
+#include "hrov_tether/tether_cable.h"
 
 #include <algorithm>
 #include <chrono>
@@ -16,13 +16,18 @@
 
 namespace {
 const char* kUsage =
-    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--dt S] [--seconds S] [--repetitions R]\n"
-    "                    [--no-added-mass] [--ends pinned|clamped] [--strain engineering|green] [--json]\n"
+    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--dt S] [--seconds S] "
+    "[--repetitions R]\n"
+    "                    [--no-added-mass] [--ends pinned|clamped] [--strain engineering|green] "
+    "[--json]\n"
     "       tether_bench --pull X0,Y0,Z0 --to X1,Y1,Z1 [--speed V] [--current UX,UY,UZ] [...]\n"
-    "  simulates S seconds (default 20) of cable R times (default 5) at dt (default 1 ms) and prints\n"
+    "  simulates S seconds (default 20) of cable R times (default 5) at dt (default 1 ms) and "
+    "prints\n"
     "  the median steps per second and real-time factor.\n"
-    "  --pull: slow pull instead (moordyn_compare.py compares it with MoorDyn): static equilibrium\n"
-    "  with the vehicle at X0 (NED m, yaw along the ship-to-vehicle bearing), then the vehicle moves\n"
+    "  --pull: slow pull instead (moordyn_compare.py compares it with MoorDyn): static "
+    "equilibrium\n"
+    "  with the vehicle at X0 (NED m, yaw along the ship-to-vehicle bearing), then the vehicle "
+    "moves\n"
     "  in a straight line to X1 at V m/s (default 0.1; the speed ramps up as (1 - cos) over the\n"
     "  first 5 s); prints CSV 't_s,fx_N,fy_N,fz_N' (force on the vehicle, NED) every 0.1 s.\n"
     "  --current: inflow U for --pull, m/s NED (default 0,0,0).\n";
@@ -52,7 +57,8 @@ void pullKinematics(double t, double V, double* s, double* v) {
 }
 
 // The slow pull (see kUsage): returns the exit status.
-int runPull(const hrov_tether::TetherParams& p, const Eigen::Vector3d& from, const Eigen::Vector3d& to, double V) {
+int runPull(const hrov_tether::TetherParams& p, const Eigen::Vector3d& from,
+            const Eigen::Vector3d& to, double V) {
   const double T = 0.02, dist = (to - from).norm();
   if (dist < 1e-6) usage("--pull and --to are the same point");
   const Eigen::Vector3d u = (to - from) / dist;
@@ -98,31 +104,51 @@ int main(int argc, char** argv) {
   const Eigen::Vector3d pos_lo(-25000.0, -25000.0, -100.0), pos_hi(25000.0, 25000.0, 11000.0);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto val = [&]() -> const char* { if (i + 1 >= argc) usage(a + " needs a value"); return argv[++i]; };
+    auto val = [&]() -> const char* {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
     namespace cli = hrov_tether_cli;
-    if (a == "--elements") p.elements = cli::integer(val(), a, 1, 1000, usage);
-    else if (a == "--grading") p.element_grading = cli::number(val(), a, 1.0, 100.0, "", usage);
-    else if (a == "--sag") p.sag_refinement = cli::number(val(), a, 1.0, 100.0, "", usage);
-    else if (a == "--dt") p.dt_s = cli::number(val(), a, 1e-6, 0.1, "s", usage);
-    else if (a == "--seconds") seconds = cli::number(val(), a, 0.02, 3600.0, "s", usage);
-    else if (a == "--repetitions") reps = cli::integer(val(), a, 1, 1000, usage);
-    else if (a == "--pull") { pull_from = cli::vec3(val(), a, pos_lo, pos_hi, "m", usage); pull = true; }
-    else if (a == "--to") { pull_to = cli::vec3(val(), a, pos_lo, pos_hi, "m", usage); have_to = true; }
-    else if (a == "--speed") pull_speed = cli::number(val(), a, 1e-3, 2.0, "m/s", usage);
-    else if (a == "--current") current = cli::vec3(val(), a, Eigen::Vector3d::Constant(-10.0),
-                                                   Eigen::Vector3d::Constant(10.0), "m/s", usage);
-    else if (a == "--no-added-mass") p.added_mass_coefficient = 0.0;
+    if (a == "--elements")
+      p.elements = cli::integer(val(), a, 1, 1000, usage);
+    else if (a == "--grading")
+      p.element_grading = cli::number(val(), a, 1.0, 100.0, "", usage);
+    else if (a == "--sag")
+      p.sag_refinement = cli::number(val(), a, 1.0, 100.0, "", usage);
+    else if (a == "--dt")
+      p.dt_s = cli::number(val(), a, 1e-6, 0.1, "s", usage);
+    else if (a == "--seconds")
+      seconds = cli::number(val(), a, 0.02, 3600.0, "s", usage);
+    else if (a == "--repetitions")
+      reps = cli::integer(val(), a, 1, 1000, usage);
+    else if (a == "--pull") {
+      pull_from = cli::vec3(val(), a, pos_lo, pos_hi, "m", usage);
+      pull = true;
+    } else if (a == "--to") {
+      pull_to = cli::vec3(val(), a, pos_lo, pos_hi, "m", usage);
+      have_to = true;
+    } else if (a == "--speed")
+      pull_speed = cli::number(val(), a, 1e-3, 2.0, "m/s", usage);
+    else if (a == "--current")
+      current = cli::vec3(val(), a, Eigen::Vector3d::Constant(-10.0),
+                          Eigen::Vector3d::Constant(10.0), "m/s", usage);
+    else if (a == "--no-added-mass")
+      p.added_mass_coefficient = 0.0;
     else if (a == "--ends") {
       const std::string m = val();
-      if (!hrov_tether::parseEndCondition(m, &p.end_condition)) usage("--ends must be pinned or clamped, got '" + m + "'");
-    }
-    else if (a == "--strain") {
+      if (!hrov_tether::parseEndCondition(m, &p.end_condition))
+        usage("--ends must be pinned or clamped, got '" + m + "'");
+    } else if (a == "--strain") {
       const std::string m = val();
-      if (!hrov_tether::parseAxialStrain(m, &p.axial_strain)) usage("--strain must be engineering or green, got '" + m + "'");
-    }
-    else if (a == "--json") json = true;
-    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-    else usage("unknown argument '" + a + "'");
+      if (!hrov_tether::parseAxialStrain(m, &p.axial_strain))
+        usage("--strain must be engineering or green, got '" + m + "'");
+    } else if (a == "--json")
+      json = true;
+    else if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else
+      usage("unknown argument '" + a + "'");
   }
   if (seconds <= 0 || reps < 1) usage("--seconds must be > 0 and --repetitions >= 1");
   try {
@@ -163,9 +189,13 @@ int main(int argc, char** argv) {
         cable.step(vehicleAt(k * T), T);
         fmax = std::max(fmax, cable.vehicleForceNed().norm());
       }
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       cpu_per_sim.push_back((threadCpuSeconds() - c0) / (n * T));
-      if (!cable.isFinite()) { std::cerr << "tether_bench: cable state became non-finite\n"; return 1; }
+      if (!cable.isFinite()) {
+        std::cerr << "tether_bench: cable state became non-finite\n";
+        return 1;
+      }
       rates.push_back(n * T / p.dt_s / wall);
     }
   } catch (const std::exception& e) {
@@ -178,15 +208,21 @@ int main(int argc, char** argv) {
   const double med = rates[rates.size() / 2];
   const double rtf = med * p.dt_s;
   if (json) {
-    std::printf("{\"elements\": %d, \"element_grading\": %.4g, \"dt_s\": %g, \"steps_per_s\": %.1f, \"real_time_factor\": %.2f, "
-                "\"wall_s_per_sim_s\": %.6f, \"min_steps_per_s\": %.1f, \"max_steps_per_s\": %.1f, "
-                "\"max_force_N\": %.4f, \"cpu_s_per_sim_s\": %.6f}\n", p.elements, p.element_grading, p.dt_s, med, rtf, 1.0 / rtf, rates.front(), rates.back(), fmax, cpu_med);
+    std::printf(
+        "{\"elements\": %d, \"element_grading\": %.4g, \"dt_s\": %g, \"steps_per_s\": %.1f, "
+        "\"real_time_factor\": %.2f, "
+        "\"wall_s_per_sim_s\": %.6f, \"min_steps_per_s\": %.1f, \"max_steps_per_s\": %.1f, "
+        "\"max_force_N\": %.4f, \"cpu_s_per_sim_s\": %.6f}\n",
+        p.elements, p.element_grading, p.dt_s, med, rtf, 1.0 / rtf, rates.front(), rates.back(),
+        fmax, cpu_med);
   } else {
-    std::printf("elements %d (grading %.3g), dt %.4g s, added mass Ca %.2f, %d x %.1f s simulated\n", p.elements,
-                p.element_grading, p.dt_s,
-                p.added_mass_coefficient, reps, seconds);
-    std::printf("median %.0f steps/s (min %.0f, max %.0f) -> real-time factor %.1f (%.3f ms wall per simulated s)\n",
-                med, rates.front(), rates.back(), rtf, 1000.0 / rtf);
+    std::printf(
+        "elements %d (grading %.3g), dt %.4g s, added mass Ca %.2f, %d x %.1f s simulated\n",
+        p.elements, p.element_grading, p.dt_s, p.added_mass_coefficient, reps, seconds);
+    std::printf(
+        "median %.0f steps/s (min %.0f, max %.0f) -> real-time factor %.1f (%.3f ms wall per "
+        "simulated s)\n",
+        med, rates.front(), rates.back(), rtf, 1000.0 / rtf);
     std::printf("CPU time: %.3f ms per simulated s (median)\n", 1e3 * cpu_med);
     std::printf("max |F| at the vehicle during the run: %.3f N\n", fmax);
   }

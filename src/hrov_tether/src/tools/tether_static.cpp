@@ -1,8 +1,8 @@
 // tether_static: static equilibrium of the tether between a fixed anchor (ship) and the vehicle.
 // Usage: see kUsage. NED metres. Exit 0 on success, 2 on bad arguments (a number out of its
 // bounds, a geometry beyond the stretched cable's reach), 1 if no equilibrium (nothing printed).
-#include "hrov_tether/tether_cable.h"
 #include "cli_args.h"
+#include "hrov_tether/tether_cable.h"
 
 #include <algorithm>
 #include <chrono>
@@ -54,7 +54,8 @@ const char* kUsage =
 // longest cable TetherParams accepts is 20 km) and from 100 m above the surface (a winch on
 // deck) to 11 km deep; currents up to 10 m/s per component (TetherParams::validate bounds |U|).
 const Eigen::Vector3d kPosLo(-25000.0, -25000.0, -100.0), kPosHi(25000.0, 25000.0, 11000.0);
-const Eigen::Vector3d kCurLo = Eigen::Vector3d::Constant(-10.0), kCurHi = Eigen::Vector3d::Constant(10.0);
+const Eigen::Vector3d kCurLo = Eigen::Vector3d::Constant(-10.0),
+                      kCurHi = Eigen::Vector3d::Constant(10.0);
 
 std::string jsonVec(const Eigen::Vector3d& v) {
   char b[128];
@@ -77,31 +78,47 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     namespace cli = hrov_tether_cli;
-    if (a == "--anchor") { anchor = cli::vec3(value(), a, kPosLo, kPosHi, "m", usage); have_anchor = true; }
-    else if (a == "--vehicle") { vehicle_pos = cli::vec3(value(), a, kPosLo, kPosHi, "m", usage); have_vehicle = true; }
-    else if (a == "--yaw") { yaw_deg = cli::number(value(), a, -360.0, 360.0, "deg", usage); have_yaw = true; }
-    else if (a == "--current") { p.inflow_m_s = cli::vec3(value(), a, kCurLo, kCurHi, "m/s", usage); }
-    else if (a == "--length") { p.length_m = cli::number(value(), a, 0.1, 20000.0, "m", usage); }
-    else if (a == "--elements") { p.elements = cli::integer(value(), a, 1, 1000, usage); }
-    else if (a == "--grading") { p.element_grading = cli::number(value(), a, 1.0, 100.0, "", usage); }
-    else if (a == "--sag") { p.sag_refinement = cli::number(value(), a, 1.0, 100.0, "", usage); }
-    else if (a == "--settle") { settle_s = cli::number(value(), a, 0.0, 3600.0, "s", usage); }
-    else if (a == "--ends") {
+    if (a == "--anchor") {
+      anchor = cli::vec3(value(), a, kPosLo, kPosHi, "m", usage);
+      have_anchor = true;
+    } else if (a == "--vehicle") {
+      vehicle_pos = cli::vec3(value(), a, kPosLo, kPosHi, "m", usage);
+      have_vehicle = true;
+    } else if (a == "--yaw") {
+      yaw_deg = cli::number(value(), a, -360.0, 360.0, "deg", usage);
+      have_yaw = true;
+    } else if (a == "--current") {
+      p.inflow_m_s = cli::vec3(value(), a, kCurLo, kCurHi, "m/s", usage);
+    } else if (a == "--length") {
+      p.length_m = cli::number(value(), a, 0.1, 20000.0, "m", usage);
+    } else if (a == "--elements") {
+      p.elements = cli::integer(value(), a, 1, 1000, usage);
+    } else if (a == "--grading") {
+      p.element_grading = cli::number(value(), a, 1.0, 100.0, "", usage);
+    } else if (a == "--sag") {
+      p.sag_refinement = cli::number(value(), a, 1.0, 100.0, "", usage);
+    } else if (a == "--settle") {
+      settle_s = cli::number(value(), a, 0.0, 3600.0, "s", usage);
+    } else if (a == "--ends") {
       const std::string m = value();
-      if (!hrov_tether::parseEndCondition(m, &p.end_condition)) usage("--ends must be pinned or clamped, got '" + m + "'");
-    }
-    else if (a == "--strain") {
+      if (!hrov_tether::parseEndCondition(m, &p.end_condition))
+        usage("--ends must be pinned or clamped, got '" + m + "'");
+    } else if (a == "--strain") {
       const std::string m = value();
-      if (!hrov_tether::parseAxialStrain(m, &p.axial_strain)) usage("--strain must be engineering or green, got '" + m + "'");
-    }
-    else if (a == "--json") { json = true; }
-    else if (a == "--startup") {
+      if (!hrov_tether::parseAxialStrain(m, &p.axial_strain))
+        usage("--strain must be engineering or green, got '" + m + "'");
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "--startup") {
       const std::string m = value();
-      if (m != "relax" && m != "static") usage("--startup must be relax or static, got '" + m + "'");
+      if (m != "relax" && m != "static")
+        usage("--startup must be relax or static, got '" + m + "'");
       relax = m == "relax";
-    }
-    else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-    else usage("unknown argument '" + a + "'");
+    } else if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else
+      usage("unknown argument '" + a + "'");
   }
   if (!have_anchor || !have_vehicle) usage("--anchor and --vehicle are required");
   try {
@@ -120,8 +137,10 @@ int main(int argc, char** argv) {
     opt.relax_current = relax;
     const auto w0 = std::chrono::steady_clock::now();
     const auto rep = cable.initialize(anchor, v, opt);
-    if (json && !rep.notes.empty()) std::fprintf(stderr, "tether_static: note: %s\n", rep.notes.c_str());
-    const double solve_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    if (json && !rep.notes.empty())
+      std::fprintf(stderr, "tether_static: note: %s\n", rep.notes.c_str());
+    const double solve_wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     if (settle_s > 0.0) {
       const int n = static_cast<int>(std::ceil(settle_s / 0.02));
       for (int i = 0; i < n; ++i) cable.step(v, settle_s / n);
@@ -129,8 +148,9 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d fv = cable.vehicleForceNed(), fa = cable.shipForceNed();
     // Never print a result that is not an equilibrium (or blew up while settling).
     if (!rep.converged || !cable.isFinite() || !fv.allFinite() || !fa.allFinite()) {
-      std::fprintf(stderr, "tether_static: no static equilibrium (residual %.3g N%s%s): no result\n", rep.residual_N,
-                   rep.notes.empty() ? "" : "; ", rep.notes.c_str());
+      std::fprintf(stderr,
+                   "tether_static: no static equilibrium (residual %.3g N%s%s): no result\n",
+                   rep.residual_N, rep.notes.empty() ? "" : "; ", rep.notes.c_str());
       return 1;
     }
     const Eigen::Vector3d fb = cable.vehicleWrenchBody().head<3>();
@@ -140,9 +160,11 @@ int main(int argc, char** argv) {
       std::printf(
           "{\"vehicle_force_N\": %s, \"vehicle_tension_N\": %.6f, \"anchor_force_N\": %s, "
           "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
-          "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": %d, "
+          "\"attachment_ned_m\": %s, \"yaw_deg\": %.6f, \"elements\": %d, \"newton_iterations\": "
+          "%d, "
           "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
-          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, \"sag_refinement\": %.4g, "
+          "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, "
+          "\"sag_refinement\": %.4g, "
           "\"ends\": \"%s\", \"strain\": \"%s\"}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
@@ -150,21 +172,26 @@ int main(int argc, char** argv) {
           rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement,
           hrov_tether::toString(p.end_condition), hrov_tether::toString(p.axial_strain));
     } else {
-      std::printf("cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f %.3f %.3f] m/s\n",
-                  p.length_m, p.elements, p.element_grading, cable.elementLengths().front(),
-                  *std::max_element(cable.elementLengths().begin(), cable.elementLengths().end()),
-                  p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
+      std::printf(
+          "cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f "
+          "%.3f %.3f] m/s\n",
+          p.length_m, p.elements, p.element_grading, cable.elementLengths().front(),
+          *std::max_element(cable.elementLengths().begin(), cable.elementLengths().end()),
+          p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
       std::printf("anchor      [%.3f %.3f %.3f] m NED\n", anchor.x(), anchor.y(), anchor.z());
-      std::printf("attachment  [%.3f %.3f %.3f] m NED (vehicle yaw %.2f deg)\n", att.x(), att.y(), att.z(),
-                  v.yaw_rad * 180.0 / M_PI);
+      std::printf("attachment  [%.3f %.3f %.3f] m NED (vehicle yaw %.2f deg)\n", att.x(), att.y(),
+                  att.z(), v.yaw_rad * 180.0 / M_PI);
       std::printf("static solve (%s): %d Newton iterations, residual %.2e N, %.3f s wall%s\n",
                   relax ? "relax" : "static", rep.newton_iterations, rep.residual_N, solve_wall,
                   rep.used_relaxation ? " (with dynamic relaxation)" : "");
       if (!rep.notes.empty()) std::printf("note: %s\n", rep.notes.c_str());
-      if (settle_s > 0.0) std::printf("after %.2f s of dynamics: max |e_dot| = %.2e\n", settle_s, vmax);
-      std::printf("force on vehicle (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fv.x(), fv.y(), fv.z(), fv.norm());
+      if (settle_s > 0.0)
+        std::printf("after %.2f s of dynamics: max |e_dot| = %.2e\n", settle_s, vmax);
+      std::printf("force on vehicle (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fv.x(), fv.y(),
+                  fv.z(), fv.norm());
       std::printf("force on vehicle (body)  [%9.4f %9.4f %9.4f] N\n", fb.x(), fb.y(), fb.z());
-      std::printf("force on anchor  (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fa.x(), fa.y(), fa.z(), fa.norm());
+      std::printf("force on anchor  (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fa.x(), fa.y(),
+                  fa.z(), fa.norm());
       std::printf("lowest point of the cable: z = %.3f m\n", cable.lowestZ());
     }
   } catch (const hrov_tether::ParameterError& e) {

@@ -28,7 +28,8 @@ class LockstepParticipant {
   const std::string& name() const { return name_; }
   // Acknowledges tick (no-op when not a participant). The optional counters are the exact-
   // repetition command counts of hrov_msgs/StepAck.
-  void ack(const ros::Time& tick, uint32_t commands_sent = 0, uint32_t commands_received = 0) const {
+  void ack(const ros::Time& tick, uint32_t commands_sent = 0,
+           uint32_t commands_received = 0) const {
     if (name_.empty()) return;
     hrov_msgs::StepAck a;
     a.header.stamp = tick;

@@ -44,16 +44,18 @@ class ParamLoader {
 
   // Scalars. A missing key gives the default (which is checked too); a present key of the
   // wrong type, or outside [lo, hi] ((lo, hi] with lo_open), is an error.
-  double number(const std::string& key, double def, double lo, double hi, const std::string& unit = "",
-                bool lo_open = false);
+  double number(const std::string& key, double def, double lo, double hi,
+                const std::string& unit = "", bool lo_open = false);
   int integer(const std::string& key, int def, int lo, int hi);
   bool flag(const std::string& key, bool def);
   std::string text(const std::string& key, const std::string& def);
   // A string from a fixed set.
-  std::string choice(const std::string& key, const std::string& def, const std::vector<std::string>& allowed);
+  std::string choice(const std::string& key, const std::string& def,
+                     const std::vector<std::string>& allowed);
   // Lists. Sizes outside [min_size, max_size] and elements outside [lo, hi] are errors.
-  std::vector<double> numbers(const std::string& key, const std::vector<double>& def, double lo, double hi,
-                              size_t min_size = 0, size_t max_size = 1000000, const std::string& unit = "");
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& def, double lo,
+                              double hi, size_t min_size = 0, size_t max_size = 1000000,
+                              const std::string& unit = "");
   std::vector<std::string> texts(const std::string& key, const std::vector<std::string>& def);
 
   bool has(const std::string& key) const;

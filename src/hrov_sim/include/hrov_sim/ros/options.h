@@ -23,9 +23,9 @@ struct SimOptions {
   bool lockstep = true;
   int give_up_misses = 15;
   int steps_per_tick = 5;
-  std::vector<std::string> participants;  // lockstep_participants: who acknowledges each tick
-  std::string command_relay;              // lockstep_command_relay ("" = none)
-  std::string startup_manager;            // start-up barrier: this manager's ...
+  std::vector<std::string> participants;      // lockstep_participants: who acknowledges each tick
+  std::string command_relay;                  // lockstep_command_relay ("" = none)
+  std::string startup_manager;                // start-up barrier: this manager's ...
   std::vector<std::string> startup_nodelets;  // ... nodelets, loaded before t = 0
   std::string world_file, faults_file;
   std::string stop_topic = "topside/scenario";

@@ -10,8 +10,8 @@
 
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
-#include "hrov_sim/vehicle_model.h"
 #include "hrov_common/thruster_layout.h"
+#include "hrov_sim/vehicle_model.h"
 #include "hrov_tether/force_observer.h"
 #include "hrov_tether/tether_config.h"
 
@@ -21,15 +21,17 @@ namespace hrov_tether {
 /// one file (config_file, config/tether.yaml), validated by its own loader (tether_config.h);
 /// its errors are reported through the ParamLoader.
 struct TetherNodeOptions {
-  std::string config_file;       // "" = the built-in defaults (Table 5.1, section 7.1.5)
-  std::string world_file;        // its support_ship is the ship end of the cable; "" = the origin
+  std::string config_file;  // "" = the built-in defaults (Table 5.1, section 7.1.5)
+  std::string world_file;   // its support_ship is the ship end of the cable; "" = the origin
   std::string sim_namespace = "/sim";  // the simulator's private namespace (initial pose, current)
   std::string lockstep_participant = "tether";
-  std::string emergency_source;  // "" = node.emergency_source of the file, else measured | estimated
+  std::string
+      emergency_source;  // "" = node.emergency_source of the file, else measured | estimated
   std::string estimate_topic = "hrov/tether/force_estimate";
   hrov::FrameIds frames;
-  TetherConfig config;           // the file, with emergency_source applied
-  Eigen::Vector3d ship_ned = Eigen::Vector3d::Zero();  // world file's support_ship, z = node.ship_depth_m
+  TetherConfig config;  // the file, with emergency_source applied
+  Eigen::Vector3d ship_ned =
+      Eigen::Vector3d::Zero();  // world file's support_ship, z = node.ship_depth_m
 };
 TetherNodeOptions readTetherOptions(hrov::ParamLoader& p);
 
