@@ -119,3 +119,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ardusub_node.test DEPENDENCIES ardusub_node fake_ardusub)
   add_rostest(test/dvl_node.test DEPENDENCIES dvl_node)
 endif()
+
+# Every launch file is checked by roslaunch (issue 16).
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/vehicle.launch)
+endif()

@@ -23,4 +23,5 @@
   <exec_depend>hrov_comms</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>roslaunch</test_depend>
 </package>

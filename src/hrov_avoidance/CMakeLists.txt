@@ -92,3 +92,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/avoidance_nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
   add_rostest(test/avoidance_vertical.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
 endif()
+
+# Every launch file is checked by roslaunch (issue 16).
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/avoidance.launch)
+endif()

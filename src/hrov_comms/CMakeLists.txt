@@ -143,3 +143,12 @@ endif()
 
 # ROS layer (nodelets) kept in its own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake_ros.cmake)
+
+# Every launch file is checked by roslaunch (issue 16).
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/acoustic.launch)
+  roslaunch_add_file_check(launch/modem_emulator.launch topside_port:=4001 vehicle_port:=4002)
+  roslaunch_add_file_check(launch/topside_master.launch modem_port:=4001)
+  roslaunch_add_file_check(launch/vehicle_master.launch modem_port:=4002)
+endif()

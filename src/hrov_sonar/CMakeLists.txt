@@ -130,3 +130,9 @@ if(CATKIN_ENABLE_TESTING)
 
   # The scikit-image agreement test runs under pytest from test/pytest.list (make test).
 endif()
+
+# Every launch file is checked by roslaunch (issue 16).
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/perception.launch)
+endif()

@@ -36,4 +36,5 @@
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
+  <test_depend>roslaunch</test_depend>
 </package>

@@ -104,3 +104,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/tether_coupling.test)
 endif()
+
+# Every launch file is checked by roslaunch (issue 16).
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/tether.launch)
+  roslaunch_add_file_check(launch/force_observer.launch)
+endif()
