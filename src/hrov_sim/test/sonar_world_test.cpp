@@ -32,9 +32,9 @@ TEST(ShippedWorlds, EveryWorldLoads) {
     if (w.name != "open_water") EXPECT_FALSE(w.obstacles.empty() && w.moving_obstacles.empty());
     ++n;
   }
-  EXPECT_EQ(n, 6);
-  for (const char* name :
-       {"wreck_site", "ship_field", "lawnmower_ships", "dynamic_ship", "under_ice", "open_water"})
+  EXPECT_EQ(n, 8);
+  for (const char* name : {"wreck_site", "ship_field", "lawnmower_ships", "dynamic_ship",
+                           "under_ice", "open_water", "ice_wall", "low_wreck"})
     EXPECT_TRUE(std::filesystem::exists(worldPath(name))) << name;
 }
 
