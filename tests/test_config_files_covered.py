@@ -26,7 +26,7 @@ def test_every_cpp_package_config_dir_is_walked_by_its_config_files_test():
         if pkg in PY_PACKAGES or pkg == 'hrov_bringup' or not glob.glob(os.path.join(d, '*.yaml')):
             continue
         t = os.path.join(ROOT, 'src', pkg, 'test', 'config_files_test.cpp')
-        if not os.path.exists(t) or not any(w in open(t).read() for w in ('directory_iterator', 'readdir')):
+        if not os.path.exists(t) or not any(w in open(t).read() for w in ('directory_iterator', 'readdir', 'yamlFilesIn')):
             missing.append(pkg)
     assert not missing, 'no config_files_test walking config/ in: ' + ', '.join(missing)
 

@@ -3,6 +3,8 @@
 // hrov::ParamLoader bounds, unknown keys refused, the core's cross-field checks.
 #include <gtest/gtest.h>
 
+#include "hrov_common/ros/config_test_util.h"
+
 #include <filesystem>
 #include <set>
 #include <string>
@@ -14,14 +16,11 @@
 
 namespace {
 
+using hrov::cfgtest::anyContains;
+using hrov::cfgtest::joined;
+
 const std::string kDir = HROV_ARDUSUB_CONFIG_DIR;
 const std::set<std::string> kArdusubFiles = {"ardusub.yaml"};
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += "  " + x + "\n";
-  return s;
-}
 
 std::vector<std::string> ardusubProblems(const XmlRpc::XmlRpcValue& v,
                                          hrov_ardusub::ArdusubNodeOptions* out = nullptr) {
@@ -41,12 +40,6 @@ std::vector<std::string> dvlProblems(const XmlRpc::XmlRpcValue& v,
 
 XmlRpc::XmlRpcValue ardusubFile() {
   return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/ardusub.yaml");
-}
-
-bool anyContains(const std::vector<std::string>& v, const std::string& text) {
-  for (const auto& s : v)
-    if (s.find(text) != std::string::npos) return true;
-  return false;
 }
 
 }  // namespace

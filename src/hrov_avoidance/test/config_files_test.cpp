@@ -3,7 +3,7 @@
 // the method files through paramsFromYamlFile. A typo key is refused by both.
 #include <gtest/gtest.h>
 
-#include <dirent.h>
+#include "hrov_common/ros/config_test_util.h"
 
 #include <fstream>
 #include <string>
@@ -16,17 +16,7 @@ namespace {
 
 const std::string kConfig = std::string(HROV_AVOIDANCE_SOURCE_DIR) + "/config";
 
-std::vector<std::string> yamlFiles() {
-  std::vector<std::string> out;
-  DIR* d = opendir(kConfig.c_str());
-  if (!d) return out;
-  while (dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n.size() > 5 && n.compare(n.size() - 5, 5, ".yaml") == 0) out.push_back(n);
-  }
-  closedir(d);
-  return out;
-}
+std::vector<std::string> yamlFiles() { return hrov::cfgtest::yamlFilesIn(kConfig); }
 
 bool isNodeFile(const std::string& n) {
   return n.size() > 10 && n.compare(n.size() - 10, 10, "_node.yaml") == 0;

@@ -3,6 +3,8 @@
 // (required lists, empty and repeated topics, bounds, choices, typo keys) name the field.
 #include <gtest/gtest.h>
 
+#include "hrov_common/ros/config_test_util.h"
+
 #include <filesystem>
 #include <set>
 #include <string>
@@ -13,18 +15,15 @@
 
 namespace {
 
+using hrov::cfgtest::anyContains;
+using hrov::cfgtest::joined;
+
 const std::string kDir = HROV_BRINGUP_CONFIG_DIR;
 const std::set<std::string> kUplinkFiles = {"uplink_bundle.yaml"};
 // The other nodelets' files (nav, control, refsel, fsm, wired link, simulator): read and
 // tested by their own packages.
 const std::set<std::string> kOtherPackages = {"control.yaml", "fsm.yaml", "nav.yaml",
                                               "refsel.yaml",  "sim.yaml", "wired_link.yaml"};
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += "  " + x + "\n";
-  return s;
-}
 
 std::vector<std::string> uplinkProblems(const XmlRpc::XmlRpcValue& v,
                                         hrov_bringup::UplinkBundleOptions* out = nullptr) {
@@ -51,12 +50,6 @@ XmlRpc::XmlRpcValue list(const std::vector<std::string>& items) {
   v.setSize(static_cast<int>(items.size()));
   for (size_t i = 0; i < items.size(); ++i) v[static_cast<int>(i)] = items[i];
   return v;
-}
-
-bool anyContains(const std::vector<std::string>& v, const std::string& text) {
-  for (const auto& s : v)
-    if (s.find(text) != std::string::npos) return true;
-  return false;
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 // (launch/acoustic.launch), so each variant is checked merged onto it.
 #include <gtest/gtest.h>
 
-#include <dirent.h>
+#include "hrov_common/ros/config_test_util.h"
 
 #include <algorithm>
 #include <string>
@@ -16,19 +16,12 @@
 namespace hrov_comms {
 namespace {
 
+using hrov::cfgtest::joined;
+
 const std::string kDir = HROV_COMMS_CONFIG_DIR;
 
 std::vector<std::string> yamlFiles(const std::string& dir) {
-  std::vector<std::string> out;
-  DIR* d = opendir(dir.c_str());
-  if (!d) return out;
-  while (dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n.size() > 5 && n.substr(n.size() - 5) == ".yaml") out.push_back(n);
-  }
-  closedir(d);
-  std::sort(out.begin(), out.end());
-  return out;
+  return hrov::cfgtest::yamlFilesIn(dir);
 }
 
 // `over` on top of `base`, map by map (what rosparam load does with two files).
@@ -45,12 +38,6 @@ void merge(XmlRpc::XmlRpcValue& base, XmlRpc::XmlRpcValue& over) {
     else
       base[it->first] = it->second;
   }
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
 }
 
 bool isSchema(const std::string& name) { return name.find("schema") != std::string::npos; }

@@ -4,6 +4,8 @@
 // hrov_sonar's validator, as the driver's detector_config (oculus.launch). A typo is refused.
 #include <gtest/gtest.h>
 
+#include "hrov_common/ros/config_test_util.h"
+
 #include <filesystem>
 #include <set>
 #include <string>
@@ -16,16 +18,13 @@
 
 namespace {
 
+using hrov::cfgtest::anyContains;
+using hrov::cfgtest::joined;
+
 const std::string kDir = HROV_OCULUS_CONFIG_DIR;
 const std::string kDetector = kDir + "/sonar_detection_oculus.yaml";
 const std::set<std::string> kNodeFiles = {"oculus.yaml"};
 const std::set<std::string> kDetectorFiles = {"sonar_detection_oculus.yaml"};
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += "  " + x + "\n";
-  return s;
-}
 
 std::vector<std::string> problemsOf(XmlRpc::XmlRpcValue v,
                                     hrov_oculus::OculusOptions* out = nullptr) {
@@ -37,12 +36,6 @@ std::vector<std::string> problemsOf(XmlRpc::XmlRpcValue v,
 
 XmlRpc::XmlRpcValue nodeFile() {
   return hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/oculus.yaml");
-}
-
-bool anyContains(const std::vector<std::string>& v, const std::string& text) {
-  for (const auto& s : v)
-    if (s.find(text) != std::string::npos) return true;
-  return false;
 }
 
 }  // namespace

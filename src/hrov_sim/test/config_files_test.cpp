@@ -3,6 +3,8 @@
 // of its physical bound, each refused by name.
 #include <gtest/gtest.h>
 
+#include "hrov_common/ros/config_test_util.h"
+
 #include <string>
 #include <vector>
 
@@ -10,18 +12,8 @@
 
 namespace {
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
-}
-
-bool anyContains(const std::vector<std::string>& v, const std::string& a,
-                 const std::string& b = "") {
-  for (const auto& x : v)
-    if (x.find(a) != std::string::npos && x.find(b) != std::string::npos) return true;
-  return false;
-}
+using hrov::cfgtest::anyContains;
+using hrov::cfgtest::joined;
 
 const std::string kSimYaml = std::string(HROV_BRINGUP_CONFIG_DIR) + "/sim.yaml";
 const std::string kPerceptionYaml = std::string(HROV_SONAR_CONFIG_DIR) + "/perception_sim.yaml";

@@ -4,6 +4,8 @@
 // the core's validator (loadSonarConfig). A typo key is refused by name.
 #include <gtest/gtest.h>
 
+#include "hrov_common/ros/config_test_util.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +21,8 @@
 
 namespace {
 
+using hrov::cfgtest::joined;
+
 const std::string kDir = HROV_SONAR_CONFIG_DIR;
 // Node parameter files (hrov_sonar/DetectionNodelet) and method files
 // (config/sonar_detection.yaml's format).
@@ -26,12 +30,6 @@ const std::set<std::string> kNodeFiles = {"detection_node.yaml"};
 const std::set<std::string> kMethodFiles = {"sonar_detection.yaml", "sonar_detection_sim.yaml"};
 // Read by another package's node, and tested there: hrov_sim/PerceptionNodelet's parameters.
 const std::set<std::string> kOtherPackages = {"perception_sim.yaml"};
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += "  " + x + "\n";
-  return s;
-}
 
 // What the nodelet reads: ~lockstep_participant (hrov::LockstepParticipant::init) and the rest.
 std::vector<std::string> problemsOf(const XmlRpc::XmlRpcValue& params, const std::string& what,

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <dirent.h>
+#include "hrov_common/ros/config_test_util.h"
 
 #include <string>
 #include <vector>
@@ -15,25 +15,11 @@ using namespace hrov_tether;
 
 namespace {
 
+using hrov::cfgtest::joined;
+
 const std::string kDir = HROV_TETHER_CONFIG_DIR;
 
-std::vector<std::string> yamlFiles() {
-  std::vector<std::string> out;
-  DIR* d = opendir(kDir.c_str());
-  if (!d) return out;
-  while (const dirent* e = readdir(d)) {
-    const std::string n = e->d_name;
-    if (n.size() > 5 && n.substr(n.size() - 5) == ".yaml") out.push_back(n);
-  }
-  closedir(d);
-  return out;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
-}
+std::vector<std::string> yamlFiles() { return hrov::cfgtest::yamlFilesIn(kDir); }
 
 // The tether nodelet's parameters as tether.launch sets them.
 XmlRpc::XmlRpcValue tetherParams(const std::string& config_file) {
