@@ -614,7 +614,12 @@ def main():
     ap.add_argument("--bench-elements", default="6,6:12:2",
                     help="discretisations for tether_bench (default 6,6:12:2)")
     ap.add_argument("--dt", type=float, default=0.001)
-    ap.add_argument("--settle-max", type=float, default=800.0, help="max MoorDyn settling time, s")
+    ap.add_argument("--settle-max", type=float, default=3000.0,
+                    help="max MoorDyn settling time, s (3000: the slack cable downstream of the ship takes "
+                         "1500-2200 s to settle)")
+    ap.add_argument("--segments-check", type=int, default=0,
+                    help="also run MoorDyn with this many segments (the fitted coefficients of the main run) "
+                         "and print its |F|: MoorDyn's own discretisation error (0 = off)")
     ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over 20 s to stop")
     ap.add_argument("--bench-seconds", type=float, default=20.0)
     ap.add_argument("--reps", type=int, default=5)
@@ -637,10 +642,10 @@ def main():
         bench_elements = parse_discs(args.bench_elements)
     except (ValueError, argparse.ArgumentTypeError) as e:
         ap.error(str(e))
-    if not (2 <= args.segments <= 1000 and 1e-5 <= args.dt <= 0.01 and 1 <= args.reps <= 100
+    if not (2 <= args.segments <= 1000 and (args.segments_check == 0 or 2 <= args.segments_check <= 1000) and 1e-5 <= args.dt <= 0.01 and 1 <= args.reps <= 100
             and 0 < args.bench_seconds <= 3600 and 0 < args.settle_max <= 1e4 and 0 < args.tol < 1
             and 1e-3 <= args.pull_speed <= 2.0):
-        ap.error("bounds: --segments in [2, 1000], --dt in [1e-5, 0.01] s, --reps in [1, 100], --bench-seconds "
+        ap.error("bounds: --segments and --segments-check (0 = off) in [2, 1000], --dt in [1e-5, 0.01] s, --reps in [1, 100], --bench-seconds "
                  "in (0, 3600], --settle-max in (0, 1e4] s, --tol in (0, 1), --pull-speed in [1e-3, 2] m/s")
     for tool in ("tether_static", "tether_bench"):
         if not os.access(os.path.join(DEVEL_LIB, tool), os.X_OK):
@@ -683,6 +688,8 @@ def main():
                                                             args.settle_max, args.tol)
                 f_md, t_set, conv, wall = fitres[:4]
                 conv = conv and perp[2]
+                check = (moordyn_static(md, args.anchor, att, U, args.segments_check, args.dt, args.settle_max,
+                                        args.tol, coefs) if args.segments_check else None)
             except Exception as ex:  # report and go on with the other cases
                 print("%-12s %-12s FAILED: %s" % ("%g,%g,%g" % veh, "%g,%g,%g" % U, ex))
                 failed = True
@@ -695,12 +702,19 @@ def main():
                    "moordyn_perp_tension": norm(perp[0]),
                    "moordyn_force_ned": f_md, "moordyn_tension": t_md, "moordyn_settle_s": t_set,
                    "moordyn_converged": conv, "moordyn_wall_s": wall, "ours": {}}
+            if check is not None:
+                row["moordyn_check"] = {"segments": args.segments_check, "tension": norm(check[0]),
+                                        "settle_s": check[1], "converged": check[2]}
             for e in elements:
                 t_o = ours[e]["vehicle_tension_N"]
                 d = 100.0 * (t_o - t_md) / t_md
                 line += " %9.4f %+7.2f%%" % (t_o, d)
                 row["ours"][disc_label(e)] = {"force_ned": ours[e]["vehicle_force_N"], "tension": t_o,
                                               "diff_pct": d, "lowest_z": ours[e]["lowest_z_m"]}
+            if check is not None:
+                line += "   MD/%d %.4f (%+.2f %%)%s" % (args.segments_check, norm(check[0]),
+                                                     100.0 * (norm(check[0]) - t_md) / t_md,
+                                                     "" if check[2] else "!")
             print(line, flush=True)
             rows.append(row)
     if currents:

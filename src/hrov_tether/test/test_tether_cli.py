@@ -65,3 +65,19 @@ def test_a_good_geometry_still_solves():
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert abs(out["vehicle_tension_N"] - 40.17) < 0.4  # MoorDyn 2.7.2: 40.17 N (issue 15)
+
+
+def test_json_has_the_shape_from_anchor_to_attachment():
+    """shape_ned_m (10 points per element) runs from the ship end to the attachment point and is
+    as long as the cable (slack, still water: the stretch is below 1e-3)."""
+    r = run("tether_static", "--anchor", "0,0,0", "--vehicle", "40,0,20", "--current", "0,0,0", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    shape = out["shape_ned_m"]
+    assert len(shape) == 10 * out["elements"] + 1
+    dist = lambda a, b: sum((x - y) ** 2 for x, y in zip(a, b)) ** 0.5
+    assert dist(shape[0], [0, 0, 0]) < 1e-9
+    assert dist(shape[-1], out["attachment_ned_m"]) < 1e-5
+    arc = sum(dist(a, b) for a, b in zip(shape[:-1], shape[1:]))
+    assert 99.5 < arc < 100.1, arc  # chords of a curve: slightly under the stretched length
+    assert max(p[2] for p in shape) == pytest.approx(out["lowest_z_m"], abs=0.05)

@@ -43,7 +43,8 @@ const char* kUsage =
     "  --strain    axial strain law: engineering (default, |r_x| - 1) or green (the thesis's\n"
     "              (5.3), (r_x.r_x - 1) / 2)\n"
     "  --json      one JSON object on stdout with keys vehicle_force_N (list of 3),\n"
-    "              vehicle_tension_N, anchor_tension_N, lowest_z_m (and a few more)\n";
+    "              vehicle_tension_N, anchor_tension_N, lowest_z_m, shape_ned_m (10 points\n"
+    "              per element) and a few more\n";
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "tether_static: " << why << "\n" << kUsage;
@@ -157,6 +158,10 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d att = cable.attachmentPoint(v);
     const double vmax = cable.velocities().lpNorm<Eigen::Infinity>();
     if (json) {
+      // The cable's shape, 10 points per element (TetherCable::shape), for shape comparisons.
+      std::string shape_json;
+      for (const Eigen::Vector3d& q : cable.shape(10))
+        shape_json += (shape_json.empty() ? "" : ", ") + jsonVec(q);
       std::printf(
           "{\"vehicle_force_N\": %s, \"vehicle_tension_N\": %.6f, \"anchor_force_N\": %s, "
           "\"anchor_tension_N\": %.6f, \"lowest_z_m\": %.6f, \"vehicle_force_body_N\": %s, "
@@ -165,12 +170,13 @@ int main(int argc, char** argv) {
           "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
           "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, "
           "\"sag_refinement\": %.4g, "
-          "\"ends\": \"%s\", \"strain\": \"%s\"}\n",
+          "\"ends\": \"%s\", \"strain\": \"%s\", \"shape_ned_m\": [%s]}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
           rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
           rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement,
-          hrov_tether::toString(p.end_condition), hrov_tether::toString(p.axial_strain));
+          hrov_tether::toString(p.end_condition), hrov_tether::toString(p.axial_strain),
+          shape_json.c_str());
     } else {
       std::printf(
           "cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f "
