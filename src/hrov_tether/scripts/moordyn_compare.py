@@ -93,6 +93,10 @@ REYNOLDS_FLOOR = 30.0       # TetherParams::reynolds_floor
 ADDED_MASS_CA = 1.0
 DEPTH_OFFSET = 50.0         # m, MoorDyn z = -z_ned - DEPTH_OFFSET
 WATER_DEPTH = 2000.0        # MoorDyn seabed far below everything
+# MoorDyn counts as settled when |F| at the vehicle end varies by < --tol over this window. 20 s
+# (before issue 15's downstream cases) was fooled by the slack cable downstream of the ship, which
+# creeps for 1500-2200 s with plateaus: it "settled" at 606 s on 0.7249 N against 0.5853 N.
+SETTLE_WINDOW_S = 200.0
 
 DEVEL_LIB = os.environ.get("HROV_TETHER_BIN", "/work/main/devel/lib/hrov_tether")
 
@@ -313,9 +317,10 @@ def write_moordyn_case(folder, anchor_ned, vehicle_ned, current_ned, segments, d
     return path
 
 
-def moordyn_settle(md, system, x, settle_max, tol):
+def moordyn_settle(md, system, x, settle_max, tol, window_s=SETTLE_WINDOW_S):
     """Holds the coupled point at x (MoorDyn frame) and steps in 1 s chunks until |F| changes by
-    < tol (relative) over 20 s (at least 40 s). Returns (force NED, settled time, converged)."""
+    < tol (relative) over window_s (at least 2 x that). Returns (force NED, settled time,
+    converged)."""
     t, chunk = 0.0, 1.0
     history = []
     while t < settle_max:
@@ -324,8 +329,8 @@ def moordyn_settle(md, system, x, settle_max, tol):
         if not all(math.isfinite(c) for c in f):
             raise RuntimeError("MoorDyn force became non-finite at t = %.1f s" % t)
         history.append((t, f))
-        if t >= 40.0:
-            window = [norm(h[1]) for h in history if h[0] >= t - 20.0]
+        if t >= 2.0 * window_s:
+            window = [norm(h[1]) for h in history if h[0] >= t - window_s]
             if (max(window) - min(window)) < tol * max(window[-1], 1e-9):
                 return f, t, True
     return history[-1][1], t, False
@@ -366,7 +371,9 @@ def moordyn_pull(md, cg_from, cg_to, speed, segments, dt, settle_max, tol):
         with quiet_stdout():
             system = md.Create(path)
             md.Init(system, x0, [0.0, 0.0, 0.0])
-        moordyn_settle(md, system, x0, settle_max, tol)
+        # The start (chord/L 0.90, still water) settles within a minute; the 20 s window of the
+        # measured slow-pull results is kept.
+        moordyn_settle(md, system, x0, settle_max, tol, window_s=20.0)
         T = 0.02
         n = int(math.ceil((dist / speed + 0.5 * PULL_RAMP_S) / T))
         out = []
@@ -472,7 +479,7 @@ def slow_pull(md, args):
 
 def moordyn_static(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol, coefs=None):
     """Both ends fixed; integrates until |F| at the vehicle end changes by < tol (relative) over
-    20 s. Returns (force on the vehicle in NED, settled time, converged flag, seconds wall, node
+    SETTLE_WINDOW_S. Returns (force on the vehicle in NED, settled time, converged flag, seconds wall, node
     positions NED)."""
     folder = tempfile.mkdtemp(prefix="md_static_")
     try:
@@ -620,7 +627,7 @@ def main():
     ap.add_argument("--segments-check", type=int, default=0,
                     help="also run MoorDyn with this many segments (the fitted coefficients of the main run) "
                          "and print its |F|: MoorDyn's own discretisation error (0 = off)")
-    ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over 20 s to stop")
+    ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over SETTLE_WINDOW_S (200 s) to stop")
     ap.add_argument("--bench-seconds", type=float, default=20.0)
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")

@@ -81,3 +81,18 @@ def test_json_has_the_shape_from_anchor_to_attachment():
     arc = sum(dist(a, b) for a, b in zip(shape[:-1], shape[1:]))
     assert 99.5 < arc < 100.1, arc  # chords of a curve: slightly under the stretched length
     assert max(p[2] for p in shape) == pytest.approx(out["lowest_z_m"], abs=0.05)
+
+
+def test_slack_cable_downstream_converges_with_the_mesh():
+    """Issue 15, the slack cable downstream of the ship in the 0.2 m/s current (chord / length
+    0.8): refined equal meshes agree (24 vs 36 elements: 0.7926 / 0.7919 N when measured, i.e. the
+    equilibrium is mesh-converged there), unlike chord / length 0.5 where the cable folds back on
+    itself and |F| still falls like 1 / N (README "Downstream of the ship")."""
+    tensions = []
+    for n in ("24", "36"):
+        r = run("tether_static", "--anchor", "0,0,0", "--vehicle", "0,74.388,30", "--current", "0,0.2,0",
+                "--elements", n, "--grading", "1", "--sag", "1", "--json")
+        assert r.returncode == 0, r.stderr
+        tensions.append(json.loads(r.stdout.strip().splitlines()[-1])["vehicle_tension_N"])
+    assert tensions[1] == pytest.approx(tensions[0], rel=5e-3), tensions
+    assert 0.7 < tensions[1] < 0.9, tensions
