@@ -5,8 +5,11 @@ A wall filling the fan 35 m ahead of the vehicle at 20 m, its altimeter reading 
 navigation state of avoidance_nodelet_test: under is infeasible by the seabed margin): the status
 reports vertical_over and the references carry a depth shallower than the vehicle's by at least
 the keel margin, the heading towards the target and the closing surge (the wall is beyond the
-20 m standoff); a narrow obstacle (a free section) keeps the thesis's BK-fuzzy method.
+20 m standoff); a narrow obstacle (a free section) keeps the thesis's BK-fuzzy method. The
+operator's report on hrov/avoidance/vertical (JSON, latched, on each change only) names the
+decision, the phase and the three costs (under infeasible: null), and does not repeat itself.
 """
+import json
 import math
 import os
 import sys
@@ -14,6 +17,7 @@ import sys
 import rospy
 import rostest
 from hrov_msgs.msg import OperationalMode, SonarObstacle, SonarObstacles
+from std_msgs.msg import String
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from avoidance_nodelet_test import AvoidanceNodeletTest  # noqa: E402
@@ -22,6 +26,11 @@ from avoidance_nodelet_test import AvoidanceNodeletTest  # noqa: E402
 class AvoidanceVerticalTest(AvoidanceNodeletTest):
     test_reactions = None
     test_tick_uses_its_own_navigation_state = None
+
+    def setUp(self):
+        super().setUp()
+        self.vertical = []
+        rospy.Subscriber('/hrov/avoidance/vertical', String, lambda m: self._add(self.vertical, json.loads(m.data)))
 
     def wall(self, dist):
         msg = SonarObstacles()
@@ -52,6 +61,21 @@ class AvoidanceVerticalTest(AvoidanceNodeletTest):
         self.assertLess(r.depth, 20.0 - 3.0)
         self.assertAlmostEqual(r.yaw, 0.0, places=6)  # towards the target (100, 0)
         self.assertAlmostEqual(r.surge, 0.3, places=6)  # closing to the 20 m standoff
+        self.wait(lambda: any(v['decision'] == 'over' for v in self.vertical), 5.0, 'the vertical report')
+        self.tick(10)
+        with self.lock:
+            reports = list(self.vertical)
+        d = [v for v in reports if v['decided']]
+        self.assertEqual(len(d), 1, reports)   # one decision, no report per tick
+        d = d[0]
+        self.assertEqual((d['decision'], d['phase'], d['active']), ('over', 'heave', True))
+        self.assertIsNone(d['cost_under'])     # the seabed margin (altitude 0 m)
+        self.assertLess(d['cost_over'], d['cost_around'])
+        self.assertAlmostEqual(d['range_m'], 35.0, delta=1.0)
+        self.assertLess(d['depth_ref_m'], 20.0 - 3.0)
+        self.assertIsNone(d['clearance_m'])    # nothing proven while probing
+        self.assertIn('over', d['note'])
+        self.assertLessEqual(len(reports), 3, reports)
 
 
 if __name__ == '__main__':

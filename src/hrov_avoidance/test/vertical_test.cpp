@@ -57,6 +57,8 @@ struct Flight {
   double min_clearance = 1e9, depth_at_wall = 0.0, time = 0.0;
   VerticalDecision first = VerticalDecision::kNone;
   double max_depth = 0.0, min_depth = 1e9;
+  double reported_clearance = NAN;     // VerticalOutput::clearance_m while passing (smallest)
+  bool clearance_before_free = false;  // a clearance reported while still probing
 };
 
 // Kinematic closed loop: depth follows the reference at <= 0.25 m/s, surge 0.5 m/s on the
@@ -78,6 +80,12 @@ Flight fly(VerticalAvoider& v, const Wall& w, double z0, double seabed) {
     in.obstacles = &obs;
     const VerticalOutput out = v.update(in);
     if (out.decided && run.first == VerticalDecision::kNone) run.first = out.decision;
+    if (out.phase == VerticalPhase::kPass && std::isfinite(out.clearance_m))
+      run.reported_clearance = std::isfinite(run.reported_clearance)
+                                   ? std::min(run.reported_clearance, out.clearance_m)
+                                   : out.clearance_m;
+    if (out.phase == VerticalPhase::kHeave && std::isfinite(out.clearance_m))
+      run.clearance_before_free = true;
     double zref = z0, u = 0.5;
     if (out.active) {
       zref = out.depth_ref_m;
@@ -121,6 +129,29 @@ TEST(Vertical, IceWallWithFreeWaterUnderItsKeelIsPassedUnder) {
   EXPECT_FALSE(r.collided);
   EXPECT_GE(r.min_clearance, 3.0 - 1e-6);  // keel_margin_m
   EXPECT_LT(r.max_depth, 30.0);            // no deeper than needed (probing in 1 m steps)
+}
+
+// The clearance the avoidance reports (console, issue 21) is what the fan proved: at least the
+// keel margin, never more than the true clearance under the keel / over the deck, and none is
+// claimed while the vehicle is still probing.
+TEST(Vertical, ReportedClearanceIsAProvenLowerBound) {
+  for (const bool under : {true, false}) {
+    VerticalAvoider v(on());
+    Wall w;
+    double z0 = 8.0, seabed = 80.0;
+    if (!under) {
+      w.top = 35.0;
+      w.bottom = 50.0;
+      z0 = 40.0;
+      seabed = 50.0;
+    }
+    const Flight r = fly(v, w, z0, seabed);
+    ASSERT_TRUE(r.reached) << (under ? "under" : "over");
+    ASSERT_TRUE(std::isfinite(r.reported_clearance)) << (under ? "under" : "over");
+    EXPECT_FALSE(r.clearance_before_free);
+    EXPECT_GE(r.reported_clearance, 3.0 - 1e-6);             // keel_margin_m
+    EXPECT_LE(r.reported_clearance, r.min_clearance + 0.5);  // + depth_tolerance_m
+  }
 }
 
 TEST(Vertical, LowWreckWithWaterAboveIsPassedOver) {
@@ -252,4 +283,32 @@ TEST(Vertical, ParamsAreValidatedAndReadFromYaml) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("vertical.keel_margn_m"), std::string::npos) << e.what();
   }
+}
+
+// The operator's report (hrov/avoidance/vertical): decision, phase, costs with +inf as null,
+// the clearance (null until proven) and the note with its quotes escaped.
+TEST(Vertical, ReportJsonNamesTheDecisionCostsAndClearance) {
+  VerticalOutput o;
+  o.decision = VerticalDecision::kUnder;
+  o.phase = VerticalPhase::kPass;
+  o.active = true;
+  o.cost_around = 82.9;
+  o.cost_under = 33.1;
+  o.depth_ref_m = 23.5;
+  o.range_m = 20.0;
+  o.clearance_m = 5.6;
+  o.note = "say \"under\"";
+  const std::string j = verticalReportJson(o, 358.1);
+  EXPECT_NE(j.find("\"t\":358.1,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"decision\":\"under\",\"phase\":\"pass\",\"active\":true"), std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"cost_around\":82.9,\"cost_under\":33.1,\"cost_over\":null"),
+            std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"range_m\":20,\"depth_ref_m\":23.5,\"clearance_m\":5.6"), std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"note\":\"say \\\"under\\\"\"}"), std::string::npos) << j;
+  VerticalOutput idle;  // nothing decided: no depth reference, no clearance
+  const std::string k = verticalReportJson(idle, 1.0);
+  EXPECT_NE(k.find("\"depth_ref_m\":null,\"clearance_m\":null"), std::string::npos) << k;
 }

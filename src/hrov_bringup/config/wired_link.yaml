@@ -22,7 +22,8 @@ uplink:     # vehicle -> operator
   - [/hrov/tether/tension, /topside/tether/tension, std_msgs/Float64]          # console "tension" row, N
   - [/hrov/sonar/closest_distance, /topside/obstacle_distance, std_msgs/Float64]  # console "obstacle" row, m (+inf: none)
   - [/hrov/vehicle/autopilot, /topside/vehicle/autopilot, hrov_msgs/AutopilotStatus]  # console "Autopilot" box (hrov_ardusub, real vehicle only)
-latched: [/topside/mode, /topside/alerts, /topside/refs/status, /topside/mode_confirmation, /topside/control/path]
+  - [/hrov/avoidance/vertical, /topside/avoidance/vertical, std_msgs/String]  # console "Vertical avoidance" box (JSON, on each change; vertical avoidance on only)
+latched: [/topside/mode, /topside/alerts, /topside/refs/status, /topside/mode_confirmation, /topside/control/path, /topside/avoidance/vertical]
 # [destination topic, minimum period (sim time, s)]: a list, since a map key starting with '/'
 # would be loaded by rosparam as a global parameter and the throttle not apply.
 throttle_s:

@@ -443,3 +443,91 @@ def test_autopilot_view_shows_what_the_ardusub_node_publishes(qtbot):
     w.refresh()
     assert v['motors'].text() == 'failed' and 'c62828' in v['motors'].styleSheet()
     assert v['heartbeat'].text() == 'never'
+
+
+def vertical_report(t, decision, phase, note='', decided=False, **kw):
+    """A report as hrov_avoidance's verticalReportJson writes it (vertical_test.cpp checks that
+    format on the C++ side): keys in that order, +inf and NaN as null."""
+    import json
+    d = {'t': t, 'decision': decision, 'phase': phase, 'active': phase != 'idle', 'decided': decided,
+         'cost_around': None, 'cost_under': None, 'cost_over': None, 'range_m': None, 'depth_ref_m': None,
+         'clearance_m': None, 'note': note}
+    d.update(kw)
+    return String(data=json.dumps(d, separators=(',', ':')))
+
+
+def test_vertical_avoidance_box_and_logbook(qtbot, tmp_path):
+    """The vertical decision from /topside/avoidance/vertical (hrov_avoidance publishes it on
+    hrov/avoidance/vertical, the wired link relays it): the box shows the decision, its three
+    costs (the chosen one bold, infeasible ones named), the obstacle range, passage depth and the
+    clearance once proven; the logbook (and its file) gets one line per decision or phase
+    change, none for a repeated report."""
+    model = cm.ConsoleModel(now=lambda: 400.0, run_dir=str(tmp_path))
+    w = ConsoleWindow(model)
+    qtbot.addWidget(w)
+    w.show()
+    assert cm.VERTICAL_TOPIC in cm.OPTIONAL
+    assert not w.vertical_box.isVisible()          # vertical avoidance off: nothing shown
+    n0 = len(model.logbook)
+    # The keel of an ice wall: under is cheapest, the vehicle heaves down probing.
+    model.ingest(cm.VERTICAL_TOPIC, vertical_report(
+        331.2, 'under', 'heave', decided=True, cost_around=82.9, cost_under=33.1, range_m=40.0, depth_ref_m=14.3,
+        note='horizontal way blocked at 40 m: cost around 82.9, under 33.1, over inf: under'))
+    w.refresh()
+    v = w.vertical_values
+    assert w.vertical_box.isVisible()
+    assert v['decision'].text() == 'under (heave)'
+    assert v['cost around'].text() == '82.9 m' and v['cost under'].text() == '33.1 m'
+    assert v['cost over'].text() == 'infeasible'
+    assert 'bold' in v['cost under'].styleSheet() and 'bold' not in v['cost around'].styleSheet()
+    assert v['obstacle'].text() == '40.0 m' and v['passage depth'].text() == '14.3 m'
+    assert v['clearance'].text() == 'probing'
+    assert model.logbook[-1] == (331.2, 'AVOID', 'vertical avoidance: under (cost around 82.9 m, under 33.1 m, '
+                                                 'over infeasible; obstacle at 40.0 m)')
+    # The same state again (e.g. the latched message on a reconnect): no new line.
+    model.ingest(cm.VERTICAL_TOPIC, vertical_report(
+        331.2, 'under', 'heave', cost_around=82.9, cost_under=33.1, range_m=40.0, depth_ref_m=14.3))
+    assert len(model.logbook) == n0 + 1
+    # The fan sees the way free: passing under with the proven clearance.
+    model.ingest(cm.VERTICAL_TOPIC, vertical_report(
+        352.0, 'under', 'pass', cost_around=82.9, cost_under=33.1, range_m=20.6, depth_ref_m=23.5, clearance_m=5.7,
+        note='way free at 23.3 m: passing under at 23.5 m for 40.6 m'))
+    w.refresh()
+    assert v['decision'].text() == 'under (pass)' and v['clearance'].text() == '5.7 m'
+    assert v['passage depth'].text() == '23.5 m'
+    assert model.logbook[-1] == (352.0, 'AVOID', 'vertical avoidance: under, pass, clearance 5.7 m at 23.5 m '
+                                                 '(way free at 23.3 m: passing under at 23.5 m for 40.6 m)')
+    # Passed: back to the mission's depth.
+    model.ingest(cm.VERTICAL_TOPIC, vertical_report(390.5, 'none', 'idle', note="passed: the mission's depth resumes",
+                                                    cost_around=82.9, cost_under=33.1))
+    w.refresh()
+    assert v['decision'].text() == 'none' and v['cost under'].text() == '-' and v['clearance'].text() == '-'
+    assert len(model.logbook) == n0 + 3
+    # Around (no vertical way): the horizontal methods go on.
+    model.ingest(cm.VERTICAL_TOPIC, vertical_report(
+        420.0, 'around', 'idle', decided=True, cost_around=30.2, range_m=38.0,
+        note='horizontal way blocked at 38 m: cost around 30.2, under inf, over inf: around'))
+    w.refresh()
+    assert v['decision'].text() == 'around' and 'bold' in v['cost around'].styleSheet()
+    assert v['cost under'].text() == v['cost over'].text() == 'infeasible'
+    with open(os.path.join(str(tmp_path), 'console_logbook.txt')) as f:
+        lines = [l for l in f.read().splitlines() if 'AVOID' in l]
+    assert len(lines) == 4 and 'vertical avoidance: around' in lines[-1]
+
+
+@pytest.mark.parametrize('text,says', [
+    ('not json', 'not JSON'),
+    ('[1, 2]', 'must be a JSON object'),
+    ('{"t": 1, "decision": "sideways", "phase": "idle"}', "decision = 'sideways'"),
+    ('{"t": 1, "decision": "under", "phase": "dive"}', "phase = 'dive'"),
+    ('{"t": -3, "decision": "under", "phase": "idle"}', 't = -3'),
+    ('{"t": 1, "decision": "under", "phase": "pass", "clearance_m": -2}', 'clearance_m = -2'),
+    ('{"t": 1, "decision": "under", "phase": "pass", "cost_under": "cheap"}', "cost_under = 'cheap'"),
+])
+def test_bad_vertical_reports_are_logged_and_the_last_good_one_kept(text, says):
+    model = cm.ConsoleModel(now=lambda: 5.0)
+    model.ingest(cm.VERTICAL_TOPIC, vertical_report(1.0, 'over', 'heave', decided=True, cost_over=30.0))
+    good = dict(model.vertical)
+    model.ingest(cm.VERTICAL_TOPIC, String(data=text))
+    assert model.vertical == good
+    assert model.logbook[-1][1] == 'ERROR' and says in model.logbook[-1][2], model.logbook[-1]

@@ -98,9 +98,21 @@ struct VerticalOutput {
   double cost_around = std::numeric_limits<double>::infinity();
   double cost_under = std::numeric_limits<double>::infinity();
   double cost_over = std::numeric_limits<double>::infinity();
-  double ahead_m = std::numeric_limits<double>::infinity();  // closest detection in the corridor
+  double ahead_m = std::numeric_limits<double>::infinity();   // closest detection in the corridor
+  double range_m = std::numeric_limits<double>::quiet_NaN();  // obstacle range (decision, probe)
+  // Vertical clearance the fan proves between the passage depth and the obstacle's edge (below
+  // a keel, above a deck): r tan(aperture / 2) at the depth where the way was seen free, plus
+  // the heave beyond it; NaN until the way is seen free (heave) and when idle.
+  double clearance_m = std::numeric_limits<double>::quiet_NaN();
   std::string note;  // why (decision, probe step, limit reached, pass done)
 };
+
+// The vertical decision as one line of JSON for the operator (hrov/avoidance/vertical, a
+// std_msgs/String the wired link relays to /topside/avoidance/vertical; the console shows it and
+// logs each change): {"t", "decision", "phase", "active", "decided", "cost_around",
+// "cost_under", "cost_over", "range_m", "depth_ref_m", "clearance_m", "note"}; a cost that is
+// +inf (infeasible) and a NaN (unknown) are null.
+std::string verticalReportJson(const VerticalOutput& out, double time_s);
 
 class VerticalAvoider {
  public:
@@ -121,6 +133,7 @@ class VerticalAvoider {
   double goal_depth_ = 0.0, hold_yaw_ = 0.0, obstacle_range_ = 0.0;
   double clear_since_ = -1.0, quiet_since_ = -1.0;
   double pass_n_ = 0.0, pass_e_ = 0.0, pass_length_ = 0.0;
+  double clearance_ = std::numeric_limits<double>::quiet_NaN();
   double last_cost_around_ = 0.0, last_cost_under_ = 0.0, last_cost_over_ = 0.0;
 };
 

@@ -80,6 +80,40 @@ const char* verticalPhaseName(VerticalPhase p) {
   return "unknown";
 }
 
+std::string verticalReportJson(const VerticalOutput& out, double time_s) {
+  std::ostringstream os;
+  os.precision(6);
+  auto num = [&os](const char* key, double v) {
+    os << ",\"" << key << "\":";
+    if (std::isfinite(v))
+      os << v;
+    else
+      os << "null";
+  };
+  os << "{\"t\":";
+  os << (std::isfinite(time_s) ? time_s : 0.0);
+  os << ",\"decision\":\"" << verticalDecisionName(out.decision) << "\",\"phase\":\""
+     << verticalPhaseName(out.phase) << "\",\"active\":" << (out.active ? "true" : "false")
+     << ",\"decided\":" << (out.decided ? "true" : "false");
+  num("cost_around", out.cost_around);
+  num("cost_under", out.cost_under);
+  num("cost_over", out.cost_over);
+  num("range_m", out.range_m);
+  num("depth_ref_m", out.active ? out.depth_ref_m : std::numeric_limits<double>::quiet_NaN());
+  num("clearance_m", out.clearance_m);
+  os << ",\"note\":\"";
+  for (const char c : out.note) {
+    if (c == '"' || c == '\\')
+      os << '\\' << c;
+    else if (static_cast<unsigned char>(c) < 0x20)
+      os << ' ';
+    else
+      os << c;
+  }
+  os << "\"}";
+  return os.str();
+}
+
 VerticalAvoider::VerticalAvoider(const VerticalParams& p) : p_(p) { p_.validate(); }
 
 void VerticalAvoider::reset() {
@@ -87,6 +121,7 @@ void VerticalAvoider::reset() {
   phase_ = VerticalPhase::kIdle;
   under_failed_ = over_failed_ = false;
   clear_since_ = quiet_since_ = -1.0;
+  clearance_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 // Closest current detection whose bearing interval reaches into the corridor ahead.
@@ -178,6 +213,7 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
     last_cost_under_ = out.cost_under;
     last_cost_over_ = out.cost_over;
     out.decided = true;
+    out.range_m = r;
     const double v = std::min(out.cost_under, out.cost_over);
     std::ostringstream os;
     os.precision(3);
@@ -192,6 +228,7 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
       hold_yaw_ = hrov::wrapPi(in.yaw + in.target_bearing_rad);
       obstacle_range_ = r;
       clear_since_ = -1.0;
+      clearance_ = std::numeric_limits<double>::quiet_NaN();
       phase_ = VerticalPhase::kHeave;
     } else {
       decision_ = VerticalDecision::kAround;
@@ -210,6 +247,7 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
     phase_ = VerticalPhase::kHeave;
     obstacle_range_ = out.ahead_m;
     clear_since_ = -1.0;
+    clearance_ = std::numeric_limits<double>::quiet_NaN();  // no longer proven
     out.note = "obstacle ahead while passing: probing further";
   }
   if (phase_ == VerticalPhase::kHeave) {
@@ -237,6 +275,7 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
           const double seen = obstacle_range_ * std::tan(0.5 * p_.aperture_deg * hrov::kDegToRad);
           goal_depth_ += dir * std::max(0.0, p_.keel_margin_m - seen);
           goal_depth_ = std::min(std::max(goal_depth_, p_.min_depth_m), deepest);
+          clearance_ = seen + dir * (goal_depth_ - in.depth);
           pass_n_ = in.north;
           pass_e_ = in.east;
           pass_length_ = obstacle_range_ + p_.pass_beyond_m;
@@ -255,11 +294,14 @@ VerticalOutput VerticalAvoider::update(const VerticalInput& in) {
       std::hypot(in.north - pass_n_, in.east - pass_e_) >= pass_length_) {
     phase_ = VerticalPhase::kIdle;
     decision_ = VerticalDecision::kNone;  // a new obstacle gets a new decision
+    clearance_ = std::numeric_limits<double>::quiet_NaN();
     out.note = "passed: the mission's depth resumes";
   }
   out.decision = decision_;
   out.phase = phase_;
   if (phase_ != VerticalPhase::kIdle) {
+    out.range_m = obstacle_range_;
+    out.clearance_m = clearance_;
     out.active = true;
     out.depth_ref_m = goal_depth_;
     out.yaw_ref_rad = hold_yaw_;

@@ -43,6 +43,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/String.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <algorithm>
@@ -112,6 +113,10 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     // launch <group ns> can push the whole stack into a namespace.
     refs_pub_ = nh.advertise<hrov_msgs::References>("hrov/refs/avoidance", 10);
     status_pub_ = nh.advertise<hrov_msgs::AvoidanceStatus>("hrov/avoidance/status", 10);
+    // The vertical decision for the operator (vertical.h verticalReportJson), latched, on each
+    // change only; advertised only with the vertical avoidance on (the default graph unchanged).
+    if (params_.vertical.enabled)
+      vertical_pub_ = nh.advertise<std_msgs::String>("hrov/avoidance/vertical", 10, true);
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
     subs_.push_back(
@@ -313,6 +318,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     if (params_.vertical.enabled) {
       if (!(enabled_ && (task_active || !opt_.require_task) && avoider_->autonomous())) {
         vertical_->reset();
+        publishVertical(VerticalOutput(), t);  // none / idle (published if it is a change)
       } else {
         const double decision_range = params_.bk_decision_range_m;
         VerticalInput vin;
@@ -341,6 +347,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
           NODELET_INFO("avoidance: t=%.2f vertical (%s, %s): %s", t,
                        verticalDecisionName(v.decision), verticalPhaseName(v.phase),
                        v.note.c_str());
+        publishVertical(v, t);
         if (v.active && !out.emergency_pending) {
           out.active = true;
           out.surge_ref_m_s = v.surge_ref_m_s;
@@ -479,7 +486,19 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   bool ack_pending_ = false;
   ros::Time ack_stamp_;
   ros::WallTime ack_since_;
-  ros::Publisher refs_pub_, status_pub_, alert_pub_;
+  // Publishes the vertical report when the decision or phase changed or there is a note.
+  void publishVertical(const VerticalOutput& v, double t) {
+    if (!vertical_pub_) return;
+    const int key = static_cast<int>(v.decision) * 8 + static_cast<int>(v.phase);
+    if (key == vertical_key_ && v.note.empty()) return;
+    vertical_key_ = key;
+    std_msgs::String m;
+    m.data = verticalReportJson(v, t);
+    vertical_pub_.publish(m);
+  }
+
+  ros::Publisher refs_pub_, status_pub_, alert_pub_, vertical_pub_;
+  int vertical_key_ = 0;  // decision none, phase idle
   std::vector<ros::Subscriber> subs_;
   ros::WallTimer timer_;
 };

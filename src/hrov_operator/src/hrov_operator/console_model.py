@@ -7,6 +7,7 @@ renders a bag). The Qt widgets (console_widget.py) only read the model and call 
 Message classes come from hrov_msgs / std_msgs / sensor_msgs (plain Python, no master needed).
 """
 import collections
+import json
 import math
 import os
 import time
@@ -49,7 +50,8 @@ SUBSCRIPTIONS = {
     '/topside/refs/status': 'hrov_msgs/SelectionStatus',
 }
 OPTIONAL = ('/topside/control/path', '/topside/sonar/image', '/topside/camera/image', '/topside/link/stats',
-            '/topside/tether/tension', '/topside/obstacle_distance', '/topside/vehicle/autopilot')
+            '/topside/tether/tension', '/topside/obstacle_distance', '/topside/vehicle/autopilot',
+            '/topside/avoidance/vertical')
 AUTOPILOT_TOPIC = '/topside/vehicle/autopilot'   # hrov_msgs/AutopilotStatus: on the real vehicle only
 # The autopilot's heartbeat is lost after this long (hrov_ardusub heartbeat_timeout_s).
 AUTOPILOT_HEARTBEAT_TIMEOUT_S = 2.0
@@ -65,6 +67,50 @@ COMMAND_TYPES = {'mode': ModeRequest, 'waypoint': Waypoint, 'mission': Mission, 
 RATIO_RANGE = (10, 1000)
 ROI_SHIFT_RANGE = (0, 100)
 HISTORY_S = 600.0
+# The vertical avoidance's decision (hrov_avoidance vertical.h verticalReportJson): std_msgs/String
+# of JSON, latched, on each change; relayed by the wired link while the vertical avoidance is on.
+VERTICAL_TOPIC = '/topside/avoidance/vertical'
+VERTICAL_DECISIONS = ('none', 'around', 'under', 'over')
+VERTICAL_PHASES = ('idle', 'heave', 'pass')
+VERTICAL_NUMBERS = ('cost_around', 'cost_under', 'cost_over', 'range_m', 'depth_ref_m', 'clearance_m')
+
+
+def parse_vertical(text):
+    """The vertical report as a dict (numbers as floats: null -> inf for a cost, NaN otherwise).
+    Raises ConsoleError naming the field and its value when the report is not one."""
+    try:
+        d = json.loads(text)
+    except ValueError as exc:
+        raise ConsoleError('vertical avoidance report is not JSON (%s): %r' % (exc, text[:80]))
+    if not isinstance(d, dict):
+        raise ConsoleError('vertical avoidance report must be a JSON object, got %r' % text[:80])
+    out = {}
+    for key, allowed in (('decision', VERTICAL_DECISIONS), ('phase', VERTICAL_PHASES)):
+        if d.get(key) not in allowed:
+            raise ConsoleError('vertical avoidance report: %s = %r, must be one of %s' % (
+                key, d.get(key), ', '.join(allowed)))
+        out[key] = d[key]
+    t = d.get('t')
+    if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t) or t < 0:
+        raise ConsoleError('vertical avoidance report: t = %r, must be a finite time >= 0 s' % (t,))
+    out['t'] = float(t)
+    for key in VERTICAL_NUMBERS:
+        v = d.get(key)
+        if v is None:
+            out[key] = math.inf if key.startswith('cost_') else math.nan
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+            raise ConsoleError('vertical avoidance report: %s = %r, must be a finite number >= 0 or null' % (key, v))
+        else:
+            out[key] = float(v)
+    out['active'] = bool(d.get('active', False))
+    out['decided'] = bool(d.get('decided', False))
+    note = d.get('note', '')
+    out['note'] = note if isinstance(note, str) else str(note)
+    return out
+
+
+def _cost_text(c):
+    return 'infeasible' if not math.isfinite(c) else '%.1f m' % c
 
 
 class ConsoleError(ValueError):
@@ -159,6 +205,7 @@ class ConsoleModel:
         self.link = {}
         self.tether_connected = None               # from hrov_msgs/TetherState when present
         self.autopilot = None                      # hrov_msgs/AutopilotStatus (real vehicle)
+        self.vertical = None                       # the last vertical avoidance report (parse_vertical)
         self.frames_lost = 0
         self.last_frame_t = None                   # now() of the last frame received
         self.payload = collections.deque(maxlen=2000)  # (t, sent_bits, received_bits)
@@ -232,6 +279,9 @@ class ConsoleModel:
         elif topic == AUTOPILOT_TOPIC:
             self.autopilot = msg
             kind = 'autopilot'
+        elif topic == VERTICAL_TOPIC:
+            self._vertical(msg.data)
+            kind = 'vertical'
         if kind:
             self._notify(kind)
         return kind
@@ -255,6 +305,50 @@ class ConsoleModel:
         elif f.event in (2, 4):  # REJECTED, FAILED
             self.frames_lost += 1
         self.link['lost'] = self.frames_lost
+
+    def _vertical(self, text):
+        """A vertical avoidance report: kept for the box, and each change of the decision or the
+        phase (and each note: a probe given up, the way found free) goes to the logbook. A
+        malformed report is logged as an error and the last good one kept."""
+        try:
+            v = parse_vertical(text)
+        except ConsoleError as exc:
+            self._add_log(self.now(), 'ERROR', str(exc))
+            return
+        old = self.vertical
+        self.vertical = v
+        changed = old is None or (old['decision'], old['phase']) != (v['decision'], v['phase'])
+        if not changed and not v['note']:
+            return
+        if v['decided']:
+            text = 'vertical avoidance: %s (cost around %s, under %s, over %s; obstacle at %s)' % (
+                v['decision'], _cost_text(v['cost_around']), _cost_text(v['cost_under']),
+                _cost_text(v['cost_over']), _fmt_num(v['range_m'], 'm'))
+        else:
+            text = 'vertical avoidance: %s, %s' % (v['decision'], v['phase'])
+            if math.isfinite(v['clearance_m']):
+                text += ', clearance %.1f m at %s' % (v['clearance_m'], _fmt_num(v['depth_ref_m'], 'm'))
+            if v['note']:
+                text += ' (%s)' % v['note']
+        self._add_log(v['t'], 'AVOID', text)
+
+    def vertical_view(self):
+        """The rows of the console's vertical avoidance box (None before the first report):
+        decision (with the phase), the three costs, obstacle range, passage depth, clearance."""
+        v = self.vertical
+        if v is None:
+            return None
+        decided = v['decision'] != 'none'
+        rows = collections.OrderedDict()
+        rows['decision'] = v['decision'] if v['phase'] == 'idle' else '%s (%s)' % (v['decision'], v['phase'])
+        rows['cost around'] = _cost_text(v['cost_around']) if decided else '-'
+        rows['cost under'] = _cost_text(v['cost_under']) if decided else '-'
+        rows['cost over'] = _cost_text(v['cost_over']) if decided else '-'
+        rows['obstacle'] = _fmt_num(v['range_m'], 'm')
+        rows['passage depth'] = _fmt_num(v['depth_ref_m'], 'm')
+        rows['clearance'] = _fmt_num(v['clearance_m'], 'm') if decided and v['phase'] != 'heave' else \
+            ('probing' if v['phase'] == 'heave' else '-')
+        return rows
 
     def _notify(self, kind):
         for f in list(self.listeners):
@@ -558,6 +652,10 @@ class ConsoleModel:
             for t, cat, text in self.logbook:
                 f.write(format_log_line(t, cat, text) + '\n')
         return path
+
+
+def _fmt_num(v, unit):
+    return '%.1f %s' % (v, unit) if math.isfinite(v) else '-'
 
 
 def format_log_line(t, cat, text):

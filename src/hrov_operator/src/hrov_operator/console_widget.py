@@ -351,6 +351,17 @@ class ConsoleWindow(QtWidgets.QMainWindow):
             form.addRow(key, lab)
         self.autopilot_box.setVisible(False)
         col.addWidget(self.autopilot_box)
+        # The vertical avoidance's decision (issue 21); hidden until the vehicle reports one
+        # (the vertical avoidance is off by default).
+        self.vertical_box = QtWidgets.QGroupBox('Vertical avoidance')
+        form = QtWidgets.QFormLayout(self.vertical_box)
+        self.vertical_values = {}
+        for key in ('decision', 'cost around', 'cost under', 'cost over', 'obstacle', 'passage depth', 'clearance'):
+            lab = QtWidgets.QLabel('no data')
+            self.vertical_values[key] = lab
+            form.addRow(key, lab)
+        self.vertical_box.setVisible(False)
+        col.addWidget(self.vertical_box)
         self.map_view = MapView(self.model)
         col.addWidget(self.map_view, 1)
         return col
@@ -559,6 +570,14 @@ class ConsoleWindow(QtWidgets.QMainWindow):
         for key, (text, alarm) in (ap or {}).items():
             self.autopilot_values[key].setText(text)
             self.autopilot_values[key].setStyleSheet('color:#c62828;font-weight:bold' if alarm else '')
+        vv = m.vertical_view()
+        self.vertical_box.setVisible(vv is not None)
+        for key, text in (vv or {}).items():
+            self.vertical_values[key].setText(text)
+        if vv is not None:   # the chosen option in bold, as the mode label names the mode
+            chosen = m.vertical['decision']
+            for opt in ('around', 'under', 'over'):
+                self.vertical_values['cost ' + opt].setStyleSheet('font-weight:bold' if opt == chosen else '')
         pend = m.pending_alerts()
         self.alert_banner.setVisible(bool(pend))
         if pend:
