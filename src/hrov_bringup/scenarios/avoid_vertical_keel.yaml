@@ -9,7 +9,7 @@ world: ice_wall
 operator_script: avoid_vertical_keel_operator.yaml
 initial: {north: 0.0, east: 0.0, depth: 6.0, yaw_deg: 0.0, mode: AUV-T}
 launch_args: {perception: true, avoidance: true, avoidance_vertical: true}
-record_topics: [/hrov/avoidance/status, /hrov/sonar/obstacles, /hrov/refs/avoidance, /hrov/fsm/alert_request]
+record_topics: [/hrov/avoidance/status, /hrov/sonar/obstacles, /hrov/refs/avoidance, /hrov/fsm/alert_request, /hrov/avoidance/vertical]
 max_sim_time_s: 1200
 max_wall_time_s: 1800
 criteria:

@@ -11,7 +11,7 @@ world: under_ice
 operator_script: under_ice_vertical_operator.yaml
 initial: {north: -30.0, east: 0.0, depth: 5.0, yaw_deg: 0.0, mode: AUV-T}
 launch_args: {perception: true, avoidance: true, avoidance_vertical: true}
-record_topics: [/hrov/avoidance/status, /hrov/sonar/obstacles, /hrov/refs/avoidance, /hrov/fsm/alert_request]
+record_topics: [/hrov/avoidance/status, /hrov/sonar/obstacles, /hrov/refs/avoidance, /hrov/fsm/alert_request, /hrov/avoidance/vertical]
 max_sim_time_s: 1500
 max_wall_time_s: 1800
 criteria:
