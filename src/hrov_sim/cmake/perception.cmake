@@ -9,7 +9,8 @@ target_sources(${PROJECT_NAME}_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/../src/core/raycast.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/core/sonar_sim.cpp
   ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim_reference.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim_reference.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/core/camera_sim_previous.cpp)
 # The sonar and camera headers include OpenCV's: the imported OpenCV targets carry their include
 # path to everything that links the core (tools, tests, nodelets).
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} Threads::Threads)

@@ -59,16 +59,21 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
 }
 
-// Issue 18: the faster renderer gives the image of the previous one (renderCameraReference),
-// bit for bit, on views that exercise prism caps and walls (under_ice), boxes, spheres and a
-// mesh, a textured seabed (wreck_site), and whatever the thread count.
+// Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference,
+// renderCameraPrevious), bit for bit, on views that exercise prism caps and walls (under_ice:
+// the inner face ahead, under the bottom cap, the outer face, along the arc; tile frustum
+// culling and the inline wall test), boxes, spheres and a mesh, a textured seabed
+// (wreck_site), and whatever the thread count (the finishing stage's bands too).
 TEST(CameraSim, SameImageAsTheReferenceRenderer) {
   struct View {
     const char* world;
     double n, e, d, yaw_deg;
   };
-  const View views[] = {
-      {"under_ice", 38, 2, 25, 0}, {"under_ice", 66, 4, 10, 180}, {"wreck_site", 48, 28, 26, 35}};
+  const View views[] = {{"under_ice", 33, 0, 5, 0},
+                        {"under_ice", 38, 2, 25, 0},
+                        {"under_ice", 66, 4, 10, 180},
+                        {"under_ice", 10, 0, 10, 20},
+                        {"wreck_site", 48, 28, 26, 35}};
   CameraConfig small;  // a quarter of the pixels keeps the test fast; same code paths
   small.width = 384;
   small.height = 246;
@@ -78,12 +83,29 @@ TEST(CameraSim, SameImageAsTheReferenceRenderer) {
     pose.position_ned = {v.n, v.e, v.d};
     pose.yaw = v.yaw_deg * hrov::kDegToRad;
     const cv::Mat ref = renderCameraReference(small, w, pose, 1.5, 3);
+    EXPECT_EQ(cv::norm(ref, renderCameraPrevious(small, w, pose, 1.5, 3), cv::NORM_INF), 0.0)
+        << v.world << " previous";
     for (int threads : {1, 2, 3}) {
       CameraConfig c = small;
       c.threads = threads;
       const cv::Mat img = CameraSimulator(c).render(w, pose, 1.5, 3);
       EXPECT_EQ(cv::norm(ref, img, cv::NORM_INF), 0.0) << v.world << " threads " << threads;
     }
+  }
+  // Odd sizes: rows of 3 x 37 = 111 channel values (not a multiple of the 5 draws of one
+  // noise number, nor of the 16 values of a store), 23 rows split into 2 and 3 bands.
+  CameraConfig odd;
+  odd.width = 37;
+  odd.height = 23;
+  const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/under_ice.yaml");
+  VehiclePose pose;
+  pose.position_ned = {33, 0, 5};
+  const cv::Mat ref = renderCameraReference(odd, w, pose, 1.5, 5);
+  for (int threads : {1, 2, 3}) {
+    CameraConfig c = odd;
+    c.threads = threads;
+    EXPECT_EQ(cv::norm(ref, CameraSimulator(c).render(w, pose, 1.5, 5), cv::NORM_INF), 0.0)
+        << "37x23, threads " << threads;
   }
   CameraConfig bad;
   bad.threads = 0;

@@ -64,4 +64,9 @@ class CameraSimulator {
 cv::Mat renderCameraReference(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                               double t, std::uint64_t seed);
 
+// CameraSimulator::render after the first speed-up of issue 18 and before the second
+// (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract.
+cv::Mat renderCameraPrevious(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
+                             double t, std::uint64_t seed);
+
 }  // namespace hrov_sim

@@ -38,6 +38,16 @@ class Scene {
   int owner(int primitive) const { return prims_[primitive].owner; }
   const Eigen::Vector3d& boundCenter(int primitive) const { return prims_[primitive].bc; }
   double boundRadius(int primitive) const { return prims_[primitive].br; }
+  // Corners whose convex hull holds every point where intersectPrimitive can hit a split
+  // prism's primitive: the four corners of a wall, the polygon of a cap at its depth. Returns
+  // false (points cleared) for whole obstacles, whose bounding sphere is the hull to use.
+  bool primitiveHull(int primitive, std::vector<Eigen::Vector3d>* points) const;
+  // True for one wall of a split prism: its hull's points 0, 1 are the edge's first vertex
+  // at top_depth and bottom_depth, points 2, 3 the second vertex (the wall test of
+  // intersectPrimitive reads the same coordinates).
+  bool primitiveIsWall(int primitive) const {
+    return prims_[primitive].kind == Primitive::Kind::kWall;
+  }
   // Opt-in speed-up of the point-in-polygon test of prism caps (kCap primitives): a grid over
   // each capped polygon whose cells are classified once as inside, outside, or near an edge;
   // only near-edge cells run the full crossing test, so every hit is the same as without.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <thread>
 #include <vector>
 
 #include "hrov_sim/camera_sim.h"
@@ -26,9 +27,8 @@ inline Eigen::Array3d expNeg(const Eigen::Vector3d& k, double x) {
 // expNeg with the three fastExp evaluations in one SSE2 register: the same IEEE single
 // operations in the same order per lane (truncating conversion, compare, multiply, add), so
 // the same bits as expNeg (camera_bench checks the images). fastExp: sonar_util.h.
-inline Eigen::Array3d expNeg4(const Eigen::Vector3d& k, double x) {
-  __m128 v = _mm_set_ps(0.0f, static_cast<float>(-k.z() * x), static_cast<float>(-k.y() * x),
-                        static_cast<float>(-k.x() * x));
+// fastExp of four lanes (sonar_util.h), lane by lane the same IEEE single operations.
+inline __m128 fastExp4(__m128 v) {
   v = _mm_max_ps(_mm_set1_ps(-80.f), _mm_min_ps(v, _mm_set1_ps(80.f)));
   const __m128 t = _mm_mul_ps(v, _mm_set1_ps(1.44269504f));
   __m128i ti = _mm_cvttps_epi32(t);
@@ -42,8 +42,29 @@ inline Eigen::Array3d expNeg4(const Eigen::Vector3d& k, double x) {
   p = _mm_mul_ps(f, _mm_add_ps(_mm_set1_ps(0.69314718f), p));
   p = _mm_add_ps(_mm_set1_ps(1.0f), p);
   const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(ti, _mm_set1_epi32(127)), 23));
+  return _mm_mul_ps(p, scale);
+}
+
+// fastLog2 of four lanes (sonar_util.h; every lane > 0 for a meaningful result), lane by lane
+// the same operations: the exponent through an int, the polynomial in the mantissa.
+inline __m128 fastLog2x4(__m128 x) {
+  const __m128i bits = _mm_castps_si128(x);
+  const __m128 e = _mm_cvtepi32_ps(_mm_sub_epi32(
+      _mm_and_si128(_mm_srli_epi32(bits, 23), _mm_set1_epi32(255)), _mm_set1_epi32(127)));
+  const __m128 m = _mm_castsi128_ps(
+      _mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007FFFFF)), _mm_set1_epi32(0x3F800000)));
+  __m128 q = _mm_sub_ps(_mm_set1_ps(0.44717955f), _mm_mul_ps(_mm_set1_ps(0.056570851f), m));
+  q = _mm_add_ps(_mm_set1_ps(-1.4699568f), _mm_mul_ps(q, m));
+  q = _mm_add_ps(_mm_set1_ps(2.8212026f), _mm_mul_ps(q, m));
+  q = _mm_add_ps(_mm_set1_ps(-1.7417939f), _mm_mul_ps(q, m));
+  return _mm_add_ps(e, q);
+}
+
+inline Eigen::Array3d expNeg4(const Eigen::Vector3d& k, double x) {
+  const __m128 v = _mm_set_ps(0.0f, static_cast<float>(-k.z() * x), static_cast<float>(-k.y() * x),
+                              static_cast<float>(-k.x() * x));
   alignas(16) float r[4];
-  _mm_store_ps(r, _mm_mul_ps(p, scale));
+  _mm_store_ps(r, fastExp4(v));
   return Eigen::Array3d(r[0], r[1], r[2]);
 }
 
@@ -80,10 +101,9 @@ inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed,
   return Eigen::Array3d(0.62, 0.56, 0.42) * f;
 }
 
-// Linear BGR radiance (H x W x 3 floats) -> 8-bit BGR: exposure (auto or fixed), gamma 2.2 and
-// Gaussian sensor noise drawn from Rng(seed).
-inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cfg_,
-                           std::uint64_t seed) {
+// Auto exposure (mean linear luminance to exposure_target) or the fixed exposure; the
+// luminance summed in pixel order in double.
+inline double exposureGain(const std::vector<float>& img, const CameraConfig& cfg_) {
   const int W = cfg_.width, H = cfg_.height;
   double gain = cfg_.exposure;
   if (cfg_.auto_exposure) {
@@ -93,14 +113,24 @@ inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cf
     const double mean = sum / (static_cast<double>(W) * H);
     gain = mean > 1e-12 ? std::clamp(cfg_.exposure_target / mean, 0.05, 1000.0) : 1.0;
   }
-  // Gamma 2.2 through a table; Gaussian sensor noise from a quantile table (deterministic).
-  constexpr int kLevels = 4096;
+  return gain;
+}
+
+constexpr int kGammaLevels = 4096;
+
+// Gamma 2.2 through a table of kGammaLevels + 1 entries.
+inline const std::vector<float>& gammaTable() {
   static const std::vector<float> gammaLut = [] {
-    std::vector<float> g(kLevels + 1);
-    for (int i = 0; i <= kLevels; ++i)
-      g[i] = static_cast<float>(std::pow(double(i) / kLevels, 1.0 / 2.2));
+    std::vector<float> g(kGammaLevels + 1);
+    for (int i = 0; i <= kGammaLevels; ++i)
+      g[i] = static_cast<float>(std::pow(double(i) / kGammaLevels, 1.0 / 2.2));
     return g;
   }();
+  return gammaLut;
+}
+
+// Gaussian sensor noise from a quantile table (deterministic): 4096 entries.
+inline const std::vector<float>& normalTable() {
   static const std::vector<float> normalLut = [] {
     // Inverse normal CDF at (i + 0.5) / 4096 by bisection on erfc (once).
     std::vector<float> q(4096);
@@ -115,6 +145,19 @@ inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cf
     }
     return q;
   }();
+  return normalLut;
+}
+
+// Linear BGR radiance (H x W x 3 floats) -> 8-bit BGR: exposure (auto or fixed), gamma 2.2 and
+// Gaussian sensor noise drawn from Rng(seed). The scalar form, used by renderCameraReference
+// and renderCameraPrevious.
+inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cfg_,
+                           std::uint64_t seed) {
+  const int W = cfg_.width, H = cfg_.height;
+  const double gain = exposureGain(img, cfg_);
+  constexpr int kLevels = kGammaLevels;
+  const std::vector<float>& gammaLut = gammaTable();
+  const std::vector<float>& normalLut = normalTable();
   Rng rng(seed);
   cv::Mat out(H, W, CV_8UC3);
   const float g = static_cast<float>(gain), sigma = static_cast<float>(cfg_.noise_sigma);
@@ -130,6 +173,81 @@ inline cv::Mat finishImage(const std::vector<float>& img, const CameraConfig& cf
       row[x] = cv::saturate_cast<uchar>(255.0f * o);
     }
   }
+  return out;
+}
+
+// finishImage with the same image, faster (CameraSimulator::render): rows split into
+// `threads` consecutive bands, each band's noise generator the sequential one advanced to the
+// band's first draw (the same draws), and the arithmetic in SSE2 (below).
+inline cv::Mat finishImageBands(const std::vector<float>& img, const CameraConfig& cfg_,
+                                std::uint64_t seed, int threads = 1) {
+  const int W = cfg_.width, H = cfg_.height;
+  const double gain = exposureGain(img, cfg_);
+  constexpr int kLevels = kGammaLevels;
+  const std::vector<float>& gammaLut = gammaTable();
+  const std::vector<float>& normalLut = normalTable();
+  cv::Mat out(H, W, CV_8UC3);
+  const float g = static_cast<float>(gain), sigma = static_cast<float>(cfg_.noise_sigma);
+  // Per channel value x of a row (the same float operations as the scalar form
+  //   v = min(max(radiance * g, 0), 1); (x % 5 == 0: bits = rng.next(), five 12-bit draws)
+  //   o = gammaLut[int(v * kLevels + 0.5)] + sigma * normalLut[bits & 4095]; bits >>= 12;
+  //   out = saturate_cast<uchar>(255 o)),
+  // four values at a time in SSE2 where no table is read: the gamma index, and the rounding
+  // (cvtps2dq rounds to nearest even as cvRound does) with the packs saturating to [0, 255].
+  std::vector<float> noise(4096);
+  for (int i = 0; i < 4096; ++i) noise[i] = sigma * normalLut[i];
+  const int n = W * 3;
+  auto rows = [&](Rng rng, int y0, int y1) {
+    std::vector<std::int32_t> gi(static_cast<size_t>(n) + 4);
+    std::vector<float> o(static_cast<size_t>(n) + 4);
+    const __m128 vg = _mm_set1_ps(g), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f),
+                 levels = _mm_set1_ps(static_cast<float>(kLevels)), half = _mm_set1_ps(0.5f),
+                 full = _mm_set1_ps(255.0f);
+    for (int y = y0; y < y1; ++y) {
+      const float* src = &img[static_cast<size_t>(y) * n];
+      int x = 0;
+      for (; x + 4 <= n; x += 4) {
+        const __m128 v = _mm_min_ps(_mm_max_ps(_mm_mul_ps(_mm_loadu_ps(src + x), vg), zero), one);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&gi[x]),
+                         _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, levels), half)));
+      }
+      for (; x < n; ++x) {
+        const float v = std::min(std::max(src[x] * g, 0.0f), 1.0f);
+        gi[x] = static_cast<int>(v * kLevels + 0.5f);
+      }
+      for (x = 0; x < n; x += 5) {
+        std::uint64_t bits = rng.next();  // five 12-bit draws per 64-bit number
+        for (int k = x; k < std::min(x + 5, n); ++k, bits >>= 12)
+          o[k] = gammaLut[gi[k]] + noise[bits & 4095];
+      }
+      uchar* row = out.ptr<uchar>(y);
+      for (x = 0; x + 16 <= n; x += 16) {
+        __m128i q[4];
+        for (int k = 0; k < 4; ++k)
+          q[k] = _mm_cvtps_epi32(_mm_mul_ps(full, _mm_loadu_ps(&o[x + 4 * k])));
+        _mm_storeu_si128(
+            reinterpret_cast<__m128i*>(row + x),
+            _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3])));
+      }
+      for (; x < n; ++x) row[x] = cv::saturate_cast<uchar>(255.0f * o[x]);
+    }
+  };
+  const int bands = std::max(1, std::min(threads, H));
+  const int draws_per_row = (W * 3 + 4) / 5;  // x % 5 == 0 for x in [0, 3 W)
+  Rng rng(seed);
+  std::vector<std::thread> pool;
+  int y0 = 0;
+  for (int b = 0; b < bands; ++b) {
+    const int y1 = static_cast<int>(static_cast<long long>(H) * (b + 1) / bands);
+    if (b + 1 < bands) {
+      pool.emplace_back(rows, rng, y0, y1);
+      for (long long k = 0; k < static_cast<long long>(y1 - y0) * draws_per_row; ++k) rng.next();
+    } else {
+      rows(rng, y0, y1);
+    }
+    y0 = y1;
+  }
+  for (auto& th : pool) th.join();
   return out;
 }
 

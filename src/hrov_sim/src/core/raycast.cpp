@@ -280,6 +280,24 @@ void Scene::accelerateCaps(int cells) {
   }
 }
 
+bool Scene::primitiveHull(int primitive, std::vector<Eigen::Vector3d>* points) const {
+  points->clear();
+  const Primitive& pr = prims_[primitive];
+  const Obstacle& ob = obs_[pr.owner];
+  if (pr.kind == Primitive::Kind::kWall) {
+    const size_t m = ob.polygon_ne.size(), i = static_cast<size_t>(pr.edge), j = (i + m - 1) % m;
+    for (size_t k : {j, i})
+      for (double z : {ob.top_depth, ob.bottom_depth})
+        points->emplace_back(ob.polygon_ne[k].x(), ob.polygon_ne[k].y(), z);
+    return true;
+  }
+  if (pr.kind == Primitive::Kind::kCap) {
+    for (const Eigen::Vector2d& q : ob.polygon_ne) points->emplace_back(q.x(), q.y(), pr.depth);
+    return true;
+  }
+  return false;
+}
+
 double Scene::reflectivity(int object) const {
   return object == RayHit::kSeabed ? world_.seabed_reflectivity : obs_[object].reflectivity;
 }

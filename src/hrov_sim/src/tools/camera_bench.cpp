@@ -1,8 +1,10 @@
-// Camera simulator speed, side by side with the previous implementation (issue 18):
-// renderCameraReference (camera_sim_reference.cpp, the renderer before issue 18) against
-// CameraSimulator::render with 1 thread and with 2 threads (CameraConfig::threads), the three
+// Camera simulator speed, side by side with the previous implementations (issue 18):
+// renderCameraReference (camera_sim_reference.cpp, the renderer before issue 18),
+// renderCameraPrevious (camera_sim_previous.cpp, after the first speed-up, 1 thread) and
+// CameraSimulator::render with 1 thread and with 2 threads (CameraConfig::threads), the four
 // interleaved in the same run on the same poses. Prints median wall-clock frame times, their
-// ratios, the reference's process CPU time per frame, and how far the images differ (max /
+// ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
+// it adds both threads' time), and how far the images differ from the reference's (max /
 // mean absolute difference per 8-bit channel value, share of differing channel values).
 //   camera_bench [--repeat N] [--worlds DIR]
 // Poses: the under_ice camera views of the scenario (ROV-T at the inner face at 5 m and under
@@ -75,19 +77,19 @@ int main(int argc, char** argv) {
     one.threads = 1;
     two.threads = 2;
     const hrov_sim::CameraSimulator cam1(one), cam2(two);
-    std::vector<double> t_ref, t_one, t_two, c_ref, c_one;
+    std::vector<double> t_ref, t_prev, t_one, t_two, c_ref, c_prev, c_one, c_two;
     double max_diff = 0, sum_diff = 0, n_vals = 0, n_diff = 0;
     std::printf(
-        "camera_bench: %dx%d, %d repetitions per view, interleaved (reference, new 1 thread, new 2 "
-        "threads)\n",
+        "camera_bench: %dx%d, %d repetitions per view, interleaved (reference, previous, new 1 "
+        "thread, new 2 threads)\n",
         one.width, one.height, repeat);
     for (const View& v : views) {
       const hrov_sim::World w = hrov_sim::World::loadFile(dir + "/" + v.world + ".yaml");
       hrov_sim::VehiclePose p;
       p.position_ned = {v.n, v.e, v.d};
       p.yaw = v.yaw_deg * hrov::kDegToRad;
-      std::vector<double> vr, v1, v2;
-      cv::Mat a, b, c;
+      std::vector<double> vr, vp, v1, v2;
+      cv::Mat a, b, c, e;
       for (int k = 0; k < repeat; ++k) {
         auto t0 = std::chrono::steady_clock::now();
         double c0 = cpuMs();
@@ -98,21 +100,32 @@ int main(int argc, char** argv) {
         c_ref.push_back(cpuMs() - c0);
         t0 = std::chrono::steady_clock::now();
         c0 = cpuMs();
+        e = hrov_sim::renderCameraPrevious(one, w, p, 1.5, 7);
+        vp.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+        c_prev.push_back(cpuMs() - c0);
+        t0 = std::chrono::steady_clock::now();
+        c0 = cpuMs();
         b = cam1.render(w, p, 1.5, 7);
         v1.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count());
         c_one.push_back(cpuMs() - c0);
         t0 = std::chrono::steady_clock::now();
+        c0 = cpuMs();
         c = cam2.render(w, p, 1.5, 7);
         v2.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count());
+        c_two.push_back(cpuMs() - c0);
       }
       if (a.size() != b.size() || a.type() != b.type())
         throw std::runtime_error("image sizes or types differ");
       if (cv::norm(b, c, cv::NORM_INF) != 0)
         throw std::runtime_error("1-thread and 2-thread images differ");
+      if (cv::norm(a, e, cv::NORM_INF) != 0)
+        throw std::runtime_error("the previous renderer's image differs from the reference's");
       cv::Mat d;
       cv::absdiff(a, b, d);
       double mx = 0;
@@ -124,26 +137,32 @@ int main(int argc, char** argv) {
       n_vals += static_cast<double>(d.total() * 3);
       n_diff += nz;
       std::printf(
-          "camera_bench:   %-10s (%5.1f, %5.1f, %4.1f, yaw %5.1f): reference %6.1f ms, new %6.1f "
-          "ms (%.2fx), "
-          "2 threads %6.1f ms (%.2fx); |diff| max %.0f mean %.4f, %.3f %% of values differ\n",
-          v.world, v.n, v.e, v.d, v.yaw_deg, median(vr), median(v1), median(vr) / median(v1),
-          median(v2), median(vr) / median(v2), mx, mean,
+          "camera_bench:   %-10s (%5.1f, %5.1f, %4.1f, yaw %5.1f): reference %6.1f ms, previous "
+          "%6.1f ms, new %6.1f ms (%.2fx previous), 2 threads %6.1f ms (%.2fx previous); |diff| "
+          "max %.0f mean %.4f, %.3f %% of values differ\n",
+          v.world, v.n, v.e, v.d, v.yaw_deg, median(vr), median(vp), median(v1),
+          median(vp) / median(v1), median(v2), median(vp) / median(v2), mx, mean,
           100.0 * nz / static_cast<double>(d.total() * 3));
       t_ref.insert(t_ref.end(), vr.begin(), vr.end());
+      t_prev.insert(t_prev.end(), vp.begin(), vp.end());
       t_one.insert(t_one.end(), v1.begin(), v1.end());
       t_two.insert(t_two.end(), v2.begin(), v2.end());
     }
     std::printf(
-        "camera_bench: all views, median ms/frame (%zu frames each): reference %.1f, new 1 thread "
-        "%.1f (%.2fx), "
-        "new 2 threads %.1f (%.2fx); CPU time reference %.1f, new %.1f (%.2fx)\n",
-        t_ref.size(), median(t_ref), median(t_one), median(t_ref) / median(t_one), median(t_two),
-        median(t_ref) / median(t_two), median(c_ref), median(c_one), median(c_ref) / median(c_one));
+        "camera_bench: all views, median wall ms/frame (%zu frames each): reference %.1f, "
+        "previous %.1f, new 1 thread %.1f (%.2fx previous, %.2fx reference), new 2 threads %.1f "
+        "(%.2fx previous, %.2fx reference)\n",
+        t_ref.size(), median(t_ref), median(t_prev), median(t_one), median(t_prev) / median(t_one),
+        median(t_ref) / median(t_one), median(t_two), median(t_prev) / median(t_two),
+        median(t_ref) / median(t_two));
+    std::printf(
+        "camera_bench: all views, median CPU ms/frame: reference %.1f, previous %.1f, new 1 "
+        "thread %.1f (%.2fx previous, %.2fx reference), new 2 threads %.1f (both threads)\n",
+        median(c_ref), median(c_prev), median(c_one), median(c_prev) / median(c_one),
+        median(c_ref) / median(c_one), median(c_two));
     std::printf(
         "camera_bench: images new vs reference: |diff| max %.0f mean %.4f grey levels, %.3f %% of "
-        "channel values "
-        "differ; 1 and 2 threads identical\n",
+        "channel values differ; previous == reference, 1 and 2 threads identical\n",
         max_diff, sum_diff / n_vals, 100.0 * n_diff / n_vals);
   } catch (const std::exception& e) {
     std::cerr << "camera_bench: " << e.what() << "\n";
