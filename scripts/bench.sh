@@ -24,7 +24,7 @@ run $bin/hrov_tether/tether_bench --repetitions 5
 section "Sonar simulator (under_ice, 512 beams, 60 m)"
 run $bin/hrov_sim/sonar_bench
 
-section "Camera simulator: previous renderer vs the current one (1 and 2 threads), same poses, interleaved"
+section "Camera simulator: reference (before issue 18), previous (first speed-up) and current renderer (1 and 2 threads), same poses, interleaved"
 run $bin/hrov_sim/camera_bench --repeat 5
 
 section "OctoMap per ping (insert + occupied voxels) vs the previous full-tree update and walk"
