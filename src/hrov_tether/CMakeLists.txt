@@ -97,6 +97,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(${PROJECT_NAME}_config_files_test PRIVATE
     HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
     HROV_SIM_WORLDS_DIR="${hrov_sim_SOURCE_PREFIX}/worlds")
+  # A weakened thruster from the same residual (issue 19), closed loop on the simulator's pieces.
+  catkin_add_gtest(${PROJECT_NAME}_thruster_residual_test test/thruster_residual_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_thruster_residual_test ${PROJECT_NAME}_core ${catkin_LIBRARIES} gtest_main)
   target_compile_definitions(${PROJECT_NAME}_config_test PRIVATE
     HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   target_compile_definitions(${PROJECT_NAME}_tether_supervisor_test PRIVATE

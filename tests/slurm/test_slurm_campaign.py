@@ -159,3 +159,49 @@ def test_cancelled_task_shows_as_failed_worlds(cluster, tmp_path):
     assert page.index('terminated') < page.index('<td>0</td>'), 'the failed world is not listed first'
     # Nothing of the cancelled run is left: no run_scenario, roslaunch, master or node.
     _wait_for('the cancelled run to be gone', lambda: not _procs_mentioning(os.path.join(out, 'runs', '001')), 60)
+
+
+def test_slurm_fault_campaign_gives_the_local_table(cluster, tmp_path):
+    """The fault family (issue 19) on the same engine: `campaign submit fault_campaign --family
+    faults --slurm` (2 runs as a 2-task array: run 0 healthy, run 1 with its seeded fault) merges
+    into the same rows and the same table as the local `campaign fault_campaign --family faults`."""
+    from hrov_bringup import campaign_faults
+    campaign = _campaign_path()
+    env = cluster.env()
+    env['HOME'] = str(tmp_path / 'home')
+    os.makedirs(env['HOME'])
+    out = str(tmp_path / 'slurm_faults')
+    runs = 2
+    p = subprocess.run([PY, campaign, 'submit', 'fault_campaign', '--family', 'faults', '--slurm', '--worlds', str(runs),
+                        '--tasks', '2', '--jobs', '1', '--seed', str(SEED), '--out', out], env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=120)
+    assert p.returncode == 0, p.stdout
+    with open(os.path.join(out, 'slurm', 'jobs.json')) as f:
+        jobs = json.load(f)
+    local_out = str(tmp_path / 'local_faults')
+    local = subprocess.run([PY, campaign, 'fault_campaign', '--family', 'faults', '--worlds', str(runs), '--seed',
+                            str(SEED), '--jobs', '1', '--out', local_out], env=dict(env, HOME=str(tmp_path / 'lh')),
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=1500)
+    assert local.returncode == 0, local.stdout[-3000:]
+    _wait_for('the merge job', lambda: _job_gone(cluster, jobs['merge_job']) and
+              os.path.exists(os.path.join(out, 'merged.json')), 1500, every=2.0)
+    with open(os.path.join(out, 'merged.json')) as f:
+        merged = json.load(f)
+    with open(os.path.join(local_out, 'shard_0_of_1.json')) as f:
+        here = json.load(f)
+    assert merged.get('family') == 'faults'
+    assert [r['world'] for r in merged['rows']] == list(range(runs))
+    skip = NOT_COMPARED + ('scenario_file',)
+    for a, b in zip(merged['rows'], here['rows']):
+        assert 'error' not in a, a
+        diff = {k: (a.get(k), b.get(k)) for k in set(a) | set(b) if k not in skip and a.get(k) != b.get(k)}
+        assert not diff, 'run %d: Slurm and local runs differ (Slurm, local): %s' % (a['world'], diff)
+    assert merged['rows'][1]['fault'] is not None and merged['rows'][0]['fault'] is None
+    merged['summary'].pop('missing_worlds')
+    assert merged['summary'] == here['summary']
+
+    def flat(rows):
+        return campaign_faults.table([dict(r, wall_s=0.0) for r in rows], campaign_faults.summary(rows))
+    assert flat(merged['rows']) == flat(here['rows'])
+    log = open(os.path.join(out, 'slurm', 'merge.log')).read()
+    assert 'detected' in log and 'false alarms' in log, log[-2000:]

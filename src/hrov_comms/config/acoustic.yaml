@@ -27,6 +27,8 @@ vehicle:
   budget_bytes: 1800              # frame budget (the code default, see VehicleOptions); the image takes what is left
   joystick_rate_hz: 10.0          # re-publication of the last joystick references
   joystick_timeout_s: 5.0         # no references for this long: stop re-publishing (vehicle stops)
+  link_silence_s: 15.0            # no operator frame (one every topside/period_s) for this long while
+                                  # untethered: fault link_silent on /hrov/faults/detections, s
   instant_alerts: true            # a new stopping alert also goes as an instant message
   images: true
   obstacle_distance_topic: hrov/sonar/closest_distance  # closest obstacle (Table A.3 obstacle_distance), m

@@ -101,6 +101,58 @@ NavData someNav() {
 
 // Table A.3: the vehicle's state arrives at the topside within each field's scale division,
 // angles sent in degrees and given back in radians; the obstacle distance with it.
+// Link silence (issue 19): untethered, no operator frame for link_silence_s is a link_silent
+// fault (one detection when it starts, one cleared when frames are heard again); the topside
+// frames every 3 s keep it quiet on a healthy link; tethered, the acoustic link is not the
+// vehicle's link and a dead one is no fault.
+TEST(GatewayLinkSilence, SilentUnderLossAndBackAfter) {
+  // The topside's frame carries at least the support ship's position (no frame without a field).
+  Link l;
+  l.topside.setShip({0, 0, 0});
+  l.vehicle.onMode(modeOf(mode::kAuvUnt));
+  l.vehicle.onNav(someNav());
+  l.runTo(60.0);
+  EXPECT_TRUE(all<FaultDetectionData>(l.from_vehicle).empty());
+  EXPECT_FALSE(l.vehicle.linkSilent());
+  // every packet lost from 60 to 100 s
+  l.channel->addLossWindow(60.0, 100.0, 1.0);
+  l.runTo(130.0);
+  const auto d = all<FaultDetectionData>(l.from_vehicle);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].kind, "link_silent");
+  EXPECT_EQ(d[0].target, "acoustic");
+  EXPECT_TRUE(d[0].active);
+  EXPECT_DOUBLE_EQ(d[0].bound, 15.0);
+  EXPECT_GT(d[0].value, 15.0);
+  // the last frame heard came at most one topside period (3 s) before the loss started
+  EXPECT_GE(d[0].stamp, 60.0 + 15.0 - 3.0 - 1e-6);
+  EXPECT_LE(d[0].stamp, 60.0 + 15.0 + 0.1);
+  EXPECT_FALSE(d[1].active);
+  // heard again with the first frame after the loss ends (within a period and its air time)
+  EXPECT_GT(d[1].stamp, 100.0);
+  EXPECT_LE(d[1].stamp, 100.0 + 3.0 + 2.0);
+  EXPECT_FALSE(l.vehicle.linkSilent());
+  // tethered: the same loss is no fault
+  Link t;
+  t.topside.setShip({0, 0, 0});
+  t.vehicle.onMode(modeOf(mode::kAuvT));
+  t.vehicle.onNav(someNav());
+  t.channel->addLossWindow(0.0, 100.0, 1.0);
+  t.runTo(60.0);
+  EXPECT_TRUE(all<FaultDetectionData>(t.from_vehicle).empty());
+}
+
+TEST(GatewayLinkSilence, BoundIsChecked) {
+  auto shared = makeShared();
+  auto channel = std::make_shared<AcousticChannel>();
+  EmulatedModem modem(channel, 1);
+  VehicleOptions o;
+  o.link_silence_s = 0.0;
+  EXPECT_THROW(VehicleGateway(shared, modem, o), std::invalid_argument);
+  o.link_silence_s = 7200.0;
+  EXPECT_THROW(VehicleGateway(shared, modem, o), std::invalid_argument);
+}
+
 TEST(GatewayMapping, VehicleStateTableA3) {
   Link l;
   l.vehicle.onMode(modeOf(mode::kAuvUnt));

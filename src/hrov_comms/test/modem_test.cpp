@@ -4,11 +4,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "hrov_comms/at_modem.h"
 #include "hrov_comms/frame.h"
 #include "hrov_comms/geo.h"
+#include "hrov_comms/link_watch.h"
 #include "hrov_comms/modem.h"
 
 using namespace hrov_comms;
@@ -189,6 +191,79 @@ TEST(ModemEmulator, SeededLossAndBitErrorsRepeat) {
   EXPECT_EQ(a.second.lost_random, 200u - a.first.size());
   EXPECT_GT(a.second.corrupted, a.first.size() / 2);
   // The frame CRC catches the flips (bad_crc), it does not let them through.
+}
+
+// Issue 19, the link as a fault kind: a loss window raises the loss rate over its interval only,
+// and a channel with a window that never applies draws exactly what it drew without one.
+TEST(ModemEmulator, LossWindowRaisesTheLossRateOverItsInterval) {
+  auto once = [](bool window, double p_win) {
+    ModemConfig c;
+    c.packet_loss = 0.1;
+    c.burst_retries = 0;
+    c.seed = 3;
+    Pair p(c);
+    if (window) p.ch->addLossWindow(40.0, 80.0, p_win);
+    std::vector<int> got;  // index of each packet that arrived
+    double t = 0;
+    for (int i = 0; i < 200; ++i) {
+      p.veh.send(PacketKind::kBurst, bytes(50, static_cast<uint8_t>(i)));
+      for (const auto& e : run(p, t, t + 0.5))
+        if (e.second.type == ModemEvent::kReceived) got.push_back(e.second.data[0]);
+      t += 0.55;
+    }
+    return got;
+  };
+  const auto base = once(false, 0), blackout = once(true, 1.0), half = once(true, 0.5),
+             never = once(true, 0.1);
+  // The same draws: a window at the configured rate changes nothing.
+  EXPECT_EQ(never, base);
+  // Sent at i * 0.55 s: packets 73..145 arrive inside [40, 80) s.
+  auto inside = [](const std::vector<int>& v) {
+    int n = 0;
+    for (int i : v) n += (i >= 73 && i <= 144) ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(inside(blackout), 0);
+  EXPECT_GT(inside(base), 55);
+  EXPECT_LT(inside(half), inside(base) * 3 / 4);
+  EXPECT_GT(inside(half), 20);
+  // Outside the window nothing changes.
+  auto outside = [](const std::vector<int>& v) {
+    std::vector<int> o;
+    for (int i : v)
+      if (i < 72 || i > 145) o.push_back(i);
+    return o;
+  };
+  EXPECT_EQ(outside(blackout), outside(base));
+  EXPECT_EQ(outside(half), outside(base));
+  Pair p{ModemConfig()};
+  EXPECT_THROW(p.ch->addLossWindow(5.0, 5.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(p.ch->addLossWindow(5.0, 6.0, 1.5), std::invalid_argument);
+  EXPECT_NO_THROW(p.ch->addLossWindow(5.0, std::numeric_limits<double>::infinity(), 1.0));
+}
+
+// The vehicle side's link watch: silent after bound_s without a frame, back on the next frame;
+// not counted while tethered; the clock starts when the link comes into use.
+TEST(LinkSilence, SilentAfterTheBoundBackOnTheNextFrame) {
+  LinkSilence w(15.0);
+  using C = LinkSilence::Change;
+  EXPECT_EQ(w.check(0.0, false), C::kNone);
+  EXPECT_EQ(w.check(100.0, false), C::kNone);  // tethered: never silent
+  EXPECT_EQ(w.check(100.05, true), C::kNone);  // untethered from 100 s: counted from there
+  EXPECT_EQ(w.check(115.0, true), C::kNone);
+  EXPECT_EQ(w.check(115.1, true), C::kSilent);
+  EXPECT_TRUE(w.silent());
+  EXPECT_EQ(w.check(120.0, true), C::kNone);  // once
+  w.heard(121.0);
+  EXPECT_EQ(w.check(121.0, true), C::kBack);
+  for (double t = 121.0; t < 200.0; t += 3.0) {  // a frame every 3 s: never silent
+    w.heard(t);
+    EXPECT_EQ(w.check(t + 0.05, true), C::kNone);
+  }
+  EXPECT_EQ(w.check(230.0, true), C::kSilent);
+  EXPECT_EQ(w.check(231.0, false), C::kBack);  // tethered again
+  EXPECT_THROW(LinkSilence(0.0), std::invalid_argument);
+  EXPECT_THROW(LinkSilence(std::nan("")), std::invalid_argument);
 }
 
 TEST(ModemEmulator, ConfigIsValidated) {

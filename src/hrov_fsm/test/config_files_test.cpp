@@ -83,3 +83,26 @@ TEST(ConfigFiles, OutOfBoundValuesNameFieldValueAndBound) {
       << joined(q.problems());
   EXPECT_TRUE(anyContains(q.problems(), "max_future_stamp_s", "below")) << joined(q.problems());
 }
+
+// The ascent rate of a 'surface' answer (issue 19): within the vehicle's top speed and at most
+// max_heave_m_s (a heave reference the selection would refuse otherwise).
+TEST(ConfigFiles, SurfaceRateIsBoundedByMaxHeave) {
+  XmlRpc::XmlRpcValue w = hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml);
+  w["max_heave_m_s"] = 0.5;
+  w["surface_rate_m_s"] = 0.8;
+  hrov::ParamLoader q(w, "hrov_fsm/RefSelNodelet");
+  hrov_fsm::readRefSelOptions(q);
+  ASSERT_EQ(q.problems().size(), 1u) << joined(q.problems());
+  EXPECT_TRUE(anyContains(q.problems(), "surface_rate_m_s = 0.8", "max_heave_m_s = 0.5"))
+      << joined(q.problems());
+  XmlRpc::XmlRpcValue z = hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml);
+  z["surface_rate_m_s"] = 0.0;
+  hrov::ParamLoader r(z, "hrov_fsm/RefSelNodelet");
+  hrov_fsm::readRefSelOptions(r);
+  ASSERT_EQ(r.problems().size(), 1u) << joined(r.problems());
+  EXPECT_TRUE(anyContains(r.problems(), "surface_rate_m_s = 0", "(0, 1.5] m/s"))
+      << joined(r.problems());
+  // the shipped value
+  hrov::ParamLoader s(hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml), "hrov_fsm/RefSelNodelet");
+  EXPECT_DOUBLE_EQ(hrov_fsm::readRefSelOptions(s).limits.surface_rate, 0.25);
+}

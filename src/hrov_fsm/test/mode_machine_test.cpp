@@ -280,3 +280,57 @@ TEST(ModeMachine, CoControlAlertsEveryOption) {
       }
     }
 }
+
+// Issue 19: "surface" as an answer of a fault alert. The mode is kept, the machine is stopped
+// and surfacing until the operator's next accepted mode request (the current mode resumes it).
+TEST(ModeMachine, SurfaceAnswerSurfacesUntilTheNextModeRequest) {
+  std::vector<std::string> log;
+  ModeMachine m(Mode::kAuvUnt, {}, [&](double, const std::string& c, const std::string& t) {
+    log.push_back(c + ": " + t);
+  });
+  Alert a;
+  a.type = AlertType::kOther;
+  a.stops_vehicle = true;
+  a.text = "fault: depth_stuck depth";
+  a.options = {"switch_to_rov", "continue", "surface"};
+  const uint32_t id = m.raise(a, 5.0);
+  ASSERT_NE(id, 0u);
+  EXPECT_FALSE(m.surfacing());
+  const Outcome o = m.answer(id, "surface", 6.0);
+  EXPECT_TRUE(o.accepted);
+  EXPECT_EQ(o.mode, Mode::kAuvUnt);
+  EXPECT_TRUE(m.surfacing());
+  EXPECT_TRUE(m.stopped());  // every source overridden while surfacing
+  EXPECT_TRUE(m.pending().empty());
+  bool logged = false;
+  for (const auto& l : log) logged |= l.rfind("MODE: surfacing in AUV-UNT (alert 1)", 0) == 0;
+  EXPECT_TRUE(logged);
+  // The current mode again resumes it; a new alert is not blocked by the surfacing.
+  EXPECT_TRUE(m.request(Mode::kAuvUnt, 7.0).accepted);
+  EXPECT_FALSE(m.surfacing());
+  EXPECT_FALSE(m.stopped());
+  EXPECT_EQ(log.back(), "MODE: surfacing ended (operator: resume AUV-UNT)");
+  // A hand-over ends it as well (a mode change, not refused while surfacing).
+  const uint32_t id2 = m.raise(a, 8.0);
+  ASSERT_NE(id2, 0u);
+  EXPECT_TRUE(m.answer(id2, "surface", 9.0).accepted);
+  EXPECT_TRUE(m.surfacing());
+  const Outcome o2 = m.request(Mode::kRovUnt, 10.0);
+  EXPECT_TRUE(o2.accepted);
+  EXPECT_EQ(m.mode(), Mode::kRovUnt);
+  EXPECT_FALSE(m.surfacing());
+  // "surface" is only an answer where the alert offers it.
+  Alert b = a;
+  b.options = {"acknowledge"};
+  const uint32_t id3 = m.raise(b, 11.0);
+  ASSERT_NE(id3, 0u);
+  EXPECT_FALSE(m.answer(id3, "surface", 12.0).accepted);
+  EXPECT_FALSE(m.surfacing());
+  // A refused mode request while surfacing leaves it surfacing (nothing half applied).
+  ModeMachine m2(Mode::kAuvUnt);
+  Alert c = a;
+  const uint32_t id4 = m2.raise(c, 1.0);
+  ASSERT_TRUE(m2.answer(id4, "surface", 2.0).accepted);
+  EXPECT_FALSE(m2.request(Mode::kRovT, 3.0).accepted);  // autonomy and tether at once
+  EXPECT_TRUE(m2.surfacing());
+}

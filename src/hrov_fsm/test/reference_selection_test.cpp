@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hrov_common/angles.h"
@@ -354,4 +355,50 @@ TEST(ReferenceSelection, CoControlStationKeeping) {
   sel = s.select(1.5, nav);
   EXPECT_EQ(sel.source, Source::kStop);
   EXPECT_DOUBLE_EQ(sel.refs.surge.value, 0.0);
+}
+
+// Issue 19: surfacing overrides every source: zero speeds, the heading held, the depth reference
+// a ramp from the depth of when it began to 0 at surface_rate, then the sources again.
+TEST(ReferenceSelection, SurfacingRampsTheDepthToZero) {
+  RefLimits lim;
+  lim.surface_rate = 0.25;
+  ReferenceSelector s(lim);
+  s.setMode(Mode::kAuvUnt, false);
+  NavSample nav;
+  nav.north = 3;
+  nav.east = 4;
+  nav.depth = 8.0;
+  nav.yaw = 0.7;
+  s.submit(Source::kMission, mission(10.0));
+  EXPECT_EQ(s.select(10.0, nav).source, Source::kMission);
+  s.setSurfacing(true);
+  s.setMode(Mode::kAuvUnt, true);  // the mode machine is stopped while surfacing
+  double last = 1e9;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = 10.05 + 0.05 * k;
+    s.submit(Source::kMission, mission(t));
+    s.submit(Source::kJoystick, joystick(t));
+    const Selected sel = s.select(t, nav);
+    ASSERT_EQ(sel.source, Source::kSurface);
+    EXPECT_EQ(sel.dof_source[2], Source::kSurface);
+    EXPECT_EQ(sel.dof_source[0], Source::kStop);
+    ASSERT_TRUE(sel.refs.depth.valid);
+    EXPECT_FALSE(sel.refs.heave.valid);
+    EXPECT_NEAR(sel.refs.depth.value, std::max(0.0, 8.0 - 0.25 * (t - 10.05)), 1e-9);
+    EXPECT_LE(sel.refs.depth.value, last);
+    last = sel.refs.depth.value;
+    EXPECT_DOUBLE_EQ(sel.refs.surge.value, 0.0);
+    EXPECT_DOUBLE_EQ(sel.refs.sway.value, 0.0);
+    EXPECT_NEAR(sel.refs.yaw.value, 0.7, 1e-12);
+    nav.depth = std::max(0.0, nav.depth - 0.0125);  // the vehicle follows at the rate
+  }
+  EXPECT_DOUBLE_EQ(last, 0.0);
+  // Surfacing ends: the mission again.
+  s.setSurfacing(false);
+  s.setMode(Mode::kAuvUnt, false);
+  s.submit(Source::kMission, mission(60.0));
+  const Selected sel = s.select(60.0, nav);
+  EXPECT_EQ(sel.source, Source::kMission);
+  EXPECT_DOUBLE_EQ(sel.refs.depth.value, 10.0);
+  EXPECT_STREQ(sourceName(Source::kSurface), "surface");
 }

@@ -101,6 +101,30 @@ TEST(Faults, RefusesWithKeyValueBoundAndLine) {
   EXPECT_NE(e.find("(line 3)"), std::string::npos) << e;
 }
 
+// The link as a fault kind (issue 19): `loss` on target link with its loss rate; applied by the
+// modem emulator, so the simulator's sensors are untouched by it.
+TEST(Faults, LinkLoss) {
+  std::string e = refusal(
+      "faults:\n  - {kind: loss, target: link, start_s: 30, duration_s: 40, probability: 1.5}\n");
+  EXPECT_NE(
+      e.find("faults[0].probability = 1.5 is outside (0, 1] (packet loss rate; 1 = blackout)"),
+      std::string::npos)
+      << e;
+  EXPECT_NE(e.find("(line 2)"), std::string::npos) << e;
+  e = refusal("faults:\n  - {kind: dropout, target: link, start_s: 30, duration_s: 40}\n");
+  EXPECT_NE(e.find("'dropout' does not apply to link (kinds: loss)"), std::string::npos) << e;
+  e = refusal("faults:\n  - {kind: loss, target: dvl, start_s: 30, duration_s: 40}\n");
+  EXPECT_NE(e.find("'loss' does not apply to dvl"), std::string::npos) << e;
+  Fault f;
+  f.kind = "loss";
+  f.target = "link";
+  f.start_s = 30;
+  f.duration_s = 40;
+  f.probability = 0.8;
+  EXPECT_NO_THROW(f.validate(kNames, "f"));
+  EXPECT_EQ(f.describe(), "loss link rate 0.8 at 30 s, for 40 s");
+}
+
 TEST(Faults, InjectorRefusesAtRunTimeAndStartsNowInThePast) {
   FaultInjector inj({}, kNames, 1);
   Fault f;

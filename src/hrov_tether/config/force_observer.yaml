@@ -33,3 +33,18 @@ observer:                   # EKF with disturbance states (force_observer.h); or
   initial_disturbance_sigma: [50.0, 50.0, 50.0, 10.0]    # N, N m, (0, 1e5]
   thrust_substep_s: 0.01    # sub-step of the thruster lag within a tick, s, [1e-4, 0.1]
   max_gap_s: 1.0            # a longer gap between navigation samples restarts the estimate, s, [0.01, 1]
+thruster_residual:          # a weakened thruster without RPM feedback (issue 19, thruster_residual.h)
+  enabled: true             # publish thruster_weak detections on /hrov/faults/detections
+  window_s: 20.0            # sliding window of the fit, s, [1, 600]
+  eval_period_s: 0.5        # s
+  min_loss: 0.3             # report a thruster that gives <= 70 % of the modelled thrust, [0.05, 0.99]
+  max_loss: 1.3             # a fitted loss above this is no thruster's, [min_loss, 3]
+  min_excitation_n: 1.0     # RMS variation of the thruster's force over the window, N
+  min_explained: 0.5        # of the window's residual variance the joint fit explains
+  max_other_loss: 0.15      # every other thruster's fitted |loss| at most this, [0, min_loss]
+  min_z: 5.0                # the loss over its standard error
+  min_condition: 1.0e-3     # smallest / largest eigenvalue of the normal equations (excitation)
+  hold_s: 2.0               # suspected this long before it is flagged, s
+  sigma_surge_n: 2.0        # weights of the residual: N, N, N m
+  sigma_sway_n: 2.0
+  sigma_yaw_n_m: 0.5

@@ -19,6 +19,10 @@ detections (/hrov/faults/detections, hrov_msgs/FaultDetection: found without the
   alert_raised       an alert on /hrov/alerts whose text contains `contains`: value = its time
   depth_held         from settle_s (default 5) after the first `detect` detection to the end of
                      the run: max - min of the true depth, m <= bound
+  surfaced           an alert answered "surface" (logbook): value = the time from the answer
+                     until the true depth is below surface_m (default 0.5), s <= bound; the
+                     detail has the fastest ascent over 1 s (m/s, <= max_rate when given) and
+                     the logbook's surfacing entries. Fails when it never gets there.
 """
 import math
 
@@ -167,6 +171,35 @@ def depth_held(run, c, ctx):
             'detail': 'true depth %.2f..%.2f m from %.1f to %.1f s' % (d.min(), d.max(), t0, tr.t[-1])}
 
 
+def surfaced(run, c, ctx):
+    ans = [(t, x) for t, _, x in run.logbook if x.startswith('alert ') and x.endswith('answered: surface')]
+    if not ans:
+        return {'value': None, 'bound': c['bound'], 'pass': False, 'detail': 'no alert answered "surface"'}
+    t0 = ans[0][0]
+    tr = run.truth
+    lim = c.get('surface_m', 0.5)
+    m = (tr.t >= t0) & (tr.depth < lim)
+    entries = ['%.2f %s' % (t, x) for t, _, x in run.logbook if 'surfac' in x and t >= t0 - 1e-6]
+    after = tr.t >= t0
+    rate = None
+    if after.sum() > 1:
+        ta, da = tr.t[after], tr.depth[after]
+        # fastest ascent over 1 s windows (the ramp, not the noise of one tick)
+        j = np.searchsorted(ta, ta + 1.0)
+        ok = j < len(ta)
+        if ok.any():
+            rate = round(float(np.max((da[ok] - da[j[ok]]) / (ta[j[ok]] - ta[ok]))), 3)
+    if not m.any():
+        return {'value': None, 'bound': c['bound'], 'pass': False,
+                'detail': {'answered_s': round(t0, 2), 'min_depth_m': round(float(tr.depth[after].min()), 3)
+                           if after.any() else None, 'logbook': entries}}
+    v = round(float(tr.t[m][0] - t0), 2)
+    ok = v <= c['bound'] and (c.get('max_rate') is None or (rate is not None and rate <= c['max_rate']))
+    return {'value': v, 'bound': c['bound'], 'pass': ok,
+            'detail': {'answered_s': round(t0, 2), 'max_ascent_m_s': rate, 'max_rate': c.get('max_rate'),
+                       'logbook': entries}}
+
+
 CRITERIA = {
     'fault_marks': fault_marks,
     'detection_delay': detection_delay,
@@ -175,4 +208,5 @@ CRITERIA = {
     'outlier_effect': outlier_effect,
     'alert_raised': alert_raised,
     'depth_held': depth_held,
+    'surfaced': surfaced,
 }

@@ -22,6 +22,7 @@
 #include "hrov_comms/frame_schedule.h"
 #include "hrov_comms/gateway_types.h"
 #include "hrov_comms/geo.h"
+#include "hrov_comms/link_watch.h"
 #include "hrov_comms/modem.h"
 #include "hrov_comms/schema.h"
 #include "hrov_comms/vq_codec.h"
@@ -153,6 +154,10 @@ struct VehicleOptions {
   bool instant_alerts = true;
   bool images = true;
   double ratio_field_scale = 10.0;  // debt_compression_ratio field = ratio / scale
+  // No operator frame for this long while untethered: fault link_silent (issue 19). Five
+  // topside frames (3 s period): the 10 s blackout of virtual_tether_blackout is an outage the
+  // link rides through, not a fault.
+  double link_silence_s = 15.0;
 };
 
 // In the vehicle manager: the vehicle's state -> vehicle-to-operator frames; operator-to-vehicle
@@ -181,6 +186,7 @@ class VehicleGateway : public GatewayBase {
   double cameraRatio() const { return ratio_; }
   const std::string& taskName() const { return task_name_; }
   std::optional<bool> taskFlag() const { return task_flag_; }
+  bool linkSilent() const { return silence_.silent(); }
 
  private:
   bool untethered() const;
@@ -189,8 +195,10 @@ class VehicleGateway : public GatewayBase {
   void sendState(double now);
   void sendInstantAlert(double now);
   bool addImage(Message& m, size_t room, double now);
+  void checkLink(double now);
 
   VehicleOptions o_;
+  LinkSilence silence_;  // operator frames heard (link_watch.h)
   // inputs
   std::optional<NavData> nav_;
   std::optional<ModeData> mode_;

@@ -179,13 +179,20 @@ struct ControlError {  // std_msgs/String on topside/control/errors
 struct ObstacleDistance {  // std_msgs/Float64 on topside/obstacle_distance
   double data = 0;
 };
+struct FaultDetectionData {  // hrov_msgs/FaultDetection on hrov/faults/detections
+  double stamp = 0;
+  std::string kind, target;
+  bool active = false;
+  double confidence = 0, value = 0, bound = 0;
+  std::string response, detail;
+};
 
 // One thing a gateway step gives out. The ROS layer publishes the outputs in order (the
 // order of the step, so that every subscriber sees what the former ROS-only gateway gave).
 using Output = std::variant<LinkStatsData, WaypointData, MissionData, TaskCommand, RefsData,
                             ModeRequestData, ModeConfirmationData, AlertAnswer, ShipPosition,
                             AvoidanceEnable, NavData, ModeData, AlertData, TaskData, ControlError,
-                            ObstacleDistance, LinkImageData, DecodedImage>;
+                            ObstacleDistance, LinkImageData, DecodedImage, FaultDetectionData>;
 
 // Log lines of a step (the ROS layer prints them; throttling is done by the core, on the
 // step's time).

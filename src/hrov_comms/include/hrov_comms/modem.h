@@ -18,6 +18,10 @@
 //     bit_error_rate; the packet is delivered corrupted: the frame CRC has to catch it);
 //   * blackouts: intervals [start, end) of simulation time in which every arrival is lost
 //     (fault injection);
+//   * loss windows (issue 19, the link as a fault kind: hrov_sim `{kind: loss, target: link}`):
+//     intervals [start, end) in which the loss rate is raised to p (the larger of p and
+//     packet_loss applies to an arrival that overlaps one; the same random draw, so a run
+//     without one is unchanged);
 //   * burst data is acknowledged by the remote modem: DELIVERED after the acknowledgement
 //     is back (arrival end + ack airtime + propagation), else retransmitted up to
 //     burst_retries times, then FAILED. Burst packets stream back to back; an instant message
@@ -116,6 +120,9 @@ class AcousticChannel {
   double range() const;
   // Adds a blackout [start, end) (simulation seconds).
   void addBlackout(double start_s, double end_s);
+  // Raises the loss rate to p in [start, end) (end may be +inf: permanent). Throws
+  // std::invalid_argument on a NaN, end <= start or p outside [0, 1].
+  void addLossWindow(double start_s, double end_s, double p);
 
   // Queues a packet at end `from` at the channel's current time; returns its send id.
   // ack = false (instant messages only): sent once without acknowledgement; the receiver sends
@@ -163,6 +170,7 @@ class AcousticChannel {
   static int check(int end);
   double earliestStart(int e) const;
   bool inBlackout(double a, double b) const;
+  double lossRate(double a, double b) const;
   void startTransmission(int e, double t);
   void completeArrival(size_t idx);
   void corrupt(std::vector<uint8_t>& d);
@@ -175,6 +183,10 @@ class AcousticChannel {
   End ends_[2];
   std::vector<InFlight> flights_;
   std::vector<Notice> notices_;
+  struct LossWindow {
+    double start, end, p;
+  };
+  std::vector<LossWindow> loss_windows_;
 };
 
 // One end of an AcousticChannel as a ModemLink. poll(now) advances the (shared) channel.

@@ -296,7 +296,9 @@ std::vector<GatewayBase::Received> GatewayBase::pollModem(double now) {
 
 VehicleGateway::VehicleGateway(std::shared_ptr<GatewayShared> shared, ModemLink& modem,
                                const VehicleOptions& o)
-    : GatewayBase(std::move(shared), modem, Direction::kVehicleToOperator, o.schedule), o_(o) {
+    : GatewayBase(std::move(shared), modem, Direction::kVehicleToOperator, o.schedule),
+      o_(o),
+      silence_(o.link_silence_s) {
   if (!(o_.joystick_rate_hz > 0) || !(o_.joystick_timeout_s > 0))
     throw std::invalid_argument("vehicle/joystick_rate_hz and joystick_timeout_s must be > 0");
   if (!(o_.ratio_field_scale > 0))
@@ -324,7 +326,11 @@ StepOutput VehicleGateway::tick(double now) {
     applyImageRequest(*wired_request_);
     wired_request_.reset();
   }
-  for (const Received& r : pollModem(now)) apply(r.message, now);
+  for (const Received& r : pollModem(now)) {
+    silence_.heard(now);
+    apply(r.message, now);
+  }
+  checkLink(now);
   // confirmations of the mode requests that came over this link
   for (const auto& c : confirmations_)
     if (pending_request_ != 0 && c.request_id == pending_request_) {
@@ -382,6 +388,38 @@ StepOutput VehicleGateway::tick(double now) {
     sendInstantAlert(now);
   if (schedule_.due(now) && nav_) sendState(now);
   return takeOutput();
+}
+
+// Link silence (issue 19): no operator frame for link_silence_s while untethered is a fault
+// found on the vehicle side, from the frames that arrived only (FaultDetection link_silent);
+// the control nodelet raises the alert proposing the way out through the modes. In ROV-UNT
+// the joystick's own timeout (joystick_timeout_s) has stopped the vehicle by then.
+void VehicleGateway::checkLink(double now) {
+  const LinkSilence::Change c = silence_.check(now, untethered());
+  if (c == LinkSilence::Change::kNone) return;
+  FaultDetectionData d;
+  d.stamp = std::max(0.0, now);
+  d.kind = "link_silent";
+  d.target = "acoustic";
+  d.active = c == LinkSilence::Change::kSilent;
+  d.value = std::min(silence_.silentFor(now), 1e9);
+  d.bound = silence_.bound();
+  d.confidence = d.active ? 1.0 - d.bound / std::max(d.value, d.bound) : 0.0;
+  char buf[160];
+  if (d.active) {
+    std::snprintf(buf, sizeof buf, "no operator frame for %.1f s (bound %.1f s)", d.value, d.bound);
+    d.response = "joystick references stopped; autonomous tasks go on";
+  } else {
+    std::snprintf(
+        buf, sizeof buf, "%s",
+        untethered() ? "operator frames heard again" : "tethered: the wired link is used");
+  }
+  d.detail = buf;
+  char line[200];
+  std::snprintf(line, sizeof line, "acoustic: t=%.2f link %s: %s", now,
+                d.active ? "silent" : "back", buf);
+  log(LogLine::kWarn, line);
+  emit(d);
 }
 
 void VehicleGateway::apply(const Message& m, double now) {

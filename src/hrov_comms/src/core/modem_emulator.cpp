@@ -80,6 +80,23 @@ void AcousticChannel::addBlackout(double start_s, double end_s) {
   config_.blackouts.emplace_back(start_s, end_s);
 }
 
+void AcousticChannel::addLossWindow(double start_s, double end_s, double p) {
+  if (!(std::isfinite(start_s) && !std::isnan(end_s) && end_s > start_s))
+    throw std::invalid_argument(
+        "AcousticChannel::addLossWindow: need a finite start < end (end may be +inf)");
+  if (!(p >= 0.0 && p <= 1.0))
+    throw std::invalid_argument("AcousticChannel::addLossWindow: loss rate " + std::to_string(p) +
+                                " outside [0, 1]");
+  loss_windows_.push_back({start_s, end_s, p});
+}
+
+double AcousticChannel::lossRate(double a, double b) const {
+  double p = config_.packet_loss;
+  for (const LossWindow& w : loss_windows_)
+    if (w.start < b && w.end > a) p = std::max(p, w.p);
+  return p;
+}
+
 uint32_t AcousticChannel::send(int from, PacketKind kind, const std::vector<uint8_t>& data,
                                bool ack) {
   End& e = ends_[check(from)];
@@ -194,7 +211,7 @@ void AcousticChannel::completeArrival(size_t idx) {
     if (overlap) {
       why = "half_duplex";
       ++rx.counters.lost_half_duplex;
-    } else if (u < config_.packet_loss) {
+    } else if (u < lossRate(f.arr_start, f.arr_end)) {
       why = "lost";
       ++rx.counters.lost_random;
     }

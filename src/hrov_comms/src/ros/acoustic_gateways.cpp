@@ -66,6 +66,7 @@ VehicleGatewayRos::VehicleGatewayRos(ros::NodeHandle& nh, const VehicleRosOption
   answer_pub_ = nh.advertise<hrov_msgs::AlertResponse>("hrov/alert_response", 10);
   ship_pub_ = nh.advertise<geometry_msgs::PointStamped>("hrov/comms/ship", 1, true);
   avoid_pub_ = nh.advertise<std_msgs::Bool>("hrov/avoidance/enable", 1, true);
+  detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("hrov/faults/detections", 10);
   VehicleGateway& c = core_;
   subs_.push_back(sub<hrov_msgs::NavState>(nh, "hrov/nav/state", 2, mu_,
                                            [&c](auto& m) { c.onNav(fromMsg(*m)); }));
@@ -134,7 +135,9 @@ void VehicleGatewayRos::publish(const StepOutput& out) {
       std_msgs::Bool b;
       b.data = e->data;
       avoid_pub_.publish(b);
-    } else
+    } else if (auto* f = std::get_if<FaultDetectionData>(&o))
+      detect_pub_.publish(toMsg(*f));
+    else
       ROS_ERROR_THROTTLE(10.0, "acoustic: vehicle gateway output %zu has no topic", o.index());
   }
 }

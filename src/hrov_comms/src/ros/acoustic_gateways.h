@@ -32,7 +32,7 @@ class VehicleGatewayRos {
   VehicleGateway core_;
   hrov::FrameIds frames_;
   ros::Publisher stats_pub_, wp_pub_, mission_pub_, task_cmd_pub_, joy_pub_, mode_req_pub_,
-      conf_refuse_pub_, answer_pub_, ship_pub_, avoid_pub_;
+      conf_refuse_pub_, answer_pub_, ship_pub_, avoid_pub_, detect_pub_;
   std::vector<ros::Subscriber> subs_;
 };
 

@@ -8,15 +8,24 @@
 // With at_server_port >= 0 the topside end is served over TCP (AT command subset, 127.0.0.1)
 // instead, for a topside gateway on another ROS master (TopsideGatewayNodelet).
 //
+// The link as a fault kind (issue 19): a mark of an injected `{kind: loss, target: link}` on
+// sim/faults (hrov_sim/faults.h; from the scenario's `faults:` or sim/faults/inject) raises
+// the emulator's loss rate over the fault's interval (AcousticChannel::addLossWindow). It takes
+// effect from the tick the mark is published on: arrivals decided between the fault's start and
+// that tick (less than one simulator tick) keep the configured rate.
+//
 // Parameters (private, validated, unknown keys refused; see config/acoustic.yaml and
 // gateway_params.h): modem/*, key_file, create_key_if_missing, schema_file, codebook_file,
 // mac_bits, geo/*, vehicle/*, topside/*, at_server_port, the frame ids of hrov::FrameIds,
 // lockstep_participant.
 #include <geometry_msgs/PointStamped.h>
+#include <hrov_msgs/FaultEvent.h>
 #include <hrov_msgs/NavState.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <pluginlib/class_list_macros.hpp>
+
+#include <limits>
 
 #include "acoustic_gateways.h"
 #include "gateway_params.h"
@@ -62,6 +71,7 @@ class AcousticLinkNodelet : public nodelet::Nodelet {
       throw std::runtime_error(std::string("acoustic: ") + e.what());
     }
     ship_sub_ = nh.subscribe("sim/ship", 1, &AcousticLinkNodelet::onShip, this);
+    fault_sub_ = nh.subscribe("sim/faults", 20, &AcousticLinkNodelet::onFault, this);
     tick_sub_ = nh.subscribe("sim/ground_truth", 10, &AcousticLinkNodelet::onTick, this,
                              ros::TransportHints().tcpNoDelay());
   }
@@ -70,6 +80,21 @@ class AcousticLinkNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lk(mu_);
     ship_ = {s->point.x, s->point.y, s->point.z};
     if (topside_) topside_->setShip(ship_);
+  }
+
+  void onFault(const hrov_msgs::FaultEvent::ConstPtr& f) {
+    if (f->event != "start" || f->target != "link" || f->kind != "loss") return;
+    const double end =
+        f->permanent ? std::numeric_limits<double>::infinity() : f->start_s + f->duration_s;
+    const double p = f->probability > 0 ? f->probability : 1.0;
+    std::lock_guard<std::mutex> lk(mu_);
+    try {
+      channel_->addLossWindow(f->start_s, end, p);
+      NODELET_WARN("acoustic: link fault: loss rate %.3f from %.2f s %s", p, f->start_s,
+                   f->permanent ? "on (permanent)" : ("to " + std::to_string(end) + " s").c_str());
+    } catch (const std::invalid_argument& e) {
+      NODELET_ERROR("acoustic: link fault ignored: %s", e.what());
+    }
   }
 
   void onTick(const hrov_msgs::NavState::ConstPtr& gt) {
@@ -97,7 +122,7 @@ class AcousticLinkNodelet : public nodelet::Nodelet {
   std::unique_ptr<AtModemServer> server_;
   Vec3 ship_;
   hrov::LockstepParticipant lockstep_;
-  ros::Subscriber ship_sub_, tick_sub_;
+  ros::Subscriber ship_sub_, tick_sub_, fault_sub_;
 };
 
 }  // namespace hrov_comms

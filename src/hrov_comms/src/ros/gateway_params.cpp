@@ -113,6 +113,7 @@ VehicleRosOptions readVehicleOptions(hrov::ParamLoader& p, const std::string& pr
       p.number(pre + "joystick_rate_hz", c.joystick_rate_hz, 0.0, 1000.0, "Hz", true);
   c.joystick_timeout_s =
       p.number(pre + "joystick_timeout_s", c.joystick_timeout_s, 0.0, 3600.0, "s", true);
+  c.link_silence_s = p.number(pre + "link_silence_s", c.link_silence_s, 0.0, 3600.0, "s", true);
   c.instant_alerts = p.flag(pre + "instant_alerts", c.instant_alerts);
   c.images = p.flag(pre + "images", c.images);
   c.ratio_field_scale =

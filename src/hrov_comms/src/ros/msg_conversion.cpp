@@ -328,6 +328,20 @@ geometry_msgs::PointStamped toMsg(const ShipPosition& d, const hrov::FrameIds& f
   return m;
 }
 
+hrov_msgs::FaultDetection toMsg(const FaultDetectionData& d) {
+  hrov_msgs::FaultDetection m;
+  m.header.stamp = stamp(d.stamp);
+  m.kind = d.kind;
+  m.target = d.target;
+  m.active = d.active;
+  m.confidence = d.confidence;
+  m.value = d.value;
+  m.bound = d.bound;
+  m.response = d.response;
+  m.detail = d.detail;
+  return m;
+}
+
 sensor_msgs::Image toMsg(const DecodedImage& d, const hrov::FrameIds& f) {
   sensor_msgs::Image m;
   m.header.stamp = stamp(d.stamp);

@@ -12,6 +12,7 @@
 #include <geometry_msgs/PointStamped.h>
 #include <hrov_msgs/Alert.h>
 #include <hrov_msgs/AlertResponse.h>
+#include <hrov_msgs/FaultDetection.h>
 #include <hrov_msgs/ImageRequest.h>
 #include <hrov_msgs/LinkImage.h>
 #include <hrov_msgs/LinkStats.h>
@@ -57,6 +58,7 @@ hrov_msgs::Mission toMsg(const MissionData& d);
 hrov_msgs::LinkStats toMsg(const LinkStatsData& d);
 hrov_msgs::LinkImage toMsg(const LinkImageData& d);
 geometry_msgs::PointStamped toMsg(const ShipPosition& d, const hrov::FrameIds& f);
+hrov_msgs::FaultDetection toMsg(const FaultDetectionData& d);
 // Stamped with the sonar or camera frame (by d.kind).
 sensor_msgs::Image toMsg(const DecodedImage& d, const hrov::FrameIds& f);
 

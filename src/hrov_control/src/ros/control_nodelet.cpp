@@ -117,23 +117,37 @@ class ControlNodelet : public nodelet::Nodelet {
 
   // One alert per fault kind and target, with the way out through the modes (thesis ch. 3):
   // sensor faults that blind the depth or position loops hold the vehicle (stopping alert);
-  // a failed thruster or heading leaves it running.
+  // a failed thruster or heading leaves it running. The hold alerts also offer "surface" (the
+  // mode machine then takes the depth reference to 0 at the ascent rate, mode_machine.h).
+  // A silent link (link_silent, from the vehicle gateway): in an autonomous mode the task goes
+  // on (the vehicle needs no operator), in ROV it is held (the joystick is gone); either way the
+  // answer comes when the link is back: continue or surface (hand-over to ROV is no way out
+  // of a dead link).
   void onDetection(const hrov_msgs::FaultDetection::ConstPtr& d) {
     if (!d->active || d->kind == "usbl_outlier") return;  // rejected fixes are routine, not alerts
+    const bool link = d->kind == "link_silent";
+    // A link that comes back and goes silent again is a new fault: alerted again.
+    if (link) alerted_.erase(d->kind + "/" + d->target);
     if (!alerted_.insert(d->kind + "/" + d->target).second) return;
-    const bool hold = d->kind == "depth_stuck" || d->kind == "depth_jump" || d->kind == "dvl_lost";
+    const bool hold = d->kind == "depth_stuck" || d->kind == "depth_jump" ||
+                      d->kind == "dvl_lost" || (link && !autonomous(mode_));
     hrov_msgs::Alert a;
     a.header.stamp = d->header.stamp;
     a.type = hrov_msgs::Alert::TYPE_OTHER;
     a.stops_vehicle = hold;
     a.value = d->value;
-    if (autonomous(mode_))
+    if (link)
+      a.options = {autonomous(mode_) ? "continue" : "acknowledge", "surface"};
+    else if (autonomous(mode_))
       a.options = {"switch_to_rov", "continue"};
     else
       a.options = {"acknowledge"};
+    if (hold && !link) a.options.push_back("surface");
     a.text = "fault: " + d->kind + " " + d->target + " (" + d->response + "); proposed: " +
-             (hold ? "hold (vehicle stopped), hand over to ROV or surface"
-                   : "continue or hand over to ROV");
+             (link   ? (hold ? "hold (vehicle stopped) until the link is back, or surface"
+                             : "continue the task, or surface")
+              : hold ? "hold (vehicle stopped), hand over to ROV or surface"
+                     : "continue or hand over to ROV");
     alert_pub_.publish(a);
   }
 

@@ -31,6 +31,13 @@
 //  - a mask on ROV modes would be meaningless (they give every DOF to the operator), so a
 //    mask is refused there; two encodings of one state cannot arise.
 // Alert options: switch_to_rov clears the mask (ROV); disconnect keeps it (CO-T -> CO-UNT).
+//
+// Surfacing (issue 19, thesis 8.1: "the transitions among the operational modes" as the way out
+// of a fault). "surface" is an answer of an alert, not a mode: the mode (autonomy, tether, mask)
+// is kept, and the machine is `surfacing` until the operator's next accepted mode request
+// (asking for the current mode resumes it). While surfacing the vehicle is stopped (stopped()
+// is true: every source is overridden) and the references selection takes the depth reference
+// to 0 at its ascent rate (reference_selection.h); other mode requests are not refused.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -102,7 +109,8 @@ class ModeMachine {
   Mode mode() const { return mode_; }
   uint8_t dofMask() const { return mask_; }
   bool coControl() const { return mask_ != 0; }
-  bool stopped() const;  // an alert that stops the vehicle is pending
+  bool stopped() const;  // an alert that stops the vehicle is pending, or surfacing
+  bool surfacing() const { return surfacing_; }
   const std::vector<Alert>& pending() const { return pending_; }
 
   // Operator request (from the console or the scripted operator).
@@ -129,12 +137,15 @@ class ModeMachine {
     if (log_) log_(t, cat, text);
   }
   std::optional<State> effectOf(const std::string& option) const;
+  bool stoppingAlert() const;
+  void endSurfacing(double t, const std::string& why);
 
   Mode mode_;
   uint8_t mask_ = 0;
   ModeMachineConfig cfg_;
   Logger log_;
   bool cable_released_ = false;
+  bool surfacing_ = false;
   std::vector<Alert> pending_;
   uint32_t next_id_ = 1;
 };

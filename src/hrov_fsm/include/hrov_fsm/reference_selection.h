@@ -35,6 +35,11 @@
 //     into body speeds, saturated at hold_max_speed; the issue's "autonomy keeps station on a
 //     position from DVL/USBL"); depth and heading as they were when the hold began. A full
 //     STOP (alert, no source in AUV/ROV) holds every DOF with zero speeds, as before.
+//
+// Surfacing (issue 19: an alert answered "surface", mode_machine.h). It overrides every source:
+// zero surge and sway, the heading of when it began, and a depth reference going from the depth
+// of when it began to 0 at surface_rate (m/s; a ramp, so the depth loop never sees a step), the
+// vertical DOF's source reported as kSurface. It lasts until setSurfacing(false).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -45,7 +50,14 @@
 
 namespace hrov_fsm {
 
-enum class Source : uint8_t { kNone = 0, kMission = 1, kJoystick = 2, kAvoidance = 3, kStop = 4 };
+enum class Source : uint8_t {
+  kNone = 0,
+  kMission = 1,
+  kJoystick = 2,
+  kAvoidance = 3,
+  kStop = 4,
+  kSurface = 5
+};
 const char* sourceName(Source s);
 
 struct Dof {
@@ -70,6 +82,7 @@ struct RefLimits {
   double max_future_s = 5.0;    // s; >= timeout_s
   double hold_gain = 0.3;       // 1/s, co-control station keeping: speed per metre of error
   double hold_max_speed = 0.3;  // m/s, its saturation
+  double surface_rate = 0.25;   // m/s, ascent rate of the depth reference when surfacing
 };
 
 // Navigation state used by the holds (NED, rad); NaN position: no station keeping (0 m/s).
@@ -97,6 +110,12 @@ class ReferenceSelector {
   bool submitAt(double now, Source s, const RefSet& r, std::string* why = nullptr);
   // dof_mask: the operator's DOF (co-control); ignored outside the AUV modes.
   void setMode(Mode m, bool stopped, uint8_t dof_mask = 0);
+  // Surfacing on or off (the mode machine's answer "surface"); the ramp starts at the next
+  // select() from the navigation depth then.
+  void setSurfacing(bool on);
+  bool surfacing() const { return surfacing_; }
+  // The depth reference of the ramp at the last select() while surfacing (NaN before).
+  double surfaceDepthRef() const { return surface_ref_; }
   // now: current time; nav: the navigation state, held when a DOF's hold starts.
   Selected select(double now, const NavSample& nav);
   Selected select(double now, double depth, double yaw) {
@@ -123,6 +142,9 @@ class ReferenceSelector {
   uint8_t mask_ = 0;
   std::array<Source, kDofCount> last_{};
   double hold_depth_ = 0, hold_yaw_ = 0, hold_north_ = 0, hold_east_ = 0;
+  bool surfacing_ = false, surface_started_ = false;
+  double surface_from_ = 0, surface_t0_ = 0;
+  double surface_ref_ = std::numeric_limits<double>::quiet_NaN();
   unsigned rejected_ = 0;
   std::string last_rejection_;
 };

@@ -115,9 +115,17 @@ Outcome ModeMachine::refused(const std::string& reason) const {
   return o;
 }
 
-bool ModeMachine::stopped() const {
+bool ModeMachine::stoppingAlert() const {
   return std::any_of(pending_.begin(), pending_.end(),
                      [](const Alert& a) { return a.stops_vehicle; });
+}
+
+bool ModeMachine::stopped() const { return surfacing_ || stoppingAlert(); }
+
+void ModeMachine::endSurfacing(double t, const std::string& why) {
+  if (!surfacing_) return;
+  surfacing_ = false;
+  log(t, "MODE", "surfacing ended (" + why + ")");
 }
 
 std::vector<std::string> ModeMachine::defaultOptions(AlertType type, Mode m) {
@@ -185,15 +193,24 @@ Outcome ModeMachine::request(Mode target, double t, const std::string& who, int 
         const auto eff = effectOf(opt);
         if (eff && *eff == st) return answer(a.id, opt, t);
       }
-    if (stopped()) {
+    if (stoppingAlert()) {
       const Outcome o =
           refused("alert " + std::to_string(pending_.front().id) + " is pending: answer it first");
       log(t, "OPERATOR", what + " refused: " + o.reason);
       return o;
     }
   }
+  if (surfacing_ && st == State{mode_, mask_}) {  // the current mode asked again: resume it
+    endSurfacing(t, who + ": resume " + label(mode_, mask_));
+    Outcome o;
+    o.accepted = true;
+    o.mode = mode_;
+    o.dof_mask = mask_;
+    return o;
+  }
   Outcome o = apply(st, t, who);
   if (!o.accepted) log(t, "OPERATOR", what + " refused: " + o.reason);
+  if (o.accepted) endSurfacing(t, who + ": " + label(mode_, mask_));
   return o;
 }
 
@@ -210,7 +227,7 @@ uint32_t ModeMachine::raise(Alert a, double t, std::string* reason) {
   if (a.options.empty()) a.options = defaultOptions(a.type, mode_);
   for (const std::string& opt : a.options) {
     const auto eff = effectOf(opt);
-    if (opt != "dismiss" && opt != "continue" && opt != "acknowledge" && !eff)
+    if (opt != "dismiss" && opt != "continue" && opt != "acknowledge" && opt != "surface" && !eff)
       return refuse("unknown option '" + opt + "'");
     if (eff && *eff == State{mode_, mask_})
       return refuse("option '" + opt + "' does not apply in " + modeName(mode_));
@@ -249,9 +266,18 @@ Outcome ModeMachine::answer(uint32_t id, const std::string& option, double t) {
     if (!o.accepted) return o;  // the alert stays pending: nothing half-applied
   } else {
     o.accepted = true;
+    o.mode = mode_;
+    o.dof_mask = mask_;
   }
   log(t, "OPERATOR", "alert " + std::to_string(id) + " answered: " + option);
+  const bool surface = option == "surface";  // `option` may be an element of the erased alert
   pending_.erase(it);
+  if (surface && !surfacing_) {
+    surfacing_ = true;
+    log(t, "MODE",
+        std::string("surfacing in ") + label(mode_, mask_) + " (alert " + std::to_string(id) +
+            "): depth reference to 0 at the ascent rate; the next mode request ends it");
+  }
   return o;
 }
 

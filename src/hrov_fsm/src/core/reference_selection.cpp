@@ -18,6 +18,8 @@ const char* sourceName(Source s) {
       return "avoidance";
     case Source::kStop:
       return "stop";
+    case Source::kSurface:
+      return "surface";
     case Source::kNone:
     default:
       return "none";
@@ -99,6 +101,12 @@ void ReferenceSelector::setMode(Mode m, bool stopped, uint8_t dof_mask) {
   mode_ = m;
   stopped_ = stopped;
   mask_ = static_cast<uint8_t>(dof_mask & kDofAll);
+}
+
+void ReferenceSelector::setSurfacing(bool on) {
+  if (on && !surfacing_) surface_started_ = false;
+  surfacing_ = on;
+  if (!on) surface_ref_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 namespace {
@@ -185,9 +193,9 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
   src.fill(Source::kNone);
   RefSet refs;
   double stamp = now;
-  bool stop_all = stopped_;
+  bool stop_all = stopped_ || surfacing_;
   uint8_t stale = 0;  // groups whose source is fresh but whose stored value is not: held
-  if (!stopped_ && isAutonomous(mode_)) {
+  if (!stop_all && isAutonomous(mode_)) {
     // The autonomous composite: avoidance's DOFs over the mission's (Fig. 7.1).
     uint8_t st_m = 0, st_a = 0;
     const RefSet m = usableSet(mission_, now, &st_m), a = usableSet(avoidance_, now, &st_a);
@@ -266,7 +274,7 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
                    : uses(Source::kJoystick) ? Source::kJoystick
                                              : Source::kStop;
     }
-  } else if (!stopped_) {  // ROV: the joystick while fresh (its DOFs as it gives them)
+  } else if (!stop_all) {  // ROV: the joystick while fresh (its DOFs as it gives them)
     const RefSet j = usableSet(joystick_, now, &stale);
     if (j.any()) {
       out.source = Source::kJoystick;
@@ -298,6 +306,19 @@ Selected ReferenceSelector::select(double now, const NavSample& nav) {
   const bool station = out.mask != 0 && !stop_all;
   for (int g = 0; g < kDofCount; ++g)
     if (held(src, g)) hold(g, nav, station, refs);
+  if (surfacing_) {
+    if (!surface_started_) {
+      surface_started_ = true;
+      surface_from_ = std::isfinite(nav.depth) ? std::max(0.0, nav.depth) : 0.0;
+      surface_t0_ = now;
+    }
+    surface_ref_ =
+        std::max(0.0, surface_from_ - lim_.surface_rate * std::max(0.0, now - surface_t0_));
+    refs.heave = Dof();
+    refs.depth = {surface_ref_, true};
+    out.source = Source::kSurface;
+    src[2] = Source::kSurface;
+  }
   refs.stamp = stamp;
   out.refs = refs;
   last_ = src;

@@ -10,6 +10,7 @@
 #include <hrov_msgs/TaskStatus.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -46,6 +47,7 @@ class FsmNodelet : public nodelet::Nodelet {
     conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("hrov/mode_confirmation", 10, true);
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/alerts", 10, true);
     log_pub_ = nh.advertise<hrov_msgs::LogEntry>("hrov/logbook", 100, true);
+    surface_pub_ = nh.advertise<std_msgs::Bool>("hrov/fsm/surfacing", 1, true);
     fsm_ = std::make_unique<ModeMachine>(
         m0, opt.machine,
         [this](double t, const std::string& c, const std::string& x) { logEntry(t, c, x); });
@@ -91,6 +93,15 @@ class FsmNodelet : public nodelet::Nodelet {
   }
 
   void publishMode() {
+    // Surfacing first (latched, on change): the references selection holds on `stopped` until
+    // it has it, so the two topics may arrive in either order.
+    if (!surface_published_ || fsm_->surfacing() != surfacing_) {
+      surface_published_ = true;
+      surfacing_ = fsm_->surfacing();
+      std_msgs::Bool b;
+      b.data = surfacing_;
+      surface_pub_.publish(b);
+    }
     hrov_msgs::OperationalMode m;
     m.header.stamp = tick_.now();
     m.mode = static_cast<uint8_t>(fsm_->mode());
@@ -196,7 +207,8 @@ class FsmNodelet : public nodelet::Nodelet {
   ros::Publisher mode_pub_, conf_pub_, alert_pub_, log_pub_;
   ros::Subscriber req_sub_, alert_sub_, resp_sub_, task_sub_, err_sub_, note_sub_;
   ros::ServiceServer srv_;
-  ros::Publisher heartbeat_pub_;
+  ros::Publisher heartbeat_pub_, surface_pub_;
+  bool surface_published_ = false, surfacing_ = false;
   ros::WallTimer heartbeat_timer_;
 };
 

@@ -1,6 +1,8 @@
 // Parameters of hrov_fsm's nodelets (see hrov_fsm/ros/options.h).
 #include "hrov_fsm/ros/options.h"
 
+#include <cstdio>
+
 #include "hrov_common/limits.h"
 
 namespace hrov_fsm {
@@ -41,6 +43,16 @@ RefSelOptions readRefSelOptions(hrov::ParamLoader& p) {
   if (l.max_future_s < l.timeout_s)
     p.fail("~max_future_stamp_s = " + std::to_string(l.max_future_s) +
            " is below ~source_timeout_s = " + std::to_string(l.timeout_s) + " s");
+  // Ascent rate of the depth reference after an alert answered 'surface' (issue 19): a heave
+  // reference the vehicle can follow, so at most max_heave_m_s.
+  l.surface_rate = p.number("surface_rate_m_s", l.surface_rate, 0.0, lim::kVehicleMaxSpeedMS,
+                            "m/s (vehicle top speed)", true);
+  if (l.surface_rate > l.max_heave) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "~surface_rate_m_s = %g is above ~max_heave_m_s = %g m/s",
+                  l.surface_rate, l.max_heave);
+    p.fail(buf);
+  }
   o.mode_heartbeat_timeout_s = p.number("mode_heartbeat_timeout_s", o.mode_heartbeat_timeout_s, 0.0,
                                         60.0, "s (wall clock)", true);
   o.frames = hrov::FrameIds::load(p);

@@ -15,6 +15,7 @@
 #include <hrov_msgs/SelectionStatus.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <std_msgs/Header.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -62,6 +63,8 @@ class RefSelNodelet : public nodelet::Nodelet {
     beat_sub_ = nh.subscribe("hrov/fsm/heartbeat", 10, &RefSelNodelet::onHeartbeat, this, hints);
     conf_pub_ = nh.advertise<hrov_msgs::ModeConfirmation>("hrov/mode_confirmation", 10, true);
     req_sub_ = nh.subscribe("hrov/mode_request", 10, &RefSelNodelet::onModeRequest, this, hints);
+    surface_sub_ = nh.subscribe("hrov/fsm/surfacing", 10, &RefSelNodelet::onSurfacing, this, hints);
+    surface_rate_ = opt.limits.surface_rate;
     watch_timer_ = nh.createWallTimer(ros::WallDuration(0.1), &RefSelNodelet::onWatch, this);
   }
 
@@ -150,6 +153,14 @@ class RefSelNodelet : public nodelet::Nodelet {
 
   void onNav(const hrov_msgs::NavState::ConstPtr& n) { nav_ = *n; }
 
+  // The mode machine's "surface" answer (mode_machine.h): the depth ramp starts at the next tick.
+  void onSurfacing(const std_msgs::Bool::ConstPtr& b) {
+    if (b->data == sel_.surfacing()) return;
+    sel_.setSurfacing(b->data);
+    surface_logged_ = false;
+    if (!b->data) log(hrov_msgs::LogEntry::MODE, "surfacing ended: depth reference released");
+  }
+
   void onJoystick(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kJoystick); }
   void onAvoidance(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kAvoidance); }
   void onSource(const hrov_msgs::References& r, Source s) {
@@ -178,6 +189,7 @@ class RefSelNodelet : public nodelet::Nodelet {
     nav.depth = nav_.depth;
     nav.yaw = nav_.yaw;
     const Selected s = sel_.select(now, nav);
+    if (sel_.surfacing()) logSurfacing(nav.depth);
     hrov_msgs::References out;
     out.header.stamp = r->header.stamp;
     out.header.frame_id = frames_.map_ned;
@@ -189,6 +201,24 @@ class RefSelNodelet : public nodelet::Nodelet {
                          s.mask != last_.mask || s.avoidance_conflict != last_.avoidance_conflict;
     last_ = s;
     if (changed) publishStatus(r->header.stamp);
+  }
+
+  void logSurfacing(double depth) {
+    char text[160];
+    if (!surface_logged_) {
+      surface_logged_ = true;
+      surface_done_ = false;
+      std::snprintf(text, sizeof text,
+                    "surfacing from %.2f m at %.2f m/s (depth reference ramp to 0)", depth,
+                    surface_rate_);
+      NODELET_WARN("refsel: %s", text);
+      log(hrov_msgs::LogEntry::MODE, text);
+    } else if (!surface_done_ && sel_.surfaceDepthRef() <= 0.0 && depth < kSurfacedM) {
+      surface_done_ = true;
+      std::snprintf(text, sizeof text, "at the surface (depth %.2f m)", depth);
+      NODELET_WARN("refsel: %s", text);
+      log(hrov_msgs::LogEntry::MODE, text);
+    }
   }
 
   // Co-control: active avoidance also commands a DOF the operator holds. The DOF stays the
@@ -238,7 +268,10 @@ class RefSelNodelet : public nodelet::Nodelet {
   ros::Publisher sel_pub_, status_pub_;
   ros::Subscriber mode_sub_, nav_sub_, joy_sub_, avoid_sub_, mission_sub_, beat_sub_;
   ros::Publisher alert_pub_, alert_req_pub_, log_pub_, conf_pub_;
-  ros::Subscriber req_sub_;
+  ros::Subscriber req_sub_, surface_sub_;
+  static constexpr double kSurfacedM = 0.5;  // "at the surface" below this depth, m
+  double surface_rate_ = 0.25;
+  bool surface_logged_ = false, surface_done_ = false;
   ros::WallTimer watch_timer_;
   std::unique_ptr<ModeWatch> watch_;
   Mode mode_ = Mode::kAuvT;  // the last mode from hrov_fsm (ReferenceSelector's initial one before)

@@ -16,11 +16,16 @@
 //     - {kind: outliers, target: usbl,  start_s: 20, duration_s: 60, magnitude_m: 25, probability:
 //     0.3}
 //     - {kind: dropout,  target: usbl,  start_s: 20, duration_s: 30}
+//     - {kind: loss,     target: link,  start_s: 30, duration_s: 40, probability: 0.9}
 //
 // Thruster faults: `stopped` (the motor does not turn: 0 RPM, 0 thrust), `weakened` (turns at
 // the commanded RPM but gives `fraction` of the thrust: a fouled or chipped propeller),
 // `reversed` (turns the wrong way: the ESC reports -RPM and the thrust is reversed). The ESC's
 // RPM telemetry (/hrov/thrusters/rpm) reports what the motor does.
+// The link: `loss` raises the acoustic modem link's packet loss rate to `probability` (1 = a
+// blackout, as the modem config's blackouts_s). The simulator does not apply it itself: the
+// modem emulator (hrov_comms AcousticLinkNodelet) takes it from the mark on /sim/faults, from
+// the tick of the mark on (so a fault injected on /sim/faults/inject works the same way).
 // A malformed list is refused whole: FaultError names the entry, the key, its value, the bound
 // and the line.
 #pragma once
@@ -45,14 +50,14 @@ struct FaultError : std::runtime_error {
 
 struct Fault {
   std::string kind;  // stopped, weakened, reversed, dropout, invalid, stuck, bias, drift, outliers
-  std::string target;  // a thruster name of the layout, or dvl, depth, ahrs, usbl
+  std::string target;  // a thruster name of the layout, or dvl, depth, ahrs, usbl, link
   double start_s = 0.0;
   double duration_s = std::numeric_limits<double>::infinity();  // infinity = permanent
   double fraction = 0.5;      // weakened: thrust fraction in [0, 1)
   double bias_m = 1.0;        // depth bias step, m, 0 < |bias| <= 100
   double rate_deg_s = 0.5;    // AHRS heading drift, deg/s, 0 < |rate| <= 10
   double magnitude_m = 25.0;  // USBL outlier displacement, m, [20, 1000]
-  double probability = 1.0;   // USBL: fraction of the fixes made outliers, (0, 1]
+  double probability = 1.0;   // USBL: fraction of the fixes made outliers; link: loss rate; (0, 1]
 
   bool permanent() const { return !(duration_s < std::numeric_limits<double>::infinity()); }
   double end() const { return start_s + duration_s; }

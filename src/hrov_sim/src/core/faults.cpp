@@ -15,7 +15,7 @@ namespace {
 namespace L = hrov::limits;
 
 const std::vector<std::string> kThrusterKinds{"stopped", "weakened", "reversed"};
-const std::vector<std::string> kSensors{"dvl", "depth", "ahrs", "usbl"};
+const std::vector<std::string> kSensors{"dvl", "depth", "ahrs", "usbl", "link"};
 
 std::string line(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -44,6 +44,7 @@ std::vector<std::string> faultKindsFor(const std::string& target,
   if (target == "depth") return {"stuck", "bias"};
   if (target == "ahrs") return {"drift"};
   if (target == "usbl") return {"outliers", "dropout"};
+  if (target == "link") return {"loss"};
   return {};
 }
 
@@ -54,6 +55,7 @@ std::string Fault::describe() const {
   if (kind == "bias") os << " " << bias_m << " m";
   if (kind == "drift") os << " " << rate_deg_s << " deg/s";
   if (kind == "outliers") os << " " << magnitude_m << " m, p " << probability;
+  if (kind == "loss") os << " rate " << probability;
   os << " at " << start_s << " s, ";
   if (permanent())
     os << "permanent";
@@ -88,6 +90,8 @@ void Fault::validate(const std::vector<std::string>& thrusters, const std::strin
     bound(what + ".magnitude_m", magnitude_m, 20.0, 1000.0, "m (an outlier is 20 m or more)");
     bound(what + ".probability", probability, 0.0, 1.0, "(fraction of the fixes)", true);
   }
+  if (kind == "loss")
+    bound(what + ".probability", probability, 0.0, 1.0, "(packet loss rate; 1 = blackout)", true);
 }
 
 std::vector<Fault> parseFaults(const YAML::Node& list, const std::vector<std::string>& thrusters) {

@@ -229,7 +229,7 @@ class SimNodelet : public nodelet::Nodelet {
               : f.kind == "drift"    ? f.rate_deg_s
               : f.kind == "outliers" ? f.magnitude_m
                                      : 0.0;
-    m.probability = f.kind == "outliers" ? f.probability : 0.0;
+    m.probability = f.kind == "outliers" || f.kind == "loss" ? f.probability : 0.0;
     m.detail = f.describe();
     return m;
   }

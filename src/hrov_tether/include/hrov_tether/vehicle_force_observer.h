@@ -35,7 +35,12 @@ class VehicleForceObserver {
   /// Throws ObserverError / std::invalid_argument naming a bad value.
   VehicleForceObserver(const hrov_sim::VehicleParams& vp, const hrov::ThrusterLayout& layout,
                        ForceObserverParams tuning, double substep_s = 0.01, double max_gap_s = 1.0)
-      : model_(vp), bank_(layout), substep_s_(substep_s), max_gap_s_(max_gap_s) {
+      : model_(vp),
+        bank_(layout),
+        curve_(layout.curve),
+        substep_s_(substep_s),
+        max_gap_s_(max_gap_s) {
+    forces_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(layout.thrusters.size()));
     if (!(substep_s > 0.0) || substep_s > 0.1)
       throw ObserverError("VehicleForceObserver: substep_s = " + std::to_string(substep_s) +
                           " is outside (0, 0.1] s");
@@ -94,16 +99,28 @@ class VehicleForceObserver {
     return c;
   }
   double lastTime() const { return last_t_; }
+  /// Each thruster's modelled force over the last interval (N; the thrust curve of its lagged RPM,
+  /// averaged as the wrench is): what the thruster residual monitor regresses on.
+  const Eigen::VectorXd& thrusterForces() const { return forces_; }
 
  private:
   Eigen::VectorXd meanThrust(double dt) {
     const int n = std::max(1, static_cast<int>(std::ceil(dt / substep_s_ - 1e-9)));
     Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+    forces_.setZero();
+    auto add_forces = [this](double wgt) {
+      const std::vector<double>& rpm = bank_.rpm();
+      for (size_t j = 0; j < rpm.size(); ++j)
+        forces_(static_cast<Eigen::Index>(j)) += wgt * curve_.thrust(rpm[j]);
+    };
     for (int i = 0; i < n; ++i) {
       const Eigen::Matrix<double, 6, 1> a = bank_.wrench();
+      add_forces(0.5);
       bank_.step(dt / n);
       sum += 0.5 * (a + bank_.wrench());  // trapezoid over the sub-step
+      add_forces(0.5);
     }
+    forces_ /= n;
     Eigen::VectorXd tau(kDof);
     for (int i = 0; i < kDof; ++i) tau(i) = sum(kWrenchIndex[i]) / n;
     return tau;
@@ -111,6 +128,8 @@ class VehicleForceObserver {
 
   hrov_sim::VehicleModel model_;
   hrov_sim::ThrusterBank bank_;
+  hrov::ThrusterCurve curve_;
+  Eigen::VectorXd forces_;
   std::unique_ptr<ForceObserver> observer_;
   double substep_s_, max_gap_s_, last_t_ = -1.0;
 };

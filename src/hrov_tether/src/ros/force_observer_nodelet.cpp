@@ -26,11 +26,17 @@
 //    by its gain; the Kalman gain weighs it explicitly.
 // The cost (an 8x8 covariance per 50 ms tick) is negligible.
 //
+// Weakened thrusters (issue 19): the same residual d against each thruster's modelled force finds
+// a thruster that gives less thrust than the model assumes, without RPM feedback
+// (thruster_residual.h); a hit goes out as hrov_msgs/FaultDetection `thruster_weak` on
+// /hrov/faults/detections (the control nodelet raises the alert). thruster_residual/* parameters.
+//
 // Limits (ours, measured in README "Sensorless tether force"): the model uses the velocity over
 // ground (the vehicle does not measure the current), so the drag of a current shows up in d:
 // 1.9 N for a vehicle at rest in 0.2 m/s (Table 2.2), plus about 2 |X_uu| |u| U_c for motion
 // along the current (11 N at 0.5 m/s into 0.2 m/s); roll and pitch are not estimated (thesis
 // section 2.4 keeps them zero): their covariance rows are -1 on the diagonal.
+#include <hrov_msgs/FaultDetection.h>
 #include <hrov_msgs/NavState.h>
 #include <hrov_msgs/ThrusterRpm.h>
 #include <hrov_msgs/WrenchEstimate.h>
@@ -40,7 +46,9 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -49,6 +57,7 @@
 
 #include "hrov_common/ros/lockstep.h"
 #include "hrov_tether/ros/nodelet_options.h"
+#include "hrov_tether/thruster_residual.h"
 #include "hrov_tether/vehicle_force_observer.h"
 
 namespace hrov_tether {
@@ -69,6 +78,11 @@ class ForceObserverNodelet : public nodelet::Nodelet {
       p.finish();
       observer_ = std::make_unique<VehicleForceObserver>(o.vehicle, o.layout, o.observer,
                                                          o.thrust_substep_s, o.max_gap_s);
+      residual_on_ = o.residual_enabled;
+      residual_ =
+          std::make_unique<ThrusterResidualMonitor>(o.layout.configurationMatrix(), o.residual);
+      min_loss_ = o.residual.min_loss;
+      for (const auto& t : o.layout.thrusters) names_.push_back(t.name);
       lockstep_.init(nh, p, "", "sim/step_ack");  // ~lockstep_participant, read above too
     } catch (const std::exception& e) {
       fail(e.what());
@@ -76,6 +90,8 @@ class ForceObserverNodelet : public nodelet::Nodelet {
     frames_ = o.frames;
     const auto hints = ros::TransportHints().tcpNoDelay();
     pub_ = nh.advertise<hrov_msgs::WrenchEstimate>(o.output_topic, 10);
+    if (residual_on_)
+      detect_pub_ = nh.advertise<hrov_msgs::FaultDetection>("hrov/faults/detections", 10);
     cmd_sub_ = nh.subscribe(o.command_topic, 10, &ForceObserverNodelet::onCommand, this, hints);
     nav_sub_ = nh.subscribe(o.nav_topic, 10, &ForceObserverNodelet::onNav, this, hints);
     NODELET_INFO(
@@ -121,6 +137,7 @@ class ForceObserverNodelet : public nodelet::Nodelet {
       return;
     }
     const Eigen::VectorXd& d = observer_->disturbance();
+    if (residual_on_ && last >= 0.0) checkThrusters(n->header.stamp, d);
     hrov_msgs::WrenchEstimate m;
     m.header.stamp = n->header.stamp;
     m.header.frame_id = frames_.base_frd;
@@ -134,12 +151,42 @@ class ForceObserverNodelet : public nodelet::Nodelet {
     lockstep_.ack(n->header.stamp);
   }
 
+  void checkThrusters(const ros::Time& stamp, const Eigen::VectorXd& d) {
+    for (size_t i : residual_->update(stamp.toSec(), Eigen::Vector4d(d(0), d(1), d(2), d(3)),
+                                      observer_->thrusterForces())) {
+      hrov_msgs::FaultDetection f;
+      f.header.stamp = stamp;
+      f.kind = "thruster_weak";
+      f.target = names_[i];
+      f.active = true;
+      f.value = residual_->loss(i);
+      f.bound = min_loss_;
+      f.confidence = std::min(1.0, residual_->explained());
+      f.response = "alert; the integral terms make up the lost thrust";
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "gives %.0f %% of the modelled thrust (%.1f standard errors): the fit explains "
+                    "%.0f %% of the "
+                    "model residual",
+                    100.0 * (1.0 - f.value), residual_->zScore(), 100.0 * residual_->explained());
+      f.detail = buf;
+      NODELET_WARN("hrov_tether/ForceObserver: t=%.2f thruster %s weak: %s", stamp.toSec(),
+                   f.target.c_str(), buf);
+      detect_pub_.publish(f);
+    }
+  }
+
   struct Command {
     double stamp;
     std::vector<double> rpm;
   };
   std::mutex mu_;
   std::unique_ptr<VehicleForceObserver> observer_;
+  std::unique_ptr<ThrusterResidualMonitor> residual_;
+  bool residual_on_ = true;
+  double min_loss_ = 0.3;
+  std::vector<std::string> names_;
+  ros::Publisher detect_pub_;
   std::deque<Command> commands_;
   hrov::LockstepParticipant lockstep_;
   hrov::FrameIds frames_;

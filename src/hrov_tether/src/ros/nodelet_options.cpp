@@ -113,6 +113,27 @@ ForceObserverOptions readForceObserverOptions(hrov::ParamLoader& p) {
   if (o.output_topic.empty()) p.fail("~output_topic is empty");
   o.lockstep_participant = p.text("lockstep_participant", o.lockstep_participant);
   o.frames = hrov::FrameIds::load(p);
+  // Weakened thrusters from the model residual (issue 19, thruster_residual.h).
+  ThrusterResidualParams& rp = o.residual;
+  const std::string r = "thruster_residual/";
+  o.residual_enabled = p.flag(r + "enabled", o.residual_enabled);
+  rp.window_s = p.number(r + "window_s", rp.window_s, 1.0, 600.0, "s");
+  rp.eval_period_s = p.number(r + "eval_period_s", rp.eval_period_s, 0.01, 600.0, "s");
+  rp.min_loss = p.number(r + "min_loss", rp.min_loss, 0.05, 0.99);
+  rp.max_loss = p.number(r + "max_loss", rp.max_loss, 0.06, 3.0);
+  rp.min_excitation_n = p.number(r + "min_excitation_n", rp.min_excitation_n, 1e-3, 1e3, "N");
+  rp.min_explained = p.number(r + "min_explained", rp.min_explained, 1e-3, 1.0);
+  rp.max_other_loss = p.number(r + "max_other_loss", rp.max_other_loss, 0.0, 0.99);
+  rp.min_z = p.number(r + "min_z", rp.min_z, 0.0, 1e3);
+  rp.min_condition = p.number(r + "min_condition", rp.min_condition, 1e-12, 0.999);
+  rp.hold_s = p.number(r + "hold_s", rp.hold_s, 0.0, 600.0, "s");
+  const char* sigma_keys[3] = {"sigma_surge_n", "sigma_sway_n", "sigma_yaw_n_m"};
+  const char* sigma_units[3] = {"N", "N", "N m"};
+  for (int k = 0; k < 3; ++k)
+    rp.sigma(k) = p.number(r + sigma_keys[k], rp.sigma(k), 1e-3, 1e3, sigma_units[k]);
+  // the cross-field bounds (eval period within the window, max_loss above min_loss, ...)
+  const std::string bad = rp.check();
+  if (!bad.empty()) p.fail("~thruster_residual/" + bad);
   return o;
 }
 

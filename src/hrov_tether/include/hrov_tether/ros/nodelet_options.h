@@ -14,6 +14,7 @@
 #include "hrov_sim/vehicle_model.h"
 #include "hrov_tether/force_observer.h"
 #include "hrov_tether/tether_config.h"
+#include "hrov_tether/thruster_residual.h"
 
 namespace hrov_tether {
 
@@ -47,6 +48,8 @@ struct ForceObserverOptions {
   std::string output_topic = "hrov/tether/force_estimate";
   std::string lockstep_participant;  // "" = not a participant (the real vehicle)
   hrov::FrameIds frames;
+  bool residual_enabled = true;     // thruster_residual/enabled (issue 19)
+  ThrusterResidualParams residual;  // thruster_residual/*
 };
 ForceObserverOptions readForceObserverOptions(hrov::ParamLoader& p);
 
