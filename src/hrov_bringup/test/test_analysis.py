@@ -233,6 +233,25 @@ def test_tether_comms_faults_collectors(small_bag):
     assert r['value'] == 1 and not r['pass'] and 'depth_jump' in r['detail']['alarms'][0]
 
 
+def test_surfaced_from_the_answer_to_the_surface():
+    from types import SimpleNamespace
+    t = np.arange(0.0, 60.0, 0.05)
+    # at 6 m until the answer at 10 s, then up at 0.25 m/s (24 s to the surface)
+    depth = np.where(t < 10.0, 6.0, np.maximum(0.0, 6.0 - 0.25 * (t - 10.0)))
+    log = [(10.0, 'MODE', 'alert 1 answered: surface'), (10.05, 'MODE', 'surfacing from 6.00 m at 0.25 m/s')]
+    run = SimpleNamespace(logbook=log, truth=SimpleNamespace(t=t, depth=depth))
+    r = mf.surfaced(run, {'bound': 30.0, 'max_rate': 0.3}, {})
+    assert r['pass'] and abs(r['value'] - 22.0) < 0.1, r  # below 0.5 m after 5.5 / 0.25 s
+    assert abs(r['detail']['max_ascent_m_s'] - 0.25) < 0.01 and len(r['detail']['logbook']) == 2
+    assert not mf.surfaced(run, {'bound': 20.0}, {})['pass']           # too slow for the bound
+    assert not mf.surfaced(run, {'bound': 30.0, 'max_rate': 0.2}, {})['pass']  # faster than allowed
+    never = SimpleNamespace(logbook=log, truth=SimpleNamespace(t=t, depth=np.full_like(t, 6.0)))
+    r = mf.surfaced(never, {'bound': 30.0}, {})
+    assert not r['pass'] and r['value'] is None and r['detail']['min_depth_m'] == 6.0
+    r = mf.surfaced(SimpleNamespace(logbook=[], truth=run.truth), {'bound': 30.0}, {})
+    assert not r['pass'] and 'no alert answered' in r['detail']
+
+
 # ----------------------------------------------------------------------------- the capability list
 def test_kinds_are_unique_and_every_scenario_kind_is_known():
     kinds = analysis.criteria()
