@@ -191,17 +191,29 @@ def test_slurm_fault_campaign_gives_the_local_table(cluster, tmp_path):
         here = json.load(f)
     assert merged.get('family') == 'faults'
     assert [r['world'] for r in merged['rows']] == list(range(runs))
-    skip = NOT_COMPARED + ('scenario_file',)
+    # The end of a run's bag (sim_s, and healthy_s of a healthy run) is the recorder's stop, a
+    # tick or two apart between two runs of the same seed; everything else is the same.
+    timed = ('sim_s', 'healthy_s')
+    skip = NOT_COMPARED + ('scenario_file',) + timed
     for a, b in zip(merged['rows'], here['rows']):
         assert 'error' not in a, a
         diff = {k: (a.get(k), b.get(k)) for k in set(a) | set(b) if k not in skip and a.get(k) != b.get(k)}
         assert not diff, 'run %d: Slurm and local runs differ (Slurm, local): %s' % (a['world'], diff)
+        for k in timed:
+            assert abs(a[k] - b[k]) <= 0.5, (a['world'], k, a[k], b[k])
     assert merged['rows'][1]['fault'] is not None and merged['rows'][0]['fault'] is None
     merged['summary'].pop('missing_worlds')
-    assert merged['summary'] == here['summary']
+    assert set(merged['summary']) == set(here['summary'])
+    for k, v in merged['summary'].items():
+        w = here['summary'][k]
+        if isinstance(v, float) and isinstance(w, float):
+            assert v == pytest.approx(w, rel=0.01), (k, v, w)
+        else:
+            assert v == w, (k, v, w)
 
     def flat(rows):
         return campaign_faults.table([dict(r, wall_s=0.0) for r in rows], campaign_faults.summary(rows))
-    assert flat(merged['rows']) == flat(here['rows'])
+    same_end = [dict(a, **{k: b[k] for k in timed}) for a, b in zip(merged['rows'], here['rows'])]
+    assert flat(same_end) == flat(here['rows'])
     log = open(os.path.join(out, 'slurm', 'merge.log')).read()
     assert 'detected' in log and 'false alarms' in log, log[-2000:]

@@ -73,7 +73,7 @@ def evaluate(bag, fault, metrics_path):
 def _evaluate(bag, fault, metrics_path):
     from . import bagdata
     run = bagdata.RunData(bag)
-    fd = metrics_faults.FaultData(bag)
+    fd = metrics_faults.data(run)  # the fault marks and detections (one more pass over the bag)
     sim_s = float(run.truth.t[-1]) if len(run.truth.t) else 0.0
     t0 = fd.starts()[0][0] if fault and fd.starts() else None
     healthy_end = t0 if t0 is not None else sim_s
