@@ -52,8 +52,9 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition 
 
 # ROS layer: the tether nodelet and the sensorless force observer (exported in nodelet_plugins.xml);
 # the observer uses the vehicle model and thruster model of hrov_sim's core (thesis chapter 2).
-# Their parameters (hrov::ParamLoader) are read by ${PROJECT_NAME}_ros, shared with config_files_test.
-add_library(${PROJECT_NAME}_ros src/ros/nodelet_options.cpp)
+# Their parameters (hrov::ParamLoader) are read by ${PROJECT_NAME}_ros, shared with config_files_test;
+# it also holds the message <-> TetherSupervisor conversions (msg_conversion, own gtest).
+add_library(${PROJECT_NAME}_ros src/ros/nodelet_options.cpp src/ros/msg_conversion.cpp)
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
@@ -94,6 +95,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_config_files_test test/config_files_test.cpp)
   target_include_directories(${PROJECT_NAME}_config_files_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_config_files_test ${PROJECT_NAME}_ros gtest_main)
+  catkin_add_gtest(${PROJECT_NAME}_msg_conversion_test test/msg_conversion_test.cpp)
+  target_include_directories(${PROJECT_NAME}_msg_conversion_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_msg_conversion_test ${PROJECT_NAME}_ros ${catkin_LIBRARIES} gtest_main)
   target_compile_definitions(${PROJECT_NAME}_config_files_test PRIVATE
     HROV_TETHER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
     HROV_SIM_WORLDS_DIR="${hrov_sim_SOURCE_PREFIX}/worlds")

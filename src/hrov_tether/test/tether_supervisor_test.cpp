@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -82,6 +83,31 @@ TEST(TetherSupervisor, RestingCablePullsTheVehicleTowardsTheShip) {
   const double fx = restFx();
   EXPECT_LT(fx, -0.1);  // the ship is astern (yaw 0, ship 40 m south): the cable pulls back
   EXPECT_TRUE(std::isfinite(fx));
+}
+
+TEST(TetherSupervisor, InitialVehicleStateWrapsTheSimulatorYaw) {
+  const VehicleState v = initialVehicleState(40.0, -3.0, 10.0, 270.0);
+  EXPECT_EQ(v.position_ned, Eigen::Vector3d(40.0, -3.0, 10.0));
+  EXPECT_NEAR(v.yaw_rad, -M_PI / 2.0, 1e-15);  // 270 deg = -90 deg
+  EXPECT_NEAR(initialVehicleState(0, 0, 0, -190.0).yaw_rad, 170.0 * M_PI / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(initialVehicleState(0, 0, 0, 45.0).yaw_rad, M_PI / 4.0);
+  EXPECT_EQ(v.velocity_ned, Eigen::Vector3d::Zero());
+  EXPECT_EQ(v.yaw_rate_rad_s, 0.0);
+}
+
+TEST(TetherSupervisor, InitialSolveSummaryNamesTheGeometryAndTheResult) {
+  TetherSupervisor s(baseConfig(), Eigen::Vector3d::Zero(), initialPose());
+  const InitResult r = s.initialize();
+  EXPECT_NE(r.summary.find("ship end [0.00 0.00 0.00] m"), std::string::npos) << r.summary;
+  EXPECT_NE(r.summary.find("vehicle [40.00 0.00 10.00] m NED"), std::string::npos) << r.summary;
+  EXPECT_GT(r.span_m, 40.0);
+  EXPECT_LT(r.span_m, std::hypot(40.0, 10.0));  // the attachment point is aft of the origin
+  EXPECT_NE(r.summary.find("(" + s.config().startup.method + ")"), std::string::npos) << r.summary;
+  char force[64];
+  std::snprintf(force, sizeof force, "span %.1f m", r.span_m);
+  EXPECT_NE(r.summary.find(force), std::string::npos) << r.summary;
+  std::snprintf(force, sizeof force, "|F| = %.3f N", r.force_ned.norm());
+  EXPECT_NE(r.summary.find(force), std::string::npos) << r.summary;
 }
 
 TEST(TetherSupervisor, TetheredModeKeepsTheCableConnectedUntetheredDisconnects) {

@@ -107,7 +107,12 @@ struct InitResult {
   double wall_s = 0.0;
   Eigen::Vector3d force_ned = Eigen::Vector3d::Zero();
   double span_m = 0.0, lowest_z_m = 0.0;
+  std::string summary;  // one log line: ship end, vehicle, span, method, cost, force, lowest point
 };
+
+/// The vehicle's initial pose as given to the simulator (NED m, yaw in degrees, wrapped to
+/// [-pi, pi]), zero velocity: the end condition of the static equilibrium before the first tick.
+VehicleState initialVehicleState(double north_m, double east_m, double depth_m, double yaw_deg);
 
 class TetherSupervisor {
  public:

@@ -1,5 +1,6 @@
 #include "hrov_tether/tether_supervisor.h"
 
+#include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
 
 #include <algorithm>
@@ -62,7 +63,22 @@ InitResult TetherSupervisor::initialize() {
   r.force_ned = cable_->vehicleForceNed();
   r.span_m = (cable_->attachmentPoint(init_vehicle_) - ship_).norm();
   r.lowest_z_m = cable_->lowestZ();
+  const Eigen::Vector3d& v = init_vehicle_.position_ned;
+  r.summary = format(
+      "ship end [%.2f %.2f %.2f] m, vehicle [%.2f %.2f %.2f] m NED, span %.1f m; static "
+      "equilibrium (%s) in %.3f s wall (%d Newton iterations, %.1f s relaxation, residual %.1e N): "
+      "|F| = %.3f N, lowest %.1f m",
+      ship_.x(), ship_.y(), ship_.z(), v.x(), v.y(), v.z(), r.span_m, cfg_.startup.method.c_str(),
+      r.wall_s, r.report.newton_iterations, r.report.relaxation_time_s, r.report.residual_N,
+      r.force_ned.norm(), r.lowest_z_m);
   return r;
+}
+
+VehicleState initialVehicleState(double north_m, double east_m, double depth_m, double yaw_deg) {
+  VehicleState s;
+  s.position_ned = Eigen::Vector3d(north_m, east_m, depth_m);
+  s.yaw_rad = std::remainder(yaw_deg * hrov::kPi / 180.0, 2.0 * hrov::kPi);
+  return s;
 }
 
 // ------------------------------------------------------------------ inputs (queued) -----------

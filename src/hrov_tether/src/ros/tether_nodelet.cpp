@@ -16,46 +16,22 @@
 // firing, an hrov_msgs/Alert (TYPE_TETHER_FORCE, stops_vehicle, value = Fx, options left to the
 // FSM) goes to hrov/fsm/alert_request; the answer is read back from hrov/mode.
 #include <geometry_msgs/PointStamped.h>
-#include <geometry_msgs/PoseStamped.h>
-#include <geometry_msgs/WrenchStamped.h>
-#include <hrov_msgs/Alert.h>
-#include <hrov_msgs/NavState.h>
-#include <hrov_msgs/OperationalMode.h>
-#include <hrov_msgs/TetherState.h>
-#include <hrov_msgs/Wrench6.h>
 #include <hrov_msgs/WrenchEstimate.h>
-#include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
-#include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
-#include <visualization_msgs/Marker.h>
 #include <pluginlib/class_list_macros.hpp>
 
-#include <cmath>
 #include <memory>
 #include <mutex>
 
-#include "hrov_common/angles.h"
-#include "hrov_common/frames.h"
 #include "hrov_common/ros/lockstep.h"
+#include "hrov_tether/ros/msg_conversion.h"
 #include "hrov_tether/ros/nodelet_options.h"
 #include "hrov_tether/tether_supervisor.h"
 
 namespace hrov_tether {
-
-namespace {
-
-geometry_msgs::Vector3 vec(const Eigen::Vector3d& v) {
-  geometry_msgs::Vector3 m;
-  m.x = v.x();
-  m.y = v.y();
-  m.z = v.z();
-  return m;
-}
-
-}  // namespace
 
 class TetherNodelet : public nodelet::Nodelet {
  private:
@@ -72,13 +48,12 @@ class TetherNodelet : public nodelet::Nodelet {
     // The vehicle's initial pose, as given to the simulator (its private parameters), so the
     // static equilibrium is solved before the first tick.
     const std::string& sim_ns = opt_.sim_namespace;
-    VehicleState init;
-    double yaw_deg = 0.0;
-    ros::param::param(sim_ns + "/initial/north_m", init.position_ned.x(), 0.0);
-    ros::param::param(sim_ns + "/initial/east_m", init.position_ned.y(), 0.0);
-    ros::param::param(sim_ns + "/initial/depth_m", init.position_ned.z(), 0.0);
+    double n = 0.0, e = 0.0, d = 0.0, yaw_deg = 0.0;
+    ros::param::param(sim_ns + "/initial/north_m", n, 0.0);
+    ros::param::param(sim_ns + "/initial/east_m", e, 0.0);
+    ros::param::param(sim_ns + "/initial/depth_m", d, 0.0);
     ros::param::param(sim_ns + "/initial/yaw_deg", yaw_deg, 0.0);
-    init.yaw_rad = std::remainder(yaw_deg * hrov::kPi / 180.0, 2.0 * hrov::kPi);
+    const VehicleState init = initialVehicleState(n, e, d, yaw_deg);
     if (cfg.node.inflow_source == "sim") {
       std::vector<double> cur;
       if (!ros::param::get(sim_ns + "/current/mean_ned_m_s", cur) || cur.size() != 3)
@@ -91,7 +66,6 @@ class TetherNodelet : public nodelet::Nodelet {
     } catch (const std::exception& e) {
       fail(e.what());
     }
-    init_vehicle_ = init;
     ros::NodeHandle& nh = getNodeHandle();
     wrench_pub_ = nh.advertise<hrov_msgs::Wrench6>("sim/external_wrench", 10);
     tension_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("hrov/tether/wrench", 10);
@@ -120,16 +94,7 @@ class TetherNodelet : public nodelet::Nodelet {
     } catch (const std::exception& e) {
       fail(std::string("initial static equilibrium failed: ") + e.what());
     }
-    const Eigen::Vector3d& s = sup_->ship();
-    const Eigen::Vector3d& v = init_vehicle_.position_ned;
-    NODELET_INFO(
-        "hrov_tether: ship end [%.2f %.2f %.2f] m, vehicle [%.2f %.2f %.2f] m NED, span %.1f m; "
-        "static equilibrium "
-        "(%s) in %.3f s wall (%d Newton iterations, %.1f s relaxation, residual %.1e N): |F| = "
-        "%.3f N, lowest %.1f m",
-        s.x(), s.y(), s.z(), v.x(), v.y(), v.z(), r.span_m, sup_->config().startup.method.c_str(),
-        r.wall_s, r.report.newton_iterations, r.report.relaxation_time_s, r.report.residual_N,
-        r.force_ned.norm(), r.lowest_z_m);
+    NODELET_INFO("hrov_tether: %s", r.summary.c_str());
     if (!r.report.notes.empty()) NODELET_WARN("hrov_tether: start-up: %s", r.report.notes.c_str());
     ros::NodeHandle& nh = getNodeHandle();
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -155,8 +120,7 @@ class TetherNodelet : public nodelet::Nodelet {
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
     std::lock_guard<std::mutex> lk(mu_);
-    sup_->onMode({m->header.stamp.toSec(), static_cast<OperationalMode>(m->mode),
-                  static_cast<bool>(m->stopped), m->pending_alert});
+    sup_->onMode(toModeInput(*m));
   }
 
   void onAlertEcho(const hrov_msgs::Alert::ConstPtr& a) {
@@ -196,14 +160,7 @@ class TetherNodelet : public nodelet::Nodelet {
   void onTruth(const hrov_msgs::NavState::ConstPtr& g) {
     std::lock_guard<std::mutex> lk(mu_);
     const double t = g->header.stamp.toSec();
-    VehicleSample v;
-    v.position_ned = Eigen::Vector3d(g->north, g->east, g->depth);
-    v.velocity_body = Eigen::Vector3d(g->u, g->v, g->w);
-    v.roll_rad = g->roll;
-    v.pitch_rad = g->pitch;
-    v.yaw_rad = g->yaw;
-    v.yaw_rate_rad_s = g->r;
-    const TickResult r = sup_->tick(t, v);
+    const TickResult r = sup_->tick(t, toVehicleSample(*g));
     if (r.ignored) {
       NODELET_ERROR_THROTTLE(
           5.0, "hrov_tether: non-finite ground truth at t = %.3f ignored (tick acknowledged)", t);
@@ -224,77 +181,15 @@ class TetherNodelet : public nodelet::Nodelet {
   }
 
   void publishOutputs(const ros::Time& stamp, const TickResult& r) {
-    if (r.alert) {
-      hrov_msgs::Alert a;
-      a.header.stamp = stamp;
-      a.type = hrov_msgs::Alert::TYPE_TETHER_FORCE;
-      a.text = r.alert->text;
-      a.stops_vehicle = true;
-      a.value = r.alert->fx_body_N;
-      alert_pub_.publish(a);
-    }
-    hrov_msgs::Wrench6 ext;
-    ext.header.stamp = stamp;
-    ext.header.frame_id = opt_.frames.base_frd;
-    for (int i = 0; i < 6; ++i) ext.tau[i] = r.wrench_body[i];
-    wrench_pub_.publish(ext);  // eq. (5.25), applied by the simulator during the next tick
-    geometry_msgs::WrenchStamped ws;
-    ws.header = ext.header;
-    ws.wrench.force = vec(r.wrench_body.head<3>());
-    ws.wrench.torque = vec(r.wrench_body.tail<3>());
-    tension_pub_.publish(ws);
-    std_msgs::Float64 n;
-    n.data = r.tension_N;
-    norm_pub_.publish(n);
-    hrov_msgs::TetherState st;
-    st.header = ext.header;
-    st.connected = r.connected;
-    st.force_body = ws.wrench.force;
-    st.moment_body = ws.wrench.torque;
-    st.force_ned = vec(r.force_ned);
-    st.tension = r.tension_N;
-    st.ship_tension = r.ship_tension_N;
-    st.lowest_depth = r.lowest_depth_m;
-    st.span = r.span_m;
-    st.detector_state = r.detector_state;
-    state_pub_.publish(st);
-    if (r.shape_due) publishShape(stamp, r);
-  }
-
-  void publishShape(const ros::Time& stamp, const TickResult& r) {
-    nav_msgs::Path path;  // NED, for plots
-    path.header.stamp = stamp;
-    path.header.frame_id = opt_.frames.map_ned;
-    visualization_msgs::Marker mk;  // ENU, for RViz
-    mk.header.stamp = stamp;
-    mk.header.frame_id = opt_.frames.map;
-    mk.ns = "tether";
-    mk.id = 0;
-    mk.type = visualization_msgs::Marker::LINE_STRIP;
-    mk.action = visualization_msgs::Marker::ADD;
-    mk.pose.orientation.w = 1.0;
-    mk.scale.x = 0.08;
-    mk.color.a = 1.0;
-    mk.color.r = 1.0;
-    mk.color.g = r.connected ? 0.55 : 0.2;
-    mk.color.b = r.connected ? 0.0 : 0.2;
-    for (const auto& p : r.shape) {
-      geometry_msgs::PoseStamped ps;
-      ps.header = path.header;
-      ps.pose.position.x = p.x();
-      ps.pose.position.y = p.y();
-      ps.pose.position.z = p.z();
-      ps.pose.orientation.w = 1.0;
-      path.poses.push_back(ps);
-      const Eigen::Vector3d q = hrov::nedToEnu(p);
-      geometry_msgs::Point pt;
-      pt.x = q.x();
-      pt.y = q.y();
-      pt.z = q.z();
-      mk.points.push_back(pt);
-    }
-    shape_pub_.publish(path);
-    marker_pub_.publish(mk);
+    if (r.alert) alert_pub_.publish(toAlert(*r.alert, stamp));
+    const TickMessages m = toTickMessages(r, stamp, opt_.frames);
+    wrench_pub_.publish(m.external_wrench);  // eq. (5.25), applied by the simulator next tick
+    tension_pub_.publish(m.wrench);
+    norm_pub_.publish(m.tension);
+    state_pub_.publish(m.state);
+    if (!r.shape_due) return;
+    shape_pub_.publish(toShapePath(r, stamp, opt_.frames));      // NED, for plots
+    marker_pub_.publish(toShapeMarker(r, stamp, opt_.frames));  // ENU, for RViz
   }
 
   void publishConnected(bool c) {
@@ -306,7 +201,6 @@ class TetherNodelet : public nodelet::Nodelet {
   std::unique_ptr<hrov::ParamLoader> params_;
   TetherNodeOptions opt_;
   std::unique_ptr<TetherSupervisor> sup_;
-  VehicleState init_vehicle_;
   hrov::LockstepParticipant lockstep_;
   std::mutex mu_;
   ros::Publisher wrench_pub_, tension_pub_, norm_pub_, state_pub_, connected_pub_, marker_pub_,
