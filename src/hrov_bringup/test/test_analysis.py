@@ -357,3 +357,36 @@ def test_report_jobs_run_in_forked_processes(tmp_path):
     assert all(open(p).read() != str(os.getpid()) for p in made)   # drawn by the workers
     with pytest.raises(RuntimeError, match='no scene'):
         report_jobs.run(report_jobs.figure_tasks([(str(tmp_path / 'f.png'), lambda p: broken())]), 1)
+
+
+def test_report_jobs_a_failed_figure_stops_the_others_at_once(tmp_path):
+    """A figure that fails fast while the others are slow: wait() raises at once (not after the
+    slow ones), the pool is terminated and none of its workers is left."""
+    import multiprocessing
+    import time
+    from hrov_bringup import report_jobs
+    started = tmp_path / 'started'
+    started.mkdir()
+
+    def slow(p):
+        (started / str(os.getpid())).write_text('')
+        time.sleep(120)            # the work of a slow figure; it is never waited for
+
+    def broken(p):
+        for _ in range(200):       # fail once both slow figures are running
+            if len(os.listdir(str(started))) >= 2:
+                break
+            time.sleep(0.05)
+        raise RuntimeError('bad figure')
+    jobs = [(str(tmp_path / 's1.png'), slow), (str(tmp_path / 's2.png'), slow), (str(tmp_path / 'f.png'), broken)]
+    t0 = time.time()
+    with pytest.raises(RuntimeError, match='bad figure'):
+        report_jobs.run(report_jobs.figure_tasks(jobs), 3)
+    assert time.time() - t0 < 60, 'wait() waited for the slow figures'
+    workers = [int(n) for n in os.listdir(str(started))]
+    assert len(workers) == 2
+    assert not multiprocessing.active_children()
+    for pid in workers:
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)        # terminated and reaped
+    assert report_jobs._TASKS == []

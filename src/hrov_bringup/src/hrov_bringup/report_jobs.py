@@ -98,37 +98,52 @@ def _task(i):
     return made
 
 
+def _indexed_task(i):
+    """(i, _task(i)): the results of imap_unordered come in the order the tasks finish."""
+    return i, _task(i)
+
+
 def pool(processes):
     """A pool of forked workers (they inherit the parent's memory: nothing but indices is pickled)."""
     return multiprocessing.get_context('fork').Pool(processes)
 
 
 class Drawing:
-    """Tasks started by start(): wait() returns the files written, in the tasks' order."""
+    """Tasks started by start(): wait() returns the files written, in the tasks' order. A task
+    that raises (a figure) raises from wait() as soon as it has failed: the tasks still running
+    are not waited for, the pool is terminated and its workers reaped."""
 
     def __init__(self, tasks, processes):
         self.tasks, self.processes = list(tasks), processes
-        self._pool = self._async = None
+        self._pool = self._results = None
         if processes > 1 and len(self.tasks) > 1:
             global _TASKS
             _TASKS = self.tasks      # the workers are forked now and inherit it
             self._pool = pool(min(processes, len(self.tasks)))
-            self._async = self._pool.map_async(_task, range(len(self.tasks)), chunksize=1)
+            self._results = self._pool.imap_unordered(_indexed_task, range(len(self.tasks)), chunksize=1)
 
     def wait(self):
         global _TASKS
-        try:
-            if self._pool is None:
+        if self._pool is None:
+            try:
                 _TASKS = self.tasks
                 made = [_task(i) for i in range(len(self.tasks))]
-            else:
-                made = self._async.get()
+            finally:
+                _TASKS = []
+            return [f for m in made for f in m]
+        done = {}
+        try:
+            for i, m in self._results:     # raises the first failure when it arrives
+                done[i] = m
+        except BaseException:
+            self._pool.terminate()         # the others are not waited for
+            raise
+        else:
+            self._pool.close()
         finally:
+            self._pool.join()
             _TASKS = []
-            if self._pool is not None:
-                self._pool.close()
-                self._pool.join()
-        return [f for m in made for f in m]
+        return [f for i in range(len(self.tasks)) for f in done[i]]
 
 
 def start(tasks, processes):
