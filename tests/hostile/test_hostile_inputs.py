@@ -19,7 +19,7 @@ import pytest
 import yaml
 
 from hrov_bringup import limits as lim
-from hrov_bringup import procs
+from hrov_bringup import procs, ros_testing
 
 
 def _pkg(p):
@@ -271,13 +271,8 @@ def test_validate_bag_names_the_file(tmp_path):
 
 # ---------------------------------------------------------------- signals: no orphans
 
-def _wait(cond, timeout_s):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if cond():
-            return True
-        time.sleep(0.1)
-    return cond()
+def _wait(cond, timeout_s, what, tag):
+    ros_testing.wait_for(cond, timeout_s, what, poll=0.1, details=lambda: procs.processes_of(tag))
 
 
 def _marked_env(tag):
@@ -304,7 +299,7 @@ def test_signal_tears_the_run_down(tmp_path, run_tag, how):
     p = subprocess.Popen(cmd, env=_marked_env(run_tag), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         # The master, roslaunch and the nodes are up.
-        assert _wait(lambda: len(procs.processes_of(run_tag)) >= 8, 60), procs.processes_of(run_tag)
+        _wait(lambda: len(procs.processes_of(run_tag)) >= 8, 60, 'the run\'s 8 processes', run_tag)
         if how != 'timeout':
             p.send_signal(getattr(signal, how))
         rc = p.wait(timeout=90)
@@ -312,7 +307,7 @@ def test_signal_tears_the_run_down(tmp_path, run_tag, how):
         if p.poll() is None:
             p.kill()
     assert rc == (124 if how == 'timeout' else 128 + getattr(signal, how)), p.stderr.read()
-    assert _wait(lambda: not procs.processes_of(run_tag), 10), procs.processes_of(run_tag)
+    _wait(lambda: not procs.processes_of(run_tag), 10, 'no process of the run left', run_tag)
 
 
 def test_cancelled_campaign_tears_every_run_down(tmp_path, run_tag):
@@ -321,11 +316,11 @@ def test_cancelled_campaign_tears_every_run_down(tmp_path, run_tag):
                          stderr=subprocess.PIPE)
     try:
         # Both simulations are up (each: master, roslaunch, manager, operator ...).
-        assert _wait(lambda: len(procs.processes_of(run_tag)) >= 16, 90), procs.processes_of(run_tag)
+        _wait(lambda: len(procs.processes_of(run_tag)) >= 16, 90, 'the 16 processes of 2 runs', run_tag)
         p.send_signal(signal.SIGTERM)
         rc = p.wait(timeout=120)
     finally:
         if p.poll() is None:
             p.kill()
     assert rc == 128 + signal.SIGTERM, p.stderr.read()
-    assert _wait(lambda: not procs.processes_of(run_tag), 10), procs.processes_of(run_tag)
+    _wait(lambda: not procs.processes_of(run_tag), 10, 'no process of the run left', run_tag)

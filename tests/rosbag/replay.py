@@ -27,7 +27,6 @@ import argparse
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -36,6 +35,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import golden  # noqa: E402
+from hrov_bringup.ros_testing import free_port  # noqa: E402
 
 PLAYED = ('/hrov/nav/state', '/hrov/sonar/raw', '/hrov/control/task_status', '/hrov/mode', '/hrov/thrusters/command',
           '/hrov/alerts', '/hrov/alert_response', '/hrov/avoidance/enable')
@@ -44,14 +44,6 @@ PLAYED = ('/hrov/nav/state', '/hrov/sonar/raw', '/hrov/control/task_status', '/h
 GATE = ('/regression/live/sonar_obstacles', '/regression/live/avoidance_status')
 OUTPUT_TIMEOUT_S = 20.0     # wall time without any progress before the replay is declared failed
 PAUSE_TIMEOUT_S = 10.0      # wall time the player may take to reach the pause after an image
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(('127.0.0.1', 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 class Stepper(object):

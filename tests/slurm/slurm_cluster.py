@@ -12,23 +12,16 @@ daemon does not come up, SlurmStartError carries the end of its own log.
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import time
+
+from hrov_bringup import ros_testing
 
 NODE = 'hrovnode'
 
 
 class SlurmStartError(RuntimeError):
     pass
-
-
-def _free_port():
-    s = socket.socket()
-    s.bind(('127.0.0.1', 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 def _tail(path, n=25):
@@ -60,17 +53,16 @@ class SlurmCluster:
         return p
 
     def _wait(self, what, cond, timeout):
-        deadline = time.time() + timeout
-        while time.time() < deadline:
+        def alive():
             for name, p, log in self.procs:
                 if p.poll() is not None:
                     raise SlurmStartError('%s exited with %s while waiting for %s; its log:\n%s\n%s' % (
                         name, p.returncode, what, _tail(log), _tail(os.path.join(self.root, name + '.out'))))
-            if cond():
-                return
-            time.sleep(0.2)
-        raise SlurmStartError('timed out after %g s waiting for %s; logs:\n%s' % (
-            timeout, what, '\n'.join('--- %s\n%s' % (n, _tail(l)) for n, _, l in self.procs)))
+        try:
+            ros_testing.wait_value(cond, timeout, what, poll=0.2, check=alive)
+        except ros_testing.WaitTimeout as exc:
+            raise SlurmStartError('%s; logs:\n%s' % (exc, '\n'.join('--- %s\n%s' % (n, _tail(l))
+                                                                     for n, _, l in self.procs)))
 
     def start(self, timeout=60.0):
         for exe in ('munged', 'slurmctld', 'slurmd', 'sbatch', 'sinfo'):
@@ -94,7 +86,7 @@ class SlurmCluster:
         r = self.root
         conf = {
             'ClusterName': 'hrovtest', 'SlurmctldHost': 'localhost(127.0.0.1)',
-            'SlurmctldPort': _free_port(), 'SlurmdPort': _free_port(),
+            'SlurmctldPort': ros_testing.free_port(), 'SlurmdPort': ros_testing.free_port(),
             'AuthType': 'auth/munge', 'CredType': 'cred/munge', 'AuthInfo': 'socket=' + self.socket,
             'ProctrackType': 'proctrack/linuxproc', 'TaskPlugin': 'task/none',
             'SelectType': 'select/cons_tres', 'SelectTypeParameters': 'CR_Core',

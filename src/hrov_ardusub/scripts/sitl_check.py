@@ -27,6 +27,9 @@ import sys
 import threading
 import time
 
+from hrov_bringup.ros_testing import free_port  # noqa: F401 (one copy for every harness)
+from hrov_bringup.ros_testing import wait_value as wait_for  # returns cond(); WaitTimeout is a TimeoutError
+
 EARTH_RADIUS_M = 6378137.0
 HOME = (33.810313, -118.393867, 0.0, 185.0)  # sea level: SITL's pressure is nonsense without it
 SITL_PORT, MONITOR_PORT = 5760, 5762
@@ -74,23 +77,6 @@ def resolve_sitl(path, defaults=None):
     if not os.path.isfile(defaults):
         raise ValueError('no defaults file %s (give --defaults Tools/autotest/default_params/sub-6dof.parm)' % defaults)
     return binary, defaults
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
-
-def wait_for(cond, timeout, what, poll=0.05):
-    """Waits until cond() is truthy (returns it) or raises TimeoutError naming what."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        v = cond()
-        if v:
-            return v
-        time.sleep(poll)
-    raise TimeoutError('timed out after %.0f s waiting for %s' % (timeout, what))
 
 
 class Procs:

@@ -14,24 +14,16 @@ import os
 import re
 import shutil
 import signal
-import socket
 import subprocess
 import tempfile
 import time
-import xmlrpc.client
 
 import pytest
 import yaml
 
+from hrov_bringup import ros_testing
+
 TIMEOUT_S = 90.0  # wall seconds for each direction (frames every 3 s, slow shared machine)
-
-
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    assert port != 11311
-    return port
 
 
 class Procs:
@@ -88,18 +80,7 @@ def master_env(port, tmp, name):
 
 
 def wait_master(port, proc, timeout=60.0):
-    proxy = xmlrpc.client.ServerProxy("http://127.0.0.1:%d" % port)
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        assert proc.poll() is None, "roscore on port %d exited" % port
-        try:
-            code, _, _ = proxy.getSystemState("/test_two_masters")
-            if code == 1:
-                return proxy
-        except (OSError, xmlrpc.client.Error):
-            pass
-        time.sleep(0.2)
-    raise AssertionError("master on port %d not up within %.0f s" % (port, timeout))
+    return ros_testing.wait_master("http://127.0.0.1:%d" % port, timeout, proc)
 
 
 def topics(proxy):
@@ -110,12 +91,7 @@ def topics(proxy):
 
 
 def wait_for(pred, timeout, what, procs):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if pred():
-            return
-        time.sleep(0.2)
-    raise AssertionError("timed out waiting for %s\n%s" % (what, procs.logs()))
+    ros_testing.wait_for(pred, timeout, what, poll=0.2, details=procs.logs)
 
 
 def echo_result(p):
@@ -141,9 +117,9 @@ def test_two_masters_link_both_directions(tmpdir_clean):
     tmp = tmpdir_clean
     procs = Procs(tmp)
     try:
-        vport, tport = free_port(), free_port()
+        vport, tport = ros_testing.free_port(), ros_testing.free_port()
         while tport == vport:
-            tport = free_port()
+            tport = ros_testing.free_port()
         venv, tenv = master_env(vport, tmp, "vehicle"), master_env(tport, tmp, "topside")
         key = os.path.join(tmp, "link.key")
         subprocess.run(["rosrun", "hrov_comms", "hrov_codec", "keygen", key], env=venv, check=True,

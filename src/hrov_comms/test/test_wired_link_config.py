@@ -4,40 +4,25 @@ naming the entry, its value and the bound, instead of relaying unthrottled: the 
 /topside/nav/state ran at 20 Hz), a non-finite or out-of-range period, a topic that is not
 relayed. The shipped file loads. Each case starts the nodelet standalone on a private master."""
 import os
-import socket
 import subprocess
-import time
 
 import pytest
 import yaml
+
+from hrov_bringup import ros_testing
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 SHIPPED = os.path.join(ROOT, 'src', 'hrov_bringup', 'config', 'wired_link.yaml')
 UPLINK = [['/hrov/nav/state', '/topside/nav/state', 'hrov_msgs/NavState']]
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope='module')
 def master():
-    port = free_port()
+    port = ros_testing.free_port()
     env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
     p = subprocess.Popen(['rosmaster', '--core', '-p', str(port)], env=env, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL)
-    import xmlrpc.client
-    proxy = xmlrpc.client.ServerProxy(env['ROS_MASTER_URI'])
-    t0 = time.time()
-    while True:
-        try:
-            proxy.getSystemState('/test')
-            break
-        except OSError:
-            assert time.time() - t0 < 30, 'rosmaster did not come up'
-            time.sleep(0.1)
+    proxy = ros_testing.wait_master(env['ROS_MASTER_URI'], 30, p)
     yield env, proxy
     p.terminate()
     p.wait(10)
@@ -86,15 +71,14 @@ def test_shipped_config_loads(master):
     p = subprocess.Popen(['rosrun', 'nodelet', 'nodelet', 'standalone', 'hrov_comms/WiredLinkNodelet',
                           '__name:=wl_shipped'], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     wanted = {dst for _, dst, _ in cfg['downlink'] + cfg['uplink']}
+    def pubs():
+        return {t for t, nodes in proxy.getSystemState('/test')[2][0] if '/wl_shipped' in nodes}
+
+    def running():
+        assert p.poll() is None, 'the shipped wired_link.yaml was refused:\n' + p.communicate()[0]
     try:
-        t0 = time.time()
-        while True:
-            pubs = {t for t, nodes in proxy.getSystemState('/test')[2][0] if '/wl_shipped' in nodes}
-            if wanted <= pubs:
-                break
-            assert p.poll() is None, 'the shipped wired_link.yaml was refused:\n' + p.communicate()[0]
-            assert time.time() - t0 < 30, 'not advertised within 30 s: %s' % sorted(wanted - pubs)
-            time.sleep(0.1)
+        ros_testing.wait_for(lambda: wanted <= pubs(), 30, 'the relayed topics to be advertised', poll=0.1,
+                             check=running, details=lambda: 'missing: %s' % sorted(wanted - pubs()))
     finally:
         p.terminate()
         out = p.communicate(timeout=10)[0]

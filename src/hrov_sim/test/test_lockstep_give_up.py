@@ -4,47 +4,18 @@ lockstep_timeout_s for ever. Runs the simulator nodelet (nodelet standalone, the
 sim.launch use_nodelets:=false starts) against its own roscore on a free port."""
 import os
 import signal
-import socket
 import subprocess
 import time
 
 import pytest
 
-
-def _free_port():
-    s = socket.socket()
-    s.bind(('127.0.0.1', 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
-
-
-def _wait_master(env, timeout=30.0):
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        if subprocess.run(['rostopic', 'list'], env=env, stdout=subprocess.DEVNULL,
-                          stderr=subprocess.DEVNULL).returncode == 0:
-            return
-        time.sleep(0.2)
-    raise AssertionError('roscore did not come up')
+from hrov_bringup import ros_testing
 
 
 @pytest.fixture
 def master(tmp_path):
-    port = _free_port()
-    env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port, ROS_LOG_DIR=str(tmp_path / 'log'),
-               PATH='/usr/bin:' + os.environ.get('PATH', ''))
-    core = subprocess.Popen(['roscore', '-p', str(port)], env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
-    try:
-        _wait_master(env)
+    with ros_testing.private_master(tmp_path / 'log') as env:
         yield env
-    finally:
-        os.killpg(core.pid, signal.SIGINT)
-        try:
-            core.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(core.pid, signal.SIGKILL)
 
 
 def test_gives_up_naming_the_missing_participant(master, tmp_path):
