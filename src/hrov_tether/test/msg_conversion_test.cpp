@@ -113,7 +113,7 @@ TEST(MsgConversion, ShapePathIsNedAndMarkerIsEnu) {
   EXPECT_DOUBLE_EQ(mk.points[1].x, 20.0);  // east
   EXPECT_DOUBLE_EQ(mk.points[1].y, 10.0);  // north
   EXPECT_DOUBLE_EQ(mk.points[1].z, -5.0);  // up
-  EXPECT_FLOAT_EQ(mk.color.g, 0.55f);   // connected: orange
+  EXPECT_FLOAT_EQ(mk.color.g, 0.55f);      // connected: orange
   TickResult off = r;
   off.connected = false;
   EXPECT_FLOAT_EQ(toShapeMarker(off, ros::Time(5.0), f).color.g, 0.2f);  // grey

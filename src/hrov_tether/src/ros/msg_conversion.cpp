@@ -19,8 +19,8 @@ geometry_msgs::Vector3 vec(const Eigen::Vector3d& v) {
 }  // namespace
 
 ModeInput toModeInput(const hrov_msgs::OperationalMode& m) {
-  return {m.header.stamp.toSec(), static_cast<OperationalMode>(m.mode), static_cast<bool>(m.stopped),
-          m.pending_alert};
+  return {m.header.stamp.toSec(), static_cast<OperationalMode>(m.mode),
+          static_cast<bool>(m.stopped), m.pending_alert};
 }
 
 VehicleSample toVehicleSample(const hrov_msgs::NavState& g) {

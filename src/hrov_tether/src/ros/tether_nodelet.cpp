@@ -188,7 +188,7 @@ class TetherNodelet : public nodelet::Nodelet {
     norm_pub_.publish(m.tension);
     state_pub_.publish(m.state);
     if (!r.shape_due) return;
-    shape_pub_.publish(toShapePath(r, stamp, opt_.frames));      // NED, for plots
+    shape_pub_.publish(toShapePath(r, stamp, opt_.frames));     // NED, for plots
     marker_pub_.publish(toShapeMarker(r, stamp, opt_.frames));  // ENU, for RViz
   }
 

@@ -31,7 +31,7 @@ hrov_msgs::Alert toAlert(const AlertRequest& a, const ros::Time& stamp);
 
 /// The per-tick outputs, all stamped with the tick; the body wrench in frames.base_frd.
 struct TickMessages {
-  hrov_msgs::Wrench6 external_wrench;  // sim/external_wrench, eq. (5.25)
+  hrov_msgs::Wrench6 external_wrench;   // sim/external_wrench, eq. (5.25)
   geometry_msgs::WrenchStamped wrench;  // hrov/tether/wrench
   std_msgs::Float64 tension;            // hrov/tether/tension, |F|
   hrov_msgs::TetherState state;         // hrov/tether/state
