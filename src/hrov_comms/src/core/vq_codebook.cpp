@@ -18,8 +18,10 @@
 #else
 #define HROV_VQ_SSE 0
 #endif
-// x86-64 with GCC or clang: an AVX2 variant of the search kernels, chosen at run time.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// x86-64 with GCC or clang: an AVX2 variant of the search kernels, chosen at run time
+// (hrov_common/cpu_features.h, the one dispatch form of the stack).
+#include "hrov_common/cpu_features.h"
+#if HROV_X86_DISPATCH
 #include <immintrin.h>
 #define HROV_VQ_AVX2 1
 #else
@@ -576,7 +578,7 @@ bool Codebook::searchKernelAvailable(SearchKernel kernel) {
       return true;
     case SearchKernel::kAvx2:
 #if HROV_VQ_AVX2
-      return __builtin_cpu_supports("avx2");
+      return hrov::cpuHasAvx2();
 #else
       return false;
 #endif

@@ -10,6 +10,7 @@
 //         Vector6d tau_c = cable.vehicleWrenchBody();   // (5.23)-(5.24), feed into (5.25)
 #pragma once
 
+#include "hrov_common/cpu_features.h"
 #include "hrov_tether/ancf.h"
 #include "hrov_tether/tether_params.h"
 
@@ -189,6 +190,26 @@ class TetherCable {
               bool drag_at_rest, Eigen::VectorXd* Q) const;
   void computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
                            const EndKinematics& end, double extra_damping, Eigen::VectorXd* a);
+  // The baseline and AVX2 builds of forces and computeAcceleration (one body each, forcesT and
+  // accelerationT, flattened into each build); the two functions above pick one build, chosen
+  // once when the library is loaded (src/core/cpu_dispatch.h).
+  template <bool kAvx2>
+  void forcesT(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+               bool drag_at_rest, Eigen::VectorXd* Q) const;
+  void forcesBaseline(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+                      bool drag_at_rest, Eigen::VectorXd* Q) const;
+  HROV_TARGET_AVX2 void forcesAvx2(const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
+                                   double inflow_scale, bool drag_at_rest,
+                                   Eigen::VectorXd* Q) const;
+  template <bool kAvx2>
+  void accelerationT(const Eigen::VectorXd& e, const Eigen::VectorXd& v, const EndKinematics& end,
+                     double extra_damping, Eigen::VectorXd* a);
+  void computeAccelerationBaseline(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
+                                   const EndKinematics& end, double extra_damping,
+                                   Eigen::VectorXd* a);
+  HROV_TARGET_AVX2 void computeAccelerationAvx2(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
+                                                const EndKinematics& end, double extra_damping,
+                                                Eigen::VectorXd* a);
   void updateEndForces(const EndKinematics& end);
   void rk2Step(double h, const EndKinematics& mid, const EndKinematics& end, double extra_damping);
   StaticSolveReport solveStatic(const StaticSolveOptions& opt);

@@ -22,12 +22,15 @@ double loadingNormal(double eta) {
          0.11 * std::sin(2.0 * eta);
 }
 
-HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x,
-                                    const double* __restrict rx_y, const double* __restrict rx_z,
-                                    const double* __restrict vr_x, const double* __restrict vr_y,
-                                    const double* __restrict vr_z, const DragConstants& c,
-                                    double* __restrict f_x, double* __restrict f_y,
-                                    double* __restrict f_z) {
+namespace {
+
+// dragForceBatch's body, inlined into its baseline and AVX2 builds (cpu_dispatch.h).
+HROV_TETHER_INLINE void dragBatchBody(int n, const double* __restrict rx_x,
+                                      const double* __restrict rx_y, const double* __restrict rx_z,
+                                      const double* __restrict vr_x, const double* __restrict vr_y,
+                                      const double* __restrict vr_z, const DragConstants& c,
+                                      double* __restrict f_x, double* __restrict f_y,
+                                      double* __restrict f_z) {
   const double floor = c.reynolds_floor;
   const double cd_floor =
       c.cd_at_floor > 0.0 ? c.cd_at_floor : dragCoefficient(floor);  // C_d at the floor
@@ -101,6 +104,36 @@ HROV_TETHER_HOT void dragForceBatch(int n, const double* __restrict rx_x,
       f_z[i] = f.z();
     }
   }
+}
+
+}  // namespace
+
+namespace detail {
+
+const bool kTetherAvx2 = hrov::cpuHasAvx2();  // picked once, when the library is loaded
+
+void dragForceBatchBaseline(int n, const double* rx_x, const double* rx_y, const double* rx_z,
+                            const double* vr_x, const double* vr_y, const double* vr_z,
+                            const DragConstants& c, double* f_x, double* f_y, double* f_z) {
+  dragBatchBody(n, rx_x, rx_y, rx_z, vr_x, vr_y, vr_z, c, f_x, f_y, f_z);
+}
+
+HROV_TARGET_AVX2 void dragForceBatchAvx2(int n, const double* rx_x, const double* rx_y,
+                                         const double* rx_z, const double* vr_x, const double* vr_y,
+                                         const double* vr_z, const DragConstants& c, double* f_x,
+                                         double* f_y, double* f_z) {
+  dragBatchBody(n, rx_x, rx_y, rx_z, vr_x, vr_y, vr_z, c, f_x, f_y, f_z);
+}
+
+}  // namespace detail
+
+void dragForceBatch(int n, const double* rx_x, const double* rx_y, const double* rx_z,
+                    const double* vr_x, const double* vr_y, const double* vr_z,
+                    const DragConstants& c, double* f_x, double* f_y, double* f_z) {
+  if (detail::kTetherAvx2)
+    detail::dragForceBatchAvx2(n, rx_x, rx_y, rx_z, vr_x, vr_y, vr_z, c, f_x, f_y, f_z);
+  else
+    detail::dragForceBatchBaseline(n, rx_x, rx_y, rx_z, vr_x, vr_y, vr_z, c, f_x, f_y, f_z);
 }
 
 }  // namespace hrov_tether

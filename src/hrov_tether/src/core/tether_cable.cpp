@@ -288,9 +288,34 @@ void TetherCable::generalizedForces(const Eigen::VectorXd& e, const Eigen::Vecto
   forces(e, edot, inflow_scale, false, Q);
 }
 
-HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
-                                         double inflow_scale, bool drag_at_rest,
-                                         Eigen::VectorXd* Q) const {
+// forces and computeAcceleration: one body each (forcesT, accelerationT), inlined into a baseline
+// and an AVX2 build; the build is picked once at load (cpu_dispatch.h).
+void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::VectorXd& edot, double inflow_scale,
+                         bool drag_at_rest, Eigen::VectorXd* Q) const {
+  if (detail::kTetherAvx2)
+    forcesAvx2(e, edot, inflow_scale, drag_at_rest, Q);
+  else
+    forcesBaseline(e, edot, inflow_scale, drag_at_rest, Q);
+}
+
+HROV_TETHER_FLATTEN void TetherCable::forcesBaseline(const Eigen::VectorXd& e,
+                                                     const Eigen::VectorXd& edot,
+                                                     double inflow_scale, bool drag_at_rest,
+                                                     Eigen::VectorXd* Q) const {
+  forcesT<false>(e, edot, inflow_scale, drag_at_rest, Q);
+}
+
+HROV_TARGET_AVX2 HROV_TETHER_FLATTEN void TetherCable::forcesAvx2(const Eigen::VectorXd& e,
+                                                                  const Eigen::VectorXd& edot,
+                                                                  double inflow_scale,
+                                                                  bool drag_at_rest,
+                                                                  Eigen::VectorXd* Q) const {
+  forcesT<true>(e, edot, inflow_scale, drag_at_rest, Q);
+}
+
+template <bool kAvx2>
+inline void TetherCable::forcesT(const Eigen::VectorXd& e, const Eigen::VectorXd& edot,
+                                 double inflow_scale, bool drag_at_rest, Eigen::VectorXd* Q) const {
   // Q = Q^hs (5.4, constant, precomputed) + Q^d (5.13) - Q^e (5.3), element by element (5.21).
   // Per element: slopes and velocities at the Gauss points by one product with the precomputed
   // shape tables, the nonlinear point loads, then one product with the weighted tables.
@@ -369,8 +394,9 @@ HROV_TETHER_HOT void TetherCable::forces(const Eigen::VectorXd& e, const Eigen::
     const int N = 5 * ne_;
     const double* in = drag_in_.data();
     double* out = drag_out_.data();
-    dragForceBatch(N, in, in + N, in + 2 * N, in + 3 * N, in + 4 * N, in + 5 * N, dc, out, out + N,
-                   out + 2 * N);
+    (kAvx2 ? detail::dragForceBatchAvx2 : detail::dragForceBatchBaseline)(
+        N, in, in + N, in + 2 * N, in + 3 * N, in + 4 * N, in + 5 * N, dc, out, out + N,
+        out + 2 * N);
     for (int i = 0; i < ne_; ++i) {
       M35 FS;
       for (int k = 0; k < 5; ++k)
@@ -442,10 +468,33 @@ void TetherCable::assembleMass(const Eigen::VectorXd& e) {
   mass_factored_ = true;
 }
 
-HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e,
-                                                      const Eigen::VectorXd& v,
-                                                      const EndKinematics& end,
-                                                      double extra_damping, Eigen::VectorXd* a) {
+void TetherCable::computeAcceleration(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
+                                      const EndKinematics& end, double extra_damping,
+                                      Eigen::VectorXd* a) {
+  if (detail::kTetherAvx2)
+    computeAccelerationAvx2(e, v, end, extra_damping, a);
+  else
+    computeAccelerationBaseline(e, v, end, extra_damping, a);
+}
+
+HROV_TETHER_FLATTEN void TetherCable::computeAccelerationBaseline(const Eigen::VectorXd& e,
+                                                                  const Eigen::VectorXd& v,
+                                                                  const EndKinematics& end,
+                                                                  double extra_damping,
+                                                                  Eigen::VectorXd* a) {
+  accelerationT<false>(e, v, end, extra_damping, a);
+}
+
+HROV_TARGET_AVX2 HROV_TETHER_FLATTEN void TetherCable::computeAccelerationAvx2(
+    const Eigen::VectorXd& e, const Eigen::VectorXd& v, const EndKinematics& end,
+    double extra_damping, Eigen::VectorXd* a) {
+  accelerationT<true>(e, v, end, extra_damping, a);
+}
+
+template <bool kAvx2>
+inline void TetherCable::accelerationT(const Eigen::VectorXd& e, const Eigen::VectorXd& v,
+                                       const EndKinematics& end, double extra_damping,
+                                       Eigen::VectorXd* a) {
   if (!mass_factored_ || (!mass_constant_ && evals_since_mass_ >= 2 * p_.mass_refresh_steps)) {
     assembleMass(e);
     evals_since_mass_ = 0;
@@ -455,7 +504,10 @@ HROV_TETHER_HOT void TetherCable::computeAcceleration(const Eigen::VectorXd& e,
   // cable at rest): the drag on the cable's own motion is left out; the internal Kelvin-Voigt
   // damping stays (it vanishes at rest, so the equilibrium is the same, and it is what keeps the
   // explicit RK2 stable on the high axial modes of short elements).
-  forces(e, v, 1.0, relax_static_, &q_);
+  if constexpr (kAvx2)
+    forcesAvx2(e, v, 1.0, relax_static_, &q_);
+  else
+    forcesBaseline(e, v, 1.0, relax_static_, &q_);
   const int f0 = firstFree(), f1 = lastFree();
   if (extra_damping > 0.0) {  // mass-proportional damping, static relaxation only
     for (int k = f0; k <= f1; ++k) {
