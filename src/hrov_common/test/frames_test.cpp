@@ -13,6 +13,16 @@ TEST(Angles, WrapPi) {
   EXPECT_NEAR(angleDiff(0.1, 2 * kPi - 0.1), 0.2, 1e-12);
 }
 
+// An angle already in (-pi, pi] comes back bit for bit (the one form used by every package,
+// including the avoidance sections, whose bearings decide section boundaries).
+TEST(Angles, WrapPiLeavesInRangeAnglesExact) {
+  for (double a : {0.1, -0.1, 1e-17, -3.0, 3.0, kPi, 0.7853981633974483})
+    EXPECT_EQ(wrapPi(a), a) << a;
+  EXPECT_EQ(wrapPi(-kPi), kPi);
+  EXPECT_EQ(wrapPi(0.1 + 4 * kPi), std::fmod(0.1 + 4 * kPi, 2 * kPi));
+  EXPECT_TRUE(std::isnan(wrapPi(std::nan(""))));
+}
+
 TEST(Frames, NedEnuRoundTrip) {
   Eigen::Vector3d ned(1, 2, 3);
   EXPECT_TRUE(nedToEnu(ned).isApprox(Eigen::Vector3d(2, 1, -3)));

@@ -1,5 +1,7 @@
 #include "hrov_avoidance/sections.h"
 
+#include "hrov_common/angles.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,11 +11,7 @@ namespace hrov_avoidance {
 
 double wrapPi(double a) {
   if (!std::isfinite(a)) throw std::invalid_argument("wrapPi: angle is not finite");
-  const double two_pi = 2.0 * M_PI;
-  double w = std::fmod(a, two_pi);  // (-2pi, 2pi)
-  if (w > M_PI) w -= two_pi;
-  if (w <= -M_PI) w += two_pi;
-  return w;
+  return hrov::wrapPi(a);
 }
 
 SectionGeometry::SectionGeometry(double fov_rad, int count) : fov_(fov_rad), count_(count) {
