@@ -72,6 +72,9 @@ operator_to_vehicle:
   - group: obstacle_emergency_response  # 1 bit
     fields:
       - {name: value, lower: 0, upper: 1, resolution: 1}
+      # Extension (issue 19), 1 bit, only in answer frames: 1 = the answer is "surface"
+      # (offered by the vehicle's fault alerts; value is then 0).
+      - {name: surface, lower: 0, upper: 1, resolution: 1}
   - group: mission_file                 # ASCII text, up to 65535 bytes
     payload: {unit: bytes, length_bits: 16, ascii: true}
   # ---- extensions (not in Table A.2) -------------------------------------------------
@@ -108,6 +111,10 @@ vehicle_to_operator:
   - group: emergency_request            # 1 bit (a single value: its presence is the alarm)
     fields:
       - {name: value, lower: 1, upper: 1, resolution: 1}
+      # Extension (issue 19), 1 bit, only in the frames that carry the alarm: 1 when the
+      # pending alert is a fault alert that also offers "surface" (the Table's alarm offers
+      # switch to ROV or continue only), so the operator can answer it over this link.
+      - {name: surface_offered, lower: 0, upper: 1, resolution: 1}
   - group: obstacle_distance            # 13 bits; m
     fields:
       - {name: value, lower: 0, upper: 60, resolution: 0.01}

@@ -43,7 +43,7 @@ struct Link {
   VehicleGateway vehicle;
   TopsideGateway topside;
   std::vector<Output> from_vehicle, from_topside;
-  std::vector<LogLine> vehicle_logs;
+  std::vector<LogLine> vehicle_logs, topside_logs;
   double now = 0;
 
   explicit Link(VehicleOptions vo = {}, TopsideOptions to = {})
@@ -57,6 +57,7 @@ struct Link {
       if (each) each();
       StepOutput a = topside.tick(now);
       from_topside.insert(from_topside.end(), a.outputs.begin(), a.outputs.end());
+      topside_logs.insert(topside_logs.end(), a.logs.begin(), a.logs.end());
       StepOutput b = vehicle.tick(now);
       from_vehicle.insert(from_vehicle.end(), b.outputs.begin(), b.outputs.end());
       vehicle_logs.insert(vehicle_logs.end(), b.logs.begin(), b.logs.end());
@@ -348,6 +349,57 @@ TEST(GatewayAlert, AnswerOptionFromTheOneBitResponse) {
   EXPECT_EQ(alertAnswerOption(a, false), "disconnect");
   a.options = {};
   EXPECT_EQ(alertAnswerOption(a, true), "");
+  // The surface bit (issue 19) answers "surface" only where the alert offers it.
+  a.options = {"switch_to_rov", "continue", "surface"};
+  EXPECT_EQ(alertAnswerOption(a, false, true), "surface");
+  EXPECT_EQ(alertAnswerOption(a, false, false), "continue");
+  a.options = {"switch_to_rov", "continue"};
+  EXPECT_EQ(alertAnswerOption(a, false, true), "continue");
+}
+
+// Issue 19: a fault alert that offers "surface" reaches the operator over the acoustic link
+// with the surface option (the gateway's surface_offered bit), and the operator's "surface"
+// comes back as the vehicle's answer to its own alert; an obstacle emergency still offers
+// switch to ROV / continue only, and a "surface" answer to it is refused at the topside (sent
+// as the Table's 0 it would read "continue"), nothing goes to the vehicle.
+TEST(GatewayAlert, FaultAlertSurfaceRoundTrip) {
+  for (const bool fault : {true, false}) {
+    Link l;
+    AlertData a;
+    a.id = 9;
+    a.type = fault ? alert_type::kOther : alert_type::kObstacleEmergency;
+    a.stops_vehicle = true;
+    a.options = fault ? std::vector<std::string>{"switch_to_rov", "continue", "surface"}
+                      : std::vector<std::string>{"switch_to_rov", "continue"};
+    l.vehicle.onAlert(a);
+    l.vehicle.onMode(modeOf(mode::kAuvUnt, 9));
+    l.vehicle.onNav(someNav());
+    l.runTo(2.0);
+    const auto alerts = all<AlertData>(l.from_topside);
+    ASSERT_EQ(alerts.size(), 1u);
+    const std::vector<std::string> offered =
+        fault ? std::vector<std::string>{"switch_to_rov", "continue", "surface"}
+              : std::vector<std::string>{"switch_to_rov", "continue"};
+    EXPECT_EQ(alerts[0].options, offered);
+    AlertAnswer ans;
+    ans.alert_id = alerts[0].id;
+    ans.option = "surface";
+    l.topside.onAlertAnswer(ans);
+    l.runTo(8.0);
+    const auto answers = all<AlertAnswer>(l.from_vehicle);
+    bool refused = false;
+    for (const LogLine& g : l.topside_logs)
+      refused |= g.text.find("answer 'surface' refused") != std::string::npos;
+    if (fault) {
+      ASSERT_EQ(answers.size(), 1u);
+      EXPECT_EQ(answers[0].alert_id, 9u);
+      EXPECT_EQ(answers[0].option, "surface");
+      EXPECT_FALSE(refused);
+    } else {
+      EXPECT_TRUE(answers.empty());
+      EXPECT_TRUE(refused);
+    }
+  }
 }
 
 // End to end: the vehicle's pending obstacle emergency goes out (instant message first), the

@@ -68,9 +68,14 @@ std::string modeRequestFromFrame(bool has_mode, double mode, bool has_mask, doub
                                  ModeRequestData& q);
 
 // The answer the vehicle gives to its pending alert from the 1-bit obstacle_emergency_response
-// of Table A.2: switch_to_rov when asked and offered, else the first offered of continue,
-// dismiss, acknowledge, else the alert's first option ("" when it has none).
-std::string alertAnswerOption(const AlertData& alert, bool to_rov);
+// of Table A.2 and the gateway's surface bit (issue 19): surface when asked and offered,
+// switch_to_rov when asked and offered, else the first offered of continue, dismiss,
+// acknowledge, else the alert's first option ("" when it has none).
+std::string alertAnswerOption(const AlertData& alert, bool to_rov, bool surface = false);
+
+// The Table A.3 alarm of a pending (non-proximity) alert, with the gateway's surface_offered
+// bit set when the alert offers "surface" (the fault alerts, issue 19).
+void setEmergencyRequest(Message& m, const AlertData& alert);
 
 // Log throttling on the step's time (what ROS_*_THROTTLE did on the simulation clock).
 class LogThrottle {
@@ -304,6 +309,7 @@ class TopsideGateway : public GatewayBase {
   static constexpr uint32_t kFirstLinkAlertId = 1u << 20;
   uint32_t alert_id_ = 0, next_alert_id_ = kFirstLinkAlertId;
   int alert_type_ = -1;
+  bool alert_surface_ = false;  // the pending link alert offers "surface" (issue 19)
   uint8_t vehicle_mode_ = 0;
 };
 

@@ -125,14 +125,22 @@ std::string modeRequestFromFrame(bool has_mode, double md, bool has_mask, double
   return "";
 }
 
-std::string alertAnswerOption(const AlertData& alert, bool to_rov) {
+std::string alertAnswerOption(const AlertData& alert, bool to_rov, bool surface) {
   auto offered = [&](const char* o) {
     return std::find(alert.options.begin(), alert.options.end(), o) != alert.options.end();
   };
+  if (surface && offered("surface")) return "surface";
   if (to_rov && offered("switch_to_rov")) return "switch_to_rov";
   for (const char* o : {"continue", "dismiss", "acknowledge"})
     if (offered(o)) return o;
   return alert.options.empty() ? std::string() : alert.options.front();
+}
+
+void setEmergencyRequest(Message& m, const AlertData& alert) {
+  const bool surface =
+      std::find(alert.options.begin(), alert.options.end(), "surface") != alert.options.end();
+  m.set("emergency_request", "value", 1);
+  m.set("emergency_request", "surface_offered", surface ? 1 : 0);
 }
 
 bool LogThrottle::allow(const std::string& key, double period_s, double now) {
@@ -507,7 +515,8 @@ void VehicleGateway::apply(const Message& m, double now) {
     AlertAnswer a;
     a.stamp = now;
     a.alert_id = alert_->id;
-    a.option = alertAnswerOption(*alert_, m.get("obstacle_emergency_response", "value") > 0.5);
+    a.option = alertAnswerOption(*alert_, m.get("obstacle_emergency_response", "value") > 0.5,
+                                 m.get("obstacle_emergency_response", "surface") > 0.5);
     emit(a);
   }
   if (has("task_command")) emit(TaskCommand{"abort"});
@@ -611,7 +620,7 @@ void VehicleGateway::sendState(double now) {
       if (alert_->type == alert_type::kProximity)
         m.setValue("obstacle_proximity_alert", 1);
       else
-        m.setValue("emergency_request", 1);
+        setEmergencyRequest(m, *alert_);
     }
   }
   if (obstacle_ && now - obstacle_->first < 2 * schedule_.options().period_s &&
@@ -642,7 +651,7 @@ void VehicleGateway::sendInstantAlert(double now) {
   if (alert_->type == alert_type::kProximity)
     m.setValue("obstacle_proximity_alert", 1);
   else
-    m.setValue("emergency_request", 1);
+    setEmergencyRequest(m, *alert_);
   if (mode_) {
     m.set("vehicle_mode", "mode", mode_->mode);
     m.set("vehicle_mode", "stopped", mode_->stopped ? 1 : 0);
@@ -804,9 +813,16 @@ void TopsideGateway::sendCommands(double now) {
         mode_req_.reset();
       }
     }
+    if (answer_ && answer_->option == "surface" && !alert_surface_) {
+      // Only a fault alert offers "surface" (issue 19): sent as 0 it would read "continue".
+      log(LogLine::kWarn, "acoustic link: answer 'surface' refused: the pending alert " +
+                              std::to_string(answer_->alert_id) + " does not offer it");
+      answer_.reset();
+    }
     if (answer_) {
       ar = answer_;
-      m.setValue("obstacle_emergency_response", ar->option == "switch_to_rov" ? 1 : 0);
+      m.set("obstacle_emergency_response", "value", ar->option == "switch_to_rov" ? 1 : 0);
+      m.set("obstacle_emergency_response", "surface", ar->option == "surface" ? 1 : 0);
       carries = true;
     }
     if (abort_) {
@@ -883,14 +899,21 @@ void TopsideGateway::apply(const Message& m, uint32_t sequence, double now) {
   const bool emergency = has("emergency_request"), proximity = has("obstacle_proximity_alert");
   if (emergency || proximity) {
     const int type = emergency ? alert_type::kObstacleEmergency : alert_type::kProximity;
-    if (alert_id_ == 0 || alert_type_ != type) {
+    const bool surface = emergency && m.get("emergency_request", "surface_offered") > 0.5;
+    if (alert_id_ == 0 || alert_type_ != type || alert_surface_ != surface) {
       AlertData a;
       a.stamp = now;
       a.id = alert_id_ = next_alert_id_++;
       alert_type_ = type;
+      alert_surface_ = surface;
       a.type = static_cast<uint8_t>(type);
       a.stops_vehicle = emergency;
-      if (emergency) {
+      if (surface) {
+        a.text =
+            "fault alert: the vehicle proposes switching to ROV-UNT, continuing or "
+            "surfacing (acoustic link)";
+        a.options = {"switch_to_rov", "continue", "surface"};
+      } else if (emergency) {
         a.text = "obstacle emergency: the vehicle asks to switch to ROV-UNT (acoustic link)";
         a.options = {"switch_to_rov", "continue"};
       } else {
@@ -903,6 +926,7 @@ void TopsideGateway::apply(const Message& m, uint32_t sequence, double now) {
   } else if (has("hrov_state")) {
     alert_id_ = 0;  // a full frame without an alert: none is pending any more
     alert_type_ = -1;
+    alert_surface_ = false;
   }
   if (has("vehicle_mode")) {
     ModeData o;
