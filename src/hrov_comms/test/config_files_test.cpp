@@ -137,7 +137,7 @@ TEST(ConfigFiles, WiredLinkFileLoads) {
     latched += pr.latched;
   }
   EXPECT_EQ(throttled, 3);
-  EXPECT_EQ(latched, 5);
+  EXPECT_EQ(latched, 6);  // mode, alerts, refs status, confirmations, path, vertical report
 }
 
 // A typo is an error naming the key, not a silent default.
