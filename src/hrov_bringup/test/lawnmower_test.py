@@ -42,19 +42,26 @@ class LawnmowerTest(unittest.TestCase):
         pub.publish(m)
         v.wait(lambda: v.task is not None and v.task.name == 'lawnmower_test' and v.task.state == TaskStatus.STATE_DONE,
                900, what='lawnmower done')
-        starts = [t.header.stamp.to_sec() for t in v.tasks if t.name == 'lawnmower_test']
+        # The mission's own samples, taken under the lock: the ground truth keeps arriving while
+        # the test computes, and samples after the task is done (the vehicle at rest) would
+        # otherwise enter the speed median (a test race, seen under load: median 0.001 m/s).
+        with v.cv:
+            tasks = [t for t in v.tasks if t.name == 'lawnmower_test']
+            truth = list(v.truth_log)
+        starts = [t.header.stamp.to_sec() for t in tasks]
         t_start = min(starts) + 30.0  # skip the approach to the first leg
+        t_done = min(t.header.stamp.to_sec() for t in tasks if t.state == TaskStatus.STATE_DONE)
+        window = [s for s in truth if t_start <= s.header.stamp.to_sec() <= t_done]
         # The path the vehicle was given (latched, ENU) in NED.
         self.assertTrue(paths, 'no mission path published')
         poly = np.array([(p.pose.position.y, p.pose.position.x) for p in paths[-1].poses])
         self.assertGreater(len(poly), 20)
-        d = [dist_to_polyline(np.array([s.north, s.east]), poly) for s in v.truth_log
-             if s.header.stamp.to_sec() >= t_start]
+        d = [dist_to_polyline(np.array([s.north, s.east]), poly) for s in window]
         self.assertGreater(len(d), 1000)
         rms = math.sqrt(sum(x * x for x in d) / len(d))
         rospy.loginfo('lawnmower cross-track RMS %.3f m (max %.3f m, %d samples)', rms, max(d), len(d))
         self.assertLess(rms, 0.5)
-        speeds = [s.u for s in v.truth_log if s.header.stamp.to_sec() >= t_start]
+        speeds = [s.u for s in window]
         self.assertAlmostEqual(float(np.median(speeds)), 0.3, delta=0.03)
 
 
