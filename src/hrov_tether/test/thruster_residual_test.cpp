@@ -17,18 +17,11 @@
 
 #include "hrov_tether/vehicle_force_observer.h"
 
+#include "shipped_tuning.h"
+
 using namespace hrov_tether;
 
 namespace {
-
-ForceObserverParams tuning() {  // config/force_observer.yaml
-  ForceObserverParams p;
-  p.velocity_process_noise = Eigen::VectorXd::Constant(4, 1e-6);
-  p.disturbance_process_noise = Eigen::Vector4d(20.0, 20.0, 20.0, 2.0);
-  p.velocity_measurement_sigma = Eigen::Vector4d(0.01, 0.01, 0.01, 0.002);
-  p.initial_disturbance_sigma = Eigen::Vector4d(50.0, 50.0, 50.0, 10.0);
-  return p;
-}
 
 struct Case {
   double duration_s = 200.0;
@@ -54,7 +47,7 @@ Outcome simulate(const Case& c) {
   const Eigen::MatrixXd Tpinv = T.completeOrthogonalDecomposition().pseudoInverse();
   hrov_sim::VehicleModel plant(vp);
   hrov_sim::ThrusterBank plant_thrusters(layout);
-  VehicleForceObserver obs(vp, layout, tuning());
+  VehicleForceObserver obs(vp, layout, shippedTuning());
   ThrusterResidualMonitor mon(T, ThrusterResidualParams());
   std::mt19937 rng(c.seed);
   std::normal_distribution<double> dvl(0.0, 0.01), gyro(0.0, 0.002);

@@ -13,18 +13,11 @@
 #include <limits>
 #include <random>
 
+#include "shipped_tuning.h"
+
 using namespace hrov_tether;
 
 namespace {
-
-ForceObserverParams tuning() {  // config/force_observer.yaml
-  ForceObserverParams p;
-  p.velocity_process_noise = Eigen::VectorXd::Constant(4, 1e-6);
-  p.disturbance_process_noise = Eigen::Vector4d(20.0, 20.0, 20.0, 2.0);
-  p.velocity_measurement_sigma = Eigen::Vector4d(0.01, 0.01, 0.01, 0.002);
-  p.initial_disturbance_sigma = Eigen::Vector4d(50.0, 50.0, 50.0, 10.0);
-  return p;
-}
 
 struct Result {
   double rms_fx = 0, rms_fy = 0, max_before = 0, t_true_50 = -1, t_est_50 = -1, mean_err_fx = 0;
@@ -40,7 +33,7 @@ Result run(const Eigen::Vector3d& current_ned, unsigned seed = 7) {
       layout.configurationMatrix().completeOrthogonalDecomposition().pseudoInverse();
   hrov_sim::VehicleModel plant(vp);
   hrov_sim::ThrusterBank plant_thrusters(layout);
-  VehicleForceObserver obs(vp, layout, tuning());
+  VehicleForceObserver obs(vp, layout, shippedTuning());
   std::mt19937 rng(seed);
   std::normal_distribution<double> dvl(0.0, 0.01), gyro(0.0, 0.002);
   hrov_sim::VehicleState s;
@@ -129,7 +122,7 @@ TEST(VehicleForceObserver, AnUnmeasuredCurrentBiasesTheEstimateByItsDrag) {
 TEST(VehicleForceObserver, RestartsOnGapsAndRefusesBadInput) {
   const hrov_sim::VehicleParams vp;
   const hrov::ThrusterLayout layout = hrov::ThrusterLayout::blueRovHeavy();
-  VehicleForceObserver obs(vp, layout, tuning());
+  VehicleForceObserver obs(vp, layout, shippedTuning());
   EXPECT_FALSE(obs.update(0.0, Eigen::Vector4d::Zero()));  // first sample: starts
   EXPECT_TRUE(obs.update(0.05, Eigen::Vector4d::Zero()));
   EXPECT_FALSE(obs.update(0.02, Eigen::Vector4d::Zero()));  // time went back
@@ -139,9 +132,9 @@ TEST(VehicleForceObserver, RestartsOnGapsAndRefusesBadInput) {
   EXPECT_THROW(obs.update(2.1, Eigen::Vector4d(nan, 0, 0, 0)), ObserverError);
   EXPECT_DOUBLE_EQ(obs.lastTime(), 2.05);  // state unchanged
   EXPECT_THROW(obs.command(std::vector<double>(3, 0.0)), std::invalid_argument);
-  EXPECT_THROW(VehicleForceObserver(vp, layout, tuning(), 0.0), ObserverError);
-  EXPECT_THROW(VehicleForceObserver(vp, layout, tuning(), 0.01, 5.0), ObserverError);
-  ForceObserverParams bad = tuning();
+  EXPECT_THROW(VehicleForceObserver(vp, layout, shippedTuning(), 0.0), ObserverError);
+  EXPECT_THROW(VehicleForceObserver(vp, layout, shippedTuning(), 0.01, 5.0), ObserverError);
+  ForceObserverParams bad = shippedTuning();
   bad.disturbance_process_noise(1) = -1.0;
   try {
     VehicleForceObserver o(vp, layout, bad);
