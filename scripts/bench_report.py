@@ -45,7 +45,9 @@ def old_tree(commit, dest):
 def fresh_dir(run_dir, parent, label):
     d = tempfile.mkdtemp(prefix=label + '_', dir=parent)
     os.symlink(os.path.abspath(os.path.join(run_dir, 'run.bag')), os.path.join(d, 'run.bag'))
-    for f in ('operator_result.json', 'metrics.json', 'logbook.txt'):
+    # metrics.json is not copied: the report must write it (a report that fails before it would
+    # otherwise leave the run's own file behind and pass as a 0.1 s report).
+    for f in ('operator_result.json', 'logbook.txt'):
         if os.path.isfile(os.path.join(run_dir, f)):
             shutil.copy(os.path.join(run_dir, f), d)
     return d
@@ -59,6 +61,7 @@ def report(script, scenario, out, pythonpath=None, extra=()):
     p = subprocess.run(['/usr/bin/python3', script, scenario, '--out', out, '--report-only'] + list(extra),
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, env=env)
     dt = time.time() - t0
+    # exit 1: the run's criteria failed, the report itself was made
     if not os.path.isfile(os.path.join(out, 'metrics.json')) or p.returncode not in (0, 1):
         raise SystemExit('report failed (exit %d) in %s:\n%s' % (p.returncode, out, p.stdout[-3000:]))
     return dt
