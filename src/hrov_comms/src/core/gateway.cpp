@@ -125,22 +125,23 @@ std::string modeRequestFromFrame(bool has_mode, double md, bool has_mask, double
   return "";
 }
 
+namespace {
+bool offers(const AlertData& alert, const char* option) {
+  return std::find(alert.options.begin(), alert.options.end(), option) != alert.options.end();
+}
+}  // namespace
+
 std::string alertAnswerOption(const AlertData& alert, bool to_rov, bool surface) {
-  auto offered = [&](const char* o) {
-    return std::find(alert.options.begin(), alert.options.end(), o) != alert.options.end();
-  };
-  if (surface && offered("surface")) return "surface";
-  if (to_rov && offered("switch_to_rov")) return "switch_to_rov";
+  if (surface && offers(alert, "surface")) return "surface";
+  if (to_rov && offers(alert, "switch_to_rov")) return "switch_to_rov";
   for (const char* o : {"continue", "dismiss", "acknowledge"})
-    if (offered(o)) return o;
+    if (offers(alert, o)) return o;
   return alert.options.empty() ? std::string() : alert.options.front();
 }
 
 void setEmergencyRequest(Message& m, const AlertData& alert) {
-  const bool surface =
-      std::find(alert.options.begin(), alert.options.end(), "surface") != alert.options.end();
   m.set("emergency_request", "value", 1);
-  m.set("emergency_request", "surface_offered", surface ? 1 : 0);
+  m.set("emergency_request", "surface_offered", offers(alert, "surface") ? 1 : 0);
 }
 
 bool LogThrottle::allow(const std::string& key, double period_s, double now) {
