@@ -53,7 +53,9 @@ TEST(Config, EmptyTextGivesTheDefaults) {
 
 TEST(Config, ValuesAreRead) {
   const TetherConfig c = parseTetherConfig(
-      "cable: {length_m: 80, elements: 12}\n"
+      "cable: {length_m: 80, elements: 12, adaptive_mesh: true, adaptive_reference_elements: 30,\n"
+      "        adaptive_turn_share: 0.6, adaptive_min_element_m: 3, adaptive_check_period_s: 2,\n"
+      "        adaptive_remesh_ratio: 2}\n"
       "environment: {inflow_m_s: [0.1, 0, 0], enable_drag: false}\n"
       "integration: {mass_refresh_steps: 1}\n"
       "emergency: {threshold_N: 40}\n"
@@ -62,6 +64,12 @@ TEST(Config, ValuesAreRead) {
       "estimated}\n");
   EXPECT_EQ(c.cable.length_m, 80.0);
   EXPECT_EQ(c.cable.elements, 12);
+  EXPECT_TRUE(c.cable.adaptive_mesh);
+  EXPECT_EQ(c.cable.adaptive_reference_elements, 30);
+  EXPECT_EQ(c.cable.adaptive_turn_share, 0.6);
+  EXPECT_EQ(c.cable.adaptive_min_element_m, 3.0);
+  EXPECT_EQ(c.cable.adaptive_check_period_s, 2.0);
+  EXPECT_EQ(c.cable.adaptive_remesh_ratio, 2.0);
   EXPECT_EQ(c.cable.inflow_m_s, Eigen::Vector3d(0.1, 0.0, 0.0));
   EXPECT_FALSE(c.cable.enable_drag);
   EXPECT_EQ(c.cable.mass_refresh_steps, 1);
@@ -116,6 +124,24 @@ TEST(Config, ErrorsNameTheKey) {
   EXPECT_NE(
       errorOf("cable: {diameter_m: 1.0e+308}").find("diameter_m = 1e+308 is outside (0, 0.5] m"),
       std::string::npos);
+  EXPECT_NE(
+      errorOf("cable: {adaptive_mesh: 1.5}").find("cable.adaptive_mesh: must be true or false"),
+      std::string::npos)
+      << errorOf("cable: {adaptive_mesh: 1.5}");
+  EXPECT_NE(errorOf("cable: {adaptive_turn_share: 1.5}")
+                .find("adaptive_turn_share = 1.5 is outside [0, 0.95]"),
+            std::string::npos)
+      << errorOf("cable: {adaptive_turn_share: 1.5}");
+  EXPECT_NE(errorOf("cable: {adaptive_min_element_m: 20}")
+                .find("adaptive_min_element_m = 20 is outside (0, 16.6667] m"),
+            std::string::npos)
+      << errorOf("cable: {adaptive_min_element_m: 20}");
+  EXPECT_NE(errorOf("cable: {adaptive_reference_elements: 1}").find("adaptive_reference_elements"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cable: {adaptive_remesh_ratio: 1}")
+                .find("adaptive_remesh_ratio = 1 is outside (1, 100]"),
+            std::string::npos)
+      << errorOf("cable: {adaptive_remesh_ratio: 1}");
   // Every message names the source.
   EXPECT_EQ(errorOf("cabel: {}").rfind("test.yaml", 0), 0u);
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 using namespace hrov_tether;
 using hrov_tether_test::ElasticCatenary;
@@ -293,4 +294,195 @@ TEST(StaticTension, DisconnectGivesExactlyZeroForce) {
   EXPECT_TRUE(rep.converged);
   EXPECT_NEAR((cable.coordinates().segment<3>(36) - cable.attachmentPoint(veh)).norm(), 0.0, 1e-12);
   EXPECT_GT(cable.vehicleForceNed().norm(), 0.5);
+}
+
+// ------------------------------------------------------------------ adaptive mesh (issue 15) --
+
+namespace {
+
+// Vehicle east of the ship (downstream of the 0.2 m/s current), yaw 90 deg, as tether_static
+// takes "0,60.228,20": attachment point at (0, east, down).
+VehicleState downstreamVehicle(double east, double down) {
+  VehicleState veh;
+  veh.yaw_rad = M_PI / 2;
+  veh.position_ned << 0.0, east + 0.228, down;
+  return veh;
+}
+
+double downstreamTension(TetherParams p, double east, double down,
+                         std::unique_ptr<TetherCable>* keep = nullptr) {
+  auto cable = std::make_unique<TetherCable>(p);
+  const StaticSolveReport rep =
+      cable->initialize(Eigen::Vector3d::Zero(), downstreamVehicle(east, down));
+  EXPECT_TRUE(rep.converged) << rep.notes;
+  EXPECT_EQ(rep.mesh_adapted, p.adaptive_mesh) << rep.notes;
+  const double f = cable->vehicleForceNed().norm();
+  if (keep) *keep = std::move(cable);
+  return f;
+}
+
+TetherParams adaptive() {
+  TetherParams p;
+  p.adaptive_mesh = true;
+  return p;
+}
+
+}  // namespace
+
+TEST(AdaptiveMesh, DownstreamSlackCableCloseToThirtySixEqualElements) {
+  // The slack cable downstream of the ship in the current (README "Downstream of the ship"):
+  // the default graded mesh (2/32/16/16/32/2 m) settles into a wide equilibrium, +76 % / +67 %
+  // above 36 equal elements at chord / length 0.63 / 0.8; 6 adaptively placed nodes (reference
+  // solve on 24 equal elements, then equidistribution of arc length and turning) measured
+  // -0.61 % / +0.76 %.
+  TetherParams fine;
+  fine.elements = 36;
+  fine.element_grading = 1.0;
+  fine.sag_refinement = 1.0;
+  for (const auto& c : {std::pair<double, double>{60.0, 20.0}, {74.16, 30.0}}) {
+    const double ref = downstreamTension(fine, c.first, c.second);
+    const double graded = downstreamTension(TetherParams(), c.first, c.second);
+    const double adapted = downstreamTension(adaptive(), c.first, c.second);
+    std::printf(
+        "[downstream %.2f,%.0f] 36 equal %.4f N, graded %.4f N (%+.1f %%), adaptive %.4f N "
+        "(%+.2f %%)\n",
+        c.first, c.second, ref, graded, 100 * (graded / ref - 1), adapted,
+        100 * (adapted / ref - 1));
+    EXPECT_GT(graded / ref, 1.3);  // what the adaptive mesh fixes
+    EXPECT_LT(relErr(adapted, ref), 0.02);
+  }
+}
+
+TEST(AdaptiveMesh, AdaptedMeshKeepsTheOtherRows) {
+  // Where the graded mesh was already close to the converged model (across / upstream of the
+  // current, near taut, no current), the adapted one is as close or closer to 24 equal elements.
+  auto tension = [](TetherParams p, const Eigen::Vector3d& att, const Eigen::Vector3d& u) {
+    p.inflow_m_s = u;
+    TetherCable cable(p);
+    VehicleState veh;
+    veh.yaw_rad = std::atan2(att.y(), att.x());
+    veh.position_ned =
+        att + 0.228 * Eigen::Vector3d(std::cos(veh.yaw_rad), std::sin(veh.yaw_rad), 0);
+    EXPECT_TRUE(cable.initialize(Eigen::Vector3d::Zero(), veh).converged);
+    return cable.vehicleForceNed().norm();
+  };
+  TetherParams fine;
+  fine.elements = 24;
+  fine.element_grading = 1.0;
+  fine.sag_refinement = 1.0;
+  const Eigen::Vector3d current(0, 0.2, 0), still = Eigen::Vector3d::Zero();
+  const std::pair<Eigen::Vector3d, Eigen::Vector3d> rows[] = {
+      {Eigen::Vector3d(40, 0, 20), current},   {Eigen::Vector3d(90, 0, 10), current},
+      {Eigen::Vector3d(0, 94.9, 30), current}, {Eigen::Vector3d(-72.1, 0, 30), current},
+      {Eigen::Vector3d(0, 40, 30), still},     {Eigen::Vector3d(99, 0, 6), still}};
+  for (const auto& row : rows) {
+    const double ref = tension(fine, row.first, row.second);
+    const double g = tension(TetherParams(), row.first, row.second);
+    const double a = tension(adaptive(), row.first, row.second);
+    std::printf("[%.1f,%.1f,%.0f U %.1f] 24 equal %.4f N, graded %+.2f %%, adaptive %+.2f %%\n",
+                row.first.x(), row.first.y(), row.first.z(), row.second.norm(), ref,
+                100 * (g / ref - 1), 100 * (a / ref - 1));
+    EXPECT_LT(relErr(a, ref), std::max(0.01, relErr(g, ref) + 0.002));
+  }
+}
+
+TEST(AdaptiveMesh, RemeshKeepsTheShapeAndTheEnergy) {
+  // A drag-bent cable on 12 equal elements, moving (the state after 2 s of a pull); its nodes
+  // moved by 0.3-0.5 m: r and r_x (and their rates) at the new nodes are those of the old cubic
+  // field, so the shape changes only by the re-interpolation inside the elements (measured:
+  // 3.6 cm at most, potential + elastic energy by 0.037 J of 65 J, kinetic by 0.1 %).
+  TetherParams p;
+  p.elements = 12;
+  p.element_grading = 1.0;
+  p.sag_refinement = 1.0;
+  TetherCable cable(p);
+  VehicleState veh;
+  veh.position_ned << 40.228, 0, 20;
+  cable.initialize(Eigen::Vector3d::Zero(), veh);
+  for (int i = 0; i < 100; ++i) {
+    veh.position_ned.x() += 0.01;
+    veh.velocity_ned << 0.5, 0, 0;
+    cable.step(veh, 0.02);
+  }
+  const CableEnergy before = cable.energy();
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k <= 200; ++k) pts.push_back(cable.positionAt(k * 0.5));
+  const Eigen::VectorXd e0 = cable.coordinates(), v0 = cable.velocities();
+  // The same nodes: nothing changes.
+  ASSERT_TRUE(cable.remesh(cable.nodeArcLengths()));
+  EXPECT_LT((cable.coordinates() - e0).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_LT((cable.velocities() - v0).lpNorm<Eigen::Infinity>(), 1e-12);
+  // Moved nodes.
+  std::vector<double> s = cable.nodeArcLengths();
+  for (int j = 1; j < 12; ++j) s[j] += (j % 2 ? 0.5 : -0.3);
+  ASSERT_TRUE(cable.remesh(s));
+  EXPECT_EQ(cable.nodeArcLengths(), s);
+  double worst = 0.0;
+  for (int k = 0; k <= 200; ++k)
+    worst = std::max(worst, (cable.positionAt(k * 0.5) - pts[k]).norm());
+  const CableEnergy after = cable.energy();
+  std::printf("[remesh] shape moved by %.2e m; energy %.6f -> %.6f J (kinetic %.3e -> %.3e J)\n",
+              worst, before.total(), after.total(), before.kinetic_J, after.kinetic_J);
+  EXPECT_LT(worst, 0.06);
+  EXPECT_LT(std::abs(after.potential_J + after.elastic_J - before.potential_J - before.elastic_J),
+            1e-3 * std::abs(before.potential_J));
+  EXPECT_NEAR(after.kinetic_J, before.kinetic_J, 0.02 * before.kinetic_J);
+  EXPECT_GT(before.kinetic_J, 1e-4);  // it was moving
+  // The remeshed cable steps on.
+  cable.step(veh, 0.02);
+  EXPECT_TRUE(cable.isFinite());
+  // A mesh the explicit step cannot integrate is refused, nothing changed; bad nodes throw.
+  const Eigen::VectorXd e1 = cable.coordinates();
+  std::vector<double> tiny = s;
+  tiny[1] = 0.05;
+  EXPECT_FALSE(cable.remesh(tiny));
+  EXPECT_EQ(cable.coordinates(), e1);
+  EXPECT_EQ(cable.nodeArcLengths(), s);
+  std::vector<double> bad = s;
+  std::swap(bad[3], bad[4]);
+  EXPECT_THROW(cable.remesh(bad), std::invalid_argument);
+  EXPECT_THROW(cable.remesh(std::vector<double>(5, 0.0)), std::invalid_argument);
+}
+
+TEST(AdaptiveMesh, SteadyCableIsNotRemeshedAndAMovedOneIs) {
+  // Run-time checks on (every second, hysteresis 1.5 on the imbalance the mesh had when placed):
+  // at rest the mesh placed at start-up stays, and the force does not move either.
+  TetherParams p = adaptive();
+  p.adaptive_check_period_s = 1.0;
+  std::unique_ptr<TetherCable> cable;
+  const double f0 = downstreamTension(p, 74.16, 30.0, &cable);
+  const std::vector<double> nodes = cable->nodeArcLengths();
+  const VehicleState veh = downstreamVehicle(74.16, 30.0);
+  for (int i = 0; i < 500; ++i) cable->step(veh, 0.02);  // 10 s
+  EXPECT_EQ(cable->runTimeRemeshes(), 0);
+  EXPECT_EQ(cable->nodeArcLengths(), nodes);
+  EXPECT_NEAR(cable->vehicleForceNed().norm(), f0, 1e-4);
+  // A cable whose shape changes (vehicle driven at 0.5 m/s from downstream to upstream of the
+  // ship: the turn moves along the cable) gets new meshes, at most one per check period, and
+  // stays finite; the same run without run-time checks for comparison.
+  for (const double period : {1.0, 0.0}) {
+    p.adaptive_check_period_s = period;
+    TetherCable moving(p);
+    VehicleState v = downstreamVehicle(40.0, 30.0);
+    moving.initialize(Eigen::Vector3d::Zero(), v);
+    double fmax = 0.0;
+    for (int i = 0; i < 8000; ++i) {  // 160 s
+      v.position_ned.y() -= 0.01;
+      v.velocity_ned << 0, -0.5, 0;
+      moving.step(v, 0.02);
+      fmax = std::max(fmax, moving.vehicleForceNed().norm());
+    }
+    std::printf(
+        "[moving, check period %.0f s] %d run-time remeshes, max |F| %.3f N, final |F| "
+        "%.3f N, imbalance %.3f\n",
+        period, moving.runTimeRemeshes(), fmax, moving.vehicleForceNed().norm(),
+        moving.meshImbalance());
+    EXPECT_TRUE(moving.isFinite());
+    if (period > 0.0) {
+      EXPECT_GT(moving.runTimeRemeshes(), 0);
+      EXPECT_LE(moving.runTimeRemeshes(), 160);
+    } else {
+      EXPECT_EQ(moving.runTimeRemeshes(), 0);
+    }
+  }
 }

@@ -75,6 +75,8 @@ struct StaticSolveReport {
   double residual_N = 0.0;
   bool used_relaxation = false;
   double relaxation_time_s = 0.0;  // simulated time spent in damped relaxation
+  bool mesh_adapted = false;       // TetherParams::adaptive_mesh: the nodes were placed adaptively
+  double reference_force_N = 0.0;  // |F| at the vehicle on the adaptive reference mesh
   std::string
       notes;  // what went wrong on the way (e.g. a diverged relaxation and the fallback used)
 };
@@ -170,8 +172,21 @@ class TetherCable {
   int disconnectedSubsteps() const { return free_substeps_; }
   double disconnectedStepGrowthRate() const { return max_growth_free_1_s_; }
   double disconnectedStepGrowthRateAtDt() const { return max_growth_free_dt_1_s_; }
-  /// Element lengths from the ship end (TetherParams::elementLengths()).
+  /// Element lengths from the ship end (TetherParams::elementLengths(), or the adaptive mesh).
   const std::vector<double>& elementLengths() const { return len_; }
+  /// Unstretched arc lengths of the n_e + 1 nodes (0 .. L).
+  const std::vector<double>& nodeArcLengths() const { return s_node_; }
+  /// Moves the nodes to the arc lengths s_nodes (n_e + 1 values, 0 .. length_m, increasing; throws
+  /// std::invalid_argument otherwise): the nodal coordinates and rates are those of the current
+  /// cubic Hermite field at the new nodes (the shape is kept where the new elements can represent
+  /// it, exactly where it is cubic), the mass, weight and stability tables are rebuilt. Returns
+  /// false (nothing changed) if the explicit step could not integrate the new elements.
+  bool remesh(const std::vector<double>& s_nodes);
+  /// Adaptive mesh (TetherParams::adaptive_mesh): the largest share of the mesh indicator carried
+  /// by one element over the mean share (1 = equidistributed for the current shape), and how
+  /// many times the mesh was moved at run time since construction.
+  double meshImbalance() const;
+  int runTimeRemeshes() const { return remesh_count_; }
 
  private:
   struct EndKinematics {
@@ -218,6 +233,15 @@ class TetherCable {
   bool newton(double inflow_scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc);
   void staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r);
   void initialGuess();
+  void buildMesh(const std::vector<double>& lengths);
+  void fieldAt(double s, Eigen::Vector3d* r, Eigen::Vector3d* rx, Eigen::Vector3d* rd,
+               Eigen::Vector3d* rxd) const;
+  static constexpr int kIndicatorPoints = 16;  // indicator samples per element
+  void indicatorDensity(const TetherCable& src, std::vector<double>* ds,
+                        std::vector<double>* rho) const;
+  std::vector<double> adaptiveNodes(const TetherCable& reference) const;
+  void adaptAtRunTime();
+  bool solveAdaptive(const StaticSolveOptions& opt, StaticSolveReport* rep);
   // Nodes whose block enters the solve of (5.20): all but the fully prescribed end nodes. A
   // pinned end node is in it with its position rows prescribed (see assembleMass).
   bool pinned() const { return p_.end_condition == EndCondition::kPinned; }
@@ -257,8 +281,11 @@ class TetherCable {
          max_growth_free_dt_1_s_ = 0.0;
   static constexpr int kMaxFreeSubsteps = 16;
   int free_substeps_ = 1;
-  double cd_floor_ = 0.0;  // C_d(reynolds_floor) of (5.11)
-  bool mass_constant_;     // C_a == 0: mass factorised once and reused
+  double cd_floor_ = 0.0;            // C_d(reynolds_floor) of (5.11)
+  double imbalance_baseline_ = 1.0;  // meshImbalance() when the mesh was placed
+  double next_check_t_ = 0.0;        // next run-time mesh check (adaptive_check_period_s)
+  int remesh_count_ = 0;
+  bool mass_constant_;  // C_a == 0: mass factorised once and reused
   bool mass_factored_ = false;
   int evals_since_mass_ = 0;
   Eigen::VectorXd qhs_;  // (5.4), precomputed

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -39,7 +40,23 @@ void checkFinite(const VehicleState& v, const char* who) {
 TetherCable::TetherCable(const TetherParams& params) : p_(params) {
   p_.validate();
   ne_ = p_.elements;
-  len_ = p_.elementLengths();
+  mass_constant_ = p_.added_mass_coefficient == 0.0;
+  cd_floor_ = dragCoefficient(p_.reynolds_floor);  // (5.11) at the floor, constant
+  buildMesh(p_.elementLengths());
+
+  const int n = numCoordinates();
+  e_ = Eigen::VectorXd::Zero(n);
+  v_ = a_ = eh_ = vh_ = a1_ = q_ = zero_ = e_save_ = v_save_ = e_;
+  drag_in_.assign(6 * 5 * ne_, 0.0);
+  drag_out_.assign(3 * 5 * ne_, 0.0);
+  diag_.assign(ne_ + 1, Matrix6d::Zero());
+  off_.assign(ne_, Matrix6d::Zero());
+  lsub_.assign(ne_ + 1, Matrix6d::Zero());
+  linv_.assign(ne_ + 1, Matrix6d::Zero());
+}
+
+void TetherCable::buildMesh(const std::vector<double>& lengths) {
+  len_ = lengths;
   s_node_.assign(ne_ + 1, 0.0);
   for (int i = 0; i < ne_; ++i) s_node_[i + 1] = s_node_[i] + len_[i];
   s_node_[ne_] = p_.length_m;
@@ -68,22 +85,11 @@ TetherCable::TetherCable(const TetherParams& params) : p_(params) {
     K.m0 = scalarMassMatrix(p_.massPerLength(), K.q5);  // (5.18)
     K.ma0 = scalarMassMatrix(p_.water_density_kg_m3 * p_.area_m2 * p_.added_mass_coefficient, K.q5);
   }
-  mass_constant_ = p_.added_mass_coefficient == 0.0;
-  cd_floor_ = dragCoefficient(p_.reynolds_floor);  // (5.11) at the floor, constant
+  mass_factored_ = false;
   checkStepStability();
 
-  const int n = numCoordinates();
-  e_ = Eigen::VectorXd::Zero(n);
-  v_ = a_ = eh_ = vh_ = a1_ = q_ = zero_ = e_save_ = v_save_ = e_;
-  drag_in_.assign(6 * 5 * ne_, 0.0);
-  drag_out_.assign(3 * 5 * ne_, 0.0);
-  diag_.assign(ne_ + 1, Matrix6d::Zero());
-  off_.assign(ne_, Matrix6d::Zero());
-  lsub_.assign(ne_ + 1, Matrix6d::Zero());
-  linv_.assign(ne_ + 1, Matrix6d::Zero());
-
-  // Eq. (5.4), precomputed once: Q^hs_i = int S^T f_g dx, f_g = [0 0 (rho_c - rho_w) g A].
-  qhs_ = Eigen::VectorXd::Zero(n);
+  // Eq. (5.4), precomputed once per mesh: Q^hs_i = int S^T f_g dx, f_g = [0 0 (rho_c - rho_w) g A].
+  qhs_ = Eigen::VectorXd::Zero(numCoordinates());
   if (p_.enable_weight) {
     const Eigen::Vector3d fg(0.0, 0.0, p_.submergedWeightPerLength());
     for (int i = 0; i < ne_; ++i) {
@@ -608,6 +614,11 @@ void TetherCable::step(const VehicleState& vehicle, double duration_s) {
     vehicle_ = vehicle;
     updateEndForces(end_now_);
     if (!f_vehicle_.allFinite() || !f_ship_.allFinite()) throw NonFiniteStateError("");
+    if (p_.adaptive_mesh && p_.adaptive_check_period_s > 0.0 && connected_ &&
+        t_ >= next_check_t_ - 1e-9) {
+      next_check_t_ = t_ + p_.adaptive_check_period_s;
+      adaptAtRunTime();
+    }
   } catch (const std::exception& ex) {
     const double t_fail = t_;
     e_ = e_save_;
@@ -750,6 +761,200 @@ CableEnergy TetherCable::energy() const {
 }
 
 bool TetherCable::isFinite() const { return e_.allFinite() && v_.allFinite(); }
+
+// ---------------------------------------------------------------- adaptive mesh ---------------
+// (ours, issue 15; TetherParams::adaptive_mesh). ANCF nodes carry r and r_x, so the cable's
+// cubic Hermite field (5.1)-(5.2) can be evaluated at any arc length: a new mesh takes its nodal
+// coordinates (and their rates) from the old field at its node arc lengths.
+
+void TetherCable::fieldAt(double s, Eigen::Vector3d* r, Eigen::Vector3d* rx, Eigen::Vector3d* rd,
+                          Eigen::Vector3d* rxd) const {
+  s = std::clamp(s, 0.0, p_.length_m);
+  const int i = elementAt(s);
+  const double xi = std::clamp((s - s_node_[i]) / len_[i], 0.0, 1.0);
+  const ShapeValues sv = shapeFunctions(xi, len_[i]);
+  const Eigen::Map<const Matrix34d> E(e_.data() + 6 * i), Ed(v_.data() + 6 * i);
+  *r = E * sv.s;
+  *rx = E * sv.sx;
+  *rd = Ed * sv.s;
+  *rxd = Ed * sv.sx;
+}
+
+bool TetherCable::remesh(const std::vector<double>& s_new) {
+  const double L = p_.length_m;
+  if (static_cast<int>(s_new.size()) != ne_ + 1 || std::abs(s_new.front()) > 1e-9 * L ||
+      std::abs(s_new.back() - L) > 1e-9 * L)
+    throw std::invalid_argument("TetherCable::remesh: expected " + std::to_string(ne_ + 1) +
+                                " node arc lengths from 0 to length_m");
+  std::vector<double> lengths(ne_);
+  for (int i = 0; i < ne_; ++i) {
+    const double a = i == 0 ? 0.0 : s_new[i], b = i + 1 == ne_ ? L : s_new[i + 1];
+    lengths[i] = b - a;
+    if (!(lengths[i] > 0.0) || !std::isfinite(lengths[i]))
+      throw std::invalid_argument("TetherCable::remesh: node arc lengths must increase strictly");
+  }
+  Eigen::VectorXd e(numCoordinates()), v(numCoordinates());
+  Eigen::Vector3d r, rx, rd, rxd;
+  double s = 0.0;
+  for (int j = 0; j <= ne_; ++j) {
+    fieldAt(s, &r, &rx, &rd, &rxd);
+    e.segment<6>(6 * j) << r, rx;
+    v.segment<6>(6 * j) << rd, rxd;
+    if (j < ne_) s += lengths[j];
+  }
+  const std::vector<double> old = len_;
+  try {
+    buildMesh(lengths);  // refuses a mesh the explicit step cannot integrate
+  } catch (const ParameterError&) {
+    buildMesh(old);
+    return false;
+  }
+  e_ = e;
+  v_ = v;
+  mass_factored_ = false;
+  applyBoundary(&e_, &v_, end_now_);
+  if (initialized_) updateEndForces(end_now_);
+  return true;
+}
+
+void TetherCable::indicatorDensity(const TetherCable& src, std::vector<double>* ds,
+                                   std::vector<double>* rho) const {
+  // rho(s) = (1 - share) / L + share * tau(s) / int tau ds on kIndicatorPoints sub-intervals per
+  // element of `src` (midpoint rule), tau = |r_x x r_xx| / |r_x|^2 the turning of the tangent per
+  // unit (unstretched) length; capped at (int rho) / (n_e h_min), h_min = adaptive_min_element_m
+  // (the cap lowers the total, so it is repeated to its fixed point): an element carrying 1 / n_e
+  // of the capped total is never shorter than h_min.
+  const double L = p_.length_m, hmin = p_.adaptive_min_element_m;
+  ds->clear();
+  std::vector<double> tau;
+  double total_turn = 0.0;
+  for (int i = 0; i < src.ne_; ++i) {
+    const Eigen::Map<const Matrix34d> E(src.e_.data() + 6 * i);
+    const double l = src.len_[i];
+    for (int k = 0; k < kIndicatorPoints; ++k) {
+      const ShapeValues sv = shapeFunctions((k + 0.5) / kIndicatorPoints, l);
+      const Eigen::Vector3d rx = E * sv.sx, rxx = E * sv.sxx;
+      const double t = rx.cross(rxx).norm() / std::max(rx.squaredNorm(), 1e-12);
+      ds->push_back(l / kIndicatorPoints);
+      tau.push_back(t);
+      total_turn += t * l / kIndicatorPoints;
+    }
+  }
+  const double share = total_turn > 1e-9 ? p_.adaptive_turn_share : 0.0;
+  const int m = static_cast<int>(ds->size());
+  rho->assign(m, 0.0);
+  for (int k = 0; k < m; ++k)
+    (*rho)[k] = (1.0 - share) / L + (share > 0.0 ? share * tau[k] / total_turn : 0.0);
+  for (int it = 0; it < 100; ++it) {
+    double total = 0.0;
+    for (int k = 0; k < m; ++k) total += (*rho)[k] * (*ds)[k];
+    const double cap = total / (ne_ * hmin);
+    bool capped = false;
+    for (double& r : *rho)
+      if (r > cap * (1.0 + 1e-12)) r = cap, capped = true;
+    if (!capped) break;
+  }
+}
+
+std::vector<double> TetherCable::adaptiveNodes(const TetherCable& ref) const {
+  // Equidistribution: node j at the arc length where the running integral of the indicator
+  // density of the reference shape (indicatorDensity) reaches j / n_e of its total.
+  std::vector<double> ds, rho;
+  indicatorDensity(ref, &ds, &rho);
+  const int m = static_cast<int>(ds.size());
+  double total = 0.0;
+  for (int k = 0; k < m; ++k) total += rho[k] * ds[k];
+  const double L = p_.length_m;
+  std::vector<double> nodes(ne_ + 1, 0.0);
+  nodes[ne_] = L;
+  double acc = 0.0, s = 0.0;
+  int k = 0;
+  for (int j = 1; j < ne_; ++j) {
+    const double target = total * j / ne_;
+    while (k < m && acc + rho[k] * ds[k] < target) acc += rho[k] * ds[k], s += ds[k], ++k;
+    nodes[j] = k < m ? s + (target - acc) / rho[k] : L;
+  }
+  return nodes;
+}
+
+double TetherCable::meshImbalance() const {
+  // Largest share of the indicator (of the current shape) carried by one element, over the mean
+  // share 1 / n_e: 1 = equidistributed.
+  std::vector<double> ds, rho;
+  indicatorDensity(*this, &ds, &rho);
+  double total = 0.0, worst = 0.0;
+  for (int i = 0; i < ne_; ++i) {
+    double part = 0.0;
+    for (int k = 0; k < kIndicatorPoints; ++k)
+      part += rho[i * kIndicatorPoints + k] * ds[i * kIndicatorPoints + k];
+    total += part;
+    worst = std::max(worst, part);
+  }
+  return total > 0.0 ? worst * ne_ / total : 1.0;
+}
+
+void TetherCable::adaptAtRunTime() {
+  // Run time (TetherParams::adaptive_check_period_s): remesh only if the mesh has become poor
+  // for the current shape, i.e. its imbalance exceeds adaptive_remesh_ratio times the one it had
+  // when it was placed (hysteresis: the mesh placed from the reference shape is not exactly
+  // equidistributed for the n_e-element shape, so a steady cable never triggers it), and at most
+  // once per check period (rate limit). The new nodes equidistribute the current shape's
+  // indicator; the state is re-sampled onto them (remesh()).
+  const double imbalance = meshImbalance();
+  if (imbalance <= p_.adaptive_remesh_ratio * imbalance_baseline_) return;
+  if (remesh(adaptiveNodes(*this))) {
+    ++remesh_count_;
+    imbalance_baseline_ = std::max(1.0, meshImbalance());
+  }
+}
+
+bool TetherCable::solveAdaptive(const StaticSolveOptions& opt, StaticSolveReport* rep) {
+  auto note = [&](const std::string& what) {
+    rep->notes += std::string(rep->notes.empty() ? "" : "; ") + "adaptive mesh: " + what;
+  };
+  // 1. The reference: the same cable on adaptive_reference_elements equal elements.
+  TetherParams fp = p_;
+  fp.adaptive_mesh = false;
+  fp.elements = p_.adaptive_reference_elements;
+  fp.element_grading = 1.0;
+  fp.sag_refinement = 1.0;
+  fp.adaptive_min_element_m = std::min(p_.adaptive_min_element_m, fp.length_m / fp.elements);
+  std::unique_ptr<TetherCable> ref;
+  try {
+    ref = std::make_unique<TetherCable>(fp);
+    ref->initialize(ship_, vehicle_, opt);
+  } catch (const std::exception& ex) {
+    note(std::string("reference solve failed: ") + ex.what());
+    return false;
+  }
+  rep->reference_force_N = ref->vehicleForceNed().norm();
+  // 2. Nodes by equidistribution of the reference's turning, its shape sampled onto them.
+  const std::vector<double> nodes = adaptiveNodes(*ref);
+  std::vector<double> lengths(ne_);
+  for (int i = 0; i < ne_; ++i) lengths[i] = nodes[i + 1] - nodes[i];
+  try {
+    buildMesh(lengths);
+  } catch (const ParameterError& ex) {
+    note(std::string("mesh refused: ") + ex.what());
+    return false;
+  }
+  Eigen::Vector3d r, rx, rd, rxd;
+  for (int j = 0; j <= ne_; ++j) {
+    ref->fieldAt(s_node_[j], &r, &rx, &rd, &rxd);
+    e_.segment<6>(6 * j) << r, rx;
+  }
+  v_.setZero();
+  applyBoundary(&e_, &v_, end_now_);
+  // 3. The equilibrium of this mesh from there: Newton, pseudo-transient continuation, relaxation.
+  const Eigen::VectorXd start = e_;
+  if (newton(1.0, opt, rep, false)) return rep->mesh_adapted = true;
+  e_ = start;
+  if (newton(1.0, opt, rep, true)) return rep->mesh_adapted = true;
+  e_ = start;
+  if (solveRelaxed(opt, rep)) return rep->mesh_adapted = true;
+  note("no equilibrium on the adapted mesh (residual " + std::to_string(rep->residual_N) + " N)");
+  return false;
+}
 
 // ---------------------------------------------------------------- static equilibrium ----------
 
@@ -986,7 +1191,6 @@ bool TetherCable::solveRelaxed(const StaticSolveOptions& opt, StaticSolveReport*
 
 StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
   StaticSolveReport rep;
-  initialGuess();
   const bool has_current = p_.enable_drag && p_.inflow_m_s.norm() > 0.0;
   // The cable at rest in the solved shape: zero velocities, boundary imposed, end forces updated.
   auto atRest = [&]() {
@@ -997,8 +1201,18 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
     end_now_.a.setZero();
     applyBoundary(&e_, &v_, end_now_);
     updateEndForces(end_now_);
+    imbalance_baseline_ = p_.adaptive_mesh ? std::max(1.0, meshImbalance()) : 1.0;
+    next_check_t_ = t_ + p_.adaptive_check_period_s;
     return rep;
   };
+  if (p_.adaptive_mesh) {
+    if (solveAdaptive(opt, &rep)) return atRest();
+    const std::string notes = rep.notes + "; the graded mesh is used";
+    rep = StaticSolveReport();
+    rep.notes = notes;
+    buildMesh(p_.elementLengths());
+  }
+  initialGuess();
   if (opt.relax_current && solveRelaxed(opt, &rep)) return atRest();
   if (opt.relax_current) {  // fall back to the continuation below
     const std::string notes = rep.notes;

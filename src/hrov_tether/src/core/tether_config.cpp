@@ -145,7 +145,9 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     r.onlyKeys(s, "cable",
                {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
                 "area_moment_m4", "breaking_strain", "elements", "element_grading",
-                "sag_refinement", "end_condition", "axial_strain"});
+                "sag_refinement", "adaptive_mesh", "adaptive_reference_elements",
+                "adaptive_turn_share", "adaptive_min_element_m", "adaptive_check_period_s",
+                "adaptive_remesh_ratio", "end_condition", "axial_strain"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);
@@ -156,6 +158,12 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     r.integer(s, "cable", "elements", &p.elements);
     r.number(s, "cable", "element_grading", &p.element_grading);
     r.number(s, "cable", "sag_refinement", &p.sag_refinement);
+    r.boolean(s, "cable", "adaptive_mesh", &p.adaptive_mesh);
+    r.integer(s, "cable", "adaptive_reference_elements", &p.adaptive_reference_elements);
+    r.number(s, "cable", "adaptive_turn_share", &p.adaptive_turn_share);
+    r.number(s, "cable", "adaptive_min_element_m", &p.adaptive_min_element_m);
+    r.number(s, "cable", "adaptive_check_period_s", &p.adaptive_check_period_s);
+    r.number(s, "cable", "adaptive_remesh_ratio", &p.adaptive_remesh_ratio);
     std::string word;
     if (s["end_condition"]) {
       r.string(s, "cable", "end_condition", &word);

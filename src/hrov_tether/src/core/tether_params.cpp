@@ -53,6 +53,16 @@ void TetherParams::validate() const {
     throw ParameterError(
         "TetherParams: sag_refinement must be in [1, 100] (leg / central element length), got " +
         std::to_string(sag_refinement));
+  if (adaptive_reference_elements < 2 || adaptive_reference_elements > 200)
+    throw ParameterError("TetherParams: adaptive_reference_elements must be in [2, 200], got " +
+                         std::to_string(adaptive_reference_elements));
+  inRange(adaptive_turn_share, "adaptive_turn_share", 0.0, 0.95, false,
+          "(share of the nodes placed by the cable's turning)");
+  inRange(adaptive_check_period_s, "adaptive_check_period_s", 0.0, 3600.0, false,
+          "s (0 = no run-time remesh)");
+  inRange(adaptive_remesh_ratio, "adaptive_remesh_ratio", 1.0, 100.0, true, "");
+  inRange(adaptive_min_element_m, "adaptive_min_element_m", 0.0, length_m / elements, true,
+          "m (at most length_m / elements)");
   inRange(water_density_kg_m3, "water_density_kg_m3", 900.0, 1300.0, false, "kg/m^3");
   inRange(gravity_m_s2, "gravity_m_s2", 0.0, 30.0, false, "m/s^2");
   vectorBound(inflow_m_s, "inflow_m_s", 10.0, "m/s");

@@ -16,7 +16,8 @@
 
 namespace {
 const char* kUsage =
-    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--dt S] [--seconds S] "
+    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--adaptive on|off] [--dt S] "
+    "[--seconds S] "
     "[--repetitions R]\n"
     "                    [--no-added-mass] [--ends pinned|clamped] [--strain engineering|green] "
     "[--json]\n"
@@ -115,7 +116,11 @@ int main(int argc, char** argv) {
       p.element_grading = cli::number(val(), a, 1.0, 100.0, "", usage);
     else if (a == "--sag")
       p.sag_refinement = cli::number(val(), a, 1.0, 100.0, "", usage);
-    else if (a == "--dt")
+    else if (a == "--adaptive") {
+      const std::string m = val();
+      if (m != "on" && m != "off") usage("--adaptive must be on or off, got '" + m + "'");
+      p.adaptive_mesh = m == "on";
+    } else if (a == "--dt")
       p.dt_s = cli::number(val(), a, 1e-6, 0.1, "s", usage);
     else if (a == "--seconds")
       seconds = cli::number(val(), a, 0.02, 3600.0, "s", usage);
@@ -178,6 +183,7 @@ int main(int argc, char** argv) {
   };
   std::vector<double> rates, cpu_per_sim;
   double fmax = 0.0;
+  int remeshes = 0;
   try {
     for (int r = 0; r < reps; ++r) {
       hrov_tether::TetherCable cable(p);
@@ -192,6 +198,7 @@ int main(int argc, char** argv) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       cpu_per_sim.push_back((threadCpuSeconds() - c0) / (n * T));
+      remeshes = cable.runTimeRemeshes();
       if (!cable.isFinite()) {
         std::cerr << "tether_bench: cable state became non-finite\n";
         return 1;
@@ -212,9 +219,10 @@ int main(int argc, char** argv) {
         "{\"elements\": %d, \"element_grading\": %.4g, \"dt_s\": %g, \"steps_per_s\": %.1f, "
         "\"real_time_factor\": %.2f, "
         "\"wall_s_per_sim_s\": %.6f, \"min_steps_per_s\": %.1f, \"max_steps_per_s\": %.1f, "
-        "\"max_force_N\": %.4f, \"cpu_s_per_sim_s\": %.6f}\n",
+        "\"max_force_N\": %.4f, \"cpu_s_per_sim_s\": %.6f, \"adaptive_mesh\": %s, "
+        "\"run_time_remeshes\": %d}\n",
         p.elements, p.element_grading, p.dt_s, med, rtf, 1.0 / rtf, rates.front(), rates.back(),
-        fmax, cpu_med);
+        fmax, cpu_med, p.adaptive_mesh ? "true" : "false", remeshes);
   } else {
     std::printf(
         "elements %d (grading %.3g), dt %.4g s, added mass Ca %.2f, %d x %.1f s simulated\n",
@@ -225,6 +233,7 @@ int main(int argc, char** argv) {
         med, rates.front(), rates.back(), rtf, 1000.0 / rtf);
     std::printf("CPU time: %.3f ms per simulated s (median)\n", 1e3 * cpu_med);
     std::printf("max |F| at the vehicle during the run: %.3f N\n", fmax);
+    if (p.adaptive_mesh) std::printf("adaptive mesh: moved %d times at run time\n", remeshes);
   }
   return 0;
 }

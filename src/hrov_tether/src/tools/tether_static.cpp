@@ -29,6 +29,9 @@ const char* kUsage =
     "  --current   water inflow U, m/s NED (default 0,0.2,0, section 7.1.5)\n"
     "  --length    cable length (default 100 m, Table 5.1)\n"
     "  --elements  number of ANCF elements (default 6)\n"
+    "  --adaptive on|off  adaptive mesh (TetherParams::adaptive_mesh; default: TetherParams)\n"
+    "  --ref-elements N, --turn-share F, --min-element M  its reference mesh, turning share and\n"
+    "              shortest element (TetherParams::adaptive_*)\n"
     "  --grading   longest / shortest element length (default: TetherParams, shorter end\n"
     "              elements; 1 with --sag 1 = uniform)\n"
     "  --sag       leg / central element length (TetherParams::sag_refinement, default 2;\n"
@@ -98,6 +101,16 @@ int main(int argc, char** argv) {
       p.element_grading = cli::number(value(), a, 1.0, 100.0, "", usage);
     } else if (a == "--sag") {
       p.sag_refinement = cli::number(value(), a, 1.0, 100.0, "", usage);
+    } else if (a == "--adaptive") {
+      const std::string m = value();
+      if (m != "on" && m != "off") usage("--adaptive must be on or off, got '" + m + "'");
+      p.adaptive_mesh = m == "on";
+    } else if (a == "--ref-elements") {
+      p.adaptive_reference_elements = cli::integer(value(), a, 2, 200, usage);
+    } else if (a == "--turn-share") {
+      p.adaptive_turn_share = cli::number(value(), a, 0.0, 0.95, "", usage);
+    } else if (a == "--min-element") {
+      p.adaptive_min_element_m = cli::number(value(), a, 0.01, 10000.0, "m", usage);
     } else if (a == "--settle") {
       settle_s = cli::number(value(), a, 0.0, 3600.0, "s", usage);
     } else if (a == "--ends") {
@@ -159,6 +172,9 @@ int main(int argc, char** argv) {
     const double vmax = cable.velocities().lpNorm<Eigen::Infinity>();
     if (json) {
       // The cable's shape, 10 points per element (TetherCable::shape), for shape comparisons.
+      std::string mesh_json;
+      for (const double l : cable.elementLengths())
+        mesh_json += (mesh_json.empty() ? "" : ", ") + std::to_string(l);
       std::string shape_json;
       for (const Eigen::Vector3d& q : cable.shape(10))
         shape_json += (shape_json.empty() ? "" : ", ") + jsonVec(q);
@@ -170,13 +186,16 @@ int main(int argc, char** argv) {
           "\"residual_N\": %.3e, \"settle_s\": %.3f, \"max_velocity\": %.3e, \"startup\": \"%s\", "
           "\"relaxation_time_s\": %.2f, \"solve_wall_s\": %.3f, \"element_grading\": %.4g, "
           "\"sag_refinement\": %.4g, "
+          "\"adaptive_mesh\": %s, \"reference_tension_N\": %.6f, \"run_time_remeshes\": %d, "
+          "\"mesh_imbalance\": %.4f, \"element_lengths_m\": [%s], "
           "\"ends\": \"%s\", \"strain\": \"%s\", \"shape_ned_m\": [%s]}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
           rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
           rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement,
-          hrov_tether::toString(p.end_condition), hrov_tether::toString(p.axial_strain),
-          shape_json.c_str());
+          rep.mesh_adapted ? "true" : "false", rep.reference_force_N, cable.runTimeRemeshes(),
+          cable.meshImbalance(), mesh_json.c_str(), hrov_tether::toString(p.end_condition),
+          hrov_tether::toString(p.axial_strain), shape_json.c_str());
     } else {
       std::printf(
           "cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f "
@@ -184,6 +203,12 @@ int main(int argc, char** argv) {
           p.length_m, p.elements, p.element_grading, cable.elementLengths().front(),
           *std::max_element(cable.elementLengths().begin(), cable.elementLengths().end()),
           p.inflow_m_s.x(), p.inflow_m_s.y(), p.inflow_m_s.z());
+      if (rep.mesh_adapted) {
+        std::printf("adaptive mesh (reference %d elements: |F| %.4f N), element lengths:",
+                    p.adaptive_reference_elements, rep.reference_force_N);
+        for (const double l : cable.elementLengths()) std::printf(" %.2f", l);
+        std::printf(" m\n");
+      }
       std::printf("anchor      [%.3f %.3f %.3f] m NED\n", anchor.x(), anchor.y(), anchor.z());
       std::printf("attachment  [%.3f %.3f %.3f] m NED (vehicle yaw %.2f deg)\n", att.x(), att.y(),
                   att.z(), v.yaw_rad * 180.0 / M_PI);
@@ -192,7 +217,8 @@ int main(int argc, char** argv) {
                   rep.used_relaxation ? " (with dynamic relaxation)" : "");
       if (!rep.notes.empty()) std::printf("note: %s\n", rep.notes.c_str());
       if (settle_s > 0.0)
-        std::printf("after %.2f s of dynamics: max |e_dot| = %.2e\n", settle_s, vmax);
+        std::printf("after %.2f s of dynamics: max |e_dot| = %.2e%s\n", settle_s, vmax,
+                    cable.runTimeRemeshes() > 0 ? " (mesh moved at run time)" : "");
       std::printf("force on vehicle (NED)   [%9.4f %9.4f %9.4f] N  |F| = %.4f N\n", fv.x(), fv.y(),
                   fv.z(), fv.norm());
       std::printf("force on vehicle (body)  [%9.4f %9.4f %9.4f] N\n", fb.x(), fb.y(), fb.z());
