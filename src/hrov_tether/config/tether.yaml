@@ -27,10 +27,10 @@ cable:
   adaptive_reference_elements: 24 # [2, 200] equal elements of the reference solve
   adaptive_turn_share: 0.5        # [0, 0.95] share of the nodes placed by the tangent's turning
   adaptive_min_element_m: 2.0     # (0, L/n_e] m shortest element (explicit-step stability at dt)
-  adaptive_check_period_s: 0.0    # [0, 3600] s run-time mesh check, 0 = mesh fixed after start-up
-                                  # (a run-time remesh leaves strain artefacts: README)
-  adaptive_remesh_ratio: 1.5      # (1, 100] remesh when the worst element carries this times the
-                                  # indicator share it had when placed (hysteresis)
+  adaptive_check_period_s: 0.05   # [0, 3600] s run-time mesh check, 0 = mesh fixed after start-up
+  adaptive_remesh_ratio: 1.1      # (1, 100] start moving the nodes when the worst element carries
+                                  # this times the indicator share it had when placed (hysteresis)
+  adaptive_max_node_move_m: 0.02  # (0, L] m per node and check: small moves, small strain artefacts
 environment:
   water_density_kg_m3: 1023.0     # rho_w, section 5.2.2
   gravity_m_s2: 9.81

@@ -55,7 +55,7 @@ TEST(Config, ValuesAreRead) {
   const TetherConfig c = parseTetherConfig(
       "cable: {length_m: 80, elements: 12, adaptive_mesh: true, adaptive_reference_elements: 30,\n"
       "        adaptive_turn_share: 0.6, adaptive_min_element_m: 3, adaptive_check_period_s: 2,\n"
-      "        adaptive_remesh_ratio: 2}\n"
+      "        adaptive_remesh_ratio: 2, adaptive_max_node_move_m: 0.05}\n"
       "environment: {inflow_m_s: [0.1, 0, 0], enable_drag: false}\n"
       "integration: {mass_refresh_steps: 1}\n"
       "emergency: {threshold_N: 40}\n"
@@ -70,6 +70,7 @@ TEST(Config, ValuesAreRead) {
   EXPECT_EQ(c.cable.adaptive_min_element_m, 3.0);
   EXPECT_EQ(c.cable.adaptive_check_period_s, 2.0);
   EXPECT_EQ(c.cable.adaptive_remesh_ratio, 2.0);
+  EXPECT_EQ(c.cable.adaptive_max_node_move_m, 0.05);
   EXPECT_EQ(c.cable.inflow_m_s, Eigen::Vector3d(0.1, 0.0, 0.0));
   EXPECT_FALSE(c.cable.enable_drag);
   EXPECT_EQ(c.cable.mass_refresh_steps, 1);

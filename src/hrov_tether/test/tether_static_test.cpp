@@ -445,10 +445,9 @@ TEST(AdaptiveMesh, RemeshKeepsTheShapeAndTheEnergy) {
 }
 
 TEST(AdaptiveMesh, SteadyCableIsNotRemeshedAndAMovedOneIs) {
-  // Run-time checks on (every second, hysteresis 1.5 on the imbalance the mesh had when placed):
-  // at rest the mesh placed at start-up stays, and the force does not move either.
+  // Run-time checks (every 0.05 s, hysteresis 1.1 on the imbalance the mesh had when placed): at
+  // rest the mesh placed at start-up stays, and the force does not move either.
   TetherParams p = adaptive();
-  p.adaptive_check_period_s = 1.0;
   std::unique_ptr<TetherCable> cable;
   const double f0 = downstreamTension(p, 74.16, 30.0, &cable);
   const std::vector<double> nodes = cable->nodeArcLengths();
@@ -457,32 +456,51 @@ TEST(AdaptiveMesh, SteadyCableIsNotRemeshedAndAMovedOneIs) {
   EXPECT_EQ(cable->runTimeRemeshes(), 0);
   EXPECT_EQ(cable->nodeArcLengths(), nodes);
   EXPECT_NEAR(cable->vehicleForceNed().norm(), f0, 1e-4);
-  // A cable whose shape changes (vehicle driven at 0.5 m/s from downstream to upstream of the
-  // ship: the turn moves along the cable) gets new meshes, at most one per check period, and
-  // stays finite; the same run without run-time checks for comparison.
-  for (const double period : {1.0, 0.0}) {
-    p.adaptive_check_period_s = period;
-    TetherCable moving(p);
+  // A cable whose shape changes (vehicle driven at 0.5 m/s from 40 m downstream to 40 m upstream
+  // of the ship, 30 m below it: the turn moves along the cable) gets its nodes moved (at most
+  // 0.02 m per node and check) and follows 24 equal elements far better than the start-up mesh
+  // kept or the graded mesh (measured RMS |F| differences 0.46 / 2.73 / 3.13 N, 1979 node moves;
+  // largest |F| 4.61 N adaptive, 4.33 N for 24 elements).
+  auto run = [](const TetherParams& q, std::vector<double>* f, int* remeshes) {
+    TetherCable moving(q);
     VehicleState v = downstreamVehicle(40.0, 30.0);
     moving.initialize(Eigen::Vector3d::Zero(), v);
-    double fmax = 0.0;
     for (int i = 0; i < 8000; ++i) {  // 160 s
       v.position_ned.y() -= 0.01;
       v.velocity_ned << 0, -0.5, 0;
       moving.step(v, 0.02);
-      fmax = std::max(fmax, moving.vehicleForceNed().norm());
+      f->push_back(moving.vehicleForceNed().norm());
     }
-    std::printf(
-        "[moving, check period %.0f s] %d run-time remeshes, max |F| %.3f N, final |F| "
-        "%.3f N, imbalance %.3f\n",
-        period, moving.runTimeRemeshes(), fmax, moving.vehicleForceNed().norm(),
-        moving.meshImbalance());
     EXPECT_TRUE(moving.isFinite());
-    if (period > 0.0) {
-      EXPECT_GT(moving.runTimeRemeshes(), 0);
-      EXPECT_LE(moving.runTimeRemeshes(), 160);
-    } else {
-      EXPECT_EQ(moving.runTimeRemeshes(), 0);
-    }
-  }
+    *remeshes = moving.runTimeRemeshes();
+  };
+  TetherParams fine;
+  fine.elements = 24;
+  fine.element_grading = 1.0;
+  fine.sag_refinement = 1.0;
+  TetherParams kept = adaptive();
+  kept.adaptive_check_period_s = 0.0;
+  std::vector<double> ref, ad, fixed, graded;
+  int n_ref = 0, n_ad = 0, n_fixed = 0, n_graded = 0;
+  run(fine, &ref, &n_ref);
+  run(adaptive(), &ad, &n_ad);
+  run(kept, &fixed, &n_fixed);
+  run(TetherParams(), &graded, &n_graded);
+  auto rms = [&](const std::vector<double>& f) {
+    double sum = 0.0;
+    for (size_t i = 0; i < f.size(); ++i) sum += (f[i] - ref[i]) * (f[i] - ref[i]);
+    return std::sqrt(sum / f.size());
+  };
+  const double peak = *std::max_element(ad.begin(), ad.end());
+  std::printf(
+      "[moving] RMS |F| difference to 24 equal elements: adaptive %.3f N (%d node moves), "
+      "start-up mesh kept %.3f N, graded %.3f N; largest |F| adaptive %.3f N, 24 equal "
+      "%.3f N\n",
+      rms(ad), n_ad, rms(fixed), rms(graded), peak, *std::max_element(ref.begin(), ref.end()));
+  EXPECT_GT(n_ad, 0);
+  EXPECT_LE(n_ad, 3201);  // rate limit: at most one per check period (0.05 s)
+  EXPECT_EQ(n_fixed, 0);
+  EXPECT_LT(rms(ad), 0.5 * rms(fixed));
+  EXPECT_LT(rms(ad), 0.5 * rms(graded));
+  EXPECT_LT(peak, 1.3 * *std::max_element(ref.begin(), ref.end()));
 }

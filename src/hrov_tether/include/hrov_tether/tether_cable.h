@@ -284,8 +284,9 @@ class TetherCable {
   double cd_floor_ = 0.0;            // C_d(reynolds_floor) of (5.11)
   double imbalance_baseline_ = 1.0;  // meshImbalance() when the mesh was placed
   double next_check_t_ = 0.0;        // next run-time mesh check (adaptive_check_period_s)
-  int remesh_count_ = 0;
-  bool mass_constant_;  // C_a == 0: mass factorised once and reused
+  int remesh_count_ = 0;             // node moves (remesh() calls) at run time
+  bool adapting_ = false;            // run time: moving towards the equidistributing nodes
+  bool mass_constant_;               // C_a == 0: mass factorised once and reused
   bool mass_factored_ = false;
   int evals_since_mass_ = 0;
   Eigen::VectorXd qhs_;  // (5.4), precomputed

@@ -99,18 +99,20 @@ struct TetherParams {
   // no element shorter than adaptive_min_element_m (the explicit-step stability check is redone
   // for the new mesh); the reference shape is re-sampled exactly onto the new nodes (r, r_x of
   // its cubic Hermite field) and the equilibrium polished on the n_e-element mesh. The mesh
-  // is then checked every adaptive_check_period_s of cable time (0 = never at run time): if
+  // is then checked every adaptive_check_period_s of cable time (0 = never at run time): once
   // its worst element carries more than adaptive_remesh_ratio times the indicator share it had
-  // when placed (TetherCable::meshImbalance, computed on the current shape), the nodes are
-  // re-placed for the current shape and the state re-sampled onto them (TetherCable::remesh).
-  // Deterministic (a function of the state), and a steady cable is never remeshed.
-  // false = the fixed graded mesh above.
+  // when placed (TetherCable::meshImbalance, on the current shape), the nodes move towards the
+  // equidistributing nodes of the current shape by at most adaptive_max_node_move_m per check,
+  // the state re-sampled onto them each time (TetherCable::remesh; small moves because a
+  // re-sampled state is not an equilibrium of the new elements). Deterministic (a function of
+  // the state), and a steady cable is never remeshed. false = the fixed graded mesh above.
   bool adaptive_mesh = false;
   int adaptive_reference_elements = 24;
   double adaptive_turn_share = 0.5;
   double adaptive_min_element_m = 2.0;
-  double adaptive_check_period_s = 0.0;
-  double adaptive_remesh_ratio = 1.5;
+  double adaptive_check_period_s = 0.05;
+  double adaptive_remesh_ratio = 1.1;
+  double adaptive_max_node_move_m = 0.02;     // per node and check (TetherCable::adaptAtRunTime)
   double water_density_kg_m3 = 1023.0;        // rho_w (section 5.2.2)
   double gravity_m_s2 = 9.81;                 // g (NED: +z is down)
   Eigen::Vector3d inflow_m_s{0.0, 0.2, 0.0};  // U, NED

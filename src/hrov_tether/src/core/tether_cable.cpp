@@ -894,16 +894,44 @@ double TetherCable::meshImbalance() const {
 }
 
 void TetherCable::adaptAtRunTime() {
-  // Run time (TetherParams::adaptive_check_period_s): remesh only if the mesh has become poor
-  // for the current shape, i.e. its imbalance exceeds adaptive_remesh_ratio times the one it had
-  // when it was placed (hysteresis: the mesh placed from the reference shape is not exactly
-  // equidistributed for the n_e-element shape, so a steady cable never triggers it), and at most
-  // once per check period (rate limit). The new nodes equidistribute the current shape's
-  // indicator; the state is re-sampled onto them (remesh()).
-  const double imbalance = meshImbalance();
-  if (imbalance <= p_.adaptive_remesh_ratio * imbalance_baseline_) return;
-  if (remesh(adaptiveNodes(*this))) {
+  // Run time (TetherParams::adaptive_check_period_s): the mesh is moved only once it has become
+  // poor for the current shape, i.e. its imbalance exceeds adaptive_remesh_ratio times the one
+  // it had when placed (hysteresis: the mesh placed from the reference shape is not exactly
+  // equidistributed for the n_e-element shape, so a steady cable never triggers it). It then
+  // moves towards the equidistributing nodes of the current shape by at most
+  // adaptive_max_node_move_m per node and check (a re-sampled state is not an equilibrium of the
+  // new elements: its strain artefact grows with the square of the node moves, so many small
+  // moves release far less than one large one), until they are reached; then the new imbalance
+  // is the reference of the hysteresis. A function of the state only (deterministic).
+  if (!adapting_) {
+    if (meshImbalance() <= p_.adaptive_remesh_ratio * imbalance_baseline_) return;
+    adapting_ = true;
+  }
+  const std::vector<double> target = adaptiveNodes(*this);
+  std::vector<double> nodes = s_node_;
+  bool reached = true;
+  for (int j = 1; j < ne_; ++j) {
+    const double d = target[j] - s_node_[j], m = p_.adaptive_max_node_move_m;
+    if (std::abs(d) > m) reached = false;
+    nodes[j] = s_node_[j] + std::clamp(d, -m, m);
+  }
+  // Keep the order and the shortest element (clamped moves of neighbours can cross).
+  for (int j = 1; j < ne_; ++j)
+    nodes[j] = std::max(nodes[j], nodes[j - 1] + 0.5 * p_.adaptive_min_element_m);
+  for (int j = ne_ - 1; j >= 1; --j)
+    nodes[j] = std::min(nodes[j], nodes[j + 1] - 0.5 * p_.adaptive_min_element_m);
+  const bool debug = std::getenv("HROV_TETHER_DEBUG") != nullptr;
+  const double el0 = debug ? energy().elastic_J : 0.0, f0 = f_vehicle_.norm();
+  if (remesh(nodes)) {
     ++remesh_count_;
+    if (debug)
+      std::fprintf(stderr, "remesh t=%.2f elastic %.4f -> %.4f J |F| %.3f -> %.3f N%s\n", t_, el0,
+                   energy().elastic_J, f0, f_vehicle_.norm(), reached ? " (reached)" : "");
+  } else {
+    reached = true;  // the explicit step refuses it: stop here
+  }
+  if (reached) {
+    adapting_ = false;
     imbalance_baseline_ = std::max(1.0, meshImbalance());
   }
 }
@@ -1202,6 +1230,7 @@ StaticSolveReport TetherCable::solveStatic(const StaticSolveOptions& opt) {
     applyBoundary(&e_, &v_, end_now_);
     updateEndForces(end_now_);
     imbalance_baseline_ = p_.adaptive_mesh ? std::max(1.0, meshImbalance()) : 1.0;
+    adapting_ = false;
     next_check_t_ = t_ + p_.adaptive_check_period_s;
     return rep;
   };

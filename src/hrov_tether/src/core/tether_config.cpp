@@ -142,12 +142,13 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
       {"cable", "environment", "integration", "vehicle", "ship", "emergency", "startup", "node"});
   TetherParams& p = c.cable;
   if (const YAML::Node s = root["cable"]) {
-    r.onlyKeys(s, "cable",
-               {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
-                "area_moment_m4", "breaking_strain", "elements", "element_grading",
-                "sag_refinement", "adaptive_mesh", "adaptive_reference_elements",
-                "adaptive_turn_share", "adaptive_min_element_m", "adaptive_check_period_s",
-                "adaptive_remesh_ratio", "end_condition", "axial_strain"});
+    r.onlyKeys(
+        s, "cable",
+        {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
+         "area_moment_m4", "breaking_strain", "elements", "element_grading", "sag_refinement",
+         "adaptive_mesh", "adaptive_reference_elements", "adaptive_turn_share",
+         "adaptive_min_element_m", "adaptive_check_period_s", "adaptive_remesh_ratio",
+         "adaptive_max_node_move_m", "end_condition", "axial_strain"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);
@@ -164,6 +165,7 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
     r.number(s, "cable", "adaptive_min_element_m", &p.adaptive_min_element_m);
     r.number(s, "cable", "adaptive_check_period_s", &p.adaptive_check_period_s);
     r.number(s, "cable", "adaptive_remesh_ratio", &p.adaptive_remesh_ratio);
+    r.number(s, "cable", "adaptive_max_node_move_m", &p.adaptive_max_node_move_m);
     std::string word;
     if (s["end_condition"]) {
       r.string(s, "cable", "end_condition", &word);

@@ -61,6 +61,7 @@ void TetherParams::validate() const {
   inRange(adaptive_check_period_s, "adaptive_check_period_s", 0.0, 3600.0, false,
           "s (0 = no run-time remesh)");
   inRange(adaptive_remesh_ratio, "adaptive_remesh_ratio", 1.0, 100.0, true, "");
+  inRange(adaptive_max_node_move_m, "adaptive_max_node_move_m", 0.0, length_m, true, "m");
   inRange(adaptive_min_element_m, "adaptive_min_element_m", 0.0, length_m / elements, true,
           "m (at most length_m / elements)");
   inRange(water_density_kg_m3, "water_density_kg_m3", 900.0, 1300.0, false, "kg/m^3");

@@ -16,7 +16,9 @@
 
 namespace {
 const char* kUsage =
-    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--adaptive on|off] [--dt S] "
+    "usage: tether_bench [--elements N] [--grading R] [--sag R] [--adaptive on|off] "
+    "[--check-period S]\n"
+    "                    [--remesh-ratio R] [--max-node-move M] [--dt S] "
     "[--seconds S] "
     "[--repetitions R]\n"
     "                    [--no-added-mass] [--ends pinned|clamped] [--strain engineering|green] "
@@ -120,6 +122,12 @@ int main(int argc, char** argv) {
       const std::string m = val();
       if (m != "on" && m != "off") usage("--adaptive must be on or off, got '" + m + "'");
       p.adaptive_mesh = m == "on";
+    } else if (a == "--check-period") {
+      p.adaptive_check_period_s = cli::number(val(), a, 0.0, 3600.0, "s", usage);
+    } else if (a == "--remesh-ratio") {
+      p.adaptive_remesh_ratio = cli::number(val(), a, 1.0, 100.0, "", usage);
+    } else if (a == "--max-node-move") {
+      p.adaptive_max_node_move_m = cli::number(val(), a, 1e-3, 1e4, "m", usage);
     } else if (a == "--dt")
       p.dt_s = cli::number(val(), a, 1e-6, 0.1, "s", usage);
     else if (a == "--seconds")
