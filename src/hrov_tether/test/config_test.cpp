@@ -133,10 +133,12 @@ TEST(Config, ErrorsNameTheKey) {
                 .find("adaptive_turn_share = 1.5 is outside [0, 0.95]"),
             std::string::npos)
       << errorOf("cable: {adaptive_turn_share: 1.5}");
-  EXPECT_NE(errorOf("cable: {adaptive_min_element_m: 20}")
+  EXPECT_NE(errorOf("cable: {adaptive_mesh: true, adaptive_min_element_m: 20}")
                 .find("adaptive_min_element_m = 20 is outside (0, 16.6667] m"),
             std::string::npos)
-      << errorOf("cable: {adaptive_min_element_m: 20}");
+      << errorOf("cable: {adaptive_mesh: true, adaptive_min_element_m: 20}");
+  EXPECT_NE(errorOf("cable: {adaptive_min_element_m: 0}").find("adaptive_min_element_m = 0"),
+            std::string::npos);
   EXPECT_NE(errorOf("cable: {adaptive_reference_elements: 1}").find("adaptive_reference_elements"),
             std::string::npos);
   EXPECT_NE(errorOf("cable: {adaptive_remesh_ratio: 1}")

@@ -233,7 +233,10 @@ class TetherCable {
   bool newton(double inflow_scale, const StaticSolveOptions& opt, StaticSolveReport* rep, bool ptc);
   void staticResidual(const Eigen::VectorXd& e, double inflow_scale, Eigen::VectorXd* r);
   void initialGuess();
-  void buildMesh(const std::vector<double>& lengths);
+  void buildMesh(const std::vector<double>& lengths, bool small_move = false);
+  bool remeshTo(const std::vector<double>& s_nodes, bool small_move);
+  static constexpr double kStableLengthChange = 0.02;  // see buildMesh
+  std::vector<double> verified_len_;  // element lengths at the last full stability check
   void fieldAt(double s, Eigen::Vector3d* r, Eigen::Vector3d* rx, Eigen::Vector3d* rd,
                Eigen::Vector3d* rxd) const;
   static constexpr int kIndicatorPoints = 16;  // indicator samples per element

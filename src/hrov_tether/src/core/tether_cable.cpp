@@ -55,7 +55,7 @@ TetherCable::TetherCable(const TetherParams& params) : p_(params) {
   linv_.assign(ne_ + 1, Matrix6d::Zero());
 }
 
-void TetherCable::buildMesh(const std::vector<double>& lengths) {
+void TetherCable::buildMesh(const std::vector<double>& lengths, bool small_move) {
   len_ = lengths;
   s_node_.assign(ne_ + 1, 0.0);
   for (int i = 0; i < ne_; ++i) s_node_[i + 1] = s_node_[i] + len_[i];
@@ -86,7 +86,20 @@ void TetherCable::buildMesh(const std::vector<double>& lengths) {
     K.ma0 = scalarMassMatrix(p_.water_density_kg_m3 * p_.area_m2 * p_.added_mass_coefficient, K.q5);
   }
   mass_factored_ = false;
-  checkStepStability();
+  // The explicit-step stability check (two generalized eigenproblems per configuration) is
+  // skipped for the run-time node moves (small_move) while every element is within
+  // kStableLengthChange of its length at the last full check and that check left a margin of
+  // 2 (growth rates <= half the limit): the eigenvalues of (K, M) are continuous in the element
+  // lengths (the axial ones scale like 1 / l^2, the bending ones like 1 / l^4), so 2 % changes them
+  // by at most ~8 %, and the growth of the undamped modes (~ w^4) by ~40 %, within the margin.
+  bool cached = small_move && verified_len_.size() == lengths.size() && max_growth_1_s_ <= 0.5 &&
+                max_growth_free_1_s_ <= 0.5;
+  for (size_t i = 0; cached && i < lengths.size(); ++i)
+    cached = std::abs(lengths[i] / verified_len_[i] - 1.0) <= kStableLengthChange;
+  if (!cached) {
+    checkStepStability();
+    verified_len_ = lengths;
+  }
 
   // Eq. (5.4), precomputed once per mesh: Q^hs_i = int S^T f_g dx, f_g = [0 0 (rho_c - rho_w) g A].
   qhs_ = Eigen::VectorXd::Zero(numCoordinates());
@@ -780,7 +793,9 @@ void TetherCable::fieldAt(double s, Eigen::Vector3d* r, Eigen::Vector3d* rx, Eig
   *rxd = Ed * sv.sx;
 }
 
-bool TetherCable::remesh(const std::vector<double>& s_new) {
+bool TetherCable::remesh(const std::vector<double>& s_new) { return remeshTo(s_new, false); }
+
+bool TetherCable::remeshTo(const std::vector<double>& s_new, bool small_move) {
   const double L = p_.length_m;
   if (static_cast<int>(s_new.size()) != ne_ + 1 || std::abs(s_new.front()) > 1e-9 * L ||
       std::abs(s_new.back() - L) > 1e-9 * L)
@@ -804,7 +819,7 @@ bool TetherCable::remesh(const std::vector<double>& s_new) {
   }
   const std::vector<double> old = len_;
   try {
-    buildMesh(lengths);  // refuses a mesh the explicit step cannot integrate
+    buildMesh(lengths, small_move);  // refuses a mesh the explicit step cannot integrate
   } catch (const ParameterError&) {
     buildMesh(old);
     return false;
@@ -922,7 +937,7 @@ void TetherCable::adaptAtRunTime() {
     nodes[j] = std::min(nodes[j], nodes[j + 1] - 0.5 * p_.adaptive_min_element_m);
   const bool debug = std::getenv("HROV_TETHER_DEBUG") != nullptr;
   const double el0 = debug ? energy().elastic_J : 0.0, f0 = f_vehicle_.norm();
-  if (remesh(nodes)) {
+  if (remeshTo(nodes, true)) {
     ++remesh_count_;
     if (debug)
       std::fprintf(stderr, "remesh t=%.2f elastic %.4f -> %.4f J |F| %.3f -> %.3f N%s\n", t_, el0,

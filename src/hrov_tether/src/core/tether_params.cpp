@@ -62,8 +62,12 @@ void TetherParams::validate() const {
           "s (0 = no run-time remesh)");
   inRange(adaptive_remesh_ratio, "adaptive_remesh_ratio", 1.0, 100.0, true, "");
   inRange(adaptive_max_node_move_m, "adaptive_max_node_move_m", 0.0, length_m, true, "m");
-  inRange(adaptive_min_element_m, "adaptive_min_element_m", 0.0, length_m / elements, true,
-          "m (at most length_m / elements)");
+  // The shortest adaptive element cannot exceed the mean one (checked only when it is used).
+  if (adaptive_mesh)
+    inRange(adaptive_min_element_m, "adaptive_min_element_m", 0.0, length_m / elements, true,
+            "m (at most length_m / elements with adaptive_mesh)");
+  else
+    inRange(adaptive_min_element_m, "adaptive_min_element_m", 0.0, length_m, true, "m");
   inRange(water_density_kg_m3, "water_density_kg_m3", 900.0, 1300.0, false, "kg/m^3");
   inRange(gravity_m_s2, "gravity_m_s2", 0.0, 30.0, false, "m/s^2");
   vectorBound(inflow_m_s, "inflow_m_s", 10.0, "m/s");
