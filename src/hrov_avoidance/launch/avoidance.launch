@@ -14,6 +14,7 @@
        a new sim.launch argument (e.g. use_occupancy_veto: false). -->
   <arg name="node_config" default="$(optenv HROV_AVOIDANCE_NODE_CONFIG)" doc="empty: config/avoidance_node.yaml"/>
   <node pkg="nodelet" type="nodelet" name="avoidance" args="$(arg manager_args) hrov_avoidance/AvoidanceNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam if="$(eval node_config == '')" command="load" file="$(find hrov_avoidance)/config/avoidance_node.yaml"/>
     <rosparam unless="$(eval node_config == '')" command="load" file="$(arg node_config)"/>
     <param name="config_file" value="$(arg config)"/>

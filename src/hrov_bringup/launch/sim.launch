@@ -55,6 +55,7 @@
   <arg name="manager" value="" unless="$(arg use_nodelets)"/>
 
   <node pkg="nodelet" type="nodelet" name="sim" args="$(arg manager_args) hrov_sim/SimNodelet $(arg manager)" output="screen" required="true">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/sim.yaml"/>
     <param name="world_file" value="$(arg world)"/>
     <param name="faults_file" value="$(arg faults_file)"/>
@@ -79,6 +80,7 @@
   </node>
 
   <node pkg="nodelet" type="nodelet" name="nav" args="$(arg manager_args) hrov_nav/NavNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/nav.yaml"/>
     <param name="use_ground_truth" value="$(arg use_ground_truth)"/>
     <param name="initial/north_m" value="$(arg initial_north)"/>
@@ -86,20 +88,24 @@
   </node>
 
   <node pkg="nodelet" type="nodelet" name="control" args="$(arg manager_args) hrov_control/ControlNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/control.yaml"/>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="refsel" args="$(arg manager_args) hrov_fsm/RefSelNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/refsel.yaml"/>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="fsm" args="$(arg manager_args) hrov_fsm/FsmNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <param name="initial_mode" value="$(arg initial_mode)"/>
     <param name="logbook_path" value="$(arg logbook)"/>
     <rosparam command="load" file="$(find hrov_bringup)/config/fsm.yaml"/>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) hrov_comms/WiredLinkNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/wired_link.yaml"/>
     <param name="lockstep_participant" value="$(eval 'wired_link' if script != '' else '')"/>
     <!-- tick marks for the scripted operator's uplink bundles (below) -->
@@ -157,6 +163,7 @@
   <group if="$(eval script != '')">
     <!-- the operator's /topside topics, in per-tick bundles: its decisions repeat exactly -->
     <node pkg="nodelet" type="nodelet" name="uplink_bundle" args="$(arg manager_args) hrov_bringup/UplinkBundleNodelet $(arg manager)" output="screen">
+      <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
       <rosparam command="load" file="$(find hrov_bringup)/config/uplink_bundle.yaml"/>
     </node>
     <node pkg="hrov_operator" type="scripted_operator" name="scripted_operator" output="screen" required="true">
@@ -169,6 +176,7 @@
 
   <group if="$(eval bag != '')">
     <node pkg="nodelet" type="nodelet" name="recorder" args="$(arg manager_args) hrov_bringup/RecorderNodelet $(arg manager)" output="screen">
+      <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
       <param name="bag" value="$(arg bag)"/>
       <param name="compression" value="$(arg bag_compression)"/>
       <rosparam param="topics" subst_value="true">$(eval str((record_topics + ' ' + extra_record_topics).split()))</rosparam>

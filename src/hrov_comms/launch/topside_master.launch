@@ -16,6 +16,7 @@
   <arg name="key_file" default="$(optenv HROV_LINK_KEY ~/.hrov/link.key)" doc="shared link key"/>
   <arg name="config_file" value="$(eval config if '/' in config else find('hrov_comms') + '/config/' + (config if config.endswith('.yaml') else config + '.yaml'))"/>
   <node pkg="nodelet" type="nodelet" name="topside_gateway" args="$(arg manager_args) hrov_comms/TopsideGatewayNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_comms)/config/acoustic.yaml"/>
     <rosparam command="load" file="$(arg config_file)"/>
     <param name="create_key_if_missing" value="false"/>

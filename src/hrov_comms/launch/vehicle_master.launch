@@ -27,6 +27,7 @@
     <arg name="config" value="$(arg config_file)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="vehicle_gateway" args="$(arg manager_args) hrov_comms/VehicleGatewayNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_comms)/config/acoustic.yaml"/>
     <rosparam command="load" file="$(arg config_file)"/>
     <param name="create_key_if_missing" value="false"/>

@@ -22,6 +22,7 @@
   <arg name="detection_config" default="$(find hrov_sonar)/config/sonar_detection_sim.yaml"/>
 
   <node pkg="nodelet" type="nodelet" name="perception_sim" args="$(arg manager_args) hrov_sim/PerceptionNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(arg sim_config)"/>
     <param name="world_file" value="$(arg world)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -38,6 +39,7 @@
   </include>
 
   <node pkg="nodelet" type="nodelet" name="sonar_detection" args="$(arg manager_args) hrov_sonar/DetectionNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_sonar)/config/detection_node.yaml"/>
     <param name="config_file" value="$(arg detection_config)"/>
   </node>

@@ -8,6 +8,7 @@
   <arg name="config" default="$(find hrov_tether)/config/force_observer.yaml" doc="vehicle model and observer tuning"/>
   <arg name="lockstep_participant" default="force_observer" doc="lockstep participant name; empty: no acknowledgement (real vehicle)"/>
   <node pkg="nodelet" type="nodelet" name="force_observer" args="$(arg manager_args) hrov_tether/ForceObserverNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(arg config)"/>
     <param name="lockstep_participant" value="$(arg lockstep_participant)"/>
   </node>

@@ -10,6 +10,7 @@
   <arg name="lockstep_participant" default="tether" doc="lockstep participant name (sim.launch lists it); empty: no acknowledgement"/>
   <arg name="emergency_source" default="" doc="measured | estimated (needs force_observer.launch); empty: node.emergency_source of the config"/>
   <node pkg="nodelet" type="nodelet" name="tether" args="$(arg manager_args) hrov_tether/TetherNodelet $(arg manager)" output="screen">
+    <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <param name="config_file" value="$(arg config)"/>
     <param name="world_file" value="$(arg world)"/>
     <param name="sim_namespace" value="/sim"/>
