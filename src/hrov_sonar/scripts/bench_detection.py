@@ -12,7 +12,12 @@ the whole frame coarse seabed speckle in G x G grains, which has no isolated pix
 random blocky image of the N20 tests). The summary gives the typical and the worst-case C++
 time side by side with the scikit-image reference.
 
+With --region-contrast B (annulus or range_row; README "Region contrast test") every frame is
+also timed with that region test on (--region-snr-db, --region-peak), in the same run, and the
+median with it, without it and their ratio are printed.
+
 usage: bench_detection.py [--rows 600 2392] [--seeds 1 2 3] [--repeat 15] [--no-worst] [--json]
+                          [--region-contrast B] [--region-snr-db DB] [--region-peak L]
 """
 import argparse
 import json
@@ -39,8 +44,8 @@ def bench_python(raw, repeat):
     return statistics.median(times), res
 
 
-def bench_cpp(exe, path, repeat):
-    out = subprocess.run([exe, path, "--json", "--bench", str(repeat)], check=True,
+def bench_cpp(exe, path, repeat, extra=()):
+    out = subprocess.run([exe, path, "--json", "--bench", str(repeat)] + list(extra), check=True,
                          capture_output=True, text=True).stdout
     res = json.loads(out)
     return res["timing_ms"]["median"], res
@@ -74,13 +79,19 @@ def same(a, b):
     return True
 
 
-def run_frame(gen, det, tmp, name, kind, gen_args, repeat, py_repeat):
+def run_frame(gen, det, tmp, name, kind, gen_args, repeat, py_repeat, region=()):
     path = os.path.join(tmp, "".join(ch if ch.isalnum() else "_" for ch in name) + ".png")
     subprocess.run([gen, path] + gen_args, check=True)
     raw = io.imread(path)
     cpp_ms, cpp_res = bench_cpp(det, path, repeat)
+    extra = {}
+    if region:
+        reg_ms, reg_res = bench_cpp(det, path, repeat, region)
+        extra = {"region_median_ms": reg_ms, "region_min_ms": reg_res["timing_ms"]["min"],
+                 "region_ratio": reg_ms / cpp_ms, "region_obstacles": len(reg_res["obstacles"]),
+                 "obstacles": len(cpp_res["obstacles"])}
     py_ms, py_res = bench_python(raw, py_repeat)
-    return {"kind": kind, "frame": name, "rows": int(raw.shape[0]), "cols": int(raw.shape[1]),
+    return {**extra, "kind": kind, "frame": name, "rows": int(raw.shape[0]), "cols": int(raw.shape[1]),
             "cpp_median_ms": cpp_ms, "cpp_min_ms": cpp_res["timing_ms"]["min"],
             "cpp_max_ms": cpp_res["timing_ms"]["max"], "skimage_median_ms": py_ms,
             "ratio": py_ms / cpp_ms, "steps": cpp_res["threshold_steps"],
@@ -96,7 +107,15 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument("--no-worst", action="store_true", help="skip the adversarial frames")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--region-contrast", choices=["annulus", "range_row"], default=None,
+                    help="also time the region contrast test with this background")
+    ap.add_argument("--region-snr-db", type=float, default=1.5)
+    ap.add_argument("--region-peak", type=int, default=0)
     args = ap.parse_args(argv)
+    region = ()
+    if args.region_contrast:
+        region = ("--region-contrast", args.region_contrast, "--region-snr-db",
+                  repr(args.region_snr_db), "--region-peak", str(args.region_peak))
     gen = find_executable("make_synthetic_frame")
     det = find_executable("detect_obstacles")
     rows_out = []
@@ -106,12 +125,12 @@ def main(argv=None):
                 rows_out.append(run_frame(
                     gen, det, tmp, "synthetic %dx%d seed %d" % (rows, args.cols, seed),
                     "typical", ["--seed", str(seed), "--rows", str(rows), "--cols",
-                                str(args.cols)], args.repeat, max(3, args.repeat // 3)))
+                                str(args.cols)], args.repeat, max(3, args.repeat // 3), region))
         if not args.no_worst:
             for name, gen_args in WORST_FRAMES:
                 rows_out.append(run_frame(gen, det, tmp, name, "worst",
                                           gen_args + ["--rows", "2392", "--cols", "512"],
-                                          args.repeat, 3))
+                                          args.repeat, 3, region))
     if args.json:
         print(json.dumps(rows_out))
     else:
@@ -123,6 +142,13 @@ def main(argv=None):
                 r["kind"], r["frame"], r["rows"], r["status"], r["steps"], r["cpp_median_ms"],
                 r["cpp_min_ms"], r["cpp_max_ms"], r["skimage_median_ms"], r["ratio"],
                 "yes" if r["agree"] else "NO"))
+        if region:
+            print("region contrast test (%s): C++ median without / with it, ratio, obstacles" %
+                  " ".join(region))
+            for r in rows_out:
+                print("%-7s %-30s %10.3f ms %10.3f ms (min %.3f) %6.2fx  %d -> %d" % (
+                    r["kind"], r["frame"], r["cpp_median_ms"], r["region_median_ms"],
+                    r["region_min_ms"], r["region_ratio"], r["obstacles"], r["region_obstacles"]))
         for kind in ("typical", "worst"):
             sel = [r for r in rows_out if r["kind"] == kind]
             if not sel:

@@ -79,6 +79,37 @@ TEST(Config, RobustOptionsOffInTheShippedFileAndParsed) {
       std::string::npos);
 }
 
+TEST(Config, RegionContrastOffInTheShippedFileParsedAndChecked) {
+  const auto shipped =
+      loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection.yaml");
+  EXPECT_EQ(shipped.detection.region_contrast, RegionBackground::kNone);
+  const auto c = parseSonarConfig(
+      "detection: {region_contrast: annulus, region_min_snr_db: 2.5, region_min_peak_level: 200,"
+      " region_guard_px: 3, region_ring_px: 8}");
+  EXPECT_EQ(c.detection.region_contrast, RegionBackground::kAnnulus);
+  EXPECT_DOUBLE_EQ(c.detection.region_min_snr_db, 2.5);
+  EXPECT_EQ(c.detection.region_min_peak_level, 200);
+  EXPECT_EQ(c.detection.region_guard_px, 3);
+  EXPECT_EQ(c.detection.region_ring_px, 8);
+  auto message = [](const std::string& yaml) {
+    try {
+      parseSonarConfig(yaml);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string bad_name = message("detection: {region_contrast: cfar}");
+  EXPECT_NE(bad_name.find("detection.region_contrast"), std::string::npos) << bad_name;
+  EXPECT_NE(bad_name.find("cfar"), std::string::npos) << bad_name;
+  const std::string bad_snr = message("detection: {region_min_snr_db: 41}");
+  EXPECT_NE(bad_snr.find("region_min_snr_db must be in [-20, 40] dB, got 41"), std::string::npos)
+      << bad_snr;
+  EXPECT_NE(message("detection: {region_ring_px: 0}").find("region_ring_px"), std::string::npos);
+  EXPECT_NE(message("detection: {region_min_peak: 3}").find("unknown key 'detection.region_min_peak'"),
+            std::string::npos);
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

@@ -725,6 +725,129 @@ TEST(RobustOptions, ParametersAreBoundsChecked) {
   EXPECT_THROW(speckleFilterFromString("Median"), std::invalid_argument);
 }
 
+// Region contrast test (issue 18). A frame with a compact echo (level 200) on a dark floor
+// (30..50) and a patch of floor texture (180) inside a bright band of floor (125..140) that
+// spans every beam; 45 one-pixel specks (165) make the N20 walk end above them, so the band
+// is below the final threshold and both the echo and the patch are regions > 10 px.
+cv::Mat textureFrame(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> floor_level(30, 50), band_level(125, 140);
+  cv::Mat img(200, 128, CV_8UC1);
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c)
+      img.at<std::uint8_t>(r, c) =
+          static_cast<std::uint8_t>(r >= 120 && r < 160 ? band_level(rng) : floor_level(rng));
+  img(cv::Rect(30, 40, 8, 8)).setTo(200);   // echo: rows 40..47, cols 30..37
+  img(cv::Rect(60, 135, 6, 6)).setTo(180);  // texture: rows 135..140, cols 60..65
+  for (int r = 170; r <= 190; r += 5)
+    for (int c = 10; c <= 90; c += 10) img.at<std::uint8_t>(r, c) = 165;
+  return img;
+}
+
+TEST(RegionContrast, OffKeepsTheTextureOnKeepsOnlyTheEcho) {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    const cv::Mat img = textureFrame(seed);
+    const auto off = ObstacleDetector().detect(img);
+    ASSERT_TRUE(off.ok()) << off.message;
+    ASSERT_EQ(off.obstacles.size(), 2u) << seed;  // the thesis keeps both
+    EXPECT_EQ(obstaclesAt(off, 40, 30, 8), 1);
+    EXPECT_EQ(obstaclesAt(off, 135, 60, 6), 1);
+    EXPECT_EQ(off.contrast_rejected, 0);
+    for (RegionBackground b : {RegionBackground::kAnnulus, RegionBackground::kRangeRow}) {
+      DetectorConfig c;
+      c.region_contrast = b;
+      c.region_min_snr_db = 3.0;  // echo 10 log10(200 / 40) = 7.0 dB, texture 10 log10(180 / 132) = 1.3 dB
+      const auto on = ObstacleDetector(c).detect(img);
+      ASSERT_TRUE(on.ok()) << on.message;
+      EXPECT_EQ(on.threshold, off.threshold);  // the test runs after the threshold
+      ASSERT_EQ(on.obstacles.size(), 1u) << toString(b) << " seed " << seed;
+      EXPECT_EQ(obstaclesAt(on, 40, 30, 8), 1) << toString(b);
+      EXPECT_EQ(on.contrast_rejected, 1) << toString(b);
+      EXPECT_EQ(on.obstacles[0].pixels.size(), 64u);  // kept pixels untouched
+      // A bound above the echo's contrast drops it too; one below the texture's keeps both.
+      c.region_min_snr_db = 8.0;
+      EXPECT_EQ(ObstacleDetector(c).detect(img).obstacles.size(), 0u) << toString(b);
+      c.region_min_snr_db = 1.0;
+      EXPECT_EQ(ObstacleDetector(c).detect(img).obstacles.size(), 2u) << toString(b);
+    }
+    // The minimum peak level alone (SNR bound at its floor): 190 drops the 180 patch.
+    DetectorConfig peak;
+    peak.region_contrast = RegionBackground::kRangeRow;
+    peak.region_min_snr_db = -20.0;
+    peak.region_min_peak_level = 190;
+    const auto p = ObstacleDetector(peak).detect(img);
+    ASSERT_EQ(p.obstacles.size(), 1u);
+    EXPECT_EQ(obstaclesAt(p, 40, 30, 8), 1);
+    // Without kept pixels the result carries none, as without the test.
+    DetectorConfig nopix;
+    nopix.region_contrast = RegionBackground::kAnnulus;
+    nopix.region_min_snr_db = 3.0;
+    nopix.keep_obstacle_pixels = false;
+    const auto np = ObstacleDetector(nopix).detect(img);
+    ASSERT_EQ(np.obstacles.size(), 1u);
+    EXPECT_TRUE(np.obstacles[0].pixels.empty());
+  }
+}
+
+TEST(RegionContrast, AnnulusMeanLeavesOutForegroundAndTheGuard) {
+  // 2 x 2 region of 100 at rows/cols 4..5; guard 1 (level 90, not counted), ring 1 at level 20
+  // except one foreground pixel (level 250, transformed > t) which is left out.
+  cv::Mat level(10, 10, CV_8UC1, cv::Scalar(20));
+  level(cv::Rect(3, 3, 4, 4)).setTo(90);
+  level(cv::Rect(4, 4, 2, 2)).setTo(100);
+  level.at<std::uint8_t>(2, 2) = 250;
+  cv::Mat fg = level.clone();  // threshold 200: only the 250 pixel is foreground
+  RegionContrastTest t(RegionBackground::kAnnulus, 1, 1, 6.0, 0);
+  t.prepare(level, fg, 200);
+  const std::vector<PixelRC> region = {{4, 4}, {4, 5}, {5, 4}, {5, 5}};
+  const RegionContrast m = t.measure(region, 4, 5, 4, 5);
+  EXPECT_DOUBLE_EQ(m.echo_mean, 100.0);
+  EXPECT_EQ(m.echo_peak, 100);
+  EXPECT_DOUBLE_EQ(m.background, 20.0);
+  EXPECT_NEAR(m.snr_db, 10.0 * std::log10(5.0), 1e-12);
+  EXPECT_TRUE(t.passes(m));  // 6.99 dB >= 6
+  // The ring clipped at the image border: a region in the corner still has a background.
+  const RegionContrast corner = t.measure({{0, 0}}, 0, 0, 0, 0);
+  EXPECT_DOUBLE_EQ(corner.background, 20.0);
+  // Range row: median of each row over the beams, averaged over the region's rows.
+  RegionContrastTest rr(RegionBackground::kRangeRow, 2, 4, 0.0, 0);
+  rr.prepare(level, fg, 200);
+  EXPECT_DOUBLE_EQ(rr.measure(region, 4, 5, 4, 5).background, 20.0);  // 6 of 10 beams at 20
+}
+
+TEST(RegionContrast, ParametersAreBoundsChecked) {
+  auto bad = [](auto set, const char* field) {
+    DetectorConfig c;
+    set(c);
+    try {
+      ObstacleDetector d(c);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  bad([](DetectorConfig& c) { c.region_min_snr_db = 40.5; }, "region_min_snr_db");
+  bad([](DetectorConfig& c) { c.region_min_snr_db = -21; }, "region_min_snr_db");
+  bad([](DetectorConfig& c) { c.region_min_snr_db = NAN; }, "region_min_snr_db");
+  bad([](DetectorConfig& c) { c.region_min_peak_level = 256; }, "region_min_peak_level");
+  bad([](DetectorConfig& c) { c.region_min_peak_level = -1; }, "region_min_peak_level");
+  bad([](DetectorConfig& c) { c.region_guard_px = 21; }, "region_guard_px");
+  bad([](DetectorConfig& c) { c.region_guard_px = -1; }, "region_guard_px");
+  bad([](DetectorConfig& c) { c.region_ring_px = 0; }, "region_ring_px");
+  bad([](DetectorConfig& c) { c.region_ring_px = 31; }, "region_ring_px");
+  bad([](DetectorConfig& c) { c.region_contrast = static_cast<RegionBackground>(9); },
+      "region_contrast");
+  DetectorConfig edge;
+  edge.region_contrast = RegionBackground::kAnnulus;
+  edge.region_min_snr_db = 40;
+  edge.region_min_peak_level = 255;
+  edge.region_guard_px = 20;
+  edge.region_ring_px = 30;
+  EXPECT_NO_THROW(ObstacleDetector{edge});
+  EXPECT_EQ(regionBackgroundFromString("range_row"), RegionBackground::kRangeRow);
+  EXPECT_THROW(regionBackgroundFromString("Annulus"), std::invalid_argument);
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

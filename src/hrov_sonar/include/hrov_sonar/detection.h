@@ -66,7 +66,8 @@ struct DetectorConfig {
 
   /// Robust options for real sonar (issue 18, preprocess.h). All off by default: the
   /// pipeline is then the thesis's (steps 1-5 above) exactly. Order when on: range gain
-  /// normalisation, speckle filter, then steps 1-5, then the persistence filter.
+  /// normalisation, speckle filter, then steps 1-5, then the region contrast test (step 6,
+  /// RegionContrastTest), then the persistence filter.
   bool range_gain_normalization = false;  ///< per range row, see normalizeRangeGain()
   int range_gain_percentile = 50;         ///< row level = this percentile over the beams, [1, 99]
   double range_gain_max = 8.0;            ///< gain clamp [1 / max, max], [1, 100]
@@ -76,6 +77,12 @@ struct DetectorConfig {
   int min_persistence_pings =
       1;  ///< report obstacles seen in this many consecutive pings, [1, 50]; 1 = off
   int persistence_gate_px = 3;  ///< matching radius between consecutive pings, [0, 50] px
+  /// Region contrast test after step 5 (RegionContrastTest, preprocess.h); kNone = off.
+  RegionBackground region_contrast = RegionBackground::kNone;
+  double region_min_snr_db = 1.5;  ///< keep a region with mean / background >= this, [-20, 40] dB
+  int region_min_peak_level = 0;   ///< and with a peak level >= this, [0, 255]; 0 = no bound
+  int region_guard_px = 2;         ///< annulus: gap between region and ring, [0, 20] px
+  int region_ring_px = 4;          ///< annulus: ring width, [1, 30] px
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -94,12 +101,6 @@ const char* toString(DetectionStatus status);
 
 enum class Side { kLeft, kRight };
 const char* toString(Side side);
-
-/// Pixel of the raw image (row = range sample, col = beam).
-struct PixelRC {
-  int row;
-  int col;
-};
 
 struct Obstacle {
   double centroid_row = 0.0;                               ///< mean row of the region's pixels
@@ -136,6 +137,7 @@ struct DetectionResult {
   int n20_proven_levels = 0;        ///< levels settled by the early-exit search
   int num_regions = 0;              ///< regions of transformed > threshold (any size)
   int persistence_rejected = 0;     ///< obstacles dropped by the persistence filter this ping
+  int contrast_rejected = 0;        ///< regions > min area dropped by the region contrast test
   std::vector<Obstacle> obstacles;  ///< sorted by increasing distance_m
 
   bool ok() const { return status == DetectionStatus::kOk; }
@@ -255,6 +257,7 @@ class ObstacleDetector {
   DetectionResult detectFrame(const cv::Mat& raw, double max_range_m, double fov_rad);
   DetectorConfig config_;
   PersistenceFilter persistence_;
+  RegionContrastTest contrast_;
   cv::Mat gain_normalized_, despeckled_;
   std::array<std::uint8_t, 256> lut_;
   cv::Mat transformed_;

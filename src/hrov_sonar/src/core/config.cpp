@@ -65,7 +65,9 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
         {"power_law_exponent", "power_law_gain", "n20_area_px", "n20_max_count",
          "min_obstacle_area_px", "max_threshold_steps", "n20_search_budget",
          "range_gain_normalization", "range_gain_percentile", "range_gain_max", "speckle_filter",
-         "speckle_window_px", "lee_noise_cv", "min_persistence_pings", "persistence_gate_px"});
+         "speckle_window_px", "lee_noise_cv", "min_persistence_pings", "persistence_gate_px",
+         "region_contrast", "region_min_snr_db", "region_min_peak_level", "region_guard_px",
+         "region_ring_px"});
     read(d, "detection", "power_law_exponent", c.detection.power_law_exponent);
     read(d, "detection", "power_law_gain", c.detection.power_law_gain);
     read(d, "detection", "n20_area_px", c.detection.n20_area_px);
@@ -88,6 +90,18 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
     read(d, "detection", "lee_noise_cv", c.detection.lee_noise_cv);
     read(d, "detection", "min_persistence_pings", c.detection.min_persistence_pings);
     read(d, "detection", "persistence_gate_px", c.detection.persistence_gate_px);
+    std::string background = toString(c.detection.region_contrast);
+    read(d, "detection", "region_contrast", background);
+    try {
+      c.detection.region_contrast = regionBackgroundFromString(background);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("sonar config: 'detection.region_contrast' ") +
+                                  e.what());
+    }
+    read(d, "detection", "region_min_snr_db", c.detection.region_min_snr_db);
+    read(d, "detection", "region_min_peak_level", c.detection.region_min_peak_level);
+    read(d, "detection", "region_guard_px", c.detection.region_guard_px);
+    read(d, "detection", "region_ring_px", c.detection.region_ring_px);
   }
   if (const YAML::Node s = root["sonar"]) {
     checkKeys(s, "sonar", {"max_range_m", "fov_deg", "mount_offset_frd_m", "mount_rpy_deg"});

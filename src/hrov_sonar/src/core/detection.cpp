@@ -115,6 +115,21 @@ void DetectorConfig::validate() const {
   if (persistence_gate_px < 0 || persistence_gate_px > 50)
     throw std::invalid_argument("DetectorConfig.persistence_gate_px must be in [0, 50], got " +
                                 std::to_string(persistence_gate_px));
+  if (region_contrast != RegionBackground::kNone && region_contrast != RegionBackground::kAnnulus &&
+      region_contrast != RegionBackground::kRangeRow)
+    throw std::invalid_argument("DetectorConfig.region_contrast must be none, annulus or range_row");
+  if (!std::isfinite(region_min_snr_db) || region_min_snr_db < -20.0 || region_min_snr_db > 40.0)
+    throw std::invalid_argument("DetectorConfig.region_min_snr_db must be in [-20, 40] dB, got " +
+                                std::to_string(region_min_snr_db));
+  if (region_min_peak_level < 0 || region_min_peak_level > 255)
+    throw std::invalid_argument("DetectorConfig.region_min_peak_level must be in [0, 255], got " +
+                                std::to_string(region_min_peak_level));
+  if (region_guard_px < 0 || region_guard_px > 20)
+    throw std::invalid_argument("DetectorConfig.region_guard_px must be in [0, 20], got " +
+                                std::to_string(region_guard_px));
+  if (region_ring_px < 1 || region_ring_px > 30)
+    throw std::invalid_argument("DetectorConfig.region_ring_px must be in [1, 30], got " +
+                                std::to_string(region_ring_px));
 }
 
 const char* toString(DetectionStatus status) {
@@ -574,6 +589,9 @@ ObstacleDetector::ObstacleDetector(const DetectorConfig& config)
     : config_(config), counter_(config.n20_area_px) {
   config_.validate();
   persistence_ = PersistenceFilter(config_.min_persistence_pings, config_.persistence_gate_px);
+  contrast_ = RegionContrastTest(config_.region_contrast, config_.region_guard_px,
+                                 config_.region_ring_px, config_.region_min_snr_db,
+                                 config_.region_min_peak_level);
   counter_.setProofBudget(config_.n20_search_budget);
   lut_ = powerLawLut(config_.power_law_exponent, config_.power_law_gain);
 }
@@ -718,8 +736,11 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
     }
   }
 
-  // 5. Region features. The persistence filter needs the pixels even when they are not kept.
-  const bool keep_pixels = config_.keep_obstacle_pixels || config_.min_persistence_pings > 1;
+  // 5. Region features. The persistence filter and the contrast test need the pixels even
+  // when they are not kept.
+  const bool contrast_test = config_.region_contrast != RegionBackground::kNone;
+  const bool keep_pixels =
+      config_.keep_obstacle_pixels || config_.min_persistence_pings > 1 || contrast_test;
   struct Acc {
     std::int64_t area = 0, sum_r = 0, sum_c = 0;
     int min_r = 0, max_r = 0, min_c = 0, max_c = 0;
@@ -786,6 +807,22 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
     }
   }
   for (std::size_t k = 0; k < fg; ++k) label_[findRoot(parent, counter_.order_[k])] = -1;
+  if (contrast_test && !res.obstacles.empty()) {
+    // 6. Region contrast test (issue 18, preprocess.h): the echo against its own background,
+    // on the detector's input levels; the foreground (transformed > t) is left out of the
+    // annulus. Off by default (the thesis pipeline ends at step 5).
+    contrast_.prepare(*input, transformed_, t);
+    std::vector<Obstacle> kept;
+    kept.reserve(res.obstacles.size());
+    for (auto& o : res.obstacles) {
+      const RegionContrast m = contrast_.measure(o.pixels, o.min_row, o.max_row, o.min_col, o.max_col);
+      if (!contrast_.passes(m)) continue;
+      if (!config_.keep_obstacle_pixels && config_.min_persistence_pings <= 1) o.pixels.clear();
+      kept.push_back(std::move(o));
+    }
+    res.contrast_rejected = static_cast<int>(res.obstacles.size() - kept.size());
+    res.obstacles = std::move(kept);
+  }
   std::stable_sort(
       res.obstacles.begin(), res.obstacles.end(),
       [](const Obstacle& a, const Obstacle& b) { return a.distance_m < b.distance_m; });

@@ -154,4 +154,120 @@ std::vector<bool> PersistenceFilter::update(int rows, int cols,
   return keep;
 }
 
+
+// ---------------------------------------------------------------------------------------
+// Region contrast test (issue 18)
+
+const char* toString(RegionBackground b) {
+  switch (b) {
+    case RegionBackground::kAnnulus:
+      return "annulus";
+    case RegionBackground::kRangeRow:
+      return "range_row";
+    case RegionBackground::kNone:
+      break;
+  }
+  return "none";
+}
+
+RegionBackground regionBackgroundFromString(const std::string& name) {
+  if (name == "none") return RegionBackground::kNone;
+  if (name == "annulus") return RegionBackground::kAnnulus;
+  if (name == "range_row") return RegionBackground::kRangeRow;
+  throw std::invalid_argument("must be one of none, annulus, range_row; got '" + name + "'");
+}
+
+RegionContrastTest::RegionContrastTest(RegionBackground background, int guard_px, int ring_px,
+                                       double min_snr_db, int min_peak_level)
+    : background_(background),
+      guard_(guard_px),
+      ring_(ring_px),
+      min_snr_db_(min_snr_db),
+      min_peak_level_(min_peak_level) {
+  if (background != RegionBackground::kNone && background != RegionBackground::kAnnulus &&
+      background != RegionBackground::kRangeRow)
+    throw std::invalid_argument("RegionContrastTest: background must be none, annulus or range_row");
+  if (guard_px < 0 || guard_px > 20)
+    throw std::invalid_argument("RegionContrastTest: guard_px must be in [0, 20], got " +
+                                std::to_string(guard_px));
+  if (ring_px < 1 || ring_px > 30)
+    throw std::invalid_argument("RegionContrastTest: ring_px must be in [1, 30], got " +
+                                std::to_string(ring_px));
+  if (!std::isfinite(min_snr_db) || min_snr_db < -20.0 || min_snr_db > 40.0)
+    throw std::invalid_argument("RegionContrastTest: min_snr_db must be finite in [-20, 40], got " +
+                                std::to_string(min_snr_db));
+  if (min_peak_level < 0 || min_peak_level > 255)
+    throw std::invalid_argument("RegionContrastTest: min_peak_level must be in [0, 255], got " +
+                                std::to_string(min_peak_level));
+}
+
+void RegionContrastTest::prepare(const cv::Mat& level, const cv::Mat& foreground, int threshold) {
+  requireMono8(level, "RegionContrastTest::prepare");
+  requireMono8(foreground, "RegionContrastTest::prepare");
+  if (level.size() != foreground.size())
+    throw std::invalid_argument("RegionContrastTest::prepare: level and foreground sizes differ");
+  level_ = level;
+  foreground_ = foreground;
+  threshold_ = threshold;
+  if (background_ != RegionBackground::kRangeRow) return;
+  // Median level of every range row over all beams (the (cols / 2)-th smallest level).
+  row_median_.assign(static_cast<std::size_t>(level.rows), 0.0);
+  const int half = level.cols / 2;
+  for (int r = 0; r < level.rows; ++r) {
+    std::array<int, 256> h{};
+    const std::uint8_t* row = level.ptr<std::uint8_t>(r);
+    for (int c = 0; c < level.cols; ++c) ++h[row[c]];
+    int acc = 0, v = 0;
+    while ((acc += h[static_cast<std::size_t>(v)]) <= half) ++v;
+    row_median_[static_cast<std::size_t>(r)] = v;
+  }
+}
+
+RegionContrast RegionContrastTest::measure(const std::vector<PixelRC>& region, int r0, int r1,
+                                           int c0, int c1) {
+  RegionContrast m;
+  if (region.empty() || level_.empty()) return m;
+  std::int64_t sum = 0;
+  for (const PixelRC& p : region) {
+    const int v = level_.at<std::uint8_t>(p.row, p.col);
+    sum += v;
+    m.echo_peak = std::max(m.echo_peak, v);
+  }
+  m.echo_mean = static_cast<double>(sum) / static_cast<double>(region.size());
+  m.background = m.echo_mean;
+  if (background_ == RegionBackground::kRangeRow) {
+    double b = 0.0;
+    for (int r = r0; r <= r1; ++r) b += row_median_[static_cast<std::size_t>(r)];
+    m.background = b / static_cast<double>(r1 - r0 + 1);
+  } else if (background_ == RegionBackground::kAnnulus) {
+    // Window around the region's box, clipped to the image; ring = (guard, guard + ring].
+    const int pad = guard_ + ring_;
+    const int y0 = std::max(0, r0 - pad), y1 = std::min(level_.rows - 1, r1 + pad);
+    const int x0 = std::max(0, c0 - pad), x1 = std::min(level_.cols - 1, c1 + pad);
+    mask_.create(y1 - y0 + 1, x1 - x0 + 1, CV_8UC1);
+    mask_.setTo(0);
+    for (const PixelRC& p : region) mask_.at<std::uint8_t>(p.row - y0, p.col - x0) = 255;
+    if (guard_ > 0)
+      cv::dilate(mask_, inner_, cv::Mat::ones(2 * guard_ + 1, 2 * guard_ + 1, CV_8UC1));
+    else
+      mask_.copyTo(inner_);
+    cv::dilate(mask_, outer_, cv::Mat::ones(2 * pad + 1, 2 * pad + 1, CV_8UC1));
+    std::int64_t bsum = 0, n = 0;
+    for (int y = 0; y < mask_.rows; ++y) {
+      const std::uint8_t* in = inner_.ptr<std::uint8_t>(y);
+      const std::uint8_t* out = outer_.ptr<std::uint8_t>(y);
+      const std::uint8_t* lv = level_.ptr<std::uint8_t>(y + y0) + x0;
+      const std::uint8_t* fg = foreground_.ptr<std::uint8_t>(y + y0) + x0;
+      for (int x = 0; x < mask_.cols; ++x) {
+        if (!out[x] || in[x] || fg[x] > threshold_) continue;
+        bsum += lv[x];
+        ++n;
+      }
+    }
+    if (n > 0) m.background = static_cast<double>(bsum) / static_cast<double>(n);
+  }
+  m.snr_db = 10.0 * std::log10(std::max(m.echo_mean, 1.0) / std::max(m.background, 1.0));
+  return m;
+}
+
 }  // namespace hrov_sonar

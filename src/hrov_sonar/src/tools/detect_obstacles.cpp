@@ -1,5 +1,6 @@
 // detect_obstacles RAW.png [--range 60] [--fov 60] [--json] [--exponent 1.3] [--gain 0.1]
 //                  [--max-steps N] [--search-budget F] [--bench N]
+//                  [--region-contrast none|annulus|range_row] [--region-snr-db DB] [--region-peak L]
 // Runs the section 6.2 detector on one raw sonar image and prints the result.
 // Exit codes: 0 result printed (its "status" says whether a threshold was found),
 //             2 bad arguments, an unreadable image file or one that is not mono8.
@@ -25,7 +26,8 @@ namespace {
 void usage(std::ostream& os) {
   os << "usage: detect_obstacles RAW.png [--range METRES] [--fov DEGREES] [--json]\n"
         "                        [--exponent R] [--gain C] [--max-steps N] [--search-budget F]\n"
-        "                        [--bench N]\n"
+        "                        [--bench N] [--region-contrast none|annulus|range_row]\n"
+        "                        [--region-snr-db DB] [--region-peak L]\n"
         "  RAW.png      raw sonar image, mono8, one column per beam (column 0 = -fov/2)\n"
         "  --range      maximum range R of eq. (6.5) [m], default 60\n"
         "  --fov        horizontal field of view [deg], default 60\n"
@@ -35,7 +37,10 @@ void usage(std::ostream& os) {
         "  --max-steps  bound on the improved-Otsu threshold steps, default 255\n"
         "  --search-budget F  work cap of the early-exit N20 search, pixel visits per image\n"
         "               pixel, default 1 (0: exact one-pass counts only; same result)\n"
-        "  --bench N    run the detector N times and report the median time\n";
+        "  --bench N    run the detector N times and report the median time\n"
+        "  --region-contrast B  region contrast test after the threshold (README), default none\n"
+        "  --region-snr-db DB   its minimum echo / background ratio [dB], default 1.5\n"
+        "  --region-peak L      its minimum peak level of a region [0, 255], default 0\n";
 }
 
 bool parseDouble(const std::string& s, double& out) {
@@ -140,6 +145,23 @@ int main(int argc, char** argv) {
         std::cerr << "detect_obstacles: --bench must be a positive integer\n";
         return 2;
       }
+    } else if (a == "--region-contrast") {
+      try {
+        config.region_contrast = hrov_sonar::regionBackgroundFromString(need("a background"));
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "detect_obstacles: --region-contrast " << e.what() << "\n";
+        return 2;
+      }
+    } else if (a == "--region-snr-db") {
+      if (!parseDouble(need("a number"), config.region_min_snr_db)) {
+        std::cerr << "detect_obstacles: --region-snr-db must be a number\n";
+        return 2;
+      }
+    } else if (a == "--region-peak") {
+      if (!parseInt(need("an integer"), config.region_min_peak_level)) {
+        std::cerr << "detect_obstacles: --region-peak must be a non-negative integer\n";
+        return 2;
+      }
     } else if (!a.empty() && a[0] == '-') {
       std::cerr << "detect_obstacles: unknown option " << a << "\n";
       usage(std::cerr);
@@ -230,8 +252,10 @@ int main(int argc, char** argv) {
        << ", \"threshold_steps\": " << res.threshold_steps
        << ", \"n20_exact_from\": " << res.n20_exact_from
        << ", \"n20_proven_levels\": " << res.n20_proven_levels
-       << ", \"num_regions\": " << res.num_regions
-       << ", \"closest_distance_m\": " << num(res.closestDistance()) << ", \"obstacles\": [";
+       << ", \"num_regions\": " << res.num_regions;
+    if (config.region_contrast != hrov_sonar::RegionBackground::kNone)
+      os << ", \"contrast_rejected\": " << res.contrast_rejected;
+    os << ", \"closest_distance_m\": " << num(res.closestDistance()) << ", \"obstacles\": [";
     for (std::size_t i = 0; i < res.obstacles.size(); ++i) {
       const auto& o = res.obstacles[i];
       os << (i ? ", " : "") << "{\"centroid_px\": [" << num(o.centroid_row, 9) << ", "

@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
       std::ostringstream os;
       os << "{\"image\": \"" << path << "\", \"status\": \"" << hrov_sonar::toString(r.status)
          << "\", \"threshold\": " << r.threshold
-         << ", \"persistence_rejected\": " << r.persistence_rejected << ", \"obstacles\": [";
+         << ", \"persistence_rejected\": " << r.persistence_rejected
+         << ", \"contrast_rejected\": " << r.contrast_rejected << ", \"obstacles\": [";
       for (std::size_t i = 0; i < r.obstacles.size(); ++i) {
         os << (i ? ", " : "") << "{\"pixels\": [";
         const auto& px = r.obstacles[i].pixels;
