@@ -86,6 +86,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
 catkin_install_python(PROGRAMS scripts/detect_skimage.py scripts/bench_detection.py scripts/eval_fls_dataset.py
+  scripts/fls_region_features.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(FILES scripts/sonar_paths.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Object detection on real annotated forward-looking-sonar frames (issue 18): precision and
 recall of the section 6.2 detector with the thesis defaults, with the robust options
-(range gain normalisation, speckle filter, persistence; README "Robust options"), and of a
-plain global Otsu (no N20 walk), per frame and overall.
+(range gain normalisation, speckle filter, persistence, region contrast test; README "Robust
+options"), and of a plain global Otsu (no N20 walk), per frame and overall.
 
 Data: the watertank-segmentation part of the Forward-Looking Sonar Marine Debris Datasets
 (ARIS Explorer 3000 in a water tank; M. Valdenegro-Toro et al.), 1868 Cartesian fan images
@@ -57,6 +57,16 @@ CONFIGS = {
     'robust': {'speckle_filter': 'median', 'speckle_window_px': 3, 'n20_max_count': 10},
     # the same, walking on until at most 3 small regions remain: precision before recall
     'robust_strict': {'speckle_filter': 'median', 'speckle_window_px': 3, 'n20_max_count': 3},
+    # region contrast test (README "Region contrast test"), chosen on frames < 934 from a grid
+    # over n20_max_count {30, 45, 60} x background {annulus, range_row} x SNR {1, 1.5, 2} dB x
+    # peak level {0, 203, 208, 213, 218}: the best precision there at recall >= 0.8. The walk
+    # stops earlier (60 small regions allowed: more of every object is kept) and the test drops
+    # the dim and low-contrast regions
+    'contrast': {'n20_max_count': 60, 'region_contrast': 'annulus', 'region_min_snr_db': 1.5,
+                 'region_min_peak_level': 208},
+    # the best precision of that grid on frames < 934 at any recall >= 0.7: precision first
+    'contrast_strict': {'region_contrast': 'range_row', 'region_min_snr_db': 1.5,
+                        'region_min_peak_level': 213},
 }
 
 
@@ -201,9 +211,9 @@ def main():
                                              2 * np.degrees(fan[2]), fan[3], fan[4], rows, BEAMS))
     summary = {}
     print('| detector | frames | detections | on an object | on a wall | objects | found | precision | '
-          'precision (walls not counted) | recall | precision / recall, frames >= 934 | per frame: median P / R, '
-          'frames with P and R >= 0.8 |')
-    print('|---|---|---|---|---|---|---|---|---|---|---|---|')
+          'precision (walls not counted) | recall | precision / recall, frames < 934 (tuning) | '
+          'precision / recall, frames >= 934 | per frame: median P / R, frames with P and R >= 0.8 |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     for name, det in configs.items():
         cfg = os.path.join(tmp, name + '.yaml')
         write_config(cfg, det)
@@ -220,15 +230,19 @@ def main():
         tot, per = score([frames[i] for i in sc], [results[i] for i in sc], cx, cy)
         odd = [i for i in sc if frames[i]['number'] >= 934]
         tot_odd, _ = score([frames[i] for i in odd], [results[i] for i in odd], cx, cy)
-        summary[name] = dict(overall=tot, odd_frames=tot_odd, per_frame=per)
+        tune = [i for i in sc if frames[i]['number'] < 934]
+        tot_tune, _ = score([frames[i] for i in tune], [results[i] for i in tune], cx, cy)
+        summary[name] = dict(overall=tot, tune_frames=tot_tune, odd_frames=tot_odd, per_frame=per)
         # per frame (frames with at least one annotated object): P = 1 for a frame without detections
         fp = [r['on_object'] / r['detections'] if r['detections'] else 1.0 for r in per if r['objects']]
         fr = [r['found'] / r['objects'] for r in per if r['objects']]
         both = sum(1 for p_, r_ in zip(fp, fr) if p_ >= 0.8 and r_ >= 0.8)
-        print('| %s | %d | %d | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f / %.3f | %.2f / %.2f, %d of %d |' % (
-            name, len(sc), tot['det'], tot['on_obj'], tot['on_wall'], tot['objects'], tot['found'],
-            tot['precision'], tot['precision_walls_excluded'], tot['recall'], tot_odd['precision'], tot_odd['recall'],
-            float(np.median(fp)), float(np.median(fr)), both, len(fp)))
+        print('| %s | %d | %d | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.3f / %.3f | %.3f / %.3f | %.2f / %.2f, '
+              '%d of %d |' % (
+                  name, len(sc), tot['det'], tot['on_obj'], tot['on_wall'], tot['objects'], tot['found'],
+                  tot['precision'], tot['precision_walls_excluded'], tot['recall'], tot_tune['precision'],
+                  tot_tune['recall'], tot_odd['precision'], tot_odd['recall'],
+                  float(np.median(fp)), float(np.median(fr)), both, len(fp)))
         if a.per_frame:
             for r in per:
                 print('    %s: %d detections, %d on an object, %d on a wall; %d of %d objects found (%s)' % (

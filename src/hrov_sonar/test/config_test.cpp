@@ -106,8 +106,9 @@ TEST(Config, RegionContrastOffInTheShippedFileParsedAndChecked) {
   EXPECT_NE(bad_snr.find("region_min_snr_db must be in [-20, 40] dB, got 41"), std::string::npos)
       << bad_snr;
   EXPECT_NE(message("detection: {region_ring_px: 0}").find("region_ring_px"), std::string::npos);
-  EXPECT_NE(message("detection: {region_min_peak: 3}").find("unknown key 'detection.region_min_peak'"),
-            std::string::npos);
+  EXPECT_NE(
+      message("detection: {region_min_peak: 3}").find("unknown key 'detection.region_min_peak'"),
+      std::string::npos);
 }
 
 int main(int argc, char** argv) {

@@ -756,7 +756,8 @@ TEST(RegionContrast, OffKeepsTheTextureOnKeepsOnlyTheEcho) {
     for (RegionBackground b : {RegionBackground::kAnnulus, RegionBackground::kRangeRow}) {
       DetectorConfig c;
       c.region_contrast = b;
-      c.region_min_snr_db = 3.0;  // echo 10 log10(200 / 40) = 7.0 dB, texture 10 log10(180 / 132) = 1.3 dB
+      c.region_min_snr_db =
+          3.0;  // echo 10 log10(200 / 40) = 7.0 dB, texture 10 log10(180 / 132) = 1.3 dB
       const auto on = ObstacleDetector(c).detect(img);
       ASSERT_TRUE(on.ok()) << on.message;
       EXPECT_EQ(on.threshold, off.threshold);  // the test runs after the threshold

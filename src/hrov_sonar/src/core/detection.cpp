@@ -117,7 +117,8 @@ void DetectorConfig::validate() const {
                                 std::to_string(persistence_gate_px));
   if (region_contrast != RegionBackground::kNone && region_contrast != RegionBackground::kAnnulus &&
       region_contrast != RegionBackground::kRangeRow)
-    throw std::invalid_argument("DetectorConfig.region_contrast must be none, annulus or range_row");
+    throw std::invalid_argument(
+        "DetectorConfig.region_contrast must be none, annulus or range_row");
   if (!std::isfinite(region_min_snr_db) || region_min_snr_db < -20.0 || region_min_snr_db > 40.0)
     throw std::invalid_argument("DetectorConfig.region_min_snr_db must be in [-20, 40] dB, got " +
                                 std::to_string(region_min_snr_db));
@@ -589,9 +590,9 @@ ObstacleDetector::ObstacleDetector(const DetectorConfig& config)
     : config_(config), counter_(config.n20_area_px) {
   config_.validate();
   persistence_ = PersistenceFilter(config_.min_persistence_pings, config_.persistence_gate_px);
-  contrast_ = RegionContrastTest(config_.region_contrast, config_.region_guard_px,
-                                 config_.region_ring_px, config_.region_min_snr_db,
-                                 config_.region_min_peak_level);
+  contrast_ =
+      RegionContrastTest(config_.region_contrast, config_.region_guard_px, config_.region_ring_px,
+                         config_.region_min_snr_db, config_.region_min_peak_level);
   counter_.setProofBudget(config_.n20_search_budget);
   lut_ = powerLawLut(config_.power_law_exponent, config_.power_law_gain);
 }
@@ -815,7 +816,8 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
     std::vector<Obstacle> kept;
     kept.reserve(res.obstacles.size());
     for (auto& o : res.obstacles) {
-      const RegionContrast m = contrast_.measure(o.pixels, o.min_row, o.max_row, o.min_col, o.max_col);
+      const RegionContrast m =
+          contrast_.measure(o.pixels, o.min_row, o.max_row, o.min_col, o.max_col);
       if (!contrast_.passes(m)) continue;
       if (!config_.keep_obstacle_pixels && config_.min_persistence_pings <= 1) o.pixels.clear();
       kept.push_back(std::move(o));

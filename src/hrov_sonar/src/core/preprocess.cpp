@@ -154,7 +154,6 @@ std::vector<bool> PersistenceFilter::update(int rows, int cols,
   return keep;
 }
 
-
 // ---------------------------------------------------------------------------------------
 // Region contrast test (issue 18)
 
@@ -186,7 +185,8 @@ RegionContrastTest::RegionContrastTest(RegionBackground background, int guard_px
       min_peak_level_(min_peak_level) {
   if (background != RegionBackground::kNone && background != RegionBackground::kAnnulus &&
       background != RegionBackground::kRangeRow)
-    throw std::invalid_argument("RegionContrastTest: background must be none, annulus or range_row");
+    throw std::invalid_argument(
+        "RegionContrastTest: background must be none, annulus or range_row");
   if (guard_px < 0 || guard_px > 20)
     throw std::invalid_argument("RegionContrastTest: guard_px must be in [0, 20], got " +
                                 std::to_string(guard_px));

@@ -1,6 +1,7 @@
 // detect_obstacles RAW.png [--range 60] [--fov 60] [--json] [--exponent 1.3] [--gain 0.1]
 //                  [--max-steps N] [--search-budget F] [--bench N]
-//                  [--region-contrast none|annulus|range_row] [--region-snr-db DB] [--region-peak L]
+//                  [--region-contrast none|annulus|range_row] [--region-snr-db DB] [--region-peak
+//                  L]
 // Runs the section 6.2 detector on one raw sonar image and prints the result.
 // Exit codes: 0 result printed (its "status" says whether a threshold was found),
 //             2 bad arguments, an unreadable image file or one that is not mono8.
