@@ -19,7 +19,7 @@ detection:
   lee_noise_cv: 0.5          # Lee: coefficient of variation of the speckle (1/sqrt(looks)), (0, 2] [-]
   min_persistence_pings: 1   # report an obstacle only once seen in this many consecutive pings, [1, 50]; 1 = off [-]
   persistence_gate_px: 3     # how far (px, square window) a region may move between pings and still match, [0, 50]
-  # Region contrast test after the threshold (issue 18; README "Region contrast test"): none = off (thesis).
+  # Region contrast test after the threshold (issue 18; README "Robust options"): none = off (thesis).
   region_contrast: none      # none, annulus (mean of a ring around the region) or range_row (median of its rows)
   region_min_snr_db: 1.5     # keep a region whose mean level / background >= this, 10 log10, [-20, 40] [dB]
   region_min_peak_level: 0   # and whose brightest pixel >= this raw level, [0, 255]; 0 = no bound [-]

@@ -12,7 +12,7 @@ the whole frame coarse seabed speckle in G x G grains, which has no isolated pix
 random blocky image of the N20 tests). The summary gives the typical and the worst-case C++
 time side by side with the scikit-image reference.
 
-With --region-contrast B (annulus or range_row; README "Region contrast test") every frame is
+With --region-contrast B (annulus or range_row; README "Robust options") every frame is
 also timed with that region test on (--region-snr-db, --region-peak), in the same run, and the
 median with it, without it and their ratio are printed.
 

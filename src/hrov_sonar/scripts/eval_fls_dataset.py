@@ -57,9 +57,9 @@ CONFIGS = {
     'robust': {'speckle_filter': 'median', 'speckle_window_px': 3, 'n20_max_count': 10},
     # the same, walking on until at most 3 small regions remain: precision before recall
     'robust_strict': {'speckle_filter': 'median', 'speckle_window_px': 3, 'n20_max_count': 3},
-    # region contrast test (README "Region contrast test"), chosen on frames < 934 from a grid
-    # over n20_max_count {30, 45, 60} x background {annulus, range_row} x SNR {1, 1.5, 2} dB x
-    # peak level {0, 203, 208, 213, 218}: the best precision there at recall >= 0.8. The walk
+    # region contrast test (README "Robust options"), chosen on frames < 934 from 57 settings
+    # drawn from n20_max_count {30, 45, 60} x background {annulus, range_row} x SNR {1, 1.5, 2}
+    # dB x peak level {0, 203, 208, 213, 218}: the best precision there at recall >= 0.8. The walk
     # stops earlier (60 small regions allowed: more of every object is kept) and the test drops
     # the dim and low-contrast regions
     'contrast': {'n20_max_count': 60, 'region_contrast': 'annulus', 'region_min_snr_db': 1.5,

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Why region tests do not separate debris from tank-floor texture (issue 18, README
-"Region contrast test"): features of every region the section 6.2 detector (thesis defaults,
-or --config-json) keeps on the real annotated FLS frames of eval_fls_dataset.py, split into
+"""Why region tests do not separate debris from tank-floor texture (issue 18, README "Robust
+options", region contrast test): features of every region the section 6.2 detector (thesis
+defaults, or --config-json) keeps on the real annotated FLS frames of eval_fls_dataset.py, split into
 true detections (on a debris box) and false ones (on no box; wall hits apart), with their
 quartiles, and the share of each in the nearest quarter of the range.
 
