@@ -31,9 +31,11 @@ detector set ({"name": {detection keys}}), e.g. for such a parameter search.
 usage: eval_fls_dataset.py [--dataset DIR] [--every N] [--configs FILE.json] [--json OUT] [--per-frame]
 """
 import argparse
+import atexit
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -188,6 +190,7 @@ def main():
     cx, cy = polar_grid(fan, rows)
     tool = find_executable('detect_sequence')
     tmp = tempfile.mkdtemp(prefix='fls_eval_')
+    atexit.register(shutil.rmtree, tmp, True)  # the unwarped frames are the dataset's: not kept
     frames = []
     listing = []
     prev = None

@@ -14,8 +14,10 @@ negative = darker than the floor); fill ratio (area / bounding box).
 usage: fls_region_features.py [--dataset DIR] [--every N] [--config-json '{"n20_max_count": 60}']
 """
 import argparse
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -72,6 +74,7 @@ def main():
     fan = E.fit_fan([os.path.join(img_dir, n) for n in names[::max(1, len(names) // 40)]])
     cx, cy = E.polar_grid(fan, int(round(fan[4] - fan[3])))
     tmp = tempfile.mkdtemp(prefix='fls_feat_')
+    atexit.register(shutil.rmtree, tmp, True)  # the unwarped frames are the dataset's: not kept
     polars, scored, prev = [], [], None
     for n in names:
         img = np.asarray(Image.open(os.path.join(img_dir, n))).astype(np.float32)
