@@ -62,8 +62,9 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
 // Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference,
 // renderCameraPrevious), bit for bit, on views that exercise prism caps and walls (under_ice:
 // the inner face ahead, under the bottom cap, the outer face, along the arc; tile frustum
-// culling and the inline wall test), boxes, spheres and a mesh, a textured seabed
-// (wreck_site), and whatever the thread count (the finishing stage's bands too).
+// culling and the inline wall test), boxes, spheres and a mesh, a textured seabed and a
+// whole prism's walls and caps from beside and from above (wreck_site), and whatever the
+// thread count (the finishing stage's bands too).
 TEST(CameraSim, SameImageAsTheReferenceRenderer) {
   struct View {
     const char* world;
@@ -73,7 +74,10 @@ TEST(CameraSim, SameImageAsTheReferenceRenderer) {
                         {"under_ice", 38, 2, 25, 0},
                         {"under_ice", 66, 4, 10, 180},
                         {"under_ice", 10, 0, 10, 20},
-                        {"wreck_site", 48, 28, 26, 35}};
+                        {"wreck_site", 48, 28, 26, 35},
+                        // above the wreck's hull (a prism Scene keeps whole): its top cap
+                        // and walls seen from above, tested part by part inline
+                        {"wreck_site", 52, 33, 21, 30}};
   CameraConfig small;  // a quarter of the pixels keeps the test fast; same code paths
   small.width = 384;
   small.height = 246;

@@ -64,8 +64,9 @@ class CameraSimulator {
 cv::Mat renderCameraReference(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                               double t, std::uint64_t seed);
 
-// CameraSimulator::render after the first speed-up of issue 18 and before the second
-// (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract.
+// CameraSimulator::render after the second speed-up of issue 18 and before the third
+// (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract; its
+// image is renderCameraReference's, bit for bit.
 cv::Mat renderCameraPrevious(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                              double t, std::uint64_t seed);
 

@@ -87,8 +87,17 @@ struct ValueNoiseCell {
 
 // Smooth value noise in [0, 1] on a unit lattice (bilinear with smoothstep), seeded.
 // cell: optional cache of the last lattice cell (ValueNoiseCell).
+// floor(x) through a truncating conversion (|x| < 2^52; std::floor beyond): the same value as
+// std::floor, which costs a libm-style sequence without SSE4.1 (no roundsd in the x86-64
+// baseline); the camera simulator calls it twice per noise sample (issue 18).
+inline double floorExact(double x) {
+  if (!(std::abs(x) < 4503599627370496.0)) return std::floor(x);
+  const double t = static_cast<double>(static_cast<std::int64_t>(x));
+  return t > x ? t - 1.0 : t;
+}
+
 inline double valueNoise(double x, double y, std::uint64_t seed, ValueNoiseCell* cell = nullptr) {
-  const double fx = std::floor(x), fy = std::floor(y);
+  const double fx = floorExact(x), fy = floorExact(y);
   const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy);
   double u = x - fx, v = y - fy;
   u = u * u * (3 - 2 * u);

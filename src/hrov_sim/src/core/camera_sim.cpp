@@ -47,6 +47,19 @@ bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const Eigen::Vector3d& o
   }
   return false;
 }
+
+// Crossing-number point-in-polygon test, the same arithmetic as raycast.cpp's (the caps of
+// prisms that Scene keeps whole).
+bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
+  bool inside = false;
+  const size_t m = poly.size();
+  for (size_t i = 0, j = m - 1; i < m; j = i++) {
+    const Eigen::Vector2d &a = poly[j], &b = poly[i];
+    if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+      inside = !inside;
+  }
+  return inside;
+}
 }  // namespace
 
 void CameraConfig::validate() const {
@@ -96,6 +109,10 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) { cfg_.val
 //  - both lamps' illumination terms run in the two lanes of SSE2 registers (shade);
 //  - the finishing stage (exposure, gamma, noise) runs in row bands on the render threads,
 //    each band's noise generator advanced to its first draw.
+// and, third step (renderCameraPrevious is the renderer before it):
+//  - prisms that Scene keeps whole (a few edges, e.g. the wreck's hull) are tested part by part
+//    inline, each wall and cap culled per tile against the tile's frustum;
+//  - valueNoise's floor through a truncating conversion (floorExact, the same value).
 cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
                                 std::uint64_t seed) const {
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
@@ -203,67 +220,168 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // ray computed once per frame: the same expressions as Scene::intersectPrimitive's
   // bounding-sphere rejection and wall test (raycast.cpp), so the same hits.
   struct Wall {
-    Eigen::Vector3d oc;  // bounding-sphere centre - o
+    Eigen::Vector3d oc;  // bounding-sphere centre - o (split walls)
     double oc2, br2, br, ex, ey, rx, ry, num, top, bottom;
     Eigen::Vector3d normal;  // unnormalised side, as rayWall builds it
     int owner;
+  };
+  // The wall from polygon vertex a to vertex b of obstacle `owner` (rayWall's expressions).
+  auto makeWall = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double top,
+                      double bottom, int owner) {
+    Wall wl{};
+    const Eigen::Vector2d e = b - a;
+    wl.ex = e.x();
+    wl.ey = e.y();
+    wl.rx = a.x() - o.x();
+    wl.ry = a.y() - o.y();
+    wl.num = wl.rx * (-e.y()) - wl.ry * (-e.x());
+    wl.top = top;
+    wl.bottom = bottom;
+    wl.normal = Eigen::Vector3d(e.y(), -e.x(), 0).normalized();
+    wl.owner = owner;
+    return wl;
   };
   std::vector<Wall> walls;
   std::vector<int> wall_of(M, -1);
   for (int j = 0; j < M; ++j) {
     if (!has_hull[j] || !scene.primitiveIsWall(j)) continue;
     const std::vector<Eigen::Vector3d>& hp = hulls[j];
-    Wall wl;
+    Wall wl = makeWall(Eigen::Vector2d(hp[0].x(), hp[0].y()), Eigen::Vector2d(hp[2].x(), hp[2].y()),
+                       hp[0].z(), hp[1].z(), scene.owner(j));
     wl.oc = scene.boundCenter(j) - o;
     wl.oc2 = wl.oc.squaredNorm();
     wl.br = scene.boundRadius(j);
     wl.br2 = wl.br * wl.br;
-    const Eigen::Vector2d a(hp[0].x(), hp[0].y()), e = Eigen::Vector2d(hp[2].x(), hp[2].y()) - a;
-    wl.ex = e.x();
-    wl.ey = e.y();
-    wl.rx = a.x() - o.x();
-    wl.ry = a.y() - o.y();
-    wl.num = wl.rx * (-e.y()) - wl.ry * (-e.x());
-    wl.top = hp[0].z();
-    wl.bottom = hp[1].z();
-    wl.normal = Eigen::Vector3d(e.y(), -e.x(), 0).normalized();
-    wl.owner = scene.owner(j);
     wall_of[j] = static_cast<int>(walls.size());
     walls.push_back(wl);
   }
+  // Prisms that Scene keeps whole (few edges; one primitive each, tested by rayPrism: every
+  // wall in polygon order, then the top and the bottom cap, against a running best range):
+  // tested here part by part in that order after the prism's bounding-sphere rejection, so
+  // the same hits, and each part culled per tile against the tile's frustum like the split
+  // prisms' walls and caps (a camera next to the wreck's hull has it in every tile).
+  struct Cap {
+    double zc;
+    const std::vector<Eigen::Vector2d>* poly;
+    int owner;
+  };
+  struct Part {
+    bool cap;
+    int index;                          // in walls or caps
+    std::vector<Eigen::Vector3d> hull;  // where a hit of the part can lie
+  };
+  struct WholePrism {
+    Eigen::Vector3d oc;
+    double oc2, br, br2;
+    std::vector<Part> parts;
+  };
+  std::vector<Cap> caps;
+  std::vector<WholePrism> prisms;
+  std::vector<int> prism_of(M, -1);
+  for (int j = 0; j < M; ++j) {
+    const Obstacle& ob = scene.obstacles()[scene.owner(j)];
+    if (has_hull[j] || ob.type != Obstacle::Type::kPrism || ob.polygon_ne.size() < 3) continue;
+    WholePrism wp;
+    wp.oc = scene.boundCenter(j) - o;
+    wp.oc2 = wp.oc.squaredNorm();
+    wp.br = scene.boundRadius(j);
+    wp.br2 = wp.br * wp.br;
+    const std::vector<Eigen::Vector2d>& poly = ob.polygon_ne;
+    const size_t m = poly.size();
+    for (size_t i = 0, k = m - 1; i < m; k = i++) {
+      Part part{false, static_cast<int>(walls.size()), {}};
+      for (size_t v : {k, i})
+        for (double z : {ob.top_depth, ob.bottom_depth})
+          part.hull.emplace_back(poly[v].x(), poly[v].y(), z);
+      walls.push_back(makeWall(poly[k], poly[i], ob.top_depth, ob.bottom_depth, scene.owner(j)));
+      wp.parts.push_back(std::move(part));
+    }
+    for (double zc : {ob.top_depth, ob.bottom_depth}) {
+      Part part{true, static_cast<int>(caps.size()), {}};
+      for (const Eigen::Vector2d& q : poly) part.hull.emplace_back(q.x(), q.y(), zc);
+      caps.push_back(Cap{zc, &poly, scene.owner(j)});
+      wp.parts.push_back(std::move(part));
+    }
+    prism_of[j] = static_cast<int>(prisms.size());
+    prisms.push_back(std::move(wp));
+  }
+  // A tile's candidate list: what castRay tests, in Scene's primitive order.
+  enum class Kind : std::uint8_t { kPrimitive, kSplitWall, kPrism, kPrismWall, kPrismCap };
+  struct Item {
+    Kind kind;
+    int index;  // primitive, wall, prism or cap
+    int parts;  // kPrism: how many of its parts follow
+  };
   // Scene::intersect over the candidates (same order, same updates of the best range), with the
-  // walls inline.
+  // walls and whole prisms inline.
   constexpr double kEps = 1e-9;  // raycast.cpp's
-  auto castRay = [&](const Eigen::Vector3d& d, const std::vector<int>& cand, RayHit* hit) {
+  auto castRay = [&](const Eigen::Vector3d& d, const std::vector<Item>& cand, RayHit* hit) {
     double best = cfg_.max_range_m, t;
     Eigen::Vector3d nn;
     bool found = false;
-    for (int i : cand) {
-      const int wi = wall_of[i];
-      if (wi >= 0) {
-        const Wall& wl = walls[wi];
-        const double along = wl.oc.dot(d);
-        const double perp2 = wl.oc2 - along * along;
-        if (perp2 > wl.br2 || along < -wl.br || along - wl.br > best) continue;
-        const double den = d.x() * (-wl.ey) - d.y() * (-wl.ex);
-        if (std::abs(den) < kEps) continue;
-        const double th = wl.num / den;
-        if (th <= kEps || th > best) continue;
-        const double u = (d.x() * wl.ry - d.y() * wl.rx) / den;
-        if (u < 0 || u > 1) continue;
-        const double z = o.z() + th * d.z();
-        if (z < wl.top || z > wl.bottom) continue;
-        best = th;
-        hit->t = th;
-        hit->normal = wl.normal.dot(d) > 0 ? Eigen::Vector3d(-wl.normal) : wl.normal;
-        hit->object = wl.owner;
-        found = true;
-      } else if (scene.intersectPrimitive(i, o, d, best, &t, &nn)) {
-        best = t;
-        hit->t = t;
-        hit->normal = nn;
-        hit->object = scene.owner(i);
-        found = true;
+    // rayWall against the running best range.
+    auto wallTest = [&](const Wall& wl) {
+      const double den = d.x() * (-wl.ey) - d.y() * (-wl.ex);
+      if (std::abs(den) < kEps) return;
+      const double th = wl.num / den;
+      if (th <= kEps || th > best) return;
+      const double u = (d.x() * wl.ry - d.y() * wl.rx) / den;
+      if (u < 0 || u > 1) return;
+      const double z = o.z() + th * d.z();
+      if (z < wl.top || z > wl.bottom) return;
+      best = th;
+      hit->t = th;
+      hit->normal = wl.normal.dot(d) > 0 ? Eigen::Vector3d(-wl.normal) : wl.normal;
+      hit->object = wl.owner;
+      found = true;
+    };
+    // Bounding-sphere rejection of intersectPrimitive.
+    auto sphereOut = [&](const Eigen::Vector3d& oc, double oc2, double br, double br2) {
+      const double along = oc.dot(d);
+      const double perp2 = oc2 - along * along;
+      return perp2 > br2 || along < -br || along - br > best;
+    };
+    const size_t n = cand.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Item& it = cand[k];
+      switch (it.kind) {
+        case Kind::kSplitWall: {
+          const Wall& wl = walls[it.index];
+          if (!sphereOut(wl.oc, wl.oc2, wl.br, wl.br2)) wallTest(wl);
+          break;
+        }
+        case Kind::kPrism: {
+          const WholePrism& wp = prisms[it.index];
+          if (sphereOut(wp.oc, wp.oc2, wp.br, wp.br2)) k += it.parts;
+          break;
+        }
+        case Kind::kPrismWall:
+          wallTest(walls[it.index]);
+          break;
+        case Kind::kPrismCap: {  // rayCap with the crossing test (pointInPolygon)
+          const Cap& cp = caps[it.index];
+          if (std::abs(d.z()) <= kEps) break;
+          const double th = (cp.zc - o.z()) / d.z();
+          if (th <= kEps || th > best) break;
+          const double x = o.x() + th * d.x(), y = o.y() + th * d.y();
+          if (!insidePolygon(*cp.poly, x, y)) break;
+          best = th;
+          hit->t = th;
+          hit->normal = Eigen::Vector3d(0, 0, d.z() > 0 ? -1 : 1);
+          hit->object = cp.owner;
+          found = true;
+          break;
+        }
+        case Kind::kPrimitive:
+        default:
+          if (scene.intersectPrimitive(it.index, o, d, best, &t, &nn)) {
+            best = t;
+            hit->t = t;
+            hit->normal = nn;
+            hit->object = scene.owner(it.index);
+            found = true;
+          }
+          break;
       }
     }
     if (scene.intersectSeabed(o, d, best, &t, &nn)) {
@@ -282,7 +400,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const int rows_of_tiles = (H + kTile - 1) / kTile;
   const int nthreads = std::min(cfg_.threads, rows_of_tiles);
   auto renderRows = [&](int first) {
-    std::vector<int> cand;
+    std::vector<Item> cand;
     TextureCache tc;
     for (int ty = first * kTile; ty < H; ty += nthreads * kTile)
       for (int tx = 0; tx < W; tx += kTile) {
@@ -318,7 +436,20 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
             if (dc.dot(v) / dist < ch * cr - sh * sr - 1e-9) continue;
           }
           if (has_hull[j] && outsideFrustum(planes, o, hulls[j])) continue;
-          cand.push_back(j);
+          if (wall_of[j] >= 0) {
+            cand.push_back(Item{Kind::kSplitWall, wall_of[j], 0});
+          } else if (prism_of[j] >= 0) {
+            const size_t head = cand.size();
+            cand.push_back(Item{Kind::kPrism, prism_of[j], 0});
+            for (const Part& part : prisms[prism_of[j]].parts) {
+              if (outsideFrustum(planes, o, part.hull)) continue;
+              cand.push_back(Item{part.cap ? Kind::kPrismCap : Kind::kPrismWall, part.index, 0});
+            }
+            cand[head].parts = static_cast<int>(cand.size() - head - 1);
+            if (cand[head].parts == 0) cand.pop_back();  // no part can be hit in this tile
+          } else {
+            cand.push_back(Item{Kind::kPrimitive, j, 0});
+          }
         }
         for (int y = ty; y < ty + th; ++y)
           for (int x = tx; x < tx + tw; ++x) {

@@ -1,8 +1,11 @@
-// The camera simulator after the first exact speed-up of issue 18 (77 -> 55 ms per 768x492
-// frame on a fresh 2-core machine) and before the second one (tile frustum culling of split
-// prism walls and caps, both lamps in SSE2 lanes, the finishing stage on the render threads):
-// kept as CameraSimulator::render was, so that camera_bench times it side by side with
-// today's render and checks that their images are the same.
+// The camera simulator after the second exact speed-up of issue 18 (tile frustum culling of
+// split prism walls and caps, walls inline, both lamps in SSE2 lanes, the finishing stage on the
+// render threads) and before the third (whole prisms tested part by part inline, float
+// shading): kept as CameraSimulator::render was, but for a local radiance buffer, so that
+// camera_bench times it side by side with today's render. Its image is the reference's, bit
+// for bit (the tests and camera_bench check it).
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -24,10 +27,35 @@ using camera_detail::TextureCache;
 
 namespace {
 constexpr int kTile = 16;
+
+struct LampLanes {
+  __m128d x, y, z;
+};
+
+// True when every point of the hull lies outside one side plane of a tile's frustum (apex o,
+// inward unit normals): then no ray of the tile can hit inside the hull. The margin (1e-6 of
+// the distance, an angle of 1e-6 rad, far above the rounding of a ray direction or of a hit
+// test, far below a pixel's 1.8e-3 rad) keeps every primitive that a rounded hit test could
+// still accept, so culling never changes a hit.
+bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const Eigen::Vector3d& o,
+                    const std::vector<Eigen::Vector3d>& hull) {
+  for (const Eigen::Vector3d& n : planes) {
+    bool all_out = true;
+    for (const Eigen::Vector3d& x : hull) {
+      const Eigen::Vector3d v = x - o;
+      if (n.dot(v) >= -1e-6 * v.norm()) {
+        all_out = false;
+        break;
+      }
+    }
+    if (all_out) return true;
+  }
+  return false;
+}
 }  // namespace
 
-// The first speed-up of issue 18, kept unchanged but for the local radiance buffer: the same
-// image formation as renderCameraReference with exact shortcuts only:
+// Same image formation as renderCameraReference (the previous implementation), with exact
+// shortcuts only (issue 18; camera_bench measures both and the difference of their images):
 //  - prism caps test point-in-polygon through a cell grid (Scene::accelerateCaps);
 //  - the tile culling compares cosines instead of calling acos per primitive, with a margin
 //    that keeps every primitive the acos test kept;
@@ -36,6 +64,12 @@ constexpr int kTile = 16;
 //  - the float radiance buffer is kept between frames (no 4.5 MB allocation and page faults);
 //  - the three colour channels' fastExp run in one SSE2 register (expNeg4, same bits);
 //  - CameraConfig::threads threads render interleaved rows of tiles.
+// and, second step (renderCameraPrevious is the renderer before it):
+//  - split prism walls and caps are culled per tile against the tile's frustum (four side
+//    planes through the camera; outsideFrustum), not only against its bounding cone;
+//  - both lamps' illumination terms run in the two lanes of SSE2 registers (shade);
+//  - the finishing stage (exposure, gamma, noise) runs in row bands on the render threads,
+//    each band's noise generator advanced to its first draw.
 cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const VehiclePose& pose,
                              double t, std::uint64_t seed) {
   cfg_.validate();
@@ -61,6 +95,73 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
   const Eigen::Array3d Binf = cfg_.backscatter_coeff.array() * E0 * expNeg4(kd, camDepth) +
                               cfg_.lamp_backscatter * cfg_.lamp_power;
 
+  // Shading of a surface point p (unit normal n) at range `range`: the irradiance E (downwelling
+  // light plus both lamps) and the transmittance tr of the path back to the camera. The two
+  // lamps run in the two lanes of SSE2 registers, and the five single-precision exponentials
+  // of a point (downwelling, path, the lamps' lobes and their paths) in four registers
+  // evaluated together; each lane runs the operations of renderCameraReference's scalar code
+  // in its order, so the result has the same bits.
+  const LampLanes lampx{_mm_set_pd(lamps[1].x(), lamps[0].x()),
+                        _mm_set_pd(lamps[1].y(), lamps[0].y()),
+                        _mm_set_pd(lamps[1].z(), lamps[0].z())};
+  auto shade = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n, double range,
+                   Eigen::Array3d* E, Eigen::Array3d* tr) {
+    const LampLanes& lx = lampx;
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d l0 = _mm_sub_pd(_mm_set1_pd(p.x()), lx.x),
+                  l1 = _mm_sub_pd(_mm_set1_pd(p.y()), lx.y),
+                  l2 = _mm_sub_pd(_mm_set1_pd(p.z()), lx.z);
+    // dl = max(|l|, 0.05), |l| = sqrt((l0^2 + l1^2) + l2^2) as Eigen's norm sums it.
+    const __m128d dl =
+        _mm_max_pd(_mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(l0, l0), _mm_mul_pd(l1, l1)),
+                                          _mm_mul_pd(l2, l2))),
+                   _mm_set1_pd(0.05));
+    const __m128d h0 = _mm_div_pd(l0, dl), h1 = _mm_div_pd(l1, dl), h2 = _mm_div_pd(l2, dl);
+    const __m128d cos_axis =
+        _mm_max_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h0, _mm_set1_pd(axis.x())),
+                                         _mm_mul_pd(h1, _mm_set1_pd(axis.y()))),
+                              _mm_mul_pd(h2, _mm_set1_pd(axis.z()))),
+                   zero);
+    const __m128d ndot = _mm_add_pd(
+        _mm_add_pd(_mm_mul_pd(_mm_set1_pd(n.x()), h0), _mm_mul_pd(_mm_set1_pd(n.y()), h1)),
+        _mm_mul_pd(_mm_set1_pd(n.z()), h2));
+    const __m128d cos_surf = _mm_max_pd(_mm_xor_pd(ndot, _mm_set1_pd(-0.0)), zero);
+    // A lamp lights p when both cosines are > 0 (the reference's `continue` otherwise).
+    const int lit =
+        _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(cos_axis, zero), _mm_cmpgt_pd(cos_surf, zero)));
+    // Lobe cos^k = fastExp(k * fastLn(cos)): its argument in single precision, lanes 0 and 1.
+    alignas(16) float lobe_arg[4];
+    _mm_store_ps(lobe_arg,
+                 _mm_mul_ps(_mm_set1_ps(static_cast<float>(cfg_.lamp_cos_exponent)),
+                            _mm_mul_ps(_mm_set1_ps(0.69314718f),
+                                       camera_detail::fastLog2x4(_mm_cvtpd_ps(cos_axis)))));
+    alignas(16) double dk[2];
+    _mm_store_pd(dk, dl);
+    const double pz = std::max(0.0, p.z());
+    auto args = [](const Eigen::Vector3d& k, double x, float last) {
+      return _mm_set_ps(last, static_cast<float>(-k.z() * x), static_cast<float>(-k.y() * x),
+                        static_cast<float>(-k.x() * x));
+    };
+    alignas(16) float down[4], path[4], lamp0[4], lamp1[4];
+    _mm_store_ps(down, camera_detail::fastExp4(args(kd, pz, lobe_arg[0])));
+    _mm_store_ps(path, camera_detail::fastExp4(args(c, range, lobe_arg[1])));
+    _mm_store_ps(lamp0, camera_detail::fastExp4(args(c, dk[0], 0.0f)));
+    _mm_store_ps(lamp1, camera_detail::fastExp4(args(c, dk[1], 0.0f)));
+    *E = E0 * Eigen::Array3d(down[0], down[1], down[2]) * (0.35 + 0.65 * std::max(0.0, -n.z()));
+    if (lit) {
+      // ((P * cos^k) * cosSurf) / (dl * dl), per lamp.
+      const __m128d w = _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(cfg_.lamp_power),
+                                                         _mm_set_pd(static_cast<double>(path[3]),
+                                                                    static_cast<double>(down[3]))),
+                                              cos_surf),
+                                   _mm_mul_pd(dl, dl));
+      alignas(16) double wk[2];
+      _mm_store_pd(wk, w);
+      if (lit & 1) *E += wk[0] * Eigen::Array3d(lamp0[0], lamp0[1], lamp0[2]);
+      if (lit & 2) *E += wk[1] * Eigen::Array3d(lamp1[0], lamp1[1], lamp1[2]);
+    }
+    *tr = Eigen::Array3d(path[0], path[1], path[2]);
+  };
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
   };
@@ -68,6 +169,86 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
   std::vector<double> ax(W), by(H);
   for (int x = 0; x < W; ++x) ax[x] = (x + 0.5 - 0.5 * W) / f;
   for (int y = 0; y < H; ++y) by[y] = (y + 0.5 - 0.5 * H) / f;
+  // Convex hulls of the split prisms' walls and caps (Scene::primitiveHull), for the tile
+  // frustum test below.
+  std::vector<std::vector<Eigen::Vector3d>> hulls(M);
+  std::vector<char> has_hull(M);
+  for (int j = 0; j < M; ++j) has_hull[j] = scene.primitiveHull(j, &hulls[j]);
+  // Walls of split prisms, tested inline per pixel (castRay) with what does not depend on the
+  // ray computed once per frame: the same expressions as Scene::intersectPrimitive's
+  // bounding-sphere rejection and wall test (raycast.cpp), so the same hits.
+  struct Wall {
+    Eigen::Vector3d oc;  // bounding-sphere centre - o
+    double oc2, br2, br, ex, ey, rx, ry, num, top, bottom;
+    Eigen::Vector3d normal;  // unnormalised side, as rayWall builds it
+    int owner;
+  };
+  std::vector<Wall> walls;
+  std::vector<int> wall_of(M, -1);
+  for (int j = 0; j < M; ++j) {
+    if (!has_hull[j] || !scene.primitiveIsWall(j)) continue;
+    const std::vector<Eigen::Vector3d>& hp = hulls[j];
+    Wall wl;
+    wl.oc = scene.boundCenter(j) - o;
+    wl.oc2 = wl.oc.squaredNorm();
+    wl.br = scene.boundRadius(j);
+    wl.br2 = wl.br * wl.br;
+    const Eigen::Vector2d a(hp[0].x(), hp[0].y()), e = Eigen::Vector2d(hp[2].x(), hp[2].y()) - a;
+    wl.ex = e.x();
+    wl.ey = e.y();
+    wl.rx = a.x() - o.x();
+    wl.ry = a.y() - o.y();
+    wl.num = wl.rx * (-e.y()) - wl.ry * (-e.x());
+    wl.top = hp[0].z();
+    wl.bottom = hp[1].z();
+    wl.normal = Eigen::Vector3d(e.y(), -e.x(), 0).normalized();
+    wl.owner = scene.owner(j);
+    wall_of[j] = static_cast<int>(walls.size());
+    walls.push_back(wl);
+  }
+  // Scene::intersect over the candidates (same order, same updates of the best range), with the
+  // walls inline.
+  constexpr double kEps = 1e-9;  // raycast.cpp's
+  auto castRay = [&](const Eigen::Vector3d& d, const std::vector<int>& cand, RayHit* hit) {
+    double best = cfg_.max_range_m, t;
+    Eigen::Vector3d nn;
+    bool found = false;
+    for (int i : cand) {
+      const int wi = wall_of[i];
+      if (wi >= 0) {
+        const Wall& wl = walls[wi];
+        const double along = wl.oc.dot(d);
+        const double perp2 = wl.oc2 - along * along;
+        if (perp2 > wl.br2 || along < -wl.br || along - wl.br > best) continue;
+        const double den = d.x() * (-wl.ey) - d.y() * (-wl.ex);
+        if (std::abs(den) < kEps) continue;
+        const double th = wl.num / den;
+        if (th <= kEps || th > best) continue;
+        const double u = (d.x() * wl.ry - d.y() * wl.rx) / den;
+        if (u < 0 || u > 1) continue;
+        const double z = o.z() + th * d.z();
+        if (z < wl.top || z > wl.bottom) continue;
+        best = th;
+        hit->t = th;
+        hit->normal = wl.normal.dot(d) > 0 ? Eigen::Vector3d(-wl.normal) : wl.normal;
+        hit->object = wl.owner;
+        found = true;
+      } else if (scene.intersectPrimitive(i, o, d, best, &t, &nn)) {
+        best = t;
+        hit->t = t;
+        hit->normal = nn;
+        hit->object = scene.owner(i);
+        found = true;
+      }
+    }
+    if (scene.intersectSeabed(o, d, best, &t, &nn)) {
+      hit->t = t;
+      hit->normal = nn;
+      hit->object = RayHit::kSeabed;
+      found = true;
+    }
+    return found;
+  };
   std::vector<float> img(static_cast<size_t>(W) * H * 3);
   // Rows of tiles are dealt out to the threads (row k to thread k mod threads); every pixel
   // is computed the same way whichever thread renders it, so the image does not depend on
@@ -88,6 +269,17 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
           half = std::max(half, std::acos(std::clamp(dc.dot(dq), -1.0, 1.0)));
         }
         const double ch = std::cos(half), sh = std::sin(half);
+        // The tile's frustum: every pixel-centre ray of the tile is a positive combination of
+        // the rays through its four corners; the four side planes through o, normals inward.
+        Eigen::Vector3d corner[4], planes[4];
+        for (int q = 0; q < 4; ++q) {
+          const int cx = tx + ((q == 1 || q == 2) ? tw : 0), cy = ty + (q >= 2 ? th : 0);
+          corner[q] = Rc * Eigen::Vector3d(1.0, (cx - 0.5 * W) / f, (cy - 0.5 * H) / f);
+        }
+        for (int q = 0; q < 4; ++q) {
+          planes[q] = corner[q].cross(corner[(q + 1) % 4]).normalized();
+          if (planes[q].dot(dc) < 0) planes[q] = -planes[q];
+        }
         cand.clear();
         for (int j = 0; j < M; ++j) {
           const Eigen::Vector3d v = scene.boundCenter(j) - o;
@@ -99,6 +291,7 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
             const double sr = r / dist, cr = std::sqrt(std::max(0.0, 1.0 - sr * sr));
             if (dc.dot(v) / dist < ch * cr - sh * sr - 1e-9) continue;
           }
+          if (has_hull[j] && outsideFrustum(planes, o, hulls[j])) continue;
           cand.push_back(j);
         }
         for (int y = ty; y < ty + th; ++y)
@@ -112,7 +305,7 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
                                     (Rc(2, 0) * v0 + Rc(2, 1) * v1) + Rc(2, 2) * v2);
             RayHit hit;
             Eigen::Array3d L;
-            if (scene.intersect(o, d, cfg_.max_range_m, &hit, &cand)) {
+            if (castRay(d, cand, &hit)) {
               const Eigen::Vector3d p = o + hit.t * d;
               Eigen::Array3d albedo;
               if (hit.object == RayHit::kSeabed) {
@@ -125,21 +318,8 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
                 albedo = scene.color(hit.object).array() * (0.6 + 0.5 * nz + 0.3 * nf);
               }
               const Eigen::Vector3d& n = hit.normal;
-              Eigen::Array3d E =
-                  E0 * expNeg4(kd, std::max(0.0, p.z())) * (0.35 + 0.65 * std::max(0.0, -n.z()));
-              for (const Eigen::Vector3d& lp : lamps) {
-                const Eigen::Vector3d l = p - lp;
-                const double dl = std::max(l.norm(), 0.05);
-                const Eigen::Vector3d lh = l / dl;
-                const double cosAxis = std::max(0.0, lh.dot(axis)),
-                             cosSurf = std::max(0.0, -n.dot(lh));
-                if (cosAxis <= 0 || cosSurf <= 0) continue;
-                E += cfg_.lamp_power *
-                     fastExp(static_cast<float>(cfg_.lamp_cos_exponent) *
-                             fastLn(static_cast<float>(cosAxis))) *
-                     cosSurf / (dl * dl) * expNeg4(c, dl);
-              }
-              const Eigen::Array3d tr = expNeg4(c, hit.t);
+              Eigen::Array3d E, tr;
+              shade(p, n, hit.t, &E, &tr);
               L = albedo * E * tr + Binf * (1 - tr);
             } else if (d.z() < -1e-6 && -o.z() / d.z() < cfg_.max_range_m) {
               // Looking up at the sea surface (Snell's window): bright, attenuated.
@@ -159,7 +339,7 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
   for (int k = 1; k < nthreads; ++k) pool.emplace_back(renderRows, k);
   renderRows(0);
   for (auto& th : pool) th.join();
-  return camera_detail::finishImage(img, cfg_, seed);
+  return camera_detail::finishImageBands(img, cfg_, seed, nthreads);
 }
 
 }  // namespace hrov_sim

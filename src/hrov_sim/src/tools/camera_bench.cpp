@@ -1,6 +1,6 @@
 // Camera simulator speed, side by side with the previous implementations (issue 18):
 // renderCameraReference (camera_sim_reference.cpp, the renderer before issue 18),
-// renderCameraPrevious (camera_sim_previous.cpp, after the first speed-up, 1 thread) and
+// renderCameraPrevious (camera_sim_previous.cpp, after the second speed-up, 1 thread) and
 // CameraSimulator::render with 1 thread and with 2 threads (CameraConfig::threads), the four
 // interleaved in the same run on the same poses. Prints median wall-clock frame times, their
 // ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
