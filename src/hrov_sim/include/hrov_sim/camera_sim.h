@@ -56,7 +56,8 @@ class CameraSimulator {
 
  private:
   CameraConfig cfg_;
-  mutable std::vector<float> radiance_;  // linear BGR of the frame being rendered
+  mutable std::vector<float> radiance_;   // linear BGR of the frame being rendered
+  std::vector<float> attenuation_table_;  // exp(-c r), 4 floats (R, G, B, 0) per node
 };
 
 // The renderer as it was before the speed-up of issue 18 (camera_sim_reference.cpp), kept as

@@ -22,10 +22,7 @@ using camera_detail::TextureCache;
 
 namespace {
 constexpr int kTile = 16;
-
-struct LampLanes {
-  __m128d x, y, z;
-};
+constexpr float kAttenuationSteps = 64.0f;  // table nodes per metre (CameraSimulator)
 
 // True when every point of the hull lies outside one side plane of a tile's frustum (apex o,
 // inward unit normals): then no ray of the tile can hit inside the hull. The margin (1e-6 of
@@ -91,10 +88,25 @@ void CameraConfig::validate() const {
     bad("threads", "must be in [1, 16], got " + std::to_string(threads));
 }
 
-CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) { cfg_.validate(); }
+CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) {
+  cfg_.validate();
+  // exp(-c r) per channel at r = i / kAttenuationSteps, up to the farthest lamp-to-point
+  // distance (max range plus the lamps' offset) and at most 1 km: linear interpolation
+  // between nodes 1/64 m apart errs by at most (c / 64)^2 / 8, 5e-6 relative for c = 0.4 / m.
+  const double reach = std::min(cfg_.max_range_m + cfg_.lamp_separation_m + 1.0, 1000.0);
+  const int nodes = static_cast<int>(std::ceil(reach * kAttenuationSteps)) + 2;
+  attenuation_table_.resize(static_cast<size_t>(nodes) * 4);
+  for (int i = 0; i < nodes; ++i)
+    for (int k = 0; k < 4; ++k)
+      attenuation_table_[static_cast<size_t>(i) * 4 + k] =
+          k < 3 ? static_cast<float>(
+                      std::exp(-cfg_.attenuation_per_m[k] * (i / double(kAttenuationSteps))))
+                : 0.0f;
+}
 
 // Same image formation as renderCameraReference (the previous implementation), with exact
-// shortcuts only (issue 18; camera_bench measures both and the difference of their images):
+// shortcuts in its first two steps (issue 18; camera_bench measures both and the difference
+// of their images):
 //  - prism caps test point-in-polygon through a cell grid (Scene::accelerateCaps);
 //  - the tile culling compares cosines instead of calling acos per primitive, with a margin
 //    that keeps every primitive the acos test kept;
@@ -109,10 +121,17 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) { cfg_.val
 //  - both lamps' illumination terms run in the two lanes of SSE2 registers (shade);
 //  - the finishing stage (exposure, gamma, noise) runs in row bands on the render threads,
 //    each band's noise generator advanced to its first draw.
-// and, third step (renderCameraPrevious is the renderer before it):
+// and, third step (renderCameraPrevious is the renderer before it), exact in the geometry:
 //  - prisms that Scene keeps whole (a few edges, e.g. the wreck's hull) are tested part by part
 //    inline, each wall and cap culled per tile against the tile's frustum;
-//  - valueNoise's floor through a truncating conversion (floorExact, the same value).
+//  - the flat seabed's intersection inline, the obstacles' colours once per frame, each tile
+//    row's ray directions two per SSE2 register;
+//  - valueNoise's floor through a truncating conversion (floorExact, the same value);
+// and, not bit for bit: the surface shading in single precision (shade: both lamps in two
+// lanes, the colour channels in the lanes of one register) with exp(-c r) from a table. The
+// image may then differ from the reference's by one grey level in rare channel values
+// (camera_bench and sonar_camera_test measure and bound it); it still does not depend on the
+// thread count.
 cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
                                 std::uint64_t seed) const {
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
@@ -137,78 +156,97 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const Eigen::Array3d Binf = cfg_.backscatter_coeff.array() * E0 * expNeg4(kd, camDepth) +
                               cfg_.lamp_backscatter * cfg_.lamp_power;
 
-  // Shading of a surface point p (unit normal n) at range `range`: the irradiance E (downwelling
-  // light plus both lamps) and the transmittance tr of the path back to the camera. The two
-  // lamps run in the two lanes of SSE2 registers, and the five single-precision exponentials
-  // of a point (downwelling, path, the lamps' lobes and their paths) in four registers
-  // evaluated together; each lane runs the operations of renderCameraReference's scalar code
-  // in its order, so the result has the same bits.
-  const LampLanes lampx{_mm_set_pd(lamps[1].x(), lamps[0].x()),
-                        _mm_set_pd(lamps[1].y(), lamps[0].y()),
-                        _mm_set_pd(lamps[1].z(), lamps[0].z())};
-  auto shade = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n, double range,
-                   Eigen::Array3d* E, Eigen::Array3d* tr) {
-    const LampLanes& lx = lampx;
-    const __m128d zero = _mm_setzero_pd();
-    const __m128d l0 = _mm_sub_pd(_mm_set1_pd(p.x()), lx.x),
-                  l1 = _mm_sub_pd(_mm_set1_pd(p.y()), lx.y),
-                  l2 = _mm_sub_pd(_mm_set1_pd(p.z()), lx.z);
-    // dl = max(|l|, 0.05), |l| = sqrt((l0^2 + l1^2) + l2^2) as Eigen's norm sums it.
-    const __m128d dl =
-        _mm_max_pd(_mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(l0, l0), _mm_mul_pd(l1, l1)),
-                                          _mm_mul_pd(l2, l2))),
-                   _mm_set1_pd(0.05));
-    const __m128d h0 = _mm_div_pd(l0, dl), h1 = _mm_div_pd(l1, dl), h2 = _mm_div_pd(l2, dl);
-    const __m128d cos_axis =
-        _mm_max_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h0, _mm_set1_pd(axis.x())),
-                                         _mm_mul_pd(h1, _mm_set1_pd(axis.y()))),
-                              _mm_mul_pd(h2, _mm_set1_pd(axis.z()))),
-                   zero);
-    const __m128d ndot = _mm_add_pd(
-        _mm_add_pd(_mm_mul_pd(_mm_set1_pd(n.x()), h0), _mm_mul_pd(_mm_set1_pd(n.y()), h1)),
-        _mm_mul_pd(_mm_set1_pd(n.z()), h2));
-    const __m128d cos_surf = _mm_max_pd(_mm_xor_pd(ndot, _mm_set1_pd(-0.0)), zero);
-    // A lamp lights p when both cosines are > 0 (the reference's `continue` otherwise).
-    const int lit =
-        _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(cos_axis, zero), _mm_cmpgt_pd(cos_surf, zero)));
-    // Lobe cos^k = fastExp(k * fastLn(cos)): its argument in single precision, lanes 0 and 1.
-    alignas(16) float lobe_arg[4];
-    _mm_store_ps(lobe_arg,
-                 _mm_mul_ps(_mm_set1_ps(static_cast<float>(cfg_.lamp_cos_exponent)),
-                            _mm_mul_ps(_mm_set1_ps(0.69314718f),
-                                       camera_detail::fastLog2x4(_mm_cvtpd_ps(cos_axis)))));
-    alignas(16) double dk[2];
-    _mm_store_pd(dk, dl);
-    const double pz = std::max(0.0, p.z());
-    auto args = [](const Eigen::Vector3d& k, double x, float last) {
-      return _mm_set_ps(last, static_cast<float>(-k.z() * x), static_cast<float>(-k.y() * x),
-                        static_cast<float>(-k.x() * x));
-    };
-    alignas(16) float down[4], path[4], lamp0[4], lamp1[4];
-    _mm_store_ps(down, camera_detail::fastExp4(args(kd, pz, lobe_arg[0])));
-    _mm_store_ps(path, camera_detail::fastExp4(args(c, range, lobe_arg[1])));
-    _mm_store_ps(lamp0, camera_detail::fastExp4(args(c, dk[0], 0.0f)));
-    _mm_store_ps(lamp1, camera_detail::fastExp4(args(c, dk[1], 0.0f)));
-    *E = E0 * Eigen::Array3d(down[0], down[1], down[2]) * (0.35 + 0.65 * std::max(0.0, -n.z()));
-    if (lit) {
-      // ((P * cos^k) * cosSurf) / (dl * dl), per lamp.
-      const __m128d w = _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(cfg_.lamp_power),
-                                                         _mm_set_pd(static_cast<double>(path[3]),
-                                                                    static_cast<double>(down[3]))),
-                                              cos_surf),
-                                   _mm_mul_pd(dl, dl));
-      alignas(16) double wk[2];
-      _mm_store_pd(wk, w);
-      if (lit & 1) *E += wk[0] * Eigen::Array3d(lamp0[0], lamp0[1], lamp0[2]);
-      if (lit & 2) *E += wk[1] * Eigen::Array3d(lamp1[0], lamp1[1], lamp1[2]);
+  // exp(-c r) per channel as (R, G, B, 0): the table of the constructor, linearly
+  // interpolated, or fastExp4 beyond it.
+  const float* atab = attenuation_table_.data();
+  const float atab_last = static_cast<float>(attenuation_table_.size() / 4 - 1);
+  const __m128 neg_c = _mm_set_ps(0.f, static_cast<float>(-c.z()), static_cast<float>(-c.y()),
+                                  static_cast<float>(-c.x()));
+  auto attenuationAt = [&](float r) {
+    const float u = r * kAttenuationSteps;
+    if (!(u >= 0.f && u < atab_last))
+      return camera_detail::fastExp4(_mm_mul_ps(neg_c, _mm_set1_ps(r)));
+    const int i = static_cast<int>(u);
+    const __m128 lo = _mm_loadu_ps(atab + 4 * i), hi = _mm_loadu_ps(atab + 4 * i + 4);
+    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(u - static_cast<float>(i)), _mm_sub_ps(hi, lo)));
+  };
+  // Shading of a surface point at range t along the unit ray d (normal n) in single precision
+  // (issue 18, third step; renderCameraReference shades in double): returns
+  // L = albedo E tr + B_inf (1 - tr) as (R, G, B, 0) with the irradiance
+  //   E = E0 exp(-K_d max(0, z)) (0.35 + 0.65 max(0, -n_z))
+  //       + sum over both lamps (in two lanes) of P cos_axis^k cos_surf / dl^2 exp(-c dl)
+  // and the path's transmittance tr = exp(-c t). The lamp vectors are taken from the camera
+  // (t d - lamp offset) so that single precision keeps millimetres; exp(-c r) comes from the
+  // per-channel table attenuationAt (linear interpolation, relative error below 1e-5), the
+  // downwelling exponential and the lobe cos^k = exp(k ln cos) from fastExp4 / fastLog2x4.
+  const Eigen::Vector3d lamp_off[2] = {lamps[0] - o, lamps[1] - o};
+  const __m128 lox = _mm_set_ps(0.f, 0.f, static_cast<float>(lamp_off[1].x()),
+                                static_cast<float>(lamp_off[0].x())),
+               loy = _mm_set_ps(0.f, 0.f, static_cast<float>(lamp_off[1].y()),
+                                static_cast<float>(lamp_off[0].y())),
+               loz = _mm_set_ps(0.f, 0.f, static_cast<float>(lamp_off[1].z()),
+                                static_cast<float>(lamp_off[0].z()));
+  const __m128 axx = _mm_set1_ps(static_cast<float>(axis.x())),
+               axy = _mm_set1_ps(static_cast<float>(axis.y())),
+               axz = _mm_set1_ps(static_cast<float>(axis.z()));
+  const __m128 neg_kd = _mm_set_ps(0.f, static_cast<float>(-kd.z()), static_cast<float>(-kd.y()),
+                                   static_cast<float>(-kd.x()));
+  const __m128 e0 = _mm_set_ps(0.f, static_cast<float>(E0[2]), static_cast<float>(E0[1]),
+                               static_cast<float>(E0[0]));
+  const __m128 binf = _mm_set_ps(0.f, static_cast<float>(Binf[2]), static_cast<float>(Binf[1]),
+                                 static_cast<float>(Binf[0]));
+  const __m128 lobe_k =
+      _mm_set1_ps(static_cast<float>(cfg_.lamp_cos_exponent) * 0.69314718f);  // k ln 2
+  const __m128 power = _mm_set1_ps(static_cast<float>(cfg_.lamp_power));
+  auto shade = [&](const Eigen::Vector3d& d, double t, double pz, const Eigen::Vector3d& n,
+                   const Eigen::Array3d& albedo) {
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 tf = _mm_set1_ps(static_cast<float>(t));
+    const __m128 l0 = _mm_sub_ps(_mm_mul_ps(tf, _mm_set1_ps(static_cast<float>(d.x()))), lox),
+                 l1 = _mm_sub_ps(_mm_mul_ps(tf, _mm_set1_ps(static_cast<float>(d.y()))), loy),
+                 l2 = _mm_sub_ps(_mm_mul_ps(tf, _mm_set1_ps(static_cast<float>(d.z()))), loz);
+    const __m128 dl =
+        _mm_max_ps(_mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(l0, l0), _mm_mul_ps(l1, l1)),
+                                          _mm_mul_ps(l2, l2))),
+                   _mm_set1_ps(0.05f));
+    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), dl);
+    const __m128 h0 = _mm_mul_ps(l0, inv), h1 = _mm_mul_ps(l1, inv), h2 = _mm_mul_ps(l2, inv);
+    const __m128 cos_axis =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, axx), _mm_mul_ps(h1, axy)), _mm_mul_ps(h2, axz));
+    const __m128 cos_surf = _mm_sub_ps(
+        zero, _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, _mm_set1_ps(static_cast<float>(n.x()))),
+                                    _mm_mul_ps(h1, _mm_set1_ps(static_cast<float>(n.y())))),
+                         _mm_mul_ps(h2, _mm_set1_ps(static_cast<float>(n.z())))));
+    // A lamp lights the point when both cosines are > 0 (lanes 2, 3: no lamp).
+    const __m128 lit = _mm_and_ps(_mm_cmpgt_ps(cos_axis, zero), _mm_cmpgt_ps(cos_surf, zero));
+    const int lit_mask = _mm_movemask_ps(lit) & 3;
+    const __m128 down =
+        camera_detail::fastExp4(_mm_mul_ps(neg_kd, _mm_set1_ps(static_cast<float>(pz))));
+    __m128 E = _mm_mul_ps(_mm_mul_ps(e0, down),
+                          _mm_set1_ps(static_cast<float>(0.35 + 0.65 * std::max(0.0, -n.z()))));
+    if (lit_mask) {
+      // P cos_axis^k cos_surf / dl^2, per lamp (0 where unlit).
+      const __m128 lobe = camera_detail::fastExp4(
+          _mm_mul_ps(lobe_k, camera_detail::fastLog2x4(_mm_max_ps(cos_axis, _mm_set1_ps(1e-30f)))));
+      const __m128 w = _mm_and_ps(
+          lit, _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(power, lobe), cos_surf), _mm_mul_ps(inv, inv)));
+      alignas(16) float wk[4], dk[4];
+      _mm_store_ps(wk, w);
+      _mm_store_ps(dk, dl);
+      if (lit_mask & 1) E = _mm_add_ps(E, _mm_mul_ps(_mm_set1_ps(wk[0]), attenuationAt(dk[0])));
+      if (lit_mask & 2) E = _mm_add_ps(E, _mm_mul_ps(_mm_set1_ps(wk[1]), attenuationAt(dk[1])));
     }
-    *tr = Eigen::Array3d(path[0], path[1], path[2]);
+    const __m128 tr = attenuationAt(static_cast<float>(t));
+    const __m128 alb = _mm_set_ps(0.f, static_cast<float>(albedo[2]), static_cast<float>(albedo[1]),
+                                  static_cast<float>(albedo[0]));
+    return _mm_add_ps(_mm_mul_ps(_mm_mul_ps(alb, E), tr),
+                      _mm_mul_ps(binf, _mm_sub_ps(_mm_set1_ps(1.0f), tr)));
   };
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
   };
   // Pixel-centre image-plane coordinates, the same expressions as pixelDir(x + 0.5, y + 0.5).
-  std::vector<double> ax(W), by(H);
+  std::vector<double> ax(W + 1, 0.0), by(H);  // + 1: the pairs below may read one past
   for (int x = 0; x < W; ++x) ax[x] = (x + 0.5 - 0.5 * W) / f;
   for (int y = 0; y < H; ++y) by[y] = (y + 0.5 - 0.5 * H) / f;
   // Convex hulls of the split prisms' walls and caps (Scene::primitiveHull), for the tile
@@ -226,8 +264,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     int owner;
   };
   // The wall from polygon vertex a to vertex b of obstacle `owner` (rayWall's expressions).
-  auto makeWall = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double top,
-                      double bottom, int owner) {
+  auto makeWall = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double top, double bottom,
+                      int owner) {
     Wall wl{};
     const Eigen::Vector2d e = b - a;
     wl.ex = e.x();
@@ -315,6 +353,11 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // Scene::intersect over the candidates (same order, same updates of the best range), with the
   // walls and whole prisms inline.
   constexpr double kEps = 1e-9;  // raycast.cpp's
+  const bool flat_seabed = world.seabed_grid.empty();
+  const double seabed_depth = world.seabed_depth;
+  // Obstacle colours (Scene::color), once per frame.
+  std::vector<Eigen::Array3d> colors(scene.obstacles().size());
+  for (size_t k = 0; k < colors.size(); ++k) colors[k] = scene.color(static_cast<int>(k)).array();
   auto castRay = [&](const Eigen::Vector3d& d, const std::vector<Item>& cand, RayHit* hit) {
     double best = cfg_.max_range_m, t;
     Eigen::Vector3d nn;
@@ -384,7 +427,17 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
           break;
       }
     }
-    if (scene.intersectSeabed(o, d, best, &t, &nn)) {
+    if (flat_seabed) {  // Scene::intersectSeabed's flat case, inline
+      if (d.z() > kEps) {
+        const double th = (seabed_depth - o.z()) / d.z();
+        if (th > kEps && th <= best) {
+          hit->t = th;
+          hit->normal = Eigen::Vector3d(0, 0, -1);
+          hit->object = RayHit::kSeabed;
+          found = true;
+        }
+      }
+    } else if (scene.intersectSeabed(o, d, best, &t, &nn)) {
       hit->t = t;
       hit->normal = nn;
       hit->object = RayHit::kSeabed;
@@ -451,15 +504,24 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
             cand.push_back(Item{Kind::kPrimitive, j, 0});
           }
         }
-        for (int y = ty; y < ty + th; ++y)
+        for (int y = ty; y < ty + th; ++y) {
+          // The row's ray directions, (Rc * Vector3d(1, ax, by).normalized()) written out in
+          // Eigen's order of operations, two pixels per SSE2 register (the same IEEE double
+          // operations lane by lane, so the same bits).
+          alignas(16) double dir[3][kTile + 1];
+          const __m128d one = _mm_set1_pd(1.0), byv = _mm_set1_pd(by[y]);
+          for (int x = tx, k = 0; x < tx + tw; x += 2, k += 2) {
+            const __m128d a = _mm_loadu_pd(&ax[x]);
+            const __m128d q =
+                _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(one, _mm_mul_pd(a, a)), _mm_mul_pd(byv, byv)));
+            const __m128d v0 = _mm_div_pd(one, q), v1 = _mm_div_pd(a, q), v2 = _mm_div_pd(byv, q);
+            for (int r = 0; r < 3; ++r)
+              _mm_store_pd(&dir[r][k], _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(Rc(r, 0)), v0),
+                                                             _mm_mul_pd(_mm_set1_pd(Rc(r, 1)), v1)),
+                                                  _mm_mul_pd(_mm_set1_pd(Rc(r, 2)), v2)));
+          }
           for (int x = tx; x < tx + tw; ++x) {
-            // (Rc * Vector3d(1, ax, by).normalized()), written out in Eigen's order of operations
-            // (same bits; avoids a store-forwarding stall of the temporary).
-            const double q = std::sqrt((1.0 + ax[x] * ax[x]) + by[y] * by[y]);
-            const double v0 = 1.0 / q, v1 = ax[x] / q, v2 = by[y] / q;
-            const Eigen::Vector3d d((Rc(0, 0) * v0 + Rc(0, 1) * v1) + Rc(0, 2) * v2,
-                                    (Rc(1, 0) * v0 + Rc(1, 1) * v1) + Rc(1, 2) * v2,
-                                    (Rc(2, 0) * v0 + Rc(2, 1) * v1) + Rc(2, 2) * v2);
+            const Eigen::Vector3d d(dir[0][x - tx], dir[1][x - tx], dir[2][x - tx]);
             RayHit hit;
             Eigen::Array3d L;
             if (castRay(d, cand, &hit)) {
@@ -472,12 +534,15 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
                                              cfg_.texture_seed + 11, &tc.obj1);
                 const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(),
                                              cfg_.texture_seed + 12, &tc.obj2);
-                albedo = scene.color(hit.object).array() * (0.6 + 0.5 * nz + 0.3 * nf);
+                albedo = colors[hit.object] * (0.6 + 0.5 * nz + 0.3 * nf);
               }
-              const Eigen::Vector3d& n = hit.normal;
-              Eigen::Array3d E, tr;
-              shade(p, n, hit.t, &E, &tr);
-              L = albedo * E * tr + Binf * (1 - tr);
+              alignas(16) float rgb[4];
+              _mm_store_ps(rgb, shade(d, hit.t, std::max(0.0, p.z()), hit.normal, albedo));
+              float* px = &img[(static_cast<size_t>(y) * W + x) * 3];
+              px[0] = rgb[2];  // BGR
+              px[1] = rgb[1];
+              px[2] = rgb[0];
+              continue;
             } else if (d.z() < -1e-6 && -o.z() / d.z() < cfg_.max_range_m) {
               // Looking up at the sea surface (Snell's window): bright, attenuated.
               const Eigen::Array3d tr = expNeg4(c, -o.z() / d.z());
@@ -490,6 +555,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
             px[1] = static_cast<float>(L[1]);
             px[2] = static_cast<float>(L[0]);
           }
+        }
       }
   };
   std::vector<std::thread> pool;

@@ -2,7 +2,10 @@
 // renderCameraReference (camera_sim_reference.cpp, the renderer before issue 18),
 // renderCameraPrevious (camera_sim_previous.cpp, after the second speed-up, 1 thread) and
 // CameraSimulator::render with 1 thread and with 2 threads (CameraConfig::threads), the four
-// interleaved in the same run on the same poses. Prints median wall-clock frame times, their
+// interleaved in the same run on the same poses (render shades in single precision since the
+// third step of issue 18, so its image may differ from the reference's by a grey level in
+// rare channel values; previous and reference agree bit for bit, and render's 1- and 2-thread
+// images too). Prints median wall-clock frame times, their
 // ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
 // it adds both threads' time), and how far the images differ from the reference's (max /
 // mean absolute difference per 8-bit channel value, share of differing channel values).
