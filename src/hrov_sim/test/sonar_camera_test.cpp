@@ -1,6 +1,10 @@
 // Camera simulator: geometry of a box in front, determinism, configuration errors.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+#include <string>
+
 #include <opencv2/imgproc.hpp>
 
 #include "hrov_common/angles.h"
@@ -132,6 +136,45 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
   bad.threads = 17;
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
+}
+
+// The same bound on a scenario's frames: every eighth pose of under_ice's remote modes
+// (test/under_ice_rov_poses.txt, from a run's /sim/ground_truth), at a quarter of the pixels.
+// Measured at full size over all 63 poses (camera_bench --poses): max 1, mean 1e-5.
+TEST(CameraSim, ScenarioFramesNearTheReference) {
+  std::ifstream in(std::string(HROV_SIM_WORLDS_DIR) + "/../test/under_ice_rov_poses.txt");
+  ASSERT_TRUE(in.good());
+  const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/under_ice.yaml");
+  CameraConfig small;
+  small.width = 384;
+  small.height = 246;
+  small.threads = 1;
+  const CameraSimulator cam(small);
+  std::string line;
+  int k = 0, frames = 0;
+  double sum = 0, vals = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || k++ % 8 != 0) continue;
+    std::istringstream ls(line);
+    std::string name;
+    VehiclePose pose;
+    double n, e, d, t;
+    ASSERT_TRUE(
+        static_cast<bool>(ls >> name >> n >> e >> d >> pose.roll >> pose.pitch >> pose.yaw >> t))
+        << line;
+    ASSERT_EQ(name, "under_ice");
+    pose.position_ned = {n, e, d};
+    const cv::Mat ref = renderCameraReference(small, w, pose, t, 11);
+    const cv::Mat img = cam.render(w, pose, t, 11);
+    EXPECT_LE(cv::norm(ref, img, cv::NORM_INF), 1.0) << line;
+    cv::Mat diff;
+    cv::absdiff(ref, img, diff);
+    sum += cv::sum(diff.reshape(1))[0];
+    vals += static_cast<double>(diff.total() * 3);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 8);
+  EXPECT_LE(sum / vals, 1e-3);
 }
 
 // Scene::accelerateCaps: the cap grid gives the same hits as the crossing test, on rays

@@ -9,7 +9,10 @@
 // ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
 // it adds both threads' time), and how far the images differ from the reference's (max /
 // mean absolute difference per 8-bit channel value, share of differing channel values).
-//   camera_bench [--repeat N] [--worlds DIR]
+//   camera_bench [--repeat N] [--worlds DIR] [--poses FILE]
+// --poses: also renders every pose of FILE (lines "world north east depth roll pitch yaw time",
+// '#' comments; e.g. test/under_ice_rov_poses.txt, a scenario's frames) with the reference and
+// the current renderer and prints how far their images differ (no timing).
 // Poses: the under_ice camera views of the scenario (ROV-T at the inner face at 5 m and under
 // the iceberg at 25 m, ROV-UNT at the outer face), the sonar_bench pass along the arc, and a
 // wreck_site view with a textured seabed and meshes.
@@ -17,7 +20,9 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -53,7 +58,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int repeat = 5;
-  std::string dir = HROV_SIM_WORLDS_DIR;
+  std::string dir = HROV_SIM_WORLDS_DIR, poses_file;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -64,9 +69,11 @@ int main(int argc, char** argv) {
                                       std::to_string(repeat));
       } else if (a == "--worlds" && i + 1 < argc) {
         dir = argv[++i];
+      } else if (a == "--poses" && i + 1 < argc) {
+        poses_file = argv[++i];
       } else {
         throw std::invalid_argument("unknown argument '" + a +
-                                    "' (camera_bench [--repeat N] [--worlds DIR])");
+                                    "' (camera_bench [--repeat N] [--worlds DIR] [--poses FILE])");
       }
     }
     const View views[] = {
@@ -167,6 +174,46 @@ int main(int argc, char** argv) {
         "camera_bench: images new vs reference: |diff| max %.0f mean %.4f grey levels, %.3f %% of "
         "channel values differ; previous == reference, 1 and 2 threads identical\n",
         max_diff, sum_diff / n_vals, 100.0 * n_diff / n_vals);
+    if (!poses_file.empty()) {
+      std::ifstream in(poses_file);
+      if (!in) throw std::invalid_argument("--poses: cannot read " + poses_file);
+      std::string line, world_name;
+      hrov_sim::World w;
+      double pmax = 0, psum = 0, pvals = 0, pdiff = 0;
+      int frames = 0, lineno = 0;
+      while (std::getline(in, line)) {
+        ++lineno;
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream ls(line);
+        std::string name;
+        hrov_sim::VehiclePose p;
+        double n, e, d, t;
+        if (!(ls >> name >> n >> e >> d >> p.roll >> p.pitch >> p.yaw >> t))
+          throw std::invalid_argument(poses_file + ":" + std::to_string(lineno) +
+                                      ": expected 'world north east depth roll pitch yaw time'");
+        p.position_ned = {n, e, d};
+        if (name != world_name) {
+          w = hrov_sim::World::loadFile(dir + "/" + name + ".yaml");
+          world_name = name;
+        }
+        const cv::Mat a = hrov_sim::renderCameraReference(one, w, p, t, 7 + lineno);
+        const cv::Mat b = cam1.render(w, p, t, 7 + lineno);
+        cv::Mat diff;
+        cv::absdiff(a, b, diff);
+        double mx = 0;
+        cv::minMaxLoc(diff.reshape(1), nullptr, &mx);
+        pmax = std::max(pmax, mx);
+        psum += cv::sum(diff.reshape(1))[0];
+        pvals += static_cast<double>(diff.total() * 3);
+        pdiff += cv::countNonZero(diff.reshape(1));
+        ++frames;
+      }
+      std::printf(
+          "camera_bench: %d frames of %s, new vs reference: |diff| max %.0f mean %.5f grey "
+          "levels, %.4f %% of channel values differ\n",
+          frames, poses_file.c_str(), pmax, pvals > 0 ? psum / pvals : 0.0,
+          pvals > 0 ? 100.0 * pdiff / pvals : 0.0);
+    }
   } catch (const std::exception& e) {
     std::cerr << "camera_bench: " << e.what() << "\n";
     return 1;
