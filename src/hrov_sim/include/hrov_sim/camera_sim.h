@@ -56,7 +56,8 @@ class CameraSimulator {
 
  private:
   CameraConfig cfg_;
-  mutable std::vector<float> radiance_;  // linear BGR of the frame being rendered
+  mutable std::vector<float> radiance_;   // linear BGR of the frame being rendered
+  std::vector<float> attenuation_table_;  // exp(-c r), 4 floats (R, G, B, 0) per node
 };
 
 // The renderer as it was before the speed-up of issue 18 (camera_sim_reference.cpp), kept as
@@ -64,8 +65,9 @@ class CameraSimulator {
 cv::Mat renderCameraReference(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                               double t, std::uint64_t seed);
 
-// CameraSimulator::render after the first speed-up of issue 18 and before the second
-// (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract.
+// CameraSimulator::render after the second speed-up of issue 18 and before the third
+// (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract; its
+// image is renderCameraReference's, bit for bit.
 cv::Mat renderCameraPrevious(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                              double t, std::uint64_t seed);
 
