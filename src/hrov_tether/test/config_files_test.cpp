@@ -112,3 +112,36 @@ TEST(ConfigFiles, BadValuesAreRefusedNamingTheField) {
   EXPECT_NE(all.find("thrusters/max_rpm = 0.5"), std::string::npos) << all;
   EXPECT_NE(all.find("velocity_measurement_sigma[1]"), std::string::npos) << all;
 }
+
+// The cross-field bounds of thruster_residual/* (issue 19 follow-up): each value inside its own
+// range, but not against the other field it is bounded by. Each is refused naming the field,
+// its value and the bound, and the reader's problems make finish() throw (nothing applied).
+TEST(ConfigFiles, ThrusterResidualCrossFieldValuesAreRefused) {
+  struct Case {
+    const char* key;
+    double value;
+    const char* expect;
+  };
+  // Shipped: window_s 20, min_loss 0.3, eval_period_s 0.5, hold_s 2.
+  const Case cases[] = {
+      {"eval_period_s", 30.0, "eval_period_s = 30.000000 outside (0, window_s] s"},
+      {"max_loss", 0.2, "max_loss = 0.200000 outside (min_loss, 3]"},
+      {"max_other_loss", 0.4, "max_other_loss = 0.400000 outside [0, min_loss]"},
+      {"hold_s", 25.0, "hold_s = 25.000000 outside [0, window_s] s"},
+  };
+  for (const Case& c : cases) {
+    XmlRpc::XmlRpcValue w = hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/force_observer.yaml");
+    w["thruster_residual"][c.key] = c.value;
+    hrov::ParamLoader q(w, "hrov_tether/ForceObserverNodelet");
+    readForceObserverOptions(q);
+    const std::string all = joined(q.problems());
+    EXPECT_NE(all.find(std::string("~thruster_residual/") + c.expect), std::string::npos)
+        << c.key << ": " << all;
+    EXPECT_THROW(q.finish(), hrov::ParamError) << c.key;
+  }
+  // The shipped file itself passes the same check.
+  XmlRpc::XmlRpcValue ok = hrov::ParamLoader::yamlFileToXmlRpc(kDir + "/force_observer.yaml");
+  hrov::ParamLoader p(ok, "hrov_tether/ForceObserverNodelet");
+  readForceObserverOptions(p);
+  EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
+}
