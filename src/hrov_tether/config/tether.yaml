@@ -19,7 +19,7 @@ cable:
                                   # drag-bent turn at mid-span; 1 = plain geometric grading with
                                   # longest/shortest = element_grading (1, 1 = the thesis's equal
                                   # elements). Defaults: 2, 32, 16, 16, 32, 2 m
-  adaptive_mesh: false            # ours: place the nodes by the static shape at start-up (solved
+  adaptive_mesh: true             # ours: place the nodes by the static shape at start-up (solved
                                   # on adaptive_reference_elements equal elements, then the n_e
                                   # nodes equidistribute arc length and turning; README "Adaptive
                                   # mesh"). Downstream slack in the current: +82/+75 % -> -0.6/+0.8 %

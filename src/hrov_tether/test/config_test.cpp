@@ -160,8 +160,10 @@ TEST(Config, MissingFileIsAClearError) {
 
 TEST(Config, RelaxStartupMatchesTheContinuationSolve) {
   // The fast start-up (pseudo-dynamic relaxation + Newton) finds the same equilibrium as the
-  // Newton continuation in the current, for the thesis's geometry (about 40 m apart).
+  // Newton continuation in the current, for the thesis's geometry (about 40 m apart), on the
+  // fixed graded mesh (the adaptive mesh's reference solve is checked in tether_static_test).
   TetherParams p;
+  p.adaptive_mesh = false;
   VehicleState v;
   v.position_ned = Eigen::Vector3d(60.0, 0.0, 10.0);
   StaticSolveOptions fast, slow;

@@ -184,6 +184,7 @@ TEST(Robustness, RelaxStartupWith24ElementsAndCurrent) {
   // by e^11 per second under an undamped explicit RK2 at 1 ms. Now the internal damping stays
   // (it vanishes at rest: same equilibrium) and the start-up matches the continuation solve.
   TetherParams p;  // 0.2 m/s current
+  p.adaptive_mesh = false;  // 24 fixed equal elements
   p.elements = 24;
   p.element_grading = 1.0;
   VehicleState v = at(68.0, 15.0);

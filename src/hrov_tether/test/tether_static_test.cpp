@@ -47,6 +47,7 @@ Outcome solve(double h, double v, int elements,
 // The thesis's model: ends clamped as (5.22), Green strain eps11 of (5.3).
 TetherParams thesisModel() {
   TetherParams p;
+  p.adaptive_mesh = false;  // the thesis's fixed mesh (its elements are placed by hand)
   p.end_condition = EndCondition::kClamped;
   p.axial_strain = AxialStrain::kGreen;
   return p;
@@ -327,6 +328,13 @@ TetherParams adaptive() {
   return p;
 }
 
+// The fixed graded mesh (2/32/16/16/32/2 m), the default before the adaptive mesh.
+TetherParams gradedMesh() {
+  TetherParams p;
+  p.adaptive_mesh = false;
+  return p;
+}
+
 }  // namespace
 
 TEST(AdaptiveMesh, DownstreamSlackCableCloseToThirtySixEqualElements) {
@@ -336,12 +344,13 @@ TEST(AdaptiveMesh, DownstreamSlackCableCloseToThirtySixEqualElements) {
   // solve on 24 equal elements, then equidistribution of arc length and turning) measured
   // -0.61 % / +0.76 %.
   TetherParams fine;
+  fine.adaptive_mesh = false;  // fixed equal elements: the reference
   fine.elements = 36;
   fine.element_grading = 1.0;
   fine.sag_refinement = 1.0;
   for (const auto& c : {std::pair<double, double>{60.0, 20.0}, {74.16, 30.0}}) {
     const double ref = downstreamTension(fine, c.first, c.second);
-    const double graded = downstreamTension(TetherParams(), c.first, c.second);
+    const double graded = downstreamTension(gradedMesh(), c.first, c.second);
     const double adapted = downstreamTension(adaptive(), c.first, c.second);
     std::printf(
         "[downstream %.2f,%.0f] 36 equal %.4f N, graded %.4f N (%+.1f %%), adaptive %.4f N "
@@ -367,6 +376,7 @@ TEST(AdaptiveMesh, AdaptedMeshKeepsTheOtherRows) {
     return cable.vehicleForceNed().norm();
   };
   TetherParams fine;
+  fine.adaptive_mesh = false;  // fixed equal elements: the reference
   fine.elements = 24;
   fine.element_grading = 1.0;
   fine.sag_refinement = 1.0;
@@ -475,6 +485,7 @@ TEST(AdaptiveMesh, SteadyCableIsNotRemeshedAndAMovedOneIs) {
     *remeshes = moving.runTimeRemeshes();
   };
   TetherParams fine;
+  fine.adaptive_mesh = false;  // fixed equal elements: the reference
   fine.elements = 24;
   fine.element_grading = 1.0;
   fine.sag_refinement = 1.0;
@@ -485,7 +496,7 @@ TEST(AdaptiveMesh, SteadyCableIsNotRemeshedAndAMovedOneIs) {
   run(fine, &ref, &n_ref);
   run(adaptive(), &ad, &n_ad);
   run(kept, &fixed, &n_fixed);
-  run(TetherParams(), &graded, &n_graded);
+  run(gradedMesh(), &graded, &n_graded);
   auto rms = [&](const std::vector<double>& f) {
     double sum = 0.0;
     for (size_t i = 0; i < f.size(); ++i) sum += (f[i] - ref[i]) * (f[i] - ref[i]);

@@ -106,7 +106,7 @@ struct TetherParams {
   // the state re-sampled onto them each time (TetherCable::remesh; small moves because a
   // re-sampled state is not an equilibrium of the new elements). Deterministic (a function of
   // the state), and a steady cable is never remeshed. false = the fixed graded mesh above.
-  bool adaptive_mesh = false;
+  bool adaptive_mesh = true;
   int adaptive_reference_elements = 24;
   double adaptive_turn_share = 0.5;
   double adaptive_min_element_m = 2.0;
