@@ -38,6 +38,7 @@ add_library(${PROJECT_NAME}_core
   src/core/obstacle_map.cpp
   src/core/map_tiles.cpp
   src/core/preprocess.cpp
+  src/core/region_classifier.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES} yaml-cpp)
 target_link_options(${PROJECT_NAME}_core PRIVATE -Wl,--no-undefined)
@@ -87,6 +88,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
 )
 catkin_install_python(PROGRAMS scripts/detect_skimage.py scripts/bench_detection.py scripts/eval_fls_dataset.py
   scripts/fls_region_features.py
+  scripts/fit_region_classifier.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(FILES scripts/sonar_paths.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -25,6 +25,17 @@ detection:
   region_min_peak_level: 0   # and whose brightest pixel >= this raw level, [0, 255]; 0 = no bound [-]
   region_guard_px: 2         # annulus: gap between the region and its ring, [0, 20] [px]
   region_ring_px: 4          # annulus: ring width, [1, 30] [px]
+  # Learned region classifier after the contrast test (issue 18; README "Region classifier";
+  # include/hrov_sonar/region_classifier.h): no trees = off (thesis). A region is kept when
+  # score = bias + sum over the trees of its leaf value >= min_score (log-odds). Fitted values
+  # for the ARIS watertank frames: config/sonar_detection_aris.yaml (scripts/fit_region_classifier.py).
+  region_classifier_trees: []      # list of trees {feature, threshold, left, right, value}: five lists of
+                                   # 1..255 nodes; node i is a leaf if feature[i] = -1 (score += value[i],
+                                   # [-100, 100]), else goes to left[i] if x[feature[i]] <= threshold[i]
+                                   # (finite), right[i] otherwise (children in (i, nodes - 1]); feature
+                                   # index [0, 11] of RegionFeature; at most 500 trees [-]
+  region_classifier_bias: 0.0      # score offset, [-100, 100] [log-odds]
+  region_classifier_min_score: 0.0 # keep a region whose score >= this, [-100, 100] [log-odds]
 sonar:
   max_range_m: 60.0          # R of eq. (6.5) (section 6.1) [m]
   fov_deg: 60.0              # horizontal field of view, column 0 = -fov/2 (section 6.1) [deg]

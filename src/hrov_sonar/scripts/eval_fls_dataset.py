@@ -2,7 +2,8 @@
 """Object detection on real annotated forward-looking-sonar frames (issue 18): precision and
 recall of the section 6.2 detector with the thesis defaults, with the robust options
 (range gain normalisation, speckle filter, persistence, region contrast test; README "Robust
-options"), and of a plain global Otsu (no N20 walk), per frame and overall.
+options"), with the learned region classifier of config/sonar_detection_aris.yaml (README
+"Region classifier"), and of a plain global Otsu (no N20 walk), per frame and overall.
 
 Data: the watertank-segmentation part of the Forward-Looking Sonar Marine Debris Datasets
 (ARIS Explorer 3000 in a water tank; M. Valdenegro-Toro et al.), 1868 Cartesian fan images
@@ -70,6 +71,17 @@ CONFIGS = {
     'contrast_strict': {'region_contrast': 'range_row', 'region_min_snr_db': 1.5,
                         'region_min_peak_level': 213},
 }
+# Learned region classifier after the detector (README "Region classifier"): the detection
+# section of config/sonar_detection_aris.yaml (n20_max_count 60 and 20 trees fitted by
+# fit_region_classifier.py on frames < 934 only; frames >= 934 are held out).
+ARIS_CLASSIFIER = os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', 'config',
+                               'sonar_detection_aris.yaml')
+
+
+def aris_classifier():
+    import yaml
+    with open(ARIS_CLASSIFIER) as f:
+        return yaml.safe_load(f)['detection']
 
 
 def frame_number(name):
@@ -123,7 +135,8 @@ def write_config(path, det):
     with open(path, 'w') as f:
         f.write('detection:%s\n' % ('' if det else ' {}'))
         for k, v in det.items():
-            f.write('  %s: %s\n' % (k, ('true' if v else 'false') if isinstance(v, bool) else v))
+            f.write('  %s: %s\n' % (k, ('true' if v else 'false') if isinstance(v, bool) else
+                                     json.dumps(v) if isinstance(v, (list, dict)) else v))
 
 
 def score(frames, results, cx, cy):
@@ -171,7 +184,9 @@ def main():
     a = ap.parse_args()
     if not (4 <= a.every <= 1000):
         ap.error('--every must be in [4, 1000], got %d' % a.every)
-    configs = CONFIGS
+    configs = dict(CONFIGS)
+    if os.path.exists(ARIS_CLASSIFIER):
+        configs['classifier'] = aris_classifier()
     if a.configs:
         with open(a.configs) as f:
             configs = json.load(f)

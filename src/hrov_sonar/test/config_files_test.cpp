@@ -27,7 +27,8 @@ const std::string kDir = HROV_SONAR_CONFIG_DIR;
 // Node parameter files (hrov_sonar/DetectionNodelet) and method files
 // (config/sonar_detection.yaml's format).
 const std::set<std::string> kNodeFiles = {"detection_node.yaml"};
-const std::set<std::string> kMethodFiles = {"sonar_detection.yaml", "sonar_detection_sim.yaml"};
+const std::set<std::string> kMethodFiles = {"sonar_detection.yaml", "sonar_detection_sim.yaml",
+                                            "sonar_detection_aris.yaml"};
 // Read by another package's node, and tested there: hrov_sim/PerceptionNodelet's parameters.
 const std::set<std::string> kOtherPackages = {"perception_sim.yaml"};
 

@@ -40,6 +40,71 @@ TEST(Config, RefusesTyposBadTypesAndBadValues) {
   EXPECT_DOUBLE_EQ(c.detection.power_law_exponent, 1.3);  // default kept
 }
 
+TEST(Config, RegionClassifierOffInTheShippedFileParsedAndChecked) {
+  const auto shipped =
+      loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection.yaml");
+  EXPECT_TRUE(shipped.detection.region_classifier_trees.empty());  // off: the thesis
+  const auto c = parseSonarConfig(
+      "detection:\n  region_classifier_bias: -0.25\n  region_classifier_min_score: 0.5\n"
+      "  region_classifier_trees:\n"
+      "    - {feature: [3, -1, -1], threshold: [20.5, 0, 0], left: [1, -1, -1],"
+      " right: [2, -1, -1], value: [0, -1.5, 2]}\n");
+  ASSERT_EQ(c.detection.region_classifier_trees.size(), 1u);
+  const RegionTree& t = c.detection.region_classifier_trees[0];
+  EXPECT_EQ(t.feature, (std::vector<int>{3, -1, -1}));
+  EXPECT_DOUBLE_EQ(t.threshold[0], 20.5);
+  EXPECT_DOUBLE_EQ(t.value[2], 2.0);
+  EXPECT_DOUBLE_EQ(c.detection.region_classifier_bias, -0.25);
+  EXPECT_DOUBLE_EQ(c.detection.region_classifier_min_score, 0.5);
+  const RegionClassifier rc(c.detection.region_classifier_trees, -0.25, 0.5);
+  RegionFeatures x{};
+  x[kFeatAreaPx] = 20.0;
+  EXPECT_DOUBLE_EQ(rc.score(x), -1.75);
+  EXPECT_FALSE(rc.keeps(rc.score(x)));
+  x[kFeatAreaPx] = 21.0;
+  EXPECT_DOUBLE_EQ(rc.score(x), 1.75);
+  EXPECT_TRUE(rc.keeps(rc.score(x)));
+  auto refused = [](const std::string& yaml, const std::string& part) {
+    try {
+      parseSonarConfig(yaml);
+      ADD_FAILURE() << yaml << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  refused("detection: {region_classifier_trees: [{feature: [-1], threshold: [0], left: [-1],"
+          " right: [-1], value: [0], depth: 3}]}",
+          "detection.region_classifier_trees[0].depth");
+  refused("detection: {region_classifier_trees: [{feature: [12, -1, -1], threshold: [0, 0, 0],"
+          " left: [1, -1, -1], right: [2, -1, -1], value: [0, 1, 2]}]}",
+          "region_classifier_trees[0].feature[0] must be in [-1, 11] (-1 = leaf), got 12");
+  refused("detection: {region_classifier_trees: {feature: [-1]}}",
+          "'detection.region_classifier_trees' must be a list of trees");
+  refused("detection: {region_classifier_min_score: 200}",
+          "region_classifier_min_score must be finite in [-100, 100], got 200");
+}
+
+TEST(Config, ArisRegionClassifierKeepsAnObjectDropsTheNearField) {
+  // config/sonar_detection_aris.yaml (fit_region_classifier.py): on the median feature vector
+  // of the held-out frames' regions on an object (mid-range) it keeps, on that of the
+  // regions on nothing in the nearest quarter of the range it drops (README "Region
+  // classifier"; scores 1.17 and -4.01 against the bound 0.41 when fitted).
+  const auto c =
+      loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection_aris.yaml");
+  EXPECT_EQ(c.detection.n20_max_count, 60);
+  ASSERT_EQ(c.detection.region_classifier_trees.size(), 20u);
+  const RegionClassifier rc(c.detection.region_classifier_trees, c.detection.region_classifier_bias,
+                            c.detection.region_classifier_min_score);
+  const RegionFeatures object = {0.561, 0.588, 0.525, 41.0,  12.0,  213.0,
+                                 179.5, 2.055, 2.902, 1.085, 26.77, 4.0};
+  const RegionFeatures near_field = {0.074, 0.085, 0.526, 33.0,  13.0,  190.0,
+                                     172.6, 1.575, 1.348, 0.376, 23.31, 3.0};
+  EXPECT_TRUE(rc.keeps(rc.score(object))) << rc.score(object);
+  EXPECT_FALSE(rc.keeps(rc.score(near_field))) << rc.score(near_field);
+  EXPECT_GT(rc.score(object), rc.score(near_field) + 3.0);
+  EXPECT_NO_THROW(ObstacleDetector{c.detection});
+}
+
 TEST(Config, RobustOptionsOffInTheShippedFileAndParsed) {
   const auto shipped =
       loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection.yaml");

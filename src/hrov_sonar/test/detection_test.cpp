@@ -849,6 +849,154 @@ TEST(RegionContrast, ParametersAreBoundsChecked) {
   EXPECT_THROW(regionBackgroundFromString("Annulus"), std::invalid_argument);
 }
 
+// ---------------------------------------------------------------------------------------
+// Region classifier (issue 18, region_classifier.h; README "Region classifier")
+
+namespace {
+
+// A stump on one feature: x[feature] <= threshold -> left_value, else right_value.
+RegionTree stump(int feature, double threshold, double left_value, double right_value) {
+  RegionTree t;
+  t.feature = {feature, -1, -1};
+  t.threshold = {threshold, 0.0, 0.0};
+  t.left = {1, -1, -1};
+  t.right = {2, -1, -1};
+  t.value = {0.0, left_value, right_value};
+  return t;
+}
+
+}  // namespace
+
+TEST(RegionClassifier, FeaturesOfAHandMadeRegion) {
+  // 40 x 10 frame at level 20; a 2 x 2 region of 100 at rows 4..5, cols 4..5; behind it (rows
+  // 6..25 of its two beams) level 60, so its 20 samples per beam average 60 against row
+  // medians of 20 (2 of 10 beams at 60).
+  cv::Mat level(40, 10, CV_8UC1, cv::Scalar(20));
+  level(cv::Rect(4, 6, 2, 20)).setTo(60);
+  level(cv::Rect(4, 4, 2, 2)).setTo(100);
+  RegionFeatureExtractor fx;
+  fx.prepare(level, level, 90);  // foreground: the region only
+  const std::vector<PixelRC> region = {{4, 4}, {4, 5}, {5, 4}, {5, 5}};
+  const std::vector<cv::Point2d> centroids = {{4.5, 4.5}, {4.5, 53.4}, {4.5, 55.6}};
+  const RegionFeatures x = fx.measure(region, 4, 5, 4, 5, centroids, 0);
+  EXPECT_DOUBLE_EQ(x[kFeatRangeMinFrac], 4.0 / 40.0);
+  EXPECT_DOUBLE_EQ(x[kFeatRangeMaxFrac], 5.0 / 40.0);
+  EXPECT_DOUBLE_EQ(x[kFeatBearingFrac], 4.5 / 10.0);
+  EXPECT_DOUBLE_EQ(x[kFeatAreaPx], 4.0);
+  EXPECT_DOUBLE_EQ(x[kFeatExtentBearingPx], 2.0);
+  EXPECT_DOUBLE_EQ(x[kFeatPeakLevel], 100.0);
+  EXPECT_DOUBLE_EQ(x[kFeatMeanLevel], 100.0);
+  // Annulus (Chebyshev distance 3..6): rows 0..11 x cols 0..9 (clipped) minus rows 2..7 x
+  // cols 2..7, 84 pixels; at 60 those of rows 8..11 in cols 4, 5: 8 of them.
+  EXPECT_NEAR(x[kFeatSnrAnnulusDb], 10.0 * std::log10(100.0 / ((76 * 20.0 + 8 * 60.0) / 84.0)),
+              1e-9);
+  EXPECT_NEAR(x[kFeatSnrRangeRowDb], 10.0 * std::log10(100.0 / 20.0), 1e-12);
+  EXPECT_NEAR(x[kFeatBehindDb], 10.0 * std::log10(60.0 / 20.0), 1e-12);
+  // Window: rows 0..13, cols 0..9 (clipped) without the region: 16 pixels at 60, 120 at 20.
+  const double m = (16 * 60.0 + 120 * 20.0) / 136.0;
+  const double sd = std::sqrt((16 * 60.0 * 60.0 + 120 * 20.0 * 20.0) / 136.0 - m * m);
+  EXPECT_NEAR(x[kFeatWindowStd], sd, 1e-9);
+  EXPECT_DOUBLE_EQ(x[kFeatNeighbours50], 1.0);  // 48.9 px away counts, 51.1 px does not
+  // At the far edge there is nothing behind: 0 dB.
+  const RegionFeatures far = fx.measure({{39, 0}}, 39, 39, 0, 0, {{0.0, 39.0}}, 0);
+  EXPECT_DOUBLE_EQ(far[kFeatBehindDb], 0.0);
+  EXPECT_DOUBLE_EQ(far[kFeatNeighbours50], 0.0);
+  EXPECT_STREQ(regionFeatureName(kFeatNeighbours50), "neighbours_50px");
+}
+
+TEST(RegionClassifier, DropsTheRegionTheTreesScoreLowKeepsTheOther) {
+  // textureFrame: the thesis keeps the echo (rows 40..47, peak 200) and the texture patch
+  // (rows 135..140 of 200, peak 180). Trees: far edge <= 0.5 of the range +2 else -3; peak <=
+  // 190 -1 else +1; bias 0.5. Echo 0.5 + 2 + 1 = 3.5, texture 0.5 - 3 - 1 = -3.5.
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    const cv::Mat img = textureFrame(seed);
+    DetectorConfig c;
+    c.region_classifier_trees = {stump(kFeatRangeMaxFrac, 0.5, 2.0, -3.0),
+                                 stump(kFeatPeakLevel, 190.0, -1.0, 1.0)};
+    c.region_classifier_bias = 0.5;
+    c.region_classifier_min_score = 0.0;
+    const auto off = ObstacleDetector().detect(img);
+    const auto on = ObstacleDetector(c).detect(img);
+    ASSERT_TRUE(on.ok()) << on.message;
+    ASSERT_EQ(off.obstacles.size(), 2u);
+    EXPECT_EQ(on.threshold, off.threshold);  // the stage runs after the threshold
+    ASSERT_EQ(on.obstacles.size(), 1u) << seed;
+    EXPECT_EQ(obstaclesAt(on, 40, 30, 8), 1);
+    EXPECT_DOUBLE_EQ(on.obstacles[0].region_score, 3.5);
+    EXPECT_EQ(on.obstacles[0].pixels.size(), 64u);  // kept region untouched
+    EXPECT_EQ(on.classifier_rejected, 1);
+    // The bound decides: above 3.5 drops both, at -3.5 keeps both.
+    c.region_classifier_min_score = 3.6;
+    EXPECT_EQ(ObstacleDetector(c).detect(img).obstacles.size(), 0u);
+    c.region_classifier_min_score = -3.5;
+    const auto both = ObstacleDetector(c).detect(img);
+    ASSERT_EQ(both.obstacles.size(), 2u);
+    EXPECT_EQ(both.classifier_rejected, 0);
+    // After the contrast test: the two stages combine (the SNR bound 8 dB drops the echo too).
+    c.region_contrast = RegionBackground::kAnnulus;
+    c.region_min_snr_db = 8.0;
+    const auto combined = ObstacleDetector(c).detect(img);
+    EXPECT_EQ(combined.obstacles.size(), 0u);
+    EXPECT_EQ(combined.contrast_rejected, 2);
+    EXPECT_EQ(combined.classifier_rejected, 0);
+  }
+}
+
+TEST(RegionClassifier, OffOrFeaturesOnlyIsTheThesisOutput) {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    const cv::Mat img = textureFrame(seed);
+    const auto off = ObstacleDetector().detect(img);
+    DetectorConfig f;
+    f.compute_region_features = true;
+    const auto with = ObstacleDetector(f).detect(img);
+    ASSERT_EQ(with.obstacles.size(), off.obstacles.size());
+    for (std::size_t i = 0; i < off.obstacles.size(); ++i) {
+      EXPECT_EQ(with.obstacles[i].area_px, off.obstacles[i].area_px);
+      EXPECT_DOUBLE_EQ(with.obstacles[i].centroid_row, off.obstacles[i].centroid_row);
+      EXPECT_EQ(with.obstacles[i].region_features.size(),
+                static_cast<std::size_t>(kRegionFeatureCount));
+      EXPECT_TRUE(off.obstacles[i].region_features.empty());
+    }
+    EXPECT_EQ(with.classifier_rejected, 0);
+  }
+}
+
+TEST(RegionClassifier, ParametersAreBoundsCheckedNamingFieldValueAndBound) {
+  auto bad = [](auto set, const std::vector<std::string>& parts) {
+    DetectorConfig c;
+    c.region_classifier_trees = {stump(kFeatAreaPx, 20.0, -1.0, 1.0)};
+    set(c);
+    try {
+      ObstacleDetector d(c);
+      ADD_FAILURE() << parts[0] << " accepted";
+    } catch (const std::invalid_argument& e) {
+      for (const auto& p : parts)
+        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  };
+  bad([](DetectorConfig& c) { c.region_classifier_trees[0].feature[0] = 12; },
+      {"DetectorConfig.region_classifier_trees[0].feature[0]", "in [-1, 11]", "got 12"});
+  bad([](DetectorConfig& c) { c.region_classifier_trees[0].left[0] = 0; },
+      {"region_classifier_trees[0].left[0]", "in [1, 2]", "got 0"});
+  bad([](DetectorConfig& c) { c.region_classifier_trees[0].right[0] = 3; },
+      {"region_classifier_trees[0].right[0]", "got 3"});
+  bad([](DetectorConfig& c) { c.region_classifier_trees[0].value.pop_back(); },
+      {"region_classifier_trees[0].value (length)", "got 2"});
+  bad([](DetectorConfig& c) { c.region_classifier_trees[0].threshold[0] = NAN; },
+      {"region_classifier_trees[0].threshold[0]", "finite"});
+  bad([](DetectorConfig& c) { c.region_classifier_trees[0].value[2] = 101.0; },
+      {"region_classifier_trees[0].value[2]", "[-100, 100]", "got 101"});
+  bad([](DetectorConfig& c) { c.region_classifier_trees.push_back(RegionTree{}); },
+      {"region_classifier_trees[1].feature (number of nodes)", "in [1, 255]", "got 0"});
+  bad([](DetectorConfig& c) { c.region_classifier_bias = -100.5; },
+      {"DetectorConfig.region_classifier_bias", "got -100.5"});
+  bad([](DetectorConfig& c) { c.region_classifier_min_score = INFINITY; },
+      {"DetectorConfig.region_classifier_min_score", "finite"});
+  DetectorConfig ok;
+  ok.region_classifier_trees = {stump(kFeatAreaPx, 20.0, -1.0, 1.0)};
+  EXPECT_NO_THROW(ObstacleDetector{ok});
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

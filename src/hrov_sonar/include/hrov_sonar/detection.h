@@ -48,6 +48,7 @@
 
 #include "hrov_sonar/geometry.h"
 #include "hrov_sonar/preprocess.h"
+#include "hrov_sonar/region_classifier.h"
 
 namespace hrov_sonar {
 
@@ -83,6 +84,14 @@ struct DetectorConfig {
   int region_min_peak_level = 0;   ///< and with a peak level >= this, [0, 255]; 0 = no bound
   int region_guard_px = 2;         ///< annulus: gap between region and ring, [0, 20] px
   int region_ring_px = 4;          ///< annulus: ring width, [1, 30] px
+  /// Learned region classifier after the contrast test (step 7, RegionClassifier in
+  /// region_classifier.h; README "Region classifier"): no trees = off (the thesis pipeline).
+  std::vector<RegionTree> region_classifier_trees;
+  double region_classifier_bias = 0.0;       ///< score offset (log-odds), [-100, 100]
+  double region_classifier_min_score = 0.0;  ///< keep a region with score >= this, [-100, 100]
+  /// Fill Obstacle::region_features of every candidate (tools: fit_region_classifier.py via
+  /// detect_sequence --features); not a config-file key. Drops nothing.
+  bool compute_region_features = false;
 
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -120,6 +129,9 @@ struct Obstacle {
   bool has_world_position = false;
   Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  ///< eq. (6.4), set by localize()
   std::vector<PixelRC> pixels;  ///< region pixels (if DetectorConfig::keep_obstacle_pixels)
+  /// RegionFeatures (region_classifier.h order) if DetectorConfig::compute_region_features.
+  std::vector<double> region_features;
+  double region_score = 0.0;  ///< RegionClassifier score (0 when the classifier is off)
 };
 
 struct DetectionResult {
@@ -138,6 +150,7 @@ struct DetectionResult {
   int num_regions = 0;              ///< regions of transformed > threshold (any size)
   int persistence_rejected = 0;     ///< obstacles dropped by the persistence filter this ping
   int contrast_rejected = 0;        ///< regions > min area dropped by the region contrast test
+  int classifier_rejected = 0;      ///< regions dropped by the region classifier (step 7)
   std::vector<Obstacle> obstacles;  ///< sorted by increasing distance_m
 
   bool ok() const { return status == DetectionStatus::kOk; }
@@ -258,6 +271,8 @@ class ObstacleDetector {
   DetectorConfig config_;
   PersistenceFilter persistence_;
   RegionContrastTest contrast_;
+  RegionFeatureExtractor features_;
+  RegionClassifier classifier_;
   cv::Mat gain_normalized_, despeckled_;
   std::array<std::uint8_t, 256> lut_;
   cv::Mat transformed_;

@@ -67,7 +67,8 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
          "range_gain_normalization", "range_gain_percentile", "range_gain_max", "speckle_filter",
          "speckle_window_px", "lee_noise_cv", "min_persistence_pings", "persistence_gate_px",
          "region_contrast", "region_min_snr_db", "region_min_peak_level", "region_guard_px",
-         "region_ring_px"});
+         "region_ring_px", "region_classifier_trees", "region_classifier_bias",
+         "region_classifier_min_score"});
     read(d, "detection", "power_law_exponent", c.detection.power_law_exponent);
     read(d, "detection", "power_law_gain", c.detection.power_law_gain);
     read(d, "detection", "n20_area_px", c.detection.n20_area_px);
@@ -102,6 +103,25 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
     read(d, "detection", "region_min_peak_level", c.detection.region_min_peak_level);
     read(d, "detection", "region_guard_px", c.detection.region_guard_px);
     read(d, "detection", "region_ring_px", c.detection.region_ring_px);
+    if (const YAML::Node trees = d["region_classifier_trees"]) {
+      // A list of trees, each a map of five equally long lists (region_classifier.h).
+      if (!trees.IsSequence())
+        throw std::invalid_argument(
+            "sonar config: 'detection.region_classifier_trees' must be a list of trees");
+      for (std::size_t k = 0; k < trees.size(); ++k) {
+        const std::string name = "detection.region_classifier_trees[" + std::to_string(k) + "]";
+        checkKeys(trees[k], name, {"feature", "threshold", "left", "right", "value"});
+        RegionTree t;
+        read(trees[k], name, "feature", t.feature);
+        read(trees[k], name, "threshold", t.threshold);
+        read(trees[k], name, "left", t.left);
+        read(trees[k], name, "right", t.right);
+        read(trees[k], name, "value", t.value);
+        c.detection.region_classifier_trees.push_back(std::move(t));
+      }
+    }
+    read(d, "detection", "region_classifier_bias", c.detection.region_classifier_bias);
+    read(d, "detection", "region_classifier_min_score", c.detection.region_classifier_min_score);
   }
   if (const YAML::Node s = root["sonar"]) {
     checkKeys(s, "sonar", {"max_range_m", "fov_deg", "mount_offset_frd_m", "mount_rpy_deg"});

@@ -131,6 +131,8 @@ void DetectorConfig::validate() const {
   if (region_ring_px < 1 || region_ring_px > 30)
     throw std::invalid_argument("DetectorConfig.region_ring_px must be in [1, 30], got " +
                                 std::to_string(region_ring_px));
+  validateRegionClassifier(region_classifier_trees, region_classifier_bias,
+                           region_classifier_min_score, "DetectorConfig.");
 }
 
 const char* toString(DetectionStatus status) {
@@ -593,6 +595,8 @@ ObstacleDetector::ObstacleDetector(const DetectorConfig& config)
   contrast_ =
       RegionContrastTest(config_.region_contrast, config_.region_guard_px, config_.region_ring_px,
                          config_.region_min_snr_db, config_.region_min_peak_level);
+  classifier_ = RegionClassifier(config_.region_classifier_trees, config_.region_classifier_bias,
+                                 config_.region_classifier_min_score);
   counter_.setProofBudget(config_.n20_search_budget);
   lut_ = powerLawLut(config_.power_law_exponent, config_.power_law_gain);
 }
@@ -740,8 +744,10 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
   // 5. Region features. The persistence filter and the contrast test need the pixels even
   // when they are not kept.
   const bool contrast_test = config_.region_contrast != RegionBackground::kNone;
-  const bool keep_pixels =
-      config_.keep_obstacle_pixels || config_.min_persistence_pings > 1 || contrast_test;
+  const bool classify = classifier_.enabled();
+  const bool keep_pixels = config_.keep_obstacle_pixels || config_.min_persistence_pings > 1 ||
+                           contrast_test || classify || config_.compute_region_features;
+  const bool drop_pixels = !config_.keep_obstacle_pixels && config_.min_persistence_pings <= 1;
   struct Acc {
     std::int64_t area = 0, sum_r = 0, sum_c = 0;
     int min_r = 0, max_r = 0, min_c = 0, max_c = 0;
@@ -808,6 +814,21 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
     }
   }
   for (std::size_t k = 0; k < fg; ++k) label_[findRoot(parent, counter_.order_[k])] = -1;
+  if ((classify || config_.compute_region_features) && !res.obstacles.empty()) {
+    // Features of every candidate of step 5 for the region classifier (step 7, issue 18,
+    // region_classifier.h), on the detector's input levels, before any region is dropped.
+    features_.prepare(*input, transformed_, t);
+    std::vector<cv::Point2d> centroids;
+    centroids.reserve(res.obstacles.size());
+    for (const auto& o : res.obstacles) centroids.emplace_back(o.centroid_col, o.centroid_row);
+    for (std::size_t k = 0; k < res.obstacles.size(); ++k) {
+      Obstacle& o = res.obstacles[k];
+      const RegionFeatures f =
+          features_.measure(o.pixels, o.min_row, o.max_row, o.min_col, o.max_col, centroids, k);
+      if (classify) o.region_score = classifier_.score(f);
+      if (config_.compute_region_features) o.region_features.assign(f.begin(), f.end());
+    }
+  }
   if (contrast_test && !res.obstacles.empty()) {
     // 6. Region contrast test (issue 18, preprocess.h): the echo against its own background,
     // on the detector's input levels; the foreground (transformed > t) is left out of the
@@ -819,10 +840,24 @@ DetectionResult ObstacleDetector::detectFrame(const cv::Mat& raw, double max_ran
       const RegionContrast m =
           contrast_.measure(o.pixels, o.min_row, o.max_row, o.min_col, o.max_col);
       if (!contrast_.passes(m)) continue;
-      if (!config_.keep_obstacle_pixels && config_.min_persistence_pings <= 1) o.pixels.clear();
+      if (drop_pixels && !classify) o.pixels.clear();
       kept.push_back(std::move(o));
     }
     res.contrast_rejected = static_cast<int>(res.obstacles.size() - kept.size());
+    res.obstacles = std::move(kept);
+  }
+  if (classify && !res.obstacles.empty()) {
+    // 7. Region classifier (issue 18, region_classifier.h): a learned second stage that keeps
+    // or drops each region the improved Otsu (and the contrast test, when on) kept. Off by
+    // default (no trees).
+    std::vector<Obstacle> kept;
+    kept.reserve(res.obstacles.size());
+    for (auto& o : res.obstacles) {
+      if (!classifier_.keeps(o.region_score)) continue;
+      if (drop_pixels) o.pixels.clear();
+      kept.push_back(std::move(o));
+    }
+    res.classifier_rejected = static_cast<int>(res.obstacles.size() - kept.size());
     res.obstacles = std::move(kept);
   }
   std::stable_sort(
