@@ -68,7 +68,8 @@ struct DetectorConfig {
   /// Robust options for real sonar (issue 18, preprocess.h). All off by default: the
   /// pipeline is then the thesis's (steps 1-5 above) exactly. Order when on: range gain
   /// normalisation, speckle filter, then steps 1-5, then the region contrast test (step 6,
-  /// RegionContrastTest), then the persistence filter.
+  /// RegionContrastTest), then the region classifier (step 7, RegionClassifier), then the
+  /// persistence filter.
   bool range_gain_normalization = false;  ///< per range row, see normalizeRangeGain()
   int range_gain_percentile = 50;         ///< row level = this percentile over the beams, [1, 99]
   double range_gain_max = 8.0;            ///< gain clamp [1 / max, max], [1, 100]
