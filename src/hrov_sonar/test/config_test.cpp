@@ -72,12 +72,14 @@ TEST(Config, RegionClassifierOffInTheShippedFileParsedAndChecked) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
-  refused("detection: {region_classifier_trees: [{feature: [-1], threshold: [0], left: [-1],"
-          " right: [-1], value: [0], depth: 3}]}",
-          "detection.region_classifier_trees[0].depth");
-  refused("detection: {region_classifier_trees: [{feature: [12, -1, -1], threshold: [0, 0, 0],"
-          " left: [1, -1, -1], right: [2, -1, -1], value: [0, 1, 2]}]}",
-          "region_classifier_trees[0].feature[0] must be in [-1, 11] (-1 = leaf), got 12");
+  refused(
+      "detection: {region_classifier_trees: [{feature: [-1], threshold: [0], left: [-1],"
+      " right: [-1], value: [0], depth: 3}]}",
+      "detection.region_classifier_trees[0].depth");
+  refused(
+      "detection: {region_classifier_trees: [{feature: [12, -1, -1], threshold: [0, 0, 0],"
+      " left: [1, -1, -1], right: [2, -1, -1], value: [0, 1, 2]}]}",
+      "region_classifier_trees[0].feature[0] must be in [-1, 11] (-1 = leaf), got 12");
   refused("detection: {region_classifier_trees: {feature: [-1]}}",
           "'detection.region_classifier_trees' must be a list of trees");
   refused("detection: {region_classifier_min_score: 200}",
@@ -89,8 +91,7 @@ TEST(Config, ArisRegionClassifierKeepsAnObjectDropsTheNearField) {
   // of the held-out frames' regions on an object (mid-range) it keeps, on that of the
   // regions on nothing in the nearest quarter of the range it drops (README "Region
   // classifier"; scores 1.17 and -4.01 against the bound 0.41 when fitted).
-  const auto c =
-      loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection_aris.yaml");
+  const auto c = loadSonarConfig(std::string(HROV_SONAR_CONFIG_DIR) + "/sonar_detection_aris.yaml");
   EXPECT_EQ(c.detection.n20_max_count, 60);
   ASSERT_EQ(c.detection.region_classifier_trees.size(), 20u);
   const RegionClassifier rc(c.detection.region_classifier_trees, c.detection.region_classifier_bias,

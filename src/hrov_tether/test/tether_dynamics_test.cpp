@@ -183,7 +183,7 @@ TEST(Robustness, RelaxStartupWith24ElementsAndCurrent) {
   // the cable's own motion, and the highest axial mode of 24 equal elements (~550 rad/s) grows
   // by e^11 per second under an undamped explicit RK2 at 1 ms. Now the internal damping stays
   // (it vanishes at rest: same equilibrium) and the start-up matches the continuation solve.
-  TetherParams p;  // 0.2 m/s current
+  TetherParams p;           // 0.2 m/s current
   p.adaptive_mesh = false;  // 24 fixed equal elements
   p.elements = 24;
   p.element_grading = 1.0;

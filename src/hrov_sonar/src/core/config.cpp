@@ -60,15 +60,30 @@ SonarPipelineConfig parseSonarConfig(const std::string& text) {
   if (!root || root.IsNull()) return c;
   checkKeys(root, "<root>", {"detection", "sonar", "octomap"});
   if (const YAML::Node d = root["detection"]) {
-    checkKeys(
-        d, "detection",
-        {"power_law_exponent", "power_law_gain", "n20_area_px", "n20_max_count",
-         "min_obstacle_area_px", "max_threshold_steps", "n20_search_budget",
-         "range_gain_normalization", "range_gain_percentile", "range_gain_max", "speckle_filter",
-         "speckle_window_px", "lee_noise_cv", "min_persistence_pings", "persistence_gate_px",
-         "region_contrast", "region_min_snr_db", "region_min_peak_level", "region_guard_px",
-         "region_ring_px", "region_classifier_trees", "region_classifier_bias",
-         "region_classifier_min_score"});
+    checkKeys(d, "detection",
+              {"power_law_exponent",
+               "power_law_gain",
+               "n20_area_px",
+               "n20_max_count",
+               "min_obstacle_area_px",
+               "max_threshold_steps",
+               "n20_search_budget",
+               "range_gain_normalization",
+               "range_gain_percentile",
+               "range_gain_max",
+               "speckle_filter",
+               "speckle_window_px",
+               "lee_noise_cv",
+               "min_persistence_pings",
+               "persistence_gate_px",
+               "region_contrast",
+               "region_min_snr_db",
+               "region_min_peak_level",
+               "region_guard_px",
+               "region_ring_px",
+               "region_classifier_trees",
+               "region_classifier_bias",
+               "region_classifier_min_score"});
     read(d, "detection", "power_law_exponent", c.detection.power_law_exponent);
     read(d, "detection", "power_law_gain", c.detection.power_law_gain);
     read(d, "detection", "n20_area_px", c.detection.n20_area_px);
