@@ -63,8 +63,8 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
 }
 
-// Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference,
-// renderCameraPrevious, the latter bit for bit) on views that exercise prism caps and walls
+// Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference
+// within a grey level, renderCameraPrevious bit for bit: the fourth step is exact) on views that exercise prism caps and walls
 // (under_ice: the inner face ahead, under the bottom cap, the outer face, along the arc; tile
 // frustum culling and the inline wall test), boxes, spheres and a mesh, a textured seabed and
 // a whole prism's walls and caps from beside and from above (wreck_site). CameraSimulator
@@ -94,8 +94,7 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
     pose.position_ned = {v.n, v.e, v.d};
     pose.yaw = v.yaw_deg * hrov::kDegToRad;
     const cv::Mat ref = renderCameraReference(small, w, pose, 1.5, 3);
-    EXPECT_EQ(cv::norm(ref, renderCameraPrevious(small, w, pose, 1.5, 3), cv::NORM_INF), 0.0)
-        << v.world << " previous";
+    const cv::Mat prev = renderCameraPrevious(small, w, pose, 1.5, 3);
     cv::Mat one;
     for (int threads : {1, 2, 3}) {
       CameraConfig c = small;
@@ -107,6 +106,7 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
         cv::absdiff(ref, img, diff);
         EXPECT_LE(cv::norm(ref, img, cv::NORM_INF), 1.0) << v.world;
         EXPECT_LE(cv::mean(diff.reshape(1))[0], 1e-3) << v.world;
+        EXPECT_EQ(cv::norm(prev, img, cv::NORM_INF), 0.0) << v.world << " previous";
       } else {
         EXPECT_EQ(cv::norm(one, img, cv::NORM_INF), 0.0) << v.world << " threads " << threads;
       }

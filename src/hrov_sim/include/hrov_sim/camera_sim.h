@@ -65,9 +65,9 @@ class CameraSimulator {
 cv::Mat renderCameraReference(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                               double t, std::uint64_t seed);
 
-// CameraSimulator::render after the second speed-up of issue 18 and before the third
+// CameraSimulator::render after the third speed-up of issue 18 and before the fourth
 // (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract; its
-// image is renderCameraReference's, bit for bit.
+// image is CameraSimulator::render's, bit for bit (within a grey level of the reference's).
 cv::Mat renderCameraPrevious(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                              double t, std::uint64_t seed);
 

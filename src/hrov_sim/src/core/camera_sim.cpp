@@ -24,18 +24,33 @@ namespace {
 constexpr int kTile = 16;
 constexpr float kAttenuationSteps = 64.0f;  // table nodes per metre (CameraSimulator)
 
+// A hull point as seen from the camera: v = x - o and the frustum test's tolerance
+// -1e-6 |v|, both independent of the tile, so computed once per frame (issue 18, fourth step).
+struct HullPoint {
+  Eigen::Vector3d v;
+  double tol;
+};
+
+std::vector<HullPoint> hullFrom(const std::vector<Eigen::Vector3d>& hull, const Eigen::Vector3d& o) {
+  std::vector<HullPoint> out;
+  out.reserve(hull.size());
+  for (const Eigen::Vector3d& x : hull) {
+    const Eigen::Vector3d v = x - o;
+    out.push_back(HullPoint{v, -1e-6 * v.norm()});
+  }
+  return out;
+}
+
 // True when every point of the hull lies outside one side plane of a tile's frustum (apex o,
 // inward unit normals): then no ray of the tile can hit inside the hull. The margin (1e-6 of
 // the distance, an angle of 1e-6 rad, far above the rounding of a ray direction or of a hit
 // test, far below a pixel's 1.8e-3 rad) keeps every primitive that a rounded hit test could
 // still accept, so culling never changes a hit.
-bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const Eigen::Vector3d& o,
-                    const std::vector<Eigen::Vector3d>& hull) {
+bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const std::vector<HullPoint>& hull) {
   for (const Eigen::Vector3d& n : planes) {
     bool all_out = true;
-    for (const Eigen::Vector3d& x : hull) {
-      const Eigen::Vector3d v = x - o;
-      if (n.dot(v) >= -1e-6 * v.norm()) {
+    for (const HullPoint& x : hull) {
+      if (n.dot(x.v) >= x.tol) {
         all_out = false;
         break;
       }
@@ -252,8 +267,12 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // Convex hulls of the split prisms' walls and caps (Scene::primitiveHull), for the tile
   // frustum test below.
   std::vector<std::vector<Eigen::Vector3d>> hulls(M);
+  std::vector<std::vector<HullPoint>> hull_views(M);  // the same seen from o (hullFrom)
   std::vector<char> has_hull(M);
-  for (int j = 0; j < M; ++j) has_hull[j] = scene.primitiveHull(j, &hulls[j]);
+  for (int j = 0; j < M; ++j) {
+    has_hull[j] = scene.primitiveHull(j, &hulls[j]);
+    hull_views[j] = hullFrom(hulls[j], o);
+  }
   // Walls of split prisms, tested inline per pixel (castRay) with what does not depend on the
   // ray computed once per frame: the same expressions as Scene::intersectPrimitive's
   // bounding-sphere rejection and wall test (raycast.cpp), so the same hits.
@@ -306,7 +325,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   struct Part {
     bool cap;
     int index;                          // in walls or caps
-    std::vector<Eigen::Vector3d> hull;  // where a hit of the part can lie
+    std::vector<HullPoint> hull;  // where a hit of the part can lie, seen from o (hullFrom)
   };
   struct WholePrism {
     Eigen::Vector3d oc;
@@ -327,16 +346,17 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     const std::vector<Eigen::Vector2d>& poly = ob.polygon_ne;
     const size_t m = poly.size();
     for (size_t i = 0, k = m - 1; i < m; k = i++) {
-      Part part{false, static_cast<int>(walls.size()), {}};
+      std::vector<Eigen::Vector3d> hull;
       for (size_t v : {k, i})
-        for (double z : {ob.top_depth, ob.bottom_depth})
-          part.hull.emplace_back(poly[v].x(), poly[v].y(), z);
+        for (double z : {ob.top_depth, ob.bottom_depth}) hull.emplace_back(poly[v].x(), poly[v].y(), z);
+      Part part{false, static_cast<int>(walls.size()), hullFrom(hull, o)};
       walls.push_back(makeWall(poly[k], poly[i], ob.top_depth, ob.bottom_depth, scene.owner(j)));
       wp.parts.push_back(std::move(part));
     }
     for (double zc : {ob.top_depth, ob.bottom_depth}) {
-      Part part{true, static_cast<int>(caps.size()), {}};
-      for (const Eigen::Vector2d& q : poly) part.hull.emplace_back(q.x(), q.y(), zc);
+      std::vector<Eigen::Vector3d> hull;
+      for (const Eigen::Vector2d& q : poly) hull.emplace_back(q.x(), q.y(), zc);
+      Part part{true, static_cast<int>(caps.size()), hullFrom(hull, o)};
       caps.push_back(Cap{zc, &poly, scene.owner(j)});
       wp.parts.push_back(std::move(part));
     }
@@ -445,6 +465,28 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     }
     return found;
   };
+  // The primitives' bounding spheres as seen from o, for the tile cone test below: what does
+  // not depend on the tile, once per frame (issue 18, fourth step; the same expressions as
+  // before, so the same candidates), spheres beyond the maximum range left out.
+  struct Bound {
+    int j;
+    bool outside;  // o outside the sphere: the cone test applies
+    Eigen::Vector3d v;
+    double dist, sr, cr;
+  };
+  std::vector<Bound> bounds;
+  for (int j = 0; j < M; ++j) {
+    Bound b{j, false, scene.boundCenter(j) - o, 0, 0, 0};
+    b.dist = b.v.norm();
+    const double r = scene.boundRadius(j);
+    if (b.dist - r > cfg_.max_range_m) continue;
+    b.outside = b.dist > r;
+    if (b.outside) {
+      b.sr = r / b.dist;
+      b.cr = std::sqrt(std::max(0.0, 1.0 - b.sr * b.sr));
+    }
+    bounds.push_back(b);
+  }
   std::vector<float>& img = radiance_;
   img.resize(static_cast<size_t>(W) * H * 3);  // every pixel is written below
   // Rows of tiles are dealt out to the threads (row k to thread k mod threads); every pixel
@@ -478,24 +520,19 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
           if (planes[q].dot(dc) < 0) planes[q] = -planes[q];
         }
         cand.clear();
-        for (int j = 0; j < M; ++j) {
-          const Eigen::Vector3d v = scene.boundCenter(j) - o;
-          const double dist = v.norm(), r = scene.boundRadius(j);
-          if (dist - r > cfg_.max_range_m) continue;
-          if (dist > r) {
-            // Skip when angle(dc, v) > half + asin(r / dist), compared as cosines (the sum stays
-            // below pi here: half < pi / 2 and asin < pi / 2); 1e-9 keeps borderline spheres.
-            const double sr = r / dist, cr = std::sqrt(std::max(0.0, 1.0 - sr * sr));
-            if (dc.dot(v) / dist < ch * cr - sh * sr - 1e-9) continue;
-          }
-          if (has_hull[j] && outsideFrustum(planes, o, hulls[j])) continue;
+        for (const Bound& b : bounds) {
+          const int j = b.j;
+          // Skip when angle(dc, v) > half + asin(r / dist), compared as cosines (the sum stays
+          // below pi here: half < pi / 2 and asin < pi / 2); 1e-9 keeps borderline spheres.
+          if (b.outside && dc.dot(b.v) / b.dist < ch * b.cr - sh * b.sr - 1e-9) continue;
+          if (has_hull[j] && outsideFrustum(planes, hull_views[j])) continue;
           if (wall_of[j] >= 0) {
             cand.push_back(Item{Kind::kSplitWall, wall_of[j], 0});
           } else if (prism_of[j] >= 0) {
             const size_t head = cand.size();
             cand.push_back(Item{Kind::kPrism, prism_of[j], 0});
             for (const Part& part : prisms[prism_of[j]].parts) {
-              if (outsideFrustum(planes, o, part.hull)) continue;
+              if (outsideFrustum(planes, part.hull)) continue;
               cand.push_back(Item{part.cap ? Kind::kPrismCap : Kind::kPrismWall, part.index, 0});
             }
             cand[head].parts = static_cast<int>(cand.size() - head - 1);

@@ -1,10 +1,10 @@
-// The camera simulator after the second exact speed-up of issue 18 (tile frustum culling of
-// split prism walls and caps, walls inline, both lamps in SSE2 lanes, the finishing stage on the
-// render threads) and before the third (whole prisms tested part by part inline, float
-// shading): kept as CameraSimulator::render was, but for a local radiance buffer, so that
-// camera_bench times it side by side with today's render. Its image is the reference's, bit
-// for bit (the tests and camera_bench check it).
-#include <emmintrin.h>
+// The camera simulator after the third speed-up of issue 18 (whole prisms tested part by part
+// inline, the surface shading in single precision with a tabulated exp(-c r)) and before the
+// fourth: kept as CameraSimulator::render was, but for a local radiance buffer and a local
+// attenuation table (built per call, about 2000 nodes: well below 1 % of a frame), so that
+// camera_bench times it side by side with today's render. Its image is today's render's, bit
+// for bit (the tests and camera_bench check it), and within a grey level of the reference's.
+#include "hrov_sim/camera_sim.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,10 +13,11 @@
 #include <thread>
 #include <vector>
 
+#include <emmintrin.h>
+
 #include "camera_sim_detail.h"
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
-#include "hrov_sim/camera_sim.h"
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
 
@@ -27,10 +28,7 @@ using camera_detail::TextureCache;
 
 namespace {
 constexpr int kTile = 16;
-
-struct LampLanes {
-  __m128d x, y, z;
-};
+constexpr float kAttenuationSteps = 64.0f;  // table nodes per metre (CameraSimulator)
 
 // True when every point of the hull lies outside one side plane of a tile's frustum (apex o,
 // inward unit normals): then no ray of the tile can hit inside the hull. The margin (1e-6 of
@@ -52,10 +50,25 @@ bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const Eigen::Vector3d& o
   }
   return false;
 }
+
+// Crossing-number point-in-polygon test, the same arithmetic as raycast.cpp's (the caps of
+// prisms that Scene keeps whole).
+bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
+  bool inside = false;
+  const size_t m = poly.size();
+  for (size_t i = 0, j = m - 1; i < m; j = i++) {
+    const Eigen::Vector2d &a = poly[j], &b = poly[i];
+    if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+      inside = !inside;
+  }
+  return inside;
+}
 }  // namespace
 
-// Same image formation as renderCameraReference (the previous implementation), with exact
-// shortcuts only (issue 18; camera_bench measures both and the difference of their images):
+// CameraSimulator::render as of the third step. Same image formation as renderCameraReference
+// (the previous implementation), with exact
+// shortcuts in its first two steps (issue 18; camera_bench measures both and the difference
+// of their images):
 //  - prism caps test point-in-polygon through a cell grid (Scene::accelerateCaps);
 //  - the tile culling compares cosines instead of calling acos per primitive, with a margin
 //    that keeps every primitive the acos test kept;
@@ -70,9 +83,33 @@ bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const Eigen::Vector3d& o
 //  - both lamps' illumination terms run in the two lanes of SSE2 registers (shade);
 //  - the finishing stage (exposure, gamma, noise) runs in row bands on the render threads,
 //    each band's noise generator advanced to its first draw.
+// and, third step (renderCameraPrevious is the renderer before it), exact in the geometry:
+//  - prisms that Scene keeps whole (a few edges, e.g. the wreck's hull) are tested part by part
+//    inline, each wall and cap culled per tile against the tile's frustum;
+//  - the flat seabed's intersection inline, the obstacles' colours once per frame, each tile
+//    row's ray directions two per SSE2 register;
+//  - valueNoise's floor through a truncating conversion (floorExact, the same value);
+// and, not bit for bit: the surface shading in single precision (shade: both lamps in two
+// lanes, the colour channels in the lanes of one register) with exp(-c r) from a table. The
+// image may then differ from the reference's by one grey level in rare channel values
+// (camera_bench and sonar_camera_test measure and bound it); it still does not depend on the
+// thread count.
 cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const VehiclePose& pose,
                              double t, std::uint64_t seed) {
   cfg_.validate();
+  // exp(-c r) per channel at r = i / kAttenuationSteps (CameraSimulator's constructor).
+  std::vector<float> attenuation_table;
+  {
+    const double reach = std::min(cfg_.max_range_m + cfg_.lamp_separation_m + 1.0, 1000.0);
+    const int nodes = static_cast<int>(std::ceil(reach * kAttenuationSteps)) + 2;
+    attenuation_table.resize(static_cast<size_t>(nodes) * 4);
+    for (int i = 0; i < nodes; ++i)
+      for (int k = 0; k < 4; ++k)
+        attenuation_table[static_cast<size_t>(i) * 4 + k] =
+            k < 3 ? static_cast<float>(
+                        std::exp(-cfg_.attenuation_per_m[k] * (i / double(kAttenuationSteps))))
+                  : 0.0f;
+  }
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
       !std::isfinite(pose.yaw) || !std::isfinite(t))
     throw std::invalid_argument("renderCameraPrevious: non-finite pose or time");
@@ -95,78 +132,97 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
   const Eigen::Array3d Binf = cfg_.backscatter_coeff.array() * E0 * expNeg4(kd, camDepth) +
                               cfg_.lamp_backscatter * cfg_.lamp_power;
 
-  // Shading of a surface point p (unit normal n) at range `range`: the irradiance E (downwelling
-  // light plus both lamps) and the transmittance tr of the path back to the camera. The two
-  // lamps run in the two lanes of SSE2 registers, and the five single-precision exponentials
-  // of a point (downwelling, path, the lamps' lobes and their paths) in four registers
-  // evaluated together; each lane runs the operations of renderCameraReference's scalar code
-  // in its order, so the result has the same bits.
-  const LampLanes lampx{_mm_set_pd(lamps[1].x(), lamps[0].x()),
-                        _mm_set_pd(lamps[1].y(), lamps[0].y()),
-                        _mm_set_pd(lamps[1].z(), lamps[0].z())};
-  auto shade = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n, double range,
-                   Eigen::Array3d* E, Eigen::Array3d* tr) {
-    const LampLanes& lx = lampx;
-    const __m128d zero = _mm_setzero_pd();
-    const __m128d l0 = _mm_sub_pd(_mm_set1_pd(p.x()), lx.x),
-                  l1 = _mm_sub_pd(_mm_set1_pd(p.y()), lx.y),
-                  l2 = _mm_sub_pd(_mm_set1_pd(p.z()), lx.z);
-    // dl = max(|l|, 0.05), |l| = sqrt((l0^2 + l1^2) + l2^2) as Eigen's norm sums it.
-    const __m128d dl =
-        _mm_max_pd(_mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(l0, l0), _mm_mul_pd(l1, l1)),
-                                          _mm_mul_pd(l2, l2))),
-                   _mm_set1_pd(0.05));
-    const __m128d h0 = _mm_div_pd(l0, dl), h1 = _mm_div_pd(l1, dl), h2 = _mm_div_pd(l2, dl);
-    const __m128d cos_axis =
-        _mm_max_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(h0, _mm_set1_pd(axis.x())),
-                                         _mm_mul_pd(h1, _mm_set1_pd(axis.y()))),
-                              _mm_mul_pd(h2, _mm_set1_pd(axis.z()))),
-                   zero);
-    const __m128d ndot = _mm_add_pd(
-        _mm_add_pd(_mm_mul_pd(_mm_set1_pd(n.x()), h0), _mm_mul_pd(_mm_set1_pd(n.y()), h1)),
-        _mm_mul_pd(_mm_set1_pd(n.z()), h2));
-    const __m128d cos_surf = _mm_max_pd(_mm_xor_pd(ndot, _mm_set1_pd(-0.0)), zero);
-    // A lamp lights p when both cosines are > 0 (the reference's `continue` otherwise).
-    const int lit =
-        _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(cos_axis, zero), _mm_cmpgt_pd(cos_surf, zero)));
-    // Lobe cos^k = fastExp(k * fastLn(cos)): its argument in single precision, lanes 0 and 1.
-    alignas(16) float lobe_arg[4];
-    _mm_store_ps(lobe_arg,
-                 _mm_mul_ps(_mm_set1_ps(static_cast<float>(cfg_.lamp_cos_exponent)),
-                            _mm_mul_ps(_mm_set1_ps(0.69314718f),
-                                       camera_detail::fastLog2x4(_mm_cvtpd_ps(cos_axis)))));
-    alignas(16) double dk[2];
-    _mm_store_pd(dk, dl);
-    const double pz = std::max(0.0, p.z());
-    auto args = [](const Eigen::Vector3d& k, double x, float last) {
-      return _mm_set_ps(last, static_cast<float>(-k.z() * x), static_cast<float>(-k.y() * x),
-                        static_cast<float>(-k.x() * x));
-    };
-    alignas(16) float down[4], path[4], lamp0[4], lamp1[4];
-    _mm_store_ps(down, camera_detail::fastExp4(args(kd, pz, lobe_arg[0])));
-    _mm_store_ps(path, camera_detail::fastExp4(args(c, range, lobe_arg[1])));
-    _mm_store_ps(lamp0, camera_detail::fastExp4(args(c, dk[0], 0.0f)));
-    _mm_store_ps(lamp1, camera_detail::fastExp4(args(c, dk[1], 0.0f)));
-    *E = E0 * Eigen::Array3d(down[0], down[1], down[2]) * (0.35 + 0.65 * std::max(0.0, -n.z()));
-    if (lit) {
-      // ((P * cos^k) * cosSurf) / (dl * dl), per lamp.
-      const __m128d w = _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(cfg_.lamp_power),
-                                                         _mm_set_pd(static_cast<double>(path[3]),
-                                                                    static_cast<double>(down[3]))),
-                                              cos_surf),
-                                   _mm_mul_pd(dl, dl));
-      alignas(16) double wk[2];
-      _mm_store_pd(wk, w);
-      if (lit & 1) *E += wk[0] * Eigen::Array3d(lamp0[0], lamp0[1], lamp0[2]);
-      if (lit & 2) *E += wk[1] * Eigen::Array3d(lamp1[0], lamp1[1], lamp1[2]);
+  // exp(-c r) per channel as (R, G, B, 0): the table of the constructor, linearly
+  // interpolated, or fastExp4 beyond it.
+  const float* atab = attenuation_table.data();
+  const float atab_last = static_cast<float>(attenuation_table.size() / 4 - 1);
+  const __m128 neg_c = _mm_set_ps(0.f, static_cast<float>(-c.z()), static_cast<float>(-c.y()),
+                                  static_cast<float>(-c.x()));
+  auto attenuationAt = [&](float r) {
+    const float u = r * kAttenuationSteps;
+    if (!(u >= 0.f && u < atab_last))
+      return camera_detail::fastExp4(_mm_mul_ps(neg_c, _mm_set1_ps(r)));
+    const int i = static_cast<int>(u);
+    const __m128 lo = _mm_loadu_ps(atab + 4 * i), hi = _mm_loadu_ps(atab + 4 * i + 4);
+    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(u - static_cast<float>(i)), _mm_sub_ps(hi, lo)));
+  };
+  // Shading of a surface point at range t along the unit ray d (normal n) in single precision
+  // (issue 18, third step; renderCameraReference shades in double): returns
+  // L = albedo E tr + B_inf (1 - tr) as (R, G, B, 0) with the irradiance
+  //   E = E0 exp(-K_d max(0, z)) (0.35 + 0.65 max(0, -n_z))
+  //       + sum over both lamps (in two lanes) of P cos_axis^k cos_surf / dl^2 exp(-c dl)
+  // and the path's transmittance tr = exp(-c t). The lamp vectors are taken from the camera
+  // (t d - lamp offset) so that single precision keeps millimetres; exp(-c r) comes from the
+  // per-channel table attenuationAt (linear interpolation, relative error below 1e-5), the
+  // downwelling exponential and the lobe cos^k = exp(k ln cos) from fastExp4 / fastLog2x4.
+  const Eigen::Vector3d lamp_off[2] = {lamps[0] - o, lamps[1] - o};
+  const __m128 lox = _mm_set_ps(0.f, 0.f, static_cast<float>(lamp_off[1].x()),
+                                static_cast<float>(lamp_off[0].x())),
+               loy = _mm_set_ps(0.f, 0.f, static_cast<float>(lamp_off[1].y()),
+                                static_cast<float>(lamp_off[0].y())),
+               loz = _mm_set_ps(0.f, 0.f, static_cast<float>(lamp_off[1].z()),
+                                static_cast<float>(lamp_off[0].z()));
+  const __m128 axx = _mm_set1_ps(static_cast<float>(axis.x())),
+               axy = _mm_set1_ps(static_cast<float>(axis.y())),
+               axz = _mm_set1_ps(static_cast<float>(axis.z()));
+  const __m128 neg_kd = _mm_set_ps(0.f, static_cast<float>(-kd.z()), static_cast<float>(-kd.y()),
+                                   static_cast<float>(-kd.x()));
+  const __m128 e0 = _mm_set_ps(0.f, static_cast<float>(E0[2]), static_cast<float>(E0[1]),
+                               static_cast<float>(E0[0]));
+  const __m128 binf = _mm_set_ps(0.f, static_cast<float>(Binf[2]), static_cast<float>(Binf[1]),
+                                 static_cast<float>(Binf[0]));
+  const __m128 lobe_k =
+      _mm_set1_ps(static_cast<float>(cfg_.lamp_cos_exponent) * 0.69314718f);  // k ln 2
+  const __m128 power = _mm_set1_ps(static_cast<float>(cfg_.lamp_power));
+  auto shade = [&](const Eigen::Vector3d& d, double t, double pz, const Eigen::Vector3d& n,
+                   const Eigen::Array3d& albedo) {
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 tf = _mm_set1_ps(static_cast<float>(t));
+    const __m128 l0 = _mm_sub_ps(_mm_mul_ps(tf, _mm_set1_ps(static_cast<float>(d.x()))), lox),
+                 l1 = _mm_sub_ps(_mm_mul_ps(tf, _mm_set1_ps(static_cast<float>(d.y()))), loy),
+                 l2 = _mm_sub_ps(_mm_mul_ps(tf, _mm_set1_ps(static_cast<float>(d.z()))), loz);
+    const __m128 dl =
+        _mm_max_ps(_mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(l0, l0), _mm_mul_ps(l1, l1)),
+                                          _mm_mul_ps(l2, l2))),
+                   _mm_set1_ps(0.05f));
+    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), dl);
+    const __m128 h0 = _mm_mul_ps(l0, inv), h1 = _mm_mul_ps(l1, inv), h2 = _mm_mul_ps(l2, inv);
+    const __m128 cos_axis =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, axx), _mm_mul_ps(h1, axy)), _mm_mul_ps(h2, axz));
+    const __m128 cos_surf = _mm_sub_ps(
+        zero, _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, _mm_set1_ps(static_cast<float>(n.x()))),
+                                    _mm_mul_ps(h1, _mm_set1_ps(static_cast<float>(n.y())))),
+                         _mm_mul_ps(h2, _mm_set1_ps(static_cast<float>(n.z())))));
+    // A lamp lights the point when both cosines are > 0 (lanes 2, 3: no lamp).
+    const __m128 lit = _mm_and_ps(_mm_cmpgt_ps(cos_axis, zero), _mm_cmpgt_ps(cos_surf, zero));
+    const int lit_mask = _mm_movemask_ps(lit) & 3;
+    const __m128 down =
+        camera_detail::fastExp4(_mm_mul_ps(neg_kd, _mm_set1_ps(static_cast<float>(pz))));
+    __m128 E = _mm_mul_ps(_mm_mul_ps(e0, down),
+                          _mm_set1_ps(static_cast<float>(0.35 + 0.65 * std::max(0.0, -n.z()))));
+    if (lit_mask) {
+      // P cos_axis^k cos_surf / dl^2, per lamp (0 where unlit).
+      const __m128 lobe = camera_detail::fastExp4(
+          _mm_mul_ps(lobe_k, camera_detail::fastLog2x4(_mm_max_ps(cos_axis, _mm_set1_ps(1e-30f)))));
+      const __m128 w = _mm_and_ps(
+          lit, _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(power, lobe), cos_surf), _mm_mul_ps(inv, inv)));
+      alignas(16) float wk[4], dk[4];
+      _mm_store_ps(wk, w);
+      _mm_store_ps(dk, dl);
+      if (lit_mask & 1) E = _mm_add_ps(E, _mm_mul_ps(_mm_set1_ps(wk[0]), attenuationAt(dk[0])));
+      if (lit_mask & 2) E = _mm_add_ps(E, _mm_mul_ps(_mm_set1_ps(wk[1]), attenuationAt(dk[1])));
     }
-    *tr = Eigen::Array3d(path[0], path[1], path[2]);
+    const __m128 tr = attenuationAt(static_cast<float>(t));
+    const __m128 alb = _mm_set_ps(0.f, static_cast<float>(albedo[2]), static_cast<float>(albedo[1]),
+                                  static_cast<float>(albedo[0]));
+    return _mm_add_ps(_mm_mul_ps(_mm_mul_ps(alb, E), tr),
+                      _mm_mul_ps(binf, _mm_sub_ps(_mm_set1_ps(1.0f), tr)));
   };
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
   };
   // Pixel-centre image-plane coordinates, the same expressions as pixelDir(x + 0.5, y + 0.5).
-  std::vector<double> ax(W), by(H);
+  std::vector<double> ax(W + 1, 0.0), by(H);  // + 1: the pairs below may read one past
   for (int x = 0; x < W; ++x) ax[x] = (x + 0.5 - 0.5 * W) / f;
   for (int y = 0; y < H; ++y) by[y] = (y + 0.5 - 0.5 * H) / f;
   // Convex hulls of the split prisms' walls and caps (Scene::primitiveHull), for the tile
@@ -178,70 +234,186 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
   // ray computed once per frame: the same expressions as Scene::intersectPrimitive's
   // bounding-sphere rejection and wall test (raycast.cpp), so the same hits.
   struct Wall {
-    Eigen::Vector3d oc;  // bounding-sphere centre - o
+    Eigen::Vector3d oc;  // bounding-sphere centre - o (split walls)
     double oc2, br2, br, ex, ey, rx, ry, num, top, bottom;
     Eigen::Vector3d normal;  // unnormalised side, as rayWall builds it
     int owner;
+  };
+  // The wall from polygon vertex a to vertex b of obstacle `owner` (rayWall's expressions).
+  auto makeWall = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double top, double bottom,
+                      int owner) {
+    Wall wl{};
+    const Eigen::Vector2d e = b - a;
+    wl.ex = e.x();
+    wl.ey = e.y();
+    wl.rx = a.x() - o.x();
+    wl.ry = a.y() - o.y();
+    wl.num = wl.rx * (-e.y()) - wl.ry * (-e.x());
+    wl.top = top;
+    wl.bottom = bottom;
+    wl.normal = Eigen::Vector3d(e.y(), -e.x(), 0).normalized();
+    wl.owner = owner;
+    return wl;
   };
   std::vector<Wall> walls;
   std::vector<int> wall_of(M, -1);
   for (int j = 0; j < M; ++j) {
     if (!has_hull[j] || !scene.primitiveIsWall(j)) continue;
     const std::vector<Eigen::Vector3d>& hp = hulls[j];
-    Wall wl;
+    Wall wl = makeWall(Eigen::Vector2d(hp[0].x(), hp[0].y()), Eigen::Vector2d(hp[2].x(), hp[2].y()),
+                       hp[0].z(), hp[1].z(), scene.owner(j));
     wl.oc = scene.boundCenter(j) - o;
     wl.oc2 = wl.oc.squaredNorm();
     wl.br = scene.boundRadius(j);
     wl.br2 = wl.br * wl.br;
-    const Eigen::Vector2d a(hp[0].x(), hp[0].y()), e = Eigen::Vector2d(hp[2].x(), hp[2].y()) - a;
-    wl.ex = e.x();
-    wl.ey = e.y();
-    wl.rx = a.x() - o.x();
-    wl.ry = a.y() - o.y();
-    wl.num = wl.rx * (-e.y()) - wl.ry * (-e.x());
-    wl.top = hp[0].z();
-    wl.bottom = hp[1].z();
-    wl.normal = Eigen::Vector3d(e.y(), -e.x(), 0).normalized();
-    wl.owner = scene.owner(j);
     wall_of[j] = static_cast<int>(walls.size());
     walls.push_back(wl);
   }
+  // Prisms that Scene keeps whole (few edges; one primitive each, tested by rayPrism: every
+  // wall in polygon order, then the top and the bottom cap, against a running best range):
+  // tested here part by part in that order after the prism's bounding-sphere rejection, so
+  // the same hits, and each part culled per tile against the tile's frustum like the split
+  // prisms' walls and caps (a camera next to the wreck's hull has it in every tile).
+  struct Cap {
+    double zc;
+    const std::vector<Eigen::Vector2d>* poly;
+    int owner;
+  };
+  struct Part {
+    bool cap;
+    int index;                          // in walls or caps
+    std::vector<Eigen::Vector3d> hull;  // where a hit of the part can lie
+  };
+  struct WholePrism {
+    Eigen::Vector3d oc;
+    double oc2, br, br2;
+    std::vector<Part> parts;
+  };
+  std::vector<Cap> caps;
+  std::vector<WholePrism> prisms;
+  std::vector<int> prism_of(M, -1);
+  for (int j = 0; j < M; ++j) {
+    const Obstacle& ob = scene.obstacles()[scene.owner(j)];
+    if (has_hull[j] || ob.type != Obstacle::Type::kPrism || ob.polygon_ne.size() < 3) continue;
+    WholePrism wp;
+    wp.oc = scene.boundCenter(j) - o;
+    wp.oc2 = wp.oc.squaredNorm();
+    wp.br = scene.boundRadius(j);
+    wp.br2 = wp.br * wp.br;
+    const std::vector<Eigen::Vector2d>& poly = ob.polygon_ne;
+    const size_t m = poly.size();
+    for (size_t i = 0, k = m - 1; i < m; k = i++) {
+      Part part{false, static_cast<int>(walls.size()), {}};
+      for (size_t v : {k, i})
+        for (double z : {ob.top_depth, ob.bottom_depth})
+          part.hull.emplace_back(poly[v].x(), poly[v].y(), z);
+      walls.push_back(makeWall(poly[k], poly[i], ob.top_depth, ob.bottom_depth, scene.owner(j)));
+      wp.parts.push_back(std::move(part));
+    }
+    for (double zc : {ob.top_depth, ob.bottom_depth}) {
+      Part part{true, static_cast<int>(caps.size()), {}};
+      for (const Eigen::Vector2d& q : poly) part.hull.emplace_back(q.x(), q.y(), zc);
+      caps.push_back(Cap{zc, &poly, scene.owner(j)});
+      wp.parts.push_back(std::move(part));
+    }
+    prism_of[j] = static_cast<int>(prisms.size());
+    prisms.push_back(std::move(wp));
+  }
+  // A tile's candidate list: what castRay tests, in Scene's primitive order.
+  enum class Kind : std::uint8_t { kPrimitive, kSplitWall, kPrism, kPrismWall, kPrismCap };
+  struct Item {
+    Kind kind;
+    int index;  // primitive, wall, prism or cap
+    int parts;  // kPrism: how many of its parts follow
+  };
   // Scene::intersect over the candidates (same order, same updates of the best range), with the
-  // walls inline.
+  // walls and whole prisms inline.
   constexpr double kEps = 1e-9;  // raycast.cpp's
-  auto castRay = [&](const Eigen::Vector3d& d, const std::vector<int>& cand, RayHit* hit) {
+  const bool flat_seabed = world.seabed_grid.empty();
+  const double seabed_depth = world.seabed_depth;
+  // Obstacle colours (Scene::color), once per frame.
+  std::vector<Eigen::Array3d> colors(scene.obstacles().size());
+  for (size_t k = 0; k < colors.size(); ++k) colors[k] = scene.color(static_cast<int>(k)).array();
+  auto castRay = [&](const Eigen::Vector3d& d, const std::vector<Item>& cand, RayHit* hit) {
     double best = cfg_.max_range_m, t;
     Eigen::Vector3d nn;
     bool found = false;
-    for (int i : cand) {
-      const int wi = wall_of[i];
-      if (wi >= 0) {
-        const Wall& wl = walls[wi];
-        const double along = wl.oc.dot(d);
-        const double perp2 = wl.oc2 - along * along;
-        if (perp2 > wl.br2 || along < -wl.br || along - wl.br > best) continue;
-        const double den = d.x() * (-wl.ey) - d.y() * (-wl.ex);
-        if (std::abs(den) < kEps) continue;
-        const double th = wl.num / den;
-        if (th <= kEps || th > best) continue;
-        const double u = (d.x() * wl.ry - d.y() * wl.rx) / den;
-        if (u < 0 || u > 1) continue;
-        const double z = o.z() + th * d.z();
-        if (z < wl.top || z > wl.bottom) continue;
-        best = th;
-        hit->t = th;
-        hit->normal = wl.normal.dot(d) > 0 ? Eigen::Vector3d(-wl.normal) : wl.normal;
-        hit->object = wl.owner;
-        found = true;
-      } else if (scene.intersectPrimitive(i, o, d, best, &t, &nn)) {
-        best = t;
-        hit->t = t;
-        hit->normal = nn;
-        hit->object = scene.owner(i);
-        found = true;
+    // rayWall against the running best range.
+    auto wallTest = [&](const Wall& wl) {
+      const double den = d.x() * (-wl.ey) - d.y() * (-wl.ex);
+      if (std::abs(den) < kEps) return;
+      const double th = wl.num / den;
+      if (th <= kEps || th > best) return;
+      const double u = (d.x() * wl.ry - d.y() * wl.rx) / den;
+      if (u < 0 || u > 1) return;
+      const double z = o.z() + th * d.z();
+      if (z < wl.top || z > wl.bottom) return;
+      best = th;
+      hit->t = th;
+      hit->normal = wl.normal.dot(d) > 0 ? Eigen::Vector3d(-wl.normal) : wl.normal;
+      hit->object = wl.owner;
+      found = true;
+    };
+    // Bounding-sphere rejection of intersectPrimitive.
+    auto sphereOut = [&](const Eigen::Vector3d& oc, double oc2, double br, double br2) {
+      const double along = oc.dot(d);
+      const double perp2 = oc2 - along * along;
+      return perp2 > br2 || along < -br || along - br > best;
+    };
+    const size_t n = cand.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Item& it = cand[k];
+      switch (it.kind) {
+        case Kind::kSplitWall: {
+          const Wall& wl = walls[it.index];
+          if (!sphereOut(wl.oc, wl.oc2, wl.br, wl.br2)) wallTest(wl);
+          break;
+        }
+        case Kind::kPrism: {
+          const WholePrism& wp = prisms[it.index];
+          if (sphereOut(wp.oc, wp.oc2, wp.br, wp.br2)) k += it.parts;
+          break;
+        }
+        case Kind::kPrismWall:
+          wallTest(walls[it.index]);
+          break;
+        case Kind::kPrismCap: {  // rayCap with the crossing test (pointInPolygon)
+          const Cap& cp = caps[it.index];
+          if (std::abs(d.z()) <= kEps) break;
+          const double th = (cp.zc - o.z()) / d.z();
+          if (th <= kEps || th > best) break;
+          const double x = o.x() + th * d.x(), y = o.y() + th * d.y();
+          if (!insidePolygon(*cp.poly, x, y)) break;
+          best = th;
+          hit->t = th;
+          hit->normal = Eigen::Vector3d(0, 0, d.z() > 0 ? -1 : 1);
+          hit->object = cp.owner;
+          found = true;
+          break;
+        }
+        case Kind::kPrimitive:
+        default:
+          if (scene.intersectPrimitive(it.index, o, d, best, &t, &nn)) {
+            best = t;
+            hit->t = t;
+            hit->normal = nn;
+            hit->object = scene.owner(it.index);
+            found = true;
+          }
+          break;
       }
     }
-    if (scene.intersectSeabed(o, d, best, &t, &nn)) {
+    if (flat_seabed) {  // Scene::intersectSeabed's flat case, inline
+      if (d.z() > kEps) {
+        const double th = (seabed_depth - o.z()) / d.z();
+        if (th > kEps && th <= best) {
+          hit->t = th;
+          hit->normal = Eigen::Vector3d(0, 0, -1);
+          hit->object = RayHit::kSeabed;
+          found = true;
+        }
+      }
+    } else if (scene.intersectSeabed(o, d, best, &t, &nn)) {
       hit->t = t;
       hit->normal = nn;
       hit->object = RayHit::kSeabed;
@@ -249,14 +421,15 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
     }
     return found;
   };
-  std::vector<float> img(static_cast<size_t>(W) * H * 3);
+  std::vector<float> img;
+  img.resize(static_cast<size_t>(W) * H * 3);  // every pixel is written below
   // Rows of tiles are dealt out to the threads (row k to thread k mod threads); every pixel
   // is computed the same way whichever thread renders it, so the image does not depend on
   // the thread count.
   const int rows_of_tiles = (H + kTile - 1) / kTile;
   const int nthreads = std::min(cfg_.threads, rows_of_tiles);
   auto renderRows = [&](int first) {
-    std::vector<int> cand;
+    std::vector<Item> cand;
     TextureCache tc;
     for (int ty = first * kTile; ty < H; ty += nthreads * kTile)
       for (int tx = 0; tx < W; tx += kTile) {
@@ -292,17 +465,39 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
             if (dc.dot(v) / dist < ch * cr - sh * sr - 1e-9) continue;
           }
           if (has_hull[j] && outsideFrustum(planes, o, hulls[j])) continue;
-          cand.push_back(j);
+          if (wall_of[j] >= 0) {
+            cand.push_back(Item{Kind::kSplitWall, wall_of[j], 0});
+          } else if (prism_of[j] >= 0) {
+            const size_t head = cand.size();
+            cand.push_back(Item{Kind::kPrism, prism_of[j], 0});
+            for (const Part& part : prisms[prism_of[j]].parts) {
+              if (outsideFrustum(planes, o, part.hull)) continue;
+              cand.push_back(Item{part.cap ? Kind::kPrismCap : Kind::kPrismWall, part.index, 0});
+            }
+            cand[head].parts = static_cast<int>(cand.size() - head - 1);
+            if (cand[head].parts == 0) cand.pop_back();  // no part can be hit in this tile
+          } else {
+            cand.push_back(Item{Kind::kPrimitive, j, 0});
+          }
         }
-        for (int y = ty; y < ty + th; ++y)
+        for (int y = ty; y < ty + th; ++y) {
+          // The row's ray directions, (Rc * Vector3d(1, ax, by).normalized()) written out in
+          // Eigen's order of operations, two pixels per SSE2 register (the same IEEE double
+          // operations lane by lane, so the same bits).
+          alignas(16) double dir[3][kTile + 1];
+          const __m128d one = _mm_set1_pd(1.0), byv = _mm_set1_pd(by[y]);
+          for (int x = tx, k = 0; x < tx + tw; x += 2, k += 2) {
+            const __m128d a = _mm_loadu_pd(&ax[x]);
+            const __m128d q =
+                _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(one, _mm_mul_pd(a, a)), _mm_mul_pd(byv, byv)));
+            const __m128d v0 = _mm_div_pd(one, q), v1 = _mm_div_pd(a, q), v2 = _mm_div_pd(byv, q);
+            for (int r = 0; r < 3; ++r)
+              _mm_store_pd(&dir[r][k], _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(Rc(r, 0)), v0),
+                                                             _mm_mul_pd(_mm_set1_pd(Rc(r, 1)), v1)),
+                                                  _mm_mul_pd(_mm_set1_pd(Rc(r, 2)), v2)));
+          }
           for (int x = tx; x < tx + tw; ++x) {
-            // (Rc * Vector3d(1, ax, by).normalized()), written out in Eigen's order of operations
-            // (same bits; avoids a store-forwarding stall of the temporary).
-            const double q = std::sqrt((1.0 + ax[x] * ax[x]) + by[y] * by[y]);
-            const double v0 = 1.0 / q, v1 = ax[x] / q, v2 = by[y] / q;
-            const Eigen::Vector3d d((Rc(0, 0) * v0 + Rc(0, 1) * v1) + Rc(0, 2) * v2,
-                                    (Rc(1, 0) * v0 + Rc(1, 1) * v1) + Rc(1, 2) * v2,
-                                    (Rc(2, 0) * v0 + Rc(2, 1) * v1) + Rc(2, 2) * v2);
+            const Eigen::Vector3d d(dir[0][x - tx], dir[1][x - tx], dir[2][x - tx]);
             RayHit hit;
             Eigen::Array3d L;
             if (castRay(d, cand, &hit)) {
@@ -315,12 +510,15 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
                                              cfg_.texture_seed + 11, &tc.obj1);
                 const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(),
                                              cfg_.texture_seed + 12, &tc.obj2);
-                albedo = scene.color(hit.object).array() * (0.6 + 0.5 * nz + 0.3 * nf);
+                albedo = colors[hit.object] * (0.6 + 0.5 * nz + 0.3 * nf);
               }
-              const Eigen::Vector3d& n = hit.normal;
-              Eigen::Array3d E, tr;
-              shade(p, n, hit.t, &E, &tr);
-              L = albedo * E * tr + Binf * (1 - tr);
+              alignas(16) float rgb[4];
+              _mm_store_ps(rgb, shade(d, hit.t, std::max(0.0, p.z()), hit.normal, albedo));
+              float* px = &img[(static_cast<size_t>(y) * W + x) * 3];
+              px[0] = rgb[2];  // BGR
+              px[1] = rgb[1];
+              px[2] = rgb[0];
+              continue;
             } else if (d.z() < -1e-6 && -o.z() / d.z() < cfg_.max_range_m) {
               // Looking up at the sea surface (Snell's window): bright, attenuated.
               const Eigen::Array3d tr = expNeg4(c, -o.z() / d.z());
@@ -333,6 +531,7 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
             px[1] = static_cast<float>(L[1]);
             px[2] = static_cast<float>(L[0]);
           }
+        }
       }
   };
   std::vector<std::thread> pool;

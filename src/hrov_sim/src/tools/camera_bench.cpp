@@ -1,11 +1,11 @@
 // Camera simulator speed, side by side with the previous implementations (issue 18):
 // renderCameraReference (camera_sim_reference.cpp, the renderer before issue 18),
-// renderCameraPrevious (camera_sim_previous.cpp, after the second speed-up, 1 thread) and
+// renderCameraPrevious (camera_sim_previous.cpp, after the third speed-up, 1 thread) and
 // CameraSimulator::render with 1 thread and with 2 threads (CameraConfig::threads), the four
 // interleaved in the same run on the same poses (render shades in single precision since the
 // third step of issue 18, so its image may differ from the reference's by a grey level in
-// rare channel values; previous and reference agree bit for bit, and render's 1- and 2-thread
-// images too). Prints median wall-clock frame times, their
+// rare channel values; since the fourth step render and previous agree bit for bit, and
+// render's 1- and 2-thread images too). Prints median wall-clock frame times, their
 // ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
 // it adds both threads' time), and how far the images differ from the reference's (max /
 // mean absolute difference per 8-bit channel value, share of differing channel values).
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     two.threads = 2;
     const hrov_sim::CameraSimulator cam1(one), cam2(two);
     std::vector<double> t_ref, t_prev, t_one, t_two, c_ref, c_prev, c_one, c_two;
-    double max_diff = 0, sum_diff = 0, n_vals = 0, n_diff = 0;
+    double max_diff = 0, sum_diff = 0, n_vals = 0, n_diff = 0, max_prev = 0;
     std::printf(
         "camera_bench: %dx%d, %d repetitions per view, interleaved (reference, previous, new 1 "
         "thread, new 2 threads)\n",
@@ -134,8 +134,7 @@ int main(int argc, char** argv) {
         throw std::runtime_error("image sizes or types differ");
       if (cv::norm(b, c, cv::NORM_INF) != 0)
         throw std::runtime_error("1-thread and 2-thread images differ");
-      if (cv::norm(a, e, cv::NORM_INF) != 0)
-        throw std::runtime_error("the previous renderer's image differs from the reference's");
+      max_prev = std::max(max_prev, cv::norm(b, e, cv::NORM_INF));
       cv::Mat d;
       cv::absdiff(a, b, d);
       double mx = 0;
@@ -172,8 +171,8 @@ int main(int argc, char** argv) {
         median(c_ref) / median(c_one), median(c_two));
     std::printf(
         "camera_bench: images new vs reference: |diff| max %.0f mean %.4f grey levels, %.3f %% of "
-        "channel values differ; previous == reference, 1 and 2 threads identical\n",
-        max_diff, sum_diff / n_vals, 100.0 * n_diff / n_vals);
+        "channel values differ; new vs previous |diff| max %.0f; 1 and 2 threads identical\n",
+        max_diff, sum_diff / n_vals, 100.0 * n_diff / n_vals, max_prev);
     if (!poses_file.empty()) {
       std::ifstream in(poses_file);
       if (!in) throw std::invalid_argument("--poses: cannot read " + poses_file);
