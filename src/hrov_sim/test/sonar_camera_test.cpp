@@ -12,6 +12,8 @@
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
 
+#include "../src/core/camera_sim_detail.h"  // NoiseCells16 (internal to hrov_sim_core)
+
 using namespace hrov_sim;
 
 TEST(CameraSim, BoxInFrontChangesTheCentre) {
@@ -175,6 +177,26 @@ TEST(CameraSim, ScenarioFramesNearTheReference) {
   }
   EXPECT_EQ(frames, 8);
   EXPECT_LE(sum / vals, 1e-3);
+}
+
+// Issue 18, fourth step: valueNoise through the 16-cell cache (camera_detail::NoiseCells16)
+// gives valueNoise's value bit for bit, on a scan that walks cells forwards and backwards,
+// on both sides of 0 and across lattice lines, and with two seeds sharing one cache.
+TEST(CameraSim, NoiseCacheSameValues) {
+  camera_detail::NoiseCells16 cache;
+  ValueNoiseCell last;
+  int n = 0;
+  for (int row = 0; row < 60; ++row)
+    for (int k = 0; k < 200; ++k) {
+      const double x = -7.3 + 0.071 * (row % 2 ? 199 - k : k), y = -3.9 + 0.137 * row;
+      const std::uint64_t seed = (k % 7 == 0) ? 12 : 11;
+      const double plain = valueNoise(x, y, seed);
+      ASSERT_EQ(camera_detail::valueNoise(x, y, seed, &cache), plain) << x << " " << y;
+      ASSERT_EQ(valueNoise(x, y, seed, &last), plain) << x << " " << y;
+      ++n;
+    }
+  EXPECT_EQ(n, 12000);
+  EXPECT_EQ(camera_detail::valueNoise(2.5, -1.5, 3, static_cast<camera_detail::NoiseCells16*>(nullptr)), valueNoise(2.5, -1.5, 3));
 }
 
 // Scene::accelerateCaps: the cap grid gives the same hits as the crossing test, on rays

@@ -18,7 +18,7 @@
 namespace hrov_sim {
 using camera_detail::expNeg4;
 using camera_detail::seabedAlbedo;
-using camera_detail::TextureCache;
+using camera_detail::TextureCache16;
 
 namespace {
 constexpr int kTile = 16;
@@ -646,7 +646,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const int nthreads = std::min(cfg_.threads, rows_of_tiles);
   auto renderRows = [&](int first) {
     std::vector<Item> cand;
-    TextureCache tc;
+    TextureCache16 tc;  // 16 noise cells per texture layer
     for (int ty = first * kTile; ty < H; ty += nthreads * kTile)
       for (int tx = 0; tx < W; tx += kTile) {
         // Tile cone: centre ray and half angle; obstacles whose bounding sphere meets it.
@@ -735,10 +735,12 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
               if (hit.object == RayHit::kSeabed) {
                 albedo = seabedAlbedo(p, cfg_.texture_seed, &tc);
               } else {
-                const double nz = valueNoise(1.7 * p.x() + 1.1 * p.z(), 1.7 * p.y() - 0.9 * p.z(),
-                                             cfg_.texture_seed + 11, &tc.obj1);
-                const double nf = valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(),
-                                             cfg_.texture_seed + 12, &tc.obj2);
+                const double nz =
+                    camera_detail::valueNoise(1.7 * p.x() + 1.1 * p.z(), 1.7 * p.y() - 0.9 * p.z(),
+                                              cfg_.texture_seed + 11, &tc.obj1);
+                const double nf =
+                    camera_detail::valueNoise(7.0 * p.x() + 5.0 * p.z(), 7.0 * p.y() - 4.0 * p.z(),
+                                              cfg_.texture_seed + 12, &tc.obj2);
                 albedo = colors[hit.object] * (0.6 + 0.5 * nz + 0.3 * nf);
               }
               const Eigen::Vector3d& n = hit.normal;

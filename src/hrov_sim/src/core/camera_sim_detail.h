@@ -68,16 +68,49 @@ inline Eigen::Array3d expNeg4(const Eigen::Vector3d& k, double x) {
   return Eigen::Array3d(r[0], r[1], r[2]);
 }
 
-// Lattice caches of one render (consecutive pixels mostly fall in the same noise cells).
-struct TextureCache {
-  ValueNoiseCell n1, n2, n3, obj1, obj2;
+// The lattice values of the last 16 noise cells looked up, one per (i mod 4, j mod 4) (issue
+// 18, fourth step): the pixels of a tile row and of the rows below it fall in a few
+// neighbouring cells, which a single last cell (ValueNoiseCell) loses at every row start.
+struct NoiseCells16 {
+  ValueNoiseCell cell[16];
+};
+
+// valueNoise (sonar_util.h) through the 16-cell cache: the same expressions, so the same value
+// bit for bit (gtest CameraSim.NoiseCacheSameValues); without a cache, valueNoise itself.
+inline double valueNoise(double x, double y, std::uint64_t seed, NoiseCells16* cache) {
+  if (!cache) return hrov_sim::valueNoise(x, y, seed);
+  const double fx = floorExact(x), fy = floorExact(y);
+  const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy);
+  double u = x - fx, v = y - fy;
+  u = u * u * (3 - 2 * u);
+  v = v * v * (3 - 2 * v);
+  ValueNoiseCell& e = cache->cell[(i & 3) | ((j & 3) << 2)];
+  if (!(e.i == i && e.j == j && e.seed == seed)) {
+    auto h = [&](std::int64_t a, std::int64_t b) {
+      return (hashCell(a, b, seed) >> 11) * (1.0 / 9007199254740992.0);
+    };
+    e = ValueNoiseCell{i, j, seed, h(i, j), h(i + 1, j), h(i, j + 1), h(i + 1, j + 1)};
+  }
+  return (1 - v) * ((1 - u) * e.a + u * e.b) + v * ((1 - u) * e.c + u * e.d);
+}
+using hrov_sim::valueNoise;
+
+// Lattice caches of one render (consecutive pixels mostly fall in the same noise cells):
+// Cell = ValueNoiseCell (the last cell) or NoiseCells16.
+template <typename Cell>
+struct BasicTextureCache {
+  Cell n1, n2, n3, obj1, obj2;
   std::int64_t pebble_i = INT64_MIN, pebble_j = 0;
   std::uint64_t pebble_h = 0;
 };
+using TextureCache = BasicTextureCache<ValueNoiseCell>;
+using TextureCache16 = BasicTextureCache<NoiseCells16>;
 
-// Sand with ripples, mottling and pebbles; deterministic in the seabed position.
+// Sand with ripples, mottling and pebbles; deterministic in the seabed position (the same
+// value whichever cache).
+template <typename TC = TextureCache>
 inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed,
-                                   TextureCache* tc = nullptr) {
+                                   TC* tc = nullptr) {
   const double n1 = valueNoise(p.x() / 2.5, p.y() / 2.5, seed, tc ? &tc->n1 : nullptr);
   const double n2 = valueNoise(p.x() / 0.6, p.y() / 0.6, seed + 1, tc ? &tc->n2 : nullptr);
   const double n3 = valueNoise(p.x() / 0.12, p.y() / 0.12, seed + 2, tc ? &tc->n3 : nullptr);
