@@ -66,13 +66,13 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
 }
 
 // Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference
-// within a grey level, renderCameraPrevious bit for bit: the fourth step is exact) on views that exercise prism caps and walls
-// (under_ice: the inner face ahead, under the bottom cap, the outer face, along the arc; tile
-// frustum culling and the inline wall test), boxes, spheres and a mesh, a textured seabed and
-// a whole prism's walls and caps from beside and from above (wreck_site). CameraSimulator
-// shades in single precision with a tabulated attenuation (its geometry is exact): its image
-// may differ from the reference's by one grey level in rare channel values (measured on these
-// views: max 1, mean below 1e-4); bounded here by max 1 and mean 1e-3. The image does not
+// within a grey level, renderCameraPrevious bit for bit: the fourth step is exact) on views that
+// exercise prism caps and walls (under_ice: the inner face ahead, under the bottom cap, the outer
+// face, along the arc; tile frustum culling and the inline wall test), boxes, spheres and a mesh, a
+// textured seabed and a whole prism's walls and caps from beside and from above (wreck_site).
+// CameraSimulator shades in single precision with a tabulated attenuation (its geometry is exact):
+// its image may differ from the reference's by one grey level in rare channel values (measured on
+// these views: max 1, mean below 1e-4); bounded here by max 1 and mean 1e-3. The image does not
 // depend on the thread count (the finishing stage's bands too): bit for bit.
 TEST(CameraSim, ImageOfTheReferenceRenderer) {
   struct View {
@@ -196,7 +196,9 @@ TEST(CameraSim, NoiseCacheSameValues) {
       ++n;
     }
   EXPECT_EQ(n, 12000);
-  EXPECT_EQ(camera_detail::valueNoise(2.5, -1.5, 3, static_cast<camera_detail::NoiseCells16*>(nullptr)), valueNoise(2.5, -1.5, 3));
+  EXPECT_EQ(
+      camera_detail::valueNoise(2.5, -1.5, 3, static_cast<camera_detail::NoiseCells16*>(nullptr)),
+      valueNoise(2.5, -1.5, 3));
 }
 
 // Scene::accelerateCaps: the cap grid gives the same hits as the crossing test, on rays

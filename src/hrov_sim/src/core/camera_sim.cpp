@@ -31,7 +31,8 @@ struct HullPoint {
   double tol;
 };
 
-std::vector<HullPoint> hullFrom(const std::vector<Eigen::Vector3d>& hull, const Eigen::Vector3d& o) {
+std::vector<HullPoint> hullFrom(const std::vector<Eigen::Vector3d>& hull,
+                                const Eigen::Vector3d& o) {
   std::vector<HullPoint> out;
   out.reserve(hull.size());
   for (const Eigen::Vector3d& x : hull) {
@@ -147,6 +148,19 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) {
 // image may then differ from the reference's by one grey level in rare channel values
 // (camera_bench and sonar_camera_test measure and bound it); it still does not depend on the
 // thread count.
+// and, fourth step (renderCameraPrevious is the third step's renderer), bit for bit the third
+// step's image (camera_bench and sonar_camera_test check it): the same operations on each
+// value, arranged so that independent pixels' work overlaps (the cost per pixel was spread
+// over dependency chains: the lobe's log / exp, the divisions of the wall tests):
+//  - the tile culling's per-primitive quantities (bounding sphere and hull points seen from
+//    the camera) once per frame, not per tile;
+//  - the walls of split and whole prisms and their bounding spheres tested for two rays at
+//    once (castRay2, a ray per SSE2 double lane), the other candidates ray by ray;
+//  - the shading four surface points at once (shade4, a point per SSE2 float lane for the
+//    lamps' terms and the downwelling exponential);
+//  - the texture noise through a 16-cell lattice cache per layer (camera_detail::NoiseCells16).
+// The camera model itself (pinhole, two lamps, attenuation and backscatter, section 7.1.5)
+// is renderCameraReference's.
 cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
                                 std::uint64_t seed) const {
   if (!pose.position_ned.allFinite() || !std::isfinite(pose.roll) || !std::isfinite(pose.pitch) ||
@@ -214,7 +228,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // (R, G, B, 0) per point for the per-channel sums, which stay shade's.
   struct Surface {
     float t, dx, dy, dz, nx, ny, nz, pz, ambient;  // ambient: 0.35 + 0.65 max(0, -n_z)
-    __m128 albedo;                                  // (R, G, B, 0)
+    __m128 albedo;                                 // (R, G, B, 0)
   };
   const __m128 lamp_x[2] = {_mm_set1_ps(static_cast<float>(lamp_off[0].x())),
                             _mm_set1_ps(static_cast<float>(lamp_off[1].x()))},
@@ -225,7 +239,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const __m128 neg_kd_ch[3] = {_mm_set1_ps(static_cast<float>(-kd.x())),
                                _mm_set1_ps(static_cast<float>(-kd.y())),
                                _mm_set1_ps(static_cast<float>(-kd.z()))};
-  auto shade4 = [&](const Surface* const (&sf)[4], __m128 (&out)[4]) {
+  auto shade4 = [&](const Surface* const(&sf)[4], __m128(&out)[4]) {
     const __m128 zero = _mm_setzero_ps();
     auto lanes = [&](float Surface::*m) {
       return _mm_set_ps(sf[3]->*m, sf[2]->*m, sf[1]->*m, sf[0]->*m);
@@ -341,7 +355,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   };
   struct Part {
     bool cap;
-    int index;                          // in walls or caps
+    int index;                    // in walls or caps
     std::vector<HullPoint> hull;  // where a hit of the part can lie, seen from o (hullFrom)
   };
   struct WholePrism {
@@ -365,7 +379,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     for (size_t i = 0, k = m - 1; i < m; k = i++) {
       std::vector<Eigen::Vector3d> hull;
       for (size_t v : {k, i})
-        for (double z : {ob.top_depth, ob.bottom_depth}) hull.emplace_back(poly[v].x(), poly[v].y(), z);
+        for (double z : {ob.top_depth, ob.bottom_depth})
+          hull.emplace_back(poly[v].x(), poly[v].y(), z);
       Part part{false, static_cast<int>(walls.size()), hullFrom(hull, o)};
       walls.push_back(makeWall(poly[k], poly[i], ob.top_depth, ob.bottom_depth, scene.owner(j)));
       wp.parts.push_back(std::move(part));
@@ -489,7 +504,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // same candidate order, so each ray gets castRay's hit bit for bit; the other candidates
   // (boxes, spheres, meshes, caps, the seabed) run castRay's scalar code lane by lane. A lane
   // whose ray misses a whole prism's bounding sphere skips that prism's parts (skip_to).
-  auto castRay2 = [&](const Eigen::Vector3d (&d)[2], const std::vector<Item>& cand, RayHit* hit,
+  auto castRay2 = [&](const Eigen::Vector3d(&d)[2], const std::vector<Item>& cand, RayHit* hit,
                       bool* found) {
     alignas(16) double best[2] = {cfg_.max_range_m, cfg_.max_range_m};
     found[0] = found[1] = false;
@@ -501,8 +516,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     // as "keep unless castRay returns"; `keep` holds the lanes still testing); updates them.
     auto wallTest2 = [&](const Wall& wl, __m128d keep) {
       const __m128d bestv = _mm_load_pd(best);
-      const __m128d den = _mm_sub_pd(_mm_mul_pd(dx, _mm_set1_pd(-wl.ey)),
-                                     _mm_mul_pd(dy, _mm_set1_pd(-wl.ex)));
+      const __m128d den =
+          _mm_sub_pd(_mm_mul_pd(dx, _mm_set1_pd(-wl.ey)), _mm_mul_pd(dy, _mm_set1_pd(-wl.ex)));
       keep = _mm_and_pd(keep, _mm_cmpnlt_pd(_mm_andnot_pd(sign, den), eps));
       const __m128d th = _mm_div_pd(_mm_set1_pd(wl.num), den);
       keep = _mm_and_pd(keep, _mm_and_pd(_mm_cmpnle_pd(th, eps), _mm_cmpngt_pd(th, bestv)));
@@ -528,9 +543,9 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     };
     // sphereOut for both lanes: all-ones where the ray misses the bounding sphere.
     auto sphereOut2 = [&](const Eigen::Vector3d& oc, double oc2, double br, double br2) {
-      const __m128d along =
-          _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(oc.x()), dx), _mm_mul_pd(_mm_set1_pd(oc.y()), dy)),
-                     _mm_mul_pd(_mm_set1_pd(oc.z()), dz));
+      const __m128d along = _mm_add_pd(
+          _mm_add_pd(_mm_mul_pd(_mm_set1_pd(oc.x()), dx), _mm_mul_pd(_mm_set1_pd(oc.y()), dy)),
+          _mm_mul_pd(_mm_set1_pd(oc.z()), dz));
       const __m128d perp2 = _mm_sub_pd(_mm_set1_pd(oc2), _mm_mul_pd(along, along));
       return _mm_or_pd(
           _mm_or_pd(_mm_cmpgt_pd(perp2, _mm_set1_pd(br2)), _mm_cmplt_pd(along, _mm_set1_pd(-br))),
@@ -541,8 +556,7 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     for (size_t k = 0; k < n; ++k) {
       const Item& it = cand[k];
       const bool on[2] = {k >= skip_to[0], k >= skip_to[1]};
-      const __m128d active =
-          _mm_castsi128_pd(_mm_set_epi64x(on[1] ? -1 : 0, on[0] ? -1 : 0));
+      const __m128d active = _mm_castsi128_pd(_mm_set_epi64x(on[1] ? -1 : 0, on[0] ? -1 : 0));
       switch (it.kind) {
         case Kind::kSplitWall: {
           const Wall& wl = walls[it.index];
@@ -552,7 +566,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
         }
         case Kind::kPrism: {
           const WholePrism& wp = prisms[it.index];
-          const int out = _mm_movemask_pd(_mm_and_pd(sphereOut2(wp.oc, wp.oc2, wp.br, wp.br2), active));
+          const int out =
+              _mm_movemask_pd(_mm_and_pd(sphereOut2(wp.oc, wp.oc2, wp.br, wp.br2), active));
           for (int l = 0; l < 2; ++l)
             if (out >> l & 1) skip_to[l] = k + 1 + static_cast<size_t>(it.parts);
           if (out == 3) k += it.parts;

@@ -109,8 +109,7 @@ using TextureCache16 = BasicTextureCache<NoiseCells16>;
 // Sand with ripples, mottling and pebbles; deterministic in the seabed position (the same
 // value whichever cache).
 template <typename TC = TextureCache>
-inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed,
-                                   TC* tc = nullptr) {
+inline Eigen::Array3d seabedAlbedo(const Eigen::Vector3d& p, std::uint64_t seed, TC* tc = nullptr) {
   const double n1 = valueNoise(p.x() / 2.5, p.y() / 2.5, seed, tc ? &tc->n1 : nullptr);
   const double n2 = valueNoise(p.x() / 0.6, p.y() / 0.6, seed + 1, tc ? &tc->n2 : nullptr);
   const double n3 = valueNoise(p.x() / 0.12, p.y() / 0.12, seed + 2, tc ? &tc->n3 : nullptr);

@@ -12,7 +12,8 @@
 //   camera_bench [--repeat N] [--worlds DIR] [--poses FILE]
 // --poses: also renders every pose of FILE (lines "world north east depth roll pitch yaw time",
 // '#' comments; e.g. test/under_ice_rov_poses.txt, a scenario's frames) with the reference and
-// the current renderer and prints how far their images differ (no timing).
+// the current renderer and prints how far their images differ, and the largest difference
+// between the current and the previous renderer's images (no timing).
 // Poses: the under_ice camera views of the scenario (ROV-T at the inner face at 5 m and under
 // the iceberg at 25 m, ROV-UNT at the outer face), the sonar_bench pass along the arc, and a
 // wreck_site view with a textured seabed and meshes.
@@ -178,7 +179,7 @@ int main(int argc, char** argv) {
       if (!in) throw std::invalid_argument("--poses: cannot read " + poses_file);
       std::string line, world_name;
       hrov_sim::World w;
-      double pmax = 0, psum = 0, pvals = 0, pdiff = 0;
+      double pmax = 0, psum = 0, pvals = 0, pdiff = 0, pprev = 0;
       int frames = 0, lineno = 0;
       while (std::getline(in, line)) {
         ++lineno;
@@ -197,6 +198,9 @@ int main(int argc, char** argv) {
         }
         const cv::Mat a = hrov_sim::renderCameraReference(one, w, p, t, 7 + lineno);
         const cv::Mat b = cam1.render(w, p, t, 7 + lineno);
+        pprev = std::max(
+            pprev,
+            cv::norm(b, hrov_sim::renderCameraPrevious(one, w, p, t, 7 + lineno), cv::NORM_INF));
         cv::Mat diff;
         cv::absdiff(a, b, diff);
         double mx = 0;
@@ -209,9 +213,9 @@ int main(int argc, char** argv) {
       }
       std::printf(
           "camera_bench: %d frames of %s, new vs reference: |diff| max %.0f mean %.5f grey "
-          "levels, %.4f %% of channel values differ\n",
+          "levels, %.4f %% of channel values differ; new vs previous |diff| max %.0f\n",
           frames, poses_file.c_str(), pmax, pvals > 0 ? psum / pvals : 0.0,
-          pvals > 0 ? 100.0 * pdiff / pvals : 0.0);
+          pvals > 0 ? 100.0 * pdiff / pvals : 0.0, pprev);
     }
   } catch (const std::exception& e) {
     std::cerr << "camera_bench: " << e.what() << "\n";
