@@ -75,7 +75,8 @@ class Scene {
   };
   const World& world_;
   std::vector<Obstacle> obs_;
-  std::vector<CapGrid> cap_grids_;  // per obstacle (empty: not accelerated)
+  std::vector<CapGrid> cap_grids_;       // per obstacle (empty: not accelerated)
+  std::vector<Eigen::Vector2d> yaw_cs_;  // per obstacle: cos and sin of its yaw (boxes, meshes)
   std::vector<Primitive> prims_;
 };
 

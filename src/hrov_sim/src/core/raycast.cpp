@@ -192,6 +192,10 @@ bool rayPrism(const Obstacle& ob, const Eigen::Vector3d& o, const Eigen::Vector3
 }  // namespace
 
 Scene::Scene(const World& world, double t) : world_(world), obs_(world.obstaclesAt(t)) {
+  // cos and sin of each obstacle's yaw once per scene, not per ray (issue 18: the camera
+  // casts a ray per pixel; the same values as computing them per ray).
+  yaw_cs_.reserve(obs_.size());
+  for (const Obstacle& o : obs_) yaw_cs_.emplace_back(std::cos(o.yaw), std::sin(o.yaw));
   constexpr size_t kSplitEdges = 8;
   for (int k = 0; k < static_cast<int>(obs_.size()); ++k) {
     const Obstacle& o = obs_[k];
@@ -340,7 +344,7 @@ bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vec
       return rayPrism(ob, o, d, tmax, t, n);
     case Obstacle::Type::kMesh: {
       if (!ob.mesh) return false;
-      const double c = std::cos(ob.yaw), s = std::sin(ob.yaw);
+      const double c = yaw_cs_[pr.owner].x(), s = yaw_cs_[pr.owner].y();
       Eigen::Vector3d nl;
       if (!ob.mesh->intersect(toLocal(lo, c, s), toLocal(d, c, s), kEps, tmax, t, &nl))
         return false;
@@ -349,7 +353,7 @@ bool Scene::intersectPrimitive(int i, const Eigen::Vector3d& o, const Eigen::Vec
     }
     case Obstacle::Type::kBox:
     default: {
-      const double c = std::cos(ob.yaw), s = std::sin(ob.yaw);
+      const double c = yaw_cs_[pr.owner].x(), s = yaw_cs_[pr.owner].y();
       Eigen::Vector3d nl;
       if (!rayBox(toLocal(lo, c, s), toLocal(d, c, s), 0.5 * ob.size, tmax, t, &nl)) return false;
       *n = toWorld(nl, c, s);
