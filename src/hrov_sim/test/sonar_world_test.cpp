@@ -29,7 +29,9 @@ TEST(ShippedWorlds, EveryWorldLoads) {
     EXPECT_EQ(w.name, e.path().stem().string());
     // open_water is the obstacle-free area of the tether scenarios; every other world has
     // something to see.
-    if (w.name != "open_water") EXPECT_FALSE(w.obstacles.empty() && w.moving_obstacles.empty());
+    if (w.name != "open_water") {
+      EXPECT_FALSE(w.obstacles.empty() && w.moving_obstacles.empty());
+    }
     ++n;
   }
   EXPECT_EQ(n, 8);
