@@ -12,6 +12,8 @@
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
 
+#include "../src/core/camera_sim_detail.h"  // NoiseCells16 (internal to hrov_sim_core)
+
 using namespace hrov_sim;
 
 TEST(CameraSim, BoxInFrontChangesTheCentre) {
@@ -63,14 +65,14 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
 }
 
-// Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference,
-// renderCameraPrevious, the latter bit for bit) on views that exercise prism caps and walls
-// (under_ice: the inner face ahead, under the bottom cap, the outer face, along the arc; tile
-// frustum culling and the inline wall test), boxes, spheres and a mesh, a textured seabed and
-// a whole prism's walls and caps from beside and from above (wreck_site). CameraSimulator
-// shades in single precision with a tabulated attenuation (its geometry is exact): its image
-// may differ from the reference's by one grey level in rare channel values (measured on these
-// views: max 1, mean below 1e-4); bounded here by max 1 and mean 1e-3. The image does not
+// Issue 18: the faster renderer gives the image of the previous ones (renderCameraReference
+// within a grey level, renderCameraPrevious bit for bit: the fourth step is exact) on views that
+// exercise prism caps and walls (under_ice: the inner face ahead, under the bottom cap, the outer
+// face, along the arc; tile frustum culling and the inline wall test), boxes, spheres and a mesh, a
+// textured seabed and a whole prism's walls and caps from beside and from above (wreck_site).
+// CameraSimulator shades in single precision with a tabulated attenuation (its geometry is exact):
+// its image may differ from the reference's by one grey level in rare channel values (measured on
+// these views: max 1, mean below 1e-4); bounded here by max 1 and mean 1e-3. The image does not
 // depend on the thread count (the finishing stage's bands too): bit for bit.
 TEST(CameraSim, ImageOfTheReferenceRenderer) {
   struct View {
@@ -94,8 +96,7 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
     pose.position_ned = {v.n, v.e, v.d};
     pose.yaw = v.yaw_deg * hrov::kDegToRad;
     const cv::Mat ref = renderCameraReference(small, w, pose, 1.5, 3);
-    EXPECT_EQ(cv::norm(ref, renderCameraPrevious(small, w, pose, 1.5, 3), cv::NORM_INF), 0.0)
-        << v.world << " previous";
+    const cv::Mat prev = renderCameraPrevious(small, w, pose, 1.5, 3);
     cv::Mat one;
     for (int threads : {1, 2, 3}) {
       CameraConfig c = small;
@@ -107,6 +108,7 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
         cv::absdiff(ref, img, diff);
         EXPECT_LE(cv::norm(ref, img, cv::NORM_INF), 1.0) << v.world;
         EXPECT_LE(cv::mean(diff.reshape(1))[0], 1e-3) << v.world;
+        EXPECT_EQ(cv::norm(prev, img, cv::NORM_INF), 0.0) << v.world << " previous";
       } else {
         EXPECT_EQ(cv::norm(one, img, cv::NORM_INF), 0.0) << v.world << " threads " << threads;
       }
@@ -175,6 +177,28 @@ TEST(CameraSim, ScenarioFramesNearTheReference) {
   }
   EXPECT_EQ(frames, 8);
   EXPECT_LE(sum / vals, 1e-3);
+}
+
+// Issue 18, fourth step: valueNoise through the 16-cell cache (camera_detail::NoiseCells16)
+// gives valueNoise's value bit for bit, on a scan that walks cells forwards and backwards,
+// on both sides of 0 and across lattice lines, and with two seeds sharing one cache.
+TEST(CameraSim, NoiseCacheSameValues) {
+  camera_detail::NoiseCells16 cache;
+  ValueNoiseCell last;
+  int n = 0;
+  for (int row = 0; row < 60; ++row)
+    for (int k = 0; k < 200; ++k) {
+      const double x = -7.3 + 0.071 * (row % 2 ? 199 - k : k), y = -3.9 + 0.137 * row;
+      const std::uint64_t seed = (k % 7 == 0) ? 12 : 11;
+      const double plain = valueNoise(x, y, seed);
+      ASSERT_EQ(camera_detail::valueNoise(x, y, seed, &cache), plain) << x << " " << y;
+      ASSERT_EQ(valueNoise(x, y, seed, &last), plain) << x << " " << y;
+      ++n;
+    }
+  EXPECT_EQ(n, 12000);
+  EXPECT_EQ(
+      camera_detail::valueNoise(2.5, -1.5, 3, static_cast<camera_detail::NoiseCells16*>(nullptr)),
+      valueNoise(2.5, -1.5, 3));
 }
 
 // Scene::accelerateCaps: the cap grid gives the same hits as the crossing test, on rays
