@@ -5,6 +5,7 @@ cmd_timeout_s: 0.5          # ESC failsafe: older thruster commands stop the thr
 lockstep: true              # wait for the vehicle's thruster command of each tick (repeatable runs)
 lockstep_timeout_s: 2.0     # wall-clock wait per tick before going on without a command, s
 lockstep_give_up_misses: 15 # this many timeouts in a row: log who is missing and shut down (0 = never)
+lockstep_wrench_participant: tether  # its ack of tick t counts once its sim/external_wrench stamped t is in ("" = none)
 startup_timeout_s: 30.0     # wall-clock wait for the vehicle side at start-up, s
 vehicle:                    # thesis Table 2.2 and section 2.5
   mass_kg: 11.5

@@ -51,6 +51,13 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   // The participant that relays the operator's commands to the vehicle (the wired link): a
   // tick is done only once it has received every command the operator sent by then.
   o.command_relay = p.text("lockstep_command_relay", "");
+  // The participant that publishes sim/external_wrench every tick (the tether, eq. 5.25): its
+  // acknowledgement of tick t counts only once its wrench stamped t has arrived. The wrench and
+  // the acknowledgement travel on two connections, so the acknowledgement could come first and
+  // the wrench be applied a tick late (measured: tethered runs with the same seed parted at
+  // 1e-8 m at a random tick, 2.60 s / 3.00 s into tether_emergency). Only effective when the
+  // name is in lockstep_participants; "" = do not wait for a wrench.
+  o.wrench_participant = p.text("lockstep_wrench_participant", "tether");
   // Start-up barrier: the nodelets of this manager that must be loaded (their subscriptions
   // in place) before the first tick, so that none of them misses t = 0.
   o.startup_manager = p.text("startup_manager", "");

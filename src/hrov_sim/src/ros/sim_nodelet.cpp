@@ -72,6 +72,8 @@ class SimNodelet : public nodelet::Nodelet {
     participants_ = opt.participants;
     for (const std::string& p : participants_) acks_[p] = -1.0;
     command_relay_ = opt.command_relay;
+    wait_for_wrench_ = !opt.wrench_participant.empty() && acks_.count(opt.wrench_participant);
+    wrench_participant_ = opt.wrench_participant;
     // Processes outside the manager (use_nodelets:=false, a rostest's test node) still get
     // the 1 s settle that follows the start-up barrier.
     startup_manager_ = opt.startup_manager;
@@ -191,6 +193,8 @@ class SimNodelet : public nodelet::Nodelet {
     if (!got_cmd_ || last_cmd_stamp_ < t - 1e-6) out = "thruster command";
     for (const auto& kv : acks_)
       if (kv.second < t - 1e-6) out += (out.empty() ? "" : ", ") + kv.first;
+    if (wait_for_wrench_ && ext_stamp_ < t - 1e-6)
+      out += (out.empty() ? "" : ", ") + wrench_participant_ + "'s external wrench";
     if (!commandsDone())
       out += (out.empty() ? "" : ", ") + command_relay_ + " (" +
              std::to_string(commands_received_) + " of " +
@@ -201,17 +205,22 @@ class SimNodelet : public nodelet::Nodelet {
   bool participantsDone(double t) const {
     for (const auto& kv : acks_)
       if (kv.second < t - 1e-6) return false;
-    return true;
+    // The wrench of tick t is applied from t on (lockstep_wrench_participant, options.cpp).
+    return !wait_for_wrench_ || ext_stamp_ >= t - 1e-6;
   }
 
   void onExternal(const hrov_msgs::Wrench6::ConstPtr& m) {
     Eigen::Matrix<double, 6, 1> tau;
     for (int i = 0; i < 6; ++i) tau[i] = m->tau[i];
+    std::lock_guard<std::mutex> lk(mu_);
+    // A refused wrench still answers its tick (the previous one stays applied): a participant
+    // that sends garbage is logged, not waited for until the lockstep gives up.
+    ext_stamp_ = std::max(ext_stamp_, m->header.stamp.toSec());
+    cv_.notify_all();
     if (!tau.allFinite()) {
       NODELET_ERROR_THROTTLE(5.0, "hrov_sim: non-finite external wrench ignored");
       return;
     }
-    std::lock_guard<std::mutex> lk(mu_);
     sim_->setExternalWrench(tau);
   }
 
@@ -510,6 +519,9 @@ class SimNodelet : public nodelet::Nodelet {
   std::thread thread_;
   double last_cmd_stamp_ = -1.0;
   bool got_cmd_ = false;
+  double ext_stamp_ = -1.0;       // newest sim/external_wrench stamp
+  bool wait_for_wrench_ = false;  // lockstep_wrench_participant is a participant
+  std::string wrench_participant_;
   ros::Publisher clock_pub_, truth_pub_, odom_pub_, applied_pub_, current_pub_, ship_pub_, dvl_pub_,
       depth_pub_, alt_pub_, usbl_pub_, ahrs_pub_, rtf_pub_, esc_pub_, fault_pub_;
   ros::Subscriber cmd_sub_, ext_sub_, stop_sub_, ack_sub_, inject_sub_;

@@ -16,6 +16,7 @@
 // firing, an hrov_msgs/Alert (TYPE_TETHER_FORCE, stops_vehicle, value = Fx, options left to the
 // FSM) goes to hrov/fsm/alert_request; the answer is read back from hrov/mode.
 #include <geometry_msgs/PointStamped.h>
+#include <hrov_msgs/Wrench6.h>
 #include <hrov_msgs/WrenchEstimate.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -164,6 +165,10 @@ class TetherNodelet : public nodelet::Nodelet {
     if (r.ignored) {
       NODELET_ERROR_THROTTLE(
           5.0, "hrov_tether: non-finite ground truth at t = %.3f ignored (tick acknowledged)", t);
+      // The simulator waits for the wrench of every tick (hrov_sim lockstep_wrench_participant):
+      // the last one again, stamped with this tick.
+      last_wrench_.header.stamp = g->header.stamp;
+      wrench_pub_.publish(last_wrench_);
       lockstep_.ack(g->header.stamp);
       return;
     }
@@ -183,6 +188,7 @@ class TetherNodelet : public nodelet::Nodelet {
   void publishOutputs(const ros::Time& stamp, const TickResult& r) {
     if (r.alert) alert_pub_.publish(toAlert(*r.alert, stamp));
     const TickMessages m = toTickMessages(r, stamp, opt_.frames);
+    last_wrench_ = m.external_wrench;
     wrench_pub_.publish(m.external_wrench);  // eq. (5.25), applied by the simulator next tick
     tension_pub_.publish(m.wrench);
     norm_pub_.publish(m.tension);
@@ -202,6 +208,7 @@ class TetherNodelet : public nodelet::Nodelet {
   TetherNodeOptions opt_;
   std::unique_ptr<TetherSupervisor> sup_;
   hrov::LockstepParticipant lockstep_;
+  hrov_msgs::Wrench6 last_wrench_;  // zero until the first tick
   std::mutex mu_;
   ros::Publisher wrench_pub_, tension_pub_, norm_pub_, state_pub_, connected_pub_, marker_pub_,
       shape_pub_, alert_pub_;

@@ -25,6 +25,7 @@ struct SimOptions {
   int steps_per_tick = 5;
   std::vector<std::string> participants;      // lockstep_participants: who acknowledges each tick
   std::string command_relay;                  // lockstep_command_relay ("" = none)
+  std::string wrench_participant = "tether";  // lockstep_wrench_participant ("" = none)
   std::string startup_manager;                // start-up barrier: this manager's ...
   std::vector<std::string> startup_nodelets;  // ... nodelets, loaded before t = 0
   std::string world_file, faults_file;
