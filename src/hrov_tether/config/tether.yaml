@@ -19,11 +19,13 @@ cable:
                                   # drag-bent turn at mid-span; 1 = plain geometric grading with
                                   # longest/shortest = element_grading (1, 1 = the thesis's equal
                                   # elements). Defaults: 2, 32, 16, 16, 32, 2 m
-  adaptive_mesh: true             # ours: place the nodes by the static shape at start-up (solved
-                                  # on adaptive_reference_elements equal elements, then the n_e
-                                  # nodes equidistribute arc length and turning; README "Adaptive
-                                  # mesh"). Downstream slack in the current: +82/+75 % -> -0.6/+0.8 %
-                                  # of the converged model; start-up ~3-5x longer
+  adaptive_mesh: true             # ours (default): place the nodes by the static shape at start-up
+                                  # (solved on adaptive_reference_elements equal elements, then
+                                  # the n_e nodes equidistribute arc length and turning) and move
+                                  # them as the shape changes; false = the fixed graded mesh above
+                                  # (README "Adaptive mesh"). Downstream slack in the current:
+                                  # +82/+75 % -> -0.6/+0.8 % of the converged model; start-up
+                                  # ~3-5x longer
   adaptive_reference_elements: 24 # [2, 200] equal elements of the reference solve
   adaptive_turn_share: 0.5        # [0, 0.95] share of the nodes placed by the tangent's turning
   adaptive_min_element_m: 2.0     # (0, L/n_e] m shortest element (explicit-step stability at dt)
