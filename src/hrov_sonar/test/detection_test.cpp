@@ -816,6 +816,22 @@ TEST(RegionContrast, AnnulusMeanLeavesOutForegroundAndTheGuard) {
   EXPECT_DOUBLE_EQ(rr.measure(region, 4, 5, 4, 5).background, 20.0);  // 6 of 10 beams at 20
 }
 
+TEST(RegionContrast, RangeRowMediansAreEachRowsMiddleLevel) {
+  // Row r of 5 beams: the 3rd smallest level (cols / 2 = 2 levels below it); a 4-beam row
+  // takes the upper middle one (2 below it).
+  cv::Mat a = (cv::Mat_<std::uint8_t>(3, 5) << 9, 1, 5, 3, 7,  //
+               0, 0, 0, 200, 255,                              //
+               4, 4, 4, 4, 4);
+  const std::vector<double> m = hrov_sonar::rangeRowMedians(a);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_EQ(m[0], 5.0);
+  EXPECT_EQ(m[1], 0.0);
+  EXPECT_EQ(m[2], 4.0);
+  cv::Mat b = (cv::Mat_<std::uint8_t>(1, 4) << 10, 40, 20, 30);
+  EXPECT_EQ(hrov_sonar::rangeRowMedians(b)[0], 30.0);
+  EXPECT_THROW(hrov_sonar::rangeRowMedians(cv::Mat(2, 2, CV_16UC1)), std::invalid_argument);
+}
+
 TEST(RegionContrast, ParametersAreBoundsChecked) {
   auto bad = [](auto set, const char* field) {
     DetectorConfig c;

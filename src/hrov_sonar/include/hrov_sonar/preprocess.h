@@ -56,6 +56,11 @@ struct RegionContrast {
   double snr_db = 0.0;      ///< 10 log10(echo_mean / max(background, 1))
 };
 
+/// Median level of every range row of a CV_8UC1 image over all its beams (the (cols / 2)-th
+/// smallest level of the row): the range-row background of RegionContrastTest and a feature
+/// of the region classifier.
+std::vector<double> rangeRowMedians(const cv::Mat& level);
+
 /// Local-contrast (CFAR-style) test of a candidate region after the section 6.2 threshold
 /// (issue 18). A global threshold keeps every pixel brighter than t, also bright floor texture
 /// inside a bright area; an object's echo stands out from its own surroundings. Background:

@@ -201,6 +201,20 @@ RegionContrastTest::RegionContrastTest(RegionBackground background, int guard_px
                                 std::to_string(min_peak_level));
 }
 
+std::vector<double> rangeRowMedians(const cv::Mat& level) {
+  requireMono8(level, "rangeRowMedians");
+  std::vector<double> med(static_cast<std::size_t>(level.rows), 0.0);
+  const int half = level.cols / 2;
+  for (int r = 0; r < level.rows; ++r) {
+    std::array<int, 256> h{};
+    const std::uint8_t* row = level.ptr<std::uint8_t>(r);
+    for (int c = 0; c < level.cols; ++c) ++h[row[c]];
+    int acc = 0, v = 0;
+    while ((acc += h[static_cast<std::size_t>(v)]) <= half) ++v;
+    med[static_cast<std::size_t>(r)] = v;
+  }
+  return med;
+}
 void RegionContrastTest::prepare(const cv::Mat& level, const cv::Mat& foreground, int threshold) {
   requireMono8(level, "RegionContrastTest::prepare");
   requireMono8(foreground, "RegionContrastTest::prepare");
@@ -210,17 +224,7 @@ void RegionContrastTest::prepare(const cv::Mat& level, const cv::Mat& foreground
   foreground_ = foreground;
   threshold_ = threshold;
   if (background_ != RegionBackground::kRangeRow) return;
-  // Median level of every range row over all beams (the (cols / 2)-th smallest level).
-  row_median_.assign(static_cast<std::size_t>(level.rows), 0.0);
-  const int half = level.cols / 2;
-  for (int r = 0; r < level.rows; ++r) {
-    std::array<int, 256> h{};
-    const std::uint8_t* row = level.ptr<std::uint8_t>(r);
-    for (int c = 0; c < level.cols; ++c) ++h[row[c]];
-    int acc = 0, v = 0;
-    while ((acc += h[static_cast<std::size_t>(v)]) <= half) ++v;
-    row_median_[static_cast<std::size_t>(r)] = v;
-  }
+  row_median_ = rangeRowMedians(level);
 }
 
 RegionContrast RegionContrastTest::measure(const std::vector<PixelRC>& region, int r0, int r1,

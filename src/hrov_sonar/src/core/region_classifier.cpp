@@ -113,18 +113,7 @@ void RegionFeatureExtractor::prepare(const cv::Mat& level, const cv::Mat& foregr
   annulus_.prepare(level, foreground, threshold);  // checks the types and sizes
   range_row_.prepare(level, foreground, threshold);
   level_ = level;
-  // Median level of every range row over all beams (the (cols / 2)-th smallest level, as
-  // RegionContrastTest's range-row background).
-  row_median_.assign(static_cast<std::size_t>(level.rows), 0.0);
-  const int half = level.cols / 2;
-  for (int r = 0; r < level.rows; ++r) {
-    std::array<int, 256> h{};
-    const std::uint8_t* row = level.ptr<std::uint8_t>(r);
-    for (int c = 0; c < level.cols; ++c) ++h[row[c]];
-    int acc = 0, v = 0;
-    while ((acc += h[static_cast<std::size_t>(v)]) <= half) ++v;
-    row_median_[static_cast<std::size_t>(r)] = v;
-  }
+  row_median_ = rangeRowMedians(level);  // as RegionContrastTest's range-row background
 }
 
 RegionFeatures RegionFeatureExtractor::measure(const std::vector<PixelRC>& region, int r0, int r1,
