@@ -174,6 +174,37 @@ def score(frames, results, cx, cy):
     return dict(precision=p, precision_walls_excluded=p_nowall, recall=r, **tot), per
 
 
+def unwarp_frames(img_dir, box_dir, every, prefix):
+    """The annotated frames taken here (blocks of 4 consecutive file numbers every `every`),
+    unwarped to the detector's polar layout into a temporary directory that is removed at exit
+    (the unwarped frames are the dataset's: not kept). Shared by this script,
+    fls_region_features.py and fit_region_classifier.py. Returns (names, paths, listing, scored,
+    fan, cx, cy, tmp): fan as fit_fan, cx / cy as polar_grid; listing is the detect_sequence list, with an empty line where the file numbers
+    are not consecutive (a new sequence: persistence resets); scored is False for the first
+    frame of each sequence (persistence cannot confirm anything there), for every detector."""
+    names = sorted((n for n in os.listdir(img_dir) if n.endswith('.png')), key=frame_number)
+    names = [n for n in names if os.path.exists(os.path.join(box_dir, n[:-4] + '.xml'))]
+    names = [n for n in names if frame_number(n) % every < 4]  # blocks of 4 consecutive pings
+    fan = fit_fan([os.path.join(img_dir, n) for n in names[::max(1, len(names) // 40)]])
+    cx, cy = polar_grid(fan, int(round(fan[4] - fan[3])))
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    atexit.register(shutil.rmtree, tmp, True)
+    paths, listing, scored, prev = [], [], [], None
+    for n in names:
+        img = np.asarray(Image.open(os.path.join(img_dir, n))).astype(np.float32)
+        polar = ndimage.map_coordinates(img, [cy, cx], order=1, mode='constant', cval=0.0)
+        out = os.path.join(tmp, n)
+        Image.fromarray(np.clip(polar + 0.5, 0, 255).astype(np.uint8)).save(out)
+        k = frame_number(n)
+        if prev is not None and k != prev + 1:
+            listing.append('')
+        listing.append(out)
+        paths.append(out)
+        scored.append(prev is not None and k == prev + 1)
+        prev = k
+    return names, paths, listing, scored, fan, cx, cy, tmp
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--dataset', default=os.environ.get('HROV_FLS_DATASET', ''))
@@ -197,30 +228,11 @@ def main():
               'Images/ and BoxAnnotations/ of the marine-debris watertank-segmentation set; it has no licence, so it '
               'is not committed)')
         return 0
-    names = sorted((n for n in os.listdir(img_dir) if n.endswith('.png')), key=frame_number)
-    names = [n for n in names if os.path.exists(os.path.join(box_dir, n[:-4] + '.xml'))]
-    names = [n for n in names if frame_number(n) % a.every < 4]  # blocks of 4 consecutive pings
-    fan = fit_fan([os.path.join(img_dir, n) for n in names[::max(1, len(names) // 40)]])
-    rows = int(round(fan[4] - fan[3]))
-    cx, cy = polar_grid(fan, rows)
+    names, _paths, listing, scored, fan, cx, cy, tmp = unwarp_frames(img_dir, box_dir, a.every, 'fls_eval_')
+    rows = cx.shape[0]
     tool = find_executable('detect_sequence')
-    tmp = tempfile.mkdtemp(prefix='fls_eval_')
-    atexit.register(shutil.rmtree, tmp, True)  # the unwarped frames are the dataset's: not kept
-    frames = []
-    listing = []
-    prev = None
-    for n in names:
-        img = np.asarray(Image.open(os.path.join(img_dir, n))).astype(np.float32)
-        polar = ndimage.map_coordinates(img, [cy, cx], order=1, mode='constant', cval=0.0)
-        out = os.path.join(tmp, n)
-        Image.fromarray(np.clip(polar + 0.5, 0, 255).astype(np.uint8)).save(out)
-        k = frame_number(n)
-        if prev is not None and k != prev + 1:
-            listing.append('')  # not consecutive: a new sequence (persistence resets)
-        listing.append(out)
-        frames.append(dict(name=n, number=k, boxes=load_boxes(os.path.join(box_dir, n[:-4] + '.xml')),
-                           scored=prev is not None and k == prev + 1))
-        prev = k
+    frames = [dict(name=n, number=frame_number(n), boxes=load_boxes(os.path.join(box_dir, n[:-4] + '.xml')),
+                   scored=sc) for n, sc in zip(names, scored)]
     with open(os.path.join(tmp, 'list.txt'), 'w') as f:
         f.write('\n'.join(listing) + '\n')
     print('eval_fls_dataset: %d frames (blocks of 4 every %d of %s, %d scored), fan apex (%.1f, %.1f) px, aperture %.1f deg, range '

@@ -26,17 +26,12 @@ dependency: only this fitting tool uses it).
 usage: fit_region_classifier.py [--dataset DIR] [--out FILE.yaml] [--trees N] [--depth D]
 """
 import argparse
-import atexit
 import json
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
 import numpy as np
-from PIL import Image
-from scipy import ndimage
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import eval_fls_dataset as E  # noqa: E402
@@ -50,25 +45,7 @@ def collect(dataset, every, base, scores=False):
     """Features, labels (1 on a debris box), object ids (frame, box) and frame numbers of every
     candidate of the scored frames, and the number of debris objects per scored frame."""
     img_dir, box_dir = os.path.join(dataset, 'Images'), os.path.join(dataset, 'BoxAnnotations')
-    names = sorted((n for n in os.listdir(img_dir) if n.endswith('.png')), key=E.frame_number)
-    names = [n for n in names if os.path.exists(os.path.join(box_dir, n[:-4] + '.xml'))
-             and E.frame_number(n) % every < 4]
-    fan = E.fit_fan([os.path.join(img_dir, n) for n in names[::max(1, len(names) // 40)]])
-    cx, cy = E.polar_grid(fan, int(round(fan[4] - fan[3])))
-    tmp = tempfile.mkdtemp(prefix='fls_fit_')
-    atexit.register(shutil.rmtree, tmp, True)  # the unwarped frames are the dataset's: not kept
-    listing, scored, prev = [], [], None
-    for n in names:
-        img = np.asarray(Image.open(os.path.join(img_dir, n))).astype(np.float32)
-        p = ndimage.map_coordinates(img, [cy, cx], order=1, mode='constant', cval=0.0)
-        out = os.path.join(tmp, n)
-        Image.fromarray(np.clip(p + 0.5, 0, 255).astype(np.uint8)).save(out)
-        k = E.frame_number(n)
-        if prev is not None and k != prev + 1:
-            listing.append('')
-        listing.append(out)
-        scored.append(prev is not None and k == prev + 1)  # as eval_fls_dataset.py scores
-        prev = k
+    names, _paths, listing, scored, _fan, cx, cy, tmp = E.unwarp_frames(img_dir, box_dir, every, 'fls_fit_')
     with open(os.path.join(tmp, 'list.txt'), 'w') as f:
         f.write('\n'.join(listing) + '\n')
     E.write_config(os.path.join(tmp, 'c.yaml'), base)

@@ -14,13 +14,10 @@ negative = darker than the floor); fill ratio (area / bounding box).
 usage: fls_region_features.py [--dataset DIR] [--every N] [--config-json '{"n20_max_count": 60}']
 """
 import argparse
-import atexit
 import json
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
 import numpy as np
 from PIL import Image
@@ -68,23 +65,7 @@ def main():
     if not (a.dataset and os.path.isdir(img_dir) and os.path.isdir(box_dir)):
         print('fls_region_features: skipped: no annotated FLS dataset given (--dataset DIR or HROV_FLS_DATASET)')
         return 0
-    names = sorted((n for n in os.listdir(img_dir) if n.endswith('.png')), key=E.frame_number)
-    names = [n for n in names if os.path.exists(os.path.join(box_dir, n[:-4] + '.xml'))
-             and E.frame_number(n) % a.every < 4]
-    fan = E.fit_fan([os.path.join(img_dir, n) for n in names[::max(1, len(names) // 40)]])
-    cx, cy = E.polar_grid(fan, int(round(fan[4] - fan[3])))
-    tmp = tempfile.mkdtemp(prefix='fls_feat_')
-    atexit.register(shutil.rmtree, tmp, True)  # the unwarped frames are the dataset's: not kept
-    polars, scored, prev = [], [], None
-    for n in names:
-        img = np.asarray(Image.open(os.path.join(img_dir, n))).astype(np.float32)
-        p = ndimage.map_coordinates(img, [cy, cx], order=1, mode='constant', cval=0.0)
-        out = os.path.join(tmp, n)
-        Image.fromarray(np.clip(p + 0.5, 0, 255).astype(np.uint8)).save(out)
-        polars.append(out)
-        k = E.frame_number(n)
-        scored.append(prev is not None and k == prev + 1)  # as eval_fls_dataset.py scores
-        prev = k
+    names, polars, _listing, scored, _fan, cx, cy, tmp = E.unwarp_frames(img_dir, box_dir, a.every, 'fls_feat_')
     with open(os.path.join(tmp, 'list.txt'), 'w') as f:
         f.write('\n'.join(polars) + '\n')
     E.write_config(os.path.join(tmp, 'c.yaml'), json.loads(a.config_json))
