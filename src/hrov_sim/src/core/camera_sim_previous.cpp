@@ -20,6 +20,7 @@
 #include "hrov_common/frames.h"
 #include "hrov_sim/raycast.h"
 #include "hrov_sim/sonar_util.h"
+#include "polygon_detail.h"
 
 namespace hrov_sim {
 using camera_detail::expNeg4;
@@ -51,18 +52,6 @@ bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const Eigen::Vector3d& o
   return false;
 }
 
-// Crossing-number point-in-polygon test, the same arithmetic as raycast.cpp's (the caps of
-// prisms that Scene keeps whole).
-bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
-  bool inside = false;
-  const size_t m = poly.size();
-  for (size_t i = 0, j = m - 1; i < m; j = i++) {
-    const Eigen::Vector2d &a = poly[j], &b = poly[i];
-    if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      inside = !inside;
-  }
-  return inside;
-}
 }  // namespace
 
 // CameraSimulator::render as of the third step. Same image formation as renderCameraReference
@@ -383,7 +372,7 @@ cv::Mat renderCameraPrevious(const CameraConfig& cfg_, const World& world, const
           const double th = (cp.zc - o.z()) / d.z();
           if (th <= kEps || th > best) break;
           const double x = o.x() + th * d.x(), y = o.y() + th * d.y();
-          if (!insidePolygon(*cp.poly, x, y)) break;
+          if (!detail::pointInPolygon(*cp.poly, x, y)) break;
           best = th;
           hit->t = th;
           hit->normal = Eigen::Vector3d(0, 0, d.z() > 0 ? -1 : 1);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hrov_sim/mesh.h"
+#include "polygon_detail.h"
 
 namespace hrov_sim {
 namespace {
@@ -116,17 +117,6 @@ bool rayCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, d
   return true;
 }
 
-bool pointInPolygon(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
-  bool inside = false;
-  const size_t m = poly.size();
-  for (size_t i = 0, j = m - 1; i < m; j = i++) {
-    const Eigen::Vector2d &a = poly[j], &b = poly[i];
-    if ((a.y() > y) != (b.y() > y) && x < a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      inside = !inside;
-  }
-  return inside;
-}
-
 bool rayWall(const Obstacle& ob, size_t j, size_t i, const Eigen::Vector3d& o,
              const Eigen::Vector3d& d, double best, double* t, Eigen::Vector3d* n) {
   const Eigen::Vector2d a = ob.polygon_ne[j], e = ob.polygon_ne[i] - ob.polygon_ne[j];
@@ -156,7 +146,7 @@ bool rayCapWith(const Obstacle& ob, double zc, const Eigen::Vector3d& o, const E
   if (th <= kEps || th > best) return false;
   const double x = o.x() + th * d.x(), y = o.y() + th * d.y();
   const int cls = inside(x, y);
-  if (cls == 0 || (cls == 2 && !pointInPolygon(ob.polygon_ne, x, y))) return false;
+  if (cls == 0 || (cls == 2 && !detail::pointInPolygon(ob.polygon_ne, x, y))) return false;
   *t = th;
   *n = Eigen::Vector3d(0, 0, d.z() > 0 ? -1 : 1);
   return true;
@@ -279,7 +269,8 @@ void Scene::accelerateCaps(int cells) {
       for (int cx = 0; cx < g.nx; ++cx) {
         std::uint8_t& st = g.state[static_cast<size_t>(cy) * g.nx + cx];
         if (st != 2)
-          st = pointInPolygon(poly, g.x0 + (cx + 0.5) * cell, g.y0 + (cy + 0.5) * cell) ? 1 : 0;
+          st = detail::pointInPolygon(poly, g.x0 + (cx + 0.5) * cell, g.y0 + (cy + 0.5) * cell) ? 1
+                                                                                                : 0;
       }
   }
 }
