@@ -16,7 +16,8 @@ catkin_package(
 # ROS-free core: built without catkin's include paths, so a core file that includes a ROS
 # header does not build (issue 16). hrov_common_core brings hrov_common's headers and Eigen's.
 add_library(hrov_sim_core src/core/vehicle_model.cpp src/core/thrusters.cpp src/core/ocean_current.cpp
-  src/core/sensors.cpp src/core/world.cpp src/core/simulator.cpp src/core/faults.cpp)
+  src/core/sensors.cpp src/core/world.cpp src/core/simulator.cpp src/core/faults.cpp
+  src/core/tick_profile.cpp)
 target_include_directories(hrov_sim_core PUBLIC include)
 target_link_libraries(hrov_sim_core hrov_common_core yaml-cpp)
 
@@ -47,7 +48,8 @@ install(FILES nodelet_plugins.xml perception_plugins.xml DESTINATION ${CATKIN_PA
 install(DIRECTORY worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(${PROJECT_NAME}_test test/vehicle_model_test.cpp test/world_test.cpp test/faults_test.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_test test/vehicle_model_test.cpp test/world_test.cpp test/faults_test.cpp
+    test/tick_profile_test.cpp)
   target_link_libraries(${PROJECT_NAME}_test hrov_sim_core gtest_main)
   # Every shipped configuration of the simulator's nodelets through the nodelets' own reading
   # functions (hrov_sim/ros/options.h), and a typo refused.

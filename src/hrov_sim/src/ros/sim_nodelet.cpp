@@ -24,6 +24,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <limits>
 #include <map>
@@ -38,6 +39,7 @@
 #include "hrov_common/ros/param_loader.h"
 #include "hrov_sim/ros/options.h"
 #include "hrov_sim/simulator.h"
+#include "hrov_sim/tick_profile.h"
 
 namespace hrov_sim {
 
@@ -144,6 +146,7 @@ class SimNodelet : public nodelet::Nodelet {
     }
     last_cmd_stamp_ = m->header.stamp.toSec();
     got_cmd_ = true;
+    if (last_cmd_stamp_ >= tick_ - 1e-6) profile_.arrived("thruster command", wallNow());
     cv_.notify_all();
   }
 
@@ -151,12 +154,14 @@ class SimNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lk(mu_);
     if (!command_relay_.empty() && a->participant == command_relay_) {
       commands_received_ = std::max<unsigned long>(commands_received_, a->commands_received);
+      if (commands_pending_ && commandsDone()) profile_.arrived(command_relay_ + " commands", wallNow());
       cv_.notify_all();
     }
     commands_sent_ = std::max<unsigned long>(commands_sent_, a->commands_sent);
     auto it = acks_.find(a->participant);
     if (it == acks_.end()) return;
     it->second = std::max(it->second, a->header.stamp.toSec());
+    if (it->second >= tick_ - 1e-6) profile_.arrived(a->participant, wallNow());
     cv_.notify_all();
   }
 
@@ -216,6 +221,8 @@ class SimNodelet : public nodelet::Nodelet {
     // A refused wrench still answers its tick (the previous one stays applied): a participant
     // that sends garbage is logged, not waited for until the lockstep gives up.
     ext_stamp_ = std::max(ext_stamp_, m->header.stamp.toSec());
+    if (wait_for_wrench_ && ext_stamp_ >= tick_ - 1e-6)
+      profile_.arrived(wrench_participant_ + " wrench", wallNow());
     cv_.notify_all();
     if (!tau.allFinite()) {
       NODELET_ERROR_THROTTLE(5.0, "hrov_sim: non-finite external wrench ignored");
@@ -451,6 +458,7 @@ class SimNodelet : public nodelet::Nodelet {
           return !running_ ||
                  (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t) && commandsDone());
         });
+        if (running_) profile_.endWait(wallNow());
         if (ok) {
           consecutive = 0;
         } else if (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t)) {
@@ -481,10 +489,18 @@ class SimNodelet : public nodelet::Nodelet {
       double t;
       {
         std::lock_guard<std::mutex> lk(mu_);
+        const double w0 = wallNow();
         for (int i = 0; i < steps_per_tick_; ++i) sim_->step();
         t = sim_->time();
+        const double w1 = wallNow();
+        // Tick t starts when its /clock goes out: the lockstep latencies count from here.
+        tick_ = t;
+        profile_.beginTick(w1);
+        commands_pending_ = !commandsDone();
         publishClock(t);
         publishTick();
+        profile_.phase("sim step", w1 - w0);
+        profile_.phase("sim publish", wallNow() - w1);
       }
       if (rtf_ > 0) {
         const ros::WallTime due = wall0 + ros::WallDuration(t / rtf_);
@@ -504,6 +520,21 @@ class SimNodelet : public nodelet::Nodelet {
         break;
       }
     }
+    logProfile();
+  }
+
+  // Where the wall time of the ticks went (issue 18): from /clock to each answer, the wait as
+  // a whole, the wake-up after the last answer and the simulator's own phases.
+  void logProfile() {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (lockstep_ && profile_.ticks() > 0)
+      NODELET_INFO("hrov_sim: lockstep profile over %zu ticks (rtf %g):\n%s", profile_.ticks(), rtf_,
+                   profile_.table().c_str());
+  }
+
+  static double wallNow() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
   }
 
   std::unique_ptr<Simulator> sim_;
@@ -532,6 +563,9 @@ class SimNodelet : public nodelet::Nodelet {
   std::string startup_manager_;
   std::vector<std::string> startup_nodelets_;
   unsigned long commands_sent_ = 0, commands_received_ = 0, commands_lost_ = 0;
+  double tick_ = 0.0;              // the tick being waited for (sim s)
+  bool commands_pending_ = false;  // operator commands not yet received when it started
+  TickProfile profile_;            // where its wall time goes (logged at the end of the run)
 };
 
 }  // namespace hrov_sim
