@@ -12,8 +12,11 @@
 //               as a global parameter, and the throttle silently not apply)
 //   always_connected: relay whatever the mode (bench tests), default false
 //   lockstep_participant: "" (default, off) or the name under which each operator command is
-//               acknowledged on /sim/step_ack as it arrives (commands_received), for the
-//               simulator's exact repetition (`wired_link` in hrov_bringup/sim.launch)
+//               acknowledged on /sim/command_ack as it arrives (commands_received), for the
+//               simulator's exact repetition (`wired_link` in hrov_bringup/sim.launch). A topic
+//               of its own, not /sim/step_ack: the scripted operator (another process) waits
+//               for these and would otherwise receive every participant's ack of every tick
+//               over TCP (issue 18)
 //   tick_topic: when set (simulation, lockstep), each /clock message taken from this nodelet's
 //               queue is published there again (rosgraph_msgs/Clock) after everything queued
 //               before it was relayed: the tick marks of hrov_bringup/UplinkBundleNodelet.
@@ -165,7 +168,7 @@ class WiredLinkNodelet : public nodelet::Nodelet {
     try {
       hrov::ParamLoader p(pnh, "hrov_comms/WiredLinkNodelet");
       const WiredLinkOptions o = readWiredLinkOptions(p, names);
-      lockstep_.init(nh, p, "");
+      lockstep_.init(nh, p, "", "/sim/command_ack");
       p.finish();
       always_ = o.always_connected;
       for (const auto& pr : o.pairs)

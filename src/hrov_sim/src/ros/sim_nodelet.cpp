@@ -120,6 +120,10 @@ class SimNodelet : public nodelet::Nodelet {
                             ros::TransportHints().tcpNoDelay());
     ack_sub_ = nh.subscribe("sim/step_ack", 100, &SimNodelet::onAck, this,
                             ros::TransportHints().tcpNoDelay());
+    // The command relay's (wired link's) acknowledgements of the operator's commands come on a
+    // topic of their own, which the scripted operator reads too (hrov_comms/WiredLinkNodelet).
+    command_ack_sub_ = nh.subscribe("sim/command_ack", 100, &SimNodelet::onAck, this,
+                                    ros::TransportHints().tcpNoDelay());
     // The simulation freezes when the scenario ends, so a run's bag ends with it.
     if (!opt.stop_topic.empty())
       stop_sub_ = nh.subscribe(opt.stop_topic, 1, &SimNodelet::onStop, this);
@@ -555,7 +559,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::string wrench_participant_;
   ros::Publisher clock_pub_, truth_pub_, odom_pub_, applied_pub_, current_pub_, ship_pub_, dvl_pub_,
       depth_pub_, alt_pub_, usbl_pub_, ahrs_pub_, rtf_pub_, esc_pub_, fault_pub_;
-  ros::Subscriber cmd_sub_, ext_sub_, stop_sub_, ack_sub_, inject_sub_;
+  ros::Subscriber cmd_sub_, ext_sub_, stop_sub_, ack_sub_, command_ack_sub_, inject_sub_;
   std::vector<UsblMeasurement> usbl_fixes_;
   std::vector<std::string> participants_;
   std::map<std::string, double> acks_;
