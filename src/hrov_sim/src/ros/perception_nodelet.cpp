@@ -25,6 +25,8 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <boost/make_shared.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -49,19 +51,22 @@ namespace hrov_sim {
 
 namespace {
 
-sensor_msgs::Image toImage(const cv::Mat& m, const std::string& encoding, const std::string& frame,
-                           const ros::Time& t) {
-  sensor_msgs::Image img;
-  img.header.stamp = t;
-  img.header.frame_id = frame;
-  img.height = static_cast<uint32_t>(m.rows);
-  img.width = static_cast<uint32_t>(m.cols);
-  img.encoding = encoding;
-  img.is_bigendian = 0;
-  img.step = static_cast<uint32_t>(m.cols * m.elemSize());
-  img.data.resize(static_cast<size_t>(img.step) * m.rows);
+// A shared message: published as a pointer, the nodelets of the same manager (detection, the
+// acoustic gateway's image coders) get this very object, without the serialisation and copy
+// that publishing a value costs intra-process (issue 18; a 600 x 504 bgr8 fan is 0.9 MB).
+sensor_msgs::ImagePtr toImage(const cv::Mat& m, const std::string& encoding,
+                              const std::string& frame, const ros::Time& t) {
+  sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
+  img->header.stamp = t;
+  img->header.frame_id = frame;
+  img->height = static_cast<uint32_t>(m.rows);
+  img->width = static_cast<uint32_t>(m.cols);
+  img->encoding = encoding;
+  img->is_bigendian = 0;
+  img->step = static_cast<uint32_t>(m.cols * m.elemSize());
+  img->data.resize(static_cast<size_t>(img->step) * m.rows);
   for (int r = 0; r < m.rows; ++r)
-    std::memcpy(&img.data[static_cast<size_t>(r) * img.step], m.ptr(r), img.step);
+    std::memcpy(&img->data[static_cast<size_t>(r) * img->step], m.ptr(r), img->step);
   return img;
 }
 
