@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -126,7 +125,14 @@ class ObstacleMap {
   // so that ascending order is the depth-first order of octomap's leaf iterator (child 0 first).
   // The tree is never pruned (lazy updates, no prune()), so every leaf is at full depth and
   // only the keys a scan updates can change state.
-  std::set<std::uint64_t> occupied_;
+  // Kept as a sorted vector with the leaves' centres alongside (issue 18): a scan's changes are
+  // merged in one pass, and occupiedVoxelCentres() (every ping, the avoidance's cloud) is a copy
+  // of contiguous memory instead of a walk over a std::set (8 % of the vehicle manager's CPU in
+  // under_ice, perf 2026-12-25).
+  std::vector<std::uint64_t> occupied_;
+  std::vector<Eigen::Vector3d> centres_;  // centres_[i]: the centre of leaf occupied_[i]
+  // Applies a scan: drops the codes of `gone`, adds those of `added` (disjoint sets).
+  void mergeOccupied(std::vector<std::uint64_t>* gone, std::vector<std::uint64_t>* added);
   mutable bool inner_stale_ = false;
 };
 

@@ -169,14 +169,16 @@ ScanInsertStats ObstacleMap::insertScan(const SonarScan& scan,
   for (const auto& k : occupied_cells) free_cells.erase(k);  // occupied wins
   // Lazy updates (no pruning, inner nodes refreshed only when tree() is asked for). A miss can
   // only turn an occupied leaf free, a hit only a free or new leaf occupied.
+  std::vector<std::uint64_t> gone, added;
   for (const auto& k : free_cells) {
     const octomap::OcTreeNode* n = tree_->updateNode(k, false, true);
-    if (!occupied_.empty() && !tree_->isNodeOccupied(n)) occupied_.erase(mortonCode(k));
+    if (!occupied_.empty() && !tree_->isNodeOccupied(n)) gone.push_back(mortonCode(k));
   }
   for (const auto& k : occupied_cells) {
     const octomap::OcTreeNode* n = tree_->updateNode(k, true, true);
-    if (tree_->isNodeOccupied(n)) occupied_.insert(mortonCode(k));
+    if (tree_->isNodeOccupied(n)) added.push_back(mortonCode(k));
   }
+  mergeOccupied(&gone, &added);
   inner_stale_ = true;
   stats.hit_voxels = occupied_cells.size();
   stats.miss_voxels = free_cells.size();
@@ -189,17 +191,50 @@ ScanInsertStats ObstacleMap::insertDetection(const DetectionResult& result,
   return insertScan(scanFromDetection(result, geometry), sonarPoseInWorld(vehicle, mount));
 }
 
-std::vector<Eigen::Vector3d> ObstacleMap::occupiedVoxelCentres() const {
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(occupied_.size());
+void ObstacleMap::mergeOccupied(std::vector<std::uint64_t>* gone,
+                                std::vector<std::uint64_t>* added) {
+  // Only leaves that were occupied can go; a leaf counts once.
+  if (added->empty() && (gone->empty() || occupied_.empty())) return;
+  std::sort(gone->begin(), gone->end());
+  std::sort(added->begin(), added->end());
   const unsigned depth = tree_->getTreeDepth();
-  for (const std::uint64_t code : occupied_) {
+  const auto centre = [&](std::uint64_t code) {
     // The same float centre as the leaf iterator's getCoordinate() (keyToCoord at full depth).
     const octomap::point3d c = tree_->keyToCoord(keyOfMorton(code), depth);
-    out.emplace_back(c.x(), c.y(), c.z());
+    return Eigen::Vector3d(c.x(), c.y(), c.z());
+  };
+  std::vector<std::uint64_t> codes;
+  std::vector<Eigen::Vector3d> centres;
+  codes.reserve(occupied_.size() + added->size());
+  centres.reserve(occupied_.size() + added->size());
+  std::size_t i = 0, j = 0, g = 0;
+  const std::size_t n = occupied_.size(), m = added->size();
+  while (i < n || j < m) {
+    if (j == m || (i < n && occupied_[i] < (*added)[j])) {
+      while (g < gone->size() && (*gone)[g] < occupied_[i]) ++g;
+      if (g == gone->size() || (*gone)[g] != occupied_[i]) {
+        codes.push_back(occupied_[i]);
+        centres.push_back(centres_[i]);
+      }
+      ++i;
+    } else if (i == n || (*added)[j] < occupied_[i]) {
+      if (codes.empty() || codes.back() != (*added)[j]) {
+        codes.push_back((*added)[j]);
+        centres.push_back(centre((*added)[j]));
+      }
+      ++j;
+    } else {  // occupied already and hit again (not in gone: the sets are disjoint)
+      codes.push_back(occupied_[i]);
+      centres.push_back(centres_[i]);
+      ++i;
+      ++j;
+    }
   }
-  return out;
+  occupied_.swap(codes);
+  centres_.swap(centres);
 }
+
+std::vector<Eigen::Vector3d> ObstacleMap::occupiedVoxelCentres() const { return centres_; }
 
 const octomap::OcTree& ObstacleMap::tree() const {
   if (inner_stale_) {
@@ -298,6 +333,7 @@ void ObstacleMap::saveBinary(const std::string& path) const {
 void ObstacleMap::clear() {
   tree_->clear();
   occupied_.clear();
+  centres_.clear();
   inner_stale_ = false;
 }
 
