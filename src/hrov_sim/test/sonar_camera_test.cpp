@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 
@@ -138,6 +139,45 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
   bad.threads = 17;
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
+}
+
+// Issue 18, fifth step: the shading's lamp terms run eight points per AVX2 register where the
+// CPU has AVX2 (runtime check) and four per SSE2 register otherwise. The SSE2 fallback, forced
+// here on any CPU, and the default path give the same image bit for bit, and both the previous
+// renderer's (the fourth step's); on a CPU without AVX2 both runs take the SSE2 path and the
+// comparison with the previous renderer still checks it.
+TEST(CameraSim, Sse2FallbackSameImage) {
+  struct View {
+    const char* world;
+    double n, e, d, yaw_deg;
+  };
+  const View views[] = {{"under_ice", 33, 0, 5, 0},
+                        {"under_ice", 38, 2, 25, 0},
+                        {"under_ice", 66, 4, 10, 180},
+                        {"wreck_site", 48, 28, 26, 35},
+                        {"wreck_site", 52, 33, 21, 30}};
+  CameraConfig small;
+  small.width = 384;
+  small.height = 246;
+  small.threads = 1;
+  std::cout << "CameraSim.Sse2FallbackSameImage: this CPU "
+            << (cameraUsesAvx2() ? "has AVX2 (both paths compared)" : "has no AVX2 (SSE2 only)")
+            << "\n";
+  for (const View& v : views) {
+    const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/" + v.world + ".yaml");
+    VehiclePose pose;
+    pose.position_ned = {v.n, v.e, v.d};
+    pose.yaw = v.yaw_deg * hrov::kDegToRad;
+    const CameraSimulator cam(small);
+    const cv::Mat fast = cam.render(w, pose, 1.5, 3);
+    cameraForceSse2(true);
+    EXPECT_FALSE(cameraUsesAvx2());
+    const cv::Mat sse2 = cam.render(w, pose, 1.5, 3);
+    cameraForceSse2(false);
+    const cv::Mat prev = renderCameraPrevious(small, w, pose, 1.5, 3);
+    EXPECT_EQ(cv::norm(fast, sse2, cv::NORM_INF), 0.0) << v.world << " " << v.n;
+    EXPECT_EQ(cv::norm(prev, sse2, cv::NORM_INF), 0.0) << v.world << " " << v.n;
+  }
 }
 
 // The same bound on a scenario's frames: every eighth pose of under_ice's remote modes

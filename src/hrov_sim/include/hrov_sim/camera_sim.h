@@ -65,10 +65,17 @@ class CameraSimulator {
 cv::Mat renderCameraReference(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                               double t, std::uint64_t seed);
 
-// CameraSimulator::render after the third speed-up of issue 18 and before the fourth
+// CameraSimulator::render after the fourth speed-up of issue 18 and before the fifth
 // (camera_sim_previous.cpp), kept for camera_bench's side-by-side timing. Same contract; its
 // image is CameraSimulator::render's, bit for bit (within a grey level of the reference's).
 cv::Mat renderCameraPrevious(const CameraConfig& cfg, const World& world, const VehiclePose& pose,
                              double t, std::uint64_t seed);
+
+// The instruction set of CameraSimulator::render's wider kernels (issue 18, fifth step): AVX2
+// where the CPU has it (checked at run time; compiled without FMA), else SSE2, the baseline of
+// x86-64. Both give the same image bit for bit. cameraForceSse2(true) selects SSE2 on any CPU
+// (the tests compare both paths); it applies to renders started afterwards.
+bool cameraUsesAvx2();
+void cameraForceSse2(bool force);
 
 }  // namespace hrov_sim

@@ -1,13 +1,16 @@
 #include "hrov_sim/camera_sim.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <emmintrin.h>
+#include <immintrin.h>
 
 #include "camera_sim_detail.h"
 #include "hrov_common/angles.h"
@@ -62,6 +65,160 @@ bool outsideFrustum(const Eigen::Vector3d (&planes)[4], const std::vector<HullPo
   return false;
 }
 
+// The per-point terms of the surface shading that need no table (issue 18, fifth step): for
+// a tile row's surface points, structure of arrays with a point per index, each lamp's
+//   w = P cos_axis^k cos_surf / dl^2 (0 where unlit), its distance dl and whether it lights the
+//   point (cos_axis > 0 and cos_surf > 0),
+// and the downwelling exp(-K_d z) per colour channel. The same IEEE single operations on each
+// value as the fourth step's shade4 (renderCameraPrevious), lane by lane, so the same bits:
+// four points per SSE2 register (lampTermsSse2) or eight per AVX2 register (lampTermsAvx2,
+// only where the CPU has AVX2; compiled without FMA, so no operation is fused and each rounds
+// as in SSE2).
+constexpr int kRow = kTile;  // points per row buffer: a tile row, a multiple of 8
+struct ShadeConsts {
+  float axis[3];     // the camera's optical axis (NED)
+  float lamp[2][3];  // the lamps' offsets from the camera (NED)
+  float lobe_k;      // lamp_cos_exponent ln 2
+  float power;       // lamp_power
+  float neg_kd[3];   // -K_d per colour channel
+};
+struct ShadeInputs {  // t, unit ray d, normal n, depth max(0, p_z) per point
+  alignas(32) float t[kRow], dx[kRow], dy[kRow], dz[kRow], nx[kRow], ny[kRow], nz[kRow], pz[kRow];
+};
+struct ShadeTerms {
+  alignas(32) float w[2][kRow], dl[2][kRow], down[3][kRow];
+  alignas(32) std::int32_t lit[2][kRow];  // all ones where the lamp lights the point
+};
+using LampTermsFn = void (*)(const ShadeConsts&, const ShadeInputs&, int, ShadeTerms*);
+
+// Points [0, n), n a multiple of 4.
+void lampTermsSse2(const ShadeConsts& k, const ShadeInputs& in, int n, ShadeTerms* out) {
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 axx = _mm_set1_ps(k.axis[0]), axy = _mm_set1_ps(k.axis[1]),
+               axz = _mm_set1_ps(k.axis[2]), lobe_k = _mm_set1_ps(k.lobe_k),
+               power = _mm_set1_ps(k.power);
+  for (int i = 0; i < n; i += 4) {
+    const __m128 tf = _mm_load_ps(in.t + i), dx = _mm_load_ps(in.dx + i),
+                 dy = _mm_load_ps(in.dy + i), dz = _mm_load_ps(in.dz + i),
+                 nx = _mm_load_ps(in.nx + i), ny = _mm_load_ps(in.ny + i),
+                 nz = _mm_load_ps(in.nz + i), pz = _mm_load_ps(in.pz + i);
+    for (int L = 0; L < 2; ++L) {
+      const __m128 l0 = _mm_sub_ps(_mm_mul_ps(tf, dx), _mm_set1_ps(k.lamp[L][0])),
+                   l1 = _mm_sub_ps(_mm_mul_ps(tf, dy), _mm_set1_ps(k.lamp[L][1])),
+                   l2 = _mm_sub_ps(_mm_mul_ps(tf, dz), _mm_set1_ps(k.lamp[L][2]));
+      const __m128 dl =
+          _mm_max_ps(_mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(l0, l0), _mm_mul_ps(l1, l1)),
+                                            _mm_mul_ps(l2, l2))),
+                     _mm_set1_ps(0.05f));
+      const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), dl);
+      const __m128 h0 = _mm_mul_ps(l0, inv), h1 = _mm_mul_ps(l1, inv), h2 = _mm_mul_ps(l2, inv);
+      const __m128 cos_axis =
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, axx), _mm_mul_ps(h1, axy)), _mm_mul_ps(h2, axz));
+      const __m128 cos_surf = _mm_sub_ps(
+          zero, _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, nx), _mm_mul_ps(h1, ny)), _mm_mul_ps(h2, nz)));
+      const __m128 lit = _mm_and_ps(_mm_cmpgt_ps(cos_axis, zero), _mm_cmpgt_ps(cos_surf, zero));
+      const __m128 lobe = camera_detail::fastExp4(
+          _mm_mul_ps(lobe_k, camera_detail::fastLog2x4(_mm_max_ps(cos_axis, _mm_set1_ps(1e-30f)))));
+      _mm_store_ps(out->w[L] + i,
+                   _mm_and_ps(lit, _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(power, lobe), cos_surf),
+                                              _mm_mul_ps(inv, inv))));
+      _mm_store_ps(out->dl[L] + i, dl);
+      _mm_store_si128(reinterpret_cast<__m128i*>(out->lit[L] + i), _mm_castps_si128(lit));
+    }
+    for (int ch = 0; ch < 3; ++ch)
+      _mm_store_ps(out->down[ch] + i,
+                   camera_detail::fastExp4(_mm_mul_ps(_mm_set1_ps(k.neg_kd[ch]), pz)));
+  }
+}
+
+// camera_detail::fastExp4 and fastLog2x4 on eight lanes: the same operations lane by lane.
+__attribute__((target("avx2"))) inline __m256 fastExp8(__m256 v) {
+  v = _mm256_max_ps(_mm256_set1_ps(-80.f), _mm256_min_ps(v, _mm256_set1_ps(80.f)));
+  const __m256 t = _mm256_mul_ps(v, _mm256_set1_ps(1.44269504f));
+  __m256i ti = _mm256_cvttps_epi32(t);
+  ti = _mm256_add_epi32(ti, _mm256_castps_si256(_mm256_cmp_ps(t, _mm256_cvtepi32_ps(ti),
+                                                              _CMP_LT_OS)));  // floor
+  const __m256 f = _mm256_sub_ps(t, _mm256_cvtepi32_ps(ti));
+  __m256 p = _mm256_mul_ps(f, _mm256_set1_ps(0.00133336f));
+  p = _mm256_mul_ps(f, _mm256_add_ps(_mm256_set1_ps(0.00961813f), p));
+  p = _mm256_mul_ps(f, _mm256_add_ps(_mm256_set1_ps(0.05550411f), p));
+  p = _mm256_mul_ps(f, _mm256_add_ps(_mm256_set1_ps(0.24022651f), p));
+  p = _mm256_mul_ps(f, _mm256_add_ps(_mm256_set1_ps(0.69314718f), p));
+  p = _mm256_add_ps(_mm256_set1_ps(1.0f), p);
+  const __m256 scale =
+      _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_add_epi32(ti, _mm256_set1_epi32(127)), 23));
+  return _mm256_mul_ps(p, scale);
+}
+
+__attribute__((target("avx2"))) inline __m256 fastLog2x8(__m256 x) {
+  const __m256i bits = _mm256_castps_si256(x);
+  const __m256 e = _mm256_cvtepi32_ps(
+      _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(255)),
+                       _mm256_set1_epi32(127)));
+  const __m256 m = _mm256_castsi256_ps(_mm256_or_si256(
+      _mm256_and_si256(bits, _mm256_set1_epi32(0x007FFFFF)), _mm256_set1_epi32(0x3F800000)));
+  __m256 q =
+      _mm256_sub_ps(_mm256_set1_ps(0.44717955f), _mm256_mul_ps(_mm256_set1_ps(0.056570851f), m));
+  q = _mm256_add_ps(_mm256_set1_ps(-1.4699568f), _mm256_mul_ps(q, m));
+  q = _mm256_add_ps(_mm256_set1_ps(2.8212026f), _mm256_mul_ps(q, m));
+  q = _mm256_add_ps(_mm256_set1_ps(-1.7417939f), _mm256_mul_ps(q, m));
+  return _mm256_add_ps(e, q);
+}
+
+// lampTermsSse2 with eight points per register; points [0, n), n a multiple of 8.
+__attribute__((target("avx2"))) void lampTermsAvx2(const ShadeConsts& k, const ShadeInputs& in,
+                                                   int n, ShadeTerms* out) {
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 axx = _mm256_set1_ps(k.axis[0]), axy = _mm256_set1_ps(k.axis[1]),
+               axz = _mm256_set1_ps(k.axis[2]), lobe_k = _mm256_set1_ps(k.lobe_k),
+               power = _mm256_set1_ps(k.power);
+  for (int i = 0; i < n; i += 8) {
+    const __m256 tf = _mm256_load_ps(in.t + i), dx = _mm256_load_ps(in.dx + i),
+                 dy = _mm256_load_ps(in.dy + i), dz = _mm256_load_ps(in.dz + i),
+                 nx = _mm256_load_ps(in.nx + i), ny = _mm256_load_ps(in.ny + i),
+                 nz = _mm256_load_ps(in.nz + i), pz = _mm256_load_ps(in.pz + i);
+    for (int L = 0; L < 2; ++L) {
+      const __m256 l0 = _mm256_sub_ps(_mm256_mul_ps(tf, dx), _mm256_set1_ps(k.lamp[L][0])),
+                   l1 = _mm256_sub_ps(_mm256_mul_ps(tf, dy), _mm256_set1_ps(k.lamp[L][1])),
+                   l2 = _mm256_sub_ps(_mm256_mul_ps(tf, dz), _mm256_set1_ps(k.lamp[L][2]));
+      const __m256 dl = _mm256_max_ps(
+          _mm256_sqrt_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(l0, l0), _mm256_mul_ps(l1, l1)),
+                                       _mm256_mul_ps(l2, l2))),
+          _mm256_set1_ps(0.05f));
+      const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), dl);
+      const __m256 h0 = _mm256_mul_ps(l0, inv), h1 = _mm256_mul_ps(l1, inv),
+                   h2 = _mm256_mul_ps(l2, inv);
+      const __m256 cos_axis = _mm256_add_ps(
+          _mm256_add_ps(_mm256_mul_ps(h0, axx), _mm256_mul_ps(h1, axy)), _mm256_mul_ps(h2, axz));
+      const __m256 cos_surf = _mm256_sub_ps(
+          zero, _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(h0, nx), _mm256_mul_ps(h1, ny)),
+                              _mm256_mul_ps(h2, nz)));
+      const __m256 lit = _mm256_and_ps(_mm256_cmp_ps(cos_axis, zero, _CMP_GT_OS),
+                                       _mm256_cmp_ps(cos_surf, zero, _CMP_GT_OS));
+      const __m256 lobe = fastExp8(
+          _mm256_mul_ps(lobe_k, fastLog2x8(_mm256_max_ps(cos_axis, _mm256_set1_ps(1e-30f)))));
+      _mm256_store_ps(
+          out->w[L] + i,
+          _mm256_and_ps(lit, _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(power, lobe), cos_surf),
+                                           _mm256_mul_ps(inv, inv))));
+      _mm256_store_ps(out->dl[L] + i, dl);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(out->lit[L] + i), _mm256_castps_si256(lit));
+    }
+    for (int ch = 0; ch < 3; ++ch)
+      _mm256_store_ps(out->down[ch] + i, fastExp8(_mm256_mul_ps(_mm256_set1_ps(k.neg_kd[ch]), pz)));
+  }
+}
+
+// The CPU check, once per process; cameraForceSse2 overrides it (tests).
+std::atomic<bool> g_force_sse2{false};
+bool cpuHasAvx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+
 }  // namespace
 
 void CameraConfig::validate() const {
@@ -92,6 +249,9 @@ void CameraConfig::validate() const {
   if (threads < 1 || threads > 16)
     bad("threads", "must be in [1, 16], got " + std::to_string(threads));
 }
+
+bool cameraUsesAvx2() { return cpuHasAvx2() && !g_force_sse2.load(); }
+void cameraForceSse2(bool force) { g_force_sse2.store(force); }
 
 CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) {
   cfg_.validate();
@@ -148,6 +308,12 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) {
 //  - the shading four surface points at once (shade4, a point per SSE2 float lane for the
 //    lamps' terms and the downwelling exponential);
 //  - the texture noise through a 16-cell lattice cache per layer (camera_detail::NoiseCells16).
+// and, fifth step (renderCameraPrevious is the fourth step's renderer), bit for bit the fourth
+// step's image:
+//  - the shading's lamp and downwelling terms over a tile row's surface points at once,
+//    structure of arrays (lampTermsSse2: four points per SSE2 register; lampTermsAvx2: eight
+//    per AVX2 register where the CPU has AVX2, checked at run time, compiled without FMA so
+//    that each operation rounds as in SSE2), the per-point table look-ups and sums as before.
 // The camera model itself (pinhole, two lamps, attenuation and backscatter, section 7.1.5)
 // is renderCameraReference's.
 cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
@@ -198,85 +364,25 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // per-channel table attenuationAt (linear interpolation, relative error below 1e-5), the
   // downwelling exponential and the lobe cos^k = exp(k ln cos) from fastExp4 / fastLog2x4.
   const Eigen::Vector3d lamp_off[2] = {lamps[0] - o, lamps[1] - o};
-  const __m128 axx = _mm_set1_ps(static_cast<float>(axis.x())),
-               axy = _mm_set1_ps(static_cast<float>(axis.y())),
-               axz = _mm_set1_ps(static_cast<float>(axis.z()));
   const __m128 e0 = _mm_set_ps(0.f, static_cast<float>(E0[2]), static_cast<float>(E0[1]),
                                static_cast<float>(E0[0]));
   const __m128 binf = _mm_set_ps(0.f, static_cast<float>(Binf[2]), static_cast<float>(Binf[1]),
                                  static_cast<float>(Binf[0]));
-  const __m128 lobe_k =
-      _mm_set1_ps(static_cast<float>(cfg_.lamp_cos_exponent) * 0.69314718f);  // k ln 2
-  const __m128 power = _mm_set1_ps(static_cast<float>(cfg_.lamp_power));
-  // shade for four surface points at once (issue 18, fourth step), each lane of the result
-  // bit for bit shade's (the third step's, renderCameraPrevious): the lamp terms that shade
-  // ran in two lanes of one register per point run here one register per lamp with a point
-  // per lane (the same float operations on each value, four points' dependency chains of the
-  // lobe's fastLog2x4 / fastExp4 side by side instead of one after the other), the downwelling
-  // exponential one register per colour channel with a point per lane, transposed back to
-  // (R, G, B, 0) per point for the per-channel sums, which stay shade's.
-  struct Surface {
-    float t, dx, dy, dz, nx, ny, nz, pz, ambient;  // ambient: 0.35 + 0.65 max(0, -n_z)
-    __m128 albedo;                                 // (R, G, B, 0)
-  };
-  const __m128 lamp_x[2] = {_mm_set1_ps(static_cast<float>(lamp_off[0].x())),
-                            _mm_set1_ps(static_cast<float>(lamp_off[1].x()))},
-               lamp_y[2] = {_mm_set1_ps(static_cast<float>(lamp_off[0].y())),
-                            _mm_set1_ps(static_cast<float>(lamp_off[1].y()))},
-               lamp_z[2] = {_mm_set1_ps(static_cast<float>(lamp_off[0].z())),
-                            _mm_set1_ps(static_cast<float>(lamp_off[1].z()))};
-  const __m128 neg_kd_ch[3] = {_mm_set1_ps(static_cast<float>(-kd.x())),
-                               _mm_set1_ps(static_cast<float>(-kd.y())),
-                               _mm_set1_ps(static_cast<float>(-kd.z()))};
-  auto shade4 = [&](const Surface* const(&sf)[4], __m128(&out)[4]) {
-    const __m128 zero = _mm_setzero_ps();
-    auto lanes = [&](float Surface::*m) {
-      return _mm_set_ps(sf[3]->*m, sf[2]->*m, sf[1]->*m, sf[0]->*m);
-    };
-    const __m128 tf = lanes(&Surface::t), dx = lanes(&Surface::dx), dy = lanes(&Surface::dy),
-                 dz = lanes(&Surface::dz), nx = lanes(&Surface::nx), ny = lanes(&Surface::ny),
-                 nz = lanes(&Surface::nz), pz = lanes(&Surface::pz);
-    // Per lamp: P cos_axis^k cos_surf / dl^2 (0 where unlit) and the lamp distance dl.
-    alignas(16) float wk[2][4], dk[2][4];
-    int lit_mask[2];
-    for (int L = 0; L < 2; ++L) {
-      const __m128 l0 = _mm_sub_ps(_mm_mul_ps(tf, dx), lamp_x[L]),
-                   l1 = _mm_sub_ps(_mm_mul_ps(tf, dy), lamp_y[L]),
-                   l2 = _mm_sub_ps(_mm_mul_ps(tf, dz), lamp_z[L]);
-      const __m128 dl =
-          _mm_max_ps(_mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(l0, l0), _mm_mul_ps(l1, l1)),
-                                            _mm_mul_ps(l2, l2))),
-                     _mm_set1_ps(0.05f));
-      const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), dl);
-      const __m128 h0 = _mm_mul_ps(l0, inv), h1 = _mm_mul_ps(l1, inv), h2 = _mm_mul_ps(l2, inv);
-      const __m128 cos_axis =
-          _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, axx), _mm_mul_ps(h1, axy)), _mm_mul_ps(h2, axz));
-      const __m128 cos_surf = _mm_sub_ps(
-          zero, _mm_add_ps(_mm_add_ps(_mm_mul_ps(h0, nx), _mm_mul_ps(h1, ny)), _mm_mul_ps(h2, nz)));
-      // A lamp lights the point when both cosines are > 0.
-      const __m128 lit = _mm_and_ps(_mm_cmpgt_ps(cos_axis, zero), _mm_cmpgt_ps(cos_surf, zero));
-      lit_mask[L] = _mm_movemask_ps(lit);
-      const __m128 lobe = camera_detail::fastExp4(
-          _mm_mul_ps(lobe_k, camera_detail::fastLog2x4(_mm_max_ps(cos_axis, _mm_set1_ps(1e-30f)))));
-      _mm_store_ps(wk[L], _mm_and_ps(lit, _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(power, lobe), cos_surf),
-                                                     _mm_mul_ps(inv, inv))));
-      _mm_store_ps(dk[L], dl);
-    }
-    // exp(-K_d z) per channel, a point per lane, then (R, G, B, 0) per point.
-    __m128 down[4] = {camera_detail::fastExp4(_mm_mul_ps(neg_kd_ch[0], pz)),
-                      camera_detail::fastExp4(_mm_mul_ps(neg_kd_ch[1], pz)),
-                      camera_detail::fastExp4(_mm_mul_ps(neg_kd_ch[2], pz)), zero};
-    _MM_TRANSPOSE4_PS(down[0], down[1], down[2], down[3]);
-    for (int i = 0; i < 4; ++i) {
-      __m128 E = _mm_mul_ps(_mm_mul_ps(e0, down[i]), _mm_set1_ps(sf[i]->ambient));
-      for (int L = 0; L < 2; ++L)
-        if (lit_mask[L] >> i & 1)
-          E = _mm_add_ps(E, _mm_mul_ps(_mm_set1_ps(wk[L][i]), attenuationAt(dk[L][i])));
-      const __m128 tr = attenuationAt(sf[i]->t);
-      out[i] = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(sf[i]->albedo, E), tr),
-                          _mm_mul_ps(binf, _mm_sub_ps(_mm_set1_ps(1.0f), tr)));
-    }
-  };
+  // The shading four, then (fifth step) eight points at once: the lamp and downwelling terms
+  // of a tile row's surface points in lampTermsSse2 / lampTermsAvx2 (a point per lane, the
+  // points' dependency chains of the lobe's fastLog2 / fastExp side by side), then per point
+  // the table look-ups and the per-channel sums in (R, G, B, 0), which stay the third step's
+  // shade. The image is the same whichever kernel (CameraSim.Sse2FallbackSameImage).
+  ShadeConsts sc{};
+  for (int r = 0; r < 3; ++r) {
+    sc.axis[r] = static_cast<float>(axis[r]);
+    sc.lamp[0][r] = static_cast<float>(lamp_off[0][r]);
+    sc.lamp[1][r] = static_cast<float>(lamp_off[1][r]);
+    sc.neg_kd[r] = static_cast<float>(-kd[r]);
+  }
+  sc.lobe_k = static_cast<float>(cfg_.lamp_cos_exponent) * 0.69314718f;  // k ln 2
+  sc.power = static_cast<float>(cfg_.lamp_power);
+  const LampTermsFn lampTerms = cameraUsesAvx2() ? lampTermsAvx2 : lampTermsSse2;
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
   };
@@ -650,7 +756,9 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const int nthreads = std::min(cfg_.threads, rows_of_tiles);
   auto renderRows = [&](int first) {
     std::vector<Item> cand;
-    TextureCache16 tc;  // 16 noise cells per texture layer
+    TextureCache16 tc;     // 16 noise cells per texture layer
+    ShadeInputs shade_in;  // a tile row's surface points
+    ShadeTerms shade_terms;
     for (int ty = first * kTile; ty < H; ty += nthreads * kTile)
       for (int tx = 0; tx < W; tx += kTile) {
         // Tile cone: centre ray and half angle; obstacles whose bounding sphere meets it.
@@ -725,9 +833,12 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
             found[x - tx] = castRay(Eigen::Vector3d(dir[0][x - tx], dir[1][x - tx], dir[2][x - tx]),
                                     cand, &hits[x - tx]);
           // Texture per pixel in pixel order (the lattice caches), the water behind pixels
-          // that hit nothing, then the surface points' shading four by four (shade4; a last
-          // group is padded with its first point, whose extra results are dropped).
-          Surface surf[kTile];
+          // that hit nothing, then the surface points' shading (lampTerms on the row's points,
+          // padded to a multiple of 8 with copies of the last point, whose extra results are
+          // dropped; then per point).
+          ShadeInputs& si = shade_in;
+          __m128 albedo4[kRow];
+          float ambient[kRow];
           int hit_x[kTile], hits_n = 0;
           for (x = tx; x < tx + tw; ++x) {
             const Eigen::Vector3d d(dir[0][x - tx], dir[1][x - tx], dir[2][x - tx]);
@@ -748,18 +859,18 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
                 albedo = colors[hit.object] * (0.6 + 0.5 * nz + 0.3 * nf);
               }
               const Eigen::Vector3d& n = hit.normal;
-              Surface& sf = surf[hits_n];
-              sf.t = static_cast<float>(hit.t);
-              sf.dx = static_cast<float>(d.x());
-              sf.dy = static_cast<float>(d.y());
-              sf.dz = static_cast<float>(d.z());
-              sf.nx = static_cast<float>(n.x());
-              sf.ny = static_cast<float>(n.y());
-              sf.nz = static_cast<float>(n.z());
-              sf.pz = static_cast<float>(std::max(0.0, p.z()));
-              sf.ambient = static_cast<float>(0.35 + 0.65 * std::max(0.0, -n.z()));
-              sf.albedo = _mm_set_ps(0.f, static_cast<float>(albedo[2]),
-                                     static_cast<float>(albedo[1]), static_cast<float>(albedo[0]));
+              const int i = hits_n;
+              si.t[i] = static_cast<float>(hit.t);
+              si.dx[i] = static_cast<float>(d.x());
+              si.dy[i] = static_cast<float>(d.y());
+              si.dz[i] = static_cast<float>(d.z());
+              si.nx[i] = static_cast<float>(n.x());
+              si.ny[i] = static_cast<float>(n.y());
+              si.nz[i] = static_cast<float>(n.z());
+              si.pz[i] = static_cast<float>(std::max(0.0, p.z()));
+              ambient[i] = static_cast<float>(0.35 + 0.65 * std::max(0.0, -n.z()));
+              albedo4[i] = _mm_set_ps(0.f, static_cast<float>(albedo[2]),
+                                      static_cast<float>(albedo[1]), static_cast<float>(albedo[0]));
               hit_x[hits_n++] = x;
               continue;
             } else if (d.z() < -1e-6 && -o.z() / d.z() < cfg_.max_range_m) {
@@ -774,20 +885,32 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
             px[1] = static_cast<float>(L[1]);
             px[2] = static_cast<float>(L[0]);
           }
-          for (int g = 0; g < hits_n; g += 4) {
-            const Surface* const group[4] = {&surf[g], &surf[std::min(g + 1, hits_n - 1)],
-                                             &surf[std::min(g + 2, hits_n - 1)],
-                                             &surf[std::min(g + 3, hits_n - 1)]};
-            __m128 rgb4[4];
-            shade4(group, rgb4);
-            for (int i = 0; i < 4 && g + i < hits_n; ++i) {
-              alignas(16) float rgb[4];
-              _mm_store_ps(rgb, rgb4[i]);
-              float* px = &img[(static_cast<size_t>(y) * W + hit_x[g + i]) * 3];
-              px[0] = rgb[2];  // BGR
-              px[1] = rgb[1];
-              px[2] = rgb[0];
-            }
+          if (hits_n == 0) continue;
+          const int padded = (hits_n + 7) / 8 * 8;
+          for (int i = hits_n; i < padded; ++i) {
+            const int l = hits_n - 1;
+            si.t[i] = si.t[l], si.dx[i] = si.dx[l], si.dy[i] = si.dy[l], si.dz[i] = si.dz[l];
+            si.nx[i] = si.nx[l], si.ny[i] = si.ny[l], si.nz[i] = si.nz[l], si.pz[i] = si.pz[l];
+          }
+          ShadeTerms& st = shade_terms;
+          lampTerms(sc, si, padded, &st);
+          for (int i = 0; i < hits_n; ++i) {
+            // E = E0 exp(-K_d z) ambient + the lit lamps' w exp(-c dl); L = albedo E tr +
+            // B_inf (1 - tr) with tr = exp(-c t).
+            __m128 E = _mm_mul_ps(
+                _mm_mul_ps(e0, _mm_set_ps(0.f, st.down[2][i], st.down[1][i], st.down[0][i])),
+                _mm_set1_ps(ambient[i]));
+            for (int L = 0; L < 2; ++L)
+              if (st.lit[L][i])
+                E = _mm_add_ps(E, _mm_mul_ps(_mm_set1_ps(st.w[L][i]), attenuationAt(st.dl[L][i])));
+            const __m128 tr = attenuationAt(si.t[i]);
+            alignas(16) float rgb[4];
+            _mm_store_ps(rgb, _mm_add_ps(_mm_mul_ps(_mm_mul_ps(albedo4[i], E), tr),
+                                         _mm_mul_ps(binf, _mm_sub_ps(_mm_set1_ps(1.0f), tr))));
+            float* px = &img[(static_cast<size_t>(y) * W + hit_x[i]) * 3];
+            px[0] = rgb[2];  // BGR
+            px[1] = rgb[1];
+            px[2] = rgb[0];
           }
         }
       }

@@ -1,10 +1,11 @@
 // Camera simulator speed, side by side with the previous implementations (issue 18):
 // renderCameraReference (camera_sim_reference.cpp, the renderer before issue 18),
-// renderCameraPrevious (camera_sim_previous.cpp, after the third speed-up, 1 thread) and
+// renderCameraPrevious (camera_sim_previous.cpp, after the fourth speed-up, 1 thread) and
 // CameraSimulator::render with 1 thread and with 2 threads (CameraConfig::threads), the four
 // interleaved in the same run on the same poses (render shades in single precision since the
 // third step of issue 18, so its image may differ from the reference's by a grey level in
-// rare channel values; since the fourth step render and previous agree bit for bit, and
+// rare channel values; since the fourth step render and previous agree bit for bit (the fifth
+// step too, with AVX2 or SSE2 shading kernels alike), and
 // render's 1- and 2-thread images too). Prints median wall-clock frame times, their
 // ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
 // it adds both threads' time), and how far the images differ from the reference's (max /
