@@ -209,6 +209,43 @@ __attribute__((target("avx2"))) void lampTermsAvx2(const ShadeConsts& k, const S
   }
 }
 
+// A tile row's ray directions (issue 18): Rc * Vector3d(1, a, b).normalized() for the
+// pixels' image-plane coordinates a = ax[k], k in [0, n), and the row's b, written out in
+// Eigen's order of operations, so the same IEEE double operations on each value lane by lane:
+// two pixels per SSE2 register (rowDirsSse2, the third step's) or, fifth step, four per AVX2
+// register (rowDirsAvx2; ax readable up to the next multiple of 4). R: Rc row-major.
+constexpr int kDirStride = kTile + 4;  // dir rows: a tile row, padded to a multiple of 4
+using RowDirsFn = void (*)(const double*, double, const double (&)[9], int, double (*)[kDirStride]);
+void rowDirsSse2(const double* ax, double b, const double (&R)[9], int n,
+                 double (*dir)[kDirStride]) {
+  const __m128d one = _mm_set1_pd(1.0), byv = _mm_set1_pd(b);
+  for (int k = 0; k < n; k += 2) {
+    const __m128d a = _mm_loadu_pd(ax + k);
+    const __m128d q =
+        _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(one, _mm_mul_pd(a, a)), _mm_mul_pd(byv, byv)));
+    const __m128d v0 = _mm_div_pd(one, q), v1 = _mm_div_pd(a, q), v2 = _mm_div_pd(byv, q);
+    for (int r = 0; r < 3; ++r)
+      _mm_store_pd(&dir[r][k], _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(R[3 * r]), v0),
+                                                     _mm_mul_pd(_mm_set1_pd(R[3 * r + 1]), v1)),
+                                          _mm_mul_pd(_mm_set1_pd(R[3 * r + 2]), v2)));
+  }
+}
+__attribute__((target("avx2"))) void rowDirsAvx2(const double* ax, double b, const double (&R)[9],
+                                                 int n, double (*dir)[kDirStride]) {
+  const __m256d one = _mm256_set1_pd(1.0), byv = _mm256_set1_pd(b);
+  for (int k = 0; k < n; k += 4) {
+    const __m256d a = _mm256_loadu_pd(ax + k);
+    const __m256d q = _mm256_sqrt_pd(
+        _mm256_add_pd(_mm256_add_pd(one, _mm256_mul_pd(a, a)), _mm256_mul_pd(byv, byv)));
+    const __m256d v0 = _mm256_div_pd(one, q), v1 = _mm256_div_pd(a, q), v2 = _mm256_div_pd(byv, q);
+    for (int r = 0; r < 3; ++r)
+      _mm256_store_pd(&dir[r][k],
+                      _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(R[3 * r]), v0),
+                                                  _mm256_mul_pd(_mm256_set1_pd(R[3 * r + 1]), v1)),
+                                    _mm256_mul_pd(_mm256_set1_pd(R[3 * r + 2]), v2)));
+  }
+}
+
 // The CPU check, once per process; cameraForceSse2 overrides it (tests).
 std::atomic<bool> g_force_sse2{false};
 bool cpuHasAvx2() {
@@ -313,7 +350,9 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) {
 //  - the shading's lamp and downwelling terms over a tile row's surface points at once,
 //    structure of arrays (lampTermsSse2: four points per SSE2 register; lampTermsAvx2: eight
 //    per AVX2 register where the CPU has AVX2, checked at run time, compiled without FMA so
-//    that each operation rounds as in SSE2), the per-point table look-ups and sums as before.
+//    that each operation rounds as in SSE2), the per-point table look-ups and sums as before;
+//  - each tile row's ray directions four per AVX2 register where the CPU has AVX2 (rowDirsAvx2,
+//    the same operations per lane as rowDirsSse2, the third step's two per SSE2 register).
 // The camera model itself (pinhole, two lamps, attenuation and backscatter, section 7.1.5)
 // is renderCameraReference's.
 cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
@@ -387,7 +426,11 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
   };
   // Pixel-centre image-plane coordinates, the same expressions as pixelDir(x + 0.5, y + 0.5).
-  std::vector<double> ax(W + 1, 0.0), by(H);  // + 1: the pairs below may read one past
+  std::vector<double> ax(W + 3, 0.0), by(H);  // + 3: rowDirs may read up to 3 past
+  const RowDirsFn rowDirs = cameraUsesAvx2() ? rowDirsAvx2 : rowDirsSse2;
+  double Rm[9];  // Rc row-major, for rowDirs
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) Rm[3 * r + col] = Rc(r, col);
   for (int x = 0; x < W; ++x) ax[x] = (x + 0.5 - 0.5 * W) / f;
   for (int y = 0; y < H; ++y) by[y] = (y + 0.5 - 0.5 * H) / f;
   // Convex hulls of the split prisms' walls and caps (Scene::primitiveHull), for the tile
@@ -804,21 +847,10 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
           }
         }
         for (int y = ty; y < ty + th; ++y) {
-          // The row's ray directions, (Rc * Vector3d(1, ax, by).normalized()) written out in
-          // Eigen's order of operations, two pixels per SSE2 register (the same IEEE double
-          // operations lane by lane, so the same bits).
-          alignas(16) double dir[3][kTile + 1];
-          const __m128d one = _mm_set1_pd(1.0), byv = _mm_set1_pd(by[y]);
-          for (int x = tx, k = 0; x < tx + tw; x += 2, k += 2) {
-            const __m128d a = _mm_loadu_pd(&ax[x]);
-            const __m128d q =
-                _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(one, _mm_mul_pd(a, a)), _mm_mul_pd(byv, byv)));
-            const __m128d v0 = _mm_div_pd(one, q), v1 = _mm_div_pd(a, q), v2 = _mm_div_pd(byv, q);
-            for (int r = 0; r < 3; ++r)
-              _mm_store_pd(&dir[r][k], _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(Rc(r, 0)), v0),
-                                                             _mm_mul_pd(_mm_set1_pd(Rc(r, 1)), v1)),
-                                                  _mm_mul_pd(_mm_set1_pd(Rc(r, 2)), v2)));
-          }
+          // The row's ray directions (rowDirs: the same bits as Rc * Vector3d(1, ax, by)
+          // .normalized()).
+          alignas(32) double dir[3][kDirStride];
+          rowDirs(&ax[tx], by[y], Rm, tw, dir);
           // The row's rays two by two (castRay2), an odd last one alone (castRay).
           RayHit hits[kTile];
           bool found[kTile];
