@@ -141,11 +141,12 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
   EXPECT_THROW(CameraSimulator{bad}, std::invalid_argument);
 }
 
-// Issue 18, fifth step: the shading's lamp terms run eight points per AVX2 register where the
-// CPU has AVX2 (runtime check) and four per SSE2 register otherwise. The SSE2 fallback, forced
-// here on any CPU, and the default path give the same image bit for bit, and both the previous
-// renderer's (the fourth step's); on a CPU without AVX2 both runs take the SSE2 path and the
-// comparison with the previous renderer still checks it.
+// Issue 18, fifth step: where the CPU has AVX2 (runtime check) the shading's lamp terms run
+// eight points per AVX2 register, the ray directions and the rays' wall tests four per AVX2
+// register (castRay4), and otherwise the SSE2 kernels (four points, two rays per register). The
+// SSE2 fallback, forced here on any CPU, and the default path give the same image bit for bit, and
+// both the previous renderer's (the fourth step's); on a CPU without AVX2 both runs take the SSE2
+// path and the comparison with the previous renderer still checks it.
 TEST(CameraSim, Sse2FallbackSameImage) {
   struct View {
     const char* world;

@@ -246,6 +246,213 @@ __attribute__((target("avx2"))) void rowDirsAvx2(const double* ax, double b, con
   }
 }
 
+// The geometry of one frame as CameraSimulator::render tests it per ray (see there): walls of
+// split and whole prisms, caps of whole prisms, whole prisms with their parts, and a tile's
+// candidate list.
+constexpr double kEps = 1e-9;  // raycast.cpp's
+struct Wall {
+  Eigen::Vector3d oc;  // bounding-sphere centre - o (split walls)
+  double oc2, br2, br, ex, ey, rx, ry, num, top, bottom;
+  Eigen::Vector3d normal;  // unnormalised side, as rayWall builds it
+  int owner;
+};
+struct Cap {
+  double zc;
+  const std::vector<Eigen::Vector2d>* poly;
+  int owner;
+};
+struct Part {
+  bool cap;
+  int index;                    // in walls or caps
+  std::vector<HullPoint> hull;  // where a hit of the part can lie, seen from o (hullFrom)
+};
+struct WholePrism {
+  Eigen::Vector3d oc;
+  double oc2, br, br2;
+  std::vector<Part> parts;
+};
+// A tile's candidate list: what castRay tests, in Scene's primitive order.
+enum class Kind : std::uint8_t { kPrimitive, kSplitWall, kPrism, kPrismWall, kPrismCap };
+
+struct Item {
+  Kind kind;
+  int index;  // primitive, wall, prism or cap
+  int parts;  // kPrism: how many of its parts follow
+};
+
+// What castRay4 needs of the frame.
+struct RayScene {
+  const Scene* scene;
+  Eigen::Vector3d o;  // the camera
+  double max_range;
+  const std::vector<Wall>* walls;
+  const std::vector<Cap>* caps;
+  const std::vector<WholePrism>* prisms;
+  bool flat_seabed;
+  double seabed_depth;
+};
+
+// castRay2's wall test and bounding-sphere rejection (CameraSimulator::render) for four rays,
+// a ray per AVX2 double lane: the same IEEE double operations per lane (each SSE2 comparison
+// as the AVX predicate of the same truth table: cmpnlt = NLT_US, cmpngt = NGT_US, cmpnle =
+// NLE_US, cmpgt = GT_OS, cmplt = LT_OS).
+struct Rays4 {
+  const Eigen::Vector3d* d;  // the four unit directions
+  __m256d dx, dy, dz, oz;
+  alignas(32) double best[4];
+  RayHit* hit;
+  bool* found;
+};
+__attribute__((target("avx2"))) inline void wallTest4(const Wall& wl, __m256d keep, Rays4& r) {
+  const __m256d eps = _mm256_set1_pd(kEps), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0),
+                sign = _mm256_set1_pd(-0.0);
+  const __m256d bestv = _mm256_load_pd(r.best);
+  const __m256d den = _mm256_sub_pd(_mm256_mul_pd(r.dx, _mm256_set1_pd(-wl.ey)),
+                                    _mm256_mul_pd(r.dy, _mm256_set1_pd(-wl.ex)));
+  keep = _mm256_and_pd(keep, _mm256_cmp_pd(_mm256_andnot_pd(sign, den), eps, _CMP_NLT_US));
+  const __m256d th = _mm256_div_pd(_mm256_set1_pd(wl.num), den);
+  keep = _mm256_and_pd(keep, _mm256_and_pd(_mm256_cmp_pd(th, eps, _CMP_NLE_US),
+                                           _mm256_cmp_pd(th, bestv, _CMP_NGT_US)));
+  if (!_mm256_movemask_pd(keep)) return;
+  const __m256d u = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(r.dx, _mm256_set1_pd(wl.ry)),
+                                                _mm256_mul_pd(r.dy, _mm256_set1_pd(wl.rx))),
+                                  den);
+  keep = _mm256_and_pd(
+      keep, _mm256_and_pd(_mm256_cmp_pd(u, zero, _CMP_NLT_US), _mm256_cmp_pd(u, one, _CMP_NGT_US)));
+  const __m256d z = _mm256_add_pd(r.oz, _mm256_mul_pd(th, r.dz));
+  keep =
+      _mm256_and_pd(keep, _mm256_and_pd(_mm256_cmp_pd(z, _mm256_set1_pd(wl.top), _CMP_NLT_US),
+                                        _mm256_cmp_pd(z, _mm256_set1_pd(wl.bottom), _CMP_NGT_US)));
+  const int lanes = _mm256_movemask_pd(keep);
+  if (!lanes) return;
+  alignas(32) double tk[4];
+  _mm256_store_pd(tk, th);
+  for (int l = 0; l < 4; ++l) {
+    if (!(lanes >> l & 1)) continue;
+    r.best[l] = tk[l];
+    r.hit[l].t = tk[l];
+    r.hit[l].normal = wl.normal.dot(r.d[l]) > 0 ? Eigen::Vector3d(-wl.normal) : wl.normal;
+    r.hit[l].object = wl.owner;
+    r.found[l] = true;
+  }
+}
+// All ones where the ray misses the bounding sphere (centre - o = oc, radius br).
+__attribute__((target("avx2"))) inline __m256d sphereOut4(const Eigen::Vector3d& oc, double oc2,
+                                                          double br, double br2, const Rays4& r) {
+  const __m256d along = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(oc.x()), r.dx),
+                                                    _mm256_mul_pd(_mm256_set1_pd(oc.y()), r.dy)),
+                                      _mm256_mul_pd(_mm256_set1_pd(oc.z()), r.dz));
+  const __m256d perp2 = _mm256_sub_pd(_mm256_set1_pd(oc2), _mm256_mul_pd(along, along));
+  return _mm256_or_pd(
+      _mm256_or_pd(_mm256_cmp_pd(perp2, _mm256_set1_pd(br2), _CMP_GT_OS),
+                   _mm256_cmp_pd(along, _mm256_set1_pd(-br), _CMP_LT_OS)),
+      _mm256_cmp_pd(_mm256_sub_pd(along, _mm256_set1_pd(br)), _mm256_load_pd(r.best), _CMP_GT_OS));
+}
+
+// castRay2 (CameraSimulator::render) for four rays at once (issue 18, fifth step: a ray per
+// AVX2 double lane, only where the CPU has AVX2): the walls and bounding spheres in the lanes,
+// the other candidates and the seabed with castRay2's scalar code lane by lane, in the same
+// candidate order against each lane's own best range, so each ray gets castRay's hit bit for
+// bit.
+__attribute__((target("avx2"))) void castRay4(const RayScene& rs, const Eigen::Vector3d (&d)[4],
+                                              const std::vector<Item>& cand, RayHit* hit,
+                                              bool* found) {
+  Rays4 r;
+  r.d = d;
+  r.hit = hit;
+  r.found = found;
+  for (int l = 0; l < 4; ++l) {
+    r.best[l] = rs.max_range;
+    found[l] = false;
+  }
+  const Eigen::Vector3d& o = rs.o;
+  r.dx = _mm256_set_pd(d[3].x(), d[2].x(), d[1].x(), d[0].x());
+  r.dy = _mm256_set_pd(d[3].y(), d[2].y(), d[1].y(), d[0].y());
+  r.dz = _mm256_set_pd(d[3].z(), d[2].z(), d[1].z(), d[0].z());
+  r.oz = _mm256_set1_pd(o.z());
+  const std::vector<Wall>& walls = *rs.walls;
+  size_t skip_to[4] = {0, 0, 0, 0};  // lane l ignores the candidates before skip_to[l]
+  const size_t n = cand.size();
+  for (size_t k = 0; k < n; ++k) {
+    const Item& it = cand[k];
+    bool on[4];
+    for (int l = 0; l < 4; ++l) on[l] = k >= skip_to[l];
+    const __m256d active = _mm256_castsi256_pd(
+        _mm256_set_epi64x(on[3] ? -1 : 0, on[2] ? -1 : 0, on[1] ? -1 : 0, on[0] ? -1 : 0));
+    switch (it.kind) {
+      case Kind::kSplitWall: {
+        const Wall& wl = walls[it.index];
+        const __m256d keep = _mm256_andnot_pd(sphereOut4(wl.oc, wl.oc2, wl.br, wl.br2, r), active);
+        if (_mm256_movemask_pd(keep)) wallTest4(wl, keep, r);
+        break;
+      }
+      case Kind::kPrism: {
+        const WholePrism& wp = (*rs.prisms)[it.index];
+        const int out =
+            _mm256_movemask_pd(_mm256_and_pd(sphereOut4(wp.oc, wp.oc2, wp.br, wp.br2, r), active));
+        for (int l = 0; l < 4; ++l)
+          if (out >> l & 1) skip_to[l] = k + 1 + static_cast<size_t>(it.parts);
+        if (out == 15) k += it.parts;
+        break;
+      }
+      case Kind::kPrismWall:
+        wallTest4(walls[it.index], active, r);
+        break;
+      case Kind::kPrismCap:
+      case Kind::kPrimitive:
+      default: {  // castRay's scalar tests, lane by lane
+        double t;
+        Eigen::Vector3d nn;
+        for (int l = 0; l < 4; ++l) {
+          if (!on[l]) continue;
+          const Eigen::Vector3d& dl = d[l];
+          if (it.kind == Kind::kPrismCap) {
+            const Cap& cp = (*rs.caps)[it.index];
+            if (std::abs(dl.z()) <= kEps) continue;
+            const double th = (cp.zc - o.z()) / dl.z();
+            if (th <= kEps || th > r.best[l]) continue;
+            const double x = o.x() + th * dl.x(), y = o.y() + th * dl.y();
+            if (!detail::pointInPolygon(*cp.poly, x, y)) continue;
+            r.best[l] = th;
+            hit[l].t = th;
+            hit[l].normal = Eigen::Vector3d(0, 0, dl.z() > 0 ? -1 : 1);
+            hit[l].object = cp.owner;
+            found[l] = true;
+          } else if (rs.scene->intersectPrimitive(it.index, o, dl, r.best[l], &t, &nn)) {
+            r.best[l] = t;
+            hit[l].t = t;
+            hit[l].normal = nn;
+            hit[l].object = rs.scene->owner(it.index);
+            found[l] = true;
+          }
+        }
+        break;
+      }
+    }
+  }
+  for (int l = 0; l < 4; ++l) {  // the seabed, as castRay
+    const Eigen::Vector3d& dl = d[l];
+    double t;
+    Eigen::Vector3d nn;
+    if (rs.flat_seabed) {
+      if (dl.z() > kEps) {
+        const double th = (rs.seabed_depth - o.z()) / dl.z();
+        if (th > kEps && th <= r.best[l]) {
+          hit[l].t = th;
+          hit[l].normal = Eigen::Vector3d(0, 0, -1);
+          hit[l].object = RayHit::kSeabed;
+          found[l] = true;
+        }
+      }
+    } else if (rs.scene->intersectSeabed(o, dl, r.best[l], &t, &nn)) {
+      hit[l].t = t;
+      hit[l].normal = nn;
+      hit[l].object = RayHit::kSeabed;
+      found[l] = true;
+    }
+  }
+}
+
 // The CPU check, once per process; cameraForceSse2 overrides it (tests).
 std::atomic<bool> g_force_sse2{false};
 bool cpuHasAvx2() {
@@ -352,7 +559,9 @@ CameraSimulator::CameraSimulator(const CameraConfig& cfg) : cfg_(cfg) {
 //    per AVX2 register where the CPU has AVX2, checked at run time, compiled without FMA so
 //    that each operation rounds as in SSE2), the per-point table look-ups and sums as before;
 //  - each tile row's ray directions four per AVX2 register where the CPU has AVX2 (rowDirsAvx2,
-//    the same operations per lane as rowDirsSse2, the third step's two per SSE2 register).
+//    the same operations per lane as rowDirsSse2, the third step's two per SSE2 register);
+//  - the rays of a tile row four by four where the CPU has AVX2 (castRay4: castRay2 with a ray
+//    per AVX2 double lane for the walls and bounding spheres).
 // The camera model itself (pinhole, two lamps, attenuation and backscatter, section 7.1.5)
 // is renderCameraReference's.
 cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, double t,
@@ -421,13 +630,14 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   }
   sc.lobe_k = static_cast<float>(cfg_.lamp_cos_exponent) * 0.69314718f;  // k ln 2
   sc.power = static_cast<float>(cfg_.lamp_power);
-  const LampTermsFn lampTerms = cameraUsesAvx2() ? lampTermsAvx2 : lampTermsSse2;
+  const bool use_avx2 = cameraUsesAvx2();  // the runtime CPU check (or the tests' override)
+  const LampTermsFn lampTerms = use_avx2 ? lampTermsAvx2 : lampTermsSse2;
   auto pixelDir = [&](double u, double v) {
     return (Rc * Eigen::Vector3d(1.0, (u - 0.5 * W) / f, (v - 0.5 * H) / f).normalized()).eval();
   };
   // Pixel-centre image-plane coordinates, the same expressions as pixelDir(x + 0.5, y + 0.5).
   std::vector<double> ax(W + 3, 0.0), by(H);  // + 3: rowDirs may read up to 3 past
-  const RowDirsFn rowDirs = cameraUsesAvx2() ? rowDirsAvx2 : rowDirsSse2;
+  const RowDirsFn rowDirs = use_avx2 ? rowDirsAvx2 : rowDirsSse2;
   double Rm[9];  // Rc row-major, for rowDirs
   for (int r = 0; r < 3; ++r)
     for (int col = 0; col < 3; ++col) Rm[3 * r + col] = Rc(r, col);
@@ -445,12 +655,6 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // Walls of split prisms, tested inline per pixel (castRay) with what does not depend on the
   // ray computed once per frame: the same expressions as Scene::intersectPrimitive's
   // bounding-sphere rejection and wall test (raycast.cpp), so the same hits.
-  struct Wall {
-    Eigen::Vector3d oc;  // bounding-sphere centre - o (split walls)
-    double oc2, br2, br, ex, ey, rx, ry, num, top, bottom;
-    Eigen::Vector3d normal;  // unnormalised side, as rayWall builds it
-    int owner;
-  };
   // The wall from polygon vertex a to vertex b of obstacle `owner` (rayWall's expressions).
   auto makeWall = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double top, double bottom,
                       int owner) {
@@ -486,21 +690,6 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   // tested here part by part in that order after the prism's bounding-sphere rejection, so
   // the same hits, and each part culled per tile against the tile's frustum like the split
   // prisms' walls and caps (a camera next to the wreck's hull has it in every tile).
-  struct Cap {
-    double zc;
-    const std::vector<Eigen::Vector2d>* poly;
-    int owner;
-  };
-  struct Part {
-    bool cap;
-    int index;                    // in walls or caps
-    std::vector<HullPoint> hull;  // where a hit of the part can lie, seen from o (hullFrom)
-  };
-  struct WholePrism {
-    Eigen::Vector3d oc;
-    double oc2, br, br2;
-    std::vector<Part> parts;
-  };
   std::vector<Cap> caps;
   std::vector<WholePrism> prisms;
   std::vector<int> prism_of(M, -1);
@@ -534,15 +723,8 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
     prisms.push_back(std::move(wp));
   }
   // A tile's candidate list: what castRay tests, in Scene's primitive order.
-  enum class Kind : std::uint8_t { kPrimitive, kSplitWall, kPrism, kPrismWall, kPrismCap };
-  struct Item {
-    Kind kind;
-    int index;  // primitive, wall, prism or cap
-    int parts;  // kPrism: how many of its parts follow
-  };
   // Scene::intersect over the candidates (same order, same updates of the best range), with the
   // walls and whole prisms inline.
-  constexpr double kEps = 1e-9;  // raycast.cpp's
   const bool flat_seabed = world.seabed_grid.empty();
   const double seabed_depth = world.seabed_depth;
   // Obstacle colours (Scene::color), once per frame.
@@ -768,6 +950,15 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
       }
     }
   };
+  RayScene ray_scene;  // the frame for castRay4
+  ray_scene.scene = &scene;
+  ray_scene.o = o;
+  ray_scene.max_range = cfg_.max_range_m;
+  ray_scene.walls = &walls;
+  ray_scene.caps = &caps;
+  ray_scene.prisms = &prisms;
+  ray_scene.flat_seabed = flat_seabed;
+  ray_scene.seabed_depth = seabed_depth;
   // The primitives' bounding spheres as seen from o, for the tile cone test below: what does
   // not depend on the tile, once per frame (issue 18, fourth step; the same expressions as
   // before, so the same candidates), spheres beyond the maximum range left out.
@@ -851,10 +1042,18 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
           // .normalized()).
           alignas(32) double dir[3][kDirStride];
           rowDirs(&ax[tx], by[y], Rm, tw, dir);
-          // The row's rays two by two (castRay2), an odd last one alone (castRay).
+          // The row's rays four by four (castRay4) where the CPU has AVX2, then two by two
+          // (castRay2), an odd last one alone (castRay).
           RayHit hits[kTile];
           bool found[kTile];
           int x = tx;
+          if (use_avx2)
+            for (; x + 3 < tx + tw; x += 4) {
+              Eigen::Vector3d d4[4];
+              for (int l = 0; l < 4; ++l)
+                d4[l] = Eigen::Vector3d(dir[0][x - tx + l], dir[1][x - tx + l], dir[2][x - tx + l]);
+              castRay4(ray_scene, d4, cand, &hits[x - tx], &found[x - tx]);
+            }
           for (; x + 1 < tx + tw; x += 2) {
             const Eigen::Vector3d d2[2] = {
                 Eigen::Vector3d(dir[0][x - tx], dir[1][x - tx], dir[2][x - tx]),
