@@ -990,7 +990,11 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
   const int nthreads = std::min(cfg_.threads, rows_of_tiles);
   auto renderRows = [&](int first) {
     std::vector<Item> cand;
-    TextureCache16 tc;     // 16 noise cells per texture layer
+    TextureCache16 tc;  // 16 noise cells per texture layer
+    // A tile row's hits (read only where found), constructed once per thread rather than per
+    // tile row.
+    RayHit hits[kTile];
+    bool found[kTile];
     ShadeInputs shade_in;  // a tile row's surface points
     ShadeTerms shade_terms;
     for (int ty = first * kTile; ty < H; ty += nthreads * kTile)
@@ -1044,8 +1048,6 @@ cv::Mat CameraSimulator::render(const World& world, const VehiclePose& pose, dou
           rowDirs(&ax[tx], by[y], Rm, tw, dir);
           // The row's rays four by four (castRay4) where the CPU has AVX2, then two by two
           // (castRay2), an odd last one alone (castRay).
-          RayHit hits[kTile];
-          bool found[kTile];
           int x = tx;
           if (use_avx2)
             for (; x + 3 < tx + tw; x += 4) {

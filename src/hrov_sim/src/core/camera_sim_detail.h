@@ -247,10 +247,19 @@ inline cv::Mat finishImageBands(const std::vector<float>& img, const CameraConfi
         const float v = std::min(std::max(src[x] * g, 0.0f), 1.0f);
         gi[x] = static_cast<int>(v * kLevels + 0.5f);
       }
-      for (x = 0; x < n; x += 5) {
-        std::uint64_t bits = rng.next();  // five 12-bit draws per 64-bit number
-        for (int k = x; k < std::min(x + 5, n); ++k, bits >>= 12)
-          o[k] = gammaLut[gi[k]] + noise[bits & 4095];
+      // Five 12-bit draws per 64-bit number: whole groups of five unrolled (issue 18, fifth
+      // step; the same draws and sums), then the rest.
+      for (x = 0; x + 5 <= n; x += 5) {
+        const std::uint64_t bits = rng.next();
+        o[x] = gammaLut[gi[x]] + noise[bits & 4095];
+        o[x + 1] = gammaLut[gi[x + 1]] + noise[(bits >> 12) & 4095];
+        o[x + 2] = gammaLut[gi[x + 2]] + noise[(bits >> 24) & 4095];
+        o[x + 3] = gammaLut[gi[x + 3]] + noise[(bits >> 36) & 4095];
+        o[x + 4] = gammaLut[gi[x + 4]] + noise[(bits >> 48) & 4095];
+      }
+      if (x < n) {
+        std::uint64_t bits = rng.next();
+        for (int k = x; k < n; ++k, bits >>= 12) o[k] = gammaLut[gi[k]] + noise[bits & 4095];
       }
       uchar* row = out.ptr<uchar>(y);
       for (x = 0; x + 16 <= n; x += 16) {
