@@ -10,7 +10,9 @@
 // ratios, the process CPU time per frame (the fair measure on a loaded machine; with 2 threads
 // it adds both threads' time), and how far the images differ from the reference's (max /
 // mean absolute difference per 8-bit channel value, share of differing channel values).
-//   camera_bench [--repeat N] [--worlds DIR] [--poses FILE]
+//   camera_bench [--repeat N] [--worlds DIR] [--poses FILE] [--sse2]
+// --sse2: the current renderer with its SSE2 kernels even where the CPU has AVX2
+// (cameraForceSse2; the speed of a CPU without AVX2, the same image).
 // --poses: also renders every pose of FILE (lines "world north east depth roll pitch yaw time",
 // '#' comments; e.g. test/under_ice_rov_poses.txt, a scenario's frames) with the reference and
 // the current renderer and prints how far their images differ, and the largest difference
@@ -73,9 +75,12 @@ int main(int argc, char** argv) {
         dir = argv[++i];
       } else if (a == "--poses" && i + 1 < argc) {
         poses_file = argv[++i];
+      } else if (a == "--sse2") {
+        hrov_sim::cameraForceSse2(true);
       } else {
-        throw std::invalid_argument("unknown argument '" + a +
-                                    "' (camera_bench [--repeat N] [--worlds DIR] [--poses FILE])");
+        throw std::invalid_argument(
+            "unknown argument '" + a +
+            "' (camera_bench [--repeat N] [--worlds DIR] [--poses FILE] [--sse2])");
       }
     }
     const View views[] = {
@@ -93,8 +98,8 @@ int main(int argc, char** argv) {
     double max_diff = 0, sum_diff = 0, n_vals = 0, n_diff = 0, max_prev = 0;
     std::printf(
         "camera_bench: %dx%d, %d repetitions per view, interleaved (reference, previous, new 1 "
-        "thread, new 2 threads)\n",
-        one.width, one.height, repeat);
+        "thread, new 2 threads); new renderer's kernels: %s\n",
+        one.width, one.height, repeat, hrov_sim::cameraUsesAvx2() ? "AVX2" : "SSE2");
     for (const View& v : views) {
       const hrov_sim::World w = hrov_sim::World::loadFile(dir + "/" + v.world + ".yaml");
       hrov_sim::VehiclePose p;
