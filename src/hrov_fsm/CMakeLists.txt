@@ -31,7 +31,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_test test/mode_machine_test.cpp test/reference_selection_test.cpp
-    test/mode_watch_test.cpp)
+    test/mode_watch_test.cpp test/mode_schedule_test.cpp)
   target_link_libraries(${PROJECT_NAME}_test hrov_fsm_core gtest_main)
   # Every shipped configuration of the nodelets through their own reading functions, a typo refused.
   catkin_add_gtest(${PROJECT_NAME}_config_files_test test/config_files_test.cpp)

@@ -44,6 +44,9 @@
 
   <param name="/use_sim_time" value="true"/>
 
+  <!-- the lockstep participants on /sim/step_ack other than the mode machine (which waits for them) -->
+  <arg name="lockstep_others" value="$(eval str([n for n, on in (('scripted_operator', script != ''), ('tether', tether), ('force_observer', force_observer), ('acoustic', acoustic), ('perception', perception), ('avoidance', avoidance)) if on]))"/>
+
   <group if="$(arg use_nodelets)">
     <node pkg="nodelet" type="nodelet" name="vehicle_manager" args="manager" output="screen">
       <param name="num_worker_threads" value="4"/>
@@ -76,7 +79,10 @@
          misses t = 0 (processes outside the manager, e.g. use_nodelets:=false: a 1 s settle) -->
     <param name="startup_manager" value="$(arg manager)"/>
     <rosparam param="startup_nodelets" subst_value="true">$(eval str(['nav', 'control', 'refsel', 'fsm', 'wired_link'] + (['uplink_bundle'] if script != '' else []) + (['recorder'] if bag != '' else []) + (['tether'] if tether else []) + (['force_observer'] if force_observer else []) + (['acoustic_link'] if acoustic and acoustic_link == 'single' else []) + (['vehicle_gateway'] if acoustic and acoustic_link == 'vehicle' else []) + (['perception_sim', 'sonar_detection'] if perception else []) + (['avoidance'] if avoidance else [])))</rosparam>
-    <rosparam param="lockstep_participants" subst_value="true">$(eval str([n for n, on in (('scripted_operator', script != ''), ('tether', tether), ('force_observer', force_observer), ('acoustic', acoustic), ('perception', perception), ('avoidance', avoidance)) if on]))</rosparam>
+    <!-- the mode machine is a participant too: it acknowledges a tick after all the others
+         (hrov_fsm/FsmNodelet ~lockstep_after), so a mode it publishes for tick t is applied at
+         t + one tick in every run -->
+    <rosparam param="lockstep_participants" subst_value="true">$(eval str(['fsm'] + [n for n in arg('lockstep_others').strip('[]').replace("'", '').split(', ') if n]))</rosparam>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="nav" args="$(arg manager_args) hrov_nav/NavNodelet $(arg manager)" output="screen">
@@ -102,6 +108,8 @@
     <param name="initial_mode" value="$(arg initial_mode)"/>
     <param name="logbook_path" value="$(arg logbook)"/>
     <rosparam command="load" file="$(find hrov_bringup)/config/fsm.yaml"/>
+    <param name="lockstep_participant" value="fsm"/>
+    <rosparam param="lockstep_after" subst_value="true">$(arg lockstep_others)</rosparam>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) hrov_comms/WiredLinkNodelet $(arg manager)" output="screen">

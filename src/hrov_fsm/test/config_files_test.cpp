@@ -33,6 +33,22 @@ TEST(ConfigFiles, FsmYamlIsReadWhole) {
   EXPECT_FALSE(o.machine.allow_reconnect);
 }
 
+// sim.launch's lockstep parameters: the list is read; an empty name is refused, named.
+TEST(ConfigFiles, FsmLockstepAfterIsReadAndChecked) {
+  XmlRpc::XmlRpcValue v = hrov::ParamLoader::yamlFileToXmlRpc(kFsmYaml);
+  v["lockstep_after"][0] = std::string("tether");
+  v["lockstep_after"][1] = std::string("scripted_operator");
+  hrov::ParamLoader p(v, "hrov_fsm/FsmNodelet", kFsmYaml + ": ");
+  const hrov_fsm::FsmOptions o = hrov_fsm::readFsmOptions(p);
+  EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
+  EXPECT_EQ(o.lockstep_after, (std::vector<std::string>{"tether", "scripted_operator"}));
+  v["lockstep_after"][1] = std::string("");
+  hrov::ParamLoader q(v, "hrov_fsm/FsmNodelet", kFsmYaml + ": ");
+  hrov_fsm::readFsmOptions(q);
+  ASSERT_FALSE(q.problems().empty());
+  EXPECT_NE(joined(q.problems()).find("lockstep_after"), std::string::npos) << joined(q.problems());
+}
+
 TEST(ConfigFiles, RefSelYamlIsReadWhole) {
   hrov::ParamLoader p(hrov::ParamLoader::yamlFileToXmlRpc(kRefSelYaml), "hrov_fsm/RefSelNodelet",
                       kRefSelYaml + ": ");

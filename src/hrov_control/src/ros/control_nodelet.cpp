@@ -25,12 +25,14 @@
 #include <std_msgs/String.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <functional>
 #include <memory>
 
 #include "hrov_common/angles.h"
 #include "hrov_common/frames.h"
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
+#include "hrov_common/tick_schedule.h"
 #include "hrov_control/allocation.h"
 #include "hrov_control/inner_loops.h"
 #include "hrov_control/mission.h"
@@ -203,18 +205,27 @@ class ControlNodelet : public nodelet::Nodelet {
       reportError("unknown task command '" + c->data + "' (abort)");
   }
 
+  // A mode is applied at the first navigation tick after its stamp (hrov_common/
+  // tick_schedule.h), as in the references selection: the mode machine answers an input of
+  // tick t with a mode stamped t, which arrived before or after this tick's update depending on
+  // the threads, and the task paused at t in one run and t + 0.05 s in another (measured).
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
-    mode_ = m->mode;
-    stopped_ = m->stopped;
-    // The task pauses while the operator drives or the vehicle is held, and resumes when
-    // autonomy returns (thesis section 3.2).
-    if (autonomous(mode_) && !stopped_)
-      outer_->resume();
-    else
-      outer_->pause();
+    const uint8_t mode = m->mode;
+    const bool stopped = m->stopped;
+    modes_.push(m->header.stamp.toSec(), [this, mode, stopped] {
+      mode_ = mode;
+      stopped_ = stopped;
+      // The task pauses while the operator drives or the vehicle is held, and resumes when
+      // autonomy returns (thesis section 3.2).
+      if (autonomous(mode_) && !stopped_)
+        outer_->resume();
+      else
+        outer_->pause();
+    });
   }
 
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
+    for (const auto& apply : modes_.due(n->header.stamp.toSec())) apply();
     const double dt = have_nav_ ? (n->header.stamp - nav_.header.stamp).toSec() : 0.0;
     nav_ = *n;
     have_nav_ = true;
@@ -348,6 +359,7 @@ class ControlNodelet : public nodelet::Nodelet {
   bool have_nav_ = false;
   OuterOutput last_out_;
   hrov_msgs::TaskStatus last_status_;
+  hrov::TickSchedule<std::function<void()>> modes_;  // /hrov/mode, applied by onNav
   uint8_t mode_ = 0;
   bool stopped_ = false;
   double last_inner_ = -1.0;

@@ -7,7 +7,9 @@
 #include <hrov_msgs/ModeRequest.h>
 #include <hrov_msgs/OperationalMode.h>
 #include <hrov_msgs/SetMode.h>
+#include <hrov_msgs/StepAck.h>
 #include <hrov_msgs/TaskStatus.h>
+#include <hrov_msgs/ThrusterRpm.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -18,6 +20,7 @@
 #include <map>
 #include <memory>
 
+#include "hrov_common/ros/lockstep.h"
 #include "hrov_common/ros/param_loader.h"
 #include "hrov_common/tick_clock.h"
 #include "hrov_fsm/logbook.h"
@@ -34,7 +37,9 @@ class FsmNodelet : public nodelet::Nodelet {
     try {
       hrov::ParamLoader params(getPrivateNodeHandle(), "hrov_fsm/FsmNodelet");
       opt = readFsmOptions(params);
+      lockstep_.init(nh, params, "");
       params.finish();
+      checkLockstep(opt);
     } catch (const hrov::ParamError& e) {
       NODELET_FATAL("hrov_fsm: %s", e.what());
       throw std::runtime_error(std::string("hrov_fsm/FsmNodelet: ") + e.what());
@@ -51,7 +56,8 @@ class FsmNodelet : public nodelet::Nodelet {
     fsm_ = std::make_unique<ModeMachine>(
         m0, opt.machine,
         [this](double t, const std::string& c, const std::string& x) { logEntry(t, c, x); });
-    tick_.start(nh);  // before the other subscriptions: each callback sees the tick it is queued in
+    // Before the other subscriptions: each callback sees the tick it is queued in.
+    tick_.start(nh, [this](const ros::Time&) { tryAck(); });
     const auto hints = ros::TransportHints().tcpNoDelay();
     req_sub_ = nh.subscribe("hrov/mode_request", 10, &FsmNodelet::onRequest, this, hints);
     alert_sub_ = nh.subscribe("hrov/fsm/alert_request", 10, &FsmNodelet::onAlert, this, hints);
@@ -60,6 +66,11 @@ class FsmNodelet : public nodelet::Nodelet {
     err_sub_ = nh.subscribe("hrov/control/errors", 10, &FsmNodelet::onControlError, this, hints);
     note_sub_ = nh.subscribe("hrov/logbook_note", 10, &FsmNodelet::onNote, this, hints);
     srv_ = nh.advertiseService("hrov/fsm/set_mode", &FsmNodelet::onSetMode, this);
+    if (lockstep_.active()) {
+      for (const std::string& n : opt.lockstep_after) after_[n] = -1.0;
+      step_ack_sub_ = nh.subscribe("/sim/step_ack", 1000, &FsmNodelet::onStepAck, this, hints);
+      cmd_sub_ = nh.subscribe("hrov/thrusters/command", 10, &FsmNodelet::onCommand, this, hints);
+    }
     // Heartbeat on the wall clock: the references selection holds the vehicle when it stops
     // (hrov_fsm/mode_watch.h). It runs in this nodelet's callback queue, so a hung mode
     // machine stops beating too.
@@ -70,9 +81,84 @@ class FsmNodelet : public nodelet::Nodelet {
           h.stamp = ros::Time::now();
           h.frame_id = modeName(fsm_->mode());
           heartbeat_pub_.publish(h);
+          // The tick's acknowledgement again, in case the first one went out before the
+          // simulator's subscription was connected (a process of its own, use_nodelets:=false).
+          if (acked_ >= 0) lockstep_.ack(acked_tick_);
+          warnIfWaiting();
         });
     logEntry(now(), "MODE", std::string("initial mode ") + modeName(m0));
     publishMode();
+  }
+
+  void checkLockstep(const FsmOptions& opt) const {
+    std::string err;
+    if (!lockstep_.active() && !opt.lockstep_after.empty())
+      err = "~lockstep_after is set but ~lockstep_participant is empty (not a participant)";
+    for (const std::string& n : opt.lockstep_after)
+      if (lockstep_.active() && n == lockstep_.name())
+        err = "~lockstep_after names '" + n + "', this nodelet's own ~lockstep_participant " +
+              "(it would wait for itself)";
+    if (err.empty()) return;
+    NODELET_FATAL("hrov_fsm: %s", err.c_str());
+    throw std::runtime_error("hrov_fsm/FsmNodelet: " + err);
+  }
+
+  // Lockstep (hrov_common/ros/lockstep.h; ~lockstep_participant "fsm" in hrov_bringup's
+  // sim.launch). The mode machine acknowledges tick t once it has handled every input of tick
+  // t that can change the mode: the requests of the tether's and the avoidance's emergencies
+  // (thesis section 3.2), the operator's mode requests and answers (through the wired or
+  // acoustic link), the control's fault alerts and the selection's co-control alert. Each
+  // producer publishes a request before its own acknowledgement of t (the avoidance after it
+  // has seen the mode that answers it; the operator after the link has relayed its command;
+  // the control and the selection before the thruster command of t), and in one nodelet
+  // manager a message goes into this queue when it is published. So once this queue has
+  // delivered tick t, the acknowledgements of t of every ~lockstep_after participant and the
+  // thruster command of t, it has handled those requests, and the modes they produced are
+  // published: the simulator, waiting for this acknowledgement, cannot start tick t + 0.05 s
+  // before the references selection and the control have them (they apply a mode at the first
+  // tick after its stamp, hrov_common/tick_schedule.h). None of those participants waits for
+  // this acknowledgement, so the wait cannot deadlock.
+  void onStepAck(const hrov_msgs::StepAck::ConstPtr& a) {
+    const auto it = after_.find(a->participant);
+    if (it == after_.end()) return;
+    it->second = std::max(it->second, a->header.stamp.toSec());
+    tryAck();
+  }
+
+  void onCommand(const hrov_msgs::ThrusterRpm::ConstPtr& c) {
+    cmd_stamp_ = std::max(cmd_stamp_, c->header.stamp.toSec());
+    tryAck();
+  }
+
+  // Names what tick t still waits for, when it has waited for 2 s of wall time (the simulator
+  // then reports "fsm" as missing; this says why).
+  void warnIfWaiting() {
+    if (!lockstep_.active() || !tick_.seen()) return;
+    const double t = tick_.nowSec();
+    if (t <= acked_ + 1e-6) return;
+    if (t != waiting_tick_) {
+      waiting_tick_ = t;
+      waiting_since_ = ros::WallTime::now();
+      return;
+    }
+    if ((ros::WallTime::now() - waiting_since_).toSec() < 2.0) return;
+    std::string missing = cmd_stamp_ < t - 1e-6 ? "the thruster command" : "";
+    for (const auto& kv : after_)
+      if (kv.second < t - 1e-6) missing += (missing.empty() ? "" : ", ") + kv.first;
+    NODELET_WARN_THROTTLE(10.0, "hrov_fsm: tick t=%.2f not acknowledged yet: waiting for %s", t,
+                          missing.c_str());
+  }
+
+  void tryAck() {
+    if (!lockstep_.active() || !tick_.seen()) return;
+    const double t = tick_.nowSec();
+    constexpr double kEps = 1e-6;  // s; ticks are 0.05 s apart
+    if (t <= acked_ + kEps || cmd_stamp_ < t - kEps) return;
+    for (const auto& kv : after_)
+      if (kv.second < t - kEps) return;
+    acked_ = t;
+    acked_tick_ = tick_.now();
+    lockstep_.ack(acked_tick_);
   }
 
   // The tick this queue is at (hrov_common/tick_clock.h), not the process clock: the same in
@@ -200,6 +286,13 @@ class FsmNodelet : public nodelet::Nodelet {
   void onNote(const std_msgs::String::ConstPtr& n) { logEntry(now(), "NOTE", n->data); }
 
   hrov::TickClock tick_;
+  hrov::LockstepParticipant lockstep_;       // "" (default): not a participant
+  std::map<std::string, double> after_;      // ~lockstep_after: last tick each acknowledged
+  double cmd_stamp_ = -1.0, acked_ = -1.0;   // s: last thruster command, last tick acknowledged
+  ros::Time acked_tick_;
+  double waiting_tick_ = -1.0;  // warnIfWaiting
+  ros::WallTime waiting_since_;
+  ros::Subscriber step_ack_sub_, cmd_sub_;
   std::unique_ptr<ModeMachine> fsm_;
   std::unique_ptr<LogbookFile> logfile_;
   uint8_t last_task_state_ = 0;

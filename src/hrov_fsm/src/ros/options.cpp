@@ -22,6 +22,11 @@ FsmOptions readFsmOptions(hrov::ParamLoader& p) {
   o.machine.allow_reconnect = p.flag("allow_reconnect", false);
   o.heartbeat_period_s =
       p.number("heartbeat_period_s", o.heartbeat_period_s, 0.01, 10.0, "s (wall clock)");
+  // The lockstep participants (hrov_sim ~lockstep_participants) whose acknowledgement of tick t
+  // the mode machine waits for before acknowledging t itself (FsmNodelet::tryAck).
+  o.lockstep_after = p.texts("lockstep_after", {});
+  for (const std::string& n : o.lockstep_after)
+    if (n.empty()) p.fail("~lockstep_after: an empty name (nobody acknowledges under it)");
   return o;
 }
 

@@ -20,11 +20,13 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
 #include "hrov_common/tick_clock.h"
+#include "hrov_common/tick_schedule.h"
 #include "hrov_fsm/mode_watch.h"
 #include "hrov_fsm/reference_selection.h"
 #include "hrov_fsm/ros/options.h"
@@ -131,34 +133,50 @@ class RefSelNodelet : public nodelet::Nodelet {
     log_pub_.publish(e);
   }
 
+  // A mode (and a surfacing change) is applied at the first tick after its stamp
+  // (hrov_common/tick_schedule.h), not on arrival: the mode machine answers an input of tick t
+  // with a mode stamped t while this tick may be selected before or after it arrives, and the
+  // stop of an emergency (thesis section 3.2) took effect at t in one run and t + 0.05 s in
+  // another. The mode machine acknowledges tick t only after publishing (FsmNodelet), so the
+  // mode is here before tick t + 0.05 s in every run.
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
     const auto mode = modeFromValue(m->mode);
     if (!mode) {
       NODELET_ERROR("refsel: unknown mode %d: holding the vehicle", m->mode);
-      sel_.setMode(Mode::kAuvT, true);
+      modes_.push(m->header.stamp.toSec(), [this] { sel_.setMode(Mode::kAuvT, true); });
       return;
     }
     const std::string bad_mask = checkMask(*mode, m->dof_mask);
     if (!bad_mask.empty()) {  // fail safe: hold rather than guess whose DOF they are
       NODELET_ERROR("refsel: %s: holding the vehicle", bad_mask.c_str());
-      sel_.setMode(Mode::kAuvT, true);
+      modes_.push(m->header.stamp.toSec(), [this] { sel_.setMode(Mode::kAuvT, true); });
       return;
     }
-    mode_ = *mode;
-    mask_ = m->dof_mask;
-    stopped_ = m->stopped;
-    mode_received_ = wallNow();
-    sel_.setMode(mode_, stopped_ || watch_->lost(), mask_);
+    const Mode md = *mode;
+    const uint8_t mask = m->dof_mask;
+    const bool stopped = m->stopped;
+    modes_.push(m->header.stamp.toSec(), [this, md, mask, stopped] {
+      mode_ = md;
+      mask_ = mask;
+      stopped_ = stopped;
+      mode_received_ = wallNow();  // applied: a hold after a loss of hrov_fsm may end (onWatch)
+      sel_.setMode(mode_, stopped_ || watch_->lost(), mask_);
+    });
   }
 
   void onNav(const hrov_msgs::NavState::ConstPtr& n) { nav_ = *n; }
 
-  // The mode machine's "surface" answer (mode_machine.h): the depth ramp starts at the next tick.
+  // The mode machine's "surface" answer (mode_machine.h): the depth ramp starts at the first
+  // tick after it, as a mode does (onMode). The message has no header: it is stamped with the
+  // tick this queue is at, which is the mode machine's (it publishes before acknowledging).
   void onSurfacing(const std_msgs::Bool::ConstPtr& b) {
-    if (b->data == sel_.surfacing()) return;
-    sel_.setSurfacing(b->data);
-    surface_logged_ = false;
-    if (!b->data) log(hrov_msgs::LogEntry::MODE, "surfacing ended: depth reference released");
+    const bool on = b->data;
+    modes_.push(tick_.nowSec(), [this, on] {
+      if (on == sel_.surfacing()) return;
+      sel_.setSurfacing(on);
+      surface_logged_ = false;
+      if (!on) log(hrov_msgs::LogEntry::MODE, "surfacing ended: depth reference released");
+    });
   }
 
   void onJoystick(const hrov_msgs::References::ConstPtr& r) { onSource(*r, Source::kJoystick); }
@@ -183,6 +201,7 @@ class RefSelNodelet : public nodelet::Nodelet {
     }
     const double now = r->header.stamp.toSec();
     last_tick_ = r->header.stamp;
+    for (const auto& apply : modes_.due(now)) apply();
     NavSample nav;
     nav.north = nav_.north;
     nav.east = nav_.east;
@@ -195,8 +214,10 @@ class RefSelNodelet : public nodelet::Nodelet {
     out.header.frame_id = frames_.map_ned;
     out.source = static_cast<uint8_t>(s.source);
     toMsg(s.refs, out);
-    sel_pub_.publish(out);
+    // The alert request before the set: the mode machine waits for the thruster command of the
+    // tick (its lockstep acknowledgement, FsmNodelet), which follows the set.
     if (s.avoidance_conflict & ~last_.avoidance_conflict) alertConflict(s);
+    sel_pub_.publish(out);
     const bool changed = s.source != last_.source || s.dof_source != last_.dof_source ||
                          s.mask != last_.mask || s.avoidance_conflict != last_.avoidance_conflict;
     last_ = s;
@@ -274,10 +295,12 @@ class RefSelNodelet : public nodelet::Nodelet {
   bool surface_logged_ = false, surface_done_ = false;
   ros::WallTimer watch_timer_;
   std::unique_ptr<ModeWatch> watch_;
+  // hrov_fsm's modes and surfacing changes, each applied at the first tick after its stamp.
+  hrov::TickSchedule<std::function<void()>> modes_;
   Mode mode_ = Mode::kAuvT;  // the last mode from hrov_fsm (ReferenceSelector's initial one before)
   bool stopped_ = false;
   uint8_t mask_ = 0;
-  double mode_received_ = -1, lost_at_ = 0;  // wall clock
+  double mode_received_ = -1, lost_at_ = 0;  // wall clock; mode_received_: when last applied
 };
 
 }  // namespace hrov_fsm

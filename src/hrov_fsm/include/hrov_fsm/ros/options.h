@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
@@ -18,6 +19,8 @@ struct FsmOptions {
   std::string logbook_path;  // "" = no logbook file
   ModeMachineConfig machine;
   double heartbeat_period_s = 0.25;  // wall clock, watched by the references selection
+  // Lockstep participants whose acknowledgement of a tick precedes this one's (FsmNodelet).
+  std::vector<std::string> lockstep_after;
 };
 FsmOptions readFsmOptions(hrov::ParamLoader& p);
 
