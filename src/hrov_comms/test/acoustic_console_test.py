@@ -80,6 +80,10 @@ class AcousticConsole(unittest.TestCase):
         self.wait(lambda: len(self.camera) > 0, 60, '/topside/camera/image after the camera request')
         c = self.camera[-1]
         self.assertEqual((c.width, c.height, c.encoding), (768, 492, 'mono8'))
+        # The gateway publishes the link image before the decoded one, but on another
+        # connection: it may reach this process second (failed 1 run in 4 on 2026-12-25).
+        self.wait(lambda: any(i.kind == LinkImage.CAMERA_DEBT for i in self.link_images), 10,
+                  '/topside/link/image (camera) with the decoded camera image')
         li = [i for i in self.link_images if i.kind == LinkImage.CAMERA_DEBT]
         self.assertTrue(li)
         self.assertEqual(li[-1].ratio, 300)
