@@ -12,6 +12,14 @@ cable:
                                   # clamped = the thesis's (5.22), slopes held too (README "Accuracy")
   axial_strain: engineering       # ours: tension EA (|r_x| - 1); green = the thesis's (5.3)
                                   # eps11 = (r_x.r_x - 1)/2, +3 % tension at 2 % stretch
+  drag_law: thesis                # thesis (default): (5.6)-(5.12), C_d(Re_n) and f_t, f_n(eta);
+                                  # constant_coefficients: MoorDyn's law (ours, for comparing
+                                  # the two codes with the same physics, README "Downstream"):
+                                  # f = -1/2 rho_w d (cd_normal |v_n| v_n + cd_axial pi |v_t| v_t)
+  cd_normal: 1.235                # [0, 10] -, MoorDyn's Cd (constant_coefficients only); default
+                                  # = C_d(Re_n at 0.2 m/s) f_n(pi/2), the perpendicular mapping
+  cd_axial: 0.01183               # [0, 10] -, MoorDyn's CdAx on the perimeter pi d
+                                  # (constant_coefficients only); default C_d(30) f_t(0) / pi
   elements: 6                     # gradient-deficient ANCF beams, section 5.1
   element_grading: 16.0           # leg / end element length (ours): 2 m end elements resolve the
                                   # clamps of (5.22) (TetherParams, README "Accuracy")

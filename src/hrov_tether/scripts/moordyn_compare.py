@@ -174,7 +174,10 @@ def moordyn_coefficients(current_speed):
     }
 
 
-def fitted_coefficients(nodes_ned, current_ned):
+FIT_MAPPINGS = ("pointwise", "magnitude", "resultant", "moment")
+
+
+def fitted_coefficients(nodes_ned, current_ned, mapping="pointwise"):
     """MoorDyn's constant Cd, CdAx that reproduce our drag law (5.6)-(5.12) best on a cable at rest
     with the given node positions (NED) in the current U: per segment (length l, tangent t, water
     velocity relative to the cable W = U), ours is
@@ -183,9 +186,20 @@ def fitted_coefficients(nodes_ned, current_ned):
         Cd * a, a = 1/2 rho d |W_n| W_n;    CdAx * b, b = 1/2 rho pi d |W_t| W_t.
     Both laws are linear in MoorDyn's two coefficients and a is parallel to f_n, b to f_t, so the
     least-squares fit of the force along the cable, min sum_seg l |Cd a + CdAx b - f|^2, is
-        Cd = sum l |f_n| |a| / sum l |a|^2,    CdAx = sum l |f_t| |b| / sum l |b|^2."""
+        Cd = sum l |f_n| |a| / sum l |a|^2,    CdAx = sum l |f_t| |b| / sum l |b|^2.
+    mapping (issue 15, which mapping; README "Downstream of the ship"):
+      "pointwise" (default): the fit above, every metre of cable weighted alike;
+      "magnitude": the same fit weighted by |f| of our law (where the drag is large counts more);
+      "resultant": the two constants whose drag resultant sum l (Cd a + CdAx b) (vectors) is
+          closest (least squares, 3 equations) to ours, sum l f;
+      "moment": the same for the drag's moment about the ship end (the first node),
+          sum l r x (Cd a + CdAx b) against sum l r x f, r = segment midpoint - ship end."""
+    if mapping not in FIT_MAPPINGS:
+        raise ValueError("unknown fit mapping '%s' (one of %s)" % (mapping, ", ".join(FIT_MAPPINGS)))
     u = current_ned
     saa = sfa = sbb = sfb = 0.0
+    res_a, res_b, res_f = [0.0] * 3, [0.0] * 3, [0.0] * 3   # resultant or moment sums (vectors)
+    ship = nodes_ned[0]
     for p, q in zip(nodes_ned[:-1], nodes_ned[1:]):
         seg = [q[k] - p[k] for k in range(3)]
         l = norm(seg)
@@ -203,17 +217,51 @@ def fitted_coefficients(nodes_ned, current_ned):
         ft = half_rho_cd_d_w2 * loading_tangential(eta)
         a = 0.5 * WATER_DENSITY * DIAMETER_M * wn * wn
         b = 0.5 * WATER_DENSITY * math.pi * DIAMETER_M * wt * wt
-        saa += l * a * a
-        sfa += l * fn * a
-        sbb += l * b * b
-        sfb += l * ft * b
+        wgt = l * (math.hypot(fn, ft) if mapping == "magnitude" else 1.0)
+        saa += wgt * a * a
+        sfa += wgt * fn * a
+        sbb += wgt * b * b
+        sfb += wgt * ft * b
+        if mapping in ("resultant", "moment"):
+            # Vectors per segment: MoorDyn's unit-coefficient loads along W_n and W_t (drag acts
+            # along the water's velocity relative to the cable), ours f_n W_n/|W_n| + f_t W_t/|W_t|.
+            nh = [c / wn for c in wn_vec] if wn > 0.0 else [0.0] * 3
+            sgn = 1.0 if sum(u[k] * t[k] for k in range(3)) >= 0.0 else -1.0
+            th = [sgn * c for c in t] if wt > 0.0 else [0.0] * 3
+            va = [l * a * nh[k] for k in range(3)]
+            vb = [l * b * th[k] for k in range(3)]
+            vf = [l * (fn * nh[k] + ft * th[k]) for k in range(3)]
+            if mapping == "moment":
+                r = [0.5 * (p[k] + q[k]) - ship[k] for k in range(3)]
+                va, vb, vf = cross(r, va), cross(r, vb), cross(r, vf)
+            for k in range(3):
+                res_a[k] += va[k]
+                res_b[k] += vb[k]
+                res_f[k] += vf[k]
     if saa <= 0.0 or sbb <= 0.0:
         raise RuntimeError("cannot fit the drag coefficients: no segment across / along the current")
+    if mapping in ("resultant", "moment"):
+        # min |Cd A + CdAx B - F|^2: 2 x 2 normal equations.
+        aa, bb, ab = dot(res_a, res_a), dot(res_b, res_b), dot(res_a, res_b)
+        fa, fb = dot(res_f, res_a), dot(res_f, res_b)
+        det = aa * bb - ab * ab
+        if det <= 1e-12 * aa * bb:
+            raise RuntimeError("cannot fit the drag coefficients (%s): normal and tangential loads "
+                               "are parallel" % mapping)
+        return (fa * bb - fb * ab) / det, (fb * aa - fa * ab) / det
     return sfa / saa, sfb / sbb
 
 
+def dot(x, y):
+    return sum(x[k] * y[k] for k in range(3))
+
+
+def cross(x, y):
+    return [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]]
+
+
 def moordyn_static_fitted(md, anchor_ned, vehicle_ned, current_ned, segments, dt, settle_max, tol,
-                          max_iter=6, rel_tol=1e-3):
+                          max_iter=6, rel_tol=1e-3, mapping="pointwise"):
     """moordyn_static with the drag coefficients fitted (fitted_coefficients) to MoorDyn's own
     steady shape, iterated to a fixed point: start from the perpendicular mapping
     (moordyn_coefficients), settle, fit Cd and CdAx on the settled nodes, settle again with them,
@@ -224,7 +272,7 @@ def moordyn_static_fitted(md, anchor_ned, vehicle_ned, current_ned, segments, dt
     if norm(current_ned) == 0.0:
         return first, first, c   # no drag at rest in still water: the coefficients do not matter
     for _ in range(max_iter):
-        cd, cdax = fitted_coefficients(res[4], current_ned)
+        cd, cdax = fitted_coefficients(res[4], current_ned, mapping)
         done = abs(cd - c["Cd"]) < rel_tol * c["Cd"] and abs(cdax - c["CdAx"]) < rel_tol * c["CdAx"]
         if done:
             return first, res, c
@@ -584,10 +632,15 @@ def parse_discs(text):
     return out
 
 
-def ours_static(anchor, vehicle, current, disc):
+def ours_static(anchor, vehicle, current, disc, same_drag=None):
+    """tether_static --json; same_drag = (Cd, CdAx): MoorDyn's constant-coefficient drag law
+    (cable.drag_law constant_coefficients) instead of the thesis's."""
     cmd = [os.path.join(DEVEL_LIB, "tether_static"), "--anchor", "%g,%g,%g" % anchor,
            "--vehicle", "%g,%g,%g" % vehicle, "--current", "%g,%g,%g" % current,
            "--json"] + disc_args(disc)
+    if same_drag is not None:
+        cmd += ["--drag-law", "constant_coefficients", "--cd-normal", "%.8g" % same_drag[0],
+                "--cd-axial", "%.8g" % same_drag[1]]
     t0 = time.perf_counter()
     out = run_json(cmd)
     out["_wall_s"] = time.perf_counter() - t0
@@ -624,9 +677,18 @@ def main():
     ap.add_argument("--settle-max", type=float, default=3000.0,
                     help="max MoorDyn settling time, s (3000: the slack cable downstream of the ship takes "
                          "1500-2200 s to settle)")
-    ap.add_argument("--segments-check", type=int, default=0,
-                    help="also run MoorDyn with this many segments (the fitted coefficients of the main run) "
-                         "and print its |F|: MoorDyn's own discretisation error (0 = off)")
+    ap.add_argument("--segments-check", default="0",
+                    help="also run MoorDyn with these segment counts (comma-separated, e.g. 48,96; the "
+                         "coefficients of the main run) and print their |F|: MoorDyn's own "
+                         "discretisation error (0 = off)")
+    ap.add_argument("--same-drag", default="",
+                    help="CD,CDAX: the same physics in both codes: MoorDyn with these constants (no fit) and "
+                         "ours with cable.drag_law constant_coefficients, cd_normal CD, cd_axial CDAX "
+                         "(MoorDyn's law, tether_static --drag-law); '' = off (ours: the thesis's law, "
+                         "MoorDyn: fitted)")
+    ap.add_argument("--fit-mapping", default="pointwise", choices=FIT_MAPPINGS,
+                    help="how MoorDyn's Cd, CdAx are fitted to our law on its shape (fitted_coefficients; "
+                         "default pointwise)")
     ap.add_argument("--tol", type=float, default=2e-4, help="relative |F| change over SETTLE_WINDOW_S (200 s) to stop")
     ap.add_argument("--bench-seconds", type=float, default=20.0)
     ap.add_argument("--reps", type=int, default=5)
@@ -645,11 +707,17 @@ def main():
     args = ap.parse_args()
     try:
         vehicles = [parse_vec(s) for s in args.vehicles.split(";") if s.strip()]
+        checks = [int(x) for x in args.segments_check.split(",") if x.strip() and int(x) != 0]
+        same_drag = None
+        if args.same_drag:
+            same_drag = tuple(float(x) for x in args.same_drag.split(","))
+            if len(same_drag) != 2 or not all(0.0 <= x <= 10.0 for x in same_drag):
+                raise ValueError("--same-drag needs CD,CDAX, both in [0, 10], got '%s'" % args.same_drag)
         elements = parse_discs(args.elements)
         bench_elements = parse_discs(args.bench_elements)
     except (ValueError, argparse.ArgumentTypeError) as e:
         ap.error(str(e))
-    if not (2 <= args.segments <= 1000 and (args.segments_check == 0 or 2 <= args.segments_check <= 1000) and 1e-5 <= args.dt <= 0.01 and 1 <= args.reps <= 100
+    if not (2 <= args.segments <= 1000 and all(2 <= n <= 1000 for n in checks) and 1e-5 <= args.dt <= 0.01 and 1 <= args.reps <= 100
             and 0 < args.bench_seconds <= 3600 and 0 < args.settle_max <= 1e4 and 0 < args.tol < 1
             and 1e-3 <= args.pull_speed <= 2.0):
         ap.error("bounds: --segments and --segments-check (0 = off) in [2, 1000], --dt in [1e-5, 0.01] s, --reps in [1, 100], --bench-seconds "
@@ -672,8 +740,13 @@ def main():
         c["diam"], c["mass_per_m"], c["EA"], c["BA"], c["EI"], c["Ca"]))
     print("  drag, perpendicular mapping ('MD perp'): Cd %.4f (= C_d(Re_n %.0f) f_n(pi/2)), CdAx %.5f "
           "(= C_d(Re floor) f_t(0) / pi)" % (c["Cd"], c["Re_n"], c["CdAx"]))
-    print("  drag, fitted mapping ('MD fit', compared): Cd, CdAx least-squares fit of our law (5.6)-(5.12) "
-          "on MoorDyn's own steady shape, iterated to a fixed point (per case, printed below)")
+    if same_drag is not None:
+        print("  drag, SAME law in both codes (--same-drag): MoorDyn Cd %.6g, CdAx %.6g; ours cable.drag_law "
+              "constant_coefficients with the same constants ('MD fit' column = MoorDyn with them)" % same_drag)
+    else:
+        print("  drag, fitted mapping ('MD fit', compared): Cd, CdAx %s fit of our law (5.6)-(5.12) "
+              "on MoorDyn's own steady shape, iterated to a fixed point (per case, printed below)"
+              % args.fit_mapping)
 
     currents = [] if args.skip_static else [CURRENT_NED] + ([] if args.no_current_case else [(0.0, 0.0, 0.0)])
     rows = []
@@ -689,14 +762,21 @@ def main():
     for U in currents:
         for veh in vehicles:
             try:
-                ours = {e: ours_static(args.anchor, veh, U, e) for e in elements}
+                ours = {e: ours_static(args.anchor, veh, U, e, same_drag) for e in elements}
                 att = tuple(ours[elements[0]]["attachment_ned_m"])
-                perp, fitres, coefs = moordyn_static_fitted(md, args.anchor, att, U, args.segments, args.dt,
-                                                            args.settle_max, args.tol)
+                if same_drag is not None:
+                    coefs = dict(moordyn_coefficients(norm(U)))
+                    coefs["Cd"], coefs["CdAx"] = same_drag
+                    perp = fitres = moordyn_static(md, args.anchor, att, U, args.segments, args.dt,
+                                                   args.settle_max, args.tol, coefs)
+                else:
+                    perp, fitres, coefs = moordyn_static_fitted(md, args.anchor, att, U, args.segments, args.dt,
+                                                                args.settle_max, args.tol,
+                                                                mapping=args.fit_mapping)
                 f_md, t_set, conv, wall = fitres[:4]
                 conv = conv and perp[2]
-                check = (moordyn_static(md, args.anchor, att, U, args.segments_check, args.dt, args.settle_max,
-                                        args.tol, coefs) if args.segments_check else None)
+                check = [(n, moordyn_static(md, args.anchor, att, U, n, args.dt, args.settle_max, args.tol, coefs))
+                         for n in checks]
             except Exception as ex:  # report and go on with the other cases
                 print("%-12s %-12s FAILED: %s" % ("%g,%g,%g" % veh, "%g,%g,%g" % U, ex))
                 failed = True
@@ -709,19 +789,17 @@ def main():
                    "moordyn_perp_tension": norm(perp[0]),
                    "moordyn_force_ned": f_md, "moordyn_tension": t_md, "moordyn_settle_s": t_set,
                    "moordyn_converged": conv, "moordyn_wall_s": wall, "ours": {}}
-            if check is not None:
-                row["moordyn_check"] = {"segments": args.segments_check, "tension": norm(check[0]),
-                                        "settle_s": check[1], "converged": check[2]}
+            row["moordyn_check"] = [{"segments": n, "tension": norm(c[0]), "settle_s": c[1], "converged": c[2]}
+                                    for n, c in check]
             for e in elements:
                 t_o = ours[e]["vehicle_tension_N"]
                 d = 100.0 * (t_o - t_md) / t_md
                 line += " %9.4f %+7.2f%%" % (t_o, d)
                 row["ours"][disc_label(e)] = {"force_ned": ours[e]["vehicle_force_N"], "tension": t_o,
                                               "diff_pct": d, "lowest_z": ours[e]["lowest_z_m"]}
-            if check is not None:
-                line += "   MD/%d %.4f (%+.2f %%)%s" % (args.segments_check, norm(check[0]),
-                                                     100.0 * (norm(check[0]) - t_md) / t_md,
-                                                     "" if check[2] else "!")
+            for n, c in check:
+                line += "   MD/%d %.4f (%+.2f %%, %.0f s)%s" % (n, norm(c[0]), 100.0 * (norm(c[0]) - t_md) / t_md,
+                                                             c[1], "" if c[2] else "!")
             print(line, flush=True)
             rows.append(row)
     if currents:

@@ -43,6 +43,15 @@ TEST(Config, ShippedFileLoadsWithTheThesisValues) {
       parseTetherConfig("cable: {end_condition: clamped, axial_strain: green}", "thesis");
   EXPECT_EQ(t.cable.end_condition, EndCondition::kClamped);
   EXPECT_EQ(t.cable.axial_strain, AxialStrain::kGreen);
+  // The drag law: the thesis's by default (file and code agree), MoorDyn's constants on request.
+  EXPECT_EQ(c.cable.drag_law, DragLaw::kThesis);
+  EXPECT_EQ(c.cable.cd_normal, TetherParams().cd_normal);
+  EXPECT_EQ(c.cable.cd_axial, TetherParams().cd_axial);
+  const TetherConfig m = parseTetherConfig(
+      "cable: {drag_law: constant_coefficients, cd_normal: 1.017, cd_axial: 0.0112}", "moordyn");
+  EXPECT_EQ(m.cable.drag_law, DragLaw::kConstantCoefficients);
+  EXPECT_EQ(m.cable.cd_normal, 1.017);
+  EXPECT_EQ(m.cable.cd_axial, 0.0112);
 }
 
 TEST(Config, EmptyTextGivesTheDefaults) {
@@ -145,6 +154,15 @@ TEST(Config, ErrorsNameTheKey) {
                 .find("adaptive_remesh_ratio = 1 is outside (1, 100]"),
             std::string::npos)
       << errorOf("cable: {adaptive_remesh_ratio: 1}");
+  EXPECT_NE(errorOf("cable: {drag_law: morison}")
+                .find("cable.drag_law: must be 'thesis' ((5.6)-(5.12)) or 'constant_coefficients'"),
+            std::string::npos)
+      << errorOf("cable: {drag_law: morison}");
+  EXPECT_NE(errorOf("cable: {cd_normal: 20}").find("cd_normal = 20 is outside [0, 10]"),
+            std::string::npos)
+      << errorOf("cable: {cd_normal: 20}");
+  EXPECT_NE(errorOf("cable: {cd_axial: -1}").find("cd_axial = -1 is outside [0, 10]"),
+            std::string::npos);
   // Every message names the source.
   EXPECT_EQ(errorOf("cabel: {}").rfind("test.yaml", 0), 0u);
 }

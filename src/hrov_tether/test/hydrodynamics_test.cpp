@@ -103,3 +103,58 @@ TEST(DragForce, BatchMatchesThePointwiseLaw) {
     }
   }
 }
+
+TEST(ConstantCoefficientDrag, IsMoorDynsFormulaOnAPoint) {
+  // MoorDyn v2 (Line::getStateDeriv, per unit length, water velocity relative to the cable
+  // v = U - r_dot = -V_R): normal 1/2 rho_w Cd d |v_n| v_n, tangential 1/2 rho_w CdAx pi d
+  // |v_t| v_t. Point: cable along east, stretched 2 %, V_R = (0.3, 0.4, -0.12) m/s, so
+  // V_R,t = (0, 0.4, 0), V_R,n = (0.3, 0, -0.12), |V_R,n| = sqrt(0.1044).
+  DragConstants c;
+  c.law = DragLaw::kConstantCoefficients;
+  c.cd_normal = 1.2;
+  c.cd_axial = 0.02;
+  const Eigen::Vector3d rx(0.0, 1.02, 0.0), vr(0.3, 0.4, -0.12);
+  const double h = 0.5 * 1023.0 * 0.004;  // 1/2 rho_w d
+  const double vn = std::sqrt(0.3 * 0.3 + 0.12 * 0.12);
+  const Eigen::Vector3d expect(-h * 1.2 * vn * 0.3, -h * 0.02 * M_PI * 0.4 * 0.4,
+                               -h * 1.2 * vn * -0.12);
+  const Eigen::Vector3d f = dragForcePerLength(rx, vr, c);
+  EXPECT_LE((f - expect).norm(), 1e-15) << f.transpose() << " vs " << expect.transpose();
+  EXPECT_NEAR(expect.x(), -0.2380, 1e-4);  // magnitudes by hand: 2.046 * 1.2 * 0.3231 * 0.3
+  EXPECT_NEAR(expect.y(), -0.0206, 1e-4);  // 2.046 * 0.02 * pi * 0.16
+  // The thesis's law at the same point is a different force (the switch is read).
+  DragConstants thesis;
+  EXPECT_GT((dragForcePerLength(rx, vr, thesis) - f).norm(), 0.01);
+  // Flow along the cable: only the tangential part; at rest: zero.
+  const Eigen::Vector3d along = dragForcePerLength(Eigen::Vector3d(0, 1, 0),
+                                                   Eigen::Vector3d(0, 0.2, 0), c);
+  EXPECT_NEAR(along.y(), -h * 0.02 * M_PI * 0.04, 1e-15);
+  EXPECT_NEAR(along.x(), 0.0, 1e-15);
+  EXPECT_TRUE(
+      dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero(), c).isZero());
+}
+
+TEST(ConstantCoefficientDrag, BatchMatchesThePointwiseLaw) {
+  std::srand(11);
+  auto rnd = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  const int n = 120;
+  DragConstants c;
+  c.law = DragLaw::kConstantCoefficients;
+  c.cd_normal = 1.017;
+  c.cd_axial = 0.0112;
+  std::vector<Eigen::Vector3d> rx, vr;
+  std::vector<double> in(6 * n), out(3 * n);
+  for (int i = 0; i < n; ++i) {
+    rx.emplace_back(rnd(), rnd(), rnd());
+    vr.emplace_back(i == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rnd(), rnd(), rnd()));
+    for (int d = 0; d < 3; ++d) in[d * n + i] = rx[i](d), in[(3 + d) * n + i] = vr[i](d);
+  }
+  dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0],
+                 &out[n], &out[2 * n]);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d ref = dragForcePerLength(rx[i], vr[i], c);
+    const Eigen::Vector3d got(out[i], out[n + i], out[2 * n + i]);
+    EXPECT_LE((got - ref).norm(), 1e-13 * ref.norm() + 1e-300) << "point " << i;
+    EXPECT_LE(got.dot(vr[i]), 0.0) << "point " << i;  // opposes the relative velocity
+  }
+}

@@ -119,6 +119,9 @@ TEST(Params, NonPhysicalCableIsRefusedWithFieldValueAndBound) {
       {"water_density_kg_m3", [](TetherParams* p, double v) { p->water_density_kg_m3 = v; }, 1e6,
        "[900, 1300]"},
       {"dt_s", [](TetherParams* p, double v) { p->dt_s = v; }, 1.0, "(0, 0.1] s"},
+      {"cd_normal", [](TetherParams* p, double v) { p->cd_normal = v; }, -0.5, "[0, 10]"},
+      {"cd_axial", [](TetherParams* p, double v) { p->cd_axial = v; }, 12.0, "[0, 10]"},
+      {"cd_axial", [](TetherParams* p, double v) { p->cd_axial = v; }, nan, "[0, 10]"},
   };
   for (const Case& c : cases) {
     TetherParams p;

@@ -515,3 +515,41 @@ TEST(AdaptiveMesh, SteadyCableIsNotRemeshedAndAMovedOneIs) {
   EXPECT_LT(rms(ad), 0.5 * rms(graded));
   EXPECT_LT(peak, 1.3 * *std::max_element(ref.begin(), ref.end()));
 }
+
+namespace {
+// Static |F| at the vehicle, 40 m north and 20 m below the ship in the 0.2 m/s current (east),
+// fixed graded mesh, with the given drag settings.
+Eigen::Vector3d peerForce(TetherParams p) {
+  p.adaptive_mesh = false;
+  TetherCable cable(p);
+  VehicleState veh;
+  veh.position_ned << 40.228, 0.0, 20.0;
+  EXPECT_TRUE(cable.initialize(Eigen::Vector3d::Zero(), veh).converged);
+  return cable.vehicleForceNed();
+}
+}  // namespace
+
+TEST(DragLaw, ConstantCoefficientsReachTheCable) {
+  // cable.drag_law constant_coefficients must change the cable's loads: with both constants 0
+  // the cable carries no drag (same equilibrium as enable_drag = false), with the perpendicular
+  // mapping it carries MoorDyn's drag, not the thesis's. Ignoring the option (the thesis's law
+  // used instead) fails both.
+  TetherParams thesis;
+  TetherParams no_drag;
+  no_drag.enable_drag = false;
+  TetherParams zero;
+  zero.drag_law = DragLaw::kConstantCoefficients;
+  zero.cd_normal = 0.0;
+  zero.cd_axial = 0.0;
+  TetherParams perp;
+  perp.drag_law = DragLaw::kConstantCoefficients;  // defaults: Cd 1.235, CdAx 0.01183
+  const Eigen::Vector3d f_thesis = peerForce(thesis), f_none = peerForce(no_drag);
+  const Eigen::Vector3d f_zero = peerForce(zero), f_perp = peerForce(perp);
+  EXPECT_LT((f_zero - f_none).norm(), 1e-6 * f_none.norm())
+      << f_zero.transpose() << " vs " << f_none.transpose();
+  EXPECT_GT((f_thesis - f_none).norm(), 0.1 * f_none.norm());  // the current matters here
+  EXPECT_NEAR(f_none.y(), 0.0, 1e-6);                          // still water: in the N-z plane
+  EXPECT_GT(f_perp.y(), 0.05);  // pushed downstream (east) by the constant-coefficient drag
+  EXPECT_GT((f_perp - f_thesis).norm(), 0.01 * f_thesis.norm())
+      << f_perp.transpose() << " vs " << f_thesis.transpose();
+}

@@ -56,6 +56,16 @@ inline double relativeAngle(double vn, double vt) {
   return vn <= vt ? atan01(vn / vt) : 0.5 * M_PI - atan01(vt / vn);
 }
 
+/// Drag law of the cable (ours, issue 15; TetherParams::drag_law, `cable.drag_law`).
+///  kThesis (default): (5.6)-(5.12), a Reynolds-dependent C_d(Re_n) (5.11) and the loading
+///    functions f_t, f_n (5.8) of the relative angle eta (Driscoll and Nahon).
+///  kConstantCoefficients: MoorDyn's law (MoorDyn v2 Line::getStateDeriv, line-type columns Cd and
+///    CdAx), two constant coefficients on the normal and tangential relative velocity,
+///      f_D = -1/2 rho_w d_c (Cd |V_R,n| V_R,n + CdAx pi |V_R,t| V_R,t)
+///    (the tangential drag acts on the wetted perimeter pi d_c, the normal one on the diameter).
+///    Not the thesis's model: it is there to compare the two codes with the same physics.
+enum class DragLaw { kThesis, kConstantCoefficients };
+
 struct DragConstants {
   double water_density = 1023.0;
   double diameter = 0.004;
@@ -64,13 +74,31 @@ struct DragConstants {
   // dragCoefficient(reynolds_floor) if already known (> 0), so dragForceBatch need not evaluate
   // it (a pow() per call) every time; <= 0: computed.
   double cd_at_floor = 0.0;
+  DragLaw law = DragLaw::kThesis;
+  double cd_normal = 1.235;  // Cd of kConstantCoefficients (ignored by kThesis)
+  double cd_axial = 0.01183;  // CdAx of kConstantCoefficients (ignored by kThesis)
 };
 
+/// MoorDyn's constant-coefficient drag per unit length (DragLaw::kConstantCoefficients) at a point
+/// with slope r_x and relative velocity V_R = r_dot - U: V_R,t = r_x r_x^T / |r_x|^2 V_R as (5.6),
+/// V_R,n = V_R - V_R,t, f_D = -1/2 rho_w d_c (Cd |V_R,n| V_R,n + CdAx pi |V_R,t| V_R,t).
+template <typename RX, typename VR>
+inline Eigen::Vector3d constantCoefficientDrag(const Eigen::MatrixBase<RX>& rx,
+                                               const Eigen::MatrixBase<VR>& vr,
+                                               const DragConstants& c) {
+  const Eigen::Vector3d vt = (rx.dot(vr) / rx.squaredNorm()) * rx;
+  const Eigen::Vector3d vn = vr - vt;
+  const double h = -0.5 * c.water_density * c.diameter;
+  return (h * c.cd_normal * vn.norm()) * vn + (h * M_PI * c.cd_axial * vt.norm()) * vt;
+}
+
 /// Drag force per unit length f_D (5.7) at a point with slope r_x and relative velocity
-/// V_R = r_dot - U (5.6). Returns zero for a vanishing relative velocity.
+/// V_R = r_dot - U (5.6). Returns zero for a vanishing relative velocity. With
+/// c.law == kConstantCoefficients: constantCoefficientDrag (MoorDyn's law) instead.
 template <typename RX, typename VR>
 inline Eigen::Vector3d dragForcePerLength(const Eigen::MatrixBase<RX>& rx,
                                           const Eigen::MatrixBase<VR>& vr, const DragConstants& c) {
+  if (c.law == DragLaw::kConstantCoefficients) return constantCoefficientDrag(rx, vr, c);
   const double vr2 = vr.squaredNorm();
   if (vr2 < 1e-24) return Eigen::Vector3d::Zero();
   // Eq. (5.6): V_R,t = r_x r_x^T / |r_x|^2 V_R, V_R,n = V_R - V_R,t.
@@ -106,7 +134,8 @@ inline Eigen::Vector3d dragForcePerLength(const Eigen::MatrixBase<RX>& rx,
 /// and relative velocity components; f*: output). Same formulas ((5.6)-(5.12)) arranged without
 /// branches so that the compiler vectorises the loop (the divisions and square roots of the drag
 /// law dominate the cable's force evaluation). Results agree with dragForcePerLength to rounding
-/// (tested). Requires reynolds_floor > 0.
+/// (tested). Requires reynolds_floor > 0. c.law == kConstantCoefficients: constantCoefficientDrag
+/// at every point (its own loop, also branch-free).
 void dragForceBatch(int n, const double* rx_x, const double* rx_y, const double* rx_z,
                     const double* vr_x, const double* vr_y, const double* vr_z,
                     const DragConstants& c, double* f_x, double* f_y, double* f_z);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "hrov_tether/ancf.h"
+#include "hrov_tether/hydrodynamics.h"
 
 #include <Eigen/Core>
 
@@ -35,6 +36,9 @@ enum class EndCondition { kPinned, kClamped };
 /// "pinned" / "clamped" -> EndCondition, "engineering" / "green" -> AxialStrain; false if unknown.
 bool parseEndCondition(const std::string& word, EndCondition* out);
 bool parseAxialStrain(const std::string& word, AxialStrain* out);
+/// "thesis" / "constant_coefficients" -> DragLaw; false if unknown.
+bool parseDragLaw(const std::string& word, DragLaw* out);
+const char* toString(DragLaw d);
 const char* toString(EndCondition c);
 const char* toString(AxialStrain a);
 
@@ -126,6 +130,17 @@ struct TetherParams {
   Eigen::Vector3d ship_slope{0.0, 1.0, 0.0};            // r_x at the ship end (5.22), kClamped only
   EndCondition end_condition = EndCondition::kPinned;   // see EndCondition (ours; thesis: kClamped)
   AxialStrain axial_strain = AxialStrain::kEngineering;  // see AxialStrain (ours; thesis: kGreen)
+  // Drag law (ours, issue 15; DragLaw in hydrodynamics.h). kThesis (default) = (5.6)-(5.12).
+  // kConstantCoefficients = MoorDyn's two constants, per unit length
+  //   f_D = -1/2 rho_w d_c (cd_normal |V_R,n| V_R,n + cd_axial pi |V_R,t| V_R,t),
+  // to run both codes with the same physics (README "Downstream of the ship", same drag law).
+  // Defaults of the constants: the perpendicular mapping at |U| = 0.2 m/s, Cd = C_d(Re_n 879)
+  // f_n(pi/2) = 1.235 and CdAx = C_d(Re floor 30) f_t(0) / pi = 1.8505 x 0.02008 / pi = 0.01183
+  // (moordyn_compare.py, "MD perp").
+  // Bounds [0, 10] both (dimensionless; a cylinder's normal Cd is ~1-2, skin friction ~0.01).
+  DragLaw drag_law = DragLaw::kThesis;
+  double cd_normal = 1.235;
+  double cd_axial = 0.01183;
 
   // --- Switches (for tests and studies; the thesis model has all of them on) ---
   bool enable_drag = true;

@@ -31,6 +31,24 @@ HROV_TETHER_INLINE void dragBatchBody(int n, const double* __restrict rx_x,
                                       const double* __restrict vr_z, const DragConstants& c,
                                       double* __restrict f_x, double* __restrict f_y,
                                       double* __restrict f_z) {
+  if (c.law == DragLaw::kConstantCoefficients) {
+    // MoorDyn's law (hydrodynamics.h, constantCoefficientDrag), same arithmetic per point.
+    const double hn = -0.5 * c.water_density * c.diameter * c.cd_normal;
+    const double ht = -0.5 * c.water_density * c.diameter * M_PI * c.cd_axial;
+    for (int i = 0; i < n; ++i) {
+      const double rx = rx_x[i], ry = rx_y[i], rz = rx_z[i];
+      const double vx = vr_x[i], vy = vr_y[i], vz = vr_z[i];
+      const double k = (rx * vx + ry * vy + rz * vz) / (rx * rx + ry * ry + rz * rz);
+      const double tx = k * rx, ty = k * ry, tz = k * rz;
+      const double nx = vx - tx, ny = vy - ty, nz = vz - tz;
+      const double cn = hn * std::sqrt(nx * nx + ny * ny + nz * nz);
+      const double ct = ht * std::sqrt(tx * tx + ty * ty + tz * tz);
+      f_x[i] = cn * nx + ct * tx;
+      f_y[i] = cn * ny + ct * ty;
+      f_z[i] = cn * nz + ct * tz;
+    }
+    return;
+  }
   const double floor = c.reynolds_floor;
   const double cd_floor =
       c.cd_at_floor > 0.0 ? c.cd_at_floor : dragCoefficient(floor);  // C_d at the floor

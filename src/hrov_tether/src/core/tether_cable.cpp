@@ -352,6 +352,9 @@ inline void TetherCable::forcesT(const Eigen::VectorXd& e, const Eigen::VectorXd
   dc.kinematic_viscosity = p_.kinematic_viscosity_m2_s;
   dc.reynolds_floor = p_.reynolds_floor;
   dc.cd_at_floor = cd_floor_;
+  dc.law = p_.drag_law;  // kThesis (5.6)-(5.12) or MoorDyn's constants (TetherParams::drag_law)
+  dc.cd_normal = p_.cd_normal;
+  dc.cd_axial = p_.cd_axial;
   using M35 = Eigen::Matrix<double, 3, 5>;
   using M33 = Eigen::Matrix3d;
   for (int i = 0; i < ne_; ++i) {

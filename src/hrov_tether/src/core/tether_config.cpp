@@ -148,7 +148,8 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
          "area_moment_m4", "breaking_strain", "elements", "element_grading", "sag_refinement",
          "adaptive_mesh", "adaptive_reference_elements", "adaptive_turn_share",
          "adaptive_min_element_m", "adaptive_check_period_s", "adaptive_remesh_ratio",
-         "adaptive_max_node_move_m", "end_condition", "axial_strain"});
+         "adaptive_max_node_move_m", "end_condition", "axial_strain", "drag_law", "cd_normal",
+         "cd_axial"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);
@@ -177,6 +178,15 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
       if (!parseAxialStrain(word, &p.axial_strain))
         r.fail("cable.axial_strain", "must be 'engineering' or 'green' (5.3), got '" + word + "'");
     }
+    if (s["drag_law"]) {
+      r.string(s, "cable", "drag_law", &word);
+      if (!parseDragLaw(word, &p.drag_law))
+        r.fail("cable.drag_law",
+               "must be 'thesis' ((5.6)-(5.12)) or 'constant_coefficients' (MoorDyn's), got '" +
+                   word + "'");
+    }
+    r.number(s, "cable", "cd_normal", &p.cd_normal);
+    r.number(s, "cable", "cd_axial", &p.cd_axial);
   }
   if (const YAML::Node s = root["environment"]) {
     r.onlyKeys(s, "environment",

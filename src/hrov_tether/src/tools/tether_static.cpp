@@ -21,7 +21,8 @@ const char* kUsage =
     "usage: tether_static --anchor X,Y,Z --vehicle X,Y,Z [--yaw DEG] [--current UX,UY,UZ]\n"
     "                     [--length M] [--elements N] [--grading R] [--sag R] [--settle S]\n"
     "                     [--startup relax|static] [--ends pinned|clamped]\n"
-    "                     [--strain engineering|green] [--json]\n"
+    "                     [--strain engineering|green] [--drag-law thesis|constant_coefficients\n"
+    "                     --cd-normal CD --cd-axial CDAX] [--json]\n"
     "  --anchor    ship end of the cable, NED metres (z down)\n"
     "  --vehicle   vehicle centre of gravity, NED metres; the cable is attached at\n"
     "              r_c = [-0.228, 0, 0] m in the body frame (thesis section 7.1.5)\n"
@@ -45,6 +46,9 @@ const char* kUsage =
     "              thesis's (5.22): slopes held too, ship eastward, vehicle along its heading)\n"
     "  --strain    axial strain law: engineering (default, |r_x| - 1) or green (the thesis's\n"
     "              (5.3), (r_x.r_x - 1) / 2)\n"
+    "  --drag-law  thesis (default, (5.6)-(5.12)) or constant_coefficients (MoorDyn's law with\n"
+    "              --cd-normal (Cd, default 1.235) and --cd-axial (CdAx, default 0.01183),\n"
+    "              both in [0, 10]; TetherParams::drag_law)\n"
     "  --json      one JSON object on stdout with keys vehicle_force_N (list of 3),\n"
     "              vehicle_tension_N, anchor_tension_N, lowest_z_m, shape_ned_m (10 points\n"
     "              per element) and a few more\n";
@@ -121,6 +125,14 @@ int main(int argc, char** argv) {
       const std::string m = value();
       if (!hrov_tether::parseAxialStrain(m, &p.axial_strain))
         usage("--strain must be engineering or green, got '" + m + "'");
+    } else if (a == "--drag-law") {
+      const std::string m = value();
+      if (!hrov_tether::parseDragLaw(m, &p.drag_law))
+        usage("--drag-law must be thesis or constant_coefficients, got '" + m + "'");
+    } else if (a == "--cd-normal") {
+      p.cd_normal = cli::number(value(), a, 0.0, 10.0, "", usage);
+    } else if (a == "--cd-axial") {
+      p.cd_axial = cli::number(value(), a, 0.0, 10.0, "", usage);
     } else if (a == "--json") {
       json = true;
     } else if (a == "--startup") {
@@ -188,14 +200,16 @@ int main(int argc, char** argv) {
           "\"sag_refinement\": %.4g, "
           "\"adaptive_mesh\": %s, \"reference_tension_N\": %.6f, \"run_time_remeshes\": %d, "
           "\"mesh_imbalance\": %.4f, \"element_lengths_m\": [%s], "
-          "\"ends\": \"%s\", \"strain\": \"%s\", \"shape_ned_m\": [%s]}\n",
+          "\"ends\": \"%s\", \"strain\": \"%s\", \"drag_law\": \"%s\", \"cd_normal\": %.6g, "
+          "\"cd_axial\": %.6g, \"shape_ned_m\": [%s]}\n",
           jsonVec(fv).c_str(), fv.norm(), jsonVec(fa).c_str(), fa.norm(), cable.lowestZ(),
           jsonVec(fb).c_str(), jsonVec(att).c_str(), v.yaw_rad * 180.0 / M_PI, p.elements,
           rep.newton_iterations, rep.residual_N, settle_s, vmax, relax ? "relax" : "static",
           rep.relaxation_time_s, solve_wall, p.element_grading, p.sag_refinement,
           rep.mesh_adapted ? "true" : "false", rep.reference_force_N, cable.runTimeRemeshes(),
           cable.meshImbalance(), mesh_json.c_str(), hrov_tether::toString(p.end_condition),
-          hrov_tether::toString(p.axial_strain), shape_json.c_str());
+          hrov_tether::toString(p.axial_strain), hrov_tether::toString(p.drag_law), p.cd_normal,
+          p.cd_axial, shape_json.c_str());
     } else {
       std::printf(
           "cable: L = %.2f m, %d ANCF elements (grading %.3g: %.2f .. %.2f m), current U = [%.3f "
