@@ -55,6 +55,12 @@ is at NED z = 0; ours has no free surface). The current enters through MoorDyn's
 option (steady profile read from current_profile.txt next to the input file), uniform in depth.
 The vehicle end of the cable is our attachment point r_c (5.24) as reported by tether_static.
 
+Same physics (issue 15, --same-drag CD,CDAX): MoorDyn with the constants CD, CdAx (no fit) and ours
+with cable.drag_law constant_coefficients (MoorDyn's law: tether_static --drag-law
+constant_coefficients --cd-normal CD --cd-axial CDAX); the remaining difference is then the two
+discretisations (README "Downstream of the ship", item 6). --fit-mapping chooses what the fit
+matches (pointwise, magnitude, resultant, end_forces; fitted_coefficients, README item 7).
+
 Known modelling differences: our drag uses the loading functions f_n(eta), f_t(eta) of (5.8)
 and a Reynolds-dependent C_d (5.11) along the cable, MoorDyn a constant Cd on |v_n|^2 and CdAx
 on |v_t|^2 (hence the fit above); our ends are pinned by default like MoorDyn's points (the
@@ -174,7 +180,7 @@ def moordyn_coefficients(current_speed):
     }
 
 
-FIT_MAPPINGS = ("pointwise", "magnitude", "resultant", "moment")
+FIT_MAPPINGS = ("pointwise", "magnitude", "resultant", "end_forces")
 
 
 def fitted_coefficients(nodes_ned, current_ned, mapping="pointwise"):
@@ -192,14 +198,19 @@ def fitted_coefficients(nodes_ned, current_ned, mapping="pointwise"):
       "magnitude": the same fit weighted by |f| of our law (where the drag is large counts more);
       "resultant": the two constants whose drag resultant sum l (Cd a + CdAx b) (vectors) is
           closest (least squares, 3 equations) to ours, sum l f;
-      "moment": the same for the drag's moment about the ship end (the first node),
-          sum l r x (Cd a + CdAx b) against sum l r x f, r = segment midpoint - ship end."""
+      "end_forces": the resultant and the moment about the ship end (first node) together, the
+          moment divided by the ship-to-vehicle distance |r_v| (6 equations, least squares): on a
+          given shape these fix the two end forces (force balance: their sum; moment balance:
+          the vehicle force across the chord, r_v x F_v = -(moment of the loads)). (The moment
+          alone is one equation for a cable in a vertical plane containing the current.)"""
     if mapping not in FIT_MAPPINGS:
         raise ValueError("unknown fit mapping '%s' (one of %s)" % (mapping, ", ".join(FIT_MAPPINGS)))
     u = current_ned
     saa = sfa = sbb = sfb = 0.0
-    res_a, res_b, res_f = [0.0] * 3, [0.0] * 3, [0.0] * 3   # resultant or moment sums (vectors)
+    res_a, res_b, res_f = [0.0] * 3, [0.0] * 3, [0.0] * 3   # resultants (vectors)
+    mom_a, mom_b, mom_f = [0.0] * 3, [0.0] * 3, [0.0] * 3   # moments about the ship end
     ship = nodes_ned[0]
+    r_v = norm([nodes_ned[-1][k] - ship[k] for k in range(3)])
     for p, q in zip(nodes_ned[:-1], nodes_ned[1:]):
         seg = [q[k] - p[k] for k in range(3)]
         l = norm(seg)
@@ -222,7 +233,7 @@ def fitted_coefficients(nodes_ned, current_ned, mapping="pointwise"):
         sfa += wgt * fn * a
         sbb += wgt * b * b
         sfb += wgt * ft * b
-        if mapping in ("resultant", "moment"):
+        if mapping in ("resultant", "end_forces"):
             # Vectors per segment: MoorDyn's unit-coefficient loads along W_n and W_t (drag acts
             # along the water's velocity relative to the cable), ours f_n W_n/|W_n| + f_t W_t/|W_t|.
             nh = [c / wn for c in wn_vec] if wn > 0.0 else [0.0] * 3
@@ -231,16 +242,20 @@ def fitted_coefficients(nodes_ned, current_ned, mapping="pointwise"):
             va = [l * a * nh[k] for k in range(3)]
             vb = [l * b * th[k] for k in range(3)]
             vf = [l * (fn * nh[k] + ft * th[k]) for k in range(3)]
-            if mapping == "moment":
-                r = [0.5 * (p[k] + q[k]) - ship[k] for k in range(3)]
-                va, vb, vf = cross(r, va), cross(r, vb), cross(r, vf)
+            r = [0.5 * (p[k] + q[k]) - ship[k] for k in range(3)]
+            ma, mb, mf = cross(r, va), cross(r, vb), cross(r, vf)
             for k in range(3):
                 res_a[k] += va[k]
                 res_b[k] += vb[k]
                 res_f[k] += vf[k]
+                mom_a[k] += ma[k] / r_v
+                mom_b[k] += mb[k] / r_v
+                mom_f[k] += mf[k] / r_v
     if saa <= 0.0 or sbb <= 0.0:
         raise RuntimeError("cannot fit the drag coefficients: no segment across / along the current")
-    if mapping in ("resultant", "moment"):
+    if mapping in ("resultant", "end_forces"):
+        if mapping == "end_forces":   # stack [resultant; moment / |r_v|]
+            res_a, res_b, res_f = res_a + mom_a, res_b + mom_b, res_f + mom_f
         # min |Cd A + CdAx B - F|^2: 2 x 2 normal equations.
         aa, bb, ab = dot(res_a, res_a), dot(res_b, res_b), dot(res_a, res_b)
         fa, fb = dot(res_f, res_a), dot(res_f, res_b)
@@ -253,7 +268,7 @@ def fitted_coefficients(nodes_ned, current_ned, mapping="pointwise"):
 
 
 def dot(x, y):
-    return sum(x[k] * y[k] for k in range(3))
+    return sum(a * b for a, b in zip(x, y))
 
 
 def cross(x, y):
