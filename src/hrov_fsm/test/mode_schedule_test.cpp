@@ -92,8 +92,8 @@ TEST(ModeSchedule, AppliedOnArrivalTheTickDependsOnTheOrder) {
 TEST(ModeSchedule, NothingIsLostAndNothingOvertakes) {
   hrov::TickSchedule<int> s;
   s.push(1.0, 1);
-  s.push(1.0, 2);   // same tick: both, in arrival order
-  s.push(1.05, 3);  // the next tick's
+  s.push(1.0, 2);                   // same tick: both, in arrival order
+  s.push(1.05, 3);                  // the next tick's
   EXPECT_TRUE(s.due(1.0).empty());  // stamped at the tick itself: not yet
   EXPECT_EQ(s.due(1.05), (std::vector<int>{1, 2}));
   EXPECT_EQ(s.due(1.1), (std::vector<int>{3}));

@@ -126,12 +126,11 @@ TEST(ConstantCoefficientDrag, IsMoorDynsFormulaOnAPoint) {
   DragConstants thesis;
   EXPECT_GT((dragForcePerLength(rx, vr, thesis) - f).norm(), 0.01);
   // Flow along the cable: only the tangential part; at rest: zero.
-  const Eigen::Vector3d along = dragForcePerLength(Eigen::Vector3d(0, 1, 0),
-                                                   Eigen::Vector3d(0, 0.2, 0), c);
+  const Eigen::Vector3d along =
+      dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0.2, 0), c);
   EXPECT_NEAR(along.y(), -h * 0.02 * M_PI * 0.04, 1e-15);
   EXPECT_NEAR(along.x(), 0.0, 1e-15);
-  EXPECT_TRUE(
-      dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero(), c).isZero());
+  EXPECT_TRUE(dragForcePerLength(Eigen::Vector3d(0, 1, 0), Eigen::Vector3d::Zero(), c).isZero());
 }
 
 TEST(ConstantCoefficientDrag, BatchMatchesThePointwiseLaw) {

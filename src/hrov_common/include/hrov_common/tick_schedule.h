@@ -12,8 +12,8 @@
 //
 // Nothing is dropped: an update waits only for ticks to pass its stamp, and one stamped more
 // than kMaxAheadS ahead of the tick (another clock: a restarted simulation, a wall-clock stamp
-// under simulated time) or not finite is due at once, so a queue cannot block behind it. Updates never
-// overtake each other (the first not yet due holds the ones behind it).
+// under simulated time) or not finite is due at once, so a queue cannot block behind it. Updates
+// never overtake each other (the first not yet due holds the ones behind it).
 #pragma once
 
 #include <cmath>

@@ -286,9 +286,9 @@ class FsmNodelet : public nodelet::Nodelet {
   void onNote(const std_msgs::String::ConstPtr& n) { logEntry(now(), "NOTE", n->data); }
 
   hrov::TickClock tick_;
-  hrov::LockstepParticipant lockstep_;       // "" (default): not a participant
-  std::map<std::string, double> after_;      // ~lockstep_after: last tick each acknowledged
-  double cmd_stamp_ = -1.0, acked_ = -1.0;   // s: last thruster command, last tick acknowledged
+  hrov::LockstepParticipant lockstep_;      // "" (default): not a participant
+  std::map<std::string, double> after_;     // ~lockstep_after: last tick each acknowledged
+  double cmd_stamp_ = -1.0, acked_ = -1.0;  // s: last thruster command, last tick acknowledged
   ros::Time acked_tick_;
   double waiting_tick_ = -1.0;  // warnIfWaiting
   ros::WallTime waiting_since_;

@@ -75,7 +75,7 @@ struct DragConstants {
   // it (a pow() per call) every time; <= 0: computed.
   double cd_at_floor = 0.0;
   DragLaw law = DragLaw::kThesis;
-  double cd_normal = 1.235;  // Cd of kConstantCoefficients (ignored by kThesis)
+  double cd_normal = 1.235;   // Cd of kConstantCoefficients (ignored by kThesis)
   double cd_axial = 0.01183;  // CdAx of kConstantCoefficients (ignored by kThesis)
 };
 

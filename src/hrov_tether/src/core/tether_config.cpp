@@ -142,14 +142,29 @@ TetherConfig parseTetherConfig(const std::string& text, const std::string& sourc
       {"cable", "environment", "integration", "vehicle", "ship", "emergency", "startup", "node"});
   TetherParams& p = c.cable;
   if (const YAML::Node s = root["cable"]) {
-    r.onlyKeys(
-        s, "cable",
-        {"length_m", "diameter_m", "density_kg_m3", "youngs_modulus_Pa", "area_m2",
-         "area_moment_m4", "breaking_strain", "elements", "element_grading", "sag_refinement",
-         "adaptive_mesh", "adaptive_reference_elements", "adaptive_turn_share",
-         "adaptive_min_element_m", "adaptive_check_period_s", "adaptive_remesh_ratio",
-         "adaptive_max_node_move_m", "end_condition", "axial_strain", "drag_law", "cd_normal",
-         "cd_axial"});
+    r.onlyKeys(s, "cable",
+               {"length_m",
+                "diameter_m",
+                "density_kg_m3",
+                "youngs_modulus_Pa",
+                "area_m2",
+                "area_moment_m4",
+                "breaking_strain",
+                "elements",
+                "element_grading",
+                "sag_refinement",
+                "adaptive_mesh",
+                "adaptive_reference_elements",
+                "adaptive_turn_share",
+                "adaptive_min_element_m",
+                "adaptive_check_period_s",
+                "adaptive_remesh_ratio",
+                "adaptive_max_node_move_m",
+                "end_condition",
+                "axial_strain",
+                "drag_law",
+                "cd_normal",
+                "cd_axial"});
     r.number(s, "cable", "length_m", &p.length_m);
     r.number(s, "cable", "diameter_m", &p.diameter_m);
     r.number(s, "cable", "density_kg_m3", &p.density_kg_m3);

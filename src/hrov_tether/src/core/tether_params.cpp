@@ -79,8 +79,10 @@ void TetherParams::validate() const {
   if (!ship_slope.allFinite() || std::abs(ship_slope.norm() - 1.0) > 1e-6)
     throw ParameterError("TetherParams: ship_slope must be a unit vector (5.22)");
   inRange(reynolds_floor, "reynolds_floor", 0.0, 1e4, true, "");
-  inRange(cd_normal, "cd_normal", 0.0, 10.0, false, "(MoorDyn's Cd, drag_law constant_coefficients)");
-  inRange(cd_axial, "cd_axial", 0.0, 10.0, false, "(MoorDyn's CdAx, drag_law constant_coefficients)");
+  inRange(cd_normal, "cd_normal", 0.0, 10.0, false,
+          "(MoorDyn's Cd, drag_law constant_coefficients)");
+  inRange(cd_axial, "cd_axial", 0.0, 10.0, false,
+          "(MoorDyn's CdAx, drag_law constant_coefficients)");
   if (mass_refresh_steps < 1 || mass_refresh_steps > 100000)
     throw ParameterError("TetherParams: mass_refresh_steps must be in [1, 100000], got " +
                          std::to_string(mass_refresh_steps));
