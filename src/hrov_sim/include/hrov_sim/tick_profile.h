@@ -29,7 +29,7 @@ class TickProfile {
     std::string name;
     std::size_t count = 0;
     double median_s = 0, p90_s = 0, p99_s = 0, mean_s = 0;
-    std::size_t last = 0;  // ticks at which it arrived last (the others were in before it)
+    std::size_t last = 0;     // ticks at which it arrived last (the others were in before it)
     double last_total_s = 0;  // the summed waits of those ticks: its share of the critical path
   };
   // One row per name, arrivals first (in the order first seen), then "wait" (tick start to

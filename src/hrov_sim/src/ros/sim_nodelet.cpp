@@ -158,7 +158,8 @@ class SimNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lk(mu_);
     if (!command_relay_.empty() && a->participant == command_relay_) {
       commands_received_ = std::max<unsigned long>(commands_received_, a->commands_received);
-      if (commands_pending_ && commandsDone()) profile_.arrived(command_relay_ + " commands", wallNow());
+      if (commands_pending_ && commandsDone())
+        profile_.arrived(command_relay_ + " commands", wallNow());
       cv_.notify_all();
     }
     commands_sent_ = std::max<unsigned long>(commands_sent_, a->commands_sent);
@@ -532,8 +533,8 @@ class SimNodelet : public nodelet::Nodelet {
   void logProfile() {
     std::lock_guard<std::mutex> lk(mu_);
     if (lockstep_ && profile_.ticks() > 0)
-      NODELET_INFO("hrov_sim: lockstep profile over %zu ticks (rtf %g):\n%s", profile_.ticks(), rtf_,
-                   profile_.table().c_str());
+      NODELET_INFO("hrov_sim: lockstep profile over %zu ticks (rtf %g):\n%s", profile_.ticks(),
+                   rtf_, profile_.table().c_str());
   }
 
   static double wallNow() {
