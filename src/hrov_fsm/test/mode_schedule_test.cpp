@@ -12,6 +12,7 @@
 
 #include "hrov_common/tick_schedule.h"
 #include "hrov_fsm/reference_selection.h"
+#include "mission_refs.h"
 
 using namespace hrov_fsm;
 
@@ -19,14 +20,7 @@ namespace {
 
 constexpr double kDt = 0.05;  // s, the control tick
 
-RefSet missionAt(double t) {
-  RefSet r;
-  r.surge = {0.5, true};
-  r.yaw = {1.0, true};
-  r.depth = {10.0, true};
-  r.stamp = t;
-  return r;
-}
+using hrov_fsm_test::mission;
 
 struct ModeMsg {
   double stamp;
@@ -55,7 +49,7 @@ std::vector<Source> run(const std::vector<ModeMsg>& msgs, bool late, bool on_arr
     if (!late)
       for (const ModeMsg& m : msgs)
         if (at_this_tick(m)) deliver(m);
-    sel.submit(Source::kMission, missionAt(t));
+    sel.submit(Source::kMission, mission(t));
     for (const auto& apply : modes.due(t)) apply();
     out.push_back(sel.select(t, 5.0, 0.0).source);
     if (late)

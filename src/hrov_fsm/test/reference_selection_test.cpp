@@ -5,18 +5,12 @@
 
 #include "hrov_common/angles.h"
 #include "hrov_fsm/reference_selection.h"
+#include "mission_refs.h"
 
 using namespace hrov_fsm;
 
 namespace {
-RefSet mission(double t) {
-  RefSet r;
-  r.surge = {0.5, true};
-  r.yaw = {1.0, true};
-  r.depth = {10.0, true};
-  r.stamp = t;
-  return r;
-}
+using hrov_fsm_test::mission;
 RefSet joystick(double t) {
   RefSet r;
   r.surge = {0.2, true};

@@ -4,9 +4,31 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
 using namespace hrov_tether;
+
+namespace {
+// dragForceBatch on points given as vectors (packed into its structure of arrays), and the
+// pointwise law at the same points: {batch, pointwise}.
+std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> batchAndPointwise(
+    const std::vector<Eigen::Vector3d>& rx, const std::vector<Eigen::Vector3d>& vr,
+    const DragConstants& c) {
+  const int n = static_cast<int>(rx.size());
+  std::vector<double> in(6 * n), out(3 * n);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) in[d * n + i] = rx[i](d), in[(3 + d) * n + i] = vr[i](d);
+  dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0],
+                 &out[n], &out[2 * n]);
+  std::vector<Eigen::Vector3d> batch, pointwise;
+  for (int i = 0; i < n; ++i) {
+    batch.emplace_back(out[i], out[n + i], out[2 * n + i]);
+    pointwise.push_back(dragForcePerLength(rx[i], vr[i], c));
+  }
+  return {batch, pointwise};
+}
+}  // namespace
 
 TEST(DragCoefficient, BranchesOf511) {
   EXPECT_NEAR(dragCoefficient(100.0), 1.1 + 4.0 / 10.0, 1e-12);
@@ -89,15 +111,10 @@ TEST(DragForce, BatchMatchesThePointwiseLaw) {
   for (double floor : {30.0, 1.0, 1e-6}) {
     DragConstants c;
     c.reynolds_floor = floor;
-    const int n = static_cast<int>(rx.size());
-    std::vector<double> in(6 * n), out(3 * n);
-    for (int i = 0; i < n; ++i)
-      for (int d = 0; d < 3; ++d) in[d * n + i] = rx[i](d), in[(3 + d) * n + i] = vr[i](d);
-    dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0],
-                   &out[n], &out[2 * n]);
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d ref = dragForcePerLength(rx[i], vr[i], c);
-      const Eigen::Vector3d got(out[i], out[n + i], out[2 * n + i]);
+    const auto [batch, pointwise] = batchAndPointwise(rx, vr, c);
+    for (size_t i = 0; i < rx.size(); ++i) {
+      const Eigen::Vector3d& ref = pointwise[i];
+      const Eigen::Vector3d& got = batch[i];
       EXPECT_LE((got - ref).norm(), 1e-12 * ref.norm() + 1e-300)
           << "point " << i << " floor " << floor;
     }
@@ -142,17 +159,14 @@ TEST(ConstantCoefficientDrag, BatchMatchesThePointwiseLaw) {
   c.cd_normal = 1.017;
   c.cd_axial = 0.0112;
   std::vector<Eigen::Vector3d> rx, vr;
-  std::vector<double> in(6 * n), out(3 * n);
   for (int i = 0; i < n; ++i) {
     rx.emplace_back(rnd(), rnd(), rnd());
     vr.emplace_back(i == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(rnd(), rnd(), rnd()));
-    for (int d = 0; d < 3; ++d) in[d * n + i] = rx[i](d), in[(3 + d) * n + i] = vr[i](d);
   }
-  dragForceBatch(n, &in[0], &in[n], &in[2 * n], &in[3 * n], &in[4 * n], &in[5 * n], c, &out[0],
-                 &out[n], &out[2 * n]);
+  const auto [batch, pointwise] = batchAndPointwise(rx, vr, c);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d ref = dragForcePerLength(rx[i], vr[i], c);
-    const Eigen::Vector3d got(out[i], out[n + i], out[2 * n + i]);
+    const Eigen::Vector3d& ref = pointwise[i];
+    const Eigen::Vector3d& got = batch[i];
     EXPECT_LE((got - ref).norm(), 1e-13 * ref.norm() + 1e-300) << "point " << i;
     EXPECT_LE(got.dot(vr[i]), 0.0) << "point " << i;  // opposes the relative velocity
   }
