@@ -309,13 +309,59 @@ __attribute__((target("avx2"))) void castRay4(const RayScene& rs, const Eigen::V
         break;
       case Kind::kPrismCap:
       case Kind::kPrimitive:
-      default:  // castRay's scalar tests, lane by lane
-        for (int l = 0; l < 4; ++l)
-          if (on[l]) camera_detail::laneTest(rs, it, d[l], &r.best[l], &hit[l], &found[l]);
+      default: {  // castRay's scalar tests, lane by lane
+        // Written out here rather than through camera_detail::laneTest / seabedTest (castRay2's):
+        // with those castRay4 ran 4.8 % more instructions (callgrind, camera_bench --repeat 1).
+        double t;
+        Eigen::Vector3d nn;
+        for (int l = 0; l < 4; ++l) {
+          if (!on[l]) continue;
+          const Eigen::Vector3d& dl = d[l];
+          if (it.kind == Kind::kPrismCap) {
+            const Cap& cp = (*rs.caps)[it.index];
+            if (std::abs(dl.z()) <= kEps) continue;
+            const double th = (cp.zc - o.z()) / dl.z();
+            if (th <= kEps || th > r.best[l]) continue;
+            const double x = o.x() + th * dl.x(), y = o.y() + th * dl.y();
+            if (!detail::pointInPolygon(*cp.poly, x, y)) continue;
+            r.best[l] = th;
+            hit[l].t = th;
+            hit[l].normal = Eigen::Vector3d(0, 0, dl.z() > 0 ? -1 : 1);
+            hit[l].object = cp.owner;
+            found[l] = true;
+          } else if (rs.scene->intersectPrimitive(it.index, o, dl, r.best[l], &t, &nn)) {
+            r.best[l] = t;
+            hit[l].t = t;
+            hit[l].normal = nn;
+            hit[l].object = rs.scene->owner(it.index);
+            found[l] = true;
+          }
+        }
         break;
+      }
     }
   }
-  for (int l = 0; l < 4; ++l) camera_detail::seabedTest(rs, d[l], r.best[l], &hit[l], &found[l]);
+  for (int l = 0; l < 4; ++l) {  // the seabed, as castRay
+    const Eigen::Vector3d& dl = d[l];
+    double t;
+    Eigen::Vector3d nn;
+    if (rs.flat_seabed) {
+      if (dl.z() > kEps) {
+        const double th = (rs.seabed_depth - o.z()) / dl.z();
+        if (th > kEps && th <= r.best[l]) {
+          hit[l].t = th;
+          hit[l].normal = Eigen::Vector3d(0, 0, -1);
+          hit[l].object = RayHit::kSeabed;
+          found[l] = true;
+        }
+      }
+    } else if (rs.scene->intersectSeabed(o, dl, r.best[l], &t, &nn)) {
+      hit[l].t = t;
+      hit[l].normal = nn;
+      hit[l].object = RayHit::kSeabed;
+      found[l] = true;
+    }
+  }
 }
 
 // The CPU check, once per process; cameraForceSse2 overrides it (tests).

@@ -441,8 +441,8 @@ inline bool castRay(const RayScene& rs, const Eigen::Vector3d& d, const std::vec
   return found;
 }
 
-// castRay's test of a cap or another primitive (not a wall) for one ray of a packet (castRay2,
-// castRay4's lanes) against its running best range *best; updates *best, *hit and *found.
+// castRay's test of a cap or another primitive (not a wall) for one ray of castRay2's packet
+// against its running best range *best; updates *best, *hit and *found.
 inline void laneTest(const RayScene& rs, const Item& it, const Eigen::Vector3d& dl, double* best,
                      RayHit* hit, bool* found) {
   const Eigen::Vector3d& o = rs.o;
