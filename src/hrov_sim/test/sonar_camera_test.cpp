@@ -75,23 +75,28 @@ TEST(CameraSim, DeterministicAndRealisticContent) {
 // its image may differ from the reference's by one grey level in rare channel values (measured on
 // these views: max 1, mean below 1e-4); bounded here by max 1 and mean 1e-3. The image does not
 // depend on the thread count (the finishing stage's bands too): bit for bit.
+namespace {
+// Camera poses (world, NED position m, yaw deg) for the renderer comparisons below.
+struct CameraView {
+  const char* world;
+  double n, e, d, yaw_deg;
+};
+const CameraView kCameraViews[] = {{"under_ice", 33, 0, 5, 0},
+                                   {"under_ice", 38, 2, 25, 0},
+                                   {"under_ice", 66, 4, 10, 180},
+                                   {"under_ice", 10, 0, 10, 20},
+                                   {"wreck_site", 48, 28, 26, 35},
+                                   // above the wreck's hull (a prism Scene keeps whole): its top
+                                   // cap and walls seen from above, tested part by part inline
+                                   {"wreck_site", 52, 33, 21, 30}};
+}  // namespace
+
 TEST(CameraSim, ImageOfTheReferenceRenderer) {
-  struct View {
-    const char* world;
-    double n, e, d, yaw_deg;
-  };
-  const View views[] = {{"under_ice", 33, 0, 5, 0},
-                        {"under_ice", 38, 2, 25, 0},
-                        {"under_ice", 66, 4, 10, 180},
-                        {"under_ice", 10, 0, 10, 20},
-                        {"wreck_site", 48, 28, 26, 35},
-                        // above the wreck's hull (a prism Scene keeps whole): its top cap
-                        // and walls seen from above, tested part by part inline
-                        {"wreck_site", 52, 33, 21, 30}};
+  const auto& views = kCameraViews;
   CameraConfig small;  // a quarter of the pixels keeps the test fast; same code paths
   small.width = 384;
   small.height = 246;
-  for (const View& v : views) {
+  for (const CameraView& v : views) {
     const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/" + v.world + ".yaml");
     VehiclePose pose;
     pose.position_ned = {v.n, v.e, v.d};
@@ -148,15 +153,7 @@ TEST(CameraSim, ImageOfTheReferenceRenderer) {
 // both the previous renderer's (the fourth step's); on a CPU without AVX2 both runs take the SSE2
 // path and the comparison with the previous renderer still checks it.
 TEST(CameraSim, Sse2FallbackSameImage) {
-  struct View {
-    const char* world;
-    double n, e, d, yaw_deg;
-  };
-  const View views[] = {{"under_ice", 33, 0, 5, 0},
-                        {"under_ice", 38, 2, 25, 0},
-                        {"under_ice", 66, 4, 10, 180},
-                        {"wreck_site", 48, 28, 26, 35},
-                        {"wreck_site", 52, 33, 21, 30}};
+  const auto& views = kCameraViews;
   CameraConfig small;
   small.width = 384;
   small.height = 246;
@@ -164,7 +161,7 @@ TEST(CameraSim, Sse2FallbackSameImage) {
   std::cout << "CameraSim.Sse2FallbackSameImage: this CPU "
             << (cameraUsesAvx2() ? "has AVX2 (both paths compared)" : "has no AVX2 (SSE2 only)")
             << "\n";
-  for (const View& v : views) {
+  for (const CameraView& v : views) {
     const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/" + v.world + ".yaml");
     VehiclePose pose;
     pose.position_ned = {v.n, v.e, v.d};
