@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
+#include <utility>
 
 namespace hrov_tether {
 
@@ -90,34 +92,35 @@ void TetherParams::validate() const {
   inRange(relaxation_damping_1_s, "relaxation_damping_1_s", 0.0, 100.0, false, "1/s");
 }
 
+namespace {
+// The value whose name is `word` among `names`; false (out unchanged) when none is.
+template <typename E>
+bool parseName(const std::string& word, std::initializer_list<std::pair<const char*, E>> names,
+               E* out) {
+  for (const auto& [name, value] : names)
+    if (word == name) {
+      *out = value;
+      return true;
+    }
+  return false;
+}
+}  // namespace
+
 bool parseEndCondition(const std::string& word, EndCondition* out) {
-  if (word == "pinned")
-    *out = EndCondition::kPinned;
-  else if (word == "clamped")
-    *out = EndCondition::kClamped;
-  else
-    return false;
-  return true;
+  return parseName(word, {{"pinned", EndCondition::kPinned}, {"clamped", EndCondition::kClamped}},
+                   out);
 }
 
 bool parseAxialStrain(const std::string& word, AxialStrain* out) {
-  if (word == "engineering")
-    *out = AxialStrain::kEngineering;
-  else if (word == "green")
-    *out = AxialStrain::kGreen;
-  else
-    return false;
-  return true;
+  return parseName(
+      word, {{"engineering", AxialStrain::kEngineering}, {"green", AxialStrain::kGreen}}, out);
 }
 
 bool parseDragLaw(const std::string& word, DragLaw* out) {
-  if (word == "thesis")
-    *out = DragLaw::kThesis;
-  else if (word == "constant_coefficients")
-    *out = DragLaw::kConstantCoefficients;
-  else
-    return false;
-  return true;
+  return parseName(
+      word,
+      {{"thesis", DragLaw::kThesis}, {"constant_coefficients", DragLaw::kConstantCoefficients}},
+      out);
 }
 
 const char* toString(DragLaw d) {
