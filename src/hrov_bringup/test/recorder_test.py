@@ -2,7 +2,9 @@
 """rostest (recorder.test): the recorder writes a message at its header stamp, the stop event
 too (the manager's clock may lag the operator's: the event of under_ice was stored 0.25 s
 before its stamp, and the bag failed validation), compresses with lz4, and closes the bag
-(renamed from .active) on the stop topic."""
+(renamed from .active) on the stop topic. The stop event is published only once the recorder's
+~status service counts the /a message as received: the two topics come over two connections,
+and the recorder may read them in either order (CI measured the /a message missing once)."""
 import os
 import sys
 import time
@@ -13,6 +15,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import PointStamped
 from hrov_msgs.msg import ScenarioEvent
+from hrov_msgs.srv import RecorderStatus
 from rosgraph_msgs.msg import Clock
 
 
@@ -36,6 +39,15 @@ class RecorderTest(unittest.TestCase):
         p = PointStamped()
         p.header.stamp, p.header.frame_id = rospy.Time(9, 500000000), 'map'
         a.publish(p)
+        rospy.wait_for_service('/recorder/status', timeout=30.0)
+        status = rospy.ServiceProxy('/recorder/status', RecorderStatus)
+
+        def received(topic):
+            r = status()
+            self.assertTrue(r.open, 'the bag closed before the stop event')
+            return r.received[list(r.topics).index(topic)]
+        wait_wall(lambda: received('/a') == 1, 'the /a message at the recorder')
+        self.assertEqual(received('/topside/scenario'), 0)
         e = ScenarioEvent(event='done')
         e.header.stamp = rospy.Time(10, 250000000)   # the operator is a few ticks ahead
         stop.publish(e)

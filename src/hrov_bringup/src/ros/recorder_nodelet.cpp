@@ -12,6 +12,8 @@
 // (default topside/scenario, relative: the bag is closed when the scenario ends),
 // compression (none | lz4 | bz2, default lz4: rosbag chunk compression, read transparently by
 // rosbag and rosbags).
+// Service ~status (hrov_msgs/RecorderStatus): per topic, the messages received so far; whether
+// the bag is still open.
 //
 // Exact ends (issue 16). Under simulated time a message is held until this nodelet's own queue
 // has seen a /clock past its time, and a message without a stamp gets the tick of that queue
@@ -21,6 +23,7 @@
 // run (measured: a campaign world's avoidance time differed by one tick, 212.55 vs 212.50 s).
 // Everything before T was published before the simulator advanced to T, so it is queued ahead
 // of the stop event and is in the bag in every run.
+#include <hrov_msgs/RecorderStatus.h>
 #include <hrov_msgs/ScenarioEvent.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -75,14 +78,18 @@ class RecorderNodelet : public nodelet::Nodelet {
     const int queue = o.queue_size;
     path_ = path;
     stop_topic_ = stop_topic;  // before the subscriptions: write() reads it
-    for (const std::string& t : topics) {
+    topics_ = topics;
+    received_.assign(topics.size(), 0);
+    for (size_t i = 0; i < topics.size(); ++i) {
+      const std::string& t = topics[i];
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
-          t, queue, [this, t](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
-            write(t, ev);
+          t, queue, [this, t, i](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+            write(i, t, ev);
           }));
     }
     if (!stop_topic.empty())
       stop_sub_ = nh.subscribe(stop_topic, 10, &RecorderNodelet::onStop, this);
+    status_srv_ = getPrivateNodeHandle().advertiseService("status", &RecorderNodelet::onStatus, this);
     // Same queue as the topics: a tick's messages are ahead of the next /clock in it.
     tick_.start(nh, [this](const ros::Time& t) {
       std::lock_guard<std::mutex> lk(mu_);
@@ -125,10 +132,12 @@ class RecorderNodelet : public nodelet::Nodelet {
     return ros::Time(sec, nsec);
   }
 
-  void write(const std::string& topic,
+  void write(size_t index, const std::string& topic,
              const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
     std::lock_guard<std::mutex> lk(mu_);
-    if (!open_ || topic == stop_topic_) return;  // the stop event: onStop writes it, once
+    if (!open_) return;
+    ++received_[index];
+    if (topic == stop_topic_) return;  // the stop event: onStop writes it, once
     ros::Time t = stampOf(topic, *ev.getConstMessage());
     if (t.isZero()) t = tick_.now();
     if (t.isZero()) t = ros::Time(0, 1);  // rosbag refuses time 0
@@ -173,6 +182,16 @@ class RecorderNodelet : public nodelet::Nodelet {
     close();
   }
 
+  bool onStatus(hrov_msgs::RecorderStatus::Request&, hrov_msgs::RecorderStatus::Response& r) {
+    std::lock_guard<std::mutex> lk(mu_);
+    r.bag = path_;
+    r.open = open_;
+    r.topics = topics_;
+    r.received = received_;
+    r.held = held_.size();
+    return true;
+  }
+
   void close() {
     std::lock_guard<std::mutex> lk(mu_);
     if (!open_) return;
@@ -193,12 +212,15 @@ class RecorderNodelet : public nodelet::Nodelet {
   hrov::TickClock tick_;    // the tick this queue is at
   rosbag::Bag bag_;
   std::string path_, stop_topic_;
+  std::vector<std::string> topics_;
+  std::vector<uint64_t> received_;  // per topic of topics_
   bool open_ = true;
   std::mutex mu_;
   std::map<std::string, bool> has_header_;  // per topic: the type starts with a Header
   std::vector<uint8_t> buffer_;
   std::vector<ros::Subscriber> subs_;
   ros::Subscriber stop_sub_;
+  ros::ServiceServer status_srv_;
 };
 
 }  // namespace hrov_bringup
