@@ -4,7 +4,8 @@ too (the manager's clock may lag the operator's: the event of under_ice was stor
 before its stamp, and the bag failed validation), compresses with lz4, and closes the bag
 (renamed from .active) on the stop topic. The stop event is published only once the recorder's
 ~status service counts the /a message as received: the two topics come over two connections,
-and the recorder may read them in either order (CI measured the /a message missing once)."""
+and the recorder may read them in either order (a CI run failed this test once; its output
+did not say which assertion, and this order race is the one found by reading the test)."""
 import os
 import sys
 import time
