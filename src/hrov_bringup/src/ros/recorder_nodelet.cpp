@@ -89,7 +89,8 @@ class RecorderNodelet : public nodelet::Nodelet {
     }
     if (!stop_topic.empty())
       stop_sub_ = nh.subscribe(stop_topic, 10, &RecorderNodelet::onStop, this);
-    status_srv_ = getPrivateNodeHandle().advertiseService("status", &RecorderNodelet::onStatus, this);
+    status_srv_ =
+        getPrivateNodeHandle().advertiseService("status", &RecorderNodelet::onStatus, this);
     // Same queue as the topics: a tick's messages are ahead of the next /clock in it.
     tick_.start(nh, [this](const ros::Time& t) {
       std::lock_guard<std::mutex> lk(mu_);
