@@ -254,3 +254,41 @@ TEST(SonarSim, MovingShipEntersTheView) {
   const double r = seen(200.0);  // stopped across the path, 40 m ahead minus half its beam
   EXPECT_NEAR(r, 40 - 4 - 0.22, 0.3);
 }
+
+// Issue 18's sonar step: the vectorised last stage gives the previous stage's image bit for bit,
+// on three views, with the noise floor at its default, far below it (values clipped to 0) and at
+// the reference level (values clipped to 255).
+TEST(SonarSim, FinishingSameImageAsThePreviousStage) {
+  struct Case {
+    const char* world;
+    Eigen::Vector3d position;
+    double yaw_deg;
+  };
+  const Case cases[] = {{"wreck_site.yaml", {30, 20, 25}, 35},
+                        {"under_ice.yaml", {5, 0, 10}, 10},
+                        {"under_ice.yaml", {25, 0, 10}, 30}};
+  int zeros = 0, full = 0, between = 0;
+  for (const double noise_db : {SonarConfig().noise_db, -100.0, 0.0}) {
+    SonarConfig cfg;
+    cfg.noise_db = noise_db;
+    const SonarSimulator sim(cfg);
+    for (const Case& c : cases) {
+      const World w = World::loadFile(std::string(HROV_SIM_WORLDS_DIR) + "/" + c.world);
+      VehiclePose pose;
+      pose.position_ned = c.position;
+      pose.yaw = c.yaw_deg * hrov::kDegToRad;
+      sonarUsePreviousFinish(true);
+      const SonarFrame before = sim.render(w, pose, 1.0, 7);
+      sonarUsePreviousFinish(false);
+      const SonarFrame now = sim.render(w, pose, 1.0, 7);
+      EXPECT_EQ(cv::countNonZero(before.raw != now.raw), 0) << c.world << " noise " << noise_db;
+      zeros += cv::countNonZero(now.raw == 0);
+      full += cv::countNonZero(now.raw == 255);
+      between += cv::countNonZero((now.raw > 0) & (now.raw < 255));
+    }
+  }
+  // Both ends of the 8-bit scale and the values between them were compared.
+  EXPECT_GT(zeros, 1000);
+  EXPECT_GT(full, 1000);
+  EXPECT_GT(between, 1000);
+}

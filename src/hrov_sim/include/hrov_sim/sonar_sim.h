@@ -104,4 +104,10 @@ class SonarSimulator {
   std::vector<float> kernel_;
 };
 
+// The last stage of SonarSimulator::render (noise, dB, 8 bits) as it was before issue 18's
+// sonar step (true) or as it is (false, the default): the same image bit for bit, for
+// sonar_bench's side-by-side timing and the gtest that compares them; it applies to renders
+// started afterwards, process-wide.
+void sonarUsePreviousFinish(bool previous);
+
 }  // namespace hrov_sim

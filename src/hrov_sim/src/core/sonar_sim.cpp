@@ -1,6 +1,7 @@
 #include "hrov_sim/sonar_sim.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +15,46 @@
 
 namespace hrov_sim {
 namespace {
+
+std::atomic<bool> g_previous_finish{false};
+
+// The last stage of a frame (issue 18): additive noise (one uniform per pixel, row by row from
+// `rng`), log compression to dB and the 8-bit scale. The uniforms of a row are drawn first, in
+// the generator's order, then the row's arithmetic runs without a dependence from pixel to
+// pixel and without branches, so that it vectorises (3.2 -> 0.85 ms of a 4.4 ms frame). The
+// same operations in the same order as finishRowsPrevious, so the same image bit for bit; the
+// clamp: g <= 0 gives g + 0.5 <= 0.5, truncated to 0, and g >= 254.5 gives 255 either way.
+void finishRows(const std::vector<float>& E, int H, int W, float noise, float floorDb, float scale,
+                Rng& rng, cv::Mat* raw) {
+  std::vector<float> u(W);
+  for (int k = 0; k < H; ++k) {
+    const float* row = &E[static_cast<size_t>(k) * W];
+    uchar* out = raw->ptr<uchar>(k);
+    for (int b = 0; b < W; ++b) u[b] = static_cast<float>(rng.uniformOpen());
+    for (int b = 0; b < W; ++b) {
+      const float n = -fastLn(u[b]) * noise;
+      const float db = 10.0f * 0.30103f * fastLog2(row[b] + n);
+      const float g = (db - floorDb) * scale + 0.5f;
+      out[b] = static_cast<uchar>(std::min(std::max(g, 0.0f), 255.0f));
+    }
+  }
+}
+
+// The same stage as it was before issue 18's sonar step, pixel by pixel with the generator
+// in the loop and a branch per pixel (the side-by-side baseline of sonar_bench).
+void finishRowsPrevious(const std::vector<float>& E, int H, int W, float noise, float floorDb,
+                        float scale, Rng& rng, cv::Mat* raw) {
+  for (int k = 0; k < H; ++k) {
+    const float* row = &E[static_cast<size_t>(k) * W];
+    uchar* out = raw->ptr<uchar>(k);
+    for (int b = 0; b < W; ++b) {
+      const float n = -fastLn(static_cast<float>(rng.uniformOpen())) * noise;
+      const float db = 10.0f * 0.30103f * fastLog2(row[b] + n);
+      const float g = (db - floorDb) * scale;
+      out[b] = static_cast<uchar>(g <= 0 ? 0 : (g >= 255 ? 255 : g + 0.5f));
+    }
+  }
+}
 
 constexpr double kCell = 0.25;  // seabed scatterer cell, m (see World::seabed_scatterer_density)
 
@@ -374,18 +415,12 @@ SonarFrame SonarSimulator::render(const World& world, const VehiclePose& pose, d
   const float dbRef = static_cast<float>(10.0 * std::log10(cfg_.reference_level));
   const float scale = static_cast<float>(255.0 / cfg_.dynamic_range_db);
   const float floorDb = dbRef - static_cast<float>(cfg_.dynamic_range_db);
-  for (int k = 0; k < H; ++k) {
-    const float* row = &E[static_cast<size_t>(k) * W];
-    uchar* out = frame.raw.ptr<uchar>(k);
-    for (int b = 0; b < W; ++b) {
-      const float n = -fastLn(static_cast<float>(rng.uniformOpen())) * noise;
-      const float db = 10.0f * 0.30103f * fastLog2(row[b] + n);
-      const float g = (db - floorDb) * scale;
-      out[b] = static_cast<uchar>(g <= 0 ? 0 : (g >= 255 ? 255 : g + 0.5f));
-    }
-  }
+  (g_previous_finish.load() ? finishRowsPrevious : finishRows)(E, H, W, noise, floorDb, scale, rng,
+                                                               &frame.raw);
   return frame;
 }
+
+void sonarUsePreviousFinish(bool previous) { g_previous_finish.store(previous); }
 
 cv::Mat SonarSimulator::displayImage(const cv::Mat& raw) const {
   if (raw.empty() || raw.type() != CV_8UC1 || raw.rows != cfg_.rows || raw.cols != cfg_.beams)

@@ -1,6 +1,8 @@
-// Median frame time of the sonar (and camera) simulators on the under_ice world, one core, and
-// of the sonar display fan against its previous implementation (float-map remap with the
-// outside at (-1, -1), cvtColor + LUT + masked copy), interleaved in the same run.
+// Median frame time of the sonar (and camera) simulators on the under_ice world, one core: the
+// sonar with its current last stage against the previous one (sonarUsePreviousFinish; same image,
+// checked frame by frame), and the sonar display fan against its previous implementation
+// (float-map remap with the outside at (-1, -1), cvtColor + LUT + masked copy), each pair
+// interleaved in the same run (the order alternates from frame to frame).
 //   sonar_bench [WORLD_FILE] [--frames N]
 // Default world: the package's worlds/under_ice.yaml (path given at build time).
 #include <algorithm>
@@ -54,16 +56,27 @@ int main(int argc, char** argv) {
       colour.copyTo(out, mask);
       return out;
     };
-    std::vector<double> ts, tc, td, tb;
+    std::vector<double> ts, tsp, tc, td, tb;
+    int differing = 0;
     for (int i = 0; i < frames; ++i) {
       hrov_sim::VehiclePose p;
       // A pass along the arc of the iceberg, looking at it.
       p.position_ned = {5.0 + 1.0 * i, 0.0, 10.0};
       p.yaw = (10.0 + i) * hrov::kDegToRad;
-      auto t0 = std::chrono::steady_clock::now();
-      const hrov_sim::SonarFrame f = sonar.render(w, p, 0.5 * i, i);
-      ts.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      hrov_sim::SonarFrame f, fp;
+      for (int k = 0; k < 2; ++k) {
+        const bool previous = (k == 0) == (i % 2 == 0);
+        hrov_sim::sonarUsePreviousFinish(previous);
+        const auto t0 = std::chrono::steady_clock::now();
+        (previous ? fp : f) = sonar.render(w, p, 0.5 * i, i);
+        (previous ? tsp : ts)
+            .push_back(
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count());
+      }
+      hrov_sim::sonarUsePreviousFinish(false);
+      differing += cv::countNonZero(f.raw != fp.raw);
+      std::chrono::steady_clock::time_point t0;
       for (int k = 0; k < 3; ++k) {
         t0 = std::chrono::steady_clock::now();
         const cv::Mat base = previous_display(f.raw);
@@ -87,9 +100,10 @@ int main(int argc, char** argv) {
     }
     const auto& c = sonar.config();
     std::printf(
-        "sonar_bench: world %s, %d beams x %d rows, %d rays/beam, %.0f m: median %.2f ms/frame (%d "
-        "frames)\n",
-        w.name.c_str(), c.beams, c.rows, c.rays_per_beam, c.max_range_m, median(ts), frames);
+        "sonar_bench: world %s, %d beams x %d rows, %d rays/beam, %.0f m: median %.2f ms/frame, "
+        "previous last stage %.2f ms (%.2fx, %d frames each, interleaved; pixels differing: %d)\n",
+        w.name.c_str(), c.beams, c.rows, c.rays_per_beam, c.max_range_m, median(ts), median(tsp),
+        median(tsp) / median(ts), frames, differing);
     std::printf("sonar_bench: camera %dx%d: median %.1f ms/frame (%zu frames)\n",
                 cam.config().width, cam.config().height, median(tc), tc.size());
     std::printf(
@@ -98,6 +112,10 @@ int main(int argc, char** argv) {
         "interleaved)\n",
         c.display_width, c.display_height, median(td), median(tb), median(tb) / median(td),
         td.size());
+    if (differing) {
+      std::fprintf(stderr, "sonar_bench: the two last stages gave different images\n");
+      return 1;
+    }
   } catch (const std::exception& e) {
     std::cerr << "sonar_bench: " << e.what() << "\n";
     return 1;
