@@ -113,7 +113,13 @@ class ControlNodelet : public nodelet::Nodelet {
                  std::to_string(static_cast<int>(monitor_->expected(i)));
       NODELET_WARN("hrov_control: t=%.2f thruster %s failed (%s): %s", d.header.stamp.toSec(),
                    d.target.c_str(), d.detail.c_str(), d.response.c_str());
-      detect_pub_.publish(d);  // onDetection raises the alert
+      detect_pub_.publish(d);
+      // The alert now, not from onDetection when the message comes back through this queue: the
+      // navigation state of this tick may be queued ahead of it, and the thruster command of the
+      // tick would then go out before the alert, so that the mode machine could acknowledge the
+      // tick without it (its answer stamped a tick later in some runs). onDetection then finds
+      // the fault already alerted.
+      raiseAlert(d);
     }
   }
 
@@ -125,19 +131,22 @@ class ControlNodelet : public nodelet::Nodelet {
   // on (the vehicle needs no operator), in ROV it is held (the joystick is gone); either way the
   // answer comes when the link is back: continue or surface (hand-over to ROV is no way out
   // of a dead link).
-  void onDetection(const hrov_msgs::FaultDetection::ConstPtr& d) {
-    if (!d->active || d->kind == "usbl_outlier") return;  // rejected fixes are routine, not alerts
-    const bool link = d->kind == "link_silent";
+  void onDetection(const hrov_msgs::FaultDetection::ConstPtr& d) { raiseAlert(*d); }
+
+  void raiseAlert(const hrov_msgs::FaultDetection& d) {
+    if (!d.active || d.kind == "usbl_outlier") return;  // rejected fixes are routine, not alerts
+    const bool link = d.kind == "link_silent";
+    const std::string key = d.kind + "/" + d.target;
     // A link that comes back and goes silent again is a new fault: alerted again.
-    if (link) alerted_.erase(d->kind + "/" + d->target);
-    if (!alerted_.insert(d->kind + "/" + d->target).second) return;
-    const bool hold = d->kind == "depth_stuck" || d->kind == "depth_jump" ||
-                      d->kind == "dvl_lost" || (link && !autonomous(mode_));
+    if (link) alerted_.erase(key);
+    if (!alerted_.insert(key).second) return;
+    const bool hold = d.kind == "depth_stuck" || d.kind == "depth_jump" || d.kind == "dvl_lost" ||
+                      (link && !autonomous(mode_));
     hrov_msgs::Alert a;
-    a.header.stamp = d->header.stamp;
+    a.header.stamp = d.header.stamp;
     a.type = hrov_msgs::Alert::TYPE_OTHER;
     a.stops_vehicle = hold;
-    a.value = d->value;
+    a.value = d.value;
     if (link)
       a.options = {autonomous(mode_) ? "continue" : "acknowledge", "surface"};
     else if (autonomous(mode_))
@@ -145,7 +154,7 @@ class ControlNodelet : public nodelet::Nodelet {
     else
       a.options = {"acknowledge"};
     if (hold && !link) a.options.push_back("surface");
-    a.text = "fault: " + d->kind + " " + d->target + " (" + d->response + "); proposed: " +
+    a.text = "fault: " + d.kind + " " + d.target + " (" + d.response + "); proposed: " +
              (link   ? (hold ? "hold (vehicle stopped) until the link is back, or surface"
                              : "continue the task, or surface")
               : hold ? "hold (vehicle stopped), hand over to ROV or surface"
