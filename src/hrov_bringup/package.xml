@@ -17,6 +17,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>tf2_ros</test_depend>
+  <test_depend>tf2_msgs</test_depend>
   <test_depend>python3-pyqt5</test_depend>
   <exec_depend>hrov_sim</exec_depend>
   <exec_depend>hrov_nav</exec_depend>

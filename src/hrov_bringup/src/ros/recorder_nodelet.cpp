@@ -4,8 +4,9 @@
 // pointer, the queues are large, and every message of the configured topics is written.
 // The bag time of a message with a top-level std_msgs/Header is its header stamp (the
 // simulation time of its data: at rtf 0 the manager's queues may hold a message for seconds
-// of simulation time before the recorder sees it); of a message without one (std_msgs
-// scalars), of one stamped 0 (latched at start-up), its arrival time in simulation time.
+// of simulation time before the recorder sees it); of a tf2_msgs/TFMessage (/tf) the stamp of
+// its first transform; of a message without one (std_msgs scalars), of one stamped 0 (latched
+// at start-up), its arrival time in simulation time.
 //
 // Parameters (private; harness_options.h, read by hrov::ParamLoader: unknown keys refused):
 // bag (path, required), topics (list of names), queue_size (default 100000), stop_topic
@@ -116,19 +117,36 @@ class RecorderNodelet : public nodelet::Nodelet {
     return false;
   }
 
-  // The header stamp of a serialised message (seq uint32, stamp secs uint32, nsecs uint32,
-  // little endian); zero when the type has no header.
+  // Where a topic's messages carry their stamp: a top-level Header (seq uint32, then the stamp),
+  // or a tf2_msgs/TFMessage, whose first transform's header follows the array length (uint32).
+  // /tf has no top-level header; stored at its arrival tick, 2 of 7 999 /tf messages of a
+  // tether_emergency run were a tick apart from run to run (the same content).
+  enum class StampAt { kNone, kHeader, kFirstTransform };
+
+  // The stamp of a serialised message (little endian secs, nsecs); zero when it has none.
   ros::Time stampOf(const std::string& topic, const topic_tools::ShapeShifter& msg) {
-    auto it = has_header_.find(topic);
-    if (it == has_header_.end())
-      it = has_header_.emplace(topic, startsWithHeader(msg.getMessageDefinition())).first;
-    if (!it->second || msg.size() < 12) return ros::Time();
+    auto it = stamp_at_.find(topic);
+    if (it == stamp_at_.end()) {
+      StampAt at = StampAt::kNone;
+      if (startsWithHeader(msg.getMessageDefinition()))
+        at = StampAt::kHeader;
+      else if (msg.getDataType() == "tf2_msgs/TFMessage")
+        at = StampAt::kFirstTransform;
+      it = stamp_at_.emplace(topic, at).first;
+    }
+    const size_t offset = it->second == StampAt::kHeader ? 4 : 8;
+    if (it->second == StampAt::kNone || msg.size() < offset + 8) return ros::Time();
     buffer_.resize(msg.size());
     ros::serialization::OStream out(buffer_.data(), static_cast<uint32_t>(buffer_.size()));
     msg.write(out);
+    if (it->second == StampAt::kFirstTransform) {
+      uint32_t n = 0;
+      std::memcpy(&n, buffer_.data(), 4);
+      if (n == 0) return ros::Time();
+    }
     uint32_t sec = 0, nsec = 0;
-    std::memcpy(&sec, buffer_.data() + 4, 4);
-    std::memcpy(&nsec, buffer_.data() + 8, 4);
+    std::memcpy(&sec, buffer_.data() + offset, 4);
+    std::memcpy(&nsec, buffer_.data() + offset + 4, 4);
     if (nsec >= 1000000000u) return ros::Time();
     return ros::Time(sec, nsec);
   }
@@ -217,7 +235,7 @@ class RecorderNodelet : public nodelet::Nodelet {
   std::vector<uint64_t> received_;  // per topic of topics_
   bool open_ = true;
   std::mutex mu_;
-  std::map<std::string, bool> has_header_;  // per topic: the type starts with a Header
+  std::map<std::string, StampAt> stamp_at_;  // per topic
   std::vector<uint8_t> buffer_;
   std::vector<ros::Subscriber> subs_;
   ros::Subscriber stop_sub_;
