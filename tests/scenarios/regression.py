@@ -90,8 +90,10 @@ WALL_METRICS = ('wall_duration_s', 'real_time_factor')
 
 def exact_differences(m1, m2, bag1, bag2, ignore_topics=()):
     """Exact repetition (issue 16): the metrics other than wall-time ones, and every recorded
-    topic's messages (count and bytes, in order), of two runs. Returns one line per
-    difference: the metric, or the topic with its counts and the first message that differs."""
+    topic's messages (count, bytes and bag time, in order), of two runs. Returns one line per
+    difference: the metric, or the topic with its counts and the first message that differs.
+    The bag times too since the recorder stores /tf at its transforms' stamp (session 12): before,
+    a /tf message was stored at its arrival tick, now and then a tick apart from run to run."""
     import rosbag
     bad = []
 
@@ -117,7 +119,7 @@ def exact_differences(m1, m2, bag1, bag2, ignore_topics=()):
     ta, tb = topics(bag1), topics(bag2)
     for topic in sorted(set(ta) | set(tb)):
         x, y = ta.get(topic, []), tb.get(topic, [])
-        first = next((i for i in range(min(len(x), len(y))) if x[i][1] != y[i][1]), None)
+        first = next((i for i in range(min(len(x), len(y))) if x[i] != y[i]), None)
         if first is not None or len(x) != len(y):
             at = ' (first difference: message %d at t = %.2f s)' % (first, x[first][0]) if first is not None else ''
             bad.append('topic %s: %d vs %d messages%s' % (topic, len(x), len(y), at))
