@@ -17,13 +17,24 @@ SCENARIOS = ['manual_mode_switch', 'tether_effect', 'tether_effect_free', 'tethe
 TARGETS = {'under_ice': 10.0}
 
 
+def tick_wait(out):
+    """The wall time a lockstep tick waited for its answers (run_scenario's tick_profile.json,
+    hrov_sim/TickProfile), as 'median / mean'; '-' without the file."""
+    try:
+        with open(os.path.join(out, 'tick_profile.json')) as f:
+            rows = {r['name']: r for r in json.load(f)['rows']}
+        return '%.2f / %.2f' % (rows['wait']['median_ms'], rows['wait']['mean_ms'])
+    except (OSError, ValueError, KeyError):
+        return '-'
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('scenarios', nargs='*', default=SCENARIOS)
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='bench_scen_')
-    print('| scenario | components | sim s | wall s | real-time factor | criteria |')
-    print('|---|---|---|---|---|---|')
+    print('| scenario | components | sim s | wall s | real-time factor | tick wait, median / mean ms | criteria |')
+    print('|---|---|---|---|---|---|---|')
     worst = 0
     for name in a.scenarios:
         out = os.path.join(tmp, name)
@@ -33,7 +44,7 @@ def main():
             with open(os.path.join(out, 'metrics.json')) as f:
                 m = json.load(f)
         except (OSError, ValueError):
-            print('| %s | | | | (no metrics: exit %d) | |' % (name, p.returncode))
+            print('| %s | | | | (no metrics: exit %d) | | |' % (name, p.returncode))
             worst = 1
             continue
         from hrov_bringup import scenario as scen
@@ -42,9 +53,9 @@ def main():
         rtf = m['sim_duration_s'] / m['wall_duration_s'] if m['wall_duration_s'] else 0.0
         tgt = TARGETS.get(name)
         mark = '' if tgt is None else (' (target >= %.0fx: %s)' % (tgt, 'met' if rtf >= tgt else 'NOT met'))
-        print('| %s | %s | %.1f | %.1f | **%.1fx**%s | %s |' % (
+        print('| %s | %s | %.1f | %.1f | **%.1fx**%s | %s | %s |' % (
             name, ', '.join(comps) or 'backbone', m['sim_duration_s'], m['wall_duration_s'], rtf, mark,
-            'pass' if m['passed'] else 'FAIL'))
+            tick_wait(out), 'pass' if m['passed'] else 'FAIL'))
         sys.stdout.flush()
     return worst
 

@@ -15,6 +15,7 @@
   <arg name="result" default="" doc="where the scripted operator writes its result (JSON)"/>
   <arg name="logbook" default="" doc="logbook file written by the mode machine"/>
   <arg name="bag" default="" doc="record the run to this bag; empty: no recording"/>
+  <arg name="tick_profile" default="" doc="absolute path: the simulator writes its lockstep profile (where each tick's wall time went) there as JSON at the end of the run; empty: the log only"/>
   <arg name="record_topics" default="/sim/ground_truth /hrov/nav/state /hrov/refs/mission /hrov/refs/selected /hrov/refs/joystick /hrov/thrusters/command /sim/thrusters/applied /hrov/control/wrench /hrov/control/task_status /hrov/control/path /hrov/mode /hrov/logbook /hrov/alerts /hrov/refs/status /sim/current /sim/ship /topside/scenario /sim/world_markers /hrov/tether/marker /hrov/sonar/detection_markers /hrov/sonar/octomap_markers /topside/link/stats /hrov/comms/link_stats /tf /tf_static /hrov/nav/odom /sim/odom /hrov/tether/tension /sim/faults /hrov/faults/detections" doc="recorded topics; /tf, /tf_static and the odometry make the bag replay into RViz (hrov.rviz) on its own; /hrov/tether/tension fills the console snapshots' tension row"/>
   <arg name="extra_record_topics" default="" doc="more topics to record (space separated)"/>
   <arg name="bag_compression" default="lz4" doc="bag chunk compression: none, lz4 or bz2 (rosbag)"/>
@@ -63,6 +64,7 @@
     <param name="world_file" value="$(arg world)"/>
     <param name="faults_file" value="$(arg faults_file)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="tick_profile_path" value="$(arg tick_profile)"/>
     <param name="rtf" value="$(arg rtf)"/>
     <param name="initial/north_m" value="$(arg initial_north)"/>
     <param name="initial/east_m" value="$(arg initial_east)"/>

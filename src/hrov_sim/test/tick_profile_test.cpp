@@ -59,4 +59,20 @@ TEST(TickProfile, NothingCountsOutsideATick) {
   EXPECT_EQ(p.rows()[0].count, 0u);
 }
 
+TEST(TickProfile, JsonHasEveryRowAndEscapesNames) {
+  hrov_sim::TickProfile p;
+  p.beginTick(1.0);
+  p.arrived("cmd", 1.002);
+  p.arrived("odd \"name\\", 1.003);
+  p.endWait(1.004);
+  p.phase("sim step", 0.0005);
+  const std::string j = p.json();
+  EXPECT_EQ(j.rfind("{\"ticks\": 1, \"rows\": [{\"name\": \"cmd\", \"count\": 1, ", 0), 0u) << j;
+  EXPECT_NE(j.find("\"median_ms\": 2.0000"), std::string::npos) << j;
+  EXPECT_NE(j.find("{\"name\": \"odd \\\"name\\\\\", \"count\": 1"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"name\": \"wait\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"name\": \"sim step\""), std::string::npos) << j;
+  EXPECT_EQ(j.substr(j.size() - 3), "]}\n");
+}
+
 }  // namespace

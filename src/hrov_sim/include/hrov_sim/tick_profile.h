@@ -38,6 +38,10 @@ class TickProfile {
   std::size_t ticks() const { return ticks_; }
   // The rows as a fixed-width table (milliseconds), for the log at the end of a run.
   std::string table() const;
+  // The same as JSON, for scripts (the simulator's ~tick_profile_path, run_scenario's
+  // tick_profile.json): {"ticks": N, "rows": [{"name", "count", "median_ms", "p90_ms",
+  // "p99_ms", "mean_ms", "last", "last_s"}, ...]}.
+  std::string json() const;
 
  private:
   static Row summarise(const std::string& name, std::vector<float> v);

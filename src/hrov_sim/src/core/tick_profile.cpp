@@ -97,4 +97,27 @@ std::string TickProfile::table() const {
   return s;
 }
 
+std::string TickProfile::json() const {
+  std::string s = "{\"ticks\": " + std::to_string(ticks_) + ", \"rows\": [";
+  char buf[256];
+  bool first = true;
+  for (const Row& r : rows()) {
+    std::string name;  // participants' names come from the launch: quotes and backslashes
+                       // escaped, control characters dropped
+    for (const char c : r.name) {
+      if (c == '"' || c == '\\') name += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) name += c;
+    }
+    s += std::string(first ? "" : ", ") + "{\"name\": \"" + name + "\", ";
+    std::snprintf(buf, sizeof buf,
+                  "\"count\": %zu, \"median_ms\": %.4f, \"p90_ms\": %.4f, \"p99_ms\": %.4f, "
+                  "\"mean_ms\": %.4f, \"last\": %zu, \"last_s\": %.4f}",
+                  r.count, 1e3 * r.median_s, 1e3 * r.p90_s, 1e3 * r.p99_s, 1e3 * r.mean_s, r.last,
+                  r.last_total_s);
+    s += buf;
+    first = false;
+  }
+  return s + "]}\n";
+}
+
 }  // namespace hrov_sim

@@ -26,6 +26,8 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -69,6 +71,7 @@ class SimNodelet : public nodelet::Nodelet {
     lockstep_ = opt.lockstep;
     lockstep_timeout_ = opt.lockstep_timeout_s;
     startup_timeout_ = opt.startup_timeout_s;
+    tick_profile_path_ = opt.tick_profile_path;
     max_sim_time_ = opt.max_sim_time_s;
     give_up_misses_ = opt.give_up_misses;
     participants_ = opt.participants;
@@ -532,9 +535,18 @@ class SimNodelet : public nodelet::Nodelet {
   // a whole, the wake-up after the last answer and the simulator's own phases.
   void logProfile() {
     std::lock_guard<std::mutex> lk(mu_);
-    if (lockstep_ && profile_.ticks() > 0)
-      NODELET_INFO("hrov_sim: lockstep profile over %zu ticks (rtf %g):\n%s", profile_.ticks(),
-                   rtf_, profile_.table().c_str());
+    if (!lockstep_ || profile_.ticks() == 0) return;
+    NODELET_INFO("hrov_sim: lockstep profile over %zu ticks (rtf %g):\n%s", profile_.ticks(), rtf_,
+                 profile_.table().c_str());
+    if (tick_profile_path_.empty()) return;
+    // Written whole to a temporary name, then renamed: a reader never sees half a file.
+    const std::string tmp = tick_profile_path_ + ".tmp";
+    std::ofstream f(tmp);
+    f << profile_.json();
+    f.close();
+    if (!f || std::rename(tmp.c_str(), tick_profile_path_.c_str()) != 0)
+      NODELET_ERROR("hrov_sim: cannot write the lockstep profile to %s",
+                    tick_profile_path_.c_str());
   }
 
   static double wallNow() {
@@ -570,6 +582,7 @@ class SimNodelet : public nodelet::Nodelet {
   unsigned long commands_sent_ = 0, commands_received_ = 0, commands_lost_ = 0;
   double tick_ = 0.0;              // the tick being waited for (sim s)
   bool commands_pending_ = false;  // operator commands not yet received when it started
+  std::string tick_profile_path_;  // ~tick_profile_path ("" = the log only)
   TickProfile profile_;            // where its wall time goes (logged at the end of the run)
 };
 

@@ -30,6 +30,8 @@ struct SimOptions {
   std::vector<std::string> startup_nodelets;  // ... nodelets, loaded before t = 0
   std::string world_file, faults_file;
   std::string stop_topic = "topside/scenario";
+  std::string
+      tick_profile_path;  // the lockstep profile as JSON at the end of a run ("" = log only)
   hrov::FrameIds frames;
 };
 SimOptions readSimOptions(hrov::ParamLoader& p);
