@@ -82,3 +82,16 @@ TEST(ConfigFiles, OutOfBoundValuesNameFieldValueAndBound) {
   hrov_sim::readPerceptionOptions(q);
   EXPECT_TRUE(anyContains(q.problems(), "camera/modes", "'ROV'")) << joined(q.problems());
 }
+
+TEST(ConfigFiles, TickProfilePathAbsoluteOrEmpty) {
+  XmlRpc::XmlRpcValue v = hrov::ParamLoader::yamlFileToXmlRpc(kSimYaml);
+  v["tick_profile_path"] = std::string("runs/tick_profile.json");  // relative to what?
+  hrov::ParamLoader p(v, "hrov_sim/SimNodelet", "~");
+  hrov_sim::readSimOptions(p);
+  EXPECT_TRUE(anyContains(p.problems(), "tick_profile_path", "'runs/tick_profile.json'"))
+      << joined(p.problems());
+  v["tick_profile_path"] = std::string("/tmp/tick_profile.json");
+  hrov::ParamLoader q(v, "hrov_sim/SimNodelet", "~");
+  EXPECT_EQ(hrov_sim::readSimOptions(q).tick_profile_path, "/tmp/tick_profile.json");
+  EXPECT_TRUE(q.problems().empty()) << joined(q.problems());
+}
