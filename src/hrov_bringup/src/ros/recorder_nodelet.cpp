@@ -81,13 +81,12 @@ class RecorderNodelet : public nodelet::Nodelet {
     stop_topic_ = stop_topic;  // before the subscriptions: write() reads it
     topics_ = topics;
     received_.assign(topics.size(), 0);
-    for (size_t i = 0; i < topics.size(); ++i) {
-      const std::string& t = topics[i];
+    for (size_t i = 0; i < topics.size(); ++i)
       subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(
-          t, queue, [this, t, i](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
-            write(i, t, ev);
+          topics[i], queue,
+          [this, i](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+            write(i, ev);
           }));
-    }
     if (!stop_topic.empty())
       stop_sub_ = nh.subscribe(stop_topic, 10, &RecorderNodelet::onStop, this);
     status_srv_ =
@@ -151,11 +150,12 @@ class RecorderNodelet : public nodelet::Nodelet {
     return ros::Time(sec, nsec);
   }
 
-  void write(size_t index, const std::string& topic,
-             const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
+  // A message of topics_[index].
+  void write(size_t index, const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) {
     std::lock_guard<std::mutex> lk(mu_);
     if (!open_) return;
     ++received_[index];
+    const std::string& topic = topics_[index];
     if (topic == stop_topic_) return;  // the stop event: onStop writes it, once
     ros::Time t = stampOf(topic, *ev.getConstMessage());
     if (t.isZero()) t = tick_.now();

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <numeric>
 
+#include "hrov_common/json_text.h"
+
 namespace hrov_sim {
 
 void TickProfile::beginTick(double wall_s) {
@@ -102,13 +104,8 @@ std::string TickProfile::json() const {
   char buf[256];
   bool first = true;
   for (const Row& r : rows()) {
-    std::string name;  // participants' names come from the launch: quotes and backslashes
-                       // escaped, control characters dropped
-    for (const char c : r.name) {
-      if (c == '"' || c == '\\') name += '\\';
-      if (static_cast<unsigned char>(c) >= 0x20) name += c;
-    }
-    s += std::string(first ? "" : ", ") + "{\"name\": \"" + name + "\", ";
+    // Participants' names come from the launch: escaped.
+    s += std::string(first ? "" : ", ") + "{\"name\": \"" + hrov::jsonEscape(r.name) + "\", ";
     std::snprintf(buf, sizeof buf,
                   "\"count\": %zu, \"median_ms\": %.4f, \"p90_ms\": %.4f, \"p99_ms\": %.4f, "
                   "\"mean_ms\": %.4f, \"last\": %zu, \"last_s\": %.4f}",

@@ -61,13 +61,13 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   // Start-up barrier: the nodelets of this manager that must be loaded (their subscriptions
   // in place) before the first tick, so that none of them misses t = 0.
   o.startup_manager = p.text("startup_manager", "");
+  o.startup_nodelets = p.texts("startup_nodelets", {});
   // Where to write the lockstep profile (TickProfile::json) when the run ends, besides the log:
   // an absolute path, or "" for the log only (run_scenario: OUT/tick_profile.json).
   o.tick_profile_path = p.text("tick_profile_path", "");
   if (!o.tick_profile_path.empty() && o.tick_profile_path[0] != '/')
     p.fail("~tick_profile_path: must be an absolute path or empty, got '" + o.tick_profile_path +
            "'");
-  o.startup_nodelets = p.texts("startup_nodelets", {});
 
   // Vehicle, thesis Table 2.2 and section 2.5 (defaults: hrov_sim/vehicle_model.h).
   VehicleParams& v = cfg.vehicle;

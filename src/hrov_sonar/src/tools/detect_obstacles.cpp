@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "hrov_common/angles.h"
+#include "hrov_common/json_text.h"
 #include "hrov_common/limits.h"
 #include "hrov_sonar/detection.h"
 
@@ -67,23 +68,6 @@ std::string num(double v, int precision = 6) {
   // Trim trailing zeros for readability, keep at least one decimal.
   while (s.size() > 2 && s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
   return s;
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", ch);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -242,9 +226,9 @@ int main(int argc, char** argv) {
 
   if (json) {
     std::ostringstream os;
-    os << "{\"image\": \"" << jsonEscape(path) << "\", \"rows\": " << res.rows
+    os << "{\"image\": \"" << hrov::jsonEscape(path) << "\", \"rows\": " << res.rows
        << ", \"cols\": " << res.cols << ", \"status\": \"" << hrov_sonar::toString(res.status)
-       << "\", \"message\": \"" << jsonEscape(res.message) << "\""
+       << "\", \"message\": \"" << hrov::jsonEscape(res.message) << "\""
        << ", \"power_law\": {\"exponent\": " << num(config.power_law_exponent)
        << ", \"gain\": " << num(config.power_law_gain) << "}"
        << ", \"otsu_threshold\": " << res.otsu_threshold << ", \"threshold\": " << res.threshold
