@@ -205,6 +205,20 @@ def test_run_scenario_refuses_bad_rtf(tmp_path, rtf):
     assert '--rtf' in r.stderr and 'Traceback' not in r.stderr
 
 
+@pytest.mark.parametrize('arg, expect', [
+    ('shared_thread', "--launch-arg 'shared_thread': expected NAME:=VALUE"),
+    (':=1', "--launch-arg ':=1': expected NAME:=VALUE"),
+    ('bogus_arg:=1', '--launch-arg bogus_arg: sim.launch has no such argument'),
+    ('bag:=/tmp/x.bag', '--launch-arg bag is set by run_scenario itself'),
+    ('tick_profile:=/tmp/p.json', '--launch-arg tick_profile is set by run_scenario itself'),
+])
+def test_run_scenario_refuses_bad_launch_args(tmp_path, arg, expect):
+    r, out = _run_scenario(['manual_mode_switch', '--launch-arg', arg], tmp_path)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert expect in r.stderr and 'Traceback' not in r.stderr
+    assert not (out / 'launch.log').exists()  # nothing started
+
+
 def test_run_scenario_unwritable_out(tmp_path):
     r = _run(['rosrun', 'hrov_bringup', 'run_scenario', 'manual_mode_switch', '--out', '/proc/x'])
     assert r.returncode == 2

@@ -15,8 +15,10 @@ def golden_path(name):
     return os.path.join(HERE, 'golden', name + '.json')
 
 
-def run(name, out, seed=1, rtf=0, figures=True):
+def run(name, out, seed=1, rtf=0, figures=True, launch_args=()):
     cmd = ['rosrun', 'hrov_bringup', 'run_scenario', name, '--out', out, '--seed', str(seed), '--rtf', str(rtf)]
+    for a in launch_args:
+        cmd += ['--launch-arg', a]
     if not figures:
         cmd.append('--no-figures')
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)

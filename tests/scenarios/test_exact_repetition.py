@@ -5,7 +5,11 @@ requests, joystick and waypoints are what used to differ: it reads its /topside 
 the per-tick uplink bundles (hrov_bringup/UplinkBundleNodelet).
 
 Measured before the bundles (two concurrent runs, load 14): the runs parted at t = 130.15 s,
-the switch to ROV-T, and ended at 458.2 and 453.8 s; 2 of 20 topics were identical."""
+the switch to ROV-T, and ended at 458.2 and 453.8 s; 2 of 20 topics were identical.
+
+The second run has every nodelet on the manager's worker pool (shared_thread:=false), the first
+the lockstep chain on one shared callback thread (the default, hrov_common/OnSharedThread): the
+threads a tick's callbacks run on change nothing of what the run does (issue 18)."""
 import os
 import sys
 import threading
@@ -14,13 +18,15 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import regression  # noqa: E402
 
 NAME = 'manual_mode_switch'
+THREADING = {'a': (), 'b': ('shared_thread:=false',)}
 
 
 def test_two_concurrent_runs_are_identical(tmp_path):
     results = {}
 
     def one(key):
-        results[key] = regression.run(NAME, str(tmp_path / key), figures=False)
+        results[key] = regression.run(NAME, str(tmp_path / key), figures=False,
+                                      launch_args=THREADING[key])
     threads = [threading.Thread(target=one, args=(k,)) for k in ('a', 'b')]
     for t in threads:
         t.start()

@@ -25,6 +25,7 @@
   <arg name="faults_file" default="" doc="inject the faults: list of this file (a scenario; hrov_sim/faults.h); /sim/faults/inject adds one at run time"/>
   <arg name="gui" default="false" doc="start RViz (needs a display)"/>
   <arg name="use_nodelets" default="true" doc="one nodelet manager (true) or one process per node"/>
+  <arg name="shared_thread" default="true" doc="with use_nodelets: the lockstep chain's nodelets share one callback thread (hrov_common/OnSharedThread), so that a tick's messages between them need no thread hand-off; false: every nodelet on the manager's worker pool"/>
   <arg name="tether" default="false" doc="simulate the ANCF tether cable (hrov_tether/launch/tether.launch)"/>
   <arg name="force_observer" default="false" doc="sensorless tether-force estimate (hrov_tether/launch/force_observer.launch), lockstep participant"/>
   <arg name="tether_emergency_source" default="" doc="measured | estimated: input of the tether emergency; empty: hrov_tether/config/tether.yaml"/>
@@ -57,8 +58,14 @@
   <arg name="manager_args" value="standalone" unless="$(arg use_nodelets)"/>
   <arg name="manager" value="vehicle_manager" if="$(arg use_nodelets)"/>
   <arg name="manager" value="" unless="$(arg use_nodelets)"/>
+  <!-- a nodelet on the shared callback thread: `load hrov_common/OnSharedThread MANAGER TYPE` -->
+  <arg name="on_shared" value="$(eval use_nodelets and shared_thread)"/>
+  <arg name="nodelet_pre" value="hrov_common/OnSharedThread $(arg manager)" if="$(arg on_shared)"/>
+  <arg name="nodelet_pre" value="" unless="$(arg on_shared)"/>
+  <arg name="nodelet_post" value="" if="$(arg on_shared)"/>
+  <arg name="nodelet_post" value="$(arg manager)" unless="$(arg on_shared)"/>
 
-  <node pkg="nodelet" type="nodelet" name="sim" args="$(arg manager_args) hrov_sim/SimNodelet $(arg manager)" output="screen" required="true">
+  <node pkg="nodelet" type="nodelet" name="sim" args="$(arg manager_args) $(arg nodelet_pre) hrov_sim/SimNodelet $(arg nodelet_post)" output="screen" required="true">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/sim.yaml"/>
     <param name="world_file" value="$(arg world)"/>
@@ -87,7 +94,7 @@
     <rosparam param="lockstep_participants" subst_value="true">$(eval str(['fsm'] + [n for n in arg('lockstep_others').strip('[]').replace("'", '').split(', ') if n]))</rosparam>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="nav" args="$(arg manager_args) hrov_nav/NavNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="nav" args="$(arg manager_args) $(arg nodelet_pre) hrov_nav/NavNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/nav.yaml"/>
     <param name="use_ground_truth" value="$(arg use_ground_truth)"/>
@@ -95,17 +102,17 @@
     <param name="initial/east_m" value="$(arg initial_east)"/>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="control" args="$(arg manager_args) hrov_control/ControlNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="control" args="$(arg manager_args) $(arg nodelet_pre) hrov_control/ControlNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/control.yaml"/>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="refsel" args="$(arg manager_args) hrov_fsm/RefSelNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="refsel" args="$(arg manager_args) $(arg nodelet_pre) hrov_fsm/RefSelNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/refsel.yaml"/>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="fsm" args="$(arg manager_args) hrov_fsm/FsmNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="fsm" args="$(arg manager_args) $(arg nodelet_pre) hrov_fsm/FsmNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <param name="initial_mode" value="$(arg initial_mode)"/>
     <param name="logbook_path" value="$(arg logbook)"/>
@@ -114,7 +121,7 @@
     <rosparam param="lockstep_after" subst_value="true">$(arg lockstep_others)</rosparam>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) hrov_comms/WiredLinkNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="wired_link" args="$(arg manager_args) $(arg nodelet_pre) hrov_comms/WiredLinkNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_bringup)/config/wired_link.yaml"/>
     <param name="lockstep_participant" value="$(eval 'wired_link' if script != '' else '')"/>
@@ -126,16 +133,22 @@
   <include if="$(arg tether)" file="$(find hrov_tether)/launch/tether.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="nodelet_pre" value="$(arg nodelet_pre)"/>
+    <arg name="nodelet_post" value="$(arg nodelet_post)"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="emergency_source" value="$(arg tether_emergency_source)"/>
   </include>
   <include if="$(arg force_observer)" file="$(find hrov_tether)/launch/force_observer.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="nodelet_pre" value="$(arg nodelet_pre)"/>
+    <arg name="nodelet_post" value="$(arg nodelet_post)"/>
   </include>
   <include if="$(eval acoustic and acoustic_link == 'single')" file="$(find hrov_comms)/launch/acoustic.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="nodelet_pre" value="$(arg nodelet_pre)"/>
+    <arg name="nodelet_post" value="$(arg nodelet_post)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="config" value="$(arg acoustic_config)"/>
   </include>
@@ -145,6 +158,8 @@
   <include if="$(eval acoustic and acoustic_link == 'vehicle')" file="$(find hrov_comms)/launch/vehicle_master.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="nodelet_pre" value="$(arg nodelet_pre)"/>
+    <arg name="nodelet_post" value="$(arg nodelet_post)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="config" value="$(arg acoustic_config)"/>
     <arg name="lockstep" value="true"/>
@@ -155,6 +170,8 @@
   <include if="$(arg perception)" file="$(find hrov_sonar)/launch/perception.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="nodelet_pre" value="$(arg nodelet_pre)"/>
+    <arg name="nodelet_post" value="$(arg nodelet_post)"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="camera" value="$(arg camera)"/>
@@ -167,12 +184,14 @@
   <include if="$(arg avoidance)" file="$(find hrov_avoidance)/launch/avoidance.launch">
     <arg name="manager_args" value="$(arg manager_args)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="nodelet_pre" value="$(arg nodelet_pre)"/>
+    <arg name="nodelet_post" value="$(arg nodelet_post)"/>
     <arg name="vertical" value="$(arg avoidance_vertical)"/>
   </include>
 
   <group if="$(eval script != '')">
     <!-- the operator's /topside topics, in per-tick bundles: its decisions repeat exactly -->
-    <node pkg="nodelet" type="nodelet" name="uplink_bundle" args="$(arg manager_args) hrov_bringup/UplinkBundleNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="uplink_bundle" args="$(arg manager_args) $(arg nodelet_pre) hrov_bringup/UplinkBundleNodelet $(arg nodelet_post)" output="screen">
       <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
       <rosparam command="load" file="$(find hrov_bringup)/config/uplink_bundle.yaml"/>
     </node>
@@ -185,7 +204,7 @@
   </group>
 
   <group if="$(eval bag != '')">
-    <node pkg="nodelet" type="nodelet" name="recorder" args="$(arg manager_args) hrov_bringup/RecorderNodelet $(arg manager)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="recorder" args="$(arg manager_args) $(arg nodelet_pre) hrov_bringup/RecorderNodelet $(arg nodelet_post)" output="screen">
       <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
       <param name="bag" value="$(arg bag)"/>
       <param name="compression" value="$(arg bag_compression)"/>

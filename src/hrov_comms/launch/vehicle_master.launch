@@ -10,6 +10,8 @@
 <launch>
   <arg name="manager_args" default="standalone"/>
   <arg name="manager" default=""/>
+  <arg name="nodelet_pre" default="" doc="hrov_common/OnSharedThread MANAGER: on the manager's shared callback thread (hrov_bringup/sim.launch, shared_thread)"/>
+  <arg name="nodelet_post" default="$(arg manager)" doc="the manager, or empty when nodelet_pre names it"/>
   <arg name="seed" default="1" doc="emulator seed (emulator:=true)"/>
   <arg name="modem_host" default="127.0.0.1"/>
   <arg name="modem_port" doc="TCP port of the vehicle modem (AT commands)"/>
@@ -26,7 +28,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="config" value="$(arg config_file)"/>
   </include>
-  <node pkg="nodelet" type="nodelet" name="vehicle_gateway" args="$(arg manager_args) hrov_comms/VehicleGatewayNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="vehicle_gateway" args="$(arg manager_args) $(arg nodelet_pre) hrov_comms/VehicleGatewayNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_comms)/config/acoustic.yaml"/>
     <rosparam command="load" file="$(arg config_file)"/>

@@ -7,6 +7,8 @@
 <launch>
   <arg name="manager_args" default="load"/>
   <arg name="manager" default="vehicle_manager"/>
+  <arg name="nodelet_pre" default="" doc="hrov_common/OnSharedThread MANAGER: on the manager's shared callback thread (hrov_bringup/sim.launch, shared_thread)"/>
+  <arg name="nodelet_post" default="$(arg manager)" doc="the manager, or empty when nodelet_pre names it"/>
   <arg name="world" default="$(find hrov_sim)/worlds/ship_field.yaml"/>
   <arg name="seed" default="1"/>
   <arg name="ping_rate_hz" default="2.0" doc="sonar pings per second of simulation time (&lt;= 12.5 Hz)"/>
@@ -21,7 +23,7 @@
   <arg name="sim_config" default="$(find hrov_sonar)/config/perception_sim.yaml"/>
   <arg name="detection_config" default="$(find hrov_sonar)/config/sonar_detection_sim.yaml"/>
 
-  <node pkg="nodelet" type="nodelet" name="perception_sim" args="$(arg manager_args) hrov_sim/PerceptionNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="perception_sim" args="$(arg manager_args) $(arg nodelet_pre) hrov_sim/PerceptionNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(arg sim_config)"/>
     <param name="world_file" value="$(arg world)"/>
@@ -38,7 +40,7 @@
     <arg name="port" value="$(arg camera_port)"/>
   </include>
 
-  <node pkg="nodelet" type="nodelet" name="sonar_detection" args="$(arg manager_args) hrov_sonar/DetectionNodelet $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="sonar_detection" args="$(arg manager_args) $(arg nodelet_pre) hrov_sonar/DetectionNodelet $(arg nodelet_post)" output="screen">
     <remap if="$(eval manager_args == 'load')" from="/use_sim_time" to="loader/use_sim_time"/>  <!-- the loader process on wall time: no /clock to it -->
     <rosparam command="load" file="$(find hrov_sonar)/config/detection_node.yaml"/>
     <param name="config_file" value="$(arg detection_config)"/>

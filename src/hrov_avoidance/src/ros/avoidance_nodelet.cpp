@@ -49,6 +49,7 @@
 #include <algorithm>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 
@@ -58,6 +59,7 @@
 #include "hrov_avoidance/vertical.h"
 #include "hrov_common/angles.h"
 #include "hrov_common/ros/lockstep.h"
+#include "hrov_common/tick_schedule.h"
 #include "options.h"
 
 namespace hrov_avoidance {
@@ -170,8 +172,16 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     enabled_ = b->data;
   }
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
-    mode_ = m->mode;
-    have_mode_ = true;
+    // The decision uses the mode from the first tick after its stamp (hrov_common/
+    // tick_schedule.h), as the control and the references selection do: the mode machine answers
+    // a request of tick t (e.g. from the acoustic link) with a mode stamped t, which came before
+    // or after this tick's decision depending on the threads (under_ice: the status of 430.70 s
+    // said autonomous in one run and not in the other, measured 2026-12-25).
+    const uint8_t mode = m->mode;
+    modes_.push(m->header.stamp.toSec(), [this, mode] {
+      mode_ = mode;
+      have_mode_ = true;
+    });
     // The emergency was answered some other way (e.g. by a mode request) and is no longer pending.
     if (emergency_alert_id_ != 0 && m->pending_alert != emergency_alert_id_ &&
         avoider_->emergencyPending() && autonomousMode(m->mode)) {
@@ -256,6 +266,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
     if (ack_pending_) sendAck();  // never hold two ticks
     last_tick_ = t;
     ++ticks_;
+    for (const auto& apply : modes_.due(t)) apply();
     while (!task_queue_.empty() && task_queue_.front()->header.stamp.toSec() <= t + 1e-6) {
       task_ = *task_queue_.front();
       have_task_ = true;
@@ -478,6 +489,7 @@ class AvoidanceNodelet : public nodelet::Nodelet {
   bool have_task_ = false, have_mode_ = false;
   hrov_msgs::TaskStatus task_;
   uint8_t mode_ = 0;
+  hrov::TickSchedule<std::function<void()>> modes_;  // /hrov/mode, applied by decide()
   uint32_t emergency_alert_id_ = 0;
   double emergency_time_ = -1e9, last_tick_ = -1.0;
   unsigned long ticks_ = 0, emergencies_ = 0;

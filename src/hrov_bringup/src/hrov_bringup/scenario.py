@@ -38,12 +38,33 @@ KEYS = {'description', 'world', 'operator_script', 'initial', 'current', 'max_si
 # sim.launch arguments that run_scenario sets itself.
 RESERVED_ARGS = {'world', 'seed', 'rtf', 'initial_north', 'initial_east', 'initial_depth', 'initial_yaw_deg',
                  'initial_mode', 'script', 'result', 'logbook', 'bag', 'current_ned', 'current_sigma', 'record_topics',
-                 'extra_record_topics', 'faults_file'}
+                 'extra_record_topics', 'faults_file', 'tick_profile'}
 MODES = ('AUV-UNT', 'ROV-UNT', 'AUV-T', 'ROV-T')
 
 
 class ScenarioError(Exception):
     pass
+
+
+def launch_arg_error(label, name, declared=None):
+    """Why name cannot be given to sim.launch by a scenario or the command line, or None."""
+    declared = launch_arg_names() if declared is None else declared
+    if name in RESERVED_ARGS:
+        return '%s is set by run_scenario itself' % label
+    if name not in declared:
+        return '%s: sim.launch has no such argument (it has: %s)' % (label, ', '.join(sorted(declared - RESERVED_ARGS)))
+    return None
+
+
+def parse_launch_override(text):
+    """NAME:=VALUE of run_scenario --launch-arg -> (NAME, VALUE); ScenarioError naming the text."""
+    name, sep, value = text.partition(':=')
+    if not sep or not name:
+        raise ScenarioError('--launch-arg %r: expected NAME:=VALUE (a sim.launch argument)' % text)
+    e = launch_arg_error('--launch-arg %s' % name, name)
+    if e:
+        raise ScenarioError(e)
+    return name, value
 
 
 def scenarios_dir():
@@ -146,11 +167,9 @@ def load(name_or_path):
         la = {}
     declared = launch_arg_names()
     for k, v in la.items():
-        if k in RESERVED_ARGS:
-            errs.append('launch_args.%s is set by run_scenario itself' % k)
-        elif k not in declared:
-            errs.append('launch_args.%s: sim.launch has no such argument (it has: %s)'
-                        % (k, ', '.join(sorted(declared - RESERVED_ARGS))))
+        e = launch_arg_error('launch_args.%s' % k, k, declared)
+        if e:
+            errs.append(e)
         if not isinstance(v, (bool, int, float, str)):
             errs.append('launch_args.%s must be a scalar' % k)
     doc['launch_args'] = la

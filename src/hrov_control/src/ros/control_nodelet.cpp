@@ -32,6 +32,7 @@
 #include "hrov_common/frames.h"
 #include "hrov_common/ros/frame_ids.h"
 #include "hrov_common/ros/param_loader.h"
+#include "hrov_common/tick_clock.h"
 #include "hrov_common/tick_schedule.h"
 #include "hrov_control/allocation.h"
 #include "hrov_control/inner_loops.h"
@@ -76,6 +77,7 @@ class ControlNodelet : public nodelet::Nodelet {
     path_pub_ = nh.advertise<nav_msgs::Path>("hrov/control/path", 1, true);
     error_pub_ = nh.advertise<std_msgs::String>("hrov/control/errors", 10, true);
     const auto hints = ros::TransportHints().tcpNoDelay();
+    tick_.start(nh);  // before the other subscriptions: each callback sees the tick it is queued in
     nav_sub_ = nh.subscribe("hrov/nav/state", 10, &ControlNodelet::onNav, this, hints);
     sel_sub_ = nh.subscribe("hrov/refs/selected", 10, &ControlNodelet::onSelected, this, hints);
     mode_sub_ = nh.subscribe("hrov/mode", 10, &ControlNodelet::onMode, this, hints);
@@ -195,13 +197,12 @@ class ControlNodelet : public nodelet::Nodelet {
     s.depth = w->depth;
     s.radius = w->radius;
     m.sections.push_back(s);
-    startTask(m);
+    scheduleTask(m);
   }
 
   void onMission(const hrov_msgs::Mission::ConstPtr& msg) {
     try {
-      Mission m = parseMission(msg->text, msg->name.empty() ? "mission" : msg->name, limits_);
-      startTask(m);
+      scheduleTask(parseMission(msg->text, msg->name.empty() ? "mission" : msg->name, limits_));
     } catch (const MissionError& e) {
       reportError(std::string("mission '") + msg->name + "': " + e.what());
     }
@@ -209,9 +210,27 @@ class ControlNodelet : public nodelet::Nodelet {
 
   void onTaskCommand(const std_msgs::String::ConstPtr& c) {
     if (c->data == "abort")
-      outer_->abort();
+      atNextTick([this] { outer_->abort(); });
     else
       reportError("unknown task command '" + c->data + "' (abort)");
+  }
+
+  // A task (checked whole on arrival, refused at once) starts, and an abort acts, at the first
+  // navigation tick after the tick it arrived in (hrov_common/tick_schedule.h), as a mode does.
+  // Applied on arrival, a mission from the acoustic link (hrov_comms vehicle gateway, published
+  // at tick t) started at t or t + 0.05 s depending on whether the gateway or this nodelet ran
+  // first (under_ice: "task 'acoustic_wp_1' started" at 586.70 or 586.75 s, measured 2026-12-25
+  // when the lockstep chain moved onto one callback thread). Same tick as before whenever the
+  // input came after this tick's update, which was the usual case. On the real vehicle (wall
+  // time, no tick seen) it is applied on arrival, as before.
+  void scheduleTask(const Mission& m) {
+    atNextTick([this, m] { startTask(m); });
+  }
+  void atNextTick(std::function<void()> apply) {
+    if (tick_.seen())
+      tasks_.push(tick_.nowSec(), std::move(apply));
+    else
+      apply();
   }
 
   // A mode is applied at the first navigation tick after its stamp (hrov_common/
@@ -235,6 +254,7 @@ class ControlNodelet : public nodelet::Nodelet {
 
   void onNav(const hrov_msgs::NavState::ConstPtr& n) {
     for (const auto& apply : modes_.due(n->header.stamp.toSec())) apply();
+    for (const auto& apply : tasks_.due(n->header.stamp.toSec())) apply();
     const double dt = have_nav_ ? (n->header.stamp - nav_.header.stamp).toSec() : 0.0;
     nav_ = *n;
     have_nav_ = true;
@@ -336,7 +356,7 @@ class ControlNodelet : public nodelet::Nodelet {
   void publishPath(const Mission& m) {
     nav_msgs::Path p;
     p.header.frame_id = frames_.map;
-    p.header.stamp = ros::Time::now();
+    p.header.stamp = tick_.now();  // the tick the task starts at
     for (const Section& s : m.sections) {
       const double l = s.length();
       const int n = s.kind == Section::Kind::kArc ? std::max(2, static_cast<int>(l / 0.5)) : 2;
@@ -369,6 +389,8 @@ class ControlNodelet : public nodelet::Nodelet {
   OuterOutput last_out_;
   hrov_msgs::TaskStatus last_status_;
   hrov::TickSchedule<std::function<void()>> modes_;  // /hrov/mode, applied by onNav
+  hrov::TickSchedule<std::function<void()>> tasks_;  // waypoints, missions, aborts (after modes_)
+  hrov::TickClock tick_;                             // the tick this queue is at
   uint8_t mode_ = 0;
   bool stopped_ = false;
   double last_inner_ = -1.0;

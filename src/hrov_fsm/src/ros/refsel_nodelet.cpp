@@ -184,8 +184,21 @@ class RefSelNodelet : public nodelet::Nodelet {
   void onSource(const hrov_msgs::References& r, Source s) {
     // Checked against the time of arrival: a set stamped far in the future (a wall-clock
     // stamp under simulated time) is counted and reported, not dropped silently.
-    std::string why;
-    if (!sel_.submitAt(tick_.nowSec(), s, fromMsg(r), &why)) reject(why);
+    const double arrived = tick_.nowSec();
+    auto submit = [this, arrived, s, set = fromMsg(r)] {
+      std::string why;
+      if (!sel_.submitAt(arrived, s, set, &why)) reject(why);
+    };
+    // Under simulated time a set takes part from the first selection after the tick it arrived
+    // in, like a mode. Submitted on arrival, a joystick set from the acoustic link (vehicle
+    // gateway, published at tick t) was selected at t or t + 0.05 s depending on the threads
+    // (under_ice at 435.00 s, measured 2026-12-25); the operator's joystick over the wired link
+    // and the avoidance arrive after the selection of their tick, so nothing changes for them.
+    // On the real vehicle (wall time) a set is submitted on arrival: no added latency.
+    if (tick_.seen())
+      sources_.push(arrived, std::move(submit));
+    else
+      submit();
   }
 
   void reject(const std::string& why) {
@@ -202,6 +215,7 @@ class RefSelNodelet : public nodelet::Nodelet {
     const double now = r->header.stamp.toSec();
     last_tick_ = r->header.stamp;
     for (const auto& apply : modes_.due(now)) apply();
+    for (const auto& apply : sources_.due(now)) apply();
     NavSample nav;
     nav.north = nav_.north;
     nav.east = nav_.east;
@@ -297,6 +311,7 @@ class RefSelNodelet : public nodelet::Nodelet {
   std::unique_ptr<ModeWatch> watch_;
   // hrov_fsm's modes and surfacing changes, each applied at the first tick after its stamp.
   hrov::TickSchedule<std::function<void()>> modes_;
+  hrov::TickSchedule<std::function<void()>> sources_;  // joystick / avoidance sets (onSource)
   Mode mode_ = Mode::kAuvT;  // the last mode from hrov_fsm (ReferenceSelector's initial one before)
   bool stopped_ = false;
   uint8_t mask_ = 0;

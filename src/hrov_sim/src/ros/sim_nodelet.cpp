@@ -154,7 +154,7 @@ class SimNodelet : public nodelet::Nodelet {
     last_cmd_stamp_ = m->header.stamp.toSec();
     got_cmd_ = true;
     if (last_cmd_stamp_ >= tick_ - 1e-6) profile_.arrived("thruster command", wallNow());
-    cv_.notify_all();
+    notifyIfDone();
   }
 
   void onAck(const hrov_msgs::StepAck::ConstPtr& a) {
@@ -163,14 +163,25 @@ class SimNodelet : public nodelet::Nodelet {
       commands_received_ = std::max<unsigned long>(commands_received_, a->commands_received);
       if (commands_pending_ && commandsDone())
         profile_.arrived(command_relay_ + " commands", wallNow());
-      cv_.notify_all();
+      notifyIfDone();
     }
     commands_sent_ = std::max<unsigned long>(commands_sent_, a->commands_sent);
     auto it = acks_.find(a->participant);
     if (it == acks_.end()) return;
     it->second = std::max(it->second, a->header.stamp.toSec());
     if (it->second >= tick_ - 1e-6) profile_.arrived(a->participant, wallNow());
-    cv_.notify_all();
+    notifyIfDone();
+  }
+
+  // Tick t (tick_) has every answer the loop waits for (with mu_ held).
+  bool tickDone() const {
+    return got_cmd_ && last_cmd_stamp_ >= tick_ - 1e-6 && participantsDone(tick_) && commandsDone();
+  }
+  // Wakes the loop only when its wait is over: on two cores a wake-up per answer (about ten a
+  // tick) preempted the thread that was computing the next answer (issue 18, measured with the
+  // threads' context switches).
+  void notifyIfDone() {
+    if (tickDone()) cv_.notify_all();
   }
 
   // Asks the manager which nodelets are loaded until every startup_nodelets_ entry is (or the
@@ -231,7 +242,7 @@ class SimNodelet : public nodelet::Nodelet {
     ext_stamp_ = std::max(ext_stamp_, m->header.stamp.toSec());
     if (wait_for_wrench_ && ext_stamp_ >= tick_ - 1e-6)
       profile_.arrived(wrench_participant_ + " wrench", wallNow());
-    cv_.notify_all();
+    notifyIfDone();
     if (!tau.allFinite()) {
       NODELET_ERROR_THROTTLE(5.0, "hrov_sim: non-finite external wrench ignored");
       return;
@@ -462,10 +473,8 @@ class SimNodelet : public nodelet::Nodelet {
         const double t = sim_->time();
         const double timeout = first ? startup_timeout_ : lockstep_timeout_;
         first = false;
-        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout), [&] {
-          return !running_ ||
-                 (got_cmd_ && last_cmd_stamp_ >= t - 1e-6 && participantsDone(t) && commandsDone());
-        });
+        const bool ok = cv_.wait_for(lk, std::chrono::duration<double>(timeout),
+                                     [&] { return !running_ || tickDone(); });
         if (running_) profile_.endWait(wallNow());
         if (ok) {
           consecutive = 0;
