@@ -25,7 +25,7 @@
   <arg name="faults_file" default="" doc="inject the faults: list of this file (a scenario; hrov_sim/faults.h); /sim/faults/inject adds one at run time"/>
   <arg name="gui" default="false" doc="start RViz (needs a display)"/>
   <arg name="use_nodelets" default="true" doc="one nodelet manager (true) or one process per node"/>
-  <arg name="shared_thread" default="true" doc="with use_nodelets: the lockstep chain's nodelets share one callback thread (hrov_common/OnSharedThread), so that a tick's messages between them need no thread hand-off; false: every nodelet on the manager's worker pool"/>
+  <arg name="shared_thread" default="true" doc="with use_nodelets: every nodelet of the vehicle manager (the lockstep chain) on one shared callback thread (hrov_common/OnSharedThread), so that a tick's messages between them need no thread hand-off; false: on the manager's worker pool (same run, slower)"/>
   <arg name="tether" default="false" doc="simulate the ANCF tether cable (hrov_tether/launch/tether.launch)"/>
   <arg name="force_observer" default="false" doc="sensorless tether-force estimate (hrov_tether/launch/force_observer.launch), lockstep participant"/>
   <arg name="tether_emergency_source" default="" doc="measured | estimated: input of the tether emergency; empty: hrov_tether/config/tether.yaml"/>
