@@ -12,6 +12,7 @@ ratio; the machine is shared and noisy, so only the medians of alternated runs a
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -51,11 +52,6 @@ def rtf_of(m):
     return m['sim_duration_s'] / m['wall_duration_s'] if m and m['wall_duration_s'] else 0.0
 
 
-def median(v):
-    v = sorted(v)
-    return 0.5 * (v[(len(v) - 1) // 2] + v[len(v) // 2]) if v else 0.0
-
-
 def threading_side_by_side(names, rounds, tmp):
     """Worker pool vs shared callback thread, alternated; returns 1 if a run failed."""
     print('\n| scenario | round | worker pool (shared_thread:=false) | shared callback thread | same run |')
@@ -77,7 +73,7 @@ def threading_side_by_side(names, rounds, tmp):
             same = 'yes' if len(sims) == 2 and sims[0] == sims[1] else 'NO'
             print('| %s | %d | %s | %s | %s |' % (name, r, cells[0], cells[1], same))
             sys.stdout.flush()
-        mp, ms = median(got['pool']), median(got['shared'])
+        mp, ms = (statistics.median(got[k]) if got[k] else 0.0 for k in ('pool', 'shared'))
         tgt = TARGETS.get(name)
         mark = '' if tgt is None else ' (target >= %.0fx: %s)' % (tgt, 'met' if ms >= tgt else 'NOT met')
         print('| %s | median | **%.1fx** | **%.1fx**%s | %.2fx |' % (name, mp, ms, mark, ms / mp if mp else 0.0))

@@ -17,6 +17,8 @@
 #include <functional>
 #include <utility>
 
+#include "hrov_common/tick_schedule.h"
+
 namespace hrov {
 
 class TickClock {
@@ -30,6 +32,17 @@ class TickClock {
   ros::Time now() const { return seen_ ? last_ : ros::Time::now(); }
   double nowSec() const { return now().toSec(); }
   bool seen() const { return seen_; }  // a tick has been taken from the queue (simulated time)
+
+  // An input that arrived now takes effect at the first tick after this one: pushed on
+  // `schedule` with this tick as its stamp under simulated time; applied at once when no tick
+  // has been seen (the real vehicle, wall time: no added latency).
+  void afterThisTick(TickSchedule<std::function<void()>>& schedule,
+                     std::function<void()> apply) const {
+    if (seen_)
+      schedule.push(last_.toSec(), std::move(apply));
+    else
+      apply();
+  }
 
  private:
   void onClock(const rosgraph_msgs::Clock::ConstPtr& c) {

@@ -210,7 +210,7 @@ class ControlNodelet : public nodelet::Nodelet {
 
   void onTaskCommand(const std_msgs::String::ConstPtr& c) {
     if (c->data == "abort")
-      atNextTick([this] { outer_->abort(); });
+      tick_.afterThisTick(tasks_, [this] { outer_->abort(); });
     else
       reportError("unknown task command '" + c->data + "' (abort)");
   }
@@ -224,13 +224,7 @@ class ControlNodelet : public nodelet::Nodelet {
   // input came after this tick's update, which was the usual case. On the real vehicle (wall
   // time, no tick seen) it is applied on arrival, as before.
   void scheduleTask(const Mission& m) {
-    atNextTick([this, m] { startTask(m); });
-  }
-  void atNextTick(std::function<void()> apply) {
-    if (tick_.seen())
-      tasks_.push(tick_.nowSec(), std::move(apply));
-    else
-      apply();
+    tick_.afterThisTick(tasks_, [this, m] { startTask(m); });
   }
 
   // A mode is applied at the first navigation tick after its stamp (hrov_common/

@@ -195,10 +195,7 @@ class RefSelNodelet : public nodelet::Nodelet {
     // (under_ice at 435.00 s, measured 2026-12-25); the operator's joystick over the wired link
     // and the avoidance arrive after the selection of their tick, so nothing changes for them.
     // On the real vehicle (wall time) a set is submitted on arrival: no added latency.
-    if (tick_.seen())
-      sources_.push(arrived, std::move(submit));
-    else
-      submit();
+    tick_.afterThisTick(sources_, std::move(submit));
   }
 
   void reject(const std::string& why) {

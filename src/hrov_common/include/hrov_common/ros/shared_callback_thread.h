@@ -28,7 +28,7 @@ class SharedCallbackThread {
   static std::shared_ptr<SharedCallbackThread> acquire();
 
   ros::CallbackQueue* queue() { return &state_->queue; }
-  // The serving thread's id (for tests and for refusing a join from the thread itself).
+  // The serving thread's id (for tests).
   std::thread::id threadId() const { return thread_.get_id(); }
 
   ~SharedCallbackThread();
