@@ -219,6 +219,14 @@ def test_run_scenario_refuses_bad_launch_args(tmp_path, arg, expect):
     assert not (out / 'launch.log').exists()  # nothing started
 
 
+@pytest.mark.parametrize('rounds', ['-1', '21'])
+def test_bench_scenarios_refuses_out_of_range_rounds(rounds):
+    bench = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'scripts', 'bench_scenarios.py')
+    r = _run(['/usr/bin/python3', bench, '--ab-rounds', rounds])
+    assert r.returncode == 2
+    assert '--ab-rounds = %s is outside [0, 20]' % rounds in r.stderr and 'Traceback' not in r.stderr
+
+
 def test_run_scenario_unwritable_out(tmp_path):
     r = _run(['rosrun', 'hrov_bringup', 'run_scenario', 'manual_mode_switch', '--out', '/proc/x'])
     assert r.returncode == 2
