@@ -211,6 +211,7 @@ def test_run_scenario_refuses_bad_rtf(tmp_path, rtf):
     ('bogus_arg:=1', '--launch-arg bogus_arg: sim.launch has no such argument'),
     ('bag:=/tmp/x.bag', '--launch-arg bag is set by run_scenario itself'),
     ('tick_profile:=/tmp/p.json', '--launch-arg tick_profile is set by run_scenario itself'),
+    ('startup_settle_s:=1', '--launch-arg startup_settle_s is set by run_scenario itself'),  # 0: the operator holds t = 0
 ])
 def test_run_scenario_refuses_bad_launch_args(tmp_path, arg, expect):
     r, out = _run_scenario(['manual_mode_switch', '--launch-arg', arg], tmp_path)

@@ -7,6 +7,8 @@ lockstep_timeout_s: 2.0     # wall-clock wait per tick before going on without a
 lockstep_give_up_misses: 15 # this many timeouts in a row: log who is missing and shut down (0 = never)
 lockstep_wrench_participant: tether  # its ack of tick t counts once its sim/external_wrench stamped t is in ("" = none)
 startup_timeout_s: 30.0     # wall-clock wait for the vehicle side at start-up, s
+startup_settle_s: 1.0       # then wall time for processes outside the manager to connect before t = 0, s [0, 60]
+                            # (run_scenario: 0, its scripted operator holds t = 0 until it is connected)
 # tick_profile_path (set by sim.launch, arg tick_profile): absolute path of a JSON file written at
 # the end of a lockstep run with where each tick's wall time went ("" = the log only)
 vehicle:                    # thesis Table 2.2 and section 2.5

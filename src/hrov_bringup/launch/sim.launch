@@ -21,6 +21,7 @@
   <arg name="bag_compression" default="lz4" doc="bag chunk compression: none, lz4 or bz2 (rosbag)"/>
   <arg name="current_ned" default="[0.0, 0.0, 0.0]" doc="constant current, NED m/s"/>
   <arg name="current_sigma" default="0.0" doc="Gauss-Markov current std dev, m/s"/>
+  <arg name="startup_settle_s" default="" doc="wall time after the start-up barrier for processes outside the manager to connect before t = 0, s [0, 60]; empty: config/sim.yaml's (1 s). run_scenario sets 0: its scripted operator holds t = 0 until it is connected"/>
   <arg name="use_ground_truth" default="false" doc="navigation = simulator truth (debugging)"/>
   <arg name="faults_file" default="" doc="inject the faults: list of this file (a scenario; hrov_sim/faults.h); /sim/faults/inject adds one at run time"/>
   <arg name="gui" default="false" doc="start RViz (needs a display)"/>
@@ -72,6 +73,7 @@
     <param name="faults_file" value="$(arg faults_file)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="tick_profile_path" value="$(arg tick_profile)"/>
+    <param if="$(eval startup_settle_s != '')" name="startup_settle_s" value="$(arg startup_settle_s)"/>
     <param name="rtf" value="$(arg rtf)"/>
     <param name="initial/north_m" value="$(arg initial_north)"/>
     <param name="initial/east_m" value="$(arg initial_east)"/>

@@ -95,3 +95,26 @@ TEST(ConfigFiles, TickProfilePathAbsoluteOrEmpty) {
   EXPECT_EQ(hrov_sim::readSimOptions(q).tick_profile_path, "/tmp/tick_profile.json");
   EXPECT_TRUE(q.problems().empty()) << joined(q.problems());
 }
+
+// ~startup_settle_s: the shipped 1 s, run_scenario's 0, and out of [0, 60] s refused naming the
+// field, its value and the bound.
+TEST(ConfigFiles, StartupSettleBounded) {
+  XmlRpc::XmlRpcValue v = hrov::ParamLoader::yamlFileToXmlRpc(kSimYaml);
+  {
+    hrov::ParamLoader p(v, "hrov_sim/SimNodelet", "~");
+    EXPECT_EQ(hrov_sim::readSimOptions(p).startup_settle_s, 1.0);
+  }
+  v["startup_settle_s"] = 0.0;
+  {
+    hrov::ParamLoader p(v, "hrov_sim/SimNodelet", "~");
+    EXPECT_EQ(hrov_sim::readSimOptions(p).startup_settle_s, 0.0);
+    EXPECT_TRUE(p.problems().empty()) << joined(p.problems());
+  }
+  for (double bad : {-0.5, 61.0}) {
+    v["startup_settle_s"] = bad;
+    hrov::ParamLoader p(v, "hrov_sim/SimNodelet", "~");
+    hrov_sim::readSimOptions(p);
+    EXPECT_TRUE(anyContains(p.problems(), "startup_settle_s", "[0, 60] s"))
+        << bad << ": " << joined(p.problems());
+  }
+}

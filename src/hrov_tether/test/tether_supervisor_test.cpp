@@ -85,6 +85,24 @@ TEST(TetherSupervisor, RestingCablePullsTheVehicleTowardsTheShip) {
   EXPECT_TRUE(std::isfinite(fx));
 }
 
+// checkStart(): the nodelet refuses a bad start geometry when it loads, before it solves the
+// cable on another thread; the same error initialize() gives, and no solve.
+TEST(TetherSupervisor, CheckStartRefusesAnOutOfReachStartWithoutSolving) {
+  VehicleState far;
+  far.position_ned = Eigen::Vector3d(120.0, 0.0, 10.0);  // the shipped cable reaches 110 m
+  TetherSupervisor s(baseConfig(), Eigen::Vector3d::Zero(), far);
+  try {
+    s.checkStart();
+    FAIL() << "an out-of-reach start was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("beyond the reach of the cable"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(s.initialize(), std::exception);
+  TetherSupervisor ok(baseConfig(), Eigen::Vector3d::Zero(), initialPose());
+  EXPECT_NO_THROW(ok.checkStart());
+}
+
 TEST(TetherSupervisor, InitialVehicleStateWrapsTheSimulatorYaw) {
   const VehicleState v = initialVehicleState(40.0, -3.0, 10.0, 270.0);
   EXPECT_EQ(v.position_ned, Eigen::Vector3d(40.0, -3.0, 10.0));

@@ -38,7 +38,7 @@ KEYS = {'description', 'world', 'operator_script', 'initial', 'current', 'max_si
 # sim.launch arguments that run_scenario sets itself.
 RESERVED_ARGS = {'world', 'seed', 'rtf', 'initial_north', 'initial_east', 'initial_depth', 'initial_yaw_deg',
                  'initial_mode', 'script', 'result', 'logbook', 'bag', 'current_ned', 'current_sigma', 'record_topics',
-                 'extra_record_topics', 'faults_file', 'tick_profile'}
+                 'extra_record_topics', 'faults_file', 'tick_profile', 'startup_settle_s'}
 MODES = ('AUV-UNT', 'ROV-UNT', 'AUV-T', 'ROV-T')
 
 

@@ -61,6 +61,11 @@ SimOptions readSimOptions(hrov::ParamLoader& p) {
   // Start-up barrier: the nodelets of this manager that must be loaded (their subscriptions
   // in place) before the first tick, so that none of them misses t = 0.
   o.startup_manager = p.text("startup_manager", "");
+  // Then this much wall time for processes outside the manager (a rostest's test node,
+  // use_nodelets:=false) to connect before t = 0. 0 when every such process holds t = 0 until it
+  // is connected (run_scenario: the scripted operator waits for its connections before it
+  // acknowledges t = 0, and its uplink bundles are held until it subscribes).
+  o.startup_settle_s = p.number("startup_settle_s", 1.0, 0.0, 60.0, "s (wall clock)");
   o.startup_nodelets = p.texts("startup_nodelets", {});
   // Where to write the lockstep profile (TickProfile::json) when the run ends, besides the log:
   // an absolute path, or "" for the log only (run_scenario: OUT/tick_profile.json).

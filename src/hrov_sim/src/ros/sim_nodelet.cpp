@@ -80,9 +80,10 @@ class SimNodelet : public nodelet::Nodelet {
     wait_for_wrench_ = !opt.wrench_participant.empty() && acks_.count(opt.wrench_participant);
     wrench_participant_ = opt.wrench_participant;
     // Processes outside the manager (use_nodelets:=false, a rostest's test node) still get
-    // the 1 s settle that follows the start-up barrier.
+    // the settle that follows the start-up barrier (~startup_settle_s, 1 s by default).
     startup_manager_ = opt.startup_manager;
     startup_nodelets_ = opt.startup_nodelets;
+    startup_settle_ = opt.startup_settle_s;
     steps_per_tick_ = opt.steps_per_tick;
     frames_ = opt.frames;
     const std::string& world_file = opt.world_file;
@@ -448,8 +449,8 @@ class SimNodelet : public nodelet::Nodelet {
               startup_timeout_, startup_manager_.c_str(), missing.c_str());
       }
       // Processes outside the manager (standalone nodes, a rostest's test node) have no barrier:
-      // give their subscriptions 1 s of wall time to connect before t = 0.
-      const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(1.0);
+      // give their subscriptions startup_settle_ s of wall time to connect before t = 0.
+      const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(startup_settle_);
       while (running_ && ros::ok() && ros::WallTime::now() < settle) {
         publishClock(0.0);
         ros::WallDuration(0.02).sleep();
@@ -457,6 +458,10 @@ class SimNodelet : public nodelet::Nodelet {
     }
     {
       std::lock_guard<std::mutex> lk(mu_);
+      // t = 0's /clock once more, now that every nodelet of the barrier is subscribed: the earlier
+      // ones may have gone out before some of them were (with no settle, nothing else repeats
+      // it, and e.g. the uplink bundles start at a tick mark of /clock).
+      publishClock(0.0);
       publishTick();
     }
     const ros::WallTime wall0 = ros::WallTime::now();
@@ -567,7 +572,7 @@ class SimNodelet : public nodelet::Nodelet {
   hrov::FrameIds frames_;
   int give_up_misses_ = 15;
   double control_period_ = 0.05, rtf_ = 1.0, lockstep_timeout_ = 2.0, startup_timeout_ = 30.0,
-         max_sim_time_ = 0.0;
+         max_sim_time_ = 0.0, startup_settle_ = 1.0;
   bool lockstep_ = true;
   int steps_per_tick_ = 5;
   std::mutex mu_;

@@ -108,6 +108,10 @@ class TetherCable {
   /// TetherParams::reach(), std::runtime_error if no equilibrium is found.
   StaticSolveReport initialize(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle,
                                const StaticSolveOptions& opt = StaticSolveOptions());
+  /// The geometric checks of initialize() alone, without solving (throws GeometryError or
+  /// std::invalid_argument as it does): a caller that solves later can refuse a bad geometry at
+  /// once.
+  void checkStart(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle) const;
 
   /// Advances the cable by duration_s (>0) in ceil(duration_s / dt) equal RK2 sub-steps. `vehicle`
   /// is the vehicle state at the end of the interval; the vehicle end is interpolated between the

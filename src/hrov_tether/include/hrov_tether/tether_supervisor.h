@@ -124,6 +124,9 @@ class TetherSupervisor {
 
   /// The static equilibrium before the first tick (throws when it fails).
   InitResult initialize();
+  /// initialize()'s geometric checks alone (the cable's reach from the ship to the initial
+  /// pose), without the solve: throws what initialize() would for a bad geometry.
+  void checkStart() const;
 
   // Inputs, queued in arrival order and applied at the tick that follows their stamp.
   void onMode(const ModeInput& m);

@@ -686,13 +686,17 @@ StaticSolveReport TetherCable::connect(const VehicleState& vehicle, const Static
   return solveStatic(opt);
 }
 
-StaticSolveReport TetherCable::initialize(const Eigen::Vector3d& ship_ned,
-                                          const VehicleState& vehicle,
-                                          const StaticSolveOptions& opt) {
+void TetherCable::checkStart(const Eigen::Vector3d& ship_ned, const VehicleState& vehicle) const {
   if (!ship_ned.allFinite())
     throw GeometryError("TetherCable::initialize: ship position not finite");
   checkFinite(vehicle, "TetherCable::initialize");
   checkReach(ship_ned, vehicle, "TetherCable::initialize");
+}
+
+StaticSolveReport TetherCable::initialize(const Eigen::Vector3d& ship_ned,
+                                          const VehicleState& vehicle,
+                                          const StaticSolveOptions& opt) {
+  checkStart(ship_ned, vehicle);
   ship_ = ship_ned;
   t_ = 0.0;
   initialized_ = true;

@@ -55,6 +55,8 @@ StaticSolveOptions TetherSupervisor::solveOptions() const {
   return opt;
 }
 
+void TetherSupervisor::checkStart() const { cable_->checkStart(ship_, init_vehicle_); }
+
 InitResult TetherSupervisor::initialize() {
   const auto w0 = std::chrono::steady_clock::now();
   InitResult r;

@@ -24,6 +24,7 @@
 #include <std_srvs/SetBool.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <future>
 #include <memory>
 #include <mutex>
 
@@ -64,6 +65,7 @@ class TetherNodelet : public nodelet::Nodelet {
     }
     try {
       sup_ = std::make_unique<TetherSupervisor>(cfg, opt_.ship_ned, init);
+      sup_->checkStart();  // a bad geometry fails the load at once; only the solve is deferred
     } catch (const std::exception& e) {
       fail(e.what());
     }
@@ -76,10 +78,20 @@ class TetherNodelet : public nodelet::Nodelet {
     marker_pub_ = nh.advertise<visualization_msgs::Marker>("hrov/tether/marker", 2);
     shape_pub_ = nh.advertise<nav_msgs::Path>("hrov/tether/shape", 2);
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
-    // The static solve (0.4 s, several seconds on a loaded machine) is done before onInit
-    // returns: the simulator's start-up barrier (startup_nodelets) waits for this nodelet to be
-    // loaded, so the tick subscriber is in place before t = 0 however long the solve takes.
-    initialise();
+    // The static solve (0.5 s here, several seconds on a loaded machine) runs on a thread of its
+    // own, so that the manager goes on loading the other nodelets meanwhile (it loads them one
+    // after the other) and the solve overlaps the simulator's start-up settle: 0.5-0.6 s less
+    // start-up in every tether scenario (measured, under_ice 2026-12-25). The subscriptions are
+    // in place when onInit returns, as the simulator's start-up barrier (startup_nodelets)
+    // expects, and every callback first waits for the solve (started()), so the first tick is
+    // stepped from the solved shape however long the solve takes, in every run.
+    const bool estimated = sup_->estimated();  // read before the solve thread uses sup_
+    solve_ = std::async(std::launch::async, [this] { return sup_->initialize(); });
+    subscribe(estimated);
+  }
+
+  ~TetherNodelet() override {
+    if (solve_.valid()) solve_.wait();  // the solve uses sup_: it ends before the members go
   }
 
   [[noreturn]] void fail(const std::string& what) {
@@ -87,26 +99,13 @@ class TetherNodelet : public nodelet::Nodelet {
     throw std::runtime_error("hrov_tether: " + what);
   }
 
-  void initialise() {
-    InitResult r;
-    try {
-      std::lock_guard<std::mutex> lk(mu_);
-      r = sup_->initialize();
-    } catch (const std::exception& e) {
-      fail(std::string("initial static equilibrium failed: ") + e.what());
-    }
-    NODELET_INFO("hrov_tether: %s", r.summary.c_str());
-    if (!r.report.notes.empty()) NODELET_WARN("hrov_tether: start-up: %s", r.report.notes.c_str());
+  void subscribe(bool estimated) {
     ros::NodeHandle& nh = getNodeHandle();
     const auto hints = ros::TransportHints().tcpNoDelay();
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      publishConnected(sup_->connected());
-    }
     mode_sub_ = nh.subscribe("hrov/mode", 10, &TetherNodelet::onMode, this, hints);
     alerts_sub_ = nh.subscribe("hrov/alerts", 10, &TetherNodelet::onAlertEcho, this, hints);
     ship_sub_ = nh.subscribe("sim/ship", 1, &TetherNodelet::onShip, this);
-    if (sup_->estimated()) {
+    if (estimated) {
       estimate_sub_ =
           nh.subscribe(opt_.estimate_topic, 10, &TetherNodelet::onEstimate, this, hints);
       NODELET_INFO("hrov_tether: emergency on the estimated force (%s), not on the cable force",
@@ -117,26 +116,52 @@ class TetherNodelet : public nodelet::Nodelet {
     truth_sub_ = nh.subscribe("sim/ground_truth", 10, &TetherNodelet::onTruth, this, hints);
   }
 
+  // Waits for the start-up solve (once; the callbacks run on one thread). False when it failed:
+  // the cable then has no shape to step, the error is logged once and the run is shut down (no
+  // tick is acknowledged: the vehicle side never runs on a cable that was not solved).
+  bool started() {
+    if (solve_.valid()) {
+      try {
+        const InitResult r = solve_.get();
+        NODELET_INFO("hrov_tether: %s", r.summary.c_str());
+        if (!r.report.notes.empty())
+          NODELET_WARN("hrov_tether: start-up: %s", r.report.notes.c_str());
+        std::lock_guard<std::mutex> lk(mu_);
+        publishConnected(sup_->connected());
+        solved_ = true;
+      } catch (const std::exception& e) {
+        NODELET_FATAL("hrov_tether: initial static equilibrium failed: %s (shutting down)",
+                      e.what());
+        ros::requestShutdown();
+      }
+    }
+    return solved_;
+  }
+
   // ------------------------------------------------------------------ inputs (queued) ---------
 
   void onMode(const hrov_msgs::OperationalMode::ConstPtr& m) {
+    if (!started()) return;
     std::lock_guard<std::mutex> lk(mu_);
     sup_->onMode(toModeInput(*m));
   }
 
   void onAlertEcho(const hrov_msgs::Alert::ConstPtr& a) {
+    if (!started()) return;
     std::lock_guard<std::mutex> lk(mu_);
     if (a->type == hrov_msgs::Alert::TYPE_TETHER_FORCE)
       sup_->onAlertEcho(a->header.stamp.toSec(), a->id);
   }
 
   void onEstimate(const hrov_msgs::WrenchEstimate::ConstPtr& e) {
+    if (!started()) return;
     std::lock_guard<std::mutex> lk(mu_);
     if (!sup_->onEstimate(e->header.stamp.toSec(), e->wrench.force.x))
       NODELET_ERROR_THROTTLE(5.0, "hrov_tether: non-finite force estimate ignored");
   }
 
   void onShip(const geometry_msgs::PointStamped::ConstPtr& s) {
+    if (!started()) return;
     std::lock_guard<std::mutex> lk(mu_);
     const Eigen::Vector3d old = sup_->ship();
     if (sup_->setShip(s->point.x, s->point.y))
@@ -148,6 +173,11 @@ class TetherNodelet : public nodelet::Nodelet {
   }
 
   bool onSetConnected(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    if (!started()) {
+      res.success = false;
+      res.message = "the cable's start-up static equilibrium failed (see the log)";
+      return true;
+    }
     std::lock_guard<std::mutex> lk(mu_);
     sup_->requestConnected(req.data);
     res.success = true;
@@ -159,6 +189,7 @@ class TetherNodelet : public nodelet::Nodelet {
   // ------------------------------------------------------------------ the tick ----------------
 
   void onTruth(const hrov_msgs::NavState::ConstPtr& g) {
+    if (!started()) return;
     std::lock_guard<std::mutex> lk(mu_);
     const double t = g->header.stamp.toSec();
     const TickResult r = sup_->tick(t, toVehicleSample(*g));
@@ -210,6 +241,8 @@ class TetherNodelet : public nodelet::Nodelet {
   hrov::LockstepParticipant lockstep_;
   hrov_msgs::Wrench6 last_wrench_;  // zero until the first tick
   std::mutex mu_;
+  std::future<InitResult> solve_;  // the start-up static solve (valid until started() took it)
+  bool solved_ = false;            // it succeeded
   ros::Publisher wrench_pub_, tension_pub_, norm_pub_, state_pub_, connected_pub_, marker_pub_,
       shape_pub_, alert_pub_;
   ros::Subscriber truth_sub_, mode_sub_, alerts_sub_, ship_sub_, estimate_sub_;

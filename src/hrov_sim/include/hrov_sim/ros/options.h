@@ -19,7 +19,8 @@ namespace hrov_sim {
 struct SimOptions {
   SimConfig sim;  // faults come from faults_file, loaded by the nodelet
   double control_period_s = 0.05, rtf = 1.0, lockstep_timeout_s = 2.0, startup_timeout_s = 30.0;
-  double max_sim_time_s = 0.0;  // 0 = no limit
+  double startup_settle_s = 1.0;  // wall time after the start-up barrier, before t = 0
+  double max_sim_time_s = 0.0;    // 0 = no limit
   bool lockstep = true;
   int give_up_misses = 15;
   int steps_per_tick = 5;
