@@ -80,8 +80,8 @@ class TetherNodelet : public nodelet::Nodelet {
     alert_pub_ = nh.advertise<hrov_msgs::Alert>("hrov/fsm/alert_request", 10);
     // The static solve (0.5 s here, several seconds on a loaded machine) runs on a thread of its
     // own, so that the manager goes on loading the other nodelets meanwhile (it loads them one
-    // after the other) and the solve overlaps the simulator's start-up settle: 0.5-0.6 s less
-    // start-up in every tether scenario (measured, under_ice 2026-12-25). The subscriptions are
+    // after the other) and the solve overlaps their loading: 0.4 s less start-up in under_ice
+    // (measured 2026-12-25, before the settle was dropped from run_scenario). The subscriptions are
     // in place when onInit returns, as the simulator's start-up barrier (startup_nodelets)
     // expects, and every callback first waits for the solve (started()), so the first tick is
     // stepped from the solved shape however long the solve takes, in every run.
